@@ -1,0 +1,37 @@
+// Ray-cast sphere impostors: the quad that bounds a sphere's perspective silhouette, and the
+// ray-sphere intersection. View space throughout: the eye at the origin, looking down -z.
+#define_import_path molfocus::sphere
+
+// Corner (-1 or 1, -1 or 1) of the quad for vertex 0..3 of a triangle strip.
+fn quad_corner(vertex_index: u32) -> vec2<f32> {
+    return vec2<f32>(f32(vertex_index & 1u), f32((vertex_index >> 1u) & 1u)) * 2.0 - 1.0;
+}
+
+// A view-space vertex of the quad that bounds the exact perspective silhouette of a sphere of
+// radius `radius` at `centre`. The quad lies in the plane through the centre perpendicular to
+// the eye-centre axis; the tangent cone from the eye (half-angle asin(radius / L), L the
+// distance to the centre) crosses that plane in a circle of radius radius * L / sqrt(L^2 - radius^2),
+// and every ray that touches the sphere passes through that circle.
+fn sphere_quad_vertex(centre: vec3<f32>, radius: f32, corner: vec2<f32>) -> vec3<f32> {
+    let dist2 = dot(centre, centre);
+    let axis = centre * inverseSqrt(dist2);
+    let helper = select(vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), abs(axis.y) > 0.9);
+    let u = normalize(cross(helper, axis));
+    let v = cross(axis, u);
+    let half_size = radius * sqrt(dist2 / max(dist2 - radius * radius, 1e-12));
+    return centre + (corner.x * u + corner.y * v) * half_size;
+}
+
+// Closest approach of the ray t * dir (|dir| = 1) to a point: (t there, distance there).
+// Computing the distance from the perpendicular offset rather than from b^2 - c keeps
+// precision for small spheres far from the eye.
+fn ray_closest_approach(dir: vec3<f32>, centre: vec3<f32>) -> vec2<f32> {
+    let t = dot(dir, centre);
+    return vec2<f32>(t, length(dir * t - centre));
+}
+
+// Ray parameter where the ray enters the sphere, given its closest approach `approach`
+// (from ray_closest_approach) with approach.y <= radius.
+fn sphere_entry(approach: vec2<f32>, radius: f32) -> f32 {
+    return approach.x - sqrt(max(radius * radius - approach.y * approach.y, 0.0));
+}

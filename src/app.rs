@@ -1,0 +1,142 @@
+//! The interactive viewer: a window, the molecule plugins, camera control and the panel.
+
+use crate::interact::{OrbitCamera, OrbitPlugin};
+use crate::optics::LookAt;
+use crate::render::camera::molecule_camera;
+use crate::render::{DrawnFrames, Shading};
+use crate::scene::{LoadProblem, Molecule};
+use crate::structure::{self, LoadError};
+use crate::ui::{OpenFile, UiPlugin};
+use bevy::prelude::*;
+use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
+use bevy::window::WindowResolution;
+use bevy_egui::EguiPlugin;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+
+/// The molecule shown when no file is given: adenylate kinase, open state (PDB 4AKE).
+pub const DEFAULT_MOLECULE: (&str, &[u8]) = ("adk_open.pdb", include_bytes!("../assets/adk_open.pdb"));
+
+const BACKGROUND: [u8; 3] = [18, 20, 24];
+
+pub struct ViewerOptions {
+    pub file: Option<PathBuf>,
+    /// Save a screenshot of the window here once the molecule has been drawn, then exit.
+    pub screenshot: Option<PathBuf>,
+}
+
+pub fn run_viewer(options: ViewerOptions) -> AppExit {
+    let mut app = App::new();
+    app.add_plugins(DefaultPlugins.set(WindowPlugin {
+        primary_window: Some(Window {
+            title: "molfocus".into(),
+            resolution: WindowResolution::new(1280, 720),
+            ..default()
+        }),
+        ..default()
+    }))
+    .add_plugins(EguiPlugin::default())
+    .add_plugins((crate::MolfocusPlugins, OrbitPlugin, UiPlugin))
+    .add_systems(Startup, spawn_viewer_camera)
+    .add_systems(Update, (open_requested_files, set_window_title));
+    match options.file {
+        Some(path) => {
+            app.world_mut().write_message(OpenFile(path));
+        }
+        None => {
+            let (name, bytes) = DEFAULT_MOLECULE;
+            let loaded = structure::load_bytes(name, bytes).expect("the embedded molecule loads");
+            app.insert_resource(Molecule::new(name, loaded));
+        }
+    }
+    if let Some(path) = options.screenshot {
+        app.insert_resource(ScreenshotRequest { path, taken: false }).add_systems(Update, screenshot_when_drawn);
+    }
+    app.run()
+}
+
+fn spawn_viewer_camera(mut commands: Commands) {
+    let look = LookAt { eye: Vec3::Z * 100.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
+    commands.spawn((molecule_camera(&look, Shading::Lit, BACKGROUND), OrbitCamera::from_look_at(&look)));
+}
+
+/// Loads files asked for in the panel or dropped on the window. A file that fails keeps the
+/// current molecule on screen and shows why.
+fn open_requested_files(
+    mut commands: Commands,
+    mut requests: MessageReader<OpenFile>,
+    mut drops: MessageReader<FileDragAndDrop>,
+    mut problem: ResMut<LoadProblem>,
+) {
+    let dropped = drops.read().filter_map(|d| match d {
+        FileDragAndDrop::DroppedFile { path_buf, .. } => Some(path_buf.clone()),
+        _ => None,
+    });
+    let paths: Vec<PathBuf> = requests.read().map(|r| r.0.clone()).chain(dropped).collect();
+    for path in paths {
+        match load(&path) {
+            Ok(molecule) => {
+                for warning in &molecule.warnings {
+                    warn!("{warning}");
+                }
+                commands.insert_resource(molecule);
+                problem.0 = None;
+            }
+            Err(error) => {
+                error!("{error}");
+                problem.0 = Some(error.to_string());
+            }
+        }
+    }
+}
+
+fn load(path: &Path) -> Result<Molecule, LoadError> {
+    let loaded = structure::load_path(path)?;
+    let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+    Ok(Molecule::new(name, loaded))
+}
+
+fn set_window_title(molecule: Option<Res<Molecule>>, mut windows: Query<&mut Window>) {
+    let Some(molecule) = molecule.filter(|m| m.is_changed()) else { return };
+    for mut window in &mut windows {
+        window.title = format!("molfocus — {}", molecule.name);
+    }
+}
+
+#[derive(Resource)]
+struct ScreenshotRequest {
+    path: PathBuf,
+    taken: bool,
+}
+
+/// Frames the window must have shown atoms before the screenshot (the UI's pipelines compile
+/// asynchronously too and need a few frames more).
+const FRAMES_BEFORE_SCREENSHOT: u64 = 30;
+
+fn screenshot_when_drawn(mut commands: Commands, mut request: ResMut<ScreenshotRequest>, drawn: Res<DrawnFrames>) {
+    if request.taken || drawn.0.load(Ordering::Relaxed) < FRAMES_BEFORE_SCREENSHOT {
+        return;
+    }
+    request.taken = true;
+    let path = request.path.clone();
+    commands.spawn(Screenshot::primary_window()).observe(
+        move |captured: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>| {
+            let saved = captured
+                .image
+                .clone()
+                .try_into_dynamic()
+                .map_err(|e| e.to_string())
+                .and_then(|image| image.to_rgb8().save(&path).map_err(|e| e.to_string()));
+            match saved {
+                Ok(()) => {
+                    info!("screenshot saved to {}", path.display());
+                    exit.write(AppExit::Success);
+                }
+                Err(e) => {
+                    error!("could not save the screenshot to {}: {e}", path.display());
+                    exit.write(AppExit::error());
+                }
+            }
+        },
+    );
+}

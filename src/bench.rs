@@ -1,0 +1,126 @@
+//! `molfocus bench`: load time, time to the first frame, resident memory per atom, and frame
+//! times per resolution while the camera orbits. A benchmark prints numbers; it asserts
+//! nothing.
+
+use crate::cli::load_molecule;
+use crate::headless::HeadlessRenderer;
+use crate::optics::LookAt;
+use crate::scene::Molecule;
+use clap::Args;
+use std::error::Error;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Structure file (default: the embedded adenylate kinase).
+    file: Option<PathBuf>,
+    /// Tile this many copies of the structure (millions of atoms from a real molecule).
+    #[arg(long, default_value_t = 1)]
+    replicate: usize,
+    /// Timed frames per resolution.
+    #[arg(long, default_value_t = 60)]
+    frames: usize,
+    /// Resolutions, WIDTHxHEIGHT, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "640x360,1280x720,1920x1080", value_parser = parse_size)]
+    sizes: Vec<(u32, u32)>,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once('x').ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
+    let parse = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("{v:?} is not a pixel count"));
+    Ok((parse(w)?, parse(h)?))
+}
+
+/// Resident set size of this process in bytes (Linux), if known.
+fn resident_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let kb = status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))?
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse::<u64>()
+        .ok()?;
+    Some(kb * 1024)
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1000.0
+}
+
+pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
+    if args.replicate == 0 || args.frames == 0 || args.sizes.is_empty() {
+        return Err("--replicate, --frames and --sizes must be positive".into());
+    }
+    let (w0, h0) = args.sizes[0];
+    let mut renderer = HeadlessRenderer::new(w0, h0)?;
+    renderer.run_frames(3);
+    let empty_app = resident_bytes();
+
+    let start = Instant::now();
+    let mut molecule = load_molecule(args.file.as_deref())?;
+    let load = start.elapsed();
+    if args.replicate > 1 {
+        molecule = Molecule { structure: Arc::new(molecule.structure.replicate(args.replicate)), ..molecule };
+    }
+    let atoms = molecule.structure.atoms.len();
+    let (centre, radius) = molecule.structure.bounding_sphere().unwrap_or_default();
+    let mut look = LookAt::framing(centre, radius + 2.0, 40.0, w0 as f32 / h0 as f32);
+    renderer.set_camera(&look)?;
+    let start = Instant::now();
+    renderer.set_molecule(molecule.clone());
+    renderer.render()?;
+    let first_frame = start.elapsed();
+    let with_molecule = resident_bytes();
+
+    println!("molfocus bench: {} x {} = {atoms} atoms", molecule.name, args.replicate);
+    println!("load (parse {}): {:.1} ms", molecule.name, ms(load));
+    println!("spawn + upload + first frame: {:.1} ms", ms(first_frame));
+    println!("load + spawn + first frame: {:.1} ms", ms(load + first_frame));
+    if let (Some(a), Some(b)) = (empty_app, with_molecule) {
+        println!(
+            "resident memory: empty app {:.1} MiB, with molecule {:.1} MiB: {:.0} bytes/atom",
+            a as f64 / 1048576.0,
+            b as f64 / 1048576.0,
+            b.saturating_sub(a) as f64 / atoms as f64
+        );
+    }
+    println!();
+    println!(
+        "{:>11} {:>7} {:>10} {:>8} {:>8} {:>12}",
+        "resolution", "frames", "median ms", "p10 ms", "p90 ms", "ns/atom"
+    );
+    renderer.set_benchmark_mode(true);
+    let step = std::f32::consts::TAU / 360.0;
+    for &(w, h) in &args.sizes {
+        renderer.resize(w, h)?;
+        look = LookAt::framing(centre, radius + 2.0, 40.0, w as f32 / h as f32);
+        let mut times = Vec::with_capacity(args.frames);
+        for i in 0..args.frames + 5 {
+            // Orbit one degree per frame about the vertical axis through the centre.
+            let angle = i as f32 * step;
+            let offset = bevy::math::Quat::from_rotation_y(angle) * (look.eye - look.target);
+            renderer.set_camera(&LookAt { eye: look.target + offset, ..look })?;
+            let t = renderer.timed_frame();
+            if i >= 5 {
+                times.push(t);
+            }
+        }
+        times.sort();
+        let pick = |q: f64| times[((times.len() - 1) as f64 * q).round() as usize];
+        let median = pick(0.5);
+        println!(
+            "{:>11} {:>7} {:>10.2} {:>8.2} {:>8.2} {:>12.1}",
+            format!("{w}x{h}"),
+            times.len(),
+            ms(median),
+            ms(pick(0.1)),
+            ms(pick(0.9)),
+            median.as_secs_f64() * 1e9 / atoms as f64
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,260 @@
+//! The command line: `molfocus [FILE]` opens the viewer; `render`, `bench` run headless.
+
+use crate::app::{DEFAULT_MOLECULE, ViewerOptions, run_viewer};
+use crate::headless::HeadlessRenderer;
+use crate::optics::LookAt;
+use crate::render::Shading;
+use crate::scene::{ColorScheme, Molecule};
+use crate::structure::{self, Structure};
+use bevy::math::Vec3;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::error::Error;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "molfocus", version, about = "Molecular viewer with object-based depth of field")]
+#[command(args_conflicts_with_subcommands = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    #[command(flatten)]
+    view: ViewArgs,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Open the viewer (the default).
+    View(ViewArgs),
+    /// Render one image without a window.
+    Render(RenderArgs),
+    /// Measure load time, frame time and memory.
+    Bench(crate::bench::BenchArgs),
+}
+
+#[derive(Args)]
+struct ViewArgs {
+    /// Structure file: PDB, mmCIF (.cif, .pdbx) or GRO, optionally gzipped. Default: the
+    /// embedded adenylate kinase (PDB 4AKE).
+    file: Option<PathBuf>,
+    /// Save a screenshot of the window here once the molecule is drawn, then exit.
+    #[arg(long, value_name = "PNG")]
+    screenshot: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    /// Structure file.
+    file: PathBuf,
+    /// Output PNG.
+    #[arg(short, long, value_name = "PNG")]
+    output: PathBuf,
+    #[command(flatten)]
+    scene: SceneArgs,
+}
+
+/// How a headless image looks: image size, camera, shading, colours.
+#[derive(Args, Clone)]
+pub struct SceneArgs {
+    #[arg(long, default_value_t = 1280)]
+    pub width: u32,
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// Camera position, Å (default: framing the molecule from +z).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    pub eye: Option<Vec3>,
+    /// Point looked at, Å (default: the molecule's centre).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    pub target: Option<Vec3>,
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, default_value = "0,1,0")]
+    pub up: Vec3,
+    /// Vertical field of view, degrees.
+    #[arg(long, value_name = "DEGREES_VERTICAL", default_value_t = 40.0)]
+    pub fov: f32,
+    #[arg(long, value_enum, default_value_t = ShadingArg::Lit)]
+    pub shading: ShadingArg,
+    /// Background colour, sRGB 0-255.
+    #[arg(long, value_name = "R,G,B", value_parser = parse_rgb, default_value = "0,0,0")]
+    pub background: [u8; 3],
+    /// element | chain | residue | bfactor | R,G,B (one sRGB colour for all atoms).
+    #[arg(long, value_name = "SCHEME", value_parser = parse_color_scheme, default_value = "element")]
+    pub color: ColorScheme,
+    /// Multiplies the van der Waals radii.
+    #[arg(long, default_value_t = 1.0)]
+    pub radius_scale: f32,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ShadingArg {
+    Lit,
+    Flat,
+}
+
+impl From<ShadingArg> for Shading {
+    fn from(s: ShadingArg) -> Self {
+        match s {
+            ShadingArg::Lit => Shading::Lit,
+            ShadingArg::Flat => Shading::Flat,
+        }
+    }
+}
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => view(cli.view),
+        Some(Command::View(args)) => view(args),
+        Some(Command::Render(args)) => render(args),
+        Some(Command::Bench(args)) => crate::bench::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("molfocus: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
+    let exit = run_viewer(ViewerOptions { file: args.file, screenshot: args.screenshot });
+    if exit.is_error() {
+        return Err("the viewer stopped with an error".into());
+    }
+    Ok(())
+}
+
+/// Loads a structure file for a headless command, printing what the readers tolerated.
+pub fn load_molecule(path: Option<&Path>) -> Result<Molecule, Box<dyn Error>> {
+    let (name, loaded) = match path {
+        Some(path) => (file_name(path), structure::load_path(path)?),
+        None => (DEFAULT_MOLECULE.0.to_string(), structure::load_bytes(DEFAULT_MOLECULE.0, DEFAULT_MOLECULE.1)?),
+    };
+    for warning in &loaded.warnings {
+        eprintln!("molfocus: warning: {warning}");
+    }
+    Ok(Molecule::new(name, loaded))
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned())
+}
+
+impl SceneArgs {
+    /// The camera: as given, with what is missing framed on the molecule.
+    pub fn look_at(&self, structure: &Structure) -> Result<LookAt, Box<dyn Error>> {
+        let (centre, radius) = structure.bounding_sphere().unwrap_or((Vec3::ZERO, 10.0));
+        let aspect = self.width as f32 / self.height.max(1) as f32;
+        let framed = LookAt::framing(centre, radius + 2.0, self.fov, aspect);
+        let target = self.target.unwrap_or(centre);
+        let eye = self.eye.unwrap_or(target + (framed.eye - framed.target));
+        let look = LookAt { eye, target, up: self.up, fov_y_degrees: self.fov };
+        look.validate()?;
+        Ok(look)
+    }
+
+    pub fn validate(&self) -> Result<(), Box<dyn Error>> {
+        if !(self.radius_scale.is_finite() && self.radius_scale > 0.0 && self.radius_scale <= 100.0) {
+            return Err(format!("--radius-scale {} must be in (0, 100]", self.radius_scale).into());
+        }
+        Ok(())
+    }
+
+    /// A headless renderer showing `molecule` as these arguments say.
+    pub fn renderer(&self, molecule: Molecule) -> Result<HeadlessRenderer, Box<dyn Error>> {
+        self.validate()?;
+        let look = self.look_at(&molecule.structure)?;
+        let mut renderer = HeadlessRenderer::new(self.width, self.height)?;
+        renderer.set_camera(&look)?;
+        renderer.set_shading(self.shading.into());
+        renderer.set_background(self.background);
+        renderer.set_coloring(self.color);
+        renderer.set_radius_scale(self.radius_scale);
+        renderer.set_molecule(molecule);
+        Ok(renderer)
+    }
+}
+
+fn render(args: RenderArgs) -> Result<(), Box<dyn Error>> {
+    let molecule = load_molecule(Some(&args.file))?;
+    let mut renderer = args.scene.renderer(molecule)?;
+    let frame = renderer.render()?;
+    save_png(&frame.to_image(), &args.output)?;
+    Ok(())
+}
+
+/// Writes next to the destination and renames, so that a failed write never leaves a
+/// truncated file under the final name.
+pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), Box<dyn Error>> {
+    let partial = path.with_extension("png.partial");
+    let described = |e: &dyn std::fmt::Display| format!("{}: cannot write the image: {e}", path.display());
+    image.save_with_format(&partial, image::ImageFormat::Png).map_err(|e| described(&e))?;
+    std::fs::rename(&partial, path).map_err(|e| {
+        let _ = std::fs::remove_file(&partial);
+        described(&e)
+    })?;
+    Ok(())
+}
+
+fn parse_numbers<const N: usize>(s: &str) -> Result<[f32; N], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != N {
+        return Err(format!("expected {N} comma-separated numbers, got {s:?}"));
+    }
+    let mut out = [0.0; N];
+    for (o, p) in out.iter_mut().zip(&parts) {
+        *o = p.parse::<f32>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("{p:?} is not a finite number"))?;
+    }
+    Ok(out)
+}
+
+pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
+    parse_numbers::<3>(s).map(Vec3::from_array)
+}
+
+pub fn parse_rgb(s: &str) -> Result<[u8; 3], String> {
+    let v = parse_numbers::<3>(s)?;
+    if v.iter().any(|c| !(0.0..=255.0).contains(c) || c.fract() != 0.0) {
+        return Err(format!("colour components must be whole numbers 0-255, got {s:?}"));
+    }
+    Ok(v.map(|c| c as u8))
+}
+
+pub fn parse_color_scheme(s: &str) -> Result<ColorScheme, String> {
+    if let Some((_, scheme)) = ColorScheme::NAMED.iter().find(|(name, _)| name.eq_ignore_ascii_case(s)) {
+        return Ok(*scheme);
+    }
+    parse_rgb(s)
+        .map(ColorScheme::Uniform)
+        .map_err(|_| format!("unknown colouring {s:?}: use element, chain, residue, bfactor or R,G,B"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vectors_colours_and_schemes() {
+        assert_eq!(parse_vec3("-3.7, 9.6,14.3").unwrap(), Vec3::new(-3.7, 9.6, 14.3));
+        assert!(parse_vec3("1,2").is_err());
+        assert!(parse_vec3("1,2,nan").is_err());
+        assert_eq!(parse_rgb("255,0,12").unwrap(), [255, 0, 12]);
+        assert!(parse_rgb("256,0,0").is_err());
+        assert!(parse_rgb("1.5,0,0").is_err());
+        assert_eq!(parse_color_scheme("chain").unwrap(), ColorScheme::Chain);
+        assert_eq!(parse_color_scheme("255,255,255").unwrap(), ColorScheme::Uniform([255; 3]));
+        assert!(parse_color_scheme("rainbow").unwrap_err().contains("rainbow"));
+    }
+
+    #[test]
+    fn the_command_line_parses() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+        let cli =
+            Cli::try_parse_from(["molfocus", "render", "a.pdb", "-o", "x.png", "--eye", "0,0,50", "--color", "1,2,3"])
+                .unwrap();
+        assert!(matches!(cli.command, Some(Command::Render(_))));
+        let cli = Cli::try_parse_from(["molfocus", "a.pdb"]).unwrap();
+        assert_eq!(cli.view.file.as_deref(), Some(Path::new("a.pdb")));
+    }
+}

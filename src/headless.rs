@@ -1,0 +1,192 @@
+//! Rendering without a window: the same scene and render plugins as the app, pumped frame by
+//! frame, every frame read back. `molfocus render`, `bench` and the tests use it.
+
+use crate::optics::LookAt;
+use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
+use crate::render::{CaptureView, FrameCapture, MoleculeView, Shading, WaitForGpuEachFrame};
+use crate::scene::{AtomRevision, ColorScheme, Coloring, Molecule, RadiusScale};
+use bevy::app::{PluginGroupBuilder, PluginsState};
+use bevy::camera::RenderTarget;
+use bevy::log::LogPlugin;
+use bevy::prelude::*;
+use bevy::render::pipelined_rendering::PipelinedRenderingPlugin;
+use bevy::render::render_resource::TextureFormat;
+use bevy::render::{RenderApp, RenderPlugin};
+use bevy::window::ExitCondition;
+use bevy::winit::WinitPlugin;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, channel};
+use std::time::{Duration, Instant};
+
+/// Frames to wait for the first complete image (pipelines compile synchronously headless, so
+/// two or three suffice; the rest is a margin for slow drivers).
+const MAX_FRAMES_UNTIL_READY: u32 = 120;
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error(
+        "the renderer produced no image of the molecule within {0} frames; is a Vulkan driver installed? (without a GPU: Mesa's lavapipe, Debian package mesa-vulkan-drivers)"
+    )]
+    NotReady(u32),
+    #[error("image size {0}x{1} is outside 1..={MAX_IMAGE_SIDE} pixels per side")]
+    BadSize(u32, u32),
+    #[error("camera: {0}")]
+    Camera(String),
+}
+
+pub struct HeadlessRenderer {
+    app: App,
+    camera: Entity,
+    frames: Receiver<FrameCapture>,
+    capture: CaptureView,
+    size: UVec2,
+}
+
+static LOGGING_INSTALLED: AtomicBool = AtomicBool::new(false);
+
+/// Bevy's default plugins without a window system, with synchronous pipeline compilation
+/// and without pipelined rendering, so that `App::update` renders exactly one frame.
+pub fn headless_default_plugins() -> PluginGroupBuilder {
+    let plugins = DefaultPlugins
+        .build()
+        .disable::<WinitPlugin>()
+        .disable::<PipelinedRenderingPlugin>()
+        .set(WindowPlugin { primary_window: None, exit_condition: ExitCondition::DontExit, ..default() })
+        .set(RenderPlugin { synchronous_pipeline_compilation: true, ..default() });
+    // One global logger per process; later renderers (tests make many) log through it.
+    if LOGGING_INSTALLED.swap(true, Ordering::SeqCst) {
+        plugins.disable::<LogPlugin>()
+    } else {
+        plugins.set(LogPlugin { level: bevy::log::Level::WARN, filter: "wgpu=error,naga=warn".into(), ..default() })
+    }
+}
+
+fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
+    if !(1..=MAX_IMAGE_SIDE).contains(&width) || !(1..=MAX_IMAGE_SIDE).contains(&height) {
+        return Err(RenderError::BadSize(width, height));
+    }
+    Ok(())
+}
+
+fn target_image(app: &mut App, width: u32, height: u32) -> RenderTarget {
+    let image = Image::new_target_texture(width, height, TextureFormat::Rgba8UnormSrgb, None);
+    RenderTarget::Image(app.world_mut().resource_mut::<Assets<Image>>().add(image).into())
+}
+
+impl HeadlessRenderer {
+    pub fn new(width: u32, height: u32) -> Result<Self, RenderError> {
+        check_size(width, height)?;
+        let mut app = App::new();
+        app.add_plugins((headless_default_plugins(), crate::MolfocusPlugins));
+        while app.plugins_state() == PluginsState::Adding {
+            bevy::tasks::tick_global_task_pools_on_main_thread();
+        }
+        app.finish();
+        app.cleanup();
+        let (sender, frames) = channel();
+        let capture = CaptureView(sender);
+        let target = target_image(&mut app, width, height);
+        let look = LookAt { eye: Vec3::Z * 50.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
+        let camera =
+            app.world_mut().spawn((molecule_camera(&look, Shading::Lit, [0, 0, 0]), target, capture.clone())).id();
+        Ok(Self { app, camera, frames, capture, size: UVec2::new(width, height) })
+    }
+
+    /// Renders into a new image of this size from the next frame on.
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
+        check_size(width, height)?;
+        let target = target_image(&mut self.app, width, height);
+        self.app.world_mut().entity_mut(self.camera).insert(target);
+        self.size = UVec2::new(width, height);
+        Ok(())
+    }
+
+    /// Runs frames without waiting for anything (an empty scene has nothing to wait for).
+    pub fn run_frames(&mut self, frames: u32) {
+        for _ in 0..frames {
+            self.app.update();
+        }
+        self.frames.try_iter().for_each(drop);
+    }
+
+    pub fn size(&self) -> UVec2 {
+        self.size
+    }
+
+    pub fn set_molecule(&mut self, molecule: Molecule) {
+        self.app.world_mut().insert_resource(molecule);
+    }
+
+    pub fn set_camera(&mut self, look: &LookAt) -> Result<(), RenderError> {
+        look.validate().map_err(RenderError::Camera)?;
+        let mut camera = self.app.world_mut().entity_mut(self.camera);
+        camera.insert((look_transform(look), projection(look)));
+        Ok(())
+    }
+
+    pub fn set_shading(&mut self, shading: Shading) {
+        self.app.world_mut().entity_mut(self.camera).insert(MoleculeView { shading });
+    }
+
+    pub fn set_background(&mut self, rgb: [u8; 3]) {
+        let mut camera = self.app.world_mut().entity_mut(self.camera);
+        if let Some(mut camera) = camera.get_mut::<Camera>() {
+            camera.clear_color = ClearColorConfig::Custom(background_color(rgb));
+        }
+    }
+
+    pub fn set_coloring(&mut self, scheme: ColorScheme) {
+        self.app.world_mut().insert_resource(Coloring(scheme));
+    }
+
+    pub fn set_radius_scale(&mut self, scale: f32) {
+        self.app.world_mut().insert_resource(RadiusScale(scale));
+    }
+
+    /// The main world, for what the setters above do not cover (extra meshes in tests).
+    pub fn world_mut(&mut self) -> &mut World {
+        self.app.world_mut()
+    }
+
+    /// Renders until a frame shows the current state (pipelines compiled, atom data
+    /// uploaded) and returns it.
+    pub fn render(&mut self) -> Result<FrameCapture, RenderError> {
+        for _ in 0..MAX_FRAMES_UNTIL_READY {
+            self.app.update();
+            let wanted = *self.app.world().resource::<AtomRevision>();
+            if let Some(frame) = self.frames.try_iter().last()
+                && frame.atoms_drawn
+                && frame.atoms == wanted
+            {
+                return Ok(frame);
+            }
+        }
+        Err(RenderError::NotReady(MAX_FRAMES_UNTIL_READY))
+    }
+
+    /// For benchmarks: stop reading frames back, and make every frame wait for the GPU so
+    /// that [`Self::timed_frame`] measures the whole frame.
+    pub fn set_benchmark_mode(&mut self, on: bool) {
+        let world = self.app.world_mut();
+        if on {
+            world.entity_mut(self.camera).remove::<CaptureView>();
+        } else {
+            world.entity_mut(self.camera).insert(self.capture.clone());
+        }
+        let render_world = self.app.sub_app_mut(RenderApp).world_mut();
+        if on {
+            render_world.insert_resource(WaitForGpuEachFrame);
+        } else {
+            render_world.remove_resource::<WaitForGpuEachFrame>();
+        }
+    }
+
+    /// One frame, timed from the start of the update to the GPU's end of work (in benchmark
+    /// mode).
+    pub fn timed_frame(&mut self) -> Duration {
+        let start = Instant::now();
+        self.app.update();
+        start.elapsed()
+    }
+}

@@ -1,0 +1,28 @@
+//! molfocus: a molecular viewer whose signature is object-based depth of field.
+//!
+//! Data flows one way: a file becomes a [`structure::Structure`] (plain Rust), the structure
+//! becomes atom entities ([`scene`]), the renderer extracts them to the GPU and draws them
+//! with its own impostor pass ([`render`]). The window app ([`app`]) and the headless
+//! renderer ([`headless`]) compose the same plugins.
+
+pub mod app;
+pub mod bench;
+pub mod cli;
+pub mod headless;
+pub mod interact;
+pub mod optics;
+pub mod render;
+pub mod scene;
+pub mod structure;
+pub mod ui;
+
+use bevy::app::{PluginGroup, PluginGroupBuilder};
+
+/// What every molfocus app has, windowed or not: the molecule in the ECS and its renderer.
+pub struct MolfocusPlugins;
+
+impl PluginGroup for MolfocusPlugins {
+    fn build(self) -> PluginGroupBuilder {
+        PluginGroupBuilder::start::<Self>().add(scene::ScenePlugin).add(render::MoleculeRenderPlugin)
+    }
+}

@@ -1,0 +1,46 @@
+//! The one camera setup every molfocus view uses, windowed or headless: the look-at camera of
+//! `optics`, exact colours (no tonemapping, no dithering, no MSAA: the impostors' silhouettes
+//! come from the ray cast, and renders must compare pixel for pixel with other renderers), and
+//! colour and depth textures that can be copied out.
+
+use super::{MoleculeView, Shading};
+use crate::optics::{LookAt, NEAR_PLANE_ANGSTROM};
+use bevy::camera::CameraMainTextureUsages;
+use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+use bevy::prelude::*;
+use bevy::render::render_resource::TextureUsages;
+
+pub fn molecule_camera(look: &LookAt, shading: Shading, background: [u8; 3]) -> impl Bundle {
+    (
+        Camera3d {
+            depth_texture_usages: (TextureUsages::RENDER_ATTACHMENT | TextureUsages::COPY_SRC).into(),
+            ..default()
+        },
+        Camera { clear_color: ClearColorConfig::Custom(background_color(background)), ..default() },
+        projection(look),
+        look_transform(look),
+        Msaa::Off,
+        Tonemapping::None,
+        DebandDither::Disabled,
+        CameraMainTextureUsages(
+            TextureUsages::RENDER_ATTACHMENT | TextureUsages::TEXTURE_BINDING | TextureUsages::COPY_SRC,
+        ),
+        MoleculeView { shading },
+    )
+}
+
+pub fn background_color(rgb: [u8; 3]) -> Color {
+    Color::srgb_u8(rgb[0], rgb[1], rgb[2])
+}
+
+pub fn projection(look: &LookAt) -> Projection {
+    Projection::Perspective(PerspectiveProjection {
+        fov: look.fov_y_degrees.to_radians(),
+        near: NEAR_PLANE_ANGSTROM,
+        ..default()
+    })
+}
+
+pub fn look_transform(look: &LookAt) -> Transform {
+    Transform::from_translation(look.eye).looking_at(look.target, look.up)
+}

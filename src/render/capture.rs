@@ -1,0 +1,175 @@
+//! Reading a view back to the CPU, for headless renders, tests and recordings: the final
+//! colour (sRGB bytes) and the depth buffer (reverse-Z) of every camera that carries
+//! [`CaptureView`], each frame, sent over a channel once the GPU has finished the frame.
+
+use super::atoms::GpuAtoms;
+use super::impostor::ImpostorDrawLog;
+use crate::scene::AtomRevision;
+use bevy::prelude::*;
+use bevy::render::extract_component::ExtractComponent;
+use bevy::render::render_resource::*;
+use bevy::render::renderer::{RenderContext, RenderDevice, ViewQuery};
+use bevy::render::view::{ViewDepthTexture, ViewTarget};
+use std::sync::mpsc::Sender;
+
+/// Put on a camera to receive a [`FrameCapture`] of every frame it renders.
+#[derive(Component, Clone, ExtractComponent)]
+pub struct CaptureView(pub Sender<FrameCapture>);
+
+/// One rendered frame of a view.
+#[derive(Clone, Debug)]
+pub struct FrameCapture {
+    pub width: u32,
+    pub height: u32,
+    /// Row-major sRGB bytes, 4 per pixel, top row first.
+    pub rgba: Vec<u8>,
+    /// Row-major reverse-Z depth (1 at the near plane, 0 at infinity), top row first.
+    pub depth: Vec<f32>,
+    /// Whether the atom pass drew into this frame with a ready pipeline.
+    pub atoms_drawn: bool,
+    /// The atom data the frame shows.
+    pub atoms: AtomRevision,
+}
+
+impl FrameCapture {
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = 4 * (y * self.width + x) as usize;
+        [self.rgba[i], self.rgba[i + 1], self.rgba[i + 2], self.rgba[i + 3]]
+    }
+
+    pub fn depth_at(&self, x: u32, y: u32) -> f32 {
+        self.depth[(y * self.width + x) as usize]
+    }
+
+    pub fn to_image(&self) -> image::RgbaImage {
+        image::RgbaImage::from_raw(self.width, self.height, self.rgba.clone()).expect("capture size matches its pixels")
+    }
+}
+
+/// Render-world readback buffers of one capturing view.
+#[derive(Component)]
+pub struct CaptureBuffers {
+    color: Buffer,
+    depth: Buffer,
+    size: UVec2,
+    row_bytes: u32,
+}
+
+/// Present in the render world: wait for the GPU at the end of every frame, so that frame
+/// times measured on the CPU include the GPU's work (benchmarks).
+#[derive(Resource)]
+pub struct WaitForGpuEachFrame;
+
+pub fn prepare_capture_buffers(
+    mut commands: Commands,
+    views: Query<(Entity, &ViewTarget), With<CaptureView>>,
+    device: Res<RenderDevice>,
+    mut warned: Local<bool>,
+) {
+    for (entity, target) in &views {
+        if target.main_texture_format().block_copy_size(None) != Some(4) {
+            if !*warned {
+                warn!("capture needs a 4-byte colour format, not {:?}", target.main_texture_format());
+                *warned = true;
+            }
+            continue;
+        }
+        let texture = target.main_texture();
+        let size = UVec2::new(texture.width(), texture.height());
+        let row_bytes = RenderDevice::align_copy_bytes_per_row(4 * size.x as usize) as u32;
+        let buffer = |label| {
+            device.create_buffer(&BufferDescriptor {
+                label: Some(label),
+                size: row_bytes as u64 * size.y as u64,
+                usage: BufferUsages::COPY_DST | BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            })
+        };
+        commands.entity(entity).insert(CaptureBuffers {
+            color: buffer("capture_color"),
+            depth: buffer("capture_depth"),
+            size,
+            row_bytes,
+        });
+    }
+}
+
+/// Copies the finished colour and depth of the view (after post-processing).
+pub fn capture_view_textures(
+    view: ViewQuery<(&ViewTarget, &ViewDepthTexture, &CaptureBuffers)>,
+    mut ctx: RenderContext,
+) {
+    let (target, depth, buffers) = view.into_inner();
+    let extent = Extent3d { width: buffers.size.x, height: buffers.size.y, depth_or_array_layers: 1 };
+    let layout = TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(buffers.row_bytes), rows_per_image: None };
+    let encoder = ctx.command_encoder();
+    encoder.copy_texture_to_buffer(
+        target.main_texture().as_image_copy(),
+        TexelCopyBufferInfo { buffer: &buffers.color, layout },
+        extent,
+    );
+    encoder.copy_texture_to_buffer(
+        TexelCopyTextureInfo {
+            texture: &depth.texture,
+            mip_level: 0,
+            origin: Origin3d::ZERO,
+            aspect: TextureAspect::DepthOnly,
+        },
+        TexelCopyBufferInfo { buffer: &buffers.depth, layout },
+        extent,
+    );
+}
+
+pub fn send_captures(
+    views: Query<(Entity, &CaptureView, &CaptureBuffers)>,
+    device: Res<RenderDevice>,
+    draw_log: Res<ImpostorDrawLog>,
+    atoms: Option<Res<GpuAtoms>>,
+) {
+    if views.is_empty() {
+        return;
+    }
+    for (_, _, buffers) in &views {
+        buffers.color.slice(..).map_async(MapMode::Read, |_| {});
+        buffers.depth.slice(..).map_async(MapMode::Read, |_| {});
+    }
+    if let Err(e) = device.poll(PollType::wait_indefinitely()) {
+        error!("waiting for the GPU to finish a captured frame failed: {e}");
+        return;
+    }
+    let drawn = draw_log.0.lock().unwrap_or_else(|e| e.into_inner());
+    for (entity, capture, buffers) in &views {
+        let (w, h) = (buffers.size.x as usize, buffers.size.y as usize);
+        let unpad = |buffer: &Buffer| {
+            let data = buffer.slice(..).get_mapped_range();
+            let mut out = Vec::with_capacity(4 * w * h);
+            for row in data.chunks(buffers.row_bytes as usize).take(h) {
+                out.extend_from_slice(&row[..4 * w]);
+            }
+            drop(data);
+            buffer.unmap();
+            out
+        };
+        let rgba = unpad(&buffers.color);
+        let depth = bytemuck::pod_collect_to_vec::<u8, f32>(&unpad(&buffers.depth));
+        // The receiver may be gone (a renderer being dropped); nothing is lost then.
+        let _ = capture.0.send(FrameCapture {
+            width: w as u32,
+            height: h as u32,
+            rgba,
+            depth,
+            atoms_drawn: drawn.contains(&entity),
+            atoms: atoms.as_ref().map(|a| a.revision).unwrap_or_default(),
+        });
+    }
+}
+
+pub fn clear_draw_log(draw_log: Res<ImpostorDrawLog>) {
+    draw_log.0.lock().unwrap_or_else(|e| e.into_inner()).clear();
+}
+
+pub fn wait_for_gpu(device: Res<RenderDevice>) {
+    if let Err(e) = device.poll(PollType::wait_indefinitely()) {
+        error!("waiting for the GPU failed: {e}");
+    }
+}

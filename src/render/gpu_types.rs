@@ -1,0 +1,41 @@
+//! Every layout the GPU sees, in one place. Each says which WGSL declaration it mirrors.
+
+use bevy::math::{Mat4, Vec4};
+use bevy::render::render_resource::ShaderType;
+
+/// How atoms are lit. Keep in sync with `SHADING_*` in shaders/shading.wgsl.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Shading {
+    /// Blinn-Phong with a head light and a little ambient.
+    #[default]
+    Lit = 0,
+    /// The atom colour, unlit.
+    Flat = 1,
+}
+
+/// One view's camera for the impostor pass. Keep in sync with `ViewParams` in
+/// shaders/impostor.wgsl; encase lays out the padding.
+#[derive(ShaderType, Clone, Copy, Debug)]
+pub struct GpuViewParams {
+    pub clip_from_view: Mat4,
+    pub view_from_world: Mat4,
+    pub shading: u32,
+}
+
+/// Per atom, `atom_spheres` in shaders/impostor.wgsl: centre (Å, world) and radius (Å).
+pub type GpuAtomSphere = Vec4;
+
+/// Per atom, `atom_colors` in shaders/impostor.wgsl: sRGB bytes r, g, b, a, r lowest.
+pub fn pack_srgb8(rgba: [u8; 4]) -> u32 {
+    u32::from_le_bytes(rgba)
+}
+
+const _: () = assert!(size_of::<GpuAtomSphere>() == 16);
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn colours_pack_red_lowest_as_unpack4x8unorm_reads_them() {
+        assert_eq!(super::pack_srgb8([0x11, 0x22, 0x33, 0x44]), 0x4433_2211);
+    }
+}

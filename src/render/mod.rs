@@ -1,0 +1,76 @@
+//! Rendering: atom entities are extracted into GPU buffers and drawn by our own impostor pass
+//! in Bevy's `Core3d` schedule; views can be read back to the CPU.
+
+pub mod atoms;
+pub mod camera;
+pub mod capture;
+pub mod gpu_types;
+pub mod impostor;
+pub mod shaders;
+
+pub use capture::{CaptureView, FrameCapture, WaitForGpuEachFrame};
+pub use gpu_types::Shading;
+
+use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
+use bevy::core_pipeline::{Core3d, Core3dSystems};
+use bevy::prelude::*;
+use bevy::render::extract_component::{ExtractComponent, ExtractComponentPlugin};
+use bevy::render::render_resource::SpecializedRenderPipelines;
+use bevy::render::{ExtractSchedule, Render, RenderApp, RenderStartup, RenderSystems};
+use std::sync::Arc;
+use std::sync::atomic::AtomicU64;
+
+/// Frames in which the impostor pass drew atoms into some view, shared by both worlds (the app
+/// waits on it before a screenshot).
+#[derive(Resource, Clone, Default)]
+pub struct DrawnFrames(pub Arc<AtomicU64>);
+
+/// Put on a camera to draw the molecule in it.
+#[derive(Component, Clone, Copy, Debug, Default, ExtractComponent)]
+pub struct MoleculeView {
+    pub shading: Shading,
+}
+
+pub struct MoleculeRenderPlugin;
+
+impl Plugin for MoleculeRenderPlugin {
+    fn build(&self, app: &mut App) {
+        shaders::register_shaders(app);
+        app.add_plugins((
+            ExtractComponentPlugin::<MoleculeView>::default(),
+            ExtractComponentPlugin::<CaptureView>::default(),
+        ));
+        let drawn = DrawnFrames::default();
+        app.insert_resource(drawn.clone());
+        let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
+        render_app
+            .insert_resource(drawn)
+            .init_resource::<SpecializedRenderPipelines<impostor::ImpostorPipeline>>()
+            .init_resource::<impostor::ImpostorViewUniforms>()
+            .init_resource::<impostor::ImpostorDrawLog>()
+            .add_systems(RenderStartup, impostor::init_impostor_pipeline)
+            .add_systems(ExtractSchedule, atoms::extract_atoms)
+            .add_systems(
+                Render,
+                (
+                    atoms::prepare_atom_buffers.in_set(RenderSystems::PrepareResources),
+                    impostor::prepare_impostor_views.in_set(RenderSystems::PrepareResources),
+                    capture::prepare_capture_buffers.in_set(RenderSystems::PrepareResources),
+                    (
+                        capture::send_captures,
+                        capture::wait_for_gpu.run_if(resource_exists::<WaitForGpuEachFrame>),
+                        capture::clear_draw_log,
+                    )
+                        .chain()
+                        .in_set(RenderSystems::Cleanup),
+                ),
+            )
+            .add_systems(
+                Core3d,
+                (
+                    impostor::impostor_pass.after(main_opaque_pass_3d).before(main_transparent_pass_3d),
+                    capture::capture_view_textures.after(Core3dSystems::PostProcess),
+                ),
+            );
+    }
+}

@@ -1,0 +1,141 @@
+//! The molecule in the ECS: a loaded [`Molecule`] becomes chain, residue and atom entities
+//! (`spawn_molecule`), which are styled (colour, radius) by `restyle_atoms`. Systems that
+//! change atom components bump [`AtomRevision`]; the renderer re-extracts only then, so an
+//! unchanged scene costs no per-atom work per frame.
+
+pub mod components;
+pub mod palette;
+
+pub use components::*;
+pub use palette::{ColorScheme, Palette};
+
+use crate::structure::{Loaded, Structure};
+use bevy::prelude::*;
+use std::sync::Arc;
+
+/// The structure on screen and where it came from.
+#[derive(Resource, Clone)]
+pub struct Molecule {
+    pub structure: Arc<Structure>,
+    /// File name shown to the user.
+    pub name: String,
+    pub warnings: Vec<String>,
+}
+
+impl Molecule {
+    pub fn new(name: impl Into<String>, loaded: Loaded) -> Self {
+        Self { structure: Arc::new(loaded.structure), name: name.into(), warnings: loaded.warnings }
+    }
+}
+
+/// Why the last requested file is not on screen; shown in the window instead of crashing.
+#[derive(Resource, Default, Clone)]
+pub struct LoadProblem(pub Option<String>);
+
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct Coloring(pub ColorScheme);
+
+/// Multiplies every van der Waals radius (1.0: space-filling).
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct RadiusScale(pub f32);
+
+impl Default for RadiusScale {
+    fn default() -> Self {
+        Self(1.0)
+    }
+}
+
+/// Counters that move whenever atom components change, so consumers (extraction to the GPU)
+/// can skip all per-atom work while nothing does. `geometry` covers positions and radii.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct AtomRevision {
+    pub geometry: u64,
+    pub colors: u64,
+}
+
+/// The atom entities in atom-index order (picking maps GPU indices back through it).
+#[derive(Resource, Default)]
+pub struct AtomEntities(pub Vec<Entity>);
+
+#[derive(SystemSet, Debug, Clone, PartialEq, Eq, Hash)]
+pub enum SceneSystems {
+    Spawn,
+    Style,
+}
+
+pub struct ScenePlugin;
+
+impl Plugin for ScenePlugin {
+    fn build(&self, app: &mut App) {
+        app.init_resource::<Coloring>()
+            .init_resource::<RadiusScale>()
+            .init_resource::<AtomRevision>()
+            .init_resource::<AtomEntities>()
+            .init_resource::<LoadProblem>()
+            .configure_sets(PostUpdate, (SceneSystems::Spawn, SceneSystems::Style).chain())
+            .add_systems(
+                PostUpdate,
+                (
+                    spawn_molecule.run_if(resource_exists_and_changed::<Molecule>).in_set(SceneSystems::Spawn),
+                    restyle_atoms.run_if(style_inputs_changed).in_set(SceneSystems::Style),
+                ),
+            );
+    }
+}
+
+/// Replaces the entities of the previous molecule with those of the current one. Colours and
+/// radii are left to `restyle_atoms`, which runs right after.
+fn spawn_molecule(world: &mut World) {
+    let previous: Vec<Entity> = world.query_filtered::<Entity, With<ChainIndex>>().iter(world).collect();
+    for chain in previous {
+        world.despawn(chain);
+    }
+    let structure = world.resource::<Molecule>().structure.clone();
+    let chains: Vec<Entity> = (0..structure.chains.len() as u32).map(|i| world.spawn(ChainIndex(i)).id()).collect();
+    let residues: Vec<Entity> = world
+        .spawn_batch(
+            structure
+                .residues
+                .iter()
+                .enumerate()
+                .map(|(i, r)| (ResidueIndex(i as u32), InChain(chains[r.chain as usize]))),
+        )
+        .collect();
+    let atoms: Vec<Entity> = world
+        .spawn_batch(structure.atoms.iter().enumerate().map(|(i, a)| {
+            (
+                AtomIndex(i as u32),
+                AtomElement(a.element),
+                AtomPosition(a.position),
+                AtomRadius(0.0),
+                AtomColor([0; 4]),
+                InResidue(residues[a.residue as usize]),
+            )
+        }))
+        .collect();
+    world.resource_mut::<AtomEntities>().0 = atoms;
+    let mut revision = world.resource_mut::<AtomRevision>();
+    revision.geometry += 1;
+    revision.colors += 1;
+}
+
+fn style_inputs_changed(molecule: Option<Res<Molecule>>, coloring: Res<Coloring>, scale: Res<RadiusScale>) -> bool {
+    molecule.is_some_and(|m| m.is_changed()) || coloring.is_changed() || scale.is_changed()
+}
+
+fn restyle_atoms(
+    molecule: Option<Res<Molecule>>,
+    coloring: Res<Coloring>,
+    scale: Res<RadiusScale>,
+    mut revision: ResMut<AtomRevision>,
+    mut atoms: Query<(&AtomIndex, &AtomElement, &mut AtomColor, &mut AtomRadius)>,
+) {
+    let Some(molecule) = molecule else { return };
+    let palette = Palette::new(&molecule.structure, coloring.0);
+    atoms.par_iter_mut().for_each(|(index, element, mut color, mut radius)| {
+        color.0 = palette.color(index.0 as usize);
+        radius.0 = element.0.vdw_radius_angstrom() * scale.0;
+    });
+    revision.geometry += 1;
+    revision.colors += 1;
+}

@@ -1,0 +1,147 @@
+//! Colour schemes: element (Jmol CPK), chain, residue type and B-factor. Plain functions of
+//! the structure, so they are tested without a GPU or an ECS.
+
+use crate::structure::{Residue, Structure};
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ColorScheme {
+    /// Jmol's CPK colours.
+    #[default]
+    Element,
+    Chain,
+    /// Acidic, basic, polar, hydrophobic, nucleic, water, ion, other.
+    ResidueType,
+    /// Blue (lowest B-factor in the structure) through white to red (highest).
+    BFactor,
+    /// One sRGB colour for every atom.
+    Uniform([u8; 3]),
+}
+
+impl ColorScheme {
+    pub const NAMED: [(&'static str, ColorScheme); 4] = [
+        ("element", ColorScheme::Element),
+        ("chain", ColorScheme::Chain),
+        ("residue", ColorScheme::ResidueType),
+        ("bfactor", ColorScheme::BFactor),
+    ];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            ColorScheme::Element => "element",
+            ColorScheme::Chain => "chain",
+            ColorScheme::ResidueType => "residue",
+            ColorScheme::BFactor => "bfactor",
+            ColorScheme::Uniform(_) => "uniform",
+        }
+    }
+}
+
+/// Distinct, colour-blind-aware chain colours (Okabe-Ito, then Tableau).
+const CHAIN_COLORS: [[u8; 3]; 12] = [
+    [0x56, 0xB4, 0xE9],
+    [0xE6, 0x9F, 0x00],
+    [0x00, 0x9E, 0x73],
+    [0xF0, 0xE4, 0x42],
+    [0x00, 0x72, 0xB2],
+    [0xD5, 0x5E, 0x00],
+    [0xCC, 0x79, 0xA7],
+    [0x9C, 0x75, 0x5F],
+    [0xBA, 0xB0, 0xAC],
+    [0x76, 0xB7, 0xB2],
+    [0xED, 0xC9, 0x48],
+    [0xB0, 0x7A, 0xA1],
+];
+
+pub fn residue_type_color(residue: &Residue) -> [u8; 3] {
+    match residue.name.as_str() {
+        "ASP" | "GLU" | "ASH" | "GLH" => [0xE6, 0x3B, 0x2E],
+        "LYS" | "ARG" | "HIS" | "HSD" | "HSE" | "HSP" | "HID" | "HIE" | "HIP" | "LYN" | "ARN" => [0x3A, 0x6E, 0xE8],
+        "SER" | "THR" | "ASN" | "GLN" | "CYS" | "TYR" | "CYX" | "CYM" => [0x3C, 0xB3, 0x71],
+        "ALA" | "VAL" | "LEU" | "ILE" | "MET" | "PHE" | "TRP" | "PRO" | "GLY" | "MSE" => [0xE8, 0xE8, 0xE8],
+        "A" | "C" | "G" | "U" | "T" | "DA" | "DC" | "DG" | "DT" | "DU" | "ADE" | "CYT" | "GUA" | "URA" | "THY" => {
+            [0xF2, 0x9B, 0x38]
+        }
+        "HOH" | "WAT" | "SOL" | "TIP3" | "TIP4" | "TIP" | "SPC" | "H2O" | "DOD" | "T3P" | "TP3" => [0x9F, 0xD8, 0xF0],
+        "NA" | "NA+" | "SOD" | "CL" | "CL-" | "CLA" | "K" | "K+" | "POT" | "MG" | "CA" | "CAL" | "ZN" => {
+            [0xA0, 0x60, 0xD0]
+        }
+        _ => [0xE0, 0x4C, 0xC8],
+    }
+}
+
+/// Blue-white-red for t in 0..=1.
+fn diverging(t: f32) -> [u8; 3] {
+    let t = t.clamp(0.0, 1.0);
+    let lerp = |a: f32, b: f32, s: f32| (a + (b - a) * s).round() as u8;
+    let (blue, white, red) = ([0x21, 0x66, 0xAC], [0xF7, 0xF7, 0xF7], [0xB2, 0x18, 0x2B]);
+    let (from, to, s) = if t < 0.5 { (blue, white, t * 2.0) } else { (white, red, t * 2.0 - 1.0) };
+    [0, 1, 2].map(|i| lerp(from[i] as f32, to[i] as f32, s))
+}
+
+/// The colour of every atom under a scheme, with the per-structure context (B-factor range)
+/// computed once.
+pub struct Palette<'a> {
+    structure: &'a Structure,
+    scheme: ColorScheme,
+    b_range: (f32, f32),
+}
+
+impl<'a> Palette<'a> {
+    pub fn new(structure: &'a Structure, scheme: ColorScheme) -> Self {
+        let b_range = if scheme == ColorScheme::BFactor {
+            structure
+                .atoms
+                .iter()
+                .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), a| (lo.min(a.b_factor), hi.max(a.b_factor)))
+        } else {
+            (0.0, 0.0)
+        };
+        Self { structure, scheme, b_range }
+    }
+
+    pub fn color(&self, atom_index: usize) -> [u8; 4] {
+        let atom = &self.structure.atoms[atom_index];
+        let rgb = match self.scheme {
+            ColorScheme::Element => atom.element.cpk_color(),
+            ColorScheme::Chain => CHAIN_COLORS[self.structure.residue_of(atom).chain as usize % CHAIN_COLORS.len()],
+            ColorScheme::ResidueType => residue_type_color(self.structure.residue_of(atom)),
+            ColorScheme::BFactor => {
+                let (lo, hi) = self.b_range;
+                diverging(if hi > lo { (atom.b_factor - lo) / (hi - lo) } else { 0.5 })
+            }
+            ColorScheme::Uniform(rgb) => rgb,
+        };
+        [rgb[0], rgb[1], rgb[2], 255]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::structure::{Element, ShortName, StructureBuilder};
+    use glam::Vec3;
+
+    fn two_chains() -> Structure {
+        let mut b = StructureBuilder::default();
+        for (chain, residue, b_factor) in [("A", "ASP", 10.0), ("B", "LYS", 30.0)] {
+            b.begin_chain(chain);
+            b.begin_residue(ShortName::new(residue), 1, None);
+            b.push_atom(ShortName::new("N"), Element::N, Vec3::ZERO, b_factor, false);
+        }
+        b.finish(1)
+    }
+
+    #[test]
+    fn schemes() {
+        let s = two_chains();
+        assert_eq!(Palette::new(&s, ColorScheme::Element).color(0), [0x30, 0x50, 0xF8, 255]);
+        let chain = Palette::new(&s, ColorScheme::Chain);
+        assert_ne!(chain.color(0), chain.color(1));
+        let residue = Palette::new(&s, ColorScheme::ResidueType);
+        assert_eq!(&residue.color(0)[..3], &[0xE6, 0x3B, 0x2E]);
+        let b = Palette::new(&s, ColorScheme::BFactor);
+        assert_eq!(&b.color(0)[..3], &[0x21, 0x66, 0xAC]);
+        assert_eq!(&b.color(1)[..3], &[0xB2, 0x18, 0x2B]);
+        assert_eq!(Palette::new(&s, ColorScheme::Uniform([1, 2, 3])).color(1), [1, 2, 3, 255]);
+    }
+}

@@ -1,0 +1,108 @@
+//! Molecular structures as plain data: atoms, residues and chains, read from PDB, mmCIF and
+//! GRO files. No Bevy here: the scene room turns a [`Structure`] into entities.
+
+mod builder;
+pub mod element;
+mod error;
+mod gro;
+mod load;
+mod name;
+mod pdb;
+
+pub use builder::StructureBuilder;
+pub use element::{Element, infer_element};
+pub use error::LoadError;
+pub use load::{Format, Loaded, load_bytes, load_path};
+pub use name::ShortName;
+
+use glam::Vec3;
+use std::ops::Range;
+
+/// One atom. Positions are in Å in the file's own frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Atom {
+    pub name: ShortName<4>,
+    pub element: Element,
+    pub position: Vec3,
+    pub b_factor: f32,
+    /// `HETATM` in PDB, a non-polymer group in mmCIF.
+    pub hetero: bool,
+    /// Index into [`Structure::residues`].
+    pub residue: u32,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Residue {
+    pub name: ShortName<5>,
+    pub number: i32,
+    pub insertion_code: Option<char>,
+    /// Index into [`Structure::chains`].
+    pub chain: u32,
+    pub atoms: Range<u32>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain {
+    /// Empty for files without chain identifiers (GRO, many MD-written PDB files).
+    pub id: String,
+    pub residues: Range<u32>,
+}
+
+/// A molecular structure: the first model of a file.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Structure {
+    pub atoms: Vec<Atom>,
+    pub residues: Vec<Residue>,
+    pub chains: Vec<Chain>,
+    /// Models (PDB `MODEL`) or frames (GRO) in the file; the structure holds the first.
+    pub model_count: usize,
+}
+
+impl Structure {
+    pub fn residue_of(&self, atom: &Atom) -> &Residue {
+        &self.residues[atom.residue as usize]
+    }
+
+    pub fn chain_of(&self, residue: &Residue) -> &Chain {
+        &self.chains[residue.chain as usize]
+    }
+
+    /// The smallest axis-aligned box around the atom centres, as (min, max).
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        let first = self.atoms.first()?.position;
+        Some(self.atoms.iter().fold((first, first), |(lo, hi), a| (lo.min(a.position), hi.max(a.position))))
+    }
+
+    /// A sphere around every atom centre (the box's circumsphere): centre and radius in Å.
+    pub fn bounding_sphere(&self) -> Option<(Vec3, f32)> {
+        let (lo, hi) = self.bounds()?;
+        let centre = (lo + hi) * 0.5;
+        let radius = self.atoms.iter().map(|a| a.position.distance_squared(centre)).fold(0.0f32, f32::max).sqrt();
+        Some((centre, radius))
+    }
+
+    /// `copies` copies of this structure tiled on a cubic grid, each copy with its own chains:
+    /// a benchmark input of millions of atoms made from a real molecule.
+    pub fn replicate(&self, copies: usize) -> Structure {
+        let Some((lo, hi)) = self.bounds() else {
+            return self.clone();
+        };
+        let spacing = (hi - lo) + Vec3::splat(4.0);
+        let side = (copies as f64).cbrt().ceil() as usize;
+        let mut out = StructureBuilder::with_capacity(self.atoms.len() * copies);
+        for copy in 0..copies {
+            let cell = Vec3::new((copy % side) as f32, ((copy / side) % side) as f32, (copy / (side * side)) as f32);
+            let offset = cell * spacing;
+            for chain in &self.chains {
+                out.begin_chain(&format!("{}{}", chain.id, copy));
+                for residue in &self.residues[chain.residues.start as usize..chain.residues.end as usize] {
+                    out.begin_residue(residue.name, residue.number, residue.insertion_code);
+                    for atom in &self.atoms[residue.atoms.start as usize..residue.atoms.end as usize] {
+                        out.push_atom(atom.name, atom.element, atom.position + offset, atom.b_factor, atom.hetero);
+                    }
+                }
+            }
+        }
+        out.finish(self.model_count)
+    }
+}

@@ -1,0 +1,68 @@
+//! The `molfocus` binary: exit codes and messages for bad input, and a real headless render.
+
+use super::support::data;
+use std::process::{Command, Output};
+
+fn molfocus(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_molfocus")).args(args).output().expect("the binary runs")
+}
+
+fn fails_with(args: &[&str], needles: &[&str]) {
+    let out = molfocus(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+    for needle in needles {
+        assert!(stderr.contains(needle), "{args:?}: expected {needle:?} in {stderr}");
+    }
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn bad_inputs_exit_1_with_the_file_named() {
+    let out = std::env::temp_dir().join("molfocus-cli-never-written.png");
+    let out = out.to_str().unwrap();
+    fails_with(&["render", "does/not/exist.pdb", "-o", out], &["does/not/exist.pdb", "cannot read"]);
+    let bad_gro = data("bad/missing_atomname.gro");
+    fails_with(&["render", bad_gro.to_str().unwrap(), "-o", out], &["missing_atomname.gro:3:", "atom name missing"]);
+    let dcd = data("bad/empty.dcd");
+    fails_with(&["render", dcd.to_str().unwrap(), "-o", out], &["empty.dcd", "unknown file type"]);
+    let pdb = data("adk_open.pdb");
+    let pdb = pdb.to_str().unwrap();
+    fails_with(&["render", pdb, "-o", out, "--fov", "0"], &["field of view"]);
+    fails_with(&["render", pdb, "-o", out, "--eye", "1,2,3", "--target", "1,2,3"], &["same point"]);
+    fails_with(&["render", pdb, "-o", out, "--width", "0"], &["image size"]);
+    fails_with(&["render", pdb, "-o", out, "--radius-scale", "-1"], &["radius-scale"]);
+    let clap = molfocus(&["render", pdb, "-o", out, "--color", "rainbow"]);
+    assert_eq!(clap.status.code(), Some(2), "clap reports usage errors with 2");
+    assert!(!std::path::Path::new(out).exists());
+}
+
+#[test]
+fn render_writes_the_png_it_is_asked_for() {
+    let dir = std::env::temp_dir().join(format!("molfocus-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("adk.png");
+    let pdb = data("adk_open.pdb");
+    let result = molfocus(&[
+        "render",
+        pdb.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "200",
+        "--height",
+        "150",
+        "--shading",
+        "flat",
+        "--background",
+        "10,20,30",
+        "--color",
+        "chain",
+    ]);
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let image = image::open(&out).unwrap().to_rgba8();
+    assert_eq!(image.dimensions(), (200, 150));
+    assert_eq!(image.get_pixel(0, 0).0, [10, 20, 30, 255], "background as given");
+    assert!(image.pixels().filter(|p| p.0 != [10, 20, 30, 255]).count() > 3000, "the molecule is drawn");
+    std::fs::remove_dir_all(dir).unwrap();
+}

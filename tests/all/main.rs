@@ -1,0 +1,6 @@
+//! The one integration-test binary (each file in tests/ would link Bevy again).
+
+mod cli;
+mod rendering;
+mod structures;
+mod support;
