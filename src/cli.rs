@@ -61,15 +61,15 @@ pub struct SceneArgs {
     #[arg(long, default_value_t = 720)]
     pub height: u32,
     /// Camera position, Å (default: framing the molecule from +z).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     pub eye: Option<Vec3>,
     /// Point looked at, Å (default: the molecule's centre).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     pub target: Option<Vec3>,
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, default_value = "0,1,0")]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, default_value = "0,1,0", allow_hyphen_values = true)]
     pub up: Vec3,
     /// Vertical field of view, degrees.
-    #[arg(long, value_name = "DEGREES_VERTICAL", default_value_t = 40.0)]
+    #[arg(long, value_name = "DEGREES_VERTICAL", default_value_t = 40.0, allow_hyphen_values = true)]
     pub fov: f32,
     #[arg(long, value_enum, default_value_t = ShadingArg::Lit)]
     pub shading: ShadingArg,
@@ -80,7 +80,7 @@ pub struct SceneArgs {
     #[arg(long, value_name = "SCHEME", value_parser = parse_color_scheme, default_value = "element")]
     pub color: ColorScheme,
     /// Multiplies the van der Waals radii.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub radius_scale: f32,
 }
 
@@ -143,6 +143,7 @@ fn file_name(path: &Path) -> String {
 impl SceneArgs {
     /// The camera: as given, with what is missing framed on the molecule.
     pub fn look_at(&self, structure: &Structure) -> Result<LookAt, Box<dyn Error>> {
+        self.validate()?;
         let (centre, radius) = structure.bounding_sphere().unwrap_or((Vec3::ZERO, 10.0));
         let aspect = self.width as f32 / self.height.max(1) as f32;
         let framed = LookAt::framing(centre, radius + 2.0, self.fov, aspect);
@@ -154,6 +155,7 @@ impl SceneArgs {
     }
 
     pub fn validate(&self) -> Result<(), Box<dyn Error>> {
+        crate::headless::check_size(self.width, self.height)?;
         if !(self.radius_scale.is_finite() && self.radius_scale > 0.0 && self.radius_scale <= 100.0) {
             return Err(format!("--radius-scale {} must be in (0, 100]", self.radius_scale).into());
         }
@@ -162,7 +164,6 @@ impl SceneArgs {
 
     /// A headless renderer showing `molecule` as these arguments say.
     pub fn renderer(&self, molecule: Molecule) -> Result<HeadlessRenderer, Box<dyn Error>> {
-        self.validate()?;
         let look = self.look_at(&molecule.structure)?;
         let mut renderer = HeadlessRenderer::new(self.width, self.height)?;
         renderer.set_camera(&look)?;
@@ -254,6 +255,9 @@ mod tests {
             Cli::try_parse_from(["molfocus", "render", "a.pdb", "-o", "x.png", "--eye", "0,0,50", "--color", "1,2,3"])
                 .unwrap();
         assert!(matches!(cli.command, Some(Command::Render(_))));
+        let cli = Cli::try_parse_from(["molfocus", "render", "a.pdb", "-o", "x.png", "--target", "-3.7,9.6,14.3"]).unwrap();
+        let Some(Command::Render(render)) = cli.command else { panic!("render") };
+        assert_eq!(render.scene.target, Some(Vec3::new(-3.7, 9.6, 14.3)));
         let cli = Cli::try_parse_from(["molfocus", "a.pdb"]).unwrap();
         assert_eq!(cli.view.file.as_deref(), Some(Path::new("a.pdb")));
     }

@@ -62,7 +62,7 @@ pub fn headless_default_plugins() -> PluginGroupBuilder {
     }
 }
 
-fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
+pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
     if !(1..=MAX_IMAGE_SIDE).contains(&width) || !(1..=MAX_IMAGE_SIDE).contains(&height) {
         return Err(RenderError::BadSize(width, height));
     }

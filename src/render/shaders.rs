@@ -21,3 +21,39 @@ pub fn register_shaders(app: &mut App) {
         let _ = shaders.insert(handle.id(), Shader::from_wgsl(*source, format!("shaders/{path}")));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::SHADERS;
+    use naga_oil::compose::{ComposableModuleDescriptor, Composer, NagaModuleDescriptor};
+
+    /// Every WGSL file composes with its imports and passes naga's validation, without a GPU.
+    #[test]
+    fn every_shader_validates() {
+        let mut composer = Composer::default();
+        let (libraries, entries): (Vec<_>, Vec<_>) =
+            SHADERS.iter().partition(|(_, _, source)| source.contains("#define_import_path"));
+        for (_, path, source) in libraries {
+            let added = composer.add_composable_module(ComposableModuleDescriptor {
+                source,
+                file_path: path,
+                ..Default::default()
+            });
+            if let Err(e) = added {
+                panic!("{path}: {}", e.emit_to_string(&composer));
+            }
+        }
+        assert!(!entries.is_empty());
+        for (_, path, source) in entries {
+            let module =
+                match composer.make_naga_module(NagaModuleDescriptor { source, file_path: path, ..Default::default() })
+                {
+                    Ok(module) => module,
+                    Err(e) => panic!("{path}: {}", e.emit_to_string(&composer)),
+                };
+            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
+                .validate(&module)
+                .unwrap_or_else(|e| panic!("{path}: {e:?}"));
+        }
+    }
+}

@@ -25,8 +25,24 @@ pub(super) fn parse(path: &str, text: &str, format: Format) -> Result<(Structure
         .set_format(if format == Format::Mmcif { pdbtbx::Format::Mmcif } else { pdbtbx::Format::Pdb })
         .set_level(StrictnessLevel::Loose)
         .set_only_first_model(true);
-    let (pdb, notes) = options.read_raw(std::io::BufReader::new(input.as_bytes())).map_err(|errors| {
-        LoadError::Parse { path: path.to_string(), format: format.name(), message: describe(&errors) }
+    // pdbtbx panics on some malformed input we do not foresee; a panic must not take the app
+    // down with it.
+    let read =
+        std::panic::catch_unwind(|| options.read_raw(std::io::BufReader::new(input.as_bytes()))).map_err(|panic| {
+            let reason =
+                panic.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| panic.downcast_ref::<String>().cloned());
+            LoadError::Parse {
+                path: path.to_string(),
+                format: format.name(),
+                message: format!("pdbtbx could not parse it ({})", reason.unwrap_or_else(|| "internal error".into())),
+            }
+        })?;
+    let (pdb, notes) = read.map_err(|errors| {
+        if errors.iter().any(|e| e.short_description() == "No Atoms") {
+            LoadError::Empty { path: path.to_string() }
+        } else {
+            LoadError::Parse { path: path.to_string(), format: format.name(), message: describe(&errors) }
+        }
     })?;
     warnings.extend(summarise(&notes));
     let model_count = if format == Format::Mmcif { pdb.model_count() } else { model_count };
@@ -63,16 +79,25 @@ struct Sanitized {
 fn sanitize_pdb(text: &str) -> Sanitized {
     let mut out = String::with_capacity(text.len() + text.len() / 8);
     let mut blanked_remarks: Vec<usize> = Vec::new();
+    let mut unnamed_residues: Vec<usize> = Vec::new();
+    let mut serials: Vec<i64> = Vec::new();
+    let mut conects: Vec<(usize, &str)> = Vec::new();
     let mut model_count = 0;
     for (index, line) in text.lines().enumerate() {
         let is_atom = line.starts_with("ATOM  ") || line.starts_with("HETATM");
         if is_atom && line.is_ascii() {
-            push_atom_record(&mut out, line);
+            if push_atom_record(&mut out, line) {
+                unnamed_residues.push(index + 1);
+            }
+            serials.extend(line.get(6..11).and_then(|f| f.trim().parse::<i64>().ok()));
         } else if line.starts_with("REMARK") && !has_remark_number(line) {
             blanked_remarks.push(index + 1);
         } else {
             if line.starts_with("MODEL ") {
                 model_count += 1;
+            }
+            if line.starts_with("CONECT") {
+                conects.push((index + 1, line));
             }
             out.push_str(line);
         }
@@ -85,7 +110,32 @@ fn sanitize_pdb(text: &str) -> Sanitized {
             blanked_remarks.len()
         ));
     }
+    if let Some(first) = unnamed_residues.first() {
+        warnings.push(format!(
+            "{} atom record(s) without a residue name were read as residue UNK (first on line {first})",
+            unnamed_residues.len()
+        ));
+    }
+    warnings.extend(check_conects(&conects, &mut serials));
     Sanitized { text: out, warnings, model_count: model_count.max(1) }
+}
+
+/// Bonds are not drawn yet, but a CONECT record that names atoms the file lacks is a sign of
+/// a broken file the user should hear about (first such record only).
+fn check_conects(conects: &[(usize, &str)], serials: &mut [i64]) -> Option<String> {
+    serials.sort_unstable();
+    conects.iter().find_map(|&(line_number, line)| {
+        let fields = (6..31).step_by(5).filter_map(|start| line.get(start..(start + 5).min(line.len())));
+        let missing: Vec<String> = fields
+            .map(str::trim)
+            .filter(|f| !f.is_empty())
+            .filter(|f| f.parse::<i64>().map_or(true, |n| serials.binary_search(&n).is_err()))
+            .map(str::to_string)
+            .collect();
+        (!missing.is_empty()).then(|| {
+            format!("CONECT record on line {line_number} names atoms the file does not have ({}); bonds from CONECT are not used", missing.join(", "))
+        })
+    })
 }
 
 /// `REMARK nnn ...` with a number in columns 8-10.
@@ -93,23 +143,34 @@ fn has_remark_number(line: &str) -> bool {
     line.get(7..10).is_some_and(|field| field.trim().parse::<usize>().is_ok())
 }
 
-/// Pads an ASCII atom record to 80 columns and fills a blank element column (77-78).
-fn push_atom_record(out: &mut String, line: &str) {
+/// Pads an ASCII atom record to 80 columns, fills a blank element column (77-78) and a blank
+/// residue name (pdbtbx panics on one); returns whether the residue name was blank.
+fn push_atom_record(out: &mut String, line: &str) -> bool {
     let line = line.trim_end_matches('\r');
     let start = out.len();
     out.push_str(line);
     while out.len() - start < 80 {
         out.push(' ');
     }
+    let unnamed = out[start + 17..start + 20].trim().is_empty();
+    if unnamed {
+        out.replace_range(start + 17..start + 20, "UNK");
+    }
     let record = &out[start..];
     if record[76..78].trim().is_empty() {
         let element = infer_element(&record[12..16], &record[17..21]);
         if element != Element::UNKNOWN {
-            let symbol = element.symbol().to_ascii_uppercase();
-            let field = format!("{symbol:>2}");
-            out.replace_range(start + 76..start + 78, &field);
+            let symbol = element.symbol();
+            let field = if symbol.len() == 1 {
+                [b' ', symbol.as_bytes()[0]]
+            } else {
+                [symbol.as_bytes()[0], symbol.as_bytes()[1]]
+            };
+            let field = [field[0].to_ascii_uppercase(), field[1].to_ascii_uppercase()];
+            out.replace_range(start + 76..start + 78, std::str::from_utf8(&field).unwrap_or("  "));
         }
     }
+    unnamed
 }
 
 fn to_structure(pdb: &pdbtbx::PDB, model_count: usize) -> Structure {
@@ -173,6 +234,6 @@ mod tests {
     #[test]
     fn given_elements_are_kept() {
         let s = sanitize_pdb("HETATM    1 CA    CA A   1       0.000   0.000   0.000  1.00  0.00          CA\n");
-        assert!(s.text.lines().next().unwrap().ends_with("CA"));
+        assert_eq!(&s.text.lines().next().unwrap()[76..78], "CA");
     }
 }

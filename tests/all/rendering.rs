@@ -167,7 +167,7 @@ fn spheres_and_bevy_meshes_share_the_depth_buffer() {
     r.set_molecule(Molecule::new("one", atoms(&[(Element::C, centre)])));
     // An unlit blue plane through the sphere's centre, tilted 45 degrees about y.
     let world = r.world_mut();
-    let mesh = world.resource_mut::<Assets<Mesh>>().add(Plane3d::new(Vec3::Z, Vec2::splat(50.0)));
+    let mesh = world.resource_mut::<Assets<Mesh>>().add(Plane3d::new(Vec3::Z, Vec2::splat(1000.0)));
     let material = world.resource_mut::<Assets<StandardMaterial>>().add(StandardMaterial {
         base_color: Color::srgb_u8(0, 0, 255),
         unlit: true,
