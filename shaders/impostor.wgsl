@@ -23,18 +23,22 @@ struct VertexOutput {
     @builtin(position) clip_position: vec4<f32>,
     // View-space point of the quad: the pinhole ray through this fragment.
     @location(0) view_position: vec3<f32>,
-    @location(1) @interpolate(flat) centre_radius: vec4<f32>,
-    @location(2) @interpolate(flat) color: vec4<f32>,
+    // Few interpolants on purpose: the fragment stage fetches the atom itself, which keeps
+    // per-triangle setup data (host memory on software rasterisers) small.
+    @location(1) @interpolate(flat) atom: u32,
+}
+
+fn view_centre(sphere: vec4<f32>) -> vec3<f32> {
+    return (view.view_from_world * vec4<f32>(sphere.xyz, 1.0)).xyz;
 }
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) atom: u32) -> VertexOutput {
     let sphere = atom_spheres[atom];
-    let centre = (view.view_from_world * vec4<f32>(sphere.xyz, 1.0)).xyz;
+    let centre = view_centre(sphere);
     let radius = sphere.w;
     var out: VertexOutput;
-    out.centre_radius = vec4<f32>(centre, radius);
-    out.color = unpack_srgb8(atom_colors[atom]);
+    out.atom = atom;
     // A sphere around the eye or reaching behind it has no silhouette quad in front of the eye:
     // a degenerate quad.
     if dot(centre, centre) <= radius * radius * 1.0001 || centre.z > -radius {
@@ -55,8 +59,9 @@ struct FragmentOutput {
 
 @fragment
 fn fs_main(in: VertexOutput) -> FragmentOutput {
-    let centre = in.centre_radius.xyz;
-    let radius = in.centre_radius.w;
+    let sphere = atom_spheres[in.atom];
+    let centre = view_centre(sphere);
+    let radius = sphere.w;
     let dir = normalize(in.view_position);
     let approach = ray_closest_approach(dir, centre);
     if approach.y > radius {
@@ -66,7 +71,8 @@ fn fs_main(in: VertexOutput) -> FragmentOutput {
     let normal = (hit - centre) / radius;
     let clip = view.clip_from_view * vec4<f32>(hit, 1.0);
     var out: FragmentOutput;
-    out.color = vec4<f32>(shade(in.color.rgb, normal, -dir, view.shading), 1.0);
+    let albedo = unpack_srgb8(atom_colors[in.atom]).rgb;
+    out.color = vec4<f32>(shade(albedo, normal, -dir, view.shading), 1.0);
     out.depth = clip.z / clip.w;
     return out;
 }

@@ -111,10 +111,21 @@ struct ScreenshotRequest {
 
 /// Frames the window must have shown atoms before the screenshot (the UI's pipelines compile
 /// asynchronously too and need a few frames more).
-const FRAMES_BEFORE_SCREENSHOT: u64 = 30;
+const DRAWN_FRAMES_BEFORE_SCREENSHOT: u64 = 30;
+/// Without atoms to draw (a file that failed to load), the screenshot waits this many frames.
+const FRAMES_BEFORE_SCREENSHOT_WITHOUT_ATOMS: u32 = 150;
 
-fn screenshot_when_drawn(mut commands: Commands, mut request: ResMut<ScreenshotRequest>, drawn: Res<DrawnFrames>) {
-    if request.taken || drawn.0.load(Ordering::Relaxed) < FRAMES_BEFORE_SCREENSHOT {
+fn screenshot_when_drawn(
+    mut commands: Commands,
+    mut request: ResMut<ScreenshotRequest>,
+    drawn: Res<DrawnFrames>,
+    problem: Res<LoadProblem>,
+    mut frames: Local<u32>,
+) {
+    *frames += 1;
+    let atoms_shown = drawn.0.load(Ordering::Relaxed) >= DRAWN_FRAMES_BEFORE_SCREENSHOT;
+    let nothing_to_draw = problem.0.is_some() && *frames >= FRAMES_BEFORE_SCREENSHOT_WITHOUT_ATOMS;
+    if request.taken || !(atoms_shown || nothing_to_draw) {
         return;
     }
     request.taken = true;

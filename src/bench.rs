@@ -70,22 +70,42 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
     let (centre, radius) = molecule.structure.bounding_sphere().unwrap_or_default();
     let mut look = LookAt::framing(centre, radius + 2.0, 40.0, w0 as f32 / h0 as f32);
     renderer.set_camera(&look)?;
+    let loaded = resident_bytes();
     let start = Instant::now();
     renderer.set_molecule(molecule.clone());
+    renderer.update_main_world();
+    let spawn = start.elapsed();
+    let spawned = resident_bytes();
+    // The first frame looks away from the molecule: it uploads the atoms but draws none, so
+    // that the upload and the driver's per-frame geometry memory are told apart.
+    renderer.set_camera(&LookAt { target: look.eye + (look.eye - look.target), ..look })?;
+    let start = Instant::now();
     renderer.render()?;
     let first_frame = start.elapsed();
+    let uploaded = resident_bytes();
+    renderer.set_camera(&look)?;
+    renderer.render()?;
     let with_molecule = resident_bytes();
 
     println!("molfocus bench: {} x {} = {atoms} atoms", molecule.name, args.replicate);
     println!("load (parse {}): {:.1} ms", molecule.name, ms(load));
-    println!("spawn + upload + first frame: {:.1} ms", ms(first_frame));
-    println!("load + spawn + first frame: {:.1} ms", ms(load + first_frame));
-    if let (Some(a), Some(b)) = (empty_app, with_molecule) {
+    println!("spawn (entities, colours, radii): {:.1} ms", ms(spawn));
+    println!("load + spawn: {:.1} ms", ms(load + spawn));
+    println!("first frame (extract, upload, render, read back): {:.1} ms", ms(first_frame));
+    if let (Some(empty), Some(loaded), Some(spawned), Some(uploaded), Some(drawn)) =
+        (empty_app, loaded, spawned, uploaded, with_molecule)
+    {
+        let per_atom = |from: u64, to: u64| to.saturating_sub(from) as f64 / atoms as f64;
         println!(
-            "resident memory: empty app {:.1} MiB, with molecule {:.1} MiB: {:.0} bytes/atom",
-            a as f64 / 1048576.0,
-            b as f64 / 1048576.0,
-            b.saturating_sub(a) as f64 / atoms as f64
+            "resident memory: empty app {:.1} MiB, with molecule {:.1} MiB: {:.0} bytes/atom \
+             (structure {:.0}, entities {:.0}, GPU buffers {:.0}, drawing {:.0})",
+            empty as f64 / 1048576.0,
+            drawn as f64 / 1048576.0,
+            per_atom(empty, drawn),
+            per_atom(empty, loaded),
+            per_atom(loaded, spawned),
+            per_atom(spawned, uploaded),
+            per_atom(uploaded, drawn),
         );
     }
     println!();

@@ -255,7 +255,8 @@ mod tests {
             Cli::try_parse_from(["molfocus", "render", "a.pdb", "-o", "x.png", "--eye", "0,0,50", "--color", "1,2,3"])
                 .unwrap();
         assert!(matches!(cli.command, Some(Command::Render(_))));
-        let cli = Cli::try_parse_from(["molfocus", "render", "a.pdb", "-o", "x.png", "--target", "-3.7,9.6,14.3"]).unwrap();
+        let cli =
+            Cli::try_parse_from(["molfocus", "render", "a.pdb", "-o", "x.png", "--target", "-3.7,9.6,14.3"]).unwrap();
         let Some(Command::Render(render)) = cli.command else { panic!("render") };
         assert_eq!(render.scene.target, Some(Vec3::new(-3.7, 9.6, 14.3)));
         let cli = Cli::try_parse_from(["molfocus", "a.pdb"]).unwrap();

@@ -149,6 +149,12 @@ impl HeadlessRenderer {
         self.app.world_mut()
     }
 
+    /// Runs the main world's schedules once without rendering: spawns and styles a newly set
+    /// molecule (benchmarks time this apart from the first frame).
+    pub fn update_main_world(&mut self) {
+        self.app.world_mut().run_schedule(Main);
+    }
+
     /// Renders until a frame shows the current state (pipelines compiled, atom data
     /// uploaded) and returns it.
     pub fn render(&mut self) -> Result<FrameCapture, RenderError> {

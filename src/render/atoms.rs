@@ -1,6 +1,6 @@
 //! Atom data on the GPU: two storage buffers (spheres, colours) filled from the atom
 //! entities. Extraction copies only what [`AtomRevision`] says changed, and nothing at all
-//! while the scene stands still; the render world keeps no CPU copy after the upload.
+//! while the scene stands still; the render world keeps no CPU copy of the atoms.
 
 use super::gpu_types::{GpuAtomSphere, pack_srgb8};
 use crate::scene::{AtomColor, AtomIndex, AtomPosition, AtomRadius, AtomRevision};
@@ -10,15 +10,6 @@ use bevy::render::render_resource::{
     BindGroup, BindGroupEntries, BindGroupLayoutDescriptor, Buffer, BufferDescriptor, BufferUsages, PipelineCache,
 };
 use bevy::render::renderer::{RenderDevice, RenderQueue};
-
-/// What changed since the last extraction, in atom-index order.
-#[derive(Resource, Default)]
-pub struct ExtractedAtoms {
-    count: u32,
-    spheres: Option<Vec<GpuAtomSphere>>,
-    colors: Option<Vec<u32>>,
-    revision: AtomRevision,
-}
 
 /// The atom buffers and their bind group (group 1 of the atom pipelines).
 #[derive(Resource)]
@@ -36,67 +27,57 @@ pub struct GpuAtoms {
 #[derive(Resource)]
 pub struct AtomBindGroupLayout(pub BindGroupLayoutDescriptor);
 
+/// Copies what changed straight from the atom components into the queue's staging memory:
+/// no intermediate vector, so a million atoms cost their 20 bytes of GPU data and nothing
+/// more on the CPU side.
+#[allow(clippy::too_many_arguments)]
 pub fn extract_atoms(
     mut commands: Commands,
     revision: Extract<Res<AtomRevision>>,
     atoms: Extract<Query<(&AtomIndex, &AtomPosition, &AtomRadius, &AtomColor)>>,
-    mut seen: Local<Option<(AtomRevision, usize)>>,
-) {
-    let revision = **revision;
-    let count = atoms.iter().len();
-    if *seen == Some((revision, count)) {
-        return;
-    }
-    // A new atom count means new buffers, which need both halves.
-    let previous = seen.filter(|&(_, n)| n == count).map(|(r, _)| r);
-    let geometry_changed = previous.is_none_or(|p| p.geometry != revision.geometry);
-    let colors_changed = previous.is_none_or(|p| p.colors != revision.colors);
-    let mut spheres = geometry_changed.then(|| vec![GpuAtomSphere::ZERO; count]);
-    let mut colors = colors_changed.then(|| vec![0u32; count]);
-    for (index, position, radius, color) in &atoms {
-        let i = index.0 as usize;
-        if let Some(s) = spheres.as_mut().and_then(|s| s.get_mut(i)) {
-            *s = position.0.extend(radius.0);
-        }
-        if let Some(c) = colors.as_mut().and_then(|c| c.get_mut(i)) {
-            *c = pack_srgb8(color.0);
-        }
-    }
-    *seen = Some((revision, count));
-    commands.insert_resource(ExtractedAtoms { count: count as u32, spheres, colors, revision });
-}
-
-pub fn prepare_atom_buffers(
-    mut commands: Commands,
-    extracted: Option<ResMut<ExtractedAtoms>>,
     gpu: Option<ResMut<GpuAtoms>>,
     layout: Res<AtomBindGroupLayout>,
     pipeline_cache: Res<PipelineCache>,
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,
 ) {
-    let Some(mut extracted) = extracted else { return };
-    let extracted = std::mem::take(&mut *extracted);
-    commands.remove_resource::<ExtractedAtoms>();
-    match gpu {
-        Some(mut gpu) if gpu.capacity >= extracted.count => write(&mut gpu, extracted, &queue),
-        _ => {
-            let mut fresh = allocate(&device, &pipeline_cache, &layout.0, extracted.count);
-            write(&mut fresh, extracted, &queue);
-            commands.insert_resource(fresh);
+    let revision = **revision;
+    let count = atoms.iter().len() as u32;
+    let mut fresh = None;
+    let gpu = match gpu {
+        Some(gpu) if gpu.capacity >= count => {
+            if gpu.revision == revision && gpu.count == count {
+                return;
+            }
+            gpu.into_inner()
+        }
+        _ => fresh.insert(allocate(&device, &pipeline_cache, &layout.0, count)),
+    };
+    // New buffers (or a new atom count) need both halves.
+    let whole = gpu.count != count || gpu.revision == AtomRevision::default();
+    let write_geometry = whole || gpu.revision.geometry != revision.geometry;
+    let write_colors = whole || gpu.revision.colors != revision.colors;
+    let staging = |buffer: &Buffer, stride: usize, write: bool| {
+        let size = std::num::NonZeroU64::new(stride as u64 * count as u64).filter(|_| write)?;
+        queue.write_buffer_with(buffer, 0, size)
+    };
+    let mut spheres = staging(&gpu.spheres, size_of::<GpuAtomSphere>(), write_geometry);
+    let mut colors = staging(&gpu.colors, size_of::<u32>(), write_colors);
+    for (index, position, radius, color) in &atoms {
+        let i = index.0 as usize;
+        if let Some(view) = spheres.as_mut() {
+            let sphere: GpuAtomSphere = position.0.extend(radius.0);
+            view.slice(16 * i..16 * i + 16).copy_from_slice(bytemuck::bytes_of(&sphere));
+        }
+        if let Some(view) = colors.as_mut() {
+            view.slice(4 * i..4 * i + 4).copy_from_slice(&pack_srgb8(color.0).to_le_bytes());
         }
     }
-}
-
-fn write(gpu: &mut GpuAtoms, extracted: ExtractedAtoms, queue: &RenderQueue) {
-    if let Some(spheres) = &extracted.spheres {
-        queue.write_buffer(&gpu.spheres, 0, bytemuck::cast_slice(spheres));
+    gpu.count = count;
+    gpu.revision = revision;
+    if let Some(fresh) = fresh {
+        commands.insert_resource(fresh);
     }
-    if let Some(colors) = &extracted.colors {
-        queue.write_buffer(&gpu.colors, 0, bytemuck::cast_slice(colors));
-    }
-    gpu.count = extracted.count;
-    gpu.revision = extracted.revision;
 }
 
 fn allocate(

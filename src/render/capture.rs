@@ -63,9 +63,14 @@ pub struct WaitForGpuEachFrame;
 pub fn prepare_capture_buffers(
     mut commands: Commands,
     views: Query<(Entity, &ViewTarget), With<CaptureView>>,
+    stale: Query<Entity, (With<CaptureBuffers>, Without<CaptureView>)>,
     device: Res<RenderDevice>,
     mut warned: Local<bool>,
 ) {
+    // Views are retained across frames; one that stopped capturing keeps no buffers.
+    for entity in &stale {
+        commands.entity(entity).remove::<CaptureBuffers>();
+    }
     for (entity, target) in &views {
         if target.main_texture_format().block_copy_size(None) != Some(4) {
             if !*warned {
@@ -96,7 +101,7 @@ pub fn prepare_capture_buffers(
 
 /// Copies the finished colour and depth of the view (after post-processing).
 pub fn capture_view_textures(
-    view: ViewQuery<(&ViewTarget, &ViewDepthTexture, &CaptureBuffers)>,
+    view: ViewQuery<(&ViewTarget, &ViewDepthTexture, &CaptureBuffers), With<CaptureView>>,
     mut ctx: RenderContext,
 ) {
     let (target, depth, buffers) = view.into_inner();

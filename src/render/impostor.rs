@@ -67,7 +67,7 @@ pub fn init_impostor_pipeline(mut commands: Commands) {
     let atoms_layout = BindGroupLayoutDescriptor::new(
         "atom_layout",
         &BindGroupLayoutEntries::sequential(
-            ShaderStages::VERTEX,
+            ShaderStages::VERTEX_FRAGMENT,
             (
                 binding_types::storage_buffer_read_only_sized(false, None),
                 binding_types::storage_buffer_read_only_sized(false, None),

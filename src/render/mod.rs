@@ -53,7 +53,6 @@ impl Plugin for MoleculeRenderPlugin {
             .add_systems(
                 Render,
                 (
-                    atoms::prepare_atom_buffers.in_set(RenderSystems::PrepareResources),
                     impostor::prepare_impostor_views.in_set(RenderSystems::PrepareResources),
                     capture::prepare_capture_buffers.in_set(RenderSystems::PrepareResources),
                     (

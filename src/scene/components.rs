@@ -1,5 +1,8 @@
-//! The ECS form of a molecule: chains, residues and atoms are entities, linked by
-//! relationships (despawning a chain despawns its residues and their atoms).
+//! The ECS form of a molecule: chains, residues and atoms are entities. An atom points to its
+//! residue and a residue to its chain; the way back goes through [`super::MoleculeEntities`]
+//! and the structure's index ranges (a residue's atoms are contiguous). Plain components
+//! rather than Bevy relationships: relationship hooks cost about 80 bytes per atom, which a
+//! million-atom system cannot afford.
 
 use crate::structure::Element;
 use bevy::prelude::*;
@@ -23,25 +26,17 @@ pub struct AtomRadius(pub f32);
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct AtomColor(pub [u8; 4]);
 
-#[derive(Component, Debug)]
-#[relationship(relationship_target = ResidueAtoms)]
-pub struct InResidue(#[entities] pub Entity);
-
-#[derive(Component, Debug, Default)]
-#[relationship_target(relationship = InResidue, linked_spawn)]
-pub struct ResidueAtoms(Vec<Entity>);
+/// The residue an atom belongs to.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct InResidue(pub Entity);
 
 /// Index of the residue in [`crate::structure::Structure::residues`].
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ResidueIndex(pub u32);
 
-#[derive(Component, Debug)]
-#[relationship(relationship_target = ChainResidues)]
-pub struct InChain(#[entities] pub Entity);
-
-#[derive(Component, Debug, Default)]
-#[relationship_target(relationship = InChain, linked_spawn)]
-pub struct ChainResidues(Vec<Entity>);
+/// The chain a residue belongs to.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct InChain(pub Entity);
 
 /// Index of the chain in [`crate::structure::Structure::chains`].
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,5 +1,5 @@
 //! The molecule in the ECS: a loaded [`Molecule`] becomes chain, residue and atom entities
-//! (`spawn_molecule`), which are styled (colour, radius) by `restyle_atoms`. Systems that
+//! (`spawn_molecule`, listed in [`MoleculeEntities`]), which are styled (colour, radius) by `restyle_atoms`. Systems that
 //! change atom components bump [`AtomRevision`]; the renderer re-extracts only then, so an
 //! unchanged scene costs no per-atom work per frame.
 
@@ -53,9 +53,15 @@ pub struct AtomRevision {
     pub colors: u64,
 }
 
-/// The atom entities in atom-index order (picking maps GPU indices back through it).
+/// The entities of the molecule on screen, each list in structure-index order: atom `i` of the
+/// structure (and of the GPU buffers) is `atoms[i]`, residue `r`'s atoms are
+/// `atoms[residues[r].atoms]` of the structure.
 #[derive(Resource, Default)]
-pub struct AtomEntities(pub Vec<Entity>);
+pub struct MoleculeEntities {
+    pub atoms: Vec<Entity>,
+    pub residues: Vec<Entity>,
+    pub chains: Vec<Entity>,
+}
 
 #[derive(SystemSet, Debug, Clone, PartialEq, Eq, Hash)]
 pub enum SceneSystems {
@@ -70,7 +76,7 @@ impl Plugin for ScenePlugin {
         app.init_resource::<Coloring>()
             .init_resource::<RadiusScale>()
             .init_resource::<AtomRevision>()
-            .init_resource::<AtomEntities>()
+            .init_resource::<MoleculeEntities>()
             .init_resource::<LoadProblem>()
             .configure_sets(PostUpdate, (SceneSystems::Spawn, SceneSystems::Style).chain())
             .add_systems(
@@ -86,9 +92,9 @@ impl Plugin for ScenePlugin {
 /// Replaces the entities of the previous molecule with those of the current one. Colours and
 /// radii are left to `restyle_atoms`, which runs right after.
 fn spawn_molecule(world: &mut World) {
-    let previous: Vec<Entity> = world.query_filtered::<Entity, With<ChainIndex>>().iter(world).collect();
-    for chain in previous {
-        world.despawn(chain);
+    let previous = std::mem::take(&mut *world.resource_mut::<MoleculeEntities>());
+    for entity in previous.atoms.into_iter().chain(previous.residues).chain(previous.chains) {
+        world.despawn(entity);
     }
     let structure = world.resource::<Molecule>().structure.clone();
     let chains: Vec<Entity> = (0..structure.chains.len() as u32).map(|i| world.spawn(ChainIndex(i)).id()).collect();
@@ -113,7 +119,7 @@ fn spawn_molecule(world: &mut World) {
             )
         }))
         .collect();
-    world.resource_mut::<AtomEntities>().0 = atoms;
+    *world.resource_mut::<MoleculeEntities>() = MoleculeEntities { atoms, residues, chains };
     let mut revision = world.resource_mut::<AtomRevision>();
     revision.geometry += 1;
     revision.colors += 1;
