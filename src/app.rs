@@ -1,9 +1,9 @@
 //! The interactive viewer: a window, the molecule plugins, camera control and the panel.
 
 use crate::interact::{OrbitCamera, OrbitPlugin};
-use crate::optics::LookAt;
+use crate::optics::{Lens, LookAt};
 use crate::render::camera::molecule_camera;
-use crate::render::{DrawnFrames, Shading};
+use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, Shading};
 use crate::scene::{LoadProblem, Molecule};
 use crate::structure::{self, LoadError};
 use crate::ui::{OpenFile, UiPlugin};
@@ -23,6 +23,9 @@ pub struct ViewerOptions {
     pub file: Option<PathBuf>,
     /// Save a screenshot of the window here once the molecule has been drawn, then exit.
     pub screenshot: Option<PathBuf>,
+    pub dof: DofMode,
+    /// Aperture radius to start with, Å (default f/2).
+    pub aperture: Option<f32>,
 }
 
 pub fn run_viewer(options: ViewerOptions) -> AppExit {
@@ -37,6 +40,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     }))
     .add_plugins(EguiPlugin::default())
     .add_plugins((crate::MolfocusPlugins, OrbitPlugin, UiPlugin))
+    .insert_resource(InitialLens { mode: options.dof, aperture: options.aperture })
     .add_systems(Startup, spawn_viewer_camera)
     .add_systems(Update, (open_requested_files, set_window_title));
     match options.file {
@@ -55,9 +59,19 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     app.run()
 }
 
-fn spawn_viewer_camera(mut commands: Commands) {
+#[derive(Resource)]
+struct InitialLens {
+    mode: DofMode,
+    aperture: Option<f32>,
+}
+
+fn spawn_viewer_camera(mut commands: Commands, initial: Res<InitialLens>) {
     let look = LookAt { eye: Vec3::Z * 100.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
-    commands.spawn((molecule_camera(&look, Shading::Lit, BACKGROUND), OrbitCamera::from_look_at(&look)));
+    let mut lens = Lens::from_f_number(100.0, 2.0, look.fov_y_degrees);
+    lens.aperture_radius = initial.aperture.unwrap_or(lens.aperture_radius);
+    // The focus distance follows the framing of the molecule (orbit.rs).
+    let dof = DepthOfFieldSettings { mode: initial.mode, lens, samples: 256, samples_per_frame: 4 };
+    commands.spawn((molecule_camera(&look, Shading::Lit, BACKGROUND), OrbitCamera::from_look_at(&look), dof));
 }
 
 /// Loads files asked for in the panel or dropped on the window. A file that fails keeps the

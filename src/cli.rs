@@ -2,8 +2,8 @@
 
 use crate::app::{DEFAULT_MOLECULE, ViewerOptions, run_viewer};
 use crate::headless::HeadlessRenderer;
-use crate::optics::LookAt;
-use crate::render::Shading;
+use crate::optics::{Lens, LookAt};
+use crate::render::{DepthOfFieldSettings, DofMode, Shading};
 use crate::scene::{ColorScheme, Molecule};
 use crate::structure::{self, Structure};
 use bevy::math::Vec3;
@@ -30,6 +30,8 @@ enum Command {
     Render(RenderArgs),
     /// Measure load time, frame time and memory.
     Bench(crate::bench::BenchArgs),
+    /// Render one view in every depth-of-field mode and measure each against the reference.
+    Compare(crate::compare::CompareArgs),
 }
 
 #[derive(Args)]
@@ -40,6 +42,12 @@ struct ViewArgs {
     /// Save a screenshot of the window here once the molecule is drawn, then exit.
     #[arg(long, value_name = "PNG")]
     screenshot: Option<PathBuf>,
+    /// Depth-of-field mode to start in.
+    #[arg(long, value_enum, default_value_t = DofArg::Off)]
+    dof: DofArg,
+    /// Lens (aperture) radius to start with, Å (default f/2).
+    #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
+    aperture: Option<f32>,
 }
 
 #[derive(Args)]
@@ -82,6 +90,80 @@ pub struct SceneArgs {
     /// Multiplies the van der Waals radii.
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub radius_scale: f32,
+    #[command(flatten)]
+    pub lens: LensArgs,
+}
+
+/// Depth of field: the mode and the thin lens.
+#[derive(Args, Clone)]
+pub struct LensArgs {
+    #[arg(long, value_enum, default_value_t = DofArg::Off)]
+    pub dof: DofArg,
+    /// View depth of the plane in focus, Å (default: the distance from eye to target).
+    #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
+    pub focus_distance: Option<f32>,
+    /// Lens (aperture) radius, Å.
+    #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true, conflicts_with = "f_number")]
+    pub aperture: Option<f32>,
+    /// f-number of a 35-mm-equivalent camera with the same field of view, the molecule at
+    /// 1 Å to 1 mm (aperture radius = focal length / 2N). Default f/2 when neither is given.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub f_number: Option<f32>,
+    /// Lens samples of the reference mode.
+    #[arg(long, default_value_t = 256, allow_hyphen_values = true)]
+    pub samples: i64,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DofArg {
+    Off,
+    Coverage,
+    Reference,
+    BevyGaussian,
+    BevyBokeh,
+}
+
+impl From<DofArg> for DofMode {
+    fn from(d: DofArg) -> Self {
+        match d {
+            DofArg::Off => DofMode::Off,
+            DofArg::Coverage => DofMode::Coverage,
+            DofArg::Reference => DofMode::Reference,
+            DofArg::BevyGaussian => DofMode::BevyGaussian,
+            DofArg::BevyBokeh => DofMode::BevyBokeh,
+        }
+    }
+}
+
+impl LensArgs {
+    /// The lens for a camera; errors name the offending option.
+    pub fn lens(&self, look: &LookAt) -> Result<Lens, Box<dyn Error>> {
+        let focus_distance = self.focus_distance.unwrap_or_else(|| look.eye.distance(look.target));
+        let lens = match (self.aperture, self.f_number) {
+            (Some(a), _) => Lens { focus_distance, aperture_radius: a },
+            (None, Some(n)) => {
+                if !(n.is_finite() && n > 0.0) {
+                    return Err(format!("--f-number {n} must be a positive number").into());
+                }
+                Lens::from_f_number(focus_distance, n, look.fov_y_degrees)
+            }
+            (None, None) => Lens::from_f_number(focus_distance, 2.0, look.fov_y_degrees),
+        };
+        lens.validate().map_err(|e| format!("--focus-distance/--aperture: {e}"))?;
+        Ok(lens)
+    }
+
+    /// The depth-of-field settings for a camera, `None` for a sharp image.
+    pub fn settings(&self, look: &LookAt) -> Result<Option<DepthOfFieldSettings>, Box<dyn Error>> {
+        let max = crate::render::dof::MAX_SAMPLES as i64;
+        if !(1..=max).contains(&self.samples) {
+            return Err(format!("--samples {} must be 1..={max}", self.samples).into());
+        }
+        let lens = self.lens(look)?;
+        let mode = DofMode::from(self.dof);
+        let samples = self.samples as u32;
+        Ok((mode != DofMode::Off).then_some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples }))
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -106,6 +188,7 @@ pub fn main() -> ExitCode {
         Some(Command::View(args)) => view(args),
         Some(Command::Render(args)) => render(args),
         Some(Command::Bench(args)) => crate::bench::run(args),
+        Some(Command::Compare(args)) => crate::compare::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -117,7 +200,15 @@ pub fn main() -> ExitCode {
 }
 
 fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
-    let exit = run_viewer(ViewerOptions { file: args.file, screenshot: args.screenshot });
+    if let Some(a) = args.aperture.filter(|a| !(a.is_finite() && *a >= 0.0)) {
+        return Err(format!("--aperture {a} must be zero or a positive number of Å").into());
+    }
+    let exit = run_viewer(ViewerOptions {
+        file: args.file,
+        screenshot: args.screenshot,
+        dof: args.dof.into(),
+        aperture: args.aperture,
+    });
     if exit.is_error() {
         return Err("the viewer stopped with an error".into());
     }
@@ -171,6 +262,7 @@ impl SceneArgs {
         renderer.set_background(self.background);
         renderer.set_coloring(self.color);
         renderer.set_radius_scale(self.radius_scale);
+        renderer.set_depth_of_field(self.lens.settings(&look)?)?;
         renderer.set_molecule(molecule);
         Ok(renderer)
     }

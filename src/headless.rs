@@ -3,7 +3,7 @@
 
 use crate::optics::LookAt;
 use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
-use crate::render::{CaptureView, FrameCapture, MoleculeView, Shading, WaitForGpuEachFrame};
+use crate::render::{CaptureView, DepthOfFieldSettings, FrameCapture, MoleculeView, Shading, WaitForGpuEachFrame};
 use crate::scene::{AtomRevision, ColorScheme, Coloring, Molecule, RadiusScale};
 use bevy::app::{PluginGroupBuilder, PluginsState};
 use bevy::camera::RenderTarget;
@@ -31,7 +31,7 @@ pub enum RenderError {
     NotReady(u32),
     #[error("image size {0}x{1} is outside 1..={MAX_IMAGE_SIDE} pixels per side")]
     BadSize(u32, u32),
-    #[error("camera: {0}")]
+    #[error("{0}")]
     Camera(String),
 }
 
@@ -134,6 +134,23 @@ impl HeadlessRenderer {
         if let Some(mut camera) = camera.get_mut::<Camera>() {
             camera.clear_color = ClearColorConfig::Custom(background_color(rgb));
         }
+    }
+
+    /// Depth of field of the camera (`None`: sharp). Reference samples are all drawn in each
+    /// rendered frame.
+    pub fn set_depth_of_field(&mut self, settings: Option<DepthOfFieldSettings>) -> Result<(), RenderError> {
+        let mut camera = self.app.world_mut().entity_mut(self.camera);
+        match settings {
+            Some(settings) => {
+                settings.validate().map_err(RenderError::Camera)?;
+                camera.insert(DepthOfFieldSettings { samples_per_frame: settings.samples, ..settings });
+            }
+            None => {
+                camera.remove::<DepthOfFieldSettings>();
+                camera.remove::<bevy::post_process::dof::DepthOfField>();
+            }
+        }
+        Ok(())
     }
 
     pub fn set_coloring(&mut self, scheme: ColorScheme) {

@@ -8,9 +8,11 @@
 pub mod app;
 pub mod bench;
 pub mod cli;
+pub mod compare;
 pub mod headless;
 pub mod interact;
 pub mod optics;
+pub mod quality;
 pub mod render;
 pub mod scene;
 pub mod structure;

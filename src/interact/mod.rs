@@ -1,5 +1,7 @@
-//! Input in the window: camera control now; picking and selection build on it.
+//! Input in the window: camera control, picking atoms, click-to-focus.
 
 pub mod orbit;
+pub mod picking;
 
 pub use orbit::{OrbitCamera, OrbitPlugin};
+pub use picking::nearest_hit;

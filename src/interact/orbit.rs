@@ -1,8 +1,9 @@
 //! Trackball camera control, as in PyMOL and ChimeraX: left drag rotates about the screen
 //! axes, right or middle drag (or shift + left) pans, the wheel zooms, `R` returns to the
-//! framed view. A newly loaded molecule is framed.
+//! framed view. A newly loaded molecule is framed, and focused at its centre.
 
 use crate::optics::LookAt;
+use crate::render::DepthOfFieldSettings;
 use crate::scene::Molecule;
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll, MouseScrollUnit};
 use bevy::prelude::*;
@@ -73,9 +74,13 @@ impl Plugin for OrbitPlugin {
     }
 }
 
-fn frame_new_molecule(molecule: Res<Molecule>, mut cameras: Query<(&mut OrbitCamera, &Projection, &Camera)>) {
+/// Frames a new molecule and puts the focal plane through its centre.
+fn frame_new_molecule(
+    molecule: Res<Molecule>,
+    mut cameras: Query<(&mut OrbitCamera, &Projection, &Camera, Option<&mut DepthOfFieldSettings>)>,
+) {
     let Some((centre, radius)) = molecule.structure.bounding_sphere() else { return };
-    for (mut orbit, projection, camera) in &mut cameras {
+    for (mut orbit, projection, camera, dof) in &mut cameras {
         let (fov, aspect) = match projection {
             Projection::Perspective(p) => {
                 (p.fov.to_degrees(), camera.logical_viewport_size().map_or(p.aspect_ratio, |s| s.x / s.y))
@@ -84,6 +89,9 @@ fn frame_new_molecule(molecule: Res<Molecule>, mut cameras: Query<(&mut OrbitCam
         };
         // Leave room for the atoms' radii around their centres.
         *orbit = OrbitCamera::from_look_at(&LookAt::framing(centre, radius + 2.0, fov, aspect));
+        if let Some(mut dof) = dof {
+            dof.lens.focus_distance = orbit.distance;
+        }
     }
 }
 

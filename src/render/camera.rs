@@ -13,7 +13,11 @@ use bevy::render::render_resource::TextureUsages;
 pub fn molecule_camera(look: &LookAt, shading: Shading, background: [u8; 3]) -> impl Bundle {
     (
         Camera3d {
-            depth_texture_usages: (TextureUsages::RENDER_ATTACHMENT | TextureUsages::COPY_SRC).into(),
+            // Copied out by captures, sampled by Bevy's depth of field.
+            depth_texture_usages: (TextureUsages::RENDER_ATTACHMENT
+                | TextureUsages::COPY_SRC
+                | TextureUsages::TEXTURE_BINDING)
+                .into(),
             ..default()
         },
         Camera { clear_color: ClearColorConfig::Custom(background_color(background)), ..default() },

@@ -25,7 +25,9 @@ pub struct FrameCapture {
     pub rgba: Vec<u8>,
     /// Row-major reverse-Z depth (1 at the near plane, 0 at infinity), top row first.
     pub depth: Vec<f32>,
-    /// Whether the atom pass drew into this frame with a ready pipeline.
+    /// Whether the atom passes drew into this frame with ready pipelines, and no pipeline
+    /// (Bevy's post-processing included) was still waiting to compile: the frame shows
+    /// everything it should.
     pub atoms_drawn: bool,
     /// The atom data the frame shows.
     pub atoms: AtomRevision,
@@ -130,10 +132,12 @@ pub fn send_captures(
     device: Res<RenderDevice>,
     draw_log: Res<ImpostorDrawLog>,
     atoms: Option<Res<GpuAtoms>>,
+    pipeline_cache: Res<PipelineCache>,
 ) {
     if views.is_empty() {
         return;
     }
+    let pipelines_ready = pipeline_cache.waiting_pipelines().next().is_none();
     for (_, _, buffers) in &views {
         buffers.color.slice(..).map_async(MapMode::Read, |_| {});
         buffers.depth.slice(..).map_async(MapMode::Read, |_| {});
@@ -163,7 +167,7 @@ pub fn send_captures(
             height: h as u32,
             rgba,
             depth,
-            atoms_drawn: drawn.contains(&entity),
+            atoms_drawn: pipelines_ready && drawn.contains(&entity),
             atoms: atoms.as_ref().map(|a| a.revision).unwrap_or_default(),
         });
     }

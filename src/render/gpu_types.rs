@@ -13,19 +13,23 @@ pub enum Shading {
     Flat = 1,
 }
 
-/// One view's camera for the impostor pass. Keep in sync with `ViewParams` in
-/// shaders/impostor.wgsl; encase lays out the padding.
+/// One view's camera (or one lens sample of it) for the atom passes. Keep in sync with
+/// `ViewParams` in shaders/atoms.wgsl; encase lays out the padding.
 #[derive(ShaderType, Clone, Copy, Debug)]
 pub struct GpuViewParams {
     pub clip_from_view: Mat4,
     pub view_from_world: Mat4,
     pub shading: u32,
+    /// Lens focus distance z_f, Å.
+    pub focus_distance: f32,
+    /// Lens aperture radius a, Å (0: sharp).
+    pub aperture_radius: f32,
 }
 
-/// Per atom, `atom_spheres` in shaders/impostor.wgsl: centre (Å, world) and radius (Å).
+/// Per atom, `atom_spheres` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
 pub type GpuAtomSphere = Vec4;
 
-/// Per atom, `atom_colors` in shaders/impostor.wgsl: sRGB bytes r, g, b, a, r lowest.
+/// Per atom, `atom_colors` in shaders/atoms.wgsl: sRGB bytes r, g, b, a, r lowest.
 pub fn pack_srgb8(rgba: [u8; 4]) -> u32 {
     u32::from_le_bytes(rgba)
 }

@@ -1,12 +1,21 @@
-//! The sharp impostor pass: one instanced draw of view-facing quads, one per atom, in
-//! Bevy's `Core3d` schedule right after the opaque mesh pass and sharing its colour and
-//! depth attachments. The fragment shader (shaders/impostor.wgsl) ray-casts each sphere and
-//! writes its exact depth, so atoms and Bevy meshes occlude each other correctly.
+//! The atom passes that draw straight into the view: the sharp impostor pass and the two
+//! passes of coverage depth of field, in Bevy's `Core3d` schedule right after the opaque mesh
+//! pass and sharing its colour and depth attachments. Every atom is one instance of a quad
+//! (shaders/atoms.wgsl); the fragment shaders ray-cast the spheres and write exact depth, so
+//! atoms and Bevy meshes occlude each other correctly.
+//!
+//! Per view, `prepare_impostor_views` decides which passes run ([`AtomPasses`]), specialises
+//! their pipelines and writes the view's camera (and, for the reference, one camera per lens
+//! sample) into a dynamic uniform buffer.
 
 use super::atoms::{AtomBindGroupLayout, GpuAtoms};
+use super::coverage::{DrawOrderLayout, DrawOrders};
+use super::dof::{DepthOfFieldSettings, DofMode};
 use super::gpu_types::GpuViewParams;
-use super::shaders::IMPOSTOR_SHADER;
+use super::reference::ReferenceAccumulation;
+use super::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER};
 use super::{DrawnFrames, MoleculeView};
+use crate::optics::{fibonacci_disc, lens_sample_camera};
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
@@ -22,26 +31,55 @@ use std::sync::atomic::Ordering;
 pub struct ImpostorPipeline {
     view_layout: BindGroupLayoutDescriptor,
     atoms_layout: BindGroupLayoutDescriptor,
+    order_layout: BindGroupLayoutDescriptor,
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+/// Which of the atom shaders a pipeline runs.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum AtomPassVariant {
+    /// shaders/impostor.wgsl: opaque spheres.
+    Sharp,
+    /// shaders/coverage.wgsl `fs_core`: the fully covered cores, opaque.
+    CoverageCore,
+    /// shaders/coverage.wgsl with `SHELL`: the translucent shells, blended back to front.
+    CoverageShell,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub struct ImpostorPipelineKey {
-    format: TextureFormat,
-    samples: u32,
+    pub format: TextureFormat,
+    pub samples: u32,
+    pub variant: AtomPassVariant,
 }
 
 impl SpecializedRenderPipeline for ImpostorPipeline {
     type Key = ImpostorPipelineKey;
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
+        let shell = key.variant == AtomPassVariant::CoverageShell;
+        let (shader, entry_point, shader_defs) = match key.variant {
+            AtomPassVariant::Sharp => (IMPOSTOR_SHADER, "fs_main", vec![]),
+            AtomPassVariant::CoverageCore => (COVERAGE_SHADER, "fs_core", vec![]),
+            AtomPassVariant::CoverageShell => (COVERAGE_SHADER, "fs_shell", vec!["SHELL".into()]),
+        };
+        let mut layout = vec![self.view_layout.clone(), self.atoms_layout.clone()];
+        if shell {
+            layout.push(self.order_layout.clone());
+        }
         RenderPipelineDescriptor {
-            label: Some("impostor_pipeline".into()),
-            layout: vec![self.view_layout.clone(), self.atoms_layout.clone()],
-            vertex: VertexState { shader: IMPOSTOR_SHADER, entry_point: Some("vs_main".into()), ..default() },
+            label: Some(format!("atom_pipeline_{:?}", key.variant).into()),
+            layout,
+            vertex: VertexState {
+                shader: shader.clone(),
+                shader_defs: shader_defs.clone(),
+                entry_point: Some("vs_main".into()),
+                ..default()
+            },
             primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
             depth_stencil: Some(DepthStencilState {
                 format: CORE_3D_DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
+                // Shells are translucent: tested against the opaque depth, never written.
+                depth_write_enabled: Some(!shell),
                 // Reverse-Z: nearer is greater.
                 depth_compare: Some(CompareFunction::GreaterEqual),
                 stencil: default(),
@@ -49,10 +87,15 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
             }),
             multisample: MultisampleState { count: key.samples, ..default() },
             fragment: Some(FragmentState {
-                shader: IMPOSTOR_SHADER,
-                entry_point: Some("fs_main".into()),
-                targets: vec![Some(ColorTargetState { format: key.format, blend: None, write_mask: ColorWrites::ALL })],
-                ..default()
+                shader,
+                shader_defs,
+                entry_point: Some(entry_point.into()),
+                targets: vec![Some(ColorTargetState {
+                    format: key.format,
+                    // Shells output premultiplied colour: "over" is (1, 1 - src alpha).
+                    blend: shell.then_some(BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                    write_mask: ColorWrites::ALL,
+                })],
             }),
             ..default()
         }
@@ -61,7 +104,7 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
 
 pub fn init_impostor_pipeline(mut commands: Commands) {
     let view_layout = BindGroupLayoutDescriptor::new(
-        "impostor_view_layout",
+        "atom_view_layout",
         &BindGroupLayoutEntries::single(ShaderStages::VERTEX_FRAGMENT, uniform_buffer::<GpuViewParams>(true)),
     );
     let atoms_layout = BindGroupLayoutDescriptor::new(
@@ -74,65 +117,149 @@ pub fn init_impostor_pipeline(mut commands: Commands) {
             ),
         ),
     );
+    let order_layout = BindGroupLayoutDescriptor::new(
+        "atom_order_layout",
+        &BindGroupLayoutEntries::single(
+            ShaderStages::VERTEX,
+            binding_types::storage_buffer_read_only_sized(false, None),
+        ),
+    );
     commands.insert_resource(AtomBindGroupLayout(atoms_layout.clone()));
-    commands.insert_resource(ImpostorPipeline { view_layout, atoms_layout });
+    commands.insert_resource(DrawOrderLayout(order_layout.clone()));
+    commands.insert_resource(ImpostorPipeline { view_layout, atoms_layout, order_layout });
 }
 
-/// The cameras of all views this frame, one dynamic-offset slot each.
+/// The cameras of all views (and lens samples) this frame, one dynamic-offset slot each.
 #[derive(Resource, Default)]
 pub struct ImpostorViewUniforms {
     buffer: DynamicUniformBuffer<GpuViewParams>,
-    bind_group: Option<BindGroup>,
+    pub bind_group: Option<BindGroup>,
+}
+
+/// What the atom passes draw for a view this frame.
+pub enum AtomPasses {
+    Sharp(CachedRenderPipelineId),
+    Coverage {
+        core: CachedRenderPipelineId,
+        shell: CachedRenderPipelineId,
+    },
+    /// Sharp renders into the reference's sample texture, one per uniform offset.
+    Reference {
+        sample_pipeline: CachedRenderPipelineId,
+        sample_offsets: Vec<u32>,
+    },
 }
 
 #[derive(Component)]
 pub struct ImpostorView {
-    uniform_offset: u32,
-    pipeline: CachedRenderPipelineId,
+    pub uniform_offset: u32,
+    pub passes: AtomPasses,
 }
 
-/// Which views the impostor pass drew into this frame (a capture is only complete once its
-/// view was drawn with a compiled pipeline).
+/// Which views the atom passes drew into this frame (a capture is only complete once its
+/// view was drawn with compiled pipelines).
 #[derive(Resource, Default)]
 pub struct ImpostorDrawLog(pub Mutex<HashSet<Entity>>);
 
-/// The matrices of a view as the impostor shaders use them.
-pub fn view_params(view: &ExtractedView, settings: &MoleculeView) -> GpuViewParams {
-    GpuViewParams {
-        clip_from_view: view.clip_from_view,
-        view_from_world: view.world_from_view.to_matrix().inverse(),
-        shading: settings.shading as u32,
+impl ImpostorDrawLog {
+    pub fn record(&self, view: Entity) {
+        self.0.lock().unwrap_or_else(|e| e.into_inner()).insert(view);
     }
 }
 
+fn view_params(
+    view_from_world: Mat4,
+    clip_from_view: Mat4,
+    settings: &MoleculeView,
+    dof: Option<&DepthOfFieldSettings>,
+) -> GpuViewParams {
+    let lens = dof.filter(|d| d.mode == DofMode::Coverage).map(|d| d.lens);
+    GpuViewParams {
+        clip_from_view,
+        view_from_world,
+        shading: settings.shading as u32,
+        focus_distance: lens.map_or(1.0, |l| l.focus_distance),
+        aperture_radius: lens.map_or(0.0, |l| l.aperture_radius),
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
 pub fn prepare_impostor_views(
     mut commands: Commands,
-    views: Query<(Entity, &ExtractedView, &ViewTarget, &Msaa, &MoleculeView)>,
+    views: Query<(
+        Entity,
+        &ExtractedView,
+        &ViewTarget,
+        &Msaa,
+        &MoleculeView,
+        Option<&DepthOfFieldSettings>,
+        Option<&ReferenceAccumulation>,
+    )>,
     mut uniforms: ResMut<ImpostorViewUniforms>,
     pipeline: Res<ImpostorPipeline>,
     mut pipelines: ResMut<SpecializedRenderPipelines<ImpostorPipeline>>,
     pipeline_cache: Res<PipelineCache>,
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,
+    mut pattern: Local<(u32, Vec<Vec2>)>,
 ) {
     uniforms.buffer.clear();
-    for (entity, view, target, msaa, settings) in &views {
-        let uniform_offset = uniforms.buffer.push(&view_params(view, settings));
-        let key = ImpostorPipelineKey { format: target.main_texture_format(), samples: msaa.samples() };
-        let pipeline = pipelines.specialize(&pipeline_cache, &pipeline, key);
-        commands.entity(entity).insert(ImpostorView { uniform_offset, pipeline });
+    for (entity, view, target, msaa, settings, dof, reference) in &views {
+        let view_from_world = view.world_from_view.to_matrix().inverse();
+        let uniform_offset = uniforms.buffer.push(&view_params(view_from_world, view.clip_from_view, settings, dof));
+        let mut specialize = |format, variant| {
+            let key = ImpostorPipelineKey { format, samples: msaa.samples(), variant };
+            pipelines.specialize(&pipeline_cache, &pipeline, key)
+        };
+        let format = target.main_texture_format();
+        let passes = match (dof.map(|d| d.mode), reference) {
+            (Some(DofMode::Coverage), _) => AtomPasses::Coverage {
+                core: specialize(format, AtomPassVariant::CoverageCore),
+                shell: specialize(format, AtomPassVariant::CoverageShell),
+            },
+            (Some(DofMode::Reference), Some(reference)) => {
+                let dof = dof.expect("matched above");
+                if pattern.0 != dof.samples {
+                    *pattern = (dof.samples, fibonacci_disc(dof.samples as usize));
+                }
+                let sample_offsets = reference
+                    .frame_samples()
+                    .map(|i| {
+                        let sample = pattern.1[i as usize] * dof.lens.aperture_radius;
+                        let (v, c) =
+                            lens_sample_camera(view_from_world, view.clip_from_view, sample, dof.lens.focus_distance);
+                        uniforms.buffer.push(&view_params(v, c, settings, None))
+                    })
+                    .collect();
+                let key = ImpostorPipelineKey {
+                    format: ReferenceAccumulation::SAMPLE_FORMAT,
+                    samples: 1,
+                    variant: AtomPassVariant::Sharp,
+                };
+                AtomPasses::Reference {
+                    sample_pipeline: pipelines.specialize(&pipeline_cache, &pipeline, key),
+                    sample_offsets,
+                }
+            }
+            _ => AtomPasses::Sharp(specialize(format, AtomPassVariant::Sharp)),
+        };
+        commands.entity(entity).insert(ImpostorView { uniform_offset, passes });
     }
     uniforms.buffer.write_buffer(&device, &queue);
     let layout = pipeline_cache.get_bind_group_layout(&pipeline.view_layout);
-    uniforms.bind_group = uniforms.buffer.binding().map(|binding| {
-        device.create_bind_group("impostor_view_bind_group", &layout, &BindGroupEntries::single(binding))
-    });
+    uniforms.bind_group = uniforms
+        .buffer
+        .binding()
+        .map(|binding| device.create_bind_group("atom_view_bind_group", &layout, &BindGroupEntries::single(binding)));
 }
 
-pub fn impostor_pass(
+/// The sharp pass, or the coverage core and shell passes, straight into the view.
+#[allow(clippy::too_many_arguments)]
+pub fn atom_pass(
     view: ViewQuery<(&ViewTarget, &ViewDepthTexture, &ImpostorView, &ExtractedCamera)>,
     atoms: Option<Res<GpuAtoms>>,
     uniforms: Res<ImpostorViewUniforms>,
+    orders: Res<DrawOrders>,
     pipeline_cache: Res<PipelineCache>,
     draw_log: Res<ImpostorDrawLog>,
     drawn_frames: Res<DrawnFrames>,
@@ -141,10 +268,27 @@ pub fn impostor_pass(
     let view_entity = view.entity();
     let (target, depth, impostor, camera) = view.into_inner();
     let (Some(atoms), Some(view_bind_group)) = (atoms, uniforms.bind_group.as_ref()) else { return };
-    let Some(pipeline) = pipeline_cache.get_render_pipeline(impostor.pipeline) else { return };
+    // (pipeline, bind group 2) per draw, all ready or nothing is drawn.
+    let draws: Vec<(&RenderPipeline, Option<&BindGroup>)> = match &impostor.passes {
+        AtomPasses::Sharp(id) => {
+            let Some(p) = pipeline_cache.get_render_pipeline(*id) else { return };
+            vec![(p, None)]
+        }
+        AtomPasses::Coverage { core, shell } => {
+            let (Some(core), Some(shell), Some(order)) = (
+                pipeline_cache.get_render_pipeline(*core),
+                pipeline_cache.get_render_pipeline(*shell),
+                orders.for_view(view_entity, atoms.count),
+            ) else {
+                return;
+            };
+            vec![(core, None), (shell, Some(order))]
+        }
+        AtomPasses::Reference { .. } => return,
+    };
     if atoms.count > 0 {
         let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
-            label: Some("impostor_pass"),
+            label: Some("atom_pass"),
             color_attachments: &[Some(target.get_color_attachment())],
             depth_stencil_attachment: Some(depth.get_attachment(StoreOp::Store)),
             timestamp_writes: None,
@@ -154,11 +298,16 @@ pub fn impostor_pass(
         if let Some(viewport) = camera.viewport.as_ref() {
             pass.set_camera_viewport(viewport);
         }
-        pass.set_render_pipeline(pipeline);
         pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
         pass.set_bind_group(1, &atoms.bind_group, &[]);
-        pass.draw(0..4, 0..atoms.count);
+        for (pipeline, order) in draws {
+            pass.set_render_pipeline(pipeline);
+            if let Some(order) = order {
+                pass.set_bind_group(2, order, &[]);
+            }
+            pass.draw(0..4, 0..atoms.count);
+        }
         drawn_frames.0.fetch_add(1, Ordering::Relaxed);
     }
-    draw_log.0.lock().unwrap_or_else(|e| e.into_inner()).insert(view_entity);
+    draw_log.record(view_entity);
 }

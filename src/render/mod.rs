@@ -1,14 +1,21 @@
-//! Rendering: atom entities are extracted into GPU buffers and drawn by our own impostor pass
-//! in Bevy's `Core3d` schedule; views can be read back to the CPU.
+//! Rendering: atom entities are extracted into GPU buffers and drawn by our own passes in
+//! Bevy's `Core3d` schedule: sharp impostors, coverage depth of field (core and shell
+//! passes), or the accumulation reference; Bevy's image-based depth of field is the baseline.
+//! Views can be read back to the CPU.
 
 pub mod atoms;
 pub mod camera;
 pub mod capture;
+pub mod coverage;
+pub mod depth_order;
+pub mod dof;
 pub mod gpu_types;
 pub mod impostor;
+pub mod reference;
 pub mod shaders;
 
 pub use capture::{CaptureView, FrameCapture, WaitForGpuEachFrame};
+pub use dof::{DepthOfFieldSettings, DofMode};
 pub use gpu_types::Shading;
 
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
@@ -38,22 +45,28 @@ impl Plugin for MoleculeRenderPlugin {
         shaders::register_shaders(app);
         app.add_plugins((
             ExtractComponentPlugin::<MoleculeView>::default(),
+            ExtractComponentPlugin::<DepthOfFieldSettings>::default(),
             ExtractComponentPlugin::<CaptureView>::default(),
-        ));
+        ))
+        .add_systems(PostUpdate, dof::apply_bevy_depth_of_field);
         let drawn = DrawnFrames::default();
         app.insert_resource(drawn.clone());
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
         render_app
             .insert_resource(drawn)
             .init_resource::<SpecializedRenderPipelines<impostor::ImpostorPipeline>>()
+            .init_resource::<SpecializedRenderPipelines<reference::ReferencePipelines>>()
             .init_resource::<impostor::ImpostorViewUniforms>()
             .init_resource::<impostor::ImpostorDrawLog>()
-            .add_systems(RenderStartup, impostor::init_impostor_pipeline)
-            .add_systems(ExtractSchedule, atoms::extract_atoms)
+            .init_resource::<coverage::DrawOrders>()
+            .add_systems(RenderStartup, (impostor::init_impostor_pipeline, reference::init_reference_pipelines))
+            .add_systems(ExtractSchedule, (atoms::extract_atoms, coverage::extract_draw_orders))
             .add_systems(
                 Render,
                 (
-                    impostor::prepare_impostor_views.in_set(RenderSystems::PrepareResources),
+                    (reference::prepare_reference_accumulation, impostor::prepare_impostor_views)
+                        .chain()
+                        .in_set(RenderSystems::PrepareResources),
                     capture::prepare_capture_buffers.in_set(RenderSystems::PrepareResources),
                     (
                         capture::send_captures,
@@ -67,7 +80,9 @@ impl Plugin for MoleculeRenderPlugin {
             .add_systems(
                 Core3d,
                 (
-                    impostor::impostor_pass.after(main_opaque_pass_3d).before(main_transparent_pass_3d),
+                    (impostor::atom_pass, reference::reference_pass)
+                        .after(main_opaque_pass_3d)
+                        .before(main_transparent_pass_3d),
                     capture::capture_view_textures.after(Core3dSystems::PostProcess),
                 ),
             );

@@ -5,14 +5,24 @@ use bevy::asset::{Assets, Handle, uuid_handle};
 use bevy::prelude::*;
 use bevy::shader::Shader;
 
-/// Every shader: its handle, its path under shaders/ and its source. Import libraries first.
+/// Every shader: its handle, its path under shaders/ and its source. Import libraries first,
+/// each after the libraries it imports.
 pub const SHADERS: &[(Handle<Shader>, &str, &str)] = &[
     (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a01"), "sphere.wgsl", include_str!("../../shaders/sphere.wgsl")),
     (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a02"), "shading.wgsl", include_str!("../../shaders/shading.wgsl")),
+    (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a03"), "atoms.wgsl", include_str!("../../shaders/atoms.wgsl")),
+    (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a04"), "optics.wgsl", include_str!("../../shaders/optics.wgsl")),
     (IMPOSTOR_SHADER, "impostor.wgsl", include_str!("../../shaders/impostor.wgsl")),
+    (COVERAGE_SHADER, "coverage.wgsl", include_str!("../../shaders/coverage.wgsl")),
+    (ACCUMULATE_SHADER, "accumulate.wgsl", include_str!("../../shaders/accumulate.wgsl")),
 ];
 
 pub const IMPOSTOR_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a10");
+pub const COVERAGE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a11");
+pub const ACCUMULATE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a12");
+
+/// Shader defs each entry shader is specialised with (every combination is validated).
+pub const SHADER_VARIANTS: &[(&str, &[&str])] = &[("coverage.wgsl", &["SHELL"])];
 
 pub fn register_shaders(app: &mut App) {
     let mut shaders = app.world_mut().resource_mut::<Assets<Shader>>();
@@ -25,7 +35,7 @@ pub fn register_shaders(app: &mut App) {
 #[cfg(test)]
 mod tests {
     use super::SHADERS;
-    use naga_oil::compose::{ComposableModuleDescriptor, Composer, NagaModuleDescriptor};
+    use naga_oil::compose::{ComposableModuleDescriptor, Composer, NagaModuleDescriptor, ShaderDefValue};
 
     /// Every WGSL file composes with its imports and passes naga's validation, without a GPU.
     #[test]
@@ -45,15 +55,18 @@ mod tests {
         }
         assert!(!entries.is_empty());
         for (_, path, source) in entries {
-            let module =
-                match composer.make_naga_module(NagaModuleDescriptor { source, file_path: path, ..Default::default() })
-                {
+            let variants = super::SHADER_VARIANTS.iter().filter(|(p, _)| p == path).flat_map(|(_, defs)| defs.iter());
+            for def in std::iter::once(None).chain(variants.map(Some)) {
+                let shader_defs = def.map(|d| (d.to_string(), ShaderDefValue::Bool(true))).into_iter().collect();
+                let descriptor = NagaModuleDescriptor { source, file_path: path, shader_defs, ..Default::default() };
+                let module = match composer.make_naga_module(descriptor) {
                     Ok(module) => module,
-                    Err(e) => panic!("{path}: {}", e.emit_to_string(&composer)),
+                    Err(e) => panic!("{path} {def:?}: {}", e.emit_to_string(&composer)),
                 };
-            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
-                .validate(&module)
-                .unwrap_or_else(|e| panic!("{path}: {e:?}"));
+                naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
+                    .validate(&module)
+                    .unwrap_or_else(|e| panic!("{path} {def:?}: {e:?}"));
+            }
         }
     }
 }

@@ -1,7 +1,7 @@
 //! The control window: what is loaded, how it is drawn, how fast.
 
 use super::OpenFile;
-use crate::render::{MoleculeView, Shading};
+use crate::render::{DepthOfFieldSettings, DofMode, MoleculeView, Shading};
 use crate::scene::{ColorScheme, Coloring, LoadProblem, Molecule, RadiusScale};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
@@ -21,7 +21,7 @@ pub fn side_panel(
     problem: Res<LoadProblem>,
     mut coloring: ResMut<Coloring>,
     mut radius_scale: ResMut<RadiusScale>,
-    mut views: Query<&mut MoleculeView>,
+    mut views: Query<(&mut MoleculeView, Option<&mut DepthOfFieldSettings>, &Projection)>,
     mut open: MessageWriter<OpenFile>,
     time: Res<Time>,
 ) -> Result {
@@ -82,7 +82,7 @@ pub fn side_panel(
             if scheme != coloring.0 {
                 coloring.0 = scheme;
             }
-            for mut view in &mut views {
+            for (mut view, dof, projection) in &mut views {
                 let mut shading = view.shading;
                 ui.horizontal(|ui| {
                     ui.label("shading");
@@ -91,6 +91,10 @@ pub fn side_panel(
                 });
                 if shading != view.shading {
                     view.shading = shading;
+                }
+                if let (Some(mut dof), Projection::Perspective(p)) = (dof, projection) {
+                    ui.separator();
+                    lens_controls(ui, &mut dof, p.fov.to_degrees());
                 }
             }
             let mut scale = radius_scale.0;
@@ -101,8 +105,32 @@ pub fn side_panel(
             ui.separator();
             ui.label(format!("frame {:.1} ms ({:.0} fps)", state.frame_ms, 1000.0 / state.frame_ms.max(0.001)));
             ui.collapsing("controls", |ui| {
-                ui.label("left drag: rotate\nright / middle / shift+left drag: pan\nwheel: zoom\nR: reset view");
+                ui.label("left drag: rotate\nright / middle / shift+left drag: pan\nwheel: zoom\nR: reset view\nclick an atom: focus on it");
             });
         });
     Ok(())
+}
+
+/// Depth-of-field mode and lens. Changes are written only when a value really changed, so
+/// that the reference keeps accumulating while nothing moves.
+fn lens_controls(ui: &mut egui::Ui, dof: &mut Mut<DepthOfFieldSettings>, fov_y_degrees: f32) {
+    let mut edited = **dof;
+    egui::ComboBox::from_label("depth of field").selected_text(edited.mode.name()).show_ui(ui, |ui| {
+        for (name, mode) in DofMode::ALL {
+            ui.selectable_value(&mut edited.mode, mode, name);
+        }
+    });
+    let far = (edited.lens.focus_distance * 2.0).max(50.0);
+    ui.add(egui::Slider::new(&mut edited.lens.focus_distance, 1.0..=far).text("focus Å"));
+    ui.add(egui::Slider::new(&mut edited.lens.aperture_radius, 0.0..=60.0).text("aperture Å"));
+    if edited.lens.aperture_radius > 0.0 {
+        ui.label(format!("f/{:.2} (35 mm equivalent, 1 Å = 1 mm)", edited.lens.f_number(fov_y_degrees)));
+    }
+    if edited.mode == DofMode::Reference {
+        ui.add(egui::Slider::new(&mut edited.samples, 16..=1024).logarithmic(true).text("lens samples"));
+        ui.small("refines while the view stands still");
+    }
+    if edited != **dof {
+        **dof = edited;
+    }
 }

@@ -32,6 +32,15 @@ fn bad_inputs_exit_1_with_the_file_named() {
     fails_with(&["render", pdb, "-o", out, "--eye", "1,2,3", "--target", "1,2,3"], &["same point"]);
     fails_with(&["render", pdb, "-o", out, "--width", "0"], &["image size"]);
     fails_with(&["render", pdb, "-o", out, "--radius-scale", "-1"], &["radius-scale"]);
+    let dof = |extra: &[&'static str]| -> Vec<&str> {
+        ["render", pdb, "-o", out, "--dof", "coverage"].into_iter().chain(extra.iter().copied()).collect()
+    };
+    fails_with(&dof(&["--aperture", "-1"]), &["aperture"]);
+    fails_with(&dof(&["--focus-distance", "0"]), &["focus distance"]);
+    fails_with(&dof(&["--focus-distance", "NaN"]), &["focus distance"]);
+    fails_with(&dof(&["--f-number", "0"]), &["--f-number"]);
+    fails_with(&dof(&["--samples", "0"]), &["--samples"]);
+    fails_with(&dof(&["--samples", "100000000"]), &["--samples"]);
     let clap = molfocus(&["render", pdb, "-o", out, "--color", "rainbow"]);
     assert_eq!(clap.status.code(), Some(2), "clap reports usage errors with 2");
     assert!(!std::path::Path::new(out).exists());

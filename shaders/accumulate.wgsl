@@ -1,0 +1,24 @@
+// The accumulation reference (dof-method.md "The reference"): each lens sample's sharp
+// render is added to a running sum in linear colour (fs_accumulate, ping-ponging between two
+// 32-bit float textures, which cannot be blended), and the mean is written to the view
+// (fs_resolve).
+// The vertex stage is Bevy's fullscreen triangle; only the pixel position is read here.
+
+// The running sum so far (fs_accumulate), or the final sum (fs_resolve).
+@group(0) @binding(0) var sum_texture: texture_2d<f32>;
+// The lens sample just rendered (fs_accumulate only).
+@group(0) @binding(1) var sample_texture: texture_2d<f32>;
+// x: number of samples in the sum (fs_resolve).
+@group(0) @binding(2) var<uniform> resolve: vec4<f32>;
+
+@fragment
+fn fs_accumulate(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(floor(position.xy));
+    return textureLoad(sum_texture, p, 0) + textureLoad(sample_texture, p, 0);
+}
+
+@fragment
+fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(floor(position.xy));
+    return textureLoad(sum_texture, p, 0) / max(resolve.x, 1.0);
+}

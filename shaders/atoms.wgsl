@@ -1,0 +1,73 @@
+// The atom data every atom pass reads (the view, the sphere and colour buffers) and the
+// instanced impostor quad they all draw.
+#define_import_path molfocus::atoms
+
+#import molfocus::sphere::{quad_corner, sphere_quad_vertex}
+#import molfocus::shading::unpack_srgb8
+
+// Keep in sync with `GpuViewParams` in src/render/gpu_types.rs.
+struct ViewParams {
+    clip_from_view: mat4x4<f32>,
+    view_from_world: mat4x4<f32>,
+    shading: u32,
+    // Lens of dof-method.md: focus distance z_f and aperture radius a, Å.
+    focus_distance: f32,
+    aperture_radius: f32,
+}
+
+// The camera of the view (or lens sample) being drawn, a dynamic offset each.
+@group(0) @binding(0) var<uniform> view: ViewParams;
+// Per atom: centre in Å (world) in xyz, radius in Å in w.
+@group(1) @binding(0) var<storage, read> atom_spheres: array<vec4<f32>>;
+// Per atom: sRGB colour bytes r, g, b, a packed into one u32.
+@group(1) @binding(1) var<storage, read> atom_colors: array<u32>;
+
+struct ImpostorVertex {
+    @builtin(position) clip_position: vec4<f32>,
+    // View-space point of the quad: the pinhole ray through this fragment.
+    @location(0) view_position: vec3<f32>,
+    // Few interpolants on purpose: the fragment stage fetches the atom itself, which keeps
+    // per-triangle setup data (host memory on software rasterisers) small.
+    @location(1) @interpolate(flat) atom: u32,
+}
+
+// The atom's centre in view space (xyz) and radius (w).
+fn view_sphere(atom: u32) -> vec4<f32> {
+    let s = atom_spheres[atom];
+    return vec4<f32>((view.view_from_world * vec4<f32>(s.xyz, 1.0)).xyz, s.w);
+}
+
+fn atom_albedo(atom: u32) -> vec3<f32> {
+    return unpack_srgb8(atom_colors[atom]).rgb;
+}
+
+// Reverse-Z depth of a view-space point under the view's own projection.
+fn clip_depth(p: vec3<f32>) -> f32 {
+    let clip = view.clip_from_view * vec4<f32>(p, 1.0);
+    return clip.z / clip.w;
+}
+
+fn culled_vertex(atom: u32) -> ImpostorVertex {
+    var out: ImpostorVertex;
+    out.atom = atom;
+    out.clip_position = vec4<f32>(0.0, 0.0, -1.0, 1.0);
+    out.view_position = vec3<f32>(0.0, 0.0, -1.0);
+    return out;
+}
+
+// Corner `vertex_index` of the quad bounding the silhouette of a sphere of radius `bound`
+// around the atom's centre (`bound` is the atom radius, or larger for blur shells).
+fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) -> ImpostorVertex {
+    let centre = sphere.xyz;
+    // A sphere around the eye or reaching behind it has no silhouette quad in front of the
+    // eye: a degenerate quad.
+    if dot(centre, centre) <= bound * bound * 1.0001 || centre.z > -bound {
+        return culled_vertex(atom);
+    }
+    var out: ImpostorVertex;
+    out.atom = atom;
+    let p = sphere_quad_vertex(centre, bound, quad_corner(vertex_index));
+    out.view_position = p;
+    out.clip_position = view.clip_from_view * vec4<f32>(p, 1.0);
+    return out;
+}

@@ -1,0 +1,155 @@
+//! The thin lens of dof-method.md ("Thin-lens camera"): focus distance and aperture radius in
+//! scene units (Å), the circle of confusion, and the f-number interface.
+
+/// A thin lens. Computations use the aperture radius `a`; f-numbers map onto it through
+/// [`Lens::from_f_number`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lens {
+    /// View depth of the plane in perfect focus, Å.
+    pub focus_distance: f32,
+    /// Lens (aperture) radius `a`, Å. Zero is a pinhole: everything sharp.
+    pub aperture_radius: f32,
+}
+
+/// Sensor height of the 35-mm-equivalent camera the f-number interface assumes, mm.
+pub const SENSOR_HEIGHT_MM: f32 = 24.0;
+
+impl Lens {
+    /// The lens of a 35-mm-equivalent camera (sensor height [`SENSOR_HEIGHT_MM`]) with the
+    /// given vertical field of view at f-number `n`, photographing the molecule at a scale of
+    /// 1 Å to 1 mm: focal length `f = (h / 2) / tan(fov / 2)` mm and aperture radius
+    /// `a = f / (2 n)`, read in Å. At 40 degrees, f/1.65 gives a = 10 Å.
+    pub fn from_f_number(focus_distance: f32, f_number: f32, fov_y_degrees: f32) -> Self {
+        Self { focus_distance, aperture_radius: focal_length_mm(fov_y_degrees) / (2.0 * f_number) }
+    }
+
+    /// The f-number of this lens under the mapping of [`Lens::from_f_number`].
+    pub fn f_number(&self, fov_y_degrees: f32) -> f32 {
+        focal_length_mm(fov_y_degrees) / (2.0 * self.aperture_radius)
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.focus_distance.is_finite() && self.focus_distance > 0.0) {
+            return Err(format!("focus distance must be a positive number of Å, not {}", self.focus_distance));
+        }
+        if !(self.aperture_radius.is_finite() && self.aperture_radius >= 0.0) {
+            return Err(format!(
+                "aperture radius must be zero or a positive number of Å, not {}",
+                self.aperture_radius
+            ));
+        }
+        if self.aperture_radius > 1.0e4 {
+            return Err(format!("aperture radius {} Å is absurd (at most 10000 Å)", self.aperture_radius));
+        }
+        Ok(())
+    }
+
+    /// Radius of the circle of confusion, in the plane at view depth `depth` (object space):
+    /// `c(z) = a |z - z_f| / z_f`.
+    pub fn coc_radius(&self, depth: f32) -> f32 {
+        self.aperture_radius * (depth - self.focus_distance).abs() / self.focus_distance
+    }
+
+    /// The same in pixels: `c_px(z) = c(z) (H / 2) / (z tan(fov / 2))`.
+    pub fn coc_radius_pixels(&self, depth: f32, fov_y_degrees: f32, image_height: f32) -> f32 {
+        self.coc_radius(depth) * 0.5 * image_height / (depth * (0.5 * fov_y_degrees.to_radians()).tan())
+    }
+}
+
+fn focal_length_mm(fov_y_degrees: f32) -> f32 {
+    0.5 * SENSOR_HEIGHT_MM / (0.5 * fov_y_degrees.to_radians()).tan()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn circle_of_confusion() {
+        let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
+        assert_eq!(lens.coc_radius(120.0), 0.0);
+        assert!((lens.coc_radius(150.0) - 2.5).abs() < 1e-6);
+        assert!((lens.coc_radius(90.0) - 2.5).abs() < 1e-6);
+        // The standard moderate view: about 16 px at the back, 25 px at the front of adk.
+        // (adk_open.pdb spans view depths of about 92-150 Å there.)
+        let back = lens.coc_radius_pixels(150.0, 40.0, 720.0);
+        let front = lens.coc_radius_pixels(92.0, 40.0, 720.0);
+        assert!((15.0..18.0).contains(&back) && (23.0..28.0).contains(&front), "{back} {front}");
+    }
+
+    #[test]
+    fn f_numbers_map_onto_the_aperture_and_back() {
+        let lens = Lens::from_f_number(120.0, 1.65, 40.0);
+        assert!((lens.aperture_radius - 10.0).abs() < 0.01, "{}", lens.aperture_radius);
+        assert!((lens.f_number(40.0) - 1.65).abs() < 1e-4);
+    }
+
+    #[test]
+    fn absurd_lenses_are_rejected() {
+        let ok = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
+        assert!(ok.validate().is_ok());
+        assert!(Lens { aperture_radius: 0.0, ..ok }.validate().is_ok());
+        for bad in [
+            Lens { focus_distance: 0.0, ..ok },
+            Lens { focus_distance: f32::NAN, ..ok },
+            Lens { focus_distance: -5.0, ..ok },
+            Lens { aperture_radius: -1.0, ..ok },
+            Lens { aperture_radius: f32::INFINITY, ..ok },
+        ] {
+            assert!(bad.validate().is_err(), "{bad:?}");
+        }
+    }
+}
+
+/// The camera of one lens sample of the accumulation reference (dof-method.md "The
+/// reference"): the eye moved by `sample` (Å, in the camera's right/up plane) and the frustum
+/// sheared so that the plane at `focus_distance` maps to the same pixels for every sample.
+/// Returns (view_from_world, clip_from_view) for the sample.
+pub fn lens_sample_camera(
+    view_from_world: glam::Mat4,
+    clip_from_view: glam::Mat4,
+    sample: glam::Vec2,
+    focus_distance: f32,
+) -> (glam::Mat4, glam::Mat4) {
+    use glam::{Mat4, Vec4};
+    let moved = Mat4::from_translation(-sample.extend(0.0)) * view_from_world;
+    // x'' = x' - (p.x / z_f) z'  (z' < 0 in front): a point at depth z_f lands where the
+    // pinhole camera puts it.
+    let shear = Mat4::from_cols(
+        Vec4::X,
+        Vec4::Y,
+        Vec4::new(-sample.x / focus_distance, -sample.y / focus_distance, 1.0, 0.0),
+        Vec4::W,
+    );
+    (moved, clip_from_view * shear)
+}
+
+#[cfg(test)]
+mod sample_camera_tests {
+    use super::*;
+    use crate::optics::LookAt;
+    use glam::{Vec2, Vec3};
+
+    #[test]
+    fn the_focal_plane_stays_put_and_other_depths_trace_their_circle_of_confusion() {
+        let look = LookAt { eye: Vec3::new(0.0, 0.0, 120.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
+        let (view, clip) = (look.view_from_world(), look.clip_from_view(1.0));
+        let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
+        let project = |v: glam::Mat4, c: glam::Mat4, p: Vec3| {
+            let h = c * v * p.extend(1.0);
+            Vec2::new(h.x, h.y) / h.w
+        };
+        let in_focus = Vec3::new(7.0, -3.0, 0.0);
+        let behind = Vec3::new(0.0, 0.0, -30.0);
+        let pinhole_behind = project(view, clip, behind);
+        for angle in [0.0f32, 1.0, 2.5, 4.0] {
+            let sample = Vec2::new(angle.cos(), angle.sin()) * lens.aperture_radius;
+            let (v, c) = lens_sample_camera(view, clip, sample, lens.focus_distance);
+            assert!((project(v, c, in_focus) - project(view, clip, in_focus)).length() < 1e-5);
+            // In pixels of a 720-high image, the displacement is the CoC radius.
+            let shift_px = (project(v, c, behind) - pinhole_behind).length() * 360.0;
+            let coc_px = lens.coc_radius_pixels(150.0, 40.0, 720.0);
+            assert!((shift_px - coc_px).abs() < 1e-2, "{shift_px} vs {coc_px}");
+        }
+    }
+}

@@ -1,0 +1,95 @@
+//! Draw order for coverage depth of field: per view, the atoms sorted back to front by the
+//! view depth of their centres (dof-method.md "Compositing", option 1), so that the shells
+//! composite with "over". Sorted during extraction straight from the atom components into the
+//! queue's staging memory, and only when the camera or the atoms moved.
+
+use super::depth_order::DepthSorter;
+use super::dof::{DepthOfFieldSettings, DofMode};
+use crate::scene::{AtomIndex, AtomPosition, AtomRevision};
+use bevy::platform::collections::HashMap;
+use bevy::prelude::*;
+use bevy::render::Extract;
+use bevy::render::render_resource::*;
+use bevy::render::renderer::{RenderDevice, RenderQueue};
+use bevy::render::sync_world::RenderEntity;
+
+/// Layout of a draw order's bind group (group 2 of the shell pipeline).
+#[derive(Resource)]
+pub struct DrawOrderLayout(pub BindGroupLayoutDescriptor);
+
+struct GpuDrawOrder {
+    buffer: Buffer,
+    capacity: u32,
+    count: u32,
+    bind_group: BindGroup,
+    /// What the order was sorted for: camera matrix, atom geometry, atom count.
+    key: ([f32; 16], u64, u32),
+}
+
+/// Draw orders by render-world view entity.
+#[derive(Resource, Default)]
+pub struct DrawOrders(HashMap<Entity, GpuDrawOrder>);
+
+impl DrawOrders {
+    /// The order's bind group for a view, if it covers `count` atoms.
+    pub fn for_view(&self, view: Entity, count: u32) -> Option<&BindGroup> {
+        self.0.get(&view).filter(|o| o.count == count).map(|o| &o.bind_group)
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn extract_draw_orders(
+    cameras: Extract<Query<(RenderEntity, &GlobalTransform, &DepthOfFieldSettings)>>,
+    atoms: Extract<Query<(&AtomIndex, &AtomPosition)>>,
+    revision: Extract<Res<AtomRevision>>,
+    mut orders: ResMut<DrawOrders>,
+    layout: Res<DrawOrderLayout>,
+    pipeline_cache: Res<PipelineCache>,
+    device: Res<RenderDevice>,
+    queue: Res<RenderQueue>,
+    mut sorter: Local<DepthSorter>,
+    mut depths: Local<Vec<f32>>,
+) {
+    let count = atoms.iter().len() as u32;
+    let coverage_views: Vec<_> = cameras.iter().filter(|(_, _, dof)| dof.mode == DofMode::Coverage).collect();
+    orders.0.retain(|view, _| coverage_views.iter().any(|(v, _, _)| v == view));
+    for (view, transform, _) in coverage_views {
+        let key = (transform.to_matrix().to_cols_array(), revision.geometry, count);
+        if orders.0.get(&view).is_some_and(|o| o.key == key) {
+            continue;
+        }
+        let eye = transform.translation();
+        let forward = transform.forward().as_vec3();
+        depths.clear();
+        depths.resize(count as usize, 0.0);
+        for (index, position) in &atoms {
+            if let Some(d) = depths.get_mut(index.0 as usize) {
+                *d = forward.dot(position.0 - eye);
+            }
+        }
+        let order = sorter.back_to_front(depths.iter().copied());
+        if orders.0.get(&view).is_none_or(|o| o.capacity < count) {
+            let capacity = count.max(1);
+            let buffer = device.create_buffer(&BufferDescriptor {
+                label: Some("atom_draw_order"),
+                size: 4 * capacity as u64,
+                usage: BufferUsages::STORAGE | BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let bind_group = device.create_bind_group(
+                "atom_draw_order_bind_group",
+                &pipeline_cache.get_bind_group_layout(&layout.0),
+                &BindGroupEntries::single(buffer.as_entire_binding()),
+            );
+            orders.0.insert(view, GpuDrawOrder { buffer, capacity, count: 0, bind_group, key });
+        }
+        let gpu = orders.0.get_mut(&view).expect("inserted above");
+        if let Some(size) = std::num::NonZeroU64::new(4 * count as u64)
+            && let Some(mut staging) = queue.write_buffer_with(&gpu.buffer, 0, size)
+        {
+            staging.copy_from_slice(bytemuck::cast_slice(order));
+        }
+        gpu.count = count;
+        gpu.key = key;
+    }
+}

@@ -1,0 +1,160 @@
+//! Depth-of-field settings of a camera, and the image-based baseline: Bevy's own
+//! `DepthOfField` post-process driven with a circle of confusion matched to ours.
+
+use crate::optics::Lens;
+use crate::scene::Molecule;
+use bevy::post_process::dof::{DepthOfField, DepthOfFieldMode};
+use bevy::prelude::*;
+use bevy::render::extract_component::ExtractComponent;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum DofMode {
+    /// Pinhole camera: everything sharp.
+    #[default]
+    Off,
+    /// Coverage-based opacity (Kottravel et al. 2015): one draw of every atom.
+    Coverage,
+    /// Accumulation over lens samples: the physically correct ground truth.
+    Reference,
+    /// Bevy's image-based Gaussian blur (the baseline).
+    BevyGaussian,
+    /// Bevy's image-based hexagonal bokeh (the baseline).
+    BevyBokeh,
+}
+
+impl DofMode {
+    pub const ALL: [(&'static str, DofMode); 5] = [
+        ("off", DofMode::Off),
+        ("coverage", DofMode::Coverage),
+        ("reference", DofMode::Reference),
+        ("bevy-gaussian", DofMode::BevyGaussian),
+        ("bevy-bokeh", DofMode::BevyBokeh),
+    ];
+
+    pub fn name(self) -> &'static str {
+        Self::ALL.iter().find(|(_, m)| *m == self).map_or("off", |(n, _)| n)
+    }
+}
+
+/// Put on a molecule camera to give it depth of field.
+#[derive(Component, Clone, Copy, Debug, PartialEq, ExtractComponent)]
+pub struct DepthOfFieldSettings {
+    pub mode: DofMode,
+    pub lens: Lens,
+    /// Lens samples of the reference mode.
+    pub samples: u32,
+    /// Reference samples added per frame: all at once headless, a few per frame in the
+    /// window so that it refines progressively while the view stands still.
+    pub samples_per_frame: u32,
+}
+
+/// The most lens samples the reference accepts.
+pub const MAX_SAMPLES: u32 = 65536;
+
+impl DepthOfFieldSettings {
+    pub fn validate(&self) -> Result<(), String> {
+        self.lens.validate()?;
+        if !(1..=MAX_SAMPLES).contains(&self.samples) {
+            return Err(format!("samples must be 1..={MAX_SAMPLES}, not {}", self.samples));
+        }
+        if self.samples_per_frame == 0 {
+            return Err("samples per frame must be at least 1".into());
+        }
+        Ok(())
+    }
+}
+
+/// Bevy's lens for the same circle of confusion as ours.
+///
+/// Bevy's CoC diameter in pixels is `f^2 |z - z_f| H / (s N z (z_f - f))` (sensor height
+/// `s`, focal length `f = s / (2 tan(fov / 2))`, f-number `N`); ours is twice
+/// `c_px = a |z - z_f| H / (2 z_f z tan(fov / 2))`. They agree for every depth when
+/// `N = s z_f / (4 a tan(fov / 2) (z_f - f))`, whatever `s`; a small `s` keeps `f << z_f`.
+///
+/// `max_depth` is the depth Bevy gives the background (it reads an infinite depth as no blur
+/// at all); Bevy's own advice is the far end of the scene, the fairest setting for the
+/// baseline: the background then blurs like the back of the molecule.
+pub fn matched_bevy_depth_of_field(
+    lens: &Lens,
+    fov_y_radians: f32,
+    mode: DepthOfFieldMode,
+    max_depth: f32,
+) -> DepthOfField {
+    let sensor_height = 1.0e-3;
+    let tan = (0.5 * fov_y_radians).tan();
+    let focal_length = 0.5 * sensor_height / tan;
+    let f_number = if lens.aperture_radius > 0.0 {
+        sensor_height * lens.focus_distance / (4.0 * lens.aperture_radius * tan * (lens.focus_distance - focal_length))
+    } else {
+        f32::MAX
+    };
+    DepthOfField {
+        mode,
+        focal_distance: lens.focus_distance,
+        sensor_height,
+        aperture_f_stops: f_number,
+        // Our strongest standard view blurs up to about 150 px across.
+        max_circle_of_confusion_diameter: 512.0,
+        max_depth,
+    }
+}
+
+/// Keeps Bevy's `DepthOfField` on the cameras in a Bevy mode, matched to their lens, with the
+/// background at the far end of the molecule.
+pub fn apply_bevy_depth_of_field(
+    mut commands: Commands,
+    cameras: Query<
+        (Entity, &DepthOfFieldSettings, &Projection, &GlobalTransform, Has<DepthOfField>),
+        Or<(Changed<DepthOfFieldSettings>, Changed<Projection>, Changed<GlobalTransform>)>,
+    >,
+    molecule: Option<Res<Molecule>>,
+) {
+    let bounds = molecule.and_then(|m| m.structure.bounding_sphere());
+    for (entity, settings, projection, transform, has_bevy_dof) in &cameras {
+        let fov = match projection {
+            Projection::Perspective(p) => p.fov,
+            _ => continue,
+        };
+        let bevy_mode = match settings.mode {
+            DofMode::BevyGaussian => Some(DepthOfFieldMode::Gaussian),
+            DofMode::BevyBokeh => Some(DepthOfFieldMode::Bokeh),
+            _ => None,
+        };
+        match bevy_mode {
+            Some(mode) => {
+                let far = bounds.map_or(f32::INFINITY, |(centre, radius)| {
+                    transform.forward().dot(centre - transform.translation()) + radius + 2.0
+                });
+                commands.entity(entity).insert(matched_bevy_depth_of_field(&settings.lens, fov, mode, far));
+            }
+            None if has_bevy_dof => {
+                commands.entity(entity).remove::<DepthOfField>();
+            }
+            None => {}
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Bevy's formula (bevy_post_process dof.wgsl, `calculate_circle_of_confusion`).
+    fn bevy_coc_diameter_px(dof: &DepthOfField, fov: f32, depth: f32, height: f32) -> f32 {
+        let f = 0.5 * dof.sensor_height / (0.5 * fov).tan();
+        let scale = f * f / (dof.sensor_height * dof.aperture_f_stops);
+        scale * (depth - dof.focal_distance).abs() / (depth * (dof.focal_distance - f)) * height
+    }
+
+    #[test]
+    fn bevy_sees_our_circle_of_confusion() {
+        let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
+        let fov = 40f32.to_radians();
+        let dof = matched_bevy_depth_of_field(&lens, fov, DepthOfFieldMode::Bokeh, 200.0);
+        for depth in [95.0, 110.0, 130.0, 150.0] {
+            let ours = 2.0 * lens.coc_radius_pixels(depth, 40.0, 720.0);
+            let bevy = bevy_coc_diameter_px(&dof, fov, depth, 720.0);
+            assert!((ours - bevy).abs() < 1e-3 * ours, "{depth}: {ours} vs {bevy}");
+        }
+    }
+}

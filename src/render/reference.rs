@@ -1,0 +1,353 @@
+//! The accumulation reference (dof-method.md "The reference"): the sharp scene rendered once
+//! per lens sample, each from a point of the lens disc with a sheared frustum so the focal
+//! plane stays put (`optics::lens_sample_camera`), averaged in linear colour. The physically
+//! correct ground truth, and the "final quality" mode for recordings.
+//!
+//! The running sum lives in a pair of 32-bit float textures per view, kept across frames:
+//! headless renders draw every sample in one frame; in the window a few samples are added per
+//! frame while the view stands still, and the sum restarts when anything changes.
+
+use super::atoms::GpuAtoms;
+use super::dof::{DepthOfFieldSettings, DofMode};
+use super::impostor::{AtomPasses, ImpostorDrawLog, ImpostorView, ImpostorViewUniforms};
+use super::shaders::ACCUMULATE_SHADER;
+use super::{DrawnFrames, MoleculeView};
+use bevy::core_pipeline::FullscreenShader;
+use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
+use bevy::prelude::*;
+use bevy::render::camera::ExtractedCamera;
+use bevy::render::render_resource::binding_types::{texture_2d, uniform_buffer_sized};
+use bevy::render::render_resource::*;
+use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
+use bevy::render::view::{ExtractedView, ViewTarget};
+use std::hash::{Hash, Hasher};
+use std::ops::Range;
+use std::sync::atomic::Ordering;
+
+#[derive(Resource)]
+pub struct ReferencePipelines {
+    layout: BindGroupLayoutDescriptor,
+    fullscreen: FullscreenShader,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum ReferenceStage {
+    /// Sum + sample -> other sum.
+    Accumulate,
+    /// Sum / count -> the view.
+    Resolve(TextureFormat),
+}
+
+impl SpecializedRenderPipeline for ReferencePipelines {
+    type Key = ReferenceStage;
+
+    fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
+        let (entry_point, format) = match key {
+            ReferenceStage::Accumulate => ("fs_accumulate", ReferenceAccumulation::SUM_FORMAT),
+            ReferenceStage::Resolve(format) => ("fs_resolve", format),
+        };
+        RenderPipelineDescriptor {
+            label: Some(format!("reference_{entry_point}").into()),
+            layout: vec![self.layout.clone()],
+            vertex: self.fullscreen.to_vertex_state(),
+            fragment: Some(FragmentState {
+                shader: ACCUMULATE_SHADER,
+                entry_point: Some(entry_point.into()),
+                targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::ALL })],
+                ..default()
+            }),
+            ..default()
+        }
+    }
+}
+
+pub fn init_reference_pipelines(mut commands: Commands, fullscreen: Res<FullscreenShader>) {
+    let unfilterable = TextureSampleType::Float { filterable: false };
+    let layout = BindGroupLayoutDescriptor::new(
+        "reference_layout",
+        &BindGroupLayoutEntries::sequential(
+            ShaderStages::FRAGMENT,
+            (
+                texture_2d(unfilterable),
+                texture_2d(unfilterable),
+                uniform_buffer_sized(false, std::num::NonZeroU64::new(16)),
+            ),
+        ),
+    );
+    commands.insert_resource(ReferencePipelines { layout, fullscreen: fullscreen.clone() });
+}
+
+/// A view's running sum of lens samples.
+#[derive(Component)]
+pub struct ReferenceAccumulation {
+    size: UVec2,
+    sums: [TextureView; 2],
+    sample: TextureView,
+    depth: TextureView,
+    /// Bind groups reading sum `i` (and the sample), for accumulating and resolving.
+    groups: [BindGroup; 2],
+    resolve_uniform: Buffer,
+    accumulate_pipeline: CachedRenderPipelineId,
+    resolve_pipeline: CachedRenderPipelineId,
+    key: u64,
+    /// The sum texture holding the samples before this frame's.
+    source: usize,
+    /// This frame draws samples `first..done`.
+    first: u32,
+    done: u32,
+    total: u32,
+    background: LinearRgba,
+}
+
+impl ReferenceAccumulation {
+    pub const SAMPLE_FORMAT: TextureFormat = TextureFormat::Rgba16Float;
+    const SUM_FORMAT: TextureFormat = TextureFormat::Rgba32Float;
+
+    /// The lens samples drawn this frame.
+    pub fn frame_samples(&self) -> Range<u32> {
+        self.first..self.done
+    }
+
+    fn complete(&self) -> bool {
+        self.done == self.total
+    }
+}
+
+/// Everything that, when it changes, invalidates the sum.
+fn accumulation_key(
+    view: &ExtractedView,
+    settings: &MoleculeView,
+    dof: &DepthOfFieldSettings,
+    atoms: Option<&GpuAtoms>,
+    size: UVec2,
+    background: LinearRgba,
+) -> u64 {
+    let mut hasher = std::hash::DefaultHasher::new();
+    let floats =
+        view.world_from_view.to_matrix().to_cols_array().into_iter().chain(view.clip_from_view.to_cols_array());
+    let floats = floats.chain([dof.lens.focus_distance, dof.lens.aperture_radius]).chain(background.to_f32_array());
+    floats.for_each(|f| f.to_bits().hash(&mut hasher));
+    (settings.shading, dof.samples, size).hash(&mut hasher);
+    atoms.map(|a| (a.revision.geometry, a.revision.colors, a.count)).hash(&mut hasher);
+    hasher.finish()
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn prepare_reference_accumulation(
+    mut commands: Commands,
+    mut views: Query<(
+        Entity,
+        &ExtractedView,
+        &ExtractedCamera,
+        &ViewTarget,
+        &MoleculeView,
+        Option<&DepthOfFieldSettings>,
+        Option<&mut ReferenceAccumulation>,
+    )>,
+    atoms: Option<Res<GpuAtoms>>,
+    pipelines: Res<ReferencePipelines>,
+    mut specialized: ResMut<SpecializedRenderPipelines<ReferencePipelines>>,
+    pipeline_cache: Res<PipelineCache>,
+    device: Res<RenderDevice>,
+    queue: Res<RenderQueue>,
+) {
+    for (entity, view, camera, target, settings, dof, accumulation) in &mut views {
+        let Some(dof) = dof.filter(|d| d.mode == DofMode::Reference) else {
+            if accumulation.is_some() {
+                commands.entity(entity).remove::<ReferenceAccumulation>();
+            }
+            continue;
+        };
+        let Some(size) = camera.physical_viewport_size.filter(|s| s.x > 0 && s.y > 0) else { continue };
+        let background = match camera.clear_color {
+            ClearColorConfig::Custom(color) => color.to_linear(),
+            _ => LinearRgba::BLACK,
+        };
+        let key = accumulation_key(view, settings, dof, atoms.as_deref(), size, background);
+        let resolve_pipeline =
+            specialized.specialize(&pipeline_cache, &pipelines, ReferenceStage::Resolve(target.main_texture_format()));
+        let mut fresh = None;
+        let accumulation = match accumulation {
+            Some(a) if a.size == size => a.into_inner(),
+            _ => {
+                let accumulate_pipeline =
+                    specialized.specialize(&pipeline_cache, &pipelines, ReferenceStage::Accumulate);
+                fresh.insert(allocate(&device, &pipeline_cache, &pipelines.layout, size, accumulate_pipeline))
+            }
+        };
+        accumulation.resolve_pipeline = resolve_pipeline;
+        if accumulation.key != key || accumulation.total != dof.samples {
+            (accumulation.key, accumulation.source, accumulation.first, accumulation.done) = (key, 0, 0, 0);
+        } else {
+            // Last frame's samples each moved the sum to the other texture.
+            accumulation.source ^= ((accumulation.done - accumulation.first) & 1) as usize;
+        }
+        accumulation.total = dof.samples;
+        accumulation.background = background;
+        accumulation.first = accumulation.done;
+        accumulation.done = (accumulation.done + dof.samples_per_frame).min(dof.samples);
+        queue.write_buffer(
+            &accumulation.resolve_uniform,
+            0,
+            bytemuck::cast_slice(&[accumulation.done as f32, 0.0, 0.0, 0.0]),
+        );
+        if let Some(fresh) = fresh {
+            commands.entity(entity).insert(fresh);
+        }
+    }
+}
+
+fn allocate(
+    device: &RenderDevice,
+    pipeline_cache: &PipelineCache,
+    layout: &BindGroupLayoutDescriptor,
+    size: UVec2,
+    accumulate_pipeline: CachedRenderPipelineId,
+) -> ReferenceAccumulation {
+    let texture = |label, format, usage| {
+        device
+            .create_texture(&TextureDescriptor {
+                label: Some(label),
+                size: Extent3d { width: size.x, height: size.y, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+            .create_view(&TextureViewDescriptor::default())
+    };
+    let readable = TextureUsages::RENDER_ATTACHMENT | TextureUsages::TEXTURE_BINDING;
+    let sums = [
+        texture("reference_sum_a", ReferenceAccumulation::SUM_FORMAT, readable),
+        texture("reference_sum_b", ReferenceAccumulation::SUM_FORMAT, readable),
+    ];
+    let sample = texture("reference_sample", ReferenceAccumulation::SAMPLE_FORMAT, readable);
+    let depth = texture("reference_sample_depth", CORE_3D_DEPTH_FORMAT, TextureUsages::RENDER_ATTACHMENT);
+    let resolve_uniform = device.create_buffer(&BufferDescriptor {
+        label: Some("reference_resolve"),
+        size: 16,
+        usage: BufferUsages::UNIFORM | BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let layout = pipeline_cache.get_bind_group_layout(layout);
+    let group = |i: usize| {
+        device.create_bind_group(
+            "reference_bind_group",
+            &layout,
+            &BindGroupEntries::sequential((&sums[i], &sample, resolve_uniform.as_entire_binding())),
+        )
+    };
+    let groups = [group(0), group(1)];
+    ReferenceAccumulation {
+        size,
+        sums,
+        sample,
+        depth,
+        groups,
+        resolve_uniform,
+        accumulate_pipeline,
+        resolve_pipeline: CachedRenderPipelineId::INVALID,
+        key: 0,
+        source: 0,
+        first: 0,
+        done: 0,
+        total: 0,
+        background: LinearRgba::BLACK,
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn reference_pass(
+    view: ViewQuery<(&ViewTarget, &ImpostorView, &ReferenceAccumulation)>,
+    atoms: Option<Res<GpuAtoms>>,
+    uniforms: Res<ImpostorViewUniforms>,
+    pipeline_cache: Res<PipelineCache>,
+    draw_log: Res<ImpostorDrawLog>,
+    drawn_frames: Res<DrawnFrames>,
+    mut ctx: RenderContext,
+) {
+    let view_entity = view.entity();
+    let (target, impostor, accumulation) = view.into_inner();
+    let AtomPasses::Reference { sample_pipeline, sample_offsets } = &impostor.passes else { return };
+    let (Some(atoms), Some(view_bind_group)) = (atoms, uniforms.bind_group.as_ref()) else { return };
+    let (Some(sample_pipeline), Some(accumulate), Some(resolve)) = (
+        pipeline_cache.get_render_pipeline(*sample_pipeline),
+        pipeline_cache.get_render_pipeline(accumulation.accumulate_pipeline),
+        pipeline_cache.get_render_pipeline(accumulation.resolve_pipeline),
+    ) else {
+        return;
+    };
+    let encoder = ctx.command_encoder();
+    fn color(view: &TextureView, clear: LinearRgba) -> RenderPassColorAttachment<'_> {
+        RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: Operations { load: LoadOp::Clear(clear.into()), store: StoreOp::Store },
+        }
+    }
+    let fullscreen = |encoder: &mut CommandEncoder, label, target: &TextureView, pipeline, group: &BindGroup| {
+        let mut pass = encoder.begin_render_pass(&RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[Some(color(target, LinearRgba::NONE))],
+            ..default()
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, group, &[]);
+        pass.draw(0..3, 0..1);
+    };
+    let mut source = accumulation.source;
+    if accumulation.first == 0 {
+        // A new sum starts from zero.
+        encoder.begin_render_pass(&RenderPassDescriptor {
+            label: Some("reference_clear"),
+            color_attachments: &[Some(color(&accumulation.sums[source], LinearRgba::NONE))],
+            ..default()
+        });
+    }
+    for &offset in sample_offsets {
+        {
+            let mut pass = encoder.begin_render_pass(&RenderPassDescriptor {
+                label: Some("reference_sample"),
+                color_attachments: &[Some(color(&accumulation.sample, accumulation.background))],
+                depth_stencil_attachment: Some(RenderPassDepthStencilAttachment {
+                    view: &accumulation.depth,
+                    depth_ops: Some(Operations { load: LoadOp::Clear(0.0), store: StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                ..default()
+            });
+            if atoms.count > 0 {
+                pass.set_pipeline(sample_pipeline);
+                pass.set_bind_group(0, view_bind_group, &[offset]);
+                pass.set_bind_group(1, &atoms.bind_group, &[]);
+                pass.draw(0..4, 0..atoms.count);
+            }
+        }
+        fullscreen(
+            encoder,
+            "reference_accumulate",
+            &accumulation.sums[1 - source],
+            accumulate,
+            &accumulation.groups[source],
+        );
+        source = 1 - source;
+    }
+    let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
+        label: Some("reference_resolve"),
+        color_attachments: &[Some(target.get_color_attachment())],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    pass.set_render_pipeline(resolve);
+    pass.set_bind_group(0, &accumulation.groups[source], &[]);
+    pass.draw(0..3, 0..1);
+    if accumulation.complete() {
+        drawn_frames.0.fetch_add(1, Ordering::Relaxed);
+        draw_log.record(view_entity);
+    }
+}

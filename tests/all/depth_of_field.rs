@@ -1,0 +1,121 @@
+//! Depth of field on the real renderer: the coverage mode against the analytic coverage
+//! function and against the accumulation reference; Bevy's baseline against our lens.
+
+use super::support::{atoms, data};
+use bevy::math::Vec3;
+use molfocus::headless::HeadlessRenderer;
+use molfocus::optics::{Lens, LookAt, lens_coverage};
+use molfocus::quality::{LinearImage, psnr, ssim};
+use molfocus::render::{DepthOfFieldSettings, DofMode, FrameCapture, Shading};
+use molfocus::scene::{ColorScheme, Molecule};
+use molfocus::structure::Element;
+
+const SIZE: u32 = 200;
+
+/// One flat white carbon at the origin, seen from +z at 100 Å through a 20-degree lens.
+fn single_atom(mode: DofMode, lens: Lens, samples: u32) -> FrameCapture {
+    let mut r = HeadlessRenderer::new(SIZE, SIZE).unwrap();
+    let look = LookAt { eye: Vec3::new(0.0, 0.0, 100.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 20.0 };
+    r.set_camera(&look).unwrap();
+    r.set_shading(Shading::Flat);
+    r.set_coloring(ColorScheme::Uniform([255; 3]));
+    let settings = DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples };
+    r.set_depth_of_field((mode != DofMode::Off).then_some(settings)).unwrap();
+    r.set_molecule(Molecule::new("one", atoms(&[(Element::C, Vec3::ZERO)])));
+    r.render().unwrap()
+}
+
+fn linear(frame: &FrameCapture) -> LinearImage {
+    LinearImage::from_srgb8(&frame.rgba, frame.width, frame.height)
+}
+
+/// Å per pixel in the atom's plane (depth 100 Å, 20 degrees, 200 px).
+fn pixel_size() -> f32 {
+    2.0 * 100.0 * 10f32.to_radians().tan() / SIZE as f32
+}
+
+const OUT_OF_FOCUS: Lens = Lens { focus_distance: 80.0, aperture_radius: 8.0 };
+
+#[test]
+fn a_blurred_atom_follows_the_coverage_function_and_keeps_its_area() {
+    let frame = single_atom(DofMode::Coverage, OUT_OF_FOCUS, 1);
+    let image = linear(&frame);
+    let (r, c) = (1.7, OUT_OF_FOCUS.coc_radius(100.0));
+    assert!((c - 2.0).abs() < 1e-5);
+    let centre = SIZE / 2;
+    let mut worst = 0.0f32;
+    for x in centre..SIZE {
+        // The pinhole ray of pixel x passes the centre at this distance (closest approach).
+        let d = (x as f32 + 0.5 - centre as f32) * pixel_size() * (100.0f32 / 100.0);
+        let got = image.rgb[(centre * SIZE + x) as usize][0];
+        worst = worst.max((got - lens_coverage(d, r, c)).abs());
+    }
+    assert!(worst < 0.02, "profile off by {worst}");
+    let covered: f32 = image.rgb.iter().map(|p| p[0]).sum::<f32>() * pixel_size().powi(2);
+    let area = std::f32::consts::PI * r * r;
+    assert!((covered / area - 1.0).abs() < 0.02, "blur moved coverage: {covered} vs {area}");
+}
+
+#[test]
+fn an_atom_in_focus_renders_exactly_as_the_sharp_pass() {
+    let sharp = single_atom(DofMode::Off, OUT_OF_FOCUS, 1);
+    let in_focus = Lens { focus_distance: 100.0, aperture_radius: 8.0 };
+    let coverage = single_atom(DofMode::Coverage, in_focus, 1);
+    assert_eq!(sharp.rgba, coverage.rgba);
+    assert_eq!(sharp.depth, coverage.depth);
+}
+
+#[test]
+fn the_reference_converges_to_the_same_profile() {
+    let coverage = linear(&single_atom(DofMode::Coverage, OUT_OF_FOCUS, 1));
+    let reference = linear(&single_atom(DofMode::Reference, OUT_OF_FOCUS, 256));
+    let worst = coverage.rgb.iter().zip(&reference.rgb).map(|(a, b)| (a[0] - b[0]).abs()).fold(0.0, f32::max);
+    assert!(worst < 0.03, "a single atom is exactly what the method models: {worst}");
+    // With no aperture the reference is the sharp image.
+    let pinhole = single_atom(DofMode::Reference, Lens { aperture_radius: 0.0, ..OUT_OF_FOCUS }, 4);
+    assert_eq!(pinhole.rgba, single_atom(DofMode::Off, OUT_OF_FOCUS, 1).rgba);
+}
+
+#[test]
+fn bevy_blur_matches_our_circle_of_confusion_on_one_atom() {
+    // The blurred atom's extent in Bevy's bokeh equals ours (r + c) within a pixel or two.
+    let extent = |frame: &FrameCapture| {
+        let image = linear(frame);
+        let centre = SIZE / 2;
+        (centre..SIZE).filter(|&x| image.rgb[(centre * SIZE + x) as usize][0] > 0.004).count() as f32
+    };
+    let ours = extent(&single_atom(DofMode::Coverage, OUT_OF_FOCUS, 1));
+    let bevy = extent(&single_atom(DofMode::BevyBokeh, OUT_OF_FOCUS, 1));
+    let predicted = (1.7 + OUT_OF_FOCUS.coc_radius(100.0)) / pixel_size();
+    assert!((ours - predicted).abs() <= 1.5, "ours {ours} vs {predicted}");
+    assert!((bevy - predicted).abs() <= 0.2 * predicted, "bevy {bevy} vs {predicted}");
+    let sharp = extent(&single_atom(DofMode::Off, OUT_OF_FOCUS, 1));
+    assert!(bevy > sharp + 5.0, "Bevy blurs: {bevy} vs sharp {sharp}");
+}
+
+#[test]
+fn coverage_is_close_to_the_reference_on_adenylate_kinase() {
+    // The moderate standard view at a quarter of its pixels, against a 256-sample reference.
+    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
+    let mut r = HeadlessRenderer::new(640, 360).unwrap();
+    let look = LookAt {
+        eye: Vec3::new(-3.7, 9.6, 134.3),
+        target: Vec3::new(-3.7, 9.6, 14.3),
+        up: Vec3::Y,
+        fov_y_degrees: 40.0,
+    };
+    r.set_camera(&look).unwrap();
+    r.set_shading(Shading::Flat);
+    r.set_molecule(Molecule::new("adk", loaded));
+    let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
+    let mut render = |mode, samples| {
+        r.set_depth_of_field(Some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples })).unwrap();
+        linear(&r.render().unwrap())
+    };
+    let reference = render(DofMode::Reference, 256);
+    let coverage = render(DofMode::Coverage, 1);
+    let gaussian = render(DofMode::BevyGaussian, 1);
+    let (s, p) = (ssim(&coverage, &reference, None), psnr(&coverage, &reference, None));
+    assert!(s > 0.955 && p > 27.5, "coverage SSIM {s}, PSNR {p}");
+    assert!(s > ssim(&gaussian, &reference, None) - 0.01);
+}
