@@ -2,7 +2,7 @@
 // instanced impostor quad they all draw.
 #define_import_path molfocus::atoms
 
-#import molfocus::sphere::{quad_corner, sphere_quad_vertex}
+#import molfocus::sphere::{quad_corner, sphere_quad_vertex, ray_closest_approach}
 #import molfocus::shading::unpack_srgb8
 
 // Keep in sync with `GpuViewParams` in src/render/gpu_types.rs.
@@ -70,4 +70,24 @@ fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) 
     out.view_position = p;
     out.clip_position = view.clip_from_view * vec4<f32>(p, 1.0);
     return out;
+}
+
+// What the atom fragment shaders start from: the atom in view space, the pinhole ray through
+// the fragment, and the ray's closest approach to the atom centre (t there, distance there).
+struct PixelRay {
+    sphere: vec4<f32>,
+    dir: vec3<f32>,
+    approach: vec2<f32>,
+}
+
+fn pixel_ray(in: ImpostorVertex) -> PixelRay {
+    let sphere = view_sphere(in.atom);
+    let dir = normalize(in.view_position);
+    return PixelRay(sphere, dir, ray_closest_approach(dir, sphere.xyz));
+}
+
+// Output of the fragment shaders that write their own depth.
+struct ShadedFragment {
+    @location(0) color: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
 }

@@ -3,8 +3,8 @@
 // sphere, writes the exact reverse-Z depth of the hit (clip.z / clip.w from the view's own
 // projection, so spheres intersect each other and Bevy meshes correctly) and shades it.
 // The accumulation reference draws this same pass once per lens sample.
-#import molfocus::atoms::{view, ImpostorVertex, view_sphere, atom_albedo, clip_depth, impostor_vertex}
-#import molfocus::sphere::{ray_closest_approach, sphere_entry}
+#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, atom_albedo, clip_depth, impostor_vertex, pixel_ray}
+#import molfocus::sphere::sphere_entry
 #import molfocus::shading::shade
 
 @vertex
@@ -13,23 +13,14 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) at
     return impostor_vertex(atom, vertex_index, sphere, sphere.w);
 }
 
-struct FragmentOutput {
-    @location(0) color: vec4<f32>,
-    @builtin(frag_depth) depth: f32,
-}
-
 @fragment
-fn fs_main(in: ImpostorVertex) -> FragmentOutput {
-    let sphere = view_sphere(in.atom);
-    let dir = normalize(in.view_position);
-    let approach = ray_closest_approach(dir, sphere.xyz);
-    if approach.y > sphere.w {
+fn fs_main(in: ImpostorVertex) -> ShadedFragment {
+    let ray = pixel_ray(in);
+    if ray.approach.y > ray.sphere.w {
         discard;
     }
-    let hit = dir * sphere_entry(approach, sphere.w);
-    let normal = (hit - sphere.xyz) / sphere.w;
-    var out: FragmentOutput;
-    out.color = vec4<f32>(shade(atom_albedo(in.atom), normal, -dir, view.shading), 1.0);
-    out.depth = clip_depth(hit);
-    return out;
+    let hit = ray.dir * sphere_entry(ray.approach, ray.sphere.w);
+    let normal = (hit - ray.sphere.xyz) / ray.sphere.w;
+    let color = shade(atom_albedo(in.atom), normal, -ray.dir, view.shading);
+    return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit));
 }

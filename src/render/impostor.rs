@@ -269,10 +269,10 @@ pub fn atom_pass(
     let (target, depth, impostor, camera) = view.into_inner();
     let (Some(atoms), Some(view_bind_group)) = (atoms, uniforms.bind_group.as_ref()) else { return };
     // (pipeline, bind group 2) per draw, all ready or nothing is drawn.
-    let draws: Vec<(&RenderPipeline, Option<&BindGroup>)> = match &impostor.passes {
+    let draws: [Option<(&RenderPipeline, Option<&BindGroup>)>; 2] = match &impostor.passes {
         AtomPasses::Sharp(id) => {
             let Some(p) = pipeline_cache.get_render_pipeline(*id) else { return };
-            vec![(p, None)]
+            [Some((p, None)), None]
         }
         AtomPasses::Coverage { core, shell } => {
             let (Some(core), Some(shell), Some(order)) = (
@@ -282,7 +282,7 @@ pub fn atom_pass(
             ) else {
                 return;
             };
-            vec![(core, None), (shell, Some(order))]
+            [Some((core, None)), Some((shell, Some(order)))]
         }
         AtomPasses::Reference { .. } => return,
     };
@@ -300,7 +300,7 @@ pub fn atom_pass(
         }
         pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
         pass.set_bind_group(1, &atoms.bind_group, &[]);
-        for (pipeline, order) in draws {
+        for (pipeline, order) in draws.into_iter().flatten() {
             pass.set_render_pipeline(pipeline);
             if let Some(order) = order {
                 pass.set_bind_group(2, order, &[]);
