@@ -9,7 +9,7 @@
 //   the pinhole ray hits, or beyond the radius at its closest approach (the silhouette).
 // `d` is the closest approach of the pixel's pinhole ray to the atom centre, so that c -> 0
 // gives back exactly the sharp sphere.
-#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, PixelRay, view_sphere, atom_albedo, clip_depth, impostor_vertex, culled_vertex, pixel_ray}
+#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, atom_albedo, clip_depth, impostor_vertex, culled_vertex, pixel_ray}
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::{shade, SHADING_FLAT}
 #import molfocus::optics::{coc_radius, lens_coverage}
@@ -17,19 +17,51 @@
 #ifdef SHELL
 // Atom indices sorted back to front by view depth, for this view.
 @group(2) @binding(0) var<storage, read> draw_order: array<u32>;
+
+struct ShellVertex {
+    @builtin(position) clip_position: vec4<f32>,
+    @location(0) view_position: vec3<f32>,
+    @location(1) @interpolate(flat) atom: u32,
+    // The atom's shading averaged over its whole disc: the colour wherever the lens footprint
+    // holds the entire atom (the plateau d <= c - r), worked out once per atom, not per pixel.
+    @location(2) @interpolate(flat) disc_average: vec3<f32>,
+}
 #endif
 
 fn atom_coc(sphere: vec4<f32>) -> f32 {
     return coc_radius(-sphere.z, view.focus_distance, view.aperture_radius);
 }
 
+// Lens samples that hit the atom see different points of it, and the colour a pixel gets is
+// their average. Estimated with SHADE_SAMPLES points of a golden-angle spiral over a disc
+// across the ray `dir` (centre `middle`, radius `spread`: the lens cone's cross-section for a
+// pixel, or the atom's own disc): each point that falls on the atom shades the sphere point in
+// front of it. Returns the colour sum and the number of points that fell on the atom.
+const SHADE_SAMPLES: u32 = 16u;
+const GOLDEN_ANGLE: f32 = 2.39996323;
+
+fn shade_over_disc(dir: vec3<f32>, sphere: vec4<f32>, middle: vec3<f32>, spread: f32, albedo: vec3<f32>) -> vec4<f32> {
+    let r = sphere.w;
+    let helper = select(vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), abs(dir.y) > 0.9);
+    let u = normalize(cross(helper, dir));
+    let v = cross(dir, u);
+    var sum = vec4<f32>(0.0);
+    for (var k = 0u; k < SHADE_SAMPLES; k++) {
+        let radius = spread * sqrt((f32(k) + 0.5) / f32(SHADE_SAMPLES));
+        let angle = f32(k) * GOLDEN_ANGLE;
+        // Offset from the atom centre across the ray (middle - centre is across it already).
+        let across = middle + (cos(angle) * u + sin(angle) * v) * radius - sphere.xyz;
+        let h2 = dot(across, across);
+        if h2 < r * r {
+            let normal = (across - dir * sqrt(r * r - h2)) / r;
+            sum += vec4<f32>(shade(albedo, normal, -dir, view.shading), 1.0);
+        }
+    }
+    return sum;
+}
+
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> ImpostorVertex {
-#ifdef SHELL
-    let atom = draw_order[instance];
-    let sphere = view_sphere(atom);
-    return impostor_vertex(atom, vertex_index, sphere, sphere.w + atom_coc(sphere));
-#else
     let atom = instance;
     let sphere = view_sphere(atom);
     let c = atom_coc(sphere);
@@ -38,53 +70,19 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
         return culled_vertex(atom);
     }
     return impostor_vertex(atom, vertex_index, sphere, sphere.w);
+}
+
+#ifdef SHELL
+@vertex
+fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> ShellVertex {
+    let atom = draw_order[instance];
+    let sphere = view_sphere(atom);
+    let base = impostor_vertex(atom, vertex_index, sphere, sphere.w + atom_coc(sphere));
+    let to_centre = normalize(sphere.xyz);
+    let disc = shade_over_disc(to_centre, sphere, sphere.xyz, sphere.w, atom_albedo(atom));
+    return ShellVertex(base.clip_position, base.view_position, base.atom, disc.rgb / max(disc.a, 1.0));
+}
 #endif
-}
-
-// Lens samples that hit the atom see different points of it, and the colour a pixel gets is
-// their average. Estimated with SHADE_SAMPLES points of a golden-angle spiral over the lens
-// cone's cross-section (radius c around the pinhole ray, in the plane across the ray at its
-// closest approach): each that falls on the atom's disc shades the sphere point in front of
-// it. As c -> 0 every point is the pinhole ray's own, and this is the sharp shading.
-const SHADE_SAMPLES: u32 = 16u;
-const GOLDEN_ANGLE: f32 = 2.39996323;
-
-fn lens_averaged_color(ray: PixelRay, c: f32, albedo: vec3<f32>) -> vec3<f32> {
-    let centre = ray.sphere.xyz;
-    let r = ray.sphere.w;
-    let closest = ray.dir * ray.approach.x;
-    let helper = select(vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), abs(ray.dir.y) > 0.9);
-    let u = normalize(cross(helper, ray.dir));
-    let v = cross(ray.dir, u);
-    var sum = vec3<f32>(0.0);
-    var hits = 0.0;
-    for (var k = 0u; k < SHADE_SAMPLES; k++) {
-        let radius = c * sqrt((f32(k) + 0.5) / f32(SHADE_SAMPLES));
-        let angle = f32(k) * GOLDEN_ANGLE;
-        // Offset from the centre across the ray (closest - centre is already across it).
-        let across = closest + (cos(angle) * u + sin(angle) * v) * radius - centre;
-        let h2 = dot(across, across);
-        if h2 < r * r {
-            let normal = (across - ray.dir * sqrt(r * r - h2)) / r;
-            sum += shade(albedo, normal, -ray.dir, view.shading);
-            hits += 1.0;
-        }
-    }
-    if hits == 0.0 {
-        // The atom is seen by too few lens samples for the spiral to land on it: the point
-        // nearest to the pinhole ray (its silhouette) stands for them.
-        return shade(albedo, normalize(closest - centre), -ray.dir, view.shading);
-    }
-    return sum / hits;
-}
-
-fn fragment_color(ray: PixelRay, c: f32, atom: u32, sharp_normal: vec3<f32>) -> vec3<f32> {
-    let albedo = atom_albedo(atom);
-    if view.shading == SHADING_FLAT || c <= 0.0 {
-        return shade(albedo, sharp_normal, -ray.dir, view.shading);
-    }
-    return lens_averaged_color(ray, c, albedo);
-}
 
 @fragment
 fn fs_core(in: ImpostorVertex) -> ShadedFragment {
@@ -101,9 +99,10 @@ fn fs_core(in: ImpostorVertex) -> ShadedFragment {
     return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit));
 }
 
+#ifdef SHELL
 @fragment
-fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
-    let ray = pixel_ray(in);
+fn fs_shell(in: ShellVertex) -> ShadedFragment {
+    let ray = pixel_ray(ImpostorVertex(in.clip_position, in.view_position, in.atom));
     let r = ray.sphere.w;
     let c = atom_coc(ray.sphere);
     let d = ray.approach.y;
@@ -122,6 +121,18 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     } else {
         point = ray.dir * ray.approach.x;
     }
-    let color = fragment_color(ray, c, in.atom, normalize(point - ray.sphere.xyz));
+    let albedo = atom_albedo(in.atom);
+    var color: vec3<f32>;
+    if view.shading == SHADING_FLAT {
+        color = albedo;
+    } else if d + r <= c {
+        color = in.disc_average;
+    } else {
+        let seen = shade_over_disc(ray.dir, ray.sphere, ray.dir * ray.approach.x, c, albedo);
+        // Too few lens samples see the atom for the spiral to land on it: its silhouette point
+        // stands for them.
+        color = select(seen.rgb / max(seen.a, 1.0), shade(albedo, normalize(point - ray.sphere.xyz), -ray.dir, view.shading), seen.a == 0.0);
+    }
     return ShadedFragment(vec4<f32>(color * alpha, alpha), clip_depth(point));
 }
+#endif

@@ -57,10 +57,10 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
         let shell = key.variant == AtomPassVariant::CoverageShell;
-        let (shader, entry_point, shader_defs) = match key.variant {
-            AtomPassVariant::Sharp => (IMPOSTOR_SHADER, "fs_main", vec![]),
-            AtomPassVariant::CoverageCore => (COVERAGE_SHADER, "fs_core", vec![]),
-            AtomPassVariant::CoverageShell => (COVERAGE_SHADER, "fs_shell", vec!["SHELL".into()]),
+        let (shader, vertex_entry, fragment_entry, shader_defs) = match key.variant {
+            AtomPassVariant::Sharp => (IMPOSTOR_SHADER, "vs_main", "fs_main", vec![]),
+            AtomPassVariant::CoverageCore => (COVERAGE_SHADER, "vs_main", "fs_core", vec![]),
+            AtomPassVariant::CoverageShell => (COVERAGE_SHADER, "vs_shell", "fs_shell", vec!["SHELL".into()]),
         };
         let mut layout = vec![self.view_layout.clone(), self.atoms_layout.clone()];
         if shell {
@@ -72,7 +72,7 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
             vertex: VertexState {
                 shader: shader.clone(),
                 shader_defs: shader_defs.clone(),
-                entry_point: Some("vs_main".into()),
+                entry_point: Some(vertex_entry.into()),
                 ..default()
             },
             primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
@@ -89,7 +89,7 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
             fragment: Some(FragmentState {
                 shader,
                 shader_defs,
-                entry_point: Some(entry_point.into()),
+                entry_point: Some(fragment_entry.into()),
                 targets: vec![Some(ColorTargetState {
                     format: key.format,
                     // Shells output premultiplied colour: "over" is (1, 1 - src alpha).
