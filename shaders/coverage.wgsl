@@ -3,7 +3,7 @@
 // c = coc_radius(z). Two passes:
 // - core (fs_core): the disc d <= r - c where the whole lens sees the atom, opaque and
 //   depth-writing, as the sharp pass draws it;
-// - shell (SHELL, fs_shell): the rest, out to d = r + c, with opacity alpha(d) =
+// - shell (SHELL, vs_shell + fs_shell; LENS_AVERAGED_SHADING when lit): the rest, out to d = r + c, with opacity alpha(d) =
 //   lens_coverage(d, r, c), premultiplied and blended "over" back to front (atoms in
 //   view-depth order from `draw_order`), depth-tested against the cores at the surface point
 //   the pinhole ray hits, or beyond the radius at its closest approach (the silhouette).
@@ -11,7 +11,7 @@
 // gives back exactly the sharp sphere.
 #import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, atom_albedo, clip_depth, impostor_vertex, culled_vertex, pixel_ray}
 #import molfocus::sphere::sphere_entry
-#import molfocus::shading::{shade, SHADING_FLAT}
+#import molfocus::shading::shade
 #import molfocus::optics::{coc_radius, lens_coverage}
 
 #ifdef SHELL
@@ -78,9 +78,13 @@ fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) i
     let atom = draw_order[instance];
     let sphere = view_sphere(atom);
     let base = impostor_vertex(atom, vertex_index, sphere, sphere.w + atom_coc(sphere));
-    let to_centre = normalize(sphere.xyz);
-    let disc = shade_over_disc(to_centre, sphere, sphere.xyz, sphere.w, atom_albedo(atom));
-    return ShellVertex(base.clip_position, base.view_position, base.atom, disc.rgb / max(disc.a, 1.0));
+#ifdef LENS_AVERAGED_SHADING
+    let disc = shade_over_disc(normalize(sphere.xyz), sphere, sphere.xyz, sphere.w, atom_albedo(atom));
+    let disc_average = disc.rgb / max(disc.a, 1.0);
+#else
+    let disc_average = vec3<f32>(0.0);
+#endif
+    return ShellVertex(base.clip_position, base.view_position, base.atom, disc_average);
 }
 #endif
 
@@ -122,17 +126,21 @@ fn fs_shell(in: ShellVertex) -> ShadedFragment {
         point = ray.dir * ray.approach.x;
     }
     let albedo = atom_albedo(in.atom);
+#ifdef LENS_AVERAGED_SHADING
     var color: vec3<f32>;
-    if view.shading == SHADING_FLAT {
-        color = albedo;
-    } else if d + r <= c {
+    if d + r <= c {
         color = in.disc_average;
     } else {
         let seen = shade_over_disc(ray.dir, ray.sphere, ray.dir * ray.approach.x, c, albedo);
         // Too few lens samples see the atom for the spiral to land on it: its silhouette point
         // stands for them.
-        color = select(seen.rgb / max(seen.a, 1.0), shade(albedo, normalize(point - ray.sphere.xyz), -ray.dir, view.shading), seen.a == 0.0);
+        let silhouette = shade(albedo, normalize(point - ray.sphere.xyz), -ray.dir, view.shading);
+        color = select(seen.rgb / max(seen.a, 1.0), silhouette, seen.a == 0.0);
     }
+#else
+    // Flat shading: every point of the atom has its colour.
+    let color = albedo;
+#endif
     return ShadedFragment(vec4<f32>(color * alpha, alpha), clip_depth(point));
 }
 #endif

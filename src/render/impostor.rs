@@ -11,7 +11,7 @@
 use super::atoms::{AtomBindGroupLayout, GpuAtoms};
 use super::coverage::{DrawOrderLayout, DrawOrders};
 use super::dof::{DepthOfFieldSettings, DofMode};
-use super::gpu_types::GpuViewParams;
+use super::gpu_types::{GpuViewParams, Shading};
 use super::reference::ReferenceAccumulation;
 use super::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER};
 use super::{DrawnFrames, MoleculeView};
@@ -41,8 +41,9 @@ pub enum AtomPassVariant {
     Sharp,
     /// shaders/coverage.wgsl `fs_core`: the fully covered cores, opaque.
     CoverageCore,
-    /// shaders/coverage.wgsl with `SHELL`: the translucent shells, blended back to front.
-    CoverageShell,
+    /// shaders/coverage.wgsl with `SHELL`: the translucent shells, blended back to front;
+    /// `lit` adds the lens-averaged shading (flat colour needs no averaging).
+    CoverageShell { lit: bool },
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
@@ -56,11 +57,16 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
     type Key = ImpostorPipelineKey;
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
-        let shell = key.variant == AtomPassVariant::CoverageShell;
+        let shell = matches!(key.variant, AtomPassVariant::CoverageShell { .. });
         let (shader, vertex_entry, fragment_entry, shader_defs) = match key.variant {
             AtomPassVariant::Sharp => (IMPOSTOR_SHADER, "vs_main", "fs_main", vec![]),
             AtomPassVariant::CoverageCore => (COVERAGE_SHADER, "vs_main", "fs_core", vec![]),
-            AtomPassVariant::CoverageShell => (COVERAGE_SHADER, "vs_shell", "fs_shell", vec!["SHELL".into()]),
+            AtomPassVariant::CoverageShell { lit: false } => {
+                (COVERAGE_SHADER, "vs_shell", "fs_shell", vec!["SHELL".into()])
+            }
+            AtomPassVariant::CoverageShell { lit: true } => {
+                (COVERAGE_SHADER, "vs_shell", "fs_shell", vec!["SHELL".into(), "LENS_AVERAGED_SHADING".into()])
+            }
         };
         let mut layout = vec![self.view_layout.clone(), self.atoms_layout.clone()];
         if shell {
@@ -215,7 +221,7 @@ pub fn prepare_impostor_views(
         let passes = match (dof.map(|d| d.mode), reference) {
             (Some(DofMode::Coverage), _) => AtomPasses::Coverage {
                 core: specialize(format, AtomPassVariant::CoverageCore),
-                shell: specialize(format, AtomPassVariant::CoverageShell),
+                shell: specialize(format, AtomPassVariant::CoverageShell { lit: settings.shading == Shading::Lit }),
             },
             (Some(DofMode::Reference), Some(reference)) => {
                 let dof = dof.expect("matched above");

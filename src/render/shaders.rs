@@ -21,8 +21,9 @@ pub const IMPOSTOR_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0
 pub const COVERAGE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a11");
 pub const ACCUMULATE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a12");
 
-/// Shader defs each entry shader is specialised with (every combination is validated).
-pub const SHADER_VARIANTS: &[(&str, &[&str])] = &[("coverage.wgsl", &["SHELL"])];
+/// The shader-def sets each entry shader is specialised with (each is validated).
+pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] =
+    &[("coverage.wgsl", &[&["SHELL"], &["SHELL", "LENS_AVERAGED_SHADING"]])];
 
 pub fn register_shaders(app: &mut App) {
     let mut shaders = app.world_mut().resource_mut::<Assets<Shader>>();
@@ -57,7 +58,11 @@ mod tests {
         for (_, path, source) in entries {
             let variants = super::SHADER_VARIANTS.iter().filter(|(p, _)| p == path).flat_map(|(_, defs)| defs.iter());
             for def in std::iter::once(None).chain(variants.map(Some)) {
-                let shader_defs = def.map(|d| (d.to_string(), ShaderDefValue::Bool(true))).into_iter().collect();
+                let shader_defs = def
+                    .into_iter()
+                    .flat_map(|d| d.iter())
+                    .map(|d| (d.to_string(), ShaderDefValue::Bool(true)))
+                    .collect();
                 let descriptor = NagaModuleDescriptor { source, file_path: path, shader_defs, ..Default::default() };
                 let module = match composer.make_naga_module(descriptor) {
                     Ok(module) => module,
