@@ -26,9 +26,11 @@ struct ImpostorVertex {
     @builtin(position) clip_position: vec4<f32>,
     // View-space point of the quad: the pinhole ray through this fragment.
     @location(0) view_position: vec3<f32>,
-    // Few interpolants on purpose: the fragment stage fetches the atom itself, which keeps
-    // per-triangle setup data (host memory on software rasterisers) small.
     @location(1) @interpolate(flat) atom: u32,
+    // The atom's view-space centre and radius, and its linear colour: worked out once per
+    // vertex rather than per fragment (the passes are fragment-bound).
+    @location(2) @interpolate(flat) sphere: vec4<f32>,
+    @location(3) @interpolate(flat) albedo: vec3<f32>,
 }
 
 // The atom's centre in view space (xyz) and radius (w).
@@ -50,6 +52,7 @@ fn clip_depth(p: vec3<f32>) -> f32 {
 fn culled_vertex(atom: u32) -> ImpostorVertex {
     var out: ImpostorVertex;
     out.atom = atom;
+    out.sphere = vec4<f32>(0.0, 0.0, -1.0, 0.0);
     out.clip_position = vec4<f32>(0.0, 0.0, -1.0, 1.0);
     out.view_position = vec3<f32>(0.0, 0.0, -1.0);
     return out;
@@ -66,6 +69,8 @@ fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) 
     }
     var out: ImpostorVertex;
     out.atom = atom;
+    out.sphere = sphere;
+    out.albedo = atom_albedo(atom);
     let p = sphere_quad_vertex(centre, bound, quad_corner(vertex_index));
     out.view_position = p;
     out.clip_position = view.clip_from_view * vec4<f32>(p, 1.0);
@@ -81,9 +86,8 @@ struct PixelRay {
 }
 
 fn pixel_ray(in: ImpostorVertex) -> PixelRay {
-    let sphere = view_sphere(in.atom);
     let dir = normalize(in.view_position);
-    return PixelRay(sphere, dir, ray_closest_approach(dir, sphere.xyz));
+    return PixelRay(in.sphere, dir, ray_closest_approach(dir, in.sphere.xyz));
 }
 
 // Output of the fragment shaders that write their own depth.

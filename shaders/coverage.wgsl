@@ -9,7 +9,7 @@
 //   the pinhole ray hits, or beyond the radius at its closest approach (the silhouette).
 // `d` is the closest approach of the pixel's pinhole ray to the atom centre, so that c -> 0
 // gives back exactly the sharp sphere.
-#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, atom_albedo, clip_depth, impostor_vertex, culled_vertex, pixel_ray}
+#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, culled_vertex, pixel_ray}
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::shade
 #import molfocus::optics::{coc_radius, lens_coverage}
@@ -22,9 +22,11 @@ struct ShellVertex {
     @builtin(position) clip_position: vec4<f32>,
     @location(0) view_position: vec3<f32>,
     @location(1) @interpolate(flat) atom: u32,
+    @location(2) @interpolate(flat) sphere: vec4<f32>,
+    @location(3) @interpolate(flat) albedo: vec3<f32>,
     // The atom's shading averaged over its whole disc: the colour wherever the lens footprint
     // holds the entire atom (the plateau d <= c - r), worked out once per atom, not per pixel.
-    @location(2) @interpolate(flat) disc_average: vec3<f32>,
+    @location(4) @interpolate(flat) disc_average: vec3<f32>,
 }
 #endif
 
@@ -79,12 +81,12 @@ fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) i
     let sphere = view_sphere(atom);
     let base = impostor_vertex(atom, vertex_index, sphere, sphere.w + atom_coc(sphere));
 #ifdef LENS_AVERAGED_SHADING
-    let disc = shade_over_disc(normalize(sphere.xyz), sphere, sphere.xyz, sphere.w, atom_albedo(atom));
+    let disc = shade_over_disc(normalize(sphere.xyz), sphere, sphere.xyz, sphere.w, base.albedo);
     let disc_average = disc.rgb / max(disc.a, 1.0);
 #else
     let disc_average = vec3<f32>(0.0);
 #endif
-    return ShellVertex(base.clip_position, base.view_position, base.atom, disc_average);
+    return ShellVertex(base.clip_position, base.view_position, base.atom, base.sphere, base.albedo, disc_average);
 }
 #endif
 
@@ -99,14 +101,14 @@ fn fs_core(in: ImpostorVertex) -> ShadedFragment {
     let hit = ray.dir * sphere_entry(ray.approach, r);
     // Cores are blurred by less than their radius: sharp shading is close to the lens
     // average there, and cores cover most pixels, so they skip the averaging.
-    let color = shade(atom_albedo(in.atom), (hit - ray.sphere.xyz) / r, -ray.dir, view.shading);
+    let color = shade(in.albedo, (hit - ray.sphere.xyz) / r, -ray.dir, view.shading);
     return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit));
 }
 
 #ifdef SHELL
 @fragment
 fn fs_shell(in: ShellVertex) -> ShadedFragment {
-    let ray = pixel_ray(ImpostorVertex(in.clip_position, in.view_position, in.atom));
+    let ray = pixel_ray(ImpostorVertex(in.clip_position, in.view_position, in.atom, in.sphere, in.albedo));
     let r = ray.sphere.w;
     let c = atom_coc(ray.sphere);
     let d = ray.approach.y;
@@ -125,7 +127,7 @@ fn fs_shell(in: ShellVertex) -> ShadedFragment {
     } else {
         point = ray.dir * ray.approach.x;
     }
-    let albedo = atom_albedo(in.atom);
+    let albedo = in.albedo;
 #ifdef LENS_AVERAGED_SHADING
     var color: vec3<f32>;
     if d + r <= c {

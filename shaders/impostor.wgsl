@@ -3,7 +3,7 @@
 // sphere, writes the exact reverse-Z depth of the hit (clip.z / clip.w from the view's own
 // projection, so spheres intersect each other and Bevy meshes correctly) and shades it.
 // The accumulation reference draws this same pass once per lens sample.
-#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, atom_albedo, clip_depth, impostor_vertex, pixel_ray}
+#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, pixel_ray}
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::shade
 
@@ -21,6 +21,6 @@ fn fs_main(in: ImpostorVertex) -> ShadedFragment {
     }
     let hit = ray.dir * sphere_entry(ray.approach, ray.sphere.w);
     let normal = (hit - ray.sphere.xyz) / ray.sphere.w;
-    let color = shade(atom_albedo(in.atom), normal, -ray.dir, view.shading);
+    let color = shade(in.albedo, normal, -ray.dir, view.shading);
     return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit));
 }
