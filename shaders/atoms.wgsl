@@ -31,6 +31,9 @@ struct ImpostorVertex {
     // vertex rather than per fragment (the passes are fragment-bound).
     @location(2) @interpolate(flat) sphere: vec4<f32>,
     @location(3) @interpolate(flat) albedo: vec3<f32>,
+    // Coverage shells only (zero elsewhere): the atom's shading averaged over its whole disc,
+    // the colour wherever the lens footprint holds the entire atom, worked out once per atom.
+    @location(4) @interpolate(flat) disc_average: vec3<f32>,
 }
 
 // The atom's centre in view space (xyz) and radius (w).
@@ -53,6 +56,7 @@ fn culled_vertex(atom: u32) -> ImpostorVertex {
     var out: ImpostorVertex;
     out.atom = atom;
     out.sphere = vec4<f32>(0.0, 0.0, -1.0, 0.0);
+    out.disc_average = vec3<f32>(0.0);
     out.clip_position = vec4<f32>(0.0, 0.0, -1.0, 1.0);
     out.view_position = vec3<f32>(0.0, 0.0, -1.0);
     return out;
@@ -71,6 +75,7 @@ fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) 
     out.atom = atom;
     out.sphere = sphere;
     out.albedo = atom_albedo(atom);
+    out.disc_average = vec3<f32>(0.0);
     let p = sphere_quad_vertex(centre, bound, quad_corner(vertex_index));
     out.view_position = p;
     out.clip_position = view.clip_from_view * vec4<f32>(p, 1.0);

@@ -17,17 +17,6 @@
 #ifdef SHELL
 // Atom indices sorted back to front by view depth, for this view.
 @group(2) @binding(0) var<storage, read> draw_order: array<u32>;
-
-struct ShellVertex {
-    @builtin(position) clip_position: vec4<f32>,
-    @location(0) view_position: vec3<f32>,
-    @location(1) @interpolate(flat) atom: u32,
-    @location(2) @interpolate(flat) sphere: vec4<f32>,
-    @location(3) @interpolate(flat) albedo: vec3<f32>,
-    // The atom's shading averaged over its whole disc: the colour wherever the lens footprint
-    // holds the entire atom (the plateau d <= c - r), worked out once per atom, not per pixel.
-    @location(4) @interpolate(flat) disc_average: vec3<f32>,
-}
 #endif
 
 fn atom_coc(sphere: vec4<f32>) -> f32 {
@@ -76,17 +65,15 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
 
 #ifdef SHELL
 @vertex
-fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> ShellVertex {
+fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> ImpostorVertex {
     let atom = draw_order[instance];
     let sphere = view_sphere(atom);
-    let base = impostor_vertex(atom, vertex_index, sphere, sphere.w + atom_coc(sphere));
+    var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + atom_coc(sphere));
 #ifdef LENS_AVERAGED_SHADING
-    let disc = shade_over_disc(normalize(sphere.xyz), sphere, sphere.xyz, sphere.w, base.albedo);
-    let disc_average = disc.rgb / max(disc.a, 1.0);
-#else
-    let disc_average = vec3<f32>(0.0);
+    let disc = shade_over_disc(normalize(sphere.xyz), sphere, sphere.xyz, sphere.w, out.albedo);
+    out.disc_average = disc.rgb / max(disc.a, 1.0);
 #endif
-    return ShellVertex(base.clip_position, base.view_position, base.atom, base.sphere, base.albedo, disc_average);
+    return out;
 }
 #endif
 
@@ -107,8 +94,8 @@ fn fs_core(in: ImpostorVertex) -> ShadedFragment {
 
 #ifdef SHELL
 @fragment
-fn fs_shell(in: ShellVertex) -> ShadedFragment {
-    let ray = pixel_ray(ImpostorVertex(in.clip_position, in.view_position, in.atom, in.sphere, in.albedo));
+fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
+    let ray = pixel_ray(in);
     let r = ray.sphere.w;
     let c = atom_coc(ray.sphere);
     let d = ray.approach.y;

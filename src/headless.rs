@@ -110,10 +110,6 @@ impl HeadlessRenderer {
         self.frames.try_iter().for_each(drop);
     }
 
-    pub fn size(&self) -> UVec2 {
-        self.size
-    }
-
     pub fn set_molecule(&mut self, molecule: Molecule) {
         self.app.world_mut().insert_resource(molecule);
     }

@@ -43,10 +43,6 @@ impl StructureBuilder {
         s.residues[residue].atoms.end += 1;
     }
 
-    pub fn atom_count(&self) -> usize {
-        self.structure.atoms.len()
-    }
-
     /// The finished structure; residues and chains left without atoms are dropped.
     pub fn finish(mut self, model_count: usize) -> Structure {
         let s = &mut self.structure;
