@@ -5,6 +5,7 @@ use crate::headless::HeadlessRenderer;
 use crate::optics::{Lens, LookAt};
 use crate::render::{DepthOfFieldSettings, DofMode, Shading};
 use crate::scene::{ColorScheme, Molecule};
+use crate::selection::Selection;
 use crate::structure::{self, Structure};
 use bevy::math::Vec3;
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -102,6 +103,10 @@ pub struct LensArgs {
     /// View depth of the plane in focus, Å (default: the distance from eye to target).
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
     pub focus_distance: Option<f32>,
+    /// Focus on a residue selection (A:42, A:40-50, 42, resname HEM, chain B): the focal plane
+    /// through the view depth of its centroid.
+    #[arg(long, value_name = "SELECTION", conflicts_with = "focus_distance")]
+    pub focus: Option<String>,
     /// Lens (aperture) radius, Å.
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true, conflicts_with = "f_number")]
     pub aperture: Option<f32>,
@@ -137,8 +142,15 @@ impl From<DofArg> for DofMode {
 
 impl LensArgs {
     /// The lens for a camera; errors name the offending option.
-    pub fn lens(&self, look: &LookAt) -> Result<Lens, Box<dyn Error>> {
-        let focus_distance = self.focus_distance.unwrap_or_else(|| look.eye.distance(look.target));
+    pub fn lens(&self, look: &LookAt, structure: &Structure) -> Result<Lens, Box<dyn Error>> {
+        let focus_distance = match (&self.focus, self.focus_distance) {
+            (Some(selection), _) => {
+                let selection: Selection = selection.parse()?;
+                look.view_depth(selection.centroid(structure).map_err(|e| format!("--focus: {e}"))?)
+            }
+            (None, Some(distance)) => distance,
+            (None, None) => look.eye.distance(look.target),
+        };
         let lens = match (self.aperture, self.f_number) {
             (Some(a), _) => Lens { focus_distance, aperture_radius: a },
             (None, Some(n)) => {
@@ -154,12 +166,16 @@ impl LensArgs {
     }
 
     /// The depth-of-field settings for a camera, `None` for a sharp image.
-    pub fn settings(&self, look: &LookAt) -> Result<Option<DepthOfFieldSettings>, Box<dyn Error>> {
+    pub fn settings(
+        &self,
+        look: &LookAt,
+        structure: &Structure,
+    ) -> Result<Option<DepthOfFieldSettings>, Box<dyn Error>> {
         let max = crate::render::dof::MAX_SAMPLES as i64;
         if !(1..=max).contains(&self.samples) {
             return Err(format!("--samples {} must be 1..={max}", self.samples).into());
         }
-        let lens = self.lens(look)?;
+        let lens = self.lens(look, structure)?;
         let mode = DofMode::from(self.dof);
         let samples = self.samples as u32;
         Ok((mode != DofMode::Off).then_some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples }))
@@ -256,13 +272,14 @@ impl SceneArgs {
     /// A headless renderer showing `molecule` as these arguments say.
     pub fn renderer(&self, molecule: Molecule) -> Result<HeadlessRenderer, Box<dyn Error>> {
         let look = self.look_at(&molecule.structure)?;
+        let dof = self.lens.settings(&look, &molecule.structure)?;
         let mut renderer = HeadlessRenderer::new(self.width, self.height)?;
         renderer.set_camera(&look)?;
         renderer.set_shading(self.shading.into());
         renderer.set_background(self.background);
         renderer.set_coloring(self.color);
         renderer.set_radius_scale(self.radius_scale);
-        renderer.set_depth_of_field(self.lens.settings(&look)?)?;
+        renderer.set_depth_of_field(dof)?;
         renderer.set_molecule(molecule);
         Ok(renderer)
     }

@@ -64,7 +64,7 @@ pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
     }
     let molecule = load_molecule(Some(&args.file))?;
     let look = args.scene.look_at(&molecule.structure)?;
-    let lens = args.scene.lens.lens(&look)?;
+    let lens = args.scene.lens.lens(&look, &molecule.structure)?;
     let mut renderer = args.scene.renderer(molecule)?;
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;

@@ -15,6 +15,7 @@ pub mod optics;
 pub mod quality;
 pub mod render;
 pub mod scene;
+pub mod selection;
 pub mod structure;
 pub mod ui;
 

@@ -13,12 +13,12 @@ use glam::Vec3;
 use pdbtbx::{ErrorLevel, PDBError, ReadOptions, StrictnessLevel};
 
 pub(super) fn parse(path: &str, text: &str, format: Format) -> Result<(Structure, Vec<String>), LoadError> {
-    let (input, mut warnings, model_count) = match format {
+    let (input, mut warnings, model_count, no_chain_ids) = match format {
         Format::Pdb => {
             let clean = sanitize_pdb(text);
-            (clean.text, clean.warnings, clean.model_count)
+            (clean.text, clean.warnings, clean.model_count, clean.no_chain_ids)
         }
-        _ => (text.to_string(), Vec::new(), 1),
+        _ => (text.to_string(), Vec::new(), 1, false),
     };
     let mut options = ReadOptions::new();
     options
@@ -46,7 +46,7 @@ pub(super) fn parse(path: &str, text: &str, format: Format) -> Result<(Structure
     })?;
     warnings.extend(summarise(&notes));
     let model_count = if format == Format::Mmcif { pdb.model_count() } else { model_count };
-    Ok((to_structure(&pdb, model_count), warnings))
+    Ok((to_structure(&pdb, model_count, no_chain_ids), warnings))
 }
 
 /// The breaking errors first (they are why the file was rejected), each once.
@@ -74,6 +74,9 @@ struct Sanitized {
     text: String,
     warnings: Vec<String>,
     model_count: usize,
+    /// No atom record names a chain (column 22): pdbtbx then invents A, B, ... per TER, which
+    /// the file never said, so the chains keep empty identifiers.
+    no_chain_ids: bool,
 }
 
 fn sanitize_pdb(text: &str) -> Sanitized {
@@ -83,9 +86,11 @@ fn sanitize_pdb(text: &str) -> Sanitized {
     let mut serials: Vec<i64> = Vec::new();
     let mut conects: Vec<(usize, &str)> = Vec::new();
     let mut model_count = 0;
+    let mut no_chain_ids = true;
     for (index, line) in text.lines().enumerate() {
         let is_atom = line.starts_with("ATOM  ") || line.starts_with("HETATM");
         if is_atom && line.is_ascii() {
+            no_chain_ids &= line.get(21..22).is_none_or(|c| c == " ");
             if push_atom_record(&mut out, line) {
                 unnamed_residues.push(index + 1);
             }
@@ -117,7 +122,7 @@ fn sanitize_pdb(text: &str) -> Sanitized {
         ));
     }
     warnings.extend(check_conects(&conects, &mut serials));
-    Sanitized { text: out, warnings, model_count: model_count.max(1) }
+    Sanitized { text: out, warnings, model_count: model_count.max(1), no_chain_ids }
 }
 
 /// Bonds are not drawn yet, but a CONECT record that names atoms the file lacks is a sign of
@@ -173,10 +178,10 @@ fn push_atom_record(out: &mut String, line: &str) -> bool {
     unnamed
 }
 
-fn to_structure(pdb: &pdbtbx::PDB, model_count: usize) -> Structure {
+fn to_structure(pdb: &pdbtbx::PDB, model_count: usize, no_chain_ids: bool) -> Structure {
     let mut builder = StructureBuilder::with_capacity(pdb.atom_count());
     for chain in pdb.chains() {
-        builder.begin_chain(chain.id());
+        builder.begin_chain(if no_chain_ids { "" } else { chain.id() });
         for residue in chain.residues() {
             let (number, insertion) = residue.id();
             builder.begin_residue(

@@ -19,7 +19,7 @@ fn fails_with(args: &[&str], needles: &[&str]) {
 
 #[test]
 fn bad_inputs_exit_1_with_the_file_named() {
-    let out = std::env::temp_dir().join("molfocus-cli-never-written.png");
+    let out = std::env::temp_dir().join(format!("molfocus-cli-never-written-{}.png", std::process::id()));
     let out = out.to_str().unwrap();
     fails_with(&["render", "does/not/exist.pdb", "-o", out], &["does/not/exist.pdb", "cannot read"]);
     let bad_gro = data("bad/missing_atomname.gro");
@@ -41,6 +41,8 @@ fn bad_inputs_exit_1_with_the_file_named() {
     fails_with(&dof(&["--f-number", "0"]), &["--f-number"]);
     fails_with(&dof(&["--samples", "0"]), &["--samples"]);
     fails_with(&dof(&["--samples", "100000000"]), &["--samples"]);
+    fails_with(&dof(&["--focus", "A:42"]), &["--focus", "no chain identifiers"]);
+    fails_with(&dof(&["--focus", "A:"]), &["cannot read selection"]);
     let clap = molfocus(&["render", pdb, "-o", out, "--color", "rainbow"]);
     assert_eq!(clap.status.code(), Some(2), "clap reports usage errors with 2");
     assert!(!std::path::Path::new(out).exists());

@@ -3,5 +3,6 @@
 mod cli;
 mod depth_of_field;
 mod rendering;
+mod selections;
 mod structures;
 mod support;

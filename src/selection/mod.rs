@@ -1,0 +1,193 @@
+//! Residue selections as users type them (`A:42`, `A:40-50`, `42`, `resname HEM`, `chain B`),
+//! resolved against a structure, and the centroid that autofocus puts the focal plane on.
+//! Plain Rust.
+
+use crate::structure::{Residue, Structure};
+use glam::Vec3;
+
+/// A set of residues.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Selection {
+    /// Residues numbered `first..=last`, optionally one insertion code, in one chain or in any
+    /// chain (many MD files have no chain identifiers).
+    Residues {
+        chain: Option<String>,
+        first: i32,
+        last: i32,
+        insertion_code: Option<char>,
+    },
+    ResidueName(String),
+    Chain(String),
+}
+
+#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+pub enum SelectionError {
+    #[error(
+        "cannot read selection {0:?}: use A:42, A:40-50, A:42B (insertion code), 42, 40-50, resname HEM or chain B"
+    )]
+    Syntax(String),
+    #[error("{0}")]
+    NotFound(String),
+}
+
+fn parse_number_and_code(s: &str) -> Option<(i32, Option<char>)> {
+    let s = s.trim();
+    let split = s.find(|c: char| c.is_ascii_alphabetic()).filter(|&i| i > 0).unwrap_or(s.len());
+    let number = s[..split].parse().ok()?;
+    let code = s[split..].chars().next();
+    (s[split..].chars().count() <= 1).then_some((number, code))
+}
+
+impl std::str::FromStr for Selection {
+    type Err = SelectionError;
+
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        let t = text.trim();
+        let syntax = || SelectionError::Syntax(text.to_string());
+        let mut words = t.split_whitespace();
+        match (words.next(), words.next(), words.next()) {
+            (Some(k), Some(name), None) if k.eq_ignore_ascii_case("resname") => {
+                return Ok(Selection::ResidueName(name.to_ascii_uppercase()));
+            }
+            (Some(k), Some(id), None) if k.eq_ignore_ascii_case("chain") => {
+                return Ok(Selection::Chain(id.to_string()));
+            }
+            (Some(_), None, None) => {}
+            _ => return Err(syntax()),
+        }
+        let (chain, numbers) = match t.split_once(':') {
+            Some((chain, rest)) if !chain.is_empty() => (Some(chain.to_string()), rest),
+            Some(_) => return Err(syntax()),
+            None => (None, t),
+        };
+        // A minus after the first character separates a range (the first number may be negative).
+        let (first, last) = match numbers.get(1..).and_then(|r| r.find('-')).map(|i| i + 1) {
+            Some(i) => {
+                let (a, _) = parse_number_and_code(&numbers[..i]).filter(|(_, c)| c.is_none()).ok_or_else(syntax)?;
+                let (b, _) =
+                    parse_number_and_code(&numbers[i + 1..]).filter(|(_, c)| c.is_none()).ok_or_else(syntax)?;
+                ((a, None), b)
+            }
+            None => {
+                let (n, code) = parse_number_and_code(numbers).ok_or_else(syntax)?;
+                ((n, code), n)
+            }
+        };
+        let ((first, insertion_code), last) = (first, last);
+        if last < first {
+            return Err(syntax());
+        }
+        Ok(Selection::Residues { chain, first, last, insertion_code })
+    }
+}
+
+impl std::fmt::Display for Selection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Selection::Residues { chain, first, last, insertion_code } => {
+                if let Some(chain) = chain {
+                    write!(f, "{chain}:")?;
+                }
+                write!(f, "{first}")?;
+                if let Some(code) = insertion_code {
+                    write!(f, "{code}")?;
+                }
+                if last != first {
+                    write!(f, "-{last}")?;
+                }
+                Ok(())
+            }
+            Selection::ResidueName(name) => write!(f, "resname {name}"),
+            Selection::Chain(id) => write!(f, "chain {id}"),
+        }
+    }
+}
+
+fn describe(structure: &Structure, residue: &Residue) -> String {
+    let chain = &structure.chain_of(residue).id;
+    let code = residue.insertion_code.map(String::from).unwrap_or_default();
+    let chain = if chain.is_empty() { String::new() } else { format!("{chain}:") };
+    format!("{chain}{}{code} {}", residue.number, residue.name)
+}
+
+impl Selection {
+    fn matches(&self, structure: &Structure, residue: &Residue) -> bool {
+        let chain_id = &structure.chain_of(residue).id;
+        match self {
+            Selection::Residues { chain, first, last, insertion_code } => {
+                chain.as_ref().is_none_or(|c| c == chain_id)
+                    && (*first..=*last).contains(&residue.number)
+                    && (insertion_code.is_none() || residue.insertion_code == *insertion_code)
+            }
+            Selection::ResidueName(name) => residue.name.as_str().eq_ignore_ascii_case(name),
+            Selection::Chain(id) => chain_id == id,
+        }
+    }
+
+    /// Indices of the selected residues, or an error that lists what exists nearby.
+    pub fn residues(&self, structure: &Structure) -> Result<Vec<u32>, SelectionError> {
+        let found: Vec<u32> = (0..structure.residues.len() as u32)
+            .filter(|&i| self.matches(structure, &structure.residues[i as usize]))
+            .collect();
+        if !found.is_empty() {
+            return Ok(found);
+        }
+        let chains: Vec<&str> = structure.chains.iter().map(|c| c.id.as_str()).collect();
+        let chain_list = if chains.iter().all(|c| c.is_empty()) {
+            "the file has no chain identifiers (select by number alone, e.g. 42)".to_string()
+        } else {
+            let mut ids: Vec<&str> = chains.iter().copied().filter(|c| !c.is_empty()).collect();
+            ids.dedup();
+            format!("chains: {}", ids.join(", "))
+        };
+        let nearby = match self {
+            Selection::Residues { chain, first, .. } => {
+                let mut candidates: Vec<&Residue> = structure
+                    .residues
+                    .iter()
+                    .filter(|r| chain.as_ref().is_none_or(|c| *c == structure.chain_of(r).id))
+                    .collect();
+                candidates.sort_by_key(|r| (r.number - first).abs());
+                let near: Vec<String> = candidates.iter().take(5).map(|r| describe(structure, r)).collect();
+                if near.is_empty() { String::new() } else { format!("; nearest: {}", near.join(", ")) }
+            }
+            _ => String::new(),
+        };
+        Err(SelectionError::NotFound(format!("no residue matches {self}; {chain_list}{nearby}")))
+    }
+
+    /// Centre of the selected atoms (unweighted), Å.
+    pub fn centroid(&self, structure: &Structure) -> Result<Vec3, SelectionError> {
+        let residues = self.residues(structure)?;
+        let atoms = residues.iter().flat_map(|&r| {
+            let range = &structure.residues[r as usize].atoms;
+            structure.atoms[range.start as usize..range.end as usize].iter()
+        });
+        let (sum, n) = atoms.fold((Vec3::ZERO, 0usize), |(s, n), a| (s + a.position, n + 1));
+        Ok(sum / n.max(1) as f32)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn residues(chain: Option<&str>, first: i32, last: i32, code: Option<char>) -> Selection {
+        Selection::Residues { chain: chain.map(String::from), first, last, insertion_code: code }
+    }
+
+    #[test]
+    fn parses_what_users_type() {
+        assert_eq!("A:42".parse(), Ok(residues(Some("A"), 42, 42, None)));
+        assert_eq!(" A:40-50 ".parse(), Ok(residues(Some("A"), 40, 50, None)));
+        assert_eq!("H:60B".parse(), Ok(residues(Some("H"), 60, 60, Some('B'))));
+        assert_eq!("42".parse(), Ok(residues(None, 42, 42, None)));
+        assert_eq!("-3-5".parse(), Ok(residues(None, -3, 5, None)));
+        assert_eq!("resname hem".parse(), Ok(Selection::ResidueName("HEM".into())));
+        assert_eq!("chain B".parse(), Ok(Selection::Chain("B".into())));
+        for bad in ["", "A:", ":42", "A:x", "50-40", "resname", "chain A B", "A:4-5C", "42BC", "hello world"] {
+            assert!(bad.parse::<Selection>().is_err(), "{bad:?}");
+        }
+        assert_eq!("A:40-50".parse::<Selection>().unwrap().to_string(), "A:40-50");
+    }
+}
