@@ -1,5 +1,6 @@
 //! The interactive viewer: a window, the molecule plugins, camera control and the panel.
 
+use crate::focus::{Autofocus, FocusPlugin};
 use crate::interact::{OrbitCamera, OrbitPlugin};
 use crate::optics::{Lens, LookAt};
 use crate::render::camera::molecule_camera;
@@ -39,7 +40,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
         ..default()
     }))
     .add_plugins(EguiPlugin::default())
-    .add_plugins((crate::MolfocusPlugins, OrbitPlugin, UiPlugin))
+    .add_plugins((crate::MolfocusPlugins, FocusPlugin, OrbitPlugin, UiPlugin))
     .insert_resource(InitialLens { mode: options.dof, aperture: options.aperture })
     .add_systems(Startup, spawn_viewer_camera)
     .add_systems(Update, (open_requested_files, set_window_title));
@@ -71,7 +72,12 @@ fn spawn_viewer_camera(mut commands: Commands, initial: Res<InitialLens>) {
     lens.aperture_radius = initial.aperture.unwrap_or(lens.aperture_radius);
     // The focus distance follows the framing of the molecule (orbit.rs).
     let dof = DepthOfFieldSettings { mode: initial.mode, lens, samples: 256, samples_per_frame: 4 };
-    commands.spawn((molecule_camera(&look, Shading::Lit, BACKGROUND), OrbitCamera::from_look_at(&look), dof));
+    commands.spawn((
+        molecule_camera(&look, Shading::Lit, BACKGROUND),
+        OrbitCamera::from_look_at(&look),
+        dof,
+        Autofocus::default(),
+    ));
 }
 
 /// Loads files asked for in the panel or dropped on the window. A file that fails keeps the

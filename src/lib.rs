@@ -9,6 +9,7 @@ pub mod app;
 pub mod bench;
 pub mod cli;
 pub mod compare;
+pub mod focus;
 pub mod headless;
 pub mod interact;
 pub mod optics;

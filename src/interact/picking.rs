@@ -1,6 +1,7 @@
 //! Exact ray-sphere picking against the atoms as drawn (centre and radius), the nearest hit
 //! winning; and click-to-focus: a click on an atom puts the focal plane at its surface.
 
+use crate::focus::Autofocus;
 use crate::render::DepthOfFieldSettings;
 use crate::scene::{AtomPosition, AtomRadius};
 use bevy::prelude::*;
@@ -35,7 +36,7 @@ pub fn focus_on_clicked_atom(
     windows: Query<&Window, With<PrimaryWindow>>,
     egui: Option<Res<EguiWantsInput>>,
     atoms: Query<(&AtomPosition, &AtomRadius)>,
-    mut cameras: Query<(&Camera, &GlobalTransform, &mut DepthOfFieldSettings)>,
+    mut cameras: Query<(&Camera, &GlobalTransform, &mut DepthOfFieldSettings, Option<&mut Autofocus>)>,
     mut pressed: Local<PressedAt>,
 ) {
     let Some(cursor) = windows.single().ok().and_then(|w| w.cursor_position()) else { return };
@@ -50,12 +51,16 @@ pub fn focus_on_clicked_atom(
         return;
     }
     let Some(start) = pressed.0.take().filter(|s| s.distance(cursor) <= CLICK_SLOP) else { return };
-    for (camera, transform, mut dof) in &mut cameras {
+    for (camera, transform, mut dof, autofocus) in &mut cameras {
         let Ok(ray) = camera.viewport_to_world(transform, start) else { continue };
         let hit = nearest_hit(ray.origin, *ray.direction, atoms.iter().map(|(p, r)| (p.0, r.0)));
         if let Some((_, t)) = hit {
             let point = ray.origin + *ray.direction * t;
             dof.lens.focus_distance = transform.forward().dot(point - transform.translation()).max(0.01);
+            // Manual focus wins until autofocus is switched back on.
+            if let Some(mut autofocus) = autofocus {
+                autofocus.enabled = false;
+            }
         }
     }
 }

@@ -1,14 +1,19 @@
 //! The control window: what is loaded, how it is drawn, how fast.
 
 use super::OpenFile;
+use crate::focus::{Autofocus, FocusPoint, SelectedResidues};
 use crate::render::{DepthOfFieldSettings, DofMode, MoleculeView, Shading};
 use crate::scene::{ColorScheme, Coloring, LoadProblem, Molecule, RadiusScale};
+use crate::selection::Selection;
+use crate::structure::Structure;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 
 #[derive(Resource, Default)]
 pub struct PanelState {
     path: String,
+    selection: String,
+    selection_error: Option<String>,
     /// Exponentially smoothed frame time in ms.
     frame_ms: f32,
 }
@@ -21,7 +26,8 @@ pub fn side_panel(
     problem: Res<LoadProblem>,
     mut coloring: ResMut<Coloring>,
     mut radius_scale: ResMut<RadiusScale>,
-    mut views: Query<(&mut MoleculeView, Option<&mut DepthOfFieldSettings>, &Projection)>,
+    mut views: Query<(&mut MoleculeView, Option<&mut DepthOfFieldSettings>, Option<&mut Autofocus>, &Projection)>,
+    mut selected: ResMut<SelectedResidues>,
     mut open: MessageWriter<OpenFile>,
     time: Res<Time>,
 ) -> Result {
@@ -82,7 +88,10 @@ pub fn side_panel(
             if scheme != coloring.0 {
                 coloring.0 = scheme;
             }
-            for (mut view, dof, projection) in &mut views {
+            if let Some(m) = &molecule {
+                selection_field(ui, &mut state, &m.structure, &mut selected);
+            }
+            for (mut view, dof, autofocus, projection) in &mut views {
                 let mut shading = view.shading;
                 ui.horizontal(|ui| {
                     ui.label("shading");
@@ -94,7 +103,10 @@ pub fn side_panel(
                 }
                 if let (Some(mut dof), Projection::Perspective(p)) = (dof, projection) {
                     ui.separator();
-                    lens_controls(ui, &mut dof, p.fov.to_degrees());
+                    let manual = lens_controls(ui, &mut dof, p.fov.to_degrees());
+                    if let Some(mut autofocus) = autofocus {
+                        autofocus_controls(ui, &mut autofocus, manual);
+                    }
                 }
             }
             let mut scale = radius_scale.0;
@@ -112,8 +124,9 @@ pub fn side_panel(
 }
 
 /// Depth-of-field mode and lens. Changes are written only when a value really changed, so
-/// that the reference keeps accumulating while nothing moves.
-fn lens_controls(ui: &mut egui::Ui, dof: &mut Mut<DepthOfFieldSettings>, fov_y_degrees: f32) {
+/// that the reference keeps accumulating while nothing moves. Returns whether the user moved
+/// the focus by hand.
+fn lens_controls(ui: &mut egui::Ui, dof: &mut Mut<DepthOfFieldSettings>, fov_y_degrees: f32) -> bool {
     let mut edited = **dof;
     egui::ComboBox::from_label("depth of field").selected_text(edited.mode.name()).show_ui(ui, |ui| {
         for (name, mode) in DofMode::ALL {
@@ -121,7 +134,7 @@ fn lens_controls(ui: &mut egui::Ui, dof: &mut Mut<DepthOfFieldSettings>, fov_y_d
         }
     });
     let far = (edited.lens.focus_distance * 2.0).max(50.0);
-    ui.add(egui::Slider::new(&mut edited.lens.focus_distance, 1.0..=far).text("focus Å"));
+    let manual = ui.add(egui::Slider::new(&mut edited.lens.focus_distance, 1.0..=far).text("focus Å")).changed();
     ui.add(egui::Slider::new(&mut edited.lens.aperture_radius, 0.0..=60.0).text("aperture Å"));
     if edited.lens.aperture_radius > 0.0 {
         ui.label(format!("f/{:.2} (35 mm equivalent, 1 Å = 1 mm)", edited.lens.f_number(fov_y_degrees)));
@@ -132,5 +145,56 @@ fn lens_controls(ui: &mut egui::Ui, dof: &mut Mut<DepthOfFieldSettings>, fov_y_d
     }
     if edited != **dof {
         **dof = edited;
+    }
+    manual
+}
+
+/// Autofocus on the selection; moving the focus by hand switches it off.
+fn autofocus_controls(ui: &mut egui::Ui, autofocus: &mut Mut<Autofocus>, manual_focus: bool) {
+    let mut edited = **autofocus;
+    if manual_focus {
+        edited.enabled = false;
+    }
+    ui.checkbox(&mut edited.enabled, "autofocus on the selection");
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut edited.point, FocusPoint::Centroid, "centroid");
+        ui.selectable_value(&mut edited.point, FocusPoint::NearestSurface, "nearest surface");
+    });
+    ui.add(egui::Slider::new(&mut edited.pull_duration, 0.0..=3.0).text("focus pull s"));
+    let changed = (edited.enabled, edited.point, edited.pull_duration)
+        != (autofocus.enabled, autofocus.point, autofocus.pull_duration);
+    if changed {
+        **autofocus = edited;
+    }
+}
+
+/// A text field for residue selections (A:42, 40-50, resname HEM, chain B).
+fn selection_field(ui: &mut egui::Ui, state: &mut PanelState, structure: &Structure, selected: &mut SelectedResidues) {
+    ui.horizontal(|ui| {
+        let field = ui.add(
+            egui::TextEdit::singleline(&mut state.selection)
+                .hint_text("select: A:42, 40-50, resname HEM")
+                .desired_width(190.0),
+        );
+        if field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
+            let text = state.selection.trim();
+            let parsed = if text.is_empty() {
+                Ok((None, Vec::new()))
+            } else {
+                text.parse::<Selection>().and_then(|s| s.residues(structure).map(|r| (Some(s), r)))
+            };
+            match parsed {
+                Ok((selection, residues)) => {
+                    *selected = SelectedResidues { selection, residues };
+                    state.selection_error = None;
+                }
+                Err(e) => state.selection_error = Some(e.to_string()),
+            }
+        }
+    });
+    if let Some(error) = &state.selection_error {
+        ui.colored_label(egui::Color32::from_rgb(255, 110, 100), error);
+    } else if let Some(selection) = &selected.selection {
+        ui.small(format!("selected {selection}: {} residue(s)", selected.residues.len()));
     }
 }
