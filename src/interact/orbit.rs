@@ -106,9 +106,11 @@ fn control_orbit_camera(
     let pointer_taken = egui.as_ref().is_some_and(|e| e.wants_any_pointer_input());
     let keyboard_taken = egui.as_ref().is_some_and(|e| e.wants_any_keyboard_input());
     let shift = keys.any_pressed([KeyCode::ShiftLeft, KeyCode::ShiftRight]);
+    // Motion that arrives with the press (a synthesized or very fast click) is not a drag.
+    let dragging = |b: MouseButton| buttons.pressed(b) && !buttons.just_pressed(b);
     let panning =
-        buttons.any_pressed([MouseButton::Right, MouseButton::Middle]) || (shift && buttons.pressed(MouseButton::Left));
-    let rotating = buttons.pressed(MouseButton::Left) && !shift;
+        dragging(MouseButton::Right) || dragging(MouseButton::Middle) || (shift && dragging(MouseButton::Left));
+    let rotating = dragging(MouseButton::Left) && !shift;
     let lines = match scroll.unit {
         MouseScrollUnit::Line => scroll.delta.y,
         MouseScrollUnit::Pixel => scroll.delta.y / 40.0,
