@@ -40,7 +40,6 @@ pub struct HeadlessRenderer {
     camera: Entity,
     frames: Receiver<FrameCapture>,
     capture: CaptureView,
-    size: UVec2,
 }
 
 static LOGGING_INSTALLED: AtomicBool = AtomicBool::new(false);
@@ -90,7 +89,7 @@ impl HeadlessRenderer {
         let look = LookAt { eye: Vec3::Z * 50.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
         let camera =
             app.world_mut().spawn((molecule_camera(&look, Shading::Lit, [0, 0, 0]), target, capture.clone())).id();
-        Ok(Self { app, camera, frames, capture, size: UVec2::new(width, height) })
+        Ok(Self { app, camera, frames, capture })
     }
 
     /// Renders into a new image of this size from the next frame on.
@@ -98,7 +97,6 @@ impl HeadlessRenderer {
         check_size(width, height)?;
         let target = target_image(&mut self.app, width, height);
         self.app.world_mut().entity_mut(self.camera).insert(target);
-        self.size = UVec2::new(width, height);
         Ok(())
     }
 
@@ -143,7 +141,6 @@ impl HeadlessRenderer {
             }
             None => {
                 camera.remove::<DepthOfFieldSettings>();
-                camera.remove::<bevy::post_process::dof::DepthOfField>();
             }
         }
         Ok(())

@@ -100,18 +100,26 @@ pub fn matched_bevy_depth_of_field(
 }
 
 /// Keeps Bevy's `DepthOfField` on the cameras in a Bevy mode, matched to their lens, with the
-/// background at the far end of the molecule.
+/// background at the far end of the molecule; a camera in another mode, or that lost its
+/// settings, loses it.
 pub fn apply_bevy_depth_of_field(
     mut commands: Commands,
-    cameras: Query<
-        (Entity, &DepthOfFieldSettings, &Projection, &GlobalTransform, Has<DepthOfField>),
-        Or<(Changed<DepthOfFieldSettings>, Changed<Projection>, Changed<GlobalTransform>)>,
-    >,
+    cameras: Query<(Entity, Ref<DepthOfFieldSettings>, Ref<Projection>, Ref<GlobalTransform>, Has<DepthOfField>)>,
+    mut removed: RemovedComponents<DepthOfFieldSettings>,
     molecule: Option<Res<Molecule>>,
 ) {
+    for entity in removed.read() {
+        if let Ok(mut camera) = commands.get_entity(entity) {
+            camera.remove::<DepthOfField>();
+        }
+    }
+    let molecule_changed = molecule.as_ref().is_some_and(|m| m.is_changed());
     let bounds = molecule.and_then(|m| m.structure.bounding_sphere());
     for (entity, settings, projection, transform, has_bevy_dof) in &cameras {
-        let fov = match projection {
+        if !(molecule_changed || settings.is_changed() || projection.is_changed() || transform.is_changed()) {
+            continue;
+        }
+        let fov = match &*projection {
             Projection::Perspective(p) => p.fov,
             _ => continue,
         };
