@@ -13,6 +13,9 @@ struct ViewParams {
     // Lens of dof-method.md: focus distance z_f and aperture radius a, Å.
     focus_distance: f32,
     aperture_radius: f32,
+    // Focal-plane overlay: the plane's view depth and its line's half-width per unit depth
+    // (0: off).
+    focal_plane: vec2<f32>,
 }
 
 // The camera of the view (or lens sample) being drawn, a dynamic offset each.

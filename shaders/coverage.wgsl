@@ -13,6 +13,7 @@
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::shade
 #import molfocus::optics::{coc_radius, lens_coverage}
+#import molfocus::focal_plane::with_focal_plane
 
 #ifdef SHELL
 // Atom indices sorted back to front by view depth, for this view.
@@ -88,7 +89,8 @@ fn fs_core(in: ImpostorVertex) -> ShadedFragment {
     let hit = ray.dir * sphere_entry(ray.approach, r);
     // Cores are blurred by less than their radius: sharp shading is close to the lens
     // average there, and cores cover most pixels, so they skip the averaging.
-    let color = shade(in.albedo, (hit - ray.sphere.xyz) / r, -ray.dir, view.shading);
+    let shaded = shade(in.albedo, (hit - ray.sphere.xyz) / r, -ray.dir, view.shading);
+    let color = with_focal_plane(shaded, -hit.z, view.focal_plane);
     return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit));
 }
 
@@ -130,6 +132,7 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     // Flat shading: every point of the atom has its colour.
     let color = albedo;
 #endif
-    return ShadedFragment(vec4<f32>(color * alpha, alpha), clip_depth(point));
+    let overlaid = with_focal_plane(color, -point.z, view.focal_plane);
+    return ShadedFragment(vec4<f32>(overlaid * alpha, alpha), clip_depth(point));
 }
 #endif

@@ -6,6 +6,7 @@
 #import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, pixel_ray}
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::shade
+#import molfocus::focal_plane::with_focal_plane
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) atom: u32) -> ImpostorVertex {
@@ -21,6 +22,6 @@ fn fs_main(in: ImpostorVertex) -> ShadedFragment {
     }
     let hit = ray.dir * sphere_entry(ray.approach, ray.sphere.w);
     let normal = (hit - ray.sphere.xyz) / ray.sphere.w;
-    let color = shade(in.albedo, normal, -ray.dir, view.shading);
+    let color = with_focal_plane(shade(in.albedo, normal, -ray.dir, view.shading), -hit.z, view.focal_plane);
     return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit));
 }

@@ -1,13 +1,15 @@
 //! The interactive viewer: a window, the molecule plugins, camera control and the panel.
 
-use crate::focus::{Autofocus, FocusPlugin};
-use crate::interact::{OrbitCamera, OrbitPlugin};
+use crate::focus::{Autofocus, FocusPlugin, SelectedResidues};
+use crate::interact::{InteractPlugin, OrbitCamera};
 use crate::optics::{Lens, LookAt};
 use crate::render::camera::molecule_camera;
-use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, Shading};
+use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
 use crate::scene::{LoadProblem, Molecule};
+use crate::selection::Selection;
 use crate::structure::{self, LoadError};
 use crate::ui::{OpenFile, UiPlugin};
+use crate::viewer_state::{StateFile, write_state_file};
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use bevy::window::WindowResolution;
@@ -27,6 +29,11 @@ pub struct ViewerOptions {
     pub dof: DofMode,
     /// Aperture radius to start with, Å (default f/2).
     pub aperture: Option<f32>,
+    /// Residues to select once the molecule is loaded (the focus pulls to them).
+    pub select: Option<Selection>,
+    pub show_focal_plane: bool,
+    /// Report the viewer's state to this file whenever it changes (`viewer_state`).
+    pub state_file: Option<PathBuf>,
 }
 
 pub fn run_viewer(options: ViewerOptions) -> AppExit {
@@ -40,10 +47,25 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
         ..default()
     }))
     .add_plugins(EguiPlugin::default())
-    .add_plugins((crate::MolfocusPlugins, FocusPlugin, OrbitPlugin, UiPlugin))
-    .insert_resource(InitialLens { mode: options.dof, aperture: options.aperture })
+    .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, UiPlugin))
+    .insert_resource(InitialView {
+        mode: options.dof,
+        aperture: options.aperture,
+        focal_plane: options.show_focal_plane,
+    })
     .add_systems(Startup, spawn_viewer_camera)
     .add_systems(Update, (open_requested_files, set_window_title));
+    if let Some(selection) = options.select {
+        app.insert_resource(InitialSelection(selection)).add_systems(
+            Update,
+            select_initially
+                .after(open_requested_files)
+                .run_if(resource_exists::<Molecule>.and_then(resource_exists::<InitialSelection>)),
+        );
+    }
+    if let Some(path) = options.state_file {
+        app.insert_resource(StateFile { path, written: String::new() }).add_systems(Last, write_state_file);
+    }
     match options.file {
         Some(path) => {
             app.world_mut().write_message(OpenFile(path));
@@ -61,23 +83,49 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
 }
 
 #[derive(Resource)]
-struct InitialLens {
+struct InitialView {
     mode: DofMode,
     aperture: Option<f32>,
+    focal_plane: bool,
 }
 
-fn spawn_viewer_camera(mut commands: Commands, initial: Res<InitialLens>) {
+fn spawn_viewer_camera(mut commands: Commands, initial: Res<InitialView>) {
     let look = LookAt { eye: Vec3::Z * 100.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
     let mut lens = Lens::from_f_number(100.0, 2.0, look.fov_y_degrees);
     lens.aperture_radius = initial.aperture.unwrap_or(lens.aperture_radius);
     // The focus distance follows the framing of the molecule (orbit.rs).
     let dof = DepthOfFieldSettings { mode: initial.mode, lens, samples: 256, samples_per_frame: 4 };
-    commands.spawn((
+    let mut camera = commands.spawn((
         molecule_camera(&look, Shading::Lit, BACKGROUND),
         OrbitCamera::from_look_at(&look),
         dof,
         Autofocus::default(),
     ));
+    if initial.focal_plane {
+        camera.entry::<MoleculeView>().and_modify(|mut v| v.show_focal_plane = true);
+    }
+}
+
+#[derive(Resource)]
+struct InitialSelection(Selection);
+
+/// Selects `--select` in the first molecule that loads; a selection that names nothing there
+/// is shown as the problem.
+fn select_initially(
+    mut commands: Commands,
+    initial: Res<InitialSelection>,
+    molecule: Res<Molecule>,
+    mut selected: ResMut<SelectedResidues>,
+    mut problem: ResMut<LoadProblem>,
+) {
+    match initial.0.residues(&molecule.structure) {
+        Ok(residues) => *selected = SelectedResidues { selection: Some(initial.0.clone()), residues },
+        Err(e) => {
+            error!("--select {}: {e}", initial.0);
+            problem.0 = Some(format!("--select {}: {e}", initial.0));
+        }
+    }
+    commands.remove_resource::<InitialSelection>();
 }
 
 /// Loads files asked for in the panel or dropped on the window. A file that fails keeps the

@@ -49,6 +49,16 @@ struct ViewArgs {
     /// Lens (aperture) radius to start with, Å (default f/2).
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
     aperture: Option<f32>,
+    /// Residues to select at start (A:42, 40-50, resname HEM, chain B); the focus pulls to them.
+    #[arg(long, value_name = "SEL")]
+    select: Option<String>,
+    /// Start with the focal-plane overlay on.
+    #[arg(long)]
+    focal_plane: bool,
+    /// Write the viewer's state (selection, hovered atom, focus, camera) to this file whenever it
+    /// changes, for scripts and tests.
+    #[arg(long, value_name = "PATH")]
+    state_file: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -91,6 +101,13 @@ pub struct SceneArgs {
     /// Multiplies the van der Waals radii.
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub radius_scale: f32,
+    /// Show the focal plane as the viewer's overlay does: a cyan line where it cuts the atoms,
+    /// a cyan wash over what lies behind it.
+    #[arg(long)]
+    pub focal_plane: bool,
+    /// Tint these residues as the viewer tints its selection (A:42, 40-50, resname HEM, chain B).
+    #[arg(long, value_name = "SELECTION")]
+    pub highlight: Option<String>,
     #[command(flatten)]
     pub lens: LensArgs,
 }
@@ -165,12 +182,9 @@ impl LensArgs {
         Ok(lens)
     }
 
-    /// The depth-of-field settings for a camera, `None` for a sharp image.
-    pub fn settings(
-        &self,
-        look: &LookAt,
-        structure: &Structure,
-    ) -> Result<Option<DepthOfFieldSettings>, Box<dyn Error>> {
+    /// The depth-of-field settings for a camera (mode `off` keeps the lens, for the focal-plane
+    /// overlay).
+    pub fn settings(&self, look: &LookAt, structure: &Structure) -> Result<DepthOfFieldSettings, Box<dyn Error>> {
         let max = crate::render::dof::MAX_SAMPLES as i64;
         if !(1..=max).contains(&self.samples) {
             return Err(format!("--samples {} must be 1..={max}", self.samples).into());
@@ -178,7 +192,7 @@ impl LensArgs {
         let lens = self.lens(look, structure)?;
         let mode = DofMode::from(self.dof);
         let samples = self.samples as u32;
-        Ok((mode != DofMode::Off).then_some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples }))
+        Ok(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples })
     }
 }
 
@@ -219,11 +233,15 @@ fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
     if let Some(a) = args.aperture.filter(|a| !(a.is_finite() && *a >= 0.0)) {
         return Err(format!("--aperture {a} must be zero or a positive number of Å").into());
     }
+    let select = args.select.map(|s| s.parse::<Selection>().map_err(|e| format!("--select: {e}"))).transpose()?;
     let exit = run_viewer(ViewerOptions {
         file: args.file,
         screenshot: args.screenshot,
         dof: args.dof.into(),
         aperture: args.aperture,
+        select,
+        show_focal_plane: args.focal_plane,
+        state_file: args.state_file,
     });
     if exit.is_error() {
         return Err("the viewer stopped with an error".into());
@@ -279,7 +297,12 @@ impl SceneArgs {
         renderer.set_background(self.background);
         renderer.set_coloring(self.color);
         renderer.set_radius_scale(self.radius_scale);
-        renderer.set_depth_of_field(dof)?;
+        renderer.set_depth_of_field(Some(dof))?;
+        renderer.set_focal_plane_overlay(self.focal_plane);
+        if let Some(selection) = &self.highlight {
+            let selection: Selection = selection.parse()?;
+            renderer.set_highlight(selection.residues(&molecule.structure).map_err(|e| format!("--highlight: {e}"))?);
+        }
         renderer.set_molecule(molecule);
         Ok(renderer)
     }

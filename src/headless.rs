@@ -4,7 +4,7 @@
 use crate::optics::LookAt;
 use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
 use crate::render::{CaptureView, DepthOfFieldSettings, FrameCapture, MoleculeView, Shading, WaitForGpuEachFrame};
-use crate::scene::{AtomRevision, ColorScheme, Coloring, Molecule, RadiusScale};
+use crate::scene::{AtomRevision, ColorScheme, Coloring, Highlight, Molecule, RadiusScale};
 use bevy::app::{PluginGroupBuilder, PluginsState};
 use bevy::camera::RenderTarget;
 use bevy::log::LogPlugin;
@@ -120,7 +120,16 @@ impl HeadlessRenderer {
     }
 
     pub fn set_shading(&mut self, shading: Shading) {
-        self.app.world_mut().entity_mut(self.camera).insert(MoleculeView { shading });
+        self.molecule_view().shading = shading;
+    }
+
+    /// Marks where the focal plane cuts the atoms, as the window's overlay does.
+    pub fn set_focal_plane_overlay(&mut self, show: bool) {
+        self.molecule_view().show_focal_plane = show;
+    }
+
+    fn molecule_view(&mut self) -> Mut<'_, MoleculeView> {
+        self.app.world_mut().get_mut::<MoleculeView>(self.camera).expect("the renderer's camera is a molecule view")
     }
 
     pub fn set_background(&mut self, rgb: [u8; 3]) {
@@ -148,6 +157,11 @@ impl HeadlessRenderer {
 
     pub fn set_coloring(&mut self, scheme: ColorScheme) {
         self.app.world_mut().insert_resource(Coloring(scheme));
+    }
+
+    /// Tints these residues (structure indices) as the window tints its selection.
+    pub fn set_highlight(&mut self, residues: Vec<u32>) {
+        self.app.world_mut().insert_resource(Highlight(residues));
     }
 
     pub fn set_radius_scale(&mut self, scale: f32) {

@@ -19,6 +19,7 @@ pub mod scene;
 pub mod selection;
 pub mod structure;
 pub mod ui;
+pub mod viewer_state;
 
 use bevy::app::{PluginGroup, PluginGroupBuilder};
 

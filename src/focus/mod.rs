@@ -8,15 +8,54 @@ pub mod pull;
 pub use pull::FocusPull;
 
 use crate::render::DepthOfFieldSettings;
-use crate::scene::{AtomPosition, AtomRadius, Molecule, MoleculeEntities};
+use crate::scene::{AtomPosition, AtomRadius, Highlight, Molecule, MoleculeEntities, SceneSystems};
 use crate::selection::Selection;
+use crate::structure::Structure;
 use bevy::prelude::*;
 
-/// The residues the user selected (structure indices) and the selection they came from.
-#[derive(Resource, Default, Clone, Debug)]
+/// The residues the user selected (structure indices, in the order picked) and the typed
+/// selection they came from, if one names them all.
+#[derive(Resource, Default, Clone, Debug, PartialEq)]
 pub struct SelectedResidues {
     pub selection: Option<Selection>,
     pub residues: Vec<u32>,
+}
+
+impl SelectedResidues {
+    pub fn only(structure: &Structure, residue: u32) -> Self {
+        let selection = Selection::of_residue(structure, &structure.residues[residue as usize]);
+        Self { selection: Some(selection), residues: vec![residue] }
+    }
+
+    /// Adds the residue, or takes it out if it is already selected (shift-click).
+    pub fn toggled(&self, structure: &Structure, residue: u32) -> Self {
+        let mut residues = self.residues.clone();
+        match residues.iter().position(|&r| r == residue) {
+            Some(i) => {
+                residues.remove(i);
+            }
+            None => residues.push(residue),
+        }
+        match residues[..] {
+            [one] => Self::only(structure, one),
+            _ => Self { selection: None, residues },
+        }
+    }
+
+    /// The residue `step` places after (or before) the last one picked, wrapping around the
+    /// structure; the first residue when nothing is selected.
+    pub fn stepped(&self, structure: &Structure, step: i64) -> Option<Self> {
+        let count = structure.residues.len() as i64;
+        let next = match self.residues.last() {
+            Some(&r) => (r as i64 + step).rem_euclid(count.max(1)),
+            None => 0,
+        };
+        (count > 0).then(|| Self::only(structure, next as u32))
+    }
+
+    pub fn contains(&self, residue: u32) -> bool {
+        self.residues.contains(&residue)
+    }
 }
 
 /// Where on the selection the focal plane goes.
@@ -38,11 +77,13 @@ pub struct Autofocus {
     pub pull_duration: f32,
     /// The pull in progress; starts from the lens's current focus when autofocus takes over.
     pub pull: Option<FocusPull>,
+    /// The focus distance the pull is heading for, Å (shown in the panel).
+    pub target: Option<f32>,
 }
 
 impl Default for Autofocus {
     fn default() -> Self {
-        Self { enabled: true, point: FocusPoint::Centroid, pull_duration: 0.6, pull: None }
+        Self { enabled: true, point: FocusPoint::Centroid, pull_duration: 0.6, pull: None, target: None }
     }
 }
 
@@ -70,8 +111,33 @@ pub struct FocusPlugin;
 
 impl Plugin for FocusPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<SelectedResidues>()
-            .add_systems(PostUpdate, autofocus_on_selection.after(bevy::transform::TransformSystems::Propagate));
+        app.init_resource::<SelectedResidues>().add_systems(
+            PostUpdate,
+            (
+                (engage_autofocus_on_new_selection, autofocus_on_selection)
+                    .chain()
+                    .after(bevy::transform::TransformSystems::Propagate),
+                highlight_selection.run_if(resource_changed::<SelectedResidues>).before(SceneSystems::Style),
+            ),
+        );
+    }
+}
+
+/// Picking a residue means "look here": a new selection switches autofocus back on.
+fn engage_autofocus_on_new_selection(selected: Res<SelectedResidues>, mut cameras: Query<&mut Autofocus>) {
+    if !selected.is_changed() || selected.residues.is_empty() {
+        return;
+    }
+    for mut autofocus in &mut cameras {
+        if !autofocus.enabled {
+            autofocus.enabled = true;
+        }
+    }
+}
+
+fn highlight_selection(selected: Res<SelectedResidues>, mut highlight: ResMut<Highlight>) {
+    if highlight.0 != selected.residues {
+        highlight.0 = selected.residues.clone();
     }
 }
 
@@ -84,13 +150,12 @@ fn autofocus_on_selection(
     mut cameras: Query<(&GlobalTransform, &mut Autofocus, &mut DepthOfFieldSettings)>,
 ) {
     let Some(molecule) = molecule else { return };
-    if selected.residues.is_empty() {
-        return;
-    }
     let structure = &molecule.structure;
     for (transform, mut autofocus, mut dof) in &mut cameras {
-        if !autofocus.enabled {
-            autofocus.pull = None;
+        if !autofocus.enabled || selected.residues.is_empty() {
+            if autofocus.pull.is_some() || autofocus.target.is_some() {
+                (autofocus.pull, autofocus.target) = (None, None);
+            }
             continue;
         }
         let selected_atoms = selected.residues.iter().flat_map(|&r| {
@@ -104,6 +169,7 @@ fn autofocus_on_selection(
             selected_atoms.map(|(p, r)| (p.0, r.0)),
         );
         let Some(target) = target.map(|t| t.max(0.01)) else { continue };
+        autofocus.target = Some(target);
         let duration = autofocus.pull_duration;
         let pull = autofocus.pull.get_or_insert(FocusPull::at(dof.lens.focus_distance));
         let value = pull.step(target, time.delta_secs(), duration);
@@ -126,5 +192,30 @@ mod tests {
         let surface = focus_target(Vec3::ZERO, Vec3::NEG_Z, FocusPoint::NearestSurface, atoms.into_iter()).unwrap();
         assert!((surface - 8.5).abs() < 1e-5);
         assert!(focus_target(Vec3::ZERO, Vec3::NEG_Z, FocusPoint::Centroid, std::iter::empty()).is_none());
+    }
+
+    fn three_residues() -> Structure {
+        let mut b = crate::structure::StructureBuilder::default();
+        b.begin_chain("A");
+        for number in [5, 6, 7] {
+            b.begin_residue(crate::structure::ShortName::new("ALA"), number, None);
+            b.push_atom(crate::structure::ShortName::new("CA"), crate::structure::Element::C, Vec3::ZERO, 0.0, false);
+        }
+        b.finish(1)
+    }
+
+    #[test]
+    fn clicks_and_steps_edit_the_selection() {
+        let s = three_residues();
+        let one = SelectedResidues::only(&s, 1);
+        assert_eq!(one.selection.as_ref().map(|s| s.to_string()).as_deref(), Some("A:6"));
+        let two = one.toggled(&s, 2);
+        assert_eq!((two.residues.as_slice(), two.selection.is_none()), ([1, 2].as_slice(), true));
+        let back = two.toggled(&s, 1);
+        assert_eq!(back, SelectedResidues::only(&s, 2));
+        assert_eq!(back.stepped(&s, 1).unwrap(), SelectedResidues::only(&s, 0), "wraps");
+        assert_eq!(back.stepped(&s, -1).unwrap(), SelectedResidues::only(&s, 1));
+        assert_eq!(SelectedResidues::default().stepped(&s, -1).unwrap(), SelectedResidues::only(&s, 0));
+        assert!(SelectedResidues::default().stepped(&Structure::default(), 1).is_none());
     }
 }

@@ -1,7 +1,29 @@
-//! Input in the window: camera control, picking atoms, click-to-focus.
+//! Input in the window: camera control, picking atoms, keyboard shortcuts.
 
+pub mod commands;
 pub mod orbit;
 pub mod picking;
 
+pub use commands::{MOUSE_CONTROLS, SHORTCUTS, ViewerCommand};
 pub use orbit::{OrbitCamera, OrbitPlugin};
-pub use picking::nearest_hit;
+pub use picking::{HoveredAtom, nearest_hit};
+
+use bevy::prelude::*;
+
+/// Everything the window adds for input: orbiting, picking and shortcuts.
+pub struct InteractPlugin;
+
+impl Plugin for InteractPlugin {
+    fn build(&self, app: &mut App) {
+        app.add_message::<ViewerCommand>().add_plugins(OrbitPlugin).init_resource::<HoveredAtom>().add_systems(
+            Update,
+            (
+                commands::keyboard_shortcuts,
+                (commands::apply_lens_commands, commands::apply_selection_commands),
+                picking::hover_atoms,
+                picking::pick_on_click,
+            )
+                .chain(),
+        );
+    }
+}

@@ -1,10 +1,14 @@
 //! Trackball camera control, as in PyMOL and ChimeraX: left drag rotates about the screen
-//! axes, right or middle drag (or shift + left) pans, the wheel zooms, `R` returns to the
-//! framed view. A newly loaded molecule is framed, and focused at its centre.
+//! axes, right or middle drag (or shift + left) pans, the wheel zooms and ctrl + wheel moves
+//! the focal plane. A newly loaded molecule is framed, and focused at its centre. Resetting
+//! the view and framing the selection (ChimeraX `view sel`: the orientation stays) are eased
+//! flights, not jumps.
 
+use super::commands::ViewerCommand;
+use crate::focus::{Autofocus, SelectedResidues};
 use crate::optics::LookAt;
 use crate::render::DepthOfFieldSettings;
-use crate::scene::Molecule;
+use crate::scene::{AtomPosition, AtomRadius, Molecule, MoleculeEntities};
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll, MouseScrollUnit};
 use bevy::prelude::*;
 use bevy_egui::input::EguiWantsInput;
@@ -13,6 +17,41 @@ use bevy_egui::input::EguiWantsInput;
 const ROTATE_PER_PIXEL: f32 = 0.006;
 /// Fraction of the distance zoomed per wheel line.
 const ZOOM_PER_LINE: f32 = 0.12;
+/// Fraction of the focus distance moved per wheel line with ctrl held.
+const FOCUS_PER_LINE: f32 = 0.03;
+/// How long resetting the view or framing the selection takes, s.
+const FLIGHT_SECONDS: f32 = 0.6;
+
+/// Where an orbit camera is: the point it orbits, its distance from it and its orientation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OrbitPose {
+    pub target: Vec3,
+    pub distance: f32,
+    pub rotation: Quat,
+}
+
+impl OrbitPose {
+    /// The pose `s` of the way from `self` to `to` (0..=1), eased in and out (smoothstep), the
+    /// distance interpolated geometrically so that zooming in and out feel alike.
+    pub fn eased_towards(&self, to: &OrbitPose, s: f32) -> OrbitPose {
+        let s = s.clamp(0.0, 1.0);
+        let e = s * s * (3.0 - 2.0 * s);
+        OrbitPose {
+            target: self.target.lerp(to.target, e),
+            distance: self.distance * (to.distance / self.distance).powf(e),
+            rotation: self.rotation.slerp(to.rotation, e),
+        }
+    }
+}
+
+/// A camera on its way to a pose; any drag or wheel takes the camera back from it.
+#[derive(Component, Clone, Copy, Debug)]
+pub struct OrbitFlight {
+    pub from: OrbitPose,
+    pub to: OrbitPose,
+    pub elapsed: f32,
+    pub duration: f32,
+}
 
 /// The camera orbits `target` at `distance` Å; `rotation` orients it (its -z looks at the
 /// target).
@@ -22,14 +61,22 @@ pub struct OrbitCamera {
     pub distance: f32,
     pub rotation: Quat,
     /// The framed view `R` returns to.
-    pub home: (Vec3, f32, Quat),
+    pub home: OrbitPose,
 }
 
 impl OrbitCamera {
     pub fn from_look_at(look: &LookAt) -> Self {
         let rotation = Transform::from_translation(look.eye).looking_at(look.target, look.up).rotation;
         let distance = look.eye.distance(look.target);
-        Self { target: look.target, distance, rotation, home: (look.target, distance, rotation) }
+        Self { target: look.target, distance, rotation, home: OrbitPose { target: look.target, distance, rotation } }
+    }
+
+    pub fn pose(&self) -> OrbitPose {
+        OrbitPose { target: self.target, distance: self.distance, rotation: self.rotation }
+    }
+
+    pub fn set_pose(&mut self, pose: &OrbitPose) {
+        (self.target, self.distance, self.rotation) = (pose.target, pose.distance, pose.rotation);
     }
 
     pub fn transform(&self) -> Transform {
@@ -54,8 +101,26 @@ impl OrbitCamera {
     }
 
     pub fn reset(&mut self) {
-        (self.target, self.distance, self.rotation) = self.home;
+        let home = self.home;
+        self.set_pose(&home);
     }
+
+    /// The pose that frames a sphere (centre, radius in Å) with this camera's orientation.
+    pub fn framing(&self, centre: Vec3, radius: f32, fov_y_degrees: f32, aspect: f32) -> OrbitPose {
+        let look = LookAt::framing(centre, radius, fov_y_degrees, aspect);
+        OrbitPose { target: centre, distance: look.eye.distance(look.target), rotation: self.rotation }
+    }
+}
+
+/// The smallest sphere around these atom spheres' bounding box that holds them all:
+/// centre and radius, Å.
+pub fn sphere_around(atoms: impl Iterator<Item = (Vec3, f32)> + Clone) -> Option<(Vec3, f32)> {
+    let (lo, hi) = atoms.clone().fold(None, |acc: Option<(Vec3, Vec3)>, (p, r)| {
+        let (lo, hi) = acc.unwrap_or((p, p));
+        Some((lo.min(p - r), hi.max(p + r)))
+    })?;
+    let centre = (lo + hi) * 0.5;
+    Some((centre, atoms.map(|(p, r)| p.distance(centre) + r).fold(0.0, f32::max)))
 }
 
 pub struct OrbitPlugin;
@@ -66,7 +131,9 @@ impl Plugin for OrbitPlugin {
             Update,
             (
                 frame_new_molecule.run_if(resource_exists_and_changed::<Molecule>),
+                start_flights,
                 control_orbit_camera,
+                fly_orbit_cameras,
                 apply_orbit_camera,
             )
                 .chain(),
@@ -75,18 +142,25 @@ impl Plugin for OrbitPlugin {
 }
 
 /// Frames a new molecule and puts the focal plane through its centre.
+/// Vertical field of view in degrees and aspect ratio of a camera.
+fn fov_and_aspect(projection: &Projection, camera: &Camera) -> (f32, f32) {
+    match projection {
+        Projection::Perspective(p) => {
+            (p.fov.to_degrees(), camera.logical_viewport_size().map_or(p.aspect_ratio, |s| s.x / s.y))
+        }
+        _ => (40.0, 1.0),
+    }
+}
+
 fn frame_new_molecule(
+    mut commands: Commands,
     molecule: Res<Molecule>,
-    mut cameras: Query<(&mut OrbitCamera, &Projection, &Camera, Option<&mut DepthOfFieldSettings>)>,
+    mut cameras: Query<(Entity, &mut OrbitCamera, &Projection, &Camera, Option<&mut DepthOfFieldSettings>)>,
 ) {
     let Some((centre, radius)) = molecule.structure.bounding_sphere() else { return };
-    for (mut orbit, projection, camera, dof) in &mut cameras {
-        let (fov, aspect) = match projection {
-            Projection::Perspective(p) => {
-                (p.fov.to_degrees(), camera.logical_viewport_size().map_or(p.aspect_ratio, |s| s.x / s.y))
-            }
-            _ => (40.0, 1.0),
-        };
+    for (entity, mut orbit, projection, camera, dof) in &mut cameras {
+        commands.entity(entity).remove::<OrbitFlight>();
+        let (fov, aspect) = fov_and_aspect(projection, camera);
         // Leave room for the atoms' radii around their centres.
         *orbit = OrbitCamera::from_look_at(&LookAt::framing(centre, radius + 2.0, fov, aspect));
         if let Some(mut dof) = dof {
@@ -95,17 +169,91 @@ fn frame_new_molecule(
     }
 }
 
+/// Reset and frame-selection commands start flights.
+#[allow(clippy::too_many_arguments)]
+fn start_flights(
+    mut commands: Commands,
+    mut requests: MessageReader<ViewerCommand>,
+    molecule: Option<Res<Molecule>>,
+    selected: Option<Res<SelectedResidues>>,
+    entities: Res<MoleculeEntities>,
+    atoms: Query<(&AtomPosition, &AtomRadius)>,
+    mut cameras: Query<(Entity, &OrbitCamera, &Projection, &Camera, Option<&mut Autofocus>)>,
+) {
+    for request in requests.read() {
+        for (entity, orbit, projection, camera, autofocus) in &mut cameras {
+            let to = match request {
+                ViewerCommand::ResetView => orbit.home,
+                ViewerCommand::FrameSelection => {
+                    let Some(molecule) = &molecule else { continue };
+                    let structure = &molecule.structure;
+                    let residues = selected.as_ref().map_or(&[][..], |s| &s.residues[..]);
+                    // Nothing selected frames everything, as ChimeraX `view` does.
+                    let atom_range = |r: &u32| structure.residues[*r as usize].atoms.clone();
+                    let indices: Vec<u32> = if residues.is_empty() {
+                        (0..structure.atoms.len() as u32).collect()
+                    } else {
+                        residues.iter().flat_map(atom_range).collect()
+                    };
+                    let spheres = indices
+                        .iter()
+                        .filter_map(|&i| entities.atoms.get(i as usize))
+                        .filter_map(|&e| atoms.get(e).ok())
+                        .map(|(p, r)| (p.0, r.0));
+                    let Some((centre, radius)) = sphere_around(spheres) else { continue };
+                    let (fov, aspect) = fov_and_aspect(projection, camera);
+                    if let Some(mut autofocus) = autofocus.filter(|a| !a.enabled && !residues.is_empty()) {
+                        autofocus.enabled = true;
+                    }
+                    orbit.framing(centre, radius, fov, aspect)
+                }
+                _ => continue,
+            };
+            commands.entity(entity).insert(OrbitFlight {
+                from: orbit.pose(),
+                to,
+                elapsed: 0.0,
+                duration: FLIGHT_SECONDS,
+            });
+        }
+    }
+}
+
+fn fly_orbit_cameras(
+    mut commands: Commands,
+    time: Res<Time>,
+    mut cameras: Query<(Entity, &mut OrbitCamera, &mut OrbitFlight)>,
+) {
+    for (entity, mut orbit, mut flight) in &mut cameras {
+        flight.elapsed += time.delta_secs();
+        let s = flight.elapsed / flight.duration.max(1e-3);
+        orbit.set_pose(&flight.from.eased_towards(&flight.to, s));
+        if s >= 1.0 {
+            commands.entity(entity).remove::<OrbitFlight>();
+        }
+    }
+}
+
+#[allow(clippy::type_complexity)]
 fn control_orbit_camera(
+    mut commands: Commands,
     buttons: Res<ButtonInput<MouseButton>>,
     keys: Res<ButtonInput<KeyCode>>,
     motion: Res<AccumulatedMouseMotion>,
     scroll: Res<AccumulatedMouseScroll>,
     egui: Option<Res<EguiWantsInput>>,
-    mut cameras: Query<(&mut OrbitCamera, &Projection, &Camera)>,
+    mut cameras: Query<(
+        Entity,
+        &mut OrbitCamera,
+        &Projection,
+        &Camera,
+        Option<&mut DepthOfFieldSettings>,
+        Option<&mut Autofocus>,
+    )>,
 ) {
     let pointer_taken = egui.as_ref().is_some_and(|e| e.wants_any_pointer_input());
-    let keyboard_taken = egui.as_ref().is_some_and(|e| e.wants_any_keyboard_input());
     let shift = keys.any_pressed([KeyCode::ShiftLeft, KeyCode::ShiftRight]);
+    let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]);
     // Motion that arrives with the press (a synthesized or very fast click) is not a drag.
     let dragging = |b: MouseButton| buttons.pressed(b) && !buttons.just_pressed(b);
     let panning =
@@ -115,11 +263,22 @@ fn control_orbit_camera(
         MouseScrollUnit::Line => scroll.delta.y,
         MouseScrollUnit::Pixel => scroll.delta.y / 40.0,
     };
-    for (mut orbit, projection, camera) in &mut cameras {
-        if !keyboard_taken && keys.just_pressed(KeyCode::KeyR) {
-            orbit.reset();
-        }
+    for (entity, mut orbit, projection, camera, dof, autofocus) in &mut cameras {
         if pointer_taken {
+            continue;
+        }
+        let moving = (motion.delta != Vec2::ZERO && (rotating || panning)) || lines != 0.0;
+        if moving {
+            commands.entity(entity).remove::<OrbitFlight>();
+        }
+        if ctrl && lines != 0.0 {
+            // Manual focus: the wheel pushes the focal plane away or pulls it in.
+            if let Some(mut dof) = dof {
+                dof.lens.focus_distance = (dof.lens.focus_distance * (1.0 + FOCUS_PER_LINE).powf(-lines)).max(0.01);
+            }
+            if let Some(mut autofocus) = autofocus {
+                autofocus.enabled = false;
+            }
             continue;
         }
         if motion.delta != Vec2::ZERO && rotating {
@@ -168,5 +327,40 @@ mod tests {
         assert!((orbit.transform().translation.distance(orbit.target) - orbit.distance).abs() < 1e-3);
         orbit.reset();
         assert!(orbit.transform().translation.distance(look.eye) < 1e-4);
+    }
+
+    #[test]
+    fn flights_ease_from_pose_to_pose() {
+        let from = OrbitPose { target: Vec3::ZERO, distance: 100.0, rotation: Quat::IDENTITY };
+        let to = OrbitPose { target: Vec3::new(10.0, 0.0, 0.0), distance: 25.0, rotation: Quat::from_rotation_y(1.0) };
+        assert_eq!(from.eased_towards(&to, 0.0), from);
+        let end = from.eased_towards(&to, 1.0);
+        assert!(end.target.distance(to.target) < 1e-5 && (end.distance - 25.0).abs() < 1e-3);
+        assert!(end.rotation.angle_between(to.rotation) < 1e-4);
+        // Monotonic, slow at both ends, halfway in distance (geometrically) at the middle.
+        let xs: Vec<f32> = (0..=20).map(|i| from.eased_towards(&to, i as f32 / 20.0).target.x).collect();
+        assert!(xs.windows(2).all(|w| w[1] >= w[0]));
+        assert!(xs[1] - xs[0] < xs[11] - xs[10]);
+        assert!((from.eased_towards(&to, 0.5).distance - 50.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn framing_holds_every_sphere() {
+        let atoms = [(Vec3::new(-5.0, 0.0, 0.0), 1.0), (Vec3::new(5.0, 2.0, 0.0), 2.0)];
+        let (centre, radius) = sphere_around(atoms.into_iter()).unwrap();
+        for (p, r) in atoms {
+            assert!(p.distance(centre) + r <= radius + 1e-5);
+        }
+        assert!(sphere_around(std::iter::empty()).is_none());
+        let orbit = OrbitCamera::from_look_at(&LookAt {
+            eye: Vec3::Z * 50.0,
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_y_degrees: 40.0,
+        });
+        let pose = orbit.framing(centre, radius, 40.0, 16.0 / 9.0);
+        assert_eq!((pose.target, pose.rotation), (centre, orbit.rotation));
+        // The sphere's angular radius fits the vertical half field of view.
+        assert!(radius / pose.distance <= 20f32.to_radians().sin() + 1e-4);
     }
 }

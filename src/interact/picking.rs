@@ -1,67 +1,126 @@
 //! Exact ray-sphere picking against the atoms as drawn (centre and radius), the nearest hit
-//! winning; and click-to-focus: a click on an atom puts the focal plane at its surface.
+//! winning, no mesh colliders. The atom under the cursor is the hovered atom (the panel shows
+//! its tooltip); a click selects its residue, shift + click adds or removes one, a click on the
+//! background clears the selection, and ctrl + click puts the focal plane on the atom's
+//! surface by hand.
 
-use crate::focus::Autofocus;
+use crate::focus::{Autofocus, SelectedResidues};
 use crate::render::DepthOfFieldSettings;
-use crate::scene::{AtomPosition, AtomRadius};
+use crate::scene::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, Molecule};
 use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_egui::input::EguiWantsInput;
 
-/// The nearest sphere the ray (origin, unit direction) enters in front of its origin:
-/// (index in the iteration, distance along the ray).
-pub fn nearest_hit(origin: Vec3, dir: Vec3, spheres: impl Iterator<Item = (Vec3, f32)>) -> Option<(usize, f32)> {
+/// The nearest sphere the ray (origin, unit direction) enters in front of its origin, as its
+/// key and the distance along the ray.
+pub fn nearest_hit<K>(origin: Vec3, dir: Vec3, spheres: impl Iterator<Item = (K, Vec3, f32)>) -> Option<(K, f32)> {
     spheres
-        .enumerate()
-        .filter_map(|(i, (centre, radius))| {
+        .filter_map(|(key, centre, radius)| {
             let oc = centre - origin;
             let t = oc.dot(dir);
             let closest2 = oc.length_squared() - t * t;
             let half = (radius * radius - closest2).sqrt();
             (closest2 <= radius * radius && t + half > 0.0)
-                .then(|| (i, if t - half > 0.0 { t - half } else { t + half }))
+                .then_some((key, if t - half > 0.0 { t - half } else { t + half }))
         })
         .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
+/// The atom under the cursor (structure index), if any.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct HoveredAtom(pub Option<u32>);
+
 /// Pixels the mouse may move between press and release for the release to count as a click.
 const CLICK_SLOP: f32 = 4.0;
 
-/// Where the left button went down, to tell clicks from drags.
-#[derive(Default)]
-pub struct PressedAt(Option<Vec2>);
+type AtomSpheres<'w, 's> = Query<'w, 's, (&'static AtomIndex, &'static AtomPosition, &'static AtomRadius)>;
 
-pub fn focus_on_clicked_atom(
-    buttons: Res<ButtonInput<MouseButton>>,
+/// The atom the pixel's ray hits first through this camera, and the hit point.
+fn atom_at(camera: &Camera, transform: &GlobalTransform, pixel: Vec2, atoms: &AtomSpheres) -> Option<(u32, Vec3)> {
+    let ray = camera.viewport_to_world(transform, pixel).ok()?;
+    let (atom, t) = nearest_hit(ray.origin, *ray.direction, atoms.iter().map(|(i, p, r)| (i.0, p.0, r.0)))?;
+    Some((atom, ray.origin + *ray.direction * t))
+}
+
+fn cursor_over_scene(
+    windows: &Query<&Window, With<PrimaryWindow>>,
+    egui: &Option<Res<EguiWantsInput>>,
+) -> Option<Vec2> {
+    let cursor = windows.single().ok()?.cursor_position()?;
+    (!egui.as_ref().is_some_and(|e| e.wants_any_pointer_input())).then_some(cursor)
+}
+
+/// What the last hover test saw, so that a still cursor over a still scene costs nothing.
+#[derive(Default, PartialEq)]
+pub struct HoverInputs(Option<(Vec2, GlobalTransform, AtomRevision)>);
+
+pub fn hover_atoms(
     windows: Query<&Window, With<PrimaryWindow>>,
     egui: Option<Res<EguiWantsInput>>,
-    atoms: Query<(&AtomPosition, &AtomRadius)>,
-    mut cameras: Query<(&Camera, &GlobalTransform, &mut DepthOfFieldSettings, Option<&mut Autofocus>)>,
-    mut pressed: Local<PressedAt>,
+    cameras: Query<(&Camera, &GlobalTransform), With<DepthOfFieldSettings>>,
+    atoms: AtomSpheres,
+    revision: Res<AtomRevision>,
+    mut hovered: ResMut<HoveredAtom>,
+    mut last: Local<HoverInputs>,
 ) {
-    let Some(cursor) = windows.single().ok().and_then(|w| w.cursor_position()) else { return };
-    if egui.is_some_and(|e| e.wants_any_pointer_input()) {
-        pressed.0 = None;
+    let Some((camera, transform)) = cameras.iter().next() else { return };
+    let cursor = cursor_over_scene(&windows, &egui);
+    let inputs = HoverInputs(cursor.map(|c| (c, *transform, *revision)));
+    if inputs == *last {
         return;
     }
+    let atom = cursor.and_then(|c| atom_at(camera, transform, c, &atoms)).map(|(atom, _)| atom);
+    *last = inputs;
+    if hovered.0 != atom {
+        hovered.0 = atom;
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn pick_on_click(
+    buttons: Res<ButtonInput<MouseButton>>,
+    keys: Res<ButtonInput<KeyCode>>,
+    windows: Query<&Window, With<PrimaryWindow>>,
+    egui: Option<Res<EguiWantsInput>>,
+    molecule: Option<Res<Molecule>>,
+    atoms: AtomSpheres,
+    mut selected: ResMut<SelectedResidues>,
+    mut cameras: Query<(&Camera, &GlobalTransform, &mut DepthOfFieldSettings, Option<&mut Autofocus>)>,
+    mut pressed_at: Local<Option<Vec2>>,
+) {
+    let Some(cursor) = cursor_over_scene(&windows, &egui) else {
+        *pressed_at = None;
+        return;
+    };
     if buttons.just_pressed(MouseButton::Left) {
-        pressed.0 = Some(cursor);
+        *pressed_at = Some(cursor);
     }
     if !buttons.just_released(MouseButton::Left) {
         return;
     }
-    let Some(start) = pressed.0.take().filter(|s| s.distance(cursor) <= CLICK_SLOP) else { return };
-    for (camera, transform, mut dof, autofocus) in &mut cameras {
-        let Ok(ray) = camera.viewport_to_world(transform, start) else { continue };
-        let hit = nearest_hit(ray.origin, *ray.direction, atoms.iter().map(|(p, r)| (p.0, r.0)));
-        if let Some((_, t)) = hit {
-            let point = ray.origin + *ray.direction * t;
+    // A drag that rotated the view is not a click.
+    let Some(start) = pressed_at.take().filter(|s| s.distance(cursor) <= CLICK_SLOP) else { return };
+    let Some(molecule) = molecule else { return };
+    let shift = keys.any_pressed([KeyCode::ShiftLeft, KeyCode::ShiftRight]);
+    let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]);
+    let Some((camera, transform, mut dof, autofocus)) = cameras.iter_mut().next() else { return };
+    let hit = atom_at(camera, transform, start, &atoms);
+    match hit {
+        Some((_, point)) if ctrl => {
             dof.lens.focus_distance = transform.forward().dot(point - transform.translation()).max(0.01);
             // Manual focus wins until autofocus is switched back on.
             if let Some(mut autofocus) = autofocus {
                 autofocus.enabled = false;
             }
         }
+        Some((atom, _)) => {
+            let structure = &molecule.structure;
+            let residue = structure.atoms[atom as usize].residue;
+            *selected =
+                if shift { selected.toggled(structure, residue) } else { SelectedResidues::only(structure, residue) };
+        }
+        None if !shift && !ctrl && !selected.residues.is_empty() => *selected = SelectedResidues::default(),
+        None => {}
     }
 }
 
@@ -71,12 +130,18 @@ mod tests {
 
     #[test]
     fn the_front_atom_wins() {
-        let spheres =
-            [(Vec3::new(0.0, 0.0, -20.0), 1.5), (Vec3::new(0.2, 0.0, -10.0), 1.5), (Vec3::new(5.0, 0.0, -5.0), 1.0)];
-        let (i, t) = nearest_hit(Vec3::ZERO, Vec3::NEG_Z, spheres.into_iter()).unwrap();
-        assert_eq!(i, 1);
+        let spheres = [
+            ('a', Vec3::new(0.0, 0.0, -20.0), 1.5),
+            ('b', Vec3::new(0.2, 0.0, -10.0), 1.5),
+            ('c', Vec3::new(5.0, 0.0, -5.0), 1.0),
+        ];
+        let (key, t) = nearest_hit(Vec3::ZERO, Vec3::NEG_Z, spheres.into_iter()).unwrap();
+        assert_eq!(key, 'b');
         assert!((t - (10.0 - (1.5f32 * 1.5 - 0.04).sqrt())).abs() < 1e-4);
         assert!(nearest_hit(Vec3::ZERO, Vec3::Z, spheres.into_iter()).is_none(), "behind the eye");
         assert!(nearest_hit(Vec3::ZERO, Vec3::X, spheres.into_iter()).is_none());
+        // From inside a sphere, its far wall is what the ray meets.
+        let (key, t) = nearest_hit(Vec3::new(0.0, 0.0, -20.0), Vec3::NEG_Z, spheres.into_iter()).unwrap();
+        assert_eq!((key, t), ('a', 1.5));
     }
 }

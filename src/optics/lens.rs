@@ -54,6 +54,20 @@ impl Lens {
     pub fn coc_radius_pixels(&self, depth: f32, fov_y_degrees: f32, image_height: f32) -> f32 {
         self.coc_radius(depth) * 0.5 * image_height / (depth * (0.5 * fov_y_degrees.to_radians()).tan())
     }
+
+    /// The depth of field: the view depths (near, far) between which the circle of confusion is
+    /// at most `max_pixels`. With `k = 2 m tan(fov / 2) z_f / (a H)`, `c_px(z) <= m` where
+    /// `|z - z_f| / z <= k`: from `z_f / (1 + k)` to `z_f / (1 - k)`, and to infinity once
+    /// `k >= 1`.
+    pub fn depth_of_field(&self, fov_y_degrees: f32, image_height: f32, max_pixels: f32) -> (f32, f32) {
+        if self.aperture_radius <= 0.0 {
+            return (0.0, f32::INFINITY);
+        }
+        let tan = (0.5 * fov_y_degrees.to_radians()).tan();
+        let k = 2.0 * max_pixels * tan * self.focus_distance / (self.aperture_radius * image_height);
+        let far = if k < 1.0 { self.focus_distance / (1.0 - k) } else { f32::INFINITY };
+        (self.focus_distance / (1.0 + k), far)
+    }
 }
 
 fn focal_length_mm(fov_y_degrees: f32) -> f32 {
@@ -75,6 +89,20 @@ mod tests {
         let back = lens.coc_radius_pixels(150.0, 40.0, 720.0);
         let front = lens.coc_radius_pixels(92.0, 40.0, 720.0);
         assert!((15.0..18.0).contains(&back) && (23.0..28.0).contains(&front), "{back} {front}");
+    }
+
+    #[test]
+    fn the_depth_of_field_ends_where_the_coc_reaches_the_limit() {
+        let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
+        let (near, far) = lens.depth_of_field(40.0, 720.0, 1.0);
+        assert!(near < 120.0 && far > 120.0);
+        assert!((lens.coc_radius_pixels(near, 40.0, 720.0) - 1.0).abs() < 1e-3);
+        assert!((lens.coc_radius_pixels(far, 40.0, 720.0) - 1.0).abs() < 1e-3);
+        let pinhole = Lens { aperture_radius: 0.0, ..lens };
+        assert_eq!(pinhole.depth_of_field(40.0, 720.0, 1.0), (0.0, f32::INFINITY));
+        // A tiny aperture is sharp out to infinity: the CoC tends to a / z_f * H / (2 tan).
+        let tiny = Lens { aperture_radius: 0.05, ..lens };
+        assert_eq!(tiny.depth_of_field(40.0, 720.0, 1.0).1, f32::INFINITY);
     }
 
     #[test]

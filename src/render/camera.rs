@@ -29,7 +29,7 @@ pub fn molecule_camera(look: &LookAt, shading: Shading, background: [u8; 3]) -> 
         CameraMainTextureUsages(
             TextureUsages::RENDER_ATTACHMENT | TextureUsages::TEXTURE_BINDING | TextureUsages::COPY_SRC,
         ),
-        MoleculeView { shading },
+        MoleculeView { shading, ..default() },
     )
 }
 

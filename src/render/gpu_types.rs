@@ -1,6 +1,6 @@
 //! Every layout the GPU sees, in one place. Each says which WGSL declaration it mirrors.
 
-use bevy::math::{Mat4, Vec4};
+use bevy::math::{Mat4, Vec2, Vec4};
 use bevy::render::render_resource::ShaderType;
 
 /// How atoms are lit. Keep in sync with `SHADING_*` in shaders/shading.wgsl.
@@ -24,6 +24,9 @@ pub struct GpuViewParams {
     pub focus_distance: f32,
     /// Lens aperture radius a, Å (0: sharp).
     pub aperture_radius: f32,
+    /// The focal-plane overlay: the plane's view depth, Å, and the half-width of its line per
+    /// Å of depth (0: no overlay).
+    pub focal_plane: Vec2,
 }
 
 /// Per atom, `atom_spheres` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).

@@ -15,7 +15,7 @@ use super::gpu_types::{GpuViewParams, Shading};
 use super::reference::ReferenceAccumulation;
 use super::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER};
 use super::{DrawnFrames, MoleculeView};
-use crate::optics::{fibonacci_disc, lens_sample_camera};
+use crate::optics::{Lens, fibonacci_disc, lens_sample_camera};
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
@@ -173,19 +173,40 @@ impl ImpostorDrawLog {
     }
 }
 
+/// Half-width of the focal-plane overlay's line, pixels.
+const FOCAL_PLANE_LINE_PIXELS: f32 = 1.25;
+
+/// The focal-plane overlay of a view (`GpuViewParams::focal_plane`): with the vertical
+/// focal length `P[1][1]`, a pixel spans `2 z / (P[1][1] H)` Å at depth z.
+fn focal_plane_overlay(
+    settings: &MoleculeView,
+    dof: Option<&DepthOfFieldSettings>,
+    clip_from_view: Mat4,
+    height: u32,
+) -> Vec2 {
+    match dof {
+        Some(dof) if settings.show_focal_plane => Vec2::new(
+            dof.lens.focus_distance,
+            FOCAL_PLANE_LINE_PIXELS * 2.0 / (clip_from_view.y_axis.y * height.max(1) as f32),
+        ),
+        _ => Vec2::ZERO,
+    }
+}
+
 fn view_params(
     view_from_world: Mat4,
     clip_from_view: Mat4,
     settings: &MoleculeView,
-    dof: Option<&DepthOfFieldSettings>,
+    lens: Option<Lens>,
+    focal_plane: Vec2,
 ) -> GpuViewParams {
-    let lens = dof.filter(|d| d.mode == DofMode::Coverage).map(|d| d.lens);
     GpuViewParams {
         clip_from_view,
         view_from_world,
         shading: settings.shading as u32,
         focus_distance: lens.map_or(1.0, |l| l.focus_distance),
         aperture_radius: lens.map_or(0.0, |l| l.aperture_radius),
+        focal_plane,
     }
 }
 
@@ -212,7 +233,10 @@ pub fn prepare_impostor_views(
     uniforms.buffer.clear();
     for (entity, view, target, msaa, settings, dof, reference) in &views {
         let view_from_world = view.world_from_view.to_matrix().inverse();
-        let uniform_offset = uniforms.buffer.push(&view_params(view_from_world, view.clip_from_view, settings, dof));
+        let overlay = focal_plane_overlay(settings, dof, view.clip_from_view, view.viewport.w);
+        let coverage_lens = dof.filter(|d| d.mode == DofMode::Coverage).map(|d| d.lens);
+        let uniform_offset =
+            uniforms.buffer.push(&view_params(view_from_world, view.clip_from_view, settings, coverage_lens, overlay));
         let mut specialize = |format, variant| {
             let key = ImpostorPipelineKey { format, samples: msaa.samples(), variant };
             pipelines.specialize(&pipeline_cache, &pipeline, key)
@@ -234,7 +258,7 @@ pub fn prepare_impostor_views(
                         let sample = pattern.1[i as usize] * dof.lens.aperture_radius;
                         let (v, c) =
                             lens_sample_camera(view_from_world, view.clip_from_view, sample, dof.lens.focus_distance);
-                        uniforms.buffer.push(&view_params(v, c, settings, None))
+                        uniforms.buffer.push(&view_params(v, c, settings, None, overlay))
                     })
                     .collect();
                 let key = ImpostorPipelineKey {

@@ -36,6 +36,8 @@ pub struct DrawnFrames(pub Arc<AtomicU64>);
 #[derive(Component, Clone, Copy, Debug, Default, ExtractComponent)]
 pub struct MoleculeView {
     pub shading: Shading,
+    /// Marks where the focal plane cuts the atoms (shaders/focal_plane.wgsl).
+    pub show_focal_plane: bool,
 }
 
 pub struct MoleculeRenderPlugin;

@@ -12,6 +12,11 @@ pub const SHADERS: &[(Handle<Shader>, &str, &str)] = &[
     (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a02"), "shading.wgsl", include_str!("../../shaders/shading.wgsl")),
     (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a03"), "atoms.wgsl", include_str!("../../shaders/atoms.wgsl")),
     (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a04"), "optics.wgsl", include_str!("../../shaders/optics.wgsl")),
+    (
+        uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a05"),
+        "focal_plane.wgsl",
+        include_str!("../../shaders/focal_plane.wgsl"),
+    ),
     (IMPOSTOR_SHADER, "impostor.wgsl", include_str!("../../shaders/impostor.wgsl")),
     (COVERAGE_SHADER, "coverage.wgsl", include_str!("../../shaders/coverage.wgsl")),
     (ACCUMULATE_SHADER, "accumulate.wgsl", include_str!("../../shaders/accumulate.wgsl")),

@@ -7,7 +7,7 @@ pub mod components;
 pub mod palette;
 
 pub use components::*;
-pub use palette::{ColorScheme, Palette};
+pub use palette::{ColorScheme, Palette, highlighted};
 
 use crate::structure::{Loaded, Structure};
 use bevy::prelude::*;
@@ -45,6 +45,10 @@ impl Default for RadiusScale {
     }
 }
 
+/// Residues (structure indices) drawn with the selection tint.
+#[derive(Resource, Clone, Debug, Default, PartialEq, Eq)]
+pub struct Highlight(pub Vec<u32>);
+
 /// Counters that move whenever atom components change, so consumers (extraction to the GPU)
 /// can skip all per-atom work while nothing does. `geometry` covers positions and radii.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -78,6 +82,7 @@ impl Plugin for ScenePlugin {
             .init_resource::<AtomRevision>()
             .init_resource::<MoleculeEntities>()
             .init_resource::<LoadProblem>()
+            .init_resource::<Highlight>()
             .configure_sets(PostUpdate, (SceneSystems::Spawn, SceneSystems::Style).chain())
             .add_systems(
                 PostUpdate,
@@ -125,23 +130,41 @@ fn spawn_molecule(world: &mut World) {
     revision.colors += 1;
 }
 
-fn style_inputs_changed(molecule: Option<Res<Molecule>>, coloring: Res<Coloring>, scale: Res<RadiusScale>) -> bool {
-    molecule.is_some_and(|m| m.is_changed()) || coloring.is_changed() || scale.is_changed()
+fn style_inputs_changed(
+    molecule: Option<Res<Molecule>>,
+    coloring: Res<Coloring>,
+    scale: Res<RadiusScale>,
+    highlight: Res<Highlight>,
+) -> bool {
+    molecule.is_some_and(|m| m.is_changed()) || coloring.is_changed() || scale.is_changed() || highlight.is_changed()
 }
 
 fn restyle_atoms(
     molecule: Option<Res<Molecule>>,
     coloring: Res<Coloring>,
     scale: Res<RadiusScale>,
+    highlight: Res<Highlight>,
     mut revision: ResMut<AtomRevision>,
     mut atoms: Query<(&AtomIndex, &AtomElement, &mut AtomColor, &mut AtomRadius)>,
 ) {
     let Some(molecule) = molecule else { return };
-    let palette = Palette::new(&molecule.structure, coloring.0);
+    let structure = &molecule.structure;
+    let palette = Palette::new(structure, coloring.0);
+    let mut highlighted_residue = vec![false; structure.residues.len()];
+    for &r in &highlight.0 {
+        if let Some(flag) = highlighted_residue.get_mut(r as usize) {
+            *flag = true;
+        }
+    }
     atoms.par_iter_mut().for_each(|(index, element, mut color, mut radius)| {
-        color.0 = palette.color(index.0 as usize);
+        let i = index.0 as usize;
+        let base = palette.color(i);
+        color.0 = if highlighted_residue[structure.atoms[i].residue as usize] { highlighted(base) } else { base };
         radius.0 = element.0.vdw_radius_angstrom() * scale.0;
     });
-    revision.geometry += 1;
+    // A new colouring or selection moves no sphere: the draw orders stay.
+    if molecule.is_changed() || scale.is_changed() {
+        revision.geometry += 1;
+    }
     revision.colors += 1;
 }

@@ -78,6 +78,17 @@ fn diverging(t: f32) -> [u8; 3] {
     [0, 1, 2].map(|i| lerp(from[i] as f32, to[i] as f32, s))
 }
 
+/// The selection tint: strong enough to find a selected residue in a blurred frame (it is a
+/// colour, so every depth-of-field mode shows it), light enough to keep the scheme readable.
+const HIGHLIGHT: [u8; 3] = [0xFF, 0x3C, 0xD2];
+const HIGHLIGHT_WEIGHT: f32 = 0.6;
+
+/// `rgba` tinted as a selected atom.
+pub fn highlighted(rgba: [u8; 4]) -> [u8; 4] {
+    let mix = |c: u8, h: u8| (c as f32 + (h as f32 - c as f32) * HIGHLIGHT_WEIGHT).round() as u8;
+    [mix(rgba[0], HIGHLIGHT[0]), mix(rgba[1], HIGHLIGHT[1]), mix(rgba[2], HIGHLIGHT[2]), rgba[3]]
+}
+
 /// The colour of every atom under a scheme, with the per-structure context (B-factor range)
 /// computed once.
 pub struct Palette<'a> {
@@ -143,5 +154,12 @@ mod tests {
         assert_eq!(&b.color(0)[..3], &[0x21, 0x66, 0xAC]);
         assert_eq!(&b.color(1)[..3], &[0xB2, 0x18, 0x2B]);
         assert_eq!(Palette::new(&s, ColorScheme::Uniform([1, 2, 3])).color(1), [1, 2, 3, 255]);
+    }
+
+    #[test]
+    fn highlight_moves_every_colour_towards_the_tint() {
+        assert_eq!(highlighted([0xFF, 0x3C, 0xD2, 255]), [0xFF, 0x3C, 0xD2, 255]);
+        let grey = highlighted([0x90, 0x90, 0x90, 255]);
+        assert!(grey[0] > 0x90 && grey[1] < 0x90 && grey[2] > 0x90);
     }
 }

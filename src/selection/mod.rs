@@ -103,14 +103,23 @@ impl std::fmt::Display for Selection {
     }
 }
 
-fn describe(structure: &Structure, residue: &Residue) -> String {
-    let chain = &structure.chain_of(residue).id;
-    let code = residue.insertion_code.map(String::from).unwrap_or_default();
-    let chain = if chain.is_empty() { String::new() } else { format!("{chain}:") };
-    format!("{chain}{}{code} {}", residue.number, residue.name)
+/// A residue as users name it: `A:42 GLU`, or `42 GLU` without a chain identifier.
+pub fn describe(structure: &Structure, residue: &Residue) -> String {
+    format!("{} {}", Selection::of_residue(structure, residue), residue.name)
 }
 
 impl Selection {
+    /// The selection that names exactly this residue (by chain, number and insertion code).
+    pub fn of_residue(structure: &Structure, residue: &Residue) -> Selection {
+        let chain = &structure.chain_of(residue).id;
+        Selection::Residues {
+            chain: (!chain.is_empty()).then(|| chain.clone()),
+            first: residue.number,
+            last: residue.number,
+            insertion_code: residue.insertion_code,
+        }
+    }
+
     fn matches(&self, structure: &Structure, residue: &Residue) -> bool {
         let chain_id = &structure.chain_of(residue).id;
         match self {
@@ -189,5 +198,22 @@ mod tests {
             assert!(bad.parse::<Selection>().is_err(), "{bad:?}");
         }
         assert_eq!("A:40-50".parse::<Selection>().unwrap().to_string(), "A:40-50");
+    }
+
+    #[test]
+    fn a_residue_names_itself() {
+        let mut b = crate::structure::StructureBuilder::default();
+        for (chain, number, code) in [("A", 60, None), ("A", 60, Some('B')), ("", 7, None)] {
+            b.begin_chain(chain);
+            b.begin_residue(crate::structure::ShortName::new("GLY"), number, code);
+            b.push_atom(crate::structure::ShortName::new("CA"), crate::structure::Element::C, Vec3::ZERO, 0.0, false);
+        }
+        let s = b.finish(1);
+        let names: Vec<String> = s.residues.iter().map(|r| describe(&s, r)).collect();
+        assert_eq!(names, ["A:60 GLY", "A:60B GLY", "7 GLY"]);
+        for (i, r) in s.residues.iter().enumerate() {
+            assert!(Selection::of_residue(&s, r).residues(&s).unwrap().contains(&(i as u32)));
+        }
+        assert_eq!(Selection::of_residue(&s, &s.residues[1]).residues(&s).unwrap(), [1]);
     }
 }

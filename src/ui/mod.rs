@@ -1,6 +1,9 @@
 //! egui panels. They read state and change settings resources or send messages; nothing else.
 
+mod help;
+mod lens;
 mod panel;
+mod residues;
 
 use bevy::prelude::*;
 use bevy_egui::EguiPrimaryContextPass;
@@ -10,12 +13,18 @@ use std::path::PathBuf;
 #[derive(Message, Clone, Debug)]
 pub struct OpenFile(pub PathBuf);
 
+/// Whether the shortcuts window is open.
+#[derive(Resource, Default)]
+pub struct HelpVisible(pub bool);
+
 pub struct UiPlugin;
 
 impl Plugin for UiPlugin {
     fn build(&self, app: &mut App) {
         app.add_message::<OpenFile>()
             .init_resource::<panel::PanelState>()
-            .add_systems(EguiPrimaryContextPass, panel::side_panel);
+            .init_resource::<HelpVisible>()
+            .add_systems(Update, help::toggle_help)
+            .add_systems(EguiPrimaryContextPass, (panel::side_panel, help::help_window, help::atom_tooltip));
     }
 }

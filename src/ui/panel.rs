@@ -1,22 +1,31 @@
-//! The control window: what is loaded, how it is drawn, how fast.
+//! The control window: what is loaded, how it is drawn, the selection, the lens, how fast.
 
-use super::OpenFile;
-use crate::focus::{Autofocus, FocusPoint, SelectedResidues};
-use crate::render::{DepthOfFieldSettings, DofMode, MoleculeView, Shading};
+use super::{HelpVisible, OpenFile, lens, residues};
+use crate::focus::{Autofocus, SelectedResidues};
+use crate::interact::ViewerCommand;
+use crate::render::{DepthOfFieldSettings, MoleculeView, Shading};
 use crate::scene::{ColorScheme, Coloring, LoadProblem, Molecule, RadiusScale};
-use crate::selection::Selection;
-use crate::structure::Structure;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 
 #[derive(Resource, Default)]
 pub struct PanelState {
     path: String,
-    selection: String,
-    selection_error: Option<String>,
+    pub(super) selection: residues::SelectionField,
     /// Exponentially smoothed frame time in ms.
     frame_ms: f32,
 }
+
+pub const ERROR_COLOR: egui::Color32 = egui::Color32::from_rgb(255, 110, 100);
+
+type ViewControls<'a> = (
+    &'a mut MoleculeView,
+    Option<&'a mut DepthOfFieldSettings>,
+    Option<&'a mut Autofocus>,
+    &'a Projection,
+    &'a Camera,
+    &'a GlobalTransform,
+);
 
 #[allow(clippy::too_many_arguments)]
 pub fn side_panel(
@@ -26,9 +35,11 @@ pub fn side_panel(
     problem: Res<LoadProblem>,
     mut coloring: ResMut<Coloring>,
     mut radius_scale: ResMut<RadiusScale>,
-    mut views: Query<(&mut MoleculeView, Option<&mut DepthOfFieldSettings>, Option<&mut Autofocus>, &Projection)>,
+    mut views: Query<ViewControls>,
     mut selected: ResMut<SelectedResidues>,
     mut open: MessageWriter<OpenFile>,
+    mut commands: MessageWriter<ViewerCommand>,
+    help: Res<HelpVisible>,
     time: Res<Time>,
 ) -> Result {
     let dt_ms = time.delta_secs() * 1000.0;
@@ -37,48 +48,10 @@ pub fn side_panel(
     egui::Window::new("molfocus")
         .anchor(egui::Align2::LEFT_TOP, [8.0, 8.0])
         .resizable(false)
-        .default_width(240.0)
+        .default_width(250.0)
         .show(ctx, |ui| {
-            match &molecule {
-                Some(m) => {
-                    let s = &m.structure;
-                    ui.label(egui::RichText::new(&m.name).strong());
-                    ui.label(format!(
-                        "{} atoms · {} residues · {} chains",
-                        s.atoms.len(),
-                        s.residues.len(),
-                        s.chains.len()
-                    ));
-                    if s.model_count > 1 {
-                        ui.label(format!("{} models (showing model 1)", s.model_count));
-                    }
-                    if !m.warnings.is_empty() {
-                        ui.collapsing(format!("{} warning(s)", m.warnings.len()), |ui| {
-                            for w in &m.warnings {
-                                ui.label(w);
-                            }
-                        });
-                    }
-                }
-                None => {
-                    ui.label("no structure loaded");
-                }
-            }
-            if let Some(error) = &problem.0 {
-                ui.colored_label(egui::Color32::from_rgb(255, 110, 100), error);
-            }
-            ui.horizontal(|ui| {
-                let field = ui.add(
-                    egui::TextEdit::singleline(&mut state.path).hint_text("path/to/file.pdb").desired_width(150.0),
-                );
-                let submitted = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-                if (ui.button("Open").clicked() || submitted) && !state.path.trim().is_empty() {
-                    open.write(OpenFile(state.path.trim().into()));
-                }
-            });
-            ui.small("or drop a file on the window");
+            file_section(ui, &mut state, molecule.as_deref(), &problem, &mut open);
             ui.separator();
-
             let mut scheme = coloring.0;
             egui::ComboBox::from_label("colour").selected_text(scheme.label()).show_ui(ui, |ui| {
                 for (name, value) in ColorScheme::NAMED {
@@ -88,10 +61,17 @@ pub fn side_panel(
             if scheme != coloring.0 {
                 coloring.0 = scheme;
             }
-            if let Some(m) = &molecule {
-                selection_field(ui, &mut state, &m.structure, &mut selected);
+            let mut scale = radius_scale.0;
+            ui.add(egui::Slider::new(&mut scale, 0.2..=1.5).text("radius × vdW"));
+            if scale != radius_scale.0 {
+                radius_scale.0 = scale;
             }
-            for (mut view, dof, autofocus, projection) in &mut views {
+            if let Some(m) = &molecule {
+                ui.separator();
+                residues::selection_section(ui, &mut state.selection, &m.structure, &mut selected, &mut commands);
+            }
+            for (mut view, dof, autofocus, projection, camera, transform) in &mut views {
+                ui.separator();
                 let mut shading = view.shading;
                 ui.horizontal(|ui| {
                     ui.label("shading");
@@ -102,99 +82,71 @@ pub fn side_panel(
                     view.shading = shading;
                 }
                 if let (Some(mut dof), Projection::Perspective(p)) = (dof, projection) {
-                    ui.separator();
-                    let manual = lens_controls(ui, &mut dof, p.fov.to_degrees());
+                    let fov = p.fov.to_degrees();
+                    let manual = lens::lens_controls(ui, &mut dof, &mut view, fov);
+                    let height = camera.physical_viewport_size().map_or(720.0, |s| s.y as f32);
+                    let depths = molecule.as_ref().and_then(|m| lens::molecule_depths(m, transform));
+                    lens::coc_readout(ui, &dof, depths, fov, height);
                     if let Some(mut autofocus) = autofocus {
-                        autofocus_controls(ui, &mut autofocus, manual);
+                        lens::autofocus_controls(ui, &mut autofocus, manual);
                     }
                 }
             }
-            let mut scale = radius_scale.0;
-            ui.add(egui::Slider::new(&mut scale, 0.2..=1.5).text("radius × vdW"));
-            if scale != radius_scale.0 {
-                radius_scale.0 = scale;
-            }
             ui.separator();
-            ui.label(format!("frame {:.1} ms ({:.0} fps)", state.frame_ms, 1000.0 / state.frame_ms.max(0.001)));
-            ui.collapsing("controls", |ui| {
-                ui.label("left drag: rotate\nright / middle / shift+left drag: pan\nwheel: zoom\nR: reset view\nclick an atom: focus on it");
+            ui.horizontal(|ui| {
+                ui.label(format!("frame {:.1} ms ({:.0} fps)", state.frame_ms, 1000.0 / state.frame_ms.max(0.001)));
+                let label = if help.0 { "hide shortcuts" } else { "shortcuts (H)" };
+                if ui.button(label).clicked() {
+                    commands.write(ViewerCommand::ToggleHelp);
+                }
             });
         });
     Ok(())
 }
 
-/// Depth-of-field mode and lens. Changes are written only when a value really changed, so
-/// that the reference keeps accumulating while nothing moves. Returns whether the user moved
-/// the focus by hand.
-fn lens_controls(ui: &mut egui::Ui, dof: &mut Mut<DepthOfFieldSettings>, fov_y_degrees: f32) -> bool {
-    let mut edited = **dof;
-    egui::ComboBox::from_label("depth of field").selected_text(edited.mode.name()).show_ui(ui, |ui| {
-        for (name, mode) in DofMode::ALL {
-            ui.selectable_value(&mut edited.mode, mode, name);
-        }
-    });
-    let far = (edited.lens.focus_distance * 2.0).max(50.0);
-    let manual = ui.add(egui::Slider::new(&mut edited.lens.focus_distance, 1.0..=far).text("focus Å")).changed();
-    ui.add(egui::Slider::new(&mut edited.lens.aperture_radius, 0.0..=60.0).text("aperture Å"));
-    if edited.lens.aperture_radius > 0.0 {
-        ui.label(format!("f/{:.2} (35 mm equivalent, 1 Å = 1 mm)", edited.lens.f_number(fov_y_degrees)));
-    }
-    if edited.mode == DofMode::Reference {
-        ui.add(egui::Slider::new(&mut edited.samples, 16..=1024).logarithmic(true).text("lens samples"));
-        ui.small("refines while the view stands still");
-    }
-    if edited != **dof {
-        **dof = edited;
-    }
-    manual
-}
-
-/// Autofocus on the selection; moving the focus by hand switches it off.
-fn autofocus_controls(ui: &mut egui::Ui, autofocus: &mut Mut<Autofocus>, manual_focus: bool) {
-    let mut edited = **autofocus;
-    if manual_focus {
-        edited.enabled = false;
-    }
-    ui.checkbox(&mut edited.enabled, "autofocus on the selection");
-    ui.horizontal(|ui| {
-        ui.selectable_value(&mut edited.point, FocusPoint::Centroid, "centroid");
-        ui.selectable_value(&mut edited.point, FocusPoint::NearestSurface, "nearest surface");
-    });
-    ui.add(egui::Slider::new(&mut edited.pull_duration, 0.0..=3.0).text("focus pull s"));
-    let changed = (edited.enabled, edited.point, edited.pull_duration)
-        != (autofocus.enabled, autofocus.point, autofocus.pull_duration);
-    if changed {
-        **autofocus = edited;
-    }
-}
-
-/// A text field for residue selections (A:42, 40-50, resname HEM, chain B).
-fn selection_field(ui: &mut egui::Ui, state: &mut PanelState, structure: &Structure, selected: &mut SelectedResidues) {
-    ui.horizontal(|ui| {
-        let field = ui.add(
-            egui::TextEdit::singleline(&mut state.selection)
-                .hint_text("select: A:42, 40-50, resname HEM")
-                .desired_width(190.0),
-        );
-        if field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
-            let text = state.selection.trim();
-            let parsed = if text.is_empty() {
-                Ok((None, Vec::new()))
-            } else {
-                text.parse::<Selection>().and_then(|s| s.residues(structure).map(|r| (Some(s), r)))
-            };
-            match parsed {
-                Ok((selection, residues)) => {
-                    *selected = SelectedResidues { selection, residues };
-                    state.selection_error = None;
-                }
-                Err(e) => state.selection_error = Some(e.to_string()),
+fn file_section(
+    ui: &mut egui::Ui,
+    state: &mut PanelState,
+    molecule: Option<&Molecule>,
+    problem: &LoadProblem,
+    open: &mut MessageWriter<OpenFile>,
+) {
+    match molecule {
+        Some(m) => {
+            let s = &m.structure;
+            ui.label(egui::RichText::new(&m.name).strong());
+            let plural = |n: usize, one: &str| format!("{n} {one}{}", if n == 1 { "" } else { "s" });
+            ui.label(format!(
+                "{} · {} · {}",
+                plural(s.atoms.len(), "atom"),
+                plural(s.residues.len(), "residue"),
+                plural(s.chains.len(), "chain")
+            ));
+            if s.model_count > 1 {
+                ui.label(format!("{} models (showing model 1)", s.model_count));
+            }
+            if !m.warnings.is_empty() {
+                ui.collapsing(format!("{} warning(s)", m.warnings.len()), |ui| {
+                    for w in &m.warnings {
+                        ui.label(w);
+                    }
+                });
             }
         }
-    });
-    if let Some(error) = &state.selection_error {
-        ui.colored_label(egui::Color32::from_rgb(255, 110, 100), error);
-    } else if let Some(selection) = &selected.selection {
-        ui.small(format!("selected {selection}: {} residue(s)", selected.residues.len()));
+        None => {
+            ui.label("no structure loaded");
+        }
     }
+    if let Some(error) = &problem.0 {
+        ui.colored_label(ERROR_COLOR, error);
+    }
+    ui.horizontal(|ui| {
+        let field =
+            ui.add(egui::TextEdit::singleline(&mut state.path).hint_text("path/to/file.pdb").desired_width(160.0));
+        let submitted = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if (ui.button("Open").clicked() || submitted) && !state.path.trim().is_empty() {
+            open.write(OpenFile(state.path.trim().into()));
+        }
+    });
+    ui.small("or drop a file on the window");
 }

@@ -119,3 +119,38 @@ fn coverage_is_close_to_the_reference_on_adenylate_kinase() {
     assert!(s > 0.955 && p > 27.5, "coverage SSIM {s}, PSNR {p}");
     assert!(s > ssim(&gaussian, &reference, None) - 0.01);
 }
+
+/// The selection tint and the focal-plane overlay are colours of the atoms themselves, so
+/// every mode shows them: an in-focus atom turns pink when highlighted, and an atom behind
+/// the focal plane takes the overlay's cyan wash.
+#[test]
+fn highlight_and_focal_plane_show_in_every_mode() {
+    let lens = Lens { focus_distance: 100.0, aperture_radius: 3.0 };
+    let front = Vec3::new(-3.0, 0.0, 0.0);
+    let behind = Vec3::new(5.0, 0.0, -30.0);
+    let look = LookAt { eye: Vec3::new(0.0, 0.0, 100.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 20.0 };
+    let pixel = |p: Vec3| look.project_to_pixel(p, bevy::math::Vec2::splat(SIZE as f32)).unwrap();
+    let render = |mode: DofMode, highlight: bool, overlay: bool| {
+        let mut r = HeadlessRenderer::new(SIZE, SIZE).unwrap();
+        r.set_camera(&look).unwrap();
+        r.set_shading(Shading::Flat);
+        r.set_coloring(ColorScheme::Uniform([200; 3]));
+        r.set_depth_of_field(Some(DepthOfFieldSettings { mode, lens, samples: 64, samples_per_frame: 64 })).unwrap();
+        r.set_focal_plane_overlay(overlay);
+        r.set_highlight(if highlight { vec![0] } else { vec![] });
+        r.set_molecule(Molecule::new("two", atoms(&[(Element::C, front), (Element::C, behind)])));
+        r.render().unwrap()
+    };
+    let at = |frame: &FrameCapture, p: bevy::math::Vec2| {
+        let i = ((p.y as u32 * SIZE + p.x as u32) * 4) as usize;
+        [frame.rgba[i] as i32, frame.rgba[i + 1] as i32, frame.rgba[i + 2] as i32]
+    };
+    for mode in [DofMode::Off, DofMode::Coverage, DofMode::Reference, DofMode::BevyGaussian] {
+        let plain = render(mode, false, false);
+        let tinted = render(mode, true, true);
+        let (p, q) = (at(&plain, pixel(front)), at(&tinted, pixel(front)));
+        assert!(q[0] > q[1] + 60 && p[0] - p[1] < 10, "{mode:?}: selected atom {p:?} -> {q:?}");
+        let (p, q) = (at(&plain, pixel(behind)), at(&tinted, pixel(behind)));
+        assert!(q[1] > q[0] + 20 && (p[1] - p[0]).abs() < 10, "{mode:?}: atom behind the plane {p:?} -> {q:?}");
+    }
+}

@@ -6,3 +6,4 @@ mod rendering;
 mod selections;
 mod structures;
 mod support;
+mod window;

@@ -1,0 +1,190 @@
+//! End to end: the real app in a real X window (Xvfb), driven by synthesized pointer and key
+//! events through the window system (xdotool), watched through its `--state-file`. Needs the
+//! `xvfb` and `xdotool` packages (.ci/run installs them).
+
+use molfocus::app::DEFAULT_MOLECULE;
+use molfocus::structure::{Structure, load_bytes};
+use std::collections::HashMap;
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Kills what it holds when the test ends, passed or not.
+struct Killed(Child);
+
+impl Drop for Killed {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn tool(name: &str) -> Command {
+    let found = Command::new("sh").arg("-c").arg(format!("command -v {name}")).output();
+    assert!(
+        found.is_ok_and(|o| o.status.success()),
+        "the window test needs `{name}` (Debian: apt-get install xvfb xdotool)"
+    );
+    Command::new(name)
+}
+
+/// A fresh X server on a display it picks itself; returns it and the display name.
+fn start_xvfb() -> (Killed, String) {
+    let mut xvfb = tool("Xvfb")
+        .args(["-displayfd", "1", "-screen", "0", "1280x720x24", "-nolisten", "tcp"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("Xvfb starts");
+    let mut line = String::new();
+    BufReader::new(xvfb.stdout.take().unwrap()).read_line(&mut line).expect("Xvfb names its display");
+    let display = format!(":{}", line.trim());
+    assert!(line.trim().parse::<u32>().is_ok(), "Xvfb wrote {line:?}");
+    (Killed(xvfb), display)
+}
+
+fn read_state(path: &Path) -> HashMap<String, String> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    text.lines().filter_map(|l| l.split_once(' ')).map(|(k, v)| (k.to_string(), v.to_string())).collect()
+}
+
+/// Polls the state file until `done` holds, or fails naming what was awaited.
+fn wait_for(
+    path: &Path,
+    what: &str,
+    timeout_s: u64,
+    done: impl Fn(&HashMap<String, String>) -> bool,
+) -> HashMap<String, String> {
+    let start = Instant::now();
+    loop {
+        let state = read_state(path);
+        if done(&state) {
+            return state;
+        }
+        assert!(start.elapsed() < Duration::from_secs(timeout_s), "timed out waiting for {what}; state: {state:?}");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+fn number(state: &HashMap<String, String>, key: &str) -> f32 {
+    state.get(key).and_then(|v| v.parse().ok()).unwrap_or_else(|| panic!("{key} in {state:?}"))
+}
+
+fn xdotool(display: &str, args: &[&str]) -> String {
+    let out = tool("xdotool").args(args).env("DISPLAY", display).output().expect("xdotool runs");
+    assert!(out.status.success(), "xdotool {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn centroid_depth_from_home(structure: &Structure, residue: usize, state: &HashMap<String, String>) -> f32 {
+    // The first view of a molecule looks down -z from +z (LookAt::framing).
+    let target: Vec<f32> = state["camera_target"].split(',').map(|v| v.parse().unwrap()).collect();
+    let eye_z = target[2] + number(state, "camera_distance");
+    let atoms = &structure.atoms
+        [structure.residues[residue].atoms.start as usize..structure.residues[residue].atoms.end as usize];
+    let centroid_z = atoms.iter().map(|a| a.position.z).sum::<f32>() / atoms.len() as f32;
+    eye_z - centroid_z
+}
+
+#[test]
+fn clicks_and_keys_in_the_real_window_select_and_refocus() {
+    let (_xvfb, display) = start_xvfb();
+    let dir = std::env::temp_dir().join(format!("molfocus-window-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let state_path: PathBuf = dir.join("state.txt");
+    let mut app = Command::new(env!("CARGO_BIN_EXE_molfocus"));
+    // A modest aperture: framing two residues brings the camera close, where a wide lens
+    // blurs the far atoms over the whole window and lavapipe takes seconds a frame.
+    app.args(["--dof", "coverage", "--aperture", "2", "--state-file"])
+        .arg(&state_path)
+        .env("DISPLAY", &display)
+        .env("XDG_RUNTIME_DIR", &dir)
+        .env_remove("WAYLAND_DISPLAY")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+    let _app = Killed(app.spawn().expect("molfocus starts"));
+    let structure = load_bytes(DEFAULT_MOLECULE.0, DEFAULT_MOLECULE.1).unwrap().structure;
+
+    let first =
+        wait_for(&state_path, "the window to draw the molecule", 240, |s| s.get("ready").is_some_and(|v| v == "true"));
+    assert_eq!(first["residues"], "-");
+    let window = xdotool(&display, &["search", "--sync", "--name", "^molfocus"]);
+    let window = window.lines().next().expect("the molfocus window").to_string();
+
+    // Hover: find a pixel over the molecule (right of the panel), as the app reports it.
+    let candidates = [(700, 360), (640, 300), (760, 420), (700, 250), (620, 480), (800, 330)];
+    let (x, y, atom) = candidates
+        .iter()
+        .find_map(|&(x, y)| {
+            // From the empty corner first, so that what the state says is about this pixel.
+            xdotool(&display, &["mousemove", "--window", &window, "1250", "700"]);
+            wait_for(&state_path, "the pointer to leave the molecule", 30, |s| {
+                s.get("hovered").is_some_and(|h| h == "-")
+            });
+            xdotool(&display, &["mousemove", "--window", &window, &x.to_string(), &y.to_string()]);
+            let start = Instant::now();
+            while start.elapsed() < Duration::from_secs(5) {
+                let state = read_state(&state_path);
+                if let Some(atom) = state.get("hovered").and_then(|a| a.parse::<usize>().ok()) {
+                    return Some((x, y, atom));
+                }
+                std::thread::sleep(Duration::from_millis(100));
+            }
+            None
+        })
+        .expect("the pointer finds an atom over the molecule");
+    let residue = structure.atoms[atom].residue as usize;
+
+    // Click: the atom's residue is selected and the focal plane glides to its centroid.
+    xdotool(&display, &["click", "1"]);
+    let expected = residue.to_string();
+    let clicked = wait_for(&state_path, "the click to select a residue", 30, |s| s.get("residues") == Some(&expected));
+    let analytic = centroid_depth_from_home(&structure, residue, &clicked);
+    let target = number(&clicked, "autofocus_target");
+    assert!((target - analytic).abs() < 0.05, "autofocus aims at {target}, the centroid is at depth {analytic}");
+    assert!((target - number(&first, "focus_distance")).abs() > 0.05, "the test needs a focus change to see");
+    wait_for(&state_path, "the focus pull to arrive", 30, |s| {
+        s.get("focus_distance").and_then(|f| f.parse::<f32>().ok()).is_some_and(|f| (f - target).abs() < 0.02)
+    });
+
+    // Keyboard: N selects the next residue, O shows the focal plane.
+    // Without a window manager nothing gives the window the keyboard focus but us.
+    xdotool(&display, &["windowfocus", "--sync", &window]);
+    xdotool(&display, &["key", "n", "o"]);
+    let next = (residue + 1) % structure.residues.len();
+    let next = next.to_string();
+    let stepped = wait_for(&state_path, "N to select the next residue", 30, |s| s.get("residues") == Some(&next));
+    wait_for(&state_path, "O to show the focal plane", 30, |s| s.get("focal_plane").is_some_and(|v| v == "true"));
+    assert_eq!(stepped["autofocus"], "true");
+
+    // Shift + click adds the clicked residue; a click on the background clears.
+    xdotool(&display, &["mousemove", "--window", &window, &x.to_string(), &y.to_string()]);
+    // Held across frames, as a hand holds it (the app reads key state once a frame).
+    xdotool(&display, &["keydown", "shift", "sleep", "0.5", "click", "1", "sleep", "0.5", "keyup", "shift"]);
+    let both = format!("{next},{residue}");
+    wait_for(&state_path, "shift + click to add a residue", 30, |s| s.get("residues") == Some(&both));
+
+    // F flies the camera to frame both residues.
+    xdotool(&display, &["key", "f"]);
+    let picked = [next.parse::<usize>().unwrap(), residue];
+    let spheres = picked.iter().flat_map(|&r| {
+        let range = structure.residues[r].atoms.clone();
+        structure.atoms[range.start as usize..range.end as usize]
+            .iter()
+            .map(|a| (a.position, a.element.vdw_radius_angstrom()))
+    });
+    let (centre, _) = molfocus::interact::orbit::sphere_around(spheres).unwrap();
+    wait_for(&state_path, "F to frame the selection", 30, |s| {
+        let target: Vec<f32> = s["camera_target"].split(',').map(|v| v.parse().unwrap()).collect();
+        bevy::math::Vec3::from_slice(&target).distance(centre) < 0.01
+    });
+    // R flies back home, where the corner of the window shows only background.
+    xdotool(&display, &["key", "r"]);
+    wait_for(&state_path, "R to reset the view", 30, |s| s["camera_target"] == first["camera_target"]);
+    xdotool(&display, &["mousemove", "--window", &window, "1270", "710", "click", "1"]);
+    wait_for(&state_path, "a background click to clear the selection", 30, |s| {
+        s.get("residues").is_some_and(|v| v == "-")
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+}
