@@ -18,6 +18,7 @@ pub mod render;
 pub mod scene;
 pub mod selection;
 pub mod structure;
+pub mod trajectory;
 pub mod ui;
 pub mod viewer_state;
 

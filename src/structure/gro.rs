@@ -61,7 +61,7 @@ struct AtomLine<'a> {
     position: Vec3,
 }
 
-fn coordinate_width(line: &str) -> usize {
+pub(crate) fn coordinate_width(line: &str) -> usize {
     let dots: Vec<usize> = line.match_indices('.').map(|(i, _)| i).filter(|&i| i >= 20).take(2).collect();
     match dots.as_slice() {
         [a, b] if b - a >= 5 => b - a,
@@ -77,24 +77,29 @@ fn parse_atom_line(line: &str, width: usize) -> Result<AtomLine<'_>, String> {
     if name.is_empty() {
         return Err("atom name missing (columns 11-15)".into());
     }
+    Ok(AtomLine {
+        position: parse_position(line, width)?,
+        residue_number: &line[0..5],
+        residue_name: line[5..10].trim(),
+        name,
+    })
+}
+
+/// The x, y, z fields (nm, `width` characters each from column 21) of an atom line, in Å.
+pub(crate) fn parse_position(line: &str, width: usize) -> Result<Vec3, String> {
     let needed = 20 + 3 * width;
-    if line.len() < needed {
+    if line.len() < needed || !line.is_char_boundary(needed) {
         return Err(format!("atom line too short: {} characters, coordinates need columns 21-{needed}", line.len()));
     }
     let mut xyz = [0.0f32; 3];
     for (k, value) in xyz.iter_mut().enumerate() {
         let (start, end) = (20 + k * width, 20 + (k + 1) * width);
-        let field = line[start..end].trim();
+        let field = line.get(start..end).unwrap_or("").trim();
         *value = field.parse().map_err(|_| {
             format!("invalid {} coordinate {field:?} (columns {}-{end})", ["x", "y", "z"][k], start + 1)
         })?;
     }
-    Ok(AtomLine {
-        residue_number: &line[0..5],
-        residue_name: line[5..10].trim(),
-        name,
-        position: Vec3::from_array(xyz) * NM_TO_ANGSTROM,
-    })
+    Ok(Vec3::from_array(xyz) * NM_TO_ANGSTROM)
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 mod builder;
 pub mod element;
 mod error;
-mod gro;
+pub(crate) mod gro;
 mod load;
 mod name;
 mod pdb;

@@ -6,4 +6,5 @@ mod rendering;
 mod selections;
 mod structures;
 mod support;
+mod trajectories;
 mod window;

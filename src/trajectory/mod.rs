@@ -1,0 +1,124 @@
+//! Trajectories as plain Rust: frames of atom positions (Å) read one at a time, by index,
+//! from XTC (through `molly`), DCD (CHARMM and NAMD/X-PLOR, either endianness, with or without
+//! unit cells), multi-model PDB and multi-frame GRO files. Opening builds a frame index, so
+//! any frame is one seek away; a whole trajectory is never in memory. [`FrameStream`] decodes
+//! on its own thread and prefetches ahead of the play head.
+
+pub mod dcd;
+mod stream;
+mod text;
+mod xtc;
+
+pub use stream::{Decoded, FrameStream, open_in_background};
+
+use glam::Vec3;
+use std::path::{Path, PathBuf};
+
+/// What a frame says about itself besides positions.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameInfo {
+    /// Simulation time, ps, where the format records it.
+    pub time_ps: Option<f32>,
+    pub step: Option<u64>,
+}
+
+/// A trajectory file opened for random access.
+pub trait FrameSource: Send {
+    fn atom_count(&self) -> usize;
+    fn frame_count(&self) -> usize;
+    /// Reads frame `index` (0-based) into `out`, resized to [`FrameSource::atom_count`], in Å.
+    fn read_frame(&mut self, index: usize, out: &mut Vec<Vec3>) -> Result<FrameInfo, TrajectoryError>;
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TrajectoryError {
+    #[error("{path}: {message}")]
+    File { path: PathBuf, message: String },
+    /// 1-based frame number in the message, as users count.
+    #[error("{path}: frame {}: {message}", frame + 1)]
+    Frame { path: PathBuf, frame: usize, message: String },
+}
+
+impl TrajectoryError {
+    pub fn file(path: &Path, message: impl Into<String>) -> Self {
+        Self::File { path: path.to_path_buf(), message: message.into() }
+    }
+
+    pub fn frame(path: &Path, frame: usize, message: impl Into<String>) -> Self {
+        Self::Frame { path: path.to_path_buf(), frame, message: message.into() }
+    }
+}
+
+/// An opened trajectory and what the reader tolerated (a truncated last frame, a header that
+/// disagrees with the file size).
+pub struct Trajectory {
+    pub source: Box<dyn FrameSource>,
+    pub path: PathBuf,
+    pub warnings: Vec<String>,
+}
+
+impl std::fmt::Debug for Trajectory {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Trajectory")
+            .field("path", &self.path)
+            .field("frames", &self.source.frame_count())
+            .field("atoms", &self.source.atom_count())
+            .finish()
+    }
+}
+
+/// The trajectory formats, by file extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TrajectoryFormat {
+    Xtc,
+    Dcd,
+    PdbModels,
+    GroFrames,
+}
+
+impl TrajectoryFormat {
+    pub fn of(path: &Path) -> Option<Self> {
+        let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+        match extension.as_str() {
+            "xtc" => Some(Self::Xtc),
+            "dcd" => Some(Self::Dcd),
+            "pdb" | "ent" => Some(Self::PdbModels),
+            "gro" => Some(Self::GroFrames),
+            _ => None,
+        }
+    }
+}
+
+/// Opens a trajectory for a topology of `topology_atoms` atoms. An atom-count mismatch is an
+/// error with both numbers; a file without a single whole frame is an error.
+pub fn open(path: &Path, topology_atoms: usize) -> Result<Trajectory, TrajectoryError> {
+    let format = TrajectoryFormat::of(path).ok_or_else(|| {
+        TrajectoryError::file(path, "unknown trajectory type; molfocus reads .xtc, .dcd, multi-model .pdb and .gro")
+    })?;
+    let mut warnings = Vec::new();
+    let source: Box<dyn FrameSource> = match format {
+        TrajectoryFormat::Xtc => Box::new(xtc::XtcSource::open(path, &mut warnings)?),
+        TrajectoryFormat::Dcd => Box::new(dcd::DcdSource::open(path, &mut warnings)?),
+        TrajectoryFormat::PdbModels => Box::new(text::TextFrames::open_pdb(path, &mut warnings)?),
+        TrajectoryFormat::GroFrames => Box::new(text::TextFrames::open_gro(path, &mut warnings)?),
+    };
+    if source.atom_count() != topology_atoms {
+        return Err(TrajectoryError::file(
+            path,
+            format!(
+                "the trajectory has {} atoms per frame, the structure has {topology_atoms}: they do not belong together",
+                source.atom_count()
+            ),
+        ));
+    }
+    if source.frame_count() == 0 {
+        return Err(TrajectoryError::file(path, "the file holds no complete frame"));
+    }
+    Ok(Trajectory { source, path: path.to_path_buf(), warnings })
+}
+
+/// Runs a third-party decoder, turning a panic on malformed input into an error.
+fn guarded<T>(decode: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(decode))
+        .unwrap_or_else(|_| Err("the data is corrupted (the decoder gave up)".into()))
+}

@@ -1,0 +1,180 @@
+//! Decoding off the main thread: a [`FrameStream`] owns a decoder thread that reads the frames
+//! it is asked for, newest wish first, and sends them back; the stream keeps the frames around
+//! the play head and hands emptied buffers back to the decoder, so that steady playback
+//! allocates nothing.
+
+use super::{FrameInfo, Trajectory, TrajectoryError};
+use glam::Vec3;
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
+use std::thread::JoinHandle;
+
+pub struct Decoded {
+    pub index: usize,
+    pub positions: Vec<Vec3>,
+    pub info: FrameInfo,
+}
+
+pub struct FrameStream {
+    pub path: PathBuf,
+    pub frame_count: usize,
+    pub atom_count: usize,
+    pub warnings: Vec<String>,
+    wishes: Sender<Vec<usize>>,
+    recycle: Sender<Vec<Vec3>>,
+    decoded: Receiver<(usize, Result<Decoded, TrajectoryError>)>,
+    frames: HashMap<usize, Decoded>,
+    /// Asked for and not yet back.
+    pending: Vec<usize>,
+    failed: HashMap<usize, TrajectoryError>,
+    decoder: Option<JoinHandle<()>>,
+}
+
+impl FrameStream {
+    pub fn new(trajectory: Trajectory) -> Self {
+        let Trajectory { mut source, path, warnings } = trajectory;
+        let (frame_count, atom_count) = (source.frame_count(), source.atom_count());
+        let (wishes, wished) = channel::<Vec<usize>>();
+        let (recycle, recycled) = channel::<Vec<Vec3>>();
+        let (send, decoded) = channel();
+        let decoder = std::thread::Builder::new()
+            .name("molfocus trajectory decoder".into())
+            .spawn(move || {
+                let mut queue: Vec<usize> = Vec::new();
+                let mut spare: Vec<Vec<Vec3>> = Vec::new();
+                loop {
+                    if queue.is_empty() {
+                        match wished.recv() {
+                            Ok(wish) => queue = wish,
+                            Err(_) => return,
+                        }
+                    }
+                    loop {
+                        match wished.try_recv() {
+                            Ok(wish) => queue = wish,
+                            Err(TryRecvError::Empty) => break,
+                            Err(TryRecvError::Disconnected) => return,
+                        }
+                    }
+                    spare.extend(recycled.try_iter());
+                    if queue.is_empty() {
+                        continue;
+                    }
+                    let index = queue.remove(0);
+                    let mut positions = spare.pop().unwrap_or_default();
+                    let result =
+                        source.read_frame(index, &mut positions).map(|info| Decoded { index, positions, info });
+                    if send.send((index, result)).is_err() {
+                        return;
+                    }
+                }
+            })
+            .expect("the decoder thread starts");
+        Self {
+            path,
+            frame_count,
+            atom_count,
+            warnings,
+            wishes,
+            recycle,
+            decoded,
+            frames: HashMap::new(),
+            pending: Vec::new(),
+            failed: HashMap::new(),
+            decoder: Some(decoder),
+        }
+    }
+
+    /// Asks for these frames, most urgent first; frames held but no longer wanted are let go.
+    pub fn want(&mut self, wanted: &[usize]) {
+        let unwanted: Vec<usize> = self.frames.keys().copied().filter(|i| !wanted.contains(i)).collect();
+        for index in unwanted {
+            if let Some(frame) = self.frames.remove(&index) {
+                let _ = self.recycle.send(frame.positions);
+            }
+        }
+        let missing: Vec<usize> = wanted
+            .iter()
+            .copied()
+            .filter(|i| *i < self.frame_count && !self.frames.contains_key(i) && !self.failed.contains_key(i))
+            .collect();
+        if missing != self.pending {
+            self.pending = missing.clone();
+            let _ = self.wishes.send(missing);
+        }
+    }
+
+    /// Takes in what the decoder finished. Returns the errors of frames that failed since the
+    /// last call (each frame fails once; it is not asked for again).
+    pub fn receive(&mut self) -> Vec<TrajectoryError> {
+        let arrived: Vec<_> = self.decoded.try_iter().collect();
+        arrived.into_iter().filter_map(|(index, result)| self.take_in(index, result)).collect()
+    }
+
+    fn take_in(&mut self, index: usize, result: Result<Decoded, TrajectoryError>) -> Option<TrajectoryError> {
+        self.pending.retain(|&i| i != index);
+        match result {
+            Ok(frame) => {
+                if let Some(old) = self.frames.insert(index, frame) {
+                    let _ = self.recycle.send(old.positions);
+                }
+                None
+            }
+            Err(error) => {
+                self.failed.insert(index, error.clone());
+                Some(error)
+            }
+        }
+    }
+
+    pub fn get(&self, index: usize) -> Option<&Decoded> {
+        self.frames.get(&index)
+    }
+
+    pub fn failed(&self, index: usize) -> Option<&TrajectoryError> {
+        self.failed.get(&index)
+    }
+
+    /// Waits (up to `timeout`) until frame `index` is decoded or has failed: for headless renders
+    /// and tests, which must not race the decoder.
+    pub fn wait_for(&mut self, index: usize, timeout: std::time::Duration) -> Result<&Decoded, TrajectoryError> {
+        let start = std::time::Instant::now();
+        let mut wanted: Vec<usize> = self.frames.keys().copied().collect();
+        wanted.insert(0, index);
+        self.want(&wanted);
+        while !self.frames.contains_key(&index) {
+            if let Some(error) = self.failed.get(&index) {
+                return Err(error.clone());
+            }
+            if start.elapsed() > timeout {
+                return Err(TrajectoryError::frame(&self.path, index, "the decoder did not deliver the frame in time"));
+            }
+            if let Ok((i, result)) = self.decoded.recv_timeout(std::time::Duration::from_millis(50)) {
+                self.take_in(i, result);
+            }
+        }
+        Ok(&self.frames[&index])
+    }
+}
+
+impl Drop for FrameStream {
+    fn drop(&mut self) {
+        // Closing the wish channel stops the decoder after its current frame.
+        let (closed, _) = channel();
+        self.wishes = closed;
+        if let Some(decoder) = self.decoder.take() {
+            let _ = decoder.join();
+        }
+    }
+}
+
+/// Opens (and indexes) a trajectory on a thread of its own: a big file does not freeze the
+/// window while its frame index is built.
+pub fn open_in_background(path: PathBuf, topology_atoms: usize) -> Receiver<Result<FrameStream, TrajectoryError>> {
+    let (send, receive) = channel();
+    std::thread::spawn(move || {
+        let _ = send.send(super::open(&path, topology_atoms).map(FrameStream::new));
+    });
+    receive
+}

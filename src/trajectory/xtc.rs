@@ -1,0 +1,109 @@
+//! GROMACS XTC trajectories through `molly`: the frame index is built on open by reading each
+//! frame's header and skipping its compressed positions; frames are decoded on demand. molly
+//! panics on some malformed input (a header whose atom counts disagree, a corrupted
+//! compressed block): every call into it is guarded, and a bad frame is an error naming it.
+
+use super::{FrameInfo, FrameSource, TrajectoryError, guarded};
+use glam::Vec3;
+use molly::XTCReader;
+use molly::selection::AtomSelection;
+use std::fs::File;
+use std::io::{Seek, SeekFrom};
+use std::path::{Path, PathBuf};
+
+const NM_TO_ANGSTROM: f32 = 10.0;
+
+pub struct XtcSource {
+    reader: XTCReader<File>,
+    path: PathBuf,
+    atom_count: usize,
+    /// Byte offset of each whole frame.
+    offsets: Vec<u64>,
+    frame: molly::Frame,
+}
+
+impl XtcSource {
+    pub fn open(path: &Path, warnings: &mut Vec<String>) -> Result<Self, TrajectoryError> {
+        let fail = |m: String| TrajectoryError::file(path, m);
+        let file = File::open(path).map_err(|e| fail(format!("cannot open: {e}")))?;
+        let size = file.metadata().map_err(|e| fail(format!("cannot read: {e}")))?.len();
+        if size == 0 {
+            return Err(fail("the file is empty".into()));
+        }
+        let mut reader = XTCReader::new(file);
+        let mut offsets = Vec::new();
+        let mut atom_count = None;
+        let mut start = 0u64;
+        while start < size {
+            let scanned = guarded(|| {
+                let header = reader.read_header().map_err(|e| e.to_string())?;
+                let end = reader.skip_positions(&header).map_err(|e| e.to_string())?;
+                Ok((header.natoms, end))
+            });
+            let problem = match scanned {
+                Ok((natoms, end)) if end <= size && atom_count.is_none_or(|n| n == natoms) => {
+                    atom_count = Some(natoms);
+                    offsets.push(start);
+                    start = end;
+                    continue;
+                }
+                Ok((_, end)) if end > size => "it is truncated".to_string(),
+                Ok((natoms, _)) => {
+                    format!("it has {natoms} atoms where the frames before it have {}", atom_count.unwrap_or(0))
+                }
+                Err(e) => e,
+            };
+            if offsets.is_empty() {
+                return Err(fail(format!("not a readable XTC file: frame 1: {problem}")));
+            }
+            warnings.push(format!(
+                "{}: frame {} and what follows it cannot be read ({problem}); the {} frames before it are read",
+                path.display(),
+                offsets.len() + 1,
+                offsets.len()
+            ));
+            break;
+        }
+        let atom_count = atom_count.ok_or_else(|| fail("the file holds no frame".into()))?;
+        Ok(Self { reader, path: path.to_path_buf(), atom_count, offsets, frame: molly::Frame::default() })
+    }
+}
+
+impl FrameSource for XtcSource {
+    fn atom_count(&self) -> usize {
+        self.atom_count
+    }
+
+    fn frame_count(&self) -> usize {
+        self.offsets.len()
+    }
+
+    fn read_frame(&mut self, index: usize, out: &mut Vec<Vec3>) -> Result<FrameInfo, TrajectoryError> {
+        let offset = *self.offsets.get(index).ok_or_else(|| {
+            TrajectoryError::frame(
+                &self.path,
+                index,
+                format!("out of range: the file holds {} frames", self.offsets.len()),
+            )
+        })?;
+        let (reader, frame) = (&mut self.reader, &mut self.frame);
+        guarded(|| {
+            reader.file.seek(SeekFrom::Start(offset)).map_err(|e| e.to_string())?;
+            reader.read_frame_with_selection(frame, &AtomSelection::All).map_err(|e| e.to_string())
+        })
+        .map_err(|m| TrajectoryError::frame(&self.path, index, m))?;
+        if self.frame.natoms() != self.atom_count {
+            return Err(TrajectoryError::frame(
+                &self.path,
+                index,
+                format!("decoded {} atoms, expected {}: the data is corrupted", self.frame.natoms(), self.atom_count),
+            ));
+        }
+        out.clear();
+        out.extend(self.frame.coords().map(|[x, y, z]| Vec3::new(x, y, z) * NM_TO_ANGSTROM));
+        if out.iter().any(|p| !p.is_finite()) {
+            return Err(TrajectoryError::frame(&self.path, index, "non-finite coordinates: the data is corrupted"));
+        }
+        Ok(FrameInfo { time_ps: Some(self.frame.time), step: Some(self.frame.step as u64) })
+    }
+}

@@ -1,0 +1,167 @@
+//! Trajectory readers on real files, against values read independently (a separate Python
+//! `struct` parse of adk_dims.dcd; the GRO file of the same system for the XTC), random access
+//! against sequential reading, the stream's decoder thread, and bad files.
+
+use super::support::data;
+use bevy::math::Vec3;
+use molfocus::structure::load_path;
+use molfocus::trajectory::{FrameSource, FrameStream, Trajectory, TrajectoryError, open};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+fn frames_of(trajectory: &mut Trajectory, order: impl Iterator<Item = usize>) -> Vec<(usize, Vec<Vec3>)> {
+    order
+        .map(|i| {
+            let mut out = Vec::new();
+            trajectory.source.read_frame(i, &mut out).unwrap();
+            (i, out)
+        })
+        .collect()
+}
+
+fn assert_close(a: Vec3, b: Vec3, tolerance: f32) {
+    assert!(a.distance(b) <= tolerance, "{a} vs {b}");
+}
+
+#[test]
+fn adk_dims_dcd_has_98_frames_of_3341_atoms_and_known_coordinates() {
+    let mut t = open(&data("adk_dims.dcd"), 3341).unwrap();
+    assert_eq!((t.source.frame_count(), t.source.atom_count()), (98, 3341));
+    assert!(t.warnings.iter().any(|w| w.contains("claims 500 frames")), "{:?}", t.warnings);
+    // First and last atom of frames 1, 51 and 98, from a Python struct parse of the file.
+    let known = [
+        (0, Vec3::new(11.736044, 8.500797, -10.445281), Vec3::new(5.585402, 17.589624, -6.965662)),
+        (50, Vec3::new(14.518455, 6.736840, -7.597803), Vec3::new(9.684959, 15.386415, -5.850358)),
+        (97, Vec3::new(15.876622, 6.848703, -8.291452), Vec3::new(12.376507, 14.945225, -6.560634)),
+    ];
+    let mut out = Vec::new();
+    for (frame, first, last) in known {
+        let info = t.source.read_frame(frame, &mut out).unwrap();
+        assert_close(out[0], first, 1e-5);
+        assert_close(out[3340], last, 1e-5);
+        // ISTART 1000, NSAVC 1000, DELTA 0.0204548 AKMA = 1 fs: frame k is at (k + 1) ps.
+        assert!((info.time_ps.unwrap() - (frame as f32 + 1.0)).abs() < 1e-3, "{info:?}");
+    }
+}
+
+#[test]
+fn random_access_equals_sequential_reading() {
+    for (file, atoms) in [("adk_dims.dcd", 3341), ("adk_oplsaa.xtc", 47681), ("nmr_neopetrosiamide.pdb", 392)] {
+        let mut t = open(&data(file), atoms).unwrap();
+        let n = t.source.frame_count();
+        let sequential = frames_of(&mut t, 0..n);
+        let mut shuffled: Vec<usize> = (0..n).map(|i| (i * 7 + 3) % n).collect();
+        shuffled.dedup();
+        for (i, frame) in frames_of(&mut t, shuffled.into_iter()) {
+            assert_eq!(frame, sequential[i].1, "{file} frame {i}");
+        }
+        assert_ne!(sequential[0].1, sequential[n - 1].1, "{file}: the atoms move");
+    }
+}
+
+#[test]
+fn xtc_files_decode_in_angstrom_with_their_times() {
+    let mut tiny = open(&data("xtc_test_only_10_frame_10_atoms.xtc"), 10).unwrap();
+    assert_eq!((tiny.source.frame_count(), tiny.source.atom_count()), (10, 10));
+    let mut t = open(&data("adk_oplsaa.xtc"), 47681).unwrap();
+    assert_eq!(t.source.frame_count(), 10);
+    let mut out = Vec::new();
+    let times: Vec<f32> = (0..10).map(|i| t.source.read_frame(i, &mut out).unwrap().time_ps.unwrap()).collect();
+    assert!(times.windows(2).all(|w| (w[1] - w[0] - 100.0).abs() < 1e-3), "{times:?}");
+    // The GRO file is the same system at the first frame, written at 0.001 nm precision.
+    let gro = load_path(&data("adk_oplsaa.gro")).unwrap().structure;
+    t.source.read_frame(0, &mut out).unwrap();
+    let worst = gro.atoms.iter().zip(&out).map(|(a, p)| a.position.distance(*p)).fold(0.0f32, f32::max);
+    assert!(worst < 0.02, "XTC frame 1 is {worst} Å from the GRO coordinates");
+}
+
+#[test]
+fn multi_model_pdb_and_multi_frame_gro_play_as_trajectories() {
+    let path = data("nmr_neopetrosiamide.pdb");
+    let structure = load_path(&path).unwrap().structure;
+    let mut t = open(&path, structure.atoms.len()).unwrap();
+    assert_eq!((t.source.frame_count(), t.source.atom_count()), (24, 392));
+    let mut out = Vec::new();
+    t.source.read_frame(0, &mut out).unwrap();
+    // Model 1 is the structure: the frame reader keeps the structure's atom order.
+    for (atom, p) in structure.atoms.iter().zip(&out) {
+        assert_close(atom.position, *p, 1e-4);
+    }
+    let mut gro = open(&data("two_water_gro_multiframe.gro"), 6).unwrap();
+    assert!(gro.source.frame_count() >= 2);
+    gro.source.read_frame(1, &mut out).unwrap();
+    assert_close(out[0], Vec3::new(12.30, 16.28, 11.13), 1e-4);
+}
+
+#[test]
+fn the_stream_decodes_off_thread_what_direct_reading_gives() {
+    let mut direct = open(&data("adk_dims.dcd"), 3341).unwrap();
+    let mut stream = FrameStream::new(open(&data("adk_dims.dcd"), 3341).unwrap());
+    assert_eq!(stream.frame_count, 98);
+    for index in [42, 43, 0, 97] {
+        let mut expected = Vec::new();
+        direct.source.read_frame(index, &mut expected).unwrap();
+        let got = stream.wait_for(index, Duration::from_secs(10)).unwrap();
+        assert_eq!((got.index, &got.positions), (index, &expected));
+    }
+    // Prefetch: ask for a window, and it arrives without waiting on each frame.
+    stream.want(&[10, 11, 12, 13]);
+    let start = std::time::Instant::now();
+    while (10..14).any(|i| stream.get(i).is_none()) {
+        assert!(stream.receive().is_empty());
+        assert!(start.elapsed() < Duration::from_secs(10), "prefetch did not arrive");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(stream.get(42).is_none(), "frames outside the window are let go");
+    assert!(stream.wait_for(500, Duration::from_secs(5)).is_err());
+}
+
+fn temp_copy(name: &str, tag: &str, edit: impl FnOnce(&mut Vec<u8>)) -> PathBuf {
+    let mut bytes = std::fs::read(data(name)).unwrap();
+    edit(&mut bytes);
+    let path = std::env::temp_dir().join(format!("molfocus-{}-{tag}-{name}", std::process::id()));
+    std::fs::write(&path, bytes).unwrap();
+    path
+}
+
+fn error_of(path: &Path, atoms: usize) -> String {
+    let error: TrajectoryError = open(path, atoms).err().expect("an error");
+    let text = error.to_string();
+    assert!(text.contains(&path.display().to_string()), "{text}");
+    text
+}
+
+#[test]
+fn bad_trajectories_are_clear_errors_naming_file_and_frame() {
+    assert!(error_of(&data("bad/empty.dcd"), 3341).contains("empty"));
+    let not_dcd = temp_copy("adk_open.pdb", "renamed", |_| {});
+    let not_dcd_path = not_dcd.with_extension("dcd");
+    std::fs::rename(&not_dcd, &not_dcd_path).unwrap();
+    assert!(error_of(&not_dcd_path, 3341).contains("not a DCD file"));
+    let mismatch = error_of(&data("adk_oplsaa.xtc"), 3341);
+    assert!(mismatch.contains("47681") && mismatch.contains("3341"), "{mismatch}");
+
+    // A truncated XTC: the whole frames before the cut still play.
+    let cut = temp_copy("adk_oplsaa.xtc", "cut", |b| b.truncate(b.len() - 1000));
+    let t = open(&cut, 47681).unwrap();
+    assert_eq!(t.source.frame_count(), 9);
+    assert!(t.warnings.iter().any(|w| w.contains("frame 10")), "{:?}", t.warnings);
+
+    // Corrupted compressed data in frame 4: that frame is an error naming it, never a panic,
+    // and the other frames still decode.
+    let frame_bytes = 1_651_716 / 10;
+    let corrupt = temp_copy("adk_oplsaa.xtc", "corrupt", |b| {
+        for byte in &mut b[3 * frame_bytes + 5000..3 * frame_bytes + 5400] {
+            *byte = !*byte;
+        }
+    });
+    let mut t = open(&corrupt, 47681).unwrap();
+    let mut out = Vec::new();
+    let results: Vec<Result<_, _>> = (0..t.source.frame_count()).map(|i| t.source.read_frame(i, &mut out)).collect();
+    let bad: Vec<String> = results.iter().filter_map(|r| r.as_ref().err()).map(|e| e.to_string()).collect();
+    assert!(!bad.is_empty() && bad.iter().all(|e| e.contains("frame 4")), "{bad:?}");
+    assert!(results[0].is_ok() && results[9].is_ok());
+    for path in [not_dcd_path, cut, corrupt] {
+        std::fs::remove_file(path).unwrap();
+    }
+}
