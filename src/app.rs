@@ -3,6 +3,7 @@
 use crate::focus::{Autofocus, FocusPlugin, SelectedResidues};
 use crate::interact::{InteractPlugin, OrbitCamera};
 use crate::optics::{Lens, LookAt};
+use crate::playback::{OpenTrajectory, PlaybackPlugin};
 use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
 use crate::scene::{LoadProblem, Molecule};
@@ -34,6 +35,8 @@ pub struct ViewerOptions {
     pub show_focal_plane: bool,
     /// Report the viewer's state to this file whenever it changes (`viewer_state`).
     pub state_file: Option<PathBuf>,
+    /// A trajectory of the structure to play.
+    pub trajectory: Option<PathBuf>,
 }
 
 pub fn run_viewer(options: ViewerOptions) -> AppExit {
@@ -47,7 +50,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
         ..default()
     }))
     .add_plugins(EguiPlugin::default())
-    .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, UiPlugin))
+    .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, PlaybackPlugin, UiPlugin))
     .insert_resource(InitialView {
         mode: options.dof,
         aperture: options.aperture,
@@ -61,6 +64,14 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
             select_initially
                 .after(open_requested_files)
                 .run_if(resource_exists::<Molecule>.and_then(resource_exists::<InitialSelection>)),
+        );
+    }
+    if let Some(path) = options.trajectory {
+        app.insert_resource(InitialTrajectory(path)).add_systems(
+            Update,
+            open_initial_trajectory
+                .after(open_requested_files)
+                .run_if(resource_exists::<Molecule>.and_then(resource_exists::<InitialTrajectory>)),
         );
     }
     if let Some(path) = options.state_file {
@@ -104,6 +115,18 @@ fn spawn_viewer_camera(mut commands: Commands, initial: Res<InitialView>) {
     if initial.focal_plane {
         camera.entry::<MoleculeView>().and_modify(|mut v| v.show_focal_plane = true);
     }
+}
+
+#[derive(Resource)]
+struct InitialTrajectory(PathBuf);
+
+fn open_initial_trajectory(
+    mut commands: Commands,
+    initial: Res<InitialTrajectory>,
+    mut open: MessageWriter<OpenTrajectory>,
+) {
+    open.write(OpenTrajectory(initial.0.clone()));
+    commands.remove_resource::<InitialTrajectory>();
 }
 
 #[derive(Resource)]
@@ -161,7 +184,7 @@ fn open_requested_files(
 fn load(path: &Path) -> Result<Molecule, LoadError> {
     let loaded = structure::load_path(path)?;
     let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-    Ok(Molecule::new(name, loaded))
+    Ok(Molecule::new(name, loaded).with_path(path))
 }
 
 fn set_window_title(molecule: Option<Res<Molecule>>, mut windows: Query<&mut Window>) {

@@ -59,6 +59,10 @@ struct ViewArgs {
     /// changes, for scripts and tests.
     #[arg(long, value_name = "PATH")]
     state_file: Option<PathBuf>,
+    /// Trajectory to play over the structure: XTC, DCD, multi-model PDB or multi-frame GRO
+    /// (a multi-model PDB or multi-frame GRO file plays by itself).
+    #[arg(long, value_name = "TRAJ")]
+    traj: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -68,6 +72,13 @@ struct RenderArgs {
     /// Output PNG.
     #[arg(short, long, value_name = "PNG")]
     output: PathBuf,
+    /// Trajectory of the structure (XTC, DCD, multi-model PDB, multi-frame GRO); with a
+    /// multi-model or multi-frame structure file, the file itself.
+    #[arg(long, value_name = "TRAJ")]
+    traj: Option<PathBuf>,
+    /// Trajectory frame to render, counting from 1 as the frame display does.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    frame: Option<i64>,
     #[command(flatten)]
     scene: SceneArgs,
 }
@@ -242,11 +253,31 @@ fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
         select,
         show_focal_plane: args.focal_plane,
         state_file: args.state_file,
+        trajectory: args.traj,
     });
     if exit.is_error() {
         return Err("the viewer stopped with an error".into());
     }
     Ok(())
+}
+
+/// The molecule with its atoms where frame `frame` (1-based) of the trajectory puts them.
+pub fn at_trajectory_frame(molecule: Molecule, trajectory: &Path, frame: i64) -> Result<Molecule, Box<dyn Error>> {
+    let mut opened = crate::trajectory::open(trajectory, molecule.structure.atoms.len())?;
+    for warning in &opened.warnings {
+        eprintln!("molfocus: warning: {warning}");
+    }
+    let count = opened.source.frame_count();
+    if !(1..=count as i64).contains(&frame) {
+        return Err(format!("--frame {frame}: {} has frames 1 to {count}", trajectory.display()).into());
+    }
+    let mut positions = Vec::new();
+    opened.source.read_frame(frame as usize - 1, &mut positions)?;
+    let mut structure = (*molecule.structure).clone();
+    for (atom, p) in structure.atoms.iter_mut().zip(positions) {
+        atom.position = p;
+    }
+    Ok(Molecule { structure: std::sync::Arc::new(structure), ..molecule })
 }
 
 /// Loads a structure file for a headless command, printing what the readers tolerated.
@@ -309,7 +340,13 @@ impl SceneArgs {
 }
 
 fn render(args: RenderArgs) -> Result<(), Box<dyn Error>> {
-    let molecule = load_molecule(Some(&args.file))?;
+    let mut molecule = load_molecule(Some(&args.file))?;
+    if let Some(frame) = args.frame {
+        let trajectory = args.traj.as_deref().unwrap_or(&args.file);
+        molecule = at_trajectory_frame(molecule, trajectory, frame)?;
+    } else if args.traj.is_some() {
+        return Err("--traj needs --frame N (which frame to render)".into());
+    }
     let mut renderer = args.scene.renderer(molecule)?;
     let frame = renderer.render()?;
     save_png(&frame.to_image(), &args.output)?;

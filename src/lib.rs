@@ -13,6 +13,7 @@ pub mod focus;
 pub mod headless;
 pub mod interact;
 pub mod optics;
+pub mod playback;
 pub mod quality;
 pub mod render;
 pub mod scene;

@@ -1,9 +1,10 @@
 //! `molfocus --state-file PATH`: the viewer writes what it shows (selection, hovered atom,
-//! focus, camera) to a small `key value` text file whenever that changes, so that scripts and
+//! focus, camera, trajectory frame) to a small `key value` text file whenever that changes, so that scripts and
 //! the end-to-end test can watch the real app react to real input events.
 
 use crate::focus::{Autofocus, SelectedResidues};
 use crate::interact::{HoveredAtom, OrbitCamera};
+use crate::playback::Playback;
 use crate::render::{DepthOfFieldSettings, DrawnFrames, MoleculeView};
 use bevy::prelude::*;
 use std::fmt::Write as _;
@@ -29,6 +30,7 @@ pub fn write_state_file(
     drawn: Res<DrawnFrames>,
     hovered: Res<HoveredAtom>,
     selected: Res<SelectedResidues>,
+    playback: Option<Res<Playback>>,
     cameras: Query<(&DepthOfFieldSettings, &MoleculeView, Option<&Autofocus>, Option<&OrbitCamera>)>,
 ) {
     let mut text = String::new();
@@ -38,6 +40,12 @@ pub fn write_state_file(
     let _ = writeln!(text, "hovered {}", or_dash(hovered.0));
     let _ = writeln!(text, "selection {}", or_dash(selected.selection.as_ref()));
     let _ = writeln!(text, "residues {}", if residues.is_empty() { "-".into() } else { residues.join(",") });
+    if let Some(p) = &playback {
+        let frame = p.shown.map(|(a, _, _)| a + 1);
+        let _ = writeln!(text, "trajectory_frames {}", p.frame_count);
+        let _ = writeln!(text, "frame {}", or_dash(frame));
+        let _ = writeln!(text, "playing {}", p.playing);
+    }
     for (dof, view, autofocus, orbit) in &cameras {
         let _ = writeln!(text, "dof {}", dof.mode.name());
         let _ = writeln!(text, "focus_distance {:.4}", dof.lens.focus_distance);

@@ -19,6 +19,11 @@ pub enum ViewerCommand {
     PreviousResidue,
     ClearSelection,
     ToggleHelp,
+    PlayPause,
+    StepForward,
+    StepBack,
+    FirstFrame,
+    LastFrame,
 }
 
 /// Keys, the label the help panel shows for them, and what they do.
@@ -31,6 +36,11 @@ pub const SHORTCUTS: &[(&[KeyCode], &str, ViewerCommand, &str)] = &[
     (&[KeyCode::KeyN, KeyCode::BracketRight], "N or ]", ViewerCommand::NextResidue, "select the next residue"),
     (&[KeyCode::KeyP, KeyCode::BracketLeft], "P or [", ViewerCommand::PreviousResidue, "select the previous residue"),
     (&[KeyCode::Escape], "Esc", ViewerCommand::ClearSelection, "clear the selection"),
+    (&[KeyCode::Space], "Space", ViewerCommand::PlayPause, "play / pause the trajectory"),
+    (&[KeyCode::ArrowRight, KeyCode::Period], "→ or .", ViewerCommand::StepForward, "next trajectory frame"),
+    (&[KeyCode::ArrowLeft, KeyCode::Comma], "← or ,", ViewerCommand::StepBack, "previous trajectory frame"),
+    (&[KeyCode::Home], "Home", ViewerCommand::FirstFrame, "first trajectory frame"),
+    (&[KeyCode::End], "End", ViewerCommand::LastFrame, "last trajectory frame"),
     (&[KeyCode::KeyH, KeyCode::F1], "H or F1", ViewerCommand::ToggleHelp, "show / hide this help"),
 ];
 

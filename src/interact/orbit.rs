@@ -127,16 +127,9 @@ pub struct OrbitPlugin;
 
 impl Plugin for OrbitPlugin {
     fn build(&self, app: &mut App) {
-        app.add_systems(
+        app.add_message::<FrameAtoms>().add_systems(
             Update,
-            (
-                frame_new_molecule.run_if(resource_exists_and_changed::<Molecule>),
-                start_flights,
-                control_orbit_camera,
-                fly_orbit_cameras,
-                apply_orbit_camera,
-            )
-                .chain(),
+            (frame_new_molecule, start_flights, control_orbit_camera, fly_orbit_cameras, apply_orbit_camera).chain(),
         );
     }
 }
@@ -152,17 +145,35 @@ fn fov_and_aspect(projection: &Projection, camera: &Camera) -> (f32, f32) {
     }
 }
 
+/// Asks for the atoms where they are now to be framed afresh (and that view to become the one
+/// `R` returns to): a trajectory whose frames are not in the structure file's frame.
+#[derive(Message, Clone, Copy, Debug)]
+pub struct FrameAtoms;
+
+/// Frames a new molecule (its structure's coordinates) or, on [`FrameAtoms`], the atoms where
+/// they are, and puts the focal plane through the centre.
 fn frame_new_molecule(
     mut commands: Commands,
-    molecule: Res<Molecule>,
+    molecule: Option<Res<Molecule>>,
+    mut requests: MessageReader<FrameAtoms>,
+    atoms: Query<(&AtomPosition, &AtomRadius)>,
     mut cameras: Query<(Entity, &mut OrbitCamera, &Projection, &Camera, Option<&mut DepthOfFieldSettings>)>,
 ) {
-    let Some((centre, radius)) = molecule.structure.bounding_sphere() else { return };
+    let requested = requests.read().count() > 0;
+    let Some(molecule) = molecule else { return };
+    let sphere = if requested {
+        sphere_around(atoms.iter().map(|(p, r)| (p.0, r.0)))
+    } else if molecule.is_changed() {
+        // Leave room for the atoms' radii around their centres.
+        molecule.structure.bounding_sphere().map(|(c, r)| (c, r + 2.0))
+    } else {
+        return;
+    };
+    let Some((centre, radius)) = sphere else { return };
     for (entity, mut orbit, projection, camera, dof) in &mut cameras {
         commands.entity(entity).remove::<OrbitFlight>();
         let (fov, aspect) = fov_and_aspect(projection, camera);
-        // Leave room for the atoms' radii around their centres.
-        *orbit = OrbitCamera::from_look_at(&LookAt::framing(centre, radius + 2.0, fov, aspect));
+        *orbit = OrbitCamera::from_look_at(&LookAt::framing(centre, radius, fov, aspect));
         if let Some(mut dof) = dof {
             dof.lens.focus_distance = orbit.distance;
         }

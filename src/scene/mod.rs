@@ -11,6 +11,7 @@ pub use palette::{ColorScheme, Palette, highlighted};
 
 use crate::structure::{Loaded, Structure};
 use bevy::prelude::*;
+use std::path::PathBuf;
 use std::sync::Arc;
 
 /// The structure on screen and where it came from.
@@ -20,11 +21,17 @@ pub struct Molecule {
     /// File name shown to the user.
     pub name: String,
     pub warnings: Vec<String>,
+    /// The file it was read from, if any (a multi-model file plays as a trajectory).
+    pub path: Option<PathBuf>,
 }
 
 impl Molecule {
     pub fn new(name: impl Into<String>, loaded: Loaded) -> Self {
-        Self { structure: Arc::new(loaded.structure), name: name.into(), warnings: loaded.warnings }
+        Self { structure: Arc::new(loaded.structure), name: name.into(), warnings: loaded.warnings, path: None }
+    }
+
+    pub fn with_path(self, path: impl Into<PathBuf>) -> Self {
+        Self { path: Some(path.into()), ..self }
     }
 }
 
@@ -57,6 +64,11 @@ pub struct AtomRevision {
     pub colors: u64,
 }
 
+/// A sphere around every atom as it is now (centre, radius in Å, radii included), for the
+/// lens readout; follows trajectory frames.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct AtomBounds(pub Option<(Vec3, f32)>);
+
 /// The entities of the molecule on screen, each list in structure-index order: atom `i` of the
 /// structure (and of the GPU buffers) is `atoms[i]`, residue `r`'s atoms are
 /// `atoms[residues[r].atoms]` of the structure.
@@ -83,12 +95,14 @@ impl Plugin for ScenePlugin {
             .init_resource::<MoleculeEntities>()
             .init_resource::<LoadProblem>()
             .init_resource::<Highlight>()
+            .init_resource::<AtomBounds>()
             .configure_sets(PostUpdate, (SceneSystems::Spawn, SceneSystems::Style).chain())
             .add_systems(
                 PostUpdate,
                 (
                     spawn_molecule.run_if(resource_exists_and_changed::<Molecule>).in_set(SceneSystems::Spawn),
                     restyle_atoms.run_if(style_inputs_changed).in_set(SceneSystems::Style),
+                    measure_atom_bounds.after(SceneSystems::Style),
                 ),
             );
     }
@@ -167,4 +181,22 @@ fn restyle_atoms(
         revision.geometry += 1;
     }
     revision.colors += 1;
+}
+
+fn measure_atom_bounds(
+    revision: Res<AtomRevision>,
+    atoms: Query<(&AtomPosition, &AtomRadius)>,
+    mut bounds: ResMut<AtomBounds>,
+    mut measured: Local<Option<u64>>,
+) {
+    if *measured == Some(revision.geometry) {
+        return;
+    }
+    *measured = Some(revision.geometry);
+    let boxed = atoms.iter().fold(None, |acc: Option<(Vec3, Vec3, f32)>, (p, r)| {
+        let (lo, hi, big) = acc.unwrap_or((p.0, p.0, 0.0));
+        Some((lo.min(p.0), hi.max(p.0), big.max(r.0)))
+    });
+    // The box's circumsphere: one pass, and never smaller than the true bound.
+    bounds.0 = boxed.map(|(lo, hi, big)| ((lo + hi) * 0.5, (hi - lo).length() * 0.5 + big));
 }

@@ -5,7 +5,7 @@
 
 use crate::focus::{Autofocus, FocusPoint};
 use crate::render::{DepthOfFieldSettings, DofMode, MoleculeView};
-use crate::scene::Molecule;
+use crate::scene::AtomBounds;
 use bevy::prelude::*;
 use bevy_egui::egui;
 
@@ -49,11 +49,10 @@ pub fn lens_controls(
 }
 
 /// View depths of the molecule's nearest and farthest points from this camera, Å.
-pub fn molecule_depths(molecule: &Molecule, camera: &GlobalTransform) -> Option<(f32, f32)> {
-    let (centre, radius) = molecule.structure.bounding_sphere()?;
+pub fn molecule_depths(bounds: &AtomBounds, camera: &GlobalTransform) -> Option<(f32, f32)> {
+    let (centre, radius) = bounds.0?;
     let depth = camera.forward().dot(centre - camera.translation());
-    // Atom radii reach past the centres.
-    Some((depth - radius - 2.0, depth + radius + 2.0))
+    Some((depth - radius, depth + radius))
 }
 
 /// CoC radii in pixels at the molecule's near and far ends, and where it is sharp.

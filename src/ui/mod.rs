@@ -3,6 +3,7 @@
 mod help;
 mod lens;
 mod panel;
+mod playback;
 mod residues;
 
 use bevy::prelude::*;

@@ -1,10 +1,11 @@
 //! The control window: what is loaded, how it is drawn, the selection, the lens, how fast.
 
-use super::{HelpVisible, OpenFile, lens, residues};
+use super::{HelpVisible, OpenFile, lens, playback, residues};
 use crate::focus::{Autofocus, SelectedResidues};
 use crate::interact::ViewerCommand;
+use crate::playback::{OpeningTrajectory, Playback};
 use crate::render::{DepthOfFieldSettings, MoleculeView, Shading};
-use crate::scene::{ColorScheme, Coloring, LoadProblem, Molecule, RadiusScale};
+use crate::scene::{AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, RadiusScale};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 
@@ -40,6 +41,9 @@ pub fn side_panel(
     mut open: MessageWriter<OpenFile>,
     mut commands: MessageWriter<ViewerCommand>,
     help: Res<HelpVisible>,
+    mut trajectory: Option<ResMut<Playback>>,
+    opening: Option<Res<OpeningTrajectory>>,
+    bounds: Res<AtomBounds>,
     time: Res<Time>,
 ) -> Result {
     let dt_ms = time.delta_secs() * 1000.0;
@@ -66,6 +70,13 @@ pub fn side_panel(
             if scale != radius_scale.0 {
                 radius_scale.0 = scale;
             }
+            if let Some(playback) = trajectory.as_mut() {
+                ui.separator();
+                playback::playback_section(ui, playback, &mut commands);
+            } else if opening.is_some() {
+                ui.separator();
+                ui.label("opening the trajectory…");
+            }
             if let Some(m) = &molecule {
                 ui.separator();
                 residues::selection_section(ui, &mut state.selection, &m.structure, &mut selected, &mut commands);
@@ -85,7 +96,7 @@ pub fn side_panel(
                     let fov = p.fov.to_degrees();
                     let manual = lens::lens_controls(ui, &mut dof, &mut view, fov);
                     let height = camera.physical_viewport_size().map_or(720.0, |s| s.y as f32);
-                    let depths = molecule.as_ref().and_then(|m| lens::molecule_depths(m, transform));
+                    let depths = lens::molecule_depths(&bounds, transform);
                     lens::coc_readout(ui, &dof, depths, fov, height);
                     if let Some(mut autofocus) = autofocus {
                         lens::autofocus_controls(ui, &mut autofocus, manual);

@@ -77,3 +77,33 @@ fn render_writes_the_png_it_is_asked_for() {
     assert!(image.pixels().filter(|p| p.0 != [10, 20, 30, 255]).count() > 3000, "the molecule is drawn");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn a_trajectory_frame_renders_where_its_atoms_moved() {
+    let dir = std::env::temp_dir().join(format!("molfocus-traj-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pdb = data("adk_open.pdb");
+    let dcd = data("adk_dims.dcd");
+    let render = |frame: &str| {
+        let out = dir.join(format!("frame{frame}.png"));
+        let args = ["render", pdb.to_str().unwrap(), "--traj", dcd.to_str().unwrap(), "--frame", frame];
+        // The same camera for both frames, so that only the atoms differ.
+        let camera = ["--width", "160", "--height", "120", "--eye", "0,0,150", "--target", "0,0,0", "-o"];
+        let run = molfocus(&[&args[..], &camera[..], &[out.to_str().unwrap()]].concat());
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        image::open(&out).unwrap().to_rgb8()
+    };
+    let (first, last) = (render("1"), render("98"));
+    let changed = first.pixels().zip(last.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 500, "only {changed} pixels differ between frames 1 and 98");
+    fails_with(
+        &["render", pdb.to_str().unwrap(), "--traj", dcd.to_str().unwrap(), "--frame", "99", "-o", "x.png"],
+        &["--frame 99", "frames 1 to 98"],
+    );
+    let xtc = data("adk_oplsaa.xtc");
+    fails_with(
+        &["render", pdb.to_str().unwrap(), "--traj", xtc.to_str().unwrap(), "--frame", "1", "-o", "x.png"],
+        &["adk_oplsaa.xtc", "47681", "3341"],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

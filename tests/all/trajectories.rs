@@ -165,3 +165,50 @@ fn bad_trajectories_are_clear_errors_naming_file_and_frame() {
         std::fs::remove_file(path).unwrap();
     }
 }
+
+/// The playback systems on a real trajectory, without a window: frames land in the atoms'
+/// positions in place (the same entities), interpolation blends two frames.
+#[test]
+fn playback_writes_frames_into_the_same_atom_entities() {
+    use bevy::prelude::*;
+    use molfocus::playback::{OpenTrajectory, Playback, PlaybackPlugin};
+    use molfocus::scene::{AtomIndex, AtomPosition, Molecule, ScenePlugin};
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin));
+    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
+    app.insert_resource(Molecule::new("adk", loaded));
+    app.update();
+    app.world_mut().write_message(OpenTrajectory(data("adk_dims.dcd")));
+    let positions = |app: &mut App| {
+        let mut q = app.world_mut().query::<(Entity, &AtomIndex, &AtomPosition)>();
+        let mut v: Vec<(Entity, u32, Vec3)> = q.iter(app.world()).map(|(e, i, p)| (e, i.0, p.0)).collect();
+        v.sort_by_key(|x| x.1);
+        v
+    };
+    let before = positions(&mut app);
+    let shown = |app: &mut App, wanted: (usize, usize, f32)| {
+        let start = std::time::Instant::now();
+        while app.world().get_resource::<Playback>().and_then(|p| p.shown) != Some(wanted) {
+            assert!(start.elapsed() < Duration::from_secs(20), "frame {wanted:?} never shown");
+            app.update();
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    };
+    shown(&mut app, (0, 0, 0.0));
+    let mut direct = open(&data("adk_dims.dcd"), 3341).unwrap();
+    let (mut f0, mut f1) = (Vec::new(), Vec::new());
+    direct.source.read_frame(0, &mut f0).unwrap();
+    direct.source.read_frame(1, &mut f1).unwrap();
+    let first = positions(&mut app);
+    assert_eq!(first.iter().map(|x| x.0).collect::<Vec<_>>(), before.iter().map(|x| x.0).collect::<Vec<_>>());
+    assert!(first.iter().zip(&f0).all(|(a, p)| a.2 == *p));
+    {
+        let mut playback = app.world_mut().resource_mut::<Playback>();
+        playback.interpolate = true;
+        playback.head.position = 0.25;
+    }
+    shown(&mut app, (0, 1, 0.25));
+    for (atom, (p, q)) in positions(&mut app).iter().zip(f0.iter().zip(&f1)) {
+        assert!(atom.2.distance(p.lerp(*q, 0.25)) < 1e-4);
+    }
+}
