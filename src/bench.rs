@@ -1,5 +1,6 @@
 //! `molfocus bench`: load time, time to the first frame, resident memory per atom, and frame
-//! times per resolution while the camera orbits. A benchmark prints numbers; it asserts
+//! times per resolution while the camera orbits (`--traj`: trajectory playback instead, in
+//! `playback_bench`). A benchmark prints numbers; it asserts
 //! nothing.
 
 use crate::cli::load_molecule;
@@ -22,6 +23,9 @@ pub struct BenchArgs {
     /// Timed frames per resolution.
     #[arg(long, default_value_t = 60)]
     frames: usize,
+    /// Measure trajectory playback (open, seek, decode, apply) instead of rendering.
+    #[arg(long, value_name = "TRAJ")]
+    traj: Option<PathBuf>,
     /// Resolutions, WIDTHxHEIGHT, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "640x360,1280x720,1920x1080", value_parser = parse_size)]
     sizes: Vec<(u32, u32)>,
@@ -54,6 +58,9 @@ fn ms(d: Duration) -> f64 {
 pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
     if args.replicate == 0 || args.frames == 0 || args.sizes.is_empty() {
         return Err("--replicate, --frames and --sizes must be positive".into());
+    }
+    if let Some(traj) = &args.traj {
+        return crate::playback_bench::run(load_molecule(args.file.as_deref())?, traj, args.replicate);
     }
     let (w0, h0) = args.sizes[0];
     let mut renderer = HeadlessRenderer::new(w0, h0)?;

@@ -14,6 +14,7 @@ pub mod headless;
 pub mod interact;
 pub mod optics;
 pub mod playback;
+pub mod playback_bench;
 pub mod quality;
 pub mod render;
 pub mod scene;

@@ -81,18 +81,29 @@ impl Structure {
         Some((centre, radius))
     }
 
+    /// Where [`Structure::replicate`] puts each copy: the translation of copy `c`. Copy `c`'s
+    /// atoms are this structure's atoms, in order, moved by it.
+    pub fn replica_offsets(&self, copies: usize) -> Vec<Vec3> {
+        let (lo, hi) = self.bounds().unwrap_or_default();
+        let spacing = (hi - lo) + Vec3::splat(4.0);
+        let side = (copies as f64).cbrt().ceil() as usize;
+        (0..copies)
+            .map(|copy| {
+                let cell =
+                    Vec3::new((copy % side) as f32, ((copy / side) % side) as f32, (copy / (side * side)) as f32);
+                cell * spacing
+            })
+            .collect()
+    }
+
     /// `copies` copies of this structure tiled on a cubic grid, each copy with its own chains:
     /// a benchmark input of millions of atoms made from a real molecule.
     pub fn replicate(&self, copies: usize) -> Structure {
-        let Some((lo, hi)) = self.bounds() else {
+        if self.atoms.is_empty() {
             return self.clone();
-        };
-        let spacing = (hi - lo) + Vec3::splat(4.0);
-        let side = (copies as f64).cbrt().ceil() as usize;
+        }
         let mut out = StructureBuilder::with_capacity(self.atoms.len() * copies);
-        for copy in 0..copies {
-            let cell = Vec3::new((copy % side) as f32, ((copy / side) % side) as f32, (copy / (side * side)) as f32);
-            let offset = cell * spacing;
+        for (copy, offset) in self.replica_offsets(copies).into_iter().enumerate() {
             for chain in &self.chains {
                 out.begin_chain(&format!("{}{}", chain.id, copy));
                 for residue in &self.residues[chain.residues.start as usize..chain.residues.end as usize] {

@@ -1,0 +1,147 @@
+//! `molfocus bench FILE --traj TRAJ [--replicate N]`: what trajectory playback costs. Opening
+//! (the frame index) and seeking; decoding a frame (the decoder thread's work); applying it to
+//! the atoms (the main thread's work, one `App::update` of the playback systems). With
+//! `--replicate N`, the trajectory is replicated as the structure is (written once to a
+//! temporary XTC file), for millions of moving atoms.
+
+use crate::playback::{Playback, PlaybackPlugin};
+use crate::scene::{Molecule, ScenePlugin};
+use crate::trajectory;
+use bevy::prelude::*;
+use std::error::Error;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1000.0
+}
+
+fn stats(mut times: Vec<Duration>) -> (f64, f64, f64) {
+    times.sort();
+    let pick = |q: f64| ms(times[((times.len() - 1) as f64 * q).round() as usize]);
+    (pick(0.5), pick(0.9), pick(1.0))
+}
+
+/// Writes `copies` tiled copies of every frame as an XTC file, nm, GROMACS precision.
+fn write_replicated(source: &Path, molecule: &Molecule, copies: usize, out: &Path) -> Result<(), Box<dyn Error>> {
+    let atoms = molecule.structure.atoms.len();
+    let mut opened = trajectory::open(source, atoms)?;
+    let offsets = molecule.structure.replica_offsets(copies);
+    let mut writer = molly::XTCWriter::create(out)?;
+    let mut frame = Vec::new();
+    for index in 0..opened.source.frame_count() {
+        let info = opened.source.read_frame(index, &mut frame)?;
+        let positions = offsets
+            .iter()
+            .flat_map(|o| frame.iter().map(move |p| (*p + *o) / 10.0))
+            .flat_map(|p| p.to_array())
+            .collect();
+        let boxvec = Default::default();
+        let step = info.step.unwrap_or(index as u64) as u32;
+        let time = info.time_ps.unwrap_or(index as f32);
+        writer.write_frame(&molly::Frame { step, time, boxvec, precision: 1000.0, positions })?;
+    }
+    Ok(())
+}
+
+pub fn run(molecule: Molecule, trajectory_path: &Path, copies: usize) -> Result<(), Box<dyn Error>> {
+    let mut path: PathBuf = trajectory_path.to_path_buf();
+    let replicated = std::env::temp_dir().join(format!("molfocus-bench-{}-x{copies}.xtc", std::process::id()));
+    if copies > 1 {
+        let start = Instant::now();
+        write_replicated(trajectory_path, &molecule, copies, &replicated)?;
+        println!(
+            "wrote the trajectory x {copies} to {} in {:.1} s",
+            replicated.display(),
+            start.elapsed().as_secs_f64()
+        );
+        path = replicated.clone();
+    }
+    let molecule = if copies > 1 {
+        Molecule { structure: Arc::new(molecule.structure.replicate(copies)), ..molecule }
+    } else {
+        molecule
+    };
+    let atoms = molecule.structure.atoms.len();
+    let result = measure(molecule, &path, atoms);
+    if copies > 1 {
+        let _ = std::fs::remove_file(&replicated);
+    }
+    result
+}
+
+fn measure(molecule: Molecule, path: &Path, atoms: usize) -> Result<(), Box<dyn Error>> {
+    // Opening and seeking, as scrubbing does: open, then read frames in a scattered order.
+    let start = Instant::now();
+    let mut opened = trajectory::open(path, atoms)?;
+    let open_time = start.elapsed();
+    let n = opened.source.frame_count();
+    let mut out = Vec::new();
+    let scattered: Vec<usize> = (0..n.min(20)).map(|i| (i * 7919 + 13) % n).collect();
+    let seeks: Vec<Duration> = scattered
+        .iter()
+        .map(|&i| {
+            let t = Instant::now();
+            opened.source.read_frame(i, &mut out).map(|_| t.elapsed())
+        })
+        .collect::<Result<_, _>>()?;
+    let first_seek = {
+        let mut fresh = trajectory::open(path, atoms)?;
+        let t = Instant::now();
+        fresh.source.read_frame(n - 1, &mut out)?;
+        t.elapsed()
+    };
+    let decode: Vec<Duration> = (0..n)
+        .map(|i| {
+            let t = Instant::now();
+            opened.source.read_frame(i, &mut out).map(|_| t.elapsed())
+        })
+        .collect::<Result<_, _>>()?;
+
+    // The main thread: the playback systems in an app with the molecule's entities.
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin));
+    app.insert_resource(molecule);
+    app.update();
+    app.world_mut().write_message(crate::playback::OpenTrajectory(path.to_path_buf()));
+    let mut apply = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(600);
+    for frame in 0..n {
+        // Every update is timed; the one that puts the frame on the atoms is the apply.
+        loop {
+            if let Some(mut playback) = app.world_mut().get_resource_mut::<Playback>() {
+                playback.head.position = frame as f64;
+            }
+            let t = Instant::now();
+            app.update();
+            let elapsed = t.elapsed();
+            if app.world().get_resource::<Playback>().and_then(|p| p.shown).map(|s| s.0) == Some(frame) {
+                apply.push(elapsed);
+                break;
+            }
+            if Instant::now() > deadline {
+                return Err(format!("frame {} was never shown", frame + 1).into());
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+
+    println!("molfocus bench --traj: {} ({n} frames of {atoms} atoms)", path.display());
+    println!("open + frame index: {:.1} ms", ms(open_time));
+    println!("open + first read of the last frame: {:.1} ms", ms(open_time + first_seek));
+    let (seek_median, _, seek_max) = stats(seeks);
+    println!("seek + read a scattered frame: median {seek_median:.2} ms, max {seek_max:.2} ms");
+    println!();
+    println!("{:<40} {:>10} {:>8} {:>8}", "per frame", "median ms", "p90 ms", "max ms");
+    let (d50, d90, dmax) = stats(decode);
+    println!("{:<40} {d50:>10.2} {d90:>8.2} {dmax:>8.2}", "decode (decoder thread)");
+    let (a50, a90, amax) = stats(apply);
+    println!("{:<40} {a50:>10.2} {a90:>8.2} {amax:>8.2}", "apply (main thread, one app update)");
+    println!();
+    println!(
+        "sustained playback (CPU side, decoder and main thread in parallel): {:.0} frames/s",
+        1000.0 / d50.max(a50)
+    );
+    Ok(())
+}
