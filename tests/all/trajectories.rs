@@ -212,3 +212,65 @@ fn playback_writes_frames_into_the_same_atom_entities() {
         assert!(atom.2.distance(p.lerp(*q, 0.25)) < 1e-4);
     }
 }
+
+/// During playback autofocus follows the selected residue as it moves: the focus target is the
+/// view depth of its centroid in the frame on screen, and the lens follows through the pull.
+#[test]
+fn autofocus_follows_a_moving_residue() {
+    use bevy::prelude::*;
+    use molfocus::focus::{Autofocus, FocusPlugin, SelectedResidues};
+    use molfocus::optics::Lens;
+    use molfocus::playback::{OpenTrajectory, Playback, PlaybackPlugin};
+    use molfocus::render::{DepthOfFieldSettings, DofMode};
+    use molfocus::scene::{Molecule, ScenePlugin};
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin, FocusPlugin));
+    let structure = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
+    let residue = 150u32;
+    app.insert_resource(SelectedResidues::only(&structure.structure, residue));
+    app.insert_resource(Molecule::new("adk", structure));
+    let eye = Vec3::new(0.0, 0.0, 150.0);
+    let lens = Lens { focus_distance: 150.0, aperture_radius: 5.0 };
+    app.world_mut().spawn((
+        GlobalTransform::from(Transform::from_translation(eye).looking_at(Vec3::ZERO, Vec3::Y)),
+        DepthOfFieldSettings { mode: DofMode::Coverage, lens, samples: 1, samples_per_frame: 1 },
+        Autofocus { pull_duration: 0.0, ..default() },
+    ));
+    app.update();
+    app.world_mut().write_message(OpenTrajectory(data("adk_dims.dcd")));
+    let mut direct = open(&data("adk_dims.dcd"), 3341).unwrap();
+    let range = {
+        let molecule = app.world().resource::<Molecule>();
+        molecule.structure.residues[residue as usize].atoms.clone()
+    };
+    let mut targets = Vec::new();
+    for frame in [0usize, 97] {
+        let start = std::time::Instant::now();
+        loop {
+            if let Some(mut playback) = app.world_mut().get_resource_mut::<Playback>() {
+                playback.head.position = frame as f64;
+            }
+            app.update();
+            let shown = app.world().get_resource::<Playback>().and_then(|p| p.shown);
+            if shown == Some((frame, frame, 0.0)) {
+                // One more update: autofocus ran on the new positions.
+                app.update();
+                break;
+            }
+            assert!(start.elapsed() < Duration::from_secs(20));
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        let mut positions = Vec::new();
+        direct.source.read_frame(frame, &mut positions).unwrap();
+        let atoms = &positions[range.start as usize..range.end as usize];
+        let centroid = atoms.iter().copied().sum::<Vec3>() / atoms.len() as f32;
+        let analytic = eye.z - centroid.z;
+        let mut q = app.world_mut().query::<(&Autofocus, &DepthOfFieldSettings)>();
+        let (autofocus, dof) = q.single(app.world()).unwrap();
+        let target = autofocus.target.unwrap();
+        assert!((target - analytic).abs() < 1e-3, "frame {frame}: target {target}, centroid depth {analytic}");
+        assert!((dof.lens.focus_distance - target).abs() < 1e-3, "a zero-length pull lands at once");
+        targets.push(target);
+    }
+    assert!((targets[0] - targets[1]).abs() > 0.5, "the residue moves in depth: {targets:?}");
+}
