@@ -23,6 +23,9 @@ pub struct BenchArgs {
     /// Timed frames per resolution.
     #[arg(long, default_value_t = 60)]
     frames: usize,
+    /// Measure what movie recording adds to drawing (readback, encoding) at the first size.
+    #[arg(long, conflicts_with = "traj")]
+    record: bool,
     /// Measure trajectory playback (open, seek, decode, apply) instead of rendering.
     #[arg(long, value_name = "TRAJ")]
     traj: Option<PathBuf>,
@@ -63,6 +66,9 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
         return crate::playback_bench::run(load_molecule(args.file.as_deref())?, traj, args.replicate);
     }
     let (w0, h0) = args.sizes[0];
+    if args.record {
+        return crate::movie::record::bench(load_molecule(args.file.as_deref())?, w0, h0, args.frames);
+    }
     let mut renderer = HeadlessRenderer::new(w0, h0)?;
     renderer.run_frames(3);
     let empty_app = resident_bytes();

@@ -33,6 +33,8 @@ enum Command {
     Bench(crate::bench::BenchArgs),
     /// Render one view in every depth-of-field mode and measure each against the reference.
     Compare(crate::compare::CompareArgs),
+    /// Record a movie from a camera path file (or a turntable) to MP4, GIF or PNG frames.
+    Record(crate::movie::record::RecordArgs),
 }
 
 #[derive(Args)]
@@ -101,6 +103,15 @@ pub struct SceneArgs {
     /// Vertical field of view, degrees.
     #[arg(long, value_name = "DEGREES_VERTICAL", default_value_t = 40.0, allow_hyphen_values = true)]
     pub fov: f32,
+    #[command(flatten)]
+    pub style: StyleArgs,
+    #[command(flatten)]
+    pub lens: LensArgs,
+}
+
+/// How the atoms look, headless: shading, colours, radii, overlays.
+#[derive(Args, Clone)]
+pub struct StyleArgs {
     #[arg(long, value_enum, default_value_t = ShadingArg::Lit)]
     pub shading: ShadingArg,
     /// Background colour, sRGB 0-255.
@@ -119,8 +130,29 @@ pub struct SceneArgs {
     /// Tint these residues as the viewer tints its selection (A:42, 40-50, resname HEM, chain B).
     #[arg(long, value_name = "SELECTION")]
     pub highlight: Option<String>,
-    #[command(flatten)]
-    pub lens: LensArgs,
+}
+
+impl StyleArgs {
+    pub fn validate(&self) -> Result<(), Box<dyn Error>> {
+        if !(self.radius_scale.is_finite() && self.radius_scale > 0.0 && self.radius_scale <= 100.0) {
+            return Err(format!("--radius-scale {} must be in (0, 100]", self.radius_scale).into());
+        }
+        Ok(())
+    }
+
+    /// Applies these to a renderer about to show `structure`.
+    pub fn apply(&self, renderer: &mut HeadlessRenderer, structure: &Structure) -> Result<(), Box<dyn Error>> {
+        renderer.set_shading(self.shading.into());
+        renderer.set_background(self.background);
+        renderer.set_coloring(self.color);
+        renderer.set_radius_scale(self.radius_scale);
+        renderer.set_focal_plane_overlay(self.focal_plane);
+        if let Some(selection) = &self.highlight {
+            let selection: Selection = selection.parse()?;
+            renderer.set_highlight(selection.residues(structure).map_err(|e| format!("--highlight: {e}"))?);
+        }
+        Ok(())
+    }
 }
 
 /// Depth of field: the mode and the thin lens.
@@ -230,6 +262,7 @@ pub fn main() -> ExitCode {
         Some(Command::Render(args)) => render(args),
         Some(Command::Bench(args)) => crate::bench::run(args),
         Some(Command::Compare(args)) => crate::compare::run(args),
+        Some(Command::Record(args)) => crate::movie::record::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -312,10 +345,7 @@ impl SceneArgs {
 
     pub fn validate(&self) -> Result<(), Box<dyn Error>> {
         crate::headless::check_size(self.width, self.height)?;
-        if !(self.radius_scale.is_finite() && self.radius_scale > 0.0 && self.radius_scale <= 100.0) {
-            return Err(format!("--radius-scale {} must be in (0, 100]", self.radius_scale).into());
-        }
-        Ok(())
+        self.style.validate()
     }
 
     /// A headless renderer showing `molecule` as these arguments say.
@@ -324,16 +354,8 @@ impl SceneArgs {
         let dof = self.lens.settings(&look, &molecule.structure)?;
         let mut renderer = HeadlessRenderer::new(self.width, self.height)?;
         renderer.set_camera(&look)?;
-        renderer.set_shading(self.shading.into());
-        renderer.set_background(self.background);
-        renderer.set_coloring(self.color);
-        renderer.set_radius_scale(self.radius_scale);
         renderer.set_depth_of_field(Some(dof))?;
-        renderer.set_focal_plane_overlay(self.focal_plane);
-        if let Some(selection) = &self.highlight {
-            let selection: Selection = selection.parse()?;
-            renderer.set_highlight(selection.residues(&molecule.structure).map_err(|e| format!("--highlight: {e}"))?);
-        }
+        self.style.apply(&mut renderer, &molecule.structure)?;
         renderer.set_molecule(molecule);
         Ok(renderer)
     }

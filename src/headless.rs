@@ -4,7 +4,9 @@
 use crate::optics::LookAt;
 use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
 use crate::render::{CaptureView, DepthOfFieldSettings, FrameCapture, MoleculeView, Shading, WaitForGpuEachFrame};
-use crate::scene::{AtomRevision, ColorScheme, Coloring, Highlight, Molecule, RadiusScale};
+use crate::scene::{
+    AtomPosition, AtomRevision, ColorScheme, Coloring, Highlight, Molecule, MoleculeEntities, RadiusScale,
+};
 use bevy::app::{PluginGroupBuilder, PluginsState};
 use bevy::camera::RenderTarget;
 use bevy::log::LogPlugin;
@@ -44,13 +46,17 @@ pub struct HeadlessRenderer {
 
 static LOGGING_INSTALLED: AtomicBool = AtomicBool::new(false);
 
-/// Bevy's default plugins without a window system, with synchronous pipeline compilation
-/// and without pipelined rendering, so that `App::update` renders exactly one frame.
+/// Bevy's default plugins without a window system or a Ctrl-C handler, with synchronous
+/// pipeline compilation and without pipelined rendering, so that `App::update` renders
+/// exactly one frame.
 pub fn headless_default_plugins() -> PluginGroupBuilder {
     let plugins = DefaultPlugins
         .build()
         .disable::<WinitPlugin>()
         .disable::<PipelinedRenderingPlugin>()
+        // A headless renderer's owner (`record`) decides what Ctrl-C means: Bevy's handler
+        // would ask an app that is never run to exit.
+        .disable::<bevy::app::TerminalCtrlCHandlerPlugin>()
         .set(WindowPlugin { primary_window: None, exit_condition: ExitCondition::DontExit, ..default() })
         .set(RenderPlugin { synchronous_pipeline_compilation: true, ..default() });
     // One global logger per process; later renderers (tests make many) log through it.
@@ -110,6 +116,23 @@ impl HeadlessRenderer {
 
     pub fn set_molecule(&mut self, molecule: Molecule) {
         self.app.world_mut().insert_resource(molecule);
+    }
+
+    /// Moves the atoms of the molecule (structure order, Å) in place, as trajectory playback
+    /// does; the molecule must have been set.
+    pub fn set_atom_positions(&mut self, positions: &[Vec3]) {
+        if self.app.world().resource::<MoleculeEntities>().atoms.len() != positions.len() {
+            self.update_main_world();
+        }
+        let world = self.app.world_mut();
+        let atoms = std::mem::take(&mut world.resource_mut::<MoleculeEntities>().atoms);
+        for (&entity, &p) in atoms.iter().zip(positions) {
+            if let Some(mut position) = world.get_mut::<AtomPosition>(entity) {
+                position.0 = p;
+            }
+        }
+        world.resource_mut::<MoleculeEntities>().atoms = atoms;
+        world.resource_mut::<AtomRevision>().geometry += 1;
     }
 
     pub fn set_camera(&mut self, look: &LookAt) -> Result<(), RenderError> {

@@ -12,6 +12,7 @@ pub mod compare;
 pub mod focus;
 pub mod headless;
 pub mod interact;
+pub mod movie;
 pub mod optics;
 pub mod playback;
 pub mod playback_bench;

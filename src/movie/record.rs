@@ -1,0 +1,515 @@
+//! `molfocus record`: a camera path (or a turntable) rendered offline, frame-exact (frame k is
+//! at time k / fps, whatever the machine's speed), at any size, to MP4 (H.264, yuv420p) or GIF
+//! through the `ffmpeg` binary over a pipe, or to numbered PNG frames. A movie is written to a
+//! temporary name and renamed when complete; an interrupted or failed run removes it and says
+//! how far it got. `--frames A..B` renders part of a movie, for splitting one across machines.
+
+use super::{CameraPath, Shot, Turntable};
+use crate::cli::{DofArg, StyleArgs, load_molecule, save_png};
+use crate::headless::HeadlessRenderer;
+use crate::optics::{Lens, LookAt};
+use crate::render::{DepthOfFieldSettings, DofMode, FrameCapture};
+use crate::selection::Selection;
+use crate::structure::Structure;
+use crate::trajectory::{self, Trajectory};
+use clap::Args;
+use glam::Vec3;
+use std::error::Error;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+#[derive(Args)]
+pub struct RecordArgs {
+    /// Camera path file (RON, see docs/camera-path.md); with --turntable, the structure file.
+    input: PathBuf,
+    /// Output: a .mp4 or .gif file, or a PNG pattern such as frames/%05d.png (global frame
+    /// numbers, from 0).
+    #[arg(short, long, value_name = "OUT")]
+    output: String,
+    /// Structure file (default: the one the path file names).
+    #[arg(long, value_name = "FILE")]
+    structure: Option<PathBuf>,
+    /// Trajectory (default: the one the path file names).
+    #[arg(long, value_name = "TRAJ")]
+    traj: Option<PathBuf>,
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    #[arg(long, default_value_t = 720)]
+    height: u32,
+    /// Frames per second of the movie.
+    #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
+    fps: f32,
+    /// Render only frames A..B (from 0, B excluded) of the movie.
+    #[arg(long, value_name = "A..B")]
+    frames: Option<String>,
+    /// Depth-of-field mode for every frame, overriding the path's.
+    #[arg(long, value_enum)]
+    dof: Option<DofArg>,
+    /// Lens samples of the reference mode.
+    #[arg(long, default_value_t = 256)]
+    samples: u32,
+    /// Turntable: turn this many degrees about the vertical axis (no path file).
+    #[arg(long, value_name = "DEGREES", allow_hyphen_values = true)]
+    turntable: Option<f32>,
+    /// Length of a turntable, s.
+    #[arg(long, default_value_t = 8.0, allow_hyphen_values = true)]
+    seconds: f32,
+    /// Turntable focus: a residue selection (default: the molecule's centre).
+    #[arg(long, value_name = "SELECTION")]
+    focus: Option<String>,
+    /// Turntable lens: f-number (35 mm equivalent) or aperture radius in Å (default f/2).
+    #[arg(long, value_name = "N", conflicts_with = "aperture")]
+    f_number: Option<f32>,
+    #[arg(long, value_name = "ANGSTROM")]
+    aperture: Option<f32>,
+    #[command(flatten)]
+    style: StyleArgs,
+}
+
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// What the movie shows when: a keyframed path or a turntable.
+enum Script {
+    Path { path: CameraPath, focus: Vec<Option<Vec<u32>>> },
+    Turntable { turn: Turntable, focus: Option<Vec<u32>> },
+}
+
+fn centroid(structure: &Structure, positions: &[Vec3], residues: &[u32]) -> Option<Vec3> {
+    let atoms = residues.iter().flat_map(|&r| structure.residues[r as usize].atoms.clone());
+    let (sum, n) = atoms.fold((Vec3::ZERO, 0usize), |(s, n), i| (s + positions[i as usize], n + 1));
+    (n > 0).then(|| sum / n as f32)
+}
+
+impl Script {
+    fn duration(&self) -> f32 {
+        match self {
+            Script::Path { path, .. } => path.duration(),
+            Script::Turntable { turn, .. } => turn.seconds,
+        }
+    }
+
+    fn shot(&self, t: f32, structure: &Structure, positions: &[Vec3]) -> Shot {
+        match self {
+            Script::Path { path, focus } => {
+                path.shot(t, |key| focus[key].as_ref().and_then(|r| centroid(structure, positions, r)))
+            }
+            Script::Turntable { turn, focus } => {
+                turn.shot(t, focus.as_ref().and_then(|r| centroid(structure, positions, r)))
+            }
+        }
+    }
+}
+
+/// Where frames go.
+enum Sink {
+    Png { pattern: String },
+    Ffmpeg { child: Child, stdin: Option<ChildStdin>, partial: PathBuf, output: PathBuf },
+}
+
+fn png_name(pattern: &str, frame: usize) -> Result<String, String> {
+    let start = pattern.find('%').ok_or("a PNG output needs a frame-number pattern such as frames/%05d.png")?;
+    let rest = &pattern[start + 1..];
+    let end = rest.find('d').ok_or("the frame-number pattern must be %d or %0Nd (e.g. %05d)")?;
+    let spec = &rest[..end];
+    let width: usize = if spec.is_empty() { 0 } else { spec.trim_start_matches('0').parse().unwrap_or(0) };
+    if !spec.chars().all(|c| c.is_ascii_digit()) || rest[end + 1..].contains('%') {
+        return Err("the frame-number pattern must be %d or %0Nd (e.g. %05d), once".into());
+    }
+    Ok(format!("{}{frame:0width$}{}", &pattern[..start], &rest[end + 1..]))
+}
+
+impl Sink {
+    fn open(output: &str, width: u32, height: u32, fps: f32) -> Result<Sink, Box<dyn Error>> {
+        let lower = output.to_ascii_lowercase();
+        let format = if lower.ends_with(".mp4") {
+            "mp4"
+        } else if lower.ends_with(".gif") {
+            "gif"
+        } else if lower.ends_with(".png") {
+            let first = png_name(output, 0)?;
+            let dir = Path::new(&first).parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+            if !dir.is_dir() {
+                return Err(format!("{output}: the folder {} does not exist", dir.display()).into());
+            }
+            return Ok(Sink::Png { pattern: output.to_string() });
+        } else {
+            return Err(format!("{output}: write .mp4, .gif or a PNG pattern such as frames/%05d.png").into());
+        };
+        if format == "mp4" && (width % 2 == 1 || height % 2 == 1) {
+            return Err(
+                format!("{output}: H.264 (yuv420p) needs an even width and height, not {width}x{height}").into()
+            );
+        }
+        let found = Command::new("ffmpeg").arg("-version").stdout(Stdio::null()).stderr(Stdio::null()).status();
+        if !found.is_ok_and(|s| s.success()) {
+            return Err(format!(
+                "{output}: {} output needs the ffmpeg program, which is not on PATH (Debian: apt-get install ffmpeg); \
+                 or write PNG frames with -o frames/%05d.png",
+                format.to_uppercase()
+            )
+            .into());
+        }
+        let output_path = PathBuf::from(output);
+        let partial = PathBuf::from(format!("{output}.partial"));
+        // Fail now, not after rendering, if the place cannot be written.
+        std::fs::File::create(&partial).map_err(|e| format!("{output}: cannot write here: {e}"))?;
+        let mut command = Command::new("ffmpeg");
+        command.args(["-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgba"]);
+        command.args(["-s", &format!("{width}x{height}"), "-r", &fps.to_string(), "-i", "-"]);
+        match format {
+            "mp4" => command.args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18", "-movflags", "+faststart"]),
+            _ => command.args(["-vf", "split[a][b];[a]palettegen[p];[b][p]paletteuse"]),
+        };
+        command.args(["-f", format]).arg(&partial).stdin(Stdio::piped()).stdout(Stdio::null());
+        let mut child = command.spawn().map_err(|e| format!("cannot start ffmpeg: {e}"))?;
+        let stdin = child.stdin.take();
+        Ok(Sink::Ffmpeg { child, stdin, partial, output: output_path })
+    }
+
+    fn write(&mut self, frame: usize, capture: &FrameCapture) -> Result<(), Box<dyn Error>> {
+        match self {
+            Sink::Png { pattern } => save_png(&capture.to_image(), Path::new(&png_name(pattern, frame)?)),
+            Sink::Ffmpeg { stdin, .. } => {
+                let pipe = stdin.as_mut().ok_or("ffmpeg's input is closed")?;
+                pipe.write_all(&capture.rgba).map_err(|e| format!("ffmpeg stopped taking frames: {e}").into())
+            }
+        }
+    }
+
+    /// Completes the file under its final name.
+    fn finish(mut self) -> Result<(), Box<dyn Error>> {
+        if let Sink::Ffmpeg { child, stdin, partial, output } = &mut self {
+            drop(stdin.take());
+            let status = child.wait()?;
+            if !status.success() {
+                return Err(format!("ffmpeg failed ({status}) writing {}", output.display()).into());
+            }
+            std::fs::rename(&*partial, &*output).map_err(|e| format!("{}: {e}", output.display()))?;
+        }
+        Ok(())
+    }
+
+    /// Gives up: nothing stays under the final name.
+    fn abandon(self) {
+        if let Sink::Ffmpeg { mut child, stdin, partial, .. } = self {
+            drop(stdin);
+            let _ = child.kill();
+            let _ = child.wait();
+            let _ = std::fs::remove_file(partial);
+        }
+    }
+}
+
+fn parse_range(text: &str, total: usize) -> Result<std::ops::Range<usize>, String> {
+    let bad = || format!("--frames {text:?}: expected A..B with 0 <= A < B <= {total} (the movie has {total} frames)");
+    let (a, b) = text.split_once("..").ok_or_else(bad)?;
+    let a: usize = a.trim().parse().map_err(|_| bad())?;
+    let b: usize = if b.trim().is_empty() { total } else { b.trim().parse().map_err(|_| bad())? };
+    if a >= b || b > total {
+        return Err(bad());
+    }
+    Ok(a..b)
+}
+
+/// Trajectory frames read on demand, the last two kept (a movie walks forwards).
+struct Frames {
+    trajectory: Trajectory,
+    cached: Vec<(usize, Vec<Vec3>)>,
+}
+
+impl Frames {
+    fn positions(&mut self, frame: f32) -> Result<Vec<Vec3>, Box<dyn Error>> {
+        let n = self.trajectory.source.frame_count();
+        let at = (frame - 1.0).clamp(0.0, (n - 1) as f32);
+        let (a, t) = (at.floor() as usize, at.fract());
+        let b = (a + 1).min(n - 1);
+        for index in [a, b] {
+            if !self.cached.iter().any(|(i, _)| *i == index) {
+                let mut out = Vec::new();
+                self.trajectory.source.read_frame(index, &mut out)?;
+                self.cached.push((index, out));
+                if self.cached.len() > 2 {
+                    self.cached.remove(0);
+                }
+            }
+        }
+        let get = |i: usize| &self.cached.iter().find(|(k, _)| *k == i).expect("cached above").1;
+        Ok(get(a).iter().zip(get(b)).map(|(p, q)| p.lerp(*q, t)).collect())
+    }
+}
+
+fn load_script(
+    args: &RecordArgs,
+) -> Result<(Script, Structure, crate::scene::Molecule, Option<Frames>), Box<dyn Error>> {
+    if args.focus.is_some() && args.turntable.is_none() {
+        return Err("--focus is for --turntable; a path file focuses per keyframe (focus: Residues(\"A:42\"))".into());
+    }
+    let (script_path, structure_file, trajectory_file) = match args.turntable {
+        Some(_) => (None, Some(args.structure.clone().unwrap_or(args.input.clone())), args.traj.clone()),
+        None => {
+            let path = CameraPath::load(&args.input)?;
+            let named = |p: &Option<PathBuf>| p.as_ref().map(|f| CameraPath::resolve(&args.input, f));
+            let structure = args.structure.clone().or_else(|| named(&path.structure));
+            let trajectory = args.traj.clone().or_else(|| named(&path.trajectory));
+            (Some(path), structure, trajectory)
+        }
+    };
+    let structure_file = structure_file.ok_or_else(|| {
+        format!("{}: the path file names no structure; give one with --structure FILE", args.input.display())
+    })?;
+    let molecule = load_molecule(Some(&structure_file))?;
+    let structure = (*molecule.structure).clone();
+    let frames = trajectory_file
+        .map(|t| {
+            trajectory::open(&t, structure.atoms.len()).map(|trajectory| Frames { trajectory, cached: Vec::new() })
+        })
+        .transpose()?;
+    let script = match (script_path, args.turntable) {
+        (Some(path), _) => {
+            let focus = path.focus_residues(&structure).map_err(|e| format!("{}: {e}", args.input.display()))?;
+            Script::Path { path, focus }
+        }
+        (None, Some(degrees)) => {
+            if !(args.seconds.is_finite() && args.seconds > 0.0) || !degrees.is_finite() {
+                return Err(format!(
+                    "--turntable {degrees} --seconds {}: need finite degrees and positive seconds",
+                    args.seconds
+                )
+                .into());
+            }
+            let (centre, radius) = structure.bounding_sphere().unwrap_or((Vec3::ZERO, 10.0));
+            let start = LookAt::framing(centre, radius + 2.0, 40.0, args.width as f32 / args.height.max(1) as f32);
+            let aperture_radius = match (args.aperture, args.f_number) {
+                (Some(a), _) if a.is_finite() && a >= 0.0 => a,
+                (None, Some(n)) if n.is_finite() && n > 0.0 => Lens::from_f_number(1.0, n, 40.0).aperture_radius,
+                (None, None) => Lens::from_f_number(1.0, 2.0, 40.0).aperture_radius,
+                _ => return Err("--aperture must be 0 or more, --f-number positive".into()),
+            };
+            let focus = args
+                .focus
+                .as_ref()
+                .map(|text| {
+                    let selection: Selection = text.parse()?;
+                    selection.residues(&structure).map_err(|e| Box::<dyn Error>::from(format!("--focus: {e}")))
+                })
+                .transpose()?;
+            let turn = Turntable { start, degrees, seconds: args.seconds, aperture_radius, mode: DofMode::Coverage };
+            Script::Turntable { turn, focus }
+        }
+        (None, None) => unreachable!("a path file unless --turntable"),
+    };
+    Ok((script, structure, molecule, frames))
+}
+
+struct Progress {
+    total: usize,
+    done: usize,
+    start: Instant,
+    terminal: bool,
+    last_line: Instant,
+}
+
+impl Progress {
+    fn tick(&mut self) {
+        self.done += 1;
+        let elapsed = self.start.elapsed().as_secs_f64();
+        let rate = self.done as f64 / elapsed.max(1e-6);
+        let eta = (self.total - self.done) as f64 / rate.max(1e-6);
+        let filled = 30 * self.done / self.total.max(1);
+        let line = format!(
+            "[{}{}] {}/{} frames  {rate:.2} frames/s  ETA {eta:.0} s",
+            "=".repeat(filled),
+            " ".repeat(30 - filled),
+            self.done,
+            self.total
+        );
+        if self.terminal {
+            eprint!("\r{line}");
+            if self.done == self.total {
+                eprintln!();
+            }
+        } else if self.done == self.total || self.last_line.elapsed() > Duration::from_secs(5) {
+            eprintln!("{line}");
+            self.last_line = Instant::now();
+        }
+    }
+}
+
+pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
+    crate::headless::check_size(args.width, args.height)?;
+    if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 1000.0) {
+        return Err(format!("--fps {} must be a positive number of frames per second (at most 1000)", args.fps).into());
+    }
+    if !(1..=crate::render::dof::MAX_SAMPLES).contains(&args.samples) {
+        return Err(format!("--samples {} must be 1..={}", args.samples, crate::render::dof::MAX_SAMPLES).into());
+    }
+    args.style.validate()?;
+    let (script, structure, molecule, mut frames) = load_script(&args)?;
+    let total = (script.duration() * args.fps).round() as usize;
+    if total == 0 {
+        return Err("the movie is shorter than one frame".into());
+    }
+    let range = match &args.frames {
+        Some(text) => parse_range(text, total)?,
+        None => 0..total,
+    };
+    let mut renderer = HeadlessRenderer::new(args.width, args.height)?;
+    args.style.apply(&mut renderer, &structure)?;
+    renderer.set_molecule(molecule);
+    let mut sink = Sink::open(&args.output, args.width, args.height, args.fps)?;
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    let now = Instant::now();
+    let mut progress =
+        Progress { total: range.len(), done: 0, start: now, terminal: std::io::stderr().is_terminal(), last_line: now };
+    let (mut render_time, mut encode_time) = (Duration::ZERO, Duration::ZERO);
+    let outcome = (|| -> Result<(), Box<dyn Error>> {
+        let mut positions: Vec<Vec3> = structure.atoms.iter().map(|a| a.position).collect();
+        for k in range.clone() {
+            if INTERRUPTED.load(Ordering::SeqCst) {
+                return Err("interrupted".into());
+            }
+            let t = k as f32 / args.fps;
+            let shot = script.shot(t, &structure, &positions);
+            if let (Some(frame), Some(frames)) = (shot.frame, frames.as_mut()) {
+                positions = frames.positions(frame)?;
+                renderer.set_atom_positions(&positions);
+            }
+            // The focus follows atoms that moved in this frame.
+            let shot = if frames.is_some() { script.shot(t, &structure, &positions) } else { shot };
+            let mode = args.dof.map_or(shot.mode, DofMode::from);
+            let settings =
+                DepthOfFieldSettings { mode, lens: shot.lens, samples: args.samples, samples_per_frame: args.samples };
+            renderer.set_camera(&shot.look)?;
+            renderer.set_depth_of_field(Some(settings))?;
+            let started = Instant::now();
+            let capture = renderer.render()?;
+            render_time += started.elapsed();
+            let started = Instant::now();
+            sink.write(k, &capture)?;
+            encode_time += started.elapsed();
+            progress.tick();
+        }
+        Ok(())
+    })();
+    let done = progress.done;
+    match outcome {
+        Ok(()) => sink.finish()?,
+        Err(error) => {
+            sink.abandon();
+            if progress.terminal {
+                eprintln!();
+            }
+            let kept = match args.output.to_ascii_lowercase().ends_with(".png") {
+                true => format!("the {done} PNG frames written are complete"),
+                false => format!("nothing was written to {}", args.output),
+            };
+            return Err(format!(
+                "{error} after {done} of {} frames (frames {}..{}); {kept}",
+                range.len(),
+                range.start,
+                range.end
+            )
+            .into());
+        }
+    }
+    let per = |d: Duration| d.as_secs_f64() * 1000.0 / done.max(1) as f64;
+    println!(
+        "recorded {done} frames ({}x{}, {} fps) to {}: {:.1} ms/frame rendering and readback, {:.1} ms/frame encoding ({:.0}%), {:.2} frames/s",
+        args.width,
+        args.height,
+        args.fps,
+        args.output,
+        per(render_time),
+        per(encode_time),
+        100.0 * encode_time.as_secs_f64() / (render_time + encode_time).as_secs_f64().max(1e-9),
+        done as f64 / progress.start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn png_patterns_and_frame_ranges() {
+        assert_eq!(png_name("out/%05d.png", 42).unwrap(), "out/00042.png");
+        assert_eq!(png_name("f%d.png", 7).unwrap(), "f7.png");
+        assert!(png_name("frame.png", 1).is_err());
+        assert!(png_name("f%x.png", 1).is_err());
+        assert_eq!(parse_range("10..20", 30).unwrap(), 10..20);
+        assert_eq!(parse_range("10..", 30).unwrap(), 10..30);
+        for bad in ["20..10", "0..31", "x..3", "5"] {
+            assert!(parse_range(bad, 30).is_err(), "{bad}");
+        }
+    }
+}
+
+/// `molfocus bench --record`: what recording adds to drawing. The same coverage-DoF turntable
+/// frames drawn three ways, side by side in one run: drawn only (waiting for the GPU, nothing
+/// read back), drawn and read back, and read back and encoded to H.264 by ffmpeg.
+pub fn bench(molecule: crate::scene::Molecule, width: u32, height: u32, frames: usize) -> Result<(), Box<dyn Error>> {
+    let structure = molecule.structure.clone();
+    let (centre, radius) = structure.bounding_sphere().unwrap_or((Vec3::ZERO, 10.0));
+    let start = LookAt::framing(centre, radius + 2.0, 40.0, width as f32 / height as f32);
+    let turn = Turntable {
+        start,
+        degrees: 360.0,
+        seconds: frames as f32,
+        aperture_radius: Lens::from_f_number(1.0, 2.0, 40.0).aperture_radius,
+        mode: DofMode::Coverage,
+    };
+    let mut renderer = HeadlessRenderer::new(width, height)?;
+    renderer.set_molecule(molecule);
+    let movie = std::env::temp_dir().join(format!("molfocus-bench-{}.mp4", std::process::id()));
+    let mut sink = Sink::open(movie.to_str().unwrap_or("bench.mp4"), width, height, 30.0)?;
+    let set = |renderer: &mut HeadlessRenderer, k: usize| -> Result<(), Box<dyn Error>> {
+        let shot = turn.shot(k as f32, None);
+        renderer.set_camera(&shot.look)?;
+        let settings = DepthOfFieldSettings { mode: shot.mode, lens: shot.lens, samples: 1, samples_per_frame: 1 };
+        renderer.set_depth_of_field(Some(settings))?;
+        Ok(())
+    };
+    set(&mut renderer, 0)?;
+    renderer.render()?;
+    let (mut draw, mut readback, mut encode) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..frames {
+        set(&mut renderer, k)?;
+        renderer.set_benchmark_mode(true);
+        draw.push(renderer.timed_frame());
+        renderer.set_benchmark_mode(false);
+        set(&mut renderer, k)?;
+        let t = Instant::now();
+        let capture = renderer.render()?;
+        readback.push(t.elapsed());
+        let t = Instant::now();
+        sink.write(k, &capture)?;
+        encode.push(t.elapsed());
+    }
+    let t = Instant::now();
+    sink.finish()?;
+    let flush = t.elapsed();
+    let _ = std::fs::remove_file(&movie);
+    let median = |mut v: Vec<Duration>| {
+        v.sort();
+        v[v.len() / 2].as_secs_f64() * 1000.0
+    };
+    let (d, r, e) = (median(draw), median(readback), median(encode) + flush.as_secs_f64() * 1000.0 / frames as f64);
+    println!(
+        "molfocus bench --record: {} atoms, {width}x{height}, coverage DoF turntable, {frames} frames",
+        structure.atoms.len()
+    );
+    println!("{:<44} {:>10}", "per frame (median)", "ms");
+    println!("{:<44} {d:>10.1}", "draw (waiting for the GPU, no readback)");
+    println!("{:<44} {r:>10.1}", "draw + readback");
+    println!("{:<44} {e:>10.1}", "encode (pipe to ffmpeg, H.264)");
+    println!(
+        "recording: {:.2} frames/s; readback + encoding = {:.0}% of the frame time",
+        1000.0 / (r + e),
+        100.0 * ((r - d).max(0.0) + e) / (r + e)
+    );
+    Ok(())
+}

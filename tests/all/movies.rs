@@ -1,0 +1,207 @@
+//! `molfocus record` end to end: frame counts and sizes, determinism, split ranges that
+//! concatenate to the whole movie, interruption, and bad input.
+
+use super::support::data;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn molfocus(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_molfocus")).args(args).output().expect("the binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("molfocus-movie-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A 2-second path over adk_open.pdb with a focus pull onto residue 150.
+fn path_file(dir: &Path) -> PathBuf {
+    let text = format!(
+        r#"(version: 1, structure: "{}", keyframes: [
+            (time: 0, eye: (-3.7, 9.6, 140), target: (-3.7, 9.6, 14.3), aperture: 6),
+            (time: 1, eye: (40, 9.6, 110), target: (-3.7, 9.6, 14.3), focus: Residues("150")),
+            (time: 2, eye: (60, 20, 60), target: (0, 10, 10), focus: Residues("150"), easing: EaseInOut),
+        ])"#,
+        data("adk_open.pdb").display()
+    );
+    let path = dir.join("path.ron");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn record(path: &Path, out: &str, extra: &[&str]) -> Output {
+    let base = ["record", path.to_str().unwrap(), "-o", out, "--width", "96", "--height", "64", "--fps", "15"];
+    let run = molfocus(&[&base[..], extra].concat());
+    assert!(!String::from_utf8_lossy(&run.stderr).contains("panicked"), "{}", String::from_utf8_lossy(&run.stderr));
+    run
+}
+
+fn pngs(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "png"))
+        .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap()))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn two_seconds_at_15_fps_are_30_frames_and_split_ranges_concatenate() {
+    let dir = scratch("frames");
+    let path = path_file(&dir);
+    let whole = dir.join("whole");
+    let split = dir.join("split");
+    std::fs::create_dir_all(&whole).unwrap();
+    std::fs::create_dir_all(&split).unwrap();
+    let pattern = |d: &Path| d.join("%05d.png").to_str().unwrap().to_string();
+    let run = record(&path, &pattern(&whole), &[]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let frames = pngs(&whole);
+    assert_eq!(frames.len(), 30);
+    assert_eq!((frames[0].0.as_str(), frames[29].0.as_str()), ("00000.png", "00029.png"));
+    for (name, bytes) in [&frames[0], &frames[29]] {
+        let image = image::load_from_memory(bytes).unwrap();
+        assert_eq!((image.width(), image.height()), (96, 64), "{name}");
+    }
+    assert_ne!(frames[0].1, frames[29].1, "the camera moved");
+    // Two halves, as two cluster nodes would render them, give the same files.
+    for range in ["0..12", "12..30"] {
+        let run = record(&path, &pattern(&split), &["--frames", range]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    }
+    assert!(pngs(&split) == frames, "split renders differ from the whole movie");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_same_frame_renders_byte_identical() {
+    let dir = scratch("determinism");
+    let path = path_file(&dir);
+    let out = |name: &str| dir.join(format!("{name}-%03d.png")).to_str().unwrap().to_string();
+    for name in ["first", "second"] {
+        let run = record(&path, &out(name), &["--frames", "17..18", "--dof", "reference", "--samples", "16"]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    }
+    let read = |name: &str| std::fs::read(dir.join(format!("{name}-017.png"))).unwrap();
+    assert!(read("first") == read("second"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn ffmpeg_present() -> bool {
+    Command::new("ffprobe").arg("-version").output().is_ok_and(|o| o.status.success())
+}
+
+#[test]
+fn mp4_has_every_frame_and_an_interrupted_run_leaves_nothing() {
+    assert!(ffmpeg_present(), "this test needs ffmpeg and ffprobe (Debian: apt-get install ffmpeg)");
+    let dir = scratch("mp4");
+    let path = path_file(&dir);
+    let movie = dir.join("movie.mp4");
+    let run = record(&path, movie.to_str().unwrap(), &[]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let probe = Command::new("ffprobe")
+        .args([
+            "-v",
+            "error",
+            "-count_frames",
+            "-show_entries",
+            "stream=nb_read_frames,width,height,pix_fmt,codec_name",
+        ])
+        .args(["-of", "csv=p=0"])
+        .arg(&movie)
+        .output()
+        .unwrap();
+    assert_eq!(String::from_utf8_lossy(&probe.stdout).trim(), "h264,96,64,yuv420p,30");
+
+    // Ctrl-C in the middle of a longer movie: no file under the output name, a message.
+    let interrupted = dir.join("interrupted.mp4");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_molfocus"))
+        .args(["record", path.to_str().unwrap(), "-o", interrupted.to_str().unwrap()])
+        .args(["--width", "320", "--height", "240", "--fps", "60", "--dof", "reference", "--samples", "64"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let partial = dir.join("interrupted.mp4.partial");
+    let start = Instant::now();
+    while !partial.exists() {
+        assert!(start.elapsed() < Duration::from_secs(60), "recording never started");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    std::thread::sleep(Duration::from_millis(1500));
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{stderr}");
+    assert!(stderr.contains("interrupted after") && stderr.contains("nothing was written"), "{stderr}");
+    assert!(!interrupted.exists() && !partial.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_recordings_are_clear_errors_and_write_nothing() {
+    let dir = scratch("bad");
+    let path = path_file(&dir);
+    let movie = dir.join("x.mp4");
+    let fails = |args: &[&str], needle: &str| {
+        let run = molfocus(args);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(stderr.contains(needle), "{args:?}: expected {needle:?} in {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    };
+    let p = path.to_str().unwrap();
+    let m = movie.to_str().unwrap();
+    fails(&["record", p, "-o", m, "--fps", "0"], "--fps");
+    fails(&["record", p, "-o", m, "--fps", "-5"], "--fps");
+    fails(&["record", p, "-o", m, "--width", "0"], "image size");
+    fails(&["record", p, "-o", "/no/such/folder/x.mp4"], "/no/such/folder/x.mp4");
+    fails(&["record", p, "-o", dir.join("frames-%d.txt").to_str().unwrap()], "write .mp4, .gif or a PNG pattern");
+    let malformed = dir.join("malformed.ron");
+    std::fs::write(&malformed, "(version: 1,\n  keyframes: [\n    (time: 0, eye: (1, 2), target: (0, 0, 0)),\n  ])")
+        .unwrap();
+    fails(&["record", malformed.to_str().unwrap(), "-o", m], "malformed.ron: 3:");
+    let unknown = dir.join("unknown.ron");
+    let text = std::fs::read_to_string(&path).unwrap().replace("Residues(\"150\")", "Residues(\"A:999\")");
+    std::fs::write(&unknown, text).unwrap();
+    fails(&["record", unknown.to_str().unwrap(), "-o", m], "keyframe 2: focus A:999");
+    assert!(!movie.exists() && !dir.join("x.mp4.partial").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_turntable_needs_no_path_file() {
+    let dir = scratch("turntable");
+    let pattern = dir.join("%02d.png");
+    let pdb = data("adk_open.pdb");
+    let run = molfocus(&[
+        "record",
+        pdb.to_str().unwrap(),
+        "--turntable",
+        "360",
+        "--seconds",
+        "1",
+        "--fps",
+        "8",
+        "--focus",
+        "150",
+        "--width",
+        "64",
+        "--height",
+        "48",
+        "-o",
+        pattern.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let frames = pngs(&dir);
+    assert_eq!(frames.len(), 8);
+    assert_ne!(frames[0].1, frames[4].1, "half a turn shows the other side");
+    let _ = std::fs::remove_dir_all(&dir);
+}
