@@ -2,6 +2,7 @@
 
 use crate::focus::{Autofocus, FocusPlugin, SelectedResidues};
 use crate::interact::{InteractPlugin, OrbitCamera};
+use crate::movie::preview::MoviePlugin;
 use crate::optics::{Lens, LookAt};
 use crate::playback::{OpenTrajectory, PlaybackPlugin};
 use crate::render::camera::molecule_camera;
@@ -50,7 +51,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
         ..default()
     }))
     .add_plugins(EguiPlugin::default())
-    .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, PlaybackPlugin, UiPlugin))
+    .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, PlaybackPlugin, MoviePlugin, UiPlugin))
     .insert_resource(InitialView {
         mode: options.dof,
         aperture: options.aperture,

@@ -4,6 +4,7 @@
 
 use crate::focus::{Autofocus, SelectedResidues};
 use crate::interact::{HoveredAtom, OrbitCamera};
+use crate::movie::preview::MovieDraft;
 use crate::playback::Playback;
 use crate::render::{DepthOfFieldSettings, DrawnFrames, MoleculeView};
 use bevy::prelude::*;
@@ -31,6 +32,7 @@ pub fn write_state_file(
     hovered: Res<HoveredAtom>,
     selected: Res<SelectedResidues>,
     playback: Option<Res<Playback>>,
+    movie: Option<Res<MovieDraft>>,
     cameras: Query<(&DepthOfFieldSettings, &MoleculeView, Option<&Autofocus>, Option<&OrbitCamera>)>,
 ) {
     let mut text = String::new();
@@ -40,6 +42,9 @@ pub fn write_state_file(
     let _ = writeln!(text, "hovered {}", or_dash(hovered.0));
     let _ = writeln!(text, "selection {}", or_dash(selected.selection.as_ref()));
     let _ = writeln!(text, "residues {}", if residues.is_empty() { "-".into() } else { residues.join(",") });
+    if let Some(movie) = &movie {
+        let _ = writeln!(text, "movie_keyframes {}", movie.path.keyframes.len());
+    }
     if let Some(p) = &playback {
         let frame = p.shown.map(|(a, _, _)| a + 1);
         let _ = writeln!(text, "trajectory_frames {}", p.frame_count);

@@ -24,6 +24,7 @@ pub enum ViewerCommand {
     StepBack,
     FirstFrame,
     LastFrame,
+    AddKeyframe,
 }
 
 /// Keys, the label the help panel shows for them, and what they do.
@@ -41,6 +42,7 @@ pub const SHORTCUTS: &[(&[KeyCode], &str, ViewerCommand, &str)] = &[
     (&[KeyCode::ArrowLeft, KeyCode::Comma], "← or ,", ViewerCommand::StepBack, "previous trajectory frame"),
     (&[KeyCode::Home], "Home", ViewerCommand::FirstFrame, "first trajectory frame"),
     (&[KeyCode::End], "End", ViewerCommand::LastFrame, "last trajectory frame"),
+    (&[KeyCode::KeyK], "K", ViewerCommand::AddKeyframe, "add a movie keyframe from the current view"),
     (&[KeyCode::KeyH, KeyCode::F1], "H or F1", ViewerCommand::ToggleHelp, "show / hide this help"),
 ];
 

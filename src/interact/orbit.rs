@@ -19,6 +19,9 @@ const ROTATE_PER_PIXEL: f32 = 0.006;
 const ZOOM_PER_LINE: f32 = 0.12;
 /// Fraction of the focus distance moved per wheel line with ctrl held.
 const FOCUS_PER_LINE: f32 = 0.03;
+/// Å added around a framed selection, and the smallest radius framed.
+const FRAMING_MARGIN: f32 = 4.0;
+const MIN_FRAMED_RADIUS: f32 = 10.0;
 /// How long resetting the view or framing the selection takes, s.
 const FLIGHT_SECONDS: f32 = 0.6;
 
@@ -212,6 +215,8 @@ fn start_flights(
                         .filter_map(|&e| atoms.get(e).ok())
                         .map(|(p, r)| (p.0, r.0));
                     let Some((centre, radius)) = sphere_around(spheres) else { continue };
+                    // Some room around the selection: a lone residue is seen among its neighbours.
+                    let radius = (radius + FRAMING_MARGIN).max(MIN_FRAMED_RADIUS);
                     let (fov, aspect) = fov_and_aspect(projection, camera);
                     if let Some(mut autofocus) = autofocus.filter(|a| !a.enabled && !residues.is_empty()) {
                         autofocus.enabled = true;

@@ -45,18 +45,18 @@ pub struct Keyframe {
     #[serde(default = "default_fov")]
     pub fov: f32,
     /// Default: the distance from eye to target.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub focus: Option<Focus>,
     /// Lens radius, Å; or `f_number`. Default: the previous keyframe's lens (f/2 at the first).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub aperture: Option<f32>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub f_number: Option<f32>,
     /// Default: the previous keyframe's mode (coverage at the first).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dof: Option<DofMode>,
     /// Trajectory frame at this time, counting from 1 (fractions blend neighbouring frames).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frame: Option<f32>,
     /// How the segment from this keyframe to the next moves.
     #[serde(default)]
@@ -66,14 +66,14 @@ pub struct Keyframe {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CameraPath {
     pub version: u32,
-    /// Structure file, relative to the path file.
-    #[serde(default)]
+    /// Structure file, relative to the path file (default: the embedded adenylate kinase).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub structure: Option<PathBuf>,
     /// Trajectory file, relative to the path file.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trajectory: Option<PathBuf>,
     /// Trajectory frames per second of movie time where no keyframe names a frame.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trajectory_rate: Option<f32>,
     pub keyframes: Vec<Keyframe>,
 }
@@ -308,6 +308,13 @@ mod tests {
         assert_eq!(path.structure.as_deref(), Some(Path::new("adk_open.pdb")));
         assert_eq!(path.keyframes[1].focus, Some(Focus::Residues("42".into())));
         assert_eq!(CameraPath::parse("again.ron", &path.to_ron()).unwrap(), path);
+    }
+
+    #[test]
+    fn the_shipped_example_reads() {
+        let example = include_str!("../../examples/adk_flythrough.ron");
+        let path = CameraPath::parse("examples/adk_flythrough.ron", example).unwrap();
+        assert_eq!((path.keyframes.len(), path.duration()), (4, 6.0));
     }
 
     #[test]

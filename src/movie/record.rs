@@ -257,10 +257,8 @@ fn load_script(
             (Some(path), structure, trajectory)
         }
     };
-    let structure_file = structure_file.ok_or_else(|| {
-        format!("{}: the path file names no structure; give one with --structure FILE", args.input.display())
-    })?;
-    let molecule = load_molecule(Some(&structure_file))?;
+    // A path written in the viewer over its embedded molecule names no structure.
+    let molecule = load_molecule(structure_file.as_deref())?;
     let structure = (*molecule.structure).clone();
     let frames = trajectory_file
         .map(|t| {

@@ -2,6 +2,7 @@
 
 mod help;
 mod lens;
+mod movie;
 mod panel;
 mod playback;
 mod residues;

@@ -1,8 +1,9 @@
 //! The control window: what is loaded, how it is drawn, the selection, the lens, how fast.
 
-use super::{HelpVisible, OpenFile, lens, playback, residues};
+use super::{HelpVisible, OpenFile, lens, movie, playback, residues};
 use crate::focus::{Autofocus, SelectedResidues};
 use crate::interact::ViewerCommand;
+use crate::movie::preview::MovieDraft;
 use crate::playback::{OpeningTrajectory, Playback};
 use crate::render::{DepthOfFieldSettings, MoleculeView, Shading};
 use crate::scene::{AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, RadiusScale};
@@ -44,6 +45,7 @@ pub fn side_panel(
     mut trajectory: Option<ResMut<Playback>>,
     opening: Option<Res<OpeningTrajectory>>,
     bounds: Res<AtomBounds>,
+    mut draft: ResMut<MovieDraft>,
     time: Res<Time>,
 ) -> Result {
     let dt_ms = time.delta_secs() * 1000.0;
@@ -103,6 +105,8 @@ pub fn side_panel(
                     }
                 }
             }
+            ui.separator();
+            movie::movie_section(ui, &mut draft, molecule.as_deref(), trajectory.as_deref(), &mut commands);
             ui.separator();
             ui.horizontal(|ui| {
                 ui.label(format!("frame {:.1} ms ({:.0} fps)", state.frame_ms, 1000.0 / state.frame_ms.max(0.001)));

@@ -165,7 +165,10 @@ fn clicks_and_keys_in_the_real_window_select_and_refocus() {
     let both = format!("{next},{residue}");
     wait_for(&state_path, "shift + click to add a residue", 30, |s| s.get("residues") == Some(&both));
 
-    // F flies the camera to frame both residues.
+    // K takes the view as a movie keyframe, before and after F flies the camera to frame both
+    // residues.
+    xdotool(&display, &["key", "k"]);
+    wait_for(&state_path, "K to add a keyframe", 30, |s| s.get("movie_keyframes").is_some_and(|v| v == "1"));
     xdotool(&display, &["key", "f"]);
     let picked = [next.parse::<usize>().unwrap(), residue];
     let spheres = picked.iter().flat_map(|&r| {
@@ -179,6 +182,9 @@ fn clicks_and_keys_in_the_real_window_select_and_refocus() {
         let target: Vec<f32> = s["camera_target"].split(',').map(|v| v.parse().unwrap()).collect();
         bevy::math::Vec3::from_slice(&target).distance(centre) < 0.01
     });
+    xdotool(&display, &["key", "k"]);
+    wait_for(&state_path, "K to add a second keyframe", 30, |s| s.get("movie_keyframes").is_some_and(|v| v == "2"));
+
     // R flies back home, where the corner of the window shows only background.
     xdotool(&display, &["key", "r"]);
     wait_for(&state_path, "R to reset the view", 30, |s| s["camera_target"] == first["camera_target"]);
