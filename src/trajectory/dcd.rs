@@ -190,7 +190,7 @@ impl FrameSource for DcdSource {
     fn read_frame(&mut self, index: usize, out: &mut Vec<Vec3>) -> Result<FrameInfo, TrajectoryError> {
         let fail = |m: String| TrajectoryError::frame(&self.path, index, m);
         if index >= self.frames {
-            return Err(fail(format!("out of range: the file holds {} frames", self.frames)));
+            return Err(TrajectoryError::out_of_range(&self.path, index, self.frames));
         }
         let n = self.header.atom_count;
         self.raw.resize(self.frame_bytes as usize, 0);

@@ -47,6 +47,10 @@ impl TrajectoryError {
     pub fn frame(path: &Path, frame: usize, message: impl Into<String>) -> Self {
         Self::Frame { path: path.to_path_buf(), frame, message: message.into() }
     }
+
+    pub fn out_of_range(path: &Path, frame: usize, frame_count: usize) -> Self {
+        Self::frame(path, frame, format!("out of range: the file holds {frame_count} frames"))
+    }
 }
 
 /// An opened trajectory and what the reader tolerated (a truncated last frame, a header that

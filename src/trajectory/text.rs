@@ -217,13 +217,10 @@ impl FrameSource for TextFrames {
     }
 
     fn read_frame(&mut self, index: usize, out: &mut Vec<Vec3>) -> Result<FrameInfo, TrajectoryError> {
-        let &(start, end, _) = self.frames.get(index).ok_or_else(|| {
-            TrajectoryError::frame(
-                &self.path,
-                index,
-                format!("out of range: the file holds {} frames", self.frames.len()),
-            )
-        })?;
+        let &(start, end, _) = self
+            .frames
+            .get(index)
+            .ok_or_else(|| TrajectoryError::out_of_range(&self.path, index, self.frames.len()))?;
         self.buffer.resize((end - start) as usize, 0);
         self.file
             .seek(SeekFrom::Start(start))

@@ -79,13 +79,10 @@ impl FrameSource for XtcSource {
     }
 
     fn read_frame(&mut self, index: usize, out: &mut Vec<Vec3>) -> Result<FrameInfo, TrajectoryError> {
-        let offset = *self.offsets.get(index).ok_or_else(|| {
-            TrajectoryError::frame(
-                &self.path,
-                index,
-                format!("out of range: the file holds {} frames", self.offsets.len()),
-            )
-        })?;
+        let offset = *self
+            .offsets
+            .get(index)
+            .ok_or_else(|| TrajectoryError::out_of_range(&self.path, index, self.offsets.len()))?;
         let (reader, frame) = (&mut self.reader, &mut self.frame);
         guarded(|| {
             reader.file.seek(SeekFrom::Start(offset)).map_err(|e| e.to_string())?;

@@ -1,21 +1,6 @@
 //! The `molfocus` binary: exit codes and messages for bad input, and a real headless render.
 
-use super::support::data;
-use std::process::{Command, Output};
-
-fn molfocus(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_molfocus")).args(args).output().expect("the binary runs")
-}
-
-fn fails_with(args: &[&str], needles: &[&str]) {
-    let out = molfocus(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
-    for needle in needles {
-        assert!(stderr.contains(needle), "{args:?}: expected {needle:?} in {stderr}");
-    }
-    assert!(!stderr.contains("panicked"), "{stderr}");
-}
+use super::support::{data, fails_with, molfocus};
 
 #[test]
 fn bad_inputs_exit_1_with_the_file_named() {

@@ -1,14 +1,10 @@
 //! `molfocus record` end to end: frame counts and sizes, determinism, split ranges that
 //! concatenate to the whole movie, interruption, and bad input.
 
-use super::support::data;
+use super::support::{data, fails_with, molfocus};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
-
-fn molfocus(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_molfocus")).args(args).output().expect("the binary runs")
-}
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("molfocus-movie-{}-{name}", std::process::id()));
@@ -150,13 +146,7 @@ fn bad_recordings_are_clear_errors_and_write_nothing() {
     let dir = scratch("bad");
     let path = path_file(&dir);
     let movie = dir.join("x.mp4");
-    let fails = |args: &[&str], needle: &str| {
-        let run = molfocus(args);
-        let stderr = String::from_utf8_lossy(&run.stderr);
-        assert_eq!(run.status.code(), Some(1), "{args:?}: {stderr}");
-        assert!(stderr.contains(needle), "{args:?}: expected {needle:?} in {stderr}");
-        assert!(!stderr.contains("panicked"), "{stderr}");
-    };
+    let fails = |args: &[&str], needle: &str| fails_with(args, &[needle]);
     let p = path.to_str().unwrap();
     let m = movie.to_str().unwrap();
     fails(&["record", p, "-o", m, "--fps", "0"], "--fps");
@@ -203,5 +193,28 @@ fn a_turntable_needs_no_path_file() {
     let frames = pngs(&dir);
     assert_eq!(frames.len(), 8);
     assert_ne!(frames[0].1, frames[4].1, "half a turn shows the other side");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_movie_plays_its_trajectory_on_the_movie_clock() {
+    let dir = scratch("trajectory");
+    let path = dir.join("traj.ron");
+    let text = format!(
+        r#"(version: 1, structure: "{}", trajectory: "{}", keyframes: [
+            (time: 0, eye: (0, 0, 150), target: (0, 0, 0), dof: Off, frame: 1),
+            (time: 1, eye: (0, 0, 150), target: (0, 0, 0), frame: 98),
+        ])"#,
+        data("adk_open.pdb").display(),
+        data("adk_dims.dcd").display()
+    );
+    std::fs::write(&path, text).unwrap();
+    let pattern = dir.join("%02d.png");
+    let run = record(&path, pattern.to_str().unwrap(), &[]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let frames = pngs(&dir);
+    assert_eq!(frames.len(), 15);
+    // The camera stands still: only the closed -> open motion changes the picture.
+    assert_ne!(frames[0].1, frames[14].1);
     let _ = std::fs::remove_dir_all(&dir);
 }

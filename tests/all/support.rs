@@ -4,6 +4,7 @@ use bevy::math::{DVec3, Vec2, Vec3};
 use molfocus::optics::LookAt;
 use molfocus::structure::{Element, Loaded, ShortName, StructureBuilder};
 use std::path::PathBuf;
+use std::process::{Command, Output};
 
 pub fn data(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
@@ -49,4 +50,20 @@ pub fn ray_sphere(origin: DVec3, dir: DVec3, centre: DVec3, radius: f64) -> (Opt
 /// Size of a pixel in Å at distance `depth` along the view.
 pub fn pixel_size(look: &LookAt, height: u32, depth: f64) -> f64 {
     look.pixel_size_at(depth as f32, height as f32) as f64
+}
+
+/// Runs the molfocus binary.
+pub fn molfocus(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_molfocus")).args(args).output().expect("the binary runs")
+}
+
+/// Runs the binary and expects exit code 1 and these words on stderr, never a panic.
+pub fn fails_with(args: &[&str], needles: &[&str]) {
+    let out = molfocus(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+    for needle in needles {
+        assert!(stderr.contains(needle), "{args:?}: expected {needle:?} in {stderr}");
+    }
+    assert!(!stderr.contains("panicked"), "{stderr}");
 }
