@@ -271,7 +271,7 @@ fn load_script(
             Script::Path { path, focus }
         }
         (None, Some(degrees)) => {
-            if !(args.seconds.is_finite() && args.seconds > 0.0) || !degrees.is_finite() {
+            if !(args.seconds.is_finite() && args.seconds > 0.0 && degrees.is_finite()) {
                 return Err(format!(
                     "--turntable {degrees} --seconds {}: need finite degrees and positive seconds",
                     args.seconds
@@ -428,24 +428,6 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn png_patterns_and_frame_ranges() {
-        assert_eq!(png_name("out/%05d.png", 42).unwrap(), "out/00042.png");
-        assert_eq!(png_name("f%d.png", 7).unwrap(), "f7.png");
-        assert!(png_name("frame.png", 1).is_err());
-        assert!(png_name("f%x.png", 1).is_err());
-        assert_eq!(parse_range("10..20", 30).unwrap(), 10..20);
-        assert_eq!(parse_range("10..", 30).unwrap(), 10..30);
-        for bad in ["20..10", "0..31", "x..3", "5"] {
-            assert!(parse_range(bad, 30).is_err(), "{bad}");
-        }
-    }
-}
-
 /// `molfocus bench --record`: what recording adds to drawing. The same coverage-DoF turntable
 /// frames drawn three ways, side by side in one run: drawn only (waiting for the GPU, nothing
 /// read back), drawn and read back, and read back and encoded to H.264 by ffmpeg.
@@ -510,4 +492,22 @@ pub fn bench(molecule: crate::scene::Molecule, width: u32, height: u32, frames: 
         100.0 * ((r - d).max(0.0) + e) / (r + e)
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn png_patterns_and_frame_ranges() {
+        assert_eq!(png_name("out/%05d.png", 42).unwrap(), "out/00042.png");
+        assert_eq!(png_name("f%d.png", 7).unwrap(), "f7.png");
+        assert!(png_name("frame.png", 1).is_err());
+        assert!(png_name("f%x.png", 1).is_err());
+        assert_eq!(parse_range("10..20", 30).unwrap(), 10..20);
+        assert_eq!(parse_range("10..", 30).unwrap(), 10..30);
+        for bad in ["20..10", "0..31", "x..3", "5"] {
+            assert!(parse_range(bad, 30).is_err(), "{bad}");
+        }
+    }
 }

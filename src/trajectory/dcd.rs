@@ -223,7 +223,7 @@ impl FrameSource for DcdSource {
         let step = h.first_step + index as i64 * h.steps_per_frame;
         let timed = h.time_step_ps > 0.0 && h.steps_per_frame > 0;
         Ok(FrameInfo {
-            time_ps: timed.then(|| (step as f64 * h.time_step_ps) as f32),
+            time_ps: timed.then_some((step as f64 * h.time_step_ps) as f32),
             step: (h.steps_per_frame > 0 && step >= 0).then_some(step as u64),
         })
     }

@@ -116,8 +116,7 @@ impl TextFrames {
         let (file, mut lines) = Self::lines(path)?;
         let mut frames = Vec::new();
         let mut atom_count = None;
-        loop {
-            let Some((start, first, title)) = lines.next().map_err(io)? else { break };
+        while let Some((start, first, title)) = lines.next().map_err(io)? {
             if title.iter().all(u8::is_ascii_whitespace) {
                 continue;
             }

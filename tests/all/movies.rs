@@ -117,7 +117,7 @@ fn mp4_has_every_frame_and_an_interrupted_run_leaves_nothing() {
 
     // Ctrl-C in the middle of a longer movie: no file under the output name, a message.
     let interrupted = dir.join("interrupted.mp4");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_molfocus"))
+    let child = Command::new(env!("CARGO_BIN_EXE_molfocus"))
         .args(["record", path.to_str().unwrap(), "-o", interrupted.to_str().unwrap()])
         .args(["--width", "320", "--height", "240", "--fps", "60", "--dof", "reference", "--samples", "64"])
         .stdout(Stdio::null())

@@ -5,7 +5,7 @@
 use super::support::data;
 use bevy::math::Vec3;
 use molfocus::structure::load_path;
-use molfocus::trajectory::{FrameSource, FrameStream, Trajectory, TrajectoryError, open};
+use molfocus::trajectory::{FrameStream, Trajectory, TrajectoryError, open};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -61,7 +61,7 @@ fn random_access_equals_sequential_reading() {
 
 #[test]
 fn xtc_files_decode_in_angstrom_with_their_times() {
-    let mut tiny = open(&data("xtc_test_only_10_frame_10_atoms.xtc"), 10).unwrap();
+    let tiny = open(&data("xtc_test_only_10_frame_10_atoms.xtc"), 10).unwrap();
     assert_eq!((tiny.source.frame_count(), tiny.source.atom_count()), (10, 10));
     let mut t = open(&data("adk_oplsaa.xtc"), 47681).unwrap();
     assert_eq!(t.source.frame_count(), 10);
