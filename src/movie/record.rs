@@ -60,9 +60,10 @@ pub struct RecordArgs {
     /// Turntable focus: a residue selection (default: the molecule's centre).
     #[arg(long, value_name = "SELECTION")]
     focus: Option<String>,
-    /// Turntable lens: f-number (35 mm equivalent) or aperture radius in Å (default f/2).
+    /// Turntable lens: f-number, 35 mm equivalent (default f/2; or --aperture).
     #[arg(long, value_name = "N", conflicts_with = "aperture")]
     f_number: Option<f32>,
+    /// Turntable lens radius, Å.
     #[arg(long, value_name = "ANGSTROM")]
     aperture: Option<f32>,
     #[command(flatten)]

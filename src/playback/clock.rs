@@ -70,10 +70,10 @@ impl PlayHead {
         keep_playing
     }
 
-    /// One frame forwards or backwards from the nearest whole frame (wrapping in `Loop`).
+    /// `by` frames from the frame on screen (wrapping in `Loop`).
     pub fn step(&mut self, by: i64, frame_count: usize, mode: PlayMode) {
         let n = frame_count.max(1) as i64;
-        let target = self.position.round() as i64 + by;
+        let target = self.position.floor() as i64 + by;
         self.position = match mode {
             PlayMode::Loop => target.rem_euclid(n),
             _ => target.clamp(0, n - 1),
@@ -137,6 +137,10 @@ mod tests {
         assert_eq!(head.position, 0.0);
         head.step(3, 10, PlayMode::Bounce);
         assert_eq!(head.position, 3.0);
+        // From between frames, a step goes to the neighbour of the frame on screen.
+        let mut between = PlayHead { position: 5.7, direction: 1.0 };
+        between.step(-1, 10, PlayMode::Loop);
+        assert_eq!(between.position, 4.0);
         let mut single = PlayHead::default();
         assert!(!single.advance(3.0, 1, PlayMode::Loop));
         assert_eq!(single.frames(1, PlayMode::Loop, true), (0, 0, 0.0));

@@ -87,30 +87,71 @@ fn centroid_depth_from_home(structure: &Structure, residue: usize, state: &HashM
     eye_z - centroid_z
 }
 
+/// The real app on its own X server, ready for input.
+struct Viewer {
+    display: String,
+    window: String,
+    state_path: PathBuf,
+    dir: PathBuf,
+    // Dropped app first, then its X server.
+    _app: Killed,
+    _xvfb: Killed,
+}
+
+impl Viewer {
+    fn start(name: &str, args: &[&str]) -> (Viewer, HashMap<String, String>) {
+        let (xvfb, display) = start_xvfb();
+        let dir = std::env::temp_dir().join(format!("molfocus-window-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let state_path: PathBuf = dir.join("state.txt");
+        let mut app = Command::new(env!("CARGO_BIN_EXE_molfocus"));
+        app.args(args)
+            .arg("--state-file")
+            .arg(&state_path)
+            .env("DISPLAY", &display)
+            .env("XDG_RUNTIME_DIR", &dir)
+            .env_remove("WAYLAND_DISPLAY")
+            .stdout(Stdio::null())
+            .stderr(Stdio::null());
+        let app = Killed(app.spawn().expect("molfocus starts"));
+        let first = wait_for(&state_path, "the window to draw the molecule", 240, |s| {
+            s.get("ready").is_some_and(|v| v == "true")
+        });
+        let window = xdotool(&display, &["search", "--sync", "--name", "^molfocus"]);
+        let window = window.lines().next().expect("the molfocus window").to_string();
+        (Viewer { display, window, state_path, dir, _app: app, _xvfb: xvfb }, first)
+    }
+
+    fn xdotool(&self, args: &[&str]) -> String {
+        xdotool(&self.display, args)
+    }
+
+    /// Keys reach the window once it has the keyboard focus (no window manager gives it).
+    fn keys(&self, keys: &[&str]) {
+        self.xdotool(&["windowfocus", "--sync", &self.window]);
+        self.xdotool(&[&["key"][..], keys].concat());
+    }
+
+    fn wait_for(&self, what: &str, done: impl Fn(&HashMap<String, String>) -> bool) -> HashMap<String, String> {
+        wait_for(&self.state_path, what, 60, done)
+    }
+}
+
+impl Drop for Viewer {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
 #[test]
 fn clicks_and_keys_in_the_real_window_select_and_refocus() {
-    let (_xvfb, display) = start_xvfb();
-    let dir = std::env::temp_dir().join(format!("molfocus-window-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let state_path: PathBuf = dir.join("state.txt");
-    let mut app = Command::new(env!("CARGO_BIN_EXE_molfocus"));
     // A modest aperture: framing two residues brings the camera close, where a wide lens
     // blurs the far atoms over the whole window and lavapipe takes seconds a frame.
-    app.args(["--dof", "coverage", "--aperture", "2", "--state-file"])
-        .arg(&state_path)
-        .env("DISPLAY", &display)
-        .env("XDG_RUNTIME_DIR", &dir)
-        .env_remove("WAYLAND_DISPLAY")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null());
-    let _app = Killed(app.spawn().expect("molfocus starts"));
+    let (viewer, first) = Viewer::start("select", &["--dof", "coverage", "--aperture", "2"]);
+    let (display, window, state_path) = (viewer.display.clone(), viewer.window.clone(), viewer.state_path.clone());
     let structure = load_bytes(DEFAULT_MOLECULE.0, DEFAULT_MOLECULE.1).unwrap().structure;
 
-    let first =
-        wait_for(&state_path, "the window to draw the molecule", 240, |s| s.get("ready").is_some_and(|v| v == "true"));
     assert_eq!(first["residues"], "-");
-    let window = xdotool(&display, &["search", "--sync", "--name", "^molfocus"]);
-    let window = window.lines().next().expect("the molfocus window").to_string();
 
     // Hover: find a pixel over the molecule (right of the panel), as the app reports it.
     let candidates = [(700, 360), (640, 300), (760, 420), (700, 250), (620, 480), (800, 330)];
@@ -192,5 +233,35 @@ fn clicks_and_keys_in_the_real_window_select_and_refocus() {
     wait_for(&state_path, "a background click to clear the selection", 30, |s| {
         s.get("residues").is_some_and(|v| v == "-")
     });
-    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_trajectory_plays_pauses_and_steps_from_the_keyboard() {
+    let pdb = super::support::data("adk_open.pdb");
+    let dcd = super::support::data("adk_dims.dcd");
+    let (viewer, _) = Viewer::start("playback", &[pdb.to_str().unwrap(), "--traj", dcd.to_str().unwrap()]);
+    let frame = |s: &HashMap<String, String>| s.get("frame").and_then(|f| f.parse::<usize>().ok());
+    viewer.wait_for("the trajectory to open", |s| {
+        s.get("trajectory_frames").is_some_and(|n| n == "98") && frame(s) == Some(1)
+    });
+    viewer.xdotool(&["mousemove", "--window", &viewer.window, "1270", "710"]);
+    viewer.keys(&["space"]);
+    viewer.wait_for("Space to play", |s| frame(s).is_some_and(|f| f >= 4));
+    viewer.keys(&["space"]);
+    let paused = viewer.wait_for("Space to pause", |s| s.get("playing").is_some_and(|p| p == "false"));
+    std::thread::sleep(Duration::from_millis(800));
+    let still = frame(&read_state(&viewer.state_path)).unwrap();
+    assert!(still >= frame(&paused).unwrap(), "paused at {still}");
+    std::thread::sleep(Duration::from_millis(800));
+    assert_eq!(frame(&read_state(&viewer.state_path)), Some(still), "a paused trajectory stands still");
+    viewer.keys(&["Home"]);
+    viewer.wait_for("Home to go to frame 1", |s| frame(s) == Some(1));
+    viewer.keys(&["period"]);
+    viewer.wait_for(". to step forwards", |s| frame(s) == Some(2));
+    viewer.keys(&["Right"]);
+    viewer.wait_for("→ to step forwards", |s| frame(s) == Some(3));
+    viewer.keys(&["comma"]);
+    viewer.wait_for(", to step back", |s| frame(s) == Some(2));
+    viewer.keys(&["End"]);
+    viewer.wait_for("End to go to frame 98", |s| frame(s) == Some(98));
 }
