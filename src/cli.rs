@@ -186,6 +186,7 @@ pub enum DofArg {
     Reference,
     BevyGaussian,
     BevyBokeh,
+    LensMask,
 }
 
 impl From<DofArg> for DofMode {
@@ -196,6 +197,7 @@ impl From<DofArg> for DofMode {
             DofArg::Reference => DofMode::Reference,
             DofArg::BevyGaussian => DofMode::BevyGaussian,
             DofArg::BevyBokeh => DofMode::BevyBokeh,
+            DofArg::LensMask => DofMode::LensMask,
         }
     }
 }

@@ -23,6 +23,9 @@ pub struct CompareArgs {
     /// Lens samples of the reference the modes are measured against.
     #[arg(long, default_value_t = 1024)]
     reference_samples: u32,
+    /// Lens samples of the lens-mask mode.
+    #[arg(long, default_value_t = 64)]
+    lens_samples: u32,
     /// Timed frames per mode (the reference is timed over one frame).
     #[arg(long, default_value_t = 5)]
     frames: usize,
@@ -119,6 +122,16 @@ pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
         save(mode.name(), &frame)?;
         rows.push(score(&frame, mode.name().to_string(), median(times)));
     }
+    let lens_mask_name = format!("lens-mask-{}", args.lens_samples);
+    {
+        renderer.set_depth_of_field(settings(DofMode::LensMask, args.lens_samples))?;
+        let frame = renderer.render()?;
+        renderer.set_benchmark_mode(true);
+        let times = (0..args.frames).map(|_| renderer.timed_frame()).collect();
+        renderer.set_benchmark_mode(false);
+        save(&lens_mask_name, &frame)?;
+        rows.push(score(&frame, lens_mask_name.clone(), median(times)));
+    }
     save("reference", &reference_frame)?;
     let coverage_ssim = rows[1].ssim;
     let coverage_time = rows[1].frame_time;
@@ -161,6 +174,22 @@ pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
         print!("{}", table(rows.iter().chain(&ladder)));
         println!();
         println!("coverage frame time: {:.2}x the sharp frame", coverage_time.as_secs_f64() / sharp_time.as_secs_f64());
+        let lens_mask = rows.iter().find(|r| r.mode == lens_mask_name);
+        let same_samples = ladder.iter().find(|r| r.mode == format!("reference-{}", args.lens_samples));
+        let sixteen = ladder.iter().find(|r| r.mode == "reference-16");
+        if let (Some(m), Some(r)) = (lens_mask, same_samples) {
+            println!(
+                "{lens_mask_name}: {:.1} ms, {:.2}x the frame time of the reference with the same samples",
+                m.frame_time.as_secs_f64() * 1000.0,
+                m.frame_time.as_secs_f64() / r.frame_time.as_secs_f64()
+            );
+        }
+        if let (Some(m), Some(r)) = (lens_mask, sixteen) {
+            println!(
+                "{lens_mask_name} / reference-16 frame time: {:.2}",
+                m.frame_time.as_secs_f64() / r.frame_time.as_secs_f64()
+            );
+        }
         match (equal, speedup) {
             (Some(e), Some(s)) => println!(
                 "the reference first matches coverage's SSIM {:.4} at {} ({:.4}, {:.1} ms): equal-quality speed-up {s:.1}x",

@@ -16,6 +16,9 @@ pub enum DofMode {
     Coverage,
     /// Accumulation over lens samples: the physically correct ground truth.
     Reference,
+    /// Exact lens samples from the enlarged impostors: equals the reference with the same
+    /// samples (`lens_mask`).
+    LensMask,
     /// Bevy's image-based Gaussian blur (the baseline).
     BevyGaussian,
     /// Bevy's image-based hexagonal bokeh (the baseline).
@@ -23,10 +26,11 @@ pub enum DofMode {
 }
 
 impl DofMode {
-    pub const ALL: [(&'static str, DofMode); 5] = [
+    pub const ALL: [(&'static str, DofMode); 6] = [
         ("off", DofMode::Off),
         ("coverage", DofMode::Coverage),
         ("reference", DofMode::Reference),
+        ("lens-mask", DofMode::LensMask),
         ("bevy-gaussian", DofMode::BevyGaussian),
         ("bevy-bokeh", DofMode::BevyBokeh),
     ];

@@ -29,6 +29,18 @@ pub struct GpuViewParams {
     pub focal_plane: Vec2,
 }
 
+/// One chunk of lens samples of the lens-mask mode. Keep in sync with `MaskParams` in
+/// shaders/lens_mask.wgsl and shaders/lens_mask_composite.wgsl.
+#[derive(ShaderType, Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct GpuMaskParams {
+    pub width: u32,
+    pub chunk_start: u32,
+    pub chunk_len: u32,
+    pub total: u32,
+    pub background: Vec4,
+}
+
 /// Per atom, `atom_spheres` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
 pub type GpuAtomSphere = Vec4;
 

@@ -34,6 +34,13 @@ pub struct ImpostorPipeline {
     order_layout: BindGroupLayoutDescriptor,
 }
 
+impl ImpostorPipeline {
+    /// The view and atom layouts (groups 0 and 1), for other passes over the atoms.
+    pub fn layouts(&self) -> (BindGroupLayoutDescriptor, BindGroupLayoutDescriptor) {
+        (self.view_layout.clone(), self.atoms_layout.clone())
+    }
+}
+
 /// Which of the atom shaders a pipeline runs.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub enum AtomPassVariant {
@@ -154,6 +161,8 @@ pub enum AtomPasses {
         sample_pipeline: CachedRenderPipelineId,
         sample_offsets: Vec<u32>,
     },
+    /// The lens-mask passes (`lens_mask`), with the view's uniform.
+    LensMask,
 }
 
 #[derive(Component)]
@@ -234,7 +243,7 @@ pub fn prepare_impostor_views(
     for (entity, view, target, msaa, settings, dof, reference) in &views {
         let view_from_world = view.world_from_view.to_matrix().inverse();
         let overlay = focal_plane_overlay(settings, dof, view.clip_from_view, view.viewport.w);
-        let coverage_lens = dof.filter(|d| d.mode == DofMode::Coverage).map(|d| d.lens);
+        let coverage_lens = dof.filter(|d| matches!(d.mode, DofMode::Coverage | DofMode::LensMask)).map(|d| d.lens);
         let uniform_offset =
             uniforms.buffer.push(&view_params(view_from_world, view.clip_from_view, settings, coverage_lens, overlay));
         let mut specialize = |format, variant| {
@@ -243,6 +252,7 @@ pub fn prepare_impostor_views(
         };
         let format = target.main_texture_format();
         let passes = match (dof.map(|d| d.mode), reference) {
+            (Some(DofMode::LensMask), _) => AtomPasses::LensMask,
             (Some(DofMode::Coverage), _) => AtomPasses::Coverage {
                 core: specialize(format, AtomPassVariant::CoverageCore),
                 shell: specialize(format, AtomPassVariant::CoverageShell { lit: settings.shading == Shading::Lit }),
@@ -314,7 +324,7 @@ pub fn atom_pass(
             };
             [Some((core, None)), Some((shell, Some(order)))]
         }
-        AtomPasses::Reference { .. } => return,
+        AtomPasses::Reference { .. } | AtomPasses::LensMask => return,
     };
     if atoms.count > 0 {
         let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {

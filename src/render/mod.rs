@@ -11,6 +11,7 @@ pub mod depth_order;
 pub mod dof;
 pub mod gpu_types;
 pub mod impostor;
+pub mod lens_mask;
 pub mod reference;
 pub mod shaders;
 
@@ -58,10 +59,18 @@ impl Plugin for MoleculeRenderPlugin {
             .insert_resource(drawn)
             .init_resource::<SpecializedRenderPipelines<impostor::ImpostorPipeline>>()
             .init_resource::<SpecializedRenderPipelines<reference::ReferencePipelines>>()
+            .init_resource::<SpecializedRenderPipelines<lens_mask::LensMaskPipelines>>()
             .init_resource::<impostor::ImpostorViewUniforms>()
             .init_resource::<impostor::ImpostorDrawLog>()
             .init_resource::<coverage::DrawOrders>()
-            .add_systems(RenderStartup, (impostor::init_impostor_pipeline, reference::init_reference_pipelines))
+            .add_systems(
+                RenderStartup,
+                (
+                    impostor::init_impostor_pipeline,
+                    reference::init_reference_pipelines,
+                    lens_mask::init_lens_mask_pipelines.after(impostor::init_impostor_pipeline),
+                ),
+            )
             .add_systems(ExtractSchedule, (atoms::extract_atoms, coverage::extract_draw_orders))
             .add_systems(
                 Render,
@@ -70,6 +79,7 @@ impl Plugin for MoleculeRenderPlugin {
                         .chain()
                         .in_set(RenderSystems::PrepareResources),
                     capture::prepare_capture_buffers.in_set(RenderSystems::PrepareResources),
+                    lens_mask::prepare_lens_masks.in_set(RenderSystems::PrepareResources),
                     (
                         capture::send_captures,
                         capture::wait_for_gpu.run_if(resource_exists::<WaitForGpuEachFrame>),
@@ -82,7 +92,7 @@ impl Plugin for MoleculeRenderPlugin {
             .add_systems(
                 Core3d,
                 (
-                    (impostor::atom_pass, reference::reference_pass)
+                    (impostor::atom_pass, reference::reference_pass, lens_mask::lens_mask_pass)
                         .after(main_opaque_pass_3d)
                         .before(main_transparent_pass_3d),
                     capture::capture_view_textures.after(Core3dSystems::PostProcess),

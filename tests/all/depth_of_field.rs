@@ -154,3 +154,88 @@ fn highlight_and_focal_plane_show_in_every_mode() {
         assert!(q[1] > q[0] + 20 && (p[1] - p[0]).abs() < 10, "{mode:?}: atom behind the plane {p:?} -> {q:?}");
     }
 }
+
+/// The lens-mask mode equals the accumulation reference with the same lens samples: same
+/// lens points, same rays, nearest hit per sample.
+#[test]
+fn lens_mask_equals_the_reference_with_the_same_samples() {
+    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
+    let mut r = HeadlessRenderer::new(320, 180).unwrap();
+    let look = LookAt {
+        eye: Vec3::new(-3.7, 9.6, 134.3),
+        target: Vec3::new(-3.7, 9.6, 14.3),
+        up: Vec3::Y,
+        fov_y_degrees: 40.0,
+    };
+    r.set_camera(&look).unwrap();
+    r.set_molecule(Molecule::new("adk", loaded));
+    let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
+    for shading in [Shading::Flat, Shading::Lit] {
+        r.set_shading(shading);
+        let mut render = |mode, samples| {
+            r.set_depth_of_field(Some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples }))
+                .unwrap();
+            r.render().unwrap()
+        };
+        let reference = render(DofMode::Reference, 32);
+        let mask = render(DofMode::LensMask, 32);
+        let differences: Vec<f64> =
+            mask.rgba.iter().zip(&reference.rgba).map(|(a, b)| (*a as f64 - *b as f64).abs()).collect();
+        let mean = differences.iter().sum::<f64>() / differences.len() as f64;
+        // Under 1/255 of the range on average (the bar); here it is far below.
+        assert!(mean < 1.0, "{shading:?}: mean absolute difference {mean} of 255");
+    }
+}
+
+/// One atom: each pixel shows the fraction of the N lens points whose ray through the pixel's
+/// focal-plane point meets the atom (counted here on the CPU), a multiple of 1/N that follows
+/// the continuous coverage alpha(d). At 1024x576 with 64 samples, the samples take two chunks
+/// (the storage binding limit), so chunking is exercised too.
+#[test]
+fn lens_mask_coverage_of_one_atom_counts_the_lens_samples_that_see_it() {
+    use molfocus::optics::fibonacci_disc;
+    let (w, h) = (1024u32, 576u32);
+    let mut r = HeadlessRenderer::new(w, h).unwrap();
+    let look = LookAt { eye: Vec3::new(0.0, 0.0, 100.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 5.0 };
+    r.set_camera(&look).unwrap();
+    r.set_shading(Shading::Flat);
+    r.set_coloring(ColorScheme::Uniform([255; 3]));
+    let samples = 64;
+    let settings = DepthOfFieldSettings { mode: DofMode::LensMask, lens: OUT_OF_FOCUS, samples, samples_per_frame: 1 };
+    r.set_depth_of_field(Some(settings)).unwrap();
+    r.set_molecule(Molecule::new("one", atoms(&[(Element::C, Vec3::ZERO)])));
+    let image = linear(&r.render().unwrap());
+    let lens_points = fibonacci_disc(samples as usize);
+    let (radius, c) = (1.7f64, OUT_OF_FOCUS.coc_radius(100.0));
+    let size = bevy::math::Vec2::new(w as f32, h as f32);
+    let (mut worst_alpha, mut exact, mut pixels) = (0.0f32, 0usize, 0usize);
+    for x in (w / 2)..w {
+        // The pixel's pinhole ray in view space (the camera looks down -z from +z), to its
+        // focal-plane point q.
+        let (_, dir) = super::support::pixel_ray(&look, size, x, h / 2);
+        let q = dir * (OUT_OF_FOCUS.focus_distance as f64 / dir.z.abs());
+        let seen = lens_points
+            .iter()
+            .filter(|p| {
+                let origin = bevy::math::DVec3::new(p.x as f64, p.y as f64, 0.0) * OUT_OF_FOCUS.aperture_radius as f64;
+                let d = (q - origin).normalize();
+                // The atom at view depth 100: centre (0, 0, -100) in view space.
+                let (hit, _) = super::support::ray_sphere(origin, d, bevy::math::DVec3::new(0.0, 0.0, -100.0), radius);
+                hit.is_some()
+            })
+            .count();
+        let expected = seen as f32 / samples as f32;
+        let got = image.rgb[((h / 2) * w + x) as usize][0];
+        // Up to the 8-bit sRGB step of the capture; a sample grazing the silhouette may fall
+        // either way between f32 on the GPU and f64 here.
+        let off = (got - expected).abs();
+        assert!(off < 1.0 / samples as f32 + 0.006, "pixel {x}: {got}, {seen} of {samples} samples see the atom");
+        exact += (off < 0.006) as usize;
+        pixels += 1;
+        let d = (q.x * 100.0 / OUT_OF_FOCUS.focus_distance as f64) as f32;
+        worst_alpha = worst_alpha.max((expected - lens_coverage(d, radius as f32, c)).abs());
+    }
+    assert!(exact * 10 >= pixels * 9, "only {exact} of {pixels} pixels count exactly the samples that see the atom");
+    // A 64-point pattern follows the continuous coverage within a few samples.
+    assert!(worst_alpha <= 4.0 / samples as f32, "{worst_alpha}");
+}
