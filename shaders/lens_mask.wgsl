@@ -32,6 +32,10 @@ struct MaskParams {
 @group(2) @binding(2) var<storage, read_write> nearest: array<atomic<u32>>;
 // Per pixel: colour sums in 1/65536 and the number of samples that hit an atom.
 @group(2) @binding(3) var<storage, read_write> sums: array<atomic<u32>>;
+// The lens pattern is sorted into a LENS_GRID x LENS_GRID grid over [-1, 1]^2: the samples of
+// cell i are lens_pattern[cell_starts[i]..cell_starts[i + 1]].
+@group(2) @binding(4) var<storage, read> cell_starts: array<u32>;
+const LENS_GRID: i32 = 16;
 
 const FIXED: f32 = 65536.0;
 
@@ -61,22 +65,55 @@ fn sample_hit(k: u32, q: vec3<f32>, sphere: vec4<f32>) -> vec4<f32> {
 struct PixelSamples {
     q: vec3<f32>,
     first: u32,
+    // The grid cells (x0, y0, x1, y1) that can hold lens points seeing the atom.
+    cells: vec4<i32>,
 }
 
+// To first order, the lens points whose ray through q meets the atom (centre C at depth z)
+// form a disc of centre (C - q z / z_f) / (1 - z / z_f) and radius r z_f / |z_f - z| (lens-mask
+// issue, "The idea"). Its bounding box, widened so that the exact region (the sphere's shadow
+// from q) always lies inside, picks the grid cells to test: a far-out-of-focus atom is seen by
+// few samples, and only those are ray-cast.
 fn pixel_samples(in: ImpostorVertex) -> PixelSamples {
     let ray = pixel_ray(in);
     let q = ray.dir * (view.focus_distance / -ray.dir.z);
     let pixel = vec2<u32>(floor(in.clip_position.xy));
-    return PixelSamples(q, (pixel.y * params.width + pixel.x));
+    let z = -in.sphere.z;
+    let s = 1.0 - z / view.focus_distance;
+    var cells = vec4<i32>(0, 0, LENS_GRID - 1, LENS_GRID - 1);
+    let a = view.aperture_radius;
+    if abs(s) * a > 1.0e-3 * in.sphere.w {
+        let centre = (in.sphere.xy - q.xy * (z / view.focus_distance)) / s / a;
+        let radius = in.sphere.w / abs(s) / a * 1.1 + 0.02;
+        let low = vec2<i32>(floor((centre - radius + 1.0) * 0.5 * f32(LENS_GRID)));
+        let high = vec2<i32>(floor((centre + radius + 1.0) * 0.5 * f32(LENS_GRID)));
+        cells = vec4<i32>(clamp(low, vec2<i32>(0), vec2<i32>(LENS_GRID - 1)), clamp(high, vec2<i32>(0), vec2<i32>(LENS_GRID - 1)));
+        if any(high < vec2<i32>(0)) || any(low >= vec2<i32>(LENS_GRID)) {
+            cells = vec4<i32>(1, 1, 0, 0);
+        }
+    }
+    return PixelSamples(q, (pixel.y * params.width + pixel.x), cells);
+}
+
+// The samples of grid row `cy`, columns x0..=x1, within this chunk (the row's cells are
+// contiguous in the sorted pattern).
+fn row_samples(cy: i32, cells: vec4<i32>) -> vec2<u32> {
+    let first = cell_starts[u32(cy * LENS_GRID + cells.x)];
+    let last = cell_starts[u32(cy * LENS_GRID + cells.z + 1)];
+    let chunk_end = params.chunk_start + params.chunk_len;
+    return vec2<u32>(max(first, params.chunk_start), min(last, chunk_end));
 }
 
 @fragment
 fn fs_nearest(in: ImpostorVertex) -> @location(0) vec4<f32> {
     let px = pixel_samples(in);
-    for (var k = 0u; k < params.chunk_len; k++) {
-        let hit = sample_hit(params.chunk_start + k, px.q, in.sphere);
-        if hit.w > 0.0 {
-            atomicMax(&nearest[px.first * params.chunk_len + k], ~bitcast<u32>(-hit.z));
+    for (var cy = px.cells.y; cy <= px.cells.w; cy++) {
+        let range = row_samples(cy, px.cells);
+        for (var k = range.x; k < range.y; k++) {
+            let hit = sample_hit(k, px.q, in.sphere);
+            if hit.w > 0.0 {
+                atomicMax(&nearest[px.first * params.chunk_len + k - params.chunk_start], ~bitcast<u32>(-hit.z));
+            }
         }
     }
     return vec4<f32>(0.0);
@@ -87,13 +124,17 @@ fn fs_accumulate(in: ImpostorVertex) -> @location(0) vec4<f32> {
     let px = pixel_samples(in);
     var sum = vec3<f32>(0.0);
     var count = 0u;
-    for (var k = 0u; k < params.chunk_len; k++) {
-        let hit = sample_hit(params.chunk_start + k, px.q, in.sphere);
-        if hit.w > 0.0 && atomicLoad(&nearest[px.first * params.chunk_len + k]) == ~bitcast<u32>(-hit.z) {
-            let origin = vec3<f32>(lens_pattern[params.chunk_start + k] * view.aperture_radius, 0.0);
-            let normal = (hit.xyz - in.sphere.xyz) / in.sphere.w;
-            sum += shade(in.albedo, normal, normalize(origin - hit.xyz), view.shading);
-            count += 1u;
+    for (var cy = px.cells.y; cy <= px.cells.w; cy++) {
+        let range = row_samples(cy, px.cells);
+        for (var k = range.x; k < range.y; k++) {
+            let hit = sample_hit(k, px.q, in.sphere);
+            let slot = px.first * params.chunk_len + k - params.chunk_start;
+            if hit.w > 0.0 && atomicLoad(&nearest[slot]) == ~bitcast<u32>(-hit.z) {
+                let origin = vec3<f32>(lens_pattern[k] * view.aperture_radius, 0.0);
+                let normal = (hit.xyz - in.sphere.xyz) / in.sphere.w;
+                sum += shade(in.albedo, normal, normalize(origin - hit.xyz), view.shading);
+                count += 1u;
+            }
         }
     }
     if count > 0u {

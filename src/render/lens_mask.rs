@@ -99,6 +99,7 @@ pub fn init_lens_mask_pipelines(
                 storage_buffer_read_only_sized(false, None),
                 storage_buffer_sized(false, None),
                 storage_buffer_sized(false, None),
+                storage_buffer_read_only_sized(false, None),
             ),
         ),
     );
@@ -227,7 +228,7 @@ fn allocate(
         CachedRenderPipelineId,
     ),
 ) -> LensMask {
-    let max_binding = device.limits().max_storage_buffer_binding_size as u64;
+    let max_binding = device.limits().max_storage_buffer_binding_size;
     let chunk = chunk_size(samples, size, max_binding);
     let pixels = size.x as u64 * size.y as u64;
     let buffer = |label, bytes: u64, usage| {
@@ -238,10 +239,12 @@ fn allocate(
     let sums = buffer("lens_mask_sums", pixels * 16, storage);
     let chunks = samples.div_ceil(chunk) as u64;
     let params = buffer("lens_mask_params", chunks * PARAMS_STRIDE, BufferUsages::UNIFORM | BufferUsages::COPY_DST);
-    // The reference's lens pattern, so that both sample the same lens points.
-    let pattern: Vec<[f32; 2]> = fibonacci_disc(samples as usize).iter().map(|p| p.to_array()).collect();
+    // The reference's lens points, sorted into the shader's grid.
+    let (pattern, cell_starts) = lens_grid(&fibonacci_disc(samples as usize));
     let pattern_buffer = buffer("lens_mask_pattern", (pattern.len() * 8) as u64, storage);
     queue.write_buffer(&pattern_buffer, 0, bytemuck::cast_slice(&pattern));
+    let cells_buffer = buffer("lens_mask_cells", (cell_starts.len() * 4) as u64, storage);
+    queue.write_buffer(&cells_buffer, 0, bytemuck::cast_slice(&cell_starts));
     let params_binding = BufferBinding {
         buffer: &params,
         offset: 0,
@@ -255,6 +258,7 @@ fn allocate(
             pattern_buffer.as_entire_binding(),
             nearest.as_entire_binding(),
             sums.as_entire_binding(),
+            cells_buffer.as_entire_binding(),
         )),
     );
     let composite_group = device.create_bind_group(
@@ -275,6 +279,29 @@ fn allocate(
         accumulate_pipeline,
         composite_pipeline,
     }
+}
+
+/// `LENS_GRID` in shaders/lens_mask.wgsl.
+const LENS_GRID: usize = 16;
+
+/// The lens points sorted by the grid cell over [-1, 1]^2 they fall in (row by row), and where
+/// each cell's points start (one entry more than cells).
+fn lens_grid(points: &[Vec2]) -> (Vec<[f32; 2]>, Vec<u32>) {
+    let cell = |p: &Vec2| {
+        let c =
+            ((*p + Vec2::ONE) * 0.5 * LENS_GRID as f32).floor().clamp(Vec2::ZERO, Vec2::splat(LENS_GRID as f32 - 1.0));
+        c.y as usize * LENS_GRID + c.x as usize
+    };
+    let mut sorted: Vec<&Vec2> = points.iter().collect();
+    sorted.sort_by_key(|p| cell(p));
+    let mut starts = vec![0u32; LENS_GRID * LENS_GRID + 1];
+    for p in &sorted {
+        starts[cell(p) + 1] += 1;
+    }
+    for i in 1..starts.len() {
+        starts[i] += starts[i - 1];
+    }
+    (sorted.iter().map(|p| p.to_array()).collect(), starts)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -346,5 +373,24 @@ mod tests {
         assert_eq!(chunk_size(64, size, 128 << 20), 36);
         assert_eq!(chunk_size(16, size, 128 << 20), 16);
         assert_eq!(chunk_size(64, UVec2::new(8000, 8000), 128 << 20), 1, "at least one sample a chunk");
+    }
+
+    #[test]
+    fn the_lens_grid_keeps_every_point_and_indexes_its_cells() {
+        let points = fibonacci_disc(64);
+        let (sorted, starts) = lens_grid(&points);
+        let cells = LENS_GRID * LENS_GRID;
+        assert_eq!((sorted.len(), starts.len(), *starts.last().unwrap()), (64, cells + 1, 64));
+        for cell in 0..cells {
+            for p in &sorted[starts[cell] as usize..starts[cell + 1] as usize] {
+                let c = ((Vec2::from(*p) + Vec2::ONE) * 0.5 * LENS_GRID as f32).floor();
+                assert_eq!(c.y as usize * LENS_GRID + c.x as usize, cell);
+            }
+        }
+        let mut a: Vec<[u32; 2]> = points.iter().map(|p| [p.x.to_bits(), p.y.to_bits()]).collect();
+        let mut b: Vec<[u32; 2]> = sorted.iter().map(|p| [p[0].to_bits(), p[1].to_bits()]).collect();
+        a.sort();
+        b.sort();
+        assert_eq!(a, b, "the same lens points as the reference");
     }
 }
