@@ -106,7 +106,8 @@ fn spawn_viewer_camera(mut commands: Commands, initial: Res<InitialView>) {
     let mut lens = Lens::from_f_number(100.0, 2.0, look.fov_y_degrees);
     lens.aperture_radius = initial.aperture.unwrap_or(lens.aperture_radius);
     // The focus distance follows the framing of the molecule (orbit.rs).
-    let dof = DepthOfFieldSettings { mode: initial.mode, lens, samples: 256, samples_per_frame: 4 };
+    let samples = initial.mode.default_samples();
+    let dof = DepthOfFieldSettings { mode: initial.mode, lens, samples, samples_per_frame: 4 };
     let mut camera = commands.spawn((
         molecule_camera(&look, Shading::Lit, BACKGROUND),
         OrbitCamera::from_look_at(&look),

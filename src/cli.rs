@@ -174,9 +174,9 @@ pub struct LensArgs {
     /// 1 Å to 1 mm (aperture radius = focal length / 2N). Default f/2 when neither is given.
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub f_number: Option<f32>,
-    /// Lens samples of the reference mode.
-    #[arg(long, default_value_t = 256, allow_hyphen_values = true)]
-    pub samples: i64,
+    /// Lens samples of the reference and lens-mask modes (default 256 and 64).
+    #[arg(long, allow_hyphen_values = true)]
+    pub samples: Option<i64>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -230,14 +230,23 @@ impl LensArgs {
     /// The depth-of-field settings for a camera (mode `off` keeps the lens, for the focal-plane
     /// overlay).
     pub fn settings(&self, look: &LookAt, structure: &Structure) -> Result<DepthOfFieldSettings, Box<dyn Error>> {
-        let max = crate::render::dof::MAX_SAMPLES as i64;
-        if !(1..=max).contains(&self.samples) {
-            return Err(format!("--samples {} must be 1..={max}", self.samples).into());
-        }
-        let lens = self.lens(look, structure)?;
         let mode = DofMode::from(self.dof);
-        let samples = self.samples as u32;
+        let samples = check_samples(self.samples, mode)?;
+        let lens = self.lens(look, structure)?;
         Ok(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples })
+    }
+}
+
+/// `--samples`, or the mode's default; the reference takes up to 65536, lens-mask 1024.
+pub fn check_samples(samples: Option<i64>, mode: DofMode) -> Result<u32, Box<dyn Error>> {
+    let max = match mode {
+        DofMode::LensMask => crate::render::lens_mask::MAX_LENS_MASK_SAMPLES,
+        _ => crate::render::dof::MAX_SAMPLES,
+    } as i64;
+    match samples {
+        None => Ok(mode.default_samples()),
+        Some(n) if (1..=max).contains(&n) => Ok(n as u32),
+        Some(n) => Err(format!("--samples {n} must be 1..={max} for --dof {}", mode.name()).into()),
     }
 }
 

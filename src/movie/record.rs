@@ -5,7 +5,7 @@
 //! how far it got. `--frames A..B` renders part of a movie, for splitting one across machines.
 
 use super::{CameraPath, Shot, Turntable};
-use crate::cli::{DofArg, StyleArgs, load_molecule, save_png};
+use crate::cli::{DofArg, StyleArgs, check_samples, load_molecule, save_png};
 use crate::headless::HeadlessRenderer;
 use crate::optics::{Lens, LookAt};
 use crate::render::{DepthOfFieldSettings, DofMode, FrameCapture};
@@ -48,9 +48,9 @@ pub struct RecordArgs {
     /// Depth-of-field mode for every frame, overriding the path's.
     #[arg(long, value_enum)]
     dof: Option<DofArg>,
-    /// Lens samples of the reference mode.
-    #[arg(long, default_value_t = 256)]
-    samples: u32,
+    /// Lens samples of the reference and lens-mask modes (default 256 and 64).
+    #[arg(long, allow_hyphen_values = true)]
+    samples: Option<i64>,
     /// Turntable: turn this many degrees about the vertical axis (no path file).
     #[arg(long, value_name = "DEGREES", allow_hyphen_values = true)]
     turntable: Option<f32>,
@@ -342,8 +342,8 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
     if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 1000.0) {
         return Err(format!("--fps {} must be a positive number of frames per second (at most 1000)", args.fps).into());
     }
-    if !(1..=crate::render::dof::MAX_SAMPLES).contains(&args.samples) {
-        return Err(format!("--samples {} must be 1..={}", args.samples, crate::render::dof::MAX_SAMPLES).into());
+    if let Some(dof) = args.dof {
+        check_samples(args.samples, dof.into())?;
     }
     args.style.validate()?;
     let (script, structure, molecule, mut frames) = load_script(&args)?;
@@ -379,8 +379,8 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
             // The focus follows atoms that moved in this frame.
             let shot = if frames.is_some() { script.shot(t, &structure, &positions) } else { shot };
             let mode = args.dof.map_or(shot.mode, DofMode::from);
-            let settings =
-                DepthOfFieldSettings { mode, lens: shot.lens, samples: args.samples, samples_per_frame: args.samples };
+            let samples = check_samples(args.samples, mode)?;
+            let settings = DepthOfFieldSettings { mode, lens: shot.lens, samples, samples_per_frame: samples };
             renderer.set_camera(&shot.look)?;
             renderer.set_depth_of_field(Some(settings))?;
             let started = Instant::now();

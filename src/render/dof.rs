@@ -55,6 +55,17 @@ pub struct DepthOfFieldSettings {
 /// The most lens samples the reference accepts.
 pub const MAX_SAMPLES: u32 = 65536;
 
+impl DofMode {
+    /// Lens samples when none are asked for: the reference converges, lens-mask equals the
+    /// reference with its samples at a fraction of the cost.
+    pub fn default_samples(self) -> u32 {
+        match self {
+            DofMode::LensMask => 64,
+            _ => 256,
+        }
+    }
+}
+
 impl DepthOfFieldSettings {
     pub fn validate(&self) -> Result<(), String> {
         self.lens.validate()?;

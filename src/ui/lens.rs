@@ -33,9 +33,16 @@ pub fn lens_controls(
         edited.lens.aperture_radius = crate::optics::Lens::from_f_number(1.0, f_number, fov_y_degrees).aperture_radius;
     }
     ui.small(format!("aperture radius {:.2} Å (35 mm equivalent, 1 Å = 1 mm)", edited.lens.aperture_radius));
-    if edited.mode == DofMode::Reference {
+    if edited.mode != dof.mode && matches!(edited.mode, DofMode::Reference | DofMode::LensMask) {
+        edited.samples = edited.mode.default_samples();
+    }
+    if matches!(edited.mode, DofMode::Reference | DofMode::LensMask) {
         ui.add(egui::Slider::new(&mut edited.samples, 16..=1024).logarithmic(true).text("lens samples"));
-        ui.small("refines while the view stands still");
+        ui.small(if edited.mode == DofMode::Reference {
+            "refines while the view stands still"
+        } else {
+            "all samples every frame: exact, and costly on a CPU"
+        });
     }
     if edited != **dof {
         **dof = edited;
