@@ -13,16 +13,8 @@
 #import molfocus::atoms::{view, ImpostorVertex, view_sphere, impostor_vertex, pixel_ray}
 #import molfocus::optics::coc_radius
 #import molfocus::shading::shade
+#import molfocus::lens_mask_params::{MaskParams, FIXED}
 
-// Keep in sync with `GpuMaskParams` in src/render/lens_mask.rs.
-struct MaskParams {
-    // Viewport width in pixels, first sample of this chunk, samples in this chunk, samples in all.
-    width: u32,
-    chunk_start: u32,
-    chunk_len: u32,
-    total: u32,
-    background: vec4<f32>,
-}
 
 @group(2) @binding(0) var<uniform> params: MaskParams;
 // The lens pattern: N points of the unit disc (scaled by the aperture radius), the
@@ -37,7 +29,6 @@ struct MaskParams {
 @group(2) @binding(4) var<storage, read> cell_starts: array<u32>;
 const LENS_GRID: i32 = 16;
 
-const FIXED: f32 = 65536.0;
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) atom: u32) -> ImpostorVertex {

@@ -2,20 +2,12 @@
 // samples that hit no atom showing the background, as the reference's cleared sample images do.
 // The vertex stage is Bevy's fullscreen triangle.
 
-// Keep in sync with `GpuMaskParams` in src/render/lens_mask.rs.
-struct MaskParams {
-    width: u32,
-    chunk_start: u32,
-    chunk_len: u32,
-    total: u32,
-    background: vec4<f32>,
-}
+#import molfocus::lens_mask_params::{MaskParams, FIXED}
 
 @group(0) @binding(0) var<uniform> params: MaskParams;
 // Per pixel: colour sums in 1/65536 and the number of samples that hit an atom.
 @group(0) @binding(1) var<storage, read> sums: array<u32>;
 
-const FIXED: f32 = 65536.0;
 
 @fragment
 fn fs_composite(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {

@@ -48,3 +48,11 @@ pub fn projection(look: &LookAt) -> Projection {
 pub fn look_transform(look: &LookAt) -> Transform {
     Transform::from_translation(look.eye).looking_at(look.target, look.up)
 }
+
+/// The colour a render-world view clears to (its background), linear.
+pub fn extracted_background(camera: &bevy::render::camera::ExtractedCamera) -> LinearRgba {
+    match camera.clear_color {
+        ClearColorConfig::Custom(color) => color.to_linear(),
+        _ => LinearRgba::BLACK,
+    }
+}

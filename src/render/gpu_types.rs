@@ -30,7 +30,7 @@ pub struct GpuViewParams {
 }
 
 /// One chunk of lens samples of the lens-mask mode. Keep in sync with `MaskParams` in
-/// shaders/lens_mask.wgsl and shaders/lens_mask_composite.wgsl.
+/// shaders/lens_mask_params.wgsl.
 #[derive(ShaderType, Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuMaskParams {

@@ -167,10 +167,7 @@ pub fn prepare_lens_masks(
         };
         let Some(size) = camera.physical_viewport_size.filter(|s| s.x > 0 && s.y > 0) else { continue };
         let samples = dof.samples.clamp(1, MAX_LENS_MASK_SAMPLES);
-        let background = match camera.clear_color {
-            ClearColorConfig::Custom(color) => color.to_linear(),
-            _ => LinearRgba::BLACK,
-        };
+        let background = super::camera::extracted_background(camera);
         let format = target.main_texture_format();
         let mut specialize = |stage| specialized.specialize(&pipeline_cache, &pipelines, stage);
         let ids = (

@@ -159,10 +159,7 @@ pub fn prepare_reference_accumulation(
             continue;
         };
         let Some(size) = camera.physical_viewport_size.filter(|s| s.x > 0 && s.y > 0) else { continue };
-        let background = match camera.clear_color {
-            ClearColorConfig::Custom(color) => color.to_linear(),
-            _ => LinearRgba::BLACK,
-        };
+        let background = super::camera::extracted_background(camera);
         let key = accumulation_key(view, settings, dof, atoms.as_deref(), size, background);
         let resolve_pipeline =
             specialized.specialize(&pipeline_cache, &pipelines, ReferenceStage::Resolve(target.main_texture_format()));

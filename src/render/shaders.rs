@@ -17,6 +17,11 @@ pub const SHADERS: &[(Handle<Shader>, &str, &str)] = &[
         "focal_plane.wgsl",
         include_str!("../../shaders/focal_plane.wgsl"),
     ),
+    (
+        uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a06"),
+        "lens_mask_params.wgsl",
+        include_str!("../../shaders/lens_mask_params.wgsl"),
+    ),
     (IMPOSTOR_SHADER, "impostor.wgsl", include_str!("../../shaders/impostor.wgsl")),
     (COVERAGE_SHADER, "coverage.wgsl", include_str!("../../shaders/coverage.wgsl")),
     (ACCUMULATE_SHADER, "accumulate.wgsl", include_str!("../../shaders/accumulate.wgsl")),

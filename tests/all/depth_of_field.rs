@@ -93,11 +93,10 @@ fn bevy_blur_matches_our_circle_of_confusion_on_one_atom() {
     assert!(bevy > sharp + 5.0, "Bevy blurs: {bevy} vs sharp {sharp}");
 }
 
-#[test]
-fn coverage_is_close_to_the_reference_on_adenylate_kinase() {
-    // The moderate standard view at a quarter of its pixels, against a 256-sample reference.
+/// adk_open.pdb in the standard views' camera (dof-method.md), at this size.
+fn standard_view(width: u32, height: u32) -> HeadlessRenderer {
     let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
-    let mut r = HeadlessRenderer::new(640, 360).unwrap();
+    let mut r = HeadlessRenderer::new(width, height).unwrap();
     let look = LookAt {
         eye: Vec3::new(-3.7, 9.6, 134.3),
         target: Vec3::new(-3.7, 9.6, 14.3),
@@ -105,8 +104,15 @@ fn coverage_is_close_to_the_reference_on_adenylate_kinase() {
         fov_y_degrees: 40.0,
     };
     r.set_camera(&look).unwrap();
-    r.set_shading(Shading::Flat);
     r.set_molecule(Molecule::new("adk", loaded));
+    r
+}
+
+#[test]
+fn coverage_is_close_to_the_reference_on_adenylate_kinase() {
+    // The moderate standard view at a quarter of its pixels, against a 256-sample reference.
+    let mut r = standard_view(640, 360);
+    r.set_shading(Shading::Flat);
     let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
     let mut render = |mode, samples| {
         r.set_depth_of_field(Some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples })).unwrap();
@@ -159,16 +165,7 @@ fn highlight_and_focal_plane_show_in_every_mode() {
 /// lens points, same rays, nearest hit per sample.
 #[test]
 fn lens_mask_equals_the_reference_with_the_same_samples() {
-    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
-    let mut r = HeadlessRenderer::new(320, 180).unwrap();
-    let look = LookAt {
-        eye: Vec3::new(-3.7, 9.6, 134.3),
-        target: Vec3::new(-3.7, 9.6, 14.3),
-        up: Vec3::Y,
-        fov_y_degrees: 40.0,
-    };
-    r.set_camera(&look).unwrap();
-    r.set_molecule(Molecule::new("adk", loaded));
+    let mut r = standard_view(320, 180);
     let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
     for shading in [Shading::Flat, Shading::Lit] {
         r.set_shading(shading);
