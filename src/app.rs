@@ -12,6 +12,7 @@ use crate::selection::Selection;
 use crate::structure::{self, LoadError};
 use crate::ui::{OpenFile, UiPlugin};
 use crate::viewer_state::{StateFile, write_state_file};
+use bevy::ecs::system::ScheduleSystem;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use bevy::window::WindowResolution;
@@ -60,20 +61,10 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     .add_systems(Startup, spawn_viewer_camera)
     .add_systems(Update, (open_requested_files, set_window_title));
     if let Some(selection) = options.select {
-        app.insert_resource(InitialSelection(selection)).add_systems(
-            Update,
-            select_initially
-                .after(open_requested_files)
-                .run_if(resource_exists::<Molecule>.and_then(resource_exists::<InitialSelection>)),
-        );
+        once_molecule_loaded(&mut app, InitialSelection(selection), select_initially);
     }
     if let Some(path) = options.trajectory {
-        app.insert_resource(InitialTrajectory(path)).add_systems(
-            Update,
-            open_initial_trajectory
-                .after(open_requested_files)
-                .run_if(resource_exists::<Molecule>.and_then(resource_exists::<InitialTrajectory>)),
-        );
+        once_molecule_loaded(&mut app, InitialTrajectory(path), open_initial_trajectory);
     }
     if let Some(path) = options.state_file {
         app.insert_resource(StateFile { path, written: String::new() }).add_systems(Last, write_state_file);
@@ -117,6 +108,14 @@ fn spawn_viewer_camera(mut commands: Commands, initial: Res<InitialView>) {
     if initial.focal_plane {
         camera.entry::<MoleculeView>().and_modify(|mut v| v.show_focal_plane = true);
     }
+}
+
+/// Runs `system` once the first molecule has loaded; the system removes `start` when done.
+fn once_molecule_loaded<R: Resource, M>(app: &mut App, start: R, system: impl IntoScheduleConfigs<ScheduleSystem, M>) {
+    app.insert_resource(start).add_systems(
+        Update,
+        system.after(open_requested_files).run_if(resource_exists::<Molecule>.and_then(resource_exists::<R>)),
+    );
 }
 
 #[derive(Resource)]
