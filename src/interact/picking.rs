@@ -50,11 +50,17 @@ fn cursor_over_scene(
     (!egui.as_ref().is_some_and(|e| e.wants_any_pointer_input())).then_some(cursor)
 }
 
-/// What the last hover test saw, so that a still cursor over a still scene costs nothing.
+/// What the last hover test saw, so that a still cursor over a still scene costs nothing, and
+/// when it ran.
 #[derive(Default, PartialEq)]
-pub struct HoverInputs(Option<(Vec2, GlobalTransform, AtomRevision)>);
+pub struct HoverInputs(Option<(Vec2, GlobalTransform, AtomRevision)>, f32);
+
+/// Atoms moving under a still cursor (a playing trajectory) are tested at most this often, s:
+/// a test looks at every atom.
+const MOVING_ATOMS_HOVER_INTERVAL: f32 = 0.1;
 
 pub fn hover_atoms(
+    time: Res<Time>,
     windows: Query<&Window, With<PrimaryWindow>>,
     egui: Option<Res<EguiWantsInput>>,
     cameras: Query<(&Camera, &GlobalTransform), With<DepthOfFieldSettings>>,
@@ -65,12 +71,14 @@ pub fn hover_atoms(
 ) {
     let Some((camera, transform)) = cameras.iter().next() else { return };
     let cursor = cursor_over_scene(&windows, &egui);
-    let inputs = HoverInputs(cursor.map(|c| (c, *transform, *revision)));
-    if inputs == *last {
+    let inputs = cursor.map(|c| (c, *transform, *revision));
+    let now = time.elapsed_secs();
+    let only_atoms_moved = matches!((inputs, last.0), (Some((c, t, _)), Some((lc, lt, _))) if c == lc && t == lt);
+    if inputs == last.0 || (only_atoms_moved && now - last.1 < MOVING_ATOMS_HOVER_INTERVAL) {
         return;
     }
     let atom = cursor.and_then(|c| atom_at(camera, transform, c, &atoms)).map(|(atom, _)| atom);
-    *last = inputs;
+    *last = HoverInputs(inputs, now);
     if hovered.0 != atom {
         hovered.0 = atom;
     }

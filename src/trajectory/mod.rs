@@ -121,8 +121,25 @@ pub fn open(path: &Path, topology_atoms: usize) -> Result<Trajectory, Trajectory
     Ok(Trajectory { source, path: path.to_path_buf(), warnings })
 }
 
-/// Runs a third-party decoder, turning a panic on malformed input into an error.
+thread_local! {
+    /// Set while a guarded decoder runs on this thread: its panics are errors, not crashes.
+    static DECODING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs a third-party decoder, turning a panic on malformed input into an error (and keeping
+/// the panic's message off the terminal: the error names the file and frame instead).
 fn guarded<T>(decode: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(decode))
-        .unwrap_or_else(|_| Err("the data is corrupted (the decoder gave up)".into()))
+    static QUIET_HOOK: std::sync::Once = std::sync::Once::new();
+    QUIET_HOOK.call_once(|| {
+        let default = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !DECODING.with(|d| d.get()) {
+                default(info);
+            }
+        }));
+    });
+    DECODING.with(|d| d.set(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(decode));
+    DECODING.with(|d| d.set(false));
+    result.unwrap_or_else(|_| Err("the data is corrupted (the decoder gave up)".into()))
 }

@@ -161,6 +161,23 @@ fn bad_trajectories_are_clear_errors_naming_file_and_frame() {
     let bad: Vec<String> = results.iter().filter_map(|r| r.as_ref().err()).map(|e| e.to_string()).collect();
     assert!(!bad.is_empty() && bad.iter().all(|e| e.contains("frame 4")), "{bad:?}");
     assert!(results[0].is_ok() && results[9].is_ok());
+    // From the command line: a message naming file and frame, no panic on the terminal.
+    let out = std::env::temp_dir().join(format!("molfocus-corrupt-{}.png", std::process::id()));
+    let pdb = data("adk_oplsaa.pdb");
+    super::support::fails_with(
+        &[
+            "render",
+            pdb.to_str().unwrap(),
+            "--traj",
+            corrupt.to_str().unwrap(),
+            "--frame",
+            "4",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        &["adk_oplsaa.xtc: frame 4:", "corrupted"],
+    );
+    assert!(!out.exists());
     for path in [not_dcd_path, cut, corrupt] {
         std::fs::remove_file(path).unwrap();
     }
