@@ -182,6 +182,23 @@ impl ImpostorDrawLog {
     }
 }
 
+/// What every atom pass reports when it has drawn a view completely: the view goes into the
+/// draw log (captures wait for it), and the frame counts in [`DrawnFrames`] if it held atoms.
+#[derive(bevy::ecs::system::SystemParam)]
+pub struct DrawReport<'w> {
+    log: Res<'w, ImpostorDrawLog>,
+    frames: Res<'w, DrawnFrames>,
+}
+
+impl DrawReport<'_> {
+    pub fn drawn(&self, view: Entity, atoms: u32) {
+        if atoms > 0 {
+            self.frames.0.fetch_add(1, Ordering::Relaxed);
+        }
+        self.log.record(view);
+    }
+}
+
 /// Half-width of the focal-plane overlay's line, pixels.
 const FOCAL_PLANE_LINE_PIXELS: f32 = 1.25;
 
@@ -301,8 +318,7 @@ pub fn atom_pass(
     uniforms: Res<ImpostorViewUniforms>,
     orders: Res<DrawOrders>,
     pipeline_cache: Res<PipelineCache>,
-    draw_log: Res<ImpostorDrawLog>,
-    drawn_frames: Res<DrawnFrames>,
+    report: DrawReport,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
@@ -347,7 +363,6 @@ pub fn atom_pass(
             }
             pass.draw(0..4, 0..atoms.count);
         }
-        drawn_frames.0.fetch_add(1, Ordering::Relaxed);
     }
-    draw_log.record(view_entity);
+    report.drawn(view_entity, atoms.count);
 }

@@ -6,11 +6,10 @@
 //! sample of a chunk, and the chunk is sized so that the buffer fits the device's storage
 //! binding limit.
 
-use super::DrawnFrames;
 use super::atoms::GpuAtoms;
 use super::dof::{DepthOfFieldSettings, DofMode};
 use super::gpu_types::GpuMaskParams;
-use super::impostor::{ImpostorDrawLog, ImpostorPipeline, ImpostorView, ImpostorViewUniforms};
+use super::impostor::{DrawReport, ImpostorPipeline, ImpostorView, ImpostorViewUniforms};
 use super::shaders::{LENS_MASK_COMPOSITE_SHADER, LENS_MASK_SHADER};
 use crate::optics::fibonacci_disc;
 use bevy::core_pipeline::FullscreenShader;
@@ -22,7 +21,6 @@ use bevy::render::render_resource::binding_types::{
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
 use bevy::render::view::ViewTarget;
-use std::sync::atomic::Ordering;
 
 /// The most lens samples the mode takes.
 pub const MAX_LENS_MASK_SAMPLES: u32 = 1024;
@@ -307,8 +305,7 @@ pub fn lens_mask_pass(
     atoms: Option<Res<GpuAtoms>>,
     uniforms: Res<ImpostorViewUniforms>,
     pipeline_cache: Res<PipelineCache>,
-    draw_log: Res<ImpostorDrawLog>,
-    drawn_frames: Res<DrawnFrames>,
+    report: DrawReport,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
@@ -356,8 +353,7 @@ pub fn lens_mask_pass(
     pass.set_render_pipeline(composite);
     pass.set_bind_group(0, &mask.composite_group, &[]);
     pass.draw(0..3, 0..1);
-    drawn_frames.0.fetch_add(1, Ordering::Relaxed);
-    draw_log.record(view_entity);
+    report.drawn(view_entity, atoms.count);
 }
 
 #[cfg(test)]

@@ -7,11 +7,11 @@
 //! headless renders draw every sample in one frame; in the window a few samples are added per
 //! frame while the view stands still, and the sum restarts when anything changes.
 
+use super::MoleculeView;
 use super::atoms::GpuAtoms;
 use super::dof::{DepthOfFieldSettings, DofMode};
-use super::impostor::{AtomPasses, ImpostorDrawLog, ImpostorView, ImpostorViewUniforms};
+use super::impostor::{AtomPasses, DrawReport, ImpostorView, ImpostorViewUniforms};
 use super::shaders::ACCUMULATE_SHADER;
-use super::{DrawnFrames, MoleculeView};
 use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
@@ -22,7 +22,6 @@ use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery
 use bevy::render::view::{ExtractedView, ViewTarget};
 use std::hash::{Hash, Hasher};
 use std::ops::Range;
-use std::sync::atomic::Ordering;
 
 #[derive(Resource)]
 pub struct ReferencePipelines {
@@ -261,8 +260,7 @@ pub fn reference_pass(
     atoms: Option<Res<GpuAtoms>>,
     uniforms: Res<ImpostorViewUniforms>,
     pipeline_cache: Res<PipelineCache>,
-    draw_log: Res<ImpostorDrawLog>,
-    drawn_frames: Res<DrawnFrames>,
+    report: DrawReport,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
@@ -344,7 +342,6 @@ pub fn reference_pass(
     pass.set_bind_group(0, &accumulation.groups[source], &[]);
     pass.draw(0..3, 0..1);
     if accumulation.complete() {
-        drawn_frames.0.fetch_add(1, Ordering::Relaxed);
-        draw_log.record(view_entity);
+        report.drawn(view_entity, atoms.count);
     }
 }
