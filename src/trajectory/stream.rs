@@ -88,20 +88,21 @@ impl FrameStream {
 
     /// Asks for these frames, most urgent first; frames held but no longer wanted are let go.
     pub fn want(&mut self, wanted: &[usize]) {
-        let unwanted: Vec<usize> = self.frames.keys().copied().filter(|i| !wanted.contains(i)).collect();
-        for index in unwanted {
-            if let Some(frame) = self.frames.remove(&index) {
-                let _ = self.recycle.send(frame.positions);
+        // Called every frame: nothing is allocated unless the wish changed.
+        let recycle = &self.recycle;
+        self.frames.retain(|index, frame| {
+            let keep = wanted.contains(index);
+            if !keep {
+                let _ = recycle.send(std::mem::take(&mut frame.positions));
             }
-        }
-        let missing: Vec<usize> = wanted
-            .iter()
-            .copied()
-            .filter(|i| *i < self.frame_count && !self.frames.contains_key(i) && !self.failed.contains_key(i))
-            .collect();
-        if missing != self.pending {
-            self.pending = missing.clone();
-            let _ = self.wishes.send(missing);
+            keep
+        });
+        let (frames, failed, count) = (&self.frames, &self.failed, self.frame_count);
+        let missing =
+            || wanted.iter().copied().filter(move |i| *i < count && !frames.contains_key(i) && !failed.contains_key(i));
+        if !missing().eq(self.pending.iter().copied()) {
+            self.pending = missing().collect();
+            let _ = self.wishes.send(self.pending.clone());
         }
     }
 
