@@ -1,16 +1,56 @@
-// The parameters of one chunk of lens samples of the lens-mask mode, shared by its atom passes
-// (lens_mask.wgsl) and its resolve (lens_mask_composite.wgsl).
+// What the two passes of the lens-mask mode share (lens_mask.wgsl builds per-pixel fragment
+// lists, lens_mask_resolve.wgsl resolves them): their parameters and the ray of one lens
+// sample. For the pixel whose pinhole ray meets the focal plane (depth z_f) at q, lens sample k
+// at lens point p_k (view space, z = 0) sees along the ray from p_k through q: the ray the
+// accumulation reference (dof-method.md "The reference") casts for that pixel with its sheared
+// sample camera.
 #define_import_path molfocus::lens_mask_params
 
 // Keep in sync with `GpuMaskParams` in src/render/gpu_types.rs.
 struct MaskParams {
-    // Viewport width in pixels, first sample of this chunk, samples in this chunk, samples in all.
+    // Viewport size in pixels, lens samples N, mask words per fragment (N / 32 rounded up),
+    // fragment nodes in the pool.
     width: u32,
-    chunk_start: u32,
-    chunk_len: u32,
-    total: u32,
+    height: u32,
+    samples: u32,
+    words: u32,
+    capacity: u32,
+    padding_a: u32,
+    padding_b: u32,
+    padding_c: u32,
     background: vec4<f32>,
 }
 
-// Colour sums are kept in units of 1/FIXED.
-const FIXED: f32 = 65536.0;
+// The most mask words a fragment carries: 256 lens samples.
+const MAX_WORDS: u32 = 8u;
+// The words of `counters` after the pool's node counter (keep in sync with `LensMaskStats` in
+// src/render/lens_mask.rs).
+const STAT_DEGRADED_PIXELS: u32 = 1u;
+const STAT_LOST_FRAGMENTS: u32 = 2u;
+const STAT_FRAGMENTS: u32 = 3u;
+const STAT_LONGEST_LIST: u32 = 4u;
+
+// The lens point of sample k (its origin, z = 0) and the ray from it through q (not unit).
+struct SampleRay {
+    origin: vec3<f32>,
+    dir: vec3<f32>,
+}
+
+fn sample_ray(lens_point: vec2<f32>, aperture_radius: f32, q: vec3<f32>) -> SampleRay {
+    let origin = vec3<f32>(lens_point * aperture_radius, 0.0);
+    return SampleRay(origin, q - origin);
+}
+
+// The view depth where the ray enters the sphere (the ray is at depth s z_f at parameter s),
+// or a huge depth when it misses.
+fn ray_entry_depth(ray: SampleRay, sphere: vec4<f32>, focus_distance: f32) -> f32 {
+    let oc = sphere.xyz - ray.origin;
+    let dd = dot(ray.dir, ray.dir);
+    let b = dot(ray.dir, oc);
+    let across = cross(oc, ray.dir);
+    let h = sphere.w * sphere.w * dd - dot(across, across);
+    if h < 0.0 {
+        return 3.0e38;
+    }
+    return (b - sqrt(h)) / dd * focus_distance;
+}

@@ -3,7 +3,7 @@
 use crate::app::{DEFAULT_MOLECULE, ViewerOptions, run_viewer};
 use crate::headless::HeadlessRenderer;
 use crate::optics::{Lens, LookAt};
-use crate::render::{DepthOfFieldSettings, DofMode, Shading};
+use crate::render::{DepthOfFieldSettings, DofMode, LensMaskStats, Shading};
 use crate::scene::{ColorScheme, Molecule};
 use crate::selection::Selection;
 use crate::structure::{self, Structure};
@@ -177,6 +177,10 @@ pub struct LensArgs {
     /// Lens samples of the reference and lens-mask modes (default 256 and 64).
     #[arg(long, allow_hyphen_values = true)]
     pub samples: Option<i64>,
+    /// Lens-mask fragment pool, fragments per pixel of the image (default 16): larger images
+    /// are drawn in bands that fit the pool; a band that overflows it degrades, counted.
+    #[arg(long, value_name = "FRAGMENTS", value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub lens_mask_budget: Option<u32>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -237,12 +241,9 @@ impl LensArgs {
     }
 }
 
-/// `--samples`, or the mode's default; the reference takes up to 65536, lens-mask 1024.
+/// `--samples`, or the mode's default; the reference takes up to 65536, lens-mask 256.
 pub fn check_samples(samples: Option<i64>, mode: DofMode) -> Result<u32, Box<dyn Error>> {
-    let max = match mode {
-        DofMode::LensMask => crate::render::lens_mask::MAX_LENS_MASK_SAMPLES,
-        _ => crate::render::dof::MAX_SAMPLES,
-    } as i64;
+    let max = mode.max_samples() as i64;
     match samples {
         None => Ok(mode.default_samples()),
         Some(n) if (1..=max).contains(&n) => Ok(n as u32),
@@ -366,6 +367,7 @@ impl SceneArgs {
         let mut renderer = HeadlessRenderer::new(self.width, self.height)?;
         renderer.set_camera(&look)?;
         renderer.set_depth_of_field(Some(dof))?;
+        renderer.set_lens_mask_budget(self.lens.lens_mask_budget);
         self.style.apply(&mut renderer, &molecule.structure)?;
         renderer.set_molecule(molecule);
         Ok(renderer)
@@ -382,8 +384,24 @@ fn render(args: RenderArgs) -> Result<(), Box<dyn Error>> {
     }
     let mut renderer = args.scene.renderer(molecule)?;
     let frame = renderer.render()?;
+    if let Some(stats) = frame.lens_mask {
+        report_lens_mask(&stats);
+    }
     save_png(&frame.to_image(), &args.output)?;
     Ok(())
+}
+
+/// What a lens-mask frame counted, on stderr; a warning when pixels degraded.
+pub fn report_lens_mask(stats: &LensMaskStats) {
+    let counts = format!(
+        "{} fragments, at most {} in a pixel; {} pixels degraded, {} fragments lost to a full pool",
+        stats.fragments, stats.longest_list, stats.degraded_pixels, stats.lost_fragments
+    );
+    if stats.degraded_pixels > 0 || stats.lost_fragments > 0 {
+        eprintln!("molfocus: warning: lens-mask: {counts} (raise --lens-mask-budget)");
+    } else {
+        eprintln!("molfocus: lens-mask: {counts}");
+    }
 }
 
 /// Writes next to the destination and renames, so that a failed write never leaves a

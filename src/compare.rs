@@ -65,6 +65,8 @@ pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
     if args.frames == 0 || !(1..=crate::render::dof::MAX_SAMPLES).contains(&args.reference_samples) {
         return Err("--frames must be positive and --reference-samples 1..=65536".into());
     }
+    let lens_samples = crate::cli::check_samples(Some(args.lens_samples.into()), DofMode::LensMask)
+        .map_err(|e| e.to_string().replace("--samples", "--lens-samples"))?;
     let molecule = load_molecule(Some(&args.file))?;
     let look = args.scene.look_at(&molecule.structure)?;
     let lens = args.scene.lens.lens(&look, &molecule.structure)?;
@@ -124,8 +126,11 @@ pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
     }
     let lens_mask_name = format!("lens-mask-{}", args.lens_samples);
     {
-        renderer.set_depth_of_field(settings(DofMode::LensMask, args.lens_samples))?;
+        renderer.set_depth_of_field(settings(DofMode::LensMask, lens_samples))?;
         let frame = renderer.render()?;
+        if let Some(stats) = &frame.lens_mask {
+            crate::cli::report_lens_mask(stats);
+        }
         renderer.set_benchmark_mode(true);
         let times = (0..args.frames).map(|_| renderer.timed_frame()).collect();
         renderer.set_benchmark_mode(false);

@@ -3,7 +3,9 @@
 
 use crate::optics::LookAt;
 use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
-use crate::render::{CaptureView, DepthOfFieldSettings, FrameCapture, MoleculeView, Shading, WaitForGpuEachFrame};
+use crate::render::{
+    CaptureView, DepthOfFieldSettings, FrameCapture, LensMaskBudget, MoleculeView, Shading, WaitForGpuEachFrame,
+};
 use crate::scene::{
     AtomPosition, AtomRevision, ColorScheme, Coloring, Highlight, Molecule, MoleculeEntities, RadiusScale,
 };
@@ -176,6 +178,15 @@ impl HeadlessRenderer {
             }
         }
         Ok(())
+    }
+
+    /// The lens-mask mode's fragment pool, in fragments per pixel (`None`: the default).
+    pub fn set_lens_mask_budget(&mut self, budget: Option<u32>) {
+        let mut camera = self.app.world_mut().entity_mut(self.camera);
+        match budget {
+            Some(b) => camera.insert(LensMaskBudget(b)),
+            None => camera.remove::<LensMaskBudget>(),
+        };
     }
 
     pub fn set_coloring(&mut self, scheme: ColorScheme) {

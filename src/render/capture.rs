@@ -4,6 +4,7 @@
 
 use super::atoms::GpuAtoms;
 use super::impostor::ImpostorDrawLog;
+use super::lens_mask::{LensMask, LensMaskStats};
 use crate::scene::AtomRevision;
 use bevy::prelude::*;
 use bevy::render::extract_component::ExtractComponent;
@@ -31,6 +32,8 @@ pub struct FrameCapture {
     pub atoms_drawn: bool,
     /// The atom data the frame shows.
     pub atoms: AtomRevision,
+    /// In the lens-mask mode, what the frame counted (overflows among them).
+    pub lens_mask: Option<LensMaskStats>,
 }
 
 impl FrameCapture {
@@ -128,7 +131,7 @@ pub fn capture_view_textures(
 }
 
 pub fn send_captures(
-    views: Query<(Entity, &CaptureView, &CaptureBuffers)>,
+    views: Query<(Entity, &CaptureView, &CaptureBuffers, Option<&LensMask>)>,
     device: Res<RenderDevice>,
     draw_log: Res<ImpostorDrawLog>,
     atoms: Option<Res<GpuAtoms>>,
@@ -138,16 +141,19 @@ pub fn send_captures(
         return;
     }
     let pipelines_ready = pipeline_cache.waiting_pipelines().next().is_none();
-    for (_, _, buffers) in &views {
+    for (_, _, buffers, lens_mask) in &views {
         buffers.color.slice(..).map_async(MapMode::Read, |_| {});
         buffers.depth.slice(..).map_async(MapMode::Read, |_| {});
+        if let Some(mask) = lens_mask {
+            mask.stats_readback.slice(..).map_async(MapMode::Read, |_| {});
+        }
     }
     if let Err(e) = device.poll(PollType::wait_indefinitely()) {
         error!("waiting for the GPU to finish a captured frame failed: {e}");
         return;
     }
     let drawn = draw_log.0.lock().unwrap_or_else(|e| e.into_inner());
-    for (entity, capture, buffers) in &views {
+    for (entity, capture, buffers, lens_mask) in &views {
         let (w, h) = (buffers.size.x as usize, buffers.size.y as usize);
         let unpad = |buffer: &Buffer| {
             let data = buffer.slice(..).get_mapped_range();
@@ -169,6 +175,7 @@ pub fn send_captures(
             depth,
             atoms_drawn: pipelines_ready && drawn.contains(&entity),
             atoms: atoms.as_ref().map(|a| a.revision).unwrap_or_default(),
+            lens_mask: lens_mask.map(LensMask::read_stats),
         });
     }
 }

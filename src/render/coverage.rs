@@ -1,6 +1,7 @@
 //! Draw order for coverage depth of field: per view, the atoms sorted back to front by the
 //! view depth of their centres (dof-method.md "Compositing", option 1), so that the shells
-//! composite with "over". Sorted during extraction straight from the atom components into the
+//! composite with "over". The lens-mask mode draws in the same order, so that its per-pixel
+//! lists come out nearly sorted front to back (shaders/lens_mask.wgsl). Sorted during extraction straight from the atom components into the
 //! queue's staging memory, and only when the camera or the atoms moved.
 
 use super::depth_order::DepthSorter;
@@ -13,7 +14,7 @@ use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderDevice, RenderQueue};
 use bevy::render::sync_world::RenderEntity;
 
-/// Layout of a draw order's bind group (group 2 of the shell pipeline).
+/// Layout of a draw order's bind group (group 2 of the shell pipeline, 3 of the lens-mask build).
 #[derive(Resource)]
 pub struct DrawOrderLayout(pub BindGroupLayoutDescriptor);
 
@@ -51,7 +52,8 @@ pub fn extract_draw_orders(
     mut depths: Local<Vec<f32>>,
 ) {
     let count = atoms.iter().len() as u32;
-    let coverage_views: Vec<_> = cameras.iter().filter(|(_, _, dof)| dof.mode == DofMode::Coverage).collect();
+    let coverage_views: Vec<_> =
+        cameras.iter().filter(|(_, _, dof)| matches!(dof.mode, DofMode::Coverage | DofMode::LensMask)).collect();
     orders.0.retain(|view, _| coverage_views.iter().any(|(v, _, _)| v == view));
     for (view, transform, _) in coverage_views {
         let key = (transform.to_matrix().to_cols_array(), revision.geometry, count);

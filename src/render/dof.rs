@@ -64,6 +64,14 @@ impl DofMode {
             _ => 256,
         }
     }
+
+    /// The most lens samples the mode takes.
+    pub fn max_samples(self) -> u32 {
+        match self {
+            DofMode::LensMask => super::lens_mask::MAX_LENS_MASK_SAMPLES,
+            _ => MAX_SAMPLES,
+        }
+    }
 }
 
 impl DepthOfFieldSettings {

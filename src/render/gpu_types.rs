@@ -29,15 +29,18 @@ pub struct GpuViewParams {
     pub focal_plane: Vec2,
 }
 
-/// One chunk of lens samples of the lens-mask mode. Keep in sync with `MaskParams` in
-/// shaders/lens_mask_params.wgsl.
+/// The lens-mask mode's view. Keep in sync with `MaskParams` in shaders/lens_mask_params.wgsl.
 #[derive(ShaderType, Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuMaskParams {
     pub width: u32,
-    pub chunk_start: u32,
-    pub chunk_len: u32,
-    pub total: u32,
+    pub height: u32,
+    pub samples: u32,
+    pub words: u32,
+    pub capacity: u32,
+    pub padding_a: u32,
+    pub padding_b: u32,
+    pub padding_c: u32,
     pub background: Vec4,
 }
 

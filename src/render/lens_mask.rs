@@ -1,20 +1,28 @@
-//! Exact lens-sample depth of field from the enlarged impostors (shaders/lens_mask.wgsl): per
-//! pixel and lens sample, the nearest sphere hit along that sample's ray wins, as in the
-//! accumulation reference with the same samples, but from two passes of the atoms per chunk of
-//! samples instead of one sharp render per sample. Order-independent (atomics on the nearest
-//! depth), so no sorting and no per-pixel fragment lists: memory is one word per pixel and
-//! sample of a chunk, and the chunk is sized so that the buffer fits the device's storage
-//! binding limit.
+//! Exact lens-sample depth of field from one draw of the enlarged impostors
+//! (shaders/lens_mask.wgsl, shaders/lens_mask_resolve.wgsl): every fragment carries the mask of
+//! the lens samples whose rays pass through its atom and joins its pixel's list; a fullscreen
+//! pass resolves the lists per lens sample, nearest entry first, as the accumulation reference
+//! with the same samples does, in one geometry pass instead of one sharp render per sample.
+//!
+//! Memory is bounded and sized from the view: the node pool holds
+//! [`LensMaskBudget`] fragments per pixel of the view, within the device's storage binding
+//! limit and [`POOL_BYTES`]. When that is less than the whole view needs, the view is drawn in
+//! horizontal bands, each built and resolved before the next reuses the pool. A band whose
+//! fragments overflow the pool, and a pixel with more fragments than the resolve keeps, degrade
+//! gracefully (see the shaders) and are counted in [`LensMaskStats`], which captured frames
+//! carry.
 
 use super::atoms::GpuAtoms;
+use super::coverage::{DrawOrderLayout, DrawOrders};
 use super::dof::{DepthOfFieldSettings, DofMode};
 use super::gpu_types::GpuMaskParams;
 use super::impostor::{DrawReport, ImpostorPipeline, ImpostorView, ImpostorViewUniforms};
-use super::shaders::{LENS_MASK_COMPOSITE_SHADER, LENS_MASK_SHADER};
+use super::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER};
 use crate::optics::fibonacci_disc;
 use bevy::core_pipeline::FullscreenShader;
 use bevy::prelude::*;
 use bevy::render::camera::ExtractedCamera;
+use bevy::render::extract_component::ExtractComponent;
 use bevy::render::render_resource::binding_types::{
     storage_buffer_read_only_sized, storage_buffer_sized, uniform_buffer,
 };
@@ -22,63 +30,96 @@ use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
 use bevy::render::view::ViewTarget;
 
-/// The most lens samples the mode takes.
-pub const MAX_LENS_MASK_SAMPLES: u32 = 1024;
-/// Uniform offsets are aligned to this.
-const PARAMS_STRIDE: u64 = 256;
+/// The most lens samples the mode takes (`MAX_WORDS` mask words in the shaders).
+pub const MAX_LENS_MASK_SAMPLES: u32 = 256;
+/// The node pool's memory at most, all its buffers together.
+pub const POOL_BYTES: u64 = 512 << 20;
+/// `MAX_KEPT` in shaders/lens_mask_resolve.wgsl: a pixel's nodes resolved in exact depth order.
+pub const MAX_KEPT_FRAGMENTS: u32 = 64;
+
+/// Put on a camera in the lens-mask mode to set its pool: fragments per pixel of the view (on
+/// average; a pixel's list may be longer). Without it, [`LensMaskBudget::DEFAULT`].
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, ExtractComponent)]
+pub struct LensMaskBudget(pub u32);
+
+impl LensMaskBudget {
+    pub const DEFAULT: LensMaskBudget = LensMaskBudget(16);
+}
+
+/// What the last frame of a lens-mask view counted (`counters` in the shaders, after the
+/// pool's node counter).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LensMaskStats {
+    /// Pixels that degraded: more fragments than the resolve keeps, or fragments lost.
+    pub degraded_pixels: u32,
+    /// Fragments that found the pool spent (resolved as scalar coverage).
+    pub lost_fragments: u32,
+    /// Fragments in the pixels' lists, all together.
+    pub fragments: u32,
+    /// The longest list of a pixel.
+    pub longest_list: u32,
+}
+
+const COUNTERS: usize = 5;
+
+impl LensMaskStats {
+    fn from_counters(words: &[u32]) -> Self {
+        LensMaskStats {
+            degraded_pixels: words[1],
+            lost_fragments: words[2],
+            fragments: words[3],
+            longest_list: words[4],
+        }
+    }
+}
 
 #[derive(Resource)]
 pub struct LensMaskPipelines {
     view_layout: BindGroupLayoutDescriptor,
     atoms_layout: BindGroupLayoutDescriptor,
     mask_layout: BindGroupLayoutDescriptor,
-    composite_layout: BindGroupLayoutDescriptor,
+    order_layout: BindGroupLayoutDescriptor,
     fullscreen: FullscreenShader,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub enum LensMaskStage {
-    Nearest(TextureFormat),
-    Accumulate(TextureFormat),
-    Composite(TextureFormat),
+    Build(TextureFormat),
+    Resolve(TextureFormat),
 }
 
 impl SpecializedRenderPipeline for LensMaskPipelines {
     type Key = LensMaskStage;
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
-        let (entry, format) = match key {
-            LensMaskStage::Nearest(f) => ("fs_nearest", f),
-            LensMaskStage::Accumulate(f) => ("fs_accumulate", f),
-            LensMaskStage::Composite(f) => ("fs_composite", f),
-        };
-        if let LensMaskStage::Composite(_) = key {
-            return RenderPipelineDescriptor {
-                label: Some("lens_mask_composite".into()),
-                layout: vec![self.composite_layout.clone()],
+        let layout = vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()];
+        match key {
+            LensMaskStage::Build(format) => RenderPipelineDescriptor {
+                label: Some("lens_mask_build".into()),
+                layout: [layout, vec![self.order_layout.clone()]].concat(),
+                vertex: VertexState { shader: LENS_MASK_SHADER, entry_point: Some("vs_main".into()), ..default() },
+                primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
+                fragment: Some(FragmentState {
+                    shader: LENS_MASK_SHADER,
+                    entry_point: Some("fs_build".into()),
+                    // The fragments write storage buffers only.
+                    targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::empty() })],
+                    ..default()
+                }),
+                ..default()
+            },
+            LensMaskStage::Resolve(format) => RenderPipelineDescriptor {
+                label: Some("lens_mask_resolve".into()),
+                layout,
                 vertex: self.fullscreen.to_vertex_state(),
                 fragment: Some(FragmentState {
-                    shader: LENS_MASK_COMPOSITE_SHADER,
-                    entry_point: Some(entry.into()),
+                    shader: LENS_MASK_RESOLVE_SHADER,
+                    entry_point: Some("fs_resolve".into()),
                     targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::ALL })],
                     ..default()
                 }),
                 ..default()
-            };
-        }
-        RenderPipelineDescriptor {
-            label: Some(format!("lens_mask_{entry}").into()),
-            layout: vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()],
-            vertex: VertexState { shader: LENS_MASK_SHADER, entry_point: Some("vs_main".into()), ..default() },
-            primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
-            fragment: Some(FragmentState {
-                shader: LENS_MASK_SHADER,
-                entry_point: Some(entry.into()),
-                // The fragments write storage buffers only.
-                targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::empty() })],
-                ..default()
-            }),
-            ..default()
+            },
         }
     }
 }
@@ -86,26 +127,23 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
 pub fn init_lens_mask_pipelines(
     mut commands: Commands,
     impostor: Res<ImpostorPipeline>,
+    order_layout: Res<DrawOrderLayout>,
     fullscreen: Res<FullscreenShader>,
 ) {
     let mask_layout = BindGroupLayoutDescriptor::new(
         "lens_mask_layout",
         &BindGroupLayoutEntries::sequential(
-            ShaderStages::VERTEX_FRAGMENT,
-            (
-                uniform_buffer::<GpuMaskParams>(true),
-                storage_buffer_read_only_sized(false, None),
-                storage_buffer_sized(false, None),
-                storage_buffer_sized(false, None),
-                storage_buffer_read_only_sized(false, None),
-            ),
-        ),
-    );
-    let composite_layout = BindGroupLayoutDescriptor::new(
-        "lens_mask_composite_layout",
-        &BindGroupLayoutEntries::sequential(
             ShaderStages::FRAGMENT,
-            (uniform_buffer::<GpuMaskParams>(false), storage_buffer_read_only_sized(false, None)),
+            (
+                uniform_buffer::<GpuMaskParams>(false),
+                storage_buffer_read_only_sized(false, None),
+                storage_buffer_read_only_sized(false, None),
+                storage_buffer_sized(false, None),
+                storage_buffer_sized(false, None),
+                storage_buffer_sized(false, None),
+                storage_buffer_sized(false, None),
+                storage_buffer_sized(false, None),
+            ),
         ),
     );
     let (view_layout, atoms_layout) = impostor.layouts();
@@ -113,9 +151,32 @@ pub fn init_lens_mask_pipelines(
         view_layout,
         atoms_layout,
         mask_layout,
-        composite_layout,
+        order_layout: order_layout.0.clone(),
         fullscreen: fullscreen.clone(),
     });
+}
+
+/// The node pool of a view: how many nodes, and the rows of a band that fills it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Pool {
+    capacity: u32,
+    band_rows: u32,
+}
+
+/// Mask words per fragment for `samples` lens samples.
+fn mask_words(samples: u32) -> u32 {
+    samples.div_ceil(32)
+}
+
+fn pool_for(size: UVec2, samples: u32, budget: u32, max_binding: u64) -> Pool {
+    let words = mask_words(samples) as u64;
+    let node_bytes = 8 + 4 * words;
+    let wanted = size.x as u64 * size.y as u64 * budget.max(1) as u64;
+    // Links are 8 bytes a node, masks 4 a word: the larger binding limits the pool.
+    let capacity = wanted.min(max_binding / 8.max(4 * words)).min(POOL_BYTES / node_bytes).min(u32::MAX as u64 - 1);
+    // Rows whose budget fits the pool, at least one.
+    let band_rows = (capacity / (size.x as u64 * budget.max(1) as u64)).clamp(1, size.y as u64);
+    Pool { capacity: capacity.max(1) as u32, band_rows: band_rows as u32 }
 }
 
 /// A view's lens-mask buffers and pipelines.
@@ -123,40 +184,45 @@ pub fn init_lens_mask_pipelines(
 pub struct LensMask {
     size: UVec2,
     samples: u32,
-    chunk: u32,
-    nearest: Buffer,
-    sums: Buffer,
+    pool: Pool,
+    heads: Buffer,
+    lost: Buffer,
+    counters: Buffer,
     params: Buffer,
+    /// The counters of the last frame, copied for capture (shaders' `counters`).
+    pub(super) stats_readback: Buffer,
     group: BindGroup,
-    composite_group: BindGroup,
-    nearest_pipeline: CachedRenderPipelineId,
-    accumulate_pipeline: CachedRenderPipelineId,
-    composite_pipeline: CachedRenderPipelineId,
+    build_pipeline: CachedRenderPipelineId,
+    resolve_pipeline: CachedRenderPipelineId,
 }
 
 impl LensMask {
-    fn chunks(&self) -> u32 {
-        self.samples.div_ceil(self.chunk)
+    pub(super) fn read_stats(&self) -> LensMaskStats {
+        let data = self.stats_readback.slice(..).get_mapped_range();
+        let stats = LensMaskStats::from_counters(bytemuck::cast_slice(&data));
+        drop(data);
+        self.stats_readback.unmap();
+        stats
     }
 }
 
-/// Samples per chunk: as many as the storage binding limit allows for this view.
-fn chunk_size(samples: u32, size: UVec2, max_binding: u64) -> u32 {
-    let per_sample = 4 * size.x as u64 * size.y as u64;
-    (max_binding / per_sample.max(1)).clamp(1, samples as u64) as u32
-}
-
-#[allow(clippy::too_many_arguments)]
 pub fn prepare_lens_masks(
     mut commands: Commands,
-    views: Query<(Entity, &ExtractedCamera, &ViewTarget, Option<&DepthOfFieldSettings>, Option<&LensMask>)>,
+    views: Query<(
+        Entity,
+        &ExtractedCamera,
+        &ViewTarget,
+        Option<&DepthOfFieldSettings>,
+        Option<&LensMaskBudget>,
+        Option<&mut LensMask>,
+    )>,
     pipelines: Res<LensMaskPipelines>,
     mut specialized: ResMut<SpecializedRenderPipelines<LensMaskPipelines>>,
     pipeline_cache: Res<PipelineCache>,
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,
 ) {
-    for (entity, camera, target, dof, existing) in &views {
+    for (entity, camera, target, dof, budget, existing) in views {
         let Some(dof) = dof.filter(|d| d.mode == DofMode::LensMask) else {
             if existing.is_some() {
                 commands.entity(entity).remove::<LensMask>();
@@ -165,48 +231,34 @@ pub fn prepare_lens_masks(
         };
         let Some(size) = camera.physical_viewport_size.filter(|s| s.x > 0 && s.y > 0) else { continue };
         let samples = dof.samples.clamp(1, MAX_LENS_MASK_SAMPLES);
-        let background = super::camera::extracted_background(camera);
+        let max_binding = device.limits().max_storage_buffer_binding_size;
+        let pool = pool_for(size, samples, budget.copied().unwrap_or(LensMaskBudget::DEFAULT).0, max_binding);
         let format = target.main_texture_format();
-        let mut specialize = |stage| specialized.specialize(&pipeline_cache, &pipelines, stage);
-        let ids = (
-            specialize(LensMaskStage::Nearest(format)),
-            specialize(LensMaskStage::Accumulate(format)),
-            specialize(LensMaskStage::Composite(format)),
-        );
-        let reuse = existing.filter(|m| m.size == size && m.samples == samples);
-        let mask = match reuse {
-            Some(m) => LensMask {
-                nearest_pipeline: ids.0,
-                accumulate_pipeline: ids.1,
-                composite_pipeline: ids.2,
-                size: m.size,
-                samples: m.samples,
-                chunk: m.chunk,
-                nearest: m.nearest.clone(),
-                sums: m.sums.clone(),
-                params: m.params.clone(),
-                group: m.group.clone(),
-                composite_group: m.composite_group.clone(),
-            },
-            None => allocate(&device, &queue, &pipeline_cache, &pipelines, size, samples, ids),
+        let build_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Build(format));
+        let resolve_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Resolve(format));
+        let params = GpuMaskParams {
+            width: size.x,
+            height: size.y,
+            samples,
+            words: mask_words(samples),
+            capacity: pool.capacity,
+            padding_a: 0,
+            padding_b: 0,
+            padding_c: 0,
+            background: super::camera::extracted_background(camera).to_vec4(),
         };
-        let params: Vec<u8> = (0..mask.chunks())
-            .flat_map(|c| {
-                let start = c * mask.chunk;
-                let p = GpuMaskParams {
-                    width: size.x,
-                    chunk_start: start,
-                    chunk_len: mask.chunk.min(samples - start),
-                    total: samples,
-                    background: background.to_vec4(),
-                };
-                let mut bytes = bytemuck::bytes_of(&p).to_vec();
-                bytes.resize(PARAMS_STRIDE as usize, 0);
-                bytes
-            })
-            .collect();
-        queue.write_buffer(&mask.params, 0, &params);
-        commands.entity(entity).insert(mask);
+        match existing {
+            Some(mut mask) if mask.size == size && mask.samples == samples && mask.pool == pool => {
+                mask.build_pipeline = build_pipeline;
+                mask.resolve_pipeline = resolve_pipeline;
+                queue.write_buffer(&mask.params, 0, bytemuck::bytes_of(&params));
+            }
+            _ => {
+                let mut mask = allocate(&device, &queue, &pipeline_cache, &pipelines, &params, pool);
+                (mask.build_pipeline, mask.resolve_pipeline) = (build_pipeline, resolve_pipeline);
+                commands.entity(entity).insert(mask);
+            }
+        }
     }
 }
 
@@ -215,64 +267,58 @@ fn allocate(
     queue: &RenderQueue,
     pipeline_cache: &PipelineCache,
     pipelines: &LensMaskPipelines,
-    size: UVec2,
-    samples: u32,
-    (nearest_pipeline, accumulate_pipeline, composite_pipeline): (
-        CachedRenderPipelineId,
-        CachedRenderPipelineId,
-        CachedRenderPipelineId,
-    ),
+    params: &GpuMaskParams,
+    pool: Pool,
 ) -> LensMask {
-    let max_binding = device.limits().max_storage_buffer_binding_size;
-    let chunk = chunk_size(samples, size, max_binding);
+    let size = UVec2::new(params.width, params.height);
     let pixels = size.x as u64 * size.y as u64;
     let buffer = |label, bytes: u64, usage| {
         device.create_buffer(&BufferDescriptor { label: Some(label), size: bytes, usage, mapped_at_creation: false })
     };
     let storage = BufferUsages::STORAGE | BufferUsages::COPY_DST;
-    let nearest = buffer("lens_mask_nearest", pixels * chunk as u64 * 4, storage);
-    let sums = buffer("lens_mask_sums", pixels * 16, storage);
-    let chunks = samples.div_ceil(chunk) as u64;
-    let params = buffer("lens_mask_params", chunks * PARAMS_STRIDE, BufferUsages::UNIFORM | BufferUsages::COPY_DST);
+    let capacity = pool.capacity as u64;
+    let heads = buffer("lens_mask_heads", pixels * 4, storage);
+    let links = buffer("lens_mask_links", capacity * 8, storage);
+    let masks = buffer("lens_mask_masks", capacity * 4 * params.words as u64, storage);
+    let counters = buffer("lens_mask_counters", COUNTERS as u64 * 4, storage | BufferUsages::COPY_SRC);
+    let lost = buffer("lens_mask_lost", pixels * 16, storage);
+    let stats_readback =
+        buffer("lens_mask_stats_readback", COUNTERS as u64 * 4, BufferUsages::COPY_DST | BufferUsages::MAP_READ);
+    let params_buffer =
+        buffer("lens_mask_params", size_of::<GpuMaskParams>() as u64, BufferUsages::UNIFORM | BufferUsages::COPY_DST);
+    queue.write_buffer(&params_buffer, 0, bytemuck::bytes_of(params));
     // The reference's lens points, sorted into the shader's grid.
-    let (pattern, cell_starts) = lens_grid(&fibonacci_disc(samples as usize));
+    let (pattern, cell_starts) = lens_grid(&fibonacci_disc(params.samples as usize));
     let pattern_buffer = buffer("lens_mask_pattern", (pattern.len() * 8) as u64, storage);
     queue.write_buffer(&pattern_buffer, 0, bytemuck::cast_slice(&pattern));
     let cells_buffer = buffer("lens_mask_cells", (cell_starts.len() * 4) as u64, storage);
     queue.write_buffer(&cells_buffer, 0, bytemuck::cast_slice(&cell_starts));
-    let params_binding = BufferBinding {
-        buffer: &params,
-        offset: 0,
-        size: std::num::NonZeroU64::new(std::mem::size_of::<GpuMaskParams>() as u64),
-    };
     let group = device.create_bind_group(
         "lens_mask_bind_group",
         &pipeline_cache.get_bind_group_layout(&pipelines.mask_layout),
         &BindGroupEntries::sequential((
-            BindingResource::Buffer(params_binding.clone()),
+            params_buffer.as_entire_binding(),
             pattern_buffer.as_entire_binding(),
-            nearest.as_entire_binding(),
-            sums.as_entire_binding(),
             cells_buffer.as_entire_binding(),
+            heads.as_entire_binding(),
+            links.as_entire_binding(),
+            masks.as_entire_binding(),
+            counters.as_entire_binding(),
+            lost.as_entire_binding(),
         )),
-    );
-    let composite_group = device.create_bind_group(
-        "lens_mask_composite_bind_group",
-        &pipeline_cache.get_bind_group_layout(&pipelines.composite_layout),
-        &BindGroupEntries::sequential((BindingResource::Buffer(params_binding), sums.as_entire_binding())),
     );
     LensMask {
         size,
-        samples,
-        chunk,
-        nearest,
-        sums,
-        params,
+        samples: params.samples,
+        pool,
+        heads,
+        lost,
+        counters,
+        params: params_buffer,
+        stats_readback,
         group,
-        composite_group,
-        nearest_pipeline,
-        accumulate_pipeline,
-        composite_pipeline,
+        build_pipeline: CachedRenderPipelineId::INVALID,
+        resolve_pipeline: CachedRenderPipelineId::INVALID,
     }
 }
 
@@ -304,6 +350,7 @@ pub fn lens_mask_pass(
     view: ViewQuery<(&ViewTarget, &ImpostorView, &LensMask)>,
     atoms: Option<Res<GpuAtoms>>,
     uniforms: Res<ImpostorViewUniforms>,
+    orders: Res<DrawOrders>,
     pipeline_cache: Res<PipelineCache>,
     report: DrawReport,
     mut ctx: RenderContext,
@@ -311,20 +358,25 @@ pub fn lens_mask_pass(
     let view_entity = view.entity();
     let (target, impostor, mask) = view.into_inner();
     let (Some(atoms), Some(view_bind_group)) = (atoms, uniforms.bind_group.as_ref()) else { return };
-    let (Some(nearest), Some(accumulate), Some(composite)) = (
-        pipeline_cache.get_render_pipeline(mask.nearest_pipeline),
-        pipeline_cache.get_render_pipeline(mask.accumulate_pipeline),
-        pipeline_cache.get_render_pipeline(mask.composite_pipeline),
+    let (Some(build), Some(resolve), Some(order)) = (
+        pipeline_cache.get_render_pipeline(mask.build_pipeline),
+        pipeline_cache.get_render_pipeline(mask.resolve_pipeline),
+        orders.for_view(view_entity, atoms.count),
     ) else {
         return;
     };
     let encoder = ctx.command_encoder();
-    encoder.clear_buffer(&mask.sums, 0, None);
-    for chunk in 0..mask.chunks() {
-        encoder.clear_buffer(&mask.nearest, 0, None);
-        for (label, pipeline) in [("lens_mask_nearest", nearest), ("lens_mask_accumulate", accumulate)] {
-            let mut pass = encoder.begin_render_pass(&RenderPassDescriptor {
-                label: Some(label),
+    encoder.clear_buffer(&mask.heads, 0, None);
+    encoder.clear_buffer(&mask.lost, 0, None);
+    encoder.clear_buffer(&mask.counters, 0, None);
+    let UVec2 { x: width, y: height } = mask.size;
+    for top in (0..height).step_by(mask.pool.band_rows as usize) {
+        let rows = mask.pool.band_rows.min(height - top);
+        // The pool's node counter; the statistics after it run on.
+        ctx.command_encoder().clear_buffer(&mask.counters, 0, Some(4));
+        if atoms.count > 0 {
+            let mut pass = ctx.command_encoder().begin_render_pass(&RenderPassDescriptor {
+                label: Some("lens_mask_build"),
                 color_attachments: &[Some(RenderPassColorAttachment {
                     view: target.main_texture_view(),
                     depth_slice: None,
@@ -333,26 +385,30 @@ pub fn lens_mask_pass(
                 })],
                 ..default()
             });
-            if atoms.count > 0 {
-                pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
-                pass.set_bind_group(1, &atoms.bind_group, &[]);
-                pass.set_bind_group(2, &mask.group, &[chunk * PARAMS_STRIDE as u32]);
-                pass.draw(0..4, 0..atoms.count);
-            }
+            pass.set_scissor_rect(0, top, width, rows);
+            pass.set_pipeline(build);
+            pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
+            pass.set_bind_group(1, &atoms.bind_group, &[]);
+            pass.set_bind_group(2, &mask.group, &[]);
+            pass.set_bind_group(3, order, &[]);
+            pass.draw(0..4, 0..atoms.count);
         }
+        let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
+            label: Some("lens_mask_resolve"),
+            color_attachments: &[Some(target.get_color_attachment())],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_scissor_rect(0, top, width, rows);
+        pass.set_render_pipeline(resolve);
+        pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
+        pass.set_bind_group(1, &atoms.bind_group, &[]);
+        pass.set_bind_group(2, &mask.group, &[]);
+        pass.draw(0..3, 0..1);
     }
-    let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
-        label: Some("lens_mask_composite"),
-        color_attachments: &[Some(target.get_color_attachment())],
-        depth_stencil_attachment: None,
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    });
-    pass.set_render_pipeline(composite);
-    pass.set_bind_group(0, &mask.composite_group, &[]);
-    pass.draw(0..3, 0..1);
+    ctx.command_encoder().copy_buffer_to_buffer(&mask.counters, 0, &mask.stats_readback, 0, COUNTERS as u64 * 4);
     report.drawn(view_entity, atoms.count);
 }
 
@@ -361,11 +417,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn chunks_fit_the_binding_limit() {
-        let size = UVec2::new(1280, 720);
-        assert_eq!(chunk_size(64, size, 128 << 20), 36);
-        assert_eq!(chunk_size(16, size, 128 << 20), 16);
-        assert_eq!(chunk_size(64, UVec2::new(8000, 8000), 128 << 20), 1, "at least one sample a chunk");
+    fn the_pool_fits_the_limits_and_bands_share_it() {
+        let hd = UVec2::new(1280, 720);
+        let limit = 128 << 20;
+        // 64 samples: 16 bytes a node; the whole view fits.
+        assert_eq!(pool_for(hd, 64, 16, limit), Pool { capacity: 1280 * 720 * 16, band_rows: 720 });
+        // The links' binding limit (16 Mi nodes of 8 bytes) bounds the pool: bands.
+        assert_eq!(pool_for(hd, 64, 24, limit), Pool { capacity: 16 << 20, band_rows: (16 << 20) / (1280 * 24) });
+        let uhd = pool_for(UVec2::new(3840, 2160), 64, 16, limit);
+        assert_eq!(uhd, Pool { capacity: 16 << 20, band_rows: (16 << 20) / (3840 * 16) });
+        // 256 samples: the masks' limit (32 bytes a node) bounds it.
+        assert_eq!(pool_for(hd, 256, 16, limit).capacity, 4 << 20);
+        // Never an empty band, whatever the view.
+        assert_eq!(pool_for(UVec2::new(16384, 16384), 256, 4096, limit).band_rows, 1);
     }
 
     #[test]

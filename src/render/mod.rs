@@ -18,6 +18,7 @@ pub mod shaders;
 pub use capture::{CaptureView, FrameCapture, WaitForGpuEachFrame};
 pub use dof::{DepthOfFieldSettings, DofMode};
 pub use gpu_types::Shading;
+pub use lens_mask::{LensMaskBudget, LensMaskStats};
 
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::core_pipeline::{Core3d, Core3dSystems};
@@ -50,6 +51,7 @@ impl Plugin for MoleculeRenderPlugin {
             ExtractComponentPlugin::<MoleculeView>::default(),
             ExtractComponentPlugin::<DepthOfFieldSettings>::default(),
             ExtractComponentPlugin::<CaptureView>::default(),
+            ExtractComponentPlugin::<LensMaskBudget>::default(),
         ))
         .add_systems(PostUpdate, dof::apply_bevy_depth_of_field);
         let drawn = DrawnFrames::default();

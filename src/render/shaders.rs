@@ -26,14 +26,14 @@ pub const SHADERS: &[(Handle<Shader>, &str, &str)] = &[
     (COVERAGE_SHADER, "coverage.wgsl", include_str!("../../shaders/coverage.wgsl")),
     (ACCUMULATE_SHADER, "accumulate.wgsl", include_str!("../../shaders/accumulate.wgsl")),
     (LENS_MASK_SHADER, "lens_mask.wgsl", include_str!("../../shaders/lens_mask.wgsl")),
-    (LENS_MASK_COMPOSITE_SHADER, "lens_mask_composite.wgsl", include_str!("../../shaders/lens_mask_composite.wgsl")),
+    (LENS_MASK_RESOLVE_SHADER, "lens_mask_resolve.wgsl", include_str!("../../shaders/lens_mask_resolve.wgsl")),
 ];
 
 pub const IMPOSTOR_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a10");
 pub const COVERAGE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a11");
 pub const ACCUMULATE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a12");
 pub const LENS_MASK_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a13");
-pub const LENS_MASK_COMPOSITE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a14");
+pub const LENS_MASK_RESOLVE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a14");
 
 /// The shader-def sets each entry shader is specialised with (each is validated).
 pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] =

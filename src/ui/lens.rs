@@ -37,7 +37,9 @@ pub fn lens_controls(
         edited.samples = edited.mode.default_samples();
     }
     if matches!(edited.mode, DofMode::Reference | DofMode::LensMask) {
-        ui.add(egui::Slider::new(&mut edited.samples, 16..=1024).logarithmic(true).text("lens samples"));
+        let most = edited.mode.max_samples().min(1024);
+        edited.samples = edited.samples.min(most);
+        ui.add(egui::Slider::new(&mut edited.samples, 16..=most).logarithmic(true).text("lens samples"));
         ui.small(if edited.mode == DofMode::Reference {
             "refines while the view stands still"
         } else {

@@ -27,9 +27,15 @@ fn bad_inputs_exit_1_with_the_file_named() {
     fails_with(&dof(&["--samples", "0"]), &["--samples"]);
     fails_with(&dof(&["--samples", "100000000"]), &["--samples"]);
     fails_with(&dof(&["--focus", "A:42"]), &["--focus", "no chain identifiers"]);
+    let lens_mask = |extra: &[&'static str]| -> Vec<&str> {
+        ["render", pdb, "-o", out, "--dof", "lens-mask"].into_iter().chain(extra.iter().copied()).collect()
+    };
+    fails_with(&lens_mask(&["--samples", "257"]), &["--samples 257", "1..=256", "lens-mask"]);
     fails_with(&dof(&["--focus", "A:"]), &["cannot read selection"]);
-    let clap = molfocus(&["render", pdb, "-o", out, "--color", "rainbow"]);
-    assert_eq!(clap.status.code(), Some(2), "clap reports usage errors with 2");
+    for usage in [&["--color", "rainbow"][..], &["--lens-mask-budget", "0"]] {
+        let clap = molfocus(&[&["render", pdb, "-o", out][..], usage].concat());
+        assert_eq!(clap.status.code(), Some(2), "clap reports usage errors with 2: {usage:?}");
+    }
     assert!(!std::path::Path::new(out).exists());
 }
 
@@ -61,6 +67,26 @@ fn render_writes_the_png_it_is_asked_for() {
     assert_eq!(image.get_pixel(0, 0).0, [10, 20, 30, 255], "background as given");
     assert!(image.pixels().filter(|p| p.0 != [10, 20, 30, 255]).count() > 3000, "the molecule is drawn");
     std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// A lens-mask render says what it counted, and warns when its pool was too small.
+#[test]
+fn lens_mask_renders_report_their_fragment_lists() {
+    let out = std::env::temp_dir().join(format!("molfocus-cli-lens-mask-{}.png", std::process::id()));
+    let pdb = data("adk_open.pdb");
+    let render = |budget: &str| {
+        let args = ["render", pdb.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "160", "--height", "90"];
+        let lens = ["--dof", "lens-mask", "--aperture", "30", "--lens-mask-budget", budget];
+        let run = molfocus(&[&args[..], &lens[..]].concat());
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        String::from_utf8_lossy(&run.stderr).into_owned()
+    };
+    let roomy = render("64");
+    assert!(roomy.contains("molfocus: lens-mask: ") && roomy.contains(" 0 pixels degraded"), "{roomy}");
+    let starved = render("1");
+    assert!(starved.contains("warning: lens-mask:") && starved.contains("--lens-mask-budget"), "{starved}");
+    assert!(image::open(&out).is_ok());
+    let _ = std::fs::remove_file(&out);
 }
 
 #[test]

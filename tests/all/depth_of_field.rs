@@ -151,7 +151,7 @@ fn highlight_and_focal_plane_show_in_every_mode() {
         let i = ((p.y as u32 * SIZE + p.x as u32) * 4) as usize;
         [frame.rgba[i] as i32, frame.rgba[i + 1] as i32, frame.rgba[i + 2] as i32]
     };
-    for mode in [DofMode::Off, DofMode::Coverage, DofMode::Reference, DofMode::BevyGaussian] {
+    for mode in [DofMode::Off, DofMode::Coverage, DofMode::Reference, DofMode::LensMask, DofMode::BevyGaussian] {
         let plain = render(mode, false, false);
         let tinted = render(mode, true, true);
         let (p, q) = (at(&plain, pixel(front)), at(&tinted, pixel(front)));
@@ -162,32 +162,72 @@ fn highlight_and_focal_plane_show_in_every_mode() {
 }
 
 /// The lens-mask mode equals the accumulation reference with the same lens samples: same
-/// lens points, same rays, nearest hit per sample.
+/// lens points, same rays, nearest entry per sample, lit or flat, in the moderate standard
+/// view and the strong one (lists of hundreds of fragments a pixel), with nothing degraded.
 #[test]
 fn lens_mask_equals_the_reference_with_the_same_samples() {
     let mut r = standard_view(320, 180);
-    let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
-    for shading in [Shading::Flat, Shading::Lit] {
+    for (aperture, shading, samples) in [(10.0, Shading::Flat, 32), (10.0, Shading::Lit, 64), (30.0, Shading::Flat, 64)]
+    {
+        let lens = Lens { focus_distance: 120.0, aperture_radius: aperture };
         r.set_shading(shading);
-        let mut render = |mode, samples| {
+        let mut render = |mode| {
             r.set_depth_of_field(Some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples }))
                 .unwrap();
             r.render().unwrap()
         };
-        let reference = render(DofMode::Reference, 32);
-        let mask = render(DofMode::LensMask, 32);
+        let reference = render(DofMode::Reference);
+        let mask = render(DofMode::LensMask);
         let differences: Vec<f64> =
             mask.rgba.iter().zip(&reference.rgba).map(|(a, b)| (*a as f64 - *b as f64).abs()).collect();
         let mean = differences.iter().sum::<f64>() / differences.len() as f64;
+        let case = format!("aperture {aperture}, {shading:?}, {samples} samples");
         // Under 1/255 of the range on average (the bar); here it is far below.
-        assert!(mean < 1.0, "{shading:?}: mean absolute difference {mean} of 255");
+        assert!(mean < 0.25, "{case}: mean absolute difference {mean} of 255");
+        let stats = mask.lens_mask.expect("a lens-mask frame counts its fragments");
+        assert_eq!((stats.degraded_pixels, stats.lost_fragments), (0, 0), "{case}: {stats:?}");
+        assert!(stats.fragments > 320 * 180 && stats.longest_list > 8, "{case}: {stats:?}");
+        if aperture == 30.0 {
+            assert!(stats.longest_list > 64, "lists longer than a resolve batch: {stats:?}");
+        }
     }
+}
+
+/// A pool too small for the view (one fragment a pixel where the strong view needs about
+/// fourteen): the fragments that find it spent are counted and resolved as scalar coverage,
+/// and the picture stays close to the exact one instead of losing its atoms.
+#[test]
+fn lens_mask_degrades_gracefully_when_its_pool_overflows() {
+    let mut r = standard_view(320, 180);
+    r.set_shading(Shading::Flat);
+    let lens = Lens { focus_distance: 120.0, aperture_radius: 30.0 };
+    r.set_depth_of_field(Some(DepthOfFieldSettings {
+        mode: DofMode::LensMask,
+        lens,
+        samples: 64,
+        samples_per_frame: 64,
+    }))
+    .unwrap();
+    let exact = r.render().unwrap();
+    r.set_lens_mask_budget(Some(1));
+    let starved = r.render().unwrap();
+    let stats = starved.lens_mask.unwrap();
+    let all = exact.lens_mask.unwrap().fragments;
+    assert!(stats.lost_fragments > all / 2 && stats.degraded_pixels > 1000, "{stats:?} of {all} fragments");
+    let (a, b) = (linear(&starved), linear(&exact));
+    let p = psnr(&a, &b, None);
+    assert!(p > 20.0 && p < 60.0, "PSNR {p} against the exact image");
+    // Where the atoms are, they still are: no pixel of the exact image's molecule turns to
+    // background.
+    let lit = |f: &FrameCapture, i: usize| f.rgba[4 * i..4 * i + 3].iter().any(|&c| c > 8);
+    let lost = (0..320 * 180).filter(|&i| lit(&exact, i) && !lit(&starved, i)).count();
+    assert_eq!(lost, 0, "{lost} pixels lost their atoms");
 }
 
 /// One atom: each pixel shows the fraction of the N lens points whose ray through the pixel's
 /// focal-plane point meets the atom (counted here on the CPU), a multiple of 1/N that follows
-/// the continuous coverage alpha(d). At 1024x576 with 64 samples, the samples take two chunks
-/// (the storage binding limit), so chunking is exercised too.
+/// the continuous coverage alpha(d). A pool of 4096 fragments a pixel outgrows the storage
+/// binding limit, so the view is drawn in bands of a few rows each: banding is exercised too.
 #[test]
 fn lens_mask_coverage_of_one_atom_counts_the_lens_samples_that_see_it() {
     use molfocus::optics::fibonacci_disc;
@@ -200,8 +240,11 @@ fn lens_mask_coverage_of_one_atom_counts_the_lens_samples_that_see_it() {
     let samples = 64;
     let settings = DepthOfFieldSettings { mode: DofMode::LensMask, lens: OUT_OF_FOCUS, samples, samples_per_frame: 1 };
     r.set_depth_of_field(Some(settings)).unwrap();
+    r.set_lens_mask_budget(Some(4096));
     r.set_molecule(Molecule::new("one", atoms(&[(Element::C, Vec3::ZERO)])));
-    let image = linear(&r.render().unwrap());
+    let frame = r.render().unwrap();
+    assert_eq!(frame.lens_mask.map(|s| s.degraded_pixels), Some(0));
+    let image = linear(&frame);
     let lens_points = fibonacci_disc(samples as usize);
     let (radius, c) = (1.7f64, OUT_OF_FOCUS.coc_radius(100.0));
     let size = bevy::math::Vec2::new(w as f32, h as f32);

@@ -1,0 +1,192 @@
+// Lens-mask depth of field, pass 2 of 2: per pixel, the fragment lists of lens_mask.wgsl
+// resolved per lens sample, which is what the N-sample accumulation reference computes
+// (dof-method.md "The reference"): each sample sees the nearest sphere its ray enters, or the
+// background. The issue's front-to-back rule (`visible = mask & !covered`) assumes one depth
+// order for all the samples of a pixel; interpenetrating atoms (every bonded pair of a
+// space-filling model) break it, so the resolve keeps a depth per sample instead:
+// - the pixel's nodes are taken in order of front depth z - r (the nearest any ray can enter
+//   them), MAX_KEPT at a time (insertion-sorted; the lists come nearly sorted, see the draw
+//   order in lens_mask.wgsl), each batch the nearest after the last;
+// - each node's sphere is entered by the rays of its mask's samples, and a sample takes the
+//   nearer entry; a sample whose depth is nearer than the node's front is settled, and the
+//   walk stops once every sample is settled;
+// - the colour is the mean over the samples, each shaded at its own entry point as the
+//   reference shades it (the flat colour needs no point).
+// Exact for lists of any length. Fragments that found the pool spent fill the samples still
+// open with their mean colour (scalar coverage): the one degradation, counted in `counters`.
+// The vertex stage is Bevy's fullscreen triangle.
+#import molfocus::atoms::{view, view_sphere, atom_albedo}
+#import molfocus::shading::{shade, SHADING_FLAT}
+#import molfocus::focal_plane::with_focal_plane
+#import molfocus::lens_mask_params::{MaskParams, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, ray_entry_depth}
+
+@group(2) @binding(0) var<uniform> params: MaskParams;
+@group(2) @binding(1) var<storage, read> lens_pattern: array<vec2<f32>>;
+@group(2) @binding(2) var<storage, read> cell_starts: array<u32>;
+@group(2) @binding(3) var<storage, read_write> heads: array<u32>;
+@group(2) @binding(4) var<storage, read_write> links: array<vec2<u32>>;
+@group(2) @binding(5) var<storage, read_write> masks: array<u32>;
+@group(2) @binding(6) var<storage, read_write> counters: array<atomic<u32>>;
+@group(2) @binding(7) var<storage, read_write> lost: array<u32>;
+const LOST_FIXED: f32 = 256.0;
+
+const MAX_KEPT: u32 = 64u;
+const MAX_SAMPLES: u32 = 256u;
+const NO_ATOM: u32 = 0xffffffffu;
+const FAR: f32 = 3.0e38;
+
+// Where the pinhole ray through this pixel centre meets the focal plane (view space).
+fn focal_point(position: vec2<f32>) -> vec3<f32> {
+    let size = vec2<f32>(f32(params.width), f32(params.height));
+    let ndc = vec2<f32>(position.x / size.x * 2.0 - 1.0, 1.0 - position.y / size.y * 2.0);
+    let p = view.clip_from_view;
+    // ndc = P00 x / -z - P20 for a perspective projection (and the same in y).
+    let slope = vec2<f32>((ndc.x + p[2][0]) / p[0][0], (ndc.y + p[2][1]) / p[1][1]);
+    return vec3<f32>(slope, -1.0) * view.focus_distance;
+}
+
+fn front_depth(sphere: vec4<f32>) -> f32 {
+    return -sphere.z - sphere.w;
+}
+
+@fragment
+fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let pixel = vec2<u32>(floor(position.xy));
+    let index = pixel.y * params.width + pixel.x;
+    let head = heads[index];
+    let lost_samples = lost[index * 4u + 3u];
+    if head == 0u && lost_samples == 0u {
+        return vec4<f32>(params.background.rgb, 1.0);
+    }
+    let q = focal_point(position.xy);
+    let n = params.samples;
+
+    // Per sample: the depth where its ray enters the nearest sphere so far, and that atom.
+    var depth: array<f32, MAX_SAMPLES>;
+    var owner: array<u32, MAX_SAMPLES>;
+    for (var k = 0u; k < n; k++) {
+        depth[k] = FAR;
+        owner[k] = NO_ATOM;
+    }
+    var covered = 0u;
+    // With every sample covered: the farthest sample depth, past which no node changes one.
+    var farthest = FAR;
+    var listed = 0u;
+    // Nodes are ordered by (front depth, node index); a batch takes those after the cut.
+    var cut_front = -FAR;
+    var cut_node = 0u;
+    var kept_front: array<f32, MAX_KEPT>;
+    var kept_node: array<u32, MAX_KEPT>;
+    var kept_sphere: array<vec4<f32>, MAX_KEPT>;
+    for (var batch = 0u; ; batch++) {
+        var kept = 0u;
+        var next = head;
+        while next != 0u {
+            let node = next - 1u;
+            let link = links[node];
+            next = link.x;
+            listed += select(0u, 1u, batch == 0u);
+            let sphere = view_sphere(link.y);
+            let front = front_depth(sphere);
+            let after_cut = front > cut_front || (front == cut_front && node > cut_node);
+            if !after_cut || front >= farthest {
+                continue;
+            }
+            if kept == MAX_KEPT && !before(front, node, kept_front[MAX_KEPT - 1u], kept_node[MAX_KEPT - 1u]) {
+                continue;
+            }
+            var i = min(kept, MAX_KEPT - 1u);
+            while i > 0u && before(front, node, kept_front[i - 1u], kept_node[i - 1u]) {
+                kept_front[i] = kept_front[i - 1u];
+                kept_node[i] = kept_node[i - 1u];
+                kept_sphere[i] = kept_sphere[i - 1u];
+                i -= 1u;
+            }
+            kept_front[i] = front;
+            kept_node[i] = node;
+            kept_sphere[i] = sphere;
+            kept = min(kept + 1u, MAX_KEPT);
+        }
+
+        var settled = false;
+        for (var j = 0u; j < kept; j++) {
+            let front = kept_front[j];
+            if front >= farthest {
+                settled = true;
+                break;
+            }
+            let node = kept_node[j];
+            let sphere = kept_sphere[j];
+            var changed = false;
+            for (var w = 0u; w < params.words; w++) {
+                var bits = masks[node * params.words + w];
+                while bits != 0u {
+                    let k = w * 32u + firstTrailingBit(bits);
+                    bits &= bits - 1u;
+                    if depth[k] <= front {
+                        continue;
+                    }
+                    let t = ray_entry_depth(sample_ray(lens_pattern[k], view.aperture_radius, q), sphere, view.focus_distance);
+                    if t < depth[k] {
+                        covered += select(0u, 1u, owner[k] == NO_ATOM);
+                        depth[k] = t;
+                        owner[k] = links[node].y;
+                        changed = true;
+                    }
+                }
+            }
+            if covered == n && changed {
+                farthest = 0.0;
+                for (var k = 0u; k < n; k++) {
+                    farthest = max(farthest, depth[k]);
+                }
+            }
+        }
+        if settled || kept < MAX_KEPT {
+            break;
+        }
+        cut_front = kept_front[MAX_KEPT - 1u];
+        cut_node = kept_node[MAX_KEPT - 1u];
+    }
+
+    var sum = vec3<f32>(0.0);
+    var last = NO_ATOM;
+    var albedo = vec3<f32>(0.0);
+    var sphere = vec4<f32>(0.0);
+    for (var k = 0u; k < n; k++) {
+        let atom = owner[k];
+        if atom == NO_ATOM {
+            continue;
+        }
+        if atom != last {
+            last = atom;
+            albedo = atom_albedo(atom);
+            sphere = view_sphere(atom);
+        }
+        var colour = albedo;
+        if view.shading != SHADING_FLAT {
+            let ray = sample_ray(lens_pattern[k], view.aperture_radius, q);
+            let hit = ray.origin + ray.dir * (depth[k] / view.focus_distance);
+            colour = shade(albedo, (hit - sphere.xyz) / sphere.w, normalize(-ray.dir), view.shading);
+        }
+        sum += with_focal_plane(colour, depth[k], view.focal_plane);
+    }
+    var open = f32(n - covered);
+    if lost_samples > 0u && open > 0.0 {
+        let lost_sum = vec3<f32>(f32(lost[index * 4u]), f32(lost[index * 4u + 1u]), f32(lost[index * 4u + 2u]));
+        let filled = min(open, f32(lost_samples));
+        sum += lost_sum / LOST_FIXED / f32(lost_samples) * filled;
+        open -= filled;
+        atomicAdd(&counters[STAT_DEGRADED_PIXELS], 1u);
+    }
+    if listed > 0u {
+        atomicAdd(&counters[STAT_FRAGMENTS], listed);
+        atomicMax(&counters[STAT_LONGEST_LIST], listed);
+    }
+    return vec4<f32>((sum + params.background.rgb * open) / f32(n), 1.0);
+}
+
+// Whether node a comes before node b in the resolve's order.
+fn before(front_a: f32, node_a: u32, front_b: f32, node_b: u32) -> bool {
+    return front_a < front_b || (front_a == front_b && node_a < node_b);
+}
