@@ -10,7 +10,7 @@
 // the fragment falls back to scalar coverage: its colour, weighted by its sample count, is
 // added to the pixel's `lost` sums, which the resolve spends on the samples nothing else
 // covered (lens_mask_resolve.wgsl).
-#import molfocus::atoms::{view, ImpostorVertex, view_sphere, impostor_vertex, pixel_ray}
+#import molfocus::atoms::{view, ImpostorVertex, view_sphere, impostor_vertex, culled_vertex, pixel_ray, clip_depth}
 #import molfocus::optics::coc_radius
 #import molfocus::shading::shade
 #import molfocus::sphere::sphere_entry
@@ -42,12 +42,53 @@ const LENS_GRID: i32 = 16;
 const LOST_FIXED: f32 = 256.0;
 
 
+// The quad's depth is the atom's front z - r, for the depth test against the occluders of
+// fs_occluder (see there), and forced early so that a hidden fragment costs nothing.
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> ImpostorVertex {
     let atom = draw_order[instance];
     let sphere = view_sphere(atom);
     let c = coc_radius(-sphere.z, view.focus_distance, view.aperture_radius);
-    return impostor_vertex(atom, vertex_index, sphere, sphere.w + c);
+    var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + c);
+    // Clamped to the near plane, which must not clip the blurred quads of near atoms.
+    out.clip_position.z = min(clip_depth(vec3<f32>(0.0, 0.0, sphere.z + sphere.w)), 1.0) * out.clip_position.w;
+    return out;
+}
+
+// Occluders, drawn before the lists into a depth buffer of their own: where every lens
+// sample's ray enters an atom (its fragment sees it with the whole lens, the coverage cores
+// of dof-method.md), all those entries lie before the atom's back z + r, so an atom whose
+// front lies behind that can win no sample there and is culled before it is listed. Exactly:
+// the samples lie in the convex hull of the pattern's hull points, and the points of one
+// nappe of the cone from q tangent to the sphere form a convex set, so when every hull point
+// sees the atom through the same nappe, every sample does.
+@vertex
+fn vs_occluder(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) atom: u32) -> ImpostorVertex {
+    let sphere = view_sphere(atom);
+    if coc_radius(-sphere.z, view.focus_distance, view.aperture_radius) >= sphere.w {
+        return culled_vertex(atom);
+    }
+    return impostor_vertex(atom, vertex_index, sphere, sphere.w);
+}
+
+@fragment
+fn fs_occluder(in: ImpostorVertex) -> @builtin(frag_depth) f32 {
+    let ray = pixel_ray(in);
+    let c = coc_radius(-in.sphere.z, view.focus_distance, view.aperture_radius);
+    if ray.approach.y > in.sphere.w - c {
+        discard;
+    }
+    let quadric = lens_quadric(ray.dir * (view.focus_distance / -ray.dir.z), in.sphere);
+    // q inside the sphere (k < 0): every line through q meets it.
+    var nappe = 0.0;
+    for (var i = 0u; i < params.hull && quadric.k >= 0.0; i++) {
+        let along = quadric_along(quadric, lens_pattern[params.samples + i]);
+        if quadric.k * along.y >= along.x * along.x || along.x * nappe < 0.0 {
+            discard;
+        }
+        nappe = along.x;
+    }
+    return clip_depth(vec3<f32>(0.0, 0.0, in.sphere.z - in.sphere.w));
 }
 
 // To first order, the lens points whose ray through q meets the atom (centre C at depth z)
@@ -86,13 +127,21 @@ fn lens_quadric(q: vec3<f32>, sphere: vec4<f32>) -> LensQuadric {
     return LensQuadric(q, v, dot(v, v) - sphere.w * sphere.w);
 }
 
-fn quadric_sees(f: LensQuadric, lens_point: vec2<f32>) -> bool {
+// For lens point p: v . d (its sign tells the cone's nappe) and |d|^2.
+fn quadric_along(f: LensQuadric, lens_point: vec2<f32>) -> vec2<f32> {
     let d = vec3<f32>(lens_point * view.aperture_radius - f.q.xy, -f.q.z);
-    let along = dot(f.v, d);
-    return f.k * dot(d, d) < along * along;
+    return vec2<f32>(dot(f.v, d), dot(d, d));
+}
+
+fn quadric_sees(f: LensQuadric, lens_point: vec2<f32>) -> bool {
+    let along = quadric_along(f, lens_point);
+    return f.k * along.y < along.x * along.x;
 }
 
 @fragment
+#ifdef EARLY_DEPTH_TEST
+@early_depth_test(force)
+#endif
 fn fs_build(in: ImpostorVertex) -> @location(0) vec4<f32> {
     let ray = pixel_ray(in);
     let q = ray.dir * (view.focus_distance / -ray.dir.z);

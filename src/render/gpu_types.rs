@@ -38,9 +38,9 @@ pub struct GpuMaskParams {
     pub samples: u32,
     pub words: u32,
     pub capacity: u32,
+    pub hull: u32,
     pub padding_a: u32,
     pub padding_b: u32,
-    pub padding_c: u32,
     pub background: Vec4,
 }
 

@@ -80,12 +80,29 @@ pub struct LensMaskPipelines {
     mask_layout: BindGroupLayoutDescriptor,
     order_layout: BindGroupLayoutDescriptor,
     fullscreen: FullscreenShader,
+    /// Whether the build pass may force early depth tests (wgpu's SHADER_EARLY_DEPTH_TEST):
+    /// without, hidden fragments are still listed, which costs time, not correctness.
+    early_depth_test: bool,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub enum LensMaskStage {
+    Occluders,
     Build(TextureFormat),
     Resolve(TextureFormat),
+}
+
+/// The occluders' depth buffer (reverse-Z, as the view's).
+const OCCLUDER_DEPTH_FORMAT: TextureFormat = TextureFormat::Depth32Float;
+
+fn occluder_depth(write: bool) -> DepthStencilState {
+    DepthStencilState {
+        format: OCCLUDER_DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(if write { CompareFunction::Greater } else { CompareFunction::GreaterEqual }),
+        stencil: default(),
+        bias: default(),
+    }
 }
 
 impl SpecializedRenderPipeline for LensMaskPipelines {
@@ -94,17 +111,32 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
         let layout = vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()];
         match key {
+            LensMaskStage::Occluders => RenderPipelineDescriptor {
+                label: Some("lens_mask_occluders".into()),
+                layout,
+                vertex: VertexState { shader: LENS_MASK_SHADER, entry_point: Some("vs_occluder".into()), ..default() },
+                primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
+                depth_stencil: Some(occluder_depth(true)),
+                fragment: Some(FragmentState {
+                    shader: LENS_MASK_SHADER,
+                    entry_point: Some("fs_occluder".into()),
+                    targets: vec![],
+                    ..default()
+                }),
+                ..default()
+            },
             LensMaskStage::Build(format) => RenderPipelineDescriptor {
                 label: Some("lens_mask_build".into()),
                 layout: [layout, vec![self.order_layout.clone()]].concat(),
                 vertex: VertexState { shader: LENS_MASK_SHADER, entry_point: Some("vs_main".into()), ..default() },
                 primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
+                depth_stencil: Some(occluder_depth(false)),
                 fragment: Some(FragmentState {
                     shader: LENS_MASK_SHADER,
+                    shader_defs: if self.early_depth_test { vec!["EARLY_DEPTH_TEST".into()] } else { vec![] },
                     entry_point: Some("fs_build".into()),
                     // The fragments write storage buffers only.
                     targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::empty() })],
-                    ..default()
                 }),
                 ..default()
             },
@@ -129,6 +161,7 @@ pub fn init_lens_mask_pipelines(
     impostor: Res<ImpostorPipeline>,
     order_layout: Res<DrawOrderLayout>,
     fullscreen: Res<FullscreenShader>,
+    device: Res<RenderDevice>,
 ) {
     let mask_layout = BindGroupLayoutDescriptor::new(
         "lens_mask_layout",
@@ -153,6 +186,7 @@ pub fn init_lens_mask_pipelines(
         mask_layout,
         order_layout: order_layout.0.clone(),
         fullscreen: fullscreen.clone(),
+        early_depth_test: device.features().contains(WgpuFeatures::SHADER_EARLY_DEPTH_TEST),
     });
 }
 
@@ -189,9 +223,13 @@ pub struct LensMask {
     lost: Buffer,
     counters: Buffer,
     params: Buffer,
+    /// Lens points on the pattern's convex hull (`MaskParams::hull`).
+    hull: u32,
+    occluders: TextureView,
     /// The counters of the last frame, copied for capture (shaders' `counters`).
     pub(super) stats_readback: Buffer,
     group: BindGroup,
+    occluder_pipeline: CachedRenderPipelineId,
     build_pipeline: CachedRenderPipelineId,
     resolve_pipeline: CachedRenderPipelineId,
 }
@@ -234,28 +272,31 @@ pub fn prepare_lens_masks(
         let max_binding = device.limits().max_storage_buffer_binding_size;
         let pool = pool_for(size, samples, budget.copied().unwrap_or(LensMaskBudget::DEFAULT).0, max_binding);
         let format = target.main_texture_format();
+        let occluder_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Occluders);
         let build_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Build(format));
         let resolve_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Resolve(format));
-        let params = GpuMaskParams {
+        let mut params = GpuMaskParams {
             width: size.x,
             height: size.y,
             samples,
             words: mask_words(samples),
             capacity: pool.capacity,
+            hull: 0,
             padding_a: 0,
             padding_b: 0,
-            padding_c: 0,
             background: super::camera::extracted_background(camera).to_vec4(),
         };
         match existing {
             Some(mut mask) if mask.size == size && mask.samples == samples && mask.pool == pool => {
-                mask.build_pipeline = build_pipeline;
-                mask.resolve_pipeline = resolve_pipeline;
+                (mask.occluder_pipeline, mask.build_pipeline, mask.resolve_pipeline) =
+                    (occluder_pipeline, build_pipeline, resolve_pipeline);
+                params.hull = mask.hull;
                 queue.write_buffer(&mask.params, 0, bytemuck::bytes_of(&params));
             }
             _ => {
-                let mut mask = allocate(&device, &queue, &pipeline_cache, &pipelines, &params, pool);
-                (mask.build_pipeline, mask.resolve_pipeline) = (build_pipeline, resolve_pipeline);
+                let mut mask = allocate(&device, &queue, &pipeline_cache, &pipelines, params, pool);
+                (mask.occluder_pipeline, mask.build_pipeline, mask.resolve_pipeline) =
+                    (occluder_pipeline, build_pipeline, resolve_pipeline);
                 commands.entity(entity).insert(mask);
             }
         }
@@ -267,7 +308,7 @@ fn allocate(
     queue: &RenderQueue,
     pipeline_cache: &PipelineCache,
     pipelines: &LensMaskPipelines,
-    params: &GpuMaskParams,
+    params: GpuMaskParams,
     pool: Pool,
 ) -> LensMask {
     let size = UVec2::new(params.width, params.height);
@@ -284,11 +325,26 @@ fn allocate(
     let lost = buffer("lens_mask_lost", pixels * 16, storage);
     let stats_readback =
         buffer("lens_mask_stats_readback", COUNTERS as u64 * 4, BufferUsages::COPY_DST | BufferUsages::MAP_READ);
+    // The reference's lens points, sorted into the shader's grid, then the hull's points.
+    let (mut pattern, cell_starts) = lens_grid(&fibonacci_disc(params.samples as usize));
+    let hull = convex_hull(&pattern);
+    pattern.extend(&hull);
+    let params = GpuMaskParams { hull: hull.len() as u32, ..params };
     let params_buffer =
         buffer("lens_mask_params", size_of::<GpuMaskParams>() as u64, BufferUsages::UNIFORM | BufferUsages::COPY_DST);
-    queue.write_buffer(&params_buffer, 0, bytemuck::bytes_of(params));
-    // The reference's lens points, sorted into the shader's grid.
-    let (pattern, cell_starts) = lens_grid(&fibonacci_disc(params.samples as usize));
+    queue.write_buffer(&params_buffer, 0, bytemuck::bytes_of(&params));
+    let occluders = device
+        .create_texture(&TextureDescriptor {
+            label: Some("lens_mask_occluders"),
+            size: Extent3d { width: size.x, height: size.y, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: TextureDimension::D2,
+            format: OCCLUDER_DEPTH_FORMAT,
+            usage: TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        })
+        .create_view(&default());
     let pattern_buffer = buffer("lens_mask_pattern", (pattern.len() * 8) as u64, storage);
     queue.write_buffer(&pattern_buffer, 0, bytemuck::cast_slice(&pattern));
     let cells_buffer = buffer("lens_mask_cells", (cell_starts.len() * 4) as u64, storage);
@@ -315,8 +371,11 @@ fn allocate(
         lost,
         counters,
         params: params_buffer,
+        hull: params.hull,
+        occluders,
         stats_readback,
         group,
+        occluder_pipeline: CachedRenderPipelineId::INVALID,
         build_pipeline: CachedRenderPipelineId::INVALID,
         resolve_pipeline: CachedRenderPipelineId::INVALID,
     }
@@ -345,6 +404,31 @@ fn lens_grid(points: &[Vec2]) -> (Vec<[f32; 2]>, Vec<u32>) {
     (sorted.iter().map(|p| p.to_array()).collect(), starts)
 }
 
+/// The points of `points` on their convex hull (Andrew's monotone chain), counter-clockwise.
+fn convex_hull(points: &[[f32; 2]]) -> Vec<[f32; 2]> {
+    let mut sorted = points.to_vec();
+    sorted.sort_by(|a, b| a.partial_cmp(b).expect("lens points are finite"));
+    sorted.dedup();
+    if sorted.len() < 3 {
+        return sorted;
+    }
+    let turns_left =
+        |o: [f32; 2], a: [f32; 2], b: [f32; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]) > 0.0;
+    let mut hull: Vec<[f32; 2]> = Vec::with_capacity(2 * sorted.len());
+    for pass in [sorted.clone(), sorted.into_iter().rev().collect()] {
+        let start = hull.len();
+        for p in pass {
+            while hull.len() >= start + 2 && !turns_left(hull[hull.len() - 2], hull[hull.len() - 1], p) {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        // Each chain's last point starts the other.
+        hull.pop();
+    }
+    hull
+}
+
 #[allow(clippy::too_many_arguments)]
 pub fn lens_mask_pass(
     view: ViewQuery<(&ViewTarget, &ImpostorView, &LensMask)>,
@@ -358,7 +442,8 @@ pub fn lens_mask_pass(
     let view_entity = view.entity();
     let (target, impostor, mask) = view.into_inner();
     let (Some(atoms), Some(view_bind_group)) = (atoms, uniforms.bind_group.as_ref()) else { return };
-    let (Some(build), Some(resolve), Some(order)) = (
+    let (Some(occluder), Some(build), Some(resolve), Some(order)) = (
+        pipeline_cache.get_render_pipeline(mask.occluder_pipeline),
         pipeline_cache.get_render_pipeline(mask.build_pipeline),
         pipeline_cache.get_render_pipeline(mask.resolve_pipeline),
         orders.for_view(view_entity, atoms.count),
@@ -369,6 +454,27 @@ pub fn lens_mask_pass(
     encoder.clear_buffer(&mask.heads, 0, None);
     encoder.clear_buffer(&mask.lost, 0, None);
     encoder.clear_buffer(&mask.counters, 0, None);
+    let occluder_attachment = |load| {
+        Some(RenderPassDepthStencilAttachment {
+            view: &mask.occluders,
+            depth_ops: Some(Operations { load, store: StoreOp::Store }),
+            stencil_ops: None,
+        })
+    };
+    {
+        let mut pass = encoder.begin_render_pass(&RenderPassDescriptor {
+            label: Some("lens_mask_occluders"),
+            depth_stencil_attachment: occluder_attachment(LoadOp::Clear(0.0)),
+            ..default()
+        });
+        if atoms.count > 0 {
+            pass.set_pipeline(occluder);
+            pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
+            pass.set_bind_group(1, &atoms.bind_group, &[]);
+            pass.set_bind_group(2, &mask.group, &[]);
+            pass.draw(0..4, 0..atoms.count);
+        }
+    }
     let UVec2 { x: width, y: height } = mask.size;
     for top in (0..height).step_by(mask.pool.band_rows as usize) {
         let rows = mask.pool.band_rows.min(height - top);
@@ -383,6 +489,7 @@ pub fn lens_mask_pass(
                     resolve_target: None,
                     ops: Operations { load: LoadOp::Load, store: StoreOp::Store },
                 })],
+                depth_stencil_attachment: occluder_attachment(LoadOp::Load),
                 ..default()
             });
             pass.set_scissor_rect(0, top, width, rows);
@@ -430,6 +537,27 @@ mod tests {
         assert_eq!(pool_for(hd, 256, 16, limit).capacity, 4 << 20);
         // Never an empty band, whatever the view.
         assert_eq!(pool_for(UVec2::new(16384, 16384), 256, 4096, limit).band_rows, 1);
+    }
+
+    #[test]
+    fn the_hull_holds_every_lens_point() {
+        for n in [1, 2, 16, 64, 256] {
+            let points: Vec<[f32; 2]> = fibonacci_disc(n).iter().map(|p| p.to_array()).collect();
+            let hull = convex_hull(&points);
+            assert!(hull.len() <= n && (n < 3 || hull.len() >= 3), "{n} points: hull of {}", hull.len());
+            for p in &points {
+                // Inside or on every counter-clockwise edge.
+                for (i, a) in hull.iter().enumerate() {
+                    let b = hull[(i + 1) % hull.len()];
+                    let cross = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+                    assert!(hull.len() < 3 || cross >= -1e-6, "{n} points: {p:?} outside edge {i}");
+                }
+            }
+            if n >= 64 {
+                // The spiral's outer ring, not every point.
+                assert!(hull.len() < n / 3, "{n} points: hull of {}", hull.len());
+            }
+        }
     }
 
     #[test]

@@ -36,8 +36,10 @@ pub const LENS_MASK_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d
 pub const LENS_MASK_RESOLVE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a14");
 
 /// The shader-def sets each entry shader is specialised with (each is validated).
-pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] =
-    &[("coverage.wgsl", &[&["SHELL"], &["SHELL", "LENS_AVERAGED_SHADING"]])];
+pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] = &[
+    ("coverage.wgsl", &[&["SHELL"], &["SHELL", "LENS_AVERAGED_SHADING"]]),
+    ("lens_mask.wgsl", &[&["EARLY_DEPTH_TEST"]]),
+];
 
 pub fn register_shaders(app: &mut App) {
     let mut shaders = app.world_mut().resource_mut::<Assets<Shader>>();
@@ -55,7 +57,8 @@ mod tests {
     /// Every WGSL file composes with its imports and passes naga's validation, without a GPU.
     #[test]
     fn every_shader_validates() {
-        let mut composer = Composer::default();
+        let capabilities = naga::valid::Capabilities::default() | naga::valid::Capabilities::EARLY_DEPTH_TEST;
+        let mut composer = Composer::default().with_capabilities(capabilities);
         let (libraries, entries): (Vec<_>, Vec<_>) =
             SHADERS.iter().partition(|(_, _, source)| source.contains("#define_import_path"));
         for (_, path, source) in libraries {
@@ -82,9 +85,12 @@ mod tests {
                     Ok(module) => module,
                     Err(e) => panic!("{path} {def:?}: {}", e.emit_to_string(&composer)),
                 };
-                naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
-                    .validate(&module)
-                    .unwrap_or_else(|e| panic!("{path} {def:?}: {e:?}"));
+                naga::valid::Validator::new(
+                    naga::valid::ValidationFlags::all(),
+                    naga::valid::Capabilities::default() | naga::valid::Capabilities::EARLY_DEPTH_TEST,
+                )
+                .validate(&module)
+                .unwrap_or_else(|e| panic!("{path} {def:?}: {e:?}"));
             }
         }
     }
