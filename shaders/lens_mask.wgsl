@@ -8,8 +8,8 @@
 // with an empty mask add nothing; the others take a node of the pool (an atomic counter) and
 // push it on their pixel's list (an atomic exchange of the list head). When the pool is spent
 // the fragment falls back to scalar coverage: its colour, weighted by its sample count, is
-// added to the pixel's `lost` sums, which the resolve spends on the samples nothing else
-// covered (lens_mask_resolve.wgsl).
+// added to the pixel's `lost` sums, which the resolve composites over the exact result
+// (lens_mask_resolve.wgsl).
 #import molfocus::atoms::{view, ImpostorVertex, view_sphere, impostor_vertex, culled_vertex, pixel_ray, clip_depth}
 #import molfocus::optics::coc_radius
 #import molfocus::shading::shade
@@ -174,7 +174,7 @@ fn fs_build(in: ImpostorVertex) -> @location(0) vec4<f32> {
         return vec4<f32>(0.0);
     }
     let pixel = vec2<u32>(floor(in.clip_position.xy));
-    let index = pixel.y * params.width + pixel.x;
+    let index = (pixel.y - params.band_top) * params.width + pixel.x;
     let node = atomicAdd(&counters[0], 1u);
     if node < params.capacity {
         links[node] = vec2<u32>(atomicExchange(&heads[index], node + 1u), in.atom);

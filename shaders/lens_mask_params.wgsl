@@ -9,16 +9,17 @@
 // Keep in sync with `GpuMaskParams` in src/render/gpu_types.rs.
 struct MaskParams {
     // Viewport size in pixels, lens samples N, mask words per fragment (N / 32 rounded up),
-    // fragment nodes in the pool, and the lens points on the pattern's convex hull (stored
-    // after the N points).
+    // fragment nodes in the pool, the lens points on the pattern's convex hull (stored after
+    // the N points), and the first row of the band being drawn (the per-pixel buffers hold a
+    // band).
     width: u32,
     height: u32,
     samples: u32,
     words: u32,
     capacity: u32,
     hull: u32,
-    padding_a: u32,
-    padding_b: u32,
+    band_top: u32,
+    padding: u32,
     background: vec4<f32>,
 }
 

@@ -12,8 +12,9 @@
 //   walk stops once every sample is settled;
 // - the colour is the mean over the samples, each shaded at its own entry point as the
 //   reference shades it (the flat colour needs no point).
-// Exact for lists of any length. Fragments that found the pool spent fill the samples still
-// open with their mean colour (scalar coverage): the one degradation, counted in `counters`.
+// Exact for lists of any length. Fragments that found the pool spent are composited over the
+// result with their mean colour and summed lens coverage (scalar coverage): the one
+// degradation, counted in `counters`.
 // The vertex stage is Bevy's fullscreen triangle.
 #import molfocus::atoms::{view, view_sphere, atom_albedo}
 #import molfocus::shading::{shade, SHADING_FLAT}
@@ -52,7 +53,7 @@ fn front_depth(sphere: vec4<f32>) -> f32 {
 @fragment
 fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let pixel = vec2<u32>(floor(position.xy));
-    let index = pixel.y * params.width + pixel.x;
+    let index = (pixel.y - params.band_top) * params.width + pixel.x;
     let head = heads[index];
     let lost_samples = lost[index * 4u + 3u];
     if head == 0u && lost_samples == 0u {
@@ -171,19 +172,20 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
         }
         sum += with_focal_plane(colour, depth[k], view.focal_plane);
     }
-    var open = f32(n - covered);
-    if lost_samples > 0u && open > 0.0 {
+    var colour = (sum + params.background.rgb * f32(n - covered)) / f32(n);
+    if lost_samples > 0u {
+        // The pool ran out while the atoms were drawn back to front, so the lost fragments are
+        // the nearest ones: their mean colour goes over the rest with their lens coverage.
         let lost_sum = vec3<f32>(f32(lost[index * 4u]), f32(lost[index * 4u + 1u]), f32(lost[index * 4u + 2u]));
-        let filled = min(open, f32(lost_samples));
-        sum += lost_sum / LOST_FIXED / f32(lost_samples) * filled;
-        open -= filled;
+        let alpha = min(f32(lost_samples) / f32(n), 1.0);
+        colour = mix(colour, lost_sum / LOST_FIXED / f32(lost_samples), alpha);
         atomicAdd(&counters[STAT_DEGRADED_PIXELS], 1u);
     }
     if listed > 0u {
         atomicAdd(&counters[STAT_FRAGMENTS], listed);
         atomicMax(&counters[STAT_LONGEST_LIST], listed);
     }
-    return vec4<f32>((sum + params.background.rgb * open) / f32(n), 1.0);
+    return vec4<f32>(colour, 1.0);
 }
 
 // Whether node a comes before node b in the resolve's order.

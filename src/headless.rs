@@ -44,7 +44,13 @@ pub struct HeadlessRenderer {
     camera: Entity,
     frames: Receiver<FrameCapture>,
     capture: CaptureView,
+    /// The lens-mask pool as set by the owner; `None` grows it until nothing is lost.
+    lens_mask_budget: Option<u32>,
 }
+
+/// The lens-mask pool grows up to this many fragments per pixel when no budget is set (the
+/// pool's memory stays bounded: larger budgets draw the view in more bands).
+const MAX_GROWN_LENS_MASK_BUDGET: u32 = 1024;
 
 static LOGGING_INSTALLED: AtomicBool = AtomicBool::new(false);
 
@@ -97,7 +103,7 @@ impl HeadlessRenderer {
         let look = LookAt { eye: Vec3::Z * 50.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
         let camera =
             app.world_mut().spawn((molecule_camera(&look, Shading::Lit, [0, 0, 0]), target, capture.clone())).id();
-        Ok(Self { app, camera, frames, capture })
+        Ok(Self { app, camera, frames, capture, lens_mask_budget: None })
     }
 
     /// Renders into a new image of this size from the next frame on.
@@ -180,8 +186,10 @@ impl HeadlessRenderer {
         Ok(())
     }
 
-    /// The lens-mask mode's fragment pool, in fragments per pixel (`None`: the default).
+    /// The lens-mask mode's fragment pool, in fragments per pixel. `None`: the default, doubled
+    /// by [`Self::render`] until no fragment is lost.
     pub fn set_lens_mask_budget(&mut self, budget: Option<u32>) {
+        self.lens_mask_budget = budget;
         let mut camera = self.app.world_mut().entity_mut(self.camera);
         match budget {
             Some(b) => camera.insert(LensMaskBudget(b)),
@@ -214,8 +222,22 @@ impl HeadlessRenderer {
     }
 
     /// Renders until a frame shows the current state (pipelines compiled, atom data
-    /// uploaded) and returns it.
+    /// uploaded) and returns it. In the lens-mask mode without a set budget, a frame that lost
+    /// fragments to a full pool is drawn again with a pool twice the size.
     pub fn render(&mut self) -> Result<FrameCapture, RenderError> {
+        loop {
+            let frame = self.render_once()?;
+            let camera = self.app.world().entity(self.camera);
+            let budget = camera.get::<LensMaskBudget>().copied().unwrap_or(LensMaskBudget::DEFAULT).0;
+            let lost = frame.lens_mask.is_some_and(|s| s.lost_fragments > 0);
+            if !lost || self.lens_mask_budget.is_some() || budget >= MAX_GROWN_LENS_MASK_BUDGET {
+                return Ok(frame);
+            }
+            self.app.world_mut().entity_mut(self.camera).insert(LensMaskBudget(budget * 2));
+        }
+    }
+
+    fn render_once(&mut self) -> Result<FrameCapture, RenderError> {
         for _ in 0..MAX_FRAMES_UNTIL_READY {
             self.app.update();
             let wanted = *self.app.world().resource::<AtomRevision>();

@@ -39,8 +39,8 @@ pub struct GpuMaskParams {
     pub words: u32,
     pub capacity: u32,
     pub hull: u32,
-    pub padding_a: u32,
-    pub padding_b: u32,
+    pub band_top: u32,
+    pub padding: u32,
     pub background: Vec4,
 }
 

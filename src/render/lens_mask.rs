@@ -7,7 +7,8 @@
 //! Memory is bounded and sized from the view: the node pool holds
 //! [`LensMaskBudget`] fragments per pixel of the view, within the device's storage binding
 //! limit and [`POOL_BYTES`]. When that is less than the whole view needs, the view is drawn in
-//! horizontal bands, each built and resolved before the next reuses the pool. A band whose
+//! horizontal bands, each built and resolved before the next reuses the pool and the per-pixel
+//! buffers (which hold one band). A band whose
 //! fragments overflow the pool, and a pixel with more fragments than the resolve keeps, degrade
 //! gracefully (see the shaders) and are counted in [`LensMaskStats`], which captured frames
 //! carry.
@@ -168,7 +169,7 @@ pub fn init_lens_mask_pipelines(
         &BindGroupLayoutEntries::sequential(
             ShaderStages::FRAGMENT,
             (
-                uniform_buffer::<GpuMaskParams>(false),
+                uniform_buffer::<GpuMaskParams>(true),
                 storage_buffer_read_only_sized(false, None),
                 storage_buffer_read_only_sized(false, None),
                 storage_buffer_sized(false, None),
@@ -197,6 +198,9 @@ struct Pool {
     band_rows: u32,
 }
 
+/// `lost` in the shaders: three colour sums and a sample count.
+const LOST_BYTES_PER_PIXEL: u64 = 16;
+
 /// Mask words per fragment for `samples` lens samples.
 fn mask_words(samples: u32) -> u32 {
     samples.div_ceil(32)
@@ -208,8 +212,11 @@ fn pool_for(size: UVec2, samples: u32, budget: u32, max_binding: u64) -> Pool {
     let wanted = size.x as u64 * size.y as u64 * budget.max(1) as u64;
     // Links are 8 bytes a node, masks 4 a word: the larger binding limits the pool.
     let capacity = wanted.min(max_binding / 8.max(4 * words)).min(POOL_BYTES / node_bytes).min(u32::MAX as u64 - 1);
-    // Rows whose budget fits the pool, at least one.
-    let band_rows = (capacity / (size.x as u64 * budget.max(1) as u64)).clamp(1, size.y as u64);
+    // Rows whose budget fits the pool, and whose per-pixel buffers (`lost`, 16 bytes a pixel)
+    // fit a binding; at least one.
+    let band_rows = (capacity / (size.x as u64 * budget.max(1) as u64))
+        .min(max_binding / (size.x as u64 * LOST_BYTES_PER_PIXEL))
+        .clamp(1, size.y as u64);
     Pool { capacity: capacity.max(1) as u32, band_rows: band_rows as u32 }
 }
 
@@ -275,23 +282,22 @@ pub fn prepare_lens_masks(
         let occluder_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Occluders);
         let build_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Build(format));
         let resolve_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Resolve(format));
-        let mut params = GpuMaskParams {
+        let params = GpuMaskParams {
             width: size.x,
             height: size.y,
             samples,
             words: mask_words(samples),
             capacity: pool.capacity,
             hull: 0,
-            padding_a: 0,
-            padding_b: 0,
+            band_top: 0,
+            padding: 0,
             background: super::camera::extracted_background(camera).to_vec4(),
         };
         match existing {
             Some(mut mask) if mask.size == size && mask.samples == samples && mask.pool == pool => {
                 (mask.occluder_pipeline, mask.build_pipeline, mask.resolve_pipeline) =
                     (occluder_pipeline, build_pipeline, resolve_pipeline);
-                params.hull = mask.hull;
-                queue.write_buffer(&mask.params, 0, bytemuck::bytes_of(&params));
+                queue.write_buffer(&mask.params, 0, &band_params(GpuMaskParams { hull: mask.hull, ..params }, pool));
             }
             _ => {
                 let mut mask = allocate(&device, &queue, &pipeline_cache, &pipelines, params, pool);
@@ -303,6 +309,20 @@ pub fn prepare_lens_masks(
     }
 }
 
+/// Uniform offsets are aligned to this.
+const PARAMS_STRIDE: usize = 256;
+
+/// The parameters of each band, `PARAMS_STRIDE` apart.
+fn band_params(params: GpuMaskParams, pool: Pool) -> Vec<u8> {
+    (0..params.height.div_ceil(pool.band_rows))
+        .flat_map(|band| {
+            let mut bytes = bytemuck::bytes_of(&GpuMaskParams { band_top: band * pool.band_rows, ..params }).to_vec();
+            bytes.resize(PARAMS_STRIDE, 0);
+            bytes
+        })
+        .collect()
+}
+
 fn allocate(
     device: &RenderDevice,
     queue: &RenderQueue,
@@ -312,17 +332,17 @@ fn allocate(
     pool: Pool,
 ) -> LensMask {
     let size = UVec2::new(params.width, params.height);
-    let pixels = size.x as u64 * size.y as u64;
+    let band_pixels = size.x as u64 * pool.band_rows as u64;
     let buffer = |label, bytes: u64, usage| {
         device.create_buffer(&BufferDescriptor { label: Some(label), size: bytes, usage, mapped_at_creation: false })
     };
     let storage = BufferUsages::STORAGE | BufferUsages::COPY_DST;
     let capacity = pool.capacity as u64;
-    let heads = buffer("lens_mask_heads", pixels * 4, storage);
+    let heads = buffer("lens_mask_heads", band_pixels * 4, storage);
     let links = buffer("lens_mask_links", capacity * 8, storage);
     let masks = buffer("lens_mask_masks", capacity * 4 * params.words as u64, storage);
     let counters = buffer("lens_mask_counters", COUNTERS as u64 * 4, storage | BufferUsages::COPY_SRC);
-    let lost = buffer("lens_mask_lost", pixels * 16, storage);
+    let lost = buffer("lens_mask_lost", band_pixels * LOST_BYTES_PER_PIXEL, storage);
     let stats_readback =
         buffer("lens_mask_stats_readback", COUNTERS as u64 * 4, BufferUsages::COPY_DST | BufferUsages::MAP_READ);
     // The reference's lens points, sorted into the shader's grid, then the hull's points.
@@ -330,9 +350,9 @@ fn allocate(
     let hull = convex_hull(&pattern);
     pattern.extend(&hull);
     let params = GpuMaskParams { hull: hull.len() as u32, ..params };
-    let params_buffer =
-        buffer("lens_mask_params", size_of::<GpuMaskParams>() as u64, BufferUsages::UNIFORM | BufferUsages::COPY_DST);
-    queue.write_buffer(&params_buffer, 0, bytemuck::bytes_of(&params));
+    let bands = band_params(params, pool);
+    let params_buffer = buffer("lens_mask_params", bands.len() as u64, BufferUsages::UNIFORM | BufferUsages::COPY_DST);
+    queue.write_buffer(&params_buffer, 0, &bands);
     let occluders = device
         .create_texture(&TextureDescriptor {
             label: Some("lens_mask_occluders"),
@@ -353,7 +373,11 @@ fn allocate(
         "lens_mask_bind_group",
         &pipeline_cache.get_bind_group_layout(&pipelines.mask_layout),
         &BindGroupEntries::sequential((
-            params_buffer.as_entire_binding(),
+            BindingResource::Buffer(BufferBinding {
+                buffer: &params_buffer,
+                offset: 0,
+                size: std::num::NonZeroU64::new(size_of::<GpuMaskParams>() as u64),
+            }),
             pattern_buffer.as_entire_binding(),
             cells_buffer.as_entire_binding(),
             heads.as_entire_binding(),
@@ -451,8 +475,6 @@ pub fn lens_mask_pass(
         return;
     };
     let encoder = ctx.command_encoder();
-    encoder.clear_buffer(&mask.heads, 0, None);
-    encoder.clear_buffer(&mask.lost, 0, None);
     encoder.clear_buffer(&mask.counters, 0, None);
     let occluder_attachment = |load| {
         Some(RenderPassDepthStencilAttachment {
@@ -471,15 +493,19 @@ pub fn lens_mask_pass(
             pass.set_pipeline(occluder);
             pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
             pass.set_bind_group(1, &atoms.bind_group, &[]);
-            pass.set_bind_group(2, &mask.group, &[]);
+            pass.set_bind_group(2, &mask.group, &[0]);
             pass.draw(0..4, 0..atoms.count);
         }
     }
     let UVec2 { x: width, y: height } = mask.size;
     for top in (0..height).step_by(mask.pool.band_rows as usize) {
         let rows = mask.pool.band_rows.min(height - top);
+        let encoder = ctx.command_encoder();
+        encoder.clear_buffer(&mask.heads, 0, None);
+        encoder.clear_buffer(&mask.lost, 0, None);
         // The pool's node counter; the statistics after it run on.
-        ctx.command_encoder().clear_buffer(&mask.counters, 0, Some(4));
+        encoder.clear_buffer(&mask.counters, 0, Some(4));
+        let band = [(top / mask.pool.band_rows) * PARAMS_STRIDE as u32];
         if atoms.count > 0 {
             let mut pass = ctx.command_encoder().begin_render_pass(&RenderPassDescriptor {
                 label: Some("lens_mask_build"),
@@ -496,7 +522,7 @@ pub fn lens_mask_pass(
             pass.set_pipeline(build);
             pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
             pass.set_bind_group(1, &atoms.bind_group, &[]);
-            pass.set_bind_group(2, &mask.group, &[]);
+            pass.set_bind_group(2, &mask.group, &band);
             pass.set_bind_group(3, order, &[]);
             pass.draw(0..4, 0..atoms.count);
         }
@@ -512,7 +538,7 @@ pub fn lens_mask_pass(
         pass.set_render_pipeline(resolve);
         pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
         pass.set_bind_group(1, &atoms.bind_group, &[]);
-        pass.set_bind_group(2, &mask.group, &[]);
+        pass.set_bind_group(2, &mask.group, &band);
         pass.draw(0..3, 0..1);
     }
     ctx.command_encoder().copy_buffer_to_buffer(&mask.counters, 0, &mask.stats_readback, 0, COUNTERS as u64 * 4);
@@ -535,6 +561,8 @@ mod tests {
         assert_eq!(uhd, Pool { capacity: 16 << 20, band_rows: (16 << 20) / (3840 * 16) });
         // 256 samples: the masks' limit (32 bytes a node) bounds it.
         assert_eq!(pool_for(hd, 256, 16, limit).capacity, 4 << 20);
+        // The per-pixel buffers of a band fit a binding too (16 bytes a pixel).
+        assert_eq!(pool_for(UVec2::new(16384, 16384), 64, 1, limit).band_rows, 512);
         // Never an empty band, whatever the view.
         assert_eq!(pool_for(UVec2::new(16384, 16384), 256, 4096, limit).band_rows, 1);
     }

@@ -194,7 +194,7 @@ fn lens_mask_equals_the_reference_with_the_same_samples() {
 }
 
 /// A pool too small for the view (one fragment a pixel where the strong view needs about
-/// fourteen): the fragments that find it spent are counted and resolved as scalar coverage,
+/// eleven): the fragments that find it spent are counted and resolved as scalar coverage,
 /// and the picture stays close to the exact one instead of losing its atoms.
 #[test]
 fn lens_mask_degrades_gracefully_when_its_pool_overflows() {
@@ -222,6 +222,21 @@ fn lens_mask_degrades_gracefully_when_its_pool_overflows() {
     let lit = |f: &FrameCapture, i: usize| f.rgba[4 * i..4 * i + 3].iter().any(|&c| c > 8);
     let lost = (0..320 * 180).filter(|&i| lit(&exact, i) && !lit(&starved, i)).count();
     assert_eq!(lost, 0, "{lost} pixels lost their atoms");
+
+    // Without a budget, a headless frame that lost fragments is drawn again with a larger
+    // pool: twice the aperture needs more than the default 16 fragments a pixel.
+    r.set_lens_mask_budget(None);
+    let wide = Lens { aperture_radius: 60.0, ..lens };
+    r.set_depth_of_field(Some(DepthOfFieldSettings {
+        mode: DofMode::LensMask,
+        lens: wide,
+        samples: 64,
+        samples_per_frame: 64,
+    }))
+    .unwrap();
+    let grown = r.render().unwrap().lens_mask.unwrap();
+    assert_eq!((grown.lost_fragments, grown.degraded_pixels), (0, 0), "{grown:?}");
+    assert!(grown.fragments > 16 * 320 * 180, "{grown:?} fits the default pool: the test needs a denser view");
 }
 
 /// One atom: each pixel shows the fraction of the N lens points whose ray through the pixel's
