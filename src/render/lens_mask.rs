@@ -251,16 +251,19 @@ impl LensMask {
     }
 }
 
+/// What `prepare_lens_masks` reads of a view.
+type LensMaskView<'a> = (
+    Entity,
+    &'a ExtractedCamera,
+    &'a ViewTarget,
+    Option<&'a DepthOfFieldSettings>,
+    Option<&'a LensMaskBudget>,
+    Option<&'a mut LensMask>,
+);
+
 pub fn prepare_lens_masks(
     mut commands: Commands,
-    views: Query<(
-        Entity,
-        &ExtractedCamera,
-        &ViewTarget,
-        Option<&DepthOfFieldSettings>,
-        Option<&LensMaskBudget>,
-        Option<&mut LensMask>,
-    )>,
+    views: Query<LensMaskView>,
     pipelines: Res<LensMaskPipelines>,
     mut specialized: ResMut<SpecializedRenderPipelines<LensMaskPipelines>>,
     pipeline_cache: Res<PipelineCache>,
