@@ -44,13 +44,9 @@ pub struct HeadlessRenderer {
     camera: Entity,
     frames: Receiver<FrameCapture>,
     capture: CaptureView,
-    /// The lens-mask pool as set by the owner; `None` grows it until nothing is lost.
+    /// The lens-mask pool as set by the owner; `None`: grown until nothing is lost.
     lens_mask_budget: Option<u32>,
 }
-
-/// The lens-mask pool grows up to this many fragments per pixel when no budget is set (the
-/// pool's memory stays bounded: larger budgets draw the view in more bands).
-const MAX_GROWN_LENS_MASK_BUDGET: u32 = 1024;
 
 static LOGGING_INSTALLED: AtomicBool = AtomicBool::new(false);
 
@@ -225,16 +221,17 @@ impl HeadlessRenderer {
     /// uploaded) and returns it. In the lens-mask mode without a set budget, a frame that lost
     /// fragments to a full pool is drawn again with a pool twice the size.
     pub fn render(&mut self) -> Result<FrameCapture, RenderError> {
-        loop {
-            let frame = self.render_once()?;
-            let camera = self.app.world().entity(self.camera);
-            let budget = camera.get::<LensMaskBudget>().copied().unwrap_or(LensMaskBudget::DEFAULT).0;
+        // The render world doubles a pool that lost fragments, up to its limit.
+        let doublings = (LensMaskBudget::MAX_GROWN / LensMaskBudget::DEFAULT.0).ilog2();
+        let mut frame = self.render_once()?;
+        for _ in 0..doublings {
             let lost = frame.lens_mask.is_some_and(|s| s.lost_fragments > 0);
-            if !lost || self.lens_mask_budget.is_some() || budget >= MAX_GROWN_LENS_MASK_BUDGET {
-                return Ok(frame);
+            if !lost || self.lens_mask_budget.is_some() {
+                break;
             }
-            self.app.world_mut().entity_mut(self.camera).insert(LensMaskBudget(budget * 2));
+            frame = self.render_once()?;
         }
+        Ok(frame)
     }
 
     fn render_once(&mut self) -> Result<FrameCapture, RenderError> {

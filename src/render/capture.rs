@@ -4,12 +4,13 @@
 
 use super::atoms::GpuAtoms;
 use super::impostor::ImpostorDrawLog;
-use super::lens_mask::{LensMask, LensMaskStats};
+use super::lens_mask::{LensMask, LensMaskReports, LensMaskStats};
 use crate::scene::AtomRevision;
 use bevy::prelude::*;
 use bevy::render::extract_component::ExtractComponent;
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, ViewQuery};
+use bevy::render::sync_world::MainEntity;
 use bevy::render::view::{ViewDepthTexture, ViewTarget};
 use std::sync::mpsc::Sender;
 
@@ -130,8 +131,12 @@ pub fn capture_view_textures(
     );
 }
 
+/// A capturing view, with its lens-mask counters when it has them.
+type CapturedView<'a> = (Entity, &'a CaptureView, &'a CaptureBuffers, Option<(&'a LensMask, &'a MainEntity)>);
+
 pub fn send_captures(
-    views: Query<(Entity, &CaptureView, &CaptureBuffers, Option<&LensMask>)>,
+    views: Query<CapturedView>,
+    reports: Res<LensMaskReports>,
     device: Res<RenderDevice>,
     draw_log: Res<ImpostorDrawLog>,
     atoms: Option<Res<GpuAtoms>>,
@@ -144,8 +149,8 @@ pub fn send_captures(
     for (_, _, buffers, lens_mask) in &views {
         buffers.color.slice(..).map_async(MapMode::Read, |_| {});
         buffers.depth.slice(..).map_async(MapMode::Read, |_| {});
-        if let Some(mask) = lens_mask {
-            mask.stats_readback.slice(..).map_async(MapMode::Read, |_| {});
+        if let Some((mask, _)) = lens_mask {
+            mask.request_stats();
         }
     }
     if let Err(e) = device.poll(PollType::wait_indefinitely()) {
@@ -175,7 +180,7 @@ pub fn send_captures(
             depth,
             atoms_drawn: pipelines_ready && drawn.contains(&entity),
             atoms: atoms.as_ref().map(|a| a.revision).unwrap_or_default(),
-            lens_mask: lens_mask.map(LensMask::read_stats),
+            lens_mask: lens_mask.and_then(|(mask, camera)| mask.take_stats(&reports, camera)),
         });
     }
 }

@@ -14,6 +14,7 @@
 //! carry.
 
 use super::atoms::GpuAtoms;
+use super::capture::CaptureView;
 use super::coverage::{DrawOrderLayout, DrawOrders};
 use super::dof::{DepthOfFieldSettings, DofMode};
 use super::gpu_types::GpuMaskParams;
@@ -29,7 +30,10 @@ use bevy::render::render_resource::binding_types::{
 };
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
+use bevy::render::sync_world::MainEntity;
 use bevy::render::view::ViewTarget;
+use std::sync::atomic::{AtomicU8, AtomicU32, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// The most lens samples the mode takes (`MAX_WORDS` mask words in the shaders).
 pub const MAX_LENS_MASK_SAMPLES: u32 = 256;
@@ -45,6 +49,41 @@ pub struct LensMaskBudget(pub u32);
 
 impl LensMaskBudget {
     pub const DEFAULT: LensMaskBudget = LensMaskBudget(16);
+    /// Without a set budget, a view that lost fragments grows its pool up to this (memory stays
+    /// bounded: larger budgets draw the view in more bands).
+    pub const MAX_GROWN: u32 = 1024;
+}
+
+/// The latest [`LensMaskStats`] of each lens-mask camera (main-world entity), shared by both
+/// worlds; [`publish_lens_mask_readouts`] puts them on the cameras.
+#[derive(Resource, Clone, Default)]
+pub struct LensMaskReports(Arc<Mutex<Vec<(Entity, LensMaskStats)>>>);
+
+impl LensMaskReports {
+    fn publish(&self, camera: Entity, stats: LensMaskStats) {
+        let mut reports = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        reports.retain(|(c, _)| *c != camera);
+        reports.push((camera, stats));
+    }
+}
+
+/// On a lens-mask camera: what its last read-back frame counted (the window shows it).
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LensMaskReadout(pub LensMaskStats);
+
+pub fn publish_lens_mask_readouts(
+    mut commands: Commands,
+    reports: Res<LensMaskReports>,
+    cameras: Query<(Entity, Option<&LensMaskReadout>)>,
+) {
+    let reports = std::mem::take(&mut *reports.0.lock().unwrap_or_else(|e| e.into_inner()));
+    for (camera, stats) in reports {
+        if let Ok((entity, current)) = cameras.get(camera)
+            && current != Some(&LensMaskReadout(stats))
+        {
+            commands.entity(entity).insert(LensMaskReadout(stats));
+        }
+    }
 }
 
 /// What the last frame of a lens-mask view counted (`counters` in the shaders, after the
@@ -233,21 +272,69 @@ pub struct LensMask {
     /// Lens points on the pattern's convex hull (`MaskParams::hull`).
     hull: u32,
     occluders: TextureView,
-    /// The counters of the last frame, copied for capture (shaders' `counters`).
-    pub(super) stats_readback: Buffer,
+    /// The counters of a frame (shaders' `counters`), copied when `readback` is idle.
+    stats_readback: Buffer,
+    readback: Arc<AtomicU8>,
+    /// The budget this view grew to after losing fragments (no budget set).
+    grown_budget: Arc<AtomicU32>,
+    budget_set: bool,
     group: BindGroup,
     occluder_pipeline: CachedRenderPipelineId,
     build_pipeline: CachedRenderPipelineId,
     resolve_pipeline: CachedRenderPipelineId,
 }
 
+// The states of `LensMask::readback`: the buffer is free, holds a frame's counters, is being
+// mapped, or is mapped. Counters are copied only into a free buffer, never into a mapped one.
+const READBACK_IDLE: u8 = 0;
+const READBACK_COPIED: u8 = 1;
+const READBACK_MAPPING: u8 = 2;
+const READBACK_MAPPED: u8 = 3;
+
 impl LensMask {
-    pub(super) fn read_stats(&self) -> LensMaskStats {
+    /// Starts mapping the counters of the frame just submitted, if a copy was made.
+    pub(super) fn request_stats(&self) {
+        if self
+            .readback
+            .compare_exchange(READBACK_COPIED, READBACK_MAPPING, Ordering::AcqRel, Ordering::Acquire)
+            .is_ok()
+        {
+            let state = self.readback.clone();
+            self.stats_readback.slice(..).map_async(MapMode::Read, move |result| {
+                // A failed map (device lost) leaves the view without statistics, never stuck.
+                state.store(if result.is_ok() { READBACK_MAPPED } else { READBACK_IDLE }, Ordering::Release);
+            });
+        }
+    }
+
+    /// The counters, once mapped; grows the pool of a view without a set budget that lost
+    /// fragments, and publishes them for the camera.
+    pub(super) fn take_stats(&self, reports: &LensMaskReports, camera: &MainEntity) -> Option<LensMaskStats> {
+        if self.readback.load(Ordering::Acquire) != READBACK_MAPPED {
+            return None;
+        }
         let data = self.stats_readback.slice(..).get_mapped_range();
         let stats = LensMaskStats::from_counters(bytemuck::cast_slice(&data));
         drop(data);
         self.stats_readback.unmap();
-        stats
+        self.readback.store(READBACK_IDLE, Ordering::Release);
+        if stats.lost_fragments > 0 && !self.budget_set {
+            let grown = self.grown_budget.load(Ordering::Relaxed);
+            self.grown_budget.store((grown * 2).min(LensMaskBudget::MAX_GROWN), Ordering::Relaxed);
+        }
+        reports.publish(camera.id(), stats);
+        Some(stats)
+    }
+}
+
+/// Reads back the counters of views no capture waits for, a frame or more late.
+pub fn read_lens_mask_stats(
+    views: Query<(&LensMask, &MainEntity), Without<CaptureView>>,
+    reports: Res<LensMaskReports>,
+) {
+    for (mask, camera) in &views {
+        mask.take_stats(&reports, camera);
+        mask.request_stats();
     }
 }
 
@@ -280,7 +367,14 @@ pub fn prepare_lens_masks(
         let Some(size) = camera.physical_viewport_size.filter(|s| s.x > 0 && s.y > 0) else { continue };
         let samples = dof.samples.clamp(1, MAX_LENS_MASK_SAMPLES);
         let max_binding = device.limits().max_storage_buffer_binding_size;
-        let pool = pool_for(size, samples, budget.copied().unwrap_or(LensMaskBudget::DEFAULT).0, max_binding);
+        // A set budget holds; otherwise the default, or what the view grew to (carried over when
+        // the buffers are made anew).
+        let grown_budget = existing
+            .as_ref()
+            .map_or_else(|| Arc::new(AtomicU32::new(LensMaskBudget::DEFAULT.0)), |m| m.grown_budget.clone());
+        let budget_set = budget.is_some();
+        let fragments_per_pixel = budget.map_or_else(|| grown_budget.load(Ordering::Relaxed), |b| b.0);
+        let pool = pool_for(size, samples, fragments_per_pixel, max_binding);
         let format = target.main_texture_format();
         let occluder_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Occluders);
         let build_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Build(format));
@@ -300,12 +394,14 @@ pub fn prepare_lens_masks(
             Some(mut mask) if mask.size == size && mask.samples == samples && mask.pool == pool => {
                 (mask.occluder_pipeline, mask.build_pipeline, mask.resolve_pipeline) =
                     (occluder_pipeline, build_pipeline, resolve_pipeline);
+                mask.budget_set = budget_set;
                 queue.write_buffer(&mask.params, 0, &band_params(GpuMaskParams { hull: mask.hull, ..params }, pool));
             }
             _ => {
                 let mut mask = allocate(&device, &queue, &pipeline_cache, &pipelines, params, pool);
                 (mask.occluder_pipeline, mask.build_pipeline, mask.resolve_pipeline) =
                     (occluder_pipeline, build_pipeline, resolve_pipeline);
+                (mask.grown_budget, mask.budget_set) = (grown_budget, budget_set);
                 commands.entity(entity).insert(mask);
             }
         }
@@ -401,6 +497,9 @@ fn allocate(
         hull: params.hull,
         occluders,
         stats_readback,
+        readback: Arc::new(AtomicU8::new(READBACK_IDLE)),
+        grown_budget: Arc::new(AtomicU32::new(LensMaskBudget::DEFAULT.0)),
+        budget_set: false,
         group,
         occluder_pipeline: CachedRenderPipelineId::INVALID,
         build_pipeline: CachedRenderPipelineId::INVALID,
@@ -544,7 +643,9 @@ pub fn lens_mask_pass(
         pass.set_bind_group(2, &mask.group, &band);
         pass.draw(0..3, 0..1);
     }
-    ctx.command_encoder().copy_buffer_to_buffer(&mask.counters, 0, &mask.stats_readback, 0, COUNTERS as u64 * 4);
+    if mask.readback.compare_exchange(READBACK_IDLE, READBACK_COPIED, Ordering::AcqRel, Ordering::Acquire).is_ok() {
+        ctx.command_encoder().copy_buffer_to_buffer(&mask.counters, 0, &mask.stats_readback, 0, COUNTERS as u64 * 4);
+    }
     report.drawn(view_entity, atoms.count);
 }
 

@@ -18,7 +18,7 @@ pub mod shaders;
 pub use capture::{CaptureView, FrameCapture, WaitForGpuEachFrame};
 pub use dof::{DepthOfFieldSettings, DofMode};
 pub use gpu_types::Shading;
-pub use lens_mask::{LensMaskBudget, LensMaskStats};
+pub use lens_mask::{LensMaskBudget, LensMaskReadout, LensMaskStats};
 
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::core_pipeline::{Core3d, Core3dSystems};
@@ -53,12 +53,15 @@ impl Plugin for MoleculeRenderPlugin {
             ExtractComponentPlugin::<CaptureView>::default(),
             ExtractComponentPlugin::<LensMaskBudget>::default(),
         ))
-        .add_systems(PostUpdate, dof::apply_bevy_depth_of_field);
+        .add_systems(PostUpdate, dof::apply_bevy_depth_of_field)
+        .add_systems(PreUpdate, lens_mask::publish_lens_mask_readouts);
         let drawn = DrawnFrames::default();
-        app.insert_resource(drawn.clone());
+        let lens_mask_reports = lens_mask::LensMaskReports::default();
+        app.insert_resource(drawn.clone()).insert_resource(lens_mask_reports.clone());
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
         render_app
             .insert_resource(drawn)
+            .insert_resource(lens_mask_reports)
             .init_resource::<SpecializedRenderPipelines<impostor::ImpostorPipeline>>()
             .init_resource::<SpecializedRenderPipelines<reference::ReferencePipelines>>()
             .init_resource::<SpecializedRenderPipelines<lens_mask::LensMaskPipelines>>()
@@ -83,6 +86,7 @@ impl Plugin for MoleculeRenderPlugin {
                     capture::prepare_capture_buffers.in_set(RenderSystems::PrepareResources),
                     lens_mask::prepare_lens_masks.in_set(RenderSystems::PrepareResources),
                     (
+                        lens_mask::read_lens_mask_stats,
                         capture::send_captures,
                         capture::wait_for_gpu.run_if(resource_exists::<WaitForGpuEachFrame>),
                         capture::clear_draw_log,

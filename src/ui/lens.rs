@@ -4,7 +4,7 @@
 //! reference keeps accumulating while nothing moves.
 
 use crate::focus::{Autofocus, FocusPoint};
-use crate::render::{DepthOfFieldSettings, DofMode, MoleculeView};
+use crate::render::{DepthOfFieldSettings, DofMode, LensMaskReadout, MoleculeView};
 use crate::scene::AtomBounds;
 use bevy::prelude::*;
 use bevy_egui::egui;
@@ -55,6 +55,17 @@ pub fn lens_controls(
         view.show_focal_plane = overlay;
     }
     manual
+}
+
+/// What the lens-mask mode's last read-back frame counted; lost fragments in the error colour
+/// (the pool grows by itself, so they last a frame or two).
+pub fn lens_mask_readout(ui: &mut egui::Ui, readout: Option<&LensMaskReadout>) {
+    let Some(LensMaskReadout(stats)) = readout else { return };
+    ui.small(format!("{} fragments listed, at most {} in a pixel", stats.fragments, stats.longest_list));
+    if stats.lost_fragments > 0 {
+        let text = format!("{} fragments lost to a full pool (growing it)", stats.lost_fragments);
+        ui.colored_label(super::panel::ERROR_COLOR, egui::RichText::new(text).small());
+    }
 }
 
 /// View depths of the molecule's nearest and farthest points from this camera, Å.

@@ -5,7 +5,7 @@ use crate::focus::{Autofocus, SelectedResidues};
 use crate::interact::ViewerCommand;
 use crate::movie::preview::MovieDraft;
 use crate::playback::{OpeningTrajectory, Playback};
-use crate::render::{DepthOfFieldSettings, MoleculeView, Shading};
+use crate::render::{DepthOfFieldSettings, DofMode, LensMaskReadout, MoleculeView, Shading};
 use crate::scene::{AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, RadiusScale};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
@@ -27,6 +27,7 @@ type ViewControls<'a> = (
     &'a Projection,
     &'a Camera,
     &'a GlobalTransform,
+    Option<&'a LensMaskReadout>,
 );
 
 #[allow(clippy::too_many_arguments)]
@@ -83,7 +84,7 @@ pub fn side_panel(
                 ui.separator();
                 residues::selection_section(ui, &mut state.selection, &m.structure, &mut selected, &mut commands);
             }
-            for (mut view, dof, autofocus, projection, camera, transform) in &mut views {
+            for (mut view, dof, autofocus, projection, camera, transform, readout) in &mut views {
                 ui.separator();
                 let mut shading = view.shading;
                 ui.horizontal(|ui| {
@@ -97,6 +98,9 @@ pub fn side_panel(
                 if let (Some(mut dof), Projection::Perspective(p)) = (dof, projection) {
                     let fov = p.fov.to_degrees();
                     let manual = lens::lens_controls(ui, &mut dof, &mut view, fov);
+                    if dof.mode == DofMode::LensMask {
+                        lens::lens_mask_readout(ui, readout);
+                    }
                     let height = camera.physical_viewport_size().map_or(720.0, |s| s.y as f32);
                     let depths = lens::molecule_depths(&bounds, transform);
                     lens::coc_readout(ui, &dof, depths, fov, height);
