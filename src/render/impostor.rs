@@ -182,15 +182,24 @@ impl ImpostorDrawLog {
     }
 }
 
-/// What every atom pass reports when it has drawn a view completely: the view goes into the
-/// draw log (captures wait for it), and the frame counts in [`DrawnFrames`] if it held atoms.
+/// What every atom pass draws with: the atoms, the views' cameras and the pipelines, and
+/// where it reports that it has drawn a view completely (the view goes into the draw log, which
+/// captures wait for, and the frame counts in [`DrawnFrames`] if it held atoms).
 #[derive(bevy::ecs::system::SystemParam)]
-pub struct DrawReport<'w> {
+pub struct AtomDraw<'w> {
+    atoms: Option<Res<'w, GpuAtoms>>,
+    uniforms: Res<'w, ImpostorViewUniforms>,
+    pub pipeline_cache: Res<'w, PipelineCache>,
     log: Res<'w, ImpostorDrawLog>,
     frames: Res<'w, DrawnFrames>,
 }
 
-impl DrawReport<'_> {
+impl AtomDraw<'_> {
+    /// The atoms and the views' bind group (group 0), once both are uploaded.
+    pub fn inputs(&self) -> Option<(&GpuAtoms, &BindGroup)> {
+        Some((self.atoms.as_deref()?, self.uniforms.bind_group.as_ref()?))
+    }
+
     pub fn drawn(&self, view: Entity, atoms: u32) {
         if atoms > 0 {
             self.frames.0.fetch_add(1, Ordering::Relaxed);
@@ -311,19 +320,16 @@ pub fn prepare_impostor_views(
 }
 
 /// The sharp pass, or the coverage core and shell passes, straight into the view.
-#[allow(clippy::too_many_arguments)]
 pub fn atom_pass(
     view: ViewQuery<(&ViewTarget, &ViewDepthTexture, &ImpostorView, &ExtractedCamera)>,
-    atoms: Option<Res<GpuAtoms>>,
-    uniforms: Res<ImpostorViewUniforms>,
     orders: Res<DrawOrders>,
-    pipeline_cache: Res<PipelineCache>,
-    report: DrawReport,
+    draw: AtomDraw,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
     let (target, depth, impostor, camera) = view.into_inner();
-    let (Some(atoms), Some(view_bind_group)) = (atoms, uniforms.bind_group.as_ref()) else { return };
+    let Some((atoms, view_bind_group)) = draw.inputs() else { return };
+    let pipeline_cache = &draw.pipeline_cache;
     // (pipeline, bind group 2) per draw, all ready or nothing is drawn.
     let draws: [Option<(&RenderPipeline, Option<&BindGroup>)>; 2] = match &impostor.passes {
         AtomPasses::Sharp(id) => {
@@ -364,5 +370,5 @@ pub fn atom_pass(
             pass.draw(0..4, 0..atoms.count);
         }
     }
-    report.drawn(view_entity, atoms.count);
+    draw.drawn(view_entity, atoms.count);
 }

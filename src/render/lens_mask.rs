@@ -13,12 +13,11 @@
 //! gracefully (see the shaders) and are counted in [`LensMaskStats`], which captured frames
 //! carry.
 
-use super::atoms::GpuAtoms;
 use super::capture::CaptureView;
 use super::coverage::{DrawOrderLayout, DrawOrders};
 use super::dof::{DepthOfFieldSettings, DofMode};
 use super::gpu_types::GpuMaskParams;
-use super::impostor::{DrawReport, ImpostorPipeline, ImpostorView, ImpostorViewUniforms};
+use super::impostor::{AtomDraw, ImpostorPipeline, ImpostorView};
 use super::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER};
 use crate::optics::fibonacci_disc;
 use bevy::core_pipeline::FullscreenShader;
@@ -555,19 +554,16 @@ fn convex_hull(points: &[[f32; 2]]) -> Vec<[f32; 2]> {
     hull
 }
 
-#[allow(clippy::too_many_arguments)]
 pub fn lens_mask_pass(
     view: ViewQuery<(&ViewTarget, &ImpostorView, &LensMask)>,
-    atoms: Option<Res<GpuAtoms>>,
-    uniforms: Res<ImpostorViewUniforms>,
     orders: Res<DrawOrders>,
-    pipeline_cache: Res<PipelineCache>,
-    report: DrawReport,
+    draw: AtomDraw,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
     let (target, impostor, mask) = view.into_inner();
-    let (Some(atoms), Some(view_bind_group)) = (atoms, uniforms.bind_group.as_ref()) else { return };
+    let Some((atoms, view_bind_group)) = draw.inputs() else { return };
+    let pipeline_cache = &draw.pipeline_cache;
     let (Some(occluder), Some(build), Some(resolve), Some(order)) = (
         pipeline_cache.get_render_pipeline(mask.occluder_pipeline),
         pipeline_cache.get_render_pipeline(mask.build_pipeline),
@@ -646,7 +642,7 @@ pub fn lens_mask_pass(
     if mask.readback.compare_exchange(READBACK_IDLE, READBACK_COPIED, Ordering::AcqRel, Ordering::Acquire).is_ok() {
         ctx.command_encoder().copy_buffer_to_buffer(&mask.counters, 0, &mask.stats_readback, 0, COUNTERS as u64 * 4);
     }
-    report.drawn(view_entity, atoms.count);
+    draw.drawn(view_entity, atoms.count);
 }
 
 #[cfg(test)]

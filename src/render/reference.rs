@@ -10,7 +10,7 @@
 use super::MoleculeView;
 use super::atoms::GpuAtoms;
 use super::dof::{DepthOfFieldSettings, DofMode};
-use super::impostor::{AtomPasses, DrawReport, ImpostorView, ImpostorViewUniforms};
+use super::impostor::{AtomDraw, AtomPasses, ImpostorView};
 use super::shaders::ACCUMULATE_SHADER;
 use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
@@ -254,19 +254,16 @@ fn allocate(
     }
 }
 
-#[allow(clippy::too_many_arguments)]
 pub fn reference_pass(
     view: ViewQuery<(&ViewTarget, &ImpostorView, &ReferenceAccumulation)>,
-    atoms: Option<Res<GpuAtoms>>,
-    uniforms: Res<ImpostorViewUniforms>,
-    pipeline_cache: Res<PipelineCache>,
-    report: DrawReport,
+    draw: AtomDraw,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
     let (target, impostor, accumulation) = view.into_inner();
     let AtomPasses::Reference { sample_pipeline, sample_offsets } = &impostor.passes else { return };
-    let (Some(atoms), Some(view_bind_group)) = (atoms, uniforms.bind_group.as_ref()) else { return };
+    let Some((atoms, view_bind_group)) = draw.inputs() else { return };
+    let pipeline_cache = &draw.pipeline_cache;
     let (Some(sample_pipeline), Some(accumulate), Some(resolve)) = (
         pipeline_cache.get_render_pipeline(*sample_pipeline),
         pipeline_cache.get_render_pipeline(accumulation.accumulate_pipeline),
@@ -342,6 +339,6 @@ pub fn reference_pass(
     pass.set_bind_group(0, &accumulation.groups[source], &[]);
     pass.draw(0..3, 0..1);
     if accumulation.complete() {
-        report.drawn(view_entity, atoms.count);
+        draw.drawn(view_entity, atoms.count);
     }
 }
