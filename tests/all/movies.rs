@@ -80,12 +80,19 @@ fn the_same_frame_renders_byte_identical() {
     let dir = scratch("determinism");
     let path = path_file(&dir);
     let out = |name: &str| dir.join(format!("{name}-%03d.png")).to_str().unwrap().to_string();
-    for name in ["first", "second"] {
-        let run = record(&path, &out(name), &["--frames", "17..18", "--dof", "reference", "--samples", "16"]);
-        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    // The reference, and lens-mask, whose lists fill in a different order every run.
+    for (mode, samples) in [("reference", "16"), ("lens-mask", "64")] {
+        for name in ["first", "second"] {
+            let run = record(
+                &path,
+                &out(&format!("{mode}-{name}")),
+                &["--frames", "17..18", "--dof", mode, "--samples", samples],
+            );
+            assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        }
+        let read = |name: &str| std::fs::read(dir.join(format!("{mode}-{name}-017.png"))).unwrap();
+        assert!(read("first") == read("second"), "{mode}");
     }
-    let read = |name: &str| std::fs::read(dir.join(format!("{name}-017.png"))).unwrap();
-    assert!(read("first") == read("second"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
