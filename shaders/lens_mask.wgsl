@@ -14,7 +14,7 @@
 #import molfocus::optics::coc_radius
 #import molfocus::shading::shade
 #import molfocus::sphere::sphere_entry
-#import molfocus::lens_mask_params::{MaskParams, MAX_WORDS, STAT_LOST_FRAGMENTS}
+#import molfocus::lens_mask_params::{MaskParams, MAX_WORDS, STAT_LOST_FRAGMENTS, LOST_FIXED, band_pixel}
 
 @group(2) @binding(0) var<uniform> params: MaskParams;
 // The lens pattern: N points of the unit disc (scaled by the aperture radius), the
@@ -39,7 +39,6 @@
 // insertion sort takes in linear time. Only a hint: the resolve is exact in any order.
 @group(3) @binding(0) var<storage, read> draw_order: array<u32>;
 const LENS_GRID: i32 = 16;
-const LOST_FIXED: f32 = 256.0;
 
 
 // The quad's depth is the atom's front z - r, for the depth test against the occluders of
@@ -173,8 +172,7 @@ fn fs_build(in: ImpostorVertex) -> @location(0) vec4<f32> {
     if seen == 0u {
         return vec4<f32>(0.0);
     }
-    let pixel = vec2<u32>(floor(in.clip_position.xy));
-    let index = (pixel.y - params.band_top) * params.width + pixel.x;
+    let index = band_pixel(params, in.clip_position.xy);
     let node = atomicAdd(&counters[0], 1u);
     if node < params.capacity {
         links[node] = vec2<u32>(atomicExchange(&heads[index], node + 1u), in.atom);

@@ -23,6 +23,15 @@ struct MaskParams {
     background: vec4<f32>,
 }
 
+// The `lost` colour sums are kept in units of 1/LOST_FIXED.
+const LOST_FIXED: f32 = 256.0;
+
+// Index of a pixel (framebuffer position) in the per-pixel buffers, which hold one band.
+fn band_pixel(params: MaskParams, position: vec2<f32>) -> u32 {
+    let pixel = vec2<u32>(floor(position));
+    return (pixel.y - params.band_top) * params.width + pixel.x;
+}
+
 // The most mask words a fragment carries: 256 lens samples.
 const MAX_WORDS: u32 = 8u;
 // The words of `counters` after the pool's node counter (keep in sync with `LensMaskStats` in

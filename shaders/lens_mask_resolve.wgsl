@@ -19,7 +19,7 @@
 #import molfocus::atoms::{view, view_sphere, atom_albedo}
 #import molfocus::shading::{shade, SHADING_FLAT}
 #import molfocus::focal_plane::with_focal_plane
-#import molfocus::lens_mask_params::{MaskParams, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, ray_entry_depth}
+#import molfocus::lens_mask_params::{MaskParams, LOST_FIXED, band_pixel, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, ray_entry_depth}
 
 @group(2) @binding(0) var<uniform> params: MaskParams;
 @group(2) @binding(1) var<storage, read> lens_pattern: array<vec2<f32>>;
@@ -29,7 +29,6 @@
 @group(2) @binding(5) var<storage, read_write> masks: array<u32>;
 @group(2) @binding(6) var<storage, read_write> counters: array<atomic<u32>>;
 @group(2) @binding(7) var<storage, read_write> lost: array<u32>;
-const LOST_FIXED: f32 = 256.0;
 
 const MAX_KEPT: u32 = 64u;
 const MAX_SAMPLES: u32 = 256u;
@@ -52,8 +51,7 @@ fn front_depth(sphere: vec4<f32>) -> f32 {
 
 @fragment
 fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
-    let pixel = vec2<u32>(floor(position.xy));
-    let index = (pixel.y - params.band_top) * params.width + pixel.x;
+    let index = band_pixel(params, position.xy);
     let head = heads[index];
     let lost_samples = lost[index * 4u + 3u];
     if head == 0u && lost_samples == 0u {

@@ -44,8 +44,6 @@ pub struct HeadlessRenderer {
     camera: Entity,
     frames: Receiver<FrameCapture>,
     capture: CaptureView,
-    /// The lens-mask pool as set by the owner; `None`: grown until nothing is lost.
-    lens_mask_budget: Option<u32>,
 }
 
 static LOGGING_INSTALLED: AtomicBool = AtomicBool::new(false);
@@ -99,7 +97,7 @@ impl HeadlessRenderer {
         let look = LookAt { eye: Vec3::Z * 50.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
         let camera =
             app.world_mut().spawn((molecule_camera(&look, Shading::Lit, [0, 0, 0]), target, capture.clone())).id();
-        Ok(Self { app, camera, frames, capture, lens_mask_budget: None })
+        Ok(Self { app, camera, frames, capture })
     }
 
     /// Renders into a new image of this size from the next frame on.
@@ -182,10 +180,9 @@ impl HeadlessRenderer {
         Ok(())
     }
 
-    /// The lens-mask mode's fragment pool, in fragments per pixel. `None`: the default, doubled
-    /// by [`Self::render`] until no fragment is lost.
+    /// The lens-mask mode's fragment pool, in fragments per pixel. `None`: the default, which
+    /// the renderer doubles after a frame that lost fragments (and [`Self::render`] redraws it).
     pub fn set_lens_mask_budget(&mut self, budget: Option<u32>) {
-        self.lens_mask_budget = budget;
         let mut camera = self.app.world_mut().entity_mut(self.camera);
         match budget {
             Some(b) => camera.insert(LensMaskBudget(b)),
@@ -226,7 +223,7 @@ impl HeadlessRenderer {
         let mut frame = self.render_once()?;
         for _ in 0..doublings {
             let lost = frame.lens_mask.is_some_and(|s| s.lost_fragments > 0);
-            if !lost || self.lens_mask_budget.is_some() {
+            if !lost || self.app.world().entity(self.camera).contains::<LensMaskBudget>() {
                 break;
             }
             frame = self.render_once()?;

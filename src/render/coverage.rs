@@ -1,8 +1,9 @@
 //! Draw order for coverage depth of field: per view, the atoms sorted back to front by the
 //! view depth of their centres (dof-method.md "Compositing", option 1), so that the shells
 //! composite with "over". The lens-mask mode draws in the same order, so that its per-pixel
-//! lists come out nearly sorted front to back (shaders/lens_mask.wgsl). Sorted during extraction straight from the atom components into the
-//! queue's staging memory, and only when the camera or the atoms moved.
+//! lists come out nearly sorted front to back (shaders/lens_mask.wgsl). Sorted during
+//! extraction straight from the atom components into the queue's staging memory, and only when
+//! the camera or the atoms moved.
 
 use super::depth_order::DepthSorter;
 use super::dof::{DepthOfFieldSettings, DofMode};
@@ -52,10 +53,10 @@ pub fn extract_draw_orders(
     mut depths: Local<Vec<f32>>,
 ) {
     let count = atoms.iter().len() as u32;
-    let coverage_views: Vec<_> =
+    let sorted_views: Vec<_> =
         cameras.iter().filter(|(_, _, dof)| matches!(dof.mode, DofMode::Coverage | DofMode::LensMask)).collect();
-    orders.0.retain(|view, _| coverage_views.iter().any(|(v, _, _)| v == view));
-    for (view, transform, _) in coverage_views {
+    orders.0.retain(|view, _| sorted_views.iter().any(|(v, _, _)| v == view));
+    for (view, transform, _) in sorted_views {
         let key = (transform.to_matrix().to_cols_array(), revision.geometry, count);
         if orders.0.get(&view).is_some_and(|o| o.key == key) {
             continue;

@@ -30,7 +30,7 @@ pub struct GpuViewParams {
 }
 
 /// The lens-mask mode's view. Keep in sync with `MaskParams` in shaders/lens_mask_params.wgsl.
-#[derive(ShaderType, Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+#[derive(ShaderType, Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuMaskParams {
     pub width: u32,

@@ -8,10 +8,9 @@
 //! [`LensMaskBudget`] fragments per pixel of the view, within the device's storage binding
 //! limit and [`POOL_BYTES`]. When that is less than the whole view needs, the view is drawn in
 //! horizontal bands, each built and resolved before the next reuses the pool and the per-pixel
-//! buffers (which hold one band). A band whose
-//! fragments overflow the pool, and a pixel with more fragments than the resolve keeps, degrade
-//! gracefully (see the shaders) and are counted in [`LensMaskStats`], which captured frames
-//! carry.
+//! buffers (which hold one band). Fragments that find the pool spent degrade gracefully (see
+//! the shaders) and are counted in [`LensMaskStats`], which captured frames carry and the
+//! window reads back; a view without a set budget then grows its pool.
 
 use super::capture::CaptureView;
 use super::coverage::{DrawOrderLayout, DrawOrders};
@@ -38,8 +37,6 @@ use std::sync::{Arc, Mutex};
 pub const MAX_LENS_MASK_SAMPLES: u32 = 256;
 /// The node pool's memory at most, all its buffers together.
 pub const POOL_BYTES: u64 = 512 << 20;
-/// `MAX_KEPT` in shaders/lens_mask_resolve.wgsl: a pixel's nodes resolved in exact depth order.
-pub const MAX_KEPT_FRAGMENTS: u32 = 64;
 
 /// Put on a camera in the lens-mask mode to set its pool: fragments per pixel of the view (on
 /// average; a pixel's list may be longer). Without it, [`LensMaskBudget::DEFAULT`].
@@ -89,7 +86,7 @@ pub fn publish_lens_mask_readouts(
 /// pool's node counter).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct LensMaskStats {
-    /// Pixels that degraded: more fragments than the resolve keeps, or fragments lost.
+    /// Pixels that lost fragments to a full pool while samples were still open.
     pub degraded_pixels: u32,
     /// Fragments that found the pool spent (resolved as scalar coverage).
     pub lost_fragments: u32,
@@ -267,15 +264,15 @@ pub struct LensMask {
     heads: Buffer,
     lost: Buffer,
     counters: Buffer,
-    params: Buffer,
-    /// Lens points on the pattern's convex hull (`MaskParams::hull`).
-    hull: u32,
+    params_buffer: Buffer,
+    /// What `params_buffer` holds (for its first band), rewritten only when it changes.
+    params: GpuMaskParams,
     occluders: TextureView,
     /// The counters of a frame (shaders' `counters`), copied when `readback` is idle.
     stats_readback: Buffer,
     readback: Arc<AtomicU8>,
     /// The budget this view grew to after losing fragments (no budget set).
-    grown_budget: Arc<AtomicU32>,
+    grown_budget: AtomicU32,
     budget_set: bool,
     group: BindGroup,
     occluder_pipeline: CachedRenderPipelineId,
@@ -368,17 +365,15 @@ pub fn prepare_lens_masks(
         let max_binding = device.limits().max_storage_buffer_binding_size;
         // A set budget holds; otherwise the default, or what the view grew to (carried over when
         // the buffers are made anew).
-        let grown_budget = existing
-            .as_ref()
-            .map_or_else(|| Arc::new(AtomicU32::new(LensMaskBudget::DEFAULT.0)), |m| m.grown_budget.clone());
+        let grown_budget =
+            existing.as_ref().map_or(LensMaskBudget::DEFAULT.0, |m| m.grown_budget.load(Ordering::Relaxed));
         let budget_set = budget.is_some();
-        let fragments_per_pixel = budget.map_or_else(|| grown_budget.load(Ordering::Relaxed), |b| b.0);
-        let pool = pool_for(size, samples, fragments_per_pixel, max_binding);
+        let pool = pool_for(size, samples, budget.map_or(grown_budget, |b| b.0), max_binding);
         let format = target.main_texture_format();
         let occluder_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Occluders);
         let build_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Build(format));
         let resolve_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Resolve(format));
-        let params = GpuMaskParams {
+        let mut params = GpuMaskParams {
             width: size.x,
             height: size.y,
             samples,
@@ -394,13 +389,17 @@ pub fn prepare_lens_masks(
                 (mask.occluder_pipeline, mask.build_pipeline, mask.resolve_pipeline) =
                     (occluder_pipeline, build_pipeline, resolve_pipeline);
                 mask.budget_set = budget_set;
-                queue.write_buffer(&mask.params, 0, &band_params(GpuMaskParams { hull: mask.hull, ..params }, pool));
+                params.hull = mask.params.hull;
+                if params != mask.params {
+                    queue.write_buffer(&mask.params_buffer, 0, &band_params(params, pool));
+                    mask.params = params;
+                }
             }
             _ => {
                 let mut mask = allocate(&device, &queue, &pipeline_cache, &pipelines, params, pool);
                 (mask.occluder_pipeline, mask.build_pipeline, mask.resolve_pipeline) =
                     (occluder_pipeline, build_pipeline, resolve_pipeline);
-                (mask.grown_budget, mask.budget_set) = (grown_budget, budget_set);
+                (mask.grown_budget, mask.budget_set) = (AtomicU32::new(grown_budget), budget_set);
                 commands.entity(entity).insert(mask);
             }
         }
@@ -492,12 +491,12 @@ fn allocate(
         heads,
         lost,
         counters,
-        params: params_buffer,
-        hull: params.hull,
+        params_buffer,
+        params,
         occluders,
         stats_readback,
         readback: Arc::new(AtomicU8::new(READBACK_IDLE)),
-        grown_budget: Arc::new(AtomicU32::new(LensMaskBudget::DEFAULT.0)),
+        grown_budget: AtomicU32::new(LensMaskBudget::DEFAULT.0),
         budget_set: false,
         group,
         occluder_pipeline: CachedRenderPipelineId::INVALID,
