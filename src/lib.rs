@@ -15,7 +15,6 @@ pub mod interact;
 pub mod movie;
 pub mod optics;
 pub mod playback;
-pub mod playback_bench;
 pub mod quality;
 pub mod render;
 pub mod scene;

@@ -1,8 +1,11 @@
-//! Residue selections as users type them (`A:42`, `A:40-50`, `42`, `resname HEM`, `chain B`),
-//! resolved against a structure, and the centroid that autofocus puts the focal plane on.
-//! Plain Rust.
+//! Residue selections as users type them (`A:42`, `A:40-50`, `42`, `resname HEM`, `chain B`,
+//! `segid PROA`), resolved against a structure, and the centroid that autofocus puts the focal
+//! plane on. Plain Rust.
+//!
+//! A chain prefix (`A:42`) names a chain identifier, or a segment in files whose chains have
+//! none (CHARMM and NAMD files: `PROA:42`), so that every residue has a name that selects it.
 
-use crate::structure::{Residue, Structure};
+use crate::structure::{Chain, Residue, Structure};
 use glam::Vec3;
 
 /// A set of residues.
@@ -18,12 +21,14 @@ pub enum Selection {
     },
     ResidueName(String),
     Chain(String),
+    /// VMD's `segid`: PDB columns 73-76.
+    Segment(String),
 }
 
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum SelectionError {
     #[error(
-        "cannot read selection {0:?}: use A:42, A:40-50, A:42B (insertion code), 42, 40-50, resname HEM or chain B"
+        "cannot read selection {0:?}: use A:42, A:40-50, A:42B (insertion code), 42, 40-50, resname HEM, chain B or segid PROA"
     )]
     Syntax(String),
     #[error("{0}")]
@@ -51,6 +56,9 @@ impl std::str::FromStr for Selection {
             }
             (Some(k), Some(id), None) if k.eq_ignore_ascii_case("chain") => {
                 return Ok(Selection::Chain(id.to_string()));
+            }
+            (Some(k), Some(id), None) if k.eq_ignore_ascii_case("segid") => {
+                return Ok(Selection::Segment(id.to_string()));
             }
             (Some(_), None, None) => {}
             _ => return Err(syntax()),
@@ -99,7 +107,23 @@ impl std::fmt::Display for Selection {
             }
             Selection::ResidueName(name) => write!(f, "resname {name}"),
             Selection::Chain(id) => write!(f, "chain {id}"),
+            Selection::Segment(id) => write!(f, "segid {id}"),
         }
+    }
+}
+
+/// What a chain prefix (`A:42`) names: the chain identifier, or the segment where there is none.
+pub fn chain_name(chain: &Chain) -> &str {
+    if chain.id.is_empty() { &chain.segment } else { &chain.id }
+}
+
+/// A chain as the panel and tooltips label it: `chain A`, `segid PROA`, both, or neither.
+pub fn chain_label(chain: &Chain) -> String {
+    match (chain.id.is_empty(), chain.segment.is_empty()) {
+        (false, true) => format!("chain {}", chain.id),
+        (true, false) => format!("segid {}", chain.segment),
+        (false, false) => format!("chain {}, segid {}", chain.id, chain.segment),
+        (true, true) => "no chain id".to_string(),
     }
 }
 
@@ -111,9 +135,9 @@ pub fn describe(structure: &Structure, residue: &Residue) -> String {
 impl Selection {
     /// The selection that names exactly this residue (by chain, number and insertion code).
     pub fn of_residue(structure: &Structure, residue: &Residue) -> Selection {
-        let chain = &structure.chain_of(residue).id;
+        let chain = chain_name(structure.chain_of(residue));
         Selection::Residues {
-            chain: (!chain.is_empty()).then(|| chain.clone()),
+            chain: (!chain.is_empty()).then(|| chain.to_string()),
             first: residue.number,
             last: residue.number,
             insertion_code: residue.insertion_code,
@@ -121,15 +145,16 @@ impl Selection {
     }
 
     fn matches(&self, structure: &Structure, residue: &Residue) -> bool {
-        let chain_id = &structure.chain_of(residue).id;
+        let chain_of = structure.chain_of(residue);
         match self {
             Selection::Residues { chain, first, last, insertion_code } => {
-                chain.as_ref().is_none_or(|c| c == chain_id)
+                chain.as_ref().is_none_or(|c| c == chain_name(chain_of))
                     && (*first..=*last).contains(&residue.number)
                     && (insertion_code.is_none() || residue.insertion_code == *insertion_code)
             }
             Selection::ResidueName(name) => residue.name.as_str().eq_ignore_ascii_case(name),
-            Selection::Chain(id) => chain_id == id,
+            Selection::Chain(id) => chain_of.id == *id,
+            Selection::Segment(id) => chain_of.segment == *id,
         }
     }
 
@@ -141,9 +166,19 @@ impl Selection {
         if !found.is_empty() {
             return Ok(found);
         }
-        let chains: Vec<&str> = structure.chains.iter().map(|c| c.id.as_str()).collect();
+        let chains: Vec<&str> = structure.chains.iter().map(chain_name).collect();
+        let no_ids = structure.chains.iter().all(|c| c.id.is_empty());
         let chain_list = if chains.iter().all(|c| c.is_empty()) {
             "the file has no chain identifiers (select by number alone, e.g. 42)".to_string()
+        } else if no_ids {
+            let mut segments: Vec<&str> = chains.iter().copied().filter(|c| !c.is_empty()).collect();
+            segments.dedup();
+            format!(
+                "the file has no chain identifiers; its segments: {} (select {}:42 or segid {})",
+                segments.join(", "),
+                segments[0],
+                segments[0]
+            )
         } else {
             let mut ids: Vec<&str> = chains.iter().copied().filter(|c| !c.is_empty()).collect();
             ids.dedup();
@@ -154,7 +189,7 @@ impl Selection {
                 let mut candidates: Vec<&Residue> = structure
                     .residues
                     .iter()
-                    .filter(|r| chain.as_ref().is_none_or(|c| *c == structure.chain_of(r).id))
+                    .filter(|r| chain.as_ref().is_none_or(|c| c == chain_name(structure.chain_of(r))))
                     .collect();
                 candidates.sort_by_key(|r| (r.number - first).abs());
                 let near: Vec<String> = candidates.iter().take(5).map(|r| describe(structure, r)).collect();
@@ -194,6 +229,7 @@ mod tests {
         assert_eq!("-3-5".parse(), Ok(residues(None, -3, 5, None)));
         assert_eq!("resname hem".parse(), Ok(Selection::ResidueName("HEM".into())));
         assert_eq!("chain B".parse(), Ok(Selection::Chain("B".into())));
+        assert_eq!("segid PROA".parse(), Ok(Selection::Segment("PROA".into())));
         for bad in ["", "A:", ":42", "A:x", "50-40", "resname", "chain A B", "A:4-5C", "42BC", "hello world"] {
             assert!(bad.parse::<Selection>().is_err(), "{bad:?}");
         }
@@ -203,17 +239,19 @@ mod tests {
     #[test]
     fn a_residue_names_itself() {
         let mut b = crate::structure::StructureBuilder::default();
-        for (chain, number, code) in [("A", 60, None), ("A", 60, Some('B')), ("", 7, None)] {
-            b.begin_chain(chain);
+        for (chain, number, code) in [("A", 60, None), ("A", 60, Some('B')), ("", 7, None), ("", 7, None)] {
+            b.begin_chain_in_segment(chain, if number == 7 && b.atom_count() == 3 { "SOLV" } else { "" });
             b.begin_residue(crate::structure::ShortName::new("GLY"), number, code);
             b.push_atom(crate::structure::ShortName::new("CA"), crate::structure::Element::C, Vec3::ZERO, 0.0, false);
         }
         let s = b.finish(1);
         let names: Vec<String> = s.residues.iter().map(|r| describe(&s, r)).collect();
-        assert_eq!(names, ["A:60 GLY", "A:60B GLY", "7 GLY"]);
+        assert_eq!(names, ["A:60 GLY", "A:60B GLY", "7 GLY", "SOLV:7 GLY"]);
         for (i, r) in s.residues.iter().enumerate() {
             assert!(Selection::of_residue(&s, r).residues(&s).unwrap().contains(&(i as u32)));
         }
         assert_eq!(Selection::of_residue(&s, &s.residues[1]).residues(&s).unwrap(), [1]);
+        assert_eq!(Selection::of_residue(&s, &s.residues[3]).residues(&s).unwrap(), [3]);
+        assert_eq!(Selection::Segment("SOLV".into()).residues(&s).unwrap(), [3]);
     }
 }

@@ -18,9 +18,23 @@ impl StructureBuilder {
 
     /// Starts a new chain; the residues that follow belong to it.
     pub fn begin_chain(&mut self, id: &str) {
+        self.begin_chain_in_segment(id, "");
+    }
+
+    /// Starts a new chain of a named segment (PDB columns 73-76).
+    pub fn begin_chain_in_segment(&mut self, id: &str, segment: &str) {
         let s = &mut self.structure;
         let start = s.residues.len() as u32;
-        s.chains.push(Chain { id: id.to_string(), residues: start..start });
+        s.chains.push(Chain { id: id.to_string(), segment: segment.to_string(), residues: start..start });
+    }
+
+    pub fn atom_count(&self) -> usize {
+        self.structure.atoms.len()
+    }
+
+    /// Records a bond the file states (PDB CONECT), by atom index.
+    pub fn push_bond(&mut self, a: u32, b: u32) {
+        self.structure.bonds.push([a, b]);
     }
 
     /// Starts a new residue in the current chain (a chain without an id is opened if none is).
@@ -72,7 +86,7 @@ fn compact(s: &mut Structure) {
         }
         let end = s.residues.len() as u32;
         if end > start {
-            s.chains.push(Chain { id: chain.id, residues: start..end });
+            s.chains.push(Chain { id: chain.id, segment: chain.segment, residues: start..end });
         }
     }
     for atom in &mut s.atoms {

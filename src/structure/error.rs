@@ -13,9 +13,12 @@ pub enum LoadError {
         "{path}: unknown file type {extension:?}; molfocus reads .pdb, .ent, .cif, .mmcif, .pdbx and .gro files, optionally gzipped (.gz)"
     )]
     UnknownFormat { path: String, extension: String },
-    /// pdbtbx's messages, which quote the offending line.
-    #[error("{path}: not a readable {format} file:\n{message}")]
-    Parse { path: String, format: &'static str, message: String },
+    #[error("{path}: the file is larger than molfocus reads ({} GiB)", limit >> 30)]
+    TooLarge { path: String, limit: u64 },
+    #[error(
+        "{path}: refused while inflating: {consumed} compressed bytes gave {inflated} bytes, more than a structure file holds (a gzip bomb, or not a structure)"
+    )]
+    Inflate { path: String, inflated: u64, consumed: u64 },
     #[error("{path}:{line}: {message}")]
     Line { path: String, line: usize, message: String },
     #[error("{path}: the file holds no atoms")]

@@ -19,6 +19,16 @@ pub(super) fn parse(path: &str, text: &str) -> Result<(Structure, Vec<String>), 
         .trim()
         .parse()
         .map_err(|_| err(2, format!("expected the number of atoms, found {:?}", count_line.trim())))?;
+    // The count is the file's word only; the lines are what it has shown.
+    if atom_count > lines.len().saturating_sub(3) {
+        return Err(err(
+            2,
+            format!(
+                "line 2 announces {atom_count} atoms, but only {} lines follow it (one an atom and the box line)",
+                lines.len().saturating_sub(2)
+            ),
+        ));
+    }
     let field_width = lines.get(2).map_or(8, |l| coordinate_width(l));
     let mut builder = StructureBuilder::with_capacity(atom_count);
     let mut previous_residue: Option<(&str, &str)> = None;
@@ -136,7 +146,9 @@ mod tests {
         let e = parse("w.gro", &short).unwrap_err().to_string();
         assert!(e.starts_with("w.gro:4: atom line too short"), "{e}");
         let e = parse("w.gro", &WATER.replace("    3\n", "    4\n")).unwrap_err().to_string();
-        assert!(e.contains("w.gro:6"), "{e}");
+        assert!(e.starts_with("w.gro:2: line 2 announces 4 atoms, but only 4 lines follow"), "{e}");
+        let e = parse("w.gro", &WATER.replace("    3\n", "2147483647\n")).unwrap_err().to_string();
+        assert!(e.contains("announces 2147483647 atoms"), "{e}");
         let e = parse("w.gro", "title\nmany\n").unwrap_err().to_string();
         assert!(e.starts_with("w.gro:2: expected the number of atoms"), "{e}");
         let e = parse("w.gro", &WATER.replace("0.628", "0.6x8")).unwrap_err().to_string();

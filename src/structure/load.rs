@@ -1,9 +1,18 @@
 //! Entry point of the structure room: picks the reader from the file name and content,
-//! undoes gzip, and rejects files without atoms.
+//! undoes gzip (within bounds), and rejects files without atoms.
 
-use super::{LoadError, Structure, gro, pdb};
+use super::{LoadError, Structure, gro, mmcif, pdb};
 use std::io::Read;
 use std::path::Path;
+
+/// The largest structure text molfocus reads, gzipped or not: 16 times a 1.5-million-atom PDB
+/// file (81 bytes an atom), far past what fits on a GPU as spheres.
+pub const MAX_TEXT_BYTES: u64 = 2 << 30;
+
+/// Past this much inflated text, gzip input must keep a ratio that text can have.
+const INFLATE_CHECK_AFTER: u64 = 32 << 20;
+/// Structure files compress 3-8 times; a gzip bomb (a long run of one byte) hundreds of times.
+const MAX_INFLATE_RATIO: u64 = 64;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
@@ -32,7 +41,14 @@ pub struct Loaded {
 
 pub fn load_path(path: &Path) -> Result<Loaded, LoadError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| LoadError::Io { path: name.clone(), source })?;
+    let io_error = |source| LoadError::Io { path: name.clone(), source };
+    let file = std::fs::File::open(path).map_err(io_error)?;
+    let size = file.metadata().map_err(io_error)?.len();
+    if size > MAX_TEXT_BYTES {
+        return Err(LoadError::TooLarge { path: name, limit: MAX_TEXT_BYTES });
+    }
+    let mut bytes = Vec::with_capacity(size as usize);
+    file.take(MAX_TEXT_BYTES).read_to_end(&mut bytes).map_err(io_error)?;
     load_bytes(&name, &bytes)
 }
 
@@ -40,29 +56,67 @@ pub fn load_path(path: &Path) -> Result<Loaded, LoadError> {
 /// messages.
 pub fn load_bytes(name: &str, bytes: &[u8]) -> Result<Loaded, LoadError> {
     let family = family_from_name(name)?;
-    let io_error = |source| LoadError::Io { path: name.to_string(), source };
+    let inflated;
     let text = if bytes.starts_with(&[0x1f, 0x8b]) {
-        let mut text = String::new();
-        flate2::read::MultiGzDecoder::new(bytes).read_to_string(&mut text).map_err(io_error)?;
-        text
+        inflated = inflate(name, bytes)?;
+        &inflated[..]
     } else {
-        String::from_utf8_lossy(bytes).into_owned()
+        bytes
     };
     let (structure, format, warnings) = match family {
         Family::Gro => {
-            let (s, w) = gro::parse(name, &text)?;
+            let (s, w) = gro::parse(name, &String::from_utf8_lossy(text))?;
             (s, Format::Gro, w)
         }
+        Family::PdbOrMmcif if looks_like_mmcif(text) => {
+            let (s, w) = mmcif::parse(name, text)?;
+            (s, Format::Mmcif, w)
+        }
         Family::PdbOrMmcif => {
-            let format = if looks_like_mmcif(&text) { Format::Mmcif } else { Format::Pdb };
-            let (s, w) = pdb::parse(name, &text, format)?;
-            (s, format, w)
+            let (s, w) = pdb::parse(name, text)?;
+            (s, Format::Pdb, w)
         }
     };
     if structure.atoms.is_empty() {
         return Err(LoadError::Empty { path: name.to_string() });
     }
     Ok(Loaded { structure, format, warnings })
+}
+
+/// Undoes gzip (concatenated members too), refusing output past [`MAX_TEXT_BYTES`] or, after
+/// the first 32 MiB, at a compression ratio no structure file has, so that a gzip bomb costs
+/// a fraction of a second and tens of megabytes, not gigabytes.
+fn inflate(name: &str, compressed: &[u8]) -> Result<Vec<u8>, LoadError> {
+    let mut counted = CountingReader { inner: compressed, read: 0 };
+    let mut decoder = flate2::read::MultiGzDecoder::new(&mut counted);
+    let mut out = Vec::with_capacity(compressed.len().saturating_mul(4).min(INFLATE_CHECK_AFTER as usize));
+    let mut chunk = vec![0u8; 1 << 16];
+    loop {
+        let n = decoder.read(&mut chunk).map_err(|source| LoadError::Io { path: name.to_string(), source })?;
+        if n == 0 {
+            return Ok(out);
+        }
+        out.extend_from_slice(&chunk[..n]);
+        let inflated = out.len() as u64;
+        let consumed = decoder.get_ref().read.max(1);
+        let bomb = inflated > INFLATE_CHECK_AFTER && inflated / consumed > MAX_INFLATE_RATIO;
+        if bomb || inflated > MAX_TEXT_BYTES {
+            return Err(LoadError::Inflate { path: name.to_string(), inflated, consumed });
+        }
+    }
+}
+
+struct CountingReader<'a> {
+    inner: &'a [u8],
+    read: u64,
+}
+
+impl Read for CountingReader<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.read += n as u64;
+        Ok(n)
+    }
 }
 
 enum Family {
@@ -82,11 +136,11 @@ fn family_from_name(name: &str) -> Result<Family, LoadError> {
 }
 
 /// mmCIF files start with a `data_` block (after comments); PDB files never have one.
-fn looks_like_mmcif(text: &str) -> bool {
-    text.lines()
-        .map(str::trim_start)
-        .find(|l| !l.is_empty() && !l.starts_with('#'))
-        .is_some_and(|l| l.starts_with("data_"))
+fn looks_like_mmcif(text: &[u8]) -> bool {
+    text.split(|&b| b == b'\n')
+        .map(<[u8]>::trim_ascii_start)
+        .find(|l| !l.is_empty() && !l.starts_with(b"#"))
+        .is_some_and(|l| l.starts_with(b"data_"))
 }
 
 #[cfg(test)]
@@ -99,8 +153,8 @@ mod tests {
         assert!(matches!(family_from_name("a.gro"), Ok(Family::Gro)));
         let err = family_from_name("x/a.xyz").err().unwrap().to_string();
         assert!(err.contains("x/a.xyz") && err.contains("\"xyz\""), "{err}");
-        assert!(looks_like_mmcif("# comment\n\ndata_4X8U\n"));
-        assert!(!looks_like_mmcif("REMARK data_\nATOM"));
+        assert!(looks_like_mmcif(b"# comment\n\ndata_4X8U\n"));
+        assert!(!looks_like_mmcif(b"REMARK data_\nATOM"));
     }
 
     #[test]
@@ -112,6 +166,21 @@ mod tests {
         let loaded = load_bytes("x.pdb.gz", &gz.finish().unwrap()).unwrap();
         assert_eq!(loaded.structure.atoms.len(), 1);
         assert_eq!(loaded.structure.atoms[0].position, glam::Vec3::new(1.0, 2.0, 3.0));
+    }
+
+    /// 1 GiB of blanks in 1 MiB gzip members (about 1 MB on disk): refused after 32 MiB.
+    #[test]
+    fn a_gzip_bomb_is_refused_early() {
+        use std::io::Write;
+        let mut member = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+        member.write_all(&vec![b' '; 1 << 20]).unwrap();
+        let member = member.finish().unwrap();
+        let bomb = member.repeat(1024);
+        let started = std::time::Instant::now();
+        let err = load_bytes("bomb.pdb.gz", &bomb).unwrap_err();
+        assert!(matches!(err, LoadError::Inflate { inflated, .. } if inflated < 40 << 20), "{err}");
+        assert!(err.to_string().starts_with("bomb.pdb.gz: "), "{err}");
+        assert!(started.elapsed().as_secs_f32() < 2.0);
     }
 
     #[test]

@@ -5,9 +5,12 @@ mod builder;
 pub mod element;
 mod error;
 pub(crate) mod gro;
+pub mod hybrid36;
 mod load;
+mod mmcif;
 mod name;
 mod pdb;
+mod records;
 
 pub use builder::StructureBuilder;
 pub use element::{Element, infer_element};
@@ -45,6 +48,8 @@ pub struct Residue {
 pub struct Chain {
     /// Empty for files without chain identifiers (GRO, many MD-written PDB files).
     pub id: String,
+    /// The segment identifier (PDB columns 73-76, VMD's `segid`); empty where there is none.
+    pub segment: String,
     pub residues: Range<u32>,
 }
 
@@ -56,6 +61,8 @@ pub struct Structure {
     pub chains: Vec<Chain>,
     /// Models (PDB `MODEL`) or frames (GRO) in the file; the structure holds the first.
     pub model_count: usize,
+    /// Bonds the file states (PDB `CONECT`), as pairs of atom indices, each once.
+    pub bonds: Vec<[u32; 2]>,
 }
 
 impl Structure {
@@ -105,13 +112,19 @@ impl Structure {
         let mut out = StructureBuilder::with_capacity(self.atoms.len() * copies);
         for (copy, offset) in self.replica_offsets(copies).into_iter().enumerate() {
             for chain in &self.chains {
-                out.begin_chain(&format!("{}{}", chain.id, copy));
+                out.begin_chain_in_segment(&format!("{}{}", chain.id, copy), &chain.segment);
                 for residue in &self.residues[chain.residues.start as usize..chain.residues.end as usize] {
                     out.begin_residue(residue.name, residue.number, residue.insertion_code);
                     for atom in &self.atoms[residue.atoms.start as usize..residue.atoms.end as usize] {
                         out.push_atom(atom.name, atom.element, atom.position + offset, atom.b_factor, atom.hetero);
                     }
                 }
+            }
+        }
+        let n = self.atoms.len() as u32;
+        for copy in 0..copies as u32 {
+            for &[a, b] in &self.bonds {
+                out.push_bond(a + copy * n, b + copy * n);
             }
         }
         out.finish(self.model_count)

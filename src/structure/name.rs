@@ -22,6 +22,11 @@ impl<const N: usize> ShortName<N> {
         Self(bytes)
     }
 
+    /// The name's bytes, zero-padded.
+    pub fn bytes(&self) -> [u8; N] {
+        self.0
+    }
+
     pub fn as_str(&self) -> &str {
         let len = self.0.iter().position(|&b| b == 0).unwrap_or(N);
         // Only ASCII bytes are ever stored.

@@ -1,244 +1,432 @@
-//! PDB and mmCIF through pdbtbx, behind a tolerance layer for MD-written PDB files.
+//! PDB reader of our own: fixed columns, as gemmi, VMD's plugins and Mol* read them, with the
+//! tolerance that files written in the wild need.
 //!
-//! pdbtbx 0.12 rejects what CHARMM, NAMD and GROMACS write: `REMARK` lines without a remark
-//! number ("Invalid data in field") and `ATOM` lines that end before the element column
-//! ("Line too short"). Its own element guess also reads a blank element column from the atom
-//! name, so an alpha carbon `CA` becomes calcium. Before pdbtbx sees a PDB file we therefore
-//! blank unnumbered REMARKs (keeping line numbers, so pdbtbx's messages still point at the
-//! right line), pad atom records to 80 columns and fill an empty element column with
-//! [`infer_element`]. Everything else, and every real error, is pdbtbx's.
+//! What writers do that the format's text does not foresee, and how it is read here:
+//! - more than 99,999 atoms or 9,999 residues: hybrid-36 fields (gemmi, OpenMM, CHARMM-GUI),
+//!   `*****` serials (VMD), or numbers written modulo 100,000 / 10,000 (MDAnalysis, mdtraj,
+//!   GROMACS); wrapped residue numbers are unwrapped so that every residue stays distinct;
+//! - no element column (CHARMM, NAMD, GROMACS): the element is inferred from the names;
+//! - segment identifiers (columns 73-76) and blank chains (CHARMM, NAMD): chains are split
+//!   where the chain or the segment changes, and after `TER`;
+//! - four-letter residue names (CHARMM's `TIP3`) reaching into column 21;
+//! - CRLF line ends, tabs (a line with tabs is read by its words), missing `END`/`ENDMDL`;
+//! - alternate locations: the first of each residue is kept, and the others are skipped with
+//!   one warning;
+//! - records molfocus does not use (`CRYST1` in any form, cryo-EM's blank one included,
+//!   `REMARK`s without numbers, `ANISOU`, ...) are ignored.
+//!
+//! An atom record that cannot be read is skipped with a warning naming its line; only a file
+//! with no readable atom is refused. Only the first model is read; the others are counted.
 
-use super::{Element, Format, LoadError, ShortName, Structure, StructureBuilder, infer_element};
+use super::records::{Assembler, AtomRecord, Skipped, check_position};
+use super::{Element, LoadError, Structure, hybrid36};
 use glam::Vec3;
-use pdbtbx::{ErrorLevel, PDBError, ReadOptions, StrictnessLevel};
 
-pub(super) fn parse(path: &str, text: &str, format: Format) -> Result<(Structure, Vec<String>), LoadError> {
-    let (input, mut warnings, model_count, no_chain_ids) = match format {
-        Format::Pdb => {
-            let clean = sanitize_pdb(text);
-            (clean.text, clean.warnings, clean.model_count, clean.no_chain_ids)
+/// Bytes of the shortest atom record that holds coordinates (columns 1-54).
+const MIN_ATOM_RECORD: usize = 54;
+
+pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>), LoadError> {
+    // Each atom record is at least a coordinate line long: a bound the file has shown.
+    let mut atoms = Assembler::new(text.len() / (MIN_ATOM_RECORD + 1));
+    let mut skipped = Skipped::default();
+    let mut serials = Serials::default();
+    let mut numbers = ResidueNumbers::default();
+    let mut conects: Vec<(usize, &[u8])> = Vec::new();
+    let mut model_count = 0usize;
+    let mut first_model_done = false;
+    for (index, line) in text.split(|&b| b == b'\n').enumerate() {
+        let line = line.strip_suffix(b"\r").unwrap_or(line);
+        let number = index + 1;
+        if record_is(line, b"MODEL") {
+            model_count += 1;
+            first_model_done |= atoms.atom_count() > 0;
+            continue;
         }
-        _ => (text.to_string(), Vec::new(), 1, false),
-    };
-    let mut options = ReadOptions::new();
-    options
-        .set_format(if format == Format::Mmcif { pdbtbx::Format::Mmcif } else { pdbtbx::Format::Pdb })
-        .set_level(StrictnessLevel::Loose)
-        .set_only_first_model(true);
-    // pdbtbx panics on some malformed input we do not foresee; a panic must not take the app
-    // down with it.
-    let read =
-        std::panic::catch_unwind(|| options.read_raw(std::io::BufReader::new(input.as_bytes()))).map_err(|panic| {
-            let reason =
-                panic.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| panic.downcast_ref::<String>().cloned());
-            LoadError::Parse {
-                path: path.to_string(),
-                format: format.name(),
-                message: format!("pdbtbx could not parse it ({})", reason.unwrap_or_else(|| "internal error".into())),
+        if first_model_done {
+            continue;
+        }
+        if is_atom_record(line) {
+            match read_atom(line, &mut numbers) {
+                Ok(atom) => {
+                    let serial = serials.next(line.get(6..11).unwrap_or(b""));
+                    if atoms.push(number, &atom) {
+                        serials.record(serial, atoms.atom_count() as u32 - 1);
+                    }
+                }
+                Err(reason) => skipped.add(number, reason),
             }
-        })?;
-    let (pdb, notes) = read.map_err(|errors| {
-        if errors.iter().any(|e| e.short_description() == "No Atoms") {
-            LoadError::Empty { path: path.to_string() }
-        } else {
-            LoadError::Parse { path: path.to_string(), format: format.name(), message: describe(&errors) }
-        }
-    })?;
-    warnings.extend(summarise(&notes));
-    let model_count = if format == Format::Mmcif { pdb.model_count() } else { model_count };
-    Ok((to_structure(&pdb, model_count, no_chain_ids), warnings))
-}
-
-/// The breaking errors first (they are why the file was rejected), each once.
-fn describe(errors: &[PDBError]) -> String {
-    let mut sorted: Vec<&PDBError> = errors.iter().collect();
-    sorted.sort_by_key(|e| e.level());
-    sorted.iter().take(5).map(|e| e.to_string().trim_end().to_string()).collect::<Vec<_>>().join("\n")
-}
-
-/// pdbtbx repeats a warning for every line it applies to; keep the first of each kind.
-fn summarise(notes: &[PDBError]) -> Vec<String> {
-    let mut seen: Vec<(&str, usize, String)> = Vec::new();
-    for note in notes.iter().filter(|n| n.level() != ErrorLevel::GeneralWarning) {
-        match seen.iter_mut().find(|(kind, _, _)| *kind == note.short_description()) {
-            Some((_, count, _)) => *count += 1,
-            None => seen.push((note.short_description(), 1, note.to_string().trim_end().to_string())),
+        } else if record_is(line, b"TER") {
+            atoms.end_chain();
+            numbers.reset();
+        } else if record_is(line, b"ENDMDL") {
+            first_model_done |= atoms.atom_count() > 0;
+        } else if record_is(line, b"CONECT") {
+            conects.push((number, line));
+        } else if line == b"END" || record_is(line, b"END ") {
+            break;
         }
     }
-    seen.into_iter()
-        .map(|(_, count, first)| if count > 1 { format!("{first}\n({count} times in all)") } else { first })
-        .collect()
-}
-
-struct Sanitized {
-    text: String,
-    warnings: Vec<String>,
-    model_count: usize,
-    /// No atom record names a chain (column 22): pdbtbx then invents A, B, ... per TER, which
-    /// the file never said, so the chains keep empty identifiers.
-    no_chain_ids: bool,
-}
-
-fn sanitize_pdb(text: &str) -> Sanitized {
-    let mut out = String::with_capacity(text.len() + text.len() / 8);
-    let mut blanked_remarks: Vec<usize> = Vec::new();
-    let mut unnamed_residues: Vec<usize> = Vec::new();
-    let mut serials: Vec<i64> = Vec::new();
-    let mut conects: Vec<(usize, &str)> = Vec::new();
-    let mut model_count = 0;
-    let mut no_chain_ids = true;
-    for (index, line) in text.lines().enumerate() {
-        let is_atom = line.starts_with("ATOM  ") || line.starts_with("HETATM");
-        if is_atom && line.is_ascii() {
-            no_chain_ids &= line.get(21..22).is_none_or(|c| c == " ");
-            if push_atom_record(&mut out, line) {
-                unnamed_residues.push(index + 1);
-            }
-            serials.extend(line.get(6..11).and_then(|f| f.trim().parse::<i64>().ok()));
-        } else if line.starts_with("REMARK") && !has_remark_number(line) {
-            blanked_remarks.push(index + 1);
-        } else {
-            if line.starts_with("MODEL ") {
-                model_count += 1;
-            }
-            if line.starts_with("CONECT") {
-                conects.push((index + 1, line));
-            }
-            out.push_str(line);
-        }
-        out.push('\n');
+    if atoms.atom_count() == 0 {
+        return Err(match skipped.reasons().next() {
+            Some((reason, line)) => LoadError::Line {
+                path: path.to_string(),
+                line,
+                message: format!("no readable atom record in the file; the first one fails: {reason}"),
+            },
+            None => LoadError::Empty { path: path.to_string() },
+        });
     }
     let mut warnings = Vec::new();
-    if let Some(first) = blanked_remarks.first() {
+    if serials.starred > 0 {
         warnings.push(format!(
-            "ignored {} REMARK line(s) without a remark number (first on line {first})",
-            blanked_remarks.len()
+            "{} atom serial(s) are not numbers (`*****`, as VMD writes past 99,999); they were counted on from the one before",
+            serials.starred
         ));
     }
-    if let Some(first) = unnamed_residues.first() {
-        warnings.push(format!(
-            "{} atom record(s) without a residue name were read as residue UNK (first on line {first})",
-            unnamed_residues.len()
-        ));
-    }
-    warnings.extend(check_conects(&conects, &mut serials));
-    Sanitized { text: out, warnings, model_count: model_count.max(1), no_chain_ids }
+    skipped.into_warnings(&mut warnings);
+    let bonds = serials.bonds(&conects, &mut warnings);
+    let mut structure = atoms.finish(model_count.max(1), &mut warnings);
+    structure.bonds = bonds;
+    Ok((structure, warnings))
 }
 
-/// Bonds are not drawn yet, but a CONECT record that names atoms the file lacks is a sign of
-/// a broken file the user should hear about (first such record only).
-fn check_conects(conects: &[(usize, &str)], serials: &mut [i64]) -> Option<String> {
-    serials.sort_unstable();
-    conects.iter().find_map(|&(line_number, line)| {
-        let fields = (6..31).step_by(5).filter_map(|start| line.get(start..(start + 5).min(line.len())));
-        let missing: Vec<String> = fields
-            .map(str::trim)
-            .filter(|f| !f.is_empty())
-            .filter(|f| f.parse::<i64>().map_or(true, |n| serials.binary_search(&n).is_err()))
-            .map(str::to_string)
-            .collect();
-        (!missing.is_empty()).then(|| {
-            format!("CONECT record on line {line_number} names atoms the file does not have ({}); bonds from CONECT are not used", missing.join(", "))
-        })
+/// `ATOM  ` (or `ATOM` and a tab) and `HETATM` records.
+fn is_atom_record(line: &[u8]) -> bool {
+    record_is(line, b"HETATM") || (record_is(line, b"ATOM") && matches!(line.get(4), Some(b' ' | b'\t')))
+}
+
+/// `line.starts_with(name)` for a record name known at compile time, compared as an array
+/// (inlined, where a slice comparison calls `memcmp` on every line).
+fn record_is<const N: usize>(line: &[u8], name: &[u8; N]) -> bool {
+    line.first_chunk::<N>() == Some(name)
+}
+
+/// Reads an `ATOM`/`HETATM` record by its columns, or by its words where it holds tabs or its
+/// columns do not hold numbers.
+fn read_atom<'a>(line: &'a [u8], numbers: &mut ResidueNumbers) -> Result<AtomRecord<'a>, &'static str> {
+    let fixed = if line.contains(&b'\t') { Err("tabs in the record") } else { read_columns(line, numbers) };
+    fixed.or_else(|reason| read_words(line, numbers).ok_or(reason))
+}
+
+fn column(line: &[u8], from: usize, to: usize) -> &[u8] {
+    line.get(from..to.min(line.len())).unwrap_or(b"")
+}
+
+/// A field of an ASCII record as trimmed text.
+fn text(line: &str, from: usize, to: usize) -> &str {
+    line.get(from..to.min(line.len())).unwrap_or("").trim_ascii()
+}
+
+/// A decimal field as PDB writers print it (`%8.3f`), parsed from its bytes: the digits as an
+/// integer over a power of ten, exact in f64 and so correctly rounded to f32 but in the rare
+/// case where rounding twice differs from rounding once (about one value in 2^29). Anything
+/// else (exponents, long mantissas) goes to the standard parser.
+fn float(field: &[u8]) -> Option<f32> {
+    let field = field.trim_ascii();
+    let (negative, digits) = match field.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        Some((b'+', rest)) => (false, rest),
+        _ => (false, field),
+    };
+    let (mut mantissa, mut decimals, mut seen_point, mut count) = (0u64, 0i32, false, 0);
+    for &b in digits {
+        match b {
+            b'0'..=b'9' if count < 15 => {
+                mantissa = mantissa * 10 + (b - b'0') as u64;
+                count += 1;
+                decimals += seen_point as i32;
+            }
+            b'.' if !seen_point => seen_point = true,
+            _ => return std::str::from_utf8(field).ok()?.parse().ok(),
+        }
+    }
+    if count == 0 {
+        return None;
+    }
+    let value = mantissa as f64 / POWERS_OF_TEN[decimals as usize];
+    Some(if negative { -value } else { value } as f32)
+}
+
+const POWERS_OF_TEN: [f64; 16] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
+
+fn read_columns<'a>(bytes: &'a [u8], numbers: &mut ResidueNumbers) -> Result<AtomRecord<'a>, &'static str> {
+    let line = std::str::from_utf8(bytes).ok().filter(|l| l.is_ascii()).ok_or("non-ASCII characters in the record")?;
+    if line.len() < MIN_ATOM_RECORD {
+        return Err("the record ends before its coordinates (columns 31-54)");
+    }
+    let coordinate = |from| float(&bytes[from..from + 8]).ok_or("unreadable coordinates (columns 31-54)");
+    let position = check_position(Vec3::new(coordinate(30)?, coordinate(38)?, coordinate(46)?))?;
+    let residue_number = hybrid36::decode(&bytes[22..26], 4).ok_or("unreadable residue number (columns 23-26)")?;
+    let name = text(line, 12, 16);
+    if name.is_empty() {
+        return Err("no atom name (columns 13-16)");
+    }
+    let alt_loc = bytes[16];
+    let insertion_code = bytes[26];
+    let residue_name = text(line, 17, 21);
+    let (chain, segment) = (text(line, 21, 22), text(line, 72, 76));
+    Ok(AtomRecord {
+        name,
+        alt_loc: (alt_loc != b' ').then_some(alt_loc),
+        residue_name: if residue_name.is_empty() { "UNK" } else { residue_name },
+        residue_number: numbers.unwrap(residue_number, chain, segment),
+        insertion_code: (insertion_code != b' ').then_some(insertion_code as char),
+        chain,
+        segment,
+        position,
+        b_factor: float(column(bytes, 60, 66)).filter(|b| b.is_finite()).unwrap_or(0.0),
+        element: element(text(line, 76, 78)),
+        hetero: line.starts_with("HETATM"),
     })
 }
 
-/// `REMARK nnn ...` with a number in columns 8-10.
-fn has_remark_number(line: &str) -> bool {
-    line.get(7..10).is_some_and(|field| field.trim().parse::<usize>().is_ok())
+/// The element column, when it names one (some writers put charges or junk there).
+fn element(symbol: &str) -> Option<Element> {
+    (symbol.bytes().all(|b| b.is_ascii_alphabetic())).then(|| Element::from_symbol(symbol)).flatten()
 }
 
-/// Pads an ASCII atom record to 80 columns, fills a blank element column (77-78) and a blank
-/// residue name (pdbtbx panics on one); returns whether the residue name was blank.
-fn push_atom_record(out: &mut String, line: &str) -> bool {
-    let line = line.trim_end_matches('\r');
-    let start = out.len();
-    out.push_str(line);
-    while out.len() - start < 80 {
-        out.push(' ');
+/// A record read by whitespace-separated words: `ATOM serial name resname [chain] resseq[icode]
+/// x y z [occupancy [b [segment] [element]]]`; the coordinates are the first three numbers with
+/// a decimal point.
+fn read_words<'a>(line: &'a [u8], numbers: &mut ResidueNumbers) -> Option<AtomRecord<'a>> {
+    let line = std::str::from_utf8(line).ok()?;
+    let words: Vec<&str> = line.split_ascii_whitespace().collect();
+    let is_coordinate = |w: &&str| w.contains('.') && w.parse::<f32>().is_ok();
+    let x = (1..words.len().saturating_sub(2)).find(|&i| words[i..i + 3].iter().all(is_coordinate))?;
+    let (record, serial_glued) = words[0].split_at(words[0].len().min(6));
+    let mut head: Vec<&str> = words[1..x].to_vec();
+    if serial_glued.is_empty() && !head.is_empty() {
+        head.remove(0);
     }
-    let unnamed = out[start + 17..start + 20].trim().is_empty();
-    if unnamed {
-        out.replace_range(start + 17..start + 20, "UNK");
-    }
-    let record = &out[start..];
-    if record[76..78].trim().is_empty() {
-        let element = infer_element(&record[12..16], &record[17..21]);
-        if element != Element::UNKNOWN {
-            let symbol = element.symbol();
-            let field = if symbol.len() == 1 {
-                [b' ', symbol.as_bytes()[0]]
-            } else {
-                [symbol.as_bytes()[0], symbol.as_bytes()[1]]
-            };
-            let field = [field[0].to_ascii_uppercase(), field[1].to_ascii_uppercase()];
-            out.replace_range(start + 76..start + 78, std::str::from_utf8(&field).unwrap_or("  "));
+    let (name, residue_name, chain, sequence) = match head.as_slice() {
+        [name, residue, chain, sequence] => (*name, *residue, *chain, *sequence),
+        [name, residue, sequence] => (*name, *residue, "", *sequence),
+        _ => return None,
+    };
+    let digits = sequence.trim_end_matches(|c: char| c.is_ascii_alphabetic());
+    let insertion_code = sequence[digits.len()..].chars().next();
+    let residue_number = hybrid36::decode(digits.as_bytes(), 4)?;
+    let coordinate = |i: usize| words[i].parse::<f32>().ok();
+    let position = check_position(Vec3::new(coordinate(x)?, coordinate(x + 1)?, coordinate(x + 2)?)).ok()?;
+    let tail = &words[x + 3..];
+    Some(AtomRecord {
+        name,
+        alt_loc: None,
+        residue_name,
+        residue_number: numbers.unwrap(residue_number, chain, ""),
+        insertion_code,
+        chain,
+        segment: "",
+        position,
+        b_factor: tail.get(1).and_then(|b| b.parse::<f32>().ok()).filter(|b| b.is_finite()).unwrap_or(0.0),
+        element: tail.get(2..).and_then(|rest| rest.last()).and_then(|e| element(e)),
+        hetero: record.starts_with("HETATM"),
+    })
+}
+
+/// Residue numbers written modulo 10,000 (mdtraj, MDAnalysis): a drop from the top of the
+/// range to its bottom inside one chain is a wrap, and later numbers get 10,000 added.
+#[derive(Default)]
+struct ResidueNumbers {
+    previous: Option<i64>,
+    offset: i64,
+    /// The chain and segment the numbers count in (their first eight bytes: PDB's fields
+    /// are one and four).
+    chain: (u64, u64),
+}
+
+fn packed(text: &str) -> u64 {
+    let mut bytes = [0u8; 8];
+    let n = text.len().min(8);
+    bytes[..n].copy_from_slice(&text.as_bytes()[..n]);
+    u64::from_le_bytes(bytes)
+}
+
+impl ResidueNumbers {
+    fn unwrap(&mut self, raw: i64, chain: &str, segment: &str) -> i32 {
+        let key = (packed(chain), packed(segment));
+        if self.chain != key {
+            self.reset();
+            self.chain = key;
         }
+        if self.previous.is_some_and(|previous| previous >= 9000 && raw < 1000 && raw < previous) {
+            self.offset += 10_000;
+        }
+        self.previous = Some(raw);
+        (raw + self.offset).clamp(i32::MIN as i64, i32::MAX as i64) as i32
     }
-    unnamed
+
+    fn reset(&mut self) {
+        *self = Self::default();
+    }
 }
 
-fn to_structure(pdb: &pdbtbx::PDB, model_count: usize, no_chain_ids: bool) -> Structure {
-    let mut builder = StructureBuilder::with_capacity(pdb.atom_count());
-    for chain in pdb.chains() {
-        builder.begin_chain(if no_chain_ids { "" } else { chain.id() });
-        for residue in chain.residues() {
-            let (number, insertion) = residue.id();
-            builder.begin_residue(
-                ShortName::new(residue.name().unwrap_or("")),
-                number as i32,
-                insertion.and_then(|s| s.chars().next()),
-            );
-            // Atoms without an alternate location, plus the first alternative (as PyMOL and
-            // ChimeraX show altloc A by default).
-            let first_alt = residue.conformers().find_map(|c| c.alternative_location());
-            for conformer in residue
-                .conformers()
-                .filter(|c| c.alternative_location().is_none() || c.alternative_location() == first_alt)
-            {
-                for atom in conformer.atoms() {
-                    let (x, y, z) = atom.pos();
-                    let element = atom
-                        .element()
-                        .and_then(|e| Element::from_symbol(e.symbol()))
-                        .unwrap_or_else(|| infer_element(atom.name(), conformer.name()));
-                    builder.push_atom(
-                        ShortName::new(atom.name()),
-                        element,
-                        Vec3::new(x as f32, y as f32, z as f32),
-                        atom.b_factor() as f32,
-                        atom.hetero(),
-                    );
+/// Atom serials as written, for resolving CONECT records: hybrid-36, or counted on from the
+/// previous atom where a writer starred them. Files that wrap serials modulo 100,000 repeat
+/// them; a CONECT field then names the first atom with that serial (writers put CONECT
+/// records for ligands, which come before the solvent that makes a file that long).
+#[derive(Default)]
+struct Serials {
+    /// (serial, atom index) of every kept atom.
+    known: Vec<(i64, u32)>,
+    previous: Option<i64>,
+    starred: usize,
+}
+
+impl Serials {
+    fn next(&mut self, field: &[u8]) -> i64 {
+        let serial = hybrid36::decode(field, 5).unwrap_or_else(|| {
+            self.starred += 1;
+            self.previous.map_or(1, |p| p + 1)
+        });
+        self.previous = Some(serial);
+        serial
+    }
+
+    fn record(&mut self, serial: i64, atom: u32) {
+        self.known.push((serial, atom));
+    }
+
+    /// The bonds CONECT records state between atoms the file has (each pair once), and one
+    /// warning for records naming atoms it does not have.
+    fn bonds(mut self, conects: &[(usize, &[u8])], warnings: &mut Vec<String>) -> Vec<[u32; 2]> {
+        if conects.is_empty() {
+            return Vec::new();
+        }
+        self.known.sort_unstable();
+        let find = |serial: i64| {
+            let first = self.known.partition_point(|&(s, _)| s < serial);
+            self.known.get(first).filter(|&&(s, _)| s == serial).map(|&(_, atom)| atom)
+        };
+        let mut bonds = Vec::new();
+        let mut broken: Option<(usize, usize)> = None;
+        for &(number, line) in conects {
+            let fields = (6..31).step_by(5).map(|start| column(line, start, start + 5));
+            let mut serials = fields.filter(|f| !f.trim_ascii().is_empty()).map(|f| hybrid36::decode(f, 5));
+            let Some(from) = serials.next().flatten().and_then(find) else {
+                broken.get_or_insert((number, 0)).1 += 1;
+                continue;
+            };
+            for to in serials {
+                match to.and_then(find) {
+                    Some(to) if to != from => bonds.push([from.min(to), from.max(to)]),
+                    Some(_) => {}
+                    None => broken.get_or_insert((number, 0)).1 += 1,
                 }
             }
         }
+        if let Some((first, count)) = broken {
+            warnings.push(format!(
+                "{count} CONECT field(s) name atoms the file does not have (first on line {first}); those bonds are left out"
+            ));
+        }
+        bonds.sort_unstable();
+        bonds.dedup();
+        bonds
     }
-    builder.finish(model_count)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn read(text: &str) -> (Structure, Vec<String>) {
+        parse("t.pdb", text.as_bytes()).unwrap()
+    }
+
+    const ALA: &str = "ATOM      1  CA  ALA A   1       1.000   2.000   3.000  1.00 20.00           C\n";
+
     #[test]
-    fn md_lines_are_padded_and_given_elements() {
-        let s = sanitize_pdb(
-            "REMARK ADENYLATE KINASE\nREMARK   2 RESOLUTION\nREMARK\nATOM      1 CA   MET     1     -11.921  26.307  10.410  1.00 38.38      4AKE\nMODEL 2\n",
-        );
-        let lines: Vec<&str> = s.text.lines().collect();
-        assert_eq!(lines.len(), 5, "line numbers are kept");
-        assert_eq!(lines[0], "");
-        assert_eq!(lines[1], "REMARK   2 RESOLUTION");
-        assert_eq!(lines[2], "", "a bare REMARK carries nothing");
-        assert_eq!(lines[3].len(), 80);
-        assert_eq!(&lines[3][76..78], " C");
-        assert_eq!(s.model_count, 1);
-        assert!(s.warnings[0].contains("line 1"), "{:?}", s.warnings);
+    fn fixed_columns() {
+        let (s, warnings) = read(ALA);
+        assert!(warnings.is_empty(), "{warnings:?}");
+        let a = &s.atoms[0];
+        assert_eq!((a.name.as_str(), a.element, a.position, a.b_factor), ("CA", Element::C, Vec3::new(1.0, 2.0, 3.0), 20.0));
+        assert_eq!(s.chains[0].id, "A");
+        assert_eq!((s.residues[0].name.as_str(), s.residues[0].number), ("ALA", 1));
     }
 
     #[test]
-    fn given_elements_are_kept() {
-        let s = sanitize_pdb("HETATM    1 CA    CA A   1       0.000   0.000   0.000  1.00  0.00          CA\n");
-        assert_eq!(&s.text.lines().next().unwrap()[76..78], "CA");
+    fn md_records_segments_and_cryo_em_cells() {
+        let text = "CRYST1    1.000    1.000    1.000  90.00  90.00  90.00 P 1\r\nREMARK\r\n\
+ATOM      1 N    MET     1     -11.921  26.307  10.410  1.00 38.38      PROA\r\n\
+ATOM      2 OH2  TIP3    2       0.000   0.000   0.000  1.00  0.00      SOLV\r\n";
+        let (s, warnings) = read(text);
+        assert!(warnings.is_empty(), "{warnings:?}");
+        assert_eq!(s.atoms[0].element, Element::N);
+        assert_eq!(s.atoms[1].element, Element::O);
+        assert_eq!(s.residues[1].name.as_str(), "TIP3");
+        let segments: Vec<(&str, &str)> = s.chains.iter().map(|c| (c.id.as_str(), c.segment.as_str())).collect();
+        assert_eq!(segments, [("", "PROA"), ("", "SOLV")]);
+    }
+
+    #[test]
+    fn hybrid_36_wrapped_and_starred_numbers() {
+        let record = |serial: &str, residue: &str| {
+            format!("ATOM  {serial:>5}  OW  SOL  {residue:>4}       0.000   0.000   0.000  1.00  0.00           O\n")
+        };
+        let hybrid = [record("99999", "9999"), record("A0000", "A000"), record("A0001", "A001")].concat();
+        let (s, _) = read(&format!("{hybrid}CONECT99999A0000\nCONECTA0001A0000\n"));
+        let numbers: Vec<i32> = s.residues.iter().map(|r| r.number).collect();
+        assert_eq!(numbers, [9999, 10_000, 10_001]);
+        assert_eq!(s.bonds, [[0, 1], [1, 2]]);
+        let wrapped = [record("99999", "9998"), record("0", "9999"), record("1", "0"), record("2", "1")].concat();
+        let (s, _) = read(&format!("{wrapped}CONECT    0    1\n"));
+        let numbers: Vec<i32> = s.residues.iter().map(|r| r.number).collect();
+        assert_eq!(numbers, [9998, 9999, 10_000, 10_001]);
+        assert_eq!(s.bonds, [[1, 2]], "a repeated serial names its first atom");
+        let (s, warnings) = read(&[record("99999", "1"), record("*****", "2")].concat());
+        assert_eq!(s.atoms.len(), 2);
+        assert!(warnings[0].contains("*****"), "{warnings:?}");
+    }
+
+    #[test]
+    fn alternate_locations_keep_the_first() {
+        let text = "ATOM      1  CA AALA A   1       1.000   2.000   3.000  0.60 20.00           C\n\
+ATOM      2  CA BALA A   1       1.500   2.000   3.000  0.40 20.00           C\n\
+ATOM      3  CB AALA A   1       1.000   3.000   3.000  0.60 20.00           C\n";
+        let (s, warnings) = read(text);
+        assert_eq!(s.atoms.len(), 2);
+        assert_eq!(s.atoms[1].name.as_str(), "CB");
+        assert!(warnings.iter().any(|w| w.contains("alternate") && w.contains("line 2")), "{warnings:?}");
+    }
+
+    #[test]
+    fn bad_lines_are_skipped_and_named() {
+        let garbage = "ATOM  ***** CA   ALA A9999    1e300   2.000   3.000  1.00 20.00           C\n";
+        let (s, warnings) = read(&format!("{ALA}{garbage}{ALA}"));
+        assert_eq!(s.atoms.len(), 2);
+        assert!(warnings.iter().any(|w| w.contains("line 2")), "{warnings:?}");
+        let e = parse("bad.pdb", garbage.as_bytes()).unwrap_err().to_string();
+        assert!(e.starts_with("bad.pdb:1: no readable atom"), "{e}");
+        assert!(matches!(parse("e.pdb", b"REMARK 1\nEND\n"), Err(LoadError::Empty { .. })));
+    }
+
+    #[test]
+    fn fixed_point_fields_parse_as_the_standard_parser_does() {
+        for field in ["  52.017", " -11.921", "   0.000", "-0.5", "9999.999", "  1.00", "38.38", "+3.25", "7"] {
+            assert_eq!(float(field.as_bytes()), field.trim().parse::<f32>().ok(), "{field:?}");
+        }
+        assert_eq!(float(b"1e3"), Some(1000.0));
+        for bad in [&b"   "[..], b"-", b".", b"1.2.3", b"x"] {
+            assert_eq!(float(bad), None, "{:?}", std::str::from_utf8(bad));
+        }
+    }
+
+    #[test]
+    fn tabs_and_words() {
+        let (s, _) = read("ATOM\t1\tCA\tALA\tA\t7B\t1.5\t2.5\t3.5\t1.00\t9.00\tC\n");
+        let (a, r) = (&s.atoms[0], &s.residues[0]);
+        assert_eq!((a.name.as_str(), a.position, a.b_factor, a.element), ("CA", Vec3::new(1.5, 2.5, 3.5), 9.0, Element::C));
+        assert_eq!((r.number, r.insertion_code, s.chains[0].id.as_str()), (7, Some('B'), "A"));
+    }
+
+    #[test]
+    fn models_after_the_first_are_counted_not_read() {
+        let text = format!("MODEL        1\n{ALA}ENDMDL\nMODEL        2\n{ALA}{ALA}ENDMDL\n");
+        let (s, _) = read(&text);
+        assert_eq!((s.atoms.len(), s.model_count), (1, 2));
+        let (s, _) = read(&format!("{ALA}TER\n{ALA}"));
+        assert_eq!(s.chains.len(), 2, "TER ends a chain");
     }
 }

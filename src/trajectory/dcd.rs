@@ -9,10 +9,9 @@
 //! 9: a float for CHARMM, a double over 9-10 for X-PLOR, the unit-cell flag at 10, the 4D flag
 //! at 11, the CHARMM version at 19); record 2 = titles; record 3 = NATOM.
 
-use super::{FrameInfo, FrameSource, TrajectoryError};
+use super::{FrameInfo, FrameSource, Input, TrajectoryError, input_len};
 use glam::Vec3;
-use std::fs::File;
-use std::io::{Read, Seek, SeekFrom, Write};
+use std::io::{Read, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 /// CHARMM's AKMA time unit, ps.
@@ -52,8 +51,8 @@ pub struct DcdHeader {
     pub four_dims: bool,
 }
 
-pub struct DcdSource {
-    file: File,
+pub struct DcdSource<R> {
+    file: R,
     path: PathBuf,
     endian: Endian,
     header: DcdHeader,
@@ -63,15 +62,14 @@ pub struct DcdSource {
     raw: Vec<u8>,
 }
 
-fn read_exact(file: &mut File, buf: &mut [u8]) -> std::io::Result<()> {
+fn read_exact(file: &mut impl Read, buf: &mut [u8]) -> std::io::Result<()> {
     file.read_exact(buf)
 }
 
-impl DcdSource {
-    pub fn open(path: &Path, warnings: &mut Vec<String>) -> Result<Self, TrajectoryError> {
+impl<R: Input> DcdSource<R> {
+    pub fn open(path: &Path, mut file: R, warnings: &mut Vec<String>) -> Result<Self, TrajectoryError> {
         let fail = |m: String| TrajectoryError::file(path, m);
-        let mut file = File::open(path).map_err(|e| fail(format!("cannot open: {e}")))?;
-        let size = file.metadata().map_err(|e| fail(format!("cannot read: {e}")))?.len();
+        let size = input_len(&mut file).map_err(|e| fail(format!("cannot read: {e}")))?;
         if size == 0 {
             return Err(fail("the file is empty".into()));
         }
@@ -109,11 +107,11 @@ impl DcdSource {
             )));
         }
         // Titles: a record of NTITLE and NTITLE lines of 80 characters.
-        let titles = read_record(&mut file, endian).map_err(|m| fail(format!("title record: {m}")))?;
+        let titles = read_record(&mut file, endian, size).map_err(|m| fail(format!("title record: {m}")))?;
         if titles.len() < 4 {
             return Err(fail("corrupted title record".into()));
         }
-        let atoms = read_record(&mut file, endian).map_err(|m| fail(format!("atom count record: {m}")))?;
+        let atoms = read_record(&mut file, endian, size).map_err(|m| fail(format!("atom count record: {m}")))?;
         if atoms.len() != 4 {
             return Err(fail(format!("corrupted atom count record ({} bytes, expected 4)", atoms.len())));
         }
@@ -161,12 +159,13 @@ impl DcdSource {
     }
 }
 
-/// One Fortran record's payload, checking that its two length markers agree.
-fn read_record(file: &mut File, endian: Endian) -> Result<Vec<u8>, String> {
+/// One Fortran record's payload, checking that its two length markers agree; a length longer
+/// than the file is refused before anything is allocated for it.
+fn read_record(file: &mut impl Read, endian: Endian, file_size: u64) -> Result<Vec<u8>, String> {
     let mut marker = [0u8; 4];
     read_exact(file, &mut marker).map_err(|_| "the file ends inside the header".to_string())?;
     let length = endian.i32(marker);
-    if !(0..=1 << 24).contains(&length) {
+    if length < 0 || length as u64 > file_size {
         return Err(format!("implausible record length {length}"));
     }
     let mut payload = vec![0u8; length as usize];
@@ -178,7 +177,7 @@ fn read_record(file: &mut File, endian: Endian) -> Result<Vec<u8>, String> {
     Ok(payload)
 }
 
-impl FrameSource for DcdSource {
+impl<R: Input> FrameSource for DcdSource<R> {
     fn atom_count(&self) -> usize {
         self.header.atom_count
     }
@@ -301,6 +300,7 @@ pub fn write<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::io::Cursor;
 
     fn frames(atoms: usize, count: usize) -> Vec<Vec<Vec3>> {
         (0..count)
@@ -308,19 +308,28 @@ mod tests {
             .collect()
     }
 
-    fn written(layout: DcdLayout, frames: &[Vec<Vec3>], cut: usize) -> PathBuf {
+    /// The file as bytes in memory, its last `cut` bytes cut off.
+    fn written(layout: DcdLayout, frames: &[Vec<Vec3>], cut: usize) -> Cursor<Vec<u8>> {
         let mut bytes = Vec::new();
         write(&mut bytes, layout, frames[0].len(), frames.iter().map(|f| f.as_slice())).unwrap();
         bytes.truncate(bytes.len() - cut);
-        let path = std::env::temp_dir().join(format!(
-            "molfocus-dcd-{}-{}-{}-{}-{cut}.dcd",
-            std::process::id(),
-            layout.big_endian,
-            layout.charmm,
-            layout.unit_cell
-        ));
-        std::fs::write(&path, bytes).unwrap();
-        path
+        Cursor::new(bytes)
+    }
+
+    /// A valid first record followed by a title record that claims `length` bytes.
+    fn title_record_of(length: i32) -> Vec<u8> {
+        let mut bytes = written(
+            DcdLayout { big_endian: false, charmm: true, unit_cell: false, time_step_akma: 1.0, steps_per_frame: 1 },
+            &frames(2, 1),
+            0,
+        )
+        .into_inner();
+        bytes[92..96].copy_from_slice(&length.to_le_bytes());
+        bytes
+    }
+
+    fn path() -> &'static Path {
+        Path::new("t.dcd")
     }
 
     #[test]
@@ -330,9 +339,8 @@ mod tests {
             for (charmm, unit_cell) in [(true, true), (true, false), (false, false)] {
                 let layout =
                     DcdLayout { big_endian, charmm, unit_cell, time_step_akma: 20.454_83, steps_per_frame: 10 };
-                let path = written(layout, &data, 0);
                 let mut warnings = Vec::new();
-                let mut source = DcdSource::open(&path, &mut warnings).unwrap();
+                let mut source = DcdSource::open(path(), written(layout, &data, 0), &mut warnings).unwrap();
                 assert!(warnings.is_empty(), "{warnings:?}");
                 assert_eq!((source.frame_count(), source.atom_count()), (5, 7));
                 assert_eq!((source.header().charmm, source.header().unit_cell), (charmm, unit_cell));
@@ -344,7 +352,6 @@ mod tests {
                     assert!((info.time_ps.unwrap() - 10.0 * i as f32).abs() < 1e-3, "{info:?}");
                 }
                 assert!(source.read_frame(5, &mut out).is_err());
-                std::fs::remove_file(path).unwrap();
             }
         }
     }
@@ -353,28 +360,23 @@ mod tests {
     fn a_truncated_last_frame_is_reported_and_the_rest_play() {
         let layout =
             DcdLayout { big_endian: false, charmm: true, unit_cell: true, time_step_akma: 1.0, steps_per_frame: 1 };
-        let path = written(layout, &frames(4, 3), 10);
         let mut warnings = Vec::new();
-        let source = DcdSource::open(&path, &mut warnings).unwrap();
+        let source = DcdSource::open(path(), written(layout, &frames(4, 3), 10), &mut warnings).unwrap();
         assert_eq!(source.frame_count(), 2);
         assert!(warnings.iter().any(|w| w.contains("frame 3") && w.contains("truncated")), "{warnings:?}");
-        std::fs::remove_file(path).unwrap();
     }
 
     #[test]
     fn bad_files_are_clear_errors() {
-        let dir = std::env::temp_dir();
-        let cases: [(&str, Vec<u8>, &str); 3] = [
+        let cases: [(&str, Vec<u8>, &str); 4] = [
             ("empty", vec![], "empty"),
             ("magic", vec![7u8; 200], "not a DCD file"),
             ("short", 84i32.to_le_bytes().to_vec(), "too short"),
+            ("title", title_record_of(i32::MAX), "implausible record length"),
         ];
         for (name, bytes, needle) in cases {
-            let path = dir.join(format!("molfocus-bad-{}-{name}.dcd", std::process::id()));
-            std::fs::write(&path, bytes).unwrap();
-            let error = DcdSource::open(&path, &mut Vec::new()).err().unwrap().to_string();
-            assert!(error.contains(needle) && error.contains(&path.display().to_string()), "{error}");
-            std::fs::remove_file(path).unwrap();
+            let error = DcdSource::open(path(), Cursor::new(bytes), &mut Vec::new()).err().unwrap().to_string();
+            assert!(error.contains(needle) && error.starts_with("t.dcd: "), "{name}: {error}");
         }
     }
 }

@@ -12,7 +12,20 @@ mod xtc;
 pub use stream::{Decoded, FrameStream, open_in_background};
 
 use glam::Vec3;
+use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
+
+/// What a trajectory is read from: a file, or bytes in memory (`std::io::Cursor`, for tests and
+/// fuzzing without temporary files).
+pub trait Input: Read + Seek + Send + 'static {}
+impl<T: Read + Seek + Send + 'static> Input for T {}
+
+/// The length of an input, leaving it at its start.
+fn input_len(input: &mut impl Input) -> std::io::Result<u64> {
+    let len = input.seek(SeekFrom::End(0))?;
+    input.seek(SeekFrom::Start(0))?;
+    Ok(len)
+}
 
 /// What a frame says about itself besides positions.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -96,15 +109,21 @@ impl TrajectoryFormat {
 /// Opens a trajectory for a topology of `topology_atoms` atoms. An atom-count mismatch is an
 /// error with both numbers; a file without a single whole frame is an error.
 pub fn open(path: &Path, topology_atoms: usize) -> Result<Trajectory, TrajectoryError> {
+    let file = std::fs::File::open(path).map_err(|e| TrajectoryError::file(path, format!("cannot open: {e}")))?;
+    open_input(path, file, topology_atoms)
+}
+
+/// [`open`] on any input; `path` names it in messages and its extension picks the reader.
+pub fn open_input(path: &Path, input: impl Input, topology_atoms: usize) -> Result<Trajectory, TrajectoryError> {
     let format = TrajectoryFormat::of(path).ok_or_else(|| {
         TrajectoryError::file(path, "unknown trajectory type; molfocus reads .xtc, .dcd, multi-model .pdb and .gro")
     })?;
     let mut warnings = Vec::new();
     let source: Box<dyn FrameSource> = match format {
-        TrajectoryFormat::Xtc => Box::new(xtc::XtcSource::open(path, &mut warnings)?),
-        TrajectoryFormat::Dcd => Box::new(dcd::DcdSource::open(path, &mut warnings)?),
-        TrajectoryFormat::PdbModels => Box::new(text::TextFrames::open_pdb(path, &mut warnings)?),
-        TrajectoryFormat::GroFrames => Box::new(text::TextFrames::open_gro(path, &mut warnings)?),
+        TrajectoryFormat::Xtc => Box::new(xtc::XtcSource::open(path, input, &mut warnings)?),
+        TrajectoryFormat::Dcd => Box::new(dcd::DcdSource::open(path, input, &mut warnings)?),
+        TrajectoryFormat::PdbModels => Box::new(text::TextFrames::open_pdb(path, input, &mut warnings)?),
+        TrajectoryFormat::GroFrames => Box::new(text::TextFrames::open_gro(path, input, &mut warnings)?),
     };
     if source.atom_count() != topology_atoms {
         return Err(TrajectoryError::file(

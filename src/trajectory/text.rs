@@ -2,11 +2,10 @@
 //! a multi-frame GRO file. Opening scans the file once for the byte range of every frame;
 //! reading a frame reads that range into a reused buffer and parses only the coordinates.
 
-use super::{FrameInfo, FrameSource, TrajectoryError};
+use super::{FrameInfo, FrameSource, Input, TrajectoryError};
 use crate::structure::gro::{coordinate_width, parse_position};
 use glam::Vec3;
-use std::fs::File;
-use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
+use std::io::{BufRead, BufReader, SeekFrom};
 use std::path::{Path, PathBuf};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -15,8 +14,8 @@ enum Kind {
     GroFrames,
 }
 
-pub struct TextFrames {
-    file: File,
+pub struct TextFrames<R> {
+    file: R,
     path: PathBuf,
     kind: Kind,
     atom_count: usize,
@@ -30,14 +29,14 @@ fn is_atom_record(line: &[u8]) -> bool {
 }
 
 /// Lines of a file with the byte offset each starts at and its 1-based number.
-struct Lines {
-    reader: BufReader<File>,
+struct Lines<R> {
+    reader: BufReader<R>,
     offset: u64,
     number: usize,
     line: Vec<u8>,
 }
 
-impl Lines {
+impl<R: Input> Lines<R> {
     fn next(&mut self) -> std::io::Result<Option<(u64, usize, &[u8])>> {
         self.line.clear();
         let read = self.reader.read_until(b'\n', &mut self.line)?;
@@ -52,17 +51,21 @@ impl Lines {
     }
 }
 
-impl TextFrames {
-    fn lines(path: &Path) -> Result<(File, Lines), TrajectoryError> {
-        let fail = |e: std::io::Error| TrajectoryError::file(path, format!("cannot open: {e}"));
-        let file = File::open(path).map_err(fail)?;
-        let scan = File::open(path).map_err(fail)?;
-        Ok((file, Lines { reader: BufReader::new(scan), offset: 0, number: 0, line: Vec::new() }))
+impl<R: Input> Lines<R> {
+    fn new(input: R) -> Self {
+        Lines { reader: BufReader::new(input), offset: 0, number: 0, line: Vec::new() }
     }
 
-    pub fn open_pdb(path: &Path, warnings: &mut Vec<String>) -> Result<Self, TrajectoryError> {
+    /// The input again, for reading frames once the scan is done.
+    fn into_input(self) -> R {
+        self.reader.into_inner()
+    }
+}
+
+impl<R: Input> TextFrames<R> {
+    pub fn open_pdb(path: &Path, input: R, warnings: &mut Vec<String>) -> Result<Self, TrajectoryError> {
         let io = |e: std::io::Error| TrajectoryError::file(path, format!("cannot read: {e}"));
-        let (file, mut lines) = Self::lines(path)?;
+        let mut lines = Lines::new(input);
         // (start offset, first line, atoms so far) of the model being scanned.
         let mut open: Option<(u64, usize, usize)> = None;
         let mut frames = Vec::new();
@@ -108,12 +111,12 @@ impl TextFrames {
             ));
             frames.truncate(bad);
         }
-        Ok(Self { file, path: path.to_path_buf(), kind: Kind::PdbModels, atom_count, frames, buffer: Vec::new() })
+        Ok(Self { file: lines.into_input(), path: path.to_path_buf(), kind: Kind::PdbModels, atom_count, frames, buffer: Vec::new() })
     }
 
-    pub fn open_gro(path: &Path, warnings: &mut Vec<String>) -> Result<Self, TrajectoryError> {
+    pub fn open_gro(path: &Path, input: R, warnings: &mut Vec<String>) -> Result<Self, TrajectoryError> {
         let io = |e: std::io::Error| TrajectoryError::file(path, format!("cannot read: {e}"));
-        let (file, mut lines) = Self::lines(path)?;
+        let mut lines = Lines::new(input);
         let mut frames = Vec::new();
         let mut atom_count = None;
         while let Some((start, first, title)) = lines.next().map_err(io)? {
@@ -145,7 +148,7 @@ impl TextFrames {
             }
             atom_count = Some(count);
             let mut whole = true;
-            for _ in 0..count + 1 {
+            for _ in 0..=count {
                 if lines.next().map_err(io)?.is_none() {
                     whole = false;
                     break;
@@ -158,7 +161,7 @@ impl TextFrames {
             frames.push((start, lines.offset, first));
         }
         let atom_count = atom_count.ok_or_else(|| TrajectoryError::file(path, "no GRO frame"))?;
-        Ok(Self { file, path: path.to_path_buf(), kind: Kind::GroFrames, atom_count, frames, buffer: Vec::new() })
+        Ok(Self { file: lines.into_input(), path: path.to_path_buf(), kind: Kind::GroFrames, atom_count, frames, buffer: Vec::new() })
     }
 
     fn parse_pdb(&self, index: usize, out: &mut Vec<Vec3>) -> Result<FrameInfo, TrajectoryError> {
@@ -206,7 +209,7 @@ impl TextFrames {
     }
 }
 
-impl FrameSource for TextFrames {
+impl<R: Input> FrameSource for TextFrames<R> {
     fn atom_count(&self) -> usize {
         self.atom_count
     }

@@ -3,18 +3,17 @@
 //! panics on some malformed input (a header whose atom counts disagree, a corrupted
 //! compressed block): every call into it is guarded, and a bad frame is an error naming it.
 
-use super::{FrameInfo, FrameSource, TrajectoryError, guarded};
+use super::{FrameInfo, FrameSource, Input, TrajectoryError, guarded, input_len};
 use glam::Vec3;
 use molly::XTCReader;
 use molly::selection::AtomSelection;
-use std::fs::File;
-use std::io::{Seek, SeekFrom};
+use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
 const NM_TO_ANGSTROM: f32 = 10.0;
 
-pub struct XtcSource {
-    reader: XTCReader<File>,
+pub struct XtcSource<R> {
+    reader: XTCReader<R>,
     path: PathBuf,
     atom_count: usize,
     /// Byte offset of each whole frame.
@@ -22,11 +21,10 @@ pub struct XtcSource {
     frame: molly::Frame,
 }
 
-impl XtcSource {
-    pub fn open(path: &Path, warnings: &mut Vec<String>) -> Result<Self, TrajectoryError> {
+impl<R: Input> XtcSource<R> {
+    pub fn open(path: &Path, mut file: R, warnings: &mut Vec<String>) -> Result<Self, TrajectoryError> {
         let fail = |m: String| TrajectoryError::file(path, m);
-        let file = File::open(path).map_err(|e| fail(format!("cannot open: {e}")))?;
-        let size = file.metadata().map_err(|e| fail(format!("cannot read: {e}")))?.len();
+        let size = input_len(&mut file).map_err(|e| fail(format!("cannot read: {e}")))?;
         if size == 0 {
             return Err(fail("the file is empty".into()));
         }
@@ -37,7 +35,7 @@ impl XtcSource {
         while start < size {
             let scanned = guarded(|| {
                 let header = reader.read_header().map_err(|e| e.to_string())?;
-                let end = reader.skip_positions(&header).map_err(|e| e.to_string())?;
+                let end = skip_positions(&mut reader.file, &header).map_err(|e| e.to_string())?;
                 Ok((header.natoms, end))
             });
             let problem = match scanned {
@@ -69,7 +67,7 @@ impl XtcSource {
     }
 }
 
-impl FrameSource for XtcSource {
+impl<R: Input> FrameSource for XtcSource<R> {
     fn atom_count(&self) -> usize {
         self.atom_count
     }
@@ -103,4 +101,19 @@ impl FrameSource for XtcSource {
         }
         Ok(FrameInfo { time_ps: Some(self.frame.time), step: Some(self.frame.step as u64) })
     }
+}
+
+/// molly's `XTCReader::skip_positions` for any input (molly offers it for files only): past a
+/// frame's positions, to the next frame's start, given the header just read. Up to 9 atoms are
+/// stored plain; more are compressed, with the byte count after 32 bytes of parameters.
+fn skip_positions(file: &mut (impl Read + Seek), header: &molly::Header) -> std::io::Result<u64> {
+    let skip = if header.natoms <= 9 {
+        header.natoms as u64 * 3 * 4
+    } else {
+        file.seek(SeekFrom::Current(32))?;
+        let nbytes = molly::reader::read_nbytes(file, header.magic)?;
+        (nbytes + molly::padding(nbytes)) as u64
+    };
+    let skip = i64::try_from(skip).map_err(|_| std::io::Error::other("frame size out of range"))?;
+    file.seek(SeekFrom::Current(skip))
 }

@@ -50,8 +50,7 @@ pub fn atom_tooltip(mut contexts: EguiContexts, hovered: Res<HoveredAtom>, molec
     let structure = &molecule.structure;
     let Some(atom) = structure.atoms.get(atom as usize) else { return Ok(()) };
     let residue = structure.residue_of(atom);
-    let chain = &structure.chain_of(residue).id;
-    let chain = if chain.is_empty() { "no chain id".to_string() } else { format!("chain {chain}") };
+    let chain = crate::selection::chain_label(structure.chain_of(residue));
     let code = residue.insertion_code.map(String::from).unwrap_or_default();
     egui::Area::new(egui::Id::new("atom_tooltip"))
         .order(egui::Order::Tooltip)

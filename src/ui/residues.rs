@@ -84,7 +84,7 @@ fn residue_list(ui: &mut egui::Ui, structure: &Structure, selected: &mut ResMut<
     let row_height = ui.text_style_height(&egui::TextStyle::Body);
     let shift = ui.input(|i| i.modifiers.shift);
     for (c, chain) in structure.chains.iter().enumerate() {
-        let name = if chain.id.is_empty() { "no chain id".to_string() } else { format!("chain {}", chain.id) };
+        let name = crate::selection::chain_label(chain);
         let count = chain.residues.len();
         egui::CollapsingHeader::new(format!("{name} ({count} residues)")).id_salt(("chain", c)).show(ui, |ui| {
             egui::ScrollArea::vertical().id_salt(("residues", c)).max_height(200.0).show_rows(

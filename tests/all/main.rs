@@ -2,6 +2,7 @@
 
 mod cli;
 mod depth_of_field;
+mod fuzz;
 mod movies;
 mod rendering;
 mod selections;

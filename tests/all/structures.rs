@@ -34,7 +34,7 @@ fn md_written_pdb_without_element_column() {
     assert_eq!(first.b_factor, 38.38);
     let r = s.residue_of(first);
     assert_eq!((r.name.as_str(), r.number), ("MET", 1));
-    assert!(loaded.warnings.iter().any(|w| w.contains("REMARK")), "{:?}", loaded.warnings);
+    assert!(loaded.warnings.is_empty(), "REMARKs without numbers are no reason to warn: {:?}", loaded.warnings);
 }
 
 #[test]
@@ -110,15 +110,18 @@ fn bad_files_give_clear_errors() {
     let gro = load_path(&data("bad/missing_atomname.gro")).unwrap_err().to_string();
     assert!(gro.contains("missing_atomname.gro:3:") && gro.contains("atom name missing"), "{gro}");
 
-    // The malformed CONECT record is pdbtbx's to judge: an error naming the record, or
-    // atoms with a warning; never a panic.
-    match load_path(&data("bad/conect_error.pdb")) {
-        Ok(loaded) => {
-            assert_eq!(loaded.structure.atoms.len(), 9);
-            assert!(!loaded.warnings.is_empty());
-        }
-        Err(e) => assert!(e.to_string().contains("conect_error.pdb"), "{e}"),
-    }
+    // A malformed CONECT record costs its bonds, with a warning naming its line.
+    let loaded = load_path(&data("bad/conect_error.pdb")).unwrap();
+    assert_eq!(loaded.structure.atoms.len(), 9);
+    assert!(loaded.structure.bonds.is_empty());
+    assert!(loaded.warnings.iter().any(|w| w.contains("CONECT") && w.contains("line 10")), "{:?}", loaded.warnings);
+
+    let garbage = load_path(&data("bad/garbage_atom.pdb")).unwrap();
+    assert_eq!(garbage.structure.atoms.len(), 2, "the good records around it are read");
+    assert!(garbage.warnings.iter().any(|w| w.contains("line 2 skipped")), "{:?}", garbage.warnings);
+
+    let count = load_path(&data("bad/huge_count.gro")).unwrap_err().to_string();
+    assert!(count.contains("huge_count.gro:2: line 2 announces 2147483647 atoms"), "{count}");
 
     let missing = load_path(&data("no_such_file.pdb")).unwrap_err();
     assert!(matches!(missing, LoadError::Io { .. }));
@@ -146,4 +149,111 @@ fn truncated_and_corrupt_inputs_never_panic() {
     for name in ["g.pdb", "g.cif", "g.gro", "g.pdb.gz"] {
         assert!(molfocus::structure::load_bytes(name, &garbage).is_err());
     }
+}
+
+/// What real writers produce for more atoms than PDB's columns hold, read back to the same
+/// 132,303 atoms and 44,101 distinct residues: gemmi's hybrid-36 numbers, mdtraj's numbers
+/// modulo 100,000 and 10,000, VMD's starred serials, and gemmi's mmCIF of the same box.
+#[test]
+fn large_systems_from_every_writer() {
+    let gemmi = load_path(&data("writers/water_box_gemmi.pdb.gz")).unwrap();
+    assert!(gemmi.warnings.is_empty(), "{:?}", gemmi.warnings);
+    let reference = &gemmi.structure;
+    assert_eq!((reference.atoms.len(), reference.residues.len()), (132_303, 44_101));
+    let numbers: Vec<i32> = reference.residues.iter().map(|r| r.number).collect();
+    assert_eq!(numbers, (1..=44_101).collect::<Vec<_>>(), "hybrid-36 residue numbers past 9999");
+    assert_eq!(element_counts(reference)["O"], 44_101);
+    assert_eq!(reference.chains.len(), 1);
+
+    let same_atoms = |other: &molfocus::structure::Structure, what: &str| {
+        assert_eq!(other.atoms.len(), 132_303, "{what}");
+        assert_eq!(other.residues.len(), 44_101, "{what}");
+        for (a, b) in reference.atoms.iter().zip(&other.atoms) {
+            assert_eq!((a.position, a.element), (b.position, b.element), "{what}");
+        }
+        let numbers: Vec<i32> = other.residues.iter().map(|r| r.number).collect();
+        assert_eq!(numbers, (1..=44_101).collect::<Vec<_>>(), "{what}: residue numbers unwrapped");
+    };
+    let mdtraj = load_path(&data("writers/water_box_mdtraj.pdb.gz")).unwrap();
+    same_atoms(&mdtraj.structure, "mdtraj");
+    let cif = load_path(&data("writers/water_box_gemmi.cif.gz")).unwrap();
+    assert_eq!(cif.format, Format::Mmcif);
+    same_atoms(&cif.structure, "gemmi mmCIF");
+
+    // VMD writes `*****` for serials past 99,999.
+    let text = gemmi_text();
+    let starred: String = text
+        .lines()
+        .map(|l| {
+            let past = l.starts_with("HETATM") && l.as_bytes()[6].is_ascii_uppercase();
+            if past { format!("{}*****{}\n", &l[..6], &l[11..]) } else { format!("{l}\n") }
+        })
+        .collect();
+    let vmd = molfocus::structure::load_bytes("vmd.pdb", starred.as_bytes()).unwrap();
+    same_atoms(&vmd.structure, "VMD");
+    assert!(vmd.warnings.iter().any(|w| w.contains("32304 atom serial(s)")), "{:?}", vmd.warnings);
+}
+
+fn gemmi_text() -> String {
+    use std::io::Read;
+    let mut text = String::new();
+    let gz = std::fs::read(data("writers/water_box_gemmi.pdb.gz")).unwrap();
+    flate2::read::GzDecoder::new(&gz[..]).read_to_string(&mut text).unwrap();
+    text
+}
+
+#[test]
+fn cryo_em_cells_mdtraj_files_and_gemmi_mmcif() {
+    let cryo = load_path(&data("writers/cryo_em_cell.pdb")).unwrap();
+    let atom_lines = std::fs::read_to_string(data("writers/cryo_em_cell.pdb")).unwrap().lines().filter(|l| l.starts_with("ATOM")).count();
+    assert_eq!(cryo.structure.atoms.len(), atom_lines);
+
+    // mdtraj guessed the elements of this element-less file itself (an alpha carbon `CA` became
+    // calcium) and wrote its guesses into columns 77-78: the column is the file's word, and read.
+    let mdtraj = load_path(&data("writers/adk_open_mdtraj.pdb")).unwrap();
+    assert_eq!(mdtraj.structure.atoms.len(), 3341);
+    assert_eq!(mdtraj.structure.residues.len(), 214);
+    let columns: Vec<String> = std::fs::read_to_string(data("writers/adk_open_mdtraj.pdb"))
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("ATOM"))
+        .map(|l| l[76..78].trim().to_ascii_uppercase())
+        .collect();
+    let read: Vec<String> = mdtraj.structure.atoms.iter().map(|a| a.element.symbol().to_ascii_uppercase()).collect();
+    assert_eq!(read, columns);
+
+    let cif = load_path(&data("writers/adk_oplsaa_gemmi.cif.gz")).unwrap();
+    let pdb = load_path(&data("adk_oplsaa.pdb")).unwrap();
+    // gemmi merged the residues that the PDB file's wrapped numbers repeat, so the same atoms
+    // come in another order.
+    let sorted = |s: &molfocus::structure::Structure| {
+        let mut p: Vec<[u32; 3]> = s.atoms.iter().map(|a| a.position.to_array().map(f32::to_bits)).collect();
+        p.sort_unstable();
+        p
+    };
+    assert_eq!(cif.structure.atoms.len(), 47_681);
+    assert_eq!(sorted(&cif.structure), sorted(&pdb.structure));
+}
+
+/// CHARMM and NAMD files name molecules by segment; `segid` selects them, and wrapped residue
+/// numbers past 9999 stay distinct (adk_oplsaa.pdb writes residue 11302 as 1302).
+#[test]
+fn segments_and_wrapped_residue_numbers_select() {
+    use molfocus::selection::Selection;
+    let open = load_path(&data("adk_open.pdb")).unwrap().structure;
+    assert_eq!(open.chains[0].segment, "4AKE");
+    let segment: Selection = "segid 4AKE".parse().unwrap();
+    assert_eq!(segment.residues(&open).unwrap().len(), 214);
+    let prefixed: Selection = "4AKE:42".parse().unwrap();
+    assert_eq!(prefixed.residues(&open).unwrap().len(), 1);
+
+    let box_ = load_path(&data("adk_oplsaa.pdb")).unwrap().structure;
+    let gro = load_path(&data("adk_oplsaa.gro")).unwrap().structure;
+    let numbers = |s: &molfocus::structure::Structure| s.residues.iter().map(|r| r.number).collect::<Vec<_>>();
+    assert_eq!(numbers(&box_), numbers(&gro), "the PDB's wrapped numbers equal the GRO's");
+    let last: Selection = "11302".parse().unwrap();
+    let found = last.residues(&box_).unwrap();
+    assert_eq!(found.len(), 1);
+    assert_eq!(box_.residues[found[0] as usize].name.as_str(), "NA+");
+    assert_eq!(Selection::Residues { chain: None, first: 1302, last: 1302, insertion_code: None }.residues(&box_).unwrap().len(), 1);
 }

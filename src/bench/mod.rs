@@ -1,7 +1,10 @@
 //! `molfocus bench`: load time, time to the first frame, resident memory per atom, and frame
 //! times per resolution while the camera orbits (`--traj`: trajectory playback instead, in
-//! `playback_bench`). A benchmark prints numbers; it asserts
-//! nothing.
+//! [`playback`]; `--readers`: the structure readers against gemmi, in [`readers`]). A
+//! benchmark prints numbers; it asserts nothing.
+
+mod playback;
+mod readers;
 
 use crate::cli::load_molecule;
 use crate::headless::HeadlessRenderer;
@@ -29,6 +32,11 @@ pub struct BenchArgs {
     /// Measure trajectory playback (open, seek, decode, apply) instead of rendering.
     #[arg(long, value_name = "TRAJ")]
     traj: Option<PathBuf>,
+    /// Measure the structure readers instead of rendering: read time of each file against
+    /// gemmi's (when Python's gemmi is installed), and the bad files' refusal time and memory.
+    /// FILE and these files are read (default: the project's test files).
+    #[arg(long, num_args = 0.., value_name = "FILES", conflicts_with_all = ["traj", "record"])]
+    readers: Option<Vec<PathBuf>>,
     /// Resolutions, WIDTHxHEIGHT, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "640x360,1280x720,1920x1080", value_parser = parse_size)]
     sizes: Vec<(u32, u32)>,
@@ -42,10 +50,15 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 
 /// Resident set size of this process in bytes (Linux), if known.
 fn resident_bytes() -> Option<u64> {
+    status_bytes("VmRSS:")
+}
+
+/// A size field of /proc/self/status in bytes (`VmRSS:`, `VmHWM:`), if known.
+fn status_bytes(field: &str) -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
     let kb = status
         .lines()
-        .find_map(|l| l.strip_prefix("VmRSS:"))?
+        .find_map(|l| l.strip_prefix(field))?
         .trim()
         .trim_end_matches("kB")
         .trim()
@@ -62,8 +75,11 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
     if args.replicate == 0 || args.frames == 0 || args.sizes.is_empty() {
         return Err("--replicate, --frames and --sizes must be positive".into());
     }
+    if let Some(files) = args.readers {
+        return readers::run(args.file.into_iter().chain(files).collect());
+    }
     if let Some(traj) = &args.traj {
-        return crate::playback_bench::run(load_molecule(args.file.as_deref())?, traj, args.replicate);
+        return playback::run(load_molecule(args.file.as_deref())?, traj, args.replicate);
     }
     let (w0, h0) = args.sizes[0];
     if args.record {

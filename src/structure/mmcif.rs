@@ -1,0 +1,348 @@
+//! mmCIF (PDBx) reader of our own: a CIF 1.1 tokenizer (bare words, quoted strings, `;` text
+//! fields, comments) that reads the `_atom_site` category, as a loop or as single items, and
+//! skips every other category without building it.
+//!
+//! Names follow what PyMOL, ChimeraX and the PDB's own PDB-format files show: `auth_` atom,
+//! residue, sequence and chain identifiers where present, `label_` ones otherwise; the label
+//! asym id is kept as the segment. The first model (`pdbx_PDB_model_num`) is read, the others
+//! counted. A row that cannot be read is skipped with a warning naming its line.
+
+use super::records::{Assembler, AtomRecord, Skipped, check_position};
+use super::{Element, LoadError, Structure};
+use glam::Vec3;
+
+pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>), LoadError> {
+    let error = |line: usize, message: String| LoadError::Line { path: path.to_string(), line, message };
+    let mut tokens = Tokens { text, at: 0, line: 1 };
+    let mut tags: Vec<&[u8]> = Vec::new();
+    let mut rows: Option<AtomSite> = None;
+    // Find `_atom_site` items: a loop whose tags are the category's, or tag-value pairs.
+    let mut single: Vec<(&[u8], Token)> = Vec::new();
+    while let Some(token) = tokens.next().map_err(|(line, m)| error(line, m))? {
+        match token.kind {
+            Kind::Loop => {
+                tags.clear();
+                while let Some(tag) = tokens.peek_tag() {
+                    tags.push(tag);
+                }
+                if tags.first().is_some_and(|t| is_atom_site(t)) {
+                    rows = Some(AtomSite::new(&tags));
+                    break;
+                }
+            }
+            Kind::Tag if is_atom_site(token.text) => {
+                let value = tokens
+                    .next()
+                    .map_err(|(line, m)| error(line, m))?
+                    .filter(|v| v.kind == Kind::Value)
+                    .ok_or_else(|| error(token.line, "a tag without a value".into()))?;
+                single.push((token.text, value));
+            }
+            _ => {}
+        }
+    }
+    let mut atoms = Assembler::new(text.len() / 80);
+    let mut skipped = Skipped::default();
+    let mut models = Models::default();
+    let mut warnings = Vec::new();
+    if let Some(site) = rows {
+        let mut row: Vec<Token> = Vec::with_capacity(site.width);
+        loop {
+            row.clear();
+            while row.len() < site.width {
+                match tokens.next().map_err(|(line, m)| error(line, m))? {
+                    Some(t) if t.kind == Kind::Value => row.push(t),
+                    _ => break,
+                }
+            }
+            if row.is_empty() {
+                break;
+            }
+            let line = row[0].line;
+            if row.len() < site.width {
+                skipped.add(line, "the last row of the atom_site loop is cut short");
+                break;
+            }
+            site.push(&row, line, &mut atoms, &mut models, &mut skipped);
+        }
+    } else if !single.is_empty() {
+        let tags: Vec<&[u8]> = single.iter().map(|(t, _)| *t).collect();
+        let row: Vec<Token> = single.iter().map(|(_, v)| *v).collect();
+        AtomSite::new(&tags).push(&row, row[0].line, &mut atoms, &mut models, &mut skipped);
+    }
+    if atoms.atom_count() == 0 {
+        return Err(match skipped.reasons().next() {
+            Some((reason, line)) => error(line, format!("no readable atom in the atom_site category; the first row fails: {reason}")),
+            None => LoadError::Empty { path: path.to_string() },
+        });
+    }
+    skipped.into_warnings(&mut warnings);
+    Ok((atoms.finish(models.count, &mut warnings), warnings))
+}
+
+fn is_atom_site(tag: &[u8]) -> bool {
+    tag.len() > 11 && tag[..11].eq_ignore_ascii_case(b"_atom_site.")
+}
+
+/// Which column of the loop holds each item molfocus reads.
+struct AtomSite {
+    width: usize,
+    group: Option<usize>,
+    symbol: Option<usize>,
+    atom: Option<usize>,
+    alt: Option<usize>,
+    residue: Option<usize>,
+    chain: Option<usize>,
+    segment: Option<usize>,
+    sequence: Option<usize>,
+    insertion: Option<usize>,
+    xyz: [Option<usize>; 3],
+    b: Option<usize>,
+    model: Option<usize>,
+}
+
+impl AtomSite {
+    fn new(tags: &[&[u8]]) -> Self {
+        let find = |name: &str| {
+            tags.iter().position(|t| is_atom_site(t) && t[11..].eq_ignore_ascii_case(name.as_bytes()))
+        };
+        let either = |auth: &str, label: &str| find(auth).or_else(|| find(label));
+        Self {
+            width: tags.len(),
+            group: find("group_PDB"),
+            symbol: find("type_symbol"),
+            atom: either("auth_atom_id", "label_atom_id"),
+            alt: find("label_alt_id"),
+            residue: either("auth_comp_id", "label_comp_id"),
+            chain: either("auth_asym_id", "label_asym_id"),
+            segment: find("label_asym_id"),
+            sequence: either("auth_seq_id", "label_seq_id"),
+            insertion: find("pdbx_PDB_ins_code"),
+            xyz: [find("Cartn_x"), find("Cartn_y"), find("Cartn_z")],
+            b: find("B_iso_or_equiv"),
+            model: find("pdbx_PDB_model_num"),
+        }
+    }
+
+    fn push(&self, row: &[Token], line: usize, atoms: &mut Assembler, models: &mut Models, skipped: &mut Skipped) {
+        let text = |column: Option<usize>| column.and_then(|c| row[c].value()).unwrap_or("");
+        if !models.is_first(text(self.model)) {
+            return;
+        }
+        match self.record(&text) {
+            Ok(atom) => {
+                atoms.push(line, &atom);
+            }
+            Err(reason) => skipped.add(line, reason),
+        }
+    }
+
+    fn record<'a>(&self, text: &impl Fn(Option<usize>) -> &'a str) -> Result<AtomRecord<'a>, &'static str> {
+        let mut xyz = [0.0f32; 3];
+        for (value, column) in xyz.iter_mut().zip(self.xyz) {
+            *value = text(column).parse().map_err(|_| "unreadable coordinates (Cartn_x, _y, _z)")?;
+        }
+        let position = check_position(Vec3::from_array(xyz))?;
+        let name = text(self.atom);
+        if name.is_empty() {
+            return Err("no atom name (auth_atom_id, label_atom_id)");
+        }
+        let sequence = text(self.sequence);
+        let residue_number = if sequence.is_empty() {
+            0
+        } else {
+            sequence.parse().map_err(|_| "unreadable residue number (auth_seq_id)")?
+        };
+        let alt = text(self.alt);
+        let residue = text(self.residue);
+        Ok(AtomRecord {
+            name,
+            alt_loc: alt.bytes().next(),
+            residue_name: if residue.is_empty() { "UNK" } else { residue },
+            residue_number,
+            insertion_code: text(self.insertion).chars().next(),
+            chain: text(self.chain),
+            segment: text(self.segment),
+            position,
+            b_factor: text(self.b).parse::<f32>().ok().filter(|b| b.is_finite()).unwrap_or(0.0),
+            element: Element::from_symbol(text(self.symbol)),
+            hetero: text(self.group).eq_ignore_ascii_case("HETATM"),
+        })
+    }
+}
+
+/// The model numbers the rows name: the first one is read, the others are counted.
+#[derive(Default)]
+struct Models {
+    first: Option<String>,
+    seen: Vec<String>,
+    count: usize,
+}
+
+impl Models {
+    fn is_first(&mut self, model: &str) -> bool {
+        if self.first.is_none() {
+            self.first = Some(model.to_string());
+        }
+        if !self.seen.iter().any(|m| m == model) {
+            self.seen.push(model.to_string());
+            self.count += 1;
+        }
+        self.first.as_deref() == Some(model)
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Data,
+    Loop,
+    Tag,
+    Value,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Token<'a> {
+    kind: Kind,
+    text: &'a [u8],
+    line: usize,
+    /// A quoted or text-field value: `?` and `.` in it are text, not "unknown".
+    quoted: bool,
+}
+
+impl<'a> Token<'a> {
+    /// The value as text; `None` for CIF's unknown (`?`) and inapplicable (`.`).
+    fn value(&self) -> Option<&'a str> {
+        if !self.quoted && (self.text == b"?" || self.text == b".") {
+            return None;
+        }
+        std::str::from_utf8(self.text).ok()
+    }
+}
+
+struct Tokens<'a> {
+    text: &'a [u8],
+    at: usize,
+    line: usize,
+}
+
+impl<'a> Tokens<'a> {
+    fn skip_blanks_and_comments(&mut self) {
+        while let Some(&c) = self.text.get(self.at) {
+            match c {
+                b'\n' => {
+                    self.line += 1;
+                    self.at += 1;
+                }
+                // Every blank that ends a bare word (form feeds too), or a word could be empty
+                // and the tokenizer stand still.
+                c if c.is_ascii_whitespace() => self.at += 1,
+                b'#' => {
+                    while self.text.get(self.at).is_some_and(|&c| c != b'\n') {
+                        self.at += 1;
+                    }
+                }
+                _ => return,
+            }
+        }
+    }
+
+    /// The next tag if the next token is one (for a loop's header).
+    fn peek_tag(&mut self) -> Option<&'a [u8]> {
+        self.skip_blanks_and_comments();
+        if self.text.get(self.at) != Some(&b'_') {
+            return None;
+        }
+        self.next().ok().flatten().map(|t| t.text)
+    }
+
+    fn next(&mut self) -> Result<Option<Token<'a>>, (usize, String)> {
+        self.skip_blanks_and_comments();
+        let Some(&first) = self.text.get(self.at) else { return Ok(None) };
+        let line = self.line;
+        let at_line_start = self.at == 0 || self.text[self.at - 1] == b'\n';
+        if first == b';' && at_line_start {
+            // A text field: up to the next line that starts with `;`.
+            let body = self.at + 1;
+            let mut end = body;
+            loop {
+                match self.text[end..].iter().position(|&c| c == b'\n') {
+                    Some(i) => {
+                        end += i + 1;
+                        self.line += 1;
+                        if self.text.get(end) == Some(&b';') {
+                            self.at = end + 1;
+                            let value = self.text[body..end - 1].strip_suffix(b"\r").unwrap_or(&self.text[body..end - 1]);
+                            return Ok(Some(Token { kind: Kind::Value, text: value, line, quoted: true }));
+                        }
+                    }
+                    None => return Err((line, "a text field (;) that is never closed".into())),
+                }
+            }
+        }
+        if first == b'\'' || first == b'"' {
+            // A quote ends at the same quote followed by a blank or the end of the line.
+            let body = self.at + 1;
+            let mut end = body;
+            loop {
+                match self.text.get(end) {
+                    Some(&c) if c == first && self.text.get(end + 1).is_none_or(|n| n.is_ascii_whitespace()) => {
+                        self.at = end + 1;
+                        return Ok(Some(Token { kind: Kind::Value, text: &self.text[body..end], line, quoted: true }));
+                    }
+                    Some(b'\n') | None => return Err((line, "a quoted value that is never closed".into())),
+                    Some(_) => end += 1,
+                }
+            }
+        }
+        let start = self.at;
+        while self.text.get(self.at).is_some_and(|c| !c.is_ascii_whitespace()) {
+            self.at += 1;
+        }
+        let word = &self.text[start..self.at];
+        let kind = if first == b'_' {
+            Kind::Tag
+        } else if word.eq_ignore_ascii_case(b"loop_") {
+            Kind::Loop
+        } else if word.len() >= 5 && word[..5].eq_ignore_ascii_case(b"data_") {
+            Kind::Data
+        } else {
+            Kind::Value
+        };
+        Ok(Some(Token { kind, text: word, line, quoted: false }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CIF: &str = "data_T\n#\nloop_\n_atom_site.group_PDB\n_atom_site.id\n_atom_site.type_symbol\n\
+_atom_site.label_atom_id\n_atom_site.label_alt_id\n_atom_site.label_comp_id\n_atom_site.label_asym_id\n\
+_atom_site.auth_seq_id\n_atom_site.pdbx_PDB_ins_code\n_atom_site.Cartn_x\n_atom_site.Cartn_y\n\
+_atom_site.Cartn_z\n_atom_site.B_iso_or_equiv\n_atom_site.auth_asym_id\n_atom_site.pdbx_PDB_model_num\n\
+ATOM 1 C CA . ALA A 7 ? 1.0 2.0 3.0 9.5 H 1\n\
+HETATM 2 O \"O'\" . HOH B 8 A 4 5 6 0 H 1\n\
+ATOM 3 C CA . ALA A 7 ? 1 1 1 0 H 2\n#\nloop_\n_other.x\n;text\n;\n";
+
+    #[test]
+    fn atom_site_loop() {
+        let (s, warnings) = parse("t.cif", CIF.as_bytes()).unwrap();
+        assert!(warnings.is_empty(), "{warnings:?}");
+        assert_eq!((s.atoms.len(), s.model_count), (2, 2));
+        assert_eq!((s.atoms[0].element, s.atoms[0].position, s.atoms[0].b_factor), (Element::C, Vec3::new(1.0, 2.0, 3.0), 9.5));
+        assert_eq!((s.atoms[1].name.as_str(), s.atoms[1].hetero), ("O'", true));
+        assert_eq!((s.residues[1].number, s.residues[1].insertion_code), (8, Some('A')));
+        assert_eq!((s.chains[0].id.as_str(), s.chains[0].segment.as_str()), ("H", "A"));
+    }
+
+    #[test]
+    fn bad_rows_are_skipped_and_named() {
+        let text = CIF.replace("4 5 6", "4 x 6");
+        let (s, warnings) = parse("t.cif", text.as_bytes()).unwrap();
+        assert_eq!(s.atoms.len(), 1);
+        assert!(warnings[0].contains("line 20"), "{warnings:?}");
+        let e = parse("t.cif", b"data_x\n_atom_site.Cartn_x 'open\n").unwrap_err().to_string();
+        assert!(e.starts_with("t.cif:2:"), "{e}");
+        assert!(matches!(parse("e.cif", b"data_x\n_cell.a 1\n"), Err(LoadError::Empty { .. })));
+    }
+}
