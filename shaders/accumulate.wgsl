@@ -1,4 +1,4 @@
-// The accumulation reference (dof-method.md "The reference"): each lens sample's sharp
+// The accumulation reference (docs/method.md "The reference"): each lens sample's sharp
 // render is added to a running sum in linear colour (fs_accumulate, ping-ponging between two
 // 32-bit float textures, which cannot be blended), and the mean is written to the view
 // (fs_resolve).

@@ -10,7 +10,7 @@ struct ViewParams {
     clip_from_view: mat4x4<f32>,
     view_from_world: mat4x4<f32>,
     shading: u32,
-    // Lens of dof-method.md: focus distance z_f and aperture radius a, Å.
+    // Lens of docs/method.md: focus distance z_f and aperture radius a, Å.
     focus_distance: f32,
     aperture_radius: f32,
     // Focal-plane overlay: the plane's view depth and its line's half-width per unit depth
@@ -34,9 +34,15 @@ struct ImpostorVertex {
     // vertex rather than per fragment (the passes are fragment-bound).
     @location(2) @interpolate(flat) sphere: vec4<f32>,
     @location(3) @interpolate(flat) albedo: vec3<f32>,
-    // Coverage shells only (zero elsewhere): the atom's shading averaged over its whole disc,
-    // the colour wherever the lens footprint holds the entire atom, worked out once per atom.
+    // Lit coverage shells only (zero elsewhere): the atom's shading averaged over its whole
+    // disc, the colour wherever the lens footprint holds the entire atom, once per atom.
     @location(4) @interpolate(flat) disc_average: vec3<f32>,
+    // Lit coverage shells only: the atom's row of the lens-averaged normal table
+    // (lens_average.wgsl `lens_table_row`).
+    @location(5) @interpolate(flat) lens_table_row: vec4<f32>,
+    // Lit coverage shells only: the half vector of the light and the direction to the atom
+    // centre's eye, which the shell's lens average takes for every lens sample's.
+    @location(6) @interpolate(flat) half_vector: vec3<f32>,
 }
 
 // The atom's centre in view space (xyz) and radius (w).
@@ -60,6 +66,8 @@ fn culled_vertex(atom: u32) -> ImpostorVertex {
     out.atom = atom;
     out.sphere = vec4<f32>(0.0, 0.0, -1.0, 0.0);
     out.disc_average = vec3<f32>(0.0);
+    out.lens_table_row = vec4<f32>(0.0);
+    out.half_vector = vec3<f32>(0.0);
     out.clip_position = vec4<f32>(0.0, 0.0, -1.0, 1.0);
     out.view_position = vec3<f32>(0.0, 0.0, -1.0);
     return out;
@@ -79,6 +87,8 @@ fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) 
     out.sphere = sphere;
     out.albedo = atom_albedo(atom);
     out.disc_average = vec3<f32>(0.0);
+    out.lens_table_row = vec4<f32>(0.0);
+    out.half_vector = vec3<f32>(0.0);
     let p = sphere_quad_vertex(centre, bound, quad_corner(vertex_index));
     out.view_position = p;
     out.clip_position = view.clip_from_view * vec4<f32>(p, 1.0);

@@ -1,9 +1,11 @@
-// Coverage-based depth of field (Kottravel et al. 2015; dof-method.md "The shell and its
+// Coverage-based depth of field (Kottravel et al. 2015; docs/method.md "The shell and its
 // opacity" and "Compositing"). Each atom at view depth z gets a circle of confusion
 // c = coc_radius(z). Two passes:
 // - core (fs_core): the disc d <= r - c where the whole lens sees the atom, opaque and
 //   depth-writing, as the sharp pass draws it;
-// - shell (SHELL, vs_shell + fs_shell; LENS_AVERAGED_SHADING when lit): the rest, out to d = r + c, with opacity alpha(d) =
+// - shell (SHELL, vs_shell + fs_shell; LENS_AVERAGED_SHADING when lit: the lens average of
+//   the shading from the mean normal the footprint sees, lens_average.wgsl): the rest, out to
+//   d = r + c, with opacity alpha(d) =
 //   lens_coverage(d, r, c), premultiplied and blended "over" back to front (atoms in
 //   view-depth order from `draw_order`), depth-tested against the cores at the surface point
 //   the pinhole ray hits, or beyond the radius at its closest approach (the silhouette).
@@ -11,9 +13,12 @@
 // gives back exactly the sharp sphere.
 #import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, culled_vertex, pixel_ray}
 #import molfocus::sphere::sphere_entry
-#import molfocus::shading::shade
-#import molfocus::optics::{coc_radius, lens_coverage}
+#import molfocus::shading::{shade, shade_averaged, half_vector_to}
+#import molfocus::optics::{coc_radius, lens_coverage, SHARP_COC_RATIO}
 #import molfocus::focal_plane::with_focal_plane
+#ifdef LENS_AVERAGED_SHADING
+#import molfocus::lens_average::{lens_mean_normal, lens_table_row}
+#endif
 
 #ifdef SHELL
 // Atom indices sorted back to front by view depth, for this view.
@@ -22,34 +27,6 @@
 
 fn atom_coc(sphere: vec4<f32>) -> f32 {
     return coc_radius(-sphere.z, view.focus_distance, view.aperture_radius);
-}
-
-// Lens samples that hit the atom see different points of it, and the colour a pixel gets is
-// their average. Estimated with SHADE_SAMPLES points of a golden-angle spiral over a disc
-// across the ray `dir` (centre `middle`, radius `spread`: the lens cone's cross-section for a
-// pixel, or the atom's own disc): each point that falls on the atom shades the sphere point in
-// front of it. Returns the colour sum and the number of points that fell on the atom.
-const SHADE_SAMPLES: u32 = 16u;
-const GOLDEN_ANGLE: f32 = 2.39996323;
-
-fn shade_over_disc(dir: vec3<f32>, sphere: vec4<f32>, middle: vec3<f32>, spread: f32, albedo: vec3<f32>) -> vec4<f32> {
-    let r = sphere.w;
-    let helper = select(vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), abs(dir.y) > 0.9);
-    let u = normalize(cross(helper, dir));
-    let v = cross(dir, u);
-    var sum = vec4<f32>(0.0);
-    for (var k = 0u; k < SHADE_SAMPLES; k++) {
-        let radius = spread * sqrt((f32(k) + 0.5) / f32(SHADE_SAMPLES));
-        let angle = f32(k) * GOLDEN_ANGLE;
-        // Offset from the atom centre across the ray (middle - centre is across it already).
-        let across = middle + (cos(angle) * u + sin(angle) * v) * radius - sphere.xyz;
-        let h2 = dot(across, across);
-        if h2 < r * r {
-            let normal = (across - dir * sqrt(r * r - h2)) / r;
-            sum += vec4<f32>(shade(albedo, normal, -dir, view.shading), 1.0);
-        }
-    }
-    return sum;
 }
 
 @vertex
@@ -71,8 +48,12 @@ fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) i
     let sphere = view_sphere(atom);
     var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + atom_coc(sphere));
 #ifdef LENS_AVERAGED_SHADING
-    let disc = shade_over_disc(normalize(sphere.xyz), sphere, sphere.xyz, sphere.w, out.albedo);
-    out.disc_average = disc.rgb / max(disc.a, 1.0);
+    // Where the footprint holds the whole atom, its normals average to 2/3 of the one facing
+    // the eye (the mean of sqrt(1 - rho^2) over the disc): one colour for all those pixels.
+    let towards = normalize(sphere.xyz);
+    out.half_vector = half_vector_to(-towards);
+    out.disc_average = shade_averaged(out.albedo, -2.0 / 3.0 * towards, out.half_vector, view.shading);
+    out.lens_table_row = lens_table_row(atom_coc(sphere) / sphere.w);
 #endif
     return out;
 }
@@ -119,14 +100,17 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     let albedo = in.albedo;
 #ifdef LENS_AVERAGED_SHADING
     var color: vec3<f32>;
-    if d + r <= c {
+    if c <= SHARP_COC_RATIO * r {
+        // In focus: the sharp pass's own shading of the hit point.
+        color = shade(albedo, (point - ray.sphere.xyz) / r, -ray.dir, view.shading);
+    } else if d + r <= c {
         color = in.disc_average;
     } else {
-        let seen = shade_over_disc(ray.dir, ray.sphere, ray.dir * ray.approach.x, c, albedo);
-        // Too few lens samples see the atom for the spiral to land on it: its silhouette point
-        // stands for them.
-        let silhouette = shade(albedo, normalize(point - ray.sphere.xyz), -ray.dir, view.shading);
-        color = select(seen.rgb / max(seen.a, 1.0), silhouette, seen.a == 0.0);
+        // The footprint's centre lies on the pixel ray at its closest approach to the atom.
+        let offset = ray.dir * ray.approach.x - ray.sphere.xyz;
+        let along = select(vec3<f32>(0.0), offset / max(d, 1.0e-12), d > 1.0e-6 * r);
+        let mean = lens_mean_normal(d / r, in.lens_table_row);
+        color = shade_averaged(albedo, mean.x * along - mean.y * ray.dir, in.half_vector, view.shading);
     }
 #else
     // Flat shading: every point of the atom has its colour.

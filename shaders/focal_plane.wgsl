@@ -1,4 +1,4 @@
-// The focal-plane overlay: the plane in focus (view depth z_f of dof-method.md) drawn as a
+// The focal-plane overlay: the plane in focus (view depth z_f of docs/method.md) drawn as a
 // translucent sheet, so that what lies behind it is washed with its colour, and a line where
 // it cuts the atoms' surfaces. The user sees where the focus is without reading CoC numbers.
 #define_import_path molfocus::focal_plane

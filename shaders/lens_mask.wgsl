@@ -1,6 +1,6 @@
 // Lens-mask depth of field, pass 1 of 2: one draw of the enlarged impostors builds, per pixel,
 // a list of the atoms some lens sample sees there, each with its lens mask (lens-mask issue,
-// "The idea"; dof-method.md "The reference" is what the result equals). The quads are enlarged
+// "The idea"; docs/method.md "The reference" is what the result equals). The quads are enlarged
 // by the circle of confusion, as the coverage shells are. A fragment tests the ray of every
 // lens sample that can meet its sphere (see `candidate_cells`) and sets bit k of its mask when
 // the ray of sample k passes through the sphere (`quadric_sees`): exact, not the first-order
@@ -56,7 +56,7 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
 
 // Occluders, drawn before the lists into a depth buffer of their own: where every lens
 // sample's ray enters an atom (its fragment sees it with the whole lens, the coverage cores
-// of dof-method.md), all those entries lie before the atom's back z + r, so an atom whose
+// of docs/method.md), all those entries lie before the atom's back z + r, so an atom whose
 // front lies behind that can win no sample there and is culled before it is listed. Exactly:
 // the samples lie in the convex hull of the pattern's hull points, and the points of one
 // nappe of the cone from q tangent to the sphere form a convex set, so when every hull point

@@ -2,7 +2,7 @@
 // lists, lens_mask_resolve.wgsl resolves them): their parameters and the ray of one lens
 // sample. For the pixel whose pinhole ray meets the focal plane (depth z_f) at q, lens sample k
 // at lens point p_k (view space, z = 0) sees along the ray from p_k through q: the ray the
-// accumulation reference (dof-method.md "The reference") casts for that pixel with its sheared
+// accumulation reference (docs/method.md "The reference") casts for that pixel with its sheared
 // sample camera.
 #define_import_path molfocus::lens_mask_params
 

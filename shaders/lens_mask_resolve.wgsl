@@ -1,6 +1,6 @@
 // Lens-mask depth of field, pass 2 of 2: per pixel, the fragment lists of lens_mask.wgsl
 // resolved per lens sample, which is what the N-sample accumulation reference computes
-// (dof-method.md "The reference"): each sample sees the nearest sphere its ray enters, or the
+// (docs/method.md "The reference"): each sample sees the nearest sphere its ray enters, or the
 // background. The issue's front-to-back rule (`visible = mask & !covered`) assumes one depth
 // order for all the samples of a pixel; interpenetrating atoms (every bonded pair of a
 // space-filling model) break it, so the resolve keeps a depth per sample instead:

@@ -1,4 +1,4 @@
-// The optics of dof-method.md, as src/optics/ computes them on the CPU (keep the two alike).
+// The optics of docs/method.md, as src/optics/ computes them on the CPU (keep the two alike).
 #define_import_path molfocus::optics
 
 const PI: f32 = 3.14159265358979;

@@ -18,16 +18,50 @@ fn unpack_srgb8(packed: u32) -> vec4<f32> {
     return vec4<f32>(srgb_to_linear(c.rgb), c.a);
 }
 
-// Blinn-Phong with a head light (a key light just above and left of the eye, so that it
-// moves with the camera) and a little ambient. `to_eye` points from the surface to the eye.
+// The head light: a key light just above and left of the eye, so that it moves with the camera.
+fn to_light() -> vec3<f32> {
+    return normalize(vec3<f32>(-0.3, 0.45, 1.0));
+}
+
+const AMBIENT: f32 = 0.18;
+const DIFFUSE: f32 = 0.82;
+const SPECULAR: f32 = 0.3;
+const SHININESS: f32 = 48.0;
+
+// Blinn-Phong with the head light and a little ambient. `to_eye` points from the surface to
+// the eye.
 fn shade(albedo: vec3<f32>, normal: vec3<f32>, to_eye: vec3<f32>, mode: u32) -> vec3<f32> {
     if mode == SHADING_FLAT {
         return albedo;
     }
-    let to_light = normalize(vec3<f32>(-0.3, 0.45, 1.0));
-    let diffuse = max(dot(normal, to_light), 0.0);
-    let half_vector = normalize(to_light + to_eye);
-    let specular = pow(max(dot(normal, half_vector), 0.0), 48.0) * step(0.0, diffuse);
-    let ambient = 0.18;
-    return albedo * (ambient + 0.82 * diffuse) + vec3<f32>(0.3 * specular);
+    let diffuse = max(dot(normal, to_light()), 0.0);
+    let specular = pow(max(dot(normal, half_vector_to(to_eye)), 0.0), SHININESS);
+    return albedo * (AMBIENT + DIFFUSE * diffuse) + vec3<f32>(SPECULAR * specular);
+}
+
+// `shade` averaged over a patch of the sphere whose normals have the mean `mean_normal`
+// (docs/method.md "Lit shells"; |mean_normal| < 1 the more they spread), seen along the half
+// vector `half_vector` of the light and the eye. Diffuse light is linear in the normal, so its
+// average is the light dotted with the mean (clamped at the terminator). The highlight
+// averaged over spread normals is a wider, dimmer lobe about the mean direction: Toksvig's
+// (2005) filtered exponent s' = s m / (m + s (1 - m)) for m = |mean_normal|, the lobe scaled by
+// (1 + s') / (1 + s) so that its energy stays, and evaluated with Schlick's (1994) rational
+// form x / (s' - s' x + x) of x^s', as good here as `pow` by measurement (docs/method.md).
+fn shade_averaged(albedo: vec3<f32>, mean_normal: vec3<f32>, half_vector: vec3<f32>, mode: u32) -> vec3<f32> {
+    if mode == SHADING_FLAT {
+        return albedo;
+    }
+    let diffuse = max(dot(mean_normal, to_light()), 0.0);
+    let m = max(length(mean_normal), 1.0e-6);
+    let shininess = SHININESS * m / (m + SHININESS * (1.0 - m));
+    // x = y / m with y the mean normal along the half vector: the lobe is y / (s' m - s' y + y).
+    let y = max(dot(mean_normal, half_vector), 0.0);
+    let lobe = y / (shininess * (m - y) + y);
+    let specular = lobe * (1.0 + shininess) / (1.0 + SHININESS);
+    return albedo * (AMBIENT + DIFFUSE * diffuse) + vec3<f32>(SPECULAR * specular);
+}
+
+// The half vector of the head light and the direction to the eye.
+fn half_vector_to(to_eye: vec3<f32>) -> vec3<f32> {
+    return normalize(to_light() + to_eye);
 }

@@ -1,10 +1,12 @@
 //! `molfocus bench`: load time, time to the first frame, resident memory per atom, and frame
 //! times per resolution while the camera orbits (`--traj`: trajectory playback instead, in
-//! [`playback`]; `--readers`: the structure readers against gemmi, in [`readers`]). A
-//! benchmark prints numbers; it asserts nothing.
+//! [`playback`]; `--readers`: the structure readers against gemmi, in [`readers`]; `--suite`:
+//! the headline figures as one table, in [`suite`]). A benchmark prints numbers; it asserts
+//! nothing.
 
 mod playback;
 mod readers;
+mod suite;
 
 use crate::cli::load_molecule;
 use crate::headless::HeadlessRenderer;
@@ -37,6 +39,11 @@ pub struct BenchArgs {
     /// FILE and these files are read (default: the project's test files).
     #[arg(long, num_args = 0.., value_name = "FILES", conflicts_with_all = ["traj", "record"])]
     readers: Option<Vec<PathBuf>>,
+    /// The project's headline figures as one table (the standard views in every mode, lit
+    /// and flat, at the first of --sizes unless more are given; loads; a million atoms), with
+    /// the device's name: what to run on a GPU to report numbers.
+    #[arg(long, conflicts_with_all = ["traj", "record", "readers"])]
+    suite: bool,
     /// Resolutions, WIDTHxHEIGHT, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "640x360,1280x720,1920x1080", value_parser = parse_size)]
     sizes: Vec<(u32, u32)>,
@@ -67,6 +74,12 @@ fn status_bytes(field: &str) -> Option<u64> {
     Some(kb * 1024)
 }
 
+fn median(times: impl Iterator<Item = Duration>) -> Duration {
+    let mut times: Vec<Duration> = times.collect();
+    times.sort();
+    times[times.len() / 2]
+}
+
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1000.0
 }
@@ -74,6 +87,9 @@ fn ms(d: Duration) -> f64 {
 pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
     if args.replicate == 0 || args.frames == 0 || args.sizes.is_empty() {
         return Err("--replicate, --frames and --sizes must be positive".into());
+    }
+    if args.suite {
+        return suite::run(&args.sizes, args.frames.min(5));
     }
     if let Some(files) = args.readers {
         return readers::run(args.file.into_iter().chain(files).collect());

@@ -5,25 +5,26 @@
 //! Gzipped inputs are inflated to a temporary folder first, so that both readers parse the
 //! same plain text and the figures compare parsers, not inflaters.
 
-use super::{ms, status_bytes};
+use super::{median, ms, status_bytes};
 use crate::structure::load_path;
 use std::error::Error;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// Timed reads per file (the median is reported).
 const RUNS: usize = 5;
 
 /// The project's own test files that stand for what users open.
-const DEFAULT_FILES: [&str; 6] = [
+const DEFAULT_FILES: [&str; 7] = [
     "tests/data/adk_open.pdb",
     "tests/data/adk_oplsaa.pdb",
     "tests/data/adk_oplsaa.gro",
     "tests/data/writers/water_box_gemmi.pdb.gz",
     "tests/data/writers/water_box_mdtraj.pdb.gz",
     "tests/data/writers/water_box_gemmi.cif.gz",
+    "tests/data/writers/adk_oplsaa_gemmi.cif.gz",
 ];
 
 pub fn run(files: Vec<PathBuf>) -> Result<(), Box<dyn Error>> {
@@ -78,12 +79,6 @@ fn plain_copy(file: &Path, scratch: &Path) -> Result<PathBuf, Box<dyn Error>> {
     std::io::Read::read_to_end(&mut flate2::read::MultiGzDecoder::new(std::fs::File::open(file)?), &mut text)?;
     std::fs::write(&plain, text)?;
     Ok(plain)
-}
-
-fn median(times: impl Iterator<Item = Duration>) -> Duration {
-    let mut times: Vec<Duration> = times.collect();
-    times.sort();
-    times[times.len() / 2]
 }
 
 fn gemmi_available() -> bool {

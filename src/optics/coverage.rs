@@ -1,4 +1,4 @@
-//! The coverage function of dof-method.md ("The shell and its opacity"): the fraction of the
+//! The coverage function of docs/method.md ("The shell and its opacity"): the fraction of the
 //! lens that sees an atom, for a pixel whose pinhole ray passes the atom centre at lateral
 //! distance `d`. shaders/optics.wgsl implements the same arithmetic.
 

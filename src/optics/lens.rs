@@ -1,4 +1,4 @@
-//! The thin lens of dof-method.md ("Thin-lens camera"): focus distance and aperture radius in
+//! The thin lens of docs/method.md ("The thin lens"): focus distance and aperture radius in
 //! scene units (Å), the circle of confusion, and the f-number interface.
 
 /// A thin lens. Computations use the aperture radius `a`; f-numbers map onto it through
@@ -129,7 +129,7 @@ mod tests {
     }
 }
 
-/// The camera of one lens sample of the accumulation reference (dof-method.md "The
+/// The camera of one lens sample of the accumulation reference (docs/method.md "The
 /// reference"): the eye moved by `sample` (Å, in the camera's right/up plane) and the frustum
 /// sheared so that the plane at `focus_distance` maps to the same pixels for every sample.
 /// Returns (view_from_world, clip_from_view) for the sample.

@@ -1,6 +1,6 @@
 //! Fixed lens sample patterns on the unit disc, shared by the accumulation reference (and
 //! later the lens-mask mode): a Fibonacci (golden-angle) spiral, the low-discrepancy disc
-//! pattern of dof-method.md ("The reference").
+//! pattern of docs/method.md ("The reference").
 
 use glam::Vec2;
 

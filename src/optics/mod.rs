@@ -1,12 +1,15 @@
 //! Camera and lens maths, plain Rust: the look-at pinhole camera, the thin lens and its
-//! circle of confusion, the coverage function and the lens sample patterns.
+//! circle of confusion, the coverage function, the lens-averaged normal and the lens sample
+//! patterns.
 
 pub mod camera;
 pub mod coverage;
 pub mod lens;
+pub mod lens_average;
 pub mod lens_pattern;
 
 pub use camera::{LookAt, NEAR_PLANE_ANGSTROM};
 pub use coverage::{disc_overlap, lens_coverage};
 pub use lens::{Lens, lens_sample_camera};
+pub use lens_average::{MEAN_NORMAL_TABLE_SIZE, MeanNormalTable};
 pub use lens_pattern::fibonacci_disc;

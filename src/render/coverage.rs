@@ -1,5 +1,5 @@
 //! Draw order for coverage depth of field: per view, the atoms sorted back to front by the
-//! view depth of their centres (dof-method.md "Compositing", option 1), so that the shells
+//! view depth of their centres (docs/method.md "Compositing"), so that the shells
 //! composite with "over". The lens-mask mode draws in the same order, so that its per-pixel
 //! lists come out nearly sorted front to back (shaders/lens_mask.wgsl). Sorted during
 //! extraction straight from the atom components into the queue's staging memory, and only when
@@ -7,6 +7,7 @@
 
 use super::depth_order::DepthSorter;
 use super::dof::{DepthOfFieldSettings, DofMode};
+use crate::optics::MeanNormalTable;
 use crate::scene::{AtomIndex, AtomPosition, AtomRevision};
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
@@ -15,9 +16,24 @@ use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderDevice, RenderQueue};
 use bevy::render::sync_world::RenderEntity;
 
-/// Layout of a draw order's bind group (group 2 of the shell pipeline, 3 of the lens-mask build).
+/// Layout of a draw order's bind group (group 2 of the shell pipeline, 3 of the lens-mask build):
+/// the order, and the lens-averaged normal table that lit shells read.
 #[derive(Resource)]
 pub struct DrawOrderLayout(pub BindGroupLayoutDescriptor);
+
+/// The mean-normal table of `optics::lens_average`, built and uploaded once.
+#[derive(Resource)]
+pub struct MeanNormalTableBuffer(Buffer);
+
+pub fn init_mean_normal_table(mut commands: Commands, device: Res<RenderDevice>) {
+    let table = MeanNormalTable::build();
+    let buffer = device.create_buffer_with_data(&BufferInitDescriptor {
+        label: Some("mean_normal_table"),
+        contents: bytemuck::cast_slice(&table.row_pairs()),
+        usage: BufferUsages::STORAGE,
+    });
+    commands.insert_resource(MeanNormalTableBuffer(buffer));
+}
 
 struct GpuDrawOrder {
     buffer: Buffer,
@@ -46,6 +62,7 @@ pub fn extract_draw_orders(
     revision: Extract<Res<AtomRevision>>,
     mut orders: ResMut<DrawOrders>,
     layout: Res<DrawOrderLayout>,
+    table: Res<MeanNormalTableBuffer>,
     pipeline_cache: Res<PipelineCache>,
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,
@@ -82,7 +99,7 @@ pub fn extract_draw_orders(
             let bind_group = device.create_bind_group(
                 "atom_draw_order_bind_group",
                 &pipeline_cache.get_bind_group_layout(&layout.0),
-                &BindGroupEntries::single(buffer.as_entire_binding()),
+                &BindGroupEntries::sequential((buffer.as_entire_binding(), table.0.as_entire_binding())),
             );
             orders.0.insert(view, GpuDrawOrder { buffer, capacity, count: 0, bind_group, key });
         }

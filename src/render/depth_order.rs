@@ -1,4 +1,4 @@
-//! Back-to-front order of atoms by view depth, for "over" compositing (dof-method.md
+//! Back-to-front order of atoms by view depth, for "over" compositing (docs/method.md
 //! "Compositing", option 1): an LSD radix sort on the depth's float bits, two 16-bit passes,
 //! with buffers kept between frames so a sort allocates nothing.
 

@@ -13,7 +13,7 @@ use super::coverage::{DrawOrderLayout, DrawOrders};
 use super::dof::{DepthOfFieldSettings, DofMode};
 use super::gpu_types::{GpuViewParams, Shading};
 use super::reference::ReferenceAccumulation;
-use super::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER};
+use super::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER, shared_shader_defs};
 use super::{DrawnFrames, MoleculeView};
 use crate::optics::{Lens, fibonacci_disc, lens_sample_camera};
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
@@ -65,7 +65,7 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
         let shell = matches!(key.variant, AtomPassVariant::CoverageShell { .. });
-        let (shader, vertex_entry, fragment_entry, shader_defs) = match key.variant {
+        let (shader, vertex_entry, fragment_entry, mut shader_defs) = match key.variant {
             AtomPassVariant::Sharp => (IMPOSTOR_SHADER, "vs_main", "fs_main", vec![]),
             AtomPassVariant::CoverageCore => (COVERAGE_SHADER, "vs_main", "fs_core", vec![]),
             AtomPassVariant::CoverageShell { lit: false } => {
@@ -75,6 +75,7 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
                 (COVERAGE_SHADER, "vs_shell", "fs_shell", vec!["SHELL".into(), "LENS_AVERAGED_SHADING".into()])
             }
         };
+        shader_defs.extend(shared_shader_defs());
         let mut layout = vec![self.view_layout.clone(), self.atoms_layout.clone()];
         if shell {
             layout.push(self.order_layout.clone());
@@ -130,11 +131,15 @@ pub fn init_impostor_pipeline(mut commands: Commands) {
             ),
         ),
     );
+    // The draw order (vertex) and the lens-averaged normal table (fragment, lit shells).
     let order_layout = BindGroupLayoutDescriptor::new(
         "atom_order_layout",
-        &BindGroupLayoutEntries::single(
-            ShaderStages::VERTEX,
-            binding_types::storage_buffer_read_only_sized(false, None),
+        &BindGroupLayoutEntries::sequential(
+            ShaderStages::VERTEX_FRAGMENT,
+            (
+                binding_types::storage_buffer_read_only_sized(false, None),
+                binding_types::storage_buffer_read_only_sized(false, None),
+            ),
         ),
     );
     commands.insert_resource(AtomBindGroupLayout(atoms_layout.clone()));

@@ -72,6 +72,7 @@ impl Plugin for MoleculeRenderPlugin {
                 RenderStartup,
                 (
                     impostor::init_impostor_pipeline,
+                    coverage::init_mean_normal_table,
                     reference::init_reference_pipelines,
                     lens_mask::init_lens_mask_pipelines.after(impostor::init_impostor_pipeline),
                 ),

@@ -1,4 +1,4 @@
-//! The accumulation reference (dof-method.md "The reference"): the sharp scene rendered once
+//! The accumulation reference (docs/method.md "The reference"): the sharp scene rendered once
 //! per lens sample, each from a point of the lens disc with a sheared frustum so the focal
 //! plane stays put (`optics::lens_sample_camera`), averaged in linear colour. The physically
 //! correct ground truth, and the "final quality" mode for recordings.

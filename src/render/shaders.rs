@@ -3,7 +3,8 @@
 
 use bevy::asset::{Assets, Handle, uuid_handle};
 use bevy::prelude::*;
-use bevy::shader::Shader;
+use bevy::shader::{Shader, ShaderDefVal};
+use crate::optics::MEAN_NORMAL_TABLE_SIZE;
 
 /// Every shader: its handle, its path under shaders/ and its source. Import libraries first,
 /// each after the libraries it imports.
@@ -21,6 +22,11 @@ pub const SHADERS: &[(Handle<Shader>, &str, &str)] = &[
         uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a06"),
         "lens_mask_params.wgsl",
         include_str!("../../shaders/lens_mask_params.wgsl"),
+    ),
+    (
+        uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a07"),
+        "lens_average.wgsl",
+        include_str!("../../shaders/lens_average.wgsl"),
     ),
     (IMPOSTOR_SHADER, "impostor.wgsl", include_str!("../../shaders/impostor.wgsl")),
     (COVERAGE_SHADER, "coverage.wgsl", include_str!("../../shaders/coverage.wgsl")),
@@ -40,6 +46,12 @@ pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] = &[
     ("coverage.wgsl", &[&["SHELL"], &["SHELL", "LENS_AVERAGED_SHADING"]]),
     ("lens_mask.wgsl", &[&["EARLY_DEPTH_TEST"]]),
 ];
+
+/// Sizes the shaders share with Rust, handed to every pipeline as shader defs (as Bevy hands
+/// over `MAX_DIRECTIONAL_LIGHTS`), so that each is defined once.
+pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
+    vec![ShaderDefVal::UInt("MEAN_NORMAL_TABLE_SIZE".into(), MEAN_NORMAL_TABLE_SIZE as u32)]
+}
 
 pub fn register_shaders(app: &mut App) {
     let mut shaders = app.world_mut().resource_mut::<Assets<Shader>>();
@@ -75,10 +87,15 @@ mod tests {
         for (_, path, source) in entries {
             let variants = super::SHADER_VARIANTS.iter().filter(|(p, _)| p == path).flat_map(|(_, defs)| defs.iter());
             for def in std::iter::once(None).chain(variants.map(Some)) {
+                let shared = super::shared_shader_defs().into_iter().map(|d| match d {
+                    bevy::shader::ShaderDefVal::UInt(name, value) => (name, ShaderDefValue::UInt(value)),
+                    other => panic!("{other:?}: only u32 shader defs are shared"),
+                });
                 let shader_defs = def
                     .into_iter()
                     .flat_map(|d| d.iter())
                     .map(|d| (d.to_string(), ShaderDefValue::Bool(true)))
+                    .chain(shared)
                     .collect();
                 let descriptor = NagaModuleDescriptor { source, file_path: path, shader_defs, ..Default::default() };
                 let module = match composer.make_naga_module(descriptor) {

@@ -14,10 +14,14 @@ const SIZE: u32 = 200;
 
 /// One flat white carbon at the origin, seen from +z at 100 Å through a 20-degree lens.
 fn single_atom(mode: DofMode, lens: Lens, samples: u32) -> FrameCapture {
+    single_atom_shaded(mode, lens, samples, Shading::Flat)
+}
+
+fn single_atom_shaded(mode: DofMode, lens: Lens, samples: u32, shading: Shading) -> FrameCapture {
     let mut r = HeadlessRenderer::new(SIZE, SIZE).unwrap();
     let look = LookAt { eye: Vec3::new(0.0, 0.0, 100.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 20.0 };
     r.set_camera(&look).unwrap();
-    r.set_shading(Shading::Flat);
+    r.set_shading(shading);
     r.set_coloring(ColorScheme::Uniform([255; 3]));
     let settings = DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples };
     r.set_depth_of_field((mode != DofMode::Off).then_some(settings)).unwrap();
@@ -58,11 +62,34 @@ fn a_blurred_atom_follows_the_coverage_function_and_keeps_its_area() {
 
 #[test]
 fn an_atom_in_focus_renders_exactly_as_the_sharp_pass() {
-    let sharp = single_atom(DofMode::Off, OUT_OF_FOCUS, 1);
-    let in_focus = Lens { focus_distance: 100.0, aperture_radius: 8.0 };
-    let coverage = single_atom(DofMode::Coverage, in_focus, 1);
-    assert_eq!(sharp.rgba, coverage.rgba);
-    assert_eq!(sharp.depth, coverage.depth);
+    for shading in [Shading::Flat, Shading::Lit] {
+        let sharp = single_atom_shaded(DofMode::Off, OUT_OF_FOCUS, 1, shading);
+        let in_focus = Lens { focus_distance: 100.0, aperture_radius: 8.0 };
+        let coverage = single_atom_shaded(DofMode::Coverage, in_focus, 1, shading);
+        assert!(sharp.rgba == coverage.rgba, "{shading:?}: the lens-averaged shading is the sharp one in focus");
+        assert_eq!(sharp.depth, coverage.depth);
+    }
+}
+
+/// Lit shells shade from the lens-averaged normal (one table lookup a fragment): the blurred
+/// atom's image is the 1024-sample reference's, highlight and terminator included, for a
+/// circle of confusion a little larger than the atom and for one three times larger.
+#[test]
+fn a_lit_blurred_atom_matches_the_reference() {
+    for aperture in [8.0, 20.0] {
+        let lens = Lens { aperture_radius: aperture, ..OUT_OF_FOCUS };
+        let coverage = linear(&single_atom_shaded(DofMode::Coverage, lens, 1, Shading::Lit));
+        let reference = linear(&single_atom_shaded(DofMode::Reference, lens, 1024, Shading::Lit));
+        let worst = coverage
+            .rgb
+            .iter()
+            .zip(&reference.rgb)
+            .flat_map(|(a, b)| (0..3).map(move |k| (a[k] - b[k]).abs()))
+            .fold(0.0, f32::max);
+        assert!(worst < 0.03, "aperture {aperture}: lit profile off by {worst}");
+        let lit = reference.rgb.iter().filter(|p| p[0] > 0.01).count();
+        assert!(lit > 1000, "the atom is in the picture: {lit} pixels");
+    }
 }
 
 #[test]
@@ -93,7 +120,7 @@ fn bevy_blur_matches_our_circle_of_confusion_on_one_atom() {
     assert!(bevy > sharp + 5.0, "Bevy blurs: {bevy} vs sharp {sharp}");
 }
 
-/// adk_open.pdb in the standard views' camera (dof-method.md), at this size.
+/// adk_open.pdb in the standard views' camera (docs/method.md), at this size.
 fn standard_view(width: u32, height: u32) -> HeadlessRenderer {
     let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
     let mut r = HeadlessRenderer::new(width, height).unwrap();

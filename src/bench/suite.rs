@@ -1,0 +1,179 @@
+//! `molfocus bench --suite`: the project's headline figures as one table from one run, on
+//! whatever GPU (or CPU rasterizer) the machine has, with its name: frame times of the sharp
+//! frame, coverage, lens-mask and the 16- and 64-sample reference in both standard views, lit
+//! and flat, their ratios and coverage's quality against the 256-sample reference; then load
+//! times and the million-atom frame. It is what anyone with a GPU runs to report numbers.
+
+use super::{median, ms};
+use crate::headless::HeadlessRenderer;
+use crate::optics::{Lens, LookAt};
+use crate::quality::{LinearImage, psnr, ssim};
+use crate::render::{DepthOfFieldSettings, DofMode, FrameCapture, Shading};
+use crate::scene::Molecule;
+use crate::structure::load_path;
+use bevy::math::Vec3;
+use bevy::render::renderer::RenderAdapterInfo;
+use std::error::Error;
+use std::path::Path;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// The standard views of the README: adk_open.pdb seen from +z, focused 120 Å away.
+const STANDARD_TARGET: Vec3 = Vec3::new(-3.7, 9.6, 14.3);
+const STANDARD_EYE: Vec3 = Vec3::new(-3.7, 9.6, 134.3);
+const STANDARD_VIEWS: [(&str, f32); 2] = [("moderate", 10.0), ("strong", 30.0)];
+const LENS_MASK_SAMPLES: u32 = 64;
+const QUALITY_REFERENCE_SAMPLES: u32 = 256;
+
+pub fn run(sizes: &[(u32, u32)], frames: usize) -> Result<(), Box<dyn Error>> {
+    let adk = Molecule::new("adk_open.pdb", load_path(Path::new("tests/data/adk_open.pdb"))?);
+    let (w0, h0) = sizes[0];
+    let mut renderer = HeadlessRenderer::new(w0, h0)?;
+    renderer.set_molecule(adk);
+    println!("molfocus bench --suite on {}", device_name(&mut renderer));
+    println!();
+    println!(
+        "{:<9} {:<5} {:>9} {:>8} {:>9} {:>10} {:>9} {:>9} {:>7} {:>7} {:>8} {:>8} {:>7} {:>7}",
+        "view",
+        "light",
+        "size",
+        "sharp",
+        "coverage",
+        "lens-mask",
+        "ref-16",
+        "ref-64",
+        "cov/",
+        "lit/",
+        "mask/",
+        "mask/",
+        "cov",
+        "cov"
+    );
+    println!(
+        "{:<9} {:<5} {:>9} {:>8} {:>9} {:>10} {:>9} {:>9} {:>7} {:>7} {:>8} {:>8} {:>7} {:>7}",
+        "", "", "", "ms", "ms", "64 ms", "ms", "ms", "sharp", "flat", "ref-16", "ref-64", "SSIM", "PSNR"
+    );
+    for &(width, height) in sizes {
+        renderer.resize(width, height)?;
+        let look = LookAt { eye: STANDARD_EYE, target: STANDARD_TARGET, up: Vec3::Y, fov_y_degrees: 40.0 };
+        renderer.set_camera(&look)?;
+        for (view, aperture) in STANDARD_VIEWS {
+            let lens = Lens { focus_distance: 120.0, aperture_radius: aperture };
+            let mut flat_coverage = None;
+            for shading in [Shading::Flat, Shading::Lit] {
+                renderer.set_shading(shading);
+                let row = measure(&mut renderer, lens, frames, (width, height) == sizes[0])?;
+                let coverage = row.coverage.as_secs_f64();
+                let flat = *flat_coverage.get_or_insert(coverage);
+                let ratio = |a: Duration, b: Duration| format!("{:.2}", a.as_secs_f64() / b.as_secs_f64());
+                let (quality_ssim, quality_psnr) =
+                    row.quality.map_or(("-".into(), "-".into()), |(s, p)| (format!("{s:.3}"), format!("{p:.1}")));
+                println!(
+                    "{view:<9} {:<5} {:>9} {:>8.1} {:>9.1} {:>10.1} {:>9.1} {:>9.1} {:>7} {:>7.2} {:>8} {:>8} {quality_ssim:>7} {quality_psnr:>7}",
+                    if shading == Shading::Lit { "lit" } else { "flat" },
+                    format!("{width}x{height}"),
+                    ms(row.sharp),
+                    ms(row.coverage),
+                    ms(row.lens_mask),
+                    ms(row.reference_16),
+                    ms(row.reference_64),
+                    ratio(row.coverage, row.sharp),
+                    coverage / flat,
+                    ratio(row.lens_mask, row.reference_16),
+                    ratio(row.lens_mask, row.reference_64),
+                );
+            }
+        }
+    }
+    println!();
+    println!("(medians of {frames} frames; the references over one frame each; coverage's quality against the {QUALITY_REFERENCE_SAMPLES}-sample reference at the first size)");
+    println!();
+    loads_and_a_million_atoms(&mut renderer, sizes[0], frames)
+}
+
+struct Row {
+    sharp: Duration,
+    coverage: Duration,
+    lens_mask: Duration,
+    reference_16: Duration,
+    reference_64: Duration,
+    /// Coverage's SSIM and PSNR against the quality reference, where measured.
+    quality: Option<(f64, f64)>,
+}
+
+fn settings(mode: DofMode, lens: Lens, samples: u32) -> Option<DepthOfFieldSettings> {
+    (mode != DofMode::Off).then_some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples })
+}
+
+/// Median frame time of a mode drawn again and again.
+fn timed(renderer: &mut HeadlessRenderer, settings: Option<DepthOfFieldSettings>, frames: usize) -> Result<(Duration, FrameCapture), Box<dyn Error>> {
+    renderer.set_depth_of_field(settings)?;
+    let frame = renderer.render()?;
+    renderer.set_benchmark_mode(true);
+    let time = median((0..frames).map(|_| renderer.timed_frame()));
+    renderer.set_benchmark_mode(false);
+    Ok((time, frame))
+}
+
+/// The reference accumulates its samples once per setting: timed over that one frame.
+fn reference(renderer: &mut HeadlessRenderer, lens: Lens, samples: u32) -> Result<(Duration, FrameCapture), Box<dyn Error>> {
+    renderer.set_depth_of_field(settings(DofMode::Reference, lens, samples))?;
+    let start = Instant::now();
+    let frame = renderer.render()?;
+    Ok((start.elapsed(), frame))
+}
+
+fn measure(renderer: &mut HeadlessRenderer, lens: Lens, frames: usize, quality: bool) -> Result<Row, Box<dyn Error>> {
+    let (sharp, _) = timed(renderer, None, frames)?;
+    let (coverage, coverage_frame) = timed(renderer, settings(DofMode::Coverage, lens, 1), frames)?;
+    let (lens_mask, _) = timed(renderer, settings(DofMode::LensMask, lens, LENS_MASK_SAMPLES), frames)?;
+    let (reference_16, _) = reference(renderer, lens, 16)?;
+    let (reference_64, _) = reference(renderer, lens, 64)?;
+    let quality = if quality {
+        let (_, truth) = reference(renderer, lens, QUALITY_REFERENCE_SAMPLES)?;
+        let image = |f: &FrameCapture| LinearImage::from_srgb8(&f.rgba, f.width, f.height);
+        let (ours, truth) = (image(&coverage_frame), image(&truth));
+        Some((ssim(&ours, &truth, None), psnr(&ours, &truth, None)))
+    } else {
+        None
+    };
+    Ok(Row { sharp, coverage, lens_mask, reference_16, reference_64, quality })
+}
+
+/// Read times of the project's larger test files, and the sharp frame of a million atoms.
+fn loads_and_a_million_atoms(renderer: &mut HeadlessRenderer, (width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
+    for file in ["tests/data/adk_oplsaa.pdb", "tests/data/adk_oplsaa.gro", "tests/data/writers/water_box_gemmi.pdb.gz"] {
+        let start = Instant::now();
+        let loaded = load_path(Path::new(file))?;
+        println!("load {file}: {} atoms in {:.1} ms", loaded.structure.atoms.len(), ms(start.elapsed()));
+    }
+    let box_ = load_path(Path::new("tests/data/adk_oplsaa.pdb"))?;
+    let million = Arc::new(box_.structure.replicate(21));
+    let (centre, radius) = million.bounding_sphere().unwrap_or_default();
+    let atoms = million.atoms.len();
+    renderer.resize(width, height)?;
+    renderer.set_shading(Shading::Lit);
+    renderer.set_camera(&LookAt::framing(centre, radius + 2.0, 40.0, width as f32 / height as f32))?;
+    let start = Instant::now();
+    renderer.set_molecule(Molecule { structure: million, ..Molecule::new("million", box_) });
+    renderer.update_main_world();
+    let spawn = start.elapsed();
+    let (sharp, _) = timed(renderer, None, frames)?;
+    let lens = Lens { focus_distance: radius * 2.5, aperture_radius: 10.0 };
+    let (coverage, _) = timed(renderer, settings(DofMode::Coverage, lens, 1), frames)?;
+    println!(
+        "{atoms} atoms (adk_oplsaa x 21): spawn {:.0} ms; {width}x{height} lit: sharp {:.0} ms, coverage {:.0} ms",
+        ms(spawn),
+        ms(sharp),
+        ms(coverage)
+    );
+    Ok(())
+}
+
+fn device_name(renderer: &mut HeadlessRenderer) -> String {
+    let world = renderer.world_mut();
+    world.get_resource::<RenderAdapterInfo>().map_or_else(
+        || "an unnamed device".to_string(),
+        |info| format!("{} ({:?}, driver {} {})", info.name, info.device_type, info.driver, info.driver_info),
+    )
+}
