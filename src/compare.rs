@@ -1,5 +1,5 @@
 //! `molfocus compare`: the same view in every depth-of-field mode, against the accumulation
-//! reference, with numbers (dof-method.md "Quality: how to measure"): frame time, PSNR and
+//! reference, with numbers (docs/method.md "How quality is measured"): frame time, PSNR and
 //! SSIM over the whole image and over the silhouette band, and the sample count at which the
 //! reference itself reaches the coverage mode's quality.
 

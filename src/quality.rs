@@ -1,4 +1,4 @@
-//! Image quality against a reference, as dof-method.md ("Quality: how to measure") asks:
+//! Image quality against a reference, as docs/method.md ("How quality is measured") asks:
 //! PSNR and SSIM in linear RGB, over the whole image or a mask such as the silhouette band
 //! (pixels near depth discontinuities of the pinhole depth buffer). Plain Rust.
 

@@ -106,7 +106,7 @@ fn bad_files(scratch: &Path) -> Result<(), Box<dyn Error>> {
         ("cryo-EM CRYST1", PathBuf::from("tests/data/writers/cryo_em_cell.pdb")),
     ];
     println!();
-    println!("{:<28} {:>9} {:>14} {}", "bad or odd file", "ms", "peak +MB", "outcome");
+    println!("{:<28} {:>9} {:>14} outcome", "bad or odd file", "ms", "peak +MB");
     for (what, path) in cases {
         reset_peak_memory();
         let before = status_bytes("VmRSS:");

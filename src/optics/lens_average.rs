@@ -24,28 +24,20 @@
 /// Samples along each axis of the table.
 pub const MEAN_NORMAL_TABLE_SIZE: usize = 129;
 
-/// Where a footprint of relative radius `v` sits in the table's rows: `t = sqrt(v) / 2` up to
-/// `v = 1` (the mean normal moves like `sqrt(v)` for tiny footprints), `1 - 1 / (2 v)` beyond
-/// (to `t = 1` for a footprint larger than any atom, a half-plane at the atom).
-fn row_of(v: f64) -> f64 {
-    if v <= 1.0 { 0.5 * v.max(0.0).sqrt() } else { 1.0 - 0.5 / v }
-}
-
+/// The footprint radius `v` of table row `t` (0..=1): rows follow `t = sqrt(v) / 2` up to
+/// `v = 1` (the mean normal moves like `sqrt(v)` for tiny footprints) and `t = 1 - 1 / (2 v)`
+/// beyond (to `t = 1` for a footprint larger than any atom, a half-plane at the atom);
+/// `atom_row` is the inverse.
 fn v_of_row(t: f64) -> f64 {
     if t <= 0.5 { (2.0 * t).powi(2) } else { 0.5 / (1.0 - t).max(1.0e-9) }
 }
 
-/// Where the lateral distance `u` sits in the table's columns for a footprint `v`: the table
-/// covers `|1 - v| <= u <= 1 + v`, where the footprint and the atom's disc overlap without one
+/// The lateral distance `u` of table column `w` (0..=1) for a footprint `v`: the table covers
+/// `|1 - v| <= u <= 1 + v`, where the footprint and the atom's disc overlap without one
 /// holding the other (nearer the centre a lit shell needs no table: for `v >= 1` the footprint
 /// holds the whole atom and the mean is `(0, 2/3)`, for `v < 1` it is the opaque core's part).
-/// Columns refine towards the rim (`s -> 1 - sqrt(1 - s)`), where the region shrinks to a
-/// sliver and the normal tilts like a square root.
-fn column_of(u: f64, v: f64) -> f64 {
-    let inner = (1.0 - v).abs();
-    1.0 - (1.0 - ((u - inner) / ((1.0 + v) - inner)).clamp(0.0, 1.0)).sqrt()
-}
-
+/// Columns refine towards the rim (`w = 1 - sqrt(1 - s)` for the fraction `s` of the range),
+/// where the region shrinks to a sliver and the normal tilts like a square root.
 fn u_of_column(w: f64, v: f64) -> f64 {
     let inner = (1.0 - v).abs();
     inner + ((1.0 + v) - inner) * (1.0 - (1.0 - w).powi(2))

@@ -14,10 +14,8 @@ impl<const N: usize> ShortName<N> {
     pub fn new(name: &str) -> Self {
         let mut bytes = [0u8; N];
         let name = name.trim();
-        let mut len = 0;
-        for c in name.chars().filter(char::is_ascii).take(N) {
+        for (len, c) in name.chars().filter(char::is_ascii).take(N).enumerate() {
             bytes[len] = c as u8;
-            len += 1;
         }
         Self(bytes)
     }

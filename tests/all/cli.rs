@@ -11,6 +11,13 @@ fn bad_inputs_exit_1_with_the_file_named() {
     fails_with(&["render", bad_gro.to_str().unwrap(), "-o", out], &["missing_atomname.gro:3:", "atom name missing"]);
     let dcd = data("bad/empty.dcd");
     fails_with(&["render", dcd.to_str().unwrap(), "-o", out], &["empty.dcd", "unknown file type"]);
+    let count = data("bad/huge_count.gro");
+    fails_with(&["render", count.to_str().unwrap(), "-o", out], &["huge_count.gro:2:", "announces 2147483647 atoms"]);
+    // Garbage that once made a third-party reader panic: an error naming the line, no panic text.
+    let garbage = std::env::temp_dir().join(format!("molfocus-cli-garbage-{}.pdb", std::process::id()));
+    std::fs::write(&garbage, "ATOM  ***** CA   ALA A9999    1e300   2.000   3.000  1.00 20.00           C\n").unwrap();
+    fails_with(&["render", garbage.to_str().unwrap(), "-o", out], &["garbage", ".pdb:1:", "no readable atom"]);
+    std::fs::remove_file(garbage).unwrap();
     let pdb = data("adk_open.pdb");
     let pdb = pdb.to_str().unwrap();
     fails_with(&["render", pdb, "-o", out, "--fov", "0"], &["field of view"]);
