@@ -51,7 +51,7 @@ struct ViewArgs {
     /// Lens (aperture) radius to start with, Å (default f/2).
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
     aperture: Option<f32>,
-    /// Residues to select at start (A:42, 40-50, resname HEM, chain B); the focus pulls to them.
+    /// Residues to select at start (A:42, 40-50, resname HEM, chain B, segid PROA); the focus pulls to them.
     #[arg(long, value_name = "SEL")]
     select: Option<String>,
     /// Start with the focal-plane overlay on.
@@ -127,7 +127,7 @@ pub struct StyleArgs {
     /// a cyan wash over what lies behind it.
     #[arg(long)]
     pub focal_plane: bool,
-    /// Tint these residues as the viewer tints its selection (A:42, 40-50, resname HEM, chain B).
+    /// Tint these residues as the viewer tints its selection (A:42, 40-50, resname HEM, chain B, segid PROA).
     #[arg(long, value_name = "SELECTION")]
     pub highlight: Option<String>,
 }
@@ -163,7 +163,7 @@ pub struct LensArgs {
     /// View depth of the plane in focus, Å (default: the distance from eye to target).
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
     pub focus_distance: Option<f32>,
-    /// Focus on a residue selection (A:42, A:40-50, 42, resname HEM, chain B): the focal plane
+    /// Focus on a residue selection (A:42, A:40-50, 42, resname HEM, chain B, segid PROA): the focal plane
     /// through the view depth of its centroid.
     #[arg(long, value_name = "SELECTION", conflicts_with = "focus_distance")]
     pub focus: Option<String>,

@@ -63,14 +63,8 @@ fn resident_bytes() -> Option<u64> {
 /// A size field of /proc/self/status in bytes (`VmRSS:`, `VmHWM:`), if known.
 fn status_bytes(field: &str) -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let kb = status
-        .lines()
-        .find_map(|l| l.strip_prefix(field))?
-        .trim()
-        .trim_end_matches("kB")
-        .trim()
-        .parse::<u64>()
-        .ok()?;
+    let kb =
+        status.lines().find_map(|l| l.strip_prefix(field))?.trim().trim_end_matches("kB").trim().parse::<u64>().ok()?;
     Some(kb * 1024)
 }
 

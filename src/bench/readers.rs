@@ -28,8 +28,7 @@ const DEFAULT_FILES: [&str; 7] = [
 ];
 
 pub fn run(files: Vec<PathBuf>) -> Result<(), Box<dyn Error>> {
-    let files: Vec<PathBuf> =
-        if files.is_empty() { DEFAULT_FILES.iter().map(PathBuf::from).collect() } else { files };
+    let files: Vec<PathBuf> = if files.is_empty() { DEFAULT_FILES.iter().map(PathBuf::from).collect() } else { files };
     let scratch = std::env::temp_dir().join(format!("molfocus-bench-readers-{}", std::process::id()));
     std::fs::create_dir_all(&scratch)?;
     let result = compare_readers(&files, &scratch).and_then(|()| bad_files(&scratch));

@@ -86,7 +86,9 @@ pub fn run(sizes: &[(u32, u32)], frames: usize) -> Result<(), Box<dyn Error>> {
         }
     }
     println!();
-    println!("(medians of {frames} frames; the references over one frame each; coverage's quality against the {QUALITY_REFERENCE_SAMPLES}-sample reference at the first size)");
+    println!(
+        "(medians of {frames} frames; the references over one frame each; coverage's quality against the {QUALITY_REFERENCE_SAMPLES}-sample reference at the first size)"
+    );
     println!();
     loads_and_a_million_atoms(&mut renderer, sizes[0], frames)
 }
@@ -106,7 +108,11 @@ fn settings(mode: DofMode, lens: Lens, samples: u32) -> Option<DepthOfFieldSetti
 }
 
 /// Median frame time of a mode drawn again and again.
-fn timed(renderer: &mut HeadlessRenderer, settings: Option<DepthOfFieldSettings>, frames: usize) -> Result<(Duration, FrameCapture), Box<dyn Error>> {
+fn timed(
+    renderer: &mut HeadlessRenderer,
+    settings: Option<DepthOfFieldSettings>,
+    frames: usize,
+) -> Result<(Duration, FrameCapture), Box<dyn Error>> {
     renderer.set_depth_of_field(settings)?;
     let frame = renderer.render()?;
     renderer.set_benchmark_mode(true);
@@ -116,7 +122,11 @@ fn timed(renderer: &mut HeadlessRenderer, settings: Option<DepthOfFieldSettings>
 }
 
 /// The reference accumulates its samples once per setting: timed over that one frame.
-fn reference(renderer: &mut HeadlessRenderer, lens: Lens, samples: u32) -> Result<(Duration, FrameCapture), Box<dyn Error>> {
+fn reference(
+    renderer: &mut HeadlessRenderer,
+    lens: Lens,
+    samples: u32,
+) -> Result<(Duration, FrameCapture), Box<dyn Error>> {
     renderer.set_depth_of_field(settings(DofMode::Reference, lens, samples))?;
     let start = Instant::now();
     let frame = renderer.render()?;
@@ -141,8 +151,13 @@ fn measure(renderer: &mut HeadlessRenderer, lens: Lens, frames: usize, quality: 
 }
 
 /// Read times of the project's larger test files, and the sharp frame of a million atoms.
-fn loads_and_a_million_atoms(renderer: &mut HeadlessRenderer, (width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
-    for file in ["tests/data/adk_oplsaa.pdb", "tests/data/adk_oplsaa.gro", "tests/data/writers/water_box_gemmi.pdb.gz"] {
+fn loads_and_a_million_atoms(
+    renderer: &mut HeadlessRenderer,
+    (width, height): (u32, u32),
+    frames: usize,
+) -> Result<(), Box<dyn Error>> {
+    for file in ["tests/data/adk_oplsaa.pdb", "tests/data/adk_oplsaa.gro", "tests/data/writers/water_box_gemmi.pdb.gz"]
+    {
         let start = Instant::now();
         let loaded = load_path(Path::new(file))?;
         println!("load {file}: {} atoms in {:.1} ms", loaded.structure.atoms.len(), ms(start.elapsed()));

@@ -67,7 +67,8 @@ pub fn mean_normal(u: f64, v: f64) -> [f64; 2] {
             let dx = (b - a) * 0.5 * theta.sin() * std::f64::consts::FRAC_PI_2 * weight;
             let a2 = (1.0 - x * x).max(0.0);
             let y = a2.sqrt().min((v * v - (x - u) * (x - u)).max(0.0).sqrt());
-            let height = if a2 > 0.0 { y * (a2 - y * y).max(0.0).sqrt() + a2 * (y / a2.sqrt()).min(1.0).asin() } else { 0.0 };
+            let height =
+                if a2 > 0.0 { y * (a2 - y * y).max(0.0).sqrt() + a2 * (y / a2.sqrt()).min(1.0).asin() } else { 0.0 };
             sums[0] += 2.0 * y * dx;
             sums[1] += 2.0 * x * y * dx;
             sums[2] += height * dx;

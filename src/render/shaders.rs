@@ -1,10 +1,10 @@
 //! The WGSL sources in shaders/, embedded in the binary and registered under fixed handles so
 //! that pipelines can name them and `#import` finds the libraries.
 
+use crate::optics::MEAN_NORMAL_TABLE_SIZE;
 use bevy::asset::{Assets, Handle, uuid_handle};
 use bevy::prelude::*;
 use bevy::shader::{Shader, ShaderDefVal};
-use crate::optics::MEAN_NORMAL_TABLE_SIZE;
 
 /// Every shader: its handle, its path under shaders/ and its source. Import libraries first,
 /// each after the libraries it imports.

@@ -10,6 +10,7 @@
 use super::records::{Assembler, AtomRecord, Skipped, check_position};
 use super::{Element, LoadError, Structure};
 use glam::Vec3;
+use std::collections::HashSet;
 
 pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>), LoadError> {
     let error = |line: usize, message: String| LoadError::Line { path: path.to_string(), line, message };
@@ -72,12 +73,14 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
     }
     if atoms.atom_count() == 0 {
         return Err(match skipped.reasons().next() {
-            Some((reason, line)) => error(line, format!("no readable atom in the atom_site category; the first row fails: {reason}")),
+            Some((reason, line)) => {
+                error(line, format!("no readable atom in the atom_site category; the first row fails: {reason}"))
+            }
             None => LoadError::Empty { path: path.to_string() },
         });
     }
     skipped.into_warnings(&mut warnings);
-    Ok((atoms.finish(models.count, &mut warnings), warnings))
+    Ok((atoms.finish(models.count(), &mut warnings), warnings))
 }
 
 fn is_atom_site(tag: &[u8]) -> bool {
@@ -103,9 +106,8 @@ struct AtomSite {
 
 impl AtomSite {
     fn new(tags: &[&[u8]]) -> Self {
-        let find = |name: &str| {
-            tags.iter().position(|t| is_atom_site(t) && t[11..].eq_ignore_ascii_case(name.as_bytes()))
-        };
+        let find =
+            |name: &str| tags.iter().position(|t| is_atom_site(t) && t[11..].eq_ignore_ascii_case(name.as_bytes()));
         let either = |auth: &str, label: &str| find(auth).or_else(|| find(label));
         Self {
             width: tags.len(),
@@ -175,20 +177,20 @@ impl AtomSite {
 #[derive(Default)]
 struct Models {
     first: Option<String>,
-    seen: Vec<String>,
-    count: usize,
+    seen: HashSet<String>,
 }
 
 impl Models {
     fn is_first(&mut self, model: &str) -> bool {
-        if self.first.is_none() {
-            self.first = Some(model.to_string());
+        let first = self.first.get_or_insert_with(|| model.to_string());
+        if first != model && !self.seen.contains(model) {
+            self.seen.insert(model.to_string());
         }
-        if !self.seen.iter().any(|m| m == model) {
-            self.seen.push(model.to_string());
-            self.count += 1;
-        }
-        self.first.as_deref() == Some(model)
+        first == model
+    }
+
+    fn count(&self) -> usize {
+        self.seen.len() + 1
     }
 }
 
@@ -271,7 +273,8 @@ impl<'a> Tokens<'a> {
                         self.line += 1;
                         if self.text.get(end) == Some(&b';') {
                             self.at = end + 1;
-                            let value = self.text[body..end - 1].strip_suffix(b"\r").unwrap_or(&self.text[body..end - 1]);
+                            let value =
+                                self.text[body..end - 1].strip_suffix(b"\r").unwrap_or(&self.text[body..end - 1]);
                             return Ok(Some(Token { kind: Kind::Value, text: value, line, quoted: true }));
                         }
                     }
@@ -329,7 +332,10 @@ ATOM 3 C CA . ALA A 7 ? 1 1 1 0 H 2\n#\nloop_\n_other.x\n;text\n;\n";
         let (s, warnings) = parse("t.cif", CIF.as_bytes()).unwrap();
         assert!(warnings.is_empty(), "{warnings:?}");
         assert_eq!((s.atoms.len(), s.model_count), (2, 2));
-        assert_eq!((s.atoms[0].element, s.atoms[0].position, s.atoms[0].b_factor), (Element::C, Vec3::new(1.0, 2.0, 3.0), 9.5));
+        assert_eq!(
+            (s.atoms[0].element, s.atoms[0].position, s.atoms[0].b_factor),
+            (Element::C, Vec3::new(1.0, 2.0, 3.0), 9.5)
+        );
         assert_eq!((s.atoms[1].name.as_str(), s.atoms[1].hetero), ("O'", true));
         assert_eq!((s.residues[1].number, s.residues[1].insertion_code), (8, Some('A')));
         assert_eq!((s.chains[0].id.as_str(), s.chains[0].segment.as_str()), ("H", "A"));

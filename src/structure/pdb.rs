@@ -341,7 +341,10 @@ mod tests {
         let (s, warnings) = read(ALA);
         assert!(warnings.is_empty(), "{warnings:?}");
         let a = &s.atoms[0];
-        assert_eq!((a.name.as_str(), a.element, a.position, a.b_factor), ("CA", Element::C, Vec3::new(1.0, 2.0, 3.0), 20.0));
+        assert_eq!(
+            (a.name.as_str(), a.element, a.position, a.b_factor),
+            ("CA", Element::C, Vec3::new(1.0, 2.0, 3.0), 20.0)
+        );
         assert_eq!(s.chains[0].id, "A");
         assert_eq!((s.residues[0].name.as_str(), s.residues[0].number), ("ALA", 1));
     }
@@ -417,7 +420,10 @@ ATOM      3  CB AALA A   1       1.000   3.000   3.000  0.60 20.00           C\n
     fn tabs_and_words() {
         let (s, _) = read("ATOM\t1\tCA\tALA\tA\t7B\t1.5\t2.5\t3.5\t1.00\t9.00\tC\n");
         let (a, r) = (&s.atoms[0], &s.residues[0]);
-        assert_eq!((a.name.as_str(), a.position, a.b_factor, a.element), ("CA", Vec3::new(1.5, 2.5, 3.5), 9.0, Element::C));
+        assert_eq!(
+            (a.name.as_str(), a.position, a.b_factor, a.element),
+            ("CA", Vec3::new(1.5, 2.5, 3.5), 9.0, Element::C)
+        );
         assert_eq!((r.number, r.insertion_code, s.chains[0].id.as_str()), (7, Some('B'), "A"));
     }
 

@@ -107,7 +107,10 @@ impl Assembler {
         // strings calls `memcmp` even for the empty ones of MD files.
         let same = |a: &String, b: &str| a.len() == b.len() && (a.is_empty() || a == b);
         let same_chain = !self.chain_ended
-            && self.chain.as_ref().is_some_and(|(chain, segment)| same(chain, atom.chain) && same(segment, atom.segment));
+            && self
+                .chain
+                .as_ref()
+                .is_some_and(|(chain, segment)| same(chain, atom.chain) && same(segment, atom.segment));
         if !same_chain {
             self.builder.begin_chain_in_segment(atom.chain, atom.segment);
             self.chain = Some((atom.chain.to_string(), atom.segment.to_string()));
@@ -136,9 +139,9 @@ impl Assembler {
         }
         let name = ShortName::new(atom.name);
         let residue_name = ShortName::new(atom.residue_name);
-        let element = atom.element.unwrap_or_else(|| {
-            self.elements.get(name, residue_name, || infer_element(atom.name, atom.residue_name))
-        });
+        let element = atom
+            .element
+            .unwrap_or_else(|| self.elements.get(name, residue_name, || infer_element(atom.name, atom.residue_name)));
         self.builder.push_atom(name, element, atom.position, atom.b_factor, atom.hetero);
         true
     }

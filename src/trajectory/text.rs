@@ -111,7 +111,14 @@ impl<R: Input> TextFrames<R> {
             ));
             frames.truncate(bad);
         }
-        Ok(Self { file: lines.into_input(), path: path.to_path_buf(), kind: Kind::PdbModels, atom_count, frames, buffer: Vec::new() })
+        Ok(Self {
+            file: lines.into_input(),
+            path: path.to_path_buf(),
+            kind: Kind::PdbModels,
+            atom_count,
+            frames,
+            buffer: Vec::new(),
+        })
     }
 
     pub fn open_gro(path: &Path, input: R, warnings: &mut Vec<String>) -> Result<Self, TrajectoryError> {
@@ -161,7 +168,14 @@ impl<R: Input> TextFrames<R> {
             frames.push((start, lines.offset, first));
         }
         let atom_count = atom_count.ok_or_else(|| TrajectoryError::file(path, "no GRO frame"))?;
-        Ok(Self { file: lines.into_input(), path: path.to_path_buf(), kind: Kind::GroFrames, atom_count, frames, buffer: Vec::new() })
+        Ok(Self {
+            file: lines.into_input(),
+            path: path.to_path_buf(),
+            kind: Kind::GroFrames,
+            atom_count,
+            frames,
+            buffer: Vec::new(),
+        })
     }
 
     fn parse_pdb(&self, index: usize, out: &mut Vec<Vec3>) -> Result<FrameInfo, TrajectoryError> {

@@ -59,7 +59,13 @@ fn mutate(seed: &[u8], rng: &mut Rng) -> Vec<u8> {
                 .iter()
                 .enumerate()
                 .flat_map(|(i, l)| {
-                    let copies = if i != pick { 1 } else if duplicate { 2 + rng.below(3) } else { 0 };
+                    let copies = if i != pick {
+                        1
+                    } else if duplicate {
+                        2 + rng.below(3)
+                    } else {
+                        0
+                    };
                     std::iter::repeat_n(*l, copies)
                 })
                 .flatten()
@@ -119,7 +125,8 @@ fn check(name: &str, reader: Reader, input: &[u8]) -> Result<Duration, String> {
     let outcome = catch_unwind(AssertUnwindSafe(|| match reader {
         Reader::Structure => load_bytes(name, input).map(|_| ()).map_err(|e| e.to_string()),
         Reader::Trajectory { atoms } => {
-            let mut opened = open_input(Path::new(name), Cursor::new(input.to_vec()), atoms).map_err(|e| e.to_string())?;
+            let mut opened =
+                open_input(Path::new(name), Cursor::new(input.to_vec()), atoms).map_err(|e| e.to_string())?;
             let mut out = Vec::new();
             for frame in 0..opened.source.frame_count() {
                 // A bad frame is an error for that frame; the others still read.
@@ -158,9 +165,12 @@ fn sixty_thousand_mutated_files_never_panic_or_hang() {
     let pdb = head("adk_open.pdb", 80);
     let mut models = head("nmr_neopetrosiamide.pdb", 0);
     let nmr = std::fs::read_to_string(data("nmr_neopetrosiamide.pdb")).unwrap();
-    let model_lines: Vec<&str> = nmr.lines().filter(|l| l.starts_with("MODEL") || l.starts_with("ATOM") || l.starts_with("ENDMDL")).collect();
+    let model_lines: Vec<&str> =
+        nmr.lines().filter(|l| l.starts_with("MODEL") || l.starts_with("ATOM") || l.starts_with("ENDMDL")).collect();
     for model in model_lines.split_inclusive(|l| l.starts_with("ENDMDL")).take(3) {
-        for line in model.iter().filter(|l| !l.starts_with("ATOM") || l[6..11].trim().parse::<u32>().is_ok_and(|s| s <= 20)) {
+        for line in
+            model.iter().filter(|l| !l.starts_with("ATOM") || l[6..11].trim().parse::<u32>().is_ok_and(|s| s <= 20))
+        {
             models.extend_from_slice(line.as_bytes());
             models.push(b'\n');
         }
@@ -186,7 +196,11 @@ fn sixty_thousand_mutated_files_never_panic_or_hang() {
         ("models.pdb", Reader::Structure, models.clone()),
         ("models.pdb", Reader::Trajectory { atoms: 20 }, models),
         ("frames.gro", Reader::Trajectory { atoms: 6 }, std::fs::read(data("two_water_gro_multiframe.gro")).unwrap()),
-        ("seed.xtc", Reader::Trajectory { atoms: 10 }, std::fs::read(data("xtc_test_only_10_frame_10_atoms.xtc")).unwrap()),
+        (
+            "seed.xtc",
+            Reader::Trajectory { atoms: 10 },
+            std::fs::read(data("xtc_test_only_10_frame_10_atoms.xtc")).unwrap(),
+        ),
         ("seed.dcd", Reader::Trajectory { atoms: 10 }, small_dcd()),
     ];
     for (name, reader, seed) in &seeds {

@@ -205,7 +205,11 @@ fn gemmi_text() -> String {
 #[test]
 fn cryo_em_cells_mdtraj_files_and_gemmi_mmcif() {
     let cryo = load_path(&data("writers/cryo_em_cell.pdb")).unwrap();
-    let atom_lines = std::fs::read_to_string(data("writers/cryo_em_cell.pdb")).unwrap().lines().filter(|l| l.starts_with("ATOM")).count();
+    let atom_lines = std::fs::read_to_string(data("writers/cryo_em_cell.pdb"))
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("ATOM"))
+        .count();
     assert_eq!(cryo.structure.atoms.len(), atom_lines);
 
     // mdtraj guessed the elements of this element-less file itself (an alpha carbon `CA` became
@@ -255,5 +259,11 @@ fn segments_and_wrapped_residue_numbers_select() {
     let found = last.residues(&box_).unwrap();
     assert_eq!(found.len(), 1);
     assert_eq!(box_.residues[found[0] as usize].name.as_str(), "NA+");
-    assert_eq!(Selection::Residues { chain: None, first: 1302, last: 1302, insertion_code: None }.residues(&box_).unwrap().len(), 1);
+    assert_eq!(
+        Selection::Residues { chain: None, first: 1302, last: 1302, insertion_code: None }
+            .residues(&box_)
+            .unwrap()
+            .len(),
+        1
+    );
 }
