@@ -32,8 +32,8 @@ fn band_pixel(params: MaskParams, position: vec2<f32>) -> u32 {
     return (pixel.y - params.band_top) * params.width + pixel.x;
 }
 
-// The most mask words a fragment carries: 256 lens samples.
-const MAX_WORDS: u32 = 8u;
+// The most mask words a fragment carries (MAX_LENS_MASK_SAMPLES / 32, from src/render/gpu_types.rs).
+const MAX_WORDS: u32 = #{LENS_MASK_MAX_WORDS}u;
 // The words of `counters` after the pool's node counter (keep in sync with `LensMaskStats` in
 // src/render/lens_mask.rs).
 const STAT_DEGRADED_PIXELS: u32 = 1u;

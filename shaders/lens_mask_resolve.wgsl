@@ -31,7 +31,7 @@
 @group(2) @binding(7) var<storage, read_write> lost: array<u32>;
 
 const MAX_KEPT: u32 = 64u;
-const MAX_SAMPLES: u32 = 256u;
+const MAX_SAMPLES: u32 = #{LENS_MASK_MAX_SAMPLES}u;
 const NO_ATOM: u32 = 0xffffffffu;
 const FAR: f32 = 3.0e38;
 

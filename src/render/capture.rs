@@ -66,9 +66,12 @@ pub struct CaptureBuffers {
 #[derive(Resource)]
 pub struct WaitForGpuEachFrame;
 
+/// Readback buffers for every capturing view, made anew only when its size changes (a 1080p
+/// recording would otherwise allocate 16 MB a frame); each frame's capture maps and unmaps
+/// them before the next one is drawn.
 pub fn prepare_capture_buffers(
     mut commands: Commands,
-    views: Query<(Entity, &ViewTarget), With<CaptureView>>,
+    views: Query<(Entity, &ViewTarget, Option<&CaptureBuffers>), With<CaptureView>>,
     stale: Query<Entity, (With<CaptureBuffers>, Without<CaptureView>)>,
     device: Res<RenderDevice>,
     mut warned: Local<bool>,
@@ -77,7 +80,7 @@ pub fn prepare_capture_buffers(
     for entity in &stale {
         commands.entity(entity).remove::<CaptureBuffers>();
     }
-    for (entity, target) in &views {
+    for (entity, target, existing) in &views {
         if target.main_texture_format().block_copy_size(None) != Some(4) {
             if !*warned {
                 warn!("capture needs a 4-byte colour format, not {:?}", target.main_texture_format());
@@ -87,6 +90,9 @@ pub fn prepare_capture_buffers(
         }
         let texture = target.main_texture();
         let size = UVec2::new(texture.width(), texture.height());
+        if existing.is_some_and(|buffers| buffers.size == size) {
+            continue;
+        }
         let row_bytes = RenderDevice::align_copy_bytes_per_row(4 * size.x as usize) as u32;
         let buffer = |label| {
             device.create_buffer(&BufferDescriptor {

@@ -17,7 +17,7 @@ use super::coverage::{DrawOrderLayout, DrawOrders};
 use super::dof::{DepthOfFieldSettings, DofMode};
 use super::gpu_types::GpuMaskParams;
 use super::impostor::{AtomDraw, ImpostorPipeline, ImpostorView};
-use super::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER};
+use super::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
 use crate::optics::fibonacci_disc;
 use bevy::core_pipeline::FullscreenShader;
 use bevy::prelude::*;
@@ -33,8 +33,7 @@ use bevy::render::view::ViewTarget;
 use std::sync::atomic::{AtomicU8, AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 
-/// The most lens samples the mode takes (`MAX_WORDS` mask words in the shaders).
-pub const MAX_LENS_MASK_SAMPLES: u32 = 256;
+pub use super::gpu_types::MAX_LENS_MASK_SAMPLES;
 /// The node pool's memory at most, all its buffers together.
 pub const POOL_BYTES: u64 = 512 << 20;
 
@@ -146,15 +145,22 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
         let layout = vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()];
+        let shader_defs = shared_shader_defs();
         match key {
             LensMaskStage::Occluders => RenderPipelineDescriptor {
                 label: Some("lens_mask_occluders".into()),
                 layout,
-                vertex: VertexState { shader: LENS_MASK_SHADER, entry_point: Some("vs_occluder".into()), ..default() },
+                vertex: VertexState {
+                    shader: LENS_MASK_SHADER,
+                    shader_defs: shader_defs.clone(),
+                    entry_point: Some("vs_occluder".into()),
+                    ..default()
+                },
                 primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
                 depth_stencil: Some(occluder_depth(true)),
                 fragment: Some(FragmentState {
                     shader: LENS_MASK_SHADER,
+                    shader_defs,
                     entry_point: Some("fs_occluder".into()),
                     targets: vec![],
                     ..default()
@@ -164,12 +170,18 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
             LensMaskStage::Build(format) => RenderPipelineDescriptor {
                 label: Some("lens_mask_build".into()),
                 layout: [layout, vec![self.order_layout.clone()]].concat(),
-                vertex: VertexState { shader: LENS_MASK_SHADER, entry_point: Some("vs_main".into()), ..default() },
+                vertex: VertexState {
+                    shader: LENS_MASK_SHADER,
+                    shader_defs: shader_defs.clone(),
+                    entry_point: Some("vs_main".into()),
+                    ..default()
+                },
                 primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
                 depth_stencil: Some(occluder_depth(false)),
                 fragment: Some(FragmentState {
                     shader: LENS_MASK_SHADER,
-                    shader_defs: if self.early_depth_test { vec!["EARLY_DEPTH_TEST".into()] } else { vec![] },
+                    shader_defs: [shader_defs, self.early_depth_test.then(|| "EARLY_DEPTH_TEST".into()).into_iter().collect()]
+                        .concat(),
                     entry_point: Some("fs_build".into()),
                     // The fragments write storage buffers only.
                     targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::empty() })],
@@ -182,6 +194,7 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
                 vertex: self.fullscreen.to_vertex_state(),
                 fragment: Some(FragmentState {
                     shader: LENS_MASK_RESOLVE_SHADER,
+                    shader_defs,
                     entry_point: Some("fs_resolve".into()),
                     targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::ALL })],
                     ..default()

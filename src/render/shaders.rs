@@ -1,6 +1,7 @@
 //! The WGSL sources in shaders/, embedded in the binary and registered under fixed handles so
 //! that pipelines can name them and `#import` finds the libraries.
 
+use super::gpu_types::MAX_LENS_MASK_SAMPLES;
 use crate::optics::MEAN_NORMAL_TABLE_SIZE;
 use bevy::asset::{Assets, Handle, uuid_handle};
 use bevy::prelude::*;
@@ -50,7 +51,11 @@ pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] = &[
 /// Sizes the shaders share with Rust, handed to every pipeline as shader defs (as Bevy hands
 /// over `MAX_DIRECTIONAL_LIGHTS`), so that each is defined once.
 pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
-    vec![ShaderDefVal::UInt("MEAN_NORMAL_TABLE_SIZE".into(), MEAN_NORMAL_TABLE_SIZE as u32)]
+    vec![
+        ShaderDefVal::UInt("MEAN_NORMAL_TABLE_SIZE".into(), MEAN_NORMAL_TABLE_SIZE as u32),
+        ShaderDefVal::UInt("LENS_MASK_MAX_SAMPLES".into(), MAX_LENS_MASK_SAMPLES),
+        ShaderDefVal::UInt("LENS_MASK_MAX_WORDS".into(), MAX_LENS_MASK_SAMPLES / 32),
+    ]
 }
 
 pub fn register_shaders(app: &mut App) {
