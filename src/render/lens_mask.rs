@@ -180,8 +180,11 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
                 depth_stencil: Some(occluder_depth(false)),
                 fragment: Some(FragmentState {
                     shader: LENS_MASK_SHADER,
-                    shader_defs: [shader_defs, self.early_depth_test.then(|| "EARLY_DEPTH_TEST".into()).into_iter().collect()]
-                        .concat(),
+                    shader_defs: [
+                        shader_defs,
+                        self.early_depth_test.then(|| "EARLY_DEPTH_TEST".into()).into_iter().collect(),
+                    ]
+                    .concat(),
                     entry_point: Some("fs_build".into()),
                     // The fragments write storage buffers only.
                     targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::empty() })],

@@ -5,6 +5,7 @@
 //! number 16-20, then x, y, z of `w` characters each (`w` = 8 for `%8.3f`; GROMACS writes wider
 //! fields at higher precision, so `w` is read off the distance between decimal points).
 
+use super::records::ElementCache;
 use super::{LoadError, ShortName, Structure, StructureBuilder, infer_element};
 use glam::Vec3;
 
@@ -32,6 +33,7 @@ pub(super) fn parse(path: &str, text: &str) -> Result<(Structure, Vec<String>), 
     let field_width = lines.get(2).map_or(8, |l| coordinate_width(l));
     let mut builder = StructureBuilder::with_capacity(atom_count);
     let mut previous_residue: Option<(&str, &str)> = None;
+    let mut elements = ElementCache::new();
     for i in 0..atom_count {
         let line_number = i + 3;
         let line = lines.get(i + 2).ok_or_else(|| {
@@ -45,8 +47,9 @@ pub(super) fn parse(path: &str, text: &str) -> Result<(Structure, Vec<String>), 
             builder.begin_residue(ShortName::new(atom.residue_name), number, None);
             previous_residue = Some((atom.residue_number, atom.residue_name));
         }
-        let element = infer_element(atom.name, atom.residue_name);
-        builder.push_atom(ShortName::new(atom.name), element, atom.position, 0.0, false);
+        let (name, residue) = (ShortName::new(atom.name), ShortName::new(atom.residue_name));
+        let element = elements.get(name, residue, || infer_element(atom.name, atom.residue_name));
+        builder.push_atom(name, element, atom.position, 0.0, false);
     }
     let box_line = atom_count + 3;
     if lines.len() < box_line {

@@ -1,7 +1,7 @@
-//! What the PDB and mmCIF readers share: one atom record as a reader cuts it from a line or
+//! What the readers share: one atom record as the PDB and mmCIF readers cut it from a line or
 //! a loop row, the assembler that groups records into residues and chains (one alternate
-//! location per residue, elements inferred once per distinct name), and the tally of lines
-//! skipped, reported as one warning per reason.
+//! location per residue), the element cache that infers an element once per distinct name
+//! (GRO's too), and the tally of lines skipped, reported as one warning per reason.
 
 use super::{Element, ShortName, Structure, StructureBuilder, infer_element};
 use glam::Vec3;
@@ -59,18 +59,18 @@ pub(super) struct Assembler {
 /// Inferred elements by atom and residue name: MD files repeat a few dozen pairs, so a small
 /// direct-mapped table answers nearly every atom, in front of a map with the standard
 /// (flooding-resistant) hasher for the rest.
-struct ElementCache {
+pub(super) struct ElementCache {
     recent: Box<[(u128, Element); 256]>,
     all: HashMap<u128, Element>,
 }
 
 impl ElementCache {
-    fn new() -> Self {
+    pub fn new() -> Self {
         // Key 0 (two empty names) never occurs: records without an atom name are refused.
         Self { recent: Box::new([(0, Element::UNKNOWN); 256]), all: HashMap::new() }
     }
 
-    fn get(&mut self, name: ShortName<4>, residue: ShortName<5>, infer: impl FnOnce() -> Element) -> Element {
+    pub fn get(&mut self, name: ShortName<4>, residue: ShortName<5>, infer: impl FnOnce() -> Element) -> Element {
         let mut key = [0u8; 16];
         key[..4].copy_from_slice(&name.bytes());
         key[4..9].copy_from_slice(&residue.bytes());
