@@ -46,14 +46,15 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
 fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> ImpostorVertex {
     let atom = draw_order[instance];
     let sphere = view_sphere(atom);
-    var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + atom_coc(sphere));
+    let c = atom_coc(sphere);
+    var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + c);
 #ifdef LENS_AVERAGED_SHADING
     // Where the footprint holds the whole atom, its normals average to 2/3 of the one facing
     // the eye (the mean of sqrt(1 - rho^2) over the disc): one colour for all those pixels.
     let towards = normalize(sphere.xyz);
     out.half_vector = half_vector_to(-towards);
     out.disc_average = shade_averaged(out.albedo, -2.0 / 3.0 * towards, out.half_vector, view.shading);
-    out.lens_table_row = lens_table_row(atom_coc(sphere) / sphere.w);
+    out.lens_table_row = lens_table_row(c / sphere.w);
 #endif
     return out;
 }

@@ -48,7 +48,7 @@ pub struct GpuMaskParams {
 /// words (shaders get both as the shader defs `LENS_MASK_MAX_SAMPLES` and `LENS_MASK_MAX_WORDS`).
 pub const MAX_LENS_MASK_SAMPLES: u32 = 256;
 
-const _: () = assert!(MAX_LENS_MASK_SAMPLES % 32 == 0);
+const _: () = assert!(MAX_LENS_MASK_SAMPLES.is_multiple_of(32));
 
 /// Per atom, `atom_spheres` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
 pub type GpuAtomSphere = Vec4;

@@ -163,7 +163,6 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
                     shader_defs,
                     entry_point: Some("fs_occluder".into()),
                     targets: vec![],
-                    ..default()
                 }),
                 ..default()
             },
@@ -200,7 +199,6 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
                     shader_defs,
                     entry_point: Some("fs_resolve".into()),
                     targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::ALL })],
-                    ..default()
                 }),
                 ..default()
             },

@@ -28,6 +28,11 @@ impl StructureBuilder {
         s.chains.push(Chain { id: id.to_string(), segment: segment.to_string(), residues: start..start });
     }
 
+    /// The chain residues now go into, if one was begun.
+    pub fn current_chain(&self) -> Option<&Chain> {
+        self.structure.chains.last()
+    }
+
     pub fn atom_count(&self) -> usize {
         self.structure.atoms.len()
     }

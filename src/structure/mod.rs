@@ -9,7 +9,7 @@ pub mod hybrid36;
 mod load;
 mod mmcif;
 mod name;
-mod pdb;
+pub(crate) mod pdb;
 mod records;
 
 pub use builder::StructureBuilder;

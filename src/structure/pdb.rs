@@ -91,7 +91,7 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
 }
 
 /// `ATOM  ` (or `ATOM` and a tab) and `HETATM` records.
-fn is_atom_record(line: &[u8]) -> bool {
+pub(crate) fn is_atom_record(line: &[u8]) -> bool {
     record_is(line, b"HETATM") || (record_is(line, b"ATOM") && matches!(line.get(4), Some(b' ' | b'\t')))
 }
 
@@ -121,7 +121,7 @@ fn text(line: &str, from: usize, to: usize) -> &str {
 /// integer over a power of ten, exact in f64 and so correctly rounded to f32 but in the rare
 /// case where rounding twice differs from rounding once (about one value in 2^29). Anything
 /// else (exponents, long mantissas) goes to the standard parser.
-fn float(field: &[u8]) -> Option<f32> {
+pub(crate) fn float(field: &[u8]) -> Option<f32> {
     let field = field.trim_ascii();
     let (negative, digits) = match field.split_first() {
         Some((b'-', rest)) => (true, rest),

@@ -47,7 +47,6 @@ struct ResidueKey {
 /// Groups atom records, in file order, into residues and chains.
 pub(super) struct Assembler {
     builder: StructureBuilder,
-    chain: Option<(String, String)>,
     chain_ended: bool,
     residue: Option<ResidueKey>,
     /// The alternate location kept in the current residue: the first one it shows.
@@ -91,7 +90,6 @@ impl Assembler {
     pub fn new(expected_atoms: usize) -> Self {
         Self {
             builder: StructureBuilder::with_capacity(expected_atoms),
-            chain: None,
             chain_ended: false,
             residue: None,
             kept_alt: None,
@@ -107,21 +105,14 @@ impl Assembler {
         // strings calls `memcmp` even for the empty ones of MD files.
         let same = |a: &String, b: &str| a.len() == b.len() && (a.is_empty() || a == b);
         let same_chain = !self.chain_ended
-            && self
-                .chain
-                .as_ref()
-                .is_some_and(|(chain, segment)| same(chain, atom.chain) && same(segment, atom.segment));
+            && self.builder.current_chain().is_some_and(|c| same(&c.id, atom.chain) && same(&c.segment, atom.segment));
         if !same_chain {
             self.builder.begin_chain_in_segment(atom.chain, atom.segment);
-            self.chain = Some((atom.chain.to_string(), atom.segment.to_string()));
             self.chain_ended = false;
             self.residue = None;
         }
-        let key = ResidueKey {
-            number: atom.residue_number,
-            insertion_code: atom.insertion_code,
-            name: ShortName::new(atom.residue_name),
-        };
+        let residue_name = ShortName::new(atom.residue_name);
+        let key = ResidueKey { number: atom.residue_number, insertion_code: atom.insertion_code, name: residue_name };
         if self.residue.as_ref() != Some(&key) {
             self.builder.begin_residue(key.name, key.number, key.insertion_code);
             self.residue = Some(key);
@@ -138,7 +129,6 @@ impl Assembler {
             }
         }
         let name = ShortName::new(atom.name);
-        let residue_name = ShortName::new(atom.residue_name);
         let element = atom
             .element
             .unwrap_or_else(|| self.elements.get(name, residue_name, || infer_element(atom.name, atom.residue_name)));

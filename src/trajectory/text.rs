@@ -4,6 +4,7 @@
 
 use super::{FrameInfo, FrameSource, Input, TrajectoryError};
 use crate::structure::gro::{coordinate_width, parse_position};
+use crate::structure::pdb::{float, is_atom_record};
 use glam::Vec3;
 use std::io::{BufRead, BufReader, SeekFrom};
 use std::path::{Path, PathBuf};
@@ -22,10 +23,6 @@ pub struct TextFrames<R> {
     /// Byte range of each whole frame, and its 1-based first line.
     frames: Vec<(u64, u64, usize)>,
     buffer: Vec<u8>,
-}
-
-fn is_atom_record(line: &[u8]) -> bool {
-    line.starts_with(b"ATOM  ") || line.starts_with(b"HETATM")
 }
 
 /// Lines of a file with the byte offset each starts at and its 1-based number.
@@ -185,9 +182,8 @@ impl<R: Input> TextFrames<R> {
             if !is_atom_record(line) {
                 continue;
             }
-            let field = |from: usize, to: usize| {
-                line.get(from..to).and_then(|f| std::str::from_utf8(f).ok()).and_then(|f| f.trim().parse::<f32>().ok())
-            };
+            // The structure reader's record and column rules, so that models count the same atoms.
+            let field = |from: usize, to: usize| line.get(from..to).and_then(float);
             match (field(30, 38), field(38, 46), field(46, 54)) {
                 (Some(x), Some(y), Some(z)) => out.push(Vec3::new(x, y, z)),
                 _ => {
