@@ -22,6 +22,7 @@ use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery
 use bevy::render::view::{ExtractedView, ViewTarget};
 use std::hash::{Hash, Hasher};
 use std::ops::Range;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Resource)]
 pub struct ReferencePipelines {
@@ -96,6 +97,10 @@ pub struct ReferenceAccumulation {
     done: u32,
     total: u32,
     background: LinearRgba,
+    /// Set by the pass once it has drawn this frame's samples. A frame whose pipelines were
+    /// still compiling draws nothing, and its samples are drawn the next frame instead of
+    /// being counted as done.
+    drawn: AtomicBool,
 }
 
 impl ReferenceAccumulation {
@@ -172,11 +177,14 @@ pub fn prepare_reference_accumulation(
             }
         };
         accumulation.resolve_pipeline = resolve_pipeline;
+        let drawn = accumulation.drawn.swap(false, Ordering::Relaxed);
         if accumulation.key != key || accumulation.total != dof.samples {
             (accumulation.key, accumulation.source, accumulation.first, accumulation.done) = (key, 0, 0, 0);
-        } else {
+        } else if drawn {
             // Last frame's samples each moved the sum to the other texture.
             accumulation.source ^= ((accumulation.done - accumulation.first) & 1) as usize;
+        } else {
+            accumulation.done = accumulation.first;
         }
         accumulation.total = dof.samples;
         accumulation.background = background;
@@ -251,6 +259,7 @@ fn allocate(
         done: 0,
         total: 0,
         background: LinearRgba::BLACK,
+        drawn: AtomicBool::new(false),
     }
 }
 
@@ -338,6 +347,7 @@ pub fn reference_pass(
     pass.set_render_pipeline(resolve);
     pass.set_bind_group(0, &accumulation.groups[source], &[]);
     pass.draw(0..3, 0..1);
+    accumulation.drawn.store(true, Ordering::Relaxed);
     if accumulation.complete() {
         draw.drawn(view_entity, atoms.count);
     }
