@@ -22,8 +22,11 @@ struct ViewParams {
 @group(0) @binding(0) var<uniform> view: ViewParams;
 // Per atom: centre in Å (world) in xyz, radius in Å in w.
 @group(1) @binding(0) var<storage, read> atom_spheres: array<vec4<f32>>;
-// Per atom: sRGB colour bytes r, g, b, a packed into one u32.
-@group(1) @binding(1) var<storage, read> atom_colors: array<u32>;
+// Per atom, how its surface looks (`GpuAtomLook` in src/render/gpu_types.rs): x its sRGB colour
+// bytes r, g, b, a; y its ambient occlusion a + b·n (n the world normal) as four signed bytes
+// a, b.x, b.y, b.z (`Occlusion::pack_snorm8` in src/occlusion/mod.rs). One buffer, not two:
+// the lens-mask passes already bind as many storage buffers as lavapipe's fragment stage takes.
+@group(1) @binding(1) var<storage, read> atom_looks: array<vec2<u32>>;
 
 struct ImpostorVertex {
     @builtin(position) clip_position: vec4<f32>,
@@ -43,6 +46,8 @@ struct ImpostorVertex {
     // Lit coverage shells only: the half vector of the light and the direction to the atom
     // centre's eye, which the shell's lens average takes for every lens sample's.
     @location(6) @interpolate(flat) half_vector: vec3<f32>,
+    // The atom's occlusion a + b·n with b turned into view space (`view_occlusion`).
+    @location(7) @interpolate(flat) occlusion: vec4<f32>,
 }
 
 // The atom's centre in view space (xyz) and radius (w).
@@ -51,8 +56,22 @@ fn view_sphere(atom: u32) -> vec4<f32> {
     return vec4<f32>((view.view_from_world * vec4<f32>(s.xyz, 1.0)).xyz, s.w);
 }
 
+// The occlusion of an atom nothing shadows (a = 1, b = 0). Keep in sync with
+// `Occlusion::NONE` in src/occlusion/mod.rs.
+const UNOCCLUDED: u32 = 0x7fu;
+
+fn atom_occluded(atom: u32) -> bool {
+    return atom_looks[atom].y != UNOCCLUDED;
+}
+
+// The atom's occlusion (a, b) for view-space normals: b turned by the view's rotation.
+fn view_occlusion(atom: u32) -> vec4<f32> {
+    let o = unpack4x8snorm(atom_looks[atom].y);
+    return vec4<f32>(o.x, (view.view_from_world * vec4<f32>(o.yzw, 0.0)).xyz);
+}
+
 fn atom_albedo(atom: u32) -> vec3<f32> {
-    return unpack_srgb8(atom_colors[atom]).rgb;
+    return unpack_srgb8(atom_looks[atom].x).rgb;
 }
 
 // Reverse-Z depth of a view-space point under the view's own projection.
@@ -68,6 +87,7 @@ fn culled_vertex(atom: u32) -> ImpostorVertex {
     out.disc_average = vec3<f32>(0.0);
     out.lens_table_row = vec4<f32>(0.0);
     out.half_vector = vec3<f32>(0.0);
+    out.occlusion = vec4<f32>(1.0, 0.0, 0.0, 0.0);
     out.clip_position = vec4<f32>(0.0, 0.0, -1.0, 1.0);
     out.view_position = vec3<f32>(0.0, 0.0, -1.0);
     return out;
@@ -89,6 +109,7 @@ fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) 
     out.disc_average = vec3<f32>(0.0);
     out.lens_table_row = vec4<f32>(0.0);
     out.half_vector = vec3<f32>(0.0);
+    out.occlusion = view_occlusion(atom);
     let p = sphere_quad_vertex(centre, bound, quad_corner(vertex_index));
     out.view_position = p;
     out.clip_position = view.clip_from_view * vec4<f32>(p, 1.0);

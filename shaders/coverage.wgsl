@@ -53,7 +53,7 @@ fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) i
     // the eye (the mean of sqrt(1 - rho^2) over the disc): one colour for all those pixels.
     let towards = normalize(sphere.xyz);
     out.half_vector = half_vector_to(-towards);
-    out.disc_average = shade_averaged(out.albedo, -2.0 / 3.0 * towards, out.half_vector, view.shading);
+    out.disc_average = shade_averaged(out.albedo, -2.0 / 3.0 * towards, out.half_vector, view.shading, out.occlusion);
     out.lens_table_row = lens_table_row(c / sphere.w);
 #endif
     return out;
@@ -71,7 +71,7 @@ fn fs_core(in: ImpostorVertex) -> ShadedFragment {
     let hit = ray.dir * sphere_entry(ray.approach, r);
     // Cores are blurred by less than their radius: sharp shading is close to the lens
     // average there, and cores cover most pixels, so they skip the averaging.
-    let shaded = shade(in.albedo, (hit - ray.sphere.xyz) / r, -ray.dir, view.shading);
+    let shaded = shade(in.albedo, (hit - ray.sphere.xyz) / r, -ray.dir, view.shading, in.occlusion);
     let color = with_focal_plane(shaded, -hit.z, view.focal_plane);
     return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit));
 }
@@ -103,7 +103,7 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     var color: vec3<f32>;
     if c <= SHARP_COC_RATIO * r {
         // In focus: the sharp pass's own shading of the hit point.
-        color = shade(albedo, (point - ray.sphere.xyz) / r, -ray.dir, view.shading);
+        color = shade(albedo, (point - ray.sphere.xyz) / r, -ray.dir, view.shading, in.occlusion);
     } else if d + r <= c {
         color = in.disc_average;
     } else {
@@ -111,10 +111,10 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
         let offset = ray.dir * ray.approach.x - ray.sphere.xyz;
         let along = select(vec3<f32>(0.0), offset / max(d, 1.0e-12), d > 1.0e-6 * r);
         let mean = lens_mean_normal(d / r, in.lens_table_row);
-        color = shade_averaged(albedo, mean.x * along - mean.y * ray.dir, in.half_vector, view.shading);
+        color = shade_averaged(albedo, mean.x * along - mean.y * ray.dir, in.half_vector, view.shading, in.occlusion);
     }
 #else
-    // Flat shading: every point of the atom has its colour.
+    // Flat shading without occlusion: every point of the atom has its colour.
     let color = albedo;
 #endif
     let overlaid = with_focal_plane(color, -point.z, view.focal_plane);

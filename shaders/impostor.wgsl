@@ -22,6 +22,6 @@ fn fs_main(in: ImpostorVertex) -> ShadedFragment {
     }
     let hit = ray.dir * sphere_entry(ray.approach, ray.sphere.w);
     let normal = (hit - ray.sphere.xyz) / ray.sphere.w;
-    let color = with_focal_plane(shade(in.albedo, normal, -ray.dir, view.shading), -hit.z, view.focal_plane);
+    let color = with_focal_plane(shade(in.albedo, normal, -ray.dir, view.shading, in.occlusion), -hit.z, view.focal_plane);
     return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit));
 }

@@ -185,7 +185,7 @@ fn fs_build(in: ImpostorVertex) -> @location(0) vec4<f32> {
     atomicAdd(&counters[STAT_LOST_FRAGMENTS], 1u);
     let r = in.sphere.w;
     let point = ray.dir * select(ray.approach.x, sphere_entry(ray.approach, r), ray.approach.y < r);
-    let colour = shade(in.albedo, normalize(point - in.sphere.xyz), -ray.dir, view.shading) * f32(seen);
+    let colour = shade(in.albedo, normalize(point - in.sphere.xyz), -ray.dir, view.shading, in.occlusion) * f32(seen);
     atomicAdd(&lost[index * 4u], u32(colour.r * LOST_FIXED + 0.5));
     atomicAdd(&lost[index * 4u + 1u], u32(colour.g * LOST_FIXED + 0.5));
     atomicAdd(&lost[index * 4u + 2u], u32(colour.b * LOST_FIXED + 0.5));

@@ -11,12 +11,12 @@
 //   nearer entry; a sample whose depth is nearer than the node's front is settled, and the
 //   walk stops once every sample is settled;
 // - the colour is the mean over the samples, each shaded at its own entry point as the
-//   reference shades it (the flat colour needs no point).
+//   reference shades it (the flat colour of an unoccluded atom needs no point).
 // Exact for lists of any length. Fragments that found the pool spent are composited over the
 // result with their mean colour and summed lens coverage (scalar coverage): the one
 // degradation, counted in `counters`.
 // The vertex stage is Bevy's fullscreen triangle.
-#import molfocus::atoms::{view, view_sphere, atom_albedo}
+#import molfocus::atoms::{view, view_sphere, atom_albedo, atom_occluded, view_occlusion}
 #import molfocus::shading::{shade, SHADING_FLAT}
 #import molfocus::focal_plane::with_focal_plane
 #import molfocus::lens_mask_params::{MaskParams, LOST_FIXED, band_pixel, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, ray_entry_depth}
@@ -152,6 +152,9 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
     var last = NO_ATOM;
     var albedo = vec3<f32>(0.0);
     var sphere = vec4<f32>(0.0);
+    var occlusion = vec4<f32>(1.0, 0.0, 0.0, 0.0);
+    // Whether the atom's colour varies over its surface (lit, or occluded).
+    var varies = false;
     for (var k = 0u; k < n; k++) {
         let atom = owner[k];
         if atom == NO_ATOM {
@@ -161,12 +164,14 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
             last = atom;
             albedo = atom_albedo(atom);
             sphere = view_sphere(atom);
+            occlusion = view_occlusion(atom);
+            varies = view.shading != SHADING_FLAT || atom_occluded(atom);
         }
         var colour = albedo;
-        if view.shading != SHADING_FLAT {
+        if varies {
             let ray = sample_ray(lens_pattern[k], view.aperture_radius, q);
             let hit = ray.origin + ray.dir * (depth[k] / view.focus_distance);
-            colour = shade(albedo, (hit - sphere.xyz) / sphere.w, normalize(-ray.dir), view.shading);
+            colour = shade(albedo, (hit - sphere.xyz) / sphere.w, normalize(-ray.dir), view.shading, occlusion);
         }
         sum += with_focal_plane(colour, depth[k], view.focal_plane);
     }

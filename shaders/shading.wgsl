@@ -28,15 +28,24 @@ const DIFFUSE: f32 = 0.82;
 const SPECULAR: f32 = 0.3;
 const SHININESS: f32 = 48.0;
 
-// Blinn-Phong with the head light and a little ambient. `to_eye` points from the surface to
-// the eye.
-fn shade(albedo: vec3<f32>, normal: vec3<f32>, to_eye: vec3<f32>, mode: u32) -> vec3<f32> {
+// The visible fraction of the sky at the surface point of normal `normal` of an atom whose
+// occlusion is `occlusion` (a, b): a + b·n, linear in n (docs/method.md "Ambient occlusion"),
+// so that at a mean normal it is the mean occlusion.
+fn sky_visibility(occlusion: vec4<f32>, normal: vec3<f32>) -> f32 {
+    return clamp(occlusion.x + dot(occlusion.yzw, normal), 0.0, 1.0);
+}
+
+// Blinn-Phong with the head light and a little ambient, both dimmed by the ambient occlusion
+// (the highlight is not: it comes from the one light). `to_eye` points from the surface to
+// the eye. Flat shading is the colour times the occlusion.
+fn shade(albedo: vec3<f32>, normal: vec3<f32>, to_eye: vec3<f32>, mode: u32, occlusion: vec4<f32>) -> vec3<f32> {
+    let sky = sky_visibility(occlusion, normal);
     if mode == SHADING_FLAT {
-        return albedo;
+        return albedo * sky;
     }
     let diffuse = max(dot(normal, to_light()), 0.0);
     let specular = pow(max(dot(normal, half_vector_to(to_eye)), 0.0), SHININESS);
-    return albedo * (AMBIENT + DIFFUSE * diffuse) + vec3<f32>(SPECULAR * specular);
+    return albedo * (AMBIENT + DIFFUSE * diffuse) * sky + vec3<f32>(SPECULAR * specular);
 }
 
 // `shade` averaged over a patch of the sphere whose normals have the mean `mean_normal`
@@ -47,9 +56,11 @@ fn shade(albedo: vec3<f32>, normal: vec3<f32>, to_eye: vec3<f32>, mode: u32) -> 
 // (2005) filtered exponent s' = s m / (m + s (1 - m)) for m = |mean_normal|, the lobe scaled by
 // (1 + s') / (1 + s) so that its energy stays, and evaluated with Schlick's (1994) rational
 // form x / (s' - s' x + x) of x^s', as good here as `pow` by measurement (docs/method.md).
-fn shade_averaged(albedo: vec3<f32>, mean_normal: vec3<f32>, half_vector: vec3<f32>, mode: u32) -> vec3<f32> {
+// The occlusion is linear in the normal: at the mean normal it is its exact mean.
+fn shade_averaged(albedo: vec3<f32>, mean_normal: vec3<f32>, half_vector: vec3<f32>, mode: u32, occlusion: vec4<f32>) -> vec3<f32> {
+    let sky = sky_visibility(occlusion, mean_normal);
     if mode == SHADING_FLAT {
-        return albedo;
+        return albedo * sky;
     }
     let diffuse = max(dot(mean_normal, to_light()), 0.0);
     let m = max(length(mean_normal), 1.0e-6);
@@ -58,7 +69,7 @@ fn shade_averaged(albedo: vec3<f32>, mean_normal: vec3<f32>, half_vector: vec3<f
     let y = max(dot(mean_normal, half_vector), 0.0);
     let lobe = y / (shininess * (m - y) + y);
     let specular = lobe * (1.0 + shininess) / (1.0 + SHININESS);
-    return albedo * (AMBIENT + DIFFUSE * diffuse) + vec3<f32>(SPECULAR * specular);
+    return albedo * (AMBIENT + DIFFUSE * diffuse) * sky + vec3<f32>(SPECULAR * specular);
 }
 
 // The half vector of the head light and the direction to the eye.

@@ -7,7 +7,8 @@ use crate::optics::{Lens, LookAt};
 use crate::playback::{OpenTrajectory, PlaybackPlugin};
 use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
-use crate::scene::{LoadProblem, Molecule};
+use crate::occlusion::OcclusionSettings;
+use crate::scene::{AmbientOcclusion, LoadProblem, Molecule, OcclusionTiming};
 use crate::selection::Selection;
 use crate::structure::{self, LoadError};
 use crate::ui::{OpenFile, UiPlugin};
@@ -39,6 +40,7 @@ pub struct ViewerOptions {
     pub state_file: Option<PathBuf>,
     /// A trajectory of the structure to play.
     pub trajectory: Option<PathBuf>,
+    pub occlusion: OcclusionSettings,
 }
 
 pub fn run_viewer(options: ViewerOptions) -> AppExit {
@@ -53,6 +55,8 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     }))
     .add_plugins(EguiPlugin::default())
     .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, PlaybackPlugin, MoviePlugin, UiPlugin))
+    .insert_resource(AmbientOcclusion(options.occlusion))
+    .insert_resource(OcclusionTiming::Background)
     .insert_resource(InitialView {
         mode: options.dof,
         aperture: options.aperture,

@@ -2,6 +2,7 @@
 
 use crate::app::{DEFAULT_MOLECULE, ViewerOptions, run_viewer};
 use crate::headless::HeadlessRenderer;
+use crate::occlusion::OcclusionSettings;
 use crate::optics::{Lens, LookAt};
 use crate::render::{DepthOfFieldSettings, DofMode, LensMaskStats, Shading};
 use crate::scene::{ColorScheme, Molecule};
@@ -65,6 +66,8 @@ struct ViewArgs {
     /// (a multi-model PDB or multi-frame GRO file plays by itself).
     #[arg(long, value_name = "TRAJ")]
     traj: Option<PathBuf>,
+    #[command(flatten)]
+    occlusion: OcclusionArgs,
 }
 
 #[derive(Args)]
@@ -130,6 +133,40 @@ pub struct StyleArgs {
     /// Tint these residues as the viewer tints its selection (A:42, 40-50, resname HEM, chain B, segid PROA).
     #[arg(long, value_name = "SELECTION")]
     pub highlight: Option<String>,
+    #[command(flatten)]
+    pub occlusion: OcclusionArgs,
+}
+
+/// Ambient occlusion, worked out per atom so that every depth-of-field mode shades it alike.
+#[derive(Args, Clone)]
+pub struct OcclusionArgs {
+    /// Per-atom ambient occlusion: crevices and pockets darkened by the atoms around them.
+    #[arg(long, value_enum, default_value_t = Switch::Off)]
+    pub ao: Switch,
+    /// How far from an atom's surface other atoms shadow it, Å (0 to 20).
+    #[arg(long, value_name = "ANGSTROM", default_value_t = crate::occlusion::DEFAULT_RADIUS_ANGSTROM, allow_hyphen_values = true)]
+    pub ao_radius: f32,
+    /// How dark the occlusion is, 0 (none) to 1 (full).
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub ao_strength: f32,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Switch {
+    On,
+    Off,
+}
+
+impl OcclusionArgs {
+    pub fn settings(&self) -> Result<OcclusionSettings, Box<dyn Error>> {
+        let settings = OcclusionSettings {
+            enabled: self.ao == Switch::On,
+            radius_angstrom: self.ao_radius,
+            strength: self.ao_strength,
+        };
+        settings.validate().map_err(|e| format!("--ao-radius/--ao-strength: {e}"))?;
+        Ok(settings)
+    }
 }
 
 impl StyleArgs {
@@ -137,6 +174,7 @@ impl StyleArgs {
         if !(self.radius_scale.is_finite() && self.radius_scale > 0.0 && self.radius_scale <= 100.0) {
             return Err(format!("--radius-scale {} must be in (0, 100]", self.radius_scale).into());
         }
+        self.occlusion.settings()?;
         Ok(())
     }
 
@@ -147,6 +185,7 @@ impl StyleArgs {
         renderer.set_coloring(self.color);
         renderer.set_radius_scale(self.radius_scale);
         renderer.set_focal_plane_overlay(self.focal_plane);
+        renderer.set_ambient_occlusion(self.occlusion.settings()?);
         if let Some(selection) = &self.highlight {
             let selection: Selection = selection.parse()?;
             renderer.set_highlight(selection.residues(structure).map_err(|e| format!("--highlight: {e}"))?);
@@ -299,6 +338,7 @@ fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
         show_focal_plane: args.focal_plane,
         state_file: args.state_file,
         trajectory: args.traj,
+        occlusion: args.occlusion.settings()?,
     });
     if exit.is_error() {
         return Err("the viewer stopped with an error".into());

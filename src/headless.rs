@@ -1,13 +1,14 @@
 //! Rendering without a window: the same scene and render plugins as the app, pumped frame by
 //! frame, every frame read back. `molfocus render`, `bench` and the tests use it.
 
+use crate::occlusion::OcclusionSettings;
 use crate::optics::LookAt;
 use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
 use crate::render::{
     CaptureView, DepthOfFieldSettings, FrameCapture, LensMaskBudget, MoleculeView, Shading, WaitForGpuEachFrame,
 };
 use crate::scene::{
-    AtomPosition, AtomRevision, ColorScheme, Coloring, Highlight, Molecule, MoleculeEntities, RadiusScale,
+    AmbientOcclusion, AtomPosition, AtomRevision, ColorScheme, Coloring, Highlight, Molecule, MoleculeEntities, RadiusScale,
 };
 use bevy::app::{PluginGroupBuilder, PluginsState};
 use bevy::camera::RenderTarget;
@@ -197,6 +198,11 @@ impl HeadlessRenderer {
     /// Tints these residues (structure indices) as the window tints its selection.
     pub fn set_highlight(&mut self, residues: Vec<u32>) {
         self.app.world_mut().insert_resource(Highlight(residues));
+    }
+
+    /// Ambient occlusion, worked out in the frame that renders (each frame has its own).
+    pub fn set_ambient_occlusion(&mut self, settings: OcclusionSettings) {
+        self.app.world_mut().insert_resource(AmbientOcclusion(settings));
     }
 
     pub fn set_radius_scale(&mut self, scale: f32) {

@@ -13,6 +13,7 @@ pub mod focus;
 pub mod headless;
 pub mod interact;
 pub mod movie;
+pub mod occlusion;
 pub mod optics;
 pub mod playback;
 pub mod quality;

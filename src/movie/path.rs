@@ -6,6 +6,7 @@
 //! trajectory frame. Plain Rust.
 
 use super::spline::{Easing, ease_in_out, interpolate, interpolate_scalar, segment};
+use crate::occlusion::OcclusionSettings;
 use crate::optics::{Lens, LookAt};
 use crate::render::DofMode;
 use crate::selection::Selection;
@@ -75,6 +76,9 @@ pub struct CameraPath {
     /// Trajectory frames per second of movie time where no keyframe names a frame.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trajectory_rate: Option<f32>,
+    /// Ambient occlusion for the whole movie (default: the `record` command's `--ao` options).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ambient_occlusion: Option<OcclusionSettings>,
     pub keyframes: Vec<Keyframe>,
 }
 
@@ -130,6 +134,9 @@ impl CameraPath {
     fn check(&self) -> Result<(), String> {
         if self.version != PATH_VERSION {
             return Err(format!("version {} is not one molfocus reads (it reads {PATH_VERSION})", self.version));
+        }
+        if let Some(occlusion) = &self.ambient_occlusion {
+            occlusion.validate().map_err(|e| format!("ambient_occlusion: {e}"))?;
         }
         if self.keyframes.len() < 2 {
             return Err(format!("a camera path needs at least 2 keyframes, this one has {}", self.keyframes.len()));

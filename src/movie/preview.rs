@@ -2,6 +2,7 @@
 //! from the current view, and preview: the path played through the window's own camera, lens
 //! and trajectory, on the window's clock.
 
+use crate::occlusion::OcclusionSettings;
 use super::{CameraPath, Focus, Keyframe, path::PATH_VERSION};
 use crate::focus::{Autofocus, SelectedResidues};
 use crate::interact::{OrbitCamera, ViewerCommand, orbit::OrbitPose};
@@ -33,6 +34,7 @@ impl Default for MovieDraft {
                 structure: None,
                 trajectory: None,
                 trajectory_rate: None,
+                ambient_occlusion: None,
                 keyframes: Vec::new(),
             },
             file: "movie.ron".into(),
@@ -43,14 +45,16 @@ impl Default for MovieDraft {
 }
 
 impl MovieDraft {
-    /// Saves the draft, naming the molecule's files so that `molfocus record` finds them.
-    pub fn save(&mut self, molecule: Option<&Molecule>, playback: Option<&Playback>) {
+    /// Saves the draft, naming the molecule's files so that `molfocus record` finds them, and
+    /// the ambient occlusion on screen so that the movie looks as the viewer does.
+    pub fn save(&mut self, molecule: Option<&Molecule>, playback: Option<&Playback>, occlusion: OcclusionSettings) {
         if self.path.keyframes.len() < 2 {
             self.message = Some("a movie needs at least 2 keyframes".into());
             return;
         }
         let absolute = |p: &std::path::Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
         self.path.structure = molecule.and_then(|m| m.path.as_deref()).map(absolute);
+        self.path.ambient_occlusion = Some(occlusion);
         self.path.trajectory = playback.map(|p| absolute(&p.path)).filter(|t| Some(t) != self.path.structure.as_ref());
         let file = std::path::PathBuf::from(self.file.trim());
         self.message = Some(match self.path.save(&file) {

@@ -357,6 +357,9 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
     };
     let mut renderer = HeadlessRenderer::new(args.width, args.height)?;
     args.style.apply(&mut renderer, &structure)?;
+    if let Script::Path { path: CameraPath { ambient_occlusion: Some(occlusion), .. }, .. } = &script {
+        renderer.set_ambient_occlusion(*occlusion);
+    }
     renderer.set_molecule(molecule);
     let mut sink = Sink::open(&args.output, args.width, args.height, args.fps)?;
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));

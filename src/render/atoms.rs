@@ -1,9 +1,10 @@
-//! Atom data on the GPU: two storage buffers (spheres, colours) filled from the atom
+//! Atom data on the GPU: two storage buffers (spheres; colours with occlusion) filled from the atom
 //! entities. Extraction copies only what [`AtomRevision`] says changed, and nothing at all
 //! while the scene stands still; the render world keeps no CPU copy of the atoms.
 
-use super::gpu_types::{GpuAtomSphere, pack_srgb8};
-use crate::scene::{AtomColor, AtomIndex, AtomPosition, AtomRadius, AtomRevision};
+use super::gpu_types::{GpuAtomLook, GpuAtomSphere, pack_srgb8};
+use crate::occlusion::Occlusion;
+use crate::scene::{AtomColor, AtomIndex, AtomOcclusion, AtomPosition, AtomRadius, AtomRevision};
 use bevy::prelude::*;
 use bevy::render::Extract;
 use bevy::render::render_resource::{
@@ -15,7 +16,9 @@ use bevy::render::renderer::{RenderDevice, RenderQueue};
 #[derive(Resource)]
 pub struct GpuAtoms {
     pub spheres: Buffer,
-    pub colors: Buffer,
+    pub looks: Buffer,
+    /// Whether any atom is occluded: the passes then shade even flat atoms by their normals.
+    pub occluded: bool,
     pub count: u32,
     capacity: u32,
     pub bind_group: BindGroup,
@@ -28,13 +31,13 @@ pub struct GpuAtoms {
 pub struct AtomBindGroupLayout(pub BindGroupLayoutDescriptor);
 
 /// Copies what changed straight from the atom components into the queue's staging memory:
-/// no intermediate vector, so a million atoms cost their 20 bytes of GPU data and nothing
+/// no intermediate vector, so a million atoms cost their 24 bytes of GPU data and nothing
 /// more on the CPU side.
 #[allow(clippy::too_many_arguments)]
 pub fn extract_atoms(
     mut commands: Commands,
     revision: Extract<Res<AtomRevision>>,
-    atoms: Extract<Query<(&AtomIndex, &AtomPosition, &AtomRadius, &AtomColor)>>,
+    atoms: Extract<Query<(&AtomIndex, &AtomPosition, &AtomRadius, &AtomColor, &AtomOcclusion)>>,
     gpu: Option<ResMut<GpuAtoms>>,
     layout: Res<AtomBindGroupLayout>,
     pipeline_cache: Res<PipelineCache>,
@@ -56,21 +59,28 @@ pub fn extract_atoms(
     // New buffers (or a new atom count) need both halves.
     let whole = gpu.count != count || gpu.revision == AtomRevision::default();
     let write_geometry = whole || gpu.revision.geometry != revision.geometry;
-    let write_colors = whole || gpu.revision.colors != revision.colors;
+    let write_looks =
+        whole || gpu.revision.colors != revision.colors || gpu.revision.occlusion != revision.occlusion;
     let staging = |buffer: &Buffer, stride: usize, write: bool| {
         let size = std::num::NonZeroU64::new(stride as u64 * count as u64).filter(|_| write)?;
         queue.write_buffer_with(buffer, 0, size)
     };
     let mut spheres = staging(&gpu.spheres, size_of::<GpuAtomSphere>(), write_geometry);
-    let mut colors = staging(&gpu.colors, size_of::<u32>(), write_colors);
-    for (index, position, radius, color) in &atoms {
+    let mut looks = staging(&gpu.looks, size_of::<GpuAtomLook>(), write_looks);
+    let unoccluded = Occlusion::NONE.pack_snorm8();
+    if write_looks {
+        gpu.occluded = false;
+    }
+    for (index, position, radius, color, occluded) in &atoms {
         let i = index.0 as usize;
         if let Some(view) = spheres.as_mut() {
             let sphere: GpuAtomSphere = position.0.extend(radius.0);
             view.slice(16 * i..16 * i + 16).copy_from_slice(bytemuck::bytes_of(&sphere));
         }
-        if let Some(view) = colors.as_mut() {
-            view.slice(4 * i..4 * i + 4).copy_from_slice(&pack_srgb8(color.0).to_le_bytes());
+        if let Some(view) = looks.as_mut() {
+            let look = GpuAtomLook { color: pack_srgb8(color.0), occlusion: occluded.0 };
+            view.slice(8 * i..8 * i + 8).copy_from_slice(bytemuck::bytes_of(&look));
+            gpu.occluded |= occluded.0 != unoccluded;
         }
     }
     gpu.count = count;
@@ -97,11 +107,19 @@ fn allocate(
         })
     };
     let spheres = buffer("atom_spheres", size_of::<GpuAtomSphere>() as u64);
-    let colors = buffer("atom_colors", size_of::<u32>() as u64);
+    let looks = buffer("atom_looks", size_of::<GpuAtomLook>() as u64);
     let bind_group = device.create_bind_group(
         "atom_bind_group",
         &pipeline_cache.get_bind_group_layout(layout),
-        &BindGroupEntries::sequential((spheres.as_entire_binding(), colors.as_entire_binding())),
+        &BindGroupEntries::sequential((spheres.as_entire_binding(), looks.as_entire_binding())),
     );
-    GpuAtoms { spheres, colors, count: 0, capacity, bind_group, revision: AtomRevision::default() }
+    GpuAtoms {
+        spheres,
+        looks,
+        occluded: false,
+        count: 0,
+        capacity,
+        bind_group,
+        revision: AtomRevision::default(),
+    }
 }

@@ -53,7 +53,18 @@ const _: () = assert!(MAX_LENS_MASK_SAMPLES.is_multiple_of(32));
 /// Per atom, `atom_spheres` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
 pub type GpuAtomSphere = Vec4;
 
-/// Per atom, `atom_colors` in shaders/atoms.wgsl: sRGB bytes r, g, b, a, r lowest.
+/// Per atom, `atom_looks` in shaders/atoms.wgsl: its colour ([`pack_srgb8`]) and its ambient
+/// occlusion ([`crate::occlusion::Occlusion::pack_snorm8`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct GpuAtomLook {
+    pub color: u32,
+    pub occlusion: u32,
+}
+
+const _: () = assert!(size_of::<GpuAtomLook>() == 8);
+
+/// sRGB bytes r, g, b, a as one u32, r lowest (`unpack4x8unorm` order).
 pub fn pack_srgb8(rgba: [u8; 4]) -> u32 {
     u32::from_le_bytes(rgba)
 }

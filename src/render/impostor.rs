@@ -49,8 +49,9 @@ pub enum AtomPassVariant {
     /// shaders/coverage.wgsl `fs_core`: the fully covered cores, opaque.
     CoverageCore,
     /// shaders/coverage.wgsl with `SHELL`: the translucent shells, blended back to front;
-    /// `lit` adds the lens-averaged shading (flat colour needs no averaging).
-    CoverageShell { lit: bool },
+    /// `averaged` adds the lens-averaged shading, needed wherever the colour varies over the
+    /// atom (lit, or occluded; a flat unoccluded atom is one colour).
+    CoverageShell { averaged: bool },
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
@@ -68,10 +69,10 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
         let (shader, vertex_entry, fragment_entry, mut shader_defs) = match key.variant {
             AtomPassVariant::Sharp => (IMPOSTOR_SHADER, "vs_main", "fs_main", vec![]),
             AtomPassVariant::CoverageCore => (COVERAGE_SHADER, "vs_main", "fs_core", vec![]),
-            AtomPassVariant::CoverageShell { lit: false } => {
+            AtomPassVariant::CoverageShell { averaged: false } => {
                 (COVERAGE_SHADER, "vs_shell", "fs_shell", vec!["SHELL".into()])
             }
-            AtomPassVariant::CoverageShell { lit: true } => {
+            AtomPassVariant::CoverageShell { averaged: true } => {
                 (COVERAGE_SHADER, "vs_shell", "fs_shell", vec!["SHELL".into(), "LENS_AVERAGED_SHADING".into()])
             }
         };
@@ -121,6 +122,7 @@ pub fn init_impostor_pipeline(mut commands: Commands) {
         "atom_view_layout",
         &BindGroupLayoutEntries::single(ShaderStages::VERTEX_FRAGMENT, uniform_buffer::<GpuViewParams>(true)),
     );
+    // Spheres, and colours with occlusion (shaders/atoms.wgsl).
     let atoms_layout = BindGroupLayoutDescriptor::new(
         "atom_layout",
         &BindGroupLayoutEntries::sequential(
@@ -268,9 +270,11 @@ pub fn prepare_impostor_views(
     pipeline_cache: Res<PipelineCache>,
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,
+    atoms: Option<Res<GpuAtoms>>,
     mut pattern: Local<(u32, Vec<Vec2>)>,
 ) {
     uniforms.buffer.clear();
+    let occluded = atoms.is_some_and(|a| a.occluded);
     for (entity, view, target, msaa, settings, dof, reference) in &views {
         let view_from_world = view.world_from_view.to_matrix().inverse();
         let overlay = focal_plane_overlay(settings, dof, view.clip_from_view, view.viewport.w);
@@ -286,7 +290,10 @@ pub fn prepare_impostor_views(
             (Some(DofMode::LensMask), _) => AtomPasses::LensMask,
             (Some(DofMode::Coverage), _) => AtomPasses::Coverage {
                 core: specialize(format, AtomPassVariant::CoverageCore),
-                shell: specialize(format, AtomPassVariant::CoverageShell { lit: settings.shading == Shading::Lit }),
+                shell: specialize(
+                    format,
+                    AtomPassVariant::CoverageShell { averaged: settings.shading == Shading::Lit || occluded },
+                ),
             },
             (Some(DofMode::Reference), Some(reference)) => {
                 let dof = dof.expect("matched above");

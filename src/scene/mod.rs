@@ -4,9 +4,11 @@
 //! unchanged scene costs no per-atom work per frame.
 
 pub mod components;
+pub mod occlusion;
 pub mod palette;
 
 pub use components::*;
+pub use occlusion::{AmbientOcclusion, AtomOcclusion, OcclusionTiming};
 pub use palette::{ColorScheme, Palette, highlighted};
 
 use crate::structure::{Loaded, Structure};
@@ -62,6 +64,7 @@ pub struct Highlight(pub Vec<u32>);
 pub struct AtomRevision {
     pub geometry: u64,
     pub colors: u64,
+    pub occlusion: u64,
 }
 
 /// A sphere around every atom as it is now (centre, radius in Å, radii included), for the
@@ -96,6 +99,9 @@ impl Plugin for ScenePlugin {
             .init_resource::<LoadProblem>()
             .init_resource::<Highlight>()
             .init_resource::<AtomBounds>()
+            .init_resource::<AmbientOcclusion>()
+            .init_resource::<OcclusionTiming>()
+            .init_resource::<occlusion::OcclusionState>()
             .configure_sets(PostUpdate, (SceneSystems::Spawn, SceneSystems::Style).chain())
             .add_systems(
                 PostUpdate,
@@ -103,6 +109,7 @@ impl Plugin for ScenePlugin {
                     spawn_molecule.run_if(resource_exists_and_changed::<Molecule>).in_set(SceneSystems::Spawn),
                     restyle_atoms.run_if(style_inputs_changed).in_set(SceneSystems::Style),
                     measure_atom_bounds.after(SceneSystems::Style),
+                    occlusion::update_ambient_occlusion.after(SceneSystems::Style),
                 ),
             );
     }
@@ -134,6 +141,7 @@ fn spawn_molecule(world: &mut World) {
                 AtomPosition(a.position),
                 AtomRadius(0.0),
                 AtomColor([0; 4]),
+                AtomOcclusion::default(),
                 InResidue(residues[a.residue as usize]),
             )
         }))

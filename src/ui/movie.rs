@@ -4,6 +4,7 @@
 use crate::interact::ViewerCommand;
 use crate::movie::Easing;
 use crate::movie::preview::MovieDraft;
+use crate::occlusion::OcclusionSettings;
 use crate::playback::Playback;
 use crate::scene::Molecule;
 use bevy::prelude::*;
@@ -14,6 +15,7 @@ pub fn movie_section(
     draft: &mut ResMut<MovieDraft>,
     molecule: Option<&Molecule>,
     playback: Option<&Playback>,
+    occlusion: OcclusionSettings,
     commands: &mut MessageWriter<ViewerCommand>,
 ) {
     ui.collapsing(format!("movie ({} keyframes)", draft.path.keyframes.len()), |ui| {
@@ -62,7 +64,7 @@ pub fn movie_section(
         ui.horizontal(|ui| {
             ui.add(egui::TextEdit::singleline(&mut draft.file).desired_width(120.0));
             if ui.button("save").clicked() {
-                draft.save(molecule, playback);
+                draft.save(molecule, playback, occlusion);
             }
             if ui.button("load").clicked() {
                 draft.load();

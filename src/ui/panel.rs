@@ -6,7 +6,8 @@ use crate::interact::ViewerCommand;
 use crate::movie::preview::MovieDraft;
 use crate::playback::{OpeningTrajectory, Playback};
 use crate::render::{DepthOfFieldSettings, DofMode, LensMaskReadout, MoleculeView, Shading};
-use crate::scene::{AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, RadiusScale};
+use crate::occlusion::MAX_RADIUS_ANGSTROM;
+use crate::scene::{AmbientOcclusion, AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, RadiusScale};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 
@@ -36,8 +37,7 @@ pub fn side_panel(
     mut state: ResMut<PanelState>,
     molecule: Option<Res<Molecule>>,
     problem: Res<LoadProblem>,
-    mut coloring: ResMut<Coloring>,
-    mut radius_scale: ResMut<RadiusScale>,
+    (mut coloring, mut radius_scale, mut occlusion): (ResMut<Coloring>, ResMut<RadiusScale>, ResMut<AmbientOcclusion>),
     mut views: Query<ViewControls>,
     mut selected: ResMut<SelectedResidues>,
     mut open: MessageWriter<OpenFile>,
@@ -73,6 +73,7 @@ pub fn side_panel(
             if scale != radius_scale.0 {
                 radius_scale.0 = scale;
             }
+            occlusion_controls(ui, &mut occlusion);
             if let Some(playback) = trajectory.as_mut() {
                 ui.separator();
                 playback::playback_section(ui, playback, &mut commands);
@@ -110,7 +111,7 @@ pub fn side_panel(
                 }
             }
             ui.separator();
-            movie::movie_section(ui, &mut draft, molecule.as_deref(), trajectory.as_deref(), &mut commands);
+            movie::movie_section(ui, &mut draft, molecule.as_deref(), trajectory.as_deref(), occlusion.0, &mut commands);
             ui.separator();
             ui.horizontal(|ui| {
                 ui.label(format!("frame {:.1} ms ({:.0} fps)", state.frame_ms, 1000.0 / state.frame_ms.max(0.001)));
@@ -168,4 +169,18 @@ fn file_section(
         }
     });
     ui.small("or drop a file on the window");
+}
+
+/// Ambient occlusion on or off, its reach and strength. The settings change only when a value
+/// does, so that an untouched panel starts no recomputation.
+fn occlusion_controls(ui: &mut egui::Ui, occlusion: &mut ResMut<AmbientOcclusion>) {
+    let mut settings = occlusion.0;
+    ui.checkbox(&mut settings.enabled, "ambient occlusion");
+    if settings.enabled {
+        ui.add(egui::Slider::new(&mut settings.radius_angstrom, 1.0..=MAX_RADIUS_ANGSTROM).text("reach, Å"));
+        ui.add(egui::Slider::new(&mut settings.strength, 0.0..=1.0).text("strength"));
+    }
+    if settings != occlusion.0 {
+        occlusion.0 = settings;
+    }
 }

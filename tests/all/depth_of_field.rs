@@ -29,7 +29,7 @@ fn single_atom_shaded(mode: DofMode, lens: Lens, samples: u32, shading: Shading)
     r.render().unwrap()
 }
 
-fn linear(frame: &FrameCapture) -> LinearImage {
+pub(super) fn linear(frame: &FrameCapture) -> LinearImage {
     LinearImage::from_srgb8(&frame.rgba, frame.width, frame.height)
 }
 
@@ -121,7 +121,7 @@ fn bevy_blur_matches_our_circle_of_confusion_on_one_atom() {
 }
 
 /// adk_open.pdb in the standard views' camera (docs/method.md), at this size.
-fn standard_view(width: u32, height: u32) -> HeadlessRenderer {
+pub(super) fn standard_view(width: u32, height: u32) -> HeadlessRenderer {
     let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
     let mut r = HeadlessRenderer::new(width, height).unwrap();
     let look = LookAt {

@@ -4,6 +4,7 @@ mod cli;
 mod depth_of_field;
 mod fuzz;
 mod movies;
+mod occlusion;
 mod rendering;
 mod selections;
 mod structures;

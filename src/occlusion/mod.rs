@@ -1,0 +1,231 @@
+//! Ambient occlusion in object space, per atom, from the atoms alone (docs/method.md "Ambient
+//! occlusion"). For each atom, rays leave its surface along each of [`caps::DIRECTIONS`] normals
+//! ω and travel the radius of influence R; a neighbour blocks exactly a cap of those directions
+//! (worked out in [`blocked_cap`]), so the atom's radial visibility v(ω) is one mask, the union
+//! of its neighbours' caps looked up in a table. v is kept as its first-order spherical
+//! harmonics, and the cosine-weighted visibility of the surface point with normal n follows in
+//! closed form: AO(n) = v₀ + ⅔ v₁·n (the clamped-cosine kernel's band-1 factor, Ramamoorthi &
+//! Hanrahan 2001). Four numbers per atom, linear in n, so the lens-averaged shading of a blurred
+//! atom averages it exactly by evaluating it at the mean normal.
+
+pub mod caps;
+pub mod grid;
+
+use caps::{DIRECTIONS, Mask, cap_table};
+use glam::{Vec3, Vec4, Vec4Swizzles};
+use grid::Grid;
+
+/// An atom's ambient occlusion: the visible fraction of the sky at its surface point of unit
+/// normal n (world space) is `constant + linear · n`, clamped to [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Occlusion {
+    pub constant: f32,
+    pub linear: Vec3,
+}
+
+impl Occlusion {
+    pub const NONE: Self = Self { constant: 1.0, linear: Vec3::ZERO };
+
+    pub fn at(self, normal: Vec3) -> f32 {
+        (self.constant + self.linear.dot(normal)).clamp(0.0, 1.0)
+    }
+
+    /// Weakened towards no occlusion: strength 1 keeps it, 0 removes it (linear, so still
+    /// exactly averaged at a mean normal).
+    pub fn with_strength(self, strength: f32) -> Self {
+        let s = strength.clamp(0.0, 1.0);
+        Self { constant: 1.0 - s * (1.0 - self.constant), linear: s * self.linear }
+    }
+
+    /// Four signed bytes, `unpack4x8snorm` order (constant in the lowest), as
+    /// `atom_occlusion` in shaders/atoms.wgsl reads them.
+    pub fn pack_snorm8(self) -> u32 {
+        let byte = |x: f32| ((x.clamp(-1.0, 1.0) * 127.0).round() as i8) as u8;
+        u32::from_le_bytes([byte(self.constant), byte(self.linear.x), byte(self.linear.y), byte(self.linear.z)])
+    }
+}
+
+/// The parameters a user sets.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct OcclusionSettings {
+    pub enabled: bool,
+    /// How far from an atom's surface other atoms shadow it, Å.
+    pub radius_angstrom: f32,
+    /// 0 (none) to 1 (full).
+    pub strength: f32,
+}
+
+impl Default for OcclusionSettings {
+    fn default() -> Self {
+        Self { enabled: false, radius_angstrom: DEFAULT_RADIUS_ANGSTROM, strength: 1.0 }
+    }
+}
+
+pub const DEFAULT_RADIUS_ANGSTROM: f32 = 5.0;
+/// The radius of influence accepted, Å: beyond it every atom of a protein shadows every other
+/// and the cost grows with its cube.
+pub const MAX_RADIUS_ANGSTROM: f32 = 20.0;
+
+impl OcclusionSettings {
+    pub fn validate(&self) -> Result<(), String> {
+        if !(0.0..=MAX_RADIUS_ANGSTROM).contains(&self.radius_angstrom) {
+            return Err(format!(
+                "ambient occlusion radius must be between 0 and {MAX_RADIUS_ANGSTROM} Å, not {}",
+                self.radius_angstrom
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.strength) {
+            return Err(format!("ambient occlusion strength must be between 0 and 1, not {}", self.strength));
+        }
+        Ok(())
+    }
+
+    /// Each atom's occlusion as the GPU takes it (`pack_snorm8`), in atom order.
+    pub fn packed(&self, spheres: &[Vec4]) -> Vec<u32> {
+        if !self.enabled || self.strength == 0.0 || self.radius_angstrom == 0.0 {
+            return vec![Occlusion::NONE.pack_snorm8(); spheres.len()];
+        }
+        ambient_occlusion(spheres, self.radius_angstrom).iter().map(|o| o.with_strength(self.strength).pack_snorm8()).collect()
+    }
+}
+
+/// The directions ω (as cos(ω, u) > the returned value, u the unit direction from `centre_distance`
+/// away) in which a ray from the surface of an atom of radius `r`, leaving along its normal ω
+/// and travelling `reach`, meets a neighbour of radius `r_j` whose centre is `d` away.
+///
+/// The ray is t ω for t in [r, r + reach]; it meets the neighbour where
+/// t² − 2 t d cos + d² < r_j², that is cos > g(t) = (t² + d² − r_j²) / (2 t d), for some t.
+/// g is smallest at t = √(d² − r_j²) (the tangent: the cap seen from the centre), so the
+/// blocked set is the cap cos > g(clamp(√(d² − r_j²), r, r + reach)).
+pub fn blocked_cap(r: f32, reach: f32, r_j: f32, d: f32) -> f32 {
+    let t = (d * d - r_j * r_j).max(0.0).sqrt().clamp(r, r + reach);
+    (t * t + d * d - r_j * r_j) / (2.0 * t * d)
+}
+
+/// Every atom's occlusion by the others within `radius` Å of its surface (`spheres`: centre
+/// xyz and radius w, Å). Linear time: neighbours come from a grid; the atoms are split over
+/// the machine's threads.
+pub fn ambient_occlusion(spheres: &[Vec4], radius: f32) -> Vec<Occlusion> {
+    let r_max = spheres.iter().map(|s| s.w).filter(|r| r.is_finite()).fold(0.0f32, f32::max);
+    let grid = Grid::new(spheres.iter().map(|s| s.truncate()), (radius + 2.0 * r_max) * 0.5);
+    let mut out = vec![Occlusion::NONE; spheres.len()];
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(spheres.len().div_ceil(1024).max(1));
+    let chunk = spheres.len().div_ceil(threads).max(1);
+    std::thread::scope(|scope| {
+        for (c, part) in out.chunks_mut(chunk).enumerate() {
+            let grid = &grid;
+            scope.spawn(move || {
+                let mut near = Vec::new();
+                for (k, o) in part.iter_mut().enumerate() {
+                    *o = atom_occlusion(spheres, grid, c * chunk + k, radius, r_max, &mut near);
+                }
+            });
+        }
+    });
+    out
+}
+
+/// Neighbours whose surface is within this of the atom's are treated as near (seen from each
+/// surface point), Å.
+const NEAR_GAP_ANGSTROM: f32 = 0.5;
+
+/// Surface points per atom at which occlusion is measured before the linear fit.
+pub const SURFACE_POINTS: usize = 16;
+
+/// Per surface point s: its normal, and the cosine weight max(0, ω_k · n_s) of each direction.
+struct SurfacePoints {
+    normals: [Vec3; SURFACE_POINTS],
+    weights: [[f32; DIRECTIONS]; SURFACE_POINTS],
+    /// The directions of each point's hemisphere (weight above 0).
+    hemispheres: [Mask; SURFACE_POINTS],
+}
+
+fn surface_points() -> &'static SurfacePoints {
+    static POINTS: std::sync::OnceLock<SurfacePoints> = std::sync::OnceLock::new();
+    POINTS.get_or_init(|| {
+        let directions = &cap_table().directions;
+        let normals = std::array::from_fn(|s| caps::fibonacci(s, SURFACE_POINTS));
+        let weights = std::array::from_fn(|s| std::array::from_fn(|k| directions[k].dot(normals[s]).max(0.0)));
+        let hemispheres = std::array::from_fn(|s| {
+            (0..DIRECTIONS).filter(|&k| directions[k].dot(normals[s]) > 0.0).fold(0, |m, k| m | 1 << k)
+        });
+        SurfacePoints { normals, weights, hemispheres }
+    })
+}
+
+fn atom_occlusion(spheres: &[Vec4], grid: &Grid, i: usize, radius: f32, r_max: f32, near: &mut Vec<Vec4>) -> Occlusion {
+    let table = cap_table();
+    let points = surface_points();
+    let (centre, r) = (spheres[i].truncate(), spheres[i].w);
+    if !centre.is_finite() || !r.is_finite() {
+        return Occlusion::NONE;
+    }
+    // Neighbours close to the surface shadow its points differently (each point sees them from
+    // its own place); farther ones are seen alike from every point, as from the centre.
+    near.clear();
+    let mut far: Mask = 0;
+    for j in grid.near(centre, r + radius + r_max) {
+        let other = spheres[j as usize];
+        let offset = other.truncate() - centre;
+        let d2 = offset.length_squared();
+        let reach = r + radius + other.w;
+        // A coincident atom (a duplicated record) is the same sphere, not a shadow.
+        if d2 >= reach * reach || d2 < 1.0e-8 || !d2.is_finite() {
+            continue;
+        }
+        let close = r + other.w + NEAR_GAP_ANGSTROM;
+        if d2 < close * close {
+            near.push(other);
+        } else {
+            let d = d2.sqrt();
+            far |= table.cap(offset / d, blocked_cap(0.0, r + radius, other.w, d));
+        }
+    }
+    // The cosine-weighted visible fraction at each surface point not buried in a neighbour,
+    // then AO(n) = a + b·n fitted to them by least squares (normal equations, 4 × 4).
+    let mut normal_matrix = glam::Mat4::ZERO;
+    let mut rhs = Vec4::ZERO;
+    for s in 0..SURFACE_POINTS {
+        let n = points.normals[s];
+        let p = centre + n * r;
+        let mut blocked: Mask = far | !points.hemispheres[s];
+        let mut buried = false;
+        for other in near.iter() {
+            let offset = other.truncate() - p;
+            let d2 = offset.length_squared();
+            if d2 <= other.w * other.w {
+                buried = true;
+                break;
+            }
+            let d = d2.sqrt();
+            blocked |= table.cap(offset / d, blocked_cap(0.0, radius, other.w, d));
+        }
+        if buried {
+            continue;
+        }
+        let (mut seen, mut total) = (0.0, 0.0);
+        let mut bits = points.hemispheres[s];
+        while bits != 0 {
+            let k = bits.trailing_zeros() as usize;
+            let w = points.weights[s][k];
+            total += w;
+            if blocked & 1 << k == 0 {
+                seen += w;
+            }
+            bits &= bits - 1;
+        }
+        let x = Vec4::new(1.0, n.x, n.y, n.z);
+        normal_matrix += glam::Mat4::from_cols(x * x.x, x * x.y, x * x.z, x * x.w);
+        rhs += x * (seen / total);
+    }
+    if normal_matrix.x_axis.x == 0.0 {
+        return Occlusion::NONE;
+    }
+    // A little ridge on the slope keeps the fit defined when only a few points are exposed.
+    normal_matrix += glam::Mat4::from_diagonal(Vec4::new(0.0, 0.5, 0.5, 0.5));
+    let fit = normal_matrix.inverse() * rhs;
+    Occlusion { constant: fit.x, linear: fit.yzw() }
+}
+
+#[cfg(test)]
+mod tests;

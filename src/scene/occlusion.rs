@@ -1,0 +1,98 @@
+//! Ambient occlusion on the atom entities: whenever the atoms move (a new molecule, a radius
+//! scale, a trajectory frame) or the settings change, each atom's [`AtomOcclusion`] is worked
+//! out afresh from all spheres ([`crate::occlusion`]). Headless renders and recordings do it
+//! at once, so every frame has its own; the window does it on a worker thread and shows the
+//! previous occlusion until the new one is ready, so playback never waits for it.
+
+use super::{AtomIndex, AtomPosition, AtomRadius, AtomRevision};
+use crate::occlusion::{Occlusion, OcclusionSettings};
+use bevy::prelude::*;
+use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
+
+/// The user's ambient-occlusion settings.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Deref, DerefMut)]
+pub struct AmbientOcclusion(pub OcclusionSettings);
+
+/// Per atom: its occlusion packed as the GPU reads it ([`Occlusion::pack_snorm8`]).
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct AtomOcclusion(pub u32);
+
+impl Default for AtomOcclusion {
+    fn default() -> Self {
+        Self(Occlusion::NONE.pack_snorm8())
+    }
+}
+
+/// Where occlusion is worked out: in the frame that needs it (headless, deterministic), or
+/// on a worker thread (the window).
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum OcclusionTiming {
+    #[default]
+    Immediate,
+    Background,
+}
+
+/// What the occlusion on the atoms was computed for, and the computation under way.
+#[derive(Resource, Default)]
+pub struct OcclusionState {
+    shown: Option<(u64, OcclusionSettings)>,
+    running: Option<((u64, OcclusionSettings), Task<Vec<u32>>)>,
+}
+
+/// Each atom's sphere in structure order, as the occlusion maths takes it.
+fn spheres(atoms: &Query<(&AtomIndex, &AtomPosition, &AtomRadius, &mut AtomOcclusion)>) -> Vec<Vec4> {
+    let mut spheres = vec![Vec4::ZERO; atoms.iter().len()];
+    for (index, position, radius, _) in atoms {
+        if let Some(s) = spheres.get_mut(index.0 as usize) {
+            *s = position.0.extend(radius.0);
+        }
+    }
+    spheres
+}
+
+fn write(atoms: &mut Query<(&AtomIndex, &AtomPosition, &AtomRadius, &mut AtomOcclusion)>, packed: &[u32]) {
+    atoms.par_iter_mut().for_each(|(index, _, _, mut occlusion)| {
+        if let Some(&p) = packed.get(index.0 as usize) {
+            occlusion.0 = p;
+        }
+    });
+}
+
+pub fn update_ambient_occlusion(
+    settings: Res<AmbientOcclusion>,
+    timing: Res<OcclusionTiming>,
+    mut state: ResMut<OcclusionState>,
+    mut revision: ResMut<AtomRevision>,
+    mut atoms: Query<(&AtomIndex, &AtomPosition, &AtomRadius, &mut AtomOcclusion)>,
+) {
+    let wanted = (revision.geometry, settings.0);
+    if let Some((key, task)) = state.running.as_mut()
+        && let Some(packed) = check_ready(task)
+    {
+        let key = *key;
+        state.running = None;
+        if packed.len() == atoms.iter().len() {
+            write(&mut atoms, &packed);
+            state.shown = Some(key);
+            revision.occlusion += 1;
+        }
+    }
+    if state.shown == Some(wanted) || state.running.as_ref().is_some_and(|(key, _)| *key == wanted) {
+        return;
+    }
+    match *timing {
+        OcclusionTiming::Immediate => {
+            let packed = settings.packed(&spheres(&atoms));
+            write(&mut atoms, &packed);
+            state.shown = Some(wanted);
+            revision.occlusion += 1;
+        }
+        // One computation at a time: a newer frame waits for the one under way to finish.
+        OcclusionTiming::Background if state.running.is_none() => {
+            let (settings, spheres) = (settings.0, spheres(&atoms));
+            let task = AsyncComputeTaskPool::get().spawn(async move { settings.packed(&spheres) });
+            state.running = Some((wanted, task));
+        }
+        OcclusionTiming::Background => {}
+    }
+}
