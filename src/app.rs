@@ -3,11 +3,11 @@
 use crate::focus::{Autofocus, FocusPlugin, SelectedResidues};
 use crate::interact::{InteractPlugin, OrbitCamera};
 use crate::movie::preview::MoviePlugin;
+use crate::occlusion::OcclusionSettings;
 use crate::optics::{Lens, LookAt};
 use crate::playback::{OpenTrajectory, PlaybackPlugin};
 use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
-use crate::occlusion::OcclusionSettings;
 use crate::scene::{AmbientOcclusion, LoadProblem, Molecule, OcclusionTiming};
 use crate::selection::Selection;
 use crate::structure::{self, LoadError};

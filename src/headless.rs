@@ -8,7 +8,8 @@ use crate::render::{
     CaptureView, DepthOfFieldSettings, FrameCapture, LensMaskBudget, MoleculeView, Shading, WaitForGpuEachFrame,
 };
 use crate::scene::{
-    AmbientOcclusion, AtomPosition, AtomRevision, ColorScheme, Coloring, Highlight, Molecule, MoleculeEntities, RadiusScale,
+    AmbientOcclusion, AtomPosition, AtomRevision, ColorScheme, Coloring, Highlight, Molecule, MoleculeEntities,
+    RadiusScale,
 };
 use bevy::app::{PluginGroupBuilder, PluginsState};
 use bevy::camera::RenderTarget;

@@ -1,9 +1,11 @@
 //! `molfocus bench`: load time, time to the first frame, resident memory per atom, and frame
 //! times per resolution while the camera orbits (`--traj`: trajectory playback instead, in
 //! [`playback`]; `--readers`: the structure readers against gemmi, in [`readers`]; `--suite`:
-//! the headline figures as one table, in [`suite`]). A benchmark prints numbers; it asserts
+//! the headline figures as one table, in [`suite`]; `--occlusion`: what ambient occlusion
+//! costs, in [`occlusion`]). A benchmark prints numbers; it asserts
 //! nothing.
 
+mod occlusion;
 mod playback;
 mod readers;
 mod suite;
@@ -44,6 +46,10 @@ pub struct BenchArgs {
     /// the device's name: what to run on a GPU to report numbers.
     #[arg(long, conflicts_with_all = ["traj", "record", "readers"])]
     suite: bool,
+    /// What ambient occlusion costs: its CPU time from 3 thousand to a million atoms, and every
+    /// mode's frame with and without it in the standard views (at the first of --sizes).
+    #[arg(long, conflicts_with_all = ["traj", "record", "readers", "suite"])]
+    occlusion: bool,
     /// Resolutions, WIDTHxHEIGHT, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "640x360,1280x720,1920x1080", value_parser = parse_size)]
     sizes: Vec<(u32, u32)>,
@@ -84,6 +90,9 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
     }
     if args.suite {
         return suite::run(&args.sizes, args.frames.min(5));
+    }
+    if args.occlusion {
+        return occlusion::run(args.sizes[0], args.frames.min(5));
     }
     if let Some(files) = args.readers {
         return readers::run(args.file.into_iter().chain(files).collect());

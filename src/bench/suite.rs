@@ -19,9 +19,9 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// The standard views of the README: adk_open.pdb seen from +z, focused 120 Å away.
-const STANDARD_TARGET: Vec3 = Vec3::new(-3.7, 9.6, 14.3);
-const STANDARD_EYE: Vec3 = Vec3::new(-3.7, 9.6, 134.3);
-const STANDARD_VIEWS: [(&str, f32); 2] = [("moderate", 10.0), ("strong", 30.0)];
+pub(super) const STANDARD_TARGET: Vec3 = Vec3::new(-3.7, 9.6, 14.3);
+pub(super) const STANDARD_EYE: Vec3 = Vec3::new(-3.7, 9.6, 134.3);
+pub(super) const STANDARD_VIEWS: [(&str, f32); 2] = [("moderate", 10.0), ("strong", 30.0)];
 const LENS_MASK_SAMPLES: u32 = 64;
 const QUALITY_REFERENCE_SAMPLES: u32 = 256;
 
@@ -103,12 +103,12 @@ struct Row {
     quality: Option<(f64, f64)>,
 }
 
-fn settings(mode: DofMode, lens: Lens, samples: u32) -> Option<DepthOfFieldSettings> {
+pub(super) fn settings(mode: DofMode, lens: Lens, samples: u32) -> Option<DepthOfFieldSettings> {
     (mode != DofMode::Off).then_some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples })
 }
 
 /// Median frame time of a mode drawn again and again.
-fn timed(
+pub(super) fn timed(
     renderer: &mut HeadlessRenderer,
     settings: Option<DepthOfFieldSettings>,
     frames: usize,
@@ -122,7 +122,7 @@ fn timed(
 }
 
 /// The reference accumulates its samples once per setting: timed over that one frame.
-fn reference(
+pub(super) fn reference(
     renderer: &mut HeadlessRenderer,
     lens: Lens,
     samples: u32,
@@ -185,7 +185,7 @@ fn loads_and_a_million_atoms(
     Ok(())
 }
 
-fn device_name(renderer: &mut HeadlessRenderer) -> String {
+pub(super) fn device_name(renderer: &mut HeadlessRenderer) -> String {
     let world = renderer.world_mut();
     world.get_resource::<RenderAdapterInfo>().map_or_else(
         || "an unnamed device".to_string(),

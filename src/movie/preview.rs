@@ -2,10 +2,10 @@
 //! from the current view, and preview: the path played through the window's own camera, lens
 //! and trajectory, on the window's clock.
 
-use crate::occlusion::OcclusionSettings;
 use super::{CameraPath, Focus, Keyframe, path::PATH_VERSION};
 use crate::focus::{Autofocus, SelectedResidues};
 use crate::interact::{OrbitCamera, ViewerCommand, orbit::OrbitPose};
+use crate::occlusion::OcclusionSettings;
 use crate::optics::LookAt;
 use crate::playback::Playback;
 use crate::render::DepthOfFieldSettings;

@@ -74,8 +74,9 @@ impl CapTable {
         Self { directions, masks }
     }
 
-    /// The directions within the cap about the unit `axis` of all directions whose cosine to
-    /// it exceeds `cos_radius`, to the table's resolution (axis to the nearest of its cells,
+    /// The directions within the cap about `axis` (any non-zero vector: only its direction
+    /// counts, so callers need not normalise it) of all directions whose cosine to it exceeds
+    /// `cos_radius`, to the table's resolution (axis to the nearest of its cells,
     /// radius to the nearest of its steps).
     pub fn cap(&self, axis: Vec3, cos_radius: f32) -> Mask {
         let e = octahedral_encode(axis) * AXIS_CELLS as f32;

@@ -85,7 +85,10 @@ impl OcclusionSettings {
         if !self.enabled || self.strength == 0.0 || self.radius_angstrom == 0.0 {
             return vec![Occlusion::NONE.pack_snorm8(); spheres.len()];
         }
-        ambient_occlusion(spheres, self.radius_angstrom).iter().map(|o| o.with_strength(self.strength).pack_snorm8()).collect()
+        ambient_occlusion(spheres, self.radius_angstrom)
+            .iter()
+            .map(|o| o.with_strength(self.strength).pack_snorm8())
+            .collect()
     }
 }
 
@@ -106,22 +109,27 @@ pub fn blocked_cap(r: f32, reach: f32, r_j: f32, d: f32) -> f32 {
 /// xyz and radius w, Å). Linear time: neighbours come from a grid; the atoms are split over
 /// the machine's threads.
 pub fn ambient_occlusion(spheres: &[Vec4], radius: f32) -> Vec<Occlusion> {
-    let r_max = spheres.iter().map(|s| s.w).filter(|r| r.is_finite()).fold(0.0f32, f32::max);
-    let grid = Grid::new(spheres.iter().map(|s| s.truncate()), (radius + 2.0 * r_max) * 0.5);
-    let mut out = vec![Occlusion::NONE; spheres.len()];
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(spheres.len().div_ceil(1024).max(1));
-    let chunk = spheres.len().div_ceil(threads).max(1);
+    let r_max = spheres.iter().filter(|s| s.is_finite()).map(|s| s.w).fold(0.0f32, f32::max);
+    let grid = Grid::new(spheres, (radius + 2.0 * r_max) * 0.25);
+    // Atoms are taken in the grid's order, so that neighbours' work reads the same memory.
+    let mut sorted = vec![Occlusion::NONE; grid.spheres.len()];
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(sorted.len().div_ceil(1024).max(1));
+    let chunk = sorted.len().div_ceil(threads).max(1);
     std::thread::scope(|scope| {
-        for (c, part) in out.chunks_mut(chunk).enumerate() {
+        for (c, part) in sorted.chunks_mut(chunk).enumerate() {
             let grid = &grid;
             scope.spawn(move || {
                 let mut near = Vec::new();
                 for (k, o) in part.iter_mut().enumerate() {
-                    *o = atom_occlusion(spheres, grid, c * chunk + k, radius, r_max, &mut near);
+                    *o = atom_occlusion(grid.spheres[c * chunk + k], grid, radius, r_max, &mut near);
                 }
             });
         }
     });
+    let mut out = vec![Occlusion::NONE; spheres.len()];
+    for (o, &i) in sorted.into_iter().zip(&grid.indices) {
+        out[i as usize] = o;
+    }
     out
 }
 
@@ -153,34 +161,32 @@ fn surface_points() -> &'static SurfacePoints {
     })
 }
 
-fn atom_occlusion(spheres: &[Vec4], grid: &Grid, i: usize, radius: f32, r_max: f32, near: &mut Vec<Vec4>) -> Occlusion {
+fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, near: &mut Vec<Vec4>) -> Occlusion {
     let table = cap_table();
     let points = surface_points();
-    let (centre, r) = (spheres[i].truncate(), spheres[i].w);
-    if !centre.is_finite() || !r.is_finite() {
-        return Occlusion::NONE;
-    }
+    let (centre, r) = (sphere.truncate(), sphere.w);
     // Neighbours close to the surface shadow its points differently (each point sees them from
     // its own place); farther ones are seen alike from every point, as from the centre.
     near.clear();
     let mut far: Mask = 0;
-    for j in grid.near(centre, r + radius + r_max) {
-        let other = spheres[j as usize];
-        let offset = other.truncate() - centre;
-        let d2 = offset.length_squared();
-        let reach = r + radius + other.w;
-        // A coincident atom (a duplicated record) is the same sphere, not a shadow.
-        if d2 >= reach * reach || d2 < 1.0e-8 || !d2.is_finite() {
-            continue;
+    grid.near(centre, r + radius + r_max, |run| {
+        for &other in run {
+            let offset = other.truncate() - centre;
+            let d2 = offset.length_squared();
+            let reach = r + radius + other.w;
+            // The atom itself, or a coincident one (a duplicated record), casts no shadow.
+            if d2 >= reach * reach || d2 < 1.0e-8 {
+                continue;
+            }
+            let close = r + other.w + NEAR_GAP_ANGSTROM;
+            if d2 < close * close {
+                near.push(other);
+            } else {
+                let d = d2.sqrt();
+                far |= table.cap(offset, blocked_cap(0.0, r + radius, other.w, d));
+            }
         }
-        let close = r + other.w + NEAR_GAP_ANGSTROM;
-        if d2 < close * close {
-            near.push(other);
-        } else {
-            let d = d2.sqrt();
-            far |= table.cap(offset / d, blocked_cap(0.0, r + radius, other.w, d));
-        }
-    }
+    });
     // The cosine-weighted visible fraction at each surface point not buried in a neighbour,
     // then AO(n) = a + b·n fitted to them by least squares (normal equations, 4 × 4).
     let mut normal_matrix = glam::Mat4::ZERO;
@@ -197,8 +203,12 @@ fn atom_occlusion(spheres: &[Vec4], grid: &Grid, i: usize, radius: f32, r_max: f
                 buried = true;
                 break;
             }
+            // Wholly below the point's horizon: its cap lies in directions not counted.
+            if offset.dot(n) <= -other.w {
+                continue;
+            }
             let d = d2.sqrt();
-            blocked |= table.cap(offset / d, blocked_cap(0.0, radius, other.w, d));
+            blocked |= table.cap(offset, blocked_cap(0.0, radius, other.w, d));
         }
         if buried {
             continue;

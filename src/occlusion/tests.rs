@@ -88,7 +88,11 @@ fn matches_brute_force_ray_casting_on_a_peptide() {
     }
     let mae = points.iter().map(|(a, b)| (a - b).abs()).sum::<f64>() / points.len() as f64;
     let (per_point, per_atom) = (pearson(&points), pearson(&means));
-    println!("{} atoms, {} points: Pearson {per_point:.3} per point, {per_atom:.3} per atom, MAE {mae:.3}", spheres.len(), points.len());
+    println!(
+        "{} atoms, {} points: Pearson {per_point:.3} per point, {per_atom:.3} per atom, MAE {mae:.3}",
+        spheres.len(),
+        points.len()
+    );
     // Measured 0.87, 0.88 and 0.11. The best function linear in n fitted to the brute force
     // itself (48 points an atom) has a mean error of 0.069 here: no 4-number linear
     // representation reaches 0.05 on this peptide (docs/method.md "Ambient occlusion").
@@ -170,4 +174,3 @@ fn settings_refuse_absurd_values() {
     assert!(OcclusionSettings { radius_angstrom: f32::NAN, ..ok }.validate().is_err());
     assert!(OcclusionSettings { strength: 2.0, ..ok }.validate().is_err());
 }
-

@@ -59,8 +59,7 @@ pub fn extract_atoms(
     // New buffers (or a new atom count) need both halves.
     let whole = gpu.count != count || gpu.revision == AtomRevision::default();
     let write_geometry = whole || gpu.revision.geometry != revision.geometry;
-    let write_looks =
-        whole || gpu.revision.colors != revision.colors || gpu.revision.occlusion != revision.occlusion;
+    let write_looks = whole || gpu.revision.colors != revision.colors || gpu.revision.occlusion != revision.occlusion;
     let staging = |buffer: &Buffer, stride: usize, write: bool| {
         let size = std::num::NonZeroU64::new(stride as u64 * count as u64).filter(|_| write)?;
         queue.write_buffer_with(buffer, 0, size)
@@ -113,13 +112,5 @@ fn allocate(
         &pipeline_cache.get_bind_group_layout(layout),
         &BindGroupEntries::sequential((spheres.as_entire_binding(), looks.as_entire_binding())),
     );
-    GpuAtoms {
-        spheres,
-        looks,
-        occluded: false,
-        count: 0,
-        capacity,
-        bind_group,
-        revision: AtomRevision::default(),
-    }
+    GpuAtoms { spheres, looks, occluded: false, count: 0, capacity, bind_group, revision: AtomRevision::default() }
 }

@@ -132,7 +132,7 @@ fn accumulation_key(
     let floats = floats.chain([dof.lens.focus_distance, dof.lens.aperture_radius]).chain(background.to_f32_array());
     floats.for_each(|f| f.to_bits().hash(&mut hasher));
     (settings.shading, dof.samples, size).hash(&mut hasher);
-    atoms.map(|a| (a.revision.geometry, a.revision.colors, a.count)).hash(&mut hasher);
+    atoms.map(|a| (a.revision, a.count)).hash(&mut hasher);
     hasher.finish()
 }
 

@@ -60,7 +60,7 @@ pub struct Highlight(pub Vec<u32>);
 
 /// Counters that move whenever atom components change, so consumers (extraction to the GPU)
 /// can skip all per-atom work while nothing does. `geometry` covers positions and radii.
-#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct AtomRevision {
     pub geometry: u64,
     pub colors: u64,

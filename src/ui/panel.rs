@@ -4,9 +4,9 @@ use super::{HelpVisible, OpenFile, lens, movie, playback, residues};
 use crate::focus::{Autofocus, SelectedResidues};
 use crate::interact::ViewerCommand;
 use crate::movie::preview::MovieDraft;
+use crate::occlusion::MAX_RADIUS_ANGSTROM;
 use crate::playback::{OpeningTrajectory, Playback};
 use crate::render::{DepthOfFieldSettings, DofMode, LensMaskReadout, MoleculeView, Shading};
-use crate::occlusion::MAX_RADIUS_ANGSTROM;
 use crate::scene::{AmbientOcclusion, AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, RadiusScale};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
@@ -111,7 +111,14 @@ pub fn side_panel(
                 }
             }
             ui.separator();
-            movie::movie_section(ui, &mut draft, molecule.as_deref(), trajectory.as_deref(), occlusion.0, &mut commands);
+            movie::movie_section(
+                ui,
+                &mut draft,
+                molecule.as_deref(),
+                trajectory.as_deref(),
+                occlusion.0,
+                &mut commands,
+            );
             ui.separator();
             ui.horizontal(|ui| {
                 ui.label(format!("frame {:.1} ms ({:.0} fps)", state.frame_ms, 1000.0 / state.frame_ms.max(0.001)));

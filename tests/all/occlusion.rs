@@ -111,12 +111,8 @@ fn lens_mask_equals_the_reference_with_occlusion() {
 #[test]
 fn each_frame_of_moving_atoms_has_its_own_occlusion() {
     let loaded = molfocus::structure::load_path(&super::support::data("adk_open.pdb")).unwrap();
-    let moved: Vec<Vec3> = loaded
-        .structure
-        .atoms
-        .iter()
-        .map(|a| if a.residue % 2 == 0 { a.position * 1.1 } else { a.position })
-        .collect();
+    let moved: Vec<Vec3> =
+        loaded.structure.atoms.iter().map(|a| if a.residue % 2 == 0 { a.position * 1.1 } else { a.position }).collect();
     let mut r = standard_view(160, 90);
     r.set_shading(Shading::Flat);
     r.set_ambient_occlusion(ON);
@@ -134,4 +130,17 @@ fn each_frame_of_moving_atoms_has_its_own_occlusion() {
     fresh.set_molecule(Molecule::new("adk moved", moved_loaded));
     assert!(after.rgba != before.rgba);
     assert!(after.rgba == fresh.render().unwrap().rgba);
+}
+
+/// The reference accumulates its samples once per scene: switching occlusion on is a new scene.
+#[test]
+fn the_reference_starts_afresh_when_occlusion_changes() {
+    let mut r = standard_view(160, 90);
+    r.set_shading(Shading::Flat);
+    let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
+    r.set_depth_of_field(settings(DofMode::Reference, lens, 16)).unwrap();
+    let plain = r.render().unwrap();
+    r.set_ambient_occlusion(ON);
+    let occluded = r.render().unwrap();
+    assert!(mean_luminance(&occluded) < mean_luminance(&plain) - 0.002);
 }

@@ -1,0 +1,86 @@
+//! `molfocus bench --occlusion`: what ambient occlusion costs. The time to work it out on the
+//! CPU for molecules from 3 thousand to a million atoms, and the frame time of every mode with
+//! and without it in the standard views, lit and flat.
+
+use super::suite::{STANDARD_EYE, STANDARD_TARGET, STANDARD_VIEWS, device_name, reference, settings, timed};
+use super::{median, ms};
+use crate::headless::HeadlessRenderer;
+use crate::occlusion::OcclusionSettings;
+use crate::optics::{Lens, LookAt};
+use crate::render::{DofMode, Shading};
+use crate::scene::Molecule;
+use crate::structure::{Structure, load_path};
+use bevy::math::{Vec3, Vec4};
+use std::error::Error;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
+    let settings_on = OcclusionSettings { enabled: true, ..OcclusionSettings::default() };
+    println!("molfocus bench --occlusion (radius {} Å)", settings_on.radius_angstrom);
+    println!();
+    println!("{:<36} {:>9} {:>9} {:>9}", "structure", "atoms", "AO ms", "ns/atom");
+    let oplsaa = load_path(Path::new("tests/data/adk_oplsaa.pdb"))?.structure;
+    let million = oplsaa.replicate(21);
+    let inputs: [(&str, Structure); 4] = [
+        ("adk_open.pdb", load_path(Path::new("tests/data/adk_open.pdb"))?.structure),
+        ("adk_oplsaa.pdb", oplsaa),
+        ("water_box_gemmi.pdb.gz", load_path(Path::new("tests/data/writers/water_box_gemmi.pdb.gz"))?.structure),
+        ("adk_oplsaa.pdb x 21", million),
+    ];
+    for (name, structure) in &inputs {
+        let spheres: Vec<Vec4> =
+            structure.atoms.iter().map(|a| a.position.extend(a.element.vdw_radius_angstrom())).collect();
+        let runs = if spheres.len() > 200_000 { 1 } else { 5 };
+        let time = median((0..runs).map(|_| {
+            let start = Instant::now();
+            std::hint::black_box(settings_on.packed(&spheres));
+            start.elapsed()
+        }));
+        println!(
+            "{name:<36} {:>9} {:>9.1} {:>9.0}",
+            spheres.len(),
+            ms(time),
+            time.as_secs_f64() * 1e9 / spheres.len() as f64
+        );
+    }
+    println!();
+    frame_costs((width, height), frames, settings_on)
+}
+
+/// Each mode's frame with and without occlusion, in the standard views.
+fn frame_costs((width, height): (u32, u32), frames: usize, on: OcclusionSettings) -> Result<(), Box<dyn Error>> {
+    let adk = Molecule::new("adk_open.pdb", load_path(Path::new("tests/data/adk_open.pdb"))?);
+    let mut renderer = HeadlessRenderer::new(width, height)?;
+    renderer.set_molecule(adk);
+    renderer.set_camera(&LookAt { eye: STANDARD_EYE, target: STANDARD_TARGET, up: Vec3::Y, fov_y_degrees: 40.0 })?;
+    println!("frame times at {width}x{height} on {}, ms without / with occlusion (ratio)", device_name(&mut renderer));
+    println!(
+        "{:<9} {:<5} {:>20} {:>20} {:>20} {:>20}",
+        "view", "light", "sharp", "coverage", "lens-mask 64", "reference 16"
+    );
+    for (view, aperture) in STANDARD_VIEWS {
+        let lens = Lens { focus_distance: 120.0, aperture_radius: aperture };
+        for shading in [Shading::Flat, Shading::Lit] {
+            renderer.set_shading(shading);
+            let mut cells = Vec::new();
+            for (mode, samples) in
+                [(DofMode::Off, 1), (DofMode::Coverage, 1), (DofMode::LensMask, 64), (DofMode::Reference, 16)]
+            {
+                let mut time = |occlusion| -> Result<Duration, Box<dyn Error>> {
+                    renderer.set_ambient_occlusion(occlusion);
+                    Ok(match mode {
+                        DofMode::Reference => reference(&mut renderer, lens, samples)?.0,
+                        _ => timed(&mut renderer, settings(mode, lens, samples), frames)?.0,
+                    })
+                };
+                let (off, with) = (time(OcclusionSettings { enabled: false, ..on })?, time(on)?);
+                cells.push(format!("{:.1} / {:.1} ({:.2})", ms(off), ms(with), with.as_secs_f64() / off.as_secs_f64()));
+            }
+            let light = if shading == Shading::Lit { "lit" } else { "flat" };
+            println!("{view:<9} {light:<5} {:>20} {:>20} {:>20} {:>20}", cells[0], cells[1], cells[2], cells[3]);
+        }
+    }
+    println!("(medians of {frames} frames; the reference over one frame; occlusion's own CPU time is not in these)");
+    Ok(())
+}
