@@ -84,6 +84,10 @@ struct RenderArgs {
     /// Trajectory frame to render, counting from 1 as the frame display does.
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     frame: Option<i64>,
+    /// Antialiasing: N x N samples per pixel, filtered in linear light (1: none). The
+    /// reference mode takes them from its lens samples at no extra cost.
+    #[arg(long, value_name = "N", default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=crate::supersample::MAX_SUPERSAMPLE as i64))]
+    supersample: u32,
     #[command(flatten)]
     scene: SceneArgs,
 }
@@ -423,6 +427,7 @@ fn render(args: RenderArgs) -> Result<(), Box<dyn Error>> {
         return Err("--traj needs --frame N (which frame to render)".into());
     }
     let mut renderer = args.scene.renderer(molecule)?;
+    renderer.set_supersample(args.supersample)?;
     let frame = renderer.render()?;
     if let Some(stats) = frame.lens_mask {
         report_lens_mask(&stats);

@@ -5,12 +5,14 @@ use crate::occlusion::OcclusionSettings;
 use crate::optics::LookAt;
 use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
 use crate::render::{
-    CaptureView, DepthOfFieldSettings, FrameCapture, LensMaskBudget, MoleculeView, Shading, WaitForGpuEachFrame,
+    CaptureView, DepthOfFieldSettings, DofMode, FrameCapture, LensMaskBudget, MoleculeView, PixelJitter, Shading,
+    WaitForGpuEachFrame,
 };
 use crate::scene::{
     AmbientOcclusion, AtomPosition, AtomRevision, ColorScheme, Coloring, Highlight, Molecule, MoleculeEntities,
     RadiusScale,
 };
+use crate::supersample::{MAX_SUPERSAMPLE, downsample_depth, downsample_srgb8};
 use bevy::app::{PluginGroupBuilder, PluginsState};
 use bevy::camera::RenderTarget;
 use bevy::log::LogPlugin;
@@ -39,6 +41,11 @@ pub enum RenderError {
     BadSize(u32, u32),
     #[error("{0}")]
     Camera(String),
+    #[error(
+        "supersampling {factor} x {factor} of a {width}x{height} image needs a {}x{} image; the most is {MAX_IMAGE_SIDE} per side (and {MAX_SUPERSAMPLE} x {MAX_SUPERSAMPLE} samples)",
+        width * factor, height * factor
+    )]
+    BadSupersample { factor: u32, width: u32, height: u32 },
 }
 
 pub struct HeadlessRenderer {
@@ -46,6 +53,11 @@ pub struct HeadlessRenderer {
     camera: Entity,
     frames: Receiver<FrameCapture>,
     capture: CaptureView,
+    /// The image size asked for, and the samples per pixel side (`set_supersample`).
+    size: UVec2,
+    supersample: u32,
+    /// How many times larger than `size` the camera's target is now.
+    target_factor: u32,
 }
 
 static LOGGING_INSTALLED: AtomicBool = AtomicBool::new(false);
@@ -99,15 +111,59 @@ impl HeadlessRenderer {
         let look = LookAt { eye: Vec3::Z * 50.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
         let camera =
             app.world_mut().spawn((molecule_camera(&look, Shading::Lit, [0, 0, 0]), target, capture.clone())).id();
-        Ok(Self { app, camera, frames, capture })
+        Ok(Self { app, camera, frames, capture, size: UVec2::new(width, height), supersample: 1, target_factor: 1 })
     }
 
     /// Renders into a new image of this size from the next frame on.
     pub fn resize(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
         check_size(width, height)?;
-        let target = target_image(&mut self.app, width, height);
-        self.app.world_mut().entity_mut(self.camera).insert(target);
+        self.supersampled_size(self.supersample, width, height)?;
+        self.size = UVec2::new(width, height);
+        self.target_factor = 0;
+        self.apply_sampling();
         Ok(())
+    }
+
+    /// Antialiasing: `factor` x `factor` samples per pixel (1: none), filtered in linear
+    /// light. The reference takes them by moving each lens sample within its pixel instead,
+    /// at no extra cost; the other modes render an image `factor` times larger.
+    pub fn set_supersample(&mut self, factor: u32) -> Result<(), RenderError> {
+        self.supersampled_size(factor, self.size.x, self.size.y)?;
+        self.supersample = factor;
+        self.apply_sampling();
+        Ok(())
+    }
+
+    fn supersampled_size(&self, factor: u32, width: u32, height: u32) -> Result<UVec2, RenderError> {
+        let bad = RenderError::BadSupersample { factor, width, height };
+        if !(1..=MAX_SUPERSAMPLE).contains(&factor) {
+            return Err(bad);
+        }
+        check_size(width * factor, height * factor).map_err(|_| bad)?;
+        Ok(UVec2::new(width * factor, height * factor))
+    }
+
+    /// The camera's target and pixel jitter for the supersampling and mode asked for.
+    fn apply_sampling(&mut self) {
+        let reference = self
+            .app
+            .world()
+            .entity(self.camera)
+            .get::<DepthOfFieldSettings>()
+            .is_some_and(|d| d.mode == DofMode::Reference);
+        let jitter = self.supersample > 1 && reference;
+        let factor = if jitter { 1 } else { self.supersample };
+        let mut camera = self.app.world_mut().entity_mut(self.camera);
+        if jitter {
+            camera.insert(PixelJitter);
+        } else {
+            camera.remove::<PixelJitter>();
+        }
+        if factor != self.target_factor {
+            let target = target_image(&mut self.app, self.size.x * factor, self.size.y * factor);
+            self.app.world_mut().entity_mut(self.camera).insert(target);
+            self.target_factor = factor;
+        }
     }
 
     /// Runs frames without waiting for anything (an empty scene has nothing to wait for).
@@ -179,6 +235,7 @@ impl HeadlessRenderer {
                 camera.remove::<DepthOfFieldSettings>();
             }
         }
+        self.apply_sampling();
         Ok(())
     }
 
@@ -235,6 +292,13 @@ impl HeadlessRenderer {
             }
             frame = self.render_once()?;
         }
+        let factor = self.target_factor;
+        if factor > 1 {
+            let (w, h) = (self.size.x, self.size.y);
+            frame.rgba = downsample_srgb8(&frame.rgba, w, h, factor);
+            frame.depth = downsample_depth(&frame.depth, w, h, factor);
+            (frame.width, frame.height) = (w, h);
+        }
         Ok(frame)
     }
 
@@ -242,9 +306,11 @@ impl HeadlessRenderer {
         for _ in 0..MAX_FRAMES_UNTIL_READY {
             self.app.update();
             let wanted = *self.app.world().resource::<AtomRevision>();
+            let size = self.size * self.target_factor;
             if let Some(frame) = self.frames.try_iter().last()
                 && frame.atoms_drawn
                 && frame.atoms == wanted
+                && (frame.width, frame.height) == (size.x, size.y)
             {
                 return Ok(frame);
             }

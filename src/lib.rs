@@ -21,6 +21,7 @@ pub mod render;
 pub mod scene;
 pub mod selection;
 pub mod structure;
+pub mod supersample;
 pub mod trajectory;
 pub mod ui;
 pub mod viewer_state;

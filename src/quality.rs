@@ -10,9 +10,16 @@ pub struct LinearImage {
     pub rgb: Vec<[f32; 3]>,
 }
 
-fn srgb_to_linear(c: u8) -> f32 {
+pub fn srgb_to_linear(c: u8) -> f32 {
     let c = c as f32 / 255.0;
     if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+/// A linear value in [0, 1] (clamped) as an sRGB byte, rounded.
+pub fn linear_to_srgb8(v: f32) -> u8 {
+    let v = v.clamp(0.0, 1.0);
+    let s = if v <= 0.0031308 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 };
+    (s * 255.0).round() as u8
 }
 
 impl LinearImage {
@@ -24,16 +31,11 @@ impl LinearImage {
 
     /// `|a - b|` per pixel, scaled by `gain` and clamped, as sRGB bytes: a diff image to look at.
     pub fn diff_srgb8(&self, other: &Self, gain: f32) -> Vec<u8> {
-        let encode = |v: f32| {
-            let v = v.clamp(0.0, 1.0);
-            let s = if v <= 0.0031308 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 };
-            (s * 255.0).round() as u8
-        };
         self.rgb
             .iter()
             .zip(&other.rgb)
             .flat_map(|(a, b)| {
-                let d = [0, 1, 2].map(|k| encode((a[k] - b[k]).abs() * gain));
+                let d = [0, 1, 2].map(|k| linear_to_srgb8((a[k] - b[k]).abs() * gain));
                 [d[0], d[1], d[2], 255]
             })
             .collect()

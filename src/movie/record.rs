@@ -66,6 +66,11 @@ pub struct RecordArgs {
     /// Turntable lens radius, Å.
     #[arg(long, value_name = "ANGSTROM")]
     aperture: Option<f32>,
+    /// Antialiasing: N x N samples per pixel, filtered in linear light (1: none), so that
+    /// edges do not crawl as the camera moves. The reference mode takes them from its lens
+    /// samples at no extra cost.
+    #[arg(long, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=crate::supersample::MAX_SUPERSAMPLE as i64))]
+    supersample: u32,
     #[command(flatten)]
     style: StyleArgs,
 }
@@ -356,6 +361,7 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
         None => 0..total,
     };
     let mut renderer = HeadlessRenderer::new(args.width, args.height)?;
+    renderer.set_supersample(args.supersample)?;
     args.style.apply(&mut renderer, &structure)?;
     if let Script::Path { path: CameraPath { ambient_occlusion: Some(occlusion), .. }, .. } = &script {
         renderer.set_ambient_occlusion(*occlusion);

@@ -152,6 +152,64 @@ pub fn lens_sample_camera(
     (moved, clip_from_view * shear)
 }
 
+/// Where in its pixel lens sample `k` of the reference looks when it antialiases, in pixels
+/// from the centre, in [-0.5, 0.5)²: the Halton (2, 3) sequence, so that any run of samples
+/// spreads evenly over the pixel (a one-pixel box filter, as supersampling's) and
+/// independently of the lens pattern.
+pub fn pixel_jitter(k: u32) -> glam::Vec2 {
+    let radical_inverse = |mut i: u32, base: u32| {
+        let (mut f, mut r) = (1.0f32, 0.0f32);
+        while i > 0 {
+            f /= base as f32;
+            r += f * (i % base) as f32;
+            i /= base;
+        }
+        r
+    };
+    glam::Vec2::new(radical_inverse(k + 1, 2), radical_inverse(k + 1, 3)) - 0.5
+}
+
+/// `clip_from_view` with its image moved by `offset` pixels (x right, y down) of a viewport
+/// of `size` pixels: clip x' = x + o_ndc w, which moves every projected point by o_ndc.
+pub fn jitter_projection(clip_from_view: glam::Mat4, offset: glam::Vec2, size: glam::Vec2) -> glam::Mat4 {
+    let ndc = glam::Vec2::new(2.0 * offset.x / size.x, -2.0 * offset.y / size.y);
+    let shift =
+        glam::Mat4::from_cols(glam::Vec4::X, glam::Vec4::Y, glam::Vec4::Z, glam::Vec4::new(ndc.x, ndc.y, 0.0, 1.0));
+    shift * clip_from_view
+}
+
+#[cfg(test)]
+mod jitter_tests {
+    use super::*;
+    use glam::{Mat4, Vec2, Vec3};
+
+    #[test]
+    fn jitter_covers_the_pixel_evenly() {
+        let offsets: Vec<Vec2> = (0..64).map(pixel_jitter).collect();
+        assert!(offsets.iter().all(|o| o.x >= -0.5 && o.x < 0.5 && o.y >= -0.5 && o.y < 0.5));
+        let mean = offsets.iter().sum::<Vec2>() / 64.0;
+        assert!(mean.length() < 0.02, "{mean}");
+        // Every quarter of the pixel gets a quarter of the samples, to a few.
+        let quarter = offsets.iter().filter(|o| o.x < 0.0 && o.y < 0.0).count();
+        assert!((14..=18).contains(&quarter), "{quarter}");
+    }
+
+    #[test]
+    fn a_jittered_projection_moves_every_point_by_the_offset() {
+        let clip = Mat4::perspective_infinite_reverse_rh(0.7, 16.0 / 9.0, 0.1);
+        let size = Vec2::new(640.0, 360.0);
+        let jittered = jitter_projection(clip, Vec2::new(0.25, -0.5), size);
+        for p in [Vec3::new(1.0, 2.0, -30.0), Vec3::new(-7.0, 0.5, -300.0)] {
+            let pixel = |m: Mat4| {
+                let ndc = m.project_point3(p);
+                Vec2::new((ndc.x + 1.0) * 0.5 * size.x, (1.0 - ndc.y) * 0.5 * size.y)
+            };
+            assert!((pixel(jittered) - pixel(clip) - Vec2::new(0.25, -0.5)).length() < 1e-3);
+            assert_eq!(jittered.project_point3(p).z, clip.project_point3(p).z, "depth stays");
+        }
+    }
+}
+
 #[cfg(test)]
 mod sample_camera_tests {
     use super::*;

@@ -10,6 +10,6 @@ pub mod lens_pattern;
 
 pub use camera::{LookAt, NEAR_PLANE_ANGSTROM};
 pub use coverage::{disc_overlap, lens_coverage};
-pub use lens::{Lens, lens_sample_camera};
+pub use lens::{Lens, jitter_projection, lens_sample_camera, pixel_jitter};
 pub use lens_average::{MEAN_NORMAL_TABLE_SIZE, MeanNormalTable};
 pub use lens_pattern::fibonacci_disc;

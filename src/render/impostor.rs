@@ -12,10 +12,10 @@ use super::atoms::{AtomBindGroupLayout, GpuAtoms};
 use super::coverage::{DrawOrderLayout, DrawOrders};
 use super::dof::{DepthOfFieldSettings, DofMode};
 use super::gpu_types::{GpuViewParams, Shading};
-use super::reference::ReferenceAccumulation;
+use super::reference::{PixelJitter, ReferenceAccumulation};
 use super::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER, shared_shader_defs};
 use super::{DrawnFrames, MoleculeView};
-use crate::optics::{Lens, fibonacci_disc, lens_sample_camera};
+use crate::optics::{Lens, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
@@ -263,6 +263,7 @@ pub fn prepare_impostor_views(
         &MoleculeView,
         Option<&DepthOfFieldSettings>,
         Option<&ReferenceAccumulation>,
+        Has<PixelJitter>,
     )>,
     mut uniforms: ResMut<ImpostorViewUniforms>,
     pipeline: Res<ImpostorPipeline>,
@@ -275,7 +276,7 @@ pub fn prepare_impostor_views(
 ) {
     uniforms.buffer.clear();
     let occluded = atoms.is_some_and(|a| a.occluded);
-    for (entity, view, target, msaa, settings, dof, reference) in &views {
+    for (entity, view, target, msaa, settings, dof, reference, jitter) in &views {
         let view_from_world = view.world_from_view.to_matrix().inverse();
         let overlay = focal_plane_overlay(settings, dof, view.clip_from_view, view.viewport.w);
         let coverage_lens = dof.filter(|d| matches!(d.mode, DofMode::Coverage | DofMode::LensMask)).map(|d| d.lens);
@@ -304,8 +305,11 @@ pub fn prepare_impostor_views(
                     .frame_samples()
                     .map(|i| {
                         let sample = pattern.1[i as usize] * dof.lens.aperture_radius;
-                        let (v, c) =
+                        let (v, mut c) =
                             lens_sample_camera(view_from_world, view.clip_from_view, sample, dof.lens.focus_distance);
+                        if jitter {
+                            c = jitter_projection(c, pixel_jitter(i), view.viewport.zw().as_vec2());
+                        }
                         uniforms.buffer.push(&view_params(v, c, settings, None, overlay))
                     })
                     .collect();

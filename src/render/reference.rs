@@ -16,6 +16,7 @@ use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
 use bevy::render::camera::ExtractedCamera;
+use bevy::render::extract_component::ExtractComponent;
 use bevy::render::render_resource::binding_types::{texture_2d, uniform_buffer_sized};
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
@@ -77,6 +78,12 @@ pub fn init_reference_pipelines(mut commands: Commands, fullscreen: Res<Fullscre
     commands.insert_resource(ReferencePipelines { layout, fullscreen: fullscreen.clone() });
 }
 
+/// Put on a reference view to antialias it for free: each lens sample also looks through its
+/// own point of the pixel (`optics::pixel_jitter`), so the sum is filtered over the pixel as
+/// supersampling would filter it.
+#[derive(Component, Clone, Copy, Debug, Default, ExtractComponent)]
+pub struct PixelJitter;
+
 /// A view's running sum of lens samples.
 #[derive(Component)]
 pub struct ReferenceAccumulation {
@@ -125,13 +132,14 @@ fn accumulation_key(
     atoms: Option<&GpuAtoms>,
     size: UVec2,
     background: LinearRgba,
+    jitter: bool,
 ) -> u64 {
     let mut hasher = std::hash::DefaultHasher::new();
     let floats =
         view.world_from_view.to_matrix().to_cols_array().into_iter().chain(view.clip_from_view.to_cols_array());
     let floats = floats.chain([dof.lens.focus_distance, dof.lens.aperture_radius]).chain(background.to_f32_array());
     floats.for_each(|f| f.to_bits().hash(&mut hasher));
-    (settings.shading, dof.samples, size).hash(&mut hasher);
+    (settings.shading, dof.samples, size, jitter).hash(&mut hasher);
     atoms.map(|a| (a.revision, a.count)).hash(&mut hasher);
     hasher.finish()
 }
@@ -147,6 +155,7 @@ pub fn prepare_reference_accumulation(
         &MoleculeView,
         Option<&DepthOfFieldSettings>,
         Option<&mut ReferenceAccumulation>,
+        Has<PixelJitter>,
     )>,
     atoms: Option<Res<GpuAtoms>>,
     pipelines: Res<ReferencePipelines>,
@@ -155,7 +164,7 @@ pub fn prepare_reference_accumulation(
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,
 ) {
-    for (entity, view, camera, target, settings, dof, accumulation) in &mut views {
+    for (entity, view, camera, target, settings, dof, accumulation, jitter) in &mut views {
         let Some(dof) = dof.filter(|d| d.mode == DofMode::Reference) else {
             if accumulation.is_some() {
                 commands.entity(entity).remove::<ReferenceAccumulation>();
@@ -164,7 +173,7 @@ pub fn prepare_reference_accumulation(
         };
         let Some(size) = camera.physical_viewport_size.filter(|s| s.x > 0 && s.y > 0) else { continue };
         let background = super::camera::extracted_background(camera);
-        let key = accumulation_key(view, settings, dof, atoms.as_deref(), size, background);
+        let key = accumulation_key(view, settings, dof, atoms.as_deref(), size, background, jitter);
         let resolve_pipeline =
             specialized.specialize(&pipeline_cache, &pipelines, ReferenceStage::Resolve(target.main_texture_format()));
         let mut fresh = None;

@@ -24,6 +24,12 @@ fn bad_inputs_exit_1_with_the_file_named() {
     fails_with(&["render", pdb, "-o", out, "--eye", "1,2,3", "--target", "1,2,3"], &["same point"]);
     fails_with(&["render", pdb, "-o", out, "--width", "0"], &["image size"]);
     fails_with(&["render", pdb, "-o", out, "--radius-scale", "-1"], &["radius-scale"]);
+    fails_with(
+        &["render", pdb, "-o", out, "--width", "8000", "--supersample", "3"],
+        &["supersampling 3 x 3", "24000x"],
+    );
+    fails_with(&["render", pdb, "-o", out, "--ao", "on", "--ao-radius", "1e9"], &["ambient occlusion radius"]);
+    fails_with(&["render", pdb, "-o", out, "--ao-strength", "-1"], &["ambient occlusion strength"]);
     let dof = |extra: &[&'static str]| -> Vec<&str> {
         ["render", pdb, "-o", out, "--dof", "coverage"].into_iter().chain(extra.iter().copied()).collect()
     };

@@ -1,5 +1,6 @@
 //! The one integration-test binary (each file in tests/ would link Bevy again).
 
+mod antialiasing;
 mod cli;
 mod depth_of_field;
 mod fuzz;
