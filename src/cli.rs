@@ -280,7 +280,7 @@ impl LensArgs {
         let mode = DofMode::from(self.dof);
         let samples = check_samples(self.samples, mode)?;
         let lens = self.lens(look, structure)?;
-        Ok(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples })
+        Ok(DepthOfFieldSettings::new(mode, lens, samples))
     }
 }
 

@@ -74,9 +74,8 @@ pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let settings = |mode, samples| {
-        Some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples }).filter(|_| mode != DofMode::Off)
-    };
+    let settings =
+        |mode, samples| Some(DepthOfFieldSettings::new(mode, lens, samples)).filter(|_| mode != DofMode::Off);
 
     // The pinhole depth buffer gives the silhouette band.
     renderer.set_depth_of_field(None)?;

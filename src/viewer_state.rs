@@ -25,7 +25,6 @@ fn or_dash<T: std::fmt::Display>(value: Option<T>) -> String {
     value.map_or_else(|| "-".to_string(), |v| v.to_string())
 }
 
-#[allow(clippy::type_complexity)]
 pub fn write_state_file(
     mut file: ResMut<StateFile>,
     drawn: Res<DrawnFrames>,

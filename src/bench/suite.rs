@@ -104,7 +104,7 @@ struct Row {
 }
 
 pub(super) fn settings(mode: DofMode, lens: Lens, samples: u32) -> Option<DepthOfFieldSettings> {
-    (mode != DofMode::Off).then_some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples })
+    (mode != DofMode::Off).then_some(DepthOfFieldSettings::new(mode, lens, samples))
 }
 
 /// Median frame time of a mode drawn again and again.

@@ -184,7 +184,6 @@ fn frame_new_molecule(
 }
 
 /// Reset and frame-selection commands start flights.
-#[allow(clippy::too_many_arguments)]
 fn start_flights(
     mut commands: Commands,
     mut requests: MessageReader<ViewerCommand>,
@@ -250,7 +249,6 @@ fn fly_orbit_cameras(
     }
 }
 
-#[allow(clippy::type_complexity)]
 fn control_orbit_camera(
     mut commands: Commands,
     buttons: Res<ButtonInput<MouseButton>>,

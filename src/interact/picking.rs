@@ -84,7 +84,6 @@ pub fn hover_atoms(
     }
 }
 
-#[allow(clippy::too_many_arguments)]
 pub fn pick_on_click(
     buttons: Res<ButtonInput<MouseButton>>,
     keys: Res<ButtonInput<KeyCode>>,

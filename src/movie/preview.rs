@@ -120,7 +120,6 @@ fn keyframe_from_view(
     }
 }
 
-#[allow(clippy::too_many_arguments)]
 fn add_keyframe_on_request(
     mut requests: MessageReader<ViewerCommand>,
     mut draft: ResMut<MovieDraft>,
@@ -141,7 +140,6 @@ fn add_keyframe_on_request(
 }
 
 /// Plays the draft through the window's camera while the preview runs.
-#[allow(clippy::too_many_arguments)]
 fn preview_movie(
     time: Res<Time>,
     mut draft: ResMut<MovieDraft>,

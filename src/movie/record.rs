@@ -389,7 +389,7 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
             let shot = if frames.is_some() { script.shot(t, &structure, &positions) } else { shot };
             let mode = args.dof.map_or(shot.mode, DofMode::from);
             let samples = check_samples(args.samples, mode)?;
-            let settings = DepthOfFieldSettings { mode, lens: shot.lens, samples, samples_per_frame: samples };
+            let settings = DepthOfFieldSettings::new(mode, shot.lens, samples);
             renderer.set_camera(&shot.look)?;
             renderer.set_depth_of_field(Some(settings))?;
             let started = Instant::now();

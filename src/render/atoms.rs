@@ -33,7 +33,6 @@ pub struct AtomBindGroupLayout(pub BindGroupLayoutDescriptor);
 /// Copies what changed straight from the atom components into the queue's staging memory:
 /// no intermediate vector, so a million atoms cost their 24 bytes of GPU data and nothing
 /// more on the CPU side.
-#[allow(clippy::too_many_arguments)]
 pub fn extract_atoms(
     mut commands: Commands,
     revision: Extract<Res<AtomRevision>>,

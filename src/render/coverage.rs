@@ -55,7 +55,6 @@ impl DrawOrders {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
 pub fn extract_draw_orders(
     cameras: Extract<Query<(RenderEntity, &GlobalTransform, &DepthOfFieldSettings)>>,
     atoms: Extract<Query<(&AtomIndex, &AtomPosition)>>,

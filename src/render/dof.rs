@@ -52,6 +52,13 @@ pub struct DepthOfFieldSettings {
     pub samples_per_frame: u32,
 }
 
+impl DepthOfFieldSettings {
+    /// All `samples` drawn in each frame (headless rendering; the window refines a few a frame).
+    pub fn new(mode: DofMode, lens: Lens, samples: u32) -> Self {
+        Self { mode, lens, samples, samples_per_frame: samples }
+    }
+}
+
 /// The most lens samples the reference accepts.
 pub const MAX_SAMPLES: u32 = 65536;
 

@@ -252,7 +252,6 @@ fn view_params(
     }
 }
 
-#[allow(clippy::too_many_arguments)]
 pub fn prepare_impostor_views(
     mut commands: Commands,
     views: Query<(

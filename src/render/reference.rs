@@ -144,7 +144,6 @@ fn accumulation_key(
     hasher.finish()
 }
 
-#[allow(clippy::too_many_arguments)]
 pub fn prepare_reference_accumulation(
     mut commands: Commands,
     mut views: Query<(

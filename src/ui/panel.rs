@@ -31,7 +31,6 @@ type ViewControls<'a> = (
     Option<&'a LensMaskReadout>,
 );
 
-#[allow(clippy::too_many_arguments)]
 pub fn side_panel(
     mut contexts: EguiContexts,
     mut state: ResMut<PanelState>,

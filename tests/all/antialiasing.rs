@@ -35,13 +35,7 @@ fn the_reference_antialiases_with_its_lens_samples() {
     let truth = linear(&sharp(&mut r, 8));
     let plain = linear(&sharp(&mut r, 1));
     let lens = Lens { focus_distance: 120.0, aperture_radius: 0.0 };
-    r.set_depth_of_field(Some(DepthOfFieldSettings {
-        mode: DofMode::Reference,
-        lens,
-        samples: 64,
-        samples_per_frame: 64,
-    }))
-    .unwrap();
+    r.set_depth_of_field(Some(DepthOfFieldSettings::new(DofMode::Reference, lens, 64))).unwrap();
     r.set_supersample(1).unwrap();
     let unjittered = r.render().unwrap();
     r.set_supersample(3).unwrap();

@@ -23,7 +23,7 @@ fn single_atom_shaded(mode: DofMode, lens: Lens, samples: u32, shading: Shading)
     r.set_camera(&look).unwrap();
     r.set_shading(shading);
     r.set_coloring(ColorScheme::Uniform([255; 3]));
-    let settings = DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples };
+    let settings = DepthOfFieldSettings::new(mode, lens, samples);
     r.set_depth_of_field((mode != DofMode::Off).then_some(settings)).unwrap();
     r.set_molecule(Molecule::new("one", atoms(&[(Element::C, Vec3::ZERO)])));
     r.render().unwrap()
@@ -142,7 +142,7 @@ fn coverage_is_close_to_the_reference_on_adenylate_kinase() {
     r.set_shading(Shading::Flat);
     let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
     let mut render = |mode, samples| {
-        r.set_depth_of_field(Some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples })).unwrap();
+        r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
         linear(&r.render().unwrap())
     };
     let reference = render(DofMode::Reference, 256);
@@ -199,8 +199,7 @@ fn lens_mask_equals_the_reference_with_the_same_samples() {
         let lens = Lens { focus_distance: 120.0, aperture_radius: aperture };
         r.set_shading(shading);
         let mut render = |mode| {
-            r.set_depth_of_field(Some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples }))
-                .unwrap();
+            r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
             r.render().unwrap()
         };
         let reference = render(DofMode::Reference);
@@ -228,13 +227,7 @@ fn lens_mask_degrades_gracefully_when_its_pool_overflows() {
     let mut r = standard_view(320, 180);
     r.set_shading(Shading::Flat);
     let lens = Lens { focus_distance: 120.0, aperture_radius: 30.0 };
-    r.set_depth_of_field(Some(DepthOfFieldSettings {
-        mode: DofMode::LensMask,
-        lens,
-        samples: 64,
-        samples_per_frame: 64,
-    }))
-    .unwrap();
+    r.set_depth_of_field(Some(DepthOfFieldSettings::new(DofMode::LensMask, lens, 64))).unwrap();
     let exact = r.render().unwrap();
     r.set_lens_mask_budget(Some(1));
     let starved = r.render().unwrap();

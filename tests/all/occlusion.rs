@@ -16,7 +16,7 @@ const ON: OcclusionSettings = OcclusionSettings { enabled: true, radius_angstrom
 const OFF: OcclusionSettings = OcclusionSettings { enabled: false, ..ON };
 
 fn settings(mode: DofMode, lens: Lens, samples: u32) -> Option<DepthOfFieldSettings> {
-    (mode != DofMode::Off).then_some(DepthOfFieldSettings { mode, lens, samples, samples_per_frame: samples })
+    (mode != DofMode::Off).then_some(DepthOfFieldSettings::new(mode, lens, samples))
 }
 
 /// Two white carbons 0.2 Å apart side by side, 100 Å in front of the eye (0.176 Å a pixel,
@@ -143,4 +143,23 @@ fn the_reference_starts_afresh_when_occlusion_changes() {
     r.set_ambient_occlusion(ON);
     let occluded = r.render().unwrap();
     assert!(mean_luminance(&occluded) < mean_luminance(&plain) - 0.002);
+}
+
+/// The window works occlusion out on a worker thread: the frames go on meanwhile, and the
+/// result, once there, is the one worked out in the frame.
+#[test]
+fn occlusion_from_the_worker_thread_is_the_immediate_one() {
+    let immediate = {
+        let mut r = standard_view(160, 90);
+        r.set_ambient_occlusion(ON);
+        r.render().unwrap()
+    };
+    let mut r = standard_view(160, 90);
+    r.world_mut().insert_resource(molfocus::scene::OcclusionTiming::Background);
+    r.set_ambient_occlusion(ON);
+    let arrived = (0..200).any(|_| {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        r.render().unwrap().rgba == immediate.rgba
+    });
+    assert!(arrived, "the worker's occlusion reached the screen");
 }

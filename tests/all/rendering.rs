@@ -96,8 +96,8 @@ fn intersecting_spheres_occlude_along_the_true_intersection_curve() {
     let radius = 5.0;
     // Two oxygens of the same radius, told apart by chain colour.
     let frame = render(&[(Element::O, a), (Element::O, b)], radius / 1.52, Shading::Flat, ColorScheme::Chain);
-    let colour_a = frame.pixel(look().project_to_pixel(a - Vec3::X * 3.0, size()).unwrap().x as u32, (H / 2) as u32);
-    let colour_b = frame.pixel(look().project_to_pixel(b + Vec3::X * 3.0, size()).unwrap().x as u32, (H / 2) as u32);
+    let colour_a = frame.pixel(look().project_to_pixel(a - Vec3::X * 3.0, size()).unwrap().x as u32, H / 2);
+    let colour_b = frame.pixel(look().project_to_pixel(b + Vec3::X * 3.0, size()).unwrap().x as u32, H / 2);
     assert_ne!(colour_a, colour_b);
     let mut wrong = 0;
     let mut boundary_pixels = 0;

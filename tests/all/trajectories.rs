@@ -31,7 +31,7 @@ fn adk_dims_dcd_has_98_frames_of_3341_atoms_and_known_coordinates() {
     // First and last atom of frames 1, 51 and 98, from a Python struct parse of the file.
     let known = [
         (0, Vec3::new(11.736044, 8.500797, -10.445281), Vec3::new(5.585402, 17.589624, -6.965662)),
-        (50, Vec3::new(14.518455, 6.736840, -7.597803), Vec3::new(9.684959, 15.386415, -5.850358)),
+        (50, Vec3::new(14.518455, 6.73684, -7.597803), Vec3::new(9.684959, 15.386415, -5.850358)),
         (97, Vec3::new(15.876622, 6.848703, -8.291452), Vec3::new(12.376507, 14.945225, -6.560634)),
     ];
     let mut out = Vec::new();
@@ -125,7 +125,7 @@ fn temp_copy(name: &str, tag: &str, edit: impl FnOnce(&mut Vec<u8>)) -> PathBuf 
 }
 
 fn error_of(path: &Path, atoms: usize) -> String {
-    let error: TrajectoryError = open(path, atoms).err().expect("an error");
+    let Err(error): Result<_, TrajectoryError> = open(path, atoms) else { panic!("an error") };
     let text = error.to_string();
     assert!(text.contains(&path.display().to_string()), "{text}");
     text
