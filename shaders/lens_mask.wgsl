@@ -14,7 +14,7 @@
 #import molfocus::optics::coc_radius
 #import molfocus::shading::shade
 #import molfocus::sphere::sphere_entry
-#import molfocus::lens_mask_params::{MaskParams, MAX_WORDS, STAT_LOST_FRAGMENTS, LOST_FIXED, band_pixel}
+#import molfocus::lens_mask_params::{MaskParams, MAX_WORDS, STAT_LOST_FRAGMENTS, LOST_FIXED, band_pixel, focal_point, jitter_slot, jitter_reach}
 
 @group(2) @binding(0) var<uniform> params: MaskParams;
 // The lens pattern: N points of the unit disc (scaled by the aperture radius), the
@@ -48,7 +48,9 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
     let atom = draw_order[instance];
     let sphere = view_sphere(atom);
     let c = coc_radius(-sphere.z, view.focus_distance, view.aperture_radius);
-    var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + c);
+    // Jittered rays stray up to half a pixel from the pixel centre's: the quad covers them.
+    let margin = select(0.0, jitter_reach(params, view.clip_from_view, -sphere.z), params.jitter != 0u);
+    var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + c + margin);
     // Clamped to the near plane, which must not clip the blurred quads of near atoms.
     out.clip_position.z = min(clip_depth(vec3<f32>(0.0, 0.0, sphere.z + sphere.w)), 1.0) * out.clip_position.w;
     return out;
@@ -70,14 +72,31 @@ fn vs_occluder(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index
     return impostor_vertex(atom, vertex_index, sphere, sphere.w);
 }
 
+// With jitter, the samples cross the focal plane anywhere in the pixel: the atom must be seen
+// from all four corners of it (the lens points that see it from q are, to first order, a disc
+// whose centre moves linearly with q, so seen from the corners means seen from all of it).
 @fragment
 fn fs_occluder(in: ImpostorVertex) -> @builtin(frag_depth) f32 {
     let ray = pixel_ray(in);
     let c = coc_radius(-in.sphere.z, view.focus_distance, view.aperture_radius);
-    if ray.approach.y > in.sphere.w - c {
+    let margin = select(0.0, jitter_reach(params, view.clip_from_view, -in.sphere.z), params.jitter != 0u);
+    if ray.approach.y > in.sphere.w - c - margin {
         discard;
     }
-    let quadric = lens_quadric(ray.dir * (view.focus_distance / -ray.dir.z), in.sphere);
+    if params.jitter == 0u {
+        occluder_hull_test(ray.dir * (view.focus_distance / -ray.dir.z), in.sphere);
+    } else {
+        for (var corner = 0u; corner < 4u; corner++) {
+            let offset = vec2<f32>(f32(corner & 1u), f32(corner >> 1u)) - 0.5;
+            occluder_hull_test(focal_point(params, view.clip_from_view, view.focus_distance, in.clip_position.xy + offset), in.sphere);
+        }
+    }
+    return clip_depth(vec3<f32>(0.0, 0.0, in.sphere.z - in.sphere.w));
+}
+
+// Discards the fragment unless every hull point sees the sphere from q through one nappe.
+fn occluder_hull_test(q: vec3<f32>, sphere: vec4<f32>) {
+    let quadric = lens_quadric(q, sphere);
     // q inside the sphere (k < 0): every line through q meets it.
     var nappe = 0.0;
     for (var i = 0u; i < params.hull && quadric.k >= 0.0; i++) {
@@ -87,7 +106,6 @@ fn fs_occluder(in: ImpostorVertex) -> @builtin(frag_depth) f32 {
         }
         nappe = along.x;
     }
-    return clip_depth(vec3<f32>(0.0, 0.0, in.sphere.z - in.sphere.w));
 }
 
 // To first order, the lens points whose ray through q meets the atom (centre C at depth z)
@@ -103,7 +121,10 @@ fn candidate_cells(q: vec3<f32>, sphere: vec4<f32>) -> vec4<i32> {
         return vec4<i32>(0, 0, LENS_GRID - 1, LENS_GRID - 1);
     }
     let centre = (sphere.xy - q.xy * (z / view.focus_distance)) / s / a;
-    let radius = sphere.w / abs(s) / a * 1.1 + 0.02;
+    // Jittered samples' focal points stray from q by up to half a pixel's diagonal, which moves
+    // the disc by that, scaled as q is.
+    let stray = select(0.0, jitter_reach(params, view.clip_from_view, view.focus_distance), params.jitter != 0u);
+    let radius = (sphere.w + stray * z / view.focus_distance) / abs(s) / a * 1.1 + 0.02;
     let low = vec2<i32>(floor((centre - radius + 1.0) * 0.5 * f32(LENS_GRID)));
     let high = vec2<i32>(floor((centre + radius + 1.0) * 0.5 * f32(LENS_GRID)));
     if any(high < vec2<i32>(0)) || any(low >= vec2<i32>(LENS_GRID)) {
@@ -157,7 +178,14 @@ fn fs_build(in: ImpostorVertex) -> @location(0) vec4<f32> {
         let first = cell_starts[u32(cy * LENS_GRID + cells.x)];
         let last = cell_starts[u32(cy * LENS_GRID + cells.z + 1)];
         for (var k = first; k < last; k++) {
-            if quadric_sees(quadric, lens_pattern[k]) {
+            var sees: bool;
+            if params.jitter == 0u {
+                sees = quadric_sees(quadric, lens_pattern[k]);
+            } else {
+                let jittered = focal_point(params, view.clip_from_view, view.focus_distance, in.clip_position.xy + lens_pattern[jitter_slot(params, k)]);
+                sees = quadric_sees(lens_quadric(jittered, in.sphere), lens_pattern[k]);
+            }
+            if sees {
                 if k >> 5u != word {
                     mask[word] = bits;
                     word = k >> 5u;

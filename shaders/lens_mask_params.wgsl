@@ -10,8 +10,9 @@
 struct MaskParams {
     // Viewport size in pixels, lens samples N, mask words per fragment (N / 32 rounded up),
     // fragment nodes in the pool, the lens points on the pattern's convex hull (stored after
-    // the N points), and the first row of the band being drawn (the per-pixel buffers hold a
-    // band).
+    // the N points), the first row of the band being drawn (the per-pixel buffers hold a
+    // band), and 1 when each sample looks through its own point of the pixel (antialiasing;
+    // its offset in pixels is stored after the hull, `jitter_slot`).
     width: u32,
     height: u32,
     samples: u32,
@@ -19,8 +20,30 @@ struct MaskParams {
     capacity: u32,
     hull: u32,
     band_top: u32,
-    padding: u32,
+    jitter: u32,
     background: vec4<f32>,
+}
+
+// Where in the lens pattern buffer sample k's pixel offset is.
+fn jitter_slot(params: MaskParams, k: u32) -> u32 {
+    return params.samples + params.hull + k;
+}
+
+// Where the pinhole ray through framebuffer position `position` meets the focal plane (view
+// space), under the perspective `clip_from_view`: ndc = P00 x / -z - P20 (and the same in y).
+fn focal_point(params: MaskParams, clip_from_view: mat4x4<f32>, focus_distance: f32, position: vec2<f32>) -> vec3<f32> {
+    let size = vec2<f32>(f32(params.width), f32(params.height));
+    let ndc = vec2<f32>(position.x / size.x * 2.0 - 1.0, 1.0 - position.y / size.y * 2.0);
+    let p = clip_from_view;
+    let slope = vec2<f32>((ndc.x + p[2][0]) / p[0][0], (ndc.y + p[2][1]) / p[1][1]);
+    return vec3<f32>(slope, -1.0) * focus_distance;
+}
+
+// Half a pixel's diagonal at view depth z (Å): how far a jittered ray strays from the pixel
+// centre's there.
+fn jitter_reach(params: MaskParams, clip_from_view: mat4x4<f32>, z: f32) -> f32 {
+    let per_pixel = max(2.0 / (f32(params.width) * clip_from_view[0][0]), 2.0 / (f32(params.height) * clip_from_view[1][1]));
+    return 0.7072 * per_pixel * z;
 }
 
 // The `lost` colour sums are kept in units of 1/LOST_FIXED.

@@ -19,7 +19,7 @@
 #import molfocus::atoms::{view, view_sphere, atom_albedo, atom_occluded, view_occlusion}
 #import molfocus::shading::{shade, SHADING_FLAT}
 #import molfocus::focal_plane::with_focal_plane
-#import molfocus::lens_mask_params::{MaskParams, LOST_FIXED, band_pixel, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, ray_entry_depth}
+#import molfocus::lens_mask_params::{MaskParams, LOST_FIXED, band_pixel, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, ray_entry_depth, focal_point, jitter_slot}
 
 @group(2) @binding(0) var<uniform> params: MaskParams;
 @group(2) @binding(1) var<storage, read> lens_pattern: array<vec2<f32>>;
@@ -35,14 +35,13 @@ const MAX_SAMPLES: u32 = #{LENS_MASK_MAX_SAMPLES}u;
 const NO_ATOM: u32 = 0xffffffffu;
 const FAR: f32 = 3.0e38;
 
-// Where the pinhole ray through this pixel centre meets the focal plane (view space).
-fn focal_point(position: vec2<f32>) -> vec3<f32> {
-    let size = vec2<f32>(f32(params.width), f32(params.height));
-    let ndc = vec2<f32>(position.x / size.x * 2.0 - 1.0, 1.0 - position.y / size.y * 2.0);
-    let p = view.clip_from_view;
-    // ndc = P00 x / -z - P20 for a perspective projection (and the same in y).
-    let slope = vec2<f32>((ndc.x + p[2][0]) / p[0][0], (ndc.y + p[2][1]) / p[1][1]);
-    return vec3<f32>(slope, -1.0) * view.focus_distance;
+// Where the ray of sample k of the pixel at `position` crosses the focal plane: the pixel
+// centre's point, or with jitter its own point of the pixel.
+fn sample_focal_point(position: vec2<f32>, q: vec3<f32>, k: u32) -> vec3<f32> {
+    if params.jitter == 0u {
+        return q;
+    }
+    return focal_point(params, view.clip_from_view, view.focus_distance, position + lens_pattern[jitter_slot(params, k)]);
 }
 
 fn front_depth(sphere: vec4<f32>) -> f32 {
@@ -57,7 +56,7 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
     if head == 0u && lost_samples == 0u {
         return vec4<f32>(params.background.rgb, 1.0);
     }
-    let q = focal_point(position.xy);
+    let q = focal_point(params, view.clip_from_view, view.focus_distance, position.xy);
     let n = params.samples;
 
     // Per sample: the depth where its ray enters the nearest sphere so far, and that atom.
@@ -125,7 +124,8 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
                     if depth[k] <= front {
                         continue;
                     }
-                    let t = ray_entry_depth(sample_ray(lens_pattern[k], view.aperture_radius, q), sphere, view.focus_distance);
+                    let ray = sample_ray(lens_pattern[k], view.aperture_radius, sample_focal_point(position.xy, q, k));
+                    let t = ray_entry_depth(ray, sphere, view.focus_distance);
                     if t < depth[k] {
                         covered += select(0u, 1u, owner[k] == NO_ATOM);
                         depth[k] = t;
@@ -169,7 +169,7 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
         }
         var colour = albedo;
         if varies {
-            let ray = sample_ray(lens_pattern[k], view.aperture_radius, q);
+            let ray = sample_ray(lens_pattern[k], view.aperture_radius, sample_focal_point(position.xy, q, k));
             let hit = ray.origin + ray.dir * (depth[k] / view.focus_distance);
             colour = shade(albedo, (hit - sphere.xyz) / sphere.w, normalize(-ray.dir), view.shading, occlusion);
         }

@@ -125,8 +125,8 @@ impl HeadlessRenderer {
     }
 
     /// Antialiasing: `factor` x `factor` samples per pixel (1: none), filtered in linear
-    /// light. The reference takes them by moving each lens sample within its pixel instead,
-    /// at no extra cost; the other modes render an image `factor` times larger.
+    /// light. The reference and lens-mask take them by moving each lens sample within its
+    /// pixel instead, at no extra cost; the other modes render an image `factor` times larger.
     pub fn set_supersample(&mut self, factor: u32) -> Result<(), RenderError> {
         self.supersampled_size(factor, self.size.x, self.size.y)?;
         self.supersample = factor;
@@ -145,13 +145,14 @@ impl HeadlessRenderer {
 
     /// The camera's target and pixel jitter for the supersampling and mode asked for.
     fn apply_sampling(&mut self) {
-        let reference = self
+        // The modes that draw lens samples jitter them instead of rendering a larger image.
+        let samples_lens = self
             .app
             .world()
             .entity(self.camera)
             .get::<DepthOfFieldSettings>()
-            .is_some_and(|d| d.mode == DofMode::Reference);
-        let jitter = self.supersample > 1 && reference;
+            .is_some_and(|d| matches!(d.mode, DofMode::Reference | DofMode::LensMask));
+        let jitter = self.supersample > 1 && samples_lens;
         let factor = if jitter { 1 } else { self.supersample };
         let mut camera = self.app.world_mut().entity_mut(self.camera);
         if jitter {

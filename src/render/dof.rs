@@ -59,6 +59,12 @@ impl DepthOfFieldSettings {
     }
 }
 
+/// Put on a reference or lens-mask view to antialias it for free: each lens sample also looks
+/// through its own point of the pixel (`optics::pixel_jitter`), so the result is filtered over
+/// the pixel as supersampling would filter it.
+#[derive(Component, Clone, Copy, Debug, Default, ExtractComponent)]
+pub struct PixelJitter;
+
 /// The most lens samples the reference accepts.
 pub const MAX_SAMPLES: u32 = 65536;
 

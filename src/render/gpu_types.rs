@@ -40,7 +40,8 @@ pub struct GpuMaskParams {
     pub capacity: u32,
     pub hull: u32,
     pub band_top: u32,
-    pub padding: u32,
+    /// 1: each lens sample looks through its own point of the pixel (antialiasing).
+    pub jitter: u32,
     pub background: Vec4,
 }
 

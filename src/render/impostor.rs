@@ -10,9 +10,9 @@
 
 use super::atoms::{AtomBindGroupLayout, GpuAtoms};
 use super::coverage::{DrawOrderLayout, DrawOrders};
-use super::dof::{DepthOfFieldSettings, DofMode};
+use super::dof::{DepthOfFieldSettings, DofMode, PixelJitter};
 use super::gpu_types::{GpuViewParams, Shading};
-use super::reference::{PixelJitter, ReferenceAccumulation};
+use super::reference::ReferenceAccumulation;
 use super::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER, shared_shader_defs};
 use super::{DrawnFrames, MoleculeView};
 use crate::optics::{Lens, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
@@ -307,7 +307,8 @@ pub fn prepare_impostor_views(
                         let (v, mut c) =
                             lens_sample_camera(view_from_world, view.clip_from_view, sample, dof.lens.focus_distance);
                         if jitter {
-                            c = jitter_projection(c, pixel_jitter(i), view.viewport.zw().as_vec2());
+                            // The image moves the other way from where the sample looks.
+                            c = jitter_projection(c, -pixel_jitter(i), view.viewport.zw().as_vec2());
                         }
                         uniforms.buffer.push(&view_params(v, c, settings, None, overlay))
                     })

@@ -14,11 +14,11 @@
 
 use super::capture::CaptureView;
 use super::coverage::{DrawOrderLayout, DrawOrders};
-use super::dof::{DepthOfFieldSettings, DofMode};
+use super::dof::{DepthOfFieldSettings, DofMode, PixelJitter};
 use super::gpu_types::GpuMaskParams;
 use super::impostor::{AtomDraw, ImpostorPipeline, ImpostorView};
 use super::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
-use crate::optics::fibonacci_disc;
+use crate::optics::{fibonacci_disc, pixel_jitter};
 use bevy::core_pipeline::FullscreenShader;
 use bevy::prelude::*;
 use bevy::render::camera::ExtractedCamera;
@@ -218,7 +218,8 @@ pub fn init_lens_mask_pipelines(
         &BindGroupLayoutEntries::sequential(
             ShaderStages::FRAGMENT,
             (
-                uniform_buffer::<GpuMaskParams>(true),
+                // The build's vertex stage reads the jitter switch.
+                uniform_buffer::<GpuMaskParams>(true).visibility(ShaderStages::VERTEX_FRAGMENT),
                 storage_buffer_read_only_sized(false, None),
                 storage_buffer_read_only_sized(false, None),
                 storage_buffer_sized(false, None),
@@ -356,6 +357,7 @@ type LensMaskView<'a> = (
     Option<&'a DepthOfFieldSettings>,
     Option<&'a LensMaskBudget>,
     Option<&'a mut LensMask>,
+    Has<PixelJitter>,
 );
 
 pub fn prepare_lens_masks(
@@ -367,7 +369,7 @@ pub fn prepare_lens_masks(
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,
 ) {
-    for (entity, camera, target, dof, budget, existing) in views {
+    for (entity, camera, target, dof, budget, existing, jitter) in views {
         let Some(dof) = dof.filter(|d| d.mode == DofMode::LensMask) else {
             if existing.is_some() {
                 commands.entity(entity).remove::<LensMask>();
@@ -395,7 +397,7 @@ pub fn prepare_lens_masks(
             capacity: pool.capacity,
             hull: 0,
             band_top: 0,
-            padding: 0,
+            jitter: jitter as u32,
             background: super::camera::extracted_background(camera).to_vec4(),
         };
         match existing {
@@ -456,10 +458,15 @@ fn allocate(
     let lost = buffer("lens_mask_lost", band_pixels * LOST_BYTES_PER_PIXEL, storage);
     let stats_readback =
         buffer("lens_mask_stats_readback", COUNTERS as u64 * 4, BufferUsages::COPY_DST | BufferUsages::MAP_READ);
-    // The reference's lens points, sorted into the shader's grid, then the hull's points.
-    let (mut pattern, cell_starts) = lens_grid(&fibonacci_disc(params.samples as usize));
+    // The reference's lens points, sorted into the shader's grid, then the hull's points, then
+    // where in its pixel each sorted sample looks when the view antialiases (the reference's
+    // jitter of the same lens point).
+    let lens_points = fibonacci_disc(params.samples as usize);
+    let (order, cell_starts) = lens_grid(&lens_points);
+    let mut pattern: Vec<[f32; 2]> = order.iter().map(|&i| lens_points[i].to_array()).collect();
     let hull = convex_hull(&pattern);
     pattern.extend(&hull);
+    pattern.extend(order.iter().map(|&i| pixel_jitter(i as u32).to_array()));
     let params = GpuMaskParams { hull: hull.len() as u32, ..params };
     let bands = band_params(params, pool);
     let params_buffer = buffer("lens_mask_params", bands.len() as u64, BufferUsages::UNIFORM | BufferUsages::COPY_DST);
@@ -522,24 +529,24 @@ fn allocate(
 /// `LENS_GRID` in shaders/lens_mask.wgsl.
 const LENS_GRID: usize = 16;
 
-/// The lens points sorted by the grid cell over [-1, 1]^2 they fall in (row by row), and where
-/// each cell's points start (one entry more than cells).
-fn lens_grid(points: &[Vec2]) -> (Vec<[f32; 2]>, Vec<u32>) {
-    let cell = |p: &Vec2| {
+/// The lens points' indices sorted by the grid cell over [-1, 1]^2 they fall in (row by row),
+/// and where each cell's points start (one entry more than cells).
+fn lens_grid(points: &[Vec2]) -> (Vec<usize>, Vec<u32>) {
+    let cell = |p: Vec2| {
         let c =
-            ((*p + Vec2::ONE) * 0.5 * LENS_GRID as f32).floor().clamp(Vec2::ZERO, Vec2::splat(LENS_GRID as f32 - 1.0));
+            ((p + Vec2::ONE) * 0.5 * LENS_GRID as f32).floor().clamp(Vec2::ZERO, Vec2::splat(LENS_GRID as f32 - 1.0));
         c.y as usize * LENS_GRID + c.x as usize
     };
-    let mut sorted: Vec<&Vec2> = points.iter().collect();
-    sorted.sort_by_key(|p| cell(p));
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by_key(|&i| cell(points[i]));
     let mut starts = vec![0u32; LENS_GRID * LENS_GRID + 1];
-    for p in &sorted {
-        starts[cell(p) + 1] += 1;
+    for &i in &order {
+        starts[cell(points[i]) + 1] += 1;
     }
     for i in 1..starts.len() {
         starts[i] += starts[i - 1];
     }
-    (sorted.iter().map(|p| p.to_array()).collect(), starts)
+    (order, starts)
 }
 
 /// The points of `points` on their convex hull (Andrew's monotone chain), counter-clockwise.
@@ -704,7 +711,8 @@ mod tests {
     #[test]
     fn the_lens_grid_keeps_every_point_and_indexes_its_cells() {
         let points = fibonacci_disc(64);
-        let (sorted, starts) = lens_grid(&points);
+        let (order, starts) = lens_grid(&points);
+        let sorted: Vec<[f32; 2]> = order.iter().map(|&i| points[i].to_array()).collect();
         let cells = LENS_GRID * LENS_GRID;
         assert_eq!((sorted.len(), starts.len(), *starts.last().unwrap()), (64, cells + 1, 64));
         for cell in 0..cells {

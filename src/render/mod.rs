@@ -16,10 +16,9 @@ pub mod reference;
 pub mod shaders;
 
 pub use capture::{CaptureView, FrameCapture, WaitForGpuEachFrame};
-pub use dof::{DepthOfFieldSettings, DofMode};
+pub use dof::{DepthOfFieldSettings, DofMode, PixelJitter};
 pub use gpu_types::Shading;
 pub use lens_mask::{LensMaskBudget, LensMaskReadout, LensMaskStats};
-pub use reference::PixelJitter;
 
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::core_pipeline::{Core3d, Core3dSystems};
@@ -53,7 +52,7 @@ impl Plugin for MoleculeRenderPlugin {
             ExtractComponentPlugin::<DepthOfFieldSettings>::default(),
             ExtractComponentPlugin::<CaptureView>::default(),
             ExtractComponentPlugin::<LensMaskBudget>::default(),
-            ExtractComponentPlugin::<reference::PixelJitter>::default(),
+            ExtractComponentPlugin::<PixelJitter>::default(),
         ))
         .add_systems(PostUpdate, dof::apply_bevy_depth_of_field)
         .add_systems(PreUpdate, lens_mask::publish_lens_mask_readouts);

@@ -9,14 +9,13 @@
 
 use super::MoleculeView;
 use super::atoms::GpuAtoms;
-use super::dof::{DepthOfFieldSettings, DofMode};
+use super::dof::{DepthOfFieldSettings, DofMode, PixelJitter};
 use super::impostor::{AtomDraw, AtomPasses, ImpostorView};
 use super::shaders::ACCUMULATE_SHADER;
 use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
 use bevy::render::camera::ExtractedCamera;
-use bevy::render::extract_component::ExtractComponent;
 use bevy::render::render_resource::binding_types::{texture_2d, uniform_buffer_sized};
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
@@ -77,12 +76,6 @@ pub fn init_reference_pipelines(mut commands: Commands, fullscreen: Res<Fullscre
     );
     commands.insert_resource(ReferencePipelines { layout, fullscreen: fullscreen.clone() });
 }
-
-/// Put on a reference view to antialias it for free: each lens sample also looks through its
-/// own point of the pixel (`optics::pixel_jitter`), so the sum is filtered over the pixel as
-/// supersampling would filter it.
-#[derive(Component, Clone, Copy, Debug, Default, ExtractComponent)]
-pub struct PixelJitter;
 
 /// A view's running sum of lens samples.
 #[derive(Component)]

@@ -45,3 +45,28 @@ fn the_reference_antialiases_with_its_lens_samples() {
     assert!((p0 - psnr(&plain, &truth, None)).abs() < 0.5, "without jitter the pinhole reference is the sharp image");
     assert!(pj > p0 + 6.0, "PSNR against 8 x 8 samples: {p0:.1} dB unjittered, {pj:.1} dB jittered");
 }
+
+/// Lens-mask jitters its samples as the reference does, so antialiased it still equals the
+/// antialiased reference with the same samples, and is as smooth.
+#[test]
+fn lens_mask_antialiases_as_the_reference_does() {
+    let mut r = standard_view(320, 180);
+    r.set_shading(Shading::Lit);
+    r.set_supersample(3).unwrap();
+    let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
+    let render = |r: &mut HeadlessRenderer, mode| {
+        r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, 64))).unwrap();
+        r.render().unwrap()
+    };
+    let (reference, mask) = (render(&mut r, DofMode::Reference), render(&mut r, DofMode::LensMask));
+    assert_eq!((mask.width, mask.height), (320, 180), "jittered, not rendered larger");
+    let mean = mask.rgba.iter().zip(&reference.rgba).map(|(a, b)| (*a as f64 - *b as f64).abs()).sum::<f64>()
+        / mask.rgba.len() as f64;
+    assert!(mean < 0.25, "mean absolute difference {mean} of 255");
+    let stats = mask.lens_mask.expect("a lens-mask frame counts its fragments");
+    assert_eq!((stats.degraded_pixels, stats.lost_fragments), (0, 0), "{stats:?}");
+    // And it is not the unjittered picture.
+    r.set_supersample(1).unwrap();
+    let plain = render(&mut r, DofMode::LensMask);
+    assert!(plain.rgba != mask.rgba);
+}
