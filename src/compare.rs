@@ -62,7 +62,7 @@ fn median(mut times: Vec<Duration>) -> Duration {
 }
 
 pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
-    if args.frames == 0 || !(1..=crate::render::dof::MAX_SAMPLES).contains(&args.reference_samples) {
+    if args.frames == 0 || !(1..=crate::optics::MAX_SAMPLES).contains(&args.reference_samples) {
         return Err("--frames must be positive and --reference-samples 1..=65536".into());
     }
     let lens_samples = crate::cli::check_samples(Some(args.lens_samples.into()), DofMode::LensMask)

@@ -7,8 +7,7 @@
 
 use super::spline::{Easing, ease_in_out, interpolate, interpolate_scalar, segment};
 use crate::occlusion::OcclusionSettings;
-use crate::optics::{Lens, LookAt};
-use crate::render::DofMode;
+use crate::optics::{DofMode, Lens, LookAt};
 use crate::selection::Selection;
 use crate::structure::Structure;
 use glam::{Mat4, Quat, Vec3};

@@ -6,7 +6,8 @@
 //! the camera or the atoms moved.
 
 use super::depth_order::DepthSorter;
-use super::dof::{DepthOfFieldSettings, DofMode};
+use super::dof::DepthOfFieldSettings;
+use crate::optics::DofMode;
 use crate::optics::MeanNormalTable;
 use crate::scene::{AtomIndex, AtomPosition, AtomRevision};
 use bevy::platform::collections::HashMap;

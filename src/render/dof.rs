@@ -1,44 +1,11 @@
 //! Depth-of-field settings of a camera, and the image-based baseline: Bevy's own
 //! `DepthOfField` post-process driven with a circle of confusion matched to ours.
 
-use crate::optics::Lens;
+use crate::optics::{DofMode, Lens, MAX_SAMPLES};
 use crate::scene::Molecule;
 use bevy::post_process::dof::{DepthOfField, DepthOfFieldMode};
 use bevy::prelude::*;
 use bevy::render::extract_component::ExtractComponent;
-
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-pub enum DofMode {
-    /// Pinhole camera: everything sharp.
-    #[default]
-    Off,
-    /// Coverage-based opacity (Kottravel et al. 2015): one draw of every atom.
-    Coverage,
-    /// Accumulation over lens samples: the physically correct ground truth.
-    Reference,
-    /// Exact lens samples from the enlarged impostors: equals the reference with the same
-    /// samples (`lens_mask`).
-    LensMask,
-    /// Bevy's image-based Gaussian blur (the baseline).
-    BevyGaussian,
-    /// Bevy's image-based hexagonal bokeh (the baseline).
-    BevyBokeh,
-}
-
-impl DofMode {
-    pub const ALL: [(&'static str, DofMode); 6] = [
-        ("off", DofMode::Off),
-        ("coverage", DofMode::Coverage),
-        ("reference", DofMode::Reference),
-        ("lens-mask", DofMode::LensMask),
-        ("bevy-gaussian", DofMode::BevyGaussian),
-        ("bevy-bokeh", DofMode::BevyBokeh),
-    ];
-
-    pub fn name(self) -> &'static str {
-        Self::ALL.iter().find(|(_, m)| *m == self).map_or("off", |(n, _)| n)
-    }
-}
 
 /// Put on a molecule camera to give it depth of field.
 #[derive(Component, Clone, Copy, Debug, PartialEq, ExtractComponent)]
@@ -64,28 +31,6 @@ impl DepthOfFieldSettings {
 /// the pixel as supersampling would filter it.
 #[derive(Component, Clone, Copy, Debug, Default, ExtractComponent)]
 pub struct PixelJitter;
-
-/// The most lens samples the reference accepts.
-pub const MAX_SAMPLES: u32 = 65536;
-
-impl DofMode {
-    /// Lens samples when none are asked for: the reference converges, lens-mask equals the
-    /// reference with its samples at a fraction of the cost.
-    pub fn default_samples(self) -> u32 {
-        match self {
-            DofMode::LensMask => 64,
-            _ => 256,
-        }
-    }
-
-    /// The most lens samples the mode takes.
-    pub fn max_samples(self) -> u32 {
-        match self {
-            DofMode::LensMask => super::lens_mask::MAX_LENS_MASK_SAMPLES,
-            _ => MAX_SAMPLES,
-        }
-    }
-}
 
 impl DepthOfFieldSettings {
     pub fn validate(&self) -> Result<(), String> {

@@ -45,12 +45,6 @@ pub struct GpuMaskParams {
     pub background: Vec4,
 }
 
-/// The most lens samples the lens-mask mode takes: its masks are `MAX_LENS_MASK_SAMPLES / 32`
-/// words (shaders get both as the shader defs `LENS_MASK_MAX_SAMPLES` and `LENS_MASK_MAX_WORDS`).
-pub const MAX_LENS_MASK_SAMPLES: u32 = 256;
-
-const _: () = assert!(MAX_LENS_MASK_SAMPLES.is_multiple_of(32));
-
 /// Per atom, `atom_spheres` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
 pub type GpuAtomSphere = Vec4;
 

@@ -10,11 +10,12 @@
 
 use super::atoms::{AtomBindGroupLayout, GpuAtoms};
 use super::coverage::{DrawOrderLayout, DrawOrders};
-use super::dof::{DepthOfFieldSettings, DofMode, PixelJitter};
+use super::dof::{DepthOfFieldSettings, PixelJitter};
 use super::gpu_types::{GpuViewParams, Shading};
 use super::reference::ReferenceAccumulation;
 use super::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER, shared_shader_defs};
 use super::{DrawnFrames, MoleculeView};
+use crate::optics::DofMode;
 use crate::optics::{Lens, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::platform::collections::HashSet;

@@ -14,11 +14,12 @@
 
 use super::capture::CaptureView;
 use super::coverage::{DrawOrderLayout, DrawOrders};
-use super::dof::{DepthOfFieldSettings, DofMode, PixelJitter};
+use super::dof::{DepthOfFieldSettings, PixelJitter};
 use super::gpu_types::GpuMaskParams;
 use super::impostor::{AtomDraw, ImpostorPipeline, ImpostorView};
 use super::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
-use crate::optics::{fibonacci_disc, pixel_jitter};
+use crate::optics::DofMode;
+use crate::optics::{MAX_LENS_MASK_SAMPLES, fibonacci_disc, pixel_jitter};
 use bevy::core_pipeline::FullscreenShader;
 use bevy::prelude::*;
 use bevy::render::camera::ExtractedCamera;
@@ -33,7 +34,6 @@ use bevy::render::view::ViewTarget;
 use std::sync::atomic::{AtomicU8, AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 
-pub use super::gpu_types::MAX_LENS_MASK_SAMPLES;
 /// The node pool's memory at most, all its buffers together.
 pub const POOL_BYTES: u64 = 512 << 20;
 

@@ -15,8 +15,9 @@ pub mod lens_mask;
 pub mod reference;
 pub mod shaders;
 
+pub use crate::optics::DofMode;
 pub use capture::{CaptureView, FrameCapture, WaitForGpuEachFrame};
-pub use dof::{DepthOfFieldSettings, DofMode, PixelJitter};
+pub use dof::{DepthOfFieldSettings, PixelJitter};
 pub use gpu_types::Shading;
 pub use lens_mask::{LensMaskBudget, LensMaskReadout, LensMaskStats};
 

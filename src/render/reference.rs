@@ -9,9 +9,10 @@
 
 use super::MoleculeView;
 use super::atoms::GpuAtoms;
-use super::dof::{DepthOfFieldSettings, DofMode, PixelJitter};
+use super::dof::{DepthOfFieldSettings, PixelJitter};
 use super::impostor::{AtomDraw, AtomPasses, ImpostorView};
 use super::shaders::ACCUMULATE_SHADER;
+use crate::optics::DofMode;
 use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;

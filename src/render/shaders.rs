@@ -1,7 +1,7 @@
 //! The WGSL sources in shaders/, embedded in the binary and registered under fixed handles so
 //! that pipelines can name them and `#import` finds the libraries.
 
-use super::gpu_types::MAX_LENS_MASK_SAMPLES;
+use crate::optics::MAX_LENS_MASK_SAMPLES;
 use crate::optics::MEAN_NORMAL_TABLE_SIZE;
 use bevy::asset::{Assets, Handle, uuid_handle};
 use bevy::prelude::*;
