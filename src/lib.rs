@@ -6,9 +6,7 @@
 //! renderer ([`headless`]) compose the same plugins.
 
 pub mod app;
-pub mod bench;
 pub mod cli;
-pub mod compare;
 pub mod focus;
 pub mod headless;
 pub mod interact;

@@ -1,10 +1,9 @@
 //! Movies: camera paths with focus and lens keyframes (`path`, `spline`, `turntable`: plain
-//! Rust), their offline, frame-exact recording to MP4, GIF or PNG frames (`record`), and
-//! authoring and preview in the window (`preview`).
+//! Rust), and authoring and preview in the window (`preview`). Their offline, frame-exact
+//! recording to MP4, GIF or PNG frames is the `record` command (`crate::cli::record`).
 
 pub mod path;
 pub mod preview;
-pub mod record;
 pub mod spline;
 pub mod turntable;
 

@@ -4,9 +4,10 @@
 //! temporary name and renamed when complete; an interrupted or failed run removes it and says
 //! how far it got. `--frames A..B` renders part of a movie, for splitting one across machines.
 
-use super::{CameraPath, Shot, Turntable};
-use crate::cli::{DofArg, StyleArgs, check_samples, load_molecule, save_png};
+use super::args::{DofArg, StyleArgs, check_samples};
+use super::io::{load_molecule, save_png};
 use crate::headless::HeadlessRenderer;
+use crate::movie::{CameraPath, Shot, Turntable};
 use crate::optics::{Lens, LookAt};
 use crate::render::{DepthOfFieldSettings, DofMode, FrameCapture};
 use crate::selection::Selection;

@@ -3,7 +3,8 @@
 //! SSIM over the whole image and over the silhouette band, and the sample count at which the
 //! reference itself reaches the coverage mode's quality.
 
-use crate::cli::{SceneArgs, load_molecule, save_png};
+use super::args::{SceneArgs, check_samples};
+use super::io::{load_molecule, report_lens_mask, save_png};
 use crate::headless::HeadlessRenderer;
 use crate::optics::NEAR_PLANE_ANGSTROM;
 use crate::quality::{LinearImage, psnr, silhouette_band, ssim};
@@ -65,7 +66,7 @@ pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
     if args.frames == 0 || !(1..=crate::optics::MAX_SAMPLES).contains(&args.reference_samples) {
         return Err("--frames must be positive and --reference-samples 1..=65536".into());
     }
-    let lens_samples = crate::cli::check_samples(Some(args.lens_samples.into()), DofMode::LensMask)
+    let lens_samples = check_samples(Some(args.lens_samples.into()), DofMode::LensMask)
         .map_err(|e| e.to_string().replace("--samples", "--lens-samples"))?;
     let molecule = load_molecule(Some(&args.file))?;
     let look = args.scene.look_at(&molecule.structure)?;
@@ -128,7 +129,7 @@ pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
         renderer.set_depth_of_field(settings(DofMode::LensMask, lens_samples))?;
         let frame = renderer.render()?;
         if let Some(stats) = &frame.lens_mask {
-            crate::cli::report_lens_mask(stats);
+            report_lens_mask(stats);
         }
         renderer.set_benchmark_mode(true);
         let times = (0..args.frames).map(|_| renderer.timed_frame()).collect();

@@ -1,96 +1,16 @@
-//! The command line: `molfocus [FILE]` opens the viewer; `render`, `bench` run headless.
+//! The options the headless commands share: image, camera, look, lens, ambient occlusion, and
+//! how their values are parsed. Errors name the option.
 
-use crate::app::{DEFAULT_MOLECULE, ViewerOptions, run_viewer};
 use crate::headless::HeadlessRenderer;
 use crate::occlusion::OcclusionSettings;
-use crate::optics::{Lens, LookAt};
-use crate::render::{DepthOfFieldSettings, DofMode, LensMaskStats, Shading};
+use crate::optics::{DofMode, Lens, LookAt};
+use crate::render::{DepthOfFieldSettings, Shading};
 use crate::scene::{ColorScheme, Molecule};
 use crate::selection::Selection;
-use crate::structure::{self, Structure};
+use crate::structure::Structure;
 use bevy::math::Vec3;
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, ValueEnum};
 use std::error::Error;
-use std::path::{Path, PathBuf};
-use std::process::ExitCode;
-
-#[derive(Parser)]
-#[command(name = "molfocus", version, about = "Molecular viewer with object-based depth of field")]
-#[command(args_conflicts_with_subcommands = true)]
-struct Cli {
-    #[command(subcommand)]
-    command: Option<Command>,
-    #[command(flatten)]
-    view: ViewArgs,
-}
-
-#[derive(Subcommand)]
-enum Command {
-    /// Open the viewer (the default).
-    View(ViewArgs),
-    /// Render one image without a window.
-    Render(RenderArgs),
-    /// Measure load time, frame time and memory.
-    Bench(crate::bench::BenchArgs),
-    /// Render one view in every depth-of-field mode and measure each against the reference.
-    Compare(crate::compare::CompareArgs),
-    /// Record a movie from a camera path file (or a turntable) to MP4, GIF or PNG frames.
-    Record(crate::movie::record::RecordArgs),
-}
-
-#[derive(Args)]
-struct ViewArgs {
-    /// Structure file: PDB, mmCIF (.cif, .pdbx) or GRO, optionally gzipped. Default: the
-    /// embedded adenylate kinase (PDB 4AKE).
-    file: Option<PathBuf>,
-    /// Save a screenshot of the window here once the molecule is drawn, then exit.
-    #[arg(long, value_name = "PNG")]
-    screenshot: Option<PathBuf>,
-    /// Depth-of-field mode to start in.
-    #[arg(long, value_enum, default_value_t = DofArg::Off)]
-    dof: DofArg,
-    /// Lens (aperture) radius to start with, Å (default f/2).
-    #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
-    aperture: Option<f32>,
-    /// Residues to select at start (A:42, 40-50, resname HEM, chain B, segid PROA); the focus pulls to them.
-    #[arg(long, value_name = "SEL")]
-    select: Option<String>,
-    /// Start with the focal-plane overlay on.
-    #[arg(long)]
-    focal_plane: bool,
-    /// Write the viewer's state (selection, hovered atom, focus, camera) to this file whenever it
-    /// changes, for scripts and tests.
-    #[arg(long, value_name = "PATH")]
-    state_file: Option<PathBuf>,
-    /// Trajectory to play over the structure: XTC, DCD, multi-model PDB or multi-frame GRO
-    /// (a multi-model PDB or multi-frame GRO file plays by itself).
-    #[arg(long, value_name = "TRAJ")]
-    traj: Option<PathBuf>,
-    #[command(flatten)]
-    occlusion: OcclusionArgs,
-}
-
-#[derive(Args)]
-struct RenderArgs {
-    /// Structure file.
-    file: PathBuf,
-    /// Output PNG.
-    #[arg(short, long, value_name = "PNG")]
-    output: PathBuf,
-    /// Trajectory of the structure (XTC, DCD, multi-model PDB, multi-frame GRO); with a
-    /// multi-model or multi-frame structure file, the file itself.
-    #[arg(long, value_name = "TRAJ")]
-    traj: Option<PathBuf>,
-    /// Trajectory frame to render, counting from 1 as the frame display does.
-    #[arg(long, value_name = "N", allow_hyphen_values = true)]
-    frame: Option<i64>,
-    /// Antialiasing: N x N samples per pixel, filtered in linear light (1: none). The
-    /// reference mode takes them from its lens samples at no extra cost.
-    #[arg(long, value_name = "N", default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=crate::supersample::MAX_SUPERSAMPLE as i64))]
-    supersample: u32,
-    #[command(flatten)]
-    scene: SceneArgs,
-}
 
 /// How a headless image looks: image size, camera, shading, colours.
 #[derive(Args, Clone)]
@@ -309,82 +229,6 @@ impl From<ShadingArg> for Shading {
     }
 }
 
-pub fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let result = match cli.command {
-        None => view(cli.view),
-        Some(Command::View(args)) => view(args),
-        Some(Command::Render(args)) => render(args),
-        Some(Command::Bench(args)) => crate::bench::run(args),
-        Some(Command::Compare(args)) => crate::compare::run(args),
-        Some(Command::Record(args)) => crate::movie::record::run(args),
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("molfocus: error: {e}");
-            ExitCode::FAILURE
-        }
-    }
-}
-
-fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
-    if let Some(a) = args.aperture.filter(|a| !(a.is_finite() && *a >= 0.0)) {
-        return Err(format!("--aperture {a} must be zero or a positive number of Å").into());
-    }
-    let select = args.select.map(|s| s.parse::<Selection>().map_err(|e| format!("--select: {e}"))).transpose()?;
-    let exit = run_viewer(ViewerOptions {
-        file: args.file,
-        screenshot: args.screenshot,
-        dof: args.dof.into(),
-        aperture: args.aperture,
-        select,
-        show_focal_plane: args.focal_plane,
-        state_file: args.state_file,
-        trajectory: args.traj,
-        occlusion: args.occlusion.settings()?,
-    });
-    if exit.is_error() {
-        return Err("the viewer stopped with an error".into());
-    }
-    Ok(())
-}
-
-/// The molecule with its atoms where frame `frame` (1-based) of the trajectory puts them.
-pub fn at_trajectory_frame(molecule: Molecule, trajectory: &Path, frame: i64) -> Result<Molecule, Box<dyn Error>> {
-    let mut opened = crate::trajectory::open(trajectory, molecule.structure.atoms.len())?;
-    for warning in &opened.warnings {
-        eprintln!("molfocus: warning: {warning}");
-    }
-    let count = opened.source.frame_count();
-    if !(1..=count as i64).contains(&frame) {
-        return Err(format!("--frame {frame}: {} has frames 1 to {count}", trajectory.display()).into());
-    }
-    let mut positions = Vec::new();
-    opened.source.read_frame(frame as usize - 1, &mut positions)?;
-    let mut structure = (*molecule.structure).clone();
-    for (atom, p) in structure.atoms.iter_mut().zip(positions) {
-        atom.position = p;
-    }
-    Ok(Molecule { structure: std::sync::Arc::new(structure), ..molecule })
-}
-
-/// Loads a structure file for a headless command, printing what the readers tolerated.
-pub fn load_molecule(path: Option<&Path>) -> Result<Molecule, Box<dyn Error>> {
-    let (name, loaded) = match path {
-        Some(path) => (file_name(path), structure::load_path(path)?),
-        None => (DEFAULT_MOLECULE.0.to_string(), structure::load_bytes(DEFAULT_MOLECULE.0, DEFAULT_MOLECULE.1)?),
-    };
-    for warning in &loaded.warnings {
-        eprintln!("molfocus: warning: {warning}");
-    }
-    Ok(Molecule::new(name, loaded))
-}
-
-fn file_name(path: &Path) -> String {
-    path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned())
-}
-
 impl SceneArgs {
     /// The camera: as given, with what is missing framed on the molecule.
     pub fn look_at(&self, structure: &Structure) -> Result<LookAt, Box<dyn Error>> {
@@ -416,50 +260,6 @@ impl SceneArgs {
         renderer.set_molecule(molecule);
         Ok(renderer)
     }
-}
-
-fn render(args: RenderArgs) -> Result<(), Box<dyn Error>> {
-    let mut molecule = load_molecule(Some(&args.file))?;
-    if let Some(frame) = args.frame {
-        let trajectory = args.traj.as_deref().unwrap_or(&args.file);
-        molecule = at_trajectory_frame(molecule, trajectory, frame)?;
-    } else if args.traj.is_some() {
-        return Err("--traj needs --frame N (which frame to render)".into());
-    }
-    let mut renderer = args.scene.renderer(molecule)?;
-    renderer.set_supersample(args.supersample)?;
-    let frame = renderer.render()?;
-    if let Some(stats) = frame.lens_mask {
-        report_lens_mask(&stats);
-    }
-    save_png(&frame.to_image(), &args.output)?;
-    Ok(())
-}
-
-/// What a lens-mask frame counted, on stderr; a warning when pixels degraded.
-pub fn report_lens_mask(stats: &LensMaskStats) {
-    let counts = format!(
-        "{} fragments, at most {} in a pixel; {} pixels degraded, {} fragments lost to a full pool",
-        stats.fragments, stats.longest_list, stats.degraded_pixels, stats.lost_fragments
-    );
-    if stats.degraded_pixels > 0 || stats.lost_fragments > 0 {
-        eprintln!("molfocus: warning: lens-mask: {counts} (raise --lens-mask-budget)");
-    } else {
-        eprintln!("molfocus: lens-mask: {counts}");
-    }
-}
-
-/// Writes next to the destination and renames, so that a failed write never leaves a
-/// truncated file under the final name.
-pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), Box<dyn Error>> {
-    let partial = path.with_extension("png.partial");
-    let described = |e: &dyn std::fmt::Display| format!("{}: cannot write the image: {e}", path.display());
-    image.save_with_format(&partial, image::ImageFormat::Png).map_err(|e| described(&e))?;
-    std::fs::rename(&partial, path).map_err(|e| {
-        let _ = std::fs::remove_file(&partial);
-        described(&e)
-    })?;
-    Ok(())
 }
 
 fn parse_numbers<const N: usize>(s: &str) -> Result<[f32; N], String> {
@@ -510,21 +310,5 @@ mod tests {
         assert_eq!(parse_color_scheme("chain").unwrap(), ColorScheme::Chain);
         assert_eq!(parse_color_scheme("255,255,255").unwrap(), ColorScheme::Uniform([255; 3]));
         assert!(parse_color_scheme("rainbow").unwrap_err().contains("rainbow"));
-    }
-
-    #[test]
-    fn the_command_line_parses() {
-        use clap::CommandFactory;
-        Cli::command().debug_assert();
-        let cli =
-            Cli::try_parse_from(["molfocus", "render", "a.pdb", "-o", "x.png", "--eye", "0,0,50", "--color", "1,2,3"])
-                .unwrap();
-        assert!(matches!(cli.command, Some(Command::Render(_))));
-        let cli =
-            Cli::try_parse_from(["molfocus", "render", "a.pdb", "-o", "x.png", "--target", "-3.7,9.6,14.3"]).unwrap();
-        let Some(Command::Render(render)) = cli.command else { panic!("render") };
-        assert_eq!(render.scene.target, Some(Vec3::new(-3.7, 9.6, 14.3)));
-        let cli = Cli::try_parse_from(["molfocus", "a.pdb"]).unwrap();
-        assert_eq!(cli.view.file.as_deref(), Some(Path::new("a.pdb")));
     }
 }

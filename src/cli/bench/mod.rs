@@ -10,7 +10,7 @@ mod playback;
 mod readers;
 mod suite;
 
-use crate::cli::load_molecule;
+use super::io::load_molecule;
 use crate::headless::HeadlessRenderer;
 use crate::optics::LookAt;
 use crate::scene::Molecule;
@@ -102,7 +102,7 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
     }
     let (w0, h0) = args.sizes[0];
     if args.record {
-        return crate::movie::record::bench(load_molecule(args.file.as_deref())?, w0, h0, args.frames);
+        return super::record::bench(load_molecule(args.file.as_deref())?, w0, h0, args.frames);
     }
     let mut renderer = HeadlessRenderer::new(w0, h0)?;
     renderer.run_frames(3);

@@ -1,0 +1,70 @@
+//! What the commands read and write: structure files and trajectory frames in, PNGs and the
+//! lens-mask report out.
+
+use crate::app::DEFAULT_MOLECULE;
+use crate::render::LensMaskStats;
+use crate::scene::Molecule;
+use crate::structure;
+use std::error::Error;
+use std::path::Path;
+
+/// The molecule with its atoms where frame `frame` (1-based) of the trajectory puts them.
+pub fn at_trajectory_frame(molecule: Molecule, trajectory: &Path, frame: i64) -> Result<Molecule, Box<dyn Error>> {
+    let mut opened = crate::trajectory::open(trajectory, molecule.structure.atoms.len())?;
+    for warning in &opened.warnings {
+        eprintln!("molfocus: warning: {warning}");
+    }
+    let count = opened.source.frame_count();
+    if !(1..=count as i64).contains(&frame) {
+        return Err(format!("--frame {frame}: {} has frames 1 to {count}", trajectory.display()).into());
+    }
+    let mut positions = Vec::new();
+    opened.source.read_frame(frame as usize - 1, &mut positions)?;
+    let mut structure = (*molecule.structure).clone();
+    for (atom, p) in structure.atoms.iter_mut().zip(positions) {
+        atom.position = p;
+    }
+    Ok(Molecule { structure: std::sync::Arc::new(structure), ..molecule })
+}
+
+/// Loads a structure file for a headless command, printing what the readers tolerated.
+pub fn load_molecule(path: Option<&Path>) -> Result<Molecule, Box<dyn Error>> {
+    let (name, loaded) = match path {
+        Some(path) => (file_name(path), structure::load_path(path)?),
+        None => (DEFAULT_MOLECULE.0.to_string(), structure::load_bytes(DEFAULT_MOLECULE.0, DEFAULT_MOLECULE.1)?),
+    };
+    for warning in &loaded.warnings {
+        eprintln!("molfocus: warning: {warning}");
+    }
+    Ok(Molecule::new(name, loaded))
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned())
+}
+
+/// What a lens-mask frame counted, on stderr; a warning when pixels degraded.
+pub fn report_lens_mask(stats: &LensMaskStats) {
+    let counts = format!(
+        "{} fragments, at most {} in a pixel; {} pixels degraded, {} fragments lost to a full pool",
+        stats.fragments, stats.longest_list, stats.degraded_pixels, stats.lost_fragments
+    );
+    if stats.degraded_pixels > 0 || stats.lost_fragments > 0 {
+        eprintln!("molfocus: warning: lens-mask: {counts} (raise --lens-mask-budget)");
+    } else {
+        eprintln!("molfocus: lens-mask: {counts}");
+    }
+}
+
+/// Writes next to the destination and renames, so that a failed write never leaves a
+/// truncated file under the final name.
+pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), Box<dyn Error>> {
+    let partial = path.with_extension("png.partial");
+    let described = |e: &dyn std::fmt::Display| format!("{}: cannot write the image: {e}", path.display());
+    image.save_with_format(&partial, image::ImageFormat::Png).map_err(|e| described(&e))?;
+    std::fs::rename(&partial, path).map_err(|e| {
+        let _ = std::fs::remove_file(&partial);
+        described(&e)
+    })?;
+    Ok(())
+}

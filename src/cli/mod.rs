@@ -1,0 +1,141 @@
+//! The command line: `molfocus [FILE]` opens the viewer; `render`, `compare`, `record` and
+//! `bench` run headless, each in its own module, on the options of [`args`] and the files of
+//! [`io`].
+
+pub mod args;
+pub mod bench;
+pub mod compare;
+pub mod io;
+pub mod record;
+pub mod render;
+
+use crate::app::{ViewerOptions, run_viewer};
+use args::{DofArg, OcclusionArgs};
+use clap::{Args, Parser, Subcommand};
+use std::error::Error;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "molfocus", version, about = "Molecular viewer with object-based depth of field")]
+#[command(args_conflicts_with_subcommands = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    #[command(flatten)]
+    view: ViewArgs,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Open the viewer (the default).
+    View(ViewArgs),
+    /// Render one image without a window.
+    Render(render::RenderArgs),
+    /// Measure load time, frame time and memory.
+    Bench(bench::BenchArgs),
+    /// Render one view in every depth-of-field mode and measure each against the reference.
+    Compare(compare::CompareArgs),
+    /// Record a movie from a camera path file (or a turntable) to MP4, GIF or PNG frames.
+    Record(record::RecordArgs),
+}
+
+#[derive(Args)]
+struct ViewArgs {
+    /// Structure file: PDB, mmCIF (.cif, .pdbx) or GRO, optionally gzipped. Default: the
+    /// embedded adenylate kinase (PDB 4AKE).
+    file: Option<PathBuf>,
+    /// Save a screenshot of the window here once the molecule is drawn, then exit.
+    #[arg(long, value_name = "PNG")]
+    screenshot: Option<PathBuf>,
+    /// Depth-of-field mode to start in.
+    #[arg(long, value_enum, default_value_t = DofArg::Off)]
+    dof: DofArg,
+    /// Lens (aperture) radius to start with, Å (default f/2).
+    #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
+    aperture: Option<f32>,
+    /// Residues to select at start (A:42, 40-50, resname HEM, chain B, segid PROA); the focus pulls to them.
+    #[arg(long, value_name = "SEL")]
+    select: Option<String>,
+    /// Start with the focal-plane overlay on.
+    #[arg(long)]
+    focal_plane: bool,
+    /// Write the viewer's state (selection, hovered atom, focus, camera) to this file whenever it
+    /// changes, for scripts and tests.
+    #[arg(long, value_name = "PATH")]
+    state_file: Option<PathBuf>,
+    /// Trajectory to play over the structure: XTC, DCD, multi-model PDB or multi-frame GRO
+    /// (a multi-model PDB or multi-frame GRO file plays by itself).
+    #[arg(long, value_name = "TRAJ")]
+    traj: Option<PathBuf>,
+    #[command(flatten)]
+    occlusion: OcclusionArgs,
+}
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => view(cli.view),
+        Some(Command::View(args)) => view(args),
+        Some(Command::Render(args)) => render::run(args),
+        Some(Command::Bench(args)) => bench::run(args),
+        Some(Command::Compare(args)) => compare::run(args),
+        Some(Command::Record(args)) => record::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("molfocus: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
+    if let Some(a) = args.aperture.filter(|a| !(a.is_finite() && *a >= 0.0)) {
+        return Err(format!("--aperture {a} must be zero or a positive number of Å").into());
+    }
+    let select = args
+        .select
+        .map(|s| s.parse::<crate::selection::Selection>().map_err(|e| format!("--select: {e}")))
+        .transpose()?;
+    let exit = run_viewer(ViewerOptions {
+        file: args.file,
+        screenshot: args.screenshot,
+        dof: args.dof.into(),
+        aperture: args.aperture,
+        select,
+        show_focal_plane: args.focal_plane,
+        state_file: args.state_file,
+        trajectory: args.traj,
+        occlusion: args.occlusion.settings()?,
+    });
+    if exit.is_error() {
+        return Err("the viewer stopped with an error".into());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bevy::math::Vec3;
+    use clap::Parser;
+    use std::path::Path;
+
+    #[test]
+    fn the_command_line_parses() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+        let cli =
+            Cli::try_parse_from(["molfocus", "render", "a.pdb", "-o", "x.png", "--eye", "0,0,50", "--color", "1,2,3"])
+                .unwrap();
+        assert!(matches!(cli.command, Some(Command::Render(_))));
+        let cli =
+            Cli::try_parse_from(["molfocus", "render", "a.pdb", "-o", "x.png", "--target", "-3.7,9.6,14.3"]).unwrap();
+        let Some(Command::Render(render)) = cli.command else { panic!("render") };
+        assert_eq!(render.scene.target, Some(Vec3::new(-3.7, 9.6, 14.3)));
+        let cli = Cli::try_parse_from(["molfocus", "a.pdb"]).unwrap();
+        assert_eq!(cli.view.file.as_deref(), Some(Path::new("a.pdb")));
+    }
+}
