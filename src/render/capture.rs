@@ -4,19 +4,37 @@
 
 use super::atoms::GpuAtoms;
 use super::impostor::ImpostorDrawLog;
-use super::lens_mask::{LensMask, LensMaskReports, LensMaskStats};
+use super::lens_mask::{LensMask, LensMaskReports, LensMaskStats, StatsReadInFrame};
 use crate::scene::AtomRevision;
+use bevy::ecs::query::QueryItem;
 use bevy::prelude::*;
 use bevy::render::extract_component::ExtractComponent;
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, ViewQuery};
+use bevy::render::sync_component::SyncComponent;
 use bevy::render::sync_world::MainEntity;
 use bevy::render::view::{ViewDepthTexture, ViewTarget};
 use std::sync::mpsc::Sender;
 
 /// Put on a camera to receive a [`FrameCapture`] of every frame it renders.
-#[derive(Component, Clone, ExtractComponent)]
+#[derive(Component, Clone)]
 pub struct CaptureView(pub Sender<FrameCapture>);
+
+// A captured view reads its lens-mask counters back in the frame it draws (`send_captures`),
+// so it tells the lens-mask readout, which reads them a frame late, to leave them.
+impl SyncComponent for CaptureView {
+    type Target = (CaptureView, StatsReadInFrame);
+}
+
+impl ExtractComponent for CaptureView {
+    type QueryData = &'static CaptureView;
+    type QueryFilter = ();
+    type Out = (CaptureView, StatsReadInFrame);
+
+    fn extract_component(capture: QueryItem<'_, '_, Self::QueryData>) -> Option<Self::Out> {
+        Some((capture.clone(), StatsReadInFrame))
+    }
+}
 
 /// One rendered frame of a view.
 #[derive(Clone, Debug)]

@@ -1,7 +1,7 @@
 //! Every layout the GPU sees, in one place. Each says which WGSL declaration it mirrors.
 
 use bevy::math::{Mat4, Vec2, Vec4};
-use bevy::render::render_resource::ShaderType;
+use bevy::render::render_resource::{ShaderType, TextureFormat};
 
 /// How atoms are lit. Keep in sync with `SHADING_*` in shaders/shading.wgsl.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -44,6 +44,10 @@ pub struct GpuMaskParams {
     pub jitter: u32,
     pub background: Vec4,
 }
+
+/// The reference's sample texture, which the sharp pass draws each lens sample into
+/// (render/reference.rs accumulates it, render/impostor.rs draws it).
+pub const REFERENCE_SAMPLE_FORMAT: TextureFormat = TextureFormat::Rgba16Float;
 
 /// Per atom, `atom_spheres` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
 pub type GpuAtomSphere = Vec4;

@@ -11,8 +11,7 @@
 use super::atoms::{AtomBindGroupLayout, GpuAtoms};
 use super::coverage::{DrawOrderLayout, DrawOrders};
 use super::dof::{DepthOfFieldSettings, PixelJitter};
-use super::gpu_types::{GpuViewParams, Shading};
-use super::reference::ReferenceAccumulation;
+use super::gpu_types::{GpuViewParams, REFERENCE_SAMPLE_FORMAT, Shading};
 use super::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER, shared_shader_defs};
 use super::{DrawnFrames, MoleculeView};
 use crate::optics::DofMode;
@@ -173,6 +172,11 @@ pub enum AtomPasses {
     LensMask,
 }
 
+/// The lens samples of a reference view to draw this frame, each into the reference's sample
+/// texture (set by render/reference.rs, which accumulates them).
+#[derive(Component, Clone, Debug)]
+pub struct ReferenceSamples(pub std::ops::Range<u32>);
+
 #[derive(Component)]
 pub struct ImpostorView {
     pub uniform_offset: u32,
@@ -262,7 +266,7 @@ pub fn prepare_impostor_views(
         &Msaa,
         &MoleculeView,
         Option<&DepthOfFieldSettings>,
-        Option<&ReferenceAccumulation>,
+        Option<&ReferenceSamples>,
         Has<PixelJitter>,
     )>,
     mut uniforms: ResMut<ImpostorViewUniforms>,
@@ -302,7 +306,8 @@ pub fn prepare_impostor_views(
                     *pattern = (dof.samples, fibonacci_disc(dof.samples as usize));
                 }
                 let sample_offsets = reference
-                    .frame_samples()
+                    .0
+                    .clone()
                     .map(|i| {
                         let sample = pattern.1[i as usize] * dof.lens.aperture_radius;
                         let (v, mut c) =
@@ -315,7 +320,7 @@ pub fn prepare_impostor_views(
                     })
                     .collect();
                 let key = ImpostorPipelineKey {
-                    format: ReferenceAccumulation::SAMPLE_FORMAT,
+                    format: REFERENCE_SAMPLE_FORMAT,
                     samples: 1,
                     variant: AtomPassVariant::Sharp,
                 };

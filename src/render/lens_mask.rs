@@ -12,7 +12,6 @@
 //! the shaders) and are counted in [`LensMaskStats`], which captured frames carry and the
 //! window reads back; a view without a set budget then grows its pool.
 
-use super::capture::CaptureView;
 use super::coverage::{DrawOrderLayout, DrawOrders};
 use super::dof::{DepthOfFieldSettings, PixelJitter};
 use super::gpu_types::GpuMaskParams;
@@ -338,9 +337,14 @@ impl LensMask {
     }
 }
 
+/// On a lens-mask view whose counters are read back in the frame that drew them (a captured
+/// view, render/capture.rs): the readout below, a frame late, leaves them alone.
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct StatsReadInFrame;
+
 /// Reads back the counters of views no capture waits for, a frame or more late.
 pub fn read_lens_mask_stats(
-    views: Query<(&LensMask, &MainEntity), Without<CaptureView>>,
+    views: Query<(&LensMask, &MainEntity), Without<StatsReadInFrame>>,
     reports: Res<LensMaskReports>,
 ) {
     for (mask, camera) in &views {

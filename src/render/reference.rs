@@ -10,7 +10,8 @@
 use super::MoleculeView;
 use super::atoms::GpuAtoms;
 use super::dof::{DepthOfFieldSettings, PixelJitter};
-use super::impostor::{AtomDraw, AtomPasses, ImpostorView};
+use super::gpu_types::REFERENCE_SAMPLE_FORMAT;
+use super::impostor::{AtomDraw, AtomPasses, ImpostorView, ReferenceSamples};
 use super::shaders::ACCUMULATE_SHADER;
 use crate::optics::DofMode;
 use bevy::core_pipeline::FullscreenShader;
@@ -22,7 +23,6 @@ use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
 use bevy::render::view::{ExtractedView, ViewTarget};
 use std::hash::{Hash, Hasher};
-use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Resource)]
@@ -105,13 +105,7 @@ pub struct ReferenceAccumulation {
 }
 
 impl ReferenceAccumulation {
-    pub const SAMPLE_FORMAT: TextureFormat = TextureFormat::Rgba16Float;
     const SUM_FORMAT: TextureFormat = TextureFormat::Rgba32Float;
-
-    /// The lens samples drawn this frame.
-    pub fn frame_samples(&self) -> Range<u32> {
-        self.first..self.done
-    }
 
     fn complete(&self) -> bool {
         self.done == self.total
@@ -160,7 +154,7 @@ pub fn prepare_reference_accumulation(
     for (entity, view, camera, target, settings, dof, accumulation, jitter) in &mut views {
         let Some(dof) = dof.filter(|d| d.mode == DofMode::Reference) else {
             if accumulation.is_some() {
-                commands.entity(entity).remove::<ReferenceAccumulation>();
+                commands.entity(entity).remove::<(ReferenceAccumulation, ReferenceSamples)>();
             }
             continue;
         };
@@ -197,6 +191,7 @@ pub fn prepare_reference_accumulation(
             0,
             bytemuck::cast_slice(&[accumulation.done as f32, 0.0, 0.0, 0.0]),
         );
+        commands.entity(entity).insert(ReferenceSamples(accumulation.first..accumulation.done));
         if let Some(fresh) = fresh {
             commands.entity(entity).insert(fresh);
         }
@@ -229,7 +224,7 @@ fn allocate(
         texture("reference_sum_a", ReferenceAccumulation::SUM_FORMAT, readable),
         texture("reference_sum_b", ReferenceAccumulation::SUM_FORMAT, readable),
     ];
-    let sample = texture("reference_sample", ReferenceAccumulation::SAMPLE_FORMAT, readable);
+    let sample = texture("reference_sample", REFERENCE_SAMPLE_FORMAT, readable);
     let depth = texture("reference_sample_depth", CORE_3D_DEPTH_FORMAT, TextureUsages::RENDER_ATTACHMENT);
     let resolve_uniform = device.create_buffer(&BufferDescriptor {
         label: Some("reference_resolve"),
