@@ -239,7 +239,9 @@ fn clicks_and_keys_in_the_real_window_select_and_refocus() {
 fn a_trajectory_plays_pauses_and_steps_from_the_keyboard() {
     let pdb = super::support::data("adk_open.pdb");
     let dcd = super::support::data("adk_dims.dcd");
-    let (viewer, _) = Viewer::start("playback", &[pdb.to_str().unwrap(), "--traj", dcd.to_str().unwrap()]);
+    // Ambient occlusion on: the window works it out for each frame on a worker thread.
+    let (viewer, _) =
+        Viewer::start("playback", &[pdb.to_str().unwrap(), "--traj", dcd.to_str().unwrap(), "--ao", "on"]);
     let frame = |s: &HashMap<String, String>| s.get("frame").and_then(|f| f.parse::<usize>().ok());
     viewer.wait_for("the trajectory to open", |s| {
         s.get("trajectory_frames").is_some_and(|n| n == "98") && frame(s) == Some(1)
