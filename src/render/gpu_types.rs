@@ -45,6 +45,8 @@ pub struct GpuMaskParams {
     pub background: Vec4,
 }
 
+const _: () = assert!(size_of::<GpuMaskParams>() == 48);
+
 /// The reference's sample texture, which the sharp pass draws each lens sample into
 /// (render/reference.rs accumulates it, render/impostor.rs draws it).
 pub const REFERENCE_SAMPLE_FORMAT: TextureFormat = TextureFormat::Rgba16Float;
@@ -72,6 +74,15 @@ const _: () = assert!(size_of::<GpuAtomSphere>() == 16);
 
 #[cfg(test)]
 mod tests {
+    /// The uniform sizes the WGSL structs have (std140-like uniform layout: two mat4x4, three
+    /// scalars, a vec2 aligned to 8, the struct rounded up to 16; eight u32 and a vec4).
+    #[test]
+    fn uniform_layouts_have_their_wgsl_sizes() {
+        use bevy::render::render_resource::ShaderType;
+        assert_eq!(super::GpuViewParams::min_size().get(), 160);
+        assert_eq!(super::GpuMaskParams::min_size().get(), 48);
+    }
+
     #[test]
     fn colours_pack_red_lowest_as_unpack4x8unorm_reads_them() {
         assert_eq!(super::pack_srgb8([0x11, 0x22, 0x33, 0x44]), 0x4433_2211);

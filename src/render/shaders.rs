@@ -71,9 +71,16 @@ mod tests {
     use super::SHADERS;
     use naga_oil::compose::{ComposableModuleDescriptor, Composer, NagaModuleDescriptor, ShaderDefValue};
 
-    /// Every WGSL file composes with its imports and passes naga's validation, without a GPU.
+    /// Every WGSL file composes with its imports and passes naga's validation, without a GPU;
+    /// and the uniform structs have the sizes of their Rust layouts (src/render/gpu_types.rs).
     #[test]
     fn every_shader_validates() {
+        use bevy::render::render_resource::ShaderType;
+        let layouts = [
+            ("ViewParams", super::super::gpu_types::GpuViewParams::min_size().get()),
+            ("MaskParams", super::super::gpu_types::GpuMaskParams::min_size().get()),
+        ];
+        let mut compared = std::collections::HashSet::new();
         let capabilities = naga::valid::Capabilities::default() | naga::valid::Capabilities::EARLY_DEPTH_TEST;
         let mut composer = Composer::default().with_capabilities(capabilities);
         let (libraries, entries): (Vec<_>, Vec<_>) =
@@ -113,7 +120,16 @@ mod tests {
                 )
                 .validate(&module)
                 .unwrap_or_else(|e| panic!("{path} {def:?}: {e:?}"));
+                for (_, ty) in module.types.iter() {
+                    let (Some(name), naga::TypeInner::Struct { span, .. }) = (&ty.name, &ty.inner) else { continue };
+                    // Imported names come mangled by naga_oil, after the WGSL name.
+                    for (wgsl, size) in layouts.iter().filter(|(wgsl, _)| name.starts_with(wgsl)) {
+                        assert_eq!(*span as u64, *size, "{path}: {name} against its Rust layout");
+                        compared.insert(*wgsl);
+                    }
+                }
             }
         }
+        assert_eq!(compared.len(), layouts.len(), "every uniform struct was found: {compared:?}");
     }
 }
