@@ -116,8 +116,7 @@ pub(crate) fn parse_position(line: &str, width: usize) -> Result<Vec3, String> {
 }
 
 #[cfg(test)]
-// 6.28 is a water coordinate of the test files, not an approximation of tau.
-#[allow(clippy::approx_constant)]
+#[allow(clippy::approx_constant, reason = "6.28 is a water coordinate of the test files, not an approximation of tau")]
 mod tests {
     use super::*;
 
