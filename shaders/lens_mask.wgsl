@@ -38,7 +38,8 @@
 // list, pushed at its head, then comes out nearly sorted front to back, which the resolve's
 // insertion sort takes in linear time. Only a hint: the resolve is exact in any order.
 @group(3) @binding(0) var<storage, read> draw_order: array<u32>;
-const LENS_GRID: i32 = 16;
+// Cells per side of the lens grid (`optics::lens_pattern::LENS_GRID`).
+const LENS_GRID: i32 = #{LENS_MASK_GRID};
 
 
 // The quad's depth is the atom's front z - r, for the depth test against the occluders of

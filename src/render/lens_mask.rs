@@ -18,6 +18,7 @@ use super::gpu_types::GpuMaskParams;
 use super::impostor::{AtomDraw, ImpostorPipeline, ImpostorView};
 use super::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
 use crate::optics::DofMode;
+use crate::optics::lens_pattern::{convex_hull, lens_grid};
 use crate::optics::{MAX_LENS_MASK_SAMPLES, fibonacci_disc, pixel_jitter};
 use bevy::core_pipeline::FullscreenShader;
 use bevy::prelude::*;
@@ -530,54 +531,6 @@ fn allocate(
     }
 }
 
-/// `LENS_GRID` in shaders/lens_mask.wgsl.
-const LENS_GRID: usize = 16;
-
-/// The lens points' indices sorted by the grid cell over [-1, 1]^2 they fall in (row by row),
-/// and where each cell's points start (one entry more than cells).
-fn lens_grid(points: &[Vec2]) -> (Vec<usize>, Vec<u32>) {
-    let cell = |p: Vec2| {
-        let c =
-            ((p + Vec2::ONE) * 0.5 * LENS_GRID as f32).floor().clamp(Vec2::ZERO, Vec2::splat(LENS_GRID as f32 - 1.0));
-        c.y as usize * LENS_GRID + c.x as usize
-    };
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_by_key(|&i| cell(points[i]));
-    let mut starts = vec![0u32; LENS_GRID * LENS_GRID + 1];
-    for &i in &order {
-        starts[cell(points[i]) + 1] += 1;
-    }
-    for i in 1..starts.len() {
-        starts[i] += starts[i - 1];
-    }
-    (order, starts)
-}
-
-/// The points of `points` on their convex hull (Andrew's monotone chain), counter-clockwise.
-fn convex_hull(points: &[[f32; 2]]) -> Vec<[f32; 2]> {
-    let mut sorted = points.to_vec();
-    sorted.sort_by(|a, b| a.partial_cmp(b).expect("lens points are finite"));
-    sorted.dedup();
-    if sorted.len() < 3 {
-        return sorted;
-    }
-    let turns_left =
-        |o: [f32; 2], a: [f32; 2], b: [f32; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]) > 0.0;
-    let mut hull: Vec<[f32; 2]> = Vec::with_capacity(2 * sorted.len());
-    for pass in [sorted.clone(), sorted.into_iter().rev().collect()] {
-        let start = hull.len();
-        for p in pass {
-            while hull.len() >= start + 2 && !turns_left(hull[hull.len() - 2], hull[hull.len() - 1], p) {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        // Each chain's last point starts the other.
-        hull.pop();
-    }
-    hull
-}
-
 pub fn lens_mask_pass(
     view: ViewQuery<(&ViewTarget, &ImpostorView, &LensMask)>,
     orders: Res<DrawOrders>,
@@ -689,46 +642,5 @@ mod tests {
         assert_eq!(pool_for(UVec2::new(16384, 16384), 64, 1, limit).band_rows, 512);
         // Never an empty band, whatever the view.
         assert_eq!(pool_for(UVec2::new(16384, 16384), 256, 4096, limit).band_rows, 1);
-    }
-
-    #[test]
-    fn the_hull_holds_every_lens_point() {
-        for n in [1, 2, 16, 64, 256] {
-            let points: Vec<[f32; 2]> = fibonacci_disc(n).iter().map(|p| p.to_array()).collect();
-            let hull = convex_hull(&points);
-            assert!(hull.len() <= n && (n < 3 || hull.len() >= 3), "{n} points: hull of {}", hull.len());
-            for p in &points {
-                // Inside or on every counter-clockwise edge.
-                for (i, a) in hull.iter().enumerate() {
-                    let b = hull[(i + 1) % hull.len()];
-                    let cross = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
-                    assert!(hull.len() < 3 || cross >= -1e-6, "{n} points: {p:?} outside edge {i}");
-                }
-            }
-            if n >= 64 {
-                // The spiral's outer ring, not every point.
-                assert!(hull.len() < n / 3, "{n} points: hull of {}", hull.len());
-            }
-        }
-    }
-
-    #[test]
-    fn the_lens_grid_keeps_every_point_and_indexes_its_cells() {
-        let points = fibonacci_disc(64);
-        let (order, starts) = lens_grid(&points);
-        let sorted: Vec<[f32; 2]> = order.iter().map(|&i| points[i].to_array()).collect();
-        let cells = LENS_GRID * LENS_GRID;
-        assert_eq!((sorted.len(), starts.len(), *starts.last().unwrap()), (64, cells + 1, 64));
-        for cell in 0..cells {
-            for p in &sorted[starts[cell] as usize..starts[cell + 1] as usize] {
-                let c = ((Vec2::from(*p) + Vec2::ONE) * 0.5 * LENS_GRID as f32).floor();
-                assert_eq!(c.y as usize * LENS_GRID + c.x as usize, cell);
-            }
-        }
-        let mut a: Vec<[u32; 2]> = points.iter().map(|p| [p.x.to_bits(), p.y.to_bits()]).collect();
-        let mut b: Vec<[u32; 2]> = sorted.iter().map(|p| [p[0].to_bits(), p[1].to_bits()]).collect();
-        a.sort();
-        b.sort();
-        assert_eq!(a, b, "the same lens points as the reference");
     }
 }

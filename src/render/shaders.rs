@@ -3,6 +3,7 @@
 
 use crate::optics::MAX_LENS_MASK_SAMPLES;
 use crate::optics::MEAN_NORMAL_TABLE_SIZE;
+use crate::optics::lens_pattern::LENS_GRID;
 use bevy::asset::{Assets, Handle, uuid_handle};
 use bevy::prelude::*;
 use bevy::shader::{Shader, ShaderDefVal};
@@ -55,6 +56,7 @@ pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
         ShaderDefVal::UInt("MEAN_NORMAL_TABLE_SIZE".into(), MEAN_NORMAL_TABLE_SIZE as u32),
         ShaderDefVal::UInt("LENS_MASK_MAX_SAMPLES".into(), MAX_LENS_MASK_SAMPLES),
         ShaderDefVal::UInt("LENS_MASK_MAX_WORDS".into(), MAX_LENS_MASK_SAMPLES / 32),
+        ShaderDefVal::UInt("LENS_MASK_GRID".into(), LENS_GRID as u32),
     ]
 }
 
