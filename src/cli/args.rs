@@ -39,8 +39,8 @@ pub struct SceneArgs {
 /// How the atoms look, headless: shading, colours, radii, overlays.
 #[derive(Args, Clone)]
 pub struct StyleArgs {
-    #[arg(long, value_enum, default_value_t = ShadingArg::Lit)]
-    pub shading: ShadingArg,
+    #[arg(long, value_enum, default_value_t = Shading::Lit)]
+    pub shading: Shading,
     /// Background colour, sRGB 0-255.
     #[arg(long, value_name = "R,G,B", value_parser = parse_rgb, default_value = "0,0,0")]
     pub background: [u8; 3],
@@ -104,7 +104,7 @@ impl StyleArgs {
 
     /// Applies these to a renderer about to show `structure`.
     pub fn apply(&self, renderer: &mut HeadlessRenderer, structure: &Structure) -> Result<(), Box<dyn Error>> {
-        renderer.set_shading(self.shading.into());
+        renderer.set_shading(self.shading);
         renderer.set_background(self.background);
         renderer.set_coloring(self.color);
         renderer.set_radius_scale(self.radius_scale);
@@ -121,8 +121,8 @@ impl StyleArgs {
 /// Depth of field: the mode and the thin lens.
 #[derive(Args, Clone)]
 pub struct LensArgs {
-    #[arg(long, value_enum, default_value_t = DofArg::Off)]
-    pub dof: DofArg,
+    #[arg(long, value_enum, default_value_t = DofMode::Off)]
+    pub dof: DofMode,
     /// View depth of the plane in focus, Å (default: the distance from eye to target).
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
     pub focus_distance: Option<f32>,
@@ -146,26 +146,38 @@ pub struct LensArgs {
     pub lens_mask_budget: Option<u32>,
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum DofArg {
-    Off,
-    Coverage,
-    Reference,
-    BevyGaussian,
-    BevyBokeh,
-    LensMask,
+// The command line takes the modes and shadings themselves: the modes by the names the panel
+// and the state file show (`DofMode::ALL`, the one list of them), the shadings as the panel's
+// buttons read.
+impl ValueEnum for DofMode {
+    fn value_variants<'a>() -> &'a [Self] {
+        const MODES: [DofMode; 6] = {
+            let mut modes = [DofMode::Off; 6];
+            let mut i = 0;
+            while i < 6 {
+                modes[i] = DofMode::ALL[i].1;
+                i += 1;
+            }
+            modes
+        };
+        &MODES
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.name()))
+    }
 }
 
-impl From<DofArg> for DofMode {
-    fn from(d: DofArg) -> Self {
-        match d {
-            DofArg::Off => DofMode::Off,
-            DofArg::Coverage => DofMode::Coverage,
-            DofArg::Reference => DofMode::Reference,
-            DofArg::BevyGaussian => DofMode::BevyGaussian,
-            DofArg::BevyBokeh => DofMode::BevyBokeh,
-            DofArg::LensMask => DofMode::LensMask,
-        }
+impl ValueEnum for Shading {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[Shading::Lit, Shading::Flat]
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(match self {
+            Shading::Lit => "lit",
+            Shading::Flat => "flat",
+        }))
     }
 }
 
@@ -197,7 +209,7 @@ impl LensArgs {
     /// The depth-of-field settings for a camera (mode `off` keeps the lens, for the focal-plane
     /// overlay).
     pub fn settings(&self, look: &LookAt, structure: &Structure) -> Result<DepthOfFieldSettings, Box<dyn Error>> {
-        let mode = DofMode::from(self.dof);
+        let mode = self.dof;
         let samples = check_samples(self.samples, mode)?;
         let lens = self.lens(look, structure)?;
         Ok(DepthOfFieldSettings::new(mode, lens, samples))
@@ -211,21 +223,6 @@ pub fn check_samples(samples: Option<i64>, mode: DofMode) -> Result<u32, Box<dyn
         None => Ok(mode.default_samples()),
         Some(n) if (1..=max).contains(&n) => Ok(n as u32),
         Some(n) => Err(format!("--samples {n} must be 1..={max} for --dof {}", mode.name()).into()),
-    }
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub enum ShadingArg {
-    Lit,
-    Flat,
-}
-
-impl From<ShadingArg> for Shading {
-    fn from(s: ShadingArg) -> Self {
-        match s {
-            ShadingArg::Lit => Shading::Lit,
-            ShadingArg::Flat => Shading::Flat,
-        }
     }
 }
 

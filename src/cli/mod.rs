@@ -10,7 +10,8 @@ pub mod record;
 pub mod render;
 
 use crate::app::{ViewerOptions, run_viewer};
-use args::{DofArg, OcclusionArgs};
+use crate::optics::DofMode;
+use args::OcclusionArgs;
 use clap::{Args, Parser, Subcommand};
 use std::error::Error;
 use std::path::PathBuf;
@@ -49,8 +50,8 @@ struct ViewArgs {
     #[arg(long, value_name = "PNG")]
     screenshot: Option<PathBuf>,
     /// Depth-of-field mode to start in.
-    #[arg(long, value_enum, default_value_t = DofArg::Off)]
-    dof: DofArg,
+    #[arg(long, value_enum, default_value_t = DofMode::Off)]
+    dof: DofMode,
     /// Lens (aperture) radius to start with, Å (default f/2).
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
     aperture: Option<f32>,
@@ -102,7 +103,7 @@ fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
     let exit = run_viewer(ViewerOptions {
         file: args.file,
         screenshot: args.screenshot,
-        dof: args.dof.into(),
+        dof: args.dof,
         aperture: args.aperture,
         select,
         show_focal_plane: args.focal_plane,

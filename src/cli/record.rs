@@ -4,7 +4,7 @@
 //! temporary name and renamed when complete; an interrupted or failed run removes it and says
 //! how far it got. `--frames A..B` renders part of a movie, for splitting one across machines.
 
-use super::args::{DofArg, StyleArgs, check_samples};
+use super::args::{StyleArgs, check_samples};
 use super::io::{load_molecule, save_png};
 use crate::headless::HeadlessRenderer;
 use crate::movie::{CameraPath, Shot, Turntable};
@@ -48,7 +48,7 @@ pub struct RecordArgs {
     frames: Option<String>,
     /// Depth-of-field mode for every frame, overriding the path's.
     #[arg(long, value_enum)]
-    dof: Option<DofArg>,
+    dof: Option<DofMode>,
     /// Lens samples of the reference and lens-mask modes (default 256 and 64).
     #[arg(long, allow_hyphen_values = true)]
     samples: Option<i64>,
@@ -349,7 +349,7 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
         return Err(format!("--fps {} must be a positive number of frames per second (at most 1000)", args.fps).into());
     }
     if let Some(dof) = args.dof {
-        check_samples(args.samples, dof.into())?;
+        check_samples(args.samples, dof)?;
     }
     args.style.validate()?;
     let (script, structure, molecule, mut frames) = load_script(&args)?;
@@ -388,7 +388,7 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
             }
             // The focus follows atoms that moved in this frame.
             let shot = if frames.is_some() { script.shot(t, &structure, &positions) } else { shot };
-            let mode = args.dof.map_or(shot.mode, DofMode::from);
+            let mode = args.dof.unwrap_or(shot.mode);
             let samples = check_samples(args.samples, mode)?;
             let settings = DepthOfFieldSettings::new(mode, shot.lens, samples);
             renderer.set_camera(&shot.look)?;
