@@ -8,8 +8,18 @@
 @group(0) @binding(0) var sum_texture: texture_2d<f32>;
 // The lens sample just rendered (fs_accumulate only).
 @group(0) @binding(1) var sample_texture: texture_2d<f32>;
-// x: number of samples in the sum (fs_resolve).
-@group(0) @binding(2) var<uniform> resolve: vec4<f32>;
+// Keep in sync with `GpuResolveParams` in src/render/gpu_types.rs.
+struct ResolveParams {
+    // Lens samples in the sum.
+    samples: f32,
+    // Scalars, not a vec3 (which would align to 16 and make the struct 32 bytes).
+    padding_0: f32,
+    padding_1: f32,
+    padding_2: f32,
+}
+
+// How to turn the sum into the mean (fs_resolve).
+@group(0) @binding(2) var<uniform> resolve: ResolveParams;
 
 @fragment
 fn fs_accumulate(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
@@ -20,5 +30,5 @@ fn fs_accumulate(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f3
 @fragment
 fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(floor(position.xy));
-    return textureLoad(sum_texture, p, 0) / max(resolve.x, 1.0);
+    return textureLoad(sum_texture, p, 0) / max(resolve.samples, 1.0);
 }

@@ -14,7 +14,7 @@
 #import molfocus::optics::coc_radius
 #import molfocus::shading::shade
 #import molfocus::sphere::sphere_entry
-#import molfocus::lens_mask_params::{MaskParams, MAX_WORDS, STAT_LOST_FRAGMENTS, LOST_FIXED, band_pixel, focal_point, jitter_slot, jitter_reach}
+#import molfocus::lens_mask_params::{MaskParams, MAX_WORDS, STAT_NODES, STAT_LOST_FRAGMENTS, LOST_FIXED, band_pixel, focal_point, jitter_slot, jitter_reach}
 
 @group(2) @binding(0) var<uniform> params: MaskParams;
 // The lens pattern: N points of the unit disc (scaled by the aperture radius), the
@@ -202,7 +202,7 @@ fn fs_build(in: ImpostorVertex) -> @location(0) vec4<f32> {
         return vec4<f32>(0.0);
     }
     let index = band_pixel(params, in.clip_position.xy);
-    let node = atomicAdd(&counters[0], 1u);
+    let node = atomicAdd(&counters[STAT_NODES], 1u);
     if node < params.capacity {
         links[node] = vec2<u32>(atomicExchange(&heads[index], node + 1u), in.atom);
         for (var w = 0u; w < params.words; w++) {

@@ -59,10 +59,11 @@ fn band_pixel(params: MaskParams, position: vec2<f32>) -> u32 {
 const MAX_WORDS: u32 = #{LENS_MASK_MAX_WORDS}u;
 // The words of `counters` after the pool's node counter (keep in sync with `LensMaskStats` in
 // src/render/lens_mask.rs).
-const STAT_DEGRADED_PIXELS: u32 = 1u;
-const STAT_LOST_FRAGMENTS: u32 = 2u;
-const STAT_FRAGMENTS: u32 = 3u;
-const STAT_LONGEST_LIST: u32 = 4u;
+const STAT_NODES: u32 = #{LENS_MASK_STAT_NODES}u;
+const STAT_DEGRADED_PIXELS: u32 = #{LENS_MASK_STAT_DEGRADED_PIXELS}u;
+const STAT_LOST_FRAGMENTS: u32 = #{LENS_MASK_STAT_LOST_FRAGMENTS}u;
+const STAT_FRAGMENTS: u32 = #{LENS_MASK_STAT_FRAGMENTS}u;
+const STAT_LONGEST_LIST: u32 = #{LENS_MASK_STAT_LONGEST_LIST}u;
 
 // The lens point of sample k (its origin, z = 0) and the ray from it through q (not unit).
 struct SampleRay {

@@ -47,6 +47,45 @@ pub struct GpuMaskParams {
 
 const _: () = assert!(size_of::<GpuMaskParams>() == 48);
 
+/// The lens-mask mode's counters (`counters` in shaders/lens_mask.wgsl and
+/// lens_mask_resolve.wgsl, an array of atomic words indexed by each field's word: the shader
+/// defs `LENS_MASK_STAT_*` of [`lens_mask_counter_words`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct GpuLensMaskCounters {
+    /// Nodes taken from the pool (it runs past the capacity when fragments are lost).
+    pub nodes: u32,
+    pub degraded_pixels: u32,
+    pub lost_fragments: u32,
+    pub fragments: u32,
+    pub longest_list: u32,
+}
+
+const _: () = assert!(size_of::<GpuLensMaskCounters>() == 20);
+
+/// The word of each counter, as the shaders index `counters`.
+pub fn lens_mask_counter_words() -> [(&'static str, u32); 5] {
+    let word = |offset: usize| (offset / size_of::<u32>()) as u32;
+    [
+        ("LENS_MASK_STAT_NODES", word(std::mem::offset_of!(GpuLensMaskCounters, nodes))),
+        ("LENS_MASK_STAT_DEGRADED_PIXELS", word(std::mem::offset_of!(GpuLensMaskCounters, degraded_pixels))),
+        ("LENS_MASK_STAT_LOST_FRAGMENTS", word(std::mem::offset_of!(GpuLensMaskCounters, lost_fragments))),
+        ("LENS_MASK_STAT_FRAGMENTS", word(std::mem::offset_of!(GpuLensMaskCounters, fragments))),
+        ("LENS_MASK_STAT_LONGEST_LIST", word(std::mem::offset_of!(GpuLensMaskCounters, longest_list))),
+    ]
+}
+
+/// The reference's resolve: how many lens samples its sum holds. Keep in sync with
+/// `ResolveParams` in shaders/accumulate.wgsl.
+#[derive(ShaderType, Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct GpuResolveParams {
+    pub samples: f32,
+    pub padding: [f32; 3],
+}
+
+const _: () = assert!(size_of::<GpuResolveParams>() == 16);
+
 /// The reference's sample texture, which the sharp pass draws each lens sample into
 /// (render/reference.rs accumulates it, render/impostor.rs draws it).
 pub const REFERENCE_SAMPLE_FORMAT: TextureFormat = TextureFormat::Rgba16Float;

@@ -14,7 +14,7 @@
 
 use super::coverage::{DrawOrderLayout, DrawOrders};
 use super::dof::{DepthOfFieldSettings, PixelJitter};
-use super::gpu_types::GpuMaskParams;
+use super::gpu_types::{GpuLensMaskCounters, GpuMaskParams};
 use super::impostor::{AtomDraw, ImpostorPipeline, ImpostorView};
 use super::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
 use crate::optics::DofMode;
@@ -95,15 +95,16 @@ pub struct LensMaskStats {
     pub longest_list: u32,
 }
 
-const COUNTERS: usize = 5;
+/// The counters buffer's size.
+const COUNTER_BYTES: u64 = size_of::<GpuLensMaskCounters>() as u64;
 
-impl LensMaskStats {
-    fn from_counters(words: &[u32]) -> Self {
+impl From<GpuLensMaskCounters> for LensMaskStats {
+    fn from(c: GpuLensMaskCounters) -> Self {
         LensMaskStats {
-            degraded_pixels: words[1],
-            lost_fragments: words[2],
-            fragments: words[3],
-            longest_list: words[4],
+            degraded_pixels: c.degraded_pixels,
+            lost_fragments: c.lost_fragments,
+            fragments: c.fragments,
+            longest_list: c.longest_list,
         }
     }
 }
@@ -325,7 +326,7 @@ impl LensMask {
             return None;
         }
         let data = self.stats_readback.slice(..).get_mapped_range();
-        let stats = LensMaskStats::from_counters(bytemuck::cast_slice(&data));
+        let stats = LensMaskStats::from(bytemuck::pod_read_unaligned::<GpuLensMaskCounters>(&data));
         drop(data);
         self.stats_readback.unmap();
         self.readback.store(READBACK_IDLE, Ordering::Release);
@@ -459,10 +460,10 @@ fn allocate(
     let heads = buffer("lens_mask_heads", band_pixels * 4, storage);
     let links = buffer("lens_mask_links", capacity * 8, storage);
     let masks = buffer("lens_mask_masks", capacity * 4 * params.words as u64, storage);
-    let counters = buffer("lens_mask_counters", COUNTERS as u64 * 4, storage | BufferUsages::COPY_SRC);
+    let counters = buffer("lens_mask_counters", COUNTER_BYTES, storage | BufferUsages::COPY_SRC);
     let lost = buffer("lens_mask_lost", band_pixels * LOST_BYTES_PER_PIXEL, storage);
     let stats_readback =
-        buffer("lens_mask_stats_readback", COUNTERS as u64 * 4, BufferUsages::COPY_DST | BufferUsages::MAP_READ);
+        buffer("lens_mask_stats_readback", COUNTER_BYTES, BufferUsages::COPY_DST | BufferUsages::MAP_READ);
     // The reference's lens points, sorted into the shader's grid, then the hull's points, then
     // where in its pixel each sorted sample looks when the view antialiases (the reference's
     // jitter of the same lens point).
@@ -617,7 +618,7 @@ pub fn lens_mask_pass(
         pass.draw(0..3, 0..1);
     }
     if mask.readback.compare_exchange(READBACK_IDLE, READBACK_COPIED, Ordering::AcqRel, Ordering::Acquire).is_ok() {
-        ctx.command_encoder().copy_buffer_to_buffer(&mask.counters, 0, &mask.stats_readback, 0, COUNTERS as u64 * 4);
+        ctx.command_encoder().copy_buffer_to_buffer(&mask.counters, 0, &mask.stats_readback, 0, COUNTER_BYTES);
     }
     draw.drawn(view_entity, atoms.count);
 }

@@ -10,7 +10,7 @@
 use super::MoleculeView;
 use super::atoms::GpuAtoms;
 use super::dof::{DepthOfFieldSettings, PixelJitter};
-use super::gpu_types::REFERENCE_SAMPLE_FORMAT;
+use super::gpu_types::{GpuResolveParams, REFERENCE_SAMPLE_FORMAT};
 use super::impostor::{AtomDraw, AtomPasses, ImpostorView, ReferenceSamples};
 use super::shaders::ACCUMULATE_SHADER;
 use crate::optics::DofMode;
@@ -18,7 +18,7 @@ use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
 use bevy::render::camera::ExtractedCamera;
-use bevy::render::render_resource::binding_types::{texture_2d, uniform_buffer_sized};
+use bevy::render::render_resource::binding_types::{texture_2d, uniform_buffer};
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
 use bevy::render::view::{ExtractedView, ViewTarget};
@@ -68,11 +68,7 @@ pub fn init_reference_pipelines(mut commands: Commands, fullscreen: Res<Fullscre
         "reference_layout",
         &BindGroupLayoutEntries::sequential(
             ShaderStages::FRAGMENT,
-            (
-                texture_2d(unfilterable),
-                texture_2d(unfilterable),
-                uniform_buffer_sized(false, std::num::NonZeroU64::new(16)),
-            ),
+            (texture_2d(unfilterable), texture_2d(unfilterable), uniform_buffer::<GpuResolveParams>(false)),
         ),
     );
     commands.insert_resource(ReferencePipelines { layout, fullscreen: fullscreen.clone() });
@@ -189,7 +185,7 @@ pub fn prepare_reference_accumulation(
         queue.write_buffer(
             &accumulation.resolve_uniform,
             0,
-            bytemuck::cast_slice(&[accumulation.done as f32, 0.0, 0.0, 0.0]),
+            bytemuck::bytes_of(&GpuResolveParams { samples: accumulation.done as f32, padding: [0.0; 3] }),
         );
         commands.entity(entity).insert(ReferenceSamples(accumulation.first..accumulation.done));
         if let Some(fresh) = fresh {
@@ -228,7 +224,7 @@ fn allocate(
     let depth = texture("reference_sample_depth", CORE_3D_DEPTH_FORMAT, TextureUsages::RENDER_ATTACHMENT);
     let resolve_uniform = device.create_buffer(&BufferDescriptor {
         label: Some("reference_resolve"),
-        size: 16,
+        size: size_of::<GpuResolveParams>() as u64,
         usage: BufferUsages::UNIFORM | BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });

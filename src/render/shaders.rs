@@ -1,6 +1,7 @@
 //! The WGSL sources in shaders/, embedded in the binary and registered under fixed handles so
 //! that pipelines can name them and `#import` finds the libraries.
 
+use super::gpu_types::lens_mask_counter_words;
 use crate::optics::MAX_LENS_MASK_SAMPLES;
 use crate::optics::MEAN_NORMAL_TABLE_SIZE;
 use crate::optics::lens_pattern::LENS_GRID;
@@ -52,12 +53,14 @@ pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] = &[
 /// Sizes the shaders share with Rust, handed to every pipeline as shader defs (as Bevy hands
 /// over `MAX_DIRECTIONAL_LIGHTS`), so that each is defined once.
 pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
-    vec![
+    let mut defs = vec![
         ShaderDefVal::UInt("MEAN_NORMAL_TABLE_SIZE".into(), MEAN_NORMAL_TABLE_SIZE as u32),
         ShaderDefVal::UInt("LENS_MASK_MAX_SAMPLES".into(), MAX_LENS_MASK_SAMPLES),
         ShaderDefVal::UInt("LENS_MASK_MAX_WORDS".into(), MAX_LENS_MASK_SAMPLES / 32),
         ShaderDefVal::UInt("LENS_MASK_GRID".into(), LENS_GRID as u32),
-    ]
+    ];
+    defs.extend(lens_mask_counter_words().map(|(name, word)| ShaderDefVal::UInt(name.into(), word)));
+    defs
 }
 
 pub fn register_shaders(app: &mut App) {
@@ -81,6 +84,7 @@ mod tests {
         let layouts = [
             ("ViewParams", super::super::gpu_types::GpuViewParams::min_size().get()),
             ("MaskParams", super::super::gpu_types::GpuMaskParams::min_size().get()),
+            ("ResolveParams", super::super::gpu_types::GpuResolveParams::min_size().get()),
         ];
         let mut compared = std::collections::HashSet::new();
         let capabilities = naga::valid::Capabilities::default() | naga::valid::Capabilities::EARLY_DEPTH_TEST;
