@@ -10,12 +10,12 @@
 
 use super::atoms::{AtomBindGroupLayout, GpuAtoms};
 use super::coverage::{DrawOrderLayout, DrawOrders};
-use super::dof::{DepthOfFieldSettings, PixelJitter};
-use super::gpu_types::{GpuViewParams, REFERENCE_SAMPLE_FORMAT, Shading};
+use super::dof::DepthOfFieldSettings;
+use super::gpu_types::{GpuViewParams, Shading};
 use super::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER, shared_shader_defs};
 use super::{DrawnFrames, MoleculeView};
 use crate::optics::DofMode;
-use crate::optics::{Lens, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
+use crate::optics::Lens;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
@@ -149,38 +149,35 @@ pub fn init_impostor_pipeline(mut commands: Commands) {
     commands.insert_resource(ImpostorPipeline { view_layout, atoms_layout, order_layout });
 }
 
-/// The cameras of all views (and lens samples) this frame, one dynamic-offset slot each.
+/// The cameras of all views (and lens samples) this frame, one dynamic-offset slot each:
+/// `prepare_atom_views` starts them with each view's own, passes add theirs (the reference's
+/// lens samples), `write_atom_view_uniforms` uploads them.
 #[derive(Resource, Default)]
 pub struct ImpostorViewUniforms {
     buffer: DynamicUniformBuffer<GpuViewParams>,
     pub bind_group: Option<BindGroup>,
 }
 
-/// What the atom passes draw for a view this frame.
-pub enum AtomPasses {
-    Sharp(CachedRenderPipelineId),
-    Coverage {
-        core: CachedRenderPipelineId,
-        shell: CachedRenderPipelineId,
-    },
-    /// Sharp renders into the reference's sample texture, one per uniform offset.
-    Reference {
-        sample_pipeline: CachedRenderPipelineId,
-        sample_offsets: Vec<u32>,
-    },
-    /// The lens-mask passes (`lens_mask`), with the view's uniform.
-    LensMask,
+impl ImpostorViewUniforms {
+    /// Adds a camera; its dynamic offset.
+    pub fn push(&mut self, params: &GpuViewParams) -> u32 {
+        self.buffer.push(params)
+    }
 }
 
-/// The lens samples of a reference view to draw this frame, each into the reference's sample
-/// texture (set by render/reference.rs, which accumulates them).
-#[derive(Component, Clone, Debug)]
-pub struct ReferenceSamples(pub std::ops::Range<u32>);
-
+/// The sharp pass, or the coverage core and shell passes, of a view this frame (views in the
+/// reference or lens-mask modes have their own passes).
 #[derive(Component)]
-pub struct ImpostorView {
+pub enum SharpPasses {
+    Sharp(CachedRenderPipelineId),
+    Coverage { core: CachedRenderPipelineId, shell: CachedRenderPipelineId },
+}
+
+/// A molecule view's slot in the shared camera uniforms this frame (group 0, a dynamic
+/// offset), which every atom pass draws with.
+#[derive(Component, Clone, Copy, Debug)]
+pub struct AtomView {
     pub uniform_offset: u32,
-    pub passes: AtomPasses,
 }
 
 /// Which views the atom passes drew into this frame (a capture is only complete once its
@@ -225,7 +222,7 @@ const FOCAL_PLANE_LINE_PIXELS: f32 = 1.25;
 
 /// The focal-plane overlay of a view (`GpuViewParams::focal_plane`): with the vertical
 /// focal length `P[1][1]`, a pixel spans `2 z / (P[1][1] H)` Å at depth z.
-fn focal_plane_overlay(
+pub fn focal_plane_overlay(
     settings: &MoleculeView,
     dof: Option<&DepthOfFieldSettings>,
     clip_from_view: Mat4,
@@ -240,7 +237,7 @@ fn focal_plane_overlay(
     }
 }
 
-fn view_params(
+pub fn view_params(
     view_from_world: Mat4,
     clip_from_view: Mat4,
     settings: &MoleculeView,
@@ -257,82 +254,55 @@ fn view_params(
     }
 }
 
-pub fn prepare_impostor_views(
+pub fn prepare_atom_views(
     mut commands: Commands,
-    views: Query<(
-        Entity,
-        &ExtractedView,
-        &ViewTarget,
-        &Msaa,
-        &MoleculeView,
-        Option<&DepthOfFieldSettings>,
-        Option<&ReferenceSamples>,
-        Has<PixelJitter>,
-    )>,
+    views: Query<(Entity, &ExtractedView, &ViewTarget, &Msaa, &MoleculeView, Option<&DepthOfFieldSettings>)>,
     mut uniforms: ResMut<ImpostorViewUniforms>,
     pipeline: Res<ImpostorPipeline>,
     mut pipelines: ResMut<SpecializedRenderPipelines<ImpostorPipeline>>,
     pipeline_cache: Res<PipelineCache>,
-    device: Res<RenderDevice>,
-    queue: Res<RenderQueue>,
     atoms: Option<Res<GpuAtoms>>,
-    mut pattern: Local<(u32, Vec<Vec2>)>,
 ) {
     uniforms.buffer.clear();
     let occluded = atoms.is_some_and(|a| a.occluded);
-    for (entity, view, target, msaa, settings, dof, reference, jitter) in &views {
+    for (entity, view, target, msaa, settings, dof) in &views {
         let view_from_world = view.world_from_view.to_matrix().inverse();
         let overlay = focal_plane_overlay(settings, dof, view.clip_from_view, view.viewport.w);
         let coverage_lens = dof.filter(|d| matches!(d.mode, DofMode::Coverage | DofMode::LensMask)).map(|d| d.lens);
         let uniform_offset =
-            uniforms.buffer.push(&view_params(view_from_world, view.clip_from_view, settings, coverage_lens, overlay));
-        let mut specialize = |format, variant| {
-            let key = ImpostorPipelineKey { format, samples: msaa.samples(), variant };
+            uniforms.push(&view_params(view_from_world, view.clip_from_view, settings, coverage_lens, overlay));
+        let mut specialize = |variant| {
+            let key = ImpostorPipelineKey { format: target.main_texture_format(), samples: msaa.samples(), variant };
             pipelines.specialize(&pipeline_cache, &pipeline, key)
         };
-        let format = target.main_texture_format();
-        let passes = match (dof.map(|d| d.mode), reference) {
-            (Some(DofMode::LensMask), _) => AtomPasses::LensMask,
-            (Some(DofMode::Coverage), _) => AtomPasses::Coverage {
-                core: specialize(format, AtomPassVariant::CoverageCore),
-                shell: specialize(
-                    format,
-                    AtomPassVariant::CoverageShell { averaged: settings.shading == Shading::Lit || occluded },
-                ),
-            },
-            (Some(DofMode::Reference), Some(reference)) => {
-                let dof = dof.expect("matched above");
-                if pattern.0 != dof.samples {
-                    *pattern = (dof.samples, fibonacci_disc(dof.samples as usize));
-                }
-                let sample_offsets = reference
-                    .0
-                    .clone()
-                    .map(|i| {
-                        let sample = pattern.1[i as usize] * dof.lens.aperture_radius;
-                        let (v, mut c) =
-                            lens_sample_camera(view_from_world, view.clip_from_view, sample, dof.lens.focus_distance);
-                        if jitter {
-                            // The image moves the other way from where the sample looks.
-                            c = jitter_projection(c, -pixel_jitter(i), view.viewport.zw().as_vec2());
-                        }
-                        uniforms.buffer.push(&view_params(v, c, settings, None, overlay))
-                    })
-                    .collect();
-                let key = ImpostorPipelineKey {
-                    format: REFERENCE_SAMPLE_FORMAT,
-                    samples: 1,
-                    variant: AtomPassVariant::Sharp,
-                };
-                AtomPasses::Reference {
-                    sample_pipeline: pipelines.specialize(&pipeline_cache, &pipeline, key),
-                    sample_offsets,
-                }
+        let mut view = commands.entity(entity);
+        view.insert(AtomView { uniform_offset });
+        match dof.map(|d| d.mode) {
+            Some(DofMode::Reference | DofMode::LensMask) => {
+                view.remove::<SharpPasses>();
             }
-            _ => AtomPasses::Sharp(specialize(format, AtomPassVariant::Sharp)),
-        };
-        commands.entity(entity).insert(ImpostorView { uniform_offset, passes });
+            Some(DofMode::Coverage) => {
+                let averaged = settings.shading == Shading::Lit || occluded;
+                view.insert(SharpPasses::Coverage {
+                    core: specialize(AtomPassVariant::CoverageCore),
+                    shell: specialize(AtomPassVariant::CoverageShell { averaged }),
+                });
+            }
+            _ => {
+                view.insert(SharpPasses::Sharp(specialize(AtomPassVariant::Sharp)));
+            }
+        }
     }
+}
+
+/// Uploads the cameras every view and pass added this frame.
+pub fn write_atom_view_uniforms(
+    mut uniforms: ResMut<ImpostorViewUniforms>,
+    pipeline: Res<ImpostorPipeline>,
+    pipeline_cache: Res<PipelineCache>,
+    device: Res<RenderDevice>,
+    queue: Res<RenderQueue>,
+) {
     uniforms.buffer.write_buffer(&device, &queue);
     let layout = pipeline_cache.get_bind_group_layout(&pipeline.view_layout);
     uniforms.bind_group = uniforms
@@ -343,22 +313,22 @@ pub fn prepare_impostor_views(
 
 /// The sharp pass, or the coverage core and shell passes, straight into the view.
 pub fn atom_pass(
-    view: ViewQuery<(&ViewTarget, &ViewDepthTexture, &ImpostorView, &ExtractedCamera)>,
+    view: ViewQuery<(&ViewTarget, &ViewDepthTexture, &AtomView, &SharpPasses, &ExtractedCamera)>,
     orders: Res<DrawOrders>,
     draw: AtomDraw,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
-    let (target, depth, impostor, camera) = view.into_inner();
+    let (target, depth, atom_view, passes, camera) = view.into_inner();
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
     // (pipeline, bind group 2) per draw, all ready or nothing is drawn.
-    let draws: [Option<(&RenderPipeline, Option<&BindGroup>)>; 2] = match &impostor.passes {
-        AtomPasses::Sharp(id) => {
+    let draws: [Option<(&RenderPipeline, Option<&BindGroup>)>; 2] = match passes {
+        SharpPasses::Sharp(id) => {
             let Some(p) = pipeline_cache.get_render_pipeline(*id) else { return };
             [Some((p, None)), None]
         }
-        AtomPasses::Coverage { core, shell } => {
+        SharpPasses::Coverage { core, shell } => {
             let (Some(core), Some(shell), Some(order)) = (
                 pipeline_cache.get_render_pipeline(*core),
                 pipeline_cache.get_render_pipeline(*shell),
@@ -368,7 +338,6 @@ pub fn atom_pass(
             };
             [Some((core, None)), Some((shell, Some(order)))]
         }
-        AtomPasses::Reference { .. } | AtomPasses::LensMask => return,
     };
     if atoms.count > 0 {
         let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
@@ -382,7 +351,7 @@ pub fn atom_pass(
         if let Some(viewport) = camera.viewport.as_ref() {
             pass.set_camera_viewport(viewport);
         }
-        pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
+        pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
         pass.set_bind_group(1, &atoms.bind_group, &[]);
         for (pipeline, order) in draws.into_iter().flatten() {
             pass.set_render_pipeline(pipeline);

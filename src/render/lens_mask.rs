@@ -15,7 +15,7 @@
 use super::coverage::{DrawOrderLayout, DrawOrders};
 use super::dof::{DepthOfFieldSettings, PixelJitter};
 use super::gpu_types::{GpuLensMaskCounters, GpuMaskParams};
-use super::impostor::{AtomDraw, ImpostorPipeline, ImpostorView};
+use super::impostor::{AtomDraw, AtomView, ImpostorPipeline};
 use super::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
 use crate::optics::DofMode;
 use crate::optics::lens_pattern::{convex_hull, lens_grid};
@@ -533,13 +533,13 @@ fn allocate(
 }
 
 pub fn lens_mask_pass(
-    view: ViewQuery<(&ViewTarget, &ImpostorView, &LensMask)>,
+    view: ViewQuery<(&ViewTarget, &AtomView, &LensMask)>,
     orders: Res<DrawOrders>,
     draw: AtomDraw,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
-    let (target, impostor, mask) = view.into_inner();
+    let (target, atom_view, mask) = view.into_inner();
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
     let (Some(occluder), Some(build), Some(resolve), Some(order)) = (
@@ -567,7 +567,7 @@ pub fn lens_mask_pass(
         });
         if atoms.count > 0 {
             pass.set_pipeline(occluder);
-            pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
+            pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
             pass.set_bind_group(1, &atoms.bind_group, &[]);
             pass.set_bind_group(2, &mask.group, &[0]);
             pass.draw(0..4, 0..atoms.count);
@@ -596,7 +596,7 @@ pub fn lens_mask_pass(
             });
             pass.set_scissor_rect(0, top, width, rows);
             pass.set_pipeline(build);
-            pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
+            pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
             pass.set_bind_group(1, &atoms.bind_group, &[]);
             pass.set_bind_group(2, &mask.group, &band);
             pass.set_bind_group(3, order, &[]);
@@ -612,7 +612,7 @@ pub fn lens_mask_pass(
         });
         pass.set_scissor_rect(0, top, width, rows);
         pass.set_render_pipeline(resolve);
-        pass.set_bind_group(0, view_bind_group, &[impostor.uniform_offset]);
+        pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
         pass.set_bind_group(1, &atoms.bind_group, &[]);
         pass.set_bind_group(2, &mask.group, &band);
         pass.draw(0..3, 0..1);

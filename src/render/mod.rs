@@ -83,7 +83,12 @@ impl Plugin for MoleculeRenderPlugin {
             .add_systems(
                 Render,
                 (
-                    (reference::prepare_reference_accumulation, impostor::prepare_impostor_views)
+                    (
+                        reference::prepare_reference_accumulation,
+                        impostor::prepare_atom_views,
+                        reference::prepare_reference_samples,
+                        impostor::write_atom_view_uniforms,
+                    )
                         .chain()
                         .in_set(RenderSystems::PrepareResources),
                     capture::prepare_capture_buffers.in_set(RenderSystems::PrepareResources),

@@ -11,9 +11,12 @@ use super::MoleculeView;
 use super::atoms::GpuAtoms;
 use super::dof::{DepthOfFieldSettings, PixelJitter};
 use super::gpu_types::{GpuResolveParams, REFERENCE_SAMPLE_FORMAT};
-use super::impostor::{AtomDraw, AtomPasses, ImpostorView, ReferenceSamples};
+use super::impostor::{
+    AtomDraw, AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, ImpostorViewUniforms, focal_plane_overlay,
+    view_params,
+};
 use super::shaders::ACCUMULATE_SHADER;
-use crate::optics::DofMode;
+use crate::optics::{DofMode, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
 use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
@@ -108,6 +111,57 @@ impl ReferenceAccumulation {
     }
 }
 
+/// The sharp pass of each lens sample drawn this frame: the pipeline drawing into the sample
+/// texture and each sample camera's slot in the shared view uniforms.
+#[derive(Component)]
+pub struct ReferencePasses {
+    sample_pipeline: CachedRenderPipelineId,
+    sample_offsets: Vec<u32>,
+}
+
+/// Adds the cameras of this frame's lens samples (docs/method.md "The reference": the eye
+/// moved across the lens, the frustum sheared to keep the focal plane; with [`PixelJitter`]
+/// also moved within the pixel) to the shared view uniforms.
+pub fn prepare_reference_samples(
+    mut commands: Commands,
+    views: Query<(
+        Entity,
+        &ExtractedView,
+        &MoleculeView,
+        &DepthOfFieldSettings,
+        &ReferenceAccumulation,
+        Has<PixelJitter>,
+    )>,
+    mut uniforms: ResMut<ImpostorViewUniforms>,
+    pipeline: Res<ImpostorPipeline>,
+    mut pipelines: ResMut<SpecializedRenderPipelines<ImpostorPipeline>>,
+    pipeline_cache: Res<PipelineCache>,
+    mut pattern: Local<(u32, Vec<Vec2>)>,
+) {
+    for (entity, view, settings, dof, accumulation, jitter) in &views {
+        if pattern.0 != dof.samples {
+            *pattern = (dof.samples, fibonacci_disc(dof.samples as usize));
+        }
+        let view_from_world = view.world_from_view.to_matrix().inverse();
+        let overlay = focal_plane_overlay(settings, Some(dof), view.clip_from_view, view.viewport.w);
+        let sample_offsets = (accumulation.first..accumulation.done)
+            .map(|i| {
+                let sample = pattern.1[i as usize] * dof.lens.aperture_radius;
+                let (v, mut c) =
+                    lens_sample_camera(view_from_world, view.clip_from_view, sample, dof.lens.focus_distance);
+                if jitter {
+                    // The image moves the other way from where the sample looks.
+                    c = jitter_projection(c, -pixel_jitter(i), view.viewport.zw().as_vec2());
+                }
+                uniforms.push(&view_params(v, c, settings, None, overlay))
+            })
+            .collect();
+        let key = ImpostorPipelineKey { format: REFERENCE_SAMPLE_FORMAT, samples: 1, variant: AtomPassVariant::Sharp };
+        let sample_pipeline = pipelines.specialize(&pipeline_cache, &pipeline, key);
+        commands.entity(entity).insert(ReferencePasses { sample_pipeline, sample_offsets });
+    }
+}
+
 /// Everything that, when it changes, invalidates the sum.
 fn accumulation_key(
     view: &ExtractedView,
@@ -150,7 +204,7 @@ pub fn prepare_reference_accumulation(
     for (entity, view, camera, target, settings, dof, accumulation, jitter) in &mut views {
         let Some(dof) = dof.filter(|d| d.mode == DofMode::Reference) else {
             if accumulation.is_some() {
-                commands.entity(entity).remove::<(ReferenceAccumulation, ReferenceSamples)>();
+                commands.entity(entity).remove::<(ReferenceAccumulation, ReferencePasses)>();
             }
             continue;
         };
@@ -187,7 +241,6 @@ pub fn prepare_reference_accumulation(
             0,
             bytemuck::bytes_of(&GpuResolveParams { samples: accumulation.done as f32, padding: [0.0; 3] }),
         );
-        commands.entity(entity).insert(ReferenceSamples(accumulation.first..accumulation.done));
         if let Some(fresh) = fresh {
             commands.entity(entity).insert(fresh);
         }
@@ -257,13 +310,13 @@ fn allocate(
 }
 
 pub fn reference_pass(
-    view: ViewQuery<(&ViewTarget, &ImpostorView, &ReferenceAccumulation)>,
+    view: ViewQuery<(&ViewTarget, &ReferencePasses, &ReferenceAccumulation)>,
     draw: AtomDraw,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
-    let (target, impostor, accumulation) = view.into_inner();
-    let AtomPasses::Reference { sample_pipeline, sample_offsets } = &impostor.passes else { return };
+    let (target, passes, accumulation) = view.into_inner();
+    let ReferencePasses { sample_pipeline, sample_offsets } = passes;
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
     let (Some(sample_pipeline), Some(accumulate), Some(resolve)) = (
