@@ -55,10 +55,10 @@ fn band_pixel(params: MaskParams, position: vec2<f32>) -> u32 {
     return (pixel.y - params.band_top) * params.width + pixel.x;
 }
 
-// The most mask words a fragment carries (MAX_LENS_MASK_SAMPLES / 32, from src/render/gpu_types.rs).
+// The most mask words a fragment carries (MAX_LENS_MASK_SAMPLES / 32, from src/optics/dof_mode.rs).
 const MAX_WORDS: u32 = #{LENS_MASK_MAX_WORDS}u;
-// The words of `counters` after the pool's node counter (keep in sync with `LensMaskStats` in
-// src/render/lens_mask.rs).
+// The words of `counters`: the fields of `GpuLensMaskCounters` (src/render/gpu_types.rs), as
+// shader defs from their offsets.
 const STAT_NODES: u32 = #{LENS_MASK_STAT_NODES}u;
 const STAT_DEGRADED_PIXELS: u32 = #{LENS_MASK_STAT_DEGRADED_PIXELS}u;
 const STAT_LOST_FRAGMENTS: u32 = #{LENS_MASK_STAT_LOST_FRAGMENTS}u;

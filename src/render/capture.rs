@@ -2,19 +2,43 @@
 //! colour (sRGB bytes) and the depth buffer (reverse-Z) of every camera that carries
 //! [`CaptureView`], each frame, sent over a channel once the GPU has finished the frame.
 
-use super::atoms::GpuAtoms;
-use super::impostor::ImpostorDrawLog;
+use super::draw::atoms::GpuAtoms;
+use super::draw::views::ImpostorDrawLog;
 use super::lens_mask::{LensMask, LensMaskReports, LensMaskStats, StatsReadInFrame};
 use crate::scene::AtomRevision;
+use bevy::core_pipeline::{Core3d, Core3dSystems};
 use bevy::ecs::query::QueryItem;
 use bevy::prelude::*;
-use bevy::render::extract_component::ExtractComponent;
+use bevy::render::extract_component::{ExtractComponent, ExtractComponentPlugin};
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, ViewQuery};
 use bevy::render::sync_component::SyncComponent;
 use bevy::render::sync_world::MainEntity;
 use bevy::render::view::{ViewDepthTexture, ViewTarget};
+use bevy::render::{Render, RenderApp, RenderSystems};
 use std::sync::mpsc::Sender;
+
+/// Reading views back: their readback buffers, the copy after post-processing, and the frame
+/// sent to the capturing camera's channel.
+pub struct CapturePlugin;
+
+impl Plugin for CapturePlugin {
+    fn build(&self, app: &mut App) {
+        app.add_plugins(ExtractComponentPlugin::<CaptureView>::default());
+        let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
+        render_app
+            .add_systems(
+                Render,
+                (
+                    prepare_capture_buffers.in_set(RenderSystems::PrepareResources),
+                    (send_captures, wait_for_gpu.run_if(resource_exists::<WaitForGpuEachFrame>), clear_draw_log)
+                        .chain()
+                        .in_set(RenderSystems::Cleanup),
+                ),
+            )
+            .add_systems(Core3d, capture_view_textures.after(Core3dSystems::PostProcess));
+    }
+}
 
 /// Put on a camera to receive a [`FrameCapture`] of every frame it renders.
 #[derive(Component, Clone)]

@@ -87,7 +87,7 @@ pub struct GpuResolveParams {
 const _: () = assert!(size_of::<GpuResolveParams>() == 16);
 
 /// The reference's sample texture, which the sharp pass draws each lens sample into
-/// (render/reference.rs accumulates it, render/impostor.rs draws it).
+/// (render/reference/ accumulates it and draws the samples with the shared atom pipeline).
 pub const REFERENCE_SAMPLE_FORMAT: TextureFormat = TextureFormat::Rgba16Float;
 
 /// Per atom, `atom_spheres` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).

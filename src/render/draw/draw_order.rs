@@ -6,9 +6,9 @@
 //! the camera or the atoms moved.
 
 use super::depth_order::DepthSorter;
-use super::dof::DepthOfFieldSettings;
 use crate::optics::DofMode;
 use crate::optics::MeanNormalTable;
+use crate::render::dof::DepthOfFieldSettings;
 use crate::scene::{AtomIndex, AtomPosition, AtomRevision};
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;

@@ -2,8 +2,8 @@
 //! entities. Extraction copies only what [`AtomRevision`] says changed, and nothing at all
 //! while the scene stands still; the render world keeps no CPU copy of the atoms.
 
-use super::gpu_types::{GpuAtomLook, GpuAtomSphere, pack_srgb8};
 use crate::occlusion::Occlusion;
+use crate::render::gpu_types::{GpuAtomLook, GpuAtomSphere, pack_srgb8};
 use crate::scene::{AtomColor, AtomIndex, AtomOcclusion, AtomPosition, AtomRadius, AtomRevision};
 use bevy::prelude::*;
 use bevy::render::Extract;

@@ -7,24 +7,25 @@
 //! headless renders draw every sample in one frame; in the window a few samples are added per
 //! frame while the view stands still, and the sum restarts when anything changes.
 
-use super::MoleculeView;
-use super::atoms::GpuAtoms;
-use super::dof::{DepthOfFieldSettings, PixelJitter};
-use super::gpu_types::{GpuResolveParams, REFERENCE_SAMPLE_FORMAT};
-use super::impostor::{
-    AtomDraw, AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, ImpostorViewUniforms, focal_plane_overlay,
-    view_params,
-};
-use super::shaders::ACCUMULATE_SHADER;
 use crate::optics::{DofMode, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
+use crate::render::MoleculeView;
+use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
+use crate::render::draw::atoms::GpuAtoms;
+use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey};
+use crate::render::draw::views::{AtomDraw, AtomViewSystems, ImpostorViewUniforms, focal_plane_overlay, view_params};
+use crate::render::gpu_types::{GpuResolveParams, REFERENCE_SAMPLE_FORMAT};
+use crate::render::shaders::ACCUMULATE_SHADER;
+use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
+use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::prelude::*;
 use bevy::render::camera::ExtractedCamera;
 use bevy::render::render_resource::binding_types::{texture_2d, uniform_buffer};
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
 use bevy::render::view::{ExtractedView, ViewTarget};
+use bevy::render::{Render, RenderApp, RenderStartup, RenderSystems};
 use std::hash::{Hash, Hasher};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -75,6 +76,28 @@ pub fn init_reference_pipelines(mut commands: Commands, fullscreen: Res<Fullscre
         ),
     );
     commands.insert_resource(ReferencePipelines { layout, fullscreen: fullscreen.clone() });
+}
+
+/// The accumulation reference: its sum, its lens-sample cameras and its pass.
+pub struct ReferencePlugin;
+
+impl Plugin for ReferencePlugin {
+    fn build(&self, app: &mut App) {
+        let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
+        render_app
+            .init_resource::<SpecializedRenderPipelines<ReferencePipelines>>()
+            .add_systems(RenderStartup, init_reference_pipelines)
+            .add_systems(
+                Render,
+                (
+                    prepare_reference_accumulation
+                        .in_set(RenderSystems::PrepareResources)
+                        .before(AtomViewSystems::Start),
+                    prepare_reference_samples.in_set(AtomViewSystems::AddCameras),
+                ),
+            )
+            .add_systems(Core3d, reference_pass.after(main_opaque_pass_3d).before(main_transparent_pass_3d));
+    }
 }
 
 /// A view's running sum of lens samples.

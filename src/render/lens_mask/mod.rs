@@ -12,18 +12,22 @@
 //! the shaders) and are counted in [`LensMaskStats`], which captured frames carry and the
 //! window reads back; a view without a set budget then grows its pool.
 
-use super::coverage::{DrawOrderLayout, DrawOrders};
-use super::dof::{DepthOfFieldSettings, PixelJitter};
-use super::gpu_types::{GpuLensMaskCounters, GpuMaskParams};
-use super::impostor::{AtomDraw, AtomView, ImpostorPipeline};
-use super::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
 use crate::optics::DofMode;
 use crate::optics::lens_pattern::{convex_hull, lens_grid};
 use crate::optics::{MAX_LENS_MASK_SAMPLES, fibonacci_disc, pixel_jitter};
+use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
+use crate::render::draw::draw_order::{DrawOrderLayout, DrawOrders};
+use crate::render::draw::pipeline::{ImpostorPipeline, init_impostor_pipeline};
+use crate::render::draw::views::{AtomDraw, AtomView};
+use crate::render::gpu_types::{GpuLensMaskCounters, GpuMaskParams};
+use crate::render::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
+use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::FullscreenShader;
+use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::prelude::*;
 use bevy::render::camera::ExtractedCamera;
 use bevy::render::extract_component::ExtractComponent;
+use bevy::render::extract_component::ExtractComponentPlugin;
 use bevy::render::render_resource::binding_types::{
     storage_buffer_read_only_sized, storage_buffer_sized, uniform_buffer,
 };
@@ -31,6 +35,7 @@ use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
 use bevy::render::sync_world::MainEntity;
 use bevy::render::view::ViewTarget;
+use bevy::render::{Render, RenderApp, RenderStartup, RenderSystems};
 use std::sync::atomic::{AtomicU8, AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -47,6 +52,32 @@ impl LensMaskBudget {
     /// Without a set budget, a view that lost fragments grows its pool up to this (memory stays
     /// bounded: larger budgets draw the view in more bands).
     pub const MAX_GROWN: u32 = 1024;
+}
+
+/// The lens-mask mode: its per-view pool and pipelines, its two passes, and the readout of what
+/// it counted (published to the main world each frame, `LensMaskReadout`).
+pub struct LensMaskPlugin;
+
+impl Plugin for LensMaskPlugin {
+    fn build(&self, app: &mut App) {
+        let reports = LensMaskReports::default();
+        app.add_plugins(ExtractComponentPlugin::<LensMaskBudget>::default())
+            .insert_resource(reports.clone())
+            .add_systems(PreUpdate, publish_lens_mask_readouts);
+        let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
+        render_app
+            .insert_resource(reports)
+            .init_resource::<SpecializedRenderPipelines<LensMaskPipelines>>()
+            .add_systems(RenderStartup, init_lens_mask_pipelines.after(init_impostor_pipeline))
+            .add_systems(
+                Render,
+                (
+                    prepare_lens_masks.in_set(RenderSystems::PrepareResources),
+                    read_lens_mask_stats.in_set(RenderSystems::Cleanup),
+                ),
+            )
+            .add_systems(Core3d, lens_mask_pass.after(main_opaque_pass_3d).before(main_transparent_pass_3d));
+    }
 }
 
 /// The latest [`LensMaskStats`] of each lens-mask camera (main-world entity), shared by both

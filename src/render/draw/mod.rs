@@ -1,0 +1,45 @@
+//! What every atom pass shares: the atoms on the GPU (`atoms`), the back-to-front draw order
+//! (`draw_order`, `depth_order`), the atom pipeline and its layouts (`pipeline`), and the views'
+//! cameras (`views`). The modes (coverage, reference, lens-mask) meet here and in the shared
+//! view components, never in each other.
+
+pub mod atoms;
+pub mod depth_order;
+pub mod draw_order;
+pub mod pipeline;
+pub mod views;
+
+use bevy::prelude::*;
+use bevy::render::render_resource::SpecializedRenderPipelines;
+use bevy::render::{ExtractSchedule, Render, RenderApp, RenderStartup, RenderSystems};
+use views::AtomViewSystems;
+
+/// The shared drawing: atom and draw-order extraction, the atom pipeline's layouts, and the
+/// views' cameras, each frame in the order of [`AtomViewSystems`].
+pub struct DrawPlugin;
+
+impl Plugin for DrawPlugin {
+    fn build(&self, app: &mut App) {
+        let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
+        render_app
+            .init_resource::<SpecializedRenderPipelines<pipeline::ImpostorPipeline>>()
+            .init_resource::<views::ImpostorViewUniforms>()
+            .init_resource::<views::ImpostorDrawLog>()
+            .init_resource::<draw_order::DrawOrders>()
+            .configure_sets(
+                Render,
+                (AtomViewSystems::Start, AtomViewSystems::AddCameras, AtomViewSystems::Write)
+                    .chain()
+                    .in_set(RenderSystems::PrepareResources),
+            )
+            .add_systems(RenderStartup, (pipeline::init_impostor_pipeline, draw_order::init_mean_normal_table))
+            .add_systems(ExtractSchedule, (atoms::extract_atoms, draw_order::extract_draw_orders))
+            .add_systems(
+                Render,
+                (
+                    views::prepare_atom_views.in_set(AtomViewSystems::Start),
+                    views::write_atom_view_uniforms.in_set(AtomViewSystems::Write),
+                ),
+            );
+    }
+}

@@ -1,0 +1,134 @@
+//! The atom pipeline every pass draws with: one instanced quad per atom (shaders/atoms.wgsl)
+//! in the sharp, coverage-core and coverage-shell variants, and the bind group layouts of the
+//! views' cameras (group 0), the atoms (group 1) and the draw order (group 2).
+
+use super::atoms::AtomBindGroupLayout;
+use super::draw_order::DrawOrderLayout;
+use crate::render::gpu_types::GpuViewParams;
+use crate::render::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER, shared_shader_defs};
+use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
+use bevy::prelude::*;
+use bevy::render::render_resource::binding_types::uniform_buffer;
+use bevy::render::render_resource::*;
+
+#[derive(Resource)]
+pub struct ImpostorPipeline {
+    view_layout: BindGroupLayoutDescriptor,
+    atoms_layout: BindGroupLayoutDescriptor,
+    order_layout: BindGroupLayoutDescriptor,
+}
+
+impl ImpostorPipeline {
+    /// The view and atom layouts (groups 0 and 1), for other passes over the atoms.
+    pub fn layouts(&self) -> (BindGroupLayoutDescriptor, BindGroupLayoutDescriptor) {
+        (self.view_layout.clone(), self.atoms_layout.clone())
+    }
+}
+
+/// Which of the atom shaders a pipeline runs.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum AtomPassVariant {
+    /// shaders/impostor.wgsl: opaque spheres.
+    Sharp,
+    /// shaders/coverage.wgsl `fs_core`: the fully covered cores, opaque.
+    CoverageCore,
+    /// shaders/coverage.wgsl with `SHELL`: the translucent shells, blended back to front;
+    /// `averaged` adds the lens-averaged shading, needed wherever the colour varies over the
+    /// atom (lit, or occluded; a flat unoccluded atom is one colour).
+    CoverageShell { averaged: bool },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub struct ImpostorPipelineKey {
+    pub format: TextureFormat,
+    pub samples: u32,
+    pub variant: AtomPassVariant,
+}
+
+impl SpecializedRenderPipeline for ImpostorPipeline {
+    type Key = ImpostorPipelineKey;
+
+    fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
+        let shell = matches!(key.variant, AtomPassVariant::CoverageShell { .. });
+        let (shader, vertex_entry, fragment_entry, mut shader_defs) = match key.variant {
+            AtomPassVariant::Sharp => (IMPOSTOR_SHADER, "vs_main", "fs_main", vec![]),
+            AtomPassVariant::CoverageCore => (COVERAGE_SHADER, "vs_main", "fs_core", vec![]),
+            AtomPassVariant::CoverageShell { averaged: false } => {
+                (COVERAGE_SHADER, "vs_shell", "fs_shell", vec!["SHELL".into()])
+            }
+            AtomPassVariant::CoverageShell { averaged: true } => {
+                (COVERAGE_SHADER, "vs_shell", "fs_shell", vec!["SHELL".into(), "LENS_AVERAGED_SHADING".into()])
+            }
+        };
+        shader_defs.extend(shared_shader_defs());
+        let mut layout = vec![self.view_layout.clone(), self.atoms_layout.clone()];
+        if shell {
+            layout.push(self.order_layout.clone());
+        }
+        RenderPipelineDescriptor {
+            label: Some(format!("atom_pipeline_{:?}", key.variant).into()),
+            layout,
+            vertex: VertexState {
+                shader: shader.clone(),
+                shader_defs: shader_defs.clone(),
+                entry_point: Some(vertex_entry.into()),
+                ..default()
+            },
+            primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
+            depth_stencil: Some(DepthStencilState {
+                format: CORE_3D_DEPTH_FORMAT,
+                // Shells are translucent: tested against the opaque depth, never written.
+                depth_write_enabled: Some(!shell),
+                // Reverse-Z: nearer is greater.
+                depth_compare: Some(CompareFunction::GreaterEqual),
+                stencil: default(),
+                bias: default(),
+            }),
+            multisample: MultisampleState { count: key.samples, ..default() },
+            fragment: Some(FragmentState {
+                shader,
+                shader_defs,
+                entry_point: Some(fragment_entry.into()),
+                targets: vec![Some(ColorTargetState {
+                    format: key.format,
+                    // Shells output premultiplied colour: "over" is (1, 1 - src alpha).
+                    blend: shell.then_some(BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                    write_mask: ColorWrites::ALL,
+                })],
+            }),
+            ..default()
+        }
+    }
+}
+
+pub fn init_impostor_pipeline(mut commands: Commands) {
+    let view_layout = BindGroupLayoutDescriptor::new(
+        "atom_view_layout",
+        &BindGroupLayoutEntries::single(ShaderStages::VERTEX_FRAGMENT, uniform_buffer::<GpuViewParams>(true)),
+    );
+    // Spheres, and colours with occlusion (shaders/atoms.wgsl).
+    let atoms_layout = BindGroupLayoutDescriptor::new(
+        "atom_layout",
+        &BindGroupLayoutEntries::sequential(
+            ShaderStages::VERTEX_FRAGMENT,
+            (
+                binding_types::storage_buffer_read_only_sized(false, None),
+                binding_types::storage_buffer_read_only_sized(false, None),
+            ),
+        ),
+    );
+    // The draw order (vertex) and the lens-averaged normal table (fragment, lit shells).
+    let order_layout = BindGroupLayoutDescriptor::new(
+        "atom_order_layout",
+        &BindGroupLayoutEntries::sequential(
+            ShaderStages::VERTEX_FRAGMENT,
+            (
+                binding_types::storage_buffer_read_only_sized(false, None),
+                binding_types::storage_buffer_read_only_sized(false, None),
+            ),
+        ),
+    );
+    commands.insert_resource(AtomBindGroupLayout(atoms_layout.clone()));
+    commands.insert_resource(DrawOrderLayout(order_layout.clone()));
+    commands.insert_resource(ImpostorPipeline { view_layout, atoms_layout, order_layout });
+}
