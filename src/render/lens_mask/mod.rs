@@ -12,35 +12,39 @@
 //! the shaders) and are counted in [`LensMaskStats`], which captured frames carry and the
 //! window reads back; a view without a set budget then grows its pool.
 
+mod pipeline;
+mod pool;
+mod stats;
+
+pub use pipeline::{LensMaskPipelines, init_lens_mask_pipelines};
+pub use pool::POOL_BYTES;
+pub use stats::{
+    LensMaskReadout, LensMaskReports, LensMaskStats, StatsReadInFrame, publish_lens_mask_readouts, read_lens_mask_stats,
+};
+
 use crate::optics::DofMode;
 use crate::optics::lens_pattern::{convex_hull, lens_grid};
 use crate::optics::{MAX_LENS_MASK_SAMPLES, fibonacci_disc, pixel_jitter};
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
-use crate::render::draw::draw_order::{DrawOrderLayout, DrawOrders};
-use crate::render::draw::pipeline::{ImpostorPipeline, init_impostor_pipeline};
+use crate::render::draw::draw_order::DrawOrders;
+use crate::render::draw::pipeline::init_impostor_pipeline;
 use crate::render::draw::views::{AtomDraw, AtomView};
-use crate::render::gpu_types::{GpuLensMaskCounters, GpuMaskParams};
-use crate::render::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
+use crate::render::gpu_types::GpuMaskParams;
 use bevy::core_pipeline::Core3d;
-use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::prelude::*;
 use bevy::render::camera::ExtractedCamera;
 use bevy::render::extract_component::ExtractComponent;
 use bevy::render::extract_component::ExtractComponentPlugin;
-use bevy::render::render_resource::binding_types::{
-    storage_buffer_read_only_sized, storage_buffer_sized, uniform_buffer,
-};
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
-use bevy::render::sync_world::MainEntity;
 use bevy::render::view::ViewTarget;
 use bevy::render::{Render, RenderApp, RenderStartup, RenderSystems};
+use pipeline::{LensMaskStage, OCCLUDER_DEPTH_FORMAT};
+use pool::{LOST_BYTES_PER_PIXEL, Pool, mask_words, pool_for};
+use stats::{COUNTER_BYTES, READBACK_COPIED, READBACK_IDLE};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU8, AtomicU32, Ordering};
-use std::sync::{Arc, Mutex};
-
-/// The node pool's memory at most, all its buffers together.
-pub const POOL_BYTES: u64 = 512 << 20;
 
 /// Put on a camera in the lens-mask mode to set its pool: fragments per pixel of the view (on
 /// average; a pixel's list may be longer). Without it, [`LensMaskBudget::DEFAULT`].
@@ -80,228 +84,6 @@ impl Plugin for LensMaskPlugin {
     }
 }
 
-/// The latest [`LensMaskStats`] of each lens-mask camera (main-world entity), shared by both
-/// worlds; [`publish_lens_mask_readouts`] puts them on the cameras.
-#[derive(Resource, Clone, Default)]
-pub struct LensMaskReports(Arc<Mutex<Vec<(Entity, LensMaskStats)>>>);
-
-impl LensMaskReports {
-    fn publish(&self, camera: Entity, stats: LensMaskStats) {
-        let mut reports = self.0.lock().unwrap_or_else(|e| e.into_inner());
-        reports.retain(|(c, _)| *c != camera);
-        reports.push((camera, stats));
-    }
-}
-
-/// On a lens-mask camera: what its last read-back frame counted (the window shows it).
-#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
-pub struct LensMaskReadout(pub LensMaskStats);
-
-pub fn publish_lens_mask_readouts(
-    mut commands: Commands,
-    reports: Res<LensMaskReports>,
-    cameras: Query<(Entity, Option<&LensMaskReadout>)>,
-) {
-    let reports = std::mem::take(&mut *reports.0.lock().unwrap_or_else(|e| e.into_inner()));
-    for (camera, stats) in reports {
-        if let Ok((entity, current)) = cameras.get(camera)
-            && current != Some(&LensMaskReadout(stats))
-        {
-            commands.entity(entity).insert(LensMaskReadout(stats));
-        }
-    }
-}
-
-/// What the last frame of a lens-mask view counted (`counters` in the shaders, after the
-/// pool's node counter).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct LensMaskStats {
-    /// Pixels that lost fragments to a full pool while samples were still open.
-    pub degraded_pixels: u32,
-    /// Fragments that found the pool spent (resolved as scalar coverage).
-    pub lost_fragments: u32,
-    /// Fragments in the pixels' lists, all together.
-    pub fragments: u32,
-    /// The longest list of a pixel.
-    pub longest_list: u32,
-}
-
-/// The counters buffer's size.
-const COUNTER_BYTES: u64 = size_of::<GpuLensMaskCounters>() as u64;
-
-impl From<GpuLensMaskCounters> for LensMaskStats {
-    fn from(c: GpuLensMaskCounters) -> Self {
-        LensMaskStats {
-            degraded_pixels: c.degraded_pixels,
-            lost_fragments: c.lost_fragments,
-            fragments: c.fragments,
-            longest_list: c.longest_list,
-        }
-    }
-}
-
-#[derive(Resource)]
-pub struct LensMaskPipelines {
-    view_layout: BindGroupLayoutDescriptor,
-    atoms_layout: BindGroupLayoutDescriptor,
-    mask_layout: BindGroupLayoutDescriptor,
-    order_layout: BindGroupLayoutDescriptor,
-    fullscreen: FullscreenShader,
-    /// Whether the build pass may force early depth tests (wgpu's SHADER_EARLY_DEPTH_TEST):
-    /// without, hidden fragments are still listed, which costs time, not correctness.
-    early_depth_test: bool,
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
-pub enum LensMaskStage {
-    Occluders,
-    Build(TextureFormat),
-    Resolve(TextureFormat),
-}
-
-/// The occluders' depth buffer (reverse-Z, as the view's).
-const OCCLUDER_DEPTH_FORMAT: TextureFormat = TextureFormat::Depth32Float;
-
-fn occluder_depth(write: bool) -> DepthStencilState {
-    DepthStencilState {
-        format: OCCLUDER_DEPTH_FORMAT,
-        depth_write_enabled: Some(write),
-        depth_compare: Some(if write { CompareFunction::Greater } else { CompareFunction::GreaterEqual }),
-        stencil: default(),
-        bias: default(),
-    }
-}
-
-impl SpecializedRenderPipeline for LensMaskPipelines {
-    type Key = LensMaskStage;
-
-    fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
-        let layout = vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()];
-        let shader_defs = shared_shader_defs();
-        match key {
-            LensMaskStage::Occluders => RenderPipelineDescriptor {
-                label: Some("lens_mask_occluders".into()),
-                layout,
-                vertex: VertexState {
-                    shader: LENS_MASK_SHADER,
-                    shader_defs: shader_defs.clone(),
-                    entry_point: Some("vs_occluder".into()),
-                    ..default()
-                },
-                primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
-                depth_stencil: Some(occluder_depth(true)),
-                fragment: Some(FragmentState {
-                    shader: LENS_MASK_SHADER,
-                    shader_defs,
-                    entry_point: Some("fs_occluder".into()),
-                    targets: vec![],
-                }),
-                ..default()
-            },
-            LensMaskStage::Build(format) => RenderPipelineDescriptor {
-                label: Some("lens_mask_build".into()),
-                layout: [layout, vec![self.order_layout.clone()]].concat(),
-                vertex: VertexState {
-                    shader: LENS_MASK_SHADER,
-                    shader_defs: shader_defs.clone(),
-                    entry_point: Some("vs_main".into()),
-                    ..default()
-                },
-                primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
-                depth_stencil: Some(occluder_depth(false)),
-                fragment: Some(FragmentState {
-                    shader: LENS_MASK_SHADER,
-                    shader_defs: [
-                        shader_defs,
-                        self.early_depth_test.then(|| "EARLY_DEPTH_TEST".into()).into_iter().collect(),
-                    ]
-                    .concat(),
-                    entry_point: Some("fs_build".into()),
-                    // The fragments write storage buffers only.
-                    targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::empty() })],
-                }),
-                ..default()
-            },
-            LensMaskStage::Resolve(format) => RenderPipelineDescriptor {
-                label: Some("lens_mask_resolve".into()),
-                layout,
-                vertex: self.fullscreen.to_vertex_state(),
-                fragment: Some(FragmentState {
-                    shader: LENS_MASK_RESOLVE_SHADER,
-                    shader_defs,
-                    entry_point: Some("fs_resolve".into()),
-                    targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::ALL })],
-                }),
-                ..default()
-            },
-        }
-    }
-}
-
-pub fn init_lens_mask_pipelines(
-    mut commands: Commands,
-    impostor: Res<ImpostorPipeline>,
-    order_layout: Res<DrawOrderLayout>,
-    fullscreen: Res<FullscreenShader>,
-    device: Res<RenderDevice>,
-) {
-    let mask_layout = BindGroupLayoutDescriptor::new(
-        "lens_mask_layout",
-        &BindGroupLayoutEntries::sequential(
-            ShaderStages::FRAGMENT,
-            (
-                // The build's vertex stage reads the jitter switch.
-                uniform_buffer::<GpuMaskParams>(true).visibility(ShaderStages::VERTEX_FRAGMENT),
-                storage_buffer_read_only_sized(false, None),
-                storage_buffer_read_only_sized(false, None),
-                storage_buffer_sized(false, None),
-                storage_buffer_sized(false, None),
-                storage_buffer_sized(false, None),
-                storage_buffer_sized(false, None),
-                storage_buffer_sized(false, None),
-            ),
-        ),
-    );
-    let (view_layout, atoms_layout) = impostor.layouts();
-    commands.insert_resource(LensMaskPipelines {
-        view_layout,
-        atoms_layout,
-        mask_layout,
-        order_layout: order_layout.0.clone(),
-        fullscreen: fullscreen.clone(),
-        early_depth_test: device.features().contains(WgpuFeatures::SHADER_EARLY_DEPTH_TEST),
-    });
-}
-
-/// The node pool of a view: how many nodes, and the rows of a band that fills it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Pool {
-    capacity: u32,
-    band_rows: u32,
-}
-
-/// `lost` in the shaders: three colour sums and a sample count.
-const LOST_BYTES_PER_PIXEL: u64 = 16;
-
-/// Mask words per fragment for `samples` lens samples.
-fn mask_words(samples: u32) -> u32 {
-    samples.div_ceil(32)
-}
-
-fn pool_for(size: UVec2, samples: u32, budget: u32, max_binding: u64) -> Pool {
-    let words = mask_words(samples) as u64;
-    let node_bytes = 8 + 4 * words;
-    let wanted = size.x as u64 * size.y as u64 * budget.max(1) as u64;
-    // Links are 8 bytes a node, masks 4 a word: the larger binding limits the pool.
-    let capacity = wanted.min(max_binding / 8.max(4 * words)).min(POOL_BYTES / node_bytes).min(u32::MAX as u64 - 1);
-    // Rows whose budget fits the pool, and whose per-pixel buffers (`lost`, 16 bytes a pixel)
-    // fit a binding; at least one.
-    let band_rows = (capacity / (size.x as u64 * budget.max(1) as u64))
-        .min(max_binding / (size.x as u64 * LOST_BYTES_PER_PIXEL))
-        .clamp(1, size.y as u64);
-    Pool { capacity: capacity.max(1) as u32, band_rows: band_rows as u32 }
-}
-
 /// A view's lens-mask buffers and pipelines.
 #[derive(Component)]
 pub struct LensMask {
@@ -325,65 +107,6 @@ pub struct LensMask {
     occluder_pipeline: CachedRenderPipelineId,
     build_pipeline: CachedRenderPipelineId,
     resolve_pipeline: CachedRenderPipelineId,
-}
-
-// The states of `LensMask::readback`: the buffer is free, holds a frame's counters, is being
-// mapped, or is mapped. Counters are copied only into a free buffer, never into a mapped one.
-const READBACK_IDLE: u8 = 0;
-const READBACK_COPIED: u8 = 1;
-const READBACK_MAPPING: u8 = 2;
-const READBACK_MAPPED: u8 = 3;
-
-impl LensMask {
-    /// Starts mapping the counters of the frame just submitted, if a copy was made.
-    pub(super) fn request_stats(&self) {
-        if self
-            .readback
-            .compare_exchange(READBACK_COPIED, READBACK_MAPPING, Ordering::AcqRel, Ordering::Acquire)
-            .is_ok()
-        {
-            let state = self.readback.clone();
-            self.stats_readback.slice(..).map_async(MapMode::Read, move |result| {
-                // A failed map (device lost) leaves the view without statistics, never stuck.
-                state.store(if result.is_ok() { READBACK_MAPPED } else { READBACK_IDLE }, Ordering::Release);
-            });
-        }
-    }
-
-    /// The counters, once mapped; grows the pool of a view without a set budget that lost
-    /// fragments, and publishes them for the camera.
-    pub(super) fn take_stats(&self, reports: &LensMaskReports, camera: &MainEntity) -> Option<LensMaskStats> {
-        if self.readback.load(Ordering::Acquire) != READBACK_MAPPED {
-            return None;
-        }
-        let data = self.stats_readback.slice(..).get_mapped_range();
-        let stats = LensMaskStats::from(bytemuck::pod_read_unaligned::<GpuLensMaskCounters>(&data));
-        drop(data);
-        self.stats_readback.unmap();
-        self.readback.store(READBACK_IDLE, Ordering::Release);
-        if stats.lost_fragments > 0 && !self.budget_set {
-            let grown = self.grown_budget.load(Ordering::Relaxed);
-            self.grown_budget.store((grown * 2).min(LensMaskBudget::MAX_GROWN), Ordering::Relaxed);
-        }
-        reports.publish(camera.id(), stats);
-        Some(stats)
-    }
-}
-
-/// On a lens-mask view whose counters are read back in the frame that drew them (a captured
-/// view, render/capture.rs): the readout below, a frame late, leaves them alone.
-#[derive(Component, Clone, Copy, Debug, Default)]
-pub struct StatsReadInFrame;
-
-/// Reads back the counters of views no capture waits for, a frame or more late.
-pub fn read_lens_mask_stats(
-    views: Query<(&LensMask, &MainEntity), Without<StatsReadInFrame>>,
-    reports: Res<LensMaskReports>,
-) {
-    for (mask, camera) in &views {
-        mask.take_stats(&reports, camera);
-        mask.request_stats();
-    }
 }
 
 /// What `prepare_lens_masks` reads of a view.
@@ -652,27 +375,4 @@ pub fn lens_mask_pass(
         ctx.command_encoder().copy_buffer_to_buffer(&mask.counters, 0, &mask.stats_readback, 0, COUNTER_BYTES);
     }
     draw.drawn(view_entity, atoms.count);
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_pool_fits_the_limits_and_bands_share_it() {
-        let hd = UVec2::new(1280, 720);
-        let limit = 128 << 20;
-        // 64 samples: 16 bytes a node; the whole view fits.
-        assert_eq!(pool_for(hd, 64, 16, limit), Pool { capacity: 1280 * 720 * 16, band_rows: 720 });
-        // The links' binding limit (16 Mi nodes of 8 bytes) bounds the pool: bands.
-        assert_eq!(pool_for(hd, 64, 24, limit), Pool { capacity: 16 << 20, band_rows: (16 << 20) / (1280 * 24) });
-        let uhd = pool_for(UVec2::new(3840, 2160), 64, 16, limit);
-        assert_eq!(uhd, Pool { capacity: 16 << 20, band_rows: (16 << 20) / (3840 * 16) });
-        // 256 samples: the masks' limit (32 bytes a node) bounds it.
-        assert_eq!(pool_for(hd, 256, 16, limit).capacity, 4 << 20);
-        // The per-pixel buffers of a band fit a binding too (16 bytes a pixel).
-        assert_eq!(pool_for(UVec2::new(16384, 16384), 64, 1, limit).band_rows, 512);
-        // Never an empty band, whatever the view.
-        assert_eq!(pool_for(UVec2::new(16384, 16384), 256, 4096, limit).band_rows, 1);
-    }
 }

@@ -1,0 +1,148 @@
+//! The lens-mask mode's pipelines: the occluders, the list build (both over the enlarged
+//! atom quads, with the shared atom layouts) and the fullscreen resolve, and the layout of the
+//! mode's own buffers (group 2).
+
+use crate::render::draw::draw_order::DrawOrderLayout;
+use crate::render::draw::pipeline::ImpostorPipeline;
+use crate::render::gpu_types::GpuMaskParams;
+use crate::render::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
+use bevy::core_pipeline::FullscreenShader;
+use bevy::prelude::*;
+use bevy::render::render_resource::binding_types::{
+    storage_buffer_read_only_sized, storage_buffer_sized, uniform_buffer,
+};
+use bevy::render::render_resource::*;
+use bevy::render::renderer::RenderDevice;
+
+#[derive(Resource)]
+pub struct LensMaskPipelines {
+    view_layout: BindGroupLayoutDescriptor,
+    atoms_layout: BindGroupLayoutDescriptor,
+    pub(super) mask_layout: BindGroupLayoutDescriptor,
+    order_layout: BindGroupLayoutDescriptor,
+    fullscreen: FullscreenShader,
+    /// Whether the build pass may force early depth tests (wgpu's SHADER_EARLY_DEPTH_TEST):
+    /// without, hidden fragments are still listed, which costs time, not correctness.
+    early_depth_test: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum LensMaskStage {
+    Occluders,
+    Build(TextureFormat),
+    Resolve(TextureFormat),
+}
+
+/// The occluders' depth buffer (reverse-Z, as the view's).
+pub const OCCLUDER_DEPTH_FORMAT: TextureFormat = TextureFormat::Depth32Float;
+
+fn occluder_depth(write: bool) -> DepthStencilState {
+    DepthStencilState {
+        format: OCCLUDER_DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(if write { CompareFunction::Greater } else { CompareFunction::GreaterEqual }),
+        stencil: default(),
+        bias: default(),
+    }
+}
+
+impl SpecializedRenderPipeline for LensMaskPipelines {
+    type Key = LensMaskStage;
+
+    fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
+        let layout = vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()];
+        let shader_defs = shared_shader_defs();
+        match key {
+            LensMaskStage::Occluders => RenderPipelineDescriptor {
+                label: Some("lens_mask_occluders".into()),
+                layout,
+                vertex: VertexState {
+                    shader: LENS_MASK_SHADER,
+                    shader_defs: shader_defs.clone(),
+                    entry_point: Some("vs_occluder".into()),
+                    ..default()
+                },
+                primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
+                depth_stencil: Some(occluder_depth(true)),
+                fragment: Some(FragmentState {
+                    shader: LENS_MASK_SHADER,
+                    shader_defs,
+                    entry_point: Some("fs_occluder".into()),
+                    targets: vec![],
+                }),
+                ..default()
+            },
+            LensMaskStage::Build(format) => RenderPipelineDescriptor {
+                label: Some("lens_mask_build".into()),
+                layout: [layout, vec![self.order_layout.clone()]].concat(),
+                vertex: VertexState {
+                    shader: LENS_MASK_SHADER,
+                    shader_defs: shader_defs.clone(),
+                    entry_point: Some("vs_main".into()),
+                    ..default()
+                },
+                primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
+                depth_stencil: Some(occluder_depth(false)),
+                fragment: Some(FragmentState {
+                    shader: LENS_MASK_SHADER,
+                    shader_defs: [
+                        shader_defs,
+                        self.early_depth_test.then(|| "EARLY_DEPTH_TEST".into()).into_iter().collect(),
+                    ]
+                    .concat(),
+                    entry_point: Some("fs_build".into()),
+                    // The fragments write storage buffers only.
+                    targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::empty() })],
+                }),
+                ..default()
+            },
+            LensMaskStage::Resolve(format) => RenderPipelineDescriptor {
+                label: Some("lens_mask_resolve".into()),
+                layout,
+                vertex: self.fullscreen.to_vertex_state(),
+                fragment: Some(FragmentState {
+                    shader: LENS_MASK_RESOLVE_SHADER,
+                    shader_defs,
+                    entry_point: Some("fs_resolve".into()),
+                    targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::ALL })],
+                }),
+                ..default()
+            },
+        }
+    }
+}
+
+pub fn init_lens_mask_pipelines(
+    mut commands: Commands,
+    impostor: Res<ImpostorPipeline>,
+    order_layout: Res<DrawOrderLayout>,
+    fullscreen: Res<FullscreenShader>,
+    device: Res<RenderDevice>,
+) {
+    let mask_layout = BindGroupLayoutDescriptor::new(
+        "lens_mask_layout",
+        &BindGroupLayoutEntries::sequential(
+            ShaderStages::FRAGMENT,
+            (
+                // The build's vertex stage reads the jitter switch.
+                uniform_buffer::<GpuMaskParams>(true).visibility(ShaderStages::VERTEX_FRAGMENT),
+                storage_buffer_read_only_sized(false, None),
+                storage_buffer_read_only_sized(false, None),
+                storage_buffer_sized(false, None),
+                storage_buffer_sized(false, None),
+                storage_buffer_sized(false, None),
+                storage_buffer_sized(false, None),
+                storage_buffer_sized(false, None),
+            ),
+        ),
+    );
+    let (view_layout, atoms_layout) = impostor.layouts();
+    commands.insert_resource(LensMaskPipelines {
+        view_layout,
+        atoms_layout,
+        mask_layout,
+        order_layout: order_layout.0.clone(),
+        fullscreen: fullscreen.clone(),
+        early_depth_test: device.features().contains(WgpuFeatures::SHADER_EARLY_DEPTH_TEST),
+    });
+}
