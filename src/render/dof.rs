@@ -8,7 +8,7 @@ use bevy::prelude::*;
 use bevy::render::extract_component::ExtractComponent;
 
 /// Put on a molecule camera to give it depth of field.
-#[derive(Component, Clone, Copy, Debug, PartialEq, ExtractComponent)]
+#[derive(Component, Clone, Copy, Debug, PartialEq)]
 pub struct DepthOfFieldSettings {
     pub mode: DofMode,
     pub lens: Lens,

@@ -23,9 +23,11 @@ pub use dof::{DepthOfFieldSettings, PixelJitter};
 pub use gpu_types::Shading;
 pub use lens_mask::{LensMaskBudget, LensMaskReadout, LensMaskStats};
 
+use bevy::ecs::query::QueryItem;
 use bevy::prelude::*;
 use bevy::render::RenderApp;
 use bevy::render::extract_component::{ExtractComponent, ExtractComponentPlugin};
+use bevy::render::sync_component::SyncComponent;
 use std::sync::Arc;
 use std::sync::atomic::AtomicU64;
 
@@ -35,11 +37,44 @@ use std::sync::atomic::AtomicU64;
 pub struct DrawnFrames(pub Arc<AtomicU64>);
 
 /// Put on a camera to draw the molecule in it.
-#[derive(Component, Clone, Copy, Debug, Default, ExtractComponent)]
+#[derive(Component, Clone, Copy, Debug, Default)]
 pub struct MoleculeView {
     pub shading: Shading,
     /// Marks where the focal plane cuts the atoms (shaders/focal_plane.wgsl).
     pub show_focal_plane: bool,
+}
+
+// Render-world cleanup, declared: taking `MoleculeView` off a camera takes off what the shared
+// drawing and the direct passes prepared for its view; taking `DepthOfFieldSettings` off takes
+// off each mode's per-view state. (A mode switch with the settings kept is each mode's own
+// prepare system's to clean.)
+impl SyncComponent for MoleculeView {
+    type Target = (MoleculeView, draw::views::AtomView, coverage::SharpPasses);
+}
+
+impl ExtractComponent for MoleculeView {
+    type QueryData = &'static Self;
+    type QueryFilter = ();
+    type Out = Self;
+
+    fn extract_component(view: QueryItem<'_, '_, Self::QueryData>) -> Option<Self> {
+        Some(*view)
+    }
+}
+
+impl SyncComponent for DepthOfFieldSettings {
+    type Target =
+        (DepthOfFieldSettings, reference::ReferenceAccumulation, reference::ReferencePasses, lens_mask::LensMask);
+}
+
+impl ExtractComponent for DepthOfFieldSettings {
+    type QueryData = &'static Self;
+    type QueryFilter = ();
+    type Out = Self;
+
+    fn extract_component(settings: QueryItem<'_, '_, Self::QueryData>) -> Option<Self> {
+        Some(*settings)
+    }
 }
 
 pub struct MoleculeRenderPlugin;
