@@ -52,30 +52,28 @@ impl SyncComponent for MoleculeView {
     type Target = (MoleculeView, draw::views::AtomView, coverage::SharpPasses);
 }
 
-impl ExtractComponent for MoleculeView {
-    type QueryData = &'static Self;
-    type QueryFilter = ();
-    type Out = Self;
-
-    fn extract_component(view: QueryItem<'_, '_, Self::QueryData>) -> Option<Self> {
-        Some(*view)
-    }
-}
-
 impl SyncComponent for DepthOfFieldSettings {
     type Target =
         (DepthOfFieldSettings, reference::ReferenceAccumulation, reference::ReferencePasses, lens_mask::LensMask);
 }
 
-impl ExtractComponent for DepthOfFieldSettings {
-    type QueryData = &'static Self;
-    type QueryFilter = ();
-    type Out = Self;
+/// `ExtractComponent` for a component copied into the render world as it is, for those whose
+/// sync target is declared above (the derive would declare the component alone).
+macro_rules! extract_as_is {
+    ($($component:ty),*) => {$(
+        impl ExtractComponent for $component {
+            type QueryData = &'static Self;
+            type QueryFilter = ();
+            type Out = Self;
 
-    fn extract_component(settings: QueryItem<'_, '_, Self::QueryData>) -> Option<Self> {
-        Some(*settings)
-    }
+            fn extract_component(component: QueryItem<'_, '_, Self::QueryData>) -> Option<Self> {
+                Some(*component)
+            }
+        }
+    )*};
 }
+
+extract_as_is!(MoleculeView, DepthOfFieldSettings);
 
 pub struct MoleculeRenderPlugin;
 
