@@ -3,6 +3,7 @@
 
 use crate::app::DEFAULT_MOLECULE;
 use crate::render::LensMaskStats;
+pub use crate::render::capture::save_png;
 use crate::scene::Molecule;
 use crate::structure;
 use std::error::Error;
@@ -54,17 +55,4 @@ pub fn report_lens_mask(stats: &LensMaskStats) {
     } else {
         eprintln!("molfocus: lens-mask: {counts}");
     }
-}
-
-/// Writes next to the destination and renames, so that a failed write never leaves a
-/// truncated file under the final name.
-pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), Box<dyn Error>> {
-    let partial = path.with_extension("png.partial");
-    let described = |e: &dyn std::fmt::Display| format!("{}: cannot write the image: {e}", path.display());
-    image.save_with_format(&partial, image::ImageFormat::Png).map_err(|e| described(&e))?;
-    std::fs::rename(&partial, path).map_err(|e| {
-        let _ = std::fs::remove_file(&partial);
-        described(&e)
-    })?;
-    Ok(())
 }

@@ -5,20 +5,20 @@
 //! how far it got. `--frames A..B` renders part of a movie, for splitting one across machines.
 
 use super::args::{StyleArgs, check_samples};
-use super::io::{load_molecule, save_png};
+use super::io::load_molecule;
 use crate::headless::HeadlessRenderer;
-use crate::movie::{CameraPath, Shot, Turntable};
+use crate::movie::record::{Frames, Progress, Script, Sink};
+use crate::movie::{CameraPath, Turntable};
 use crate::optics::{Lens, LookAt};
-use crate::render::{DepthOfFieldSettings, DofMode, FrameCapture};
+use crate::render::{DepthOfFieldSettings, DofMode};
 use crate::selection::Selection;
 use crate::structure::Structure;
-use crate::trajectory::{self, Trajectory};
+use crate::trajectory;
 use clap::Args;
 use glam::Vec3;
 use std::error::Error;
-use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
-use std::process::{Child, ChildStdin, Command, Stdio};
+use std::io::IsTerminal;
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
@@ -78,138 +78,6 @@ pub struct RecordArgs {
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
-/// What the movie shows when: a keyframed path or a turntable.
-enum Script {
-    Path { path: CameraPath, focus: Vec<Option<Vec<u32>>> },
-    Turntable { turn: Turntable, focus: Option<Vec<u32>> },
-}
-
-fn centroid(structure: &Structure, positions: &[Vec3], residues: &[u32]) -> Option<Vec3> {
-    let atoms = residues.iter().flat_map(|&r| structure.residues[r as usize].atoms.clone());
-    let (sum, n) = atoms.fold((Vec3::ZERO, 0usize), |(s, n), i| (s + positions[i as usize], n + 1));
-    (n > 0).then(|| sum / n as f32)
-}
-
-impl Script {
-    fn duration(&self) -> f32 {
-        match self {
-            Script::Path { path, .. } => path.duration(),
-            Script::Turntable { turn, .. } => turn.seconds,
-        }
-    }
-
-    fn shot(&self, t: f32, structure: &Structure, positions: &[Vec3]) -> Shot {
-        match self {
-            Script::Path { path, focus } => {
-                path.shot(t, |key| focus[key].as_ref().and_then(|r| centroid(structure, positions, r)))
-            }
-            Script::Turntable { turn, focus } => {
-                turn.shot(t, focus.as_ref().and_then(|r| centroid(structure, positions, r)))
-            }
-        }
-    }
-}
-
-/// Where frames go.
-enum Sink {
-    Png { pattern: String },
-    Ffmpeg { child: Child, stdin: Option<ChildStdin>, partial: PathBuf, output: PathBuf },
-}
-
-fn png_name(pattern: &str, frame: usize) -> Result<String, String> {
-    let start = pattern.find('%').ok_or("a PNG output needs a frame-number pattern such as frames/%05d.png")?;
-    let rest = &pattern[start + 1..];
-    let end = rest.find('d').ok_or("the frame-number pattern must be %d or %0Nd (e.g. %05d)")?;
-    let spec = &rest[..end];
-    let width: usize = if spec.is_empty() { 0 } else { spec.trim_start_matches('0').parse().unwrap_or(0) };
-    if !spec.chars().all(|c| c.is_ascii_digit()) || rest[end + 1..].contains('%') {
-        return Err("the frame-number pattern must be %d or %0Nd (e.g. %05d), once".into());
-    }
-    Ok(format!("{}{frame:0width$}{}", &pattern[..start], &rest[end + 1..]))
-}
-
-impl Sink {
-    fn open(output: &str, width: u32, height: u32, fps: f32) -> Result<Sink, Box<dyn Error>> {
-        let lower = output.to_ascii_lowercase();
-        let format = if lower.ends_with(".mp4") {
-            "mp4"
-        } else if lower.ends_with(".gif") {
-            "gif"
-        } else if lower.ends_with(".png") {
-            let first = png_name(output, 0)?;
-            let dir = Path::new(&first).parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-            if !dir.is_dir() {
-                return Err(format!("{output}: the folder {} does not exist", dir.display()).into());
-            }
-            return Ok(Sink::Png { pattern: output.to_string() });
-        } else {
-            return Err(format!("{output}: write .mp4, .gif or a PNG pattern such as frames/%05d.png").into());
-        };
-        if format == "mp4" && (width % 2 == 1 || height % 2 == 1) {
-            return Err(
-                format!("{output}: H.264 (yuv420p) needs an even width and height, not {width}x{height}").into()
-            );
-        }
-        let found = Command::new("ffmpeg").arg("-version").stdout(Stdio::null()).stderr(Stdio::null()).status();
-        if !found.is_ok_and(|s| s.success()) {
-            return Err(format!(
-                "{output}: {} output needs the ffmpeg program, which is not on PATH (Debian: apt-get install ffmpeg); \
-                 or write PNG frames with -o frames/%05d.png",
-                format.to_uppercase()
-            )
-            .into());
-        }
-        let output_path = PathBuf::from(output);
-        let partial = PathBuf::from(format!("{output}.partial"));
-        // Fail now, not after rendering, if the place cannot be written.
-        std::fs::File::create(&partial).map_err(|e| format!("{output}: cannot write here: {e}"))?;
-        let mut command = Command::new("ffmpeg");
-        command.args(["-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgba"]);
-        command.args(["-s", &format!("{width}x{height}"), "-r", &fps.to_string(), "-i", "-"]);
-        match format {
-            "mp4" => command.args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18", "-movflags", "+faststart"]),
-            _ => command.args(["-vf", "split[a][b];[a]palettegen[p];[b][p]paletteuse"]),
-        };
-        command.args(["-f", format]).arg(&partial).stdin(Stdio::piped()).stdout(Stdio::null());
-        let mut child = command.spawn().map_err(|e| format!("cannot start ffmpeg: {e}"))?;
-        let stdin = child.stdin.take();
-        Ok(Sink::Ffmpeg { child, stdin, partial, output: output_path })
-    }
-
-    fn write(&mut self, frame: usize, capture: &FrameCapture) -> Result<(), Box<dyn Error>> {
-        match self {
-            Sink::Png { pattern } => save_png(&capture.to_image(), Path::new(&png_name(pattern, frame)?)),
-            Sink::Ffmpeg { stdin, .. } => {
-                let pipe = stdin.as_mut().ok_or("ffmpeg's input is closed")?;
-                pipe.write_all(&capture.rgba).map_err(|e| format!("ffmpeg stopped taking frames: {e}").into())
-            }
-        }
-    }
-
-    /// Completes the file under its final name.
-    fn finish(mut self) -> Result<(), Box<dyn Error>> {
-        if let Sink::Ffmpeg { child, stdin, partial, output } = &mut self {
-            drop(stdin.take());
-            let status = child.wait()?;
-            if !status.success() {
-                return Err(format!("ffmpeg failed ({status}) writing {}", output.display()).into());
-            }
-            std::fs::rename(&*partial, &*output).map_err(|e| format!("{}: {e}", output.display()))?;
-        }
-        Ok(())
-    }
-
-    /// Gives up: nothing stays under the final name.
-    fn abandon(self) {
-        if let Sink::Ffmpeg { mut child, stdin, partial, .. } = self {
-            drop(stdin);
-            let _ = child.kill();
-            let _ = child.wait();
-            let _ = std::fs::remove_file(partial);
-        }
-    }
-}
-
 fn parse_range(text: &str, total: usize) -> Result<std::ops::Range<usize>, String> {
     let bad = || format!("--frames {text:?}: expected A..B with 0 <= A < B <= {total} (the movie has {total} frames)");
     let (a, b) = text.split_once("..").ok_or_else(bad)?;
@@ -219,33 +87,6 @@ fn parse_range(text: &str, total: usize) -> Result<std::ops::Range<usize>, Strin
         return Err(bad());
     }
     Ok(a..b)
-}
-
-/// Trajectory frames read on demand, the last two kept (a movie walks forwards).
-struct Frames {
-    trajectory: Trajectory,
-    cached: Vec<(usize, Vec<Vec3>)>,
-}
-
-impl Frames {
-    fn positions(&mut self, frame: f32) -> Result<Vec<Vec3>, Box<dyn Error>> {
-        let n = self.trajectory.source.frame_count();
-        let at = (frame - 1.0).clamp(0.0, (n - 1) as f32);
-        let (a, t) = (at.floor() as usize, at.fract());
-        let b = (a + 1).min(n - 1);
-        for index in [a, b] {
-            if !self.cached.iter().any(|(i, _)| *i == index) {
-                let mut out = Vec::new();
-                self.trajectory.source.read_frame(index, &mut out)?;
-                self.cached.push((index, out));
-                if self.cached.len() > 2 {
-                    self.cached.remove(0);
-                }
-            }
-        }
-        let get = |i: usize| &self.cached.iter().find(|(k, _)| *k == i).expect("cached above").1;
-        Ok(get(a).iter().zip(get(b)).map(|(p, q)| p.lerp(*q, t)).collect())
-    }
 }
 
 fn load_script(
@@ -267,11 +108,7 @@ fn load_script(
     // A path written in the viewer over its embedded molecule names no structure.
     let molecule = load_molecule(structure_file.as_deref())?;
     let structure = (*molecule.structure).clone();
-    let frames = trajectory_file
-        .map(|t| {
-            trajectory::open(&t, structure.atoms.len()).map(|trajectory| Frames { trajectory, cached: Vec::new() })
-        })
-        .transpose()?;
+    let frames = trajectory_file.map(|t| trajectory::open(&t, structure.atoms.len()).map(Frames::new)).transpose()?;
     let script = match (script_path, args.turntable) {
         (Some(path), _) => {
             let focus = path.focus_residues(&structure).map_err(|e| format!("{}: {e}", args.input.display()))?;
@@ -307,40 +144,6 @@ fn load_script(
         (None, None) => unreachable!("a path file unless --turntable"),
     };
     Ok((script, structure, molecule, frames))
-}
-
-struct Progress {
-    total: usize,
-    done: usize,
-    start: Instant,
-    terminal: bool,
-    last_line: Instant,
-}
-
-impl Progress {
-    fn tick(&mut self) {
-        self.done += 1;
-        let elapsed = self.start.elapsed().as_secs_f64();
-        let rate = self.done as f64 / elapsed.max(1e-6);
-        let eta = (self.total - self.done) as f64 / rate.max(1e-6);
-        let filled = 30 * self.done / self.total.max(1);
-        let line = format!(
-            "[{}{}] {}/{} frames  {rate:.2} frames/s  ETA {eta:.0} s",
-            "=".repeat(filled),
-            " ".repeat(30 - filled),
-            self.done,
-            self.total
-        );
-        if self.terminal {
-            eprint!("\r{line}");
-            if self.done == self.total {
-                eprintln!();
-            }
-        } else if self.done == self.total || self.last_line.elapsed() > Duration::from_secs(5) {
-            eprintln!("{line}");
-            self.last_line = Instant::now();
-        }
-    }
 }
 
 pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
@@ -510,11 +313,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn png_patterns_and_frame_ranges() {
-        assert_eq!(png_name("out/%05d.png", 42).unwrap(), "out/00042.png");
-        assert_eq!(png_name("f%d.png", 7).unwrap(), "f7.png");
-        assert!(png_name("frame.png", 1).is_err());
-        assert!(png_name("f%x.png", 1).is_err());
+    fn frame_ranges() {
         assert_eq!(parse_range("10..20", 30).unwrap(), 10..20);
         assert_eq!(parse_range("10..", 30).unwrap(), 10..30);
         for bad in ["20..10", "0..31", "x..3", "5"] {

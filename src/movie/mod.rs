@@ -1,9 +1,11 @@
 //! Movies: camera paths with focus and lens keyframes (`path`, `spline`, `turntable`: plain
-//! Rust), and authoring and preview in the window (`preview`). Their offline, frame-exact
-//! recording to MP4, GIF or PNG frames is the `record` command (`crate::cli::record`).
+//! Rust), the engine of their offline, frame-exact recording to MP4, GIF or PNG frames
+//! (`record`; the `record` command in `crate::cli::record` drives it), and authoring and
+//! preview in the window (`preview`).
 
 pub mod path;
 pub mod preview;
+pub mod record;
 pub mod spline;
 pub mod turntable;
 

@@ -1,6 +1,7 @@
 //! Reading a view back to the CPU, for headless renders, tests and recordings: the final
 //! colour (sRGB bytes) and the depth buffer (reverse-Z) of every camera that carries
-//! [`CaptureView`], each frame, sent over a channel once the GPU has finished the frame.
+//! [`CaptureView`], each frame, sent over a channel once the GPU has finished the frame; and
+//! writing an image to a PNG file without ever leaving a truncated one.
 
 use super::draw::atoms::GpuAtoms;
 use super::draw::views::ImpostorDrawLog;
@@ -241,4 +242,17 @@ pub fn wait_for_gpu(device: Res<RenderDevice>) {
     if let Err(e) = device.poll(PollType::wait_indefinitely()) {
         error!("waiting for the GPU failed: {e}");
     }
+}
+
+/// Writes next to the destination and renames, so that a failed write never leaves a
+/// truncated file under the final name.
+pub fn save_png(image: &image::RgbaImage, path: &std::path::Path) -> Result<(), Box<dyn std::error::Error>> {
+    let partial = path.with_extension("png.partial");
+    let described = |e: &dyn std::fmt::Display| format!("{}: cannot write the image: {e}", path.display());
+    image.save_with_format(&partial, image::ImageFormat::Png).map_err(|e| described(&e))?;
+    std::fs::rename(&partial, path).map_err(|e| {
+        let _ = std::fs::remove_file(&partial);
+        described(&e)
+    })?;
+    Ok(())
 }

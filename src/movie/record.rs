@@ -1,0 +1,229 @@
+//! The recording engine: what a movie shows at time t (a keyframed path or a turntable, with
+//! focus following residues as the atoms move), trajectory frames read on demand, where frames
+//! go (MP4 or GIF through ffmpeg, or PNG files, never a truncated file under the final name),
+//! and progress on stderr. No command line here: `molfocus record` (`crate::cli::record`)
+//! drives it.
+
+use super::{CameraPath, Shot, Turntable};
+use crate::render::FrameCapture;
+use crate::render::capture::save_png;
+use crate::structure::Structure;
+use crate::trajectory::Trajectory;
+use glam::Vec3;
+use std::error::Error;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// What the movie shows when: a keyframed path or a turntable.
+pub enum Script {
+    Path { path: CameraPath, focus: Vec<Option<Vec<u32>>> },
+    Turntable { turn: Turntable, focus: Option<Vec<u32>> },
+}
+
+fn centroid(structure: &Structure, positions: &[Vec3], residues: &[u32]) -> Option<Vec3> {
+    let atoms = residues.iter().flat_map(|&r| structure.residues[r as usize].atoms.clone());
+    let (sum, n) = atoms.fold((Vec3::ZERO, 0usize), |(s, n), i| (s + positions[i as usize], n + 1));
+    (n > 0).then(|| sum / n as f32)
+}
+
+impl Script {
+    pub fn duration(&self) -> f32 {
+        match self {
+            Script::Path { path, .. } => path.duration(),
+            Script::Turntable { turn, .. } => turn.seconds,
+        }
+    }
+
+    pub fn shot(&self, t: f32, structure: &Structure, positions: &[Vec3]) -> Shot {
+        match self {
+            Script::Path { path, focus } => {
+                path.shot(t, |key| focus[key].as_ref().and_then(|r| centroid(structure, positions, r)))
+            }
+            Script::Turntable { turn, focus } => {
+                turn.shot(t, focus.as_ref().and_then(|r| centroid(structure, positions, r)))
+            }
+        }
+    }
+}
+
+/// Where frames go.
+pub enum Sink {
+    Png { pattern: String },
+    Ffmpeg { child: Child, stdin: Option<ChildStdin>, partial: PathBuf, output: PathBuf },
+}
+
+fn png_name(pattern: &str, frame: usize) -> Result<String, String> {
+    let start = pattern.find('%').ok_or("a PNG output needs a frame-number pattern such as frames/%05d.png")?;
+    let rest = &pattern[start + 1..];
+    let end = rest.find('d').ok_or("the frame-number pattern must be %d or %0Nd (e.g. %05d)")?;
+    let spec = &rest[..end];
+    let width: usize = if spec.is_empty() { 0 } else { spec.trim_start_matches('0').parse().unwrap_or(0) };
+    if !spec.chars().all(|c| c.is_ascii_digit()) || rest[end + 1..].contains('%') {
+        return Err("the frame-number pattern must be %d or %0Nd (e.g. %05d), once".into());
+    }
+    Ok(format!("{}{frame:0width$}{}", &pattern[..start], &rest[end + 1..]))
+}
+
+impl Sink {
+    pub fn open(output: &str, width: u32, height: u32, fps: f32) -> Result<Sink, Box<dyn Error>> {
+        let lower = output.to_ascii_lowercase();
+        let format = if lower.ends_with(".mp4") {
+            "mp4"
+        } else if lower.ends_with(".gif") {
+            "gif"
+        } else if lower.ends_with(".png") {
+            let first = png_name(output, 0)?;
+            let dir = Path::new(&first).parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+            if !dir.is_dir() {
+                return Err(format!("{output}: the folder {} does not exist", dir.display()).into());
+            }
+            return Ok(Sink::Png { pattern: output.to_string() });
+        } else {
+            return Err(format!("{output}: write .mp4, .gif or a PNG pattern such as frames/%05d.png").into());
+        };
+        if format == "mp4" && (width % 2 == 1 || height % 2 == 1) {
+            return Err(
+                format!("{output}: H.264 (yuv420p) needs an even width and height, not {width}x{height}").into()
+            );
+        }
+        let found = Command::new("ffmpeg").arg("-version").stdout(Stdio::null()).stderr(Stdio::null()).status();
+        if !found.is_ok_and(|s| s.success()) {
+            return Err(format!(
+                "{output}: {} output needs the ffmpeg program, which is not on PATH (Debian: apt-get install ffmpeg); \
+                 or write PNG frames with -o frames/%05d.png",
+                format.to_uppercase()
+            )
+            .into());
+        }
+        let output_path = PathBuf::from(output);
+        let partial = PathBuf::from(format!("{output}.partial"));
+        // Fail now, not after rendering, if the place cannot be written.
+        std::fs::File::create(&partial).map_err(|e| format!("{output}: cannot write here: {e}"))?;
+        let mut command = Command::new("ffmpeg");
+        command.args(["-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgba"]);
+        command.args(["-s", &format!("{width}x{height}"), "-r", &fps.to_string(), "-i", "-"]);
+        match format {
+            "mp4" => command.args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18", "-movflags", "+faststart"]),
+            _ => command.args(["-vf", "split[a][b];[a]palettegen[p];[b][p]paletteuse"]),
+        };
+        command.args(["-f", format]).arg(&partial).stdin(Stdio::piped()).stdout(Stdio::null());
+        let mut child = command.spawn().map_err(|e| format!("cannot start ffmpeg: {e}"))?;
+        let stdin = child.stdin.take();
+        Ok(Sink::Ffmpeg { child, stdin, partial, output: output_path })
+    }
+
+    pub fn write(&mut self, frame: usize, capture: &FrameCapture) -> Result<(), Box<dyn Error>> {
+        match self {
+            Sink::Png { pattern } => save_png(&capture.to_image(), Path::new(&png_name(pattern, frame)?)),
+            Sink::Ffmpeg { stdin, .. } => {
+                let pipe = stdin.as_mut().ok_or("ffmpeg's input is closed")?;
+                pipe.write_all(&capture.rgba).map_err(|e| format!("ffmpeg stopped taking frames: {e}").into())
+            }
+        }
+    }
+
+    /// Completes the file under its final name.
+    pub fn finish(mut self) -> Result<(), Box<dyn Error>> {
+        if let Sink::Ffmpeg { child, stdin, partial, output } = &mut self {
+            drop(stdin.take());
+            let status = child.wait()?;
+            if !status.success() {
+                return Err(format!("ffmpeg failed ({status}) writing {}", output.display()).into());
+            }
+            std::fs::rename(&*partial, &*output).map_err(|e| format!("{}: {e}", output.display()))?;
+        }
+        Ok(())
+    }
+
+    /// Gives up: nothing stays under the final name.
+    pub fn abandon(self) {
+        if let Sink::Ffmpeg { mut child, stdin, partial, .. } = self {
+            drop(stdin);
+            let _ = child.kill();
+            let _ = child.wait();
+            let _ = std::fs::remove_file(partial);
+        }
+    }
+}
+
+/// Trajectory frames read on demand, the last two kept (a movie walks forwards).
+pub struct Frames {
+    trajectory: Trajectory,
+    cached: Vec<(usize, Vec<Vec3>)>,
+}
+
+impl Frames {
+    pub fn positions(&mut self, frame: f32) -> Result<Vec<Vec3>, Box<dyn Error>> {
+        let n = self.trajectory.source.frame_count();
+        let at = (frame - 1.0).clamp(0.0, (n - 1) as f32);
+        let (a, t) = (at.floor() as usize, at.fract());
+        let b = (a + 1).min(n - 1);
+        for index in [a, b] {
+            if !self.cached.iter().any(|(i, _)| *i == index) {
+                let mut out = Vec::new();
+                self.trajectory.source.read_frame(index, &mut out)?;
+                self.cached.push((index, out));
+                if self.cached.len() > 2 {
+                    self.cached.remove(0);
+                }
+            }
+        }
+        let get = |i: usize| &self.cached.iter().find(|(k, _)| *k == i).expect("cached above").1;
+        Ok(get(a).iter().zip(get(b)).map(|(p, q)| p.lerp(*q, t)).collect())
+    }
+}
+
+impl Frames {
+    pub fn new(trajectory: Trajectory) -> Self {
+        Self { trajectory, cached: Vec::new() }
+    }
+}
+
+pub struct Progress {
+    pub total: usize,
+    pub done: usize,
+    pub start: Instant,
+    pub terminal: bool,
+    pub last_line: Instant,
+}
+
+impl Progress {
+    pub fn tick(&mut self) {
+        self.done += 1;
+        let elapsed = self.start.elapsed().as_secs_f64();
+        let rate = self.done as f64 / elapsed.max(1e-6);
+        let eta = (self.total - self.done) as f64 / rate.max(1e-6);
+        let filled = 30 * self.done / self.total.max(1);
+        let line = format!(
+            "[{}{}] {}/{} frames  {rate:.2} frames/s  ETA {eta:.0} s",
+            "=".repeat(filled),
+            " ".repeat(30 - filled),
+            self.done,
+            self.total
+        );
+        if self.terminal {
+            eprint!("\r{line}");
+            if self.done == self.total {
+                eprintln!();
+            }
+        } else if self.done == self.total || self.last_line.elapsed() > Duration::from_secs(5) {
+            eprintln!("{line}");
+            self.last_line = Instant::now();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn png_patterns() {
+        assert_eq!(png_name("out/%05d.png", 42).unwrap(), "out/00042.png");
+        assert_eq!(png_name("f%d.png", 7).unwrap(), "f7.png");
+        assert!(png_name("frame.png", 1).is_err());
+        assert!(png_name("f%x.png", 1).is_err());
+    }
+}
