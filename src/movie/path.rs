@@ -300,6 +300,7 @@ mod tests {
     (
         version: 1,
         structure: "adk_open.pdb",
+        ambient_occlusion: (enabled: true, radius_angstrom: 5, strength: 1),
         keyframes: [
             (time: 0, eye: (0, 0, 150), target: (0, 0, 0), f_number: 2.8, dof: Coverage),
             (time: 4, eye: (40, 0, 90), target: (0, 5, 0), focus: Residues("42"), easing: EaseInOut),
@@ -313,6 +314,8 @@ mod tests {
         assert_eq!(path.keyframes.len(), 2);
         assert_eq!(path.structure.as_deref(), Some(Path::new("adk_open.pdb")));
         assert_eq!(path.keyframes[1].focus, Some(Focus::Residues("42".into())));
+        let occlusion = OcclusionSettings { enabled: true, radius_angstrom: 5.0, strength: 1.0 };
+        assert_eq!(path.ambient_occlusion, Some(occlusion));
         assert_eq!(CameraPath::parse("again.ron", &path.to_ron()).unwrap(), path);
     }
 
@@ -328,6 +331,10 @@ mod tests {
         let cases = [
             ("(version: 1, keyframes: [(time: 0, eye: (0, 0, 1), target: (0, 0, 0))])", "at least 2 keyframes"),
             ("(version: 2, keyframes: [])", "version 2"),
+            (
+                "(version: 1, ambient_occlusion: (enabled: true, radius_angstrom: 99, strength: 1), keyframes: [])",
+                "ambient_occlusion: ambient occlusion radius",
+            ),
             ("(version: 1,\n keyframes: [(time: 0, eye: (0, 0), target: (0, 0, 0))])", "2:"),
             (
                 "(version: 1, keyframes: [(time: 1, eye: (0,0,5), target: (0,0,0)), (time: 1, eye: (0,0,6), target: (0,0,0))])",
