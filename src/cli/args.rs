@@ -3,7 +3,7 @@
 
 use crate::headless::HeadlessRenderer;
 use crate::occlusion::OcclusionSettings;
-use crate::optics::{DofMode, Lens, LookAt};
+use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt};
 use crate::render::{DepthOfFieldSettings, Shading};
 use crate::scene::{ColorScheme, Molecule};
 use crate::selection::Selection;
@@ -28,7 +28,7 @@ pub struct SceneArgs {
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, default_value = "0,1,0", allow_hyphen_values = true)]
     pub up: Vec3,
     /// Vertical field of view, degrees.
-    #[arg(long, value_name = "DEGREES_VERTICAL", default_value_t = 40.0, allow_hyphen_values = true)]
+    #[arg(long, value_name = "DEGREES_VERTICAL", default_value_t = DEFAULT_FOV_Y_DEGREES, allow_hyphen_values = true)]
     pub fov: f32,
     #[command(flatten)]
     pub style: StyleArgs,
@@ -200,7 +200,7 @@ impl LensArgs {
                 }
                 Lens::from_f_number(focus_distance, n, look.fov_y_degrees)
             }
-            (None, None) => Lens::from_f_number(focus_distance, 2.0, look.fov_y_degrees),
+            (None, None) => Lens::from_f_number(focus_distance, DEFAULT_F_NUMBER, look.fov_y_degrees),
         };
         lens.validate().map_err(|e| format!("--focus-distance/--aperture: {e}"))?;
         Ok(lens)

@@ -9,7 +9,7 @@ use super::io::load_molecule;
 use crate::headless::HeadlessRenderer;
 use crate::movie::record::{Frames, Progress, Script, Sink};
 use crate::movie::{CameraPath, Turntable};
-use crate::optics::{Lens, LookAt};
+use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, Lens, LookAt};
 use crate::render::{DepthOfFieldSettings, DofMode};
 use crate::selection::Selection;
 use crate::structure::Structure;
@@ -123,11 +123,14 @@ fn load_script(
                 .into());
             }
             let (centre, radius) = structure.bounding_sphere().unwrap_or((Vec3::ZERO, 10.0));
-            let start = LookAt::framing(centre, radius + 2.0, 40.0, args.width as f32 / args.height.max(1) as f32);
+            let aspect = args.width as f32 / args.height.max(1) as f32;
+            let start = LookAt::framing(centre, radius + 2.0, DEFAULT_FOV_Y_DEGREES, aspect);
             let aperture_radius = match (args.aperture, args.f_number) {
                 (Some(a), _) if a.is_finite() && a >= 0.0 => a,
-                (None, Some(n)) if n.is_finite() && n > 0.0 => Lens::from_f_number(1.0, n, 40.0).aperture_radius,
-                (None, None) => Lens::from_f_number(1.0, 2.0, 40.0).aperture_radius,
+                (None, Some(n)) if n.is_finite() && n > 0.0 => {
+                    Lens::from_f_number(1.0, n, start.fov_y_degrees).aperture_radius
+                }
+                (None, None) => Lens::from_f_number(1.0, DEFAULT_F_NUMBER, start.fov_y_degrees).aperture_radius,
                 _ => return Err("--aperture must be 0 or more, --f-number positive".into()),
             };
             let focus = args
@@ -248,12 +251,12 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
 pub fn bench(molecule: crate::scene::Molecule, width: u32, height: u32, frames: usize) -> Result<(), Box<dyn Error>> {
     let structure = molecule.structure.clone();
     let (centre, radius) = structure.bounding_sphere().unwrap_or((Vec3::ZERO, 10.0));
-    let start = LookAt::framing(centre, radius + 2.0, 40.0, width as f32 / height as f32);
+    let start = LookAt::framing(centre, radius + 2.0, DEFAULT_FOV_Y_DEGREES, width as f32 / height as f32);
     let turn = Turntable {
         start,
         degrees: 360.0,
         seconds: frames as f32,
-        aperture_radius: Lens::from_f_number(1.0, 2.0, 40.0).aperture_radius,
+        aperture_radius: Lens::from_f_number(1.0, DEFAULT_F_NUMBER, start.fov_y_degrees).aperture_radius,
         mode: DofMode::Coverage,
     };
     let mut renderer = HeadlessRenderer::new(width, height)?;

@@ -7,7 +7,7 @@
 
 use super::spline::{Easing, ease_in_out, interpolate, interpolate_scalar, segment};
 use crate::occlusion::OcclusionSettings;
-use crate::optics::{DofMode, Lens, LookAt};
+use crate::optics::{DEFAULT_F_NUMBER, DofMode, Lens, LookAt};
 use crate::selection::Selection;
 use crate::structure::Structure;
 use glam::{Mat4, Quat, Vec3};
@@ -272,7 +272,7 @@ impl CameraPath {
                 (None, Some(n)) => Some(Lens::from_f_number(1.0, n, key.fov).aperture_radius),
                 _ => None,
             })
-            .unwrap_or_else(|| Lens::from_f_number(1.0, 2.0, self.keyframes[0].fov).aperture_radius)
+            .unwrap_or_else(|| Lens::from_f_number(1.0, DEFAULT_F_NUMBER, self.keyframes[0].fov).aperture_radius)
     }
 
     /// The trajectory frame (1-based, fractional) at time `t`: linear between the keyframes

@@ -2,8 +2,7 @@
 //! vertical axis at constant angular speed, focused on its centre or on a residue selection.
 
 use super::Shot;
-use crate::optics::{Lens, LookAt};
-use crate::render::DofMode;
+use crate::optics::{DofMode, Lens, LookAt};
 use glam::{Quat, Vec3};
 
 #[derive(Clone, Debug, PartialEq)]

@@ -7,6 +7,9 @@ use glam::{Mat4, Vec2, Vec3};
 /// so a pixel's depth value is `NEAR_PLANE_ANGSTROM / view depth`.
 pub const NEAR_PLANE_ANGSTROM: f32 = 0.1;
 
+/// The vertical field of view a camera has unless told otherwise, degrees.
+pub const DEFAULT_FOV_Y_DEGREES: f32 = 40.0;
+
 /// A camera at `eye` looking at `target`, with `up` roughly upwards on screen; Å.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LookAt {

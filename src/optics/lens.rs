@@ -14,6 +14,9 @@ pub struct Lens {
 /// Sensor height of the 35-mm-equivalent camera the f-number interface assumes, mm.
 pub const SENSOR_HEIGHT_MM: f32 = 24.0;
 
+/// The f-number a lens has unless told otherwise: a gentle blur.
+pub const DEFAULT_F_NUMBER: f32 = 2.0;
+
 impl Lens {
     /// The lens of a 35-mm-equivalent camera (sensor height [`SENSOR_HEIGHT_MM`]) with the
     /// given vertical field of view at f-number `n`, photographing the molecule at a scale of
