@@ -80,9 +80,14 @@ impl OcclusionSettings {
         Ok(())
     }
 
+    /// Whether these settings occlude anything at all.
+    pub fn active(&self) -> bool {
+        self.enabled && self.strength > 0.0 && self.radius_angstrom > 0.0
+    }
+
     /// Each atom's occlusion as the GPU takes it (`pack_snorm8`), in atom order.
     pub fn packed(&self, spheres: &[Vec4]) -> Vec<u32> {
-        if !self.enabled || self.strength == 0.0 || self.radius_angstrom == 0.0 {
+        if !self.active() {
             return vec![Occlusion::NONE.pack_snorm8(); spheres.len()];
         }
         ambient_occlusion(spheres, self.radius_angstrom)

@@ -32,12 +32,16 @@ pub enum OcclusionTiming {
     Background,
 }
 
-/// What the occlusion on the atoms was computed for, and the computation under way.
+/// What the occlusion on the atoms was computed for (the atoms' geometry revision, none when
+/// the settings occlude nothing, so that moving atoms costs nothing then), and the
+/// computation under way.
 #[derive(Resource, Default)]
 pub struct OcclusionState {
-    shown: Option<(u64, OcclusionSettings)>,
-    running: Option<((u64, OcclusionSettings), Task<Vec<u32>>)>,
+    shown: Option<OcclusionKey>,
+    running: Option<(OcclusionKey, Task<Vec<u32>>)>,
 }
+
+type OcclusionKey = (Option<u64>, OcclusionSettings);
 
 /// Each atom's sphere in structure order, as the occlusion maths takes it.
 fn spheres(atoms: &Query<(&AtomIndex, &AtomPosition, &AtomRadius, &mut AtomOcclusion)>) -> Vec<Vec4> {
@@ -65,7 +69,8 @@ pub fn update_ambient_occlusion(
     mut revision: ResMut<AtomRevision>,
     mut atoms: Query<(&AtomIndex, &AtomPosition, &AtomRadius, &mut AtomOcclusion)>,
 ) {
-    let wanted = (revision.geometry, settings.0);
+    // Off, the atoms keep the unoccluded value they were spawned with, whatever moves them.
+    let wanted = (settings.active().then_some(revision.geometry), settings.0);
     if let Some((key, task)) = state.running.as_mut()
         && let Some(packed) = check_ready(task)
     {

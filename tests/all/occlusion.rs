@@ -163,3 +163,22 @@ fn occlusion_from_the_worker_thread_is_the_immediate_one() {
     });
     assert!(arrived, "the worker's occlusion reached the screen");
 }
+
+/// Off (the default), occlusion costs nothing per frame: moving the atoms (trajectory
+/// playback) does not touch the occlusion or upload it again.
+#[test]
+fn moving_atoms_without_occlusion_leaves_it_alone() {
+    let loaded = molfocus::structure::load_path(&super::support::data("adk_open.pdb")).unwrap();
+    let moved: Vec<Vec3> = loaded.structure.atoms.iter().map(|a| a.position * 1.01).collect();
+    let mut r = standard_view(80, 45);
+    r.set_ambient_occlusion(OFF);
+    r.render().unwrap();
+    let occlusion = |r: &mut HeadlessRenderer| r.world_mut().resource::<molfocus::scene::AtomRevision>().occlusion;
+    let before = occlusion(&mut r);
+    r.set_atom_positions(&moved);
+    r.render().unwrap();
+    assert_eq!(occlusion(&mut r), before);
+    r.set_ambient_occlusion(ON);
+    r.render().unwrap();
+    assert!(occlusion(&mut r) > before, "switched on, it is worked out");
+}
