@@ -15,6 +15,12 @@ pub fn srgb_to_linear(c: u8) -> f32 {
     if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
 }
 
+/// [`srgb_to_linear`] of every byte, worked out once.
+pub fn srgb8_to_linear_table() -> &'static [f32; 256] {
+    static TABLE: std::sync::OnceLock<[f32; 256]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| std::array::from_fn(|c| srgb_to_linear(c as u8)))
+}
+
 /// A linear value in [0, 1] (clamped) as an sRGB byte, rounded.
 pub fn linear_to_srgb8(v: f32) -> u8 {
     let v = v.clamp(0.0, 1.0);
@@ -24,7 +30,7 @@ pub fn linear_to_srgb8(v: f32) -> u8 {
 
 impl LinearImage {
     pub fn from_srgb8(rgba: &[u8], width: u32, height: u32) -> Self {
-        let lut: Vec<f32> = (0..=255).map(srgb_to_linear).collect();
+        let lut = srgb8_to_linear_table();
         let rgb = rgba.chunks_exact(4).map(|p| [lut[p[0] as usize], lut[p[1] as usize], lut[p[2] as usize]]).collect();
         Self { width, height, rgb }
     }

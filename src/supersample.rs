@@ -2,7 +2,7 @@
 //! down with a box filter in linear light (averaging sRGB bytes would darken every edge), as
 //! ChimeraX's `save ... supersample N` does. Plain Rust.
 
-use crate::quality::{linear_to_srgb8, srgb_to_linear};
+use crate::quality::{linear_to_srgb8, srgb8_to_linear_table};
 
 /// The most samples per pixel side accepted.
 pub const MAX_SUPERSAMPLE: u32 = 8;
@@ -13,7 +13,7 @@ pub const MAX_SUPERSAMPLE: u32 = 8;
 pub fn downsample_srgb8(rgba: &[u8], width: u32, height: u32, factor: u32) -> Vec<u8> {
     let (w, h, n) = (width as usize, height as usize, factor as usize);
     assert_eq!(rgba.len(), 4 * w * n * h * n, "a {width}x{height} image sampled {factor} x {factor}");
-    let lut: Vec<f32> = (0..=255).map(srgb_to_linear).collect();
+    let lut = srgb8_to_linear_table();
     let weight = 1.0 / (n * n) as f32;
     let mut out = vec![0u8; 4 * w * h];
     for y in 0..h {
