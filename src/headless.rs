@@ -90,6 +90,15 @@ pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
     Ok(())
 }
 
+/// Whether `factor` x `factor` samples a pixel of a `width` x `height` image can be rendered.
+fn check_supersample(factor: u32, width: u32, height: u32) -> Result<(), RenderError> {
+    let bad = RenderError::BadSupersample { factor, width, height };
+    if !(1..=MAX_SUPERSAMPLE).contains(&factor) {
+        return Err(bad);
+    }
+    check_size(width * factor, height * factor).map_err(|_| bad)
+}
+
 fn target_image(app: &mut App, width: u32, height: u32) -> RenderTarget {
     let image = Image::new_target_texture(width, height, TextureFormat::Rgba8UnormSrgb, None);
     RenderTarget::Image(app.world_mut().resource_mut::<Assets<Image>>().add(image).into())
@@ -117,7 +126,7 @@ impl HeadlessRenderer {
     /// Renders into a new image of this size from the next frame on.
     pub fn resize(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
         check_size(width, height)?;
-        self.supersampled_size(self.supersample, width, height)?;
+        check_supersample(self.supersample, width, height)?;
         self.size = UVec2::new(width, height);
         self.target_factor = 0;
         self.apply_sampling();
@@ -128,19 +137,10 @@ impl HeadlessRenderer {
     /// light. The reference and lens-mask take them by moving each lens sample within its
     /// pixel instead, at no extra cost; the other modes render an image `factor` times larger.
     pub fn set_supersample(&mut self, factor: u32) -> Result<(), RenderError> {
-        self.supersampled_size(factor, self.size.x, self.size.y)?;
+        check_supersample(factor, self.size.x, self.size.y)?;
         self.supersample = factor;
         self.apply_sampling();
         Ok(())
-    }
-
-    fn supersampled_size(&self, factor: u32, width: u32, height: u32) -> Result<UVec2, RenderError> {
-        let bad = RenderError::BadSupersample { factor, width, height };
-        if !(1..=MAX_SUPERSAMPLE).contains(&factor) {
-            return Err(bad);
-        }
-        check_size(width * factor, height * factor).map_err(|_| bad)?;
-        Ok(UVec2::new(width * factor, height * factor))
     }
 
     /// The camera's target and pixel jitter for the supersampling and mode asked for.
