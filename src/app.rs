@@ -5,7 +5,7 @@ use crate::interact::{InteractPlugin, OrbitCamera};
 use crate::movie::preview::MoviePlugin;
 use crate::occlusion::OcclusionSettings;
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, Lens, LookAt};
-use crate::playback::{OpenTrajectory, PlaybackPlugin};
+use crate::playback::{OpenTrajectoriesPlugin, OpenTrajectory};
 use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
 use crate::scene::{AmbientOcclusion, LoadProblem, Molecule, OcclusionTiming};
@@ -54,7 +54,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
         ..default()
     }))
     .add_plugins(EguiPlugin::default())
-    .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, PlaybackPlugin, MoviePlugin, UiPlugin))
+    .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, OpenTrajectoriesPlugin, MoviePlugin, UiPlugin))
     .insert_resource(AmbientOcclusion(options.occlusion))
     .insert_resource(OcclusionTiming::Background)
     .insert_resource(InitialView {

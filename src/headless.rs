@@ -1,8 +1,10 @@
 //! Rendering without a window: the same scene and render plugins as the app, pumped frame by
 //! frame, every frame read back. `molfocus render`, `bench` and the tests use it.
 
+use crate::movie::MovieMoment;
 use crate::occlusion::OcclusionSettings;
 use crate::optics::LookAt;
+use crate::playback::Playback;
 use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
 use crate::render::{
     CaptureView, DepthOfFieldSettings, DofMode, FrameCapture, LensMaskBudget, MoleculeView, PixelJitter, Shading,
@@ -13,6 +15,7 @@ use crate::scene::{
     RadiusScale,
 };
 use crate::supersample::{MAX_SUPERSAMPLE, downsample_depth, downsample_srgb8};
+use crate::trajectory::{FrameStream, Trajectory, TrajectoryError};
 use bevy::app::{PluginGroupBuilder, PluginsState};
 use bevy::camera::RenderTarget;
 use bevy::log::LogPlugin;
@@ -26,6 +29,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, channel};
 use std::time::{Duration, Instant};
 
+/// How long a frame of a trajectory may take to decode before a render gives up on it.
+const FRAME_DECODE_TIMEOUT: Duration = Duration::from_secs(120);
 /// Frames to wait for the first complete image (pipelines compile synchronously headless, so
 /// two or three suffice; the rest is a margin for slow drivers).
 const MAX_FRAMES_UNTIL_READY: u32 = 120;
@@ -41,6 +46,8 @@ pub enum RenderError {
     BadSize(u32, u32),
     #[error("{0}")]
     Camera(String),
+    #[error(transparent)]
+    Trajectory(#[from] TrajectoryError),
     #[error(
         "supersampling {factor} x {factor} of a {width}x{height} image needs a {}x{} image; the most is {MAX_IMAGE_SIDE} per side (and {MAX_SUPERSAMPLE} x {MAX_SUPERSAMPLE} samples)",
         width * factor, height * factor
@@ -155,10 +162,11 @@ impl HeadlessRenderer {
         let jitter = self.supersample > 1 && samples_lens;
         let factor = if jitter { 1 } else { self.supersample };
         let mut camera = self.app.world_mut().entity_mut(self.camera);
-        if jitter {
-            camera.insert(PixelJitter);
-        } else {
-            camera.remove::<PixelJitter>();
+        if jitter != camera.contains::<PixelJitter>() {
+            match jitter {
+                true => camera.insert(PixelJitter),
+                false => camera.remove::<PixelJitter>(),
+            };
         }
         if factor != self.target_factor {
             let target = target_image(&mut self.app, self.size.x * factor, self.size.y * factor);
@@ -194,6 +202,25 @@ impl HeadlessRenderer {
         }
         world.resource_mut::<MoleculeEntities>().atoms = atoms;
         world.resource_mut::<AtomRevision>().geometry += 1;
+    }
+
+    /// Plays this trajectory over the molecule, as the window does: a movie set with
+    /// [`Self::play_movie`] moves its play head, and each render shows the frame under it.
+    pub fn set_trajectory(&mut self, trajectory: Trajectory) {
+        self.app.world_mut().insert_resource(Playback::new(FrameStream::new(trajectory)));
+    }
+
+    /// Shows this moment of a movie, through the systems the window's preview uses: the
+    /// camera, lens, focus and trajectory frame follow it (and [`Self::set_movie_time`]).
+    pub fn play_movie(&mut self, moment: MovieMoment) {
+        self.app.world_mut().insert_resource(moment);
+    }
+
+    /// Moves the movie set with [`Self::play_movie`] to `time`, s.
+    pub fn set_movie_time(&mut self, time: f32) {
+        if let Some(mut moment) = self.app.world_mut().get_resource_mut::<MovieMoment>() {
+            moment.time = time;
+        }
     }
 
     pub fn set_camera(&mut self, look: &LookAt) -> Result<(), RenderError> {
@@ -280,7 +307,7 @@ impl HeadlessRenderer {
     }
 
     /// Renders until a frame shows the current state (pipelines compiled, atom data
-    /// uploaded) and returns it. In the lens-mask mode without a set budget, a frame that lost
+    /// uploaded, the trajectory frame under the play head decoded) and returns it. In the lens-mask mode without a set budget, a frame that lost
     /// fragments to a full pool is drawn again with a pool twice the size.
     pub fn render(&mut self) -> Result<FrameCapture, RenderError> {
         // The render world doubles a pool that lost fragments, up to its limit.
@@ -306,9 +333,13 @@ impl HeadlessRenderer {
     fn render_once(&mut self) -> Result<FrameCapture, RenderError> {
         for _ in 0..MAX_FRAMES_UNTIL_READY {
             self.app.update();
+            // A movie may have changed the mode, and with it how antialiasing is done.
+            self.apply_sampling();
+            let trajectory_shown = self.wait_for_trajectory_frame()?;
             let wanted = *self.app.world().resource::<AtomRevision>();
             let size = self.size * self.target_factor;
             if let Some(frame) = self.frames.try_iter().last()
+                && trajectory_shown
                 && frame.atoms_drawn
                 && frame.atoms == wanted
                 && (frame.width, frame.height) == (size.x, size.y)
@@ -317,6 +348,18 @@ impl HeadlessRenderer {
             }
         }
         Err(RenderError::NotReady(MAX_FRAMES_UNTIL_READY))
+    }
+
+    /// Whether the atoms show the trajectory frame under the play head (or there is no
+    /// trajectory). If not, waits until that frame is decoded, so that the next update shows
+    /// it: a render never races the decoder.
+    fn wait_for_trajectory_frame(&mut self) -> Result<bool, RenderError> {
+        let Some(mut playback) = self.app.world_mut().get_resource_mut::<Playback>() else { return Ok(true) };
+        if playback.shows_head() {
+            return Ok(true);
+        }
+        playback.wait_for_head(FRAME_DECODE_TIMEOUT)?;
+        Ok(false)
     }
 
     /// For benchmarks: stop reading frames back, and make every frame wait for the GPU so

@@ -26,11 +26,17 @@ pub mod viewer_state;
 
 use bevy::app::{PluginGroup, PluginGroupBuilder};
 
-/// What every molfocus app has, windowed or not: the molecule in the ECS and its renderer.
+/// What every molfocus app has, windowed or not: the molecule in the ECS, its renderer,
+/// trajectory playback and movies played on their own clock (so the window's preview and the
+/// offline recorder show a movie through the same systems).
 pub struct MolfocusPlugins;
 
 impl PluginGroup for MolfocusPlugins {
     fn build(self) -> PluginGroupBuilder {
-        PluginGroupBuilder::start::<Self>().add(scene::ScenePlugin).add(render::MoleculeRenderPlugin)
+        PluginGroupBuilder::start::<Self>()
+            .add(scene::ScenePlugin)
+            .add(render::MoleculeRenderPlugin)
+            .add(playback::PlaybackPlugin)
+            .add(movie::play::MoviePlayPlugin)
     }
 }

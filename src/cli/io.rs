@@ -37,7 +37,11 @@ pub fn load_molecule(path: Option<&Path>) -> Result<Molecule, Box<dyn Error>> {
     for warning in &loaded.warnings {
         eprintln!("molfocus: warning: {warning}");
     }
-    Ok(Molecule::new(name, loaded))
+    let molecule = Molecule::new(name, loaded);
+    Ok(match path {
+        Some(path) => molecule.with_path(path),
+        None => molecule,
+    })
 }
 
 fn file_name(path: &Path) -> String {

@@ -7,13 +7,13 @@
 use super::args::{StyleArgs, check_samples};
 use super::io::load_molecule;
 use crate::headless::HeadlessRenderer;
-use crate::movie::record::{Frames, Progress, Script, Sink};
-use crate::movie::{CameraPath, Turntable};
+use crate::movie::record::{Progress, Sink};
+use crate::movie::{CameraPath, MovieMoment, MovieSamples, Script, Turntable};
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, Lens, LookAt};
-use crate::render::{DepthOfFieldSettings, DofMode};
+use crate::render::DofMode;
+use crate::scene::Molecule;
 use crate::selection::Selection;
-use crate::structure::Structure;
-use crate::trajectory;
+use crate::trajectory::{self, Trajectory};
 use clap::Args;
 use glam::Vec3;
 use std::error::Error;
@@ -33,7 +33,8 @@ pub struct RecordArgs {
     /// Structure file (default: the one the path file names).
     #[arg(long, value_name = "FILE")]
     structure: Option<PathBuf>,
-    /// Trajectory (default: the one the path file names).
+    /// Trajectory (default: the one the path file names, or the structure file's own models
+    /// when it has several). A turntable shows its first frame.
     #[arg(long, value_name = "TRAJ")]
     traj: Option<PathBuf>,
     #[arg(long, default_value_t = 1280)]
@@ -89,9 +90,9 @@ fn parse_range(text: &str, total: usize) -> Result<std::ops::Range<usize>, Strin
     Ok(a..b)
 }
 
-fn load_script(
-    args: &RecordArgs,
-) -> Result<(Script, Structure, crate::scene::Molecule, Option<Frames>), Box<dyn Error>> {
+/// The movie, the molecule it shows and the trajectory it plays: the one named, or the
+/// structure file's own models when the path moves through frames (as the window plays them).
+fn load_script(args: &RecordArgs) -> Result<(Script, Molecule, Option<Trajectory>), Box<dyn Error>> {
     if args.focus.is_some() && args.turntable.is_none() {
         return Err("--focus is for --turntable; a path file focuses per keyframe (focus: Residues(\"A:42\"))".into());
     }
@@ -107,11 +108,10 @@ fn load_script(
     };
     // A path written in the viewer over its embedded molecule names no structure.
     let molecule = load_molecule(structure_file.as_deref())?;
-    let structure = (*molecule.structure).clone();
-    let frames = trajectory_file.map(|t| trajectory::open(&t, structure.atoms.len()).map(Frames::new)).transpose()?;
+    let structure = &molecule.structure;
     let script = match (script_path, args.turntable) {
         (Some(path), _) => {
-            let focus = path.focus_residues(&structure).map_err(|e| format!("{}: {e}", args.input.display()))?;
+            let focus = path.focus_residues(structure).map_err(|e| format!("{}: {e}", args.input.display()))?;
             Script::Path { path, focus }
         }
         (None, Some(degrees)) => {
@@ -138,7 +138,7 @@ fn load_script(
                 .as_ref()
                 .map(|text| {
                     let selection: Selection = text.parse()?;
-                    selection.residues(&structure).map_err(|e| Box::<dyn Error>::from(format!("--focus: {e}")))
+                    selection.residues(structure).map_err(|e| Box::<dyn Error>::from(format!("--focus: {e}")))
                 })
                 .transpose()?;
             let turn = Turntable { start, degrees, seconds: args.seconds, aperture_radius, mode: DofMode::Coverage };
@@ -146,7 +146,27 @@ fn load_script(
         }
         (None, None) => unreachable!("a path file unless --turntable"),
     };
-    Ok((script, structure, molecule, frames))
+    let own_models = (structure.model_count > 1 && script.plays_trajectory()).then(|| molecule.path.clone()).flatten();
+    let trajectory = trajectory_file.or(own_models).map(|t| trajectory::open(&t, structure.atoms.len())).transpose()?;
+    Ok((script, molecule, trajectory))
+}
+
+/// The lens samples of the reference and lens-mask (`None`: each mode's default), checked
+/// against every mode the movie shows, and each frame's camera: both before the first frame.
+fn check_movie(
+    args: &RecordArgs,
+    script: &Script,
+    frames: &std::ops::Range<usize>,
+) -> Result<Option<u32>, Box<dyn Error>> {
+    let modes = args.dof.map_or_else(|| script.modes(), |mode| vec![mode]);
+    for mode in modes {
+        check_samples(args.samples, mode)?;
+    }
+    for k in frames.clone() {
+        let t = k as f32 / args.fps;
+        script.shot(t, |_| None).look.validate().map_err(|e| format!("frame {k} (t = {t} s): {e}"))?;
+    }
+    Ok(args.samples.map(|n| n as u32))
 }
 
 pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
@@ -158,7 +178,7 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
         check_samples(args.samples, dof)?;
     }
     args.style.validate()?;
-    let (script, structure, molecule, mut frames) = load_script(&args)?;
+    let (script, molecule, trajectory) = load_script(&args)?;
     let total = (script.duration() * args.fps).round() as usize;
     if total == 0 {
         return Err("the movie is shorter than one frame".into());
@@ -167,13 +187,18 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
         Some(text) => parse_range(text, total)?,
         None => 0..total,
     };
+    let samples = check_movie(&args, &script, &range)?;
     let mut renderer = HeadlessRenderer::new(args.width, args.height)?;
     renderer.set_supersample(args.supersample)?;
-    args.style.apply(&mut renderer, &structure)?;
+    args.style.apply(&mut renderer, &molecule.structure)?;
     if let Script::Path { path: CameraPath { ambient_occlusion: Some(occlusion), .. }, .. } = &script {
         renderer.set_ambient_occlusion(*occlusion);
     }
     renderer.set_molecule(molecule);
+    if let Some(trajectory) = trajectory {
+        renderer.set_trajectory(trajectory);
+    }
+    renderer.play_movie(MovieMoment { script, time: 0.0, mode: args.dof, samples: MovieSamples::EachFrame(samples) });
     let mut sink = Sink::open(&args.output, args.width, args.height, args.fps)?;
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
     let now = Instant::now();
@@ -181,26 +206,13 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
         Progress { total: range.len(), done: 0, start: now, terminal: std::io::stderr().is_terminal(), last_line: now };
     let (mut render_time, mut encode_time) = (Duration::ZERO, Duration::ZERO);
     let outcome = (|| -> Result<(), Box<dyn Error>> {
-        let mut positions: Vec<Vec3> = structure.atoms.iter().map(|a| a.position).collect();
         for k in range.clone() {
             if INTERRUPTED.load(Ordering::SeqCst) {
                 return Err("interrupted".into());
             }
-            let t = k as f32 / args.fps;
-            let shot = script.shot(t, &structure, &positions);
-            if let (Some(frame), Some(frames)) = (shot.frame, frames.as_mut()) {
-                positions = frames.positions(frame)?;
-                renderer.set_atom_positions(&positions);
-            }
-            // The focus follows atoms that moved in this frame.
-            let shot = if frames.is_some() { script.shot(t, &structure, &positions) } else { shot };
-            let mode = args.dof.unwrap_or(shot.mode);
-            let samples = check_samples(args.samples, mode)?;
-            let settings = DepthOfFieldSettings::new(mode, shot.lens, samples);
-            renderer.set_camera(&shot.look)?;
-            renderer.set_depth_of_field(Some(settings))?;
+            renderer.set_movie_time(k as f32 / args.fps);
             let started = Instant::now();
-            let capture = renderer.render()?;
+            let capture = renderer.render().map_err(|e| format!("frame {k}: {e}"))?;
             render_time += started.elapsed();
             let started = Instant::now();
             sink.write(k, &capture)?;
@@ -261,24 +273,17 @@ pub fn bench(molecule: crate::scene::Molecule, width: u32, height: u32, frames: 
     };
     let mut renderer = HeadlessRenderer::new(width, height)?;
     renderer.set_molecule(molecule);
+    let script = Script::Turntable { turn, focus: None };
+    renderer.play_movie(MovieMoment { script, time: 0.0, mode: None, samples: MovieSamples::EachFrame(None) });
     let movie = std::env::temp_dir().join(format!("molfocus-bench-{}.mp4", std::process::id()));
     let mut sink = Sink::open(movie.to_str().unwrap_or("bench.mp4"), width, height, 30.0)?;
-    let set = |renderer: &mut HeadlessRenderer, k: usize| -> Result<(), Box<dyn Error>> {
-        let shot = turn.shot(k as f32, None);
-        renderer.set_camera(&shot.look)?;
-        let settings = DepthOfFieldSettings { mode: shot.mode, lens: shot.lens, samples: 1, samples_per_frame: 1 };
-        renderer.set_depth_of_field(Some(settings))?;
-        Ok(())
-    };
-    set(&mut renderer, 0)?;
     renderer.render()?;
     let (mut draw, mut readback, mut encode) = (Vec::new(), Vec::new(), Vec::new());
     for k in 0..frames {
-        set(&mut renderer, k)?;
+        renderer.set_movie_time(k as f32);
         renderer.set_benchmark_mode(true);
         draw.push(renderer.timed_frame());
         renderer.set_benchmark_mode(false);
-        set(&mut renderer, k)?;
         let t = Instant::now();
         let capture = renderer.render()?;
         readback.push(t.elapsed());

@@ -255,7 +255,8 @@ impl CameraPath {
         q0.slerp(q1, ease_in_out(s)) * Vec3::Y
     }
 
-    fn mode_of(&self, index: usize) -> DofMode {
+    /// The mode keyframe `index` sets or keeps from the keyframes before it (coverage at first).
+    pub fn mode_of(&self, index: usize) -> DofMode {
         self.keyframes[..=index].iter().rev().find_map(|key| key.dof).unwrap_or(DofMode::Coverage)
     }
 

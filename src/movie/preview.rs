@@ -1,15 +1,15 @@
 //! Authoring movies in the window: the path being written ([`MovieDraft`]), keyframes taken
 //! from the current view, and preview: the path played through the window's own camera, lens
-//! and trajectory, on the window's clock.
+//! and trajectory, on the window's clock, by the same systems that record it (`play`).
 
-use super::{CameraPath, Focus, Keyframe, path::PATH_VERSION};
+use super::play::MovieSystems;
+use super::{CameraPath, Focus, Keyframe, MovieMoment, MovieSamples, Script, path::PATH_VERSION};
 use crate::focus::{Autofocus, SelectedResidues};
-use crate::interact::{OrbitCamera, ViewerCommand, orbit::OrbitPose};
+use crate::interact::{OrbitCamera, ViewerCommand};
 use crate::occlusion::OcclusionSettings;
-use crate::optics::LookAt;
 use crate::playback::Playback;
 use crate::render::DepthOfFieldSettings;
-use crate::scene::{AtomPosition, Molecule, MoleculeEntities};
+use crate::scene::Molecule;
 use bevy::prelude::*;
 
 /// Seconds between a new keyframe and the one before it.
@@ -80,7 +80,10 @@ impl Plugin for MoviePlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<MovieDraft>().add_systems(
             Update,
-            (add_keyframe_on_request, preview_movie).chain().after(crate::interact::commands::keyboard_shortcuts),
+            (add_keyframe_on_request, preview_movie)
+                .chain()
+                .after(crate::interact::commands::keyboard_shortcuts)
+                .before(MovieSystems::Cue),
         );
     }
 }
@@ -139,17 +142,21 @@ fn add_keyframe_on_request(
     draft.message = None;
 }
 
-/// Plays the draft through the window's camera while the preview runs.
+/// Plays the draft through the window's camera while the preview runs: the moment shown is
+/// the draft's at the preview's time, and the shared movie systems (`play`) do the rest.
 fn preview_movie(
+    mut commands: Commands,
     time: Res<Time>,
     mut draft: ResMut<MovieDraft>,
     molecule: Option<Res<Molecule>>,
-    entities: Res<MoleculeEntities>,
-    atoms: Query<&AtomPosition>,
-    playback: Option<ResMut<Playback>>,
-    mut cameras: Query<(&mut OrbitCamera, &mut DepthOfFieldSettings, Option<&mut Autofocus>)>,
+    shown: Option<Res<MovieMoment>>,
 ) {
-    let Some((t, playing)) = draft.preview else { return };
+    let Some((t, playing)) = draft.preview else {
+        if shown.is_some() {
+            commands.remove_resource::<MovieMoment>();
+        }
+        return;
+    };
     let draft = &mut *draft;
     if draft.path.keyframes.len() < 2 || draft.path.keyframes.windows(2).any(|w| w[1].time <= w[0].time) {
         draft.preview = None;
@@ -157,6 +164,7 @@ fn preview_movie(
         return;
     }
     let Some(molecule) = molecule else { return };
+    // Resolved each frame: the draft and the molecule may change while it plays.
     let focus = match draft.path.focus_residues(&molecule.structure) {
         Ok(focus) => focus,
         Err(e) => {
@@ -164,34 +172,8 @@ fn preview_movie(
             return;
         }
     };
-    let structure = &molecule.structure;
-    let centroid = |key: usize| {
-        let residues = focus[key].as_ref()?;
-        let indices = residues.iter().flat_map(|&r| structure.residues[r as usize].atoms.clone());
-        let (sum, n) = indices
-            .filter_map(|i| entities.atoms.get(i as usize).and_then(|&e| atoms.get(e).ok()))
-            .fold((Vec3::ZERO, 0usize), |(s, n), p| (s + p.0, n + 1));
-        (n > 0).then(|| sum / n as f32)
-    };
-    let shot = draft.path.shot(t, centroid);
-    for (mut orbit, mut dof, autofocus) in &mut cameras {
-        let LookAt { eye, target, up, .. } = shot.look;
-        let rotation = Transform::from_translation(eye).looking_at(target, up).rotation;
-        orbit.set_pose(&OrbitPose { target, distance: eye.distance(target), rotation });
-        // A sharp stretch of the movie keeps the window's lens for when the preview ends.
-        if shot.mode == crate::render::DofMode::Off {
-            (dof.lens.focus_distance, dof.mode) = (shot.lens.focus_distance, shot.mode);
-        } else {
-            (dof.lens, dof.mode) = (shot.lens, shot.mode);
-        }
-        if let Some(mut autofocus) = autofocus {
-            autofocus.enabled = false;
-        }
-    }
-    if let (Some(frame), Some(mut playback)) = (shot.frame, playback) {
-        playback.playing = false;
-        playback.head.position = (frame as f64 - 1.0).clamp(0.0, playback.frame_count.saturating_sub(1) as f64);
-    }
+    let script = Script::Path { path: draft.path.clone(), focus };
+    commands.insert_resource(MovieMoment { script, time: t, mode: None, samples: MovieSamples::Camera });
     let next = t + time.delta_secs();
     draft.preview = (playing && next <= draft.path.duration()).then_some((next, true));
 }

@@ -1,52 +1,15 @@
-//! The recording engine: what a movie shows at time t (a keyframed path or a turntable, with
-//! focus following residues as the atoms move), trajectory frames read on demand, where frames
-//! go (MP4 or GIF through ffmpeg, or PNG files, never a truncated file under the final name),
-//! and progress on stderr. No command line here: `molfocus record` (`crate::cli::record`)
-//! drives it.
+//! The recording engine's output: where frames go (MP4 or GIF through ffmpeg, or PNG files,
+//! never a truncated file under the final name) and progress on stderr. What each frame shows
+//! comes from `play`, as in the window. No command line here: `molfocus record`
+//! (`crate::cli::record`) drives it.
 
-use super::{CameraPath, Shot, Turntable};
 use crate::render::FrameCapture;
 use crate::render::capture::save_png;
-use crate::structure::Structure;
-use crate::trajectory::Trajectory;
-use glam::Vec3;
 use std::error::Error;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::time::{Duration, Instant};
-
-/// What the movie shows when: a keyframed path or a turntable.
-pub enum Script {
-    Path { path: CameraPath, focus: Vec<Option<Vec<u32>>> },
-    Turntable { turn: Turntable, focus: Option<Vec<u32>> },
-}
-
-fn centroid(structure: &Structure, positions: &[Vec3], residues: &[u32]) -> Option<Vec3> {
-    let atoms = residues.iter().flat_map(|&r| structure.residues[r as usize].atoms.clone());
-    let (sum, n) = atoms.fold((Vec3::ZERO, 0usize), |(s, n), i| (s + positions[i as usize], n + 1));
-    (n > 0).then(|| sum / n as f32)
-}
-
-impl Script {
-    pub fn duration(&self) -> f32 {
-        match self {
-            Script::Path { path, .. } => path.duration(),
-            Script::Turntable { turn, .. } => turn.seconds,
-        }
-    }
-
-    pub fn shot(&self, t: f32, structure: &Structure, positions: &[Vec3]) -> Shot {
-        match self {
-            Script::Path { path, focus } => {
-                path.shot(t, |key| focus[key].as_ref().and_then(|r| centroid(structure, positions, r)))
-            }
-            Script::Turntable { turn, focus } => {
-                turn.shot(t, focus.as_ref().and_then(|r| centroid(structure, positions, r)))
-            }
-        }
-    }
-}
 
 /// Where frames go.
 pub enum Sink {
@@ -145,39 +108,6 @@ impl Sink {
             let _ = child.wait();
             let _ = std::fs::remove_file(partial);
         }
-    }
-}
-
-/// Trajectory frames read on demand, the last two kept (a movie walks forwards).
-pub struct Frames {
-    trajectory: Trajectory,
-    cached: Vec<(usize, Vec<Vec3>)>,
-}
-
-impl Frames {
-    pub fn positions(&mut self, frame: f32) -> Result<Vec<Vec3>, Box<dyn Error>> {
-        let n = self.trajectory.source.frame_count();
-        let at = (frame - 1.0).clamp(0.0, (n - 1) as f32);
-        let (a, t) = (at.floor() as usize, at.fract());
-        let b = (a + 1).min(n - 1);
-        for index in [a, b] {
-            if !self.cached.iter().any(|(i, _)| *i == index) {
-                let mut out = Vec::new();
-                self.trajectory.source.read_frame(index, &mut out)?;
-                self.cached.push((index, out));
-                if self.cached.len() > 2 {
-                    self.cached.remove(0);
-                }
-            }
-        }
-        let get = |i: usize| &self.cached.iter().find(|(k, _)| *k == i).expect("cached above").1;
-        Ok(get(a).iter().zip(get(b)).map(|(p, q)| p.lerp(*q, t)).collect())
-    }
-}
-
-impl Frames {
-    pub fn new(trajectory: Trajectory) -> Self {
-        Self { trajectory, cached: Vec::new() }
     }
 }
 

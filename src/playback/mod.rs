@@ -1,5 +1,5 @@
-//! Trajectory playback in the window: a trajectory opens on a background thread, a decoder
-//! thread ([`FrameStream`]) reads the frames around the play head ahead of time, and applying
+//! Trajectory playback, in the window and in recorded movies: a trajectory opens on a
+//! background thread, a decoder thread ([`FrameStream`]) reads the frames around the play head ahead of time, and applying
 //! a frame writes the atoms' positions in place (no entity churn; the renderer then uploads
 //! only the sphere buffer). Autofocus reads the atoms as they are, so the focal plane follows
 //! the selection as it moves, through the same focus pull.
@@ -49,7 +49,7 @@ pub struct Playback {
 const PREFETCH: usize = 6;
 
 impl Playback {
-    fn new(stream: FrameStream) -> Self {
+    pub fn new(stream: FrameStream) -> Self {
         Self {
             frame_count: stream.frame_count,
             path: stream.path.clone(),
@@ -66,10 +66,31 @@ impl Playback {
         }
     }
 
+    /// The frames under the play head: `(a, b, t)` shows `a + t (b - a)`.
+    fn under_head(&self) -> (usize, usize, f32) {
+        self.head.frames(self.frame_count, self.mode, self.interpolate)
+    }
+
+    /// Whether the atoms show the frame under the play head.
+    pub fn shows_head(&self) -> bool {
+        self.shown == Some(self.under_head())
+    }
+
+    /// Waits (up to `timeout`) until the frames under the play head are decoded, so that the
+    /// next update shows them: for headless renders, which must not race the decoder. A frame
+    /// that cannot be read is an error naming it.
+    pub fn wait_for_head(&mut self, timeout: std::time::Duration) -> Result<(), TrajectoryError> {
+        let (a, b, _) = self.under_head();
+        let stream = self.stream.get_mut().unwrap_or_else(|e| e.into_inner());
+        stream.wait_for(a, timeout)?;
+        stream.wait_for(b, timeout)?;
+        Ok(())
+    }
+
     /// The frames to decode now, most urgent first: what is shown, then ahead of the head.
     fn wanted(&self) -> Vec<usize> {
         let n = self.frame_count;
-        let (a, b, _) = self.head.frames(n, self.mode, self.interpolate);
+        let (a, b, _) = self.under_head();
         let mut wanted = vec![a, b];
         let mut ahead = self.head;
         for _ in 0..PREFETCH {
@@ -81,23 +102,37 @@ impl Playback {
     }
 }
 
+/// The systems that move the play head and write its frame into the atoms.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PlaybackSystems;
+
+/// Playing a trajectory put in the world as [`Playback`]: the window and the offline
+/// recorder alike.
 pub struct PlaybackPlugin;
 
 impl Plugin for PlaybackPlugin {
     fn build(&self, app: &mut App) {
         // The messages it reads and writes, should the window's input plugins be absent.
-        app.add_message::<OpenTrajectory>().add_message::<ViewerCommand>().add_message::<FrameAtoms>().add_systems(
+        app.add_message::<ViewerCommand>().add_message::<FrameAtoms>().add_systems(
             Update,
-            (
-                play_models_of_new_molecule,
-                forget_trajectory_of_old_molecule,
-                start_opening_trajectories,
-                finish_opening_trajectory,
-                playback_commands,
-                advance_play_head,
-                apply_trajectory_frame,
-            )
-                .chain(),
+            (forget_trajectory_of_old_molecule, playback_commands, advance_play_head, apply_trajectory_frame)
+                .chain()
+                .in_set(PlaybackSystems),
+        );
+    }
+}
+
+/// The window's way in: trajectories opened on request (a file dropped or named on the
+/// command line) and the models of a multi-model structure, off the main thread.
+pub struct OpenTrajectoriesPlugin;
+
+impl Plugin for OpenTrajectoriesPlugin {
+    fn build(&self, app: &mut App) {
+        app.add_message::<OpenTrajectory>().add_systems(
+            Update,
+            (play_models_of_new_molecule, start_opening_trajectories, finish_opening_trajectory)
+                .chain()
+                .before(PlaybackSystems),
         );
     }
 }
@@ -210,14 +245,15 @@ fn apply_trajectory_frame(
     let Some(mut playback) = playback else { return };
     let playback = &mut *playback;
     let wanted = playback.wanted();
+    let shown = playback.under_head();
     let stream = playback.stream.get_mut().unwrap_or_else(|e| e.into_inner());
     stream.want(&wanted);
     for error in stream.receive() {
         error!("{error}");
         playback.errors.push(error.to_string());
     }
-    let shown = playback.head.frames(playback.frame_count, playback.mode, playback.interpolate);
-    if playback.shown == Some(shown) {
+    // Before the molecule's atoms are spawned there is nothing to write the frame into.
+    if playback.shown == Some(shown) || atoms.is_empty() {
         return;
     }
     let (a, b, t) = shown;

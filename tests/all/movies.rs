@@ -225,3 +225,77 @@ fn a_movie_plays_its_trajectory_on_the_movie_clock() {
     assert_ne!(frames[0].1, frames[14].1);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A multi-model structure is its own trajectory, as in the window: a path that names no
+/// trajectory but moves through frames plays the models.
+#[test]
+fn a_movie_over_a_multi_model_file_plays_its_models() {
+    let dir = scratch("models");
+    let path = dir.join("models.ron");
+    let text = format!(
+        r#"(version: 1, structure: "{}", keyframes: [
+            (time: 0, eye: (0, 0, 60), target: (0, 0, 0), dof: Off, frame: 1),
+            (time: 1, eye: (0, 0, 60), target: (0, 0, 0), frame: 24),
+        ])"#,
+        data("nmr_neopetrosiamide.pdb").display()
+    );
+    std::fs::write(&path, text).unwrap();
+    let pattern = dir.join("%02d.png");
+    let run = record(&path, pattern.to_str().unwrap(), &[]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let frames = pngs(&dir);
+    assert_eq!(frames.len(), 15);
+    assert!(frames[0].1 != frames[14].1, "model 1 and model 23 differ");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The window's preview plays the draft through the same movie systems as `record`: the
+/// moment it shows is the draft's at the preview's time, and stopping it hands the camera back.
+#[test]
+fn the_window_preview_shows_the_draft_through_the_movie_systems() {
+    use bevy::prelude::*;
+    use molfocus::interact::OrbitCamera;
+    use molfocus::movie::play::MoviePlayPlugin;
+    use molfocus::movie::preview::{MovieDraft, MoviePlugin};
+    use molfocus::movie::{CameraPath, MovieMoment};
+    use molfocus::optics::{DofMode, Lens, LookAt};
+    use molfocus::playback::PlaybackPlugin;
+    use molfocus::render::{DepthOfFieldSettings, MoleculeView};
+    use molfocus::scene::{Molecule, ScenePlugin};
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin, MoviePlayPlugin, MoviePlugin));
+    app.insert_resource(Molecule::new("adk", molfocus::structure::load_path(&data("adk_open.pdb")).unwrap()));
+    let start = LookAt { eye: Vec3::Z * 50.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
+    let lens = Lens { focus_distance: 50.0, aperture_radius: 2.0 };
+    app.world_mut().spawn((
+        Transform::default(),
+        Projection::default(),
+        MoleculeView::default(),
+        OrbitCamera::from_look_at(&start),
+        DepthOfFieldSettings { mode: DofMode::Coverage, lens, samples: 256, samples_per_frame: 4 },
+    ));
+    let path = CameraPath::parse(
+        "draft.ron",
+        r#"(version: 1, keyframes: [
+            (time: 0, eye: (-3.7, 9.6, 140), target: (-3.7, 9.6, 14.3), aperture: 6, dof: Reference),
+            (time: 2, eye: (40, 9.6, 110), target: (-3.7, 9.6, 14.3), focus: Residues("150")),
+        ])"#,
+    )
+    .unwrap();
+    let mut draft = app.world_mut().resource_mut::<MovieDraft>();
+    draft.path.keyframes = path.keyframes.clone();
+    draft.preview = Some((2.0, false));
+    app.update();
+    let moment = app.world().get_resource::<MovieMoment>().expect("the preview shows a moment").clone();
+    assert_eq!(moment.time, 2.0);
+    let world = app.world_mut();
+    let (transform, orbit, dof) =
+        world.query::<(&Transform, &OrbitCamera, &DepthOfFieldSettings)>().single(world).unwrap();
+    assert!(transform.translation.distance(Vec3::new(40.0, 9.6, 110.0)) < 1e-3, "{}", transform.translation);
+    assert!(orbit.target.distance(Vec3::new(-3.7, 9.6, 14.3)) < 1e-3);
+    assert_eq!((dof.mode, dof.samples, dof.samples_per_frame), (DofMode::Reference, 256, 4));
+    assert!((dof.lens.aperture_radius - 6.0).abs() < 1e-4);
+    app.world_mut().resource_mut::<MovieDraft>().preview = None;
+    app.update();
+    assert!(app.world().get_resource::<MovieMoment>().is_none(), "a stopped preview shows no movie");
+}

@@ -188,10 +188,10 @@ fn bad_trajectories_are_clear_errors_naming_file_and_frame() {
 #[test]
 fn playback_writes_frames_into_the_same_atom_entities() {
     use bevy::prelude::*;
-    use molfocus::playback::{OpenTrajectory, Playback, PlaybackPlugin};
+    use molfocus::playback::{OpenTrajectoriesPlugin, OpenTrajectory, Playback, PlaybackPlugin};
     use molfocus::scene::{AtomIndex, AtomPosition, Molecule, ScenePlugin};
     let mut app = App::new();
-    app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin));
+    app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin, OpenTrajectoriesPlugin));
     let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
     app.insert_resource(Molecule::new("adk", loaded));
     app.update();
@@ -237,11 +237,11 @@ fn autofocus_follows_a_moving_residue() {
     use bevy::prelude::*;
     use molfocus::focus::{Autofocus, FocusPlugin, SelectedResidues};
     use molfocus::optics::Lens;
-    use molfocus::playback::{OpenTrajectory, Playback, PlaybackPlugin};
+    use molfocus::playback::{OpenTrajectoriesPlugin, OpenTrajectory, Playback, PlaybackPlugin};
     use molfocus::render::{DepthOfFieldSettings, DofMode};
     use molfocus::scene::{Molecule, ScenePlugin};
     let mut app = App::new();
-    app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin, FocusPlugin));
+    app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin, OpenTrajectoriesPlugin, FocusPlugin));
     let structure = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
     let residue = 150u32;
     app.insert_resource(SelectedResidues::only(&structure.structure, residue));
@@ -290,4 +290,87 @@ fn autofocus_follows_a_moving_residue() {
         targets.push(target);
     }
     assert!((targets[0] - targets[1]).abs() > 0.5, "the residue moves in depth: {targets:?}");
+}
+
+/// One code path for "where are the camera, the focus and the trajectory at time t": the movie
+/// systems put the play head on the path's frame, and the camera and the focus on the shot
+/// whose residue centroid is taken from that frame's atoms, for a recording's camera (all lens
+/// samples each frame) and for the window's (an orbit camera and autofocus, its own samples).
+#[test]
+fn a_movie_moment_places_play_head_camera_and_focus_from_the_frame_it_shows() {
+    use bevy::prelude::*;
+    use molfocus::focus::Autofocus;
+    use molfocus::interact::OrbitCamera;
+    use molfocus::movie::play::MoviePlayPlugin;
+    use molfocus::movie::{CameraPath, MovieMoment, MovieSamples, Script};
+    use molfocus::optics::{DofMode, Lens, LookAt};
+    use molfocus::playback::{Playback, PlaybackPlugin};
+    use molfocus::render::{DepthOfFieldSettings, MoleculeView};
+    use molfocus::scene::{Molecule, ScenePlugin};
+    let structure = load_path(&data("adk_open.pdb")).unwrap().structure;
+    let path = CameraPath::parse(
+        "test.ron",
+        r#"(version: 1, keyframes: [
+            (time: 0, eye: (-3.7, 9.6, 140), target: (-3.7, 9.6, 14.3), aperture: 6, frame: 1, focus: Residues("150")),
+            (time: 2, eye: (60, 20, 60), target: (0, 10, 10), frame: 98, focus: Residues("150"), dof: Reference),
+        ])"#,
+    )
+    .unwrap();
+    let focus = path.focus_residues(&structure).unwrap();
+    let script = Script::Path { path, focus };
+    let residue = structure.residues[149].atoms.clone();
+    let mut direct = open(&data("adk_dims.dcd"), 3341).unwrap();
+    // The recording's mode is overridden (as `record --dof` does); the window's is the path's.
+    let cases =
+        [(MovieSamples::EachFrame(Some(16)), Some(DofMode::LensMask), false), (MovieSamples::Camera, None, true)];
+    for (samples, mode, window) in cases {
+        let mut app = App::new();
+        app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin, MoviePlayPlugin));
+        app.insert_resource(Molecule::new("adk", load_path(&data("adk_open.pdb")).unwrap()));
+        app.update();
+        app.insert_resource(Playback::new(FrameStream::new(open(&data("adk_dims.dcd"), 3341).unwrap())));
+        let start = LookAt { eye: Vec3::Z * 50.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
+        let camera = app.world_mut().spawn((Transform::default(), Projection::default(), MoleculeView::default())).id();
+        if window {
+            let lens = Lens { focus_distance: 50.0, aperture_radius: 2.0 };
+            app.world_mut().entity_mut(camera).insert((
+                OrbitCamera::from_look_at(&start),
+                Autofocus::default(),
+                DepthOfFieldSettings { mode: DofMode::Coverage, lens, samples: 256, samples_per_frame: 4 },
+            ));
+        }
+        let time = 1.3;
+        app.insert_resource(MovieMoment { script: script.clone(), time, mode, samples });
+        for _ in 0..200 {
+            app.update();
+            let mut playback = app.world_mut().resource_mut::<Playback>();
+            if playback.shows_head() {
+                break;
+            }
+            playback.wait_for_head(Duration::from_secs(20)).unwrap();
+        }
+        // Shown: frame 1 + 97 * 1.3 / 2 = 64.05, blended between frames 64 and 65 (from 1).
+        let playback = app.world().resource::<Playback>();
+        assert_eq!(playback.shown.map(|(a, b, _)| (a, b)), Some((63, 64)));
+        let blend = playback.shown.unwrap().2;
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        direct.source.read_frame(63, &mut a).unwrap();
+        direct.source.read_frame(64, &mut b).unwrap();
+        let atoms: Vec<Vec3> = residue.clone().map(|i| a[i as usize].lerp(b[i as usize], blend)).collect();
+        let centroid = atoms.iter().copied().sum::<Vec3>() / atoms.len() as f32;
+        let shot = script.shot(time, |_| Some(centroid));
+        let world = app.world_mut();
+        let (transform, dof) = world.query::<(&Transform, &DepthOfFieldSettings)>().single(world).unwrap();
+        assert!(transform.translation.distance(shot.look.eye) < 1e-4);
+        let focus = dof.lens.focus_distance;
+        assert!((focus - shot.lens.focus_distance).abs() < 1e-3, "{focus} vs {}", shot.lens.focus_distance);
+        assert_eq!(dof.mode, mode.unwrap_or(DofMode::Coverage));
+        let expected = if window { (256, 4) } else { (16, 16) };
+        assert_eq!((dof.samples, dof.samples_per_frame), expected, "window: {window}");
+        if window {
+            let (orbit, autofocus) = world.query::<(&OrbitCamera, &Autofocus)>().single(world).unwrap();
+            assert!(orbit.target.distance(shot.look.target) < 1e-4);
+            assert!(!autofocus.enabled, "the movie's focus keys drive the focus");
+        }
+    }
 }

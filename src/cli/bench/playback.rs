@@ -4,7 +4,7 @@
 //! `--replicate N`, the trajectory is replicated as the structure is (written once to a
 //! temporary XTC file), for millions of moving atoms.
 
-use crate::playback::{Playback, PlaybackPlugin};
+use crate::playback::{OpenTrajectoriesPlugin, Playback, PlaybackPlugin};
 use crate::scene::{Molecule, ScenePlugin};
 use crate::trajectory;
 use bevy::prelude::*;
@@ -101,7 +101,7 @@ fn measure(molecule: Molecule, path: &Path, atoms: usize) -> Result<(), Box<dyn 
 
     // The main thread: the playback systems in an app with the molecule's entities.
     let mut app = App::new();
-    app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin));
+    app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin, OpenTrajectoriesPlugin));
     app.insert_resource(molecule);
     app.update();
     app.world_mut().write_message(crate::playback::OpenTrajectory(path.to_path_buf()));

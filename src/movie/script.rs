@@ -1,0 +1,55 @@
+//! What a movie shows when: a keyframed camera path or a turntable, with the residues each
+//! focus follows resolved against the structure. Plain Rust; `play` shows it through the app's
+//! systems, in the window's preview and in `molfocus record` alike.
+
+use super::{CameraPath, Shot, Turntable};
+use crate::optics::DofMode;
+use glam::Vec3;
+
+#[derive(Clone, Debug)]
+pub enum Script {
+    /// A camera path; `focus[k]` holds the residues keyframe `k` focuses on, if any.
+    Path { path: CameraPath, focus: Vec<Option<Vec<u32>>> },
+    /// A turntable, focused on these residues (None: the centre of the turn).
+    Turntable { turn: Turntable, focus: Option<Vec<u32>> },
+}
+
+impl Script {
+    pub fn duration(&self) -> f32 {
+        match self {
+            Script::Path { path, .. } => path.duration(),
+            Script::Turntable { turn, .. } => turn.seconds,
+        }
+    }
+
+    /// The shot at time `t`; `centroid` says where the centroid of some residues is now.
+    pub fn shot(&self, t: f32, centroid: impl Fn(&[u32]) -> Option<Vec3>) -> Shot {
+        match self {
+            Script::Path { path, focus } => path.shot(t, |key| focus[key].as_deref().and_then(&centroid)),
+            Script::Turntable { turn, focus } => turn.shot(t, focus.as_deref().and_then(centroid)),
+        }
+    }
+
+    /// Whether the movie moves through trajectory frames (a turntable never does).
+    pub fn plays_trajectory(&self) -> bool {
+        match self {
+            Script::Path { path, .. } => {
+                path.trajectory_rate.is_some() || path.keyframes.iter().any(|k| k.frame.is_some())
+            }
+            Script::Turntable { .. } => false,
+        }
+    }
+
+    /// Every depth-of-field mode the movie shows, so that settings which depend on the mode
+    /// (the lens samples) are checked before the first frame rather than halfway through.
+    pub fn modes(&self) -> Vec<DofMode> {
+        match self {
+            Script::Path { path, .. } => {
+                let mut modes: Vec<DofMode> = (0..path.keyframes.len()).map(|k| path.mode_of(k)).collect();
+                modes.dedup();
+                modes
+            }
+            Script::Turntable { turn, .. } => vec![turn.mode],
+        }
+    }
+}
