@@ -14,26 +14,9 @@
 #import molfocus::optics::coc_radius
 #import molfocus::shading::shade
 #import molfocus::sphere::sphere_entry
-#import molfocus::lens_mask_params::{MaskParams, MAX_WORDS, STAT_NODES, STAT_LOST_FRAGMENTS, LOST_FIXED, band_pixel, focal_point, jitter_slot, jitter_reach}
+#import molfocus::lens_mask_bindings::{params, lens_pattern, cell_starts, heads, links, masks, counters, lost}
+#import molfocus::lens_mask_params::{MAX_WORDS, STAT_NODES, STAT_LOST_FRAGMENTS, LOST_FIXED, band_pixel, focal_point, jitter_slot, jitter_reach}
 
-@group(2) @binding(0) var<uniform> params: MaskParams;
-// The lens pattern: N points of the unit disc (scaled by the aperture radius), the
-// reference's own, sorted into a LENS_GRID x LENS_GRID grid over [-1, 1]^2: the samples of
-// cell i are lens_pattern[cell_starts[i]..cell_starts[i + 1]], and bit k of a mask is
-// lens_pattern[k].
-@group(2) @binding(1) var<storage, read> lens_pattern: array<vec2<f32>>;
-@group(2) @binding(2) var<storage, read> cell_starts: array<u32>;
-// Per pixel: 1 + the newest node of its list (0: empty).
-@group(2) @binding(3) var<storage, read_write> heads: array<atomic<u32>>;
-// Per node: 1 + the next node (0: end) and the atom.
-@group(2) @binding(4) var<storage, read_write> links: array<vec2<u32>>;
-// Per node: `params.words` mask words.
-@group(2) @binding(5) var<storage, read_write> masks: array<u32>;
-// [0]: nodes taken from the pool (it runs past the capacity when fragments are lost); then the
-// `STAT_*` words.
-@group(2) @binding(6) var<storage, read_write> counters: array<atomic<u32>>;
-// Per pixel: colour sums of lost fragments in 1/LOST_FIXED, and their sample count.
-@group(2) @binding(7) var<storage, read_write> lost: array<atomic<u32>>;
 // Atom indices sorted back to front by view depth (the coverage shells' order): each pixel's
 // list, pushed at its head, then comes out nearly sorted front to back, which the resolve's
 // insertion sort takes in linear time. Only a hint: the resolve is exact in any order.

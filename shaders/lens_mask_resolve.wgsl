@@ -19,16 +19,8 @@
 #import molfocus::atoms::{view, view_sphere, atom_albedo, atom_occluded, view_occlusion}
 #import molfocus::shading::{shade, SHADING_FLAT}
 #import molfocus::focal_plane::with_focal_plane
-#import molfocus::lens_mask_params::{MaskParams, LOST_FIXED, band_pixel, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, ray_entry_depth, focal_point, jitter_slot}
-
-@group(2) @binding(0) var<uniform> params: MaskParams;
-@group(2) @binding(1) var<storage, read> lens_pattern: array<vec2<f32>>;
-@group(2) @binding(2) var<storage, read> cell_starts: array<u32>;
-@group(2) @binding(3) var<storage, read_write> heads: array<u32>;
-@group(2) @binding(4) var<storage, read_write> links: array<vec2<u32>>;
-@group(2) @binding(5) var<storage, read_write> masks: array<u32>;
-@group(2) @binding(6) var<storage, read_write> counters: array<atomic<u32>>;
-@group(2) @binding(7) var<storage, read_write> lost: array<u32>;
+#import molfocus::lens_mask_bindings::{params, lens_pattern, heads, links, masks, counters, lost}
+#import molfocus::lens_mask_params::{LOST_FIXED, band_pixel, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, ray_entry_depth, focal_point, jitter_slot}
 
 const MAX_KEPT: u32 = 64u;
 const MAX_SAMPLES: u32 = #{LENS_MASK_MAX_SAMPLES}u;
@@ -51,8 +43,8 @@ fn front_depth(sphere: vec4<f32>) -> f32 {
 @fragment
 fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let index = band_pixel(params, position.xy);
-    let head = heads[index];
-    let lost_samples = lost[index * 4u + 3u];
+    let head = atomicLoad(&heads[index]);
+    let lost_samples = atomicLoad(&lost[index * 4u + 3u]);
     if head == 0u && lost_samples == 0u {
         return vec4<f32>(params.background.rgb, 1.0);
     }
@@ -179,7 +171,11 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
     if lost_samples > 0u {
         // The pool ran out while the atoms were drawn back to front, so the lost fragments are
         // the nearest ones: their mean colour goes over the rest with their lens coverage.
-        let lost_sum = vec3<f32>(f32(lost[index * 4u]), f32(lost[index * 4u + 1u]), f32(lost[index * 4u + 2u]));
+        let lost_sum = vec3<f32>(
+            f32(atomicLoad(&lost[index * 4u])),
+            f32(atomicLoad(&lost[index * 4u + 1u])),
+            f32(atomicLoad(&lost[index * 4u + 2u])),
+        );
         let alpha = min(f32(lost_samples) / f32(n), 1.0);
         colour = mix(colour, lost_sum / LOST_FIXED / f32(lost_samples), alpha);
         atomicAdd(&counters[STAT_DEGRADED_PIXELS], 1u);

@@ -27,6 +27,11 @@ pub const SHADERS: &[(Handle<Shader>, &str, &str)] = &[
         include_str!("../../shaders/lens_mask_params.wgsl"),
     ),
     (
+        uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a08"),
+        "lens_mask_bindings.wgsl",
+        include_str!("../../shaders/lens_mask_bindings.wgsl"),
+    ),
+    (
         uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a07"),
         "lens_average.wgsl",
         include_str!("../../shaders/lens_average.wgsl"),
