@@ -26,23 +26,29 @@ pub const DEFAULT_MOLECULE: (&str, &[u8]) = ("adk_open.pdb", include_bytes!("../
 
 const BACKGROUND: [u8; 3] = [18, 20, 24];
 
+/// How the viewer starts: what `molfocus view` was asked for.
 pub struct ViewerOptions {
+    /// The structure file to open (none: the embedded default molecule).
     pub file: Option<PathBuf>,
     /// Save a screenshot of the window here once the molecule has been drawn, then exit.
     pub screenshot: Option<PathBuf>,
+    /// The depth-of-field mode to open with.
     pub dof: DofMode,
     /// Aperture radius to start with, Å (default f/2).
     pub aperture: Option<f32>,
     /// Residues to select once the molecule is loaded (the focus pulls to them).
     pub select: Option<Selection>,
+    /// Whether the focal-plane overlay starts on.
     pub show_focal_plane: bool,
     /// Report the viewer's state to this file whenever it changes (`viewer_state`).
     pub state_file: Option<PathBuf>,
     /// A trajectory of the structure to play.
     pub trajectory: Option<PathBuf>,
+    /// Ambient occlusion to start with.
     pub occlusion: OcclusionSettings,
 }
 
+/// Opens the window and runs the viewer until it is closed.
 pub fn run_viewer(options: ViewerOptions) -> AppExit {
     let mut app = App::new();
     app.add_plugins(DefaultPlugins.set(WindowPlugin {

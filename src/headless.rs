@@ -34,27 +34,43 @@ const FRAME_DECODE_TIMEOUT: Duration = Duration::from_secs(120);
 /// Frames to wait for the first complete image (pipelines compile synchronously headless, so
 /// two or three suffice; the rest is a margin for slow drivers).
 const MAX_FRAMES_UNTIL_READY: u32 = 120;
+/// The largest image side the renderer draws, pixels.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
 
+/// Why a headless render failed.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
     #[error(
         "the renderer produced no image of the molecule within {0} frames; is a Vulkan driver installed? (without a GPU: Mesa's lavapipe, Debian package mesa-vulkan-drivers)"
     )]
+    /// No complete image within this many frames.
     NotReady(u32),
     #[error("image size {0}x{1} is outside 1..={MAX_IMAGE_SIDE} pixels per side")]
+    /// The image size asked for (width, height).
     BadSize(u32, u32),
     #[error("{0}")]
+    /// The camera or lens cannot be set (the reason).
     Camera(String),
     #[error(transparent)]
+    /// A trajectory frame under the play head could not be read.
     Trajectory(#[from] TrajectoryError),
     #[error(
         "supersampling {factor} x {factor} of a {width}x{height} image needs a {}x{} image; the most is {MAX_IMAGE_SIDE} per side (and {MAX_SUPERSAMPLE} x {MAX_SUPERSAMPLE} samples)",
         width * factor, height * factor
     )]
-    BadSupersample { factor: u32, width: u32, height: u32 },
+    /// Supersampling that cannot be rendered at this size.
+    BadSupersample {
+        /// Samples per pixel side asked for.
+        factor: u32,
+        /// Image width, pixels.
+        width: u32,
+        /// Image height, pixels.
+        height: u32,
+    },
 }
 
+/// A renderer without a window: set the scene, then [`HeadlessRenderer::render`] returns
+/// the frame read back.
 pub struct HeadlessRenderer {
     app: App,
     camera: Entity,
@@ -90,6 +106,7 @@ pub fn headless_default_plugins() -> PluginGroupBuilder {
     }
 }
 
+/// Checks an image size against [`MAX_IMAGE_SIDE`].
 pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
     if !(1..=MAX_IMAGE_SIDE).contains(&width) || !(1..=MAX_IMAGE_SIDE).contains(&height) {
         return Err(RenderError::BadSize(width, height));
@@ -112,6 +129,7 @@ fn target_image(app: &mut App, width: u32, height: u32) -> RenderTarget {
 }
 
 impl HeadlessRenderer {
+    /// A renderer drawing `width` x `height` images (pipelines are compiled on the first render).
     pub fn new(width: u32, height: u32) -> Result<Self, RenderError> {
         check_size(width, height)?;
         let mut app = App::new();
@@ -183,6 +201,7 @@ impl HeadlessRenderer {
         self.frames.try_iter().for_each(drop);
     }
 
+    /// Shows this molecule from the next frame on.
     pub fn set_molecule(&mut self, molecule: Molecule) {
         self.app.world_mut().insert_resource(molecule);
     }
@@ -223,6 +242,7 @@ impl HeadlessRenderer {
         }
     }
 
+    /// Places the camera; the error says why a look cannot be used.
     pub fn set_camera(&mut self, look: &LookAt) -> Result<(), RenderError> {
         look.validate().map_err(RenderError::Camera)?;
         let mut camera = self.app.world_mut().entity_mut(self.camera);
@@ -230,6 +250,7 @@ impl HeadlessRenderer {
         Ok(())
     }
 
+    /// Flat or lit shading.
     pub fn set_shading(&mut self, shading: Shading) {
         self.molecule_view().shading = shading;
     }
@@ -243,6 +264,7 @@ impl HeadlessRenderer {
         self.app.world_mut().get_mut::<MoleculeView>(self.camera).expect("the renderer's camera is a molecule view")
     }
 
+    /// The background colour, sRGB.
     pub fn set_background(&mut self, rgb: [u8; 3]) {
         let mut camera = self.app.world_mut().entity_mut(self.camera);
         if let Some(mut camera) = camera.get_mut::<Camera>() {
@@ -277,6 +299,7 @@ impl HeadlessRenderer {
         };
     }
 
+    /// Colours the atoms by this scheme.
     pub fn set_coloring(&mut self, scheme: ColorScheme) {
         self.app.world_mut().insert_resource(Coloring(scheme));
     }
@@ -291,6 +314,7 @@ impl HeadlessRenderer {
         self.app.world_mut().insert_resource(AmbientOcclusion(settings));
     }
 
+    /// Multiplies every van der Waals radius (1.0: space-filling).
     pub fn set_radius_scale(&mut self, scale: f32) {
         self.app.world_mut().insert_resource(RadiusScale(scale));
     }

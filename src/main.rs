@@ -1,3 +1,6 @@
+//! The `molfocus` command: the viewer, and headless rendering, comparison, recording and
+//! benchmarks (`molfocus --help`).
+
 use std::process::ExitCode;
 
 fn main() -> ExitCode {

@@ -5,11 +5,15 @@
 /// An image in linear RGB, row-major, top row first.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinearImage {
+    /// Width, pixels.
     pub width: u32,
+    /// Height, pixels.
     pub height: u32,
+    /// Linear RGB per pixel, row by row.
     pub rgb: Vec<[f32; 3]>,
 }
 
+/// An sRGB byte as linear light (the sRGB transfer function).
 pub fn srgb_to_linear(c: u8) -> f32 {
     let c = c as f32 / 255.0;
     if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
@@ -29,6 +33,7 @@ pub fn linear_to_srgb8(v: f32) -> u8 {
 }
 
 impl LinearImage {
+    /// An RGBA8 sRGB image in linear light (alpha dropped).
     pub fn from_srgb8(rgba: &[u8], width: u32, height: u32) -> Self {
         let lut = srgb8_to_linear_table();
         let rgb = rgba.chunks_exact(4).map(|p| [lut[p[0] as usize], lut[p[1] as usize], lut[p[2] as usize]]).collect();

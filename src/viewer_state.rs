@@ -15,9 +15,12 @@ use std::sync::atomic::Ordering;
 /// Frames with atoms drawn before the viewer reports itself ready for input.
 pub const READY_AFTER_DRAWN_FRAMES: u64 = 30;
 
+/// Where the viewer reports its state, and what it wrote last.
 #[derive(Resource)]
 pub struct StateFile {
+    /// The file.
     pub path: PathBuf,
+    /// The last text written (the file is rewritten only when it changes).
     pub written: String,
 }
 
@@ -25,6 +28,7 @@ fn or_dash<T: std::fmt::Display>(value: Option<T>) -> String {
     value.map_or_else(|| "-".to_string(), |v| v.to_string())
 }
 
+/// Writes the viewer's state to the file whenever it changed (the window tests read it).
 pub fn write_state_file(
     mut file: ResMut<StateFile>,
     drawn: Res<DrawnFrames>,

@@ -15,8 +15,10 @@ use std::error::Error;
 /// How a headless image looks: image size, camera, shading, colours.
 #[derive(Args, Clone)]
 pub struct SceneArgs {
+    /// Image width, pixels.
     #[arg(long, default_value_t = 1280)]
     pub width: u32,
+    /// Image height, pixels.
     #[arg(long, default_value_t = 720)]
     pub height: u32,
     /// Camera position, Å (default: framing the molecule from +z).
@@ -25,13 +27,16 @@ pub struct SceneArgs {
     /// Point looked at, Å (default: the molecule's centre).
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     pub target: Option<Vec3>,
+    /// Camera up vector (default: +Y).
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, default_value = "0,1,0", allow_hyphen_values = true)]
     pub up: Vec3,
     /// Vertical field of view, degrees.
     #[arg(long, value_name = "DEGREES_VERTICAL", default_value_t = DEFAULT_FOV_Y_DEGREES, allow_hyphen_values = true)]
     pub fov: f32,
+    /// How the atoms look.
     #[command(flatten)]
     pub style: StyleArgs,
+    /// The lens: mode, focus, aperture.
     #[command(flatten)]
     pub lens: LensArgs,
 }
@@ -39,6 +44,7 @@ pub struct SceneArgs {
 /// How the atoms look, headless: shading, colours, radii, overlays.
 #[derive(Args, Clone)]
 pub struct StyleArgs {
+    /// Shading of the atoms.
     #[arg(long, value_enum, default_value_t = Shading::Lit)]
     pub shading: Shading,
     /// Background colour, sRGB 0-255.
@@ -57,6 +63,7 @@ pub struct StyleArgs {
     /// Tint these residues as the viewer tints its selection (A:42, 40-50, resname HEM, chain B, segid PROA).
     #[arg(long, value_name = "SELECTION")]
     pub highlight: Option<String>,
+    /// Ambient occlusion.
     #[command(flatten)]
     pub occlusion: OcclusionArgs,
 }
@@ -75,13 +82,17 @@ pub struct OcclusionArgs {
     pub ao_strength: f32,
 }
 
+/// A feature switched on or off on the command line.
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Switch {
+    /// On.
     On,
+    /// Off.
     Off,
 }
 
 impl OcclusionArgs {
+    /// The occlusion settings these options ask for, their ranges checked.
     pub fn settings(&self) -> Result<OcclusionSettings, Box<dyn Error>> {
         let settings = OcclusionSettings {
             enabled: self.ao == Switch::On,
@@ -94,6 +105,7 @@ impl OcclusionArgs {
 }
 
 impl StyleArgs {
+    /// Checks the style options' ranges; the error names the option.
     pub fn validate(&self) -> Result<(), Box<dyn Error>> {
         if !(self.radius_scale.is_finite() && self.radius_scale > 0.0 && self.radius_scale <= 100.0) {
             return Err(format!("--radius-scale {} must be in (0, 100]", self.radius_scale).into());
@@ -121,6 +133,7 @@ impl StyleArgs {
 /// Depth of field: the mode and the thin lens.
 #[derive(Args, Clone)]
 pub struct LensArgs {
+    /// Depth-of-field mode.
     #[arg(long, value_enum, default_value_t = DofMode::Off)]
     pub dof: DofMode,
     /// View depth of the plane in focus, Å (default: the distance from eye to target).
@@ -240,6 +253,7 @@ impl SceneArgs {
         Ok(look)
     }
 
+    /// Checks the scene options (image size, camera, lens); the error names the option.
     pub fn validate(&self) -> Result<(), Box<dyn Error>> {
         crate::headless::check_size(self.width, self.height)?;
         self.style.validate()
@@ -271,10 +285,12 @@ fn parse_numbers<const N: usize>(s: &str) -> Result<[f32; N], String> {
     Ok(out)
 }
 
+/// Reads `x,y,z`.
 pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
     parse_numbers::<3>(s).map(Vec3::from_array)
 }
 
+/// Reads a colour as `r,g,b`, whole numbers 0-255.
 pub fn parse_rgb(s: &str) -> Result<[u8; 3], String> {
     let v = parse_numbers::<3>(s)?;
     if v.iter().any(|c| !(0.0..=255.0).contains(c) || c.fract() != 0.0) {
@@ -283,6 +299,7 @@ pub fn parse_rgb(s: &str) -> Result<[u8; 3], String> {
     Ok(v.map(|c| c as u8))
 }
 
+/// Reads a colour scheme by the name the help lists.
 pub fn parse_color_scheme(s: &str) -> Result<ColorScheme, String> {
     if let Some((_, scheme)) = ColorScheme::NAMED.iter().find(|(name, _)| name.eq_ignore_ascii_case(s)) {
         return Ok(*scheme);

@@ -15,6 +15,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+/// `molfocus compare`: one view in several modes against the many-sample reference.
 #[derive(Args)]
 pub struct CompareArgs {
     /// Structure file.
@@ -62,6 +63,7 @@ fn median(mut times: Vec<Duration>) -> Duration {
     times[times.len() / 2]
 }
 
+/// Renders the modes and prints their times and image quality.
 pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
     if args.frames == 0 || !(1..=crate::optics::MAX_SAMPLES).contains(&args.reference_samples) {
         return Err("--frames must be positive and --reference-samples 1..=65536".into());

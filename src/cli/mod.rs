@@ -73,6 +73,7 @@ struct ViewArgs {
     occlusion: OcclusionArgs,
 }
 
+/// Parses the command line and runs the command; errors are printed, not panicked.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {

@@ -22,6 +22,7 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+/// `molfocus record`: a movie from a camera path or a turntable.
 #[derive(Args)]
 pub struct RecordArgs {
     /// Camera path file (RON, see docs/camera-path.md); with --turntable, the structure file.
@@ -169,6 +170,7 @@ fn check_movie(
     Ok(args.samples.map(|n| n as u32))
 }
 
+/// Records the movie, frame by frame, into its sink.
 pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
     crate::headless::check_size(args.width, args.height)?;
     if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 1000.0) {

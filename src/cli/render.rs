@@ -6,6 +6,7 @@ use clap::Args;
 use std::error::Error;
 use std::path::PathBuf;
 
+/// `molfocus render`: one image of a structure (or a trajectory frame).
 #[derive(Args)]
 pub struct RenderArgs {
     /// Structure file.
@@ -28,6 +29,7 @@ pub struct RenderArgs {
     pub(super) scene: SceneArgs,
 }
 
+/// Renders the image and saves it as PNG.
 pub fn run(args: RenderArgs) -> Result<(), Box<dyn Error>> {
     let mut molecule = load_molecule(Some(&args.file))?;
     if let Some(frame) = args.frame {

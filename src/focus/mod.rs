@@ -17,11 +17,14 @@ use bevy::prelude::*;
 /// selection they came from, if one names them all.
 #[derive(Resource, Default, Clone, Debug, PartialEq)]
 pub struct SelectedResidues {
+    /// The typed selection, when one names exactly the residues.
     pub selection: Option<Selection>,
+    /// Structure residue indices, in the order picked.
     pub residues: Vec<u32>,
 }
 
 impl SelectedResidues {
+    /// Just this residue, with the selection that names it.
     pub fn only(structure: &Structure, residue: u32) -> Self {
         let selection = Selection::of_residue(structure, &structure.residues[residue as usize]);
         Self { selection: Some(selection), residues: vec![residue] }
@@ -53,6 +56,7 @@ impl SelectedResidues {
         (count > 0).then(|| Self::only(structure, next as u32))
     }
 
+    /// Whether the residue is selected.
     pub fn contains(&self, residue: u32) -> bool {
         self.residues.contains(&residue)
     }
@@ -71,7 +75,9 @@ pub enum FocusPoint {
 /// Put on a camera with [`DepthOfFieldSettings`] to let the selection drive its focus.
 #[derive(Component, Clone, Copy, Debug)]
 pub struct Autofocus {
+    /// Whether the selection drives the focus now.
     pub enabled: bool,
+    /// Where on the selection the focal plane goes.
     pub point: FocusPoint,
     /// How long a focus pull takes, s.
     pub pull_duration: f32,
@@ -107,6 +113,7 @@ pub fn focus_target(
     })
 }
 
+/// Autofocus on the selected residues, and their highlight.
 pub struct FocusPlugin;
 
 impl Plugin for FocusPlugin {

@@ -9,6 +9,7 @@ const SNAP_ANGSTROM: f32 = 0.01;
 /// (1 + 12) e^-12 = 8e-5, so pulls of up to about 125 Å arrive within the duration.
 const RATE_PER_DURATION: f32 = 12.0;
 
+/// A focus pull: the focus distance easing towards a target that may move while it does.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct FocusPull {
     /// Current focus distance, Å.
@@ -18,6 +19,7 @@ pub struct FocusPull {
 }
 
 impl FocusPull {
+    /// A pull resting at `value`.
     pub fn at(value: f32) -> Self {
         Self { value, velocity: 0.0 }
     }
@@ -42,6 +44,7 @@ impl FocusPull {
         self.value
     }
 
+    /// Whether the pull has arrived at `target`.
     pub fn settled(&self, target: f32) -> bool {
         self.value == target && self.velocity == 0.0
     }

@@ -8,22 +8,38 @@ use crate::scene::Molecule;
 use bevy::prelude::*;
 use bevy_egui::input::EguiWantsInput;
 
+/// What the user asked for by key or button, handled by the room it concerns.
 #[derive(Message, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ViewerCommand {
+    /// Back to the view that frames the molecule.
     ResetView,
+    /// Fly the camera to frame the selection.
     FrameSelection,
+    /// Depth of field off, or back to the mode it had.
     ToggleDepthOfField,
+    /// Autofocus on or off.
     ToggleAutofocus,
+    /// The focal-plane overlay on or off.
     ToggleFocalPlane,
+    /// Select the next residue.
     NextResidue,
+    /// Select the previous residue.
     PreviousResidue,
+    /// Select nothing.
     ClearSelection,
+    /// Show or hide the shortcut help.
     ToggleHelp,
+    /// Play or pause the trajectory.
     PlayPause,
+    /// One trajectory frame on (pauses).
     StepForward,
+    /// One trajectory frame back (pauses).
     StepBack,
+    /// To the first trajectory frame.
     FirstFrame,
+    /// To the last trajectory frame.
     LastFrame,
+    /// Take the view as a movie keyframe.
     AddKeyframe,
 }
 
@@ -58,6 +74,7 @@ pub const MOUSE_CONTROLS: &[(&str, &str)] = &[
     ("click the background", "clear the selection"),
 ];
 
+/// Turns key presses into [`ViewerCommand`]s (not while a text field has the keyboard).
 pub fn keyboard_shortcuts(
     keys: Res<ButtonInput<KeyCode>>,
     egui: Option<Res<EguiWantsInput>>,
@@ -84,6 +101,7 @@ impl Default for LastDofMode {
     }
 }
 
+/// Applies the commands that change the lens (depth of field, autofocus, focal plane).
 pub fn apply_lens_commands(
     mut requests: MessageReader<ViewerCommand>,
     mut cameras: Query<(&mut MoleculeView, Option<&mut DepthOfFieldSettings>, Option<&mut Autofocus>)>,
@@ -108,6 +126,7 @@ pub fn apply_lens_commands(
     }
 }
 
+/// Applies the commands that change the selection.
 pub fn apply_selection_commands(
     mut requests: MessageReader<ViewerCommand>,
     molecule: Option<Res<Molecule>>,

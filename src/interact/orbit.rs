@@ -28,8 +28,11 @@ const FLIGHT_SECONDS: f32 = 0.6;
 /// Where an orbit camera is: the point it orbits, its distance from it and its orientation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OrbitPose {
+    /// The point the camera orbits and looks at.
     pub target: Vec3,
+    /// Distance from the target to the eye, Å.
     pub distance: f32,
+    /// The camera's orientation.
     pub rotation: Quat,
 }
 
@@ -50,9 +53,13 @@ impl OrbitPose {
 /// A camera on its way to a pose; any drag or wheel takes the camera back from it.
 #[derive(Component, Clone, Copy, Debug)]
 pub struct OrbitFlight {
+    /// Where the flight starts.
     pub from: OrbitPose,
+    /// Where it ends.
     pub to: OrbitPose,
+    /// Seconds flown so far.
     pub elapsed: f32,
+    /// Seconds the flight takes.
     pub duration: f32,
 }
 
@@ -60,28 +67,35 @@ pub struct OrbitFlight {
 /// target).
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
 pub struct OrbitCamera {
+    /// The point the camera orbits and looks at.
     pub target: Vec3,
+    /// Distance from the target to the eye, Å.
     pub distance: f32,
+    /// The camera's orientation.
     pub rotation: Quat,
     /// The framed view `R` returns to.
     pub home: OrbitPose,
 }
 
 impl OrbitCamera {
+    /// The orbit that sees what `look` sees.
     pub fn from_look_at(look: &LookAt) -> Self {
         let rotation = Transform::from_translation(look.eye).looking_at(look.target, look.up).rotation;
         let distance = look.eye.distance(look.target);
         Self { target: look.target, distance, rotation, home: OrbitPose { target: look.target, distance, rotation } }
     }
 
+    /// Target, distance and orientation.
     pub fn pose(&self) -> OrbitPose {
         OrbitPose { target: self.target, distance: self.distance, rotation: self.rotation }
     }
 
+    /// Takes this pose.
     pub fn set_pose(&mut self, pose: &OrbitPose) {
         (self.target, self.distance, self.rotation) = (pose.target, pose.distance, pose.rotation);
     }
 
+    /// The camera transform of this orbit.
     pub fn transform(&self) -> Transform {
         Transform::from_translation(self.target + self.rotation * Vec3::Z * self.distance).with_rotation(self.rotation)
     }
@@ -99,10 +113,12 @@ impl OrbitCamera {
         self.target += self.rotation * Vec3::new(-delta.x, delta.y, 0.0) * pixel_size;
     }
 
+    /// Moves in (positive `lines`) or out by mouse-wheel lines, a fixed fraction of the distance each.
     pub fn zoom(&mut self, lines: f32) {
         self.distance = (self.distance * (1.0 - ZOOM_PER_LINE).powf(lines)).clamp(0.5, 1.0e6);
     }
 
+    /// Back to the pose it started with (its home).
     pub fn reset(&mut self) {
         let home = self.home;
         self.set_pose(&home);
@@ -126,6 +142,7 @@ pub fn sphere_around(atoms: impl Iterator<Item = (Vec3, f32)> + Clone) -> Option
     Some((centre, atoms.map(|(p, r)| p.distance(centre) + r).fold(0.0, f32::max)))
 }
 
+/// Orbit, pan and zoom with the mouse, and camera flights.
 pub struct OrbitPlugin;
 
 impl Plugin for OrbitPlugin {

@@ -59,6 +59,7 @@ pub struct HoverInputs(Option<(Vec2, GlobalTransform, AtomRevision)>, f32);
 /// a test looks at every atom.
 const MOVING_ATOMS_HOVER_INTERVAL: f32 = 0.1;
 
+/// Finds the atom under the pointer (ray cast against the spheres) for the tooltip.
 pub fn hover_atoms(
     time: Res<Time>,
     windows: Query<&Window, With<PrimaryWindow>>,
@@ -84,6 +85,8 @@ pub fn hover_atoms(
     }
 }
 
+/// A click (not a drag) on an atom selects its residue (shift: adds or removes it; ctrl:
+/// puts the focus on the point clicked instead); on the background it clears the selection.
 pub fn pick_on_click(
     buttons: Res<ButtonInput<MouseButton>>,
     keys: Res<ButtonInput<KeyCode>>,

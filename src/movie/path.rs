@@ -14,6 +14,7 @@ use glam::{Mat4, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// The path-file version this build reads and writes.
 pub const PATH_VERSION: u32 = 1;
 
 /// Where a keyframe puts the focal plane.
@@ -33,12 +34,16 @@ fn default_fov() -> f32 {
     40.0
 }
 
+/// A keyframe: where the camera is at a time, and optionally the lens, mode and frame.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Keyframe {
     /// Seconds from the start of the movie.
     pub time: f32,
+    /// Camera position, Å.
     pub eye: Vec3,
+    /// The point the camera looks at, Å.
     pub target: Vec3,
+    /// Camera up vector.
     #[serde(default = "default_up")]
     pub up: Vec3,
     /// Vertical field of view, degrees.
@@ -50,6 +55,7 @@ pub struct Keyframe {
     /// Lens radius, Å; or `f_number`. Default: the previous keyframe's lens (f/2 at the first).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub aperture: Option<f32>,
+    /// The lens as an f-number, 35 mm equivalent (`aperture` wins when both are given).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub f_number: Option<f32>,
     /// Default: the previous keyframe's mode (coverage at the first).
@@ -63,8 +69,10 @@ pub struct Keyframe {
     pub easing: Easing,
 }
 
+/// A camera path file (docs/camera-path.md).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CameraPath {
+    /// The file format's version ([`PATH_VERSION`]).
     pub version: u32,
     /// Structure file, relative to the path file (default: the embedded adenylate kinase).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -78,22 +86,30 @@ pub struct CameraPath {
     /// Ambient occlusion for the whole movie (default: the `record` command's `--ao` options).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ambient_occlusion: Option<OcclusionSettings>,
+    /// The keyframes, at increasing times.
     pub keyframes: Vec<Keyframe>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{path}: {message}")]
+/// A path file that cannot be read, with the file and where in it.
 pub struct PathError {
+    /// The file.
     pub path: String,
+    /// What is wrong, with line and column where known.
     pub message: String,
 }
 
 /// What a path shows at one time: camera, lens, mode and trajectory frame (1-based).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shot {
+    /// Where the camera is and looks.
     pub look: LookAt,
+    /// Focus distance and aperture.
     pub lens: Lens,
+    /// The depth-of-field mode.
     pub mode: DofMode,
+    /// The trajectory frame shown (from 1; fractions blend), if the movie plays one.
     pub frame: Option<f32>,
 }
 
@@ -110,6 +126,7 @@ impl CameraPath {
         Self::parse(&name, &text)
     }
 
+    /// Reads path text (`name` is the file it came from, for errors) and checks it.
     pub fn parse(name: &str, text: &str) -> Result<Self, PathError> {
         let fail = |message: String| PathError { path: name.to_string(), message };
         let parsed: CameraPath = ron_options().from_str(text).map_err(|e| {
@@ -119,11 +136,13 @@ impl CameraPath {
         Ok(parsed)
     }
 
+    /// The path as RON text.
     pub fn to_ron(&self) -> String {
         let pretty = ron::ser::PrettyConfig::default().struct_names(false);
         ron_options().to_string_pretty(self, pretty).expect("a camera path serializes")
     }
 
+    /// Writes the path file.
     pub fn save(&self, path: &Path) -> std::io::Result<()> {
         let partial = path.with_extension("partial");
         std::fs::write(&partial, self.to_ron())?;
@@ -178,6 +197,7 @@ impl CameraPath {
         path_file.parent().map_or_else(|| named.to_path_buf(), |dir| dir.join(named))
     }
 
+    /// The time of the last keyframe, s.
     pub fn duration(&self) -> f32 {
         self.keyframes.last().map_or(0.0, |k| k.time)
     }

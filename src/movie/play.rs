@@ -17,11 +17,13 @@ use bevy::prelude::*;
 /// The movie on screen and the moment of it shown.
 #[derive(Resource, Clone, Debug)]
 pub struct MovieMoment {
+    /// What the movie shows when.
     pub script: Script,
     /// Movie time, s.
     pub time: f32,
     /// Every frame in this mode instead of the script's (`record --dof`).
     pub mode: Option<DofMode>,
+    /// The lens samples of the reference and lens-mask modes.
     pub samples: MovieSamples,
 }
 
@@ -34,6 +36,7 @@ pub enum MovieSamples {
     EachFrame(Option<u32>),
 }
 
+/// The steps of showing a movie's moment, around trajectory playback.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum MovieSystems {
     /// The trajectory's play head goes to the moment's frame.
@@ -42,6 +45,7 @@ pub enum MovieSystems {
     Show,
 }
 
+/// Shows the [`MovieMoment`] in the world, if there is one.
 pub struct MoviePlayPlugin;
 
 impl Plugin for MoviePlayPlugin {

@@ -15,8 +15,10 @@ use bevy::prelude::*;
 /// Seconds between a new keyframe and the one before it.
 const KEYFRAME_SPACING: f32 = 2.0;
 
+/// The movie being written in the window's panel.
 #[derive(Resource)]
 pub struct MovieDraft {
+    /// The path so far.
     pub path: CameraPath,
     /// Where the panel saves and loads.
     pub file: String,
@@ -63,6 +65,7 @@ impl MovieDraft {
         });
     }
 
+    /// Replaces the draft with the path file named in the panel.
     pub fn load(&mut self) {
         match CameraPath::load(std::path::Path::new(self.file.trim())) {
             Ok(path) => {
@@ -74,6 +77,7 @@ impl MovieDraft {
     }
 }
 
+/// Movie authoring in the window: keyframes from the view, preview, save and load.
 pub struct MoviePlugin;
 
 impl Plugin for MoviePlugin {

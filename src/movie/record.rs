@@ -13,8 +13,22 @@ use std::time::{Duration, Instant};
 
 /// Where frames go.
 pub enum Sink {
-    Png { pattern: String },
-    Ffmpeg { child: Child, stdin: Option<ChildStdin>, partial: PathBuf, output: PathBuf },
+    /// Numbered PNG files.
+    Png {
+        /// The file name with its frame-number pattern (`frames/%05d.png`).
+        pattern: String,
+    },
+    /// MP4 or GIF, encoded by an ffmpeg process fed raw frames over a pipe.
+    Ffmpeg {
+        /// The ffmpeg process.
+        child: Child,
+        /// Its input (closed to end the movie).
+        stdin: Option<ChildStdin>,
+        /// Where ffmpeg writes until the movie is complete.
+        partial: PathBuf,
+        /// The final name.
+        output: PathBuf,
+    },
 }
 
 fn png_name(pattern: &str, frame: usize) -> Result<String, String> {
@@ -30,6 +44,8 @@ fn png_name(pattern: &str, frame: usize) -> Result<String, String> {
 }
 
 impl Sink {
+    /// Opens the output for frames of this size: PNG files, or ffmpeg for MP4 and GIF (checked
+    /// before anything is rendered).
     pub fn open(output: &str, width: u32, height: u32, fps: f32) -> Result<Sink, Box<dyn Error>> {
         let lower = output.to_ascii_lowercase();
         let format = if lower.ends_with(".mp4") {
@@ -77,6 +93,7 @@ impl Sink {
         Ok(Sink::Ffmpeg { child, stdin, partial, output: output_path })
     }
 
+    /// Writes frame `frame` (global movie frame number).
     pub fn write(&mut self, frame: usize, capture: &FrameCapture) -> Result<(), Box<dyn Error>> {
         match self {
             Sink::Png { pattern } => save_png(&capture.to_image(), Path::new(&png_name(pattern, frame)?)),
@@ -111,15 +128,22 @@ impl Sink {
     }
 }
 
+/// Progress of a recording on stderr: a bar on a terminal, a line every few seconds in a log.
 pub struct Progress {
+    /// Frames to record.
     pub total: usize,
+    /// Frames recorded.
     pub done: usize,
+    /// When recording started.
     pub start: Instant,
+    /// Whether stderr is a terminal.
     pub terminal: bool,
+    /// When the last log line was written.
     pub last_line: Instant,
 }
 
 impl Progress {
+    /// Counts one recorded frame and reports.
     pub fn tick(&mut self) {
         self.done += 1;
         let elapsed = self.start.elapsed().as_secs_f64();

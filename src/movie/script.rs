@@ -6,15 +6,27 @@ use super::{CameraPath, Shot, Turntable};
 use crate::optics::DofMode;
 use glam::Vec3;
 
+/// A movie: what it shows when.
 #[derive(Clone, Debug)]
 pub enum Script {
     /// A camera path; `focus[k]` holds the residues keyframe `k` focuses on, if any.
-    Path { path: CameraPath, focus: Vec<Option<Vec<u32>>> },
+    Path {
+        /// The keyframes.
+        path: CameraPath,
+        /// Per keyframe, the residues it focuses on.
+        focus: Vec<Option<Vec<u32>>>,
+    },
     /// A turntable, focused on these residues (None: the centre of the turn).
-    Turntable { turn: Turntable, focus: Option<Vec<u32>> },
+    Turntable {
+        /// The turn.
+        turn: Turntable,
+        /// The residues it focuses on.
+        focus: Option<Vec<u32>>,
+    },
 }
 
 impl Script {
+    /// How long the movie lasts, s.
     pub fn duration(&self) -> f32 {
         match self {
             Script::Path { path, .. } => path.duration(),

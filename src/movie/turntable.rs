@@ -5,12 +5,18 @@ use super::Shot;
 use crate::optics::{DofMode, Lens, LookAt};
 use glam::{Quat, Vec3};
 
+/// A turntable movie.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Turntable {
+    /// The camera at the start of the turn.
     pub start: LookAt,
+    /// How far the camera turns, degrees.
     pub degrees: f32,
+    /// How long the turn takes, s.
     pub seconds: f32,
+    /// Lens aperture radius, Å.
     pub aperture_radius: f32,
+    /// The depth-of-field mode.
     pub mode: DofMode,
 }
 

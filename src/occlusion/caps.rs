@@ -10,13 +10,16 @@ use std::sync::OnceLock;
 
 /// Directions sampled per atom: the bits of a mask.
 pub const DIRECTIONS: usize = 128;
+/// One bit per direction of [`CapTable::directions`].
 pub type Mask = u128;
 
 /// Axis cells per side of the octahedral map, and angular radii from 0 to π, in the table.
 const AXIS_CELLS: usize = 24;
 const RADII: usize = 48;
 
+/// The directions a sphere blocks, tabulated by its direction and angular radius.
 pub struct CapTable {
+    /// The directions rays are cast in from a surface point.
     pub directions: [Vec3; DIRECTIONS],
     masks: Vec<Mask>,
 }

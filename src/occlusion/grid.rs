@@ -4,6 +4,7 @@
 
 use glam::{IVec3, Vec3, Vec4};
 
+/// A uniform grid over spheres, for their neighbours within a radius.
 pub struct Grid {
     origin: Vec3,
     cell_size: f32,
@@ -12,6 +13,7 @@ pub struct Grid {
     starts: Vec<u32>,
     /// The spheres (centre xyz, radius w) in cell order, and the index each had.
     pub spheres: Vec<Vec4>,
+    /// Sphere indices in cell order.
     pub indices: Vec<u32>,
 }
 
@@ -21,7 +23,7 @@ const MAX_CELLS_PER_AXIS: i32 = 1024;
 
 impl Grid {
     /// Grids `spheres` by centre in cells of at least `cell_size` Å (larger when they spread so
-    /// far that the cell count would pass [`MAX_CELLS_PER_AXIS`] per axis, or a few per sphere).
+    /// far that the cell count would pass `MAX_CELLS_PER_AXIS` per axis, or a few per sphere).
     /// Spheres with a non-finite centre or radius are left out.
     pub fn new(spheres: &[Vec4], cell_size: f32) -> Self {
         let finite = |s: &&Vec4| s.is_finite();

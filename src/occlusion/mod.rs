@@ -19,13 +19,17 @@ use grid::Grid;
 /// normal n (world space) is `constant + linear · n`, clamped to [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Occlusion {
+    /// `a`: the occlusion averaged over the atom.
     pub constant: f32,
+    /// `b`: how it changes with the surface normal.
     pub linear: Vec3,
 }
 
 impl Occlusion {
+    /// No occlusion.
     pub const NONE: Self = Self { constant: 1.0, linear: Vec3::ZERO };
 
+    /// The ambient light reaching the surface with this normal, `a + b . n`, clamped to 0..1.
     pub fn at(self, normal: Vec3) -> f32 {
         (self.constant + self.linear.dot(normal)).clamp(0.0, 1.0)
     }
@@ -48,6 +52,7 @@ impl Occlusion {
 /// The parameters a user sets.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OcclusionSettings {
+    /// Whether atoms are occluded at all.
     pub enabled: bool,
     /// How far from an atom's surface other atoms shadow it, Å.
     pub radius_angstrom: f32,
@@ -61,12 +66,14 @@ impl Default for OcclusionSettings {
     }
 }
 
+/// The default radius of influence, Å.
 pub const DEFAULT_RADIUS_ANGSTROM: f32 = 5.0;
 /// The radius of influence accepted, Å: beyond it every atom of a protein shadows every other
 /// and the cost grows with its cube.
 pub const MAX_RADIUS_ANGSTROM: f32 = 20.0;
 
 impl OcclusionSettings {
+    /// Checks the ranges; the error names the setting.
     pub fn validate(&self) -> Result<(), String> {
         if !(0.0..=MAX_RADIUS_ANGSTROM).contains(&self.radius_angstrom) {
             return Err(format!(

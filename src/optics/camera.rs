@@ -13,8 +13,11 @@ pub const DEFAULT_FOV_Y_DEGREES: f32 = 40.0;
 /// A camera at `eye` looking at `target`, with `up` roughly upwards on screen; Å.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LookAt {
+    /// Camera position, Å.
     pub eye: Vec3,
+    /// The point looked at, Å.
     pub target: Vec3,
+    /// Up vector (need not be orthogonal to the view direction).
     pub up: Vec3,
     /// Vertical field of view in degrees.
     pub fov_y_degrees: f32,
@@ -50,6 +53,7 @@ impl LookAt {
         Ok(())
     }
 
+    /// The view matrix (right-handed, looking down -Z).
     pub fn view_from_world(&self) -> Mat4 {
         Mat4::look_at_rh(self.eye, self.target, self.up)
     }

@@ -1,6 +1,7 @@
 //! The depth-of-field modes a camera can be in, and their lens-sample limits. Plain Rust, so
 //! that camera paths and command lines name modes without the renderer.
 
+/// How depth of field is drawn.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum DofMode {
     /// Pinhole camera: everything sharp.
@@ -20,6 +21,7 @@ pub enum DofMode {
 }
 
 impl DofMode {
+    /// Every mode with its command-line name.
     pub const ALL: [(&'static str, DofMode); 6] = [
         ("off", DofMode::Off),
         ("coverage", DofMode::Coverage),
@@ -29,6 +31,7 @@ impl DofMode {
         ("bevy-bokeh", DofMode::BevyBokeh),
     ];
 
+    /// The command-line name.
     pub fn name(self) -> &'static str {
         Self::ALL.iter().find(|(_, m)| *m == self).map_or("off", |(n, _)| n)
     }

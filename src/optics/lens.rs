@@ -31,6 +31,8 @@ impl Lens {
         focal_length_mm(fov_y_degrees) / (2.0 * self.aperture_radius)
     }
 
+    /// Checks that focus distance and aperture are finite, the focus positive and the aperture
+    /// not negative.
     pub fn validate(&self) -> Result<(), String> {
         if !(self.focus_distance.is_finite() && self.focus_distance > 0.0) {
             return Err(format!("focus distance must be a positive number of Å, not {}", self.focus_distance));

@@ -89,10 +89,12 @@ pub fn mean_normal(u: f64, v: f64) -> [f64; 2] {
 /// The mean normal sampled on the table's grid, row-major (rows: footprint radius; columns:
 /// lateral distance), as the GPU reads it.
 pub struct MeanNormalTable {
+    /// The table's entries, row by row.
     pub values: Vec<[f32; 2]>,
 }
 
 impl MeanNormalTable {
+    /// Computes the table (once, at start-up).
     pub fn build() -> Self {
         let n = MEAN_NORMAL_TABLE_SIZE;
         let step = 1.0 / (n - 1) as f64;

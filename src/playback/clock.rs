@@ -15,10 +15,12 @@ pub enum PlayMode {
 }
 
 impl PlayMode {
+    /// Every mode with its name in the panel.
     pub const ALL: [(&'static str, PlayMode); 3] =
         [("loop", PlayMode::Loop), ("bounce", PlayMode::Bounce), ("once", PlayMode::Once)];
 }
 
+/// Where playback is in the trajectory and which way it moves.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlayHead {
     /// Position in frames: frame `floor(position)` blended towards the next.

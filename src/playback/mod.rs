@@ -29,19 +29,27 @@ pub struct OpeningTrajectory(Mutex<Receiver<Result<FrameStream, TrajectoryError>
 #[derive(Resource)]
 pub struct Playback {
     stream: Mutex<FrameStream>,
+    /// Frames in the trajectory.
     pub frame_count: usize,
+    /// The trajectory file.
     pub path: PathBuf,
+    /// What the reader tolerated when opening it.
     pub warnings: Vec<String>,
     /// Frames that could not be decoded (they are skipped; playback goes on).
     pub errors: Vec<String>,
+    /// Where playback is.
     pub head: PlayHead,
+    /// Whether the head moves on its own.
     pub playing: bool,
+    /// Playback speed, trajectory frames per second.
     pub frames_per_second: f32,
+    /// What happens at the ends.
     pub mode: PlayMode,
     /// Blend between frames for smooth slow motion.
     pub interpolate: bool,
     /// The frames on screen (a, b, t) and the time of `a`, ps.
     pub shown: Option<(usize, usize, f32)>,
+    /// The simulation time of frame `a`, ps, where the file records it.
     pub time_ps: Option<f32>,
 }
 
@@ -49,6 +57,7 @@ pub struct Playback {
 const PREFETCH: usize = 6;
 
 impl Playback {
+    /// Playback of this stream, paused at its first frame.
     pub fn new(stream: FrameStream) -> Self {
         Self {
             frame_count: stream.frame_count,

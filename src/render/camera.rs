@@ -10,6 +10,7 @@ use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::prelude::*;
 use bevy::render::render_resource::TextureUsages;
 
+/// A molecule camera looking as `look` does: the components every molfocus view has.
 pub fn molecule_camera(look: &LookAt, shading: Shading, background: [u8; 3]) -> impl Bundle {
     (
         Camera3d {
@@ -33,10 +34,12 @@ pub fn molecule_camera(look: &LookAt, shading: Shading, background: [u8; 3]) -> 
     )
 }
 
+/// An sRGB colour.
 pub fn background_color(rgb: [u8; 3]) -> Color {
     Color::srgb_u8(rgb[0], rgb[1], rgb[2])
 }
 
+/// The perspective projection of `look` (field of view, our near plane).
 pub fn projection(look: &LookAt) -> Projection {
     Projection::Perspective(PerspectiveProjection {
         fov: look.fov_y_degrees.to_radians(),
@@ -45,6 +48,7 @@ pub fn projection(look: &LookAt) -> Projection {
     })
 }
 
+/// The camera transform of `look`.
 pub fn look_transform(look: &LookAt) -> Transform {
     Transform::from_translation(look.eye).looking_at(look.target, look.up)
 }

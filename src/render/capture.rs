@@ -64,7 +64,9 @@ impl ExtractComponent for CaptureView {
 /// One rendered frame of a view.
 #[derive(Clone, Debug)]
 pub struct FrameCapture {
+    /// Width, pixels.
     pub width: u32,
+    /// Height, pixels.
     pub height: u32,
     /// Row-major sRGB bytes, 4 per pixel, top row first.
     pub rgba: Vec<u8>,
@@ -81,15 +83,18 @@ pub struct FrameCapture {
 }
 
 impl FrameCapture {
+    /// The RGBA8 sRGB pixel at (x, y), from the top left.
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
         let i = 4 * (y * self.width + x) as usize;
         [self.rgba[i], self.rgba[i + 1], self.rgba[i + 2], self.rgba[i + 3]]
     }
 
+    /// The depth at (x, y): the view depth of what the pixel shows, Å.
     pub fn depth_at(&self, x: u32, y: u32) -> f32 {
         self.depth[(y * self.width + x) as usize]
     }
 
+    /// The frame as an image (for saving).
     pub fn to_image(&self) -> image::RgbaImage {
         image::RgbaImage::from_raw(self.width, self.height, self.rgba.clone()).expect("capture size matches its pixels")
     }
@@ -183,6 +188,7 @@ pub fn capture_view_textures(
 /// A capturing view, with its lens-mask counters when it has them.
 type CapturedView<'a> = (Entity, &'a CaptureView, &'a CaptureBuffers, Option<(&'a LensMask, &'a MainEntity)>);
 
+/// Sends each read-back frame to its view's capture channel.
 pub fn send_captures(
     views: Query<CapturedView>,
     reports: Res<LensMaskReports>,
@@ -234,10 +240,12 @@ pub fn send_captures(
     }
 }
 
+/// Empties the draw log for the next frame.
 pub fn clear_draw_log(draw_log: Res<ImpostorDrawLog>) {
     draw_log.0.lock().unwrap_or_else(|e| e.into_inner()).clear();
 }
 
+/// Blocks until the GPU has finished the frame (benchmarks).
 pub fn wait_for_gpu(device: Res<RenderDevice>) {
     if let Err(e) = device.poll(PollType::wait_indefinitely()) {
         error!("waiting for the GPU failed: {e}");

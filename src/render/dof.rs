@@ -10,7 +10,9 @@ use bevy::render::extract_component::ExtractComponent;
 /// Put on a molecule camera to give it depth of field.
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
 pub struct DepthOfFieldSettings {
+    /// How depth of field is drawn.
     pub mode: DofMode,
+    /// Focus distance and aperture.
     pub lens: Lens,
     /// Lens samples of the reference mode.
     pub samples: u32,
@@ -33,6 +35,7 @@ impl DepthOfFieldSettings {
 pub struct PixelJitter;
 
 impl DepthOfFieldSettings {
+    /// Checks the lens and the sample counts.
     pub fn validate(&self) -> Result<(), String> {
         self.lens.validate()?;
         if !(1..=MAX_SAMPLES).contains(&self.samples) {

@@ -17,8 +17,11 @@ pub enum Shading {
 /// `ViewParams` in shaders/atoms.wgsl; encase lays out the padding.
 #[derive(ShaderType, Clone, Copy, Debug)]
 pub struct GpuViewParams {
+    /// Projection, view to clip space.
     pub clip_from_view: Mat4,
+    /// World to view space.
     pub view_from_world: Mat4,
+    /// `SHADING_*` of shaders/shading.wgsl.
     pub shading: u32,
     /// Lens focus distance z_f, Å.
     pub focus_distance: f32,
@@ -33,15 +36,23 @@ pub struct GpuViewParams {
 #[derive(ShaderType, Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuMaskParams {
+    /// Viewport width, pixels.
     pub width: u32,
+    /// Viewport height, pixels.
     pub height: u32,
+    /// Lens samples N.
     pub samples: u32,
+    /// Mask words per fragment, N / 32 rounded up.
     pub words: u32,
+    /// Fragment nodes in the pool.
     pub capacity: u32,
+    /// Lens points on the pattern's convex hull.
     pub hull: u32,
+    /// The first pixel row of the band drawn in this pass.
     pub band_top: u32,
     /// 1: each lens sample looks through its own point of the pixel (antialiasing).
     pub jitter: u32,
+    /// The background colour, linear.
     pub background: Vec4,
 }
 
@@ -55,9 +66,13 @@ const _: () = assert!(size_of::<GpuMaskParams>() == 48);
 pub struct GpuLensMaskCounters {
     /// Nodes taken from the pool (it runs past the capacity when fragments are lost).
     pub nodes: u32,
+    /// Pixels where lost fragments were composited with scalar coverage.
     pub degraded_pixels: u32,
+    /// Fragments that found the pool spent.
     pub lost_fragments: u32,
+    /// Fragments listed.
     pub fragments: u32,
+    /// The longest list of one pixel.
     pub longest_list: u32,
 }
 
@@ -80,7 +95,9 @@ pub fn lens_mask_counter_words() -> [(&'static str, u32); 5] {
 #[derive(ShaderType, Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuResolveParams {
+    /// Lens samples in the sum.
     pub samples: f32,
+    /// To 16 bytes, as uniforms are laid out.
     pub padding: [f32; 3],
 }
 
@@ -98,7 +115,9 @@ pub type GpuAtomSphere = Vec4;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuAtomLook {
+    /// sRGB colour, [`pack_srgb8`].
     pub color: u32,
+    /// Ambient occlusion, [`crate::occlusion::Occlusion::pack_snorm8`].
     pub occlusion: u32,
 }
 

@@ -39,6 +39,7 @@ pub struct DrawnFrames(pub Arc<AtomicU64>);
 /// Put on a camera to draw the molecule in it.
 #[derive(Component, Clone, Copy, Debug, Default)]
 pub struct MoleculeView {
+    /// Flat or lit.
     pub shading: Shading,
     /// Marks where the focal plane cuts the atoms (shaders/focal_plane.wgsl).
     pub show_focal_plane: bool,
@@ -75,6 +76,7 @@ macro_rules! extract_as_is {
 
 extract_as_is!(MoleculeView, DepthOfFieldSettings);
 
+/// Our renderer: the shared atom drawing and every depth-of-field mode's plugin.
 pub struct MoleculeRenderPlugin;
 
 impl Plugin for MoleculeRenderPlugin {

@@ -43,10 +43,15 @@ pub const SHADERS: &[(Handle<Shader>, &str, &str)] = &[
     (LENS_MASK_RESOLVE_SHADER, "lens_mask_resolve.wgsl", include_str!("../../shaders/lens_mask_resolve.wgsl")),
 ];
 
+/// shaders/impostor.wgsl: sharp spheres.
 pub const IMPOSTOR_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a10");
+/// shaders/coverage.wgsl: coverage cores and shells.
 pub const COVERAGE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a11");
+/// shaders/accumulate.wgsl: the reference's sum and resolve.
 pub const ACCUMULATE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a12");
+/// shaders/lens_mask.wgsl: the lens-mask list build.
 pub const LENS_MASK_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a13");
+/// shaders/lens_mask_resolve.wgsl: the lens-mask resolve.
 pub const LENS_MASK_RESOLVE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a14");
 
 /// The shader-def sets each entry shader is specialised with (each is validated).
@@ -68,6 +73,7 @@ pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
     defs
 }
 
+/// Puts every shader under its handle (at start-up).
 pub fn register_shaders(app: &mut App) {
     let mut shaders = app.world_mut().resource_mut::<Assets<Shader>>();
     for (handle, path, source) in SHADERS {

@@ -11,6 +11,7 @@ use bevy::prelude::*;
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct AtomIndex(pub u32);
 
+/// An atom's element.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct AtomElement(pub Element);
 

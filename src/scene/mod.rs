@@ -19,19 +19,23 @@ use std::sync::Arc;
 /// The structure on screen and where it came from.
 #[derive(Resource, Clone)]
 pub struct Molecule {
+    /// The structure, shared with the renderer and the workers.
     pub structure: Arc<Structure>,
     /// File name shown to the user.
     pub name: String,
+    /// What the reader tolerated.
     pub warnings: Vec<String>,
     /// The file it was read from, if any (a multi-model file plays as a trajectory).
     pub path: Option<PathBuf>,
 }
 
 impl Molecule {
+    /// The structure as read, named for the user; no file (see [`Molecule::with_path`]).
     pub fn new(name: impl Into<String>, loaded: Loaded) -> Self {
         Self { structure: Arc::new(loaded.structure), name: name.into(), warnings: loaded.warnings, path: None }
     }
 
+    /// The same molecule, read from this file.
     pub fn with_path(self, path: impl Into<PathBuf>) -> Self {
         Self { path: Some(path.into()), ..self }
     }
@@ -41,6 +45,7 @@ impl Molecule {
 #[derive(Resource, Default, Clone)]
 pub struct LoadProblem(pub Option<String>);
 
+/// How the atoms are coloured.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
 pub struct Coloring(pub ColorScheme);
 
@@ -62,8 +67,11 @@ pub struct Highlight(pub Vec<u32>);
 /// can skip all per-atom work while nothing does. `geometry` covers positions and radii.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct AtomRevision {
+    /// Positions and radii.
     pub geometry: u64,
+    /// Colours.
     pub colors: u64,
+    /// Ambient occlusion.
     pub occlusion: u64,
 }
 
@@ -77,17 +85,24 @@ pub struct AtomBounds(pub Option<(Vec3, f32)>);
 /// `atoms[residues[r].atoms]` of the structure.
 #[derive(Resource, Default)]
 pub struct MoleculeEntities {
+    /// Atom entities, by structure index.
     pub atoms: Vec<Entity>,
+    /// Residue entities, by structure index.
     pub residues: Vec<Entity>,
+    /// Chain entities, by structure index.
     pub chains: Vec<Entity>,
 }
 
+/// The steps of turning a molecule into entities.
 #[derive(SystemSet, Debug, Clone, PartialEq, Eq, Hash)]
 pub enum SceneSystems {
+    /// A new molecule's entities are spawned.
     Spawn,
+    /// Colours, radii and highlight are applied.
     Style,
 }
 
+/// The molecule as entities: spawning, styling, bounds and occlusion.
 pub struct ScenePlugin;
 
 impl Plugin for ScenePlugin {

@@ -27,8 +27,10 @@ impl Default for AtomOcclusion {
 /// on a worker thread (the window).
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum OcclusionTiming {
+    /// In the frame that needs it.
     #[default]
     Immediate,
+    /// On a worker thread, shown when done.
     Background,
 }
 
@@ -62,6 +64,7 @@ fn write(atoms: &mut Query<(&AtomIndex, &AtomPosition, &AtomRadius, &mut AtomOcc
     });
 }
 
+/// Works the atoms' occlusion out when the atoms or the settings changed.
 pub fn update_ambient_occlusion(
     settings: Res<AmbientOcclusion>,
     timing: Res<OcclusionTiming>,

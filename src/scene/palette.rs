@@ -3,11 +3,13 @@
 
 use crate::structure::{Residue, Structure};
 
+/// How atoms are coloured.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ColorScheme {
     /// Jmol's CPK colours.
     #[default]
     Element,
+    /// By chain, from a palette.
     Chain,
     /// Acidic, basic, polar, hydrophobic, nucleic, water, ion, other.
     ResidueType,
@@ -18,6 +20,7 @@ pub enum ColorScheme {
 }
 
 impl ColorScheme {
+    /// The schemes with a name, by that name.
     pub const NAMED: [(&'static str, ColorScheme); 4] = [
         ("element", ColorScheme::Element),
         ("chain", ColorScheme::Chain),
@@ -25,6 +28,7 @@ impl ColorScheme {
         ("bfactor", ColorScheme::BFactor),
     ];
 
+    /// The scheme's name (command line and panel).
     pub fn label(self) -> &'static str {
         match self {
             ColorScheme::Element => "element",
@@ -52,6 +56,7 @@ const CHAIN_COLORS: [[u8; 3]; 12] = [
     [0xB0, 0x7A, 0xA1],
 ];
 
+/// The residue-type colour: acidic, basic, polar, hydrophobic and so on.
 pub fn residue_type_color(residue: &Residue) -> [u8; 3] {
     match residue.name.as_str() {
         "ASP" | "GLU" | "ASH" | "GLH" => [0xE6, 0x3B, 0x2E],
@@ -98,6 +103,7 @@ pub struct Palette<'a> {
 }
 
 impl<'a> Palette<'a> {
+    /// Colours for `structure` by `scheme`.
     pub fn new(structure: &'a Structure, scheme: ColorScheme) -> Self {
         let b_range = if scheme == ColorScheme::BFactor {
             structure
@@ -110,6 +116,7 @@ impl<'a> Palette<'a> {
         Self { structure, scheme, b_range }
     }
 
+    /// The colour of atom `atom_index`, sRGB with alpha.
     pub fn color(&self, atom_index: usize) -> [u8; 4] {
         let atom = &self.structure.atoms[atom_index];
         let rgb = match self.scheme {

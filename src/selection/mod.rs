@@ -14,24 +14,33 @@ pub enum Selection {
     /// Residues numbered `first..=last`, optionally one insertion code, in one chain or in any
     /// chain (many MD files have no chain identifiers).
     Residues {
+        /// The chain id (None: any chain).
         chain: Option<String>,
+        /// The first residue number.
         first: i32,
+        /// The last residue number.
         last: i32,
+        /// The insertion code, for a single residue.
         insertion_code: Option<char>,
     },
+    /// Every residue with this name (`resname HEM`).
     ResidueName(String),
+    /// Every residue of this chain (`chain B`).
     Chain(String),
     /// VMD's `segid`: PDB columns 73-76.
     Segment(String),
 }
 
+/// Why a selection cannot be used.
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum SelectionError {
     #[error(
         "cannot read selection {0:?}: use A:42, A:40-50, A:42B (insertion code), 42, 40-50, resname HEM, chain B or segid PROA"
     )]
+    /// The text does not read as a selection.
     Syntax(String),
     #[error("{0}")]
+    /// It reads, but selects no residue of the structure.
     NotFound(String),
 }
 

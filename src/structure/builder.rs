@@ -4,12 +4,14 @@
 use super::{Atom, Chain, Element, Residue, ShortName, Structure};
 use glam::Vec3;
 
+/// Builds a [`Structure`] atom by atom, as the readers go through a file.
 #[derive(Default)]
 pub struct StructureBuilder {
     structure: Structure,
 }
 
 impl StructureBuilder {
+    /// A builder with room for `atoms` atoms.
     pub fn with_capacity(atoms: usize) -> Self {
         let mut builder = Self::default();
         builder.structure.atoms.reserve(atoms);
@@ -33,6 +35,7 @@ impl StructureBuilder {
         self.structure.chains.last()
     }
 
+    /// Atoms pushed so far.
     pub fn atom_count(&self) -> usize {
         self.structure.atoms.len()
     }

@@ -17,21 +17,33 @@ const SYMBOLS: [&str; 119] = [
 ];
 
 impl Element {
+    /// An element the reader could not tell.
     pub const UNKNOWN: Element = Element(0);
+    /// Hydrogen.
     pub const H: Element = Element(1);
+    /// Carbon.
     pub const C: Element = Element(6);
+    /// Nitrogen.
     pub const N: Element = Element(7);
+    /// Oxygen.
     pub const O: Element = Element(8);
+    /// Sodium.
     pub const NA: Element = Element(11);
+    /// Phosphorus.
     pub const P: Element = Element(15);
+    /// Sulfur.
     pub const S: Element = Element(16);
+    /// Chlorine.
     pub const CL: Element = Element(17);
+    /// Calcium.
     pub const CA: Element = Element(20);
 
+    /// The atomic number (0: unknown).
     pub const fn atomic_number(self) -> u8 {
         self.0
     }
 
+    /// The element symbol, as written in PDB files (`C`, `Cl`).
     pub fn symbol(self) -> &'static str {
         SYMBOLS[self.0 as usize]
     }

@@ -14,14 +14,19 @@ const INFLATE_CHECK_AFTER: u64 = 32 << 20;
 /// Structure files compress 3-8 times; a gzip bomb (a long run of one byte) hundreds of times.
 const MAX_INFLATE_RATIO: u64 = 64;
 
+/// The structure file formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// PDB.
     Pdb,
+    /// PDBx/mmCIF.
     Mmcif,
+    /// GROMACS GRO.
     Gro,
 }
 
 impl Format {
+    /// The format's name, for messages.
     pub fn name(self) -> &'static str {
         match self {
             Format::Pdb => "PDB",
@@ -34,11 +39,15 @@ impl Format {
 /// A loaded structure and what the readers noticed but tolerated (shown once to the user).
 #[derive(Debug)]
 pub struct Loaded {
+    /// The structure (the first model).
     pub structure: Structure,
+    /// The format it was read as.
     pub format: Format,
+    /// What the reader tolerated, one line per kind.
     pub warnings: Vec<String>,
 }
 
+/// Reads a structure file (optionally gzipped), its format told by its extension.
 pub fn load_path(path: &Path) -> Result<Loaded, LoadError> {
     let name = path.display().to_string();
     let io_error = |source| LoadError::Io { path: name.clone(), source };

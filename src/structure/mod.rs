@@ -24,9 +24,13 @@ use std::ops::Range;
 /// One atom. Positions are in Å in the file's own frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Atom {
+    /// The atom name (`CA`).
     pub name: ShortName<4>,
+    /// Its element.
     pub element: Element,
+    /// Position, Å.
     pub position: Vec3,
+    /// Temperature factor, Å².
     pub b_factor: f32,
     /// `HETATM` in PDB, a non-polymer group in mmCIF.
     pub hetero: bool,
@@ -34,30 +38,40 @@ pub struct Atom {
     pub residue: u32,
 }
 
+/// One residue: a run of atoms.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Residue {
+    /// The residue name (`ALA`, `HEM`).
     pub name: ShortName<5>,
+    /// The residue number, as the file writes it (unwrapped where the file wraps it).
     pub number: i32,
+    /// The PDB insertion code.
     pub insertion_code: Option<char>,
     /// Index into [`Structure::chains`].
     pub chain: u32,
+    /// Its atoms, indices into [`Structure::atoms`].
     pub atoms: Range<u32>,
 }
 
+/// One chain: a run of residues.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chain {
     /// Empty for files without chain identifiers (GRO, many MD-written PDB files).
     pub id: String,
     /// The segment identifier (PDB columns 73-76, VMD's `segid`); empty where there is none.
     pub segment: String,
+    /// Its residues, indices into [`Structure::residues`].
     pub residues: Range<u32>,
 }
 
 /// A molecular structure: the first model of a file.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Structure {
+    /// Every atom, in file order.
     pub atoms: Vec<Atom>,
+    /// Every residue, in file order.
     pub residues: Vec<Residue>,
+    /// Every chain, in file order.
     pub chains: Vec<Chain>,
     /// Models (PDB `MODEL`) or frames (GRO) in the file; the structure holds the first.
     pub model_count: usize,
@@ -66,10 +80,12 @@ pub struct Structure {
 }
 
 impl Structure {
+    /// The residue an atom belongs to.
     pub fn residue_of(&self, atom: &Atom) -> &Residue {
         &self.residues[atom.residue as usize]
     }
 
+    /// The chain a residue belongs to.
     pub fn chain_of(&self, residue: &Residue) -> &Chain {
         &self.chains[residue.chain as usize]
     }

@@ -11,6 +11,7 @@ impl<const N: usize> Default for ShortName<N> {
 }
 
 impl<const N: usize> ShortName<N> {
+    /// The name trimmed, its first N ASCII characters kept.
     pub fn new(name: &str) -> Self {
         let mut bytes = [0u8; N];
         let name = name.trim();
@@ -25,6 +26,7 @@ impl<const N: usize> ShortName<N> {
         self.0
     }
 
+    /// The name as text.
     pub fn as_str(&self) -> &str {
         let len = self.0.iter().position(|&b| b == 0).unwrap_or(N);
         // Only ASCII bytes are ever stored.

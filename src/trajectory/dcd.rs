@@ -39,18 +39,25 @@ impl Endian {
 /// The layout the header describes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DcdHeader {
+    /// Atoms per frame.
     pub atom_count: usize,
     /// NSET: what the header claims.
     pub claimed_frames: usize,
+    /// The step of the first frame.
     pub first_step: i64,
+    /// Integration steps between frames.
     pub steps_per_frame: i64,
     /// Integration time step, ps.
     pub time_step_ps: f64,
+    /// CHARMM (version 24) rather than X-PLOR.
     pub charmm: bool,
+    /// A unit-cell block before every frame.
     pub unit_cell: bool,
+    /// A fourth coordinate block per frame (skipped).
     pub four_dims: bool,
 }
 
+/// A DCD file opened for random access (CHARMM and X-PLOR, either byte order).
 pub struct DcdSource<R> {
     file: R,
     path: PathBuf,
@@ -67,6 +74,7 @@ fn read_exact(file: &mut impl Read, buf: &mut [u8]) -> std::io::Result<()> {
 }
 
 impl<R: Input> DcdSource<R> {
+    /// Reads and checks the header; frames are read on demand.
     pub fn open(path: &Path, mut file: R, warnings: &mut Vec<String>) -> Result<Self, TrajectoryError> {
         let fail = |m: String| TrajectoryError::file(path, m);
         let size = input_len(&mut file).map_err(|e| fail(format!("cannot read: {e}")))?;
@@ -154,6 +162,7 @@ impl<R: Input> DcdSource<R> {
         Ok(Self { file, path: path.to_path_buf(), endian, header, first_frame, frame_bytes, frames, raw: Vec::new() })
     }
 
+    /// The header as read.
     pub fn header(&self) -> &DcdHeader {
         &self.header
     }
@@ -228,9 +237,10 @@ impl<R: Input> FrameSource for DcdSource<R> {
     }
 }
 
-/// How [`write`] lays a DCD file out (for tests and benchmark inputs).
+/// How [`write()`] lays a DCD file out (for tests and benchmark inputs).
 #[derive(Clone, Copy, Debug)]
 pub struct DcdLayout {
+    /// Big-endian rather than little-endian.
     pub big_endian: bool,
     /// CHARMM (version 24) rather than X-PLOR.
     pub charmm: bool,
@@ -238,6 +248,7 @@ pub struct DcdLayout {
     pub unit_cell: bool,
     /// Integration time step in AKMA units and steps per frame.
     pub time_step_akma: f32,
+    /// Integration steps between frames.
     pub steps_per_frame: i32,
 }
 

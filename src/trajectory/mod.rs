@@ -32,35 +32,55 @@ fn input_len(input: &mut impl Input) -> std::io::Result<u64> {
 pub struct FrameInfo {
     /// Simulation time, ps, where the format records it.
     pub time_ps: Option<f32>,
+    /// Integration step, where the format records it.
     pub step: Option<u64>,
 }
 
 /// A trajectory file opened for random access.
 pub trait FrameSource: Send {
+    /// Atoms per frame.
     fn atom_count(&self) -> usize;
+    /// Frames in the file.
     fn frame_count(&self) -> usize;
     /// Reads frame `index` (0-based) into `out`, resized to [`FrameSource::atom_count`], in Å.
     fn read_frame(&mut self, index: usize, out: &mut Vec<Vec3>) -> Result<FrameInfo, TrajectoryError>;
 }
 
+/// Why a trajectory (or one of its frames) could not be read; names the file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TrajectoryError {
+    /// A problem with the file as a whole.
     #[error("{path}: {message}")]
-    File { path: PathBuf, message: String },
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// 1-based frame number in the message, as users count.
     #[error("{path}: frame {}: {message}", frame + 1)]
-    Frame { path: PathBuf, frame: usize, message: String },
+    Frame {
+        /// The file.
+        path: PathBuf,
+        /// The frame, from 0.
+        frame: usize,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 impl TrajectoryError {
+    /// A problem with the file as a whole.
     pub fn file(path: &Path, message: impl Into<String>) -> Self {
         Self::File { path: path.to_path_buf(), message: message.into() }
     }
 
+    /// A problem with frame `frame` (0-based).
     pub fn frame(path: &Path, frame: usize, message: impl Into<String>) -> Self {
         Self::Frame { path: path.to_path_buf(), frame, message: message.into() }
     }
 
+    /// Frame `frame` (0-based) asked for of a file with `frame_count` frames.
     pub fn out_of_range(path: &Path, frame: usize, frame_count: usize) -> Self {
         Self::frame(path, frame, format!("out of range: the file holds {frame_count} frames"))
     }
@@ -69,8 +89,11 @@ impl TrajectoryError {
 /// An opened trajectory and what the reader tolerated (a truncated last frame, a header that
 /// disagrees with the file size).
 pub struct Trajectory {
+    /// The reader.
     pub source: Box<dyn FrameSource>,
+    /// The file.
     pub path: PathBuf,
+    /// What the reader tolerated.
     pub warnings: Vec<String>,
 }
 
@@ -87,13 +110,18 @@ impl std::fmt::Debug for Trajectory {
 /// The trajectory formats, by file extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TrajectoryFormat {
+    /// GROMACS XTC (compressed).
     Xtc,
+    /// CHARMM/NAMD/X-PLOR DCD.
     Dcd,
+    /// The models of a multi-model PDB file.
     PdbModels,
+    /// The frames of a multi-frame GRO file.
     GroFrames,
 }
 
 impl TrajectoryFormat {
+    /// The format a file's extension names.
     pub fn of(path: &Path) -> Option<Self> {
         let extension = path.extension()?.to_str()?.to_ascii_lowercase();
         match extension.as_str() {

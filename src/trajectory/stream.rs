@@ -10,16 +10,25 @@ use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
 use std::thread::JoinHandle;
 
+/// A frame the decoder read.
 pub struct Decoded {
+    /// Its index, from 0.
     pub index: usize,
+    /// Atom positions, Å.
     pub positions: Vec<Vec3>,
+    /// Its time and step.
     pub info: FrameInfo,
 }
 
+/// A trajectory read on a decoder thread, ahead of where it is wanted.
 pub struct FrameStream {
+    /// The file.
     pub path: PathBuf,
+    /// Frames in the file.
     pub frame_count: usize,
+    /// Atoms per frame.
     pub atom_count: usize,
+    /// What the reader tolerated.
     pub warnings: Vec<String>,
     wishes: Sender<Vec<usize>>,
     recycle: Sender<Vec<Vec3>>,
@@ -32,6 +41,7 @@ pub struct FrameStream {
 }
 
 impl FrameStream {
+    /// Starts the decoder thread over this trajectory.
     pub fn new(trajectory: Trajectory) -> Self {
         let Trajectory { mut source, path, warnings } = trajectory;
         let (frame_count, atom_count) = (source.frame_count(), source.atom_count());
@@ -129,10 +139,12 @@ impl FrameStream {
         }
     }
 
+    /// Frame `index`, if decoded and still kept.
     pub fn get(&self, index: usize) -> Option<&Decoded> {
         self.frames.get(&index)
     }
 
+    /// Why frame `index` could not be read, if it failed.
     pub fn failed(&self, index: usize) -> Option<&TrajectoryError> {
         self.failed.get(&index)
     }

@@ -19,6 +19,7 @@ pub struct OpenFile(pub PathBuf);
 #[derive(Resource, Default)]
 pub struct HelpVisible(pub bool);
 
+/// The egui panel, tooltips, help and the load-problem banner.
 pub struct UiPlugin;
 
 impl Plugin for UiPlugin {

@@ -1,8 +1,8 @@
 //! `molfocus bench`: load time, time to the first frame, resident memory per atom, and frame
 //! times per resolution while the camera orbits (`--traj`: trajectory playback instead, in
-//! [`playback`]; `--readers`: the structure readers against gemmi, in [`readers`]; `--suite`:
-//! the headline figures as one table, in [`suite`]; `--occlusion`: what ambient occlusion
-//! costs, in [`occlusion`]). A benchmark prints numbers; it asserts
+//! `playback`; `--readers`: the structure readers against gemmi, in `readers`; `--suite`:
+//! the headline figures as one table, in `suite`; `--occlusion`: what ambient occlusion
+//! costs, in `occlusion`). A benchmark prints numbers; it asserts
 //! nothing.
 
 mod occlusion;
@@ -20,6 +20,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+/// `molfocus bench`: what to measure.
 #[derive(Args)]
 pub struct BenchArgs {
     /// Structure file (default: the embedded adenylate kinase).
@@ -84,6 +85,7 @@ fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1000.0
 }
 
+/// Runs the benchmark asked for and prints its table.
 pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
     if args.replicate == 0 || args.frames == 0 || args.sizes.is_empty() {
         return Err("--replicate, --frames and --sizes must be positive".into());

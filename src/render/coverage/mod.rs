@@ -37,8 +37,15 @@ impl Plugin for CoveragePlugin {
 /// reference or lens-mask modes have their own passes).
 #[derive(Component)]
 pub enum SharpPasses {
+    /// One opaque pass of sharp spheres.
     Sharp(CachedRenderPipelineId),
-    Coverage { core: CachedRenderPipelineId, shell: CachedRenderPipelineId },
+    /// The coverage method: opaque cores, then translucent shells blended back to front.
+    Coverage {
+        /// The cores' pipeline.
+        core: CachedRenderPipelineId,
+        /// The shells' pipeline.
+        shell: CachedRenderPipelineId,
+    },
 }
 
 /// Decides the passes of each view that draws straight into its target: sharp (no depth of

@@ -15,12 +15,16 @@ use bevy::render::renderer::{RenderDevice, RenderQueue};
 /// The atom buffers and their bind group (group 1 of the atom pipelines).
 #[derive(Resource)]
 pub struct GpuAtoms {
+    /// `atom_spheres`: [`GpuAtomSphere`] per atom.
     pub spheres: Buffer,
+    /// `atom_looks`: [`GpuAtomLook`] per atom.
     pub looks: Buffer,
     /// Whether any atom is occluded: the passes then shade even flat atoms by their normals.
     pub occluded: bool,
+    /// Atoms in the buffers.
     pub count: u32,
     capacity: u32,
+    /// Group 1 of every atom pass: both buffers.
     pub bind_group: BindGroup,
     /// The main-world revision these buffers show.
     pub revision: AtomRevision,

@@ -2,6 +2,7 @@
 //! "Compositing", option 1): an LSD radix sort on the depth's float bits, two 16-bit passes,
 //! with buffers kept between frames so a sort allocates nothing.
 
+/// Sorts atom indices by view depth, reusing its buffers from frame to frame.
 #[derive(Default)]
 pub struct DepthSorter {
     keys: Vec<u32>,

@@ -26,6 +26,7 @@ pub struct DrawOrderLayout(pub BindGroupLayoutDescriptor);
 #[derive(Resource)]
 pub struct MeanNormalTableBuffer(Buffer);
 
+/// Uploads the lens-averaged mean-normal table (once, at start-up).
 pub fn init_mean_normal_table(mut commands: Commands, device: Res<RenderDevice>) {
     let table = MeanNormalTable::build();
     let buffer = device.create_buffer_with_data(&BufferInitDescriptor {
@@ -56,6 +57,7 @@ impl DrawOrders {
     }
 }
 
+/// Sorts each view's atoms back to front when its camera or the atoms moved, and uploads the order.
 pub fn extract_draw_orders(
     cameras: Extract<Query<(RenderEntity, &GlobalTransform, &DepthOfFieldSettings)>>,
     atoms: Extract<Query<(&AtomIndex, &AtomPosition)>>,

@@ -11,6 +11,7 @@ use bevy::prelude::*;
 use bevy::render::render_resource::binding_types::uniform_buffer;
 use bevy::render::render_resource::*;
 
+/// The atom pipelines: the shared layouts (views, atoms, draw order) and their variants.
 #[derive(Resource)]
 pub struct ImpostorPipeline {
     view_layout: BindGroupLayoutDescriptor,
@@ -35,13 +36,20 @@ pub enum AtomPassVariant {
     /// shaders/coverage.wgsl with `SHELL`: the translucent shells, blended back to front;
     /// `averaged` adds the lens-averaged shading, needed wherever the colour varies over the
     /// atom (lit, or occluded; a flat unoccluded atom is one colour).
-    CoverageShell { averaged: bool },
+    CoverageShell {
+        /// With the lens-averaged shading.
+        averaged: bool,
+    },
 }
 
+/// What an atom pipeline is specialised for.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub struct ImpostorPipelineKey {
+    /// The target's colour format.
     pub format: TextureFormat,
+    /// The target's MSAA sample count.
     pub samples: u32,
+    /// Which atom shader and pass.
     pub variant: AtomPassVariant,
 }
 
@@ -101,6 +109,7 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
     }
 }
 
+/// Creates the shared atom layouts (at start-up).
 pub fn init_impostor_pipeline(mut commands: Commands) {
     let view_layout = BindGroupLayoutDescriptor::new(
         "atom_view_layout",

@@ -20,8 +20,11 @@ use std::sync::atomic::Ordering;
 /// what modes add (the reference's lens samples), then the upload.
 #[derive(SystemSet, Debug, Clone, PartialEq, Eq, Hash)]
 pub enum AtomViewSystems {
+    /// Each molecule view's own camera.
     Start,
+    /// Cameras the modes add (the reference's lens samples).
     AddCameras,
+    /// The upload.
     Write,
 }
 
@@ -31,6 +34,7 @@ pub enum AtomViewSystems {
 #[derive(Resource, Default)]
 pub struct ImpostorViewUniforms {
     buffer: DynamicUniformBuffer<GpuViewParams>,
+    /// Group 0 of every atom pass, once uploaded.
     pub bind_group: Option<BindGroup>,
 }
 
@@ -45,6 +49,7 @@ impl ImpostorViewUniforms {
 /// offset), which every atom pass draws with.
 #[derive(Component, Clone, Copy, Debug)]
 pub struct AtomView {
+    /// The dynamic offset of the view's camera.
     pub uniform_offset: u32,
 }
 
@@ -54,6 +59,7 @@ pub struct AtomView {
 pub struct ImpostorDrawLog(pub Mutex<HashSet<Entity>>);
 
 impl ImpostorDrawLog {
+    /// Notes that `view` was drawn this frame.
     pub fn record(&self, view: Entity) {
         self.0.lock().unwrap_or_else(|e| e.into_inner()).insert(view);
     }
@@ -66,6 +72,7 @@ impl ImpostorDrawLog {
 pub struct AtomDraw<'w> {
     atoms: Option<Res<'w, GpuAtoms>>,
     uniforms: Res<'w, ImpostorViewUniforms>,
+    /// The render world's pipelines, for passes to look theirs up.
     pub pipeline_cache: Res<'w, PipelineCache>,
     log: Res<'w, ImpostorDrawLog>,
     frames: Res<'w, DrawnFrames>,
@@ -77,6 +84,7 @@ impl AtomDraw<'_> {
         Some((self.atoms.as_deref()?, self.uniforms.bind_group.as_ref()?))
     }
 
+    /// Reports `view` drawn completely, with `atoms` atoms in it.
     pub fn drawn(&self, view: Entity, atoms: u32) {
         if atoms > 0 {
             self.frames.0.fetch_add(1, Ordering::Relaxed);
@@ -105,6 +113,7 @@ pub fn focal_plane_overlay(
     }
 }
 
+/// A view's camera for the atom passes, from its matrices, shading and lens.
 pub fn view_params(
     view_from_world: Mat4,
     clip_from_view: Mat4,

@@ -52,6 +52,7 @@ use std::sync::atomic::{AtomicU8, AtomicU32, Ordering};
 pub struct LensMaskBudget(pub u32);
 
 impl LensMaskBudget {
+    /// The pool without a set budget: 16 fragments per pixel.
     pub const DEFAULT: LensMaskBudget = LensMaskBudget(16);
     /// Without a set budget, a view that lost fragments grows its pool up to this (memory stays
     /// bounded: larger budgets draw the view in more bands).
@@ -120,6 +121,7 @@ type LensMaskView<'a> = (
     Has<PixelJitter>,
 );
 
+/// Sizes and fills each lens-mask view's buffers for this frame (pool, pattern, parameters).
 pub fn prepare_lens_masks(
     mut commands: Commands,
     views: Query<LensMaskView>,
@@ -286,6 +288,7 @@ fn allocate(
     }
 }
 
+/// Draws the lens-mask views: the list build, then the resolve, band by band.
 pub fn lens_mask_pass(
     view: ViewQuery<(&ViewTarget, &AtomView, &LensMask)>,
     orders: Res<DrawOrders>,

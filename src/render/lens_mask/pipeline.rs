@@ -14,6 +14,7 @@ use bevy::render::render_resource::binding_types::{
 use bevy::render::render_resource::*;
 use bevy::render::renderer::RenderDevice;
 
+/// The lens-mask pipelines' layouts and shaders.
 #[derive(Resource)]
 pub struct LensMaskPipelines {
     view_layout: BindGroupLayoutDescriptor,
@@ -112,6 +113,7 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
     }
 }
 
+/// Creates the lens-mask layouts (at start-up).
 pub fn init_lens_mask_pipelines(
     mut commands: Commands,
     impostor: Res<ImpostorPipeline>,

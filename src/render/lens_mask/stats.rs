@@ -26,6 +26,7 @@ impl LensMaskReports {
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct LensMaskReadout(pub LensMaskStats);
 
+/// Hands the read-back counters of each lens-mask view to the main world.
 pub fn publish_lens_mask_readouts(
     mut commands: Commands,
     reports: Res<LensMaskReports>,

@@ -29,12 +29,14 @@ use bevy::render::{Render, RenderApp, RenderStartup, RenderSystems};
 use std::hash::{Hash, Hasher};
 use std::sync::atomic::{AtomicBool, Ordering};
 
+/// The reference's accumulate and resolve pipelines.
 #[derive(Resource)]
 pub struct ReferencePipelines {
     layout: BindGroupLayoutDescriptor,
     fullscreen: FullscreenShader,
 }
 
+/// Which fullscreen step of the reference a pipeline runs.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub enum ReferenceStage {
     /// Sum + sample -> other sum.
@@ -66,6 +68,7 @@ impl SpecializedRenderPipeline for ReferencePipelines {
     }
 }
 
+/// Creates the reference's layout (at start-up).
 pub fn init_reference_pipelines(mut commands: Commands, fullscreen: Res<FullscreenShader>) {
     let unfilterable = TextureSampleType::Float { filterable: false };
     let layout = BindGroupLayoutDescriptor::new(
@@ -205,6 +208,7 @@ fn accumulation_key(
     hasher.finish()
 }
 
+/// Allocates each reference view's sample and sum textures and its lens-sample cameras.
 pub fn prepare_reference_accumulation(
     mut commands: Commands,
     mut views: Query<(
@@ -332,6 +336,7 @@ fn allocate(
     }
 }
 
+/// Draws the reference: each lens sample through the sharp pass, summed, then resolved.
 pub fn reference_pass(
     view: ViewQuery<(&ViewTarget, &ReferencePasses, &ReferenceAccumulation)>,
     draw: AtomDraw,
