@@ -316,6 +316,20 @@ impl CameraPath {
 mod tests {
     use super::*;
 
+    /// A path file names a mode as RON names enum variants: the command line's name in
+    /// CamelCase (`lens-mask`, `LensMask`), every one listed in docs/camera-path.md.
+    #[test]
+    fn path_files_spell_every_mode_as_the_command_line_does_in_camel_case() {
+        let guide = include_str!("../../docs/camera-path.md");
+        for (name, mode) in DofMode::ALL {
+            let camel: String = name.split('-').map(|word| word[..1].to_ascii_uppercase() + &word[1..]).collect();
+            let written = ron::to_string(&mode).unwrap();
+            assert_eq!(written, camel, "{name}");
+            assert_eq!(ron::from_str::<DofMode>(&camel).unwrap(), mode);
+            assert!(guide.contains(&camel), "docs/camera-path.md does not list {camel}");
+        }
+    }
+
     const EXAMPLE: &str = r#"
     // Two keys: a dolly in with a focus pull onto residue 42.
     (
