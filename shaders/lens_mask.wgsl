@@ -1,6 +1,6 @@
 // Lens-mask depth of field, pass 1 of 2: one draw of the enlarged impostors builds, per pixel,
-// a list of the atoms some lens sample sees there, each with its lens mask (lens-mask issue,
-// "The idea"; docs/method.md "The reference" is what the result equals). The quads are enlarged
+// a list of the atoms some lens sample sees there, each with its lens mask (docs/lens-mask.md;
+// docs/method.md "The reference" is what the result equals). The quads are enlarged
 // by the circle of confusion, as the coverage shells are. A fragment tests the ray of every
 // lens sample that can meet its sphere (see `candidate_cells`) and sets bit k of its mask when
 // the ray of sample k passes through the sphere (`quadric_sees`): exact, not the first-order

@@ -208,7 +208,7 @@ fn lens_mask_equals_the_reference_with_the_same_samples() {
             mask.rgba.iter().zip(&reference.rgba).map(|(a, b)| (*a as f64 - *b as f64).abs()).collect();
         let mean = differences.iter().sum::<f64>() / differences.len() as f64;
         let case = format!("aperture {aperture}, {shading:?}, {samples} samples");
-        // Under 1/255 of the range on average (the bar); here it is far below.
+        // Under a quarter of an 8-bit step on average (docs/lens-mask.md: lens-mask equals the reference).
         assert!(mean < 0.25, "{case}: mean absolute difference {mean} of 255");
         let stats = mask.lens_mask.expect("a lens-mask frame counts its fragments");
         assert_eq!((stats.degraded_pixels, stats.lost_fragments), (0, 0), "{case}: {stats:?}");

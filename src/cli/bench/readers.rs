@@ -93,7 +93,7 @@ fn gemmi_read_ms(path: &Path) -> Option<f64> {
     String::from_utf8_lossy(&out.stdout).trim().parse().ok()
 }
 
-/// The hostile files of the issue tracker's table, each refused or read: time, and the peak
+/// Hostile files (truncated, oversized counts, gzip bombs, binary junk), each refused or read: time, and the peak
 /// resident memory it added.
 fn bad_files(scratch: &Path) -> Result<(), Box<dyn Error>> {
     let bomb = scratch.join("bomb.pdb.gz");
