@@ -34,7 +34,11 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
     let c = coc_radius(-sphere.z, view.focus_distance, view.aperture_radius);
     // Jittered rays stray up to half a pixel from the pixel centre's: the quad covers them.
     let margin = select(0.0, jitter_reach(params, view.clip_from_view, -sphere.z), params.jitter != 0u);
-    var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + c + margin);
+    // A sample ray strays from the pixel's pinhole ray by the circle of confusion of its depth,
+    // which over the sphere's depth range z +- r reaches c + a r / z_f: every ray that can meet
+    // the sphere passes within that of its centre.
+    let stray = c + view.aperture_radius * sphere.w / view.focus_distance;
+    var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + stray + margin);
     // Clamped to the near plane, which must not clip the blurred quads of near atoms.
     out.clip_position.z = min(clip_depth(vec3<f32>(0.0, 0.0, sphere.z + sphere.w)), 1.0) * out.clip_position.w;
     return out;

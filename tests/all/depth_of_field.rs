@@ -210,6 +210,12 @@ fn lens_mask_equals_the_reference_with_the_same_samples() {
         let case = format!("aperture {aperture}, {shading:?}, {samples} samples");
         // Under a quarter of an 8-bit step on average (docs/lens-mask.md: lens-mask equals the reference).
         assert!(mean < 0.25, "{case}: mean absolute difference {mean} of 255");
+        // And nearly everywhere: a pixel where an atom some samples see is missing (a quad too
+        // small for the rays that stray furthest) differs by several samples' worth. One sample
+        // can go either way where its ray grazes a sphere (a fraction 1/N of the colour: up to
+        // 50 of 255 over a black background at 32 samples), so a few pixels may differ by that.
+        let off = differences.chunks(4).filter(|px| px[..3].iter().any(|&d| d > 12.0)).count();
+        assert!(off <= 3, "{case}: {off} pixels differ by more than 12 of 255");
         let stats = mask.lens_mask.expect("a lens-mask frame counts its fragments");
         assert_eq!((stats.degraded_pixels, stats.lost_fragments), (0, 0), "{case}: {stats:?}");
         assert!(stats.fragments > 320 * 180 && stats.longest_list > 8, "{case}: {stats:?}");
