@@ -37,17 +37,14 @@ struct ImpostorVertex {
     // vertex rather than per fragment (the passes are fragment-bound).
     @location(2) @interpolate(flat) sphere: vec4<f32>,
     @location(3) @interpolate(flat) albedo: vec3<f32>,
-    // Lit coverage shells only (zero elsewhere): the atom's shading averaged over its whole
-    // disc, the colour wherever the lens footprint holds the entire atom, once per atom.
-    @location(4) @interpolate(flat) disc_average: vec3<f32>,
-    // Lit coverage shells only: the atom's row of the lens-averaged normal table
-    // (lens_average.wgsl `lens_table_row`).
-    @location(5) @interpolate(flat) lens_table_row: vec4<f32>,
+    // Lit coverage shells only (zero elsewhere): the atom's row of the lens-averaged normal
+    // table (lens_average.wgsl `lens_table_row`).
+    @location(4) @interpolate(flat) lens_table_row: vec4<f32>,
     // Lit coverage shells only: the half vector of the light and the direction to the atom
     // centre's eye, which the shell's lens average takes for every lens sample's.
-    @location(6) @interpolate(flat) half_vector: vec3<f32>,
+    @location(5) @interpolate(flat) half_vector: vec3<f32>,
     // The atom's occlusion a + b·n with b turned into view space (`view_occlusion`).
-    @location(7) @interpolate(flat) occlusion: vec4<f32>,
+    @location(6) @interpolate(flat) occlusion: vec4<f32>,
 }
 
 // The atom's centre in view space (xyz) and radius (w).
@@ -84,7 +81,6 @@ fn culled_vertex(atom: u32) -> ImpostorVertex {
     var out: ImpostorVertex;
     out.atom = atom;
     out.sphere = vec4<f32>(0.0, 0.0, -1.0, 0.0);
-    out.disc_average = vec3<f32>(0.0);
     out.lens_table_row = vec4<f32>(0.0);
     out.half_vector = vec3<f32>(0.0);
     out.occlusion = vec4<f32>(1.0, 0.0, 0.0, 0.0);
@@ -94,7 +90,8 @@ fn culled_vertex(atom: u32) -> ImpostorVertex {
 }
 
 // Corner `vertex_index` of the quad bounding the silhouette of a sphere of radius `bound`
-// around the atom's centre (`bound` is the atom radius, or larger for blur shells).
+// around the atom's centre (`bound` is the atom radius, smaller for coverage cores, larger for
+// blur shells).
 fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) -> ImpostorVertex {
     let centre = sphere.xyz;
     // A sphere around the eye or reaching behind it has no silhouette quad in front of the
@@ -106,7 +103,6 @@ fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) 
     out.atom = atom;
     out.sphere = sphere;
     out.albedo = atom_albedo(atom);
-    out.disc_average = vec3<f32>(0.0);
     out.lens_table_row = vec4<f32>(0.0);
     out.half_vector = vec3<f32>(0.0);
     out.occlusion = view_occlusion(atom);

@@ -2,7 +2,8 @@
 // opacity" and "Compositing"). Each atom at view depth z gets a circle of confusion
 // c = coc_radius(z). Two passes:
 // - core (fs_core): the disc d <= r - c where the whole lens sees the atom, opaque and
-//   depth-writing, as the sharp pass draws it;
+//   depth-writing, as the sharp pass draws it; an atom in focus (c <= SHARP_COC_RATIO r) is
+//   all core, drawn exactly as the sharp pass draws it, and has no shell;
 // - shell (SHELL, vs_shell + fs_shell; LENS_AVERAGED_SHADING when lit: the lens average of
 //   the shading from the mean normal the footprint sees, lens_average.wgsl): the rest, out to
 //   d = r + c, with opacity alpha(d) =
@@ -11,6 +12,9 @@
 //   the pinhole ray hits, or beyond the radius at its closest approach (the silhouette).
 // `d` is the closest approach of the pixel's pinhole ray to the atom centre, so that c -> 0
 // gives back exactly the sharp sphere.
+// The shell's fragment work takes one path, with no branch on the atom: a CPU rasterizer
+// (lavapipe) runs every side of a branch under a mask, so the cost of each case would be paid
+// by every fragment.
 #import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, culled_vertex, pixel_ray}
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::{shade, shade_averaged, half_vector_to}
@@ -38,7 +42,9 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
         // Blurred past its own radius: no part of the atom is seen by the whole lens.
         return culled_vertex(atom);
     }
-    return impostor_vertex(atom, vertex_index, sphere, sphere.w);
+    // The quad bounds the core, d <= r - c, which is all that fs_core draws.
+    let core = select(sphere.w - c, sphere.w, c <= SHARP_COC_RATIO * sphere.w);
+    return impostor_vertex(atom, vertex_index, sphere, core);
 }
 
 #ifdef SHELL
@@ -48,12 +54,12 @@ fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) i
     let sphere = view_sphere(atom);
     let c = atom_coc(sphere);
     var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + c);
+    if c <= SHARP_COC_RATIO * sphere.w {
+        // In focus: all core.
+        return culled_vertex(atom);
+    }
 #ifdef LENS_AVERAGED_SHADING
-    // Where the footprint holds the whole atom, its normals average to 2/3 of the one facing
-    // the eye (the mean of sqrt(1 - rho^2) over the disc): one colour for all those pixels.
-    let towards = normalize(sphere.xyz);
-    out.half_vector = half_vector_to(-towards);
-    out.disc_average = shade_averaged(out.albedo, -2.0 / 3.0 * towards, out.half_vector, view.shading, out.occlusion);
+    out.half_vector = half_vector_to(-normalize(sphere.xyz));
     out.lens_table_row = lens_table_row(c / sphere.w);
 #endif
     return out;
@@ -65,7 +71,9 @@ fn fs_core(in: ImpostorVertex) -> ShadedFragment {
     let ray = pixel_ray(in);
     let r = ray.sphere.w;
     let c = atom_coc(ray.sphere);
-    if ray.approach.y > r - c {
+    // In focus, the whole sphere, as the sharp pass discards it.
+    let core = select(r - c, r, c <= SHARP_COC_RATIO * r);
+    if ray.approach.y > core {
         discard;
     }
     let hit = ray.dir * sphere_entry(ray.approach, r);
@@ -100,19 +108,12 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     }
     let albedo = in.albedo;
 #ifdef LENS_AVERAGED_SHADING
-    var color: vec3<f32>;
-    if c <= SHARP_COC_RATIO * r {
-        // In focus: the sharp pass's own shading of the hit point.
-        color = shade(albedo, (point - ray.sphere.xyz) / r, -ray.dir, view.shading, in.occlusion);
-    } else if d + r <= c {
-        color = in.disc_average;
-    } else {
-        // The footprint's centre lies on the pixel ray at its closest approach to the atom.
-        let offset = ray.dir * ray.approach.x - ray.sphere.xyz;
-        let along = select(vec3<f32>(0.0), offset / max(d, 1.0e-12), d > 1.0e-6 * r);
-        let mean = lens_mean_normal(d / r, in.lens_table_row);
-        color = shade_averaged(albedo, mean.x * along - mean.y * ray.dir, in.half_vector, view.shading, in.occlusion);
-    }
+    // The footprint's centre lies on the pixel ray at its closest approach to the atom. Where
+    // the footprint holds the whole atom (d + r <= c) the table gives the disc's mean (0, 2/3).
+    let offset = ray.dir * ray.approach.x - ray.sphere.xyz;
+    let along = select(vec3<f32>(0.0), offset * (1.0 / max(d, 1.0e-12)), d > 1.0e-6 * r);
+    let mean = lens_mean_normal(d / r, in.lens_table_row);
+    let color = shade_averaged(albedo, mean.x * along - mean.y * ray.dir, in.half_vector, view.shading, in.occlusion);
 #else
     // Flat shading without occlusion: every point of the atom has its colour.
     let color = albedo;

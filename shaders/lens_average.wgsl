@@ -6,13 +6,14 @@
 
 const TABLE_SIZE: u32 = #{MEAN_NORMAL_TABLE_SIZE}u;
 
-// For each table row but the last and each column (row-major): the mean normal there and one
-// row up, each as (component along the offset from the atom centre, component towards the
-// viewer), so that a bilinear lookup is two reads.
-@group(2) @binding(1) var<storage, read> mean_normal_rows: array<vec4<f32>>;
+// For each cell of the table (row-major, rows and columns but the last): its four corners,
+// this row at this column and the next, then the next row at both, each the mean normal as
+// (component along the offset from the atom centre, component towards the viewer) packed by
+// pack2x16snorm (`MeanNormalTable::cells`), so that a bilinear lookup is one read.
+@group(2) @binding(1) var<storage, read> mean_normal_cells: array<vec4<u32>>;
 
 // `atom_row` in lens_average.rs, for a footprint of radius v (over the atom radius): the row
-// below, the weight of the row above, where the columns start and how far they reach.
+// below, the weight of the row above, where the columns start and one over how far they reach.
 fn lens_table_row(v: f32) -> vec4<f32> {
     let scale = f32(TABLE_SIZE - 1u);
     var t: f32;
@@ -23,16 +24,18 @@ fn lens_table_row(v: f32) -> vec4<f32> {
     }
     let t0 = min(floor(t), scale - 1.0);
     let inner = abs(1.0 - v);
-    return vec4<f32>(t0, t - t0, inner, (1.0 + v) - inner);
+    return vec4<f32>(t0, t - t0, inner, 1.0 / ((1.0 + v) - inner));
 }
 
 // The mean normal at lateral distance u (over the atom radius) on the atom's `row`:
 // (along the offset, towards the viewer).
 fn lens_mean_normal(u: f32, row: vec4<f32>) -> vec2<f32> {
     let scale = f32(TABLE_SIZE - 1u);
-    let w = (1.0 - sqrt(1.0 - clamp((u - row.z) / row.w, 0.0, 1.0))) * scale;
+    let w = (1.0 - sqrt(1.0 - clamp((u - row.z) * row.w, 0.0, 1.0))) * scale;
     let w0 = min(floor(w), scale - 1.0);
-    let at = u32(row.x) * TABLE_SIZE + u32(w0);
-    let pair = mix(mean_normal_rows[at], mean_normal_rows[at + 1u], w - w0);
-    return mix(pair.xy, pair.zw, row.y);
+    let cell = mean_normal_cells[u32(row.x) * (TABLE_SIZE - 1u) + u32(w0)];
+    let fw = w - w0;
+    let low = mix(unpack2x16snorm(cell.x), unpack2x16snorm(cell.y), fw);
+    let high = mix(unpack2x16snorm(cell.z), unpack2x16snorm(cell.w), fw);
+    return mix(low, high, row.y);
 }

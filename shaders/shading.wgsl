@@ -56,6 +56,8 @@ fn shade(albedo: vec3<f32>, normal: vec3<f32>, to_eye: vec3<f32>, mode: u32, occ
 // (2005) filtered exponent s' = s m / (m + s (1 - m)) for m = |mean_normal|, the lobe scaled by
 // (1 + s') / (1 + s) so that its energy stays, and evaluated with Schlick's (1994) rational
 // form x / (s' - s' x + x) of x^s', as good here as `pow` by measurement (docs/method.md).
+// With q = m + s (1 - m) and y = x m the scaled lobe is one fraction,
+// y (q + s m) / (s m (m - y) + q y) / (1 + s): one division a fragment, not three.
 // The occlusion is linear in the normal: at the mean normal it is its exact mean.
 fn shade_averaged(albedo: vec3<f32>, mean_normal: vec3<f32>, half_vector: vec3<f32>, mode: u32, occlusion: vec4<f32>) -> vec3<f32> {
     let sky = sky_visibility(occlusion, mean_normal);
@@ -64,11 +66,11 @@ fn shade_averaged(albedo: vec3<f32>, mean_normal: vec3<f32>, half_vector: vec3<f
     }
     let diffuse = max(dot(mean_normal, to_light()), 0.0);
     let m = max(length(mean_normal), 1.0e-6);
-    let shininess = SHININESS * m / (m + SHININESS * (1.0 - m));
-    // x = y / m with y the mean normal along the half vector: the lobe is y / (s' m - s' y + y).
+    let q = m + SHININESS * (1.0 - m);
+    let sm = SHININESS * m;
+    // y: the mean normal along the half vector (x = y / m).
     let y = max(dot(mean_normal, half_vector), 0.0);
-    let lobe = y / (shininess * (m - y) + y);
-    let specular = lobe * (1.0 + shininess) / (1.0 + SHININESS);
+    let specular = y * (q + sm) / (sm * (m - y) + q * y) * (1.0 / (1.0 + SHININESS));
     return albedo * (AMBIENT + DIFFUSE * diffuse) * sky + vec3<f32>(SPECULAR * specular);
 }
 

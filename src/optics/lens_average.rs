@@ -87,10 +87,20 @@ pub fn mean_normal(u: f64, v: f64) -> [f64; 2] {
 }
 
 /// The mean normal sampled on the table's grid, row-major (rows: footprint radius; columns:
-/// lateral distance), as the GPU reads it.
+/// lateral distance), each component as a signed 16-bit fraction as the GPU stores it.
 pub struct MeanNormalTable {
-    /// The table's entries, row by row.
-    pub values: Vec<[f32; 2]>,
+    /// The table's entries, row by row: (along the offset, towards the viewer) times 32767.
+    pub values: Vec<[i16; 2]>,
+}
+
+/// A component in [-1, 1] as WGSL's `pack2x16snorm` stores it.
+fn snorm16(x: f64) -> i16 {
+    (x.clamp(-1.0, 1.0) * 32767.0).round() as i16
+}
+
+/// What WGSL's `unpack2x16snorm` reads back.
+fn from_snorm16(x: i16) -> f32 {
+    (x as f32 / 32767.0).max(-1.0)
 }
 
 impl MeanNormalTable {
@@ -102,7 +112,7 @@ impl MeanNormalTable {
             .map(|k| {
                 let v = if k / n == n - 1 { 1.0e6 } else { v_of_row((k / n) as f64 * step) };
                 let m = mean_normal(u_of_column((k % n) as f64 * step, v), v);
-                [m[0] as f32, m[1] as f32]
+                [snorm16(m[0]), snorm16(m[1])]
             })
             .collect();
         Self { values }
@@ -113,39 +123,45 @@ impl MeanNormalTable {
     pub fn lookup(&self, u: f32, v: f32) -> [f32; 2] {
         let n = MEAN_NORMAL_TABLE_SIZE;
         let scale = (n - 1) as f32;
-        let [t0, ft, inner, span] = atom_row(v);
-        let w = (1.0 - (1.0 - ((u - inner) / span).clamp(0.0, 1.0)).sqrt()) * scale;
+        let [t0, ft, inner, per_span] = atom_row(v);
+        let w = (1.0 - (1.0 - ((u - inner) * per_span).clamp(0.0, 1.0)).sqrt()) * scale;
         let w0 = w.floor().min(scale - 1.0);
         let fw = w - w0;
-        let at = |row: f32, column: f32| self.values[row as usize * n + column as usize];
+        let at = |row: f32, column: f32| self.values[row as usize * n + column as usize].map(from_snorm16);
         let lerp = |a: [f32; 2], b: [f32; 2], f: f32| [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f];
         let low = lerp(at(t0, w0), at(t0, w0 + 1.0), fw);
         let high = lerp(at(t0 + 1.0, w0), at(t0 + 1.0, w0 + 1.0), fw);
         lerp(low, high, ft)
     }
 
-    /// The table as the GPU reads it: for each row but the last and each column, the values
-    /// of that row and the next, so that a bilinear lookup is two reads.
-    pub fn row_pairs(&self) -> Vec<[f32; 4]> {
+    /// The table as the GPU reads it: for each cell of the grid (row and column but the
+    /// last), its four corners packed as `pack2x16snorm` packs them (this row at this column
+    /// and the next, the next row at both), so that a bilinear lookup is one read.
+    pub fn cells(&self) -> Vec<[u32; 4]> {
         let n = MEAN_NORMAL_TABLE_SIZE;
-        (0..(n - 1) * n)
-            .map(|k| {
-                let (low, high) = (self.values[k], self.values[k + n]);
-                [low[0], low[1], high[0], high[1]]
+        let pack = |k: usize| {
+            let [along, towards] = self.values[k];
+            along as u16 as u32 | (towards as u16 as u32) << 16
+        };
+        (0..(n - 1) * (n - 1))
+            .map(|cell| {
+                let k = (cell / (n - 1)) * n + cell % (n - 1);
+                [pack(k), pack(k + 1), pack(k + n), pack(k + n + 1)]
             })
             .collect()
     }
 }
 
 /// What a lit shell's vertex works out once for its atom (`lens_table_row` in
-/// shaders/lens_average.wgsl): the table row below `v`, the weight of the row above, and where
-/// the columns start (`|1 - v|`) and how far they reach (to `1 + v`).
+/// shaders/lens_average.wgsl): the table row below `v`, the weight of the row above, where the
+/// columns start (`|1 - v|`) and one over how far they reach (to `1 + v`), so that a fragment
+/// multiplies rather than divides.
 fn atom_row(v: f32) -> [f32; 4] {
     let scale = (MEAN_NORMAL_TABLE_SIZE - 1) as f32;
     let t = if v <= 1.0 { 0.5 * v.max(0.0).sqrt() } else { 1.0 - 0.5 / v } * scale;
     let t0 = t.floor().min(scale - 1.0);
     let inner = (1.0 - v).abs();
-    [t0, t - t0, inner, (1.0 + v) - inner]
+    [t0, t - t0, inner, 1.0 / ((1.0 + v) - inner)]
 }
 
 /// Gauss-Legendre nodes and weights on [-1, 1], 32 points.

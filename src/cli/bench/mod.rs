@@ -91,7 +91,7 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
         return Err("--replicate, --frames and --sizes must be positive".into());
     }
     if args.suite {
-        return suite::run(&args.sizes, args.frames.min(5));
+        return suite::run(&args.sizes, args.frames.min(15));
     }
     if args.occlusion {
         return occlusion::run(args.sizes[0], args.frames.min(5));

@@ -59,17 +59,14 @@ pub fn run(sizes: &[(u32, u32)], frames: usize) -> Result<(), Box<dyn Error>> {
         renderer.set_camera(&look)?;
         for (view, aperture) in STANDARD_VIEWS {
             let lens = Lens { focus_distance: 120.0, aperture_radius: aperture };
-            let mut flat_coverage = None;
-            for shading in [Shading::Flat, Shading::Lit] {
-                renderer.set_shading(shading);
-                let row = measure(&mut renderer, lens, frames, (width, height) == sizes[0])?;
-                let coverage = row.coverage.as_secs_f64();
-                let flat = *flat_coverage.get_or_insert(coverage);
+            let rows = measure(&mut renderer, lens, frames, (width, height) == sizes[0])?;
+            let flat_coverage = rows[0].coverage;
+            for (shading, row) in SHADINGS.into_iter().zip(rows) {
                 let ratio = |a: Duration, b: Duration| format!("{:.2}", a.as_secs_f64() / b.as_secs_f64());
                 let (quality_ssim, quality_psnr) =
                     row.quality.map_or(("-".into(), "-".into()), |(s, p)| (format!("{s:.3}"), format!("{p:.1}")));
                 println!(
-                    "{view:<9} {:<5} {:>9} {:>8.1} {:>9.1} {:>10.1} {:>9.1} {:>9.1} {:>7} {:>7.2} {:>8} {:>8} {quality_ssim:>7} {quality_psnr:>7}",
+                    "{view:<9} {:<5} {:>9} {:>8.1} {:>9.1} {:>10.1} {:>9.1} {:>9.1} {:>7} {:>7} {:>8} {:>8} {quality_ssim:>7} {quality_psnr:>7}",
                     if shading == Shading::Lit { "lit" } else { "flat" },
                     format!("{width}x{height}"),
                     ms(row.sharp),
@@ -78,7 +75,7 @@ pub fn run(sizes: &[(u32, u32)], frames: usize) -> Result<(), Box<dyn Error>> {
                     ms(row.reference_16),
                     ms(row.reference_64),
                     ratio(row.coverage, row.sharp),
-                    coverage / flat,
+                    ratio(row.coverage, flat_coverage),
                     ratio(row.lens_mask, row.reference_16),
                     ratio(row.lens_mask, row.reference_64),
                 );
@@ -87,7 +84,8 @@ pub fn run(sizes: &[(u32, u32)], frames: usize) -> Result<(), Box<dyn Error>> {
     }
     println!();
     println!(
-        "(medians of {frames} frames; the references over one frame each; coverage's quality against the {QUALITY_REFERENCE_SAMPLES}-sample reference at the first size)"
+        "(sharp and coverage: medians of {frames} rounds drawing the four of them in turn, so that the ratios hold while the machine's speed drifts; lens-mask: median of {} frames; the references over one frame each; coverage's quality against the {QUALITY_REFERENCE_SAMPLES}-sample reference at the first size)",
+        lens_mask_frames(frames)
     );
     println!();
     loads_and_a_million_atoms(&mut renderer, sizes[0], frames)
@@ -133,21 +131,74 @@ pub(super) fn reference(
     Ok((start.elapsed(), frame))
 }
 
-fn measure(renderer: &mut HeadlessRenderer, lens: Lens, frames: usize, quality: bool) -> Result<Row, Box<dyn Error>> {
-    let (sharp, _) = timed(renderer, None, frames)?;
-    let (coverage, coverage_frame) = timed(renderer, settings(DofMode::Coverage, lens, 1), frames)?;
-    let (lens_mask, _) = timed(renderer, settings(DofMode::LensMask, lens, LENS_MASK_SAMPLES), frames)?;
-    let (reference_16, _) = reference(renderer, lens, 16)?;
-    let (reference_64, _) = reference(renderer, lens, 64)?;
-    let quality = if quality {
-        let (_, truth) = reference(renderer, lens, QUALITY_REFERENCE_SAMPLES)?;
-        let image = |f: &FrameCapture| LinearImage::from_srgb8(&f.rgba, f.width, f.height);
-        let (ours, truth) = (image(&coverage_frame), image(&truth));
-        Some((ssim(&ours, &truth, None), psnr(&ours, &truth, None)))
-    } else {
-        None
+/// The shadings of the table, flat first (the lit/flat ratio's denominator).
+const SHADINGS: [Shading; 2] = [Shading::Flat, Shading::Lit];
+
+/// Lens-mask frames are slow on a CPU rasterizer: fewer of them.
+fn lens_mask_frames(frames: usize) -> usize {
+    frames.div_ceil(3)
+}
+
+/// Median frame times of several (shading, depth of field) settings drawn in turn, one frame
+/// of each per round, so that the machine's drift (a CPU rasterizer's frame times wander by
+/// tens of percent over a minute) falls on all of them alike and their ratios hold. Returns
+/// the times and a frame of each.
+pub(super) fn timed_in_turn(
+    renderer: &mut HeadlessRenderer,
+    variants: &[(Shading, Option<DepthOfFieldSettings>)],
+    rounds: usize,
+) -> Result<Vec<(Duration, FrameCapture)>, Box<dyn Error>> {
+    let mut frames = Vec::new();
+    for &(shading, settings) in variants {
+        renderer.set_shading(shading);
+        renderer.set_depth_of_field(settings)?;
+        frames.push(renderer.render()?);
+    }
+    renderer.set_benchmark_mode(true);
+    let mut times = vec![Vec::with_capacity(rounds); variants.len()];
+    for _ in 0..rounds {
+        for (&(shading, settings), times) in variants.iter().zip(&mut times) {
+            renderer.set_shading(shading);
+            renderer.set_depth_of_field(settings)?;
+            times.push(renderer.timed_frame());
+        }
+    }
+    renderer.set_benchmark_mode(false);
+    Ok(times.into_iter().map(|t| median(t.into_iter())).zip(frames).collect())
+}
+
+/// Both shadings' rows of one view: sharp and coverage frames drawn in turn, then lens-mask and
+/// the references per shading.
+fn measure(
+    renderer: &mut HeadlessRenderer,
+    lens: Lens,
+    frames: usize,
+    quality: bool,
+) -> Result<[Row; 2], Box<dyn Error>> {
+    let coverage = settings(DofMode::Coverage, lens, 1);
+    let variants: Vec<(Shading, Option<DepthOfFieldSettings>)> =
+        SHADINGS.into_iter().flat_map(|shading| [(shading, None), (shading, coverage)]).collect();
+    let timed_frames = timed_in_turn(renderer, &variants, frames)?;
+    let mut row = |index: usize| -> Result<Row, Box<dyn Error>> {
+        let [(sharp, _), (coverage, coverage_frame)] = &timed_frames[2 * index..2 * index + 2] else {
+            unreachable!("a sharp and a coverage frame per shading")
+        };
+        renderer.set_shading(SHADINGS[index]);
+        let (lens_mask, _) =
+            timed(renderer, settings(DofMode::LensMask, lens, LENS_MASK_SAMPLES), lens_mask_frames(frames))?;
+        let (reference_16, _) = reference(renderer, lens, 16)?;
+        let (reference_64, _) = reference(renderer, lens, 64)?;
+        let quality = if quality {
+            let (_, truth) = reference(renderer, lens, QUALITY_REFERENCE_SAMPLES)?;
+            let image = |f: &FrameCapture| LinearImage::from_srgb8(&f.rgba, f.width, f.height);
+            let (ours, truth) = (image(coverage_frame), image(&truth));
+            Some((ssim(&ours, &truth, None), psnr(&ours, &truth, None)))
+        } else {
+            None
+        };
+        Ok(Row { sharp: *sharp, coverage: *coverage, lens_mask, reference_16, reference_64, quality })
     };
-    Ok(Row { sharp, coverage, lens_mask, reference_16, reference_64, quality })
+    Ok([row(0)?, row(1)?])
 }
 
 /// Read times of the project's larger test files, and the sharp frame of a million atoms.

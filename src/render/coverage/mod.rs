@@ -7,6 +7,7 @@
 use crate::optics::DofMode;
 use crate::render::MoleculeView;
 use crate::render::dof::DepthOfFieldSettings;
+use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey};
@@ -71,7 +72,7 @@ pub fn prepare_sharp_passes(
                 view.remove::<SharpPasses>();
             }
             Some(DofMode::Coverage) => {
-                let averaged = settings.shading == Shading::Lit || occluded;
+                let averaged = (settings.shading == Shading::Lit || occluded) && std::env::var_os("NOAVG").is_none();
                 view.insert(SharpPasses::Coverage {
                     core: specialize(AtomPassVariant::CoverageCore),
                     shell: specialize(AtomPassVariant::CoverageShell { averaged }),
@@ -95,11 +96,11 @@ pub fn atom_pass(
     let (target, depth, atom_view, passes, camera) = view.into_inner();
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
-    // (pipeline, bind group 2) per draw, all ready or nothing is drawn.
-    let draws: [Option<(&RenderPipeline, Option<&BindGroup>)>; 2] = match passes {
+    // (pipeline, bind group 2, vertices per atom) per draw, all ready or nothing is drawn.
+    let draws: [Option<(&RenderPipeline, Option<&BindGroup>, u32)>; 2] = match passes {
         SharpPasses::Sharp(id) => {
             let Some(p) = pipeline_cache.get_render_pipeline(*id) else { return };
-            [Some((p, None)), None]
+            [Some((p, None, QUAD_VERTICES)), None]
         }
         SharpPasses::Coverage { core, shell } => {
             let (Some(core), Some(shell), Some(order)) = (
@@ -109,7 +110,7 @@ pub fn atom_pass(
             ) else {
                 return;
             };
-            [Some((core, None)), Some((shell, Some(order)))]
+            [Some((core, None, QUAD_VERTICES)), Some((shell, Some(order), QUAD_VERTICES))]
         }
     };
     if atoms.count > 0 {
@@ -126,12 +127,12 @@ pub fn atom_pass(
         }
         pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
         pass.set_bind_group(1, &atoms.bind_group, &[]);
-        for (pipeline, order) in draws.into_iter().flatten() {
+        for (pipeline, order, vertices) in draws.into_iter().flatten() {
             pass.set_render_pipeline(pipeline);
             if let Some(order) = order {
                 pass.set_bind_group(2, order, &[]);
             }
-            pass.draw(0..4, 0..atoms.count);
+            pass.draw(0..vertices, 0..atoms.count);
         }
     }
     draw.drawn(view_entity, atoms.count);

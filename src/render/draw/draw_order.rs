@@ -31,7 +31,7 @@ pub fn init_mean_normal_table(mut commands: Commands, device: Res<RenderDevice>)
     let table = MeanNormalTable::build();
     let buffer = device.create_buffer_with_data(&BufferInitDescriptor {
         label: Some("mean_normal_table"),
-        contents: bytemuck::cast_slice(&table.row_pairs()),
+        contents: bytemuck::cast_slice(&table.cells()),
         usage: BufferUsages::STORAGE,
     });
     commands.insert_resource(MeanNormalTableBuffer(buffer));

@@ -14,6 +14,9 @@ use bevy::render::render_resource::SpecializedRenderPipelines;
 use bevy::render::{ExtractSchedule, Render, RenderApp, RenderStartup, RenderSystems};
 use views::AtomViewSystems;
 
+/// Vertices of the quad most atom passes draw per atom (a triangle strip).
+pub const QUAD_VERTICES: u32 = 4;
+
 /// The shared drawing: atom and draw-order extraction, the atom pipeline's layouts, and the
 /// views' cameras, each frame in the order of [`AtomViewSystems`].
 pub struct DrawPlugin;

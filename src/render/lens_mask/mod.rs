@@ -26,6 +26,7 @@ use crate::optics::DofMode;
 use crate::optics::lens_pattern::{convex_hull, lens_grid};
 use crate::optics::{MAX_LENS_MASK_SAMPLES, fibonacci_disc, pixel_jitter};
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
+use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::init_impostor_pipeline;
 use crate::render::draw::views::{AtomDraw, AtomView};
@@ -327,7 +328,7 @@ pub fn lens_mask_pass(
             pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
             pass.set_bind_group(1, &atoms.bind_group, &[]);
             pass.set_bind_group(2, &mask.group, &[0]);
-            pass.draw(0..4, 0..atoms.count);
+            pass.draw(0..QUAD_VERTICES, 0..atoms.count);
         }
     }
     let UVec2 { x: width, y: height } = mask.size;
@@ -357,7 +358,7 @@ pub fn lens_mask_pass(
             pass.set_bind_group(1, &atoms.bind_group, &[]);
             pass.set_bind_group(2, &mask.group, &band);
             pass.set_bind_group(3, order, &[]);
-            pass.draw(0..4, 0..atoms.count);
+            pass.draw(0..QUAD_VERTICES, 0..atoms.count);
         }
         let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
             label: Some("lens_mask_resolve"),

@@ -10,6 +10,7 @@
 use crate::optics::{DofMode, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
 use crate::render::MoleculeView;
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
+use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey};
 use crate::render::draw::views::{AtomDraw, AtomViewSystems, ImpostorViewUniforms, focal_plane_overlay, view_params};
@@ -398,7 +399,7 @@ pub fn reference_pass(
                 pass.set_pipeline(sample_pipeline);
                 pass.set_bind_group(0, view_bind_group, &[offset]);
                 pass.set_bind_group(1, &atoms.bind_group, &[]);
-                pass.draw(0..4, 0..atoms.count);
+                pass.draw(0..QUAD_VERTICES, 0..atoms.count);
             }
         }
         fullscreen(
