@@ -203,50 +203,53 @@ fn a_turntable_needs_no_path_file() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
-fn a_movie_plays_its_trajectory_on_the_movie_clock() {
-    let dir = scratch("trajectory");
-    let path = dir.join("traj.ron");
-    let text = format!(
-        r#"(version: 1, structure: "{}", trajectory: "{}", keyframes: [
-            (time: 0, eye: (0, 0, 150), target: (0, 0, 0), dof: Off, frame: 1),
-            (time: 1, eye: (0, 0, 150), target: (0, 0, 0), frame: 98),
-        ])"#,
-        data("adk_open.pdb").display(),
-        data("adk_dims.dcd").display()
-    );
-    std::fs::write(&path, text).unwrap();
+/// Records a path file's text (a 1-second movie at 15 fps) and returns its frames.
+fn record_movie(name: &str, path_text: String) -> Vec<(String, Vec<u8>)> {
+    let dir = scratch(name);
+    let path = dir.join("movie.ron");
+    std::fs::write(&path, path_text).unwrap();
     let pattern = dir.join("%02d.png");
     let run = record(&path, pattern.to_str().unwrap(), &[]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let frames = pngs(&dir);
+    let _ = std::fs::remove_dir_all(&dir);
+    frames
+}
+
+#[test]
+fn a_movie_plays_its_trajectory_on_the_movie_clock() {
+    let frames = record_movie(
+        "trajectory",
+        format!(
+            r#"(version: 1, structure: "{}", trajectory: "{}", keyframes: [
+            (time: 0, eye: (0, 0, 150), target: (0, 0, 0), dof: Off, frame: 1),
+            (time: 1, eye: (0, 0, 150), target: (0, 0, 0), frame: 98),
+        ])"#,
+            data("adk_open.pdb").display(),
+            data("adk_dims.dcd").display()
+        ),
+    );
     assert_eq!(frames.len(), 15);
     // The camera stands still: only the closed -> open motion changes the picture.
-    assert_ne!(frames[0].1, frames[14].1);
-    let _ = std::fs::remove_dir_all(&dir);
+    assert!(frames[0].1 != frames[14].1, "the first and last frames differ");
 }
 
 /// A multi-model structure is its own trajectory, as in the window: a path that names no
 /// trajectory but moves through frames plays the models.
 #[test]
 fn a_movie_over_a_multi_model_file_plays_its_models() {
-    let dir = scratch("models");
-    let path = dir.join("models.ron");
-    let text = format!(
-        r#"(version: 1, structure: "{}", keyframes: [
+    let frames = record_movie(
+        "models",
+        format!(
+            r#"(version: 1, structure: "{}", keyframes: [
             (time: 0, eye: (0, 0, 60), target: (0, 0, 0), dof: Off, frame: 1),
             (time: 1, eye: (0, 0, 60), target: (0, 0, 0), frame: 24),
         ])"#,
-        data("nmr_neopetrosiamide.pdb").display()
+            data("nmr_neopetrosiamide.pdb").display()
+        ),
     );
-    std::fs::write(&path, text).unwrap();
-    let pattern = dir.join("%02d.png");
-    let run = record(&path, pattern.to_str().unwrap(), &[]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
-    let frames = pngs(&dir);
     assert_eq!(frames.len(), 15);
     assert!(frames[0].1 != frames[14].1, "model 1 and model 23 differ");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The window's preview plays the draft through the same movie systems as `record`: the
