@@ -7,7 +7,7 @@
 // - shell (SHELL, vs_shell + fs_shell; LENS_AVERAGED_SHADING when lit: the lens average of
 //   the shading from the mean normal the footprint sees, lens_average.wgsl): the rest, out to
 //   d = r + c, with opacity alpha(d) =
-//   lens_coverage(d, r, c), premultiplied and blended "over" back to front (atoms in
+//   A(d; r, c) / (pi c^2) (optics.wgsl `disc_overlap_parts`), premultiplied and blended "over" back to front (atoms in
 //   view-depth order from `draw_order`), depth-tested against the cores at the surface point
 //   the pinhole ray hits, or beyond the radius at its closest approach (the silhouette).
 // `d` is the closest approach of the pixel's pinhole ray to the atom centre, so that c -> 0
@@ -18,10 +18,10 @@
 #import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, culled_vertex, pixel_ray}
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::{shade, shade_averaged, half_vector_to}
-#import molfocus::optics::{coc_radius, lens_coverage, SHARP_COC_RATIO}
+#import molfocus::optics::{coc_radius, disc_overlap_parts, PI, SHARP_COC_RATIO}
 #import molfocus::focal_plane::with_focal_plane
 #ifdef LENS_AVERAGED_SHADING
-#import molfocus::lens_average::{lens_mean_normal, lens_table_row}
+#import molfocus::lens_average::{lens_mean_towards, lens_table_row}
 #endif
 
 #ifdef SHELL
@@ -91,7 +91,9 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     let r = ray.sphere.w;
     let c = atom_coc(ray.sphere);
     let d = ray.approach.y;
-    let alpha = lens_coverage(d, r, c);
+    // alpha = A / (pi c^2) (an atom in focus has no shell).
+    let overlap = disc_overlap_parts(d, r, c);
+    let alpha = min(overlap.x / (PI * c * c), 1.0);
     // The core pass drew d <= r - c from its own quad; the two quads interpolate the ray
     // slightly differently, so the shell starts a hair inside the core's edge: an overlap
     // blends invisibly where a gap would show what is behind.
@@ -108,12 +110,15 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     }
     let albedo = in.albedo;
 #ifdef LENS_AVERAGED_SHADING
-    // The footprint's centre lies on the pixel ray at its closest approach to the atom. Where
-    // the footprint holds the whole atom (d + r <= c) the table gives the disc's mean (0, 2/3).
+    // The footprint's centre lies on the pixel ray at its closest approach to the atom, at
+    // `offset` (length d) from the atom centre. The mean normal's part along the offset is the
+    // overlap's centroid over r, d S / (A r), so it is offset S / (A r) as a vector; its part
+    // towards the viewer comes from the table (where the footprint holds the whole atom,
+    // d + r <= c, the mean is (0, 2/3), the table's first column).
     let offset = ray.dir * ray.approach.x - ray.sphere.xyz;
-    let along = select(vec3<f32>(0.0), offset * (1.0 / max(d, 1.0e-12)), d > 1.0e-6 * r);
-    let mean = lens_mean_normal(d / r, in.lens_table_row);
-    let color = shade_averaged(albedo, mean.x * along - mean.y * ray.dir, in.half_vector, view.shading, in.occlusion);
+    let towards = lens_mean_towards(d / r, in.lens_table_row);
+    let mean = offset * (overlap.y / (max(overlap.x, 1.0e-30) * r)) - towards * ray.dir;
+    let color = shade_averaged(albedo, mean, in.half_vector, view.shading, in.occlusion);
 #else
     // Flat shading without occlusion: every point of the atom has its colour.
     let color = albedo;

@@ -7,10 +7,11 @@
 const TABLE_SIZE: u32 = #{MEAN_NORMAL_TABLE_SIZE}u;
 
 // For each cell of the table (row-major, rows and columns but the last): its four corners,
-// this row at this column and the next, then the next row at both, each the mean normal as
-// (component along the offset from the atom centre, component towards the viewer) packed by
-// pack2x16snorm (`MeanNormalTable::cells`), so that a bilinear lookup is one read.
-@group(2) @binding(1) var<storage, read> mean_normal_cells: array<vec4<u32>>;
+// the mean normal's component towards the viewer at this row and this column and the next,
+// then at the next row, packed by pack2x16snorm (`MeanNormalTable::cells`), so that a
+// bilinear lookup is one read. (The component along the offset is in closed form:
+// optics.wgsl `disc_overlap_parts`.)
+@group(2) @binding(1) var<storage, read> mean_normal_cells: array<vec2<u32>>;
 
 // `atom_row` in lens_average.rs, for a footprint of radius v (over the atom radius): the row
 // below, the weight of the row above, where the columns start and one over how far they reach.
@@ -27,15 +28,15 @@ fn lens_table_row(v: f32) -> vec4<f32> {
     return vec4<f32>(t0, t - t0, inner, 1.0 / ((1.0 + v) - inner));
 }
 
-// The mean normal at lateral distance u (over the atom radius) on the atom's `row`:
-// (along the offset, towards the viewer).
-fn lens_mean_normal(u: f32, row: vec4<f32>) -> vec2<f32> {
+// The mean normal's component towards the viewer at lateral distance u (over the atom
+// radius) on the atom's `row`.
+fn lens_mean_towards(u: f32, row: vec4<f32>) -> f32 {
     let scale = f32(TABLE_SIZE - 1u);
     let w = (1.0 - sqrt(1.0 - clamp((u - row.z) * row.w, 0.0, 1.0))) * scale;
     let w0 = min(floor(w), scale - 1.0);
     let cell = mean_normal_cells[u32(row.x) * (TABLE_SIZE - 1u) + u32(w0)];
     let fw = w - w0;
-    let low = mix(unpack2x16snorm(cell.x), unpack2x16snorm(cell.y), fw);
-    let high = mix(unpack2x16snorm(cell.z), unpack2x16snorm(cell.w), fw);
-    return mix(low, high, row.y);
+    let low = unpack2x16snorm(cell.x);
+    let high = unpack2x16snorm(cell.y);
+    return mix(mix(low.x, low.y, fw), mix(high.x, high.y, fw), row.y);
 }

@@ -11,27 +11,33 @@ fn coc_radius(depth: f32, focus_distance: f32, aperture_radius: f32) -> f32 {
     return aperture_radius * abs(depth - focus_distance) / focus_distance;
 }
 
-// "The shell and its opacity": A(d; r, c), the overlap of the atom's disc (radius r) and the
-// lens cone's cross-section (radius c) whose centres are d apart.
-fn disc_overlap(d: f32, r: f32, c: f32) -> f32 {
+// "The shell and its opacity": the overlap of the atom's disc (radius r) and the lens cone's
+// cross-section (radius c) whose centres are d apart, as (A, S): A(d; r, c) its area, and S the
+// area of its part on the atom centre's side of the common chord (the lens disc's segment), so
+// that the overlap's first moment along the offset, about the atom centre, is d S ("Lit
+// shells"). Each disc's half-angle at the chord comes from the half-chord y (the kite's area
+// over d) as asin(y / radius), or pi less that where the chord passes beyond the disc's centre:
+// acos of the angle's cosine loses it as the cosine nears 1 (a small lens disc at the rim),
+// where S / A needs it.
+fn disc_overlap_parts(d: f32, r: f32, c: f32) -> vec2<f32> {
     if d >= r + c {
-        return 0.0;
+        return vec2<f32>(0.0);
     }
     if d <= abs(r - c) {
+        // One disc inside the other: the lens disc whole (its moment d pi c^2), or the atom's.
         let m = min(r, c);
-        return PI * m * m;
+        return vec2<f32>(PI * m * m, select(0.0, PI * c * c, c < r));
     }
     let k = sqrt(max((-d + r + c) * (d + r - c) * (d - r + c) * (d + r + c), 0.0));
-    let a_r = r * r * acos(clamp((d * d + r * r - c * c) / (2.0 * d * r), -1.0, 1.0));
-    let a_c = c * c * acos(clamp((d * d + c * c - r * r) / (2.0 * d * c), -1.0, 1.0));
-    return a_r + a_c - 0.5 * k;
-}
-
-// alpha(d) = A(d; r, c) / (pi c^2): the fraction of the lens that sees the atom; the opaque
-// sphere as c -> 0.
-fn lens_coverage(d: f32, r: f32, c: f32) -> f32 {
-    if c <= SHARP_COC_RATIO * r {
-        return select(0.0, 1.0, d < r);
-    }
-    return min(disc_overlap(d, r, c) / (PI * c * c), 1.0);
+    let y = k / (2.0 * d);
+    // Twice the distance from each centre to the chord, times d (its sign says which side).
+    let to_chord_r = d * d + r * r - c * c;
+    let to_chord_c = d * d + c * c - r * r;
+    let asin_r = asin(min(y / r, 1.0));
+    let asin_c = asin(min(y / c, 1.0));
+    let half_r = select(PI - asin_r, asin_r, to_chord_r >= 0.0);
+    let half_c = select(PI - asin_c, asin_c, to_chord_c >= 0.0);
+    // The lens disc's segment: its sector less the triangle from its centre to the chord.
+    let segment = c * c * half_c - to_chord_c * y / (2.0 * d);
+    return vec2<f32>(r * r * half_r + c * c * half_c - 0.5 * k, segment);
 }

@@ -4,20 +4,39 @@
 
 use std::f32::consts::PI;
 
-/// `A(d; r, c)`: area of the overlap of two discs of radii `r` and `c` whose centres are `d`
-/// apart.
+/// `A(d; r, c)`: area of the overlap of two discs of radii `r` (the atom) and `c` (the lens
+/// cone's cross-section) whose centres are `d` apart.
 pub fn disc_overlap(d: f32, r: f32, c: f32) -> f32 {
+    disc_overlap_parts(d, r, c)[0]
+}
+
+/// `[A, S]`: the overlap's area and the area `S` of its part on the atom centre's side of the
+/// common chord (the `c` disc's segment), so that the overlap's first moment along the offset,
+/// about the atom centre, is `d S`: of the two segments the chord cuts, the atom's has moment
+/// `(2/3) y^3` about the atom centre and the lens disc's `-(2/3) y^3 + d S` (y the half-chord),
+/// and the `y^3` cancel. The mean normal's component along the offset is then `u S / A`
+/// (`optics::lens_average`). Each disc's half-angle at the chord is `asin(y / radius)` (or pi
+/// less that where the chord passes beyond its centre): `acos` of its cosine loses the angle as
+/// the cosine nears 1 (a small lens disc at the rim), where `S / A` needs it. The arithmetic of
+/// shaders/optics.wgsl `disc_overlap_parts`.
+pub fn disc_overlap_parts(d: f32, r: f32, c: f32) -> [f32; 2] {
     if d >= r + c {
-        return 0.0;
+        return [0.0, 0.0];
     }
     if d <= (r - c).abs() {
         let m = r.min(c);
-        return PI * m * m;
+        return [PI * m * m, if c < r { PI * c * c } else { 0.0 }];
     }
-    let acos = |x: f32| x.clamp(-1.0, 1.0).acos();
     let k = ((-d + r + c) * (d + r - c) * (d - r + c) * (d + r + c)).max(0.0).sqrt();
-    r * r * acos((d * d + r * r - c * c) / (2.0 * d * r)) + c * c * acos((d * d + c * c - r * r) / (2.0 * d * c))
-        - 0.5 * k
+    let y = k / (2.0 * d);
+    let (to_chord_r, to_chord_c) = (d * d + r * r - c * c, d * d + c * c - r * r);
+    let half = |radius: f32, to_chord: f32| {
+        let angle = (y / radius).min(1.0).asin();
+        if to_chord >= 0.0 { angle } else { PI - angle }
+    };
+    let (half_r, half_c) = (half(r, to_chord_r), half(c, to_chord_c));
+    let segment = c * c * half_c - to_chord_c * y / (2.0 * d);
+    [r * r * half_r + c * c * half_c - 0.5 * k, segment]
 }
 
 /// Below this ratio of circle of confusion to atom radius, an atom counts as sharp (the
@@ -63,6 +82,33 @@ mod tests {
                 (exact - numeric).abs() < 2e-3 * (PI * r.min(c).powi(2)),
                 "d={d} r={r} c={c}: {exact} vs {numeric}"
             );
+        }
+    }
+
+    /// `d S` is the overlap's first moment along the offset, about the atom centre.
+    #[test]
+    fn the_lens_segment_gives_the_overlaps_first_moment() {
+        for (d, r, c) in
+            [(0.5, 1.0, 1.0), (1.2, 1.0, 0.6), (2.5, 1.0, 2.0), (0.2, 1.0, 3.0), (0.3, 1.0, 0.4), (1.9, 1.0, 1.0)]
+        {
+            let n = 1600;
+            let extent = r + c;
+            let step = 2.0 * extent as f64 / n as f64;
+            let mut moment = 0.0f64;
+            for i in 0..n {
+                for j in 0..n {
+                    let x = -extent as f64 + (i as f64 + 0.5) * step;
+                    let y = -extent as f64 + (j as f64 + 0.5) * step;
+                    let in_lens = (x - d as f64).powi(2) + y * y < (c * c) as f64;
+                    let in_atom = x * x + y * y < (r * r) as f64;
+                    if in_lens && in_atom {
+                        moment += x * step * step;
+                    }
+                }
+            }
+            let [_, segment] = disc_overlap_parts(d, r, c);
+            let exact = d as f64 * segment as f64;
+            assert!((exact - moment).abs() < 3e-3 * (PI * r * r) as f64, "d={d} r={r} c={c}: {exact} vs {moment}");
         }
     }
 

@@ -16,10 +16,14 @@
 //! terminator), so its lens average is `max(L . n, 0)`; the specular lobe is filtered by the
 //! spread of the normals that `|n| < 1` measures (Toksvig 2005), in shaders/shading.wgsl.
 //!
-//! The integrals are computed in strips across `x`, each strip's `y` integral in closed form,
-//! by Gauss-Legendre quadrature in a cosine substitution that smooths the square-root ends;
-//! [`MeanNormalTable`] samples them on a grid whose lines fall where the region changes shape,
-//! and shaders/lens_average.wgsl interpolates it as [`MeanNormalTable::lookup`] does.
+//! `X = u S` in closed form (`S` the footprint disc's segment of the overlap,
+//! [`super::coverage::disc_overlap_parts`]). The integrals are computed in strips across `x`,
+//! each strip's `y` integral in closed form, by Gauss-Legendre quadrature in a cosine
+//! substitution that smooths the square-root ends; [`MeanNormalTable`] samples `Z / A` on a
+//! grid whose lines fall where the region changes shape, and shaders/lens_average.wgsl
+//! interpolates it as [`MeanNormalTable::lookup`] does.
+
+use super::coverage::disc_overlap_parts;
 
 /// Samples along each axis of the table.
 pub const MEAN_NORMAL_TABLE_SIZE: usize = 129;
@@ -86,11 +90,13 @@ pub fn mean_normal(u: f64, v: f64) -> [f64; 2] {
     [sums[1] / sums[0], sums[2] / sums[0]]
 }
 
-/// The mean normal sampled on the table's grid, row-major (rows: footprint radius; columns:
-/// lateral distance), each component as a signed 16-bit fraction as the GPU stores it.
+/// The mean normal's component towards the viewer sampled on the table's grid, row-major
+/// (rows: footprint radius; columns: lateral distance), as signed 16-bit fractions as the GPU
+/// stores them. Its component along the offset needs no table: it is `u S / A` in closed form
+/// (`coverage::disc_overlap_parts`), from what the shell's opacity computes anyway.
 pub struct MeanNormalTable {
-    /// The table's entries, row by row: (along the offset, towards the viewer) times 32767.
-    pub values: Vec<[i16; 2]>,
+    /// The table's entries, row by row, times 32767.
+    pub values: Vec<i16>,
 }
 
 /// A component in [-1, 1] as WGSL's `pack2x16snorm` stores it.
@@ -111,24 +117,29 @@ impl MeanNormalTable {
         let values = (0..n * n)
             .map(|k| {
                 let v = if k / n == n - 1 { 1.0e6 } else { v_of_row((k / n) as f64 * step) };
-                let m = mean_normal(u_of_column((k % n) as f64 * step, v), v);
-                [snorm16(m[0]), snorm16(m[1])]
+                snorm16(mean_normal(u_of_column((k % n) as f64 * step, v), v)[1])
             })
             .collect();
         Self { values }
     }
 
-    /// Bilinear interpolation at `(u, v)` for `u >= |1 - v|` (nearer, the table's first
-    /// column), in the f32 arithmetic of shaders/lens_average.wgsl.
+    /// The mean normal at `(u, v)` for `u >= |1 - v|` (nearer, the table's first column), in
+    /// the f32 arithmetic of the shaders: along the offset in closed form (shaders/coverage.wgsl),
+    /// towards the viewer by bilinear interpolation (shaders/lens_average.wgsl).
     pub fn lookup(&self, u: f32, v: f32) -> [f32; 2] {
+        let [area, segment] = disc_overlap_parts(u, 1.0, v);
+        [u * segment / area.max(1.0e-30), self.towards(u, v)]
+    }
+
+    fn towards(&self, u: f32, v: f32) -> f32 {
         let n = MEAN_NORMAL_TABLE_SIZE;
         let scale = (n - 1) as f32;
         let [t0, ft, inner, per_span] = atom_row(v);
         let w = (1.0 - (1.0 - ((u - inner) * per_span).clamp(0.0, 1.0)).sqrt()) * scale;
         let w0 = w.floor().min(scale - 1.0);
         let fw = w - w0;
-        let at = |row: f32, column: f32| self.values[row as usize * n + column as usize].map(from_snorm16);
-        let lerp = |a: [f32; 2], b: [f32; 2], f: f32| [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f];
+        let at = |row: f32, column: f32| from_snorm16(self.values[row as usize * n + column as usize]);
+        let lerp = |a: f32, b: f32, f: f32| a * (1.0 - f) + b * f;
         let low = lerp(at(t0, w0), at(t0, w0 + 1.0), fw);
         let high = lerp(at(t0 + 1.0, w0), at(t0 + 1.0, w0 + 1.0), fw);
         lerp(low, high, ft)
@@ -136,17 +147,14 @@ impl MeanNormalTable {
 
     /// The table as the GPU reads it: for each cell of the grid (row and column but the
     /// last), its four corners packed as `pack2x16snorm` packs them (this row at this column
-    /// and the next, the next row at both), so that a bilinear lookup is one read.
-    pub fn cells(&self) -> Vec<[u32; 4]> {
+    /// and the next; the next row at both), so that a bilinear lookup is one 8-byte read.
+    pub fn cells(&self) -> Vec<[u32; 2]> {
         let n = MEAN_NORMAL_TABLE_SIZE;
-        let pack = |k: usize| {
-            let [along, towards] = self.values[k];
-            along as u16 as u32 | (towards as u16 as u32) << 16
-        };
+        let pack = |k: usize| self.values[k] as u16 as u32 | (self.values[k + 1] as u16 as u32) << 16;
         (0..(n - 1) * (n - 1))
             .map(|cell| {
                 let k = (cell / (n - 1)) * n + cell % (n - 1);
-                [pack(k), pack(k + 1), pack(k + n), pack(k + n + 1)]
+                [pack(k), pack(k + n)]
             })
             .collect()
     }
