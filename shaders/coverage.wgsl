@@ -4,8 +4,9 @@
 // - core (fs_core): the disc d <= r - c where the whole lens sees the atom, opaque and
 //   depth-writing, as the sharp pass draws it; an atom in focus (c <= SHARP_COC_RATIO r) is
 //   all core, drawn exactly as the sharp pass draws it, and has no shell;
-// - shell (SHELL, vs_shell + fs_shell; LENS_AVERAGED_SHADING when lit: the lens average of
-//   the shading from the mean normal the footprint sees, lens_average.wgsl): the rest, out to
+// - shell (SHELL, vs_shell + fs_shell; LENS_AVERAGED_SHADING when lit or occluded: the lens
+//   average of the shading from the mean normal the footprint sees, lens_average.wgsl, with
+//   FLAT_SHADING for a flat view's occlusion alone): the rest, out to
 //   d = r + c, with opacity alpha(d) =
 //   A(d; r, c) / (pi c^2) (optics.wgsl `disc_overlap_parts`), premultiplied and blended "over" back to front (atoms in
 //   view-depth order from `draw_order`), depth-tested against the cores at the surface point
@@ -17,7 +18,7 @@
 // by every fragment.
 #import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, culled_vertex, pixel_ray}
 #import molfocus::sphere::sphere_entry
-#import molfocus::shading::{shade, shade_averaged, half_vector_to}
+#import molfocus::shading::{shade, shade_averaged, half_vector_to, sky_visibility}
 #import molfocus::optics::{coc_radius, disc_overlap_parts, PI, SHARP_COC_RATIO}
 #import molfocus::focal_plane::with_focal_plane
 #ifdef LENS_AVERAGED_SHADING
@@ -118,7 +119,12 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     let offset = ray.dir * ray.approach.x - ray.sphere.xyz;
     let towards = lens_mean_towards(d / r, in.lens_table_row);
     let mean = offset * (overlap.y / (max(overlap.x, 1.0e-30) * r)) - towards * ray.dir;
+#ifdef FLAT_SHADING
+    // Flat and occluded: the occlusion, linear in the normal, is exact at the mean normal.
+    let color = albedo * sky_visibility(in.occlusion, mean);
+#else
     let color = shade_averaged(albedo, mean, in.half_vector, view.shading, in.occlusion);
+#endif
 #else
     // Flat shading without occlusion: every point of the atom has its colour.
     let color = albedo;

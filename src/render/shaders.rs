@@ -56,7 +56,10 @@ pub const LENS_MASK_RESOLVE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f
 
 /// The shader-def sets each entry shader is specialised with (each is validated).
 pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] = &[
-    ("coverage.wgsl", &[&["SHELL"], &["SHELL", "LENS_AVERAGED_SHADING"]]),
+    (
+        "coverage.wgsl",
+        &[&["SHELL"], &["SHELL", "LENS_AVERAGED_SHADING"], &["SHELL", "LENS_AVERAGED_SHADING", "FLAT_SHADING"]],
+    ),
     ("lens_mask.wgsl", &[&["EARLY_DEPTH_TEST"]]),
 ];
 

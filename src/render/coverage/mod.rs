@@ -10,7 +10,7 @@ use crate::render::dof::DepthOfFieldSettings;
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::draw_order::DrawOrders;
-use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey};
+use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, ShellShading};
 use crate::render::draw::views::{AtomDraw, AtomView};
 use crate::render::gpu_types::Shading;
 use bevy::core_pipeline::Core3d;
@@ -72,10 +72,14 @@ pub fn prepare_sharp_passes(
                 view.remove::<SharpPasses>();
             }
             Some(DofMode::Coverage) => {
-                let averaged = (settings.shading == Shading::Lit || occluded) && std::env::var_os("NOAVG").is_none();
+                let shading = match (settings.shading, occluded) {
+                    (Shading::Lit, _) => ShellShading::LitAveraged,
+                    (Shading::Flat, true) => ShellShading::FlatAveraged,
+                    (Shading::Flat, false) => ShellShading::Uniform,
+                };
                 view.insert(SharpPasses::Coverage {
                     core: specialize(AtomPassVariant::CoverageCore),
-                    shell: specialize(AtomPassVariant::CoverageShell { averaged }),
+                    shell: specialize(AtomPassVariant::CoverageShell(shading)),
                 });
             }
             _ => {

@@ -33,13 +33,20 @@ pub enum AtomPassVariant {
     Sharp,
     /// shaders/coverage.wgsl `fs_core`: the fully covered cores, opaque.
     CoverageCore,
-    /// shaders/coverage.wgsl with `SHELL`: the translucent shells, blended back to front;
-    /// `averaged` adds the lens-averaged shading, needed wherever the colour varies over the
-    /// atom (lit, or occluded; a flat unoccluded atom is one colour).
-    CoverageShell {
-        /// With the lens-averaged shading.
-        averaged: bool,
-    },
+    /// shaders/coverage.wgsl with `SHELL`: the translucent shells, blended back to front.
+    CoverageShell(ShellShading),
+}
+
+/// How a coverage shell colours its fragments.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum ShellShading {
+    /// Flat and unoccluded: every point of an atom has its colour.
+    Uniform,
+    /// Flat and occluded: the colour times the occlusion at the lens-averaged mean normal
+    /// (`LENS_AVERAGED_SHADING` and `FLAT_SHADING`), without the lighting a flat view discards.
+    FlatAveraged,
+    /// Lit: the lens average of the lighting (`LENS_AVERAGED_SHADING`).
+    LitAveraged,
 }
 
 /// What an atom pipeline is specialised for.
@@ -57,15 +64,17 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
     type Key = ImpostorPipelineKey;
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
-        let shell = matches!(key.variant, AtomPassVariant::CoverageShell { .. });
+        let shell = matches!(key.variant, AtomPassVariant::CoverageShell(_));
         let (shader, vertex_entry, fragment_entry, mut shader_defs) = match key.variant {
             AtomPassVariant::Sharp => (IMPOSTOR_SHADER, "vs_main", "fs_main", vec![]),
             AtomPassVariant::CoverageCore => (COVERAGE_SHADER, "vs_main", "fs_core", vec![]),
-            AtomPassVariant::CoverageShell { averaged: false } => {
-                (COVERAGE_SHADER, "vs_shell", "fs_shell", vec!["SHELL".into()])
-            }
-            AtomPassVariant::CoverageShell { averaged: true } => {
-                (COVERAGE_SHADER, "vs_shell", "fs_shell", vec!["SHELL".into(), "LENS_AVERAGED_SHADING".into()])
+            AtomPassVariant::CoverageShell(shading) => {
+                let defs: &[&str] = match shading {
+                    ShellShading::Uniform => &["SHELL"],
+                    ShellShading::FlatAveraged => &["SHELL", "LENS_AVERAGED_SHADING", "FLAT_SHADING"],
+                    ShellShading::LitAveraged => &["SHELL", "LENS_AVERAGED_SHADING"],
+                };
+                (COVERAGE_SHADER, "vs_shell", "fs_shell", defs.iter().map(|&d| d.into()).collect())
             }
         };
         shader_defs.extend(shared_shader_defs());
