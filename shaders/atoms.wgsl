@@ -53,9 +53,9 @@ fn view_sphere(atom: u32) -> vec4<f32> {
     return vec4<f32>((view.view_from_world * vec4<f32>(s.xyz, 1.0)).xyz, s.w);
 }
 
-// The occlusion of an atom nothing shadows (a = 1, b = 0). Keep in sync with
-// `Occlusion::NONE` in src/occlusion/mod.rs.
-const UNOCCLUDED: u32 = 0x7fu;
+// The occlusion of an atom nothing shadows (a = 1, b = 0): `Occlusion::NONE` of
+// src/occlusion/mod.rs, packed.
+const UNOCCLUDED: u32 = #{UNOCCLUDED}u;
 
 fn atom_occluded(atom: u32) -> bool {
     return atom_looks[atom].y != UNOCCLUDED;

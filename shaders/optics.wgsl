@@ -2,8 +2,8 @@
 #define_import_path molfocus::optics
 
 const PI: f32 = 3.14159265358979;
-// Keep in sync with SHARP_COC_RATIO in src/optics/coverage.rs.
-const SHARP_COC_RATIO: f32 = 1.0e-3;
+// `SHARP_COC_RATIO` of src/optics/coverage.rs, from its inverse.
+const SHARP_COC_RATIO: f32 = 1.0 / #{SHARP_COC_INVERSE}.0;
 
 // "Thin-lens camera": radius of the circle of confusion in the plane at view depth `depth`,
 // c(z) = a |z - z_f| / z_f.

@@ -2,9 +2,9 @@
 // their blur, never in their shading.
 #define_import_path molfocus::shading
 
-// Keep in sync with `Shading` in src/render/gpu_types.rs.
-const SHADING_LIT: u32 = 0u;
-const SHADING_FLAT: u32 = 1u;
+// `Shading` of src/render/gpu_types.rs.
+const SHADING_LIT: u32 = #{SHADING_LIT}u;
+const SHADING_FLAT: u32 = #{SHADING_FLAT}u;
 
 fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
     let low = c / 12.92;

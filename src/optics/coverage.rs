@@ -40,8 +40,12 @@ pub fn disc_overlap_parts(d: f32, r: f32, c: f32) -> [f32; 2] {
 }
 
 /// Below this ratio of circle of confusion to atom radius, an atom counts as sharp (the
-/// overlap formula loses precision there, and the ring is far below a pixel anyway).
-pub const SHARP_COC_RATIO: f32 = 1.0e-3;
+/// overlap formula loses precision there, and the ring is far below a pixel anyway). The
+/// shaders get it as its inverse, the shader def `SHARP_COC_INVERSE`.
+pub const SHARP_COC_RATIO: f32 = 1.0 / SHARP_COC_INVERSE as f32;
+
+/// `1 / SHARP_COC_RATIO`, a whole number so that it can be a shader def.
+pub const SHARP_COC_INVERSE: u32 = 1000;
 
 /// `alpha(d) = A(d; r, c) / (pi c^2)`; the opaque sphere (1 inside, 0 outside) as `c -> 0`.
 pub fn lens_coverage(d: f32, r: f32, c: f32) -> f32 {

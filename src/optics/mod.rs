@@ -10,7 +10,7 @@ pub mod lens_average;
 pub mod lens_pattern;
 
 pub use camera::{DEFAULT_FOV_Y_DEGREES, LookAt, NEAR_PLANE_ANGSTROM};
-pub use coverage::{disc_overlap, lens_coverage};
+pub use coverage::{SHARP_COC_INVERSE, disc_overlap, lens_coverage};
 pub use dof_mode::{DofMode, MAX_LENS_MASK_SAMPLES, MAX_SAMPLES};
 pub use lens::{DEFAULT_F_NUMBER, Lens, jitter_projection, lens_sample_camera, pixel_jitter};
 pub use lens_average::{MEAN_NORMAL_TABLE_SIZE, MeanNormalTable};

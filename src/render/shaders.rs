@@ -1,9 +1,12 @@
 //! The WGSL sources in shaders/, embedded in the binary and registered under fixed handles so
 //! that pipelines can name them and `#import` finds the libraries.
 
+use super::gpu_types::Shading;
 use super::gpu_types::lens_mask_counter_words;
+use crate::occlusion::Occlusion;
 use crate::optics::MAX_LENS_MASK_SAMPLES;
 use crate::optics::MEAN_NORMAL_TABLE_SIZE;
+use crate::optics::SHARP_COC_INVERSE;
 use crate::optics::lens_pattern::LENS_GRID;
 use bevy::asset::{Assets, Handle, uuid_handle};
 use bevy::prelude::*;
@@ -71,6 +74,10 @@ pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
         ShaderDefVal::UInt("LENS_MASK_MAX_SAMPLES".into(), MAX_LENS_MASK_SAMPLES),
         ShaderDefVal::UInt("LENS_MASK_MAX_WORDS".into(), MAX_LENS_MASK_SAMPLES / 32),
         ShaderDefVal::UInt("LENS_MASK_GRID".into(), LENS_GRID as u32),
+        ShaderDefVal::UInt("SHARP_COC_INVERSE".into(), SHARP_COC_INVERSE),
+        ShaderDefVal::UInt("SHADING_LIT".into(), Shading::Lit as u32),
+        ShaderDefVal::UInt("SHADING_FLAT".into(), Shading::Flat as u32),
+        ShaderDefVal::UInt("UNOCCLUDED".into(), Occlusion::NONE.pack_snorm8()),
     ];
     defs.extend(lens_mask_counter_words().map(|(name, word)| ShaderDefVal::UInt(name.into(), word)));
     defs
