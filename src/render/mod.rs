@@ -3,10 +3,11 @@
 //! drawing (`draw`: atom buffers, draw order, the atom pipeline and layouts, the views'
 //! cameras) and the shared view components (`MoleculeView`, `DepthOfFieldSettings`,
 //! `PixelJitter`): `coverage` (the sharp pass and coverage depth of field), `reference`,
-//! `lens_mask`; Bevy's image-based depth of field is the baseline (`dof`); `capture` reads
-//! views back to the CPU. A new mode is a new folder and one line in the plugin list below.
+//! `lens_mask`, and Bevy's image-based depth of field, the baseline (`bevy_blur`); `dof` holds
+//! the settings they all read; `capture` reads views back to the CPU. A new mode is a new folder and one line in the plugin list below.
 //! Every GPU layout is in `gpu_types`, every shader in `shaders`.
 
+pub mod bevy_blur;
 pub mod camera;
 pub mod capture;
 pub mod coverage;
@@ -88,9 +89,7 @@ impl Plugin for MoleculeRenderPlugin {
             ExtractComponentPlugin::<DepthOfFieldSettings>::default(),
             ExtractComponentPlugin::<PixelJitter>::default(),
         ))
-        .insert_resource(drawn.clone())
-        // Bevy's image-based baseline: its own post-process, driven by our settings.
-        .add_systems(PostUpdate, dof::apply_bevy_depth_of_field);
+        .insert_resource(drawn.clone());
         if let Some(render_app) = app.get_sub_app_mut(RenderApp) {
             render_app.insert_resource(drawn);
         }
@@ -100,6 +99,7 @@ impl Plugin for MoleculeRenderPlugin {
             coverage::CoveragePlugin,
             reference::ReferencePlugin,
             lens_mask::LensMaskPlugin,
+            bevy_blur::BevyBlurPlugin,
             capture::CapturePlugin,
         ));
     }
