@@ -176,9 +176,6 @@ pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
     if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 1000.0) {
         return Err(format!("--fps {} must be a positive number of frames per second (at most 1000)", args.fps).into());
     }
-    if let Some(dof) = args.dof {
-        check_samples(args.samples, dof)?;
-    }
     args.style.validate()?;
     let (script, molecule, trajectory) = load_script(&args)?;
     let total = (script.duration() * args.fps).round() as usize;

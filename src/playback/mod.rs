@@ -1,8 +1,9 @@
 //! Trajectory playback, in the window and in recorded movies: a trajectory opens on a
-//! background thread, a decoder thread ([`FrameStream`]) reads the frames around the play head ahead of time, and applying
-//! a frame writes the atoms' positions in place (no entity churn; the renderer then uploads
-//! only the sphere buffer). Autofocus reads the atoms as they are, so the focal plane follows
-//! the selection as it moves, through the same focus pull.
+//! background thread, a decoder thread ([`FrameStream`]) reads the frames around the play
+//! head ahead of time, and applying a frame writes the atoms' positions in place (no entity
+//! churn; the renderer then uploads only the sphere buffer). Autofocus reads the atoms as
+//! they are, so the focal plane follows the selection as it moves, through the same focus
+//! pull.
 
 pub mod clock;
 
