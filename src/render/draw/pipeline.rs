@@ -124,28 +124,22 @@ pub fn init_impostor_pipeline(mut commands: Commands) {
         "atom_view_layout",
         &BindGroupLayoutEntries::single(ShaderStages::VERTEX_FRAGMENT, uniform_buffer::<GpuViewParams>(true)),
     );
+    let two_storage_buffers = |label| {
+        BindGroupLayoutDescriptor::new(
+            label,
+            &BindGroupLayoutEntries::sequential(
+                ShaderStages::VERTEX_FRAGMENT,
+                (
+                    binding_types::storage_buffer_read_only_sized(false, None),
+                    binding_types::storage_buffer_read_only_sized(false, None),
+                ),
+            ),
+        )
+    };
     // Spheres, and colours with occlusion (shaders/atoms.wgsl).
-    let atoms_layout = BindGroupLayoutDescriptor::new(
-        "atom_layout",
-        &BindGroupLayoutEntries::sequential(
-            ShaderStages::VERTEX_FRAGMENT,
-            (
-                binding_types::storage_buffer_read_only_sized(false, None),
-                binding_types::storage_buffer_read_only_sized(false, None),
-            ),
-        ),
-    );
+    let atoms_layout = two_storage_buffers("atom_layout");
     // The draw order (vertex) and the lens-averaged normal table (fragment, lit shells).
-    let order_layout = BindGroupLayoutDescriptor::new(
-        "atom_order_layout",
-        &BindGroupLayoutEntries::sequential(
-            ShaderStages::VERTEX_FRAGMENT,
-            (
-                binding_types::storage_buffer_read_only_sized(false, None),
-                binding_types::storage_buffer_read_only_sized(false, None),
-            ),
-        ),
-    );
+    let order_layout = two_storage_buffers("atom_order_layout");
     commands.insert_resource(AtomBindGroupLayout(atoms_layout.clone()));
     commands.insert_resource(DrawOrderLayout(order_layout.clone()));
     commands.insert_resource(ImpostorPipeline { view_layout, atoms_layout, order_layout });

@@ -363,10 +363,7 @@ pub fn lens_mask_pass(
         let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
             label: Some("lens_mask_resolve"),
             color_attachments: &[Some(target.get_color_attachment())],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
+            ..default()
         });
         pass.set_scissor_rect(0, top, width, rows);
         pass.set_render_pipeline(resolve);

@@ -53,17 +53,20 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
         let layout = vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()];
         let shader_defs = shared_shader_defs();
+        // The two atom draws: the instanced quads of lens_mask.wgsl.
+        let atom_vertex = |entry: &str| VertexState {
+            shader: LENS_MASK_SHADER,
+            shader_defs: shader_defs.clone(),
+            entry_point: Some(entry.to_string().into()),
+            ..default()
+        };
+        let strip = PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() };
         match key {
             LensMaskStage::Occluders => RenderPipelineDescriptor {
                 label: Some("lens_mask_occluders".into()),
                 layout,
-                vertex: VertexState {
-                    shader: LENS_MASK_SHADER,
-                    shader_defs: shader_defs.clone(),
-                    entry_point: Some("vs_occluder".into()),
-                    ..default()
-                },
-                primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
+                vertex: atom_vertex("vs_occluder"),
+                primitive: strip,
                 depth_stencil: Some(occluder_depth(true)),
                 fragment: Some(FragmentState {
                     shader: LENS_MASK_SHADER,
@@ -76,13 +79,8 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
             LensMaskStage::Build(format) => RenderPipelineDescriptor {
                 label: Some("lens_mask_build".into()),
                 layout: [layout, vec![self.order_layout.clone()]].concat(),
-                vertex: VertexState {
-                    shader: LENS_MASK_SHADER,
-                    shader_defs: shader_defs.clone(),
-                    entry_point: Some("vs_main".into()),
-                    ..default()
-                },
-                primitive: PrimitiveState { topology: PrimitiveTopology::TriangleStrip, ..default() },
+                vertex: atom_vertex("vs_main"),
+                primitive: strip,
                 depth_stencil: Some(occluder_depth(false)),
                 fragment: Some(FragmentState {
                     shader: LENS_MASK_SHADER,

@@ -414,10 +414,7 @@ pub fn reference_pass(
     let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
         label: Some("reference_resolve"),
         color_attachments: &[Some(target.get_color_attachment())],
-        depth_stencil_attachment: None,
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
+        ..default()
     });
     pass.set_render_pipeline(resolve);
     pass.set_bind_group(0, &accumulation.groups[source], &[]);
