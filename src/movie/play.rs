@@ -105,16 +105,29 @@ fn show_movie_moment(
     let shot = moment.script.shot(moment.time, centroid);
     let mode = moment.mode.unwrap_or(shot.mode);
     for (entity, mut transform, mut projection, dof, orbit, autofocus) in &mut cameras {
-        transform.set_if_neq(look_transform(&shot.look));
+        let placed = look_transform(&shot.look);
+        match orbit {
+            // The window's camera follows its orbit (`apply_orbit_camera`): the pose is set
+            // only when it moves and the transform is the orbit's own, so that a still moment
+            // stays still (two roundings of one camera would alternate, and the reference
+            // would restart its accumulation every frame).
+            Some(mut orbit) => {
+                let LookAt { eye, target, .. } = shot.look;
+                let pose = OrbitPose { target, distance: eye.distance(target), rotation: placed.rotation };
+                if orbit.pose() != pose {
+                    orbit.set_pose(&pose);
+                }
+                transform.set_if_neq(orbit.transform());
+            }
+            None => {
+                transform.set_if_neq(placed);
+            }
+        }
         if let Projection::Perspective(perspective) = &mut *projection {
             let fov = shot.look.fov_y_degrees.to_radians();
             if perspective.fov != fov {
                 perspective.fov = fov;
             }
-        }
-        if let Some(mut orbit) = orbit {
-            let LookAt { eye, target, .. } = shot.look;
-            orbit.set_pose(&OrbitPose { target, distance: eye.distance(target), rotation: transform.rotation });
         }
         // The movie's focus keyframes drive the focus.
         if let Some(mut autofocus) = autofocus.filter(|a| a.enabled) {
