@@ -37,9 +37,12 @@ struct ImpostorVertex {
     // vertex rather than per fragment (the passes are fragment-bound).
     @location(2) @interpolate(flat) sphere: vec4<f32>,
     @location(3) @interpolate(flat) albedo: vec3<f32>,
-    // Lit coverage shells only (zero elsewhere): the atom's row of the lens-averaged normal
-    // table (lens_average.wgsl `lens_table_row`).
-    @location(4) @interpolate(flat) lens_table_row: vec4<f32>,
+    // Lit coverage shells only (zero elsewhere): the lens-averaged normal's series for the
+    // atom's footprint radius (the fields of lens_average.wgsl `LensFit`).
+    @location(4) @interpolate(flat) lens_fit_p: vec4<f32>,
+    @location(7) @interpolate(flat) lens_fit_pq: vec4<f32>,
+    @location(8) @interpolate(flat) lens_fit_q: vec4<f32>,
+    @location(9) @interpolate(flat) lens_fit_range: vec2<f32>,
     // Lit coverage shells only: the half vector of the light and the direction to the atom
     // centre's eye, which the shell's lens average takes for every lens sample's.
     @location(5) @interpolate(flat) half_vector: vec3<f32>,
@@ -81,7 +84,10 @@ fn culled_vertex(atom: u32) -> ImpostorVertex {
     var out: ImpostorVertex;
     out.atom = atom;
     out.sphere = vec4<f32>(0.0, 0.0, -1.0, 0.0);
-    out.lens_table_row = vec4<f32>(0.0);
+    out.lens_fit_p = vec4<f32>(0.0);
+    out.lens_fit_pq = vec4<f32>(0.0);
+    out.lens_fit_q = vec4<f32>(0.0);
+    out.lens_fit_range = vec2<f32>(0.0);
     out.half_vector = vec3<f32>(0.0);
     out.occlusion = vec4<f32>(1.0, 0.0, 0.0, 0.0);
     out.clip_position = vec4<f32>(0.0, 0.0, -1.0, 1.0);
@@ -103,7 +109,10 @@ fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) 
     out.atom = atom;
     out.sphere = sphere;
     out.albedo = atom_albedo(atom);
-    out.lens_table_row = vec4<f32>(0.0);
+    out.lens_fit_p = vec4<f32>(0.0);
+    out.lens_fit_pq = vec4<f32>(0.0);
+    out.lens_fit_q = vec4<f32>(0.0);
+    out.lens_fit_range = vec2<f32>(0.0);
     out.half_vector = vec3<f32>(0.0);
     out.occlusion = view_occlusion(atom);
     let p = sphere_quad_vertex(centre, bound, quad_corner(vertex_index));

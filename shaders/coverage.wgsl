@@ -22,7 +22,7 @@
 #import molfocus::optics::{coc_radius, disc_overlap_parts, PI, SHARP_COC_RATIO}
 #import molfocus::focal_plane::with_focal_plane
 #ifdef LENS_AVERAGED_SHADING
-#import molfocus::lens_average::{lens_mean_towards, lens_table_row}
+#import molfocus::lens_average::{LensFit, lens_fit, lens_mean_towards}
 #endif
 
 #ifdef SHELL
@@ -61,7 +61,11 @@ fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) i
     }
 #ifdef LENS_AVERAGED_SHADING
     out.half_vector = half_vector_to(-normalize(sphere.xyz));
-    out.lens_table_row = lens_table_row(c / sphere.w);
+    let fit = lens_fit(c / sphere.w);
+    out.lens_fit_p = fit.p;
+    out.lens_fit_pq = fit.pq;
+    out.lens_fit_q = fit.q;
+    out.lens_fit_range = fit.range;
 #endif
     return out;
 }
@@ -114,10 +118,11 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     // The footprint's centre lies on the pixel ray at its closest approach to the atom, at
     // `offset` (length d) from the atom centre. The mean normal's part along the offset is the
     // overlap's centroid over r, d S / (A r), so it is offset S / (A r) as a vector; its part
-    // towards the viewer comes from the table (where the footprint holds the whole atom,
-    // d + r <= c, the mean is (0, 2/3), the table's first column).
+    // towards the viewer comes from the fitted series (where the footprint holds the whole
+    // atom, d + r <= c, the mean is (0, 2/3), the series' value at its start).
     let offset = ray.dir * ray.approach.x - ray.sphere.xyz;
-    let towards = lens_mean_towards(d / r, in.lens_table_row);
+    let fit = LensFit(in.lens_fit_p, in.lens_fit_pq, in.lens_fit_q, in.lens_fit_range);
+    let towards = lens_mean_towards(d / r, fit);
     let mean = offset * (overlap.y / (max(overlap.x, 1.0e-30) * r)) - towards * ray.dir;
 #ifdef FLAT_SHADING
     // Flat and occluded: the occlusion, linear in the normal, is exact at the mean normal.

@@ -19,32 +19,29 @@
 //! `X = u S` in closed form (`S` the footprint disc's segment of the overlap,
 //! [`super::coverage::disc_overlap_parts`]). The integrals are computed in strips across `x`,
 //! each strip's `y` integral in closed form, by Gauss-Legendre quadrature in a cosine
-//! substitution that smooths the square-root ends; [`MeanNormalTable`] samples `Z / A` on a
-//! grid whose lines fall where the region changes shape, and shaders/lens_average.wgsl
-//! interpolates it as [`MeanNormalTable::lookup`] does.
+//! substitution that smooths the square-root ends. [`MeanNormalFit`] holds `Z / A`, for each
+//! of a fine grid of footprint radii, as a short series in the lateral distance fitted by
+//! least squares; shaders/lens_average.wgsl interpolates the series between rows per vertex
+//! and sums it per fragment, as [`MeanNormalFit::lookup`] does: no memory read a fragment.
 
 use super::coverage::disc_overlap_parts;
 
-/// Samples along each axis of the table.
-pub const MEAN_NORMAL_TABLE_SIZE: usize = 129;
+/// Rows of the fit: footprint radii on the grid of `v_of_row`.
+pub const MEAN_NORMAL_ROWS: usize = 513;
+/// Coefficients per row: `P` and `Q`, each of degree [`SERIES_DEGREE`] (`towards_series`).
+pub const MEAN_NORMAL_TERMS: usize = 2 * (SERIES_DEGREE + 1);
+const SERIES_DEGREE: usize = 5;
+/// Points of each row's least-squares fit, even in the angle `theta` of `towards_series`.
+const FIT_POINTS: usize = 40;
+/// The weight of the range's two ends in the fit.
+const END_WEIGHT: f64 = 30.0;
 
-/// The footprint radius `v` of table row `t` (0..=1): rows follow `t = sqrt(v) / 2` up to
-/// `v = 1` (the mean normal moves like `sqrt(v)` for tiny footprints) and `t = 1 - 1 / (2 v)`
-/// beyond (to `t = 1` for a footprint larger than any atom, a half-plane at the atom);
-/// `atom_row` is the inverse.
+/// The footprint radius `v` of row `t` (0..=1): rows follow `t = sqrt(v) / 2` up to `v = 1`
+/// (the mean normal moves like `sqrt(v)` for tiny footprints) and `t = 1 - 1 / (2 v)` beyond
+/// (to `t = 1` for a footprint larger than any atom, a half-plane at the atom); `atom_row` is
+/// the inverse.
 fn v_of_row(t: f64) -> f64 {
     if t <= 0.5 { (2.0 * t).powi(2) } else { 0.5 / (1.0 - t).max(1.0e-9) }
-}
-
-/// The lateral distance `u` of table column `w` (0..=1) for a footprint `v`: the table covers
-/// `|1 - v| <= u <= 1 + v`, where the footprint and the atom's disc overlap without one
-/// holding the other (nearer the centre a lit shell needs no table: for `v >= 1` the footprint
-/// holds the whole atom and the mean is `(0, 2/3)`, for `v < 1` it is the opaque core's part).
-/// Columns refine towards the rim (`w = 1 - sqrt(1 - s)` for the fraction `s` of the range),
-/// where the region shrinks to a sliver and the normal tilts like a square root.
-fn u_of_column(w: f64, v: f64) -> f64 {
-    let inner = (1.0 - v).abs();
-    inner + ((1.0 + v) - inner) * (1.0 - (1.0 - w).powi(2))
 }
 
 /// `(X / A, Z / A)`: the mean normal's component along the offset and towards the viewer,
@@ -90,86 +87,106 @@ pub fn mean_normal(u: f64, v: f64) -> [f64; 2] {
     [sums[1] / sums[0], sums[2] / sums[0]]
 }
 
-/// The mean normal's component towards the viewer sampled on the table's grid, row-major
-/// (rows: footprint radius; columns: lateral distance), as signed 16-bit fractions as the GPU
-/// stores them. Its component along the offset needs no table: it is `u S / A` in closed form
-/// (`coverage::disc_overlap_parts`), from what the shell's opacity computes anyway.
-pub struct MeanNormalTable {
-    /// The table's entries, row by row, times 32767.
-    pub values: Vec<i16>,
+/// The series of a row, in the fraction `s = (u - |1 - v|) / ((1 + v) - |1 - v|)` of the
+/// range where the footprint and the atom's disc overlap without one holding the other, with
+/// `y = 2 s - 1`: `Z / A = P(y) + sqrt(1 - y^2) Q(y)`. With `y = -cos theta` that is a sum of
+/// `cos k theta` and `sin k theta`, which follows the square-root change of the region at both
+/// ends of the range (the footprint's tangencies to the rim; a polynomial in `u` does not).
+/// Nearer the centre the discs nest: for `v >= 1` the footprint holds the whole atom and the
+/// mean is `(0, 2/3)`, the series' value at `s = 0`; for `v < 1` that part is the opaque core's.
+fn towards_series(coefficients: &[f32; MEAN_NORMAL_TERMS], s: f32) -> f32 {
+    let y = 2.0 * s - 1.0;
+    let (p, q) = coefficients.split_at(SERIES_DEGREE + 1);
+    let horner = |c: &[f32]| c.iter().rev().fold(0.0f32, |sum, &k| sum * y + k);
+    horner(p) + (1.0 - y * y).max(0.0).sqrt() * horner(q)
 }
 
-/// A component in [-1, 1] as WGSL's `pack2x16snorm` stores it.
-fn snorm16(x: f64) -> i16 {
-    (x.clamp(-1.0, 1.0) * 32767.0).round() as i16
+/// `Z / A` as one series per row (`towards_series`), rows on the grid of `v_of_row`.
+pub struct MeanNormalFit {
+    /// Each row's coefficients: `P`'s from the constant up, then `Q`'s.
+    pub rows: Vec<[f32; MEAN_NORMAL_TERMS]>,
 }
 
-/// What WGSL's `unpack2x16snorm` reads back.
-fn from_snorm16(x: i16) -> f32 {
-    (x as f32 / 32767.0).max(-1.0)
-}
+impl MeanNormalFit {
+    /// The one fit (built once a process, about 35 ms).
+    pub fn get() -> &'static Self {
+        static FIT: std::sync::OnceLock<MeanNormalFit> = std::sync::OnceLock::new();
+        FIT.get_or_init(Self::build)
+    }
 
-impl MeanNormalTable {
-    /// Computes the table (once, at start-up).
-    pub fn build() -> Self {
-        let n = MEAN_NORMAL_TABLE_SIZE;
-        let step = 1.0 / (n - 1) as f64;
-        let values = (0..n * n)
-            .map(|k| {
-                let v = if k / n == n - 1 { 1.0e6 } else { v_of_row((k / n) as f64 * step) };
-                snorm16(mean_normal(u_of_column((k % n) as f64 * step, v), v)[1])
+    fn build() -> Self {
+        let rows = (0..MEAN_NORMAL_ROWS)
+            .map(|row| {
+                let last = row == MEAN_NORMAL_ROWS - 1;
+                let v = if last { 1.0e6 } else { v_of_row(row as f64 / (MEAN_NORMAL_ROWS - 1) as f64) };
+                fit_row(v)
             })
             .collect();
-        Self { values }
+        Self { rows }
     }
 
-    /// The mean normal at `(u, v)` for `u >= |1 - v|` (nearer, the table's first column), in
-    /// the f32 arithmetic of the shaders: along the offset in closed form (shaders/coverage.wgsl),
-    /// towards the viewer by bilinear interpolation (shaders/lens_average.wgsl).
+    /// The mean normal at `(u, v)` for `u >= |1 - v|` (nearer, the series at `s = 0`), in the
+    /// f32 arithmetic of the shaders: along the offset in closed form (shaders/coverage.wgsl),
+    /// towards the viewer from the two rows around `v` (shaders/lens_average.wgsl).
     pub fn lookup(&self, u: f32, v: f32) -> [f32; 2] {
         let [area, segment] = disc_overlap_parts(u, 1.0, v);
-        [u * segment / area.max(1.0e-30), self.towards(u, v)]
-    }
-
-    fn towards(&self, u: f32, v: f32) -> f32 {
-        let n = MEAN_NORMAL_TABLE_SIZE;
-        let scale = (n - 1) as f32;
-        let [t0, ft, inner, per_span] = atom_row(v);
-        let w = (1.0 - (1.0 - ((u - inner) * per_span).clamp(0.0, 1.0)).sqrt()) * scale;
-        let w0 = w.floor().min(scale - 1.0);
-        let fw = w - w0;
-        let at = |row: f32, column: f32| from_snorm16(self.values[row as usize * n + column as usize]);
-        let lerp = |a: f32, b: f32, f: f32| a * (1.0 - f) + b * f;
-        let low = lerp(at(t0, w0), at(t0, w0 + 1.0), fw);
-        let high = lerp(at(t0 + 1.0, w0), at(t0 + 1.0, w0 + 1.0), fw);
-        lerp(low, high, ft)
-    }
-
-    /// The table as the GPU reads it: for each cell of the grid (row and column but the
-    /// last), its four corners packed as `pack2x16snorm` packs them (this row at this column
-    /// and the next; the next row at both), so that a bilinear lookup is one 8-byte read.
-    pub fn cells(&self) -> Vec<[u32; 2]> {
-        let n = MEAN_NORMAL_TABLE_SIZE;
-        let pack = |k: usize| self.values[k] as u16 as u32 | (self.values[k + 1] as u16 as u32) << 16;
-        (0..(n - 1) * (n - 1))
-            .map(|cell| {
-                let k = (cell / (n - 1)) * n + cell % (n - 1);
-                [pack(k), pack(k + n)]
-            })
-            .collect()
+        let (row, weight, inner, per_span) = atom_row(v);
+        // WGSL's `mix`.
+        let coefficients = std::array::from_fn(|k| self.rows[row][k] * (1.0 - weight) + self.rows[row + 1][k] * weight);
+        [u * segment / area.max(1.0e-30), towards_series(&coefficients, ((u - inner) * per_span).clamp(0.0, 1.0))]
     }
 }
 
-/// What a lit shell's vertex works out once for its atom (`lens_table_row` in
-/// shaders/lens_average.wgsl): the table row below `v`, the weight of the row above, where the
-/// columns start (`|1 - v|`) and one over how far they reach (to `1 + v`), so that a fragment
-/// multiplies rather than divides.
-fn atom_row(v: f32) -> [f32; 4] {
-    let scale = (MEAN_NORMAL_TABLE_SIZE - 1) as f32;
-    let t = if v <= 1.0 { 0.5 * v.max(0.0).sqrt() } else { 1.0 - 0.5 / v } * scale;
-    let t0 = t.floor().min(scale - 1.0);
+/// One row's least-squares fit of `Z / A` (f64, by modified Gram-Schmidt on the basis
+/// `y^k`, `sqrt(1 - y^2) y^k`), at points even in `theta`, which crowd towards the ends, and at
+/// the two ends themselves, weighted so that the series meets them (the rim's 0 exactly).
+fn fit_row(v: f64) -> [f32; MEAN_NORMAL_TERMS] {
     let inner = (1.0 - v).abs();
-    [t0, t - t0, inner, 1.0 / ((1.0 + v) - inner)]
+    let points: Vec<(f64, f64, f64)> = (0..=FIT_POINTS + 1)
+        .map(|j| {
+            let theta = std::f64::consts::PI * (j as f64 - 0.5).clamp(0.0, FIT_POINTS as f64) / FIT_POINTS as f64;
+            let y = -theta.cos();
+            let u = inner + ((1.0 + v) - inner) * (y + 1.0) * 0.5;
+            let weight = if j == 0 || j == FIT_POINTS + 1 { END_WEIGHT } else { 1.0 };
+            (y, weight * mean_normal(u, v)[1], weight)
+        })
+        .collect();
+    let basis = |k: usize, y: f64, weight: f64| {
+        let power = weight * y.powi((k % (SERIES_DEGREE + 1)) as i32);
+        if k <= SERIES_DEGREE { power } else { (1.0 - y * y).max(0.0).sqrt() * power }
+    };
+    // Columns of the design matrix, orthonormalised in turn (Q); `r[k]` keeps column k of the
+    // triangular factor R.
+    let mut q: Vec<Vec<f64>> = Vec::with_capacity(MEAN_NORMAL_TERMS);
+    let mut r = [[0.0f64; MEAN_NORMAL_TERMS]; MEAN_NORMAL_TERMS];
+    for (k, r_k) in r.iter_mut().enumerate() {
+        let mut column: Vec<f64> = points.iter().map(|&(y, _, weight)| basis(k, y, weight)).collect();
+        for (i, qi) in q.iter().enumerate() {
+            r_k[i] = qi.iter().zip(&column).map(|(a, b)| a * b).sum();
+            column.iter_mut().zip(qi).for_each(|(c, a)| *c -= r_k[i] * a);
+        }
+        r_k[k] = column.iter().map(|c| c * c).sum::<f64>().sqrt();
+        column.iter_mut().for_each(|c| *c /= r_k[k]);
+        q.push(column);
+    }
+    // R x = Q^T z, by back substitution.
+    let mut x: [f64; MEAN_NORMAL_TERMS] = std::array::from_fn(|k| q[k].iter().zip(&points).map(|(a, p)| a * p.1).sum());
+    for k in (0..MEAN_NORMAL_TERMS).rev() {
+        x[k] = (x[k] - (k + 1..MEAN_NORMAL_TERMS).map(|j| r[j][k] * x[j]).sum::<f64>()) / r[k][k];
+    }
+    x.map(|c| c as f32)
+}
+
+/// What a lit shell's vertex works out once for its atom (`lens_fit` in
+/// shaders/lens_average.wgsl): the row below `v`, the weight of the row above, where the
+/// range starts (`|1 - v|`) and one over how far it reaches (to `1 + v`), so that a fragment
+/// multiplies rather than divides.
+fn atom_row(v: f32) -> (usize, f32, f32, f32) {
+    let scale = (MEAN_NORMAL_ROWS - 1) as f32;
+    let t = if v <= 1.0 { 0.5 * v.max(0.0).sqrt() } else { 1.0 - 0.5 / v } * scale;
+    let row = t.floor().min(scale - 1.0);
+    let inner = (1.0 - v).abs();
+    (row as usize, t - row, inner, 1.0 / ((1.0 + v) - inner))
 }
 
 /// Gauss-Legendre nodes and weights on [-1, 1], 32 points.
@@ -263,32 +280,60 @@ mod tests {
         assert!(sliver[0] > 0.99 && sliver[1] < 0.1, "{sliver:?}");
     }
 
-    /// The table and the quadrature against brute-force integration over the footprint,
+    /// The fit and the quadrature against brute-force integration over the footprint,
     /// within 1e-3, over a grid of (d/r, c/r) and for light from several directions.
     /// (Nearer the centre the discs nest: `limits` checks the footprint holding the atom.)
     #[test]
-    fn table_equals_brute_force_over_the_footprint() {
-        let table = MeanNormalTable::build();
+    fn fit_equals_brute_force_over_the_footprint() {
+        let fit = MeanNormalFit::get();
         let lights = [[0.0, 1.0], [-0.3, 0.95], [0.6, 0.8], [1.0, 0.0], [-0.8, 0.6]];
         let mut worst = 0.0f64;
-        for v in [0.05, 0.1, 0.25, 0.5, 0.8, 1.0, 1.3, 2.0, 4.0, 10.0] {
-            // The table's domain, where the discs overlap without nesting.
+        for v in [0.05, 0.1, 0.25, 0.5, 0.8, 0.98, 1.0, 1.06, 1.3, 2.0, 4.0, 10.0] {
+            // The fit's domain, where the discs overlap without nesting.
             let inner = (1.0f64 - v).abs();
             for k in 0..10 {
                 let u = inner + ((1.0 + v) - inner) * k as f64 / 10.0;
                 let exact = brute_force(u, v);
                 let quadrature = mean_normal(u, v);
-                let looked_up = table.lookup(u as f32, v as f32);
+                let looked_up = fit.lookup(u as f32, v as f32);
                 for light in lights {
                     let dot = |m: [f64; 2]| m[0] * light[0] + m[1] * light[1];
-                    let table_dot = looked_up[0] as f64 * light[0] + looked_up[1] as f64 * light[1];
+                    let fit_dot = looked_up[0] as f64 * light[0] + looked_up[1] as f64 * light[1];
                     assert!((dot(quadrature) - dot(exact)).abs() < 1e-3, "quadrature at u={u} v={v}");
-                    let error = (table_dot - dot(exact)).abs();
+                    let error = (fit_dot - dot(exact)).abs();
                     worst = worst.max(error);
-                    assert!(error < 1e-3, "table at u={u} v={v}: {looked_up:?} vs {exact:?}");
+                    assert!(error < 1e-3, "fit at u={u} v={v}: {looked_up:?} vs {exact:?}");
                 }
             }
         }
-        eprintln!("worst table error {worst:.2e}");
+        eprintln!("worst fit error {worst:.2e}");
+    }
+
+    /// The fit against the quadrature between its rows and points, where the region changes
+    /// fastest included (footprints near the atom's size): a fine grid of `v` over the rows'
+    /// whole range, `u` across the overlap, within 1e-3 (measured: 2.0e-4).
+    #[test]
+    fn fit_follows_the_quadrature_between_its_rows() {
+        let fit = MeanNormalFit::get();
+        let mut worst = (0.0f64, 0.0, 0.0);
+        for i in 0..1500 {
+            let v = 0.01 * (5000.0f64).powf(i as f64 / 1499.0);
+            let inner = (1.0 - v).abs();
+            for k in 0..=40 {
+                // At the inputs as the GPU has them, where a shell is drawn (opacity at least
+                // 1/1024, as shaders/coverage.wgsl discards): at the rim the normal tilts like a
+                // square root, so a rounding of u there moves it by more than the fit's error.
+                let (u, v) = ((inner + ((1.0 + v) - inner) * k as f64 / 40.0) as f32, v as f32);
+                if disc_overlap_parts(u, 1.0, v)[0] < std::f32::consts::PI * v * v / 1024.0 {
+                    continue;
+                }
+                let error = (fit.lookup(u, v)[1] as f64 - mean_normal(u as f64, v as f64)[1]).abs();
+                if error > worst.0 {
+                    worst = (error, u, v);
+                }
+            }
+        }
+        eprintln!("worst fit error {:.2e} at u={} v={}", worst.0, worst.1, worst.2);
+        assert!(worst.0 < 1e-3, "{worst:?}");
     }
 }

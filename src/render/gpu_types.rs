@@ -131,6 +131,12 @@ pub fn pack_srgb8(rgba: [u8; 4]) -> u32 {
 
 const _: () = assert!(size_of::<GpuAtomSphere>() == 16);
 
+/// Per row of the lens-averaged normal's fit, `mean_normal_rows` in shaders/lens_average.wgsl:
+/// the series' coefficients ([`crate::optics::MeanNormalFit`]), read as three vec4.
+pub type GpuMeanNormalRow = [f32; crate::optics::MEAN_NORMAL_TERMS];
+
+const _: () = assert!(size_of::<GpuMeanNormalRow>() == 48);
+
 #[cfg(test)]
 mod tests {
     /// The uniform sizes the WGSL structs have (std140-like uniform layout: two mat4x4, three

@@ -5,7 +5,7 @@ use super::gpu_types::Shading;
 use super::gpu_types::lens_mask_counter_words;
 use crate::occlusion::Occlusion;
 use crate::optics::MAX_LENS_MASK_SAMPLES;
-use crate::optics::MEAN_NORMAL_TABLE_SIZE;
+use crate::optics::MEAN_NORMAL_ROWS;
 use crate::optics::SHARP_COC_INVERSE;
 use crate::optics::lens_pattern::LENS_GRID;
 use bevy::asset::{Assets, Handle, uuid_handle};
@@ -70,7 +70,7 @@ pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] = &[
 /// over `MAX_DIRECTIONAL_LIGHTS`), so that each is defined once.
 pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
     let mut defs = vec![
-        ShaderDefVal::UInt("MEAN_NORMAL_TABLE_SIZE".into(), MEAN_NORMAL_TABLE_SIZE as u32),
+        ShaderDefVal::UInt("MEAN_NORMAL_ROWS".into(), MEAN_NORMAL_ROWS as u32),
         ShaderDefVal::UInt("LENS_MASK_MAX_SAMPLES".into(), MAX_LENS_MASK_SAMPLES),
         ShaderDefVal::UInt("LENS_MASK_MAX_WORDS".into(), MAX_LENS_MASK_SAMPLES / 32),
         ShaderDefVal::UInt("LENS_MASK_GRID".into(), LENS_GRID as u32),

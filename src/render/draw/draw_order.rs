@@ -7,8 +7,9 @@
 
 use super::depth_order::DepthSorter;
 use crate::optics::DofMode;
-use crate::optics::MeanNormalTable;
+use crate::optics::MeanNormalFit;
 use crate::render::dof::DepthOfFieldSettings;
+use crate::render::gpu_types::GpuMeanNormalRow;
 use crate::scene::{AtomIndex, AtomPosition, AtomRevision};
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
@@ -18,23 +19,23 @@ use bevy::render::renderer::{RenderDevice, RenderQueue};
 use bevy::render::sync_world::RenderEntity;
 
 /// Layout of a draw order's bind group (group 2 of the shell pipeline, 3 of the lens-mask build):
-/// the order, and the lens-averaged normal table that lit shells read.
+/// the order, and the lens-averaged normal's fit that lit shells read.
 #[derive(Resource)]
 pub struct DrawOrderLayout(pub BindGroupLayoutDescriptor);
 
-/// The mean-normal table of `optics::lens_average`, built and uploaded once.
+/// The mean normal's fit of `optics::lens_average`, built and uploaded once.
 #[derive(Resource)]
-pub struct MeanNormalTableBuffer(Buffer);
+pub struct MeanNormalFitBuffer(Buffer);
 
-/// Uploads the lens-averaged mean-normal table (once, at start-up).
-pub fn init_mean_normal_table(mut commands: Commands, device: Res<RenderDevice>) {
-    let table = MeanNormalTable::build();
+/// Uploads the lens-averaged mean normal's fit (once, at start-up).
+pub fn init_mean_normal_fit(mut commands: Commands, device: Res<RenderDevice>) {
+    let rows: &[GpuMeanNormalRow] = &MeanNormalFit::get().rows;
     let buffer = device.create_buffer_with_data(&BufferInitDescriptor {
-        label: Some("mean_normal_table"),
-        contents: bytemuck::cast_slice(&table.cells()),
+        label: Some("mean_normal_fit"),
+        contents: bytemuck::cast_slice(rows),
         usage: BufferUsages::STORAGE,
     });
-    commands.insert_resource(MeanNormalTableBuffer(buffer));
+    commands.insert_resource(MeanNormalFitBuffer(buffer));
 }
 
 struct GpuDrawOrder {
@@ -64,7 +65,7 @@ pub fn extract_draw_orders(
     revision: Extract<Res<AtomRevision>>,
     mut orders: ResMut<DrawOrders>,
     layout: Res<DrawOrderLayout>,
-    table: Res<MeanNormalTableBuffer>,
+    fit: Res<MeanNormalFitBuffer>,
     pipeline_cache: Res<PipelineCache>,
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,
@@ -101,7 +102,7 @@ pub fn extract_draw_orders(
             let bind_group = device.create_bind_group(
                 "atom_draw_order_bind_group",
                 &pipeline_cache.get_bind_group_layout(&layout.0),
-                &BindGroupEntries::sequential((buffer.as_entire_binding(), table.0.as_entire_binding())),
+                &BindGroupEntries::sequential((buffer.as_entire_binding(), fit.0.as_entire_binding())),
             );
             orders.0.insert(view, GpuDrawOrder { buffer, capacity, count: 0, bind_group, key });
         }

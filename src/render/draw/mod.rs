@@ -35,7 +35,7 @@ impl Plugin for DrawPlugin {
                     .chain()
                     .in_set(RenderSystems::PrepareResources),
             )
-            .add_systems(RenderStartup, (pipeline::init_impostor_pipeline, draw_order::init_mean_normal_table))
+            .add_systems(RenderStartup, (pipeline::init_impostor_pipeline, draw_order::init_mean_normal_fit))
             .add_systems(ExtractSchedule, (atoms::extract_atoms, draw_order::extract_draw_orders))
             .add_systems(
                 Render,

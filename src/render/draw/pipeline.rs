@@ -138,7 +138,7 @@ pub fn init_impostor_pipeline(mut commands: Commands) {
     };
     // Spheres, and colours with occlusion (shaders/atoms.wgsl).
     let atoms_layout = two_storage_buffers("atom_layout");
-    // The draw order (vertex) and the lens-averaged normal table (fragment, lit shells).
+    // The draw order and the lens-averaged normal's fit (lit shells), both read per vertex.
     let order_layout = two_storage_buffers("atom_order_layout");
     commands.insert_resource(AtomBindGroupLayout(atoms_layout.clone()));
     commands.insert_resource(DrawOrderLayout(order_layout.clone()));
