@@ -4,7 +4,7 @@ use crate::focus::{Autofocus, FocusPlugin, SelectedResidues};
 use crate::interact::{InteractPlugin, OrbitCamera};
 use crate::movie::preview::MoviePlugin;
 use crate::occlusion::OcclusionSettings;
-use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, Lens, LookAt};
+use crate::optics::{DEFAULT_FOV_Y_DEGREES, Lens, LookAt, VIEWER_F_NUMBER};
 use crate::playback::{OpenTrajectoriesPlugin, OpenTrajectory};
 use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
@@ -34,7 +34,7 @@ pub struct ViewerOptions {
     pub screenshot: Option<PathBuf>,
     /// The depth-of-field mode to open with.
     pub dof: DofMode,
-    /// Aperture radius to start with, Å (default f/2).
+    /// Aperture radius to start with, Å (default [`VIEWER_F_NUMBER`]).
     pub aperture: Option<f32>,
     /// Residues to select once the molecule is loaded (the focus pulls to them).
     pub select: Option<Selection>,
@@ -104,7 +104,7 @@ struct InitialView {
 
 fn spawn_viewer_camera(mut commands: Commands, initial: Res<InitialView>) {
     let look = LookAt { eye: Vec3::Z * 100.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: DEFAULT_FOV_Y_DEGREES };
-    let mut lens = Lens::from_f_number(100.0, DEFAULT_F_NUMBER, look.fov_y_degrees);
+    let mut lens = Lens::from_f_number(100.0, VIEWER_F_NUMBER, look.fov_y_degrees);
     lens.aperture_radius = initial.aperture.unwrap_or(lens.aperture_radius);
     // The focus distance follows the framing of the molecule (orbit.rs).
     let samples = initial.mode.default_samples();

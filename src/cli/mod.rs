@@ -49,10 +49,10 @@ struct ViewArgs {
     /// Save a screenshot of the window here once the molecule is drawn, then exit.
     #[arg(long, value_name = "PNG")]
     screenshot: Option<PathBuf>,
-    /// Depth-of-field mode to start in.
-    #[arg(long, value_enum, default_value_t = DofMode::Off)]
+    /// Depth-of-field mode to start in (D switches it off and on).
+    #[arg(long, value_enum, default_value_t = DofMode::Coverage)]
     dof: DofMode,
-    /// Lens (aperture) radius to start with, Å (default f/2).
+    /// Lens (aperture) radius to start with, Å (default f/4).
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
     aperture: Option<f32>,
     /// Residues to select at start (A:42, 40-50, resname HEM, chain B, segid PROA); the focus pulls to them.

@@ -1,14 +1,14 @@
 //! Focus as part of the camera: autofocus puts the focal plane on the selected residues, at
-//! the view depth of their centroid or of their nearest atom surface, and keeps it there as the
-//! camera (or, later, the atoms) move, through a focus pull rather than a jump. Manual focus
-//! (the slider, a click on an atom) switches autofocus off.
+//! the view depth of their centroid or of their nearest atom surface (with nothing selected, on
+//! the molecule's centre), and keeps it there as the camera or the atoms move, through a focus
+//! pull rather than a jump. Manual focus (the slider, a click on an atom) switches it off.
 
 pub mod pull;
 
 pub use pull::FocusPull;
 
 use crate::render::DepthOfFieldSettings;
-use crate::scene::{AtomPosition, AtomRadius, Highlight, Molecule, MoleculeEntities, SceneSystems};
+use crate::scene::{AtomBounds, AtomPosition, AtomRadius, Highlight, Molecule, MoleculeEntities, SceneSystems};
 use crate::selection::Selection;
 use crate::structure::Structure;
 use bevy::prelude::*;
@@ -75,7 +75,7 @@ pub enum FocusPoint {
 /// Put on a camera with [`DepthOfFieldSettings`] to let the selection drive its focus.
 #[derive(Component, Clone, Copy, Debug)]
 pub struct Autofocus {
-    /// Whether the selection drives the focus now.
+    /// Whether the selection (or, with none, the molecule's centre) drives the focus now.
     pub enabled: bool,
     /// Where on the selection the focal plane goes.
     pub point: FocusPoint,
@@ -121,7 +121,7 @@ impl Plugin for FocusPlugin {
         app.init_resource::<SelectedResidues>().add_systems(
             PostUpdate,
             (
-                (engage_autofocus_on_new_selection, autofocus_on_selection)
+                (engage_autofocus_on_new_selection, autofocus_on_selection_or_molecule)
                     .chain()
                     .after(bevy::transform::TransformSystems::Propagate),
                 highlight_selection.run_if(resource_changed::<SelectedResidues>).before(SceneSystems::Style),
@@ -148,10 +148,11 @@ fn highlight_selection(selected: Res<SelectedResidues>, mut highlight: ResMut<Hi
     }
 }
 
-fn autofocus_on_selection(
+fn autofocus_on_selection_or_molecule(
     time: Res<Time>,
     molecule: Option<Res<Molecule>>,
     selected: Res<SelectedResidues>,
+    bounds: Res<AtomBounds>,
     entities: Res<MoleculeEntities>,
     atoms: Query<(&AtomPosition, &AtomRadius)>,
     mut cameras: Query<(&GlobalTransform, &mut Autofocus, &mut DepthOfFieldSettings)>,
@@ -159,22 +160,24 @@ fn autofocus_on_selection(
     let Some(molecule) = molecule else { return };
     let structure = &molecule.structure;
     for (transform, mut autofocus, mut dof) in &mut cameras {
-        if !autofocus.enabled || selected.residues.is_empty() {
+        if !autofocus.enabled {
             if autofocus.pull.is_some() || autofocus.target.is_some() {
                 (autofocus.pull, autofocus.target) = (None, None);
             }
             continue;
         }
-        let selected_atoms = selected.residues.iter().flat_map(|&r| {
-            let range = structure.residues[r as usize].atoms.clone();
-            range.filter_map(|i| entities.atoms.get(i as usize)).filter_map(|&e| atoms.get(e).ok())
-        });
-        let target = focus_target(
-            transform.translation(),
-            transform.forward().as_vec3(),
-            autofocus.point,
-            selected_atoms.map(|(p, r)| (p.0, r.0)),
-        );
+        let (eye, forward) = (transform.translation(), transform.forward().as_vec3());
+        let target = if selected.residues.is_empty() {
+            // Nothing selected: the molecule's centre, so that a molecule opens in focus and
+            // stays so as one zooms and orbits.
+            bounds.0.map(|(centre, _)| forward.dot(centre - eye))
+        } else {
+            let selected_atoms = selected.residues.iter().flat_map(|&r| {
+                let range = structure.residues[r as usize].atoms.clone();
+                range.filter_map(|i| entities.atoms.get(i as usize)).filter_map(|&e| atoms.get(e).ok())
+            });
+            focus_target(eye, forward, autofocus.point, selected_atoms.map(|(p, r)| (p.0, r.0)))
+        };
         let Some(target) = target.map(|t| t.max(0.01)) else { continue };
         autofocus.target = Some(target);
         let duration = autofocus.pull_duration;

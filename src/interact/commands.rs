@@ -48,7 +48,12 @@ pub const SHORTCUTS: &[(&[KeyCode], &str, ViewerCommand, &str)] = &[
     (&[KeyCode::KeyR], "R", ViewerCommand::ResetView, "reset the view"),
     (&[KeyCode::KeyF], "F", ViewerCommand::FrameSelection, "frame the selection (everything if none) and focus it"),
     (&[KeyCode::KeyD], "D", ViewerCommand::ToggleDepthOfField, "depth of field on / off"),
-    (&[KeyCode::KeyA], "A", ViewerCommand::ToggleAutofocus, "autofocus on the selection on / off"),
+    (
+        &[KeyCode::KeyA],
+        "A",
+        ViewerCommand::ToggleAutofocus,
+        "autofocus (the selection, else the molecule's centre) on / off",
+    ),
     (&[KeyCode::KeyO], "O", ViewerCommand::ToggleFocalPlane, "focal-plane overlay on / off"),
     (&[KeyCode::KeyN, KeyCode::BracketRight], "N or ]", ViewerCommand::NextResidue, "select the next residue"),
     (&[KeyCode::KeyP, KeyCode::BracketLeft], "P or [", ViewerCommand::PreviousResidue, "select the previous residue"),

@@ -14,8 +14,13 @@ pub struct Lens {
 /// Sensor height of the 35-mm-equivalent camera the f-number interface assumes, mm.
 pub const SENSOR_HEIGHT_MM: f32 = 24.0;
 
-/// The f-number a lens has unless told otherwise: a gentle blur.
+/// The f-number a lens has unless told otherwise (`render`, `record`, `compare`): a blur that
+/// shows.
 pub const DEFAULT_F_NUMBER: f32 = 2.0;
+
+/// The f-number the viewer opens with: a gentle blur, the molecule's middle sharp and its near
+/// and far sides soft (about 25 and 10 px circles of confusion for adk framed at 1280x720).
+pub const VIEWER_F_NUMBER: f32 = 4.0;
 
 impl Lens {
     /// The lens of a 35-mm-equivalent camera (sensor height [`SENSOR_HEIGHT_MM`]) with the

@@ -97,13 +97,15 @@ pub fn coc_readout(
     ui.small(format!("sharp (CoC ≤ 1 px) from {sharp_near:.1} Å to {far_text}"));
 }
 
-/// Autofocus on the selection; moving the focus by hand switches it off.
+/// Autofocus on the selection (with none, on the molecule's centre); moving the focus by hand
+/// switches it off.
 pub fn autofocus_controls(ui: &mut egui::Ui, autofocus: &mut Mut<Autofocus>, manual_focus: bool) {
     let mut edited = **autofocus;
     if manual_focus {
         edited.enabled = false;
     }
-    ui.checkbox(&mut edited.enabled, "autofocus on the selection (A)");
+    ui.checkbox(&mut edited.enabled, "autofocus (A)")
+        .on_hover_text("on the selection; with none, on the molecule's centre");
     ui.horizontal(|ui| {
         ui.selectable_value(&mut edited.point, FocusPoint::Centroid, "centroid");
         ui.selectable_value(&mut edited.point, FocusPoint::NearestSurface, "nearest surface");
@@ -111,7 +113,7 @@ pub fn autofocus_controls(ui: &mut egui::Ui, autofocus: &mut Mut<Autofocus>, man
     ui.add(egui::Slider::new(&mut edited.pull_duration, 0.0..=3.0).suffix(" s").text("focus pull"));
     match (edited.enabled, autofocus.target) {
         (true, Some(target)) => ui.small(format!("focusing at {target:.1} Å")),
-        (true, None) => ui.small("select a residue to focus on"),
+        (true, None) => ui.small("nothing to focus on yet"),
         (false, _) => ui.small("manual focus"),
     };
     let changed = (edited.enabled, edited.point, edited.pull_duration)

@@ -77,14 +77,17 @@ fn xdotool(display: &str, args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-fn centroid_depth_from_home(structure: &Structure, residue: usize, state: &HashMap<String, String>) -> f32 {
-    // The first view of a molecule looks down -z from +z (LookAt::framing).
+/// The view depth of a point at height `z` from the first view of a molecule, which looks
+/// down -z from +z (LookAt::framing).
+fn depth_from_home(z: f32, state: &HashMap<String, String>) -> f32 {
     let target: Vec<f32> = state["camera_target"].split(',').map(|v| v.parse().unwrap()).collect();
-    let eye_z = target[2] + number(state, "camera_distance");
+    target[2] + number(state, "camera_distance") - z
+}
+
+fn centroid_depth_from_home(structure: &Structure, residue: usize, state: &HashMap<String, String>) -> f32 {
     let atoms = &structure.atoms
         [structure.residues[residue].atoms.start as usize..structure.residues[residue].atoms.end as usize];
-    let centroid_z = atoms.iter().map(|a| a.position.z).sum::<f32>() / atoms.len() as f32;
-    eye_z - centroid_z
+    depth_from_home(atoms.iter().map(|a| a.position.z).sum::<f32>() / atoms.len() as f32, state)
 }
 
 /// The real app on its own X server, ready for input.
@@ -147,11 +150,22 @@ impl Drop for Viewer {
 fn clicks_and_keys_in_the_real_window_select_and_refocus() {
     // A modest aperture: framing two residues brings the camera close, where a wide lens
     // blurs the far atoms over the whole window and lavapipe takes seconds a frame.
-    let (viewer, first) = Viewer::start("select", &["--dof", "coverage", "--aperture", "2"]);
+    let (viewer, first) = Viewer::start("select", &["--aperture", "2"]);
     let (display, window, state_path) = (viewer.display.clone(), viewer.window.clone(), viewer.state_path.clone());
     let structure = load_bytes(DEFAULT_MOLECULE.0, DEFAULT_MOLECULE.1).unwrap().structure;
 
-    assert_eq!(first["residues"], "-");
+    // The viewer opens with coverage depth of field, autofocus holding the molecule's centre
+    // (its bounding box's) while nothing is selected.
+    assert_eq!((first["residues"].as_str(), first["dof"].as_str()), ("-", "coverage"));
+    let (low, high) = structure
+        .atoms
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(low, high), a| (low.min(a.position.z), high.max(a.position.z)));
+    let centre = depth_from_home((low + high) * 0.5, &first);
+    let first = wait_for(&state_path, "autofocus on the molecule's centre", 30, |s| {
+        s.get("autofocus_target").and_then(|t| t.parse::<f32>().ok()).is_some_and(|t| (t - centre).abs() < 0.05)
+            && (number(s, "focus_distance") - centre).abs() < 0.05
+    });
 
     // Hover: find a pixel over the molecule (right of the panel), as the app reports it.
     let candidates = [(700, 360), (640, 300), (760, 420), (700, 250), (620, 480), (800, 330)];
