@@ -131,9 +131,9 @@ pub fn ambient_occlusion(spheres: &[Vec4], radius: f32) -> Vec<Occlusion> {
         for (c, part) in sorted.chunks_mut(chunk).enumerate() {
             let grid = &grid;
             scope.spawn(move || {
-                let mut near = Vec::new();
+                let mut scratch = Scratch::default();
                 for (k, o) in part.iter_mut().enumerate() {
-                    *o = atom_occlusion(grid.spheres[c * chunk + k], grid, radius, r_max, &mut near);
+                    *o = atom_occlusion(grid.spheres[c * chunk + k], grid, radius, r_max, &mut scratch);
                 }
             });
         }
@@ -149,22 +149,28 @@ pub fn ambient_occlusion(spheres: &[Vec4], radius: f32) -> Vec<Occlusion> {
 /// surface point), Å.
 const NEAR_GAP_ANGSTROM: f32 = 0.5;
 
-/// Surface points per atom at which occlusion is measured before the linear fit.
+/// Candidate surface points per atom (normals on a Fibonacci lattice): the occlusion is measured
+/// at those that no neighbour buries, at most [`SURFACE_POINTS`] of them spread over the exposed
+/// part, so that a mostly buried atom is measured over what can be seen of it rather than at
+/// the two or three points of a coarse lattice that happen to be free.
+pub const CANDIDATE_POINTS: usize = 96;
+/// Surface points per atom at which occlusion is measured before the linear fit, at most.
 pub const SURFACE_POINTS: usize = 16;
 
-/// Per surface point s: its normal, and the cosine weight max(0, ω_k · n_s) of each direction.
+/// Per candidate surface point s: its normal, and the cosine weight max(0, ω_k · n_s) of each
+/// direction.
 struct SurfacePoints {
-    normals: [Vec3; SURFACE_POINTS],
-    weights: [[f32; DIRECTIONS]; SURFACE_POINTS],
+    normals: [Vec3; CANDIDATE_POINTS],
+    weights: [[f32; DIRECTIONS]; CANDIDATE_POINTS],
     /// The directions of each point's hemisphere (weight above 0).
-    hemispheres: [Mask; SURFACE_POINTS],
+    hemispheres: [Mask; CANDIDATE_POINTS],
 }
 
 fn surface_points() -> &'static SurfacePoints {
     static POINTS: std::sync::OnceLock<SurfacePoints> = std::sync::OnceLock::new();
     POINTS.get_or_init(|| {
         let directions = &cap_table().directions;
-        let normals = std::array::from_fn(|s| caps::fibonacci(s, SURFACE_POINTS));
+        let normals = std::array::from_fn(|s| caps::fibonacci(s, CANDIDATE_POINTS));
         let weights = std::array::from_fn(|s| std::array::from_fn(|k| directions[k].dot(normals[s]).max(0.0)));
         let hemispheres = std::array::from_fn(|s| {
             (0..DIRECTIONS).filter(|&k| directions[k].dot(normals[s]) > 0.0).fold(0, |m, k| m | 1 << k)
@@ -173,13 +179,24 @@ fn surface_points() -> &'static SurfacePoints {
     })
 }
 
-fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, near: &mut Vec<Vec4>) -> Occlusion {
+/// What one thread reuses from atom to atom.
+#[derive(Default)]
+struct Scratch {
+    near: Vec<Vec4>,
+    /// The near neighbours that overlap the atom: only they can bury a point of its surface.
+    overlapping: Vec<Vec4>,
+    exposed: Vec<usize>,
+}
+
+fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, scratch: &mut Scratch) -> Occlusion {
     let table = cap_table();
     let points = surface_points();
     let (centre, r) = (sphere.truncate(), sphere.w);
     // Neighbours close to the surface shadow its points differently (each point sees them from
     // its own place); farther ones are seen alike from every point, as from the centre.
+    let (near, overlapping) = (&mut scratch.near, &mut scratch.overlapping);
     near.clear();
+    overlapping.clear();
     let mut far: Mask = 0;
     grid.near(centre, r + radius + r_max, |run| {
         for &other in run {
@@ -193,37 +210,42 @@ fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, near: &mut
             let close = r + other.w + NEAR_GAP_ANGSTROM;
             if d2 < close * close {
                 near.push(other);
+                if d2 < (r + other.w) * (r + other.w) {
+                    overlapping.push(other);
+                }
             } else {
                 let d = d2.sqrt();
                 far |= table.cap(offset, blocked_cap(0.0, r + radius, other.w, d));
             }
         }
     });
-    // The cosine-weighted visible fraction at each surface point not buried in a neighbour,
-    // then AO(n) = a + b·n fitted to them by least squares (normal equations, 4 × 4).
+    // The candidate points no neighbour buries (only one that overlaps the atom can), and of
+    // them at most SURFACE_POINTS, evenly through the lattice's order (which spirals over the
+    // sphere), so that they spread over the exposed part.
+    let exposed = &mut scratch.exposed;
+    exposed.clear();
+    exposed.extend((0..CANDIDATE_POINTS).filter(|&s| {
+        let p = centre + points.normals[s] * r;
+        !overlapping.iter().any(|o| (o.truncate() - p).length_squared() <= o.w * o.w)
+    }));
+    let count = exposed.len().min(SURFACE_POINTS);
+    let pick = |k: usize| exposed[if count > 1 { k * (exposed.len() - 1) / (count - 1) } else { 0 }];
+    // The cosine-weighted visible fraction at each of them, then AO(n) = a + b·n fitted to
+    // them by least squares (normal equations, 4 × 4).
     let mut normal_matrix = glam::Mat4::ZERO;
     let mut rhs = Vec4::ZERO;
-    for s in 0..SURFACE_POINTS {
+    for s in (0..count).map(pick) {
         let n = points.normals[s];
         let p = centre + n * r;
         let mut blocked: Mask = far | !points.hemispheres[s];
-        let mut buried = false;
         for other in near.iter() {
             let offset = other.truncate() - p;
-            let d2 = offset.length_squared();
-            if d2 <= other.w * other.w {
-                buried = true;
-                break;
-            }
             // Wholly below the point's horizon: its cap lies in directions not counted.
             if offset.dot(n) <= -other.w {
                 continue;
             }
-            let d = d2.sqrt();
+            let d = offset.length();
             blocked |= table.cap(offset, blocked_cap(0.0, radius, other.w, d));
-        }
-        if buried {
-            continue;
         }
         let (mut seen, mut total) = (0.0, 0.0);
         let mut bits = points.hemispheres[s];
@@ -244,7 +266,7 @@ fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, near: &mut
         return Occlusion::NONE;
     }
     // A little ridge on the slope keeps the fit defined when only a few points are exposed.
-    normal_matrix += glam::Mat4::from_diagonal(Vec4::new(0.0, 0.5, 0.5, 0.5));
+    normal_matrix += glam::Mat4::from_diagonal(Vec4::new(0.0, 0.1, 0.1, 0.1));
     let fit = normal_matrix.inverse() * rhs;
     Occlusion { constant: fit.x, linear: fit.yzw() }
 }

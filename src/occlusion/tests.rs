@@ -86,19 +86,23 @@ fn matches_brute_force_ray_casting_on_a_peptide() {
         }
         points.extend(atom);
     }
-    let mae = points.iter().map(|(a, b)| (a - b).abs()).sum::<f64>() / points.len() as f64;
+    let mean_error = |pairs: &[(f64, f64)]| pairs.iter().map(|(a, b)| (a - b).abs()).sum::<f64>() / pairs.len() as f64;
+    let (mae, atom_mae) = (mean_error(&points), mean_error(&means));
     let (per_point, per_atom) = (pearson(&points), pearson(&means));
     println!(
-        "{} atoms, {} points: Pearson {per_point:.3} per point, {per_atom:.3} per atom, MAE {mae:.3}",
+        "{} atoms, {} points: Pearson {per_point:.3} per point, {per_atom:.3} per atom; mean absolute error {mae:.3} per point, {atom_mae:.3} per atom",
         spheres.len(),
         points.len()
     );
-    // Measured 0.87, 0.88 and 0.11. The best function linear in n fitted to the brute force
-    // itself (48 points an atom) has a mean error of 0.069 here: no 4-number linear
-    // representation reaches 0.05 on this peptide (docs/method.md "Ambient occlusion").
-    assert!(per_atom >= 0.85, "per-atom Pearson {per_atom}");
-    assert!(per_point >= 0.85, "per-point Pearson {per_point}");
-    assert!(mae <= 0.13, "mean absolute error {mae}");
+    // Measured 0.948, 0.985, 0.085 and 0.041 (at the 16 points of a fixed lattice, before the
+    // exposed points were picked from 96: 0.88, 0.87 and 0.11 per point). The best function
+    // linear in n fitted to the brute force itself (48 points an atom) has a mean error of
+    // 0.06-0.07 per point here: no 4-number linear representation reaches 0.05 per point on
+    // this peptide (docs/method.md "Ambient occlusion").
+    assert!(per_atom >= 0.95, "per-atom Pearson {per_atom}");
+    assert!(per_point >= 0.93, "per-point Pearson {per_point}");
+    assert!(atom_mae <= 0.05, "per-atom mean absolute error {atom_mae}");
+    assert!(mae <= 0.095, "per-point mean absolute error {mae}");
 }
 
 #[test]
