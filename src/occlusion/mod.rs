@@ -157,13 +157,23 @@ pub const CANDIDATE_POINTS: usize = 96;
 /// Surface points per atom at which occlusion is measured before the linear fit, at most.
 pub const SURFACE_POINTS: usize = 16;
 
-/// Per candidate surface point s: its normal, and the cosine weight max(0, ω_k · n_s) of each
-/// direction.
+/// Per candidate surface point s: its normal n_s, the directions of its hemisphere
+/// (ω_k · n_s > 0) and their cosine weights' sum; and for a set of directions, the sum of its
+/// vectors. The cosine-weighted count of a set F of a point's hemisphere is
+/// Σ_{k ∈ F} ω_k · n_s = n_s · Σ_{k ∈ F} ω_k, so the vector sum, read a byte of the mask at a
+/// time, gives it in 16 reads whatever the set.
 struct SurfacePoints {
     normals: [Vec3; CANDIDATE_POINTS],
-    weights: [[f32; DIRECTIONS]; CANDIDATE_POINTS],
-    /// The directions of each point's hemisphere (weight above 0).
     hemispheres: [Mask; CANDIDATE_POINTS],
+    hemisphere_weights: [f32; CANDIDATE_POINTS],
+    /// For byte b of a mask and each value of it, the sum of the directions whose bits it sets.
+    byte_sums: Vec<[Vec3; 256]>,
+}
+
+impl SurfacePoints {
+    fn direction_sum(&self, mask: Mask) -> Vec3 {
+        self.byte_sums.iter().enumerate().map(|(b, sums)| sums[(mask >> (8 * b)) as usize & 0xff]).sum()
+    }
 }
 
 fn surface_points() -> &'static SurfacePoints {
@@ -171,11 +181,18 @@ fn surface_points() -> &'static SurfacePoints {
     POINTS.get_or_init(|| {
         let directions = &cap_table().directions;
         let normals = std::array::from_fn(|s| caps::fibonacci(s, CANDIDATE_POINTS));
-        let weights = std::array::from_fn(|s| std::array::from_fn(|k| directions[k].dot(normals[s]).max(0.0)));
         let hemispheres = std::array::from_fn(|s| {
             (0..DIRECTIONS).filter(|&k| directions[k].dot(normals[s]) > 0.0).fold(0, |m, k| m | 1 << k)
         });
-        SurfacePoints { normals, weights, hemispheres }
+        let byte_sums = (0..DIRECTIONS / 8)
+            .map(|b| {
+                std::array::from_fn(|value| (0..8).filter(|i| value & 1 << i != 0).map(|i| directions[8 * b + i]).sum())
+            })
+            .collect();
+        let mut points = SurfacePoints { normals, hemispheres, hemisphere_weights: [0.0; CANDIDATE_POINTS], byte_sums };
+        points.hemisphere_weights =
+            std::array::from_fn(|s| points.normals[s].dot(points.direction_sum(points.hemispheres[s])));
+        points
     })
 }
 
@@ -183,7 +200,9 @@ fn surface_points() -> &'static SurfacePoints {
 #[derive(Default)]
 struct Scratch {
     near: Vec<Vec4>,
-    /// The near neighbours that overlap the atom: only they can bury a point of its surface.
+    /// The near neighbours that overlap the atom (only they can bury a point of its surface),
+    /// each as the offset o of its centre and the τ for which the surface point of normal n lies
+    /// inside it when n · o >= τ: |r n - o|² <= r_j² is n · o >= (r² + |o|² - r_j²) / 2r.
     overlapping: Vec<Vec4>,
     exposed: Vec<usize>,
 }
@@ -211,7 +230,7 @@ fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, scratch: &
             if d2 < close * close {
                 near.push(other);
                 if d2 < (r + other.w) * (r + other.w) {
-                    overlapping.push(other);
+                    overlapping.push(offset.extend((r * r + d2 - other.w * other.w) / (2.0 * r)));
                 }
             } else {
                 let d = d2.sqrt();
@@ -224,10 +243,9 @@ fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, scratch: &
     // sphere), so that they spread over the exposed part.
     let exposed = &mut scratch.exposed;
     exposed.clear();
-    exposed.extend((0..CANDIDATE_POINTS).filter(|&s| {
-        let p = centre + points.normals[s] * r;
-        !overlapping.iter().any(|o| (o.truncate() - p).length_squared() <= o.w * o.w)
-    }));
+    exposed.extend(
+        (0..CANDIDATE_POINTS).filter(|&s| !overlapping.iter().any(|o| points.normals[s].dot(o.truncate()) >= o.w)),
+    );
     let count = exposed.len().min(SURFACE_POINTS);
     let pick = |k: usize| exposed[if count > 1 { k * (exposed.len() - 1) / (count - 1) } else { 0 }];
     // The cosine-weighted visible fraction at each of them, then AO(n) = a + b·n fitted to
@@ -247,20 +265,10 @@ fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, scratch: &
             let d = offset.length();
             blocked |= table.cap(offset, blocked_cap(0.0, radius, other.w, d));
         }
-        let (mut seen, mut total) = (0.0, 0.0);
-        let mut bits = points.hemispheres[s];
-        while bits != 0 {
-            let k = bits.trailing_zeros() as usize;
-            let w = points.weights[s][k];
-            total += w;
-            if blocked & 1 << k == 0 {
-                seen += w;
-            }
-            bits &= bits - 1;
-        }
+        let seen = n.dot(points.direction_sum(!blocked));
         let x = Vec4::new(1.0, n.x, n.y, n.z);
         normal_matrix += glam::Mat4::from_cols(x * x.x, x * x.y, x * x.z, x * x.w);
-        rhs += x * (seen / total);
+        rhs += x * (seen / points.hemisphere_weights[s]).clamp(0.0, 1.0);
     }
     if normal_matrix.x_axis.x == 0.0 {
         return Occlusion::NONE;
