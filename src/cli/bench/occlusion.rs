@@ -2,7 +2,7 @@
 //! CPU for molecules from 3 thousand to a million atoms, and the frame time of every mode with
 //! and without it in the standard views, lit and flat.
 
-use super::suite::{STANDARD_EYE, STANDARD_TARGET, STANDARD_VIEWS, device_name, reference, settings, timed};
+use super::suite::{STANDARD_EYE, STANDARD_TARGET, STANDARD_VIEWS, device_name, reference, settings};
 use super::{median, ms};
 use crate::headless::HeadlessRenderer;
 use crate::occlusion::OcclusionSettings;
@@ -67,20 +67,57 @@ fn frame_costs((width, height): (u32, u32), frames: usize, on: OcclusionSettings
             for (mode, samples) in
                 [(DofMode::Off, 1), (DofMode::Coverage, 1), (DofMode::LensMask, 64), (DofMode::Reference, 16)]
             {
-                let mut time = |occlusion| -> Result<Duration, Box<dyn Error>> {
-                    renderer.set_ambient_occlusion(occlusion);
-                    Ok(match mode {
-                        DofMode::Reference => reference(&mut renderer, lens, samples)?.0,
-                        _ => timed(&mut renderer, settings(mode, lens, samples), frames)?.0,
-                    })
-                };
-                let (off, with) = (time(OcclusionSettings { enabled: false, ..on })?, time(on)?);
+                let (off, with) = with_and_without(&mut renderer, on, lens, (mode, samples), frames)?;
                 cells.push(format!("{:.1} / {:.1} ({:.2})", ms(off), ms(with), with.as_secs_f64() / off.as_secs_f64()));
             }
             let light = if shading == Shading::Lit { "lit" } else { "flat" };
             println!("{view:<9} {light:<5} {:>20} {:>20} {:>20} {:>20}", cells[0], cells[1], cells[2], cells[3]);
         }
     }
-    println!("(medians of {frames} frames; the reference over one frame; occlusion's own CPU time is not in these)");
+    println!(
+        "(medians of {frames} rounds drawing a frame without and one with occlusion in turn, so that the ratios hold while the machine's speed drifts; the reference accumulated over one frame, {} rounds; occlusion's own CPU time is not in these)",
+        reference_rounds(frames)
+    );
     Ok(())
+}
+
+/// The reference accumulates all its samples in a frame, a slow one on a CPU rasterizer.
+fn reference_rounds(frames: usize) -> usize {
+    frames.div_ceil(2)
+}
+
+/// Median frame times of one mode without and with occlusion, drawn in turn. The occlusion is
+/// worked out and uploaded after each switch, before the timing starts.
+fn with_and_without(
+    renderer: &mut HeadlessRenderer,
+    on: OcclusionSettings,
+    lens: Lens,
+    (mode, samples): (DofMode, u32),
+    frames: usize,
+) -> Result<(Duration, Duration), Box<dyn Error>> {
+    let mut times = [Vec::new(), Vec::new()];
+    let switches = [OcclusionSettings { enabled: false, ..on }, on];
+    if mode == DofMode::Reference {
+        for _ in 0..reference_rounds(frames) {
+            for (occlusion, times) in switches.into_iter().zip(&mut times) {
+                renderer.set_ambient_occlusion(occlusion);
+                renderer.update_main_world();
+                times.push(reference(renderer, lens, samples)?.0);
+            }
+        }
+    } else {
+        renderer.set_depth_of_field(settings(mode, lens, samples))?;
+        renderer.render()?;
+        renderer.set_benchmark_mode(true);
+        for _ in 0..frames {
+            for (occlusion, times) in switches.into_iter().zip(&mut times) {
+                renderer.set_ambient_occlusion(occlusion);
+                renderer.timed_frame();
+                times.push(renderer.timed_frame());
+            }
+        }
+        renderer.set_benchmark_mode(false);
+    }
+    let [off, with] = times.map(|t| median(t.into_iter()));
+    Ok((off, with))
 }
