@@ -135,6 +135,8 @@ const _: () = assert!(size_of::<GpuAtomSphere>() == 16);
 /// the series' coefficients ([`crate::optics::MeanNormalFit`]), read as three vec4.
 pub type GpuMeanNormalRow = [f32; crate::optics::MEAN_NORMAL_TERMS];
 
+// The shader sums two series of degree 5 from three vec4 a row: a change of degree must
+// change it too.
 const _: () = assert!(size_of::<GpuMeanNormalRow>() == 48);
 
 #[cfg(test)]
