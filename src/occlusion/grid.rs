@@ -3,6 +3,7 @@
 //! per row of cells the ball around it crosses), read without jumping about.
 
 use glam::{IVec3, Vec3, Vec4};
+use std::ops::ControlFlow;
 
 /// A uniform grid over spheres, for their neighbours within a radius.
 pub struct Grid {
@@ -86,8 +87,9 @@ impl Grid {
     }
 
     /// Runs of `spheres` that together hold every sphere whose centre is within `reach` of
-    /// `p` (and some a little farther): per row of cells, the cells the ball can reach.
-    pub fn near(&self, p: Vec3, reach: f32, mut visit: impl FnMut(&[Vec4])) {
+    /// `p` (and some a little farther): per row of cells, the cells the ball can reach, until
+    /// `visit` breaks.
+    pub fn near(&self, p: Vec3, reach: f32, mut visit: impl FnMut(&[Vec4]) -> ControlFlow<()>) {
         let lo = self.cell_of(p - Vec3::splat(reach));
         let hi = self.cell_of(p + Vec3::splat(reach));
         let local = (p - self.origin) / self.cell_size;
@@ -111,8 +113,8 @@ impl Grid {
                 let row = self.cell_index(IVec3::new(0, y, z)) as usize;
                 let (a, b) =
                     (self.starts[row + first as usize] as usize, self.starts[row + last as usize + 1] as usize);
-                if a < b {
-                    visit(&self.spheres[a..b]);
+                if a < b && visit(&self.spheres[a..b]).is_break() {
+                    return;
                 }
             }
         }
@@ -138,7 +140,8 @@ mod tests {
             grid.near(p, 3.5, |run| {
                 found.extend(
                     run.iter().filter(|o| o.truncate().distance(p) < 3.5).map(|o| ((o.w - 1.0) * 1e3).round() as u32),
-                )
+                );
+                ControlFlow::Continue(())
             });
             found.sort();
             let expected: Vec<u32> =
@@ -160,7 +163,10 @@ mod tests {
         assert!(grid.cell_count() <= 64 * 4);
         assert_eq!(grid.spheres.len(), 2, "non-finite spheres are left out");
         let mut seen = 0;
-        grid.near(Vec3::ZERO, 1.0, |run| seen += run.len());
+        grid.near(Vec3::ZERO, 1.0, |run| {
+            seen += run.len();
+            ControlFlow::Continue(())
+        });
         assert_eq!(seen, 1);
     }
 }

@@ -14,6 +14,7 @@ pub mod grid;
 use caps::{DIRECTIONS, Mask, cap_table};
 use glam::{Vec3, Vec4, Vec4Swizzles};
 use grid::Grid;
+use std::ops::ControlFlow;
 
 /// An atom's ambient occlusion: the visible fraction of the sky at its surface point of unit
 /// normal n (world space) is `constant + linear · n`, clamped to [0, 1].
@@ -149,6 +150,14 @@ pub fn ambient_occlusion(spheres: &[Vec4], radius: f32) -> Vec<Occlusion> {
 /// surface point), Å.
 const NEAR_GAP_ANGSTROM: f32 = 0.5;
 
+/// Bounds on an atom's work, so that a broken or hostile file (thousands of atoms heaped in a
+/// few Å) costs linear time rather than hanging: at most this many near neighbours are seen
+/// from each point (the rest from the centre, as far ones; real structures have at most 36 in
+/// our test files), and at most this many neighbours per Å³ of the ball the atom's rays reach
+/// are taken at all (real ones: at most 0.12, water 0.09; solid matter stays below 0.2).
+const MAX_NEAR: usize = 128;
+const MAX_DENSITY: f32 = 0.5;
+
 /// Candidate surface points per atom (normals on a Fibonacci lattice): the occlusion is measured
 /// at those that no neighbour buries, at most [`SURFACE_POINTS`] of them spread over the exposed
 /// part, so that a mostly buried atom is measured over what can be seen of it rather than at
@@ -217,7 +226,9 @@ fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, scratch: &
     near.clear();
     overlapping.clear();
     let mut far: Mask = 0;
-    grid.near(centre, r + radius + r_max, |run| {
+    let ball = r + radius + r_max;
+    let mut budget = (MAX_DENSITY * 4.0 / 3.0 * std::f32::consts::PI * ball * ball * ball) as usize + 64;
+    grid.near(centre, ball, |run| {
         for &other in run {
             let offset = other.truncate() - centre;
             let d2 = offset.length_squared();
@@ -226,8 +237,12 @@ fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, scratch: &
             if d2 >= reach * reach || d2 < 1.0e-8 {
                 continue;
             }
+            if budget == 0 {
+                return ControlFlow::Break(());
+            }
+            budget -= 1;
             let close = r + other.w + NEAR_GAP_ANGSTROM;
-            if d2 < close * close {
+            if d2 < close * close && near.len() < MAX_NEAR {
                 near.push(other);
                 if d2 < (r + other.w) * (r + other.w) {
                     overlapping.push(offset.extend((r * r + d2 - other.w * other.w) / (2.0 * r)));
@@ -237,6 +252,7 @@ fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, scratch: &
                 far |= table.cap(offset, blocked_cap(0.0, r + radius, other.w, d));
             }
         }
+        ControlFlow::Continue(())
     });
     // The candidate points no neighbour buries (only one that overlaps the atom can), and of
     // them at most SURFACE_POINTS, evenly through the lattice's order (which spirals over the
