@@ -19,7 +19,7 @@ pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Err
     let settings_on = OcclusionSettings { enabled: true, ..OcclusionSettings::default() };
     println!("molfocus bench --occlusion (radius {} Å)", settings_on.radius_angstrom);
     println!();
-    println!("{:<36} {:>9} {:>9} {:>9}", "structure", "atoms", "AO ms", "ns/atom");
+    println!("{:<36} {:>9} {:>9} {:>9} {:>9}", "structure", "atoms", "AO ms", "fastest", "ns/atom");
     let oplsaa = load_path(Path::new("tests/data/adk_oplsaa.pdb"))?.structure;
     let million = oplsaa.replicate(21);
     let inputs: [(&str, Structure); 4] = [
@@ -31,19 +31,27 @@ pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Err
     for (name, structure) in &inputs {
         let spheres: Vec<Vec4> =
             structure.atoms.iter().map(|a| a.position.extend(a.element.vdw_radius_angstrom())).collect();
-        let runs = if spheres.len() > 200_000 { 1 } else { 5 };
-        let time = median((0..runs).map(|_| {
-            let start = Instant::now();
-            std::hint::black_box(settings_on.packed(&spheres));
-            start.elapsed()
-        }));
+        let runs = if spheres.len() > 200_000 { 3 } else { 7 };
+        let times: Vec<Duration> = (0..runs)
+            .map(|_| {
+                let start = Instant::now();
+                std::hint::black_box(settings_on.packed(&spheres));
+                start.elapsed()
+            })
+            .collect();
+        let fastest = times.iter().min().copied().unwrap_or_default();
+        let time = median(times.into_iter());
         println!(
-            "{name:<36} {:>9} {:>9.1} {:>9.0}",
+            "{name:<36} {:>9} {:>9.1} {:>9.1} {:>9.0}",
             spheres.len(),
             ms(time),
+            ms(fastest),
             time.as_secs_f64() * 1e9 / spheres.len() as f64
         );
     }
+    println!(
+        "(the median and the fastest of 7 runs, 3 for a million atoms: other work on a shared machine only ever slows a run down, so the fastest is the steadier figure)"
+    );
     println!();
     frame_costs((width, height), frames, settings_on)
 }
