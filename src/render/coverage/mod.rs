@@ -100,11 +100,11 @@ pub fn atom_pass(
     let (target, depth, atom_view, passes, camera) = view.into_inner();
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
-    // (pipeline, bind group 2, vertices per atom) per draw, all ready or nothing is drawn.
-    let draws: [Option<(&RenderPipeline, Option<&BindGroup>, u32)>; 2] = match passes {
+    // (pipeline, bind group 2) per draw, all ready or nothing is drawn.
+    let draws: [Option<(&RenderPipeline, Option<&BindGroup>)>; 2] = match passes {
         SharpPasses::Sharp(id) => {
             let Some(p) = pipeline_cache.get_render_pipeline(*id) else { return };
-            [Some((p, None, QUAD_VERTICES)), None]
+            [Some((p, None)), None]
         }
         SharpPasses::Coverage { core, shell } => {
             let (Some(core), Some(shell), Some(order)) = (
@@ -114,7 +114,7 @@ pub fn atom_pass(
             ) else {
                 return;
             };
-            [Some((core, None, QUAD_VERTICES)), Some((shell, Some(order), QUAD_VERTICES))]
+            [Some((core, None)), Some((shell, Some(order)))]
         }
     };
     if atoms.count > 0 {
@@ -131,12 +131,12 @@ pub fn atom_pass(
         }
         pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
         pass.set_bind_group(1, &atoms.bind_group, &[]);
-        for (pipeline, order, vertices) in draws.into_iter().flatten() {
+        for (pipeline, order) in draws.into_iter().flatten() {
             pass.set_render_pipeline(pipeline);
             if let Some(order) = order {
                 pass.set_bind_group(2, order, &[]);
             }
-            pass.draw(0..vertices, 0..atoms.count);
+            pass.draw(0..QUAD_VERTICES, 0..atoms.count);
         }
     }
     draw.drawn(view_entity, atoms.count);
