@@ -57,12 +57,17 @@ pub const LENS_MASK_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d
 /// shaders/lens_mask_resolve.wgsl: the lens-mask resolve.
 pub const LENS_MASK_RESOLVE_SHADER: Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a14");
 
+/// The coverage shell's specialisations (`ShellShading` in render/draw/pipeline.rs picks one):
+/// one colour per atom; the lens average of a flat view's occlusion; of the lighting.
+pub const SHELL_UNIFORM: &[&str] = &["SHELL"];
+/// See [`SHELL_UNIFORM`].
+pub const SHELL_FLAT_AVERAGED: &[&str] = &["SHELL", "LENS_AVERAGED_SHADING", "FLAT_SHADING"];
+/// See [`SHELL_UNIFORM`].
+pub const SHELL_LIT_AVERAGED: &[&str] = &["SHELL", "LENS_AVERAGED_SHADING"];
+
 /// The shader-def sets each entry shader is specialised with (each is validated).
 pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] = &[
-    (
-        "coverage.wgsl",
-        &[&["SHELL"], &["SHELL", "LENS_AVERAGED_SHADING"], &["SHELL", "LENS_AVERAGED_SHADING", "FLAT_SHADING"]],
-    ),
+    ("coverage.wgsl", &[SHELL_UNIFORM, SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED]),
     ("lens_mask.wgsl", &[&["EARLY_DEPTH_TEST"]]),
 ];
 

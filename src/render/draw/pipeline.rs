@@ -5,7 +5,9 @@
 use super::atoms::AtomBindGroupLayout;
 use super::draw_order::DrawOrderLayout;
 use crate::render::gpu_types::GpuViewParams;
-use crate::render::shaders::{COVERAGE_SHADER, IMPOSTOR_SHADER, shared_shader_defs};
+use crate::render::shaders::{
+    COVERAGE_SHADER, IMPOSTOR_SHADER, SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED, SHELL_UNIFORM, shared_shader_defs,
+};
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
 use bevy::render::render_resource::binding_types::uniform_buffer;
@@ -69,10 +71,10 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
             AtomPassVariant::Sharp => (IMPOSTOR_SHADER, "vs_main", "fs_main", vec![]),
             AtomPassVariant::CoverageCore => (COVERAGE_SHADER, "vs_main", "fs_core", vec![]),
             AtomPassVariant::CoverageShell(shading) => {
-                let defs: &[&str] = match shading {
-                    ShellShading::Uniform => &["SHELL"],
-                    ShellShading::FlatAveraged => &["SHELL", "LENS_AVERAGED_SHADING", "FLAT_SHADING"],
-                    ShellShading::LitAveraged => &["SHELL", "LENS_AVERAGED_SHADING"],
+                let defs = match shading {
+                    ShellShading::Uniform => SHELL_UNIFORM,
+                    ShellShading::FlatAveraged => SHELL_FLAT_AVERAGED,
+                    ShellShading::LitAveraged => SHELL_LIT_AVERAGED,
                 };
                 (COVERAGE_SHADER, "vs_shell", "fs_shell", defs.iter().map(|&d| d.into()).collect())
             }
