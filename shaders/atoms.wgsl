@@ -40,14 +40,14 @@ struct ImpostorVertex {
     // Lit coverage shells only (zero elsewhere): the lens-averaged normal's series for the
     // atom's footprint radius (the fields of lens_average.wgsl `LensFit`).
     @location(4) @interpolate(flat) lens_fit_p: vec4<f32>,
-    @location(7) @interpolate(flat) lens_fit_pq: vec4<f32>,
-    @location(8) @interpolate(flat) lens_fit_q: vec4<f32>,
-    @location(9) @interpolate(flat) lens_fit_range: vec2<f32>,
+    @location(5) @interpolate(flat) lens_fit_pq: vec4<f32>,
+    @location(6) @interpolate(flat) lens_fit_q: vec4<f32>,
+    @location(7) @interpolate(flat) lens_fit_range: vec2<f32>,
     // Lit coverage shells only: the half vector of the light and the direction to the atom
     // centre's eye, which the shell's lens average takes for every lens sample's.
-    @location(5) @interpolate(flat) half_vector: vec3<f32>,
+    @location(8) @interpolate(flat) half_vector: vec3<f32>,
     // The atom's occlusion a + b·n with b turned into view space (`view_occlusion`).
-    @location(6) @interpolate(flat) occlusion: vec4<f32>,
+    @location(9) @interpolate(flat) occlusion: vec4<f32>,
 }
 
 // The atom's centre in view space (xyz) and radius (w).

@@ -54,11 +54,11 @@ fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) i
     let atom = draw_order[instance];
     let sphere = view_sphere(atom);
     let c = atom_coc(sphere);
-    var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + c);
     if c <= SHARP_COC_RATIO * sphere.w {
         // In focus: all core.
         return culled_vertex(atom);
     }
+    var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + c);
 #ifdef LENS_AVERAGED_SHADING
     out.half_vector = half_vector_to(-normalize(sphere.xyz));
     let fit = lens_fit(c / sphere.w);
