@@ -106,7 +106,7 @@ pub(super) fn settings(mode: DofMode, lens: Lens, samples: u32) -> Option<DepthO
 }
 
 /// Median frame time of a mode drawn again and again.
-pub(super) fn timed(
+fn timed(
     renderer: &mut HeadlessRenderer,
     settings: Option<DepthOfFieldSettings>,
     frames: usize,
@@ -143,7 +143,7 @@ fn lens_mask_frames(frames: usize) -> usize {
 /// of each per round, so that the machine's drift (a CPU rasterizer's frame times wander by
 /// tens of percent over a minute) falls on all of them alike and their ratios hold. Returns
 /// the times and a frame of each.
-pub(super) fn timed_in_turn(
+fn timed_in_turn(
     renderer: &mut HeadlessRenderer,
     variants: &[(Shading, Option<DepthOfFieldSettings>)],
     rounds: usize,
