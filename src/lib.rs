@@ -6,6 +6,7 @@
 //! renderer ([`headless`]) compose the same plugins.
 
 pub mod app;
+pub mod bonds;
 pub mod cli;
 pub mod focus;
 pub mod headless;
@@ -18,7 +19,9 @@ pub mod quality;
 pub mod render;
 pub mod scene;
 pub mod selection;
+pub mod spatial;
 pub mod structure;
+pub mod style;
 pub mod supersample;
 pub mod trajectory;
 pub mod ui;

@@ -9,11 +9,10 @@
 //! atom averages it exactly by evaluating it at the mean normal.
 
 pub mod caps;
-pub mod grid;
 
+use crate::spatial::Grid;
 use caps::{DIRECTIONS, Mask, cap_table};
 use glam::{Vec3, Vec4, Vec4Swizzles};
-use grid::Grid;
 use std::ops::ControlFlow;
 
 /// An atom's ambient occlusion: the visible fraction of the sky at its surface point of unit
@@ -228,7 +227,7 @@ fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, scratch: &
     let mut far: Mask = 0;
     let ball = r + radius + r_max;
     let mut budget = (MAX_DENSITY * 4.0 / 3.0 * std::f32::consts::PI * ball * ball * ball) as usize + 64;
-    grid.near(centre, ball, |run| {
+    grid.near(centre, ball, |run, _| {
         for &other in run {
             let offset = other.truncate() - centre;
             let d2 = offset.length_squared();

@@ -16,6 +16,16 @@ const SYMBOLS: [&str; 119] = [
     "Lv", "Ts", "Og",
 ];
 
+/// Cordero et al. (2008), Table 2, by atomic number (index 0: unknown), Å.
+const COVALENT_RADII: [f32; 97] = [
+    0.0, 0.31, 0.28, 1.28, 0.96, 0.84, 0.76, 0.71, 0.66, 0.57, 0.58, 1.66, 1.41, 1.21, 1.11, 1.07, 1.05, 1.02, 1.06,
+    2.03, 1.76, 1.70, 1.60, 1.53, 1.39, 1.39, 1.32, 1.26, 1.24, 1.32, 1.22, 1.22, 1.20, 1.19, 1.20, 1.20, 1.16, 2.20,
+    1.95, 1.90, 1.75, 1.64, 1.54, 1.47, 1.46, 1.42, 1.39, 1.45, 1.44, 1.42, 1.39, 1.39, 1.38, 1.39, 1.40, 2.44, 2.15,
+    2.07, 2.04, 2.03, 2.01, 1.99, 1.98, 1.98, 1.96, 1.94, 1.92, 1.92, 1.89, 1.90, 1.87, 1.87, 1.75, 1.70, 1.62, 1.51,
+    1.44, 1.41, 1.36, 1.36, 1.32, 1.45, 1.46, 1.48, 1.40, 1.50, 1.50, 2.60, 2.21, 2.15, 2.06, 2.00, 1.96, 1.90, 1.87,
+    1.80, 1.69,
+];
+
 impl Element {
     /// An element the reader could not tell.
     pub const UNKNOWN: Element = Element(0);
@@ -102,6 +112,13 @@ impl Element {
             "U" => 1.86,
             _ => 2.0,
         }
+    }
+
+    /// Cordero et al. (2008) covalent radius in Å (carbon sp3, manganese, iron and cobalt low
+    /// spin), for bond perception; 0 for unknown atoms and for elements past curium, which
+    /// the paper does not list, so that they bond only through the file's own records.
+    pub fn covalent_radius_angstrom(self) -> f32 {
+        COVALENT_RADII.get(self.0 as usize).copied().unwrap_or(0.0)
     }
 
     /// Jmol's CPK colour as sRGB bytes; deep pink for elements without one (as PyMOL and Jmol
@@ -250,6 +267,15 @@ mod tests {
         assert_eq!(Element::from_symbol("Xx"), None);
         assert_eq!(Element::from_symbol(""), None);
         assert_eq!(Element::from_symbol("X"), None);
+    }
+
+    #[test]
+    fn cordero_radii() {
+        let r = |s| Element::from_symbol(s).unwrap().covalent_radius_angstrom();
+        assert_eq!((r("H"), r("C"), r("N"), r("O"), r("S")), (0.31, 0.76, 0.71, 0.66, 1.05));
+        assert_eq!((r("Fe"), r("Zn"), r("I"), r("U"), r("Cm")), (1.32, 1.22, 1.39, 1.96, 1.69));
+        assert_eq!(Element::UNKNOWN.covalent_radius_angstrom(), 0.0);
+        assert_eq!(Element::from_symbol("Og").unwrap().covalent_radius_angstrom(), 0.0);
     }
 
     #[test]

@@ -1,6 +1,7 @@
-//! A uniform grid over spheres, built in linear time by a counting sort. The spheres are
-//! copied in cell order, so that those near a place are a few contiguous runs of memory (one
-//! per row of cells the ball around it crosses), read without jumping about.
+//! A uniform grid over spheres, built in linear time by a counting sort, for the neighbour
+//! searches of ambient occlusion and bond perception. The spheres are copied in cell order, so
+//! that those near a place are a few contiguous runs of memory (one per row of cells the ball
+//! around it crosses), read without jumping about.
 
 use glam::{IVec3, Vec3, Vec4};
 use std::ops::ControlFlow;
@@ -88,8 +89,8 @@ impl Grid {
 
     /// Runs of `spheres` that together hold every sphere whose centre is within `reach` of
     /// `p` (and some a little farther): per row of cells, the cells the ball can reach, until
-    /// `visit` breaks.
-    pub fn near(&self, p: Vec3, reach: f32, mut visit: impl FnMut(&[Vec4]) -> ControlFlow<()>) {
+    /// `visit` breaks. Each run comes with its first slot, so `indices[first..]` names them.
+    pub fn near(&self, p: Vec3, reach: f32, mut visit: impl FnMut(&[Vec4], usize) -> ControlFlow<()>) {
         let lo = self.cell_of(p - Vec3::splat(reach));
         let hi = self.cell_of(p + Vec3::splat(reach));
         let local = (p - self.origin) / self.cell_size;
@@ -113,7 +114,7 @@ impl Grid {
                 let row = self.cell_index(IVec3::new(0, y, z)) as usize;
                 let (a, b) =
                     (self.starts[row + first as usize] as usize, self.starts[row + last as usize + 1] as usize);
-                if a < b && visit(&self.spheres[a..b]).is_break() {
+                if a < b && visit(&self.spheres[a..b], a).is_break() {
                     return;
                 }
             }
@@ -137,7 +138,7 @@ mod tests {
         for (k, s) in spheres.iter().enumerate().step_by(7) {
             let p = s.truncate();
             let mut found = Vec::new();
-            grid.near(p, 3.5, |run| {
+            grid.near(p, 3.5, |run, _| {
                 found.extend(
                     run.iter().filter(|o| o.truncate().distance(p) < 3.5).map(|o| ((o.w - 1.0) * 1e3).round() as u32),
                 );
@@ -163,7 +164,7 @@ mod tests {
         assert!(grid.cell_count() <= 64 * 4);
         assert_eq!(grid.spheres.len(), 2, "non-finite spheres are left out");
         let mut seen = 0;
-        grid.near(Vec3::ZERO, 1.0, |run| {
+        grid.near(Vec3::ZERO, 1.0, |run, _| {
             seen += run.len();
             ControlFlow::Continue(())
         });
