@@ -48,6 +48,16 @@ struct ImpostorVertex {
     @location(8) @interpolate(flat) half_vector: vec3<f32>,
     // The atom's occlusion a + b·n with b turned into view space (`view_occlusion`).
     @location(9) @interpolate(flat) occlusion: vec4<f32>,
+#ifdef BONDS
+    // A bond (molfocus::bonds; `sphere`, `albedo` and `occlusion` are then its first atom's
+    // centre with the bond radius, colour and occlusion): the unit axis towards the second
+    // atom and the length (w 0: an atom, not a bond), the part of the axis outside both atoms'
+    // spheres, and the second atom's colour and occlusion.
+    @location(10) @interpolate(flat) bond_axis: vec4<f32>,
+    @location(11) @interpolate(flat) bond_visible: vec2<f32>,
+    @location(12) @interpolate(flat) albedo_b: vec3<f32>,
+    @location(13) @interpolate(flat) occlusion_b: vec4<f32>,
+#endif
 }
 
 // The atom's centre in view space (xyz) and radius (w).
@@ -92,7 +102,18 @@ fn culled_vertex(atom: u32) -> ImpostorVertex {
     out.occlusion = vec4<f32>(1.0, 0.0, 0.0, 0.0);
     out.clip_position = vec4<f32>(0.0, 0.0, -1.0, 1.0);
     out.view_position = vec3<f32>(0.0, 0.0, -1.0);
+    no_bond(&out);
     return out;
+}
+
+// Clears the bond fields of an atom's vertex.
+fn no_bond(out: ptr<function, ImpostorVertex>) {
+#ifdef BONDS
+    (*out).bond_axis = vec4<f32>(0.0);
+    (*out).bond_visible = vec2<f32>(0.0);
+    (*out).albedo_b = vec3<f32>(0.0);
+    (*out).occlusion_b = vec4<f32>(1.0, 0.0, 0.0, 0.0);
+#endif
 }
 
 // Corner `vertex_index` of the quad bounding the silhouette of a sphere of radius `bound`
@@ -115,6 +136,7 @@ fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) 
     out.lens_fit_range = vec2<f32>(0.0);
     out.half_vector = vec3<f32>(0.0);
     out.occlusion = view_occlusion(atom);
+    no_bond(&out);
     let p = sphere_quad_vertex(centre, bound, quad_corner(vertex_index));
     out.view_position = p;
     out.clip_position = view.clip_from_view * vec4<f32>(p, 1.0);

@@ -19,10 +19,13 @@
 #import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, culled_vertex, pixel_ray}
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::{shade, shade_averaged, half_vector_to, sky_visibility}
-#import molfocus::optics::{coc_radius, disc_overlap_parts, PI, SHARP_COC_RATIO}
+#import molfocus::optics::{coc_radius, disc_overlap_parts, disc_part_between, PI, SHARP_COC_RATIO}
 #import molfocus::focal_plane::with_focal_plane
 #ifdef LENS_AVERAGED_SHADING
 #import molfocus::lens_average::{LensFit, lens_fit, lens_mean_towards}
+#endif
+#ifdef BONDS
+#import molfocus::bonds::{BondRay, BondView, BOND_ORDER_BIT, view_bond, bond_vertex, bond_ray, bond_entry, bond_normal, second_half}
 #endif
 
 #ifdef SHELL
@@ -52,6 +55,11 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
 @vertex
 fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> ImpostorVertex {
     let atom = draw_order[instance];
+#ifdef BONDS
+    if (atom & BOND_ORDER_BIT) != 0u {
+        return bond_shell_vertex(atom & ~BOND_ORDER_BIT, vertex_index);
+    }
+#endif
     let sphere = view_sphere(atom);
     let c = atom_coc(sphere);
     if c <= SHARP_COC_RATIO * sphere.w {
@@ -92,6 +100,11 @@ fn fs_core(in: ImpostorVertex) -> ShadedFragment {
 #ifdef SHELL
 @fragment
 fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
+#ifdef BONDS
+    if in.bond_axis.w > 0.0 {
+        return bond_shell(in);
+    }
+#endif
     let ray = pixel_ray(in);
     let r = ray.sphere.w;
     let c = atom_coc(ray.sphere);
@@ -137,4 +150,153 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     let overlaid = with_focal_plane(color, -point.z, view.focal_plane);
     return ShadedFragment(vec4<f32>(overlaid * alpha, alpha), clip_depth(point));
 }
+#endif
+
+#ifdef BONDS
+// Bonds (docs/method.md "Bonds"). The circle of confusion varies along a bond with depth: a
+// fragment takes it at the axis point nearest its pinhole ray.
+fn bond_coc(in: ImpostorVertex, ray: BondRay) -> f32 {
+    let nearest = in.sphere.xyz + in.bond_axis.xyz * clamp(ray.approach.y, 0.0, in.bond_axis.w);
+    return coc_radius(-nearest.z, view.focus_distance, view.aperture_radius);
+}
+
+// Where the whole lens sees the bond: within r - c of the axis, on its part outside the atoms
+// (all of it, sharp, where the bond is in focus at this fragment). `entry`: bond_entry.
+fn in_bond_core(in: ImpostorVertex, ray: BondRay, entry: vec4<f32>, c: f32, margin: f32) -> bool {
+    let r = in.sphere.w;
+    if c <= SHARP_COC_RATIO * r {
+        return ray.approach.z < r && entry.w >= 0.0 && entry.w <= in.bond_axis.w;
+    }
+    return ray.approach.z < r - c - margin && entry.w >= in.bond_visible.x && entry.w <= in.bond_visible.y;
+}
+
+// The bond's largest circle of confusion: at one of its ends (c is linear in depth on each
+// side of the focal plane).
+fn bond_coc_bound(v: BondView) -> f32 {
+    let f = view.focus_distance;
+    let a = view.aperture_radius;
+    return max(coc_radius(-v.a.z, f, a), coc_radius(-v.b.z, f, a));
+}
+
+@vertex
+fn vs_bond_core(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) bond: u32) -> ImpostorVertex {
+    let v = view_bond(bond);
+    return bond_vertex(bond, vertex_index, v, v.radius);
+}
+
+@fragment
+fn fs_bond_core(in: ImpostorVertex) -> ShadedFragment {
+    let ray = bond_ray(in);
+    let entry = bond_entry(in, ray);
+    if !in_bond_core(in, ray, entry, bond_coc(in, ray), 0.0) {
+        discard;
+    }
+    let second = second_half(in, entry.w);
+    let shaded = shade(select(in.albedo, in.albedo_b, second), bond_normal(in, entry.xyz, entry.w), -ray.dir, view.shading, select(in.occlusion, in.occlusion_b, second));
+    return ShadedFragment(vec4<f32>(with_focal_plane(shaded, -entry.z, view.focal_plane), 1.0), clip_depth(entry.xyz));
+}
+
+#ifdef SHELL
+fn bond_shell_vertex(bond: u32, vertex_index: u32) -> ImpostorVertex {
+    let v = view_bond(bond);
+    let c = bond_coc_bound(v);
+    if c <= SHARP_COC_RATIO * v.radius {
+        return culled_vertex(bond | BOND_ORDER_BIT);
+    }
+    var out = bond_vertex(bond, vertex_index, v, v.radius + c);
+    out.half_vector = half_vector_to(-normalize(v.a.xyz + v.b.xyz));
+    return out;
+}
+
+// The bond's shell: opacity the lens coverage of its band (optics::coverage::bond_coverage),
+// split between the halves by the lens's part on each side of the middle, so that a blurred
+// bond blends its two colours as the reference does.
+fn bond_shell(in: ImpostorVertex) -> ShadedFragment {
+    let ray = bond_ray(in);
+    let r = in.sphere.w;
+    let c = bond_coc(in, ray);
+    let entry = bond_entry(in, ray);
+    // As for atoms, the shell starts a hair inside the core's edge.
+    if in_bond_core(in, ray, entry, c, 1.0e-3 * r) || c <= SHARP_COC_RATIO * r {
+        discard;
+    }
+    let d = ray.approach.z;
+    let s = ray.approach.y;
+    let sin_angle = sqrt(ray.approach.w);
+    let middle = clamp(0.5 * in.bond_axis.w, in.bond_visible.x, in.bond_visible.y);
+    let across = disc_part_between(d - r, d + r, c);
+    let part_a = disc_part_between((in.bond_visible.x - s) * sin_angle, (middle - s) * sin_angle, c);
+    let part_b = disc_part_between((middle - s) * sin_angle, (in.bond_visible.y - s) * sin_angle, c);
+    let alpha = min(across * (part_a + part_b), 1.0);
+    if alpha < 1.0 / 1024.0 {
+        discard;
+    }
+    let weight_b = part_b / max(part_a + part_b, 1.0e-30);
+    // Depth at the ray's entry inside the radius, beyond it at its closest approach.
+    let point = select(ray.dir * ray.approach.x, entry.xyz, d < r);
+#ifdef LENS_AVERAGED_SHADING
+    let mean = bond_mean_normal(in, ray, c);
+    let shaded_a = shade_bond_half(in.albedo, mean, in.half_vector, in.occlusion);
+    let shaded_b = shade_bond_half(in.albedo_b, mean, in.half_vector, in.occlusion_b);
+    let color = mix(shaded_a, shaded_b, weight_b);
+#else
+    let color = mix(in.albedo, in.albedo_b, weight_b);
+#endif
+    let overlaid = with_focal_plane(color, -point.z, view.focal_plane);
+    return ShadedFragment(vec4<f32>(overlaid * alpha, alpha), clip_depth(point));
+}
+
+#ifdef LENS_AVERAGED_SHADING
+fn shade_bond_half(albedo: vec3<f32>, mean: vec3<f32>, half_vector: vec3<f32>, occlusion: vec4<f32>) -> vec3<f32> {
+#ifdef FLAT_SHADING
+    return albedo * sky_visibility(occlusion, mean);
+#else
+    return shade_averaged(albedo, mean, half_vector, view.shading, occlusion);
+#endif
+}
+
+// The mean normal of the part of the cylinder the fragment's lens footprint sees. A normal
+// has no part along the axis; across it, at lateral position x (from the axis, towards the
+// pinhole ray's closest point at x = d), it is (x / r) across + sqrt(1 - x²/r²) towards the
+// viewer, and the footprint weighs x by its chord, w(x) = sqrt(c² - (x - d)²), over the band
+// |x| < r. With y = x - d: the weight's integral is W(y) = (y sqrt(c² - y²) + c² asin(y / c)) / 2,
+// x w's is d W(y) - (c² - y²)^(3/2) / 3 (closed form); the part towards the viewer is summed
+// by three-point Gauss-Legendre over the overlap.
+fn bond_mean_normal(in: ImpostorVertex, ray: BondRay, c: f32) -> vec3<f32> {
+    let r = in.sphere.w;
+    let d = ray.approach.z;
+    let low = max(-r, d - c);
+    let high = min(r, d + c);
+    let weight = chord_integral(high - d, c) - chord_integral(low - d, c);
+    let moment = chord_moment(high - d, c, d) - chord_moment(low - d, c, d);
+    let half = 0.5 * (high - low);
+    let mid = 0.5 * (high + low);
+    // Nodes 0 and ±sqrt(3/5), weights 8/9 and 5/9.
+    let node = 0.7745967 * half;
+    let sum = 0.8888889 * towards_weighted(mid, r, c, d)
+        + 0.5555556 * (towards_weighted(mid - node, r, c, d) + towards_weighted(mid + node, r, c, d));
+    let towards = sum * half / max(weight, 1.0e-30);
+    let offset = ray.dir * ray.approach.x - (in.sphere.xyz + in.bond_axis.xyz * ray.approach.y);
+    let across = select(vec3<f32>(0.0), offset / d, d > 1.0e-6 * r);
+    let to_eye = normalize(in.bond_axis.xyz * dot(ray.dir, in.bond_axis.xyz) - ray.dir);
+    return across * (moment / (max(weight, 1.0e-30) * r)) + to_eye * towards;
+}
+
+// The normal's part towards the viewer at lateral position x, times the footprint's chord.
+fn towards_weighted(x: f32, r: f32, c: f32, d: f32) -> f32 {
+    return sqrt(max(1.0 - x * x / (r * r), 0.0)) * sqrt(max(c * c - (x - d) * (x - d), 0.0));
+}
+
+fn chord_integral(y: f32, c: f32) -> f32 {
+    let t = clamp(y, -c, c);
+    return 0.5 * (t * sqrt(max(c * c - t * t, 0.0)) + c * c * asin(t / c));
+}
+
+fn chord_moment(y: f32, c: f32, d: f32) -> f32 {
+    let t = clamp(y, -c, c);
+    let rest = max(c * c - t * t, 0.0);
+    return d * chord_integral(t, c) - rest * sqrt(rest) / 3.0;
+}
+#endif
+#endif
 #endif

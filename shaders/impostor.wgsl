@@ -7,6 +7,9 @@
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::shade
 #import molfocus::focal_plane::with_focal_plane
+#ifdef BONDS
+#import molfocus::bonds::{view_bond, bond_vertex, bond_ray, bond_entry, bond_normal, second_half}
+#endif
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) atom: u32) -> ImpostorVertex {
@@ -25,3 +28,31 @@ fn fs_main(in: ImpostorVertex) -> ShadedFragment {
     let color = with_focal_plane(shade(in.albedo, normal, -ray.dir, view.shading, in.occlusion), -hit.z, view.focal_plane);
     return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit));
 }
+
+#ifdef BONDS
+// Bonds (molfocus::bonds): one instance per drawn bond, after the atoms, in the same pass.
+@vertex
+fn vs_bond(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) bond: u32) -> ImpostorVertex {
+    let v = view_bond(bond);
+    return bond_vertex(bond, vertex_index, v, v.radius);
+}
+
+@fragment
+fn fs_bond(in: ImpostorVertex) -> ShadedFragment {
+    let ray = bond_ray(in);
+    if ray.approach.z > in.sphere.w {
+        discard;
+    }
+    let entry = bond_entry(in, ray);
+    // Past the ends the atoms' spheres take over.
+    if entry.w < 0.0 || entry.w > in.bond_axis.w {
+        discard;
+    }
+    let second = second_half(in, entry.w);
+    let albedo = select(in.albedo, in.albedo_b, second);
+    let occlusion = select(in.occlusion, in.occlusion_b, second);
+    let normal = bond_normal(in, entry.xyz, entry.w);
+    let color = with_focal_plane(shade(albedo, normal, -ray.dir, view.shading, occlusion), -entry.z, view.focal_plane);
+    return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(entry.xyz));
+}
+#endif

@@ -23,6 +23,7 @@
 @group(3) @binding(0) var<storage, read> draw_order: array<u32>;
 // Cells per side of the lens grid (`optics::lens_pattern::LENS_GRID`).
 const LENS_GRID: i32 = #{LENS_MASK_GRID};
+const BOND_ORDER_BIT: u32 = #{BOND_ORDER_BIT}u;
 
 
 // The quad's depth is the atom's front z - r, for the depth test against the occluders of
@@ -30,6 +31,10 @@ const LENS_GRID: i32 = #{LENS_MASK_GRID};
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> ImpostorVertex {
     let atom = draw_order[instance];
+    // The order lists bonds too (`BOND_ORDER_BIT`); this mode does not draw them yet.
+    if (atom & BOND_ORDER_BIT) != 0u {
+        return culled_vertex(atom);
+    }
     let sphere = view_sphere(atom);
     let c = coc_radius(-sphere.z, view.focus_distance, view.aperture_radius);
     // Jittered rays stray up to half a pixel from the pixel centre's: the quad covers them.

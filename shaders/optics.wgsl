@@ -41,3 +41,16 @@ fn disc_overlap_parts(d: f32, r: f32, c: f32) -> vec2<f32> {
     let segment = c * c * half_c - to_chord_c * y / (2.0 * d);
     return vec2<f32>(r * r * half_r + c * c * half_c - 0.5 * k, segment);
 }
+
+// "Bond coverage": the part of a disc of radius 1 on the near side (x < h) of a line at signed
+// distance h from its centre, (pi - acos(h) + h sqrt(1 - h²)) / pi, 0 below -1 and 1 above 1.
+fn disc_part_below(h: f32) -> f32 {
+    let x = clamp(h, -1.0, 1.0);
+    return (PI - acos(x) + x * sqrt(1.0 - x * x)) / PI;
+}
+
+// The part of a lens disc of radius c lying between two parallel lines at signed distances
+// low < high from its centre (the same in any unit as c).
+fn disc_part_between(low: f32, high: f32, c: f32) -> f32 {
+    return disc_part_below(high / c) - disc_part_below(low / c);
+}

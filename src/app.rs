@@ -8,9 +8,10 @@ use crate::optics::{DEFAULT_FOV_Y_DEGREES, Lens, LookAt, VIEWER_F_NUMBER};
 use crate::playback::{OpenTrajectoriesPlugin, OpenTrajectory};
 use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
-use crate::scene::{AmbientOcclusion, LoadProblem, Molecule, OcclusionTiming};
+use crate::scene::{AmbientOcclusion, LoadProblem, Molecule, MoleculeStyle, OcclusionTiming};
 use crate::selection::Selection;
 use crate::structure::{self, LoadError};
+use crate::style::Representation;
 use crate::ui::{OpenFile, UiPlugin};
 use crate::viewer_state::{StateFile, write_state_file};
 use bevy::ecs::system::ScheduleSystem;
@@ -46,6 +47,8 @@ pub struct ViewerOptions {
     pub trajectory: Option<PathBuf>,
     /// Ambient occlusion to start with.
     pub occlusion: OcclusionSettings,
+    /// Styles to start with.
+    pub style: Representation,
 }
 
 /// Opens the window and runs the viewer until it is closed.
@@ -62,6 +65,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     .add_plugins(EguiPlugin::default())
     .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, OpenTrajectoriesPlugin, MoviePlugin, UiPlugin))
     .insert_resource(AmbientOcclusion(options.occlusion))
+    .insert_resource(MoleculeStyle(options.style))
     .insert_resource(OcclusionTiming::Background)
     .insert_resource(InitialView {
         mode: options.dof,

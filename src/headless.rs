@@ -12,8 +12,9 @@ use crate::render::{
 };
 use crate::scene::{
     AmbientOcclusion, AtomPosition, AtomRevision, ColorScheme, Coloring, Highlight, Molecule, MoleculeEntities,
-    RadiusScale,
+    MoleculeStyle,
 };
+use crate::style::Representation;
 use crate::supersample::{MAX_SUPERSAMPLE, downsample_depth, downsample_srgb8};
 use crate::trajectory::{FrameStream, Trajectory, TrajectoryError};
 use bevy::app::{PluginGroupBuilder, PluginsState};
@@ -314,9 +315,9 @@ impl HeadlessRenderer {
         self.app.world_mut().insert_resource(AmbientOcclusion(settings));
     }
 
-    /// Multiplies every van der Waals radius (1.0: space-filling).
-    pub fn set_radius_scale(&mut self, scale: f32) {
-        self.app.world_mut().insert_resource(RadiusScale(scale));
+    /// Draws atoms and bonds in these styles, at these sizes.
+    pub fn set_style(&mut self, representation: Representation) {
+        self.app.world_mut().insert_resource(MoleculeStyle(representation));
     }
 
     /// The main world, for what the setters above do not cover (extra meshes in tests).

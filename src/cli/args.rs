@@ -8,6 +8,7 @@ use crate::render::{DepthOfFieldSettings, Shading};
 use crate::scene::{ColorScheme, Molecule};
 use crate::selection::Selection;
 use crate::structure::Structure;
+use crate::style::{Representation, StyleSizes};
 use bevy::math::Vec3;
 use clap::{Args, ValueEnum};
 use std::error::Error;
@@ -53,9 +54,9 @@ pub struct StyleArgs {
     /// element | chain | residue | bfactor | R,G,B (one sRGB colour for all atoms).
     #[arg(long, value_name = "SCHEME", value_parser = parse_color_scheme, default_value = "element")]
     pub color: ColorScheme,
-    /// Multiplies the van der Waals radii.
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    pub radius_scale: f32,
+    /// Styles and sizes.
+    #[command(flatten)]
+    pub representation: RepresentationArgs,
     /// Show the focal plane as the viewer's overlay does: a cyan line where it cuts the atoms,
     /// a cyan wash over what lies behind it.
     #[arg(long)]
@@ -66,6 +67,39 @@ pub struct StyleArgs {
     /// Ambient occlusion.
     #[command(flatten)]
     pub occlusion: OcclusionArgs,
+}
+
+/// How atoms and bonds are drawn: styles and sizes.
+#[derive(Args, Clone)]
+pub struct RepresentationArgs {
+    /// spheres | ball-and-stick | licorice for every atom, or STYLE:SELECTION to restyle a
+    /// selection (repeat it: `--style spheres --style licorice:resname ATP`; later ones win).
+    #[arg(long, value_name = "STYLE[:SELECTION]")]
+    pub style: Vec<String>,
+    /// Spheres: multiplies the van der Waals radii.
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub radius_scale: f32,
+    /// Ball-and-stick: the atoms' radius, times their van der Waals radius.
+    #[arg(long, default_value_t = crate::style::BALL_AND_STICK_ATOM_SCALE, allow_hyphen_values = true)]
+    pub atom_scale: f32,
+    /// Every bond's radius, Å (default: 0.15 ball-and-stick, 0.25 licorice).
+    #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
+    pub bond_radius: Option<f32>,
+}
+
+impl RepresentationArgs {
+    /// The styles and sizes these options ask for (selections not yet resolved); the error
+    /// names the option.
+    pub fn representation(&self) -> Result<Representation, Box<dyn Error>> {
+        let sizes =
+            StyleSizes { radius_scale: self.radius_scale, atom_scale: self.atom_scale, bond_radius: self.bond_radius };
+        sizes.validate()?;
+        let mut representation = Representation { sizes, ..Default::default() };
+        for text in &self.style {
+            representation.add(text)?;
+        }
+        Ok(representation)
+    }
 }
 
 /// Ambient occlusion, worked out per atom so that every depth-of-field mode shades it alike.
@@ -107,9 +141,7 @@ impl OcclusionArgs {
 impl StyleArgs {
     /// Checks the style options' ranges; the error names the option.
     pub fn validate(&self) -> Result<(), Box<dyn Error>> {
-        if !(self.radius_scale.is_finite() && self.radius_scale > 0.0 && self.radius_scale <= 100.0) {
-            return Err(format!("--radius-scale {} must be in (0, 100]", self.radius_scale).into());
-        }
+        self.representation.representation()?;
         self.occlusion.settings()?;
         Ok(())
     }
@@ -119,7 +151,11 @@ impl StyleArgs {
         renderer.set_shading(self.shading);
         renderer.set_background(self.background);
         renderer.set_coloring(self.color);
-        renderer.set_radius_scale(self.radius_scale);
+        let representation = self.representation.representation()?;
+        if let Some(problem) = representation.atom_styles(structure).1.first() {
+            return Err(format!("--style: {problem}").into());
+        }
+        renderer.set_style(representation);
         renderer.set_focal_plane_overlay(self.focal_plane);
         renderer.set_ambient_occlusion(self.occlusion.settings()?);
         if let Some(selection) = &self.highlight {
@@ -263,6 +299,9 @@ impl SceneArgs {
     pub fn renderer(&self, molecule: Molecule) -> Result<HeadlessRenderer, Box<dyn Error>> {
         let look = self.look_at(&molecule.structure)?;
         let dof = self.lens.settings(&look, &molecule.structure)?;
+        if dof.mode == DofMode::LensMask && self.style.representation.representation()?.draws_bonds() {
+            return Err("--dof lens-mask does not draw bonds yet: use --style spheres, or --dof reference (what lens-mask equals) for sticks".into());
+        }
         let mut renderer = HeadlessRenderer::new(self.width, self.height)?;
         renderer.set_camera(&look)?;
         renderer.set_depth_of_field(Some(dof))?;

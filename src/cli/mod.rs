@@ -11,7 +11,7 @@ pub mod render;
 
 use crate::app::{ViewerOptions, run_viewer};
 use crate::optics::DofMode;
-use args::OcclusionArgs;
+use args::{OcclusionArgs, RepresentationArgs};
 use clap::{Args, Parser, Subcommand};
 use std::error::Error;
 use std::path::PathBuf;
@@ -71,6 +71,8 @@ struct ViewArgs {
     traj: Option<PathBuf>,
     #[command(flatten)]
     occlusion: OcclusionArgs,
+    #[command(flatten)]
+    representation: RepresentationArgs,
 }
 
 /// Parses the command line and runs the command; errors are printed, not panicked.
@@ -111,6 +113,7 @@ fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
         state_file: args.state_file,
         trajectory: args.traj,
         occlusion: args.occlusion.settings()?,
+        style: args.representation.representation()?,
     });
     if exit.is_error() {
         return Err("the viewer stopped with an error".into());

@@ -1,12 +1,12 @@
-//! Exact ray-sphere picking against the atoms as drawn (centre and radius), the nearest hit
-//! winning, no mesh colliders. The atom under the cursor is the hovered atom (the panel shows
+//! Exact ray-sphere and ray-cylinder picking against the atoms and bonds as drawn, the nearest
+//! hit winning, no mesh colliders; a bond picks the atom of the half it was hit on. The atom under the cursor is the hovered atom (the panel shows
 //! its tooltip); a click selects its residue, shift + click adds or removes one, a click on the
 //! background clears the selection, and ctrl + click puts the focal plane on the atom's
 //! surface by hand.
 
 use crate::focus::{Autofocus, SelectedResidues};
 use crate::render::DepthOfFieldSettings;
-use crate::scene::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, Molecule};
+use crate::scene::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, DrawnBonds, Molecule, MoleculeEntities};
 use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_egui::input::EguiWantsInput;
@@ -26,6 +26,29 @@ pub fn nearest_hit<K>(origin: Vec3, dir: Vec3, spheres: impl Iterator<Item = (K,
         .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
+/// Where the ray (origin, unit direction) enters the cylinder of `radius` around the segment
+/// a-b, in front of its origin: the distance along the ray and the axial fraction there (0 at
+/// a, 1 at b). The flat ends are not surfaces (the atoms' spheres cover them). The ray's
+/// closest approach to the axis (the common perpendicular of the two lines) as in
+/// shaders/cylinder.wgsl `ray_axis_approach`.
+pub fn cylinder_hit(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, radius: f32) -> Option<(f32, f32)> {
+    let (length, axis) = ((b - a).length(), (b - a).normalize_or_zero());
+    let a = a - origin;
+    let e = dir.dot(axis);
+    let sin2 = (1.0 - e * e).max(1e-12);
+    let (da, ua) = (dir.dot(a), axis.dot(a));
+    let (t, s) = ((da - e * ua) / sin2, (e * da - ua) / sin2);
+    let distance = (dir * t - (a + axis * s)).length();
+    if length <= 0.0 || distance > radius {
+        return None;
+    }
+    let offset = ((radius * radius - distance * distance) / sin2).sqrt();
+    // The entry, or from inside the cylinder its exit.
+    let t = if t - offset > 0.0 { t - offset } else { t + offset };
+    let along = (dir * t - a).dot(axis);
+    (t > 0.0 && (0.0..=length).contains(&along)).then_some((t, along / length))
+}
+
 /// The atom under the cursor (structure index), if any.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
 pub struct HoveredAtom(pub Option<u32>);
@@ -35,11 +58,44 @@ const CLICK_SLOP: f32 = 4.0;
 
 type AtomSpheres<'w, 's> = Query<'w, 's, (&'static AtomIndex, &'static AtomPosition, &'static AtomRadius)>;
 
-/// The atom the pixel's ray hits first through this camera, and the hit point.
-fn atom_at(camera: &Camera, transform: &GlobalTransform, pixel: Vec2, atoms: &AtomSpheres) -> Option<(u32, Vec3)> {
-    let ray = camera.viewport_to_world(transform, pixel).ok()?;
-    let (atom, t) = nearest_hit(ray.origin, *ray.direction, atoms.iter().map(|(i, p, r)| (i.0, p.0, r.0)))?;
-    Some((atom, ray.origin + *ray.direction * t))
+/// The atoms and the bonds drawn between them, as picking sees them.
+#[derive(bevy::ecs::system::SystemParam)]
+pub struct PickTargets<'w, 's> {
+    atoms: AtomSpheres<'w, 's>,
+    bonds: Res<'w, DrawnBonds>,
+    entities: Res<'w, MoleculeEntities>,
+}
+
+impl PickTargets<'_, '_> {
+    /// The atom the pixel's ray hits first through this camera (on its sphere, or on its half
+    /// of a bond), and the hit point.
+    fn atom_at(&self, camera: &Camera, transform: &GlobalTransform, pixel: Vec2) -> Option<(u32, Vec3)> {
+        let ray = camera.viewport_to_world(transform, pixel).ok()?;
+        let (origin, dir) = (ray.origin, *ray.direction);
+        let sphere = nearest_hit(origin, dir, self.atoms.iter().map(|(i, p, r)| (i.0, p.0, r.0)));
+        let position = |i: u32| Some(self.atoms.get(*self.entities.atoms.get(i as usize)?).ok()?.1.0);
+        let bond = self
+            .bonds
+            .0
+            .iter()
+            .filter_map(|bond| {
+                let [a, b] = bond.atoms;
+                let (t, along) = cylinder_hit(origin, dir, position(a)?, position(b)?, bond.radius)?;
+                Some((if along < 0.5 { a } else { b }, t))
+            })
+            .min_by(|x, y| x.1.total_cmp(&y.1));
+        let (atom, t) = match (sphere, bond) {
+            (Some(s), Some(b)) => {
+                if b.1 < s.1 {
+                    b
+                } else {
+                    s
+                }
+            }
+            (s, b) => s.or(b)?,
+        };
+        Some((atom, origin + dir * t))
+    }
 }
 
 fn cursor_over_scene(
@@ -65,7 +121,7 @@ pub fn hover_atoms(
     windows: Query<&Window, With<PrimaryWindow>>,
     egui: Option<Res<EguiWantsInput>>,
     cameras: Query<(&Camera, &GlobalTransform), With<DepthOfFieldSettings>>,
-    atoms: AtomSpheres,
+    targets: PickTargets,
     revision: Res<AtomRevision>,
     mut hovered: ResMut<HoveredAtom>,
     mut last: Local<HoverInputs>,
@@ -78,7 +134,7 @@ pub fn hover_atoms(
     if inputs == last.0 || (only_atoms_moved && now - last.1 < MOVING_ATOMS_HOVER_INTERVAL) {
         return;
     }
-    let atom = cursor.and_then(|c| atom_at(camera, transform, c, &atoms)).map(|(atom, _)| atom);
+    let atom = cursor.and_then(|c| targets.atom_at(camera, transform, c)).map(|(atom, _)| atom);
     *last = HoverInputs(inputs, now);
     if hovered.0 != atom {
         hovered.0 = atom;
@@ -93,7 +149,7 @@ pub fn pick_on_click(
     windows: Query<&Window, With<PrimaryWindow>>,
     egui: Option<Res<EguiWantsInput>>,
     molecule: Option<Res<Molecule>>,
-    atoms: AtomSpheres,
+    targets: PickTargets,
     mut selected: ResMut<SelectedResidues>,
     mut cameras: Query<(&Camera, &GlobalTransform, &mut DepthOfFieldSettings, Option<&mut Autofocus>)>,
     mut pressed_at: Local<Option<Vec2>>,
@@ -114,7 +170,7 @@ pub fn pick_on_click(
     let shift = keys.any_pressed([KeyCode::ShiftLeft, KeyCode::ShiftRight]);
     let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]);
     let Some((camera, transform, mut dof, autofocus)) = cameras.iter_mut().next() else { return };
-    let hit = atom_at(camera, transform, start, &atoms);
+    let hit = targets.atom_at(camera, transform, start);
     match hit {
         Some((_, point)) if ctrl => {
             dof.lens.focus_distance = transform.forward().dot(point - transform.translation()).max(0.01);
@@ -153,5 +209,24 @@ mod tests {
         // From inside a sphere, its far wall is what the ray meets.
         let (key, t) = nearest_hit(Vec3::new(0.0, 0.0, -20.0), Vec3::NEG_Z, spheres.into_iter()).unwrap();
         assert_eq!((key, t), ('a', 1.5));
+    }
+
+    #[test]
+    fn a_ray_meets_a_bond_on_its_side_and_not_past_its_ends() {
+        // A bond along x at depth 10, radius 0.5; rays from the origin.
+        let (a, b) = (Vec3::new(-1.0, 0.0, -10.0), Vec3::new(3.0, 0.0, -10.0));
+        let (t, along) = cylinder_hit(Vec3::ZERO, Vec3::NEG_Z, a, b, 0.5).unwrap();
+        assert!((t - 9.5).abs() < 1e-5 && (along - 0.25).abs() < 1e-6, "{t} {along}");
+        // Tilted rays: the entry lies on the surface, 0.5 from the axis.
+        for dir in [Vec3::new(0.2, 0.03, -1.0), Vec3::new(-0.05, -0.04, -1.0)] {
+            let dir = dir.normalize();
+            let (t, along) = cylinder_hit(Vec3::ZERO, dir, a, b, 0.5).unwrap();
+            let p = dir * t;
+            let on_axis = a + (b - a) * along;
+            assert!(((p - on_axis).length() - 0.5).abs() < 1e-4 && (p - on_axis).dot(b - a).abs() < 1e-4);
+        }
+        assert!(cylinder_hit(Vec3::ZERO, Vec3::new(0.5, 0.0, -1.0).normalize(), a, b, 0.5).is_none(), "past b");
+        assert!(cylinder_hit(Vec3::ZERO, Vec3::new(0.0, 0.07, -1.0).normalize(), a, b, 0.5).is_none(), "above it");
+        assert!(cylinder_hit(Vec3::ZERO, Vec3::Z, a, b, 0.5).is_none(), "behind the eye");
     }
 }

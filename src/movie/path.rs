@@ -64,6 +64,11 @@ pub struct Keyframe {
     /// Trajectory frame at this time, counting from 1 (fractions blend neighbouring frames).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frame: Option<f32>,
+    /// Styles from this keyframe on, as `--style` takes them (`["spheres", "licorice:resname
+    /// ATP"]`); styles switch, they do not blend. Default: the previous keyframe's (the
+    /// command line's before the first that sets one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub style: Option<Vec<String>>,
     /// How the segment from this keyframe to the next moves.
     #[serde(default)]
     pub easing: Easing,
@@ -111,6 +116,8 @@ pub struct Shot {
     pub mode: DofMode,
     /// The trajectory frame shown (from 1; fractions blend), if the movie plays one.
     pub frame: Option<f32>,
+    /// The styles from the last keyframe that set them (`--style` texts), if any did.
+    pub style: Option<Vec<String>>,
 }
 
 fn ron_options() -> ron::Options {
@@ -181,6 +188,9 @@ impl CameraPath {
             }
             if let Some(Focus::Residues(s)) = &key.focus {
                 s.parse::<Selection>().map_err(|e| at(e.to_string()))?;
+            }
+            for text in key.style.iter().flatten() {
+                crate::style::Representation::default().add(text).map_err(at)?;
             }
             if let Some(f) = key.frame.filter(|f| !(f.is_finite() && *f >= 1.0)) {
                 return Err(at(format!("frame {f} must be 1 or more")));
@@ -258,7 +268,8 @@ impl CameraPath {
             DofMode::Off => self.mode_of(next),
             mode => mode,
         };
-        Shot { look, lens, mode, frame: self.frame_at(t) }
+        let style = keys[..=k].iter().rev().find_map(|key| key.style.clone());
+        Shot { look, lens, mode, frame: self.frame_at(t), style }
     }
 
     /// Orientation of each key (looking from eye to target), slerped the short way round,

@@ -11,7 +11,8 @@ use crate::optics::{DofMode, Lens, LookAt};
 use crate::playback::{Playback, PlaybackSystems};
 use crate::render::camera::look_transform;
 use crate::render::{DepthOfFieldSettings, MoleculeView};
-use crate::scene::{AtomPosition, Molecule, MoleculeEntities};
+use crate::scene::{AtomPosition, Molecule, MoleculeEntities, MoleculeStyle};
+use crate::style::Representation;
 use bevy::prelude::*;
 
 /// The movie on screen and the moment of it shown.
@@ -79,6 +80,7 @@ fn cue_trajectory_frame(moment: Res<MovieMoment>, playback: Option<ResMut<Playba
 fn show_movie_moment(
     mut commands: Commands,
     moment: Res<MovieMoment>,
+    mut style: ResMut<MoleculeStyle>,
     molecule: Option<Res<Molecule>>,
     entities: Res<MoleculeEntities>,
     atoms: Query<&AtomPosition>,
@@ -104,6 +106,13 @@ fn show_movie_moment(
     };
     let shot = moment.script.shot(moment.time, centroid);
     let mode = moment.mode.unwrap_or(shot.mode);
+    if let Some(texts) = &shot.style {
+        // Checked when the path was read; the sizes stay the user's.
+        let mut keyed = Representation { sizes: style.sizes, ..Default::default() };
+        if texts.iter().all(|t| keyed.add(t).is_ok()) && keyed != style.0 {
+            style.0 = keyed;
+        }
+    }
     for (entity, mut transform, mut projection, dof, orbit, autofocus) in &mut cameras {
         let placed = look_transform(&shot.look);
         match orbit {

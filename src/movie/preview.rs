@@ -123,6 +123,7 @@ fn keyframe_from_view(
         f_number: None,
         dof: Some(dof.mode),
         frame,
+        style: None,
         easing: Default::default(),
     }
 }

@@ -33,6 +33,7 @@ impl Turntable {
             lens: Lens { focus_distance, aperture_radius: self.aperture_radius },
             mode: self.mode,
             frame: None,
+            style: None,
         }
     }
 }

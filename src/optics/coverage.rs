@@ -55,9 +55,83 @@ pub fn lens_coverage(d: f32, r: f32, c: f32) -> f32 {
     (disc_overlap(d, r, c) / (PI * c * c)).min(1.0)
 }
 
+/// "Bond coverage": the part of a unit disc on the near side (`x < h`) of a line at signed
+/// distance `h` from its centre, `(pi - acos h + h sqrt(1 - h^2)) / pi` (0 below -1, 1 above 1).
+/// shaders/optics.wgsl `disc_part_below`.
+pub fn disc_part_below(h: f32) -> f32 {
+    let x = h.clamp(-1.0, 1.0);
+    (PI - x.acos() + x * (1.0 - x * x).sqrt()) / PI
+}
+
+/// The part of a lens disc of radius `c` between two parallel lines at signed distances
+/// `low < high` from its centre.
+pub fn disc_part_between(low: f32, high: f32, c: f32) -> f32 {
+    disc_part_below(high / c) - disc_part_below(low / c)
+}
+
+/// The lens coverage of a bond (docs/method.md "Bonds"): a band of half-width `w` (the bond
+/// radius) from axial position `start` to `end`, seen by a pixel whose pinhole ray passes its
+/// axis at lateral distance `d` and axial position `s`, blurred by a lens disc of radius `c`.
+/// Across the band the lens sees the disc's part between the band's edges; along it, the part
+/// between the ends, the axial distances foreshortened by `sin_angle` (the sine of the angle
+/// between the axis and the ray). Exact far from the ends; at an end the product of the two
+/// parts stands for the disc's part in the corner. Each factor integrates to the band's
+/// width or length, so the blurred bond keeps its area.
+pub fn bond_coverage(d: f32, s: f32, w: f32, start: f32, end: f32, sin_angle: f32, c: f32) -> f32 {
+    let across = disc_part_between(d - w, d + w, c);
+    let along = disc_part_between((start - s) * sin_angle, (end - s) * sin_angle, c);
+    across * along
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_blurred_bond_keeps_its_area_and_its_middle() {
+        // The disc's parts: halves, the whole, nothing.
+        assert!((disc_part_below(0.0) - 0.5).abs() < 1e-6);
+        assert_eq!((disc_part_below(1.5), disc_part_below(-3.0)), (1.0, 0.0));
+        // By brute force: a fine grid over the lens disc, the points inside the band and ends.
+        let (w, start, end, sin_angle, c) = (0.15f32, 0.4f32, 2.4f32, 0.8f32, 0.35f32);
+        let numeric = |d: f32, s: f32| {
+            let n = 400;
+            let (mut inside, mut total) = (0u32, 0u32);
+            for i in 0..n {
+                for j in 0..n {
+                    let (x, y) = ((i as f32 + 0.5) / n as f32 * 2.0 - 1.0, (j as f32 + 0.5) / n as f32 * 2.0 - 1.0);
+                    if x * x + y * y < 1.0 {
+                        total += 1;
+                        let (across, along) = (d + x * c, s * sin_angle + y * c);
+                        inside += (across.abs() < w && along > start * sin_angle && along < end * sin_angle) as u32;
+                    }
+                }
+            }
+            inside as f32 / total as f32
+        };
+        // Far from the ends (more than c along the axis) the product is exact.
+        for d in [0.0, 0.1, 0.3, 0.45] {
+            let (exact, ours) = (numeric(d, 1.4), bond_coverage(d, 1.4, w, start, end, sin_angle, c));
+            assert!((exact - ours).abs() < 0.01, "d {d}: {exact} against {ours}");
+        }
+        // At an end, the product stands in for the corner within a few per cent of the lens.
+        for (d, s) in [(0.0, 0.4), (0.1, 0.3), (0.2, 2.5)] {
+            let (exact, ours) = (numeric(d, s), bond_coverage(d, s, w, start, end, sin_angle, c));
+            assert!((exact - ours).abs() < 0.04, "d {d} s {s}: {exact} against {ours}");
+        }
+        // The image integral (over the plane across the ray, axial distances foreshortened)
+        // equals the sharp band's area 2 w (end - start) sin.
+        let step = 0.005;
+        let mut integral = 0.0f64;
+        for i in 0..400 {
+            for k in 0..600 {
+                let (d, along) = (-1.0 + (i as f32 + 0.5) * step, -0.5 + (k as f32 + 0.5) * step);
+                integral += bond_coverage(d, along / sin_angle, w, start, end, sin_angle, c) as f64;
+            }
+        }
+        let sharp = 2.0 * w * (end - start) * sin_angle;
+        assert!((integral * (step * step) as f64 / sharp as f64 - 1.0).abs() < 1e-3, "{integral}");
+    }
 
     /// The overlap by brute force: points of a fine grid inside both discs.
     fn numeric_overlap(d: f32, r: f32, c: f32) -> f32 {

@@ -124,6 +124,25 @@ pub struct GpuAtomLook {
 
 const _: () = assert!(size_of::<GpuAtomLook>() == 8);
 
+/// Per drawn bond, `bonds` in shaders/bonds.wgsl: its two atoms (indices of the atom buffers)
+/// and its radius, Å ([`crate::style::DrawnBond`]).
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct GpuBond {
+    /// The atoms it joins.
+    pub atoms: [u32; 2],
+    /// Its radius, Å.
+    pub radius: f32,
+    /// To 16 bytes, one vec4 read.
+    pub padding: u32,
+}
+
+const _: () = assert!(size_of::<GpuBond>() == 16);
+
+/// The draw-order entries of bonds carry this bit (atoms do not), so that one sorted list
+/// holds both (shaders/bonds.wgsl `BOND_ORDER_BIT`).
+pub const BOND_ORDER_BIT: u32 = 1 << 31;
+
 /// sRGB bytes r, g, b, a as one u32, r lowest (`unpack4x8unorm` order).
 pub fn pack_srgb8(rgba: [u8; 4]) -> u32 {
     u32::from_le_bytes(rgba)

@@ -1,6 +1,7 @@
 //! The WGSL sources in shaders/, embedded in the binary and registered under fixed handles so
 //! that pipelines can name them and `#import` finds the libraries.
 
+use super::gpu_types::BOND_ORDER_BIT;
 use super::gpu_types::Shading;
 use super::gpu_types::lens_mask_counter_words;
 use crate::occlusion::Occlusion;
@@ -39,6 +40,12 @@ pub const SHADERS: &[(Handle<Shader>, &str, &str)] = &[
         "lens_average.wgsl",
         include_str!("../../shaders/lens_average.wgsl"),
     ),
+    (
+        uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a09"),
+        "cylinder.wgsl",
+        include_str!("../../shaders/cylinder.wgsl"),
+    ),
+    (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a0a"), "bonds.wgsl", include_str!("../../shaders/bonds.wgsl")),
     (IMPOSTOR_SHADER, "impostor.wgsl", include_str!("../../shaders/impostor.wgsl")),
     (COVERAGE_SHADER, "coverage.wgsl", include_str!("../../shaders/coverage.wgsl")),
     (ACCUMULATE_SHADER, "accumulate.wgsl", include_str!("../../shaders/accumulate.wgsl")),
@@ -65,9 +72,25 @@ pub const SHELL_FLAT_AVERAGED: &[&str] = &["SHELL", "LENS_AVERAGED_SHADING", "FL
 /// See [`SHELL_UNIFORM`].
 pub const SHELL_LIT_AVERAGED: &[&str] = &["SHELL", "LENS_AVERAGED_SHADING"];
 
-/// The shader-def sets each entry shader is specialised with (each is validated).
+/// Added to a pipeline's shader defs where it draws bonds (molfocus::bonds).
+pub const BONDS: &str = "BONDS";
+
+/// The shader-def sets each entry shader is specialised with (each is validated; the shell's
+/// with bonds too).
 pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] = &[
-    ("coverage.wgsl", &[SHELL_UNIFORM, SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED]),
+    ("impostor.wgsl", &[&[BONDS]]),
+    (
+        "coverage.wgsl",
+        &[
+            SHELL_UNIFORM,
+            SHELL_FLAT_AVERAGED,
+            SHELL_LIT_AVERAGED,
+            &[BONDS],
+            &["SHELL", BONDS],
+            &["SHELL", "LENS_AVERAGED_SHADING", "FLAT_SHADING", BONDS],
+            &["SHELL", "LENS_AVERAGED_SHADING", BONDS],
+        ],
+    ),
     ("lens_mask.wgsl", &[&["EARLY_DEPTH_TEST"]]),
 ];
 
@@ -83,6 +106,7 @@ pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
         ShaderDefVal::UInt("SHADING_LIT".into(), Shading::Lit as u32),
         ShaderDefVal::UInt("SHADING_FLAT".into(), Shading::Flat as u32),
         ShaderDefVal::UInt("UNOCCLUDED".into(), Occlusion::NONE.pack_snorm8()),
+        ShaderDefVal::UInt("BOND_ORDER_BIT".into(), BOND_ORDER_BIT),
     ];
     defs.extend(lens_mask_counter_words().map(|(name, word)| ShaderDefVal::UInt(name.into(), word)));
     defs

@@ -11,7 +11,9 @@ pub use components::*;
 pub use occlusion::{AmbientOcclusion, AtomOcclusion, OcclusionTiming};
 pub use palette::{ColorScheme, Palette, highlighted};
 
+use crate::bonds::Bonds;
 use crate::structure::{Loaded, Structure};
+use crate::style::{DrawnBond, Representation};
 use bevy::prelude::*;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -49,13 +51,29 @@ pub struct LoadProblem(pub Option<String>);
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
 pub struct Coloring(pub ColorScheme);
 
-/// Multiplies every van der Waals radius (1.0: space-filling).
-#[derive(Resource, Clone, Copy, Debug, PartialEq)]
-pub struct RadiusScale(pub f32);
+/// How the atoms and bonds are drawn: styles, selections restyled, sizes.
+#[derive(Resource, Clone, Debug, Default, PartialEq, Deref, DerefMut)]
+pub struct MoleculeStyle(pub Representation);
 
-impl Default for RadiusScale {
-    fn default() -> Self {
-        Self(1.0)
+/// The bonds the styles draw, for the renderer (and picking): a molecule-level list, not
+/// entities, 12 bytes a bond.
+#[derive(Resource, Clone, Debug, Default, PartialEq)]
+pub struct DrawnBonds(pub Vec<DrawnBond>);
+
+/// The structure's bonds, perceived once per structure, when a style first draws bonds.
+#[derive(Resource, Default)]
+struct PerceivedBonds(Option<(Arc<Structure>, Bonds)>);
+
+impl PerceivedBonds {
+    fn of(&mut self, structure: &Arc<Structure>) -> &Bonds {
+        if !self.0.as_ref().is_some_and(|(s, _)| Arc::ptr_eq(s, structure)) {
+            let bonds = crate::bonds::perceive(structure);
+            if let Some(warning) = bonds.warning() {
+                warn!("{warning}");
+            }
+            self.0 = Some((structure.clone(), bonds));
+        }
+        &self.0.as_ref().expect("set above").1
     }
 }
 
@@ -63,8 +81,9 @@ impl Default for RadiusScale {
 #[derive(Resource, Clone, Debug, Default, PartialEq, Eq)]
 pub struct Highlight(pub Vec<u32>);
 
-/// Counters that move whenever atom components change, so consumers (extraction to the GPU)
-/// can skip all per-atom work while nothing does. `geometry` covers positions and radii.
+/// Counters that move whenever atom components (or the drawn bonds) change, so consumers
+/// (extraction to the GPU) can skip all per-atom work while nothing does. `geometry` covers
+/// positions and radii.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct AtomRevision {
     /// Positions and radii.
@@ -73,6 +92,8 @@ pub struct AtomRevision {
     pub colors: u64,
     /// Ambient occlusion.
     pub occlusion: u64,
+    /// The drawn bonds ([`DrawnBonds`]).
+    pub bonds: u64,
 }
 
 /// A sphere around every atom as it is now (centre, radius in Å, radii included), for the
@@ -108,7 +129,9 @@ pub struct ScenePlugin;
 impl Plugin for ScenePlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<Coloring>()
-            .init_resource::<RadiusScale>()
+            .init_resource::<MoleculeStyle>()
+            .init_resource::<DrawnBonds>()
+            .init_resource::<PerceivedBonds>()
             .init_resource::<AtomRevision>()
             .init_resource::<MoleculeEntities>()
             .init_resource::<LoadProblem>()
@@ -170,22 +193,27 @@ fn spawn_molecule(world: &mut World) {
 fn style_inputs_changed(
     molecule: Option<Res<Molecule>>,
     coloring: Res<Coloring>,
-    scale: Res<RadiusScale>,
+    style: Res<MoleculeStyle>,
     highlight: Res<Highlight>,
 ) -> bool {
-    molecule.is_some_and(|m| m.is_changed()) || coloring.is_changed() || scale.is_changed() || highlight.is_changed()
+    molecule.is_some_and(|m| m.is_changed()) || coloring.is_changed() || style.is_changed() || highlight.is_changed()
 }
 
 fn restyle_atoms(
     molecule: Option<Res<Molecule>>,
     coloring: Res<Coloring>,
-    scale: Res<RadiusScale>,
+    style: Res<MoleculeStyle>,
     highlight: Res<Highlight>,
     mut revision: ResMut<AtomRevision>,
+    mut perceived: ResMut<PerceivedBonds>,
+    mut drawn: ResMut<DrawnBonds>,
     mut atoms: Query<(&AtomIndex, &AtomElement, &mut AtomColor, &mut AtomRadius)>,
 ) {
     let Some(molecule) = molecule else { return };
     let structure = &molecule.structure;
+    // A rule that selects nothing here restyles nothing (the command line reports it).
+    let styles = if style.rules.is_empty() { Vec::new() } else { style.atom_styles(structure).0 };
+    let style_of = |i: usize| styles.get(i).copied().unwrap_or(style.base);
     let palette = Palette::new(structure, coloring.0);
     let mut highlighted_residue = vec![false; structure.residues.len()];
     for &r in &highlight.0 {
@@ -197,11 +225,21 @@ fn restyle_atoms(
         let i = index.0 as usize;
         let base = palette.color(i);
         color.0 = if highlighted_residue[structure.atoms[i].residue as usize] { highlighted(base) } else { base };
-        radius.0 = element.0.vdw_radius_angstrom() * scale.0;
+        radius.0 = style.sizes.atom_radius(style_of(i), element.0.vdw_radius_angstrom());
     });
     // A new colouring or selection moves no sphere: the draw orders stay.
-    if molecule.is_changed() || scale.is_changed() {
+    if molecule.is_changed() || style.is_changed() {
         revision.geometry += 1;
+        let bonds = if style.draws_bonds() {
+            let styles = if styles.is_empty() { vec![style.base; structure.atoms.len()] } else { styles };
+            style.drawn_bonds(&perceived.of(structure).pairs, &styles)
+        } else {
+            Vec::new()
+        };
+        if drawn.0 != bonds {
+            drawn.0 = bonds;
+            revision.bonds += 1;
+        }
     }
     revision.colors += 1;
 }

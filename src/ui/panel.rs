@@ -7,7 +7,8 @@ use crate::movie::preview::MovieDraft;
 use crate::occlusion::MAX_RADIUS_ANGSTROM;
 use crate::playback::{OpeningTrajectory, Playback};
 use crate::render::{DepthOfFieldSettings, DofMode, LensMaskReadout, MoleculeView, Shading};
-use crate::scene::{AmbientOcclusion, AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, RadiusScale};
+use crate::scene::{AmbientOcclusion, AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, MoleculeStyle};
+use crate::style::Style;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 
@@ -36,7 +37,7 @@ pub fn side_panel(
     mut state: ResMut<PanelState>,
     molecule: Option<Res<Molecule>>,
     problem: Res<LoadProblem>,
-    (mut coloring, mut radius_scale, mut occlusion): (ResMut<Coloring>, ResMut<RadiusScale>, ResMut<AmbientOcclusion>),
+    (mut coloring, mut style, mut occlusion): (ResMut<Coloring>, ResMut<MoleculeStyle>, ResMut<AmbientOcclusion>),
     mut views: Query<ViewControls>,
     mut selected: ResMut<SelectedResidues>,
     mut open: MessageWriter<OpenFile>,
@@ -67,11 +68,7 @@ pub fn side_panel(
             if scheme != coloring.0 {
                 coloring.0 = scheme;
             }
-            let mut scale = radius_scale.0;
-            ui.add(egui::Slider::new(&mut scale, 0.2..=1.5).text("radius × vdW"));
-            if scale != radius_scale.0 {
-                radius_scale.0 = scale;
-            }
+            style_controls(ui, &mut style);
             occlusion_controls(ui, &mut occlusion);
             if let Some(playback) = trajectory.as_mut() {
                 ui.separator();
@@ -100,6 +97,9 @@ pub fn side_panel(
                     let manual = lens::lens_controls(ui, &mut dof, &mut view, fov);
                     if dof.mode == DofMode::LensMask {
                         lens::lens_mask_readout(ui, readout);
+                        if style.draws_bonds() {
+                            ui.colored_label(egui::Color32::YELLOW, "lens-mask draws no bonds yet: the reference does");
+                        }
                     }
                     let height = camera.physical_viewport_size().map_or(720.0, |s| s.y as f32);
                     let depths = lens::molecule_depths(&bounds, transform);
@@ -188,5 +188,38 @@ fn occlusion_controls(ui: &mut egui::Ui, occlusion: &mut ResMut<AmbientOcclusion
     }
     if settings != occlusion.0 {
         occlusion.0 = settings;
+    }
+}
+
+/// The style of the whole molecule (selections restyled on the command line keep theirs) and
+/// the size the style draws at.
+fn style_controls(ui: &mut egui::Ui, style: &mut MoleculeStyle) {
+    let mut base = style.base;
+    egui::ComboBox::from_label("style").selected_text(base.name()).show_ui(ui, |ui| {
+        for value in Style::ALL {
+            ui.selectable_value(&mut base, value, value.name());
+        }
+    });
+    if base != style.base {
+        style.base = base;
+    }
+    let mut sizes = style.sizes;
+    match base {
+        Style::Spheres => {
+            ui.add(egui::Slider::new(&mut sizes.radius_scale, 0.2..=1.5).text("radius × vdW"));
+        }
+        Style::BallAndStick | Style::Licorice => {
+            if base == Style::BallAndStick {
+                ui.add(egui::Slider::new(&mut sizes.atom_scale, 0.1..=0.6).text("atoms × vdW"));
+            }
+            let mut bond = sizes.bond_radius(base).unwrap_or_default();
+            ui.add(egui::Slider::new(&mut bond, 0.05..=0.6).text("bond radius Å"));
+            if Some(bond) != sizes.bond_radius(base) {
+                sizes.bond_radius = Some(bond);
+            }
+        }
+    }
+    if sizes != style.sizes {
+        style.sizes = sizes;
     }
 }

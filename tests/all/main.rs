@@ -1,6 +1,7 @@
 //! The one integration-test binary (each file in tests/ would link Bevy again).
 
 mod antialiasing;
+mod bonds;
 mod cli;
 mod depth_of_field;
 mod fuzz;

@@ -7,6 +7,7 @@ use molfocus::optics::{LookAt, NEAR_PLANE_ANGSTROM};
 use molfocus::render::{FrameCapture, Shading};
 use molfocus::scene::{ColorScheme, Molecule};
 use molfocus::structure::Element;
+use molfocus::style::{Representation, StyleSizes};
 
 const W: u32 = 320;
 const H: u32 = 240;
@@ -25,7 +26,10 @@ fn render(list: &[(Element, Vec3)], scale: f32, shading: Shading, coloring: Colo
     r.set_camera(&look()).unwrap();
     r.set_shading(shading);
     r.set_coloring(coloring);
-    r.set_radius_scale(scale);
+    r.set_style(Representation {
+        sizes: StyleSizes { radius_scale: scale, ..Default::default() },
+        ..Default::default()
+    });
     r.set_molecule(Molecule::new("test", atoms(list)));
     r.render().unwrap()
 }
@@ -163,7 +167,10 @@ fn spheres_and_bevy_meshes_share_the_depth_buffer() {
     r.set_camera(&look()).unwrap();
     r.set_shading(Shading::Flat);
     r.set_coloring(ColorScheme::Uniform([255, 255, 255]));
-    r.set_radius_scale(radius / 1.7);
+    r.set_style(Representation {
+        sizes: StyleSizes { radius_scale: radius / 1.7, ..Default::default() },
+        ..Default::default()
+    });
     r.set_molecule(Molecule::new("one", atoms(&[(Element::C, centre)])));
     // An unlit blue plane through the sphere's centre, tilted 45 degrees about y.
     let world = r.world_mut();

@@ -2,9 +2,10 @@
 //! times per resolution while the camera orbits (`--traj`: trajectory playback instead, in
 //! `playback`; `--readers`: the structure readers against gemmi, in `readers`; `--suite`:
 //! the headline figures as one table, in `suite`; `--occlusion`: what ambient occlusion
-//! costs, in `occlusion`). A benchmark prints numbers; it asserts
-//! nothing.
+//! costs, in `occlusion`; `--bonds`: what sticks cost, in `bonds`). A benchmark prints
+//! numbers; it asserts nothing.
 
+mod bonds;
 mod occlusion;
 mod playback;
 mod readers;
@@ -51,6 +52,10 @@ pub struct BenchArgs {
     /// mode's frame with and without it in the standard views (at the first of --sizes).
     #[arg(long, conflicts_with_all = ["traj", "record", "readers", "suite"])]
     occlusion: bool,
+    /// What sticks cost: bond perception from 3 thousand to a million atoms, and the sharp
+    /// frame of each style against spheres (at the first of --sizes).
+    #[arg(long, conflicts_with_all = ["traj", "record", "readers", "suite", "occlusion"])]
+    bonds: bool,
     /// Resolutions, WIDTHxHEIGHT, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "640x360,1280x720,1920x1080", value_parser = parse_size)]
     sizes: Vec<(u32, u32)>,
@@ -95,6 +100,9 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
     }
     if args.occlusion {
         return occlusion::run(args.sizes[0], args.frames.min(5));
+    }
+    if args.bonds {
+        return bonds::run(args.sizes[0], args.frames.min(15));
     }
     if let Some(files) = args.readers {
         return readers::run(args.file.into_iter().chain(files).collect());

@@ -10,7 +10,9 @@ use crate::render::dof::DepthOfFieldSettings;
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::draw_order::DrawOrders;
-use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, ShellShading};
+use crate::render::draw::pipeline::{
+    AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, OpaquePipelines, ShellShading,
+};
 use crate::render::draw::views::{AtomDraw, AtomView};
 use crate::render::gpu_types::Shading;
 use bevy::core_pipeline::Core3d;
@@ -35,15 +37,16 @@ impl Plugin for CoveragePlugin {
 }
 
 /// The sharp pass, or the coverage core and shell passes, of a view this frame (views in the
-/// reference or lens-mask modes have their own passes).
+/// reference or lens-mask modes have their own passes). Each opaque pass draws the atoms, then
+/// the bonds where there are bonds; the shells of both come in one sorted draw.
 #[derive(Component)]
 pub enum SharpPasses {
-    /// One opaque pass of sharp spheres.
-    Sharp(CachedRenderPipelineId),
+    /// One opaque pass of sharp spheres (and cylinders).
+    Sharp(OpaquePipelines),
     /// The coverage method: opaque cores, then translucent shells blended back to front.
     Coverage {
-        /// The cores' pipeline.
-        core: CachedRenderPipelineId,
+        /// The cores' pipelines.
+        core: OpaquePipelines,
         /// The shells' pipeline.
         shell: CachedRenderPipelineId,
     },
@@ -60,12 +63,17 @@ pub fn prepare_sharp_passes(
     pipeline_cache: Res<PipelineCache>,
     atoms: Option<Res<GpuAtoms>>,
 ) {
-    let occluded = atoms.is_some_and(|a| a.occluded);
+    let occluded = atoms.as_ref().is_some_and(|a| a.occluded);
+    let bonds = atoms.is_some_and(|a| a.bond_count > 0);
     for (entity, target, msaa, settings, dof) in &views {
-        let mut specialize = |variant| {
-            let key = ImpostorPipelineKey { format: target.main_texture_format(), samples: msaa.samples(), variant };
-            pipelines.specialize(&pipeline_cache, &pipeline, key)
+        let key = |variant| ImpostorPipelineKey {
+            format: target.main_texture_format(),
+            samples: msaa.samples(),
+            variant,
+            bonds,
         };
+        let mut opaque =
+            |variant| OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, key(variant), bonds);
         let mut view = commands.entity(entity);
         match dof.map(|d| d.mode) {
             Some(DofMode::Reference | DofMode::LensMask) => {
@@ -77,13 +85,13 @@ pub fn prepare_sharp_passes(
                     (Shading::Flat, true) => ShellShading::FlatAveraged,
                     (Shading::Flat, false) => ShellShading::Uniform,
                 };
-                view.insert(SharpPasses::Coverage {
-                    core: specialize(AtomPassVariant::CoverageCore),
-                    shell: specialize(AtomPassVariant::CoverageShell(shading)),
-                });
+                let core = opaque(AtomPassVariant::CoverageCore);
+                let shell =
+                    pipelines.specialize(&pipeline_cache, &pipeline, key(AtomPassVariant::CoverageShell(shading)));
+                view.insert(SharpPasses::Coverage { core, shell });
             }
             _ => {
-                view.insert(SharpPasses::Sharp(specialize(AtomPassVariant::Sharp)));
+                view.insert(SharpPasses::Sharp(opaque(AtomPassVariant::Sharp)));
             }
         }
     }
@@ -100,21 +108,22 @@ pub fn atom_pass(
     let (target, depth, atom_view, passes, camera) = view.into_inner();
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
-    // (pipeline, bind group 2) per draw, all ready or nothing is drawn.
-    let draws: [Option<(&RenderPipeline, Option<&BindGroup>)>; 2] = match passes {
-        SharpPasses::Sharp(id) => {
-            let Some(p) = pipeline_cache.get_render_pipeline(*id) else { return };
-            [Some((p, None)), None]
+    // The opaque draws: atoms, then bonds.
+    let opaque = |p: &OpaquePipelines| Some(p.draws(pipeline_cache, atoms)?.map(|d| d.map(|(p, n)| (p, n, None))));
+    // (pipeline, instances, bind group 2) per draw, all ready or nothing is drawn.
+    let draws: [Option<(&RenderPipeline, u32, Option<&BindGroup>)>; 3] = match passes {
+        SharpPasses::Sharp(p) => {
+            let Some([atom_draw, bond_draw]) = opaque(p) else { return };
+            [atom_draw, bond_draw, None]
         }
         SharpPasses::Coverage { core, shell } => {
-            let (Some(core), Some(shell), Some(order)) = (
-                pipeline_cache.get_render_pipeline(*core),
-                pipeline_cache.get_render_pipeline(*shell),
-                orders.for_view(view_entity, atoms.count),
-            ) else {
+            let shells = atoms.count + if core.draws_bonds() { atoms.bond_count } else { 0 };
+            let (Some([atom_draw, bond_draw]), Some(shell), Some(order)) =
+                (opaque(core), pipeline_cache.get_render_pipeline(*shell), orders.for_view(view_entity, shells))
+            else {
                 return;
             };
-            [Some((core, None)), Some((shell, Some(order)))]
+            [atom_draw, bond_draw, Some((shell, shells, Some(order)))]
         }
     };
     if atoms.count > 0 {
@@ -131,12 +140,12 @@ pub fn atom_pass(
         }
         pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
         pass.set_bind_group(1, &atoms.bind_group, &[]);
-        for (pipeline, order) in draws.into_iter().flatten() {
+        for (pipeline, instances, order) in draws.into_iter().flatten() {
             pass.set_render_pipeline(pipeline);
             if let Some(order) = order {
                 pass.set_bind_group(2, order, &[]);
             }
-            pass.draw(0..QUAD_VERTICES, 0..atoms.count);
+            pass.draw(0..QUAD_VERTICES, 0..instances);
         }
     }
     draw.drawn(view_entity, atoms.count);

@@ -1,10 +1,12 @@
-//! Atom data on the GPU: two storage buffers (spheres; colours with occlusion) filled from the atom
-//! entities. Extraction copies only what [`AtomRevision`] says changed, and nothing at all
-//! while the scene stands still; the render world keeps no CPU copy of the atoms.
+//! Atom data on the GPU: three storage buffers (spheres; colours with occlusion; the drawn
+//! bonds, pairs of atom indices with a radius) filled from the atom entities and
+//! [`DrawnBonds`]. Extraction copies only what [`AtomRevision`] says changed, and nothing at
+//! all while the scene stands still; the render world keeps no CPU copy of the atoms. Bonds
+//! read their atoms' buffers, so a trajectory frame moves them without touching theirs.
 
 use crate::occlusion::Occlusion;
-use crate::render::gpu_types::{GpuAtomLook, GpuAtomSphere, pack_srgb8};
-use crate::scene::{AtomColor, AtomIndex, AtomOcclusion, AtomPosition, AtomRadius, AtomRevision};
+use crate::render::gpu_types::{GpuAtomLook, GpuAtomSphere, GpuBond, pack_srgb8};
+use crate::scene::{AtomColor, AtomIndex, AtomOcclusion, AtomPosition, AtomRadius, AtomRevision, DrawnBonds};
 use bevy::prelude::*;
 use bevy::render::Extract;
 use bevy::render::render_resource::{
@@ -19,12 +21,17 @@ pub struct GpuAtoms {
     pub spheres: Buffer,
     /// `atom_looks`: [`GpuAtomLook`] per atom.
     pub looks: Buffer,
+    /// `bonds`: [`GpuBond`] per drawn bond.
+    pub bonds: Buffer,
     /// Whether any atom is occluded: the passes then shade even flat atoms by their normals.
     pub occluded: bool,
     /// Atoms in the buffers.
     pub count: u32,
+    /// Bonds drawn.
+    pub bond_count: u32,
     capacity: u32,
-    /// Group 1 of every atom pass: both buffers.
+    bond_capacity: u32,
+    /// Group 1 of every atom pass: the three buffers.
     pub bind_group: BindGroup,
     /// The main-world revision these buffers show.
     pub revision: AtomRevision,
@@ -41,6 +48,7 @@ pub fn extract_atoms(
     mut commands: Commands,
     revision: Extract<Res<AtomRevision>>,
     atoms: Extract<Query<(&AtomIndex, &AtomPosition, &AtomRadius, &AtomColor, &AtomOcclusion)>>,
+    bonds: Extract<Res<DrawnBonds>>,
     gpu: Option<ResMut<GpuAtoms>>,
     layout: Res<AtomBindGroupLayout>,
     pipeline_cache: Res<PipelineCache>,
@@ -49,18 +57,23 @@ pub fn extract_atoms(
 ) {
     let revision = **revision;
     let count = atoms.iter().len() as u32;
+    let bond_count = bonds.0.len() as u32;
     let mut fresh = None;
     let gpu = match gpu {
-        Some(gpu) if gpu.capacity >= count => {
+        Some(gpu) if gpu.capacity >= count && gpu.bond_capacity >= bond_count => {
             if gpu.revision == revision && gpu.count == count {
                 return;
             }
             gpu.into_inner()
         }
-        _ => fresh.insert(allocate(&device, &pipeline_cache, &layout.0, count)),
+        _ => fresh.insert(allocate(&device, &pipeline_cache, &layout.0, count, bond_count)),
     };
-    // New buffers (or a new atom count) need both halves.
+    // New buffers (or a new atom count) need everything.
     let whole = gpu.count != count || gpu.revision == AtomRevision::default();
+    if whole || gpu.revision.bonds != revision.bonds {
+        write_bonds(&queue, &gpu.bonds, &bonds.0);
+        gpu.bond_count = bond_count;
+    }
     let write_geometry = whole || gpu.revision.geometry != revision.geometry;
     let write_looks = whole || gpu.revision.colors != revision.colors || gpu.revision.occlusion != revision.occlusion;
     let staging = |buffer: &Buffer, stride: usize, write: bool| {
@@ -92,28 +105,56 @@ pub fn extract_atoms(
     }
 }
 
+/// The drawn bonds, straight into the queue's staging memory.
+fn write_bonds(queue: &RenderQueue, buffer: &Buffer, bonds: &[crate::style::DrawnBond]) {
+    let stride = size_of::<GpuBond>();
+    let Some(size) = std::num::NonZeroU64::new((stride * bonds.len()) as u64) else { return };
+    let Some(mut view) = queue.write_buffer_with(buffer, 0, size) else { return };
+    for (k, bond) in bonds.iter().enumerate() {
+        let gpu = GpuBond { atoms: bond.atoms, radius: bond.radius, padding: 0 };
+        view.slice(stride * k..stride * (k + 1)).copy_from_slice(bytemuck::bytes_of(&gpu));
+    }
+}
+
 fn allocate(
     device: &RenderDevice,
     pipeline_cache: &PipelineCache,
     layout: &BindGroupLayoutDescriptor,
     count: u32,
+    bond_count: u32,
 ) -> GpuAtoms {
-    // A zero-sized binding is invalid; keep room for one atom.
-    let capacity = count.max(1);
-    let buffer = |label, stride: u64| {
+    // A zero-sized binding is invalid; keep room for one atom and one bond.
+    let (capacity, bond_capacity) = (count.max(1), bond_count.max(1));
+    let buffer = |label, stride: usize, capacity: u32| {
         device.create_buffer(&BufferDescriptor {
             label: Some(label),
-            size: stride * capacity as u64,
+            size: stride as u64 * capacity as u64,
             usage: BufferUsages::STORAGE | BufferUsages::COPY_DST,
             mapped_at_creation: false,
         })
     };
-    let spheres = buffer("atom_spheres", size_of::<GpuAtomSphere>() as u64);
-    let looks = buffer("atom_looks", size_of::<GpuAtomLook>() as u64);
+    let spheres = buffer("atom_spheres", size_of::<GpuAtomSphere>(), capacity);
+    let looks = buffer("atom_looks", size_of::<GpuAtomLook>(), capacity);
+    let bonds = buffer("bonds", size_of::<GpuBond>(), bond_capacity);
     let bind_group = device.create_bind_group(
         "atom_bind_group",
         &pipeline_cache.get_bind_group_layout(layout),
-        &BindGroupEntries::sequential((spheres.as_entire_binding(), looks.as_entire_binding())),
+        &BindGroupEntries::sequential((
+            spheres.as_entire_binding(),
+            looks.as_entire_binding(),
+            bonds.as_entire_binding(),
+        )),
     );
-    GpuAtoms { spheres, looks, occluded: false, count: 0, capacity, bind_group, revision: AtomRevision::default() }
+    GpuAtoms {
+        spheres,
+        looks,
+        bonds,
+        occluded: false,
+        count: 0,
+        bond_count: 0,
+        capacity,
+        bond_capacity,
+        bind_group,
+        revision: AtomRevision::default(),
+    }
 }

@@ -13,14 +13,14 @@ pub struct DepthSorter {
 }
 
 impl DepthSorter {
-    /// Indices of `depths` (one per atom, atom index order) from the farthest to the nearest.
+    /// Indices of `depths` (atoms in index order, then bonds) from the farthest to the nearest.
     /// Depths behind the eye count as 0.
-    pub fn back_to_front(&mut self, depths: impl ExactSizeIterator<Item = f32>) -> &[u32] {
-        let n = depths.len();
+    pub fn back_to_front(&mut self, depths: impl Iterator<Item = f32>) -> &[u32] {
         self.keys.clear();
         self.values.clear();
         // Non-negative floats order like their bits; inverting sorts farthest first.
         self.keys.extend(depths.map(|d| !d.max(0.0).to_bits()));
+        let n = self.keys.len();
         self.values.extend(0..n as u32);
         self.keys_tmp.resize(n, 0);
         self.values_tmp.resize(n, 0);

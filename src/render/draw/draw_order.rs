@@ -1,6 +1,6 @@
-//! Draw order for coverage depth of field: per view, the atoms sorted back to front by the
-//! view depth of their centres (docs/method.md "Compositing"), so that the shells
-//! composite with "over". The lens-mask mode draws in the same order, so that its per-pixel
+//! Draw order for coverage depth of field: per view, the atoms and bonds sorted back to front
+//! by the view depth of their centres (a bond's: its middle's; docs/method.md "Compositing"),
+//! so that the shells composite with "over". Bonds' entries carry [`BOND_ORDER_BIT`]. The lens-mask mode draws in the same order, so that its per-pixel
 //! lists come out nearly sorted front to back (shaders/lens_mask.wgsl). Sorted during
 //! extraction straight from the atom components into the queue's staging memory, and only when
 //! the camera or the atoms moved.
@@ -9,8 +9,8 @@ use super::depth_order::DepthSorter;
 use crate::optics::DofMode;
 use crate::optics::MeanNormalFit;
 use crate::render::dof::DepthOfFieldSettings;
-use crate::render::gpu_types::GpuMeanNormalRow;
-use crate::scene::{AtomIndex, AtomPosition, AtomRevision};
+use crate::render::gpu_types::{BOND_ORDER_BIT, GpuMeanNormalRow};
+use crate::scene::{AtomIndex, AtomPosition, AtomRevision, DrawnBonds};
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 use bevy::render::Extract;
@@ -43,8 +43,8 @@ struct GpuDrawOrder {
     capacity: u32,
     count: u32,
     bind_group: BindGroup,
-    /// What the order was sorted for: camera matrix, atom geometry, atom count.
-    key: ([f32; 16], u64, u32),
+    /// What the order was sorted for: camera matrix, atom geometry, bonds, entries.
+    key: ([f32; 16], u64, u64, u32),
 }
 
 /// Draw orders by render-world view entity.
@@ -52,7 +52,7 @@ struct GpuDrawOrder {
 pub struct DrawOrders(HashMap<Entity, GpuDrawOrder>);
 
 impl DrawOrders {
-    /// The order's bind group for a view, if it covers `count` atoms.
+    /// The order's bind group for a view, if it covers `count` atoms and bonds.
     pub fn for_view(&self, view: Entity, count: u32) -> Option<&BindGroup> {
         self.0.get(&view).filter(|o| o.count == count).map(|o| &o.bind_group)
     }
@@ -62,6 +62,7 @@ impl DrawOrders {
 pub fn extract_draw_orders(
     cameras: Extract<Query<(RenderEntity, &GlobalTransform, &DepthOfFieldSettings)>>,
     atoms: Extract<Query<(&AtomIndex, &AtomPosition)>>,
+    bonds: Extract<Res<DrawnBonds>>,
     revision: Extract<Res<AtomRevision>>,
     mut orders: ResMut<DrawOrders>,
     layout: Res<DrawOrderLayout>,
@@ -71,26 +72,33 @@ pub fn extract_draw_orders(
     queue: Res<RenderQueue>,
     mut sorter: Local<DepthSorter>,
     mut depths: Local<Vec<f32>>,
+    mut entries: Local<Vec<u32>>,
 ) {
-    let count = atoms.iter().len() as u32;
+    let atom_count = atoms.iter().len();
+    let count = (atom_count + bonds.0.len()) as u32;
     let sorted_views: Vec<_> =
         cameras.iter().filter(|(_, _, dof)| matches!(dof.mode, DofMode::Coverage | DofMode::LensMask)).collect();
     orders.0.retain(|view, _| sorted_views.iter().any(|(v, _, _)| v == view));
     for (view, transform, _) in sorted_views {
-        let key = (transform.to_matrix().to_cols_array(), revision.geometry, count);
+        let key = (transform.to_matrix().to_cols_array(), revision.geometry, revision.bonds, count);
         if orders.0.get(&view).is_some_and(|o| o.key == key) {
             continue;
         }
         let eye = transform.translation();
         let forward = transform.forward().as_vec3();
         depths.clear();
-        depths.resize(count as usize, 0.0);
+        depths.resize(atom_count, 0.0);
         for (index, position) in &atoms {
             if let Some(d) = depths.get_mut(index.0 as usize) {
                 *d = forward.dot(position.0 - eye);
             }
         }
-        let order = sorter.back_to_front(depths.iter().copied());
+        // Depth is linear: a bond's middle lies at the mean of its atoms' depths.
+        let bond_depth = |b: &crate::style::DrawnBond| {
+            let [a, b] = b.atoms.map(|i| depths.get(i as usize).copied().unwrap_or(0.0));
+            0.5 * (a + b)
+        };
+        let order = sorter.back_to_front(depths.iter().copied().chain(bonds.0.iter().map(bond_depth)));
         if orders.0.get(&view).is_none_or(|o| o.capacity < count) {
             let capacity = count.max(1);
             let buffer = device.create_buffer(&BufferDescriptor {
@@ -110,7 +118,15 @@ pub fn extract_draw_orders(
         if let Some(size) = std::num::NonZeroU64::new(4 * count as u64)
             && let Some(mut staging) = queue.write_buffer_with(&gpu.buffer, 0, size)
         {
-            staging.copy_from_slice(bytemuck::cast_slice(order));
+            if bonds.0.is_empty() {
+                staging.copy_from_slice(bytemuck::cast_slice(order));
+            } else {
+                // The sorter numbers bonds after the atoms; the shaders tell them by their bit.
+                let atoms = atom_count as u32;
+                entries.clear();
+                entries.extend(order.iter().map(|&i| if i < atoms { i } else { (i - atoms) | BOND_ORDER_BIT }));
+                staging.copy_from_slice(bytemuck::cast_slice(&entries));
+            }
         }
         gpu.count = count;
         gpu.key = key;

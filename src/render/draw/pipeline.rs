@@ -1,12 +1,13 @@
 //! The atom pipeline every pass draws with: one instanced quad per atom (shaders/atoms.wgsl)
-//! in the sharp, coverage-core and coverage-shell variants, and the bind group layouts of the
-//! views' cameras (group 0), the atoms (group 1) and the draw order (group 2).
+//! or per bond (shaders/bonds.wgsl) in the sharp, coverage-core and coverage-shell variants,
+//! and the bind group layouts of the views' cameras (group 0), the atoms and bonds (group 1)
+//! and the draw order (group 2).
 
-use super::atoms::AtomBindGroupLayout;
+use super::atoms::{AtomBindGroupLayout, GpuAtoms};
 use super::draw_order::DrawOrderLayout;
 use crate::render::gpu_types::GpuViewParams;
 use crate::render::shaders::{
-    COVERAGE_SHADER, IMPOSTOR_SHADER, SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED, SHELL_UNIFORM, shared_shader_defs,
+    BONDS, COVERAGE_SHADER, IMPOSTOR_SHADER, SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED, SHELL_UNIFORM, shared_shader_defs,
 };
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
@@ -60,6 +61,9 @@ pub struct ImpostorPipelineKey {
     pub samples: u32,
     /// Which atom shader and pass.
     pub variant: AtomPassVariant,
+    /// Bonds: the sharp and core variants draw the bonds (one instance each, after the atoms'
+    /// draw), the shell draws the shells of atoms and bonds in one sorted draw.
+    pub bonds: bool,
 }
 
 impl SpecializedRenderPipeline for ImpostorPipeline {
@@ -67,10 +71,12 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
         let shell = matches!(key.variant, AtomPassVariant::CoverageShell(_));
-        let (shader, vertex_entry, fragment_entry, mut shader_defs) = match key.variant {
-            AtomPassVariant::Sharp => (IMPOSTOR_SHADER, "vs_main", "fs_main", vec![]),
-            AtomPassVariant::CoverageCore => (COVERAGE_SHADER, "vs_main", "fs_core", vec![]),
-            AtomPassVariant::CoverageShell(shading) => {
+        let (shader, vertex_entry, fragment_entry, mut shader_defs) = match (key.variant, key.bonds) {
+            (AtomPassVariant::Sharp, false) => (IMPOSTOR_SHADER, "vs_main", "fs_main", vec![]),
+            (AtomPassVariant::Sharp, true) => (IMPOSTOR_SHADER, "vs_bond", "fs_bond", vec![]),
+            (AtomPassVariant::CoverageCore, false) => (COVERAGE_SHADER, "vs_main", "fs_core", vec![]),
+            (AtomPassVariant::CoverageCore, true) => (COVERAGE_SHADER, "vs_bond_core", "fs_bond_core", vec![]),
+            (AtomPassVariant::CoverageShell(shading), _) => {
                 let defs = match shading {
                     ShellShading::Uniform => SHELL_UNIFORM,
                     ShellShading::FlatAveraged => SHELL_FLAT_AVERAGED,
@@ -79,13 +85,16 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
                 (COVERAGE_SHADER, "vs_shell", "fs_shell", defs.iter().map(|&d| d.into()).collect())
             }
         };
+        if key.bonds {
+            shader_defs.push(BONDS.into());
+        }
         shader_defs.extend(shared_shader_defs());
         let mut layout = vec![self.view_layout.clone(), self.atoms_layout.clone()];
         if shell {
             layout.push(self.order_layout.clone());
         }
         RenderPipelineDescriptor {
-            label: Some(format!("atom_pipeline_{:?}", key.variant).into()),
+            label: Some(format!("atom_pipeline_{:?}{}", key.variant, if key.bonds { "_bonds" } else { "" }).into()),
             layout,
             vertex: VertexState {
                 shader: shader.clone(),
@@ -120,28 +129,70 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
     }
 }
 
+/// An opaque pass's pipelines: the atoms', and the bonds' where bonds are drawn (the same
+/// variant, a draw of its own after the atoms').
+#[derive(Clone, Copy, Debug)]
+pub struct OpaquePipelines {
+    atoms: CachedRenderPipelineId,
+    bonds: Option<CachedRenderPipelineId>,
+}
+
+impl OpaquePipelines {
+    /// Specialises `key`'s variant for the atoms and, with `bonds`, for the bonds.
+    pub fn specialize(
+        pipelines: &mut SpecializedRenderPipelines<ImpostorPipeline>,
+        cache: &PipelineCache,
+        pipeline: &ImpostorPipeline,
+        key: ImpostorPipelineKey,
+        bonds: bool,
+    ) -> Self {
+        let atoms = pipelines.specialize(cache, pipeline, ImpostorPipelineKey { bonds: false, ..key });
+        let bonds = bonds.then(|| pipelines.specialize(cache, pipeline, ImpostorPipelineKey { bonds: true, ..key }));
+        Self { atoms, bonds }
+    }
+
+    /// Whether the bonds are drawn.
+    pub fn draws_bonds(&self) -> bool {
+        self.bonds.is_some()
+    }
+
+    /// The draws, each pipeline with its instance count (atoms, then bonds), once every
+    /// pipeline is compiled.
+    pub fn draws<'a>(
+        &self,
+        cache: &'a PipelineCache,
+        atoms: &GpuAtoms,
+    ) -> Option<[Option<(&'a RenderPipeline, u32)>; 2]> {
+        let bonds = match self.bonds {
+            Some(id) => Some((cache.get_render_pipeline(id)?, atoms.bond_count)),
+            None => None,
+        };
+        Some([Some((cache.get_render_pipeline(self.atoms)?, atoms.count)), bonds])
+    }
+}
+
 /// Creates the shared atom layouts (at start-up).
 pub fn init_impostor_pipeline(mut commands: Commands) {
     let view_layout = BindGroupLayoutDescriptor::new(
         "atom_view_layout",
         &BindGroupLayoutEntries::single(ShaderStages::VERTEX_FRAGMENT, uniform_buffer::<GpuViewParams>(true)),
     );
-    let two_storage_buffers = |label| {
-        BindGroupLayoutDescriptor::new(
-            label,
-            &BindGroupLayoutEntries::sequential(
-                ShaderStages::VERTEX_FRAGMENT,
-                (
-                    binding_types::storage_buffer_read_only_sized(false, None),
-                    binding_types::storage_buffer_read_only_sized(false, None),
-                ),
-            ),
-        )
-    };
-    // Spheres, and colours with occlusion (shaders/atoms.wgsl).
-    let atoms_layout = two_storage_buffers("atom_layout");
+    let storage = || binding_types::storage_buffer_read_only_sized(false, None);
+    // Spheres, and colours with occlusion (shaders/atoms.wgsl); the bonds (shaders/bonds.wgsl),
+    // read by vertices only, so that the lens-mask passes' fragments bind no more storage
+    // buffers than lavapipe takes.
+    let atoms_layout = BindGroupLayoutDescriptor::new(
+        "atom_layout",
+        &BindGroupLayoutEntries::sequential(
+            ShaderStages::VERTEX_FRAGMENT,
+            (storage(), storage(), storage().visibility(ShaderStages::VERTEX)),
+        ),
+    );
     // The draw order and the lens-averaged normal's fit (lit shells), both read per vertex.
-    let order_layout = two_storage_buffers("atom_order_layout");
+    let order_layout = BindGroupLayoutDescriptor::new(
+        "atom_order_layout",
+        &BindGroupLayoutEntries::sequential(ShaderStages::VERTEX_FRAGMENT, (storage(), storage())),
+    );
     commands.insert_resource(AtomBindGroupLayout(atoms_layout.clone()));
     commands.insert_resource(DrawOrderLayout(order_layout.clone()));
     commands.insert_resource(ImpostorPipeline { view_layout, atoms_layout, order_layout });

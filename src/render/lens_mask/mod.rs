@@ -304,7 +304,7 @@ pub fn lens_mask_pass(
         pipeline_cache.get_render_pipeline(mask.occluder_pipeline),
         pipeline_cache.get_render_pipeline(mask.build_pipeline),
         pipeline_cache.get_render_pipeline(mask.resolve_pipeline),
-        orders.for_view(view_entity, atoms.count),
+        orders.for_view(view_entity, atoms.count + atoms.bond_count),
     ) else {
         return;
     };
@@ -358,7 +358,8 @@ pub fn lens_mask_pass(
             pass.set_bind_group(1, &atoms.bind_group, &[]);
             pass.set_bind_group(2, &mask.group, &band);
             pass.set_bind_group(3, order, &[]);
-            pass.draw(0..QUAD_VERTICES, 0..atoms.count);
+            // The order lists the bonds too; this mode draws none yet (its vertices cull them).
+            pass.draw(0..QUAD_VERTICES, 0..atoms.count + atoms.bond_count);
         }
         let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
             label: Some("lens_mask_resolve"),

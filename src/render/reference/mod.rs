@@ -12,7 +12,7 @@ use crate::render::MoleculeView;
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::atoms::GpuAtoms;
-use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey};
+use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, OpaquePipelines};
 use crate::render::draw::views::{AtomDraw, AtomViewSystems, ImpostorViewUniforms, focal_plane_overlay, view_params};
 use crate::render::gpu_types::{GpuResolveParams, REFERENCE_SAMPLE_FORMAT};
 use crate::render::shaders::ACCUMULATE_SHADER;
@@ -142,7 +142,7 @@ impl ReferenceAccumulation {
 /// texture and each sample camera's slot in the shared view uniforms.
 #[derive(Component)]
 pub struct ReferencePasses {
-    sample_pipeline: CachedRenderPipelineId,
+    sample_pipelines: OpaquePipelines,
     sample_offsets: Vec<u32>,
 }
 
@@ -163,8 +163,10 @@ pub fn prepare_reference_samples(
     pipeline: Res<ImpostorPipeline>,
     mut pipelines: ResMut<SpecializedRenderPipelines<ImpostorPipeline>>,
     pipeline_cache: Res<PipelineCache>,
+    atoms: Option<Res<GpuAtoms>>,
     mut pattern: Local<(u32, Vec<Vec2>)>,
 ) {
+    let bonds = atoms.is_some_and(|a| a.bond_count > 0);
     for (entity, view, settings, dof, accumulation, jitter) in &views {
         if pattern.0 != dof.samples {
             *pattern = (dof.samples, fibonacci_disc(dof.samples as usize));
@@ -183,9 +185,10 @@ pub fn prepare_reference_samples(
                 uniforms.push(&view_params(v, c, settings, None, overlay))
             })
             .collect();
-        let key = ImpostorPipelineKey { format: REFERENCE_SAMPLE_FORMAT, samples: 1, variant: AtomPassVariant::Sharp };
-        let sample_pipeline = pipelines.specialize(&pipeline_cache, &pipeline, key);
-        commands.entity(entity).insert(ReferencePasses { sample_pipeline, sample_offsets });
+        let key =
+            ImpostorPipelineKey { format: REFERENCE_SAMPLE_FORMAT, samples: 1, variant: AtomPassVariant::Sharp, bonds };
+        let sample_pipelines = OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, key, bonds);
+        commands.entity(entity).insert(ReferencePasses { sample_pipelines, sample_offsets });
     }
 }
 
@@ -345,11 +348,11 @@ pub fn reference_pass(
 ) {
     let view_entity = view.entity();
     let (target, passes, accumulation) = view.into_inner();
-    let ReferencePasses { sample_pipeline, sample_offsets } = passes;
+    let ReferencePasses { sample_pipelines, sample_offsets } = passes;
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
-    let (Some(sample_pipeline), Some(accumulate), Some(resolve)) = (
-        pipeline_cache.get_render_pipeline(*sample_pipeline),
+    let (Some(sample_draws), Some(accumulate), Some(resolve)) = (
+        sample_pipelines.draws(pipeline_cache, atoms),
         pipeline_cache.get_render_pipeline(accumulation.accumulate_pipeline),
         pipeline_cache.get_render_pipeline(accumulation.resolve_pipeline),
     ) else {
@@ -396,10 +399,12 @@ pub fn reference_pass(
                 ..default()
             });
             if atoms.count > 0 {
-                pass.set_pipeline(sample_pipeline);
                 pass.set_bind_group(0, view_bind_group, &[offset]);
                 pass.set_bind_group(1, &atoms.bind_group, &[]);
-                pass.draw(0..QUAD_VERTICES, 0..atoms.count);
+                for (pipeline, instances) in sample_draws.into_iter().flatten() {
+                    pass.set_pipeline(pipeline);
+                    pass.draw(0..QUAD_VERTICES, 0..instances);
+                }
             }
         }
         fullscreen(

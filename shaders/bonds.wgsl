@@ -1,0 +1,93 @@
+// Bonds as ray-cast cylinders (molfocus::cylinder) between two atoms of the atom buffers, so
+// that they follow the atoms through a trajectory with nothing re-uploaded but the atoms. A
+// bond is drawn in two halves, each in its atom's colour and occlusion; its flat ends lie inside
+// the atoms' spheres (licorice draws the atoms at the bond radius: the spheres are its round
+// caps). Every pass that draws bonds builds their vertices here, into the atoms' vertex
+// struct (molfocus::atoms `ImpostorVertex`, its BONDS fields).
+#define_import_path molfocus::bonds
+
+#import molfocus::atoms::{view, ImpostorVertex, view_sphere, view_occlusion, atom_albedo, culled_vertex}
+#import molfocus::sphere::quad_corner
+#import molfocus::cylinder::{cylinder_quad_vertex, ray_axis_approach, cylinder_entry_offset}
+
+// Per drawn bond (`GpuBond` in src/render/gpu_types.rs): its two atoms, and its radius in Å as
+// f32 bits. Read by vertices only.
+@group(1) @binding(2) var<storage, read> bonds: array<vec4<u32>>;
+
+// Draw-order entries with this bit are bonds (`BOND_ORDER_BIT` in src/render/gpu_types.rs).
+const BOND_ORDER_BIT: u32 = #{BOND_ORDER_BIT}u;
+
+// A bond in view space: its atoms' centres and radii, and its own radius.
+struct BondView {
+    atoms: vec2<u32>,
+    a: vec4<f32>,
+    b: vec4<f32>,
+    radius: f32,
+}
+
+fn view_bond(bond: u32) -> BondView {
+    let record = bonds[bond];
+    return BondView(record.xy, view_sphere(record.x), view_sphere(record.y), bitcast<f32>(record.z));
+}
+
+// The vertex of a bond's quad, bounding every point within `bound` of its axis (the radius,
+// larger for blur shells). Culled when an end comes within `bound` of the eye plane, or when
+// the atoms' spheres hide all of it.
+fn bond_vertex(bond: u32, vertex_index: u32, v: BondView, bound: f32) -> ImpostorVertex {
+    let along = v.b.xyz - v.a.xyz;
+    let length = length(along);
+    // A sphere of radius R hides the cylinder of radius r to sqrt(R² - r²) from its centre.
+    let r2 = v.radius * v.radius;
+    let visible = vec2<f32>(sqrt(max(v.a.w * v.a.w - r2, 0.0)), length - sqrt(max(v.b.w * v.b.w - r2, 0.0)));
+    let n = normalize(v.a.xyz + v.b.xyz);
+    if length <= 1.0e-6 || visible.x >= visible.y || min(dot(n, v.a.xyz), dot(n, v.b.xyz)) <= bound * 1.0001 {
+        return culled_vertex(bond | BOND_ORDER_BIT);
+    }
+    var out: ImpostorVertex;
+    out.atom = bond | BOND_ORDER_BIT;
+    out.sphere = vec4<f32>(v.a.xyz, v.radius);
+    out.albedo = atom_albedo(v.atoms.x);
+    out.occlusion = view_occlusion(v.atoms.x);
+    out.lens_fit_p = vec4<f32>(0.0);
+    out.lens_fit_pq = vec4<f32>(0.0);
+    out.lens_fit_q = vec4<f32>(0.0);
+    out.lens_fit_range = vec2<f32>(0.0);
+    out.half_vector = vec3<f32>(0.0);
+    out.bond_axis = vec4<f32>(along / length, length);
+    out.bond_visible = visible;
+    out.albedo_b = atom_albedo(v.atoms.y);
+    out.occlusion_b = view_occlusion(v.atoms.y);
+    let p = cylinder_quad_vertex(v.a.xyz, v.b.xyz, bound, quad_corner(vertex_index));
+    out.view_position = p;
+    out.clip_position = view.clip_from_view * vec4<f32>(p, 1.0);
+    return out;
+}
+
+// The pixel's pinhole ray and its closest approach to the bond's axis
+// (`ray_axis_approach`: t, s, distance, sin² of the angle).
+struct BondRay {
+    dir: vec3<f32>,
+    approach: vec4<f32>,
+}
+
+fn bond_ray(in: ImpostorVertex) -> BondRay {
+    let dir = normalize(in.view_position);
+    return BondRay(dir, ray_axis_approach(dir, in.sphere.xyz, in.bond_axis.xyz));
+}
+
+// Where the ray enters the bond's cylinder (approach distance within the radius): the point,
+// and its position along the axis from the first atom, Å.
+fn bond_entry(in: ImpostorVertex, ray: BondRay) -> vec4<f32> {
+    let hit = ray.dir * (ray.approach.x - cylinder_entry_offset(ray.approach, in.sphere.w));
+    return vec4<f32>(hit, dot(hit - in.sphere.xyz, in.bond_axis.xyz));
+}
+
+// The cylinder's outward normal at a surface point `hit` at axial position `s`.
+fn bond_normal(in: ImpostorVertex, hit: vec3<f32>, s: f32) -> vec3<f32> {
+    return (hit - in.sphere.xyz - in.bond_axis.xyz * s) / in.sphere.w;
+}
+
+// Whether axial position `s` lies on the second atom's half.
+fn second_half(in: ImpostorVertex, s: f32) -> bool {
+    return s > 0.5 * in.bond_axis.w;
+}

@@ -1,0 +1,94 @@
+//! `molfocus bench --bonds`: what sticks cost. Bond perception from 3 thousand to a million
+//! atoms, the bytes a bond takes, and the sharp frame of adk_oplsaa.pdb in each style against
+//! its spheres frame, drawn in turn.
+
+use super::suite::device_name;
+use super::{median, ms};
+use crate::bonds::perceive;
+use crate::headless::HeadlessRenderer;
+use crate::optics::LookAt;
+use crate::render::gpu_types::GpuBond;
+use crate::scene::Molecule;
+use crate::structure::{Structure, load_path};
+use crate::style::{DrawnBond, Representation, Style};
+use std::error::Error;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
+    println!("molfocus bench --bonds");
+    println!();
+    println!(
+        "{:<32} {:>9} {:>9} {:>11} {:>9} {:>9}",
+        "structure", "atoms", "bonds", "perceive ms", "fastest", "ns/atom"
+    );
+    let oplsaa = load_path(Path::new("tests/data/adk_oplsaa.pdb"))?.structure;
+    let water = load_path(Path::new("tests/data/writers/water_box_gemmi.pdb.gz"))?.structure;
+    let million = oplsaa.replicate(21);
+    let inputs: [(&str, &Structure); 4] = [
+        ("adk_open.pdb", &load_path(Path::new("tests/data/adk_open.pdb"))?.structure),
+        ("adk_oplsaa.pdb", &oplsaa),
+        ("water_box_gemmi.pdb.gz", &water),
+        ("adk_oplsaa.pdb x 21", &million),
+    ];
+    for (name, structure) in inputs {
+        let runs = if structure.atoms.len() > 200_000 { 3 } else { 7 };
+        let mut bonds = 0;
+        let times: Vec<Duration> = (0..runs)
+            .map(|_| {
+                let start = Instant::now();
+                bonds = std::hint::black_box(perceive(structure)).pairs.len();
+                start.elapsed()
+            })
+            .collect();
+        let fastest = times.iter().min().copied().unwrap_or_default();
+        let time = median(times.into_iter());
+        let per_atom = time.as_secs_f64() * 1e9 / structure.atoms.len() as f64;
+        println!(
+            "{name:<32} {:>9} {bonds:>9} {:>11.1} {:>9.1} {per_atom:>9.0}",
+            structure.atoms.len(),
+            ms(time),
+            ms(fastest)
+        );
+    }
+    println!("(the median and the fastest of 7 runs, 3 for a million atoms)");
+    println!(
+        "bytes a bond: {} perceived + {} drawn on the CPU, {} on the GPU",
+        size_of::<[u32; 2]>(),
+        size_of::<DrawnBond>(),
+        size_of::<GpuBond>()
+    );
+    println!();
+    style_frames(oplsaa, (width, height), frames)
+}
+
+/// The sharp frame of each style against the spheres frame, drawn in turn.
+fn style_frames(structure: Structure, (width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
+    let mut renderer = HeadlessRenderer::new(width, height)?;
+    let (centre, radius) = structure.bounding_sphere().unwrap_or_default();
+    renderer.set_camera(&LookAt::framing(centre, radius, 40.0, width as f32 / height as f32))?;
+    renderer.set_molecule(Molecule::new(
+        "adk_oplsaa.pdb",
+        crate::structure::Loaded { structure, format: crate::structure::Format::Pdb, warnings: Vec::new() },
+    ));
+    println!("sharp frames of adk_oplsaa.pdb (47,681 atoms) at {width}x{height} on {}", device_name(&mut renderer));
+    println!("{:<16} {:>10} {:>10}", "style", "ms", "/ spheres");
+    let styles = Style::ALL.map(|base| Representation { base, ..Default::default() });
+    let mut times = vec![Vec::new(); styles.len()];
+    renderer.set_benchmark_mode(true);
+    for _ in 0..frames {
+        for (style, times) in styles.iter().zip(&mut times) {
+            renderer.set_style(style.clone());
+            renderer.timed_frame();
+            times.push(renderer.timed_frame());
+        }
+    }
+    renderer.set_benchmark_mode(false);
+    let medians: Vec<Duration> = times.into_iter().map(|t| median(t.into_iter())).collect();
+    for (style, time) in styles.iter().zip(&medians) {
+        let ratio = time.as_secs_f64() / medians[0].as_secs_f64();
+        println!("{:<16} {:>10.1} {ratio:>10.2}", style.base.name(), ms(*time));
+    }
+    println!("(medians of {frames} rounds drawing each style in turn after one settling frame)");
+    Ok(())
+}

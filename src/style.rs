@@ -1,0 +1,239 @@
+//! Representations: how each atom and bond is drawn. Spheres are space-filling (van der Waals
+//! radii); ball-and-stick draws atoms small and bonds as sticks; licorice draws both at one
+//! radius, so that each bond and its atoms make a capsule. One style for the whole structure,
+//! then selections restyled in turn (`licorice` and `ball-and-stick:resname ATP`). Plain Rust.
+
+use crate::selection::{Selection, SelectionError};
+use crate::structure::Structure;
+
+/// How atoms (and the bonds between them) are drawn.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum)]
+pub enum Style {
+    /// Van der Waals spheres, no bonds.
+    #[default]
+    Spheres,
+    /// Atoms at a quarter of their van der Waals radius, bonds as thin sticks.
+    BallAndStick,
+    /// Atoms and bonds at one radius.
+    Licorice,
+}
+
+impl Style {
+    /// Every style, in the panel's order.
+    pub const ALL: [Style; 3] = [Style::Spheres, Style::BallAndStick, Style::Licorice];
+
+    /// The name the command line and the panel use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Style::Spheres => "spheres",
+            Style::BallAndStick => "ball-and-stick",
+            Style::Licorice => "licorice",
+        }
+    }
+
+    /// Reads a style name.
+    pub fn from_name(name: &str) -> Option<Style> {
+        Style::ALL.into_iter().find(|s| s.name() == name.trim())
+    }
+
+    /// Whether the style draws bonds.
+    pub fn draws_bonds(self) -> bool {
+        self != Style::Spheres
+    }
+}
+
+/// Ball-and-stick atoms, times their van der Waals radius.
+pub const BALL_AND_STICK_ATOM_SCALE: f32 = 0.25;
+/// Ball-and-stick bonds' radius, Å.
+pub const BALL_AND_STICK_BOND_RADIUS: f32 = 0.15;
+/// Licorice atoms' and bonds' radius, Å.
+pub const LICORICE_RADIUS: f32 = 0.25;
+
+/// The sizes the styles draw at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StyleSizes {
+    /// Spheres: times the van der Waals radius.
+    pub radius_scale: f32,
+    /// Ball-and-stick atoms: times the van der Waals radius.
+    pub atom_scale: f32,
+    /// Every bond's radius, Å (None: each style's own, 0.15 ball-and-stick, 0.25 licorice).
+    pub bond_radius: Option<f32>,
+}
+
+impl Default for StyleSizes {
+    fn default() -> Self {
+        Self { radius_scale: 1.0, atom_scale: BALL_AND_STICK_ATOM_SCALE, bond_radius: None }
+    }
+}
+
+impl StyleSizes {
+    /// Checks the sizes; the error names the option.
+    pub fn validate(&self) -> Result<(), String> {
+        let check = |name: &str, value: f32, high: f32| {
+            (value.is_finite() && value > 0.0 && value <= high)
+                .then_some(())
+                .ok_or_else(|| format!("{name} {value} must be in (0, {high}]"))
+        };
+        check("--radius-scale", self.radius_scale, 100.0)?;
+        check("--atom-scale", self.atom_scale, 100.0)?;
+        self.bond_radius.map_or(Ok(()), |r| check("--bond-radius", r, 10.0))
+    }
+
+    /// The radius an atom of van der Waals radius `vdw` is drawn at in `style`, Å.
+    pub fn atom_radius(&self, style: Style, vdw: f32) -> f32 {
+        match style {
+            Style::Spheres => vdw * self.radius_scale,
+            Style::BallAndStick => vdw * self.atom_scale,
+            Style::Licorice => self.bond_radius(Style::Licorice).unwrap_or(LICORICE_RADIUS),
+        }
+    }
+
+    /// The radius of a bond drawn in `style`, Å; None where the style draws no bonds.
+    pub fn bond_radius(&self, style: Style) -> Option<f32> {
+        let own = match style {
+            Style::Spheres => return None,
+            Style::BallAndStick => BALL_AND_STICK_BOND_RADIUS,
+            Style::Licorice => LICORICE_RADIUS,
+        };
+        Some(self.bond_radius.unwrap_or(own))
+    }
+}
+
+/// A style for the whole structure, then selections restyled in turn (a later rule wins).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Representation {
+    /// The style of every atom no rule names.
+    pub base: Style,
+    /// Selections and their styles, applied in order.
+    pub rules: Vec<(Style, Selection)>,
+    /// The sizes.
+    pub sizes: StyleSizes,
+}
+
+impl Representation {
+    /// Reads `STYLE` (the base) or `STYLE:SELECTION` (a rule) into this representation.
+    pub fn add(&mut self, text: &str) -> Result<(), String> {
+        let (name, selection) = match text.split_once(':') {
+            Some((name, selection)) => (name, Some(selection)),
+            None => (text, None),
+        };
+        let style = Style::from_name(name).ok_or_else(|| {
+            format!(
+                "--style {text:?}: the style must be spheres, ball-and-stick or licorice (STYLE or STYLE:SELECTION)"
+            )
+        })?;
+        match selection {
+            None => self.base = style,
+            Some(selection) => {
+                let selection = selection.parse().map_err(|e: SelectionError| format!("--style {text:?}: {e}"))?;
+                self.rules.push((style, selection));
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether any atom can be drawn with bonds.
+    pub fn draws_bonds(&self) -> bool {
+        self.base.draws_bonds() || self.rules.iter().any(|(s, _)| s.draws_bonds())
+    }
+
+    /// Each atom's style, by structure index. A rule that selects nothing in this structure
+    /// restyles nothing (the error says which, for the command line to report).
+    pub fn atom_styles(&self, structure: &Structure) -> (Vec<Style>, Vec<SelectionError>) {
+        let mut styles = vec![self.base; structure.atoms.len()];
+        let mut problems = Vec::new();
+        for (style, selection) in &self.rules {
+            match selection.residues(structure) {
+                Ok(residues) => {
+                    for r in residues {
+                        let atoms = &structure.residues[r as usize].atoms;
+                        styles[atoms.start as usize..atoms.end as usize].fill(*style);
+                    }
+                }
+                Err(e) => problems.push(e),
+            }
+        }
+        (styles, problems)
+    }
+
+    /// The bonds drawn: those whose two atoms both draw bonds, at the thinner of their styles'
+    /// radii.
+    pub fn drawn_bonds(&self, bonds: &[[u32; 2]], styles: &[Style]) -> Vec<DrawnBond> {
+        bonds
+            .iter()
+            .filter_map(|&atoms| {
+                let [a, b] = atoms.map(|i| styles.get(i as usize).and_then(|&s| self.sizes.bond_radius(s)));
+                Some(DrawnBond { atoms, radius: a?.min(b?) })
+            })
+            .collect()
+    }
+}
+
+/// A bond as drawn: its atoms and its radius (12 bytes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DrawnBond {
+    /// Its two atoms, by structure index.
+    pub atoms: [u32; 2],
+    /// Its radius, Å.
+    pub radius: f32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn styles_size_atoms_and_bonds_as_the_viewers_do() {
+        let sizes = StyleSizes::default();
+        assert_eq!(sizes.atom_radius(Style::Spheres, 1.7), 1.7);
+        assert_eq!(sizes.atom_radius(Style::BallAndStick, 1.7), 0.425);
+        assert_eq!(sizes.atom_radius(Style::Licorice, 1.7), 0.25);
+        assert_eq!(sizes.bond_radius(Style::Spheres), None);
+        assert_eq!(sizes.bond_radius(Style::BallAndStick), Some(0.15));
+        assert_eq!(sizes.bond_radius(Style::Licorice), Some(0.25));
+        let thick = StyleSizes { bond_radius: Some(0.4), atom_scale: 0.3, ..sizes };
+        assert_eq!((thick.bond_radius(Style::BallAndStick), thick.atom_radius(Style::Licorice, 1.7)), (Some(0.4), 0.4));
+        assert_eq!(thick.atom_radius(Style::BallAndStick, 2.0), 0.6);
+        assert!(StyleSizes { bond_radius: Some(0.0), ..sizes }.validate().unwrap_err().contains("--bond-radius"));
+        assert!(StyleSizes { atom_scale: f32::NAN, ..sizes }.validate().unwrap_err().contains("--atom-scale"));
+    }
+
+    #[test]
+    fn rules_restyle_selections_and_bonds_follow_their_atoms() {
+        let mut representation = Representation::default();
+        representation.add("licorice:A:2").unwrap();
+        representation.add("ball-and-stick:resname GLY").unwrap();
+        assert!(representation.add("cartoon").unwrap_err().contains("spheres, ball-and-stick or licorice"));
+        assert!(representation.add("licorice:resname").is_err());
+        let mut b = crate::structure::StructureBuilder::with_capacity(6);
+        b.begin_chain_in_segment("A", "");
+        for (number, name) in [(1, "ALA"), (2, "GLY"), (3, "SER")] {
+            b.begin_residue(crate::structure::ShortName::new(name), number, None);
+            for k in 0..2 {
+                let p = glam::Vec3::new(number as f32 * 3.0 + k as f32 * 1.5, 0.0, 0.0);
+                b.push_atom(crate::structure::ShortName::new("C"), crate::structure::Element::C, p, 0.0, false);
+            }
+        }
+        let structure = b.finish(1);
+        let (styles, problems) = representation.atom_styles(&structure);
+        // The later rule wins on residue 2.
+        assert_eq!(
+            styles,
+            [Style::Spheres, Style::Spheres, Style::BallAndStick, Style::BallAndStick, Style::Spheres, Style::Spheres]
+        );
+        assert!(problems.is_empty());
+        representation.add("licorice:5").unwrap();
+        assert_eq!(representation.atom_styles(&structure).1.len(), 1, "residue 5 is not there");
+        representation.add("licorice:3").unwrap();
+        let (styles, _) = representation.atom_styles(&structure);
+        let drawn = representation.drawn_bonds(&[[0, 1], [1, 2], [2, 3], [3, 4], [4, 5]], &styles);
+        assert_eq!(
+            drawn,
+            [
+                DrawnBond { atoms: [2, 3], radius: 0.15 },
+                DrawnBond { atoms: [3, 4], radius: 0.15 },
+                DrawnBond { atoms: [4, 5], radius: 0.25 },
+            ]
+        );
+    }
+}
