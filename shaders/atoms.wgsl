@@ -21,7 +21,9 @@ struct ViewParams {
 // The camera of the view (or lens sample) being drawn, a dynamic offset each.
 @group(0) @binding(0) var<uniform> view: ViewParams;
 // Per atom: centre in Å (world) in xyz, radius in Å in w.
-@group(1) @binding(0) var<storage, read> atom_spheres: array<vec4<f32>>;
+// Then, after the atoms, per drawn bond its two atoms and its radius as f32 bits (`GpuBond`,
+// read by molfocus::bonds): an instance index or a draw-order entry names either.
+@group(1) @binding(0) var<storage, read> primitives: array<vec4<f32>>;
 // Per atom, how its surface looks (`GpuAtomLook` in src/render/gpu_types.rs): x its sRGB colour
 // bytes r, g, b, a; y its ambient occlusion a + b·n (n the world normal) as four signed bytes
 // a, b.x, b.y, b.z (`Occlusion::pack_snorm8` in src/occlusion/mod.rs). One buffer, not two:
@@ -62,7 +64,7 @@ struct ImpostorVertex {
 
 // The atom's centre in view space (xyz) and radius (w).
 fn view_sphere(atom: u32) -> vec4<f32> {
-    let s = atom_spheres[atom];
+    let s = primitives[atom];
     return vec4<f32>((view.view_from_world * vec4<f32>(s.xyz, 1.0)).xyz, s.w);
 }
 

@@ -6,15 +6,12 @@
 // struct (molfocus::atoms `ImpostorVertex`, its BONDS fields).
 #define_import_path molfocus::bonds
 
-#import molfocus::atoms::{view, ImpostorVertex, view_sphere, view_occlusion, atom_albedo, culled_vertex}
+#import molfocus::atoms::{view, primitives, ImpostorVertex, view_sphere, view_occlusion, atom_albedo, culled_vertex}
 #import molfocus::sphere::quad_corner
 #import molfocus::cylinder::{cylinder_quad_vertex, ray_axis_approach, cylinder_entry_offset}
 
-// Per drawn bond (`GpuBond` in src/render/gpu_types.rs): its two atoms, and its radius in Å as
-// f32 bits. Read by vertices only.
-@group(1) @binding(2) var<storage, read> bonds: array<vec4<u32>>;
-
-// Draw-order entries with this bit are bonds (`BOND_ORDER_BIT` in src/render/gpu_types.rs).
+// Draw-order entries with this bit are bonds, by their primitive (`BOND_ORDER_BIT` in
+// src/render/gpu_types.rs).
 const BOND_ORDER_BIT: u32 = #{BOND_ORDER_BIT}u;
 
 // A bond in view space: its atoms' centres and radii, and its own radius.
@@ -25,8 +22,9 @@ struct BondView {
     radius: f32,
 }
 
+// The bond that is primitive `bond` (`GpuBond`: its atoms and radius, as f32 bits).
 fn view_bond(bond: u32) -> BondView {
-    let record = bonds[bond];
+    let record = bitcast<vec4<u32>>(primitives[bond]);
     return BondView(record.xy, view_sphere(record.x), view_sphere(record.y), bitcast<f32>(record.z));
 }
 

@@ -51,3 +51,17 @@ fn ray_axis_approach(dir: vec3<f32>, a: vec3<f32>, axis: vec3<f32>) -> vec4<f32>
 fn cylinder_entry_offset(approach: vec4<f32>, radius: f32) -> f32 {
     return sqrt(max(radius * radius - approach.z * approach.z, 0.0) / approach.w);
 }
+
+// Where the ray origin + t dir (|dir| = 1) enters the cylinder of `radius` around the axis
+// a + s axis, 0 <= s <= length, in front of its origin: t, or -1 where it misses (the flat
+// ends are not surfaces: the atoms' spheres hold them). What the sharp bond pass decides for
+// its pinhole rays, for any ray: lens-mask's lens samples.
+fn cylinder_entry(origin: vec3<f32>, dir: vec3<f32>, a: vec3<f32>, axis: vec3<f32>, length: f32, radius: f32) -> f32 {
+    let approach = ray_axis_approach(dir, a - origin, axis);
+    if approach.z > radius {
+        return -1.0;
+    }
+    let t = approach.x - cylinder_entry_offset(approach, radius);
+    let s = dot(origin + dir * t - a, axis);
+    return select(-1.0, t, s >= 0.0 && s <= length && t > 0.0);
+}

@@ -15,6 +15,11 @@
 #import molfocus::shading::shade
 #import molfocus::sphere::sphere_entry
 #import molfocus::lens_mask_bindings::{params, lens_pattern, cell_starts, heads, links, masks, counters, lost}
+#ifdef BONDS
+#import molfocus::bonds::view_bond
+#import molfocus::bonds::bond_vertex
+#import molfocus::cylinder::cylinder_entry
+#endif
 #import molfocus::lens_mask_params::{MAX_WORDS, STAT_NODES, STAT_LOST_FRAGMENTS, LOST_FIXED, band_pixel, focal_point, jitter_slot, jitter_reach}
 
 // Atom indices sorted back to front by view depth (the coverage shells' order): each pixel's
@@ -25,15 +30,35 @@
 const LENS_GRID: i32 = #{LENS_MASK_GRID};
 const BOND_ORDER_BIT: u32 = #{BOND_ORDER_BIT}u;
 
+#ifdef BONDS
+// A bond's quad, grown as an atom's is: its sample rays stray from the pinhole ray by the
+// circle of confusion over the bond's depth range, at most that of its farther-blurred end
+// plus a r / z_f; depth at the nearest point of the bond, for the occluders' test.
+fn bond_build_vertex(bond: u32, vertex_index: u32) -> ImpostorVertex {
+    let v = view_bond(bond);
+    let c = max(coc_radius(-v.a.z, view.focus_distance, view.aperture_radius), coc_radius(-v.b.z, view.focus_distance, view.aperture_radius));
+    let far = max(-v.a.z, -v.b.z);
+    let margin = select(0.0, jitter_reach(params, view.clip_from_view, far), params.jitter != 0u);
+    let stray = c + view.aperture_radius * v.radius / view.focus_distance;
+    var out = bond_vertex(bond, vertex_index, v, v.radius + stray + margin);
+    let near = max(v.a.z, v.b.z) + v.radius;
+    out.clip_position.z = min(clip_depth(vec3<f32>(0.0, 0.0, near)), 1.0) * out.clip_position.w;
+    return out;
+}
+#endif
+
 
 // The quad's depth is the atom's front z - r, for the depth test against the occluders of
 // fs_occluder (see there), and forced early so that a hidden fragment costs nothing.
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> ImpostorVertex {
     let atom = draw_order[instance];
-    // The order lists bonds too (`BOND_ORDER_BIT`); this mode does not draw them yet.
     if (atom & BOND_ORDER_BIT) != 0u {
+#ifdef BONDS
+        return bond_build_vertex(atom & ~BOND_ORDER_BIT, vertex_index);
+#else
         return culled_vertex(atom);
+#endif
     }
     let sphere = view_sphere(atom);
     let c = coc_radius(-sphere.z, view.focus_distance, view.aperture_radius);
@@ -151,6 +176,22 @@ fn quadric_sees(f: LensQuadric, lens_point: vec2<f32>) -> bool {
     return f.k * along.y < along.x * along.x;
 }
 
+// Whether the ray of lens sample k, through the focal-plane point q_k, meets the fragment's
+// atom (its quadric from q, or from q_k with jitter) or bond (the cylinder test the sharp pass
+// makes, on the sample's ray).
+fn sample_sees(in: ImpostorVertex, quadric: LensQuadric, q_k: vec3<f32>, k: u32) -> bool {
+#ifdef BONDS
+    if in.bond_axis.w > 0.0 {
+        let origin = vec3<f32>(lens_pattern[k] * view.aperture_radius, 0.0);
+        return cylinder_entry(origin, normalize(q_k - origin), in.sphere.xyz, in.bond_axis.xyz, in.bond_axis.w, in.sphere.w) > 0.0;
+    }
+#endif
+    if params.jitter == 0u {
+        return quadric_sees(quadric, lens_pattern[k]);
+    }
+    return quadric_sees(lens_quadric(q_k, in.sphere), lens_pattern[k]);
+}
+
 @fragment
 #ifdef EARLY_DEPTH_TEST
 @early_depth_test(force)
@@ -158,7 +199,11 @@ fn quadric_sees(f: LensQuadric, lens_point: vec2<f32>) -> bool {
 fn fs_build(in: ImpostorVertex) -> @location(0) vec4<f32> {
     let ray = pixel_ray(in);
     let q = ray.dir * (view.focus_distance / -ray.dir.z);
-    let cells = candidate_cells(q, in.sphere);
+    var cells = candidate_cells(q, in.sphere);
+#ifdef BONDS
+    // A bond tests every sample (its lens region is no disc).
+    cells = select(cells, vec4<i32>(0, 0, LENS_GRID - 1, LENS_GRID - 1), in.bond_axis.w > 0.0);
+#endif
     let quadric = lens_quadric(q, in.sphere);
     // The samples come in increasing k (rows of cells in order), so a mask word is built in a
     // register and stored once.
@@ -171,14 +216,11 @@ fn fs_build(in: ImpostorVertex) -> @location(0) vec4<f32> {
         let first = cell_starts[u32(cy * LENS_GRID + cells.x)];
         let last = cell_starts[u32(cy * LENS_GRID + cells.z + 1)];
         for (var k = first; k < last; k++) {
-            var sees: bool;
-            if params.jitter == 0u {
-                sees = quadric_sees(quadric, lens_pattern[k]);
-            } else {
-                let jittered = focal_point(params, view.clip_from_view, view.focus_distance, in.clip_position.xy + lens_pattern[jitter_slot(params, k)]);
-                sees = quadric_sees(lens_quadric(jittered, in.sphere), lens_pattern[k]);
+            var q_k = q;
+            if params.jitter != 0u {
+                q_k = focal_point(params, view.clip_from_view, view.focus_distance, in.clip_position.xy + lens_pattern[jitter_slot(params, k)]);
             }
-            if sees {
+            if sample_sees(in, quadric, q_k, k) {
                 if k >> 5u != word {
                     mask[word] = bits;
                     word = k >> 5u;
@@ -206,7 +248,11 @@ fn fs_build(in: ImpostorVertex) -> @location(0) vec4<f32> {
     atomicAdd(&counters[STAT_LOST_FRAGMENTS], 1u);
     let r = in.sphere.w;
     let point = ray.dir * select(ray.approach.x, sphere_entry(ray.approach, r), ray.approach.y < r);
-    let colour = shade(in.albedo, normalize(point - in.sphere.xyz), -ray.dir, view.shading, in.occlusion) * f32(seen);
+    var colour = shade(in.albedo, normalize(point - in.sphere.xyz), -ray.dir, view.shading, in.occlusion) * f32(seen);
+#ifdef BONDS
+    // A bond: its first half's colour, unshaded (the one degradation, rare).
+    colour = select(colour, in.albedo * f32(seen), in.bond_axis.w > 0.0);
+#endif
     atomicAdd(&lost[index * 4u], u32(colour.r * LOST_FIXED + 0.5));
     atomicAdd(&lost[index * 4u + 1u], u32(colour.g * LOST_FIXED + 0.5));
     atomicAdd(&lost[index * 4u + 2u], u32(colour.b * LOST_FIXED + 0.5));

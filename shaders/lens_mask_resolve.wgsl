@@ -12,15 +12,22 @@
 //   walk stops once every sample is settled;
 // - the colour is the mean over the samples, each shaded at its own entry point as the
 //   reference shades it (the flat colour of an unoccluded atom needs no point).
-// Exact for lists of any length. Fragments that found the pool spent are composited over the
+// Bonds (BONDS) take the same walk: a bond's samples enter its cylinder where the build's test
+// found them (cylinder.wgsl `cylinder_entry`), and are shaded at that point as the sharp pass
+// shades it. Exact for lists of any length. Fragments that found the pool spent are composited over the
 // result with their mean colour and summed lens coverage (scalar coverage): the one
 // degradation, counted in `counters`.
 // The vertex stage is Bevy's fullscreen triangle.
 #import molfocus::atoms::{view, view_sphere, atom_albedo, atom_occluded, view_occlusion}
+#ifdef BONDS
+#import molfocus::atoms::primitives
+#import molfocus::bonds::view_bond
+#import molfocus::cylinder::cylinder_entry
+#endif
 #import molfocus::shading::{shade, SHADING_FLAT}
 #import molfocus::focal_plane::with_focal_plane
 #import molfocus::lens_mask_bindings::{params, lens_pattern, heads, links, masks, counters, lost}
-#import molfocus::lens_mask_params::{LOST_FIXED, band_pixel, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, ray_entry_depth, focal_point, jitter_slot}
+#import molfocus::lens_mask_params::{SampleRay, LOST_FIXED, band_pixel, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, ray_entry_depth, focal_point, jitter_slot}
 
 const MAX_KEPT: u32 = 64u;
 const MAX_SAMPLES: u32 = #{LENS_MASK_MAX_SAMPLES}u;
@@ -39,6 +46,60 @@ fn sample_focal_point(position: vec2<f32>, q: vec3<f32>, k: u32) -> vec3<f32> {
 fn front_depth(sphere: vec4<f32>) -> f32 {
     return -sphere.z - sphere.w;
 }
+
+// Node primitives with this bit are bonds (`BOND_ORDER_BIT`).
+const BOND_ORDER_BIT: u32 = #{BOND_ORDER_BIT}u;
+
+fn is_bond(primitive: u32) -> bool {
+    return (primitive & BOND_ORDER_BIT) != 0u;
+}
+
+// The nearest depth at which a ray can enter the node's primitive (what the walk orders by),
+// and the sphere it tests (an atom's; a bond's nearest end, unused).
+fn node_front(primitive: u32) -> vec4<f32> {
+#ifdef BONDS
+    if is_bond(primitive) {
+        let v = view_bond(primitive & ~BOND_ORDER_BIT);
+        return vec4<f32>(0.0, 0.0, max(v.a.z, v.b.z), v.radius);
+    }
+#endif
+    return view_sphere(primitive);
+}
+
+#ifdef BONDS
+// A bond in the form the sample tests take: its first atom's centre, unit axis, length, radius.
+struct BondAxis {
+    a: vec3<f32>,
+    axis: vec3<f32>,
+    length: f32,
+    radius: f32,
+}
+
+fn bond_axis(primitive: u32) -> BondAxis {
+    let v = view_bond(primitive & ~BOND_ORDER_BIT);
+    let along = v.b.xyz - v.a.xyz;
+    return BondAxis(v.a.xyz, along / max(length(along), 1.0e-30), length(along), v.radius);
+}
+
+// The view depth where a lens sample's ray enters the bond, as the build tested it.
+fn bond_entry_depth(ray: SampleRay, bond: BondAxis) -> f32 {
+    let dir = normalize(ray.dir);
+    let t = cylinder_entry(ray.origin, dir, bond.a, bond.axis, bond.length, bond.radius);
+    return select(FAR, -(ray.origin.z + dir.z * t), t > 0.0);
+}
+
+// A sample's colour where its ray enters the bond at `depth`: the half's atom's colour and
+// occlusion at the cylinder's normal there, shaded as the sharp pass shades it.
+fn bond_sample_colour(primitive: u32, ray: SampleRay, depth: f32) -> vec3<f32> {
+    let record = bitcast<vec4<u32>>(primitives[primitive & ~BOND_ORDER_BIT]);
+    let bond = bond_axis(primitive);
+    let hit = ray.origin + ray.dir * (depth / view.focus_distance);
+    let s = dot(hit - bond.a, bond.axis);
+    let atom = select(record.x, record.y, s > 0.5 * bond.length);
+    let normal = (hit - bond.a - bond.axis * s) / bond.radius;
+    return shade(atom_albedo(atom), normal, normalize(-ray.dir), view.shading, view_occlusion(atom));
+}
+#endif
 
 @fragment
 fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
@@ -76,7 +137,7 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
             let link = links[node];
             next = link.x;
             listed += select(0u, 1u, batch == 0u);
-            let sphere = view_sphere(link.y);
+            let sphere = node_front(link.y);
             let front = front_depth(sphere);
             let after_cut = front > cut_front || (front == cut_front && node > cut_node);
             if !after_cut || front >= farthest {
@@ -107,6 +168,13 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
             }
             let node = kept_node[j];
             let sphere = kept_sphere[j];
+            let primitive = links[node].y;
+#ifdef BONDS
+            var bond: BondAxis;
+            if is_bond(primitive) {
+                bond = bond_axis(primitive);
+            }
+#endif
             var changed = false;
             for (var w = 0u; w < params.words; w++) {
                 var bits = masks[node * params.words + w];
@@ -117,11 +185,16 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
                         continue;
                     }
                     let ray = sample_ray(lens_pattern[k], view.aperture_radius, sample_focal_point(position.xy, q, k));
-                    let t = ray_entry_depth(ray, sphere, view.focus_distance);
+                    var t = ray_entry_depth(ray, sphere, view.focus_distance);
+#ifdef BONDS
+                    if is_bond(primitive) {
+                        t = bond_entry_depth(ray, bond);
+                    }
+#endif
                     if t < depth[k] {
                         covered += select(0u, 1u, owner[k] == NO_ATOM);
                         depth[k] = t;
-                        owner[k] = links[node].y;
+                        owner[k] = primitive;
                         changed = true;
                     }
                 }
@@ -152,6 +225,13 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
         if atom == NO_ATOM {
             continue;
         }
+#ifdef BONDS
+        if is_bond(atom) {
+            let ray = sample_ray(lens_pattern[k], view.aperture_radius, sample_focal_point(position.xy, q, k));
+            sum += with_focal_plane(bond_sample_colour(atom, ray, depth[k]), depth[k], view.focal_plane);
+            continue;
+        }
+#endif
         if atom != last {
             last = atom;
             albedo = atom_albedo(atom);

@@ -299,9 +299,6 @@ impl SceneArgs {
     pub fn renderer(&self, molecule: Molecule) -> Result<HeadlessRenderer, Box<dyn Error>> {
         let look = self.look_at(&molecule.structure)?;
         let dof = self.lens.settings(&look, &molecule.structure)?;
-        if dof.mode == DofMode::LensMask && self.style.representation.representation()?.draws_bonds() {
-            return Err("--dof lens-mask does not draw bonds yet: use --style spheres, or --dof reference (what lens-mask equals) for sticks".into());
-        }
         let mut renderer = HeadlessRenderer::new(self.width, self.height)?;
         renderer.set_camera(&look)?;
         renderer.set_depth_of_field(Some(dof))?;

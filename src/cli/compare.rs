@@ -127,10 +127,7 @@ pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
         rows.push(score(&frame, mode.name().to_string(), median(times)));
     }
     let lens_mask_name = format!("lens-mask-{}", args.lens_samples);
-    let sticks = args.scene.style.representation.representation()?.draws_bonds();
-    if sticks {
-        eprintln!("molfocus: {lens_mask_name} left out: lens-mask does not draw bonds yet");
-    } else {
+    {
         renderer.set_depth_of_field(settings(DofMode::LensMask, lens_samples))?;
         let frame = renderer.render()?;
         if let Some(stats) = &frame.lens_mask {

@@ -108,7 +108,7 @@ const _: () = assert!(size_of::<GpuResolveParams>() == 16);
 /// (render/reference/ accumulates it and draws the samples with the shared atom pipeline).
 pub const REFERENCE_SAMPLE_FORMAT: TextureFormat = TextureFormat::Rgba16Float;
 
-/// Per atom, `atom_spheres` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
+/// Per atom, `primitives` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
 pub type GpuAtomSphere = Vec4;
 
 /// Per atom, `atom_looks` in shaders/atoms.wgsl: its colour ([`pack_srgb8`]) and its ambient
@@ -124,8 +124,8 @@ pub struct GpuAtomLook {
 
 const _: () = assert!(size_of::<GpuAtomLook>() == 8);
 
-/// Per drawn bond, `bonds` in shaders/bonds.wgsl: its two atoms (indices of the atom buffers)
-/// and its radius, Å ([`crate::style::DrawnBond`]).
+/// Per drawn bond, after the atoms' spheres in `primitives` (shaders/atoms.wgsl): its two atoms
+/// (indices of the atom buffers) and its radius, Å ([`crate::style::DrawnBond`]).
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuBond {
@@ -133,14 +133,16 @@ pub struct GpuBond {
     pub atoms: [u32; 2],
     /// Its radius, Å.
     pub radius: f32,
-    /// To 16 bytes, one vec4 read.
+    /// To the sphere's 16 bytes, one vec4 read.
     pub padding: u32,
 }
 
-const _: () = assert!(size_of::<GpuBond>() == 16);
+// Bonds share the spheres' buffer, one vec4 each.
+const _: () = assert!(size_of::<GpuBond>() == size_of::<GpuAtomSphere>());
 
-/// The draw-order entries of bonds carry this bit (atoms do not), so that one sorted list
-/// holds both (shaders/bonds.wgsl `BOND_ORDER_BIT`).
+/// The draw-order entries of bonds carry this bit over their index in `primitives` (atoms'
+/// entries are their index), so that one sorted list holds both (shaders/bonds.wgsl
+/// `BOND_ORDER_BIT`).
 pub const BOND_ORDER_BIT: u32 = 1 << 31;
 
 /// sRGB bytes r, g, b, a as one u32, r lowest (`unpack4x8unorm` order).

@@ -91,7 +91,8 @@ pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] = &[
             &["SHELL", "LENS_AVERAGED_SHADING", BONDS],
         ],
     ),
-    ("lens_mask.wgsl", &[&["EARLY_DEPTH_TEST"]]),
+    ("lens_mask.wgsl", &[&["EARLY_DEPTH_TEST"], &[BONDS], &["EARLY_DEPTH_TEST", BONDS]]),
+    ("lens_mask_resolve.wgsl", &[&[BONDS]]),
 ];
 
 /// Sizes the shaders share with Rust, handed to every pipeline as shader defs (as Bevy hands

@@ -97,9 +97,6 @@ pub fn side_panel(
                     let manual = lens::lens_controls(ui, &mut dof, &mut view, fov);
                     if dof.mode == DofMode::LensMask {
                         lens::lens_mask_readout(ui, readout);
-                        if style.draws_bonds() {
-                            ui.colored_label(egui::Color32::YELLOW, "lens-mask draws no bonds yet: the reference does");
-                        }
                     }
                     let height = camera.physical_viewport_size().map_or(720.0, |s| s.y as f32);
                     let depths = lens::molecule_depths(&bounds, transform);

@@ -1,6 +1,6 @@
 //! Bonds on the real renderer: a lone cylinder against its analytic silhouette and depth, a
-//! blurred bond's coverage against its area and the reference, the styles on real files, and
-//! what the command line refuses.
+//! blurred bond's coverage against its area and the reference, lens-mask against the reference,
+//! the styles on real files, and what the command line refuses.
 
 use super::depth_of_field::{linear, standard_view};
 use super::support::{atoms, data, fails_with, pixel_ray, pixel_size};
@@ -195,8 +195,40 @@ fn bonds_follow_the_files_and_the_rules() {
     );
 }
 
+/// Lens-mask tests each lens sample's ray against each bond's cylinder as the sharp pass tests
+/// the pinhole ray, so with bonds it still equals the reference with the same samples.
 #[test]
-fn the_command_line_names_bad_styles_and_refuses_lens_mask_with_bonds() {
+fn lens_mask_with_bonds_equals_the_reference_with_the_same_samples() {
+    let mut r = standard_view(320, 180);
+    for (style, aperture, shading) in [
+        (Style::Licorice, 10.0, Shading::Flat),
+        (Style::BallAndStick, 10.0, Shading::Lit),
+        (Style::Licorice, 30.0, Shading::Lit),
+    ] {
+        r.set_style(Representation { base: style, ..Default::default() });
+        r.set_shading(shading);
+        let lens = Lens { focus_distance: 120.0, aperture_radius: aperture };
+        let mut render = |mode| {
+            r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, 64))).unwrap();
+            r.render().unwrap()
+        };
+        let reference = render(DofMode::Reference);
+        let mask = render(DofMode::LensMask);
+        let differences: Vec<f64> =
+            mask.rgba.iter().zip(&reference.rgba).map(|(a, b)| (*a as f64 - *b as f64).abs()).collect();
+        let mean = differences.iter().sum::<f64>() / differences.len() as f64;
+        let case = format!("{style:?}, aperture {aperture}, {shading:?}");
+        eprintln!("{case}: lens-mask-64 against reference-64, mean absolute difference {mean:.3} of 255");
+        assert!(mean < 1.0, "{case}: mean absolute difference {mean} of 255");
+        let off = differences.chunks(4).filter(|px| px[..3].iter().any(|&d| d > 12.0)).count();
+        assert!(off <= 3, "{case}: {off} pixels differ by more than 12 of 255");
+        let stats = mask.lens_mask.expect("a lens-mask frame counts its fragments");
+        assert_eq!((stats.degraded_pixels, stats.lost_fragments), (0, 0), "{case}: {stats:?}");
+    }
+}
+
+#[test]
+fn the_command_line_names_bad_styles() {
     let pdb = data("adk_open.pdb");
     let pdb = pdb.to_str().unwrap();
     let out = std::env::temp_dir().join("molfocus-bonds-cli.png");
@@ -204,5 +236,4 @@ fn the_command_line_names_bad_styles_and_refuses_lens_mask_with_bonds() {
     fails_with(&["render", pdb, "-o", out, "--style", "cartoon"], &["--style", "spheres, ball-and-stick or licorice"]);
     fails_with(&["render", pdb, "-o", out, "--style", "licorice:resname XYZ"], &["--style", "XYZ"]);
     fails_with(&["render", pdb, "-o", out, "--style", "licorice", "--bond-radius", "0"], &["--bond-radius"]);
-    fails_with(&["render", pdb, "-o", out, "--style", "licorice", "--dof", "lens-mask"], &["lens-mask", "bonds"]);
 }

@@ -111,7 +111,7 @@ pub fn atom_pass(
     // The opaque draws: atoms, then bonds.
     let opaque = |p: &OpaquePipelines| Some(p.draws(pipeline_cache, atoms)?.map(|d| d.map(|(p, n)| (p, n, None))));
     // (pipeline, instances, bind group 2) per draw, all ready or nothing is drawn.
-    let draws: [Option<(&RenderPipeline, u32, Option<&BindGroup>)>; 3] = match passes {
+    let draws: [Option<(&RenderPipeline, std::ops::Range<u32>, Option<&BindGroup>)>; 3] = match passes {
         SharpPasses::Sharp(p) => {
             let Some([atom_draw, bond_draw]) = opaque(p) else { return };
             [atom_draw, bond_draw, None]
@@ -123,7 +123,7 @@ pub fn atom_pass(
             else {
                 return;
             };
-            [atom_draw, bond_draw, Some((shell, shells, Some(order)))]
+            [atom_draw, bond_draw, Some((shell, 0..shells, Some(order)))]
         }
     };
     if atoms.count > 0 {
@@ -145,7 +145,7 @@ pub fn atom_pass(
             if let Some(order) = order {
                 pass.set_bind_group(2, order, &[]);
             }
-            pass.draw(0..QUAD_VERTICES, 0..instances);
+            pass.draw(0..QUAD_VERTICES, instances);
         }
     }
     draw.drawn(view_entity, atoms.count);

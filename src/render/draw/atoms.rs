@@ -1,6 +1,7 @@
-//! Atom data on the GPU: three storage buffers (spheres; colours with occlusion; the drawn
-//! bonds, pairs of atom indices with a radius) filled from the atom entities and
-//! [`DrawnBonds`]. Extraction copies only what [`AtomRevision`] says changed, and nothing at
+//! Atom data on the GPU: two storage buffers filled from the atom entities and [`DrawnBonds`]:
+//! the primitives (each atom's sphere, then each drawn bond's atoms and radius, so that an
+//! instance index or a draw-order entry names either, and every stage that reads atoms reads
+//! bonds), and the atoms' colours with their occlusion. Extraction copies only what [`AtomRevision`] says changed, and nothing at
 //! all while the scene stands still; the render world keeps no CPU copy of the atoms. Bonds
 //! read their atoms' buffers, so a trajectory frame moves them without touching theirs.
 
@@ -17,21 +18,19 @@ use bevy::render::renderer::{RenderDevice, RenderQueue};
 /// The atom buffers and their bind group (group 1 of the atom pipelines).
 #[derive(Resource)]
 pub struct GpuAtoms {
-    /// `atom_spheres`: [`GpuAtomSphere`] per atom.
-    pub spheres: Buffer,
+    /// `primitives`: [`GpuAtomSphere`] per atom, then [`GpuBond`] per drawn bond.
+    pub primitives: Buffer,
     /// `atom_looks`: [`GpuAtomLook`] per atom.
     pub looks: Buffer,
-    /// `bonds`: [`GpuBond`] per drawn bond.
-    pub bonds: Buffer,
     /// Whether any atom is occluded: the passes then shade even flat atoms by their normals.
     pub occluded: bool,
     /// Atoms in the buffers.
     pub count: u32,
-    /// Bonds drawn.
+    /// Bonds drawn: primitives `count..count + bond_count`.
     pub bond_count: u32,
+    /// Primitives the buffer holds.
     capacity: u32,
-    bond_capacity: u32,
-    /// Group 1 of every atom pass: the three buffers.
+    /// Group 1 of every atom pass: both buffers.
     pub bind_group: BindGroup,
     /// The main-world revision these buffers show.
     pub revision: AtomRevision,
@@ -60,7 +59,7 @@ pub fn extract_atoms(
     let bond_count = bonds.0.len() as u32;
     let mut fresh = None;
     let gpu = match gpu {
-        Some(gpu) if gpu.capacity >= count && gpu.bond_capacity >= bond_count => {
+        Some(gpu) if gpu.capacity >= count + bond_count => {
             if gpu.revision == revision && gpu.count == count {
                 return;
             }
@@ -71,7 +70,7 @@ pub fn extract_atoms(
     // New buffers (or a new atom count) need everything.
     let whole = gpu.count != count || gpu.revision == AtomRevision::default();
     if whole || gpu.revision.bonds != revision.bonds {
-        write_bonds(&queue, &gpu.bonds, &bonds.0);
+        write_bonds(&queue, &gpu.primitives, count, &bonds.0);
         gpu.bond_count = bond_count;
     }
     let write_geometry = whole || gpu.revision.geometry != revision.geometry;
@@ -80,7 +79,7 @@ pub fn extract_atoms(
         let size = std::num::NonZeroU64::new(stride as u64 * count as u64).filter(|_| write)?;
         queue.write_buffer_with(buffer, 0, size)
     };
-    let mut spheres = staging(&gpu.spheres, size_of::<GpuAtomSphere>(), write_geometry);
+    let mut spheres = staging(&gpu.primitives, size_of::<GpuAtomSphere>(), write_geometry);
     let mut looks = staging(&gpu.looks, size_of::<GpuAtomLook>(), write_looks);
     let unoccluded = Occlusion::NONE.pack_snorm8();
     if write_looks {
@@ -105,11 +104,12 @@ pub fn extract_atoms(
     }
 }
 
-/// The drawn bonds, straight into the queue's staging memory.
-fn write_bonds(queue: &RenderQueue, buffer: &Buffer, bonds: &[crate::style::DrawnBond]) {
+/// The drawn bonds, after the `atoms` spheres, straight into the queue's staging memory.
+fn write_bonds(queue: &RenderQueue, buffer: &Buffer, atoms: u32, bonds: &[crate::style::DrawnBond]) {
     let stride = size_of::<GpuBond>();
     let Some(size) = std::num::NonZeroU64::new((stride * bonds.len()) as u64) else { return };
-    let Some(mut view) = queue.write_buffer_with(buffer, 0, size) else { return };
+    let offset = (size_of::<GpuAtomSphere>() * atoms as usize) as u64;
+    let Some(mut view) = queue.write_buffer_with(buffer, offset, size) else { return };
     for (k, bond) in bonds.iter().enumerate() {
         let gpu = GpuBond { atoms: bond.atoms, radius: bond.radius, padding: 0 };
         view.slice(stride * k..stride * (k + 1)).copy_from_slice(bytemuck::bytes_of(&gpu));
@@ -123,9 +123,10 @@ fn allocate(
     count: u32,
     bond_count: u32,
 ) -> GpuAtoms {
-    // A zero-sized binding is invalid; keep room for one atom and one bond.
-    let (capacity, bond_capacity) = (count.max(1), bond_count.max(1));
-    let buffer = |label, stride: usize, capacity: u32| {
+    // A zero-sized binding is invalid; keep room for one atom. The looks keep room for as many
+    // atoms as the primitives, so that one capacity says when both must grow.
+    let capacity = (count + bond_count).max(1);
+    let buffer = |label, stride: usize| {
         device.create_buffer(&BufferDescriptor {
             label: Some(label),
             size: stride as u64 * capacity as u64,
@@ -133,27 +134,20 @@ fn allocate(
             mapped_at_creation: false,
         })
     };
-    let spheres = buffer("atom_spheres", size_of::<GpuAtomSphere>(), capacity);
-    let looks = buffer("atom_looks", size_of::<GpuAtomLook>(), capacity);
-    let bonds = buffer("bonds", size_of::<GpuBond>(), bond_capacity);
+    let primitives = buffer("primitives", size_of::<GpuAtomSphere>());
+    let looks = buffer("atom_looks", size_of::<GpuAtomLook>());
     let bind_group = device.create_bind_group(
         "atom_bind_group",
         &pipeline_cache.get_bind_group_layout(layout),
-        &BindGroupEntries::sequential((
-            spheres.as_entire_binding(),
-            looks.as_entire_binding(),
-            bonds.as_entire_binding(),
-        )),
+        &BindGroupEntries::sequential((primitives.as_entire_binding(), looks.as_entire_binding())),
     );
     GpuAtoms {
-        spheres,
+        primitives,
         looks,
-        bonds,
         occluded: false,
         count: 0,
         bond_count: 0,
         capacity,
-        bond_capacity,
         bind_group,
         revision: AtomRevision::default(),
     }

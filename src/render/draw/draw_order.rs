@@ -1,7 +1,8 @@
 //! Draw order for coverage depth of field: per view, the atoms and bonds sorted back to front
 //! by the view depth of their centres (a bond's: its middle's; docs/method.md "Compositing"),
-//! so that the shells composite with "over". Bonds' entries carry [`BOND_ORDER_BIT`]. The lens-mask mode draws in the same order, so that its per-pixel
-//! lists come out nearly sorted front to back (shaders/lens_mask.wgsl). Sorted during
+//! so that the shells composite with "over". A bond's entry is its primitive index (after the
+//! atoms') with [`BOND_ORDER_BIT`]. The lens-mask mode draws in the same order, so that its
+//! per-pixel lists come out nearly sorted front to back (shaders/lens_mask.wgsl). Sorted during
 //! extraction straight from the atom components into the queue's staging memory, and only when
 //! the camera or the atoms moved.
 
@@ -121,10 +122,11 @@ pub fn extract_draw_orders(
             if bonds.0.is_empty() {
                 staging.copy_from_slice(bytemuck::cast_slice(order));
             } else {
-                // The sorter numbers bonds after the atoms; the shaders tell them by their bit.
+                // The sorter numbers bonds after the atoms, as the primitives are; the shaders
+                // tell them by their bit.
                 let atoms = atom_count as u32;
                 entries.clear();
-                entries.extend(order.iter().map(|&i| if i < atoms { i } else { (i - atoms) | BOND_ORDER_BIT }));
+                entries.extend(order.iter().map(|&i| if i < atoms { i } else { i | BOND_ORDER_BIT }));
                 staging.copy_from_slice(bytemuck::cast_slice(&entries));
             }
         }

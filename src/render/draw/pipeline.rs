@@ -1,7 +1,7 @@
 //! The atom pipeline every pass draws with: one instanced quad per atom (shaders/atoms.wgsl)
 //! or per bond (shaders/bonds.wgsl) in the sharp, coverage-core and coverage-shell variants,
 //! and the bind group layouts of the views' cameras (group 0), the atoms and bonds (group 1)
-//! and the draw order (group 2).
+//! and the draw order (group 2). Bond instances are numbered by their primitive, after the atoms.
 
 use super::atoms::{AtomBindGroupLayout, GpuAtoms};
 use super::draw_order::DrawOrderLayout;
@@ -13,6 +13,7 @@ use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
 use bevy::render::render_resource::binding_types::uniform_buffer;
 use bevy::render::render_resource::*;
+use std::ops::Range;
 
 /// The atom pipelines: the shared layouts (views, atoms, draw order) and their variants.
 #[derive(Resource)]
@@ -156,18 +157,18 @@ impl OpaquePipelines {
         self.bonds.is_some()
     }
 
-    /// The draws, each pipeline with its instance count (atoms, then bonds), once every
-    /// pipeline is compiled.
+    /// The draws, each pipeline with its instances (the atoms, then the bonds' primitives),
+    /// once every pipeline is compiled.
     pub fn draws<'a>(
         &self,
         cache: &'a PipelineCache,
         atoms: &GpuAtoms,
-    ) -> Option<[Option<(&'a RenderPipeline, u32)>; 2]> {
+    ) -> Option<[Option<(&'a RenderPipeline, Range<u32>)>; 2]> {
         let bonds = match self.bonds {
-            Some(id) => Some((cache.get_render_pipeline(id)?, atoms.bond_count)),
+            Some(id) => Some((cache.get_render_pipeline(id)?, atoms.count..atoms.count + atoms.bond_count)),
             None => None,
         };
-        Some([Some((cache.get_render_pipeline(self.atoms)?, atoms.count)), bonds])
+        Some([Some((cache.get_render_pipeline(self.atoms)?, 0..atoms.count)), bonds])
     }
 }
 
@@ -178,15 +179,10 @@ pub fn init_impostor_pipeline(mut commands: Commands) {
         &BindGroupLayoutEntries::single(ShaderStages::VERTEX_FRAGMENT, uniform_buffer::<GpuViewParams>(true)),
     );
     let storage = || binding_types::storage_buffer_read_only_sized(false, None);
-    // Spheres, and colours with occlusion (shaders/atoms.wgsl); the bonds (shaders/bonds.wgsl),
-    // read by vertices only, so that the lens-mask passes' fragments bind no more storage
-    // buffers than lavapipe takes.
+    // The primitives (spheres, then bonds), and colours with occlusion (shaders/atoms.wgsl).
     let atoms_layout = BindGroupLayoutDescriptor::new(
         "atom_layout",
-        &BindGroupLayoutEntries::sequential(
-            ShaderStages::VERTEX_FRAGMENT,
-            (storage(), storage(), storage().visibility(ShaderStages::VERTEX)),
-        ),
+        &BindGroupLayoutEntries::sequential(ShaderStages::VERTEX_FRAGMENT, (storage(), storage())),
     );
     // The draw order and the lens-averaged normal's fit (lit shells), both read per vertex.
     let order_layout = BindGroupLayoutDescriptor::new(

@@ -27,6 +27,7 @@ use crate::optics::lens_pattern::{convex_hull, lens_grid};
 use crate::optics::{MAX_LENS_MASK_SAMPLES, fibonacci_disc, pixel_jitter};
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
+use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::init_impostor_pipeline;
 use crate::render::draw::views::{AtomDraw, AtomView};
@@ -131,7 +132,9 @@ pub fn prepare_lens_masks(
     pipeline_cache: Res<PipelineCache>,
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,
+    atoms: Option<Res<GpuAtoms>>,
 ) {
+    let bonds = atoms.is_some_and(|a| a.bond_count > 0);
     for (entity, camera, target, dof, budget, existing, jitter) in views {
         let Some(dof) = dof.filter(|d| d.mode == DofMode::LensMask) else {
             if existing.is_some() {
@@ -149,9 +152,10 @@ pub fn prepare_lens_masks(
         let budget_set = budget.is_some();
         let pool = pool_for(size, samples, budget.map_or(grown_budget, |b| b.0), max_binding);
         let format = target.main_texture_format();
-        let occluder_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Occluders);
-        let build_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Build(format));
-        let resolve_pipeline = specialized.specialize(&pipeline_cache, &pipelines, LensMaskStage::Resolve(format));
+        let mut specialize = |stage| specialized.specialize(&pipeline_cache, &pipelines, (stage, bonds));
+        let occluder_pipeline = specialize(LensMaskStage::Occluders);
+        let build_pipeline = specialize(LensMaskStage::Build(format));
+        let resolve_pipeline = specialize(LensMaskStage::Resolve(format));
         let mut params = GpuMaskParams {
             width: size.x,
             height: size.y,
@@ -358,7 +362,7 @@ pub fn lens_mask_pass(
             pass.set_bind_group(1, &atoms.bind_group, &[]);
             pass.set_bind_group(2, &mask.group, &band);
             pass.set_bind_group(3, order, &[]);
-            // The order lists the bonds too; this mode draws none yet (its vertices cull them).
+            // The order lists the atoms and the bonds.
             pass.draw(0..QUAD_VERTICES, 0..atoms.count + atoms.bond_count);
         }
         let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {

@@ -5,7 +5,7 @@
 use crate::render::draw::draw_order::DrawOrderLayout;
 use crate::render::draw::pipeline::ImpostorPipeline;
 use crate::render::gpu_types::GpuMaskParams;
-use crate::render::shaders::{LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
+use crate::render::shaders::{BONDS, LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
 use bevy::core_pipeline::FullscreenShader;
 use bevy::prelude::*;
 use bevy::render::render_resource::binding_types::{
@@ -48,11 +48,15 @@ fn occluder_depth(write: bool) -> DepthStencilState {
 }
 
 impl SpecializedRenderPipeline for LensMaskPipelines {
-    type Key = LensMaskStage;
+    /// The stage, and whether bonds are drawn (the shader def `BONDS`).
+    type Key = (LensMaskStage, bool);
 
-    fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
+    fn specialize(&self, (key, bonds): Self::Key) -> RenderPipelineDescriptor {
         let layout = vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()];
-        let shader_defs = shared_shader_defs();
+        let mut shader_defs = shared_shader_defs();
+        if bonds {
+            shader_defs.push(BONDS.into());
+        }
         // The two atom draws: the instanced quads of lens_mask.wgsl.
         let atom_vertex = |entry: &str| VertexState {
             shader: LENS_MASK_SHADER,

@@ -401,9 +401,9 @@ pub fn reference_pass(
             if atoms.count > 0 {
                 pass.set_bind_group(0, view_bind_group, &[offset]);
                 pass.set_bind_group(1, &atoms.bind_group, &[]);
-                for (pipeline, instances) in sample_draws.into_iter().flatten() {
+                for (pipeline, instances) in sample_draws.iter().flatten() {
                     pass.set_pipeline(pipeline);
-                    pass.draw(0..QUAD_VERTICES, 0..instances);
+                    pass.draw(0..QUAD_VERTICES, instances.clone());
                 }
             }
         }
