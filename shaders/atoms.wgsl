@@ -128,8 +128,15 @@ fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) 
     if dot(centre, centre) <= bound * bound * 1.0001 || centre.z > -bound {
         return culled_vertex(atom);
     }
+    return quad_vertex(atom, atom, sphere, sphere_quad_vertex(centre, bound, quad_corner(vertex_index)));
+}
+
+// The vertex at view-space quad point p of primitive `primitive` (an atom, or a bond whose
+// first atom is `atom`), drawn around `sphere` (centre and radius) in `atom`'s colour and
+// occlusion; the lit shells' and the bonds' fields cleared, for the passes that use them to set.
+fn quad_vertex(primitive: u32, atom: u32, sphere: vec4<f32>, p: vec3<f32>) -> ImpostorVertex {
     var out: ImpostorVertex;
-    out.atom = atom;
+    out.atom = primitive;
     out.sphere = sphere;
     out.albedo = atom_albedo(atom);
     out.lens_fit_p = vec4<f32>(0.0);
@@ -139,7 +146,6 @@ fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) 
     out.half_vector = vec3<f32>(0.0);
     out.occlusion = view_occlusion(atom);
     no_bond(&out);
-    let p = sphere_quad_vertex(centre, bound, quad_corner(vertex_index));
     out.view_position = p;
     out.clip_position = view.clip_from_view * vec4<f32>(p, 1.0);
     return out;

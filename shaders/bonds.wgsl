@@ -6,7 +6,7 @@
 // struct (molfocus::atoms `ImpostorVertex`, its BONDS fields).
 #define_import_path molfocus::bonds
 
-#import molfocus::atoms::{view, primitives, ImpostorVertex, view_sphere, view_occlusion, atom_albedo, culled_vertex}
+#import molfocus::atoms::{primitives, ImpostorVertex, view_sphere, view_occlusion, atom_albedo, culled_vertex, quad_vertex}
 #import molfocus::sphere::quad_corner
 #import molfocus::cylinder::{cylinder_quad_vertex, ray_axis_approach, cylinder_entry_offset}
 
@@ -41,23 +41,12 @@ fn bond_vertex(bond: u32, vertex_index: u32, v: BondView, bound: f32) -> Imposto
     if length <= 1.0e-6 || visible.x >= visible.y || min(dot(n, v.a.xyz), dot(n, v.b.xyz)) <= bound * 1.0001 {
         return culled_vertex(bond | BOND_ORDER_BIT);
     }
-    var out: ImpostorVertex;
-    out.atom = bond | BOND_ORDER_BIT;
-    out.sphere = vec4<f32>(v.a.xyz, v.radius);
-    out.albedo = atom_albedo(v.atoms.x);
-    out.occlusion = view_occlusion(v.atoms.x);
-    out.lens_fit_p = vec4<f32>(0.0);
-    out.lens_fit_pq = vec4<f32>(0.0);
-    out.lens_fit_q = vec4<f32>(0.0);
-    out.lens_fit_range = vec2<f32>(0.0);
-    out.half_vector = vec3<f32>(0.0);
+    let p = cylinder_quad_vertex(v.a.xyz, v.b.xyz, bound, quad_corner(vertex_index));
+    var out = quad_vertex(bond | BOND_ORDER_BIT, v.atoms.x, vec4<f32>(v.a.xyz, v.radius), p);
     out.bond_axis = vec4<f32>(along / length, length);
     out.bond_visible = visible;
     out.albedo_b = atom_albedo(v.atoms.y);
     out.occlusion_b = view_occlusion(v.atoms.y);
-    let p = cylinder_quad_vertex(v.a.xyz, v.b.xyz, bound, quad_corner(vertex_index));
-    out.view_position = p;
-    out.clip_position = view.clip_from_view * vec4<f32>(p, 1.0);
     return out;
 }
 

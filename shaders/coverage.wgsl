@@ -178,12 +178,8 @@ fn bond_coc_bound(v: BondView) -> f32 {
     return max(coc_radius(-v.a.z, f, a), coc_radius(-v.b.z, f, a));
 }
 
-@vertex
-fn vs_bond_core(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) bond: u32) -> ImpostorVertex {
-    let v = view_bond(bond);
-    return bond_vertex(bond, vertex_index, v, v.radius);
-}
-
+// The cores' vertices are the sharp pass's (impostor.wgsl `vs_bond`): a bond's core is
+// its whole cylinder, cut per fragment.
 @fragment
 fn fs_bond_core(in: ImpostorVertex) -> ShadedFragment {
     let ray = bond_ray(in);

@@ -132,24 +132,55 @@ fn occluder_hull_test(q: vec3<f32>, sphere: vec4<f32>) {
 // inside, gives the grid cells (x0, y0, x1, y1) whose samples are tested: a far-out-of-focus
 // atom is seen by few samples, and only those are tested.
 fn candidate_cells(q: vec3<f32>, sphere: vec4<f32>) -> vec4<i32> {
+    return box_cells(candidate_box(q, sphere));
+}
+
+// The disc's box in lens units (low corner, high corner); the whole lens for an atom at the
+// focal plane.
+fn candidate_box(q: vec3<f32>, sphere: vec4<f32>) -> vec4<f32> {
     let z = -sphere.z;
     let s = 1.0 - z / view.focus_distance;
     let a = view.aperture_radius;
     if abs(s) * a <= 1.0e-3 * sphere.w {
-        return vec4<i32>(0, 0, LENS_GRID - 1, LENS_GRID - 1);
+        return vec4<f32>(-1.0, -1.0, 1.0, 1.0);
     }
     let centre = (sphere.xy - q.xy * (z / view.focus_distance)) / s / a;
     // Jittered samples' focal points stray from q by up to half a pixel's diagonal, which moves
     // the disc by that, scaled as q is.
     let stray = select(0.0, jitter_reach(params, view.clip_from_view, view.focus_distance), params.jitter != 0u);
     let radius = (sphere.w + stray * z / view.focus_distance) / abs(s) / a * 1.1 + 0.02;
-    let low = vec2<i32>(floor((centre - radius + 1.0) * 0.5 * f32(LENS_GRID)));
-    let high = vec2<i32>(floor((centre + radius + 1.0) * 0.5 * f32(LENS_GRID)));
+    return vec4<f32>(centre - radius, centre + radius);
+}
+
+// The grid cells a box in lens units covers; (1, 1, 0, 0), none, where it misses the lens.
+fn box_cells(box: vec4<f32>) -> vec4<i32> {
+    let low = vec2<i32>(floor((box.xy + 1.0) * 0.5 * f32(LENS_GRID)));
+    let high = vec2<i32>(floor((box.zw + 1.0) * 0.5 * f32(LENS_GRID)));
     if any(high < vec2<i32>(0)) || any(low >= vec2<i32>(LENS_GRID)) {
         return vec4<i32>(1, 1, 0, 0);
     }
     return vec4<i32>(clamp(low, vec2<i32>(0), vec2<i32>(LENS_GRID - 1)), clamp(high, vec2<i32>(0), vec2<i32>(LENS_GRID - 1)));
 }
+
+#ifdef BONDS
+// A bond's candidate cells. Along the bond the first-order disc of `candidate_cells` has
+// centre (C - q z / z_f) / s and radius r / |s| a, s = 1 - z / z_f, with C and z linear along
+// the axis: both are affine in 1 / s, so while s keeps its sign (the bond does not cross the
+// focal plane) each edge of the disc's box moves monotonically, and the union of the two ends'
+// boxes holds every point's. A bond across the focal plane tests every sample.
+fn bond_candidate_cells(q: vec3<f32>, in: ImpostorVertex) -> vec4<i32> {
+    let b = in.sphere.xyz + in.bond_axis.xyz * in.bond_axis.w;
+    let f = view.focus_distance;
+    if (1.0 + in.sphere.z / f) * (1.0 + b.z / f) <= 0.0 {
+        return vec4<i32>(0, 0, LENS_GRID - 1, LENS_GRID - 1);
+    }
+    // The union of the ends' boxes before they are clipped to the lens: the discs between
+    // them sweep across whatever lies between.
+    let box_a = candidate_box(q, in.sphere);
+    let box_b = candidate_box(q, vec4<f32>(b, in.sphere.w));
+    return box_cells(vec4<f32>(min(box_a.xy, box_b.xy), max(box_a.zw, box_b.zw)));
+}
+#endif
 
 // The line from lens point p (z = 0) through q meets the sphere when its distance from the
 // centre is below the radius: with v = C - q and d = p - q, |v x d|^2 < r^2 |d|^2, that is
@@ -201,8 +232,9 @@ fn fs_build(in: ImpostorVertex) -> @location(0) vec4<f32> {
     let q = ray.dir * (view.focus_distance / -ray.dir.z);
     var cells = candidate_cells(q, in.sphere);
 #ifdef BONDS
-    // A bond tests every sample (its lens region is no disc).
-    cells = select(cells, vec4<i32>(0, 0, LENS_GRID - 1, LENS_GRID - 1), in.bond_axis.w > 0.0);
+    if in.bond_axis.w > 0.0 {
+        cells = bond_candidate_cells(q, in);
+    }
 #endif
     let quadric = lens_quadric(q, in.sphere);
     // The samples come in increasing k (rows of cells in order), so a mask word is built in a

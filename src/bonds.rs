@@ -5,7 +5,7 @@
 //! monatomic ion (a residue of one metal or halogen atom: Na+, Cl-, Zn2+) bonds by distance to
 //! nothing, so an ion in a water box is not drawn bonded to the waters around it; and atoms
 //! heaped closer than real matter packs (a broken file) cost bounded work. Linear time: the
-//! neighbours come from a grid. Plain Rust.
+//! neighbours come from a grid, the atoms split over the machine's threads. Plain Rust.
 
 use crate::spatial::Grid;
 use crate::structure::{Element, Structure};
@@ -67,29 +67,52 @@ pub fn perceive(structure: &Structure) -> Bonds {
         .collect();
     let r_max = spheres.iter().filter(|s| s.is_finite()).map(|s| s.w).fold(0.0f32, f32::max);
     let grid = Grid::new(&spheres, 2.0 * r_max + BOND_TOLERANCE_ANGSTROM);
+    let min2 = MIN_BOND_ANGSTROM * MIN_BOND_ANGSTROM;
+    // The atoms a thread searches from, in the grid's order (neighbours' searches read the same
+    // memory); its pairs and crowded atoms.
+    let search = |slots: std::ops::Range<usize>| {
+        let (mut pairs, mut crowded) = (Vec::new(), 0);
+        for (&sphere, &i) in grid.spheres[slots.clone()].iter().zip(&grid.indices[slots]) {
+            let p = sphere.truncate();
+            let hydrogen = atoms[i as usize].element == Element::H;
+            let mut seen = 0;
+            grid.near(p, sphere.w + r_max + BOND_TOLERANCE_ANGSTROM, |run, first| {
+                for (other, &j) in run.iter().zip(&grid.indices[first..]) {
+                    let reach = sphere.w + other.w + BOND_TOLERANCE_ANGSTROM;
+                    let d2 = p.distance_squared(other.truncate());
+                    // Each pair once, from its lower index.
+                    if j > i
+                        && d2 > min2
+                        && d2 < reach * reach
+                        && !(hydrogen && atoms[j as usize].element == Element::H)
+                    {
+                        pairs.push([i, j]);
+                    }
+                }
+                seen += run.len();
+                if seen >= MAX_CANDIDATES {
+                    crowded += 1;
+                    return ControlFlow::Break(());
+                }
+                ControlFlow::Continue(())
+            });
+        }
+        (pairs, crowded)
+    };
+    let n = grid.spheres.len();
+    let threads = std::thread::available_parallelism().map_or(1, |t| t.get()).min(n.div_ceil(8192)).max(1);
+    let chunk = n.div_ceil(threads).max(1);
+    let parts: Vec<(Vec<[u32; 2]>, usize)> = std::thread::scope(|scope| {
+        let search = &search;
+        let workers: Vec<_> =
+            (0..threads).map(|t| scope.spawn(move || search((t * chunk).min(n)..((t + 1) * chunk).min(n)))).collect();
+        workers.into_iter().map(|w| w.join().expect("a bond search does not panic")).collect()
+    });
     let mut pairs = structure.bonds.clone();
     let mut crowded_atoms = 0;
-    let min2 = MIN_BOND_ANGSTROM * MIN_BOND_ANGSTROM;
-    for (&sphere, &i) in grid.spheres.iter().zip(&grid.indices) {
-        let p = sphere.truncate();
-        let hydrogen = atoms[i as usize].element == Element::H;
-        let mut seen = 0;
-        grid.near(p, sphere.w + r_max + BOND_TOLERANCE_ANGSTROM, |run, first| {
-            for (other, &j) in run.iter().zip(&grid.indices[first..]) {
-                let reach = sphere.w + other.w + BOND_TOLERANCE_ANGSTROM;
-                let d2 = p.distance_squared(other.truncate());
-                // Each pair once, from its lower index.
-                if j > i && d2 > min2 && d2 < reach * reach && !(hydrogen && atoms[j as usize].element == Element::H) {
-                    pairs.push([i, j]);
-                }
-            }
-            seen += run.len();
-            if seen >= MAX_CANDIDATES {
-                crowded_atoms += 1;
-                return ControlFlow::Break(());
-            }
-            ControlFlow::Continue(())
-        });
+    for (part, crowded) in parts {
+        pairs.extend(part);
+        crowded_atoms += crowded;
     }
     pairs.sort_unstable();
     pairs.dedup();

@@ -2,7 +2,7 @@
 //! blurred bond's coverage against its area and the reference, lens-mask against the reference,
 //! the styles on real files, and what the command line refuses.
 
-use super::depth_of_field::{linear, standard_view};
+use super::depth_of_field::{lens_mask_against_reference, linear, render_linear, standard_view};
 use super::support::{atoms, data, fails_with, pixel_ray, pixel_size};
 use bevy::math::{DVec3, Vec3};
 use molfocus::headless::HeadlessRenderer;
@@ -134,13 +134,9 @@ fn licorice_coverage_of_adenylate_kinase_is_close_to_the_reference() {
         r.set_shading(Shading::Flat);
         r.set_style(Representation { base: style, ..Default::default() });
         let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
-        let mut render = |mode, samples| {
-            r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
-            linear(&r.render().unwrap())
-        };
-        let reference = render(DofMode::Reference, 128);
-        let coverage = render(DofMode::Coverage, 1);
-        let sharp = render(DofMode::Off, 1);
+        let reference = render_linear(&mut r, DofMode::Reference, lens, 128);
+        let coverage = render_linear(&mut r, DofMode::Coverage, lens, 1);
+        let sharp = render_linear(&mut r, DofMode::Off, lens, 1);
         let (s, p) = (ssim(&coverage, &reference, None), psnr(&coverage, &reference, None));
         let s_sharp = ssim(&sharp, &reference, None);
         eprintln!("{style:?}: coverage SSIM {s} PSNR {p}, sharp {s_sharp}");
@@ -177,7 +173,7 @@ fn bonds_follow_the_files_and_the_rules() {
     for residue in s.residues.iter().filter(|r| r.name.as_str() == "NA+") {
         assert_eq!(per_atom[residue.atoms.start as usize], 0, "an ion bonds nothing");
     }
-    // The protein: every heavy atom of adk_open.pdb (no hydrogens) has one to four bonds.
+    // The protein (adk_open.pdb, with its hydrogens): no atom has more than four bonds.
     let adk = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap().structure;
     let bonds = molfocus::bonds::perceive(&adk);
     let mut per_atom = vec![0u32; adk.atoms.len()];
@@ -208,18 +204,11 @@ fn lens_mask_with_bonds_equals_the_reference_with_the_same_samples() {
         r.set_style(Representation { base: style, ..Default::default() });
         r.set_shading(shading);
         let lens = Lens { focus_distance: 120.0, aperture_radius: aperture };
-        let mut render = |mode| {
-            r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, 64))).unwrap();
-            r.render().unwrap()
-        };
-        let reference = render(DofMode::Reference);
-        let mask = render(DofMode::LensMask);
-        let differences: Vec<f64> =
-            mask.rgba.iter().zip(&reference.rgba).map(|(a, b)| (*a as f64 - *b as f64).abs()).collect();
-        let mean = differences.iter().sum::<f64>() / differences.len() as f64;
+        let (mask, differences, mean) = lens_mask_against_reference(&mut r, lens, 64);
         let case = format!("{style:?}, aperture {aperture}, {shading:?}");
         eprintln!("{case}: lens-mask-64 against reference-64, mean absolute difference {mean:.3} of 255");
-        assert!(mean < 1.0, "{case}: mean absolute difference {mean} of 255");
+        // As for atoms alone: under a quarter of an 8-bit step on average.
+        assert!(mean < 0.25, "{case}: mean absolute difference {mean} of 255");
         let off = differences.chunks(4).filter(|px| px[..3].iter().any(|&d| d > 12.0)).count();
         assert!(off <= 3, "{case}: {off} pixels differ by more than 12 of 255");
         let stats = mask.lens_mask.expect("a lens-mask frame counts its fragments");

@@ -135,19 +135,21 @@ pub(super) fn standard_view(width: u32, height: u32) -> HeadlessRenderer {
     r
 }
 
+/// `r`'s frame in `mode` through `lens`, in linear light.
+pub(super) fn render_linear(r: &mut HeadlessRenderer, mode: DofMode, lens: Lens, samples: u32) -> LinearImage {
+    r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
+    linear(&r.render().unwrap())
+}
+
 #[test]
 fn coverage_is_close_to_the_reference_on_adenylate_kinase() {
     // The moderate standard view at a quarter of its pixels, against a 256-sample reference.
     let mut r = standard_view(640, 360);
     r.set_shading(Shading::Flat);
     let lens = Lens { focus_distance: 120.0, aperture_radius: 10.0 };
-    let mut render = |mode, samples| {
-        r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
-        linear(&r.render().unwrap())
-    };
-    let reference = render(DofMode::Reference, 256);
-    let coverage = render(DofMode::Coverage, 1);
-    let gaussian = render(DofMode::BevyGaussian, 1);
+    let reference = render_linear(&mut r, DofMode::Reference, lens, 256);
+    let coverage = render_linear(&mut r, DofMode::Coverage, lens, 1);
+    let gaussian = render_linear(&mut r, DofMode::BevyGaussian, lens, 1);
     let (s, p) = (ssim(&coverage, &reference, None), psnr(&coverage, &reference, None));
     assert!(s > 0.955 && p > 27.5, "coverage SSIM {s}, PSNR {p}");
     assert!(s > ssim(&gaussian, &reference, None) - 0.01);
@@ -191,6 +193,25 @@ fn highlight_and_focal_plane_show_in_every_mode() {
 /// The lens-mask mode equals the accumulation reference with the same lens samples: same
 /// lens points, same rays, nearest entry per sample, lit or flat, in the moderate standard
 /// view and the strong one (lists of hundreds of fragments a pixel), with nothing degraded.
+/// `r`'s lens-mask frame through `lens`, the absolute differences of its bytes from the
+/// reference's with the same samples, and their mean.
+pub(super) fn lens_mask_against_reference(
+    r: &mut HeadlessRenderer,
+    lens: Lens,
+    samples: u32,
+) -> (FrameCapture, Vec<f64>, f64) {
+    let mut render = |mode| {
+        r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
+        r.render().unwrap()
+    };
+    let reference = render(DofMode::Reference);
+    let mask = render(DofMode::LensMask);
+    let differences: Vec<f64> =
+        mask.rgba.iter().zip(&reference.rgba).map(|(a, b)| (*a as f64 - *b as f64).abs()).collect();
+    let mean = differences.iter().sum::<f64>() / differences.len() as f64;
+    (mask, differences, mean)
+}
+
 #[test]
 fn lens_mask_equals_the_reference_with_the_same_samples() {
     let mut r = standard_view(320, 180);
@@ -198,15 +219,7 @@ fn lens_mask_equals_the_reference_with_the_same_samples() {
     {
         let lens = Lens { focus_distance: 120.0, aperture_radius: aperture };
         r.set_shading(shading);
-        let mut render = |mode| {
-            r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
-            r.render().unwrap()
-        };
-        let reference = render(DofMode::Reference);
-        let mask = render(DofMode::LensMask);
-        let differences: Vec<f64> =
-            mask.rgba.iter().zip(&reference.rgba).map(|(a, b)| (*a as f64 - *b as f64).abs()).collect();
-        let mean = differences.iter().sum::<f64>() / differences.len() as f64;
+        let (mask, differences, mean) = lens_mask_against_reference(&mut r, lens, samples);
         let case = format!("aperture {aperture}, {shading:?}, {samples} samples");
         // Under a quarter of an 8-bit step on average (docs/lens-mask.md: lens-mask equals the reference).
         assert!(mean < 0.25, "{case}: mean absolute difference {mean} of 255");

@@ -72,18 +72,26 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
         let shell = matches!(key.variant, AtomPassVariant::CoverageShell(_));
-        let (shader, vertex_entry, fragment_entry, mut shader_defs) = match (key.variant, key.bonds) {
-            (AtomPassVariant::Sharp, false) => (IMPOSTOR_SHADER, "vs_main", "fs_main", vec![]),
-            (AtomPassVariant::Sharp, true) => (IMPOSTOR_SHADER, "vs_bond", "fs_bond", vec![]),
-            (AtomPassVariant::CoverageCore, false) => (COVERAGE_SHADER, "vs_main", "fs_core", vec![]),
-            (AtomPassVariant::CoverageCore, true) => (COVERAGE_SHADER, "vs_bond_core", "fs_bond_core", vec![]),
+        // (vertex shader and entry, fragment shader and entry, shader defs).
+        let ((vertex_shader, vertex_entry), (shader, fragment_entry), mut shader_defs) = match (key.variant, key.bonds)
+        {
+            (AtomPassVariant::Sharp, false) => ((IMPOSTOR_SHADER, "vs_main"), (IMPOSTOR_SHADER, "fs_main"), vec![]),
+            (AtomPassVariant::Sharp, true) => ((IMPOSTOR_SHADER, "vs_bond"), (IMPOSTOR_SHADER, "fs_bond"), vec![]),
+            (AtomPassVariant::CoverageCore, false) => {
+                ((COVERAGE_SHADER, "vs_main"), (COVERAGE_SHADER, "fs_core"), vec![])
+            }
+            // A bond's core quad is its sharp quad.
+            (AtomPassVariant::CoverageCore, true) => {
+                ((IMPOSTOR_SHADER, "vs_bond"), (COVERAGE_SHADER, "fs_bond_core"), vec![])
+            }
             (AtomPassVariant::CoverageShell(shading), _) => {
                 let defs = match shading {
                     ShellShading::Uniform => SHELL_UNIFORM,
                     ShellShading::FlatAveraged => SHELL_FLAT_AVERAGED,
                     ShellShading::LitAveraged => SHELL_LIT_AVERAGED,
                 };
-                (COVERAGE_SHADER, "vs_shell", "fs_shell", defs.iter().map(|&d| d.into()).collect())
+                let defs = defs.iter().map(|&d| d.into()).collect();
+                ((COVERAGE_SHADER, "vs_shell"), (COVERAGE_SHADER, "fs_shell"), defs)
             }
         };
         if key.bonds {
@@ -98,7 +106,7 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
             label: Some(format!("atom_pipeline_{:?}{}", key.variant, if key.bonds { "_bonds" } else { "" }).into()),
             layout,
             vertex: VertexState {
-                shader: shader.clone(),
+                shader: vertex_shader,
                 shader_defs: shader_defs.clone(),
                 entry_point: Some(vertex_entry.into()),
                 ..default()
