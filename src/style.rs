@@ -132,6 +132,13 @@ impl Representation {
         Ok(())
     }
 
+    /// The representation as `--style` texts (the base, then each rule), as a camera path's
+    /// keyframe holds it.
+    pub fn texts(&self) -> Vec<String> {
+        let rules = self.rules.iter().map(|(style, selection)| format!("{}:{selection}", style.name()));
+        std::iter::once(self.base.name().to_string()).chain(rules).collect()
+    }
+
     /// Whether any atom can be drawn with bonds.
     pub fn draws_bonds(&self) -> bool {
         self.base.draws_bonds() || self.rules.iter().any(|(s, _)| s.draws_bonds())
@@ -225,6 +232,12 @@ mod tests {
         representation.add("licorice:5").unwrap();
         assert_eq!(representation.atom_styles(&structure).1.len(), 1, "residue 5 is not there");
         representation.add("licorice:3").unwrap();
+        // The texts read back as the same representation.
+        let mut again = Representation::default();
+        for text in representation.texts() {
+            again.add(&text).unwrap();
+        }
+        assert_eq!(again, representation);
         let (styles, _) = representation.atom_styles(&structure);
         let drawn = representation.drawn_bonds(&[[0, 1], [1, 2], [2, 3], [3, 4], [4, 5]], &styles);
         assert_eq!(

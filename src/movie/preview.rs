@@ -9,7 +9,7 @@ use crate::interact::{OrbitCamera, ViewerCommand};
 use crate::occlusion::OcclusionSettings;
 use crate::playback::Playback;
 use crate::render::DepthOfFieldSettings;
-use crate::scene::Molecule;
+use crate::scene::{Molecule, MoleculeStyle};
 use bevy::prelude::*;
 
 /// Seconds between a new keyframe and the one before it.
@@ -93,7 +93,7 @@ impl Plugin for MoviePlugin {
 }
 
 /// The view as a keyframe: camera, lens, mode, the focus autofocus is following (the typed
-/// selection) or the lens's distance, and the trajectory frame on screen.
+/// selection) or the lens's distance, the trajectory frame on screen, and the styles.
 fn keyframe_from_view(
     transform: &GlobalTransform,
     orbit: &OrbitCamera,
@@ -101,7 +101,7 @@ fn keyframe_from_view(
     dof: &DepthOfFieldSettings,
     autofocus: Option<&Autofocus>,
     selected: &SelectedResidues,
-    frame: Option<f32>,
+    (frame, style): (Option<f32>, Option<Vec<String>>),
     time: f32,
 ) -> Keyframe {
     let fov = match projection {
@@ -123,7 +123,7 @@ fn keyframe_from_view(
         f_number: None,
         dof: Some(dof.mode),
         frame,
-        style: None,
+        style,
         easing: Default::default(),
     }
 }
@@ -133,6 +133,7 @@ fn add_keyframe_on_request(
     mut draft: ResMut<MovieDraft>,
     selected: Option<Res<SelectedResidues>>,
     playback: Option<Res<Playback>>,
+    style: Option<Res<MoleculeStyle>>,
     cameras: Query<(&GlobalTransform, &OrbitCamera, &Projection, &DepthOfFieldSettings, Option<&Autofocus>)>,
 ) {
     if !requests.read().any(|r| *r == ViewerCommand::AddKeyframe) {
@@ -142,7 +143,8 @@ fn add_keyframe_on_request(
     let time = draft.path.keyframes.last().map_or(0.0, |k| k.time + KEYFRAME_SPACING);
     let frame = playback.and_then(|p| p.shown).map(|(a, _, _)| a as f32 + 1.0);
     let selected = selected.map(|s| s.clone()).unwrap_or_default();
-    let key = keyframe_from_view(transform, orbit, projection, dof, autofocus, &selected, frame, time);
+    let style = style.map(|s| s.texts());
+    let key = keyframe_from_view(transform, orbit, projection, dof, autofocus, &selected, (frame, style), time);
     draft.path.keyframes.push(key);
     draft.message = None;
 }

@@ -68,7 +68,7 @@ pub fn side_panel(
             if scheme != coloring.0 {
                 coloring.0 = scheme;
             }
-            style_controls(ui, &mut style);
+            style_controls(ui, &mut style, &selected);
             occlusion_controls(ui, &mut occlusion);
             if let Some(playback) = trajectory.as_mut() {
                 ui.separator();
@@ -188,9 +188,10 @@ fn occlusion_controls(ui: &mut egui::Ui, occlusion: &mut ResMut<AmbientOcclusion
     }
 }
 
-/// The style of the whole molecule (selections restyled on the command line keep theirs) and
-/// the size the style draws at.
-fn style_controls(ui: &mut egui::Ui, style: &mut MoleculeStyle) {
+/// The style of the whole molecule, the selection's own style (a rule, as `--style
+/// STYLE:SEL` adds one; a later rule wins) and the size the style draws at. The style is
+/// written only when it changes: a write restyles every atom.
+fn style_controls(ui: &mut egui::Ui, style: &mut ResMut<MoleculeStyle>, selected: &SelectedResidues) {
     let mut base = style.base;
     egui::ComboBox::from_label("style").selected_text(base.name()).show_ui(ui, |ui| {
         for value in Style::ALL {
@@ -199,6 +200,28 @@ fn style_controls(ui: &mut egui::Ui, style: &mut MoleculeStyle) {
     });
     if base != style.base {
         style.base = base;
+    }
+    ui.horizontal(|ui| {
+        match &selected.selection {
+            Some(selection) => {
+                ui.label("selection as").on_hover_text(format!("restyle {selection}"));
+                for value in Style::ALL {
+                    if ui.small_button(value.name()).clicked() {
+                        // The selection's newest rule replaces any it had.
+                        style.rules.retain(|(_, s)| s != selection);
+                        style.rules.push((value, selection.clone()));
+                    }
+                }
+            }
+            None => {
+                ui.add_enabled(false, egui::Label::new("select residues to restyle them"));
+            }
+        }
+    });
+    if !style.rules.is_empty()
+        && ui.small_button(format!("clear {} restyled selection(s)", style.rules.len())).clicked()
+    {
+        style.rules.clear();
     }
     let mut sizes = style.sizes;
     match base {
