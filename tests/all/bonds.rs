@@ -127,6 +127,37 @@ fn a_bond_in_focus_renders_exactly_as_the_sharp_pass() {
     }
 }
 
+/// Bonds are perceived once per structure and drawn from their atoms' positions: moving the
+/// atoms (as a trajectory frame does) moves the sticks, even apart past bonding distance, and
+/// the picture is the one a file stating that bond at the new positions gives.
+#[test]
+fn sticks_follow_their_atoms_through_a_trajectory() {
+    let licorice = || Representation { base: Style::Licorice, ..Default::default() };
+    let renderer = || {
+        let mut r = HeadlessRenderer::new(W, H).unwrap();
+        r.set_camera(&look()).unwrap();
+        r.set_shading(Shading::Flat);
+        r.set_coloring(ColorScheme::Uniform([255; 3]));
+        r.set_style(licorice());
+        r
+    };
+    // Two carbons 1.5 Å apart: bonded by distance.
+    let mut moving = renderer();
+    moving.set_molecule(Molecule::new("pair", atoms(&[(Element::C, Vec3::ZERO), (Element::C, Vec3::X * 1.5)])));
+    moving.render().unwrap();
+    let (a, b) = (Vec3::new(-4.0, 1.0, 0.0), Vec3::new(4.0, 1.0, 0.0));
+    moving.set_atom_positions(&[a, b]);
+    let moved = moving.render().unwrap();
+    let mut stated = atoms(&[(Element::C, a), (Element::C, b)]);
+    stated.structure.bonds = vec![[0, 1]];
+    let mut fresh = renderer();
+    fresh.set_molecule(Molecule::new("stated", stated));
+    let expected = fresh.render().unwrap();
+    assert!(moved.rgba == expected.rgba, "the moved stick is drawn where a stated bond at the new positions is");
+    let middle = look().project_to_pixel((a + b) * 0.5, bevy::math::Vec2::new(W as f32, H as f32)).unwrap();
+    assert_ne!(moved.pixel(middle.x as u32, middle.y as u32)[..3], [0, 0, 0], "8 Å apart, still joined");
+}
+
 #[test]
 fn licorice_coverage_of_adenylate_kinase_is_close_to_the_reference() {
     for style in [Style::Licorice, Style::BallAndStick] {
