@@ -102,12 +102,17 @@ pub fn perceive(structure: &Structure) -> Bonds {
     let n = grid.spheres.len();
     let threads = std::thread::available_parallelism().map_or(1, |t| t.get()).min(n.div_ceil(8192)).max(1);
     let chunk = n.div_ceil(threads).max(1);
-    let parts: Vec<(Vec<[u32; 2]>, usize)> = std::thread::scope(|scope| {
-        let search = &search;
-        let workers: Vec<_> =
-            (0..threads).map(|t| scope.spawn(move || search((t * chunk).min(n)..((t + 1) * chunk).min(n)))).collect();
-        workers.into_iter().map(|w| w.join().expect("a bond search does not panic")).collect()
-    });
+    let parts: Vec<(Vec<[u32; 2]>, usize)> = if threads == 1 {
+        vec![search(0..n)]
+    } else {
+        std::thread::scope(|scope| {
+            let search = &search;
+            let workers: Vec<_> = (0..threads)
+                .map(|t| scope.spawn(move || search((t * chunk).min(n)..((t + 1) * chunk).min(n))))
+                .collect();
+            workers.into_iter().map(|w| w.join().expect("a bond search does not panic")).collect()
+        })
+    };
     let mut pairs = structure.bonds.clone();
     let mut crowded_atoms = 0;
     for (part, crowded) in parts {

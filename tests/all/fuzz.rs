@@ -1,7 +1,8 @@
 //! Deterministic mutation fuzzing of every reader, from memory: small real files of each
 //! format (PDB, PDB.gz, mmCIF, GRO, XTC, DCD, multi-model PDB) are bit-flipped, truncated,
 //! given extreme counts, duplicated and deleted lines and garbage numbers. Every input must
-//! return `Ok` or a non-empty error naming the file, never panic, and finish within a second.
+//! return `Ok` or a non-empty error naming the file, never panic, and finish within a second;
+//! what a structure reader keeps also goes through bond perception.
 //! Inputs that once failed are kept in `tests/data/fuzz/` and replayed first.
 
 use super::support::data;
@@ -123,7 +124,10 @@ enum Reader {
 fn check(name: &str, reader: Reader, input: &[u8]) -> Result<Duration, String> {
     let started = Instant::now();
     let outcome = catch_unwind(AssertUnwindSafe(|| match reader {
-        Reader::Structure => load_bytes(name, input).map(|_| ()).map_err(|e| e.to_string()),
+        // What the reader keeps goes on to bond perception (mutated CONECT records and heaps).
+        Reader::Structure => load_bytes(name, input)
+            .map(|loaded| drop(molfocus::bonds::perceive(&loaded.structure)))
+            .map_err(|e| e.to_string()),
         Reader::Trajectory { atoms } => {
             let mut opened =
                 open_input(Path::new(name), Cursor::new(input.to_vec()), atoms).map_err(|e| e.to_string())?;
