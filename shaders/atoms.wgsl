@@ -68,6 +68,14 @@ fn view_sphere(atom: u32) -> vec4<f32> {
     return vec4<f32>((view.view_from_world * vec4<f32>(s.xyz, 1.0)).xyz, s.w);
 }
 
+// Draw-order entries (and lens-mask nodes) with this bit are bonds, by their primitive
+// (`BOND_ORDER_BIT` in src/render/gpu_types.rs); without it, atoms.
+const BOND_ORDER_BIT: u32 = #{BOND_ORDER_BIT}u;
+
+fn is_bond(primitive: u32) -> bool {
+    return (primitive & BOND_ORDER_BIT) != 0u;
+}
+
 // The occlusion of an atom nothing shadows (a = 1, b = 0): `Occlusion::NONE` of
 // src/occlusion/mod.rs, packed.
 const UNOCCLUDED: u32 = #{UNOCCLUDED}u;

@@ -6,13 +6,12 @@
 // struct (molfocus::atoms `ImpostorVertex`, its BONDS fields).
 #define_import_path molfocus::bonds
 
-#import molfocus::atoms::{primitives, ImpostorVertex, view_sphere, view_occlusion, atom_albedo, culled_vertex, quad_vertex}
+#import molfocus::atoms::{view, primitives, ImpostorVertex, ShadedFragment, BOND_ORDER_BIT, view_sphere, view_occlusion, atom_albedo, culled_vertex, quad_vertex, clip_depth}
+#import molfocus::shading::shade
+#import molfocus::focal_plane::with_focal_plane
 #import molfocus::sphere::quad_corner
 #import molfocus::cylinder::{cylinder_quad_vertex, ray_axis_approach, cylinder_entry_offset}
 
-// Draw-order entries with this bit are bonds, by their primitive (`BOND_ORDER_BIT` in
-// src/render/gpu_types.rs).
-const BOND_ORDER_BIT: u32 = #{BOND_ORDER_BIT}u;
 
 // A bond in view space: its atoms' centres and radii, and its own radius.
 struct BondView {
@@ -28,12 +27,19 @@ fn view_bond(bond: u32) -> BondView {
     return BondView(record.xy, view_sphere(record.x), view_sphere(record.y), bitcast<f32>(record.z));
 }
 
+// The bond's unit axis (from its first atom) and length.
+fn bond_axis(v: BondView) -> vec4<f32> {
+    let along = v.b.xyz - v.a.xyz;
+    let length = length(along);
+    return vec4<f32>(along / max(length, 1.0e-30), length);
+}
+
 // The vertex of a bond's quad, bounding every point within `bound` of its axis (the radius,
 // larger for blur shells). Culled when an end comes within `bound` of the eye plane, or when
 // the atoms' spheres hide all of it.
 fn bond_vertex(bond: u32, vertex_index: u32, v: BondView, bound: f32) -> ImpostorVertex {
-    let along = v.b.xyz - v.a.xyz;
-    let length = length(along);
+    let axis = bond_axis(v);
+    let length = axis.w;
     // A sphere of radius R hides the cylinder of radius r to sqrt(R² - r²) from its centre.
     let r2 = v.radius * v.radius;
     let visible = vec2<f32>(sqrt(max(v.a.w * v.a.w - r2, 0.0)), length - sqrt(max(v.b.w * v.b.w - r2, 0.0)));
@@ -43,7 +49,7 @@ fn bond_vertex(bond: u32, vertex_index: u32, v: BondView, bound: f32) -> Imposto
     }
     let p = cylinder_quad_vertex(v.a.xyz, v.b.xyz, bound, quad_corner(vertex_index));
     var out = quad_vertex(bond | BOND_ORDER_BIT, v.atoms.x, vec4<f32>(v.a.xyz, v.radius), p);
-    out.bond_axis = vec4<f32>(along / length, length);
+    out.bond_axis = axis;
     out.bond_visible = visible;
     out.albedo_b = atom_albedo(v.atoms.y);
     out.occlusion_b = view_occlusion(v.atoms.y);
@@ -69,12 +75,14 @@ fn bond_entry(in: ImpostorVertex, ray: BondRay) -> vec4<f32> {
     return vec4<f32>(hit, dot(hit - in.sphere.xyz, in.bond_axis.xyz));
 }
 
-// The cylinder's outward normal at a surface point `hit` at axial position `s`.
-fn bond_normal(in: ImpostorVertex, hit: vec3<f32>, s: f32) -> vec3<f32> {
-    return (hit - in.sphere.xyz - in.bond_axis.xyz * s) / in.sphere.w;
-}
-
-// Whether axial position `s` lies on the second atom's half.
-fn second_half(in: ImpostorVertex, s: f32) -> bool {
-    return s > 0.5 * in.bond_axis.w;
+// The bond where the pinhole ray enters it (`entry`: bond_entry) as the sharp pass draws it:
+// the half's atom's colour and occlusion at the cylinder's outward normal there, lit, at the
+// entry's depth.
+fn sharp_bond_fragment(in: ImpostorVertex, ray: BondRay, entry: vec4<f32>) -> ShadedFragment {
+    let second = entry.w > 0.5 * in.bond_axis.w;
+    let albedo = select(in.albedo, in.albedo_b, second);
+    let occlusion = select(in.occlusion, in.occlusion_b, second);
+    let normal = (entry.xyz - in.sphere.xyz - in.bond_axis.xyz * entry.w) / in.sphere.w;
+    let color = with_focal_plane(shade(albedo, normal, -ray.dir, view.shading, occlusion), -entry.z, view.focal_plane);
+    return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(entry.xyz));
 }

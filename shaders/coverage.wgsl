@@ -25,7 +25,8 @@
 #import molfocus::lens_average::{LensFit, lens_fit, lens_mean_towards}
 #endif
 #ifdef BONDS
-#import molfocus::bonds::{BondRay, BondView, BOND_ORDER_BIT, view_bond, bond_vertex, bond_ray, bond_entry, bond_normal, second_half}
+#import molfocus::atoms::{BOND_ORDER_BIT, is_bond}
+#import molfocus::bonds::{BondRay, BondView, view_bond, bond_vertex, bond_ray, bond_entry, sharp_bond_fragment}
 #endif
 
 #ifdef SHELL
@@ -56,7 +57,7 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
 fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> ImpostorVertex {
     let atom = draw_order[instance];
 #ifdef BONDS
-    if (atom & BOND_ORDER_BIT) != 0u {
+    if is_bond(atom) {
         return bond_shell_vertex(atom & ~BOND_ORDER_BIT, vertex_index);
     }
 #endif
@@ -187,9 +188,7 @@ fn fs_bond_core(in: ImpostorVertex) -> ShadedFragment {
     if !in_bond_core(in, ray, entry, bond_coc(in, ray), 0.0) {
         discard;
     }
-    let second = second_half(in, entry.w);
-    let shaded = shade(select(in.albedo, in.albedo_b, second), bond_normal(in, entry.xyz, entry.w), -ray.dir, view.shading, select(in.occlusion, in.occlusion_b, second));
-    return ShadedFragment(vec4<f32>(with_focal_plane(shaded, -entry.z, view.focal_plane), 1.0), clip_depth(entry.xyz));
+    return sharp_bond_fragment(in, ray, entry);
 }
 
 #ifdef SHELL

@@ -8,7 +8,7 @@
 #import molfocus::shading::shade
 #import molfocus::focal_plane::with_focal_plane
 #ifdef BONDS
-#import molfocus::bonds::{view_bond, bond_vertex, bond_ray, bond_entry, bond_normal, second_half}
+#import molfocus::bonds::{view_bond, bond_vertex, bond_ray, bond_entry, sharp_bond_fragment}
 #endif
 
 @vertex
@@ -48,11 +48,6 @@ fn fs_bond(in: ImpostorVertex) -> ShadedFragment {
     if entry.w < 0.0 || entry.w > in.bond_axis.w {
         discard;
     }
-    let second = second_half(in, entry.w);
-    let albedo = select(in.albedo, in.albedo_b, second);
-    let occlusion = select(in.occlusion, in.occlusion_b, second);
-    let normal = bond_normal(in, entry.xyz, entry.w);
-    let color = with_focal_plane(shade(albedo, normal, -ray.dir, view.shading, occlusion), -entry.z, view.focal_plane);
-    return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(entry.xyz));
+    return sharp_bond_fragment(in, ray, entry);
 }
 #endif

@@ -10,7 +10,7 @@
 // the fragment falls back to scalar coverage: its colour, weighted by its sample count, is
 // added to the pixel's `lost` sums, which the resolve composites over the exact result
 // (lens_mask_resolve.wgsl).
-#import molfocus::atoms::{view, ImpostorVertex, view_sphere, impostor_vertex, culled_vertex, pixel_ray, clip_depth}
+#import molfocus::atoms::{view, ImpostorVertex, BOND_ORDER_BIT, is_bond, view_sphere, impostor_vertex, culled_vertex, pixel_ray, clip_depth}
 #import molfocus::optics::coc_radius
 #import molfocus::shading::shade
 #import molfocus::sphere::sphere_entry
@@ -28,7 +28,6 @@
 @group(3) @binding(0) var<storage, read> draw_order: array<u32>;
 // Cells per side of the lens grid (`optics::lens_pattern::LENS_GRID`).
 const LENS_GRID: i32 = #{LENS_MASK_GRID};
-const BOND_ORDER_BIT: u32 = #{BOND_ORDER_BIT}u;
 
 #ifdef BONDS
 // A bond's quad, grown as an atom's is: its sample rays stray from the pinhole ray by the
@@ -53,7 +52,7 @@ fn bond_build_vertex(bond: u32, vertex_index: u32) -> ImpostorVertex {
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> ImpostorVertex {
     let atom = draw_order[instance];
-    if (atom & BOND_ORDER_BIT) != 0u {
+    if is_bond(atom) {
 #ifdef BONDS
         return bond_build_vertex(atom & ~BOND_ORDER_BIT, vertex_index);
 #else

@@ -18,10 +18,10 @@
 // result with their mean colour and summed lens coverage (scalar coverage): the one
 // degradation, counted in `counters`.
 // The vertex stage is Bevy's fullscreen triangle.
-#import molfocus::atoms::{view, view_sphere, atom_albedo, atom_occluded, view_occlusion}
+#import molfocus::atoms::{view, BOND_ORDER_BIT, is_bond, view_sphere, atom_albedo, atom_occluded, view_occlusion}
 #ifdef BONDS
 #import molfocus::atoms::primitives
-#import molfocus::bonds::view_bond
+#import molfocus::bonds::{view_bond, bond_axis}
 #import molfocus::cylinder::cylinder_entry
 #endif
 #import molfocus::shading::{shade, SHADING_FLAT}
@@ -47,13 +47,6 @@ fn front_depth(sphere: vec4<f32>) -> f32 {
     return -sphere.z - sphere.w;
 }
 
-// Node primitives with this bit are bonds (`BOND_ORDER_BIT`).
-const BOND_ORDER_BIT: u32 = #{BOND_ORDER_BIT}u;
-
-fn is_bond(primitive: u32) -> bool {
-    return (primitive & BOND_ORDER_BIT) != 0u;
-}
-
 // The nearest depth at which a ray can enter the node's primitive (what the walk orders by),
 // and the sphere it tests (an atom's; a bond's nearest end, unused).
 fn node_front(primitive: u32) -> vec4<f32> {
@@ -75,10 +68,10 @@ struct BondAxis {
     radius: f32,
 }
 
-fn bond_axis(primitive: u32) -> BondAxis {
+fn node_bond(primitive: u32) -> BondAxis {
     let v = view_bond(primitive & ~BOND_ORDER_BIT);
-    let along = v.b.xyz - v.a.xyz;
-    return BondAxis(v.a.xyz, along / max(length(along), 1.0e-30), length(along), v.radius);
+    let axis = bond_axis(v);
+    return BondAxis(v.a.xyz, axis.xyz, axis.w, v.radius);
 }
 
 // The view depth where a lens sample's ray enters the bond, as the build tested it.
@@ -92,7 +85,7 @@ fn bond_entry_depth(ray: SampleRay, bond: BondAxis) -> f32 {
 // occlusion at the cylinder's normal there, shaded as the sharp pass shades it.
 fn bond_sample_colour(primitive: u32, ray: SampleRay, depth: f32) -> vec3<f32> {
     let record = bitcast<vec4<u32>>(primitives[primitive & ~BOND_ORDER_BIT]);
-    let bond = bond_axis(primitive);
+    let bond = node_bond(primitive);
     let hit = ray.origin + ray.dir * (depth / view.focus_distance);
     let s = dot(hit - bond.a, bond.axis);
     let atom = select(record.x, record.y, s > 0.5 * bond.length);
@@ -172,7 +165,7 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
 #ifdef BONDS
             var bond: BondAxis;
             if is_bond(primitive) {
-                bond = bond_axis(primitive);
+                bond = node_bond(primitive);
             }
 #endif
             var changed = false;
@@ -185,11 +178,15 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
                         continue;
                     }
                     let ray = sample_ray(lens_pattern[k], view.aperture_radius, sample_focal_point(position.xy, q, k));
-                    var t = ray_entry_depth(ray, sphere, view.focus_distance);
+                    var t: f32;
 #ifdef BONDS
                     if is_bond(primitive) {
                         t = bond_entry_depth(ray, bond);
+                    } else {
+                        t = ray_entry_depth(ray, sphere, view.focus_distance);
                     }
+#else
+                    t = ray_entry_depth(ray, sphere, view.focus_distance);
 #endif
                     if t < depth[k] {
                         covered += select(0u, 1u, owner[k] == NO_ATOM);

@@ -163,13 +163,13 @@ impl Representation {
         (styles, problems)
     }
 
-    /// The bonds drawn: those whose two atoms both draw bonds, at the thinner of their styles'
-    /// radii.
-    pub fn drawn_bonds(&self, bonds: &[[u32; 2]], styles: &[Style]) -> Vec<DrawnBond> {
+    /// The bonds drawn: those whose two atoms both draw bonds (`style_of` an atom index), at
+    /// the thinner of their styles' radii.
+    pub fn drawn_bonds(&self, bonds: &[[u32; 2]], style_of: impl Fn(usize) -> Style) -> Vec<DrawnBond> {
         bonds
             .iter()
             .filter_map(|&atoms| {
-                let [a, b] = atoms.map(|i| styles.get(i as usize).and_then(|&s| self.sizes.bond_radius(s)));
+                let [a, b] = atoms.map(|i| self.sizes.bond_radius(style_of(i as usize)));
                 Some(DrawnBond { atoms, radius: a?.min(b?) })
             })
             .collect()
@@ -239,7 +239,7 @@ mod tests {
         }
         assert_eq!(again, representation);
         let (styles, _) = representation.atom_styles(&structure);
-        let drawn = representation.drawn_bonds(&[[0, 1], [1, 2], [2, 3], [3, 4], [4, 5]], &styles);
+        let drawn = representation.drawn_bonds(&[[0, 1], [1, 2], [2, 3], [3, 4], [4, 5]], |i| styles[i]);
         assert_eq!(
             drawn,
             [

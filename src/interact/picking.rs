@@ -84,16 +84,7 @@ impl PickTargets<'_, '_> {
                 Some((if along < 0.5 { a } else { b }, t))
             })
             .min_by(|x, y| x.1.total_cmp(&y.1));
-        let (atom, t) = match (sphere, bond) {
-            (Some(s), Some(b)) => {
-                if b.1 < s.1 {
-                    b
-                } else {
-                    s
-                }
-            }
-            (s, b) => s.or(b)?,
-        };
+        let (atom, t) = sphere.into_iter().chain(bond).min_by(|x, y| x.1.total_cmp(&y.1))?;
         Some((atom, origin + dir * t))
     }
 }

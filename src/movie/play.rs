@@ -81,6 +81,7 @@ fn show_movie_moment(
     mut commands: Commands,
     moment: Res<MovieMoment>,
     mut style: ResMut<MoleculeStyle>,
+    mut keyed_style: Local<Option<Vec<String>>>,
     molecule: Option<Res<Molecule>>,
     entities: Res<MoleculeEntities>,
     atoms: Query<&AtomPosition>,
@@ -106,12 +107,17 @@ fn show_movie_moment(
     };
     let shot = moment.script.shot(moment.time, centroid);
     let mode = moment.mode.unwrap_or(shot.mode);
-    if let Some(texts) = &shot.style {
-        // Checked when the path was read; the sizes stay the user's.
+    // A style keyframe applies when the movie (each time it starts) reaches it, not every
+    // frame; checked when the path was read, and the sizes stay the user's.
+    if moment.is_added() {
+        *keyed_style = None;
+    }
+    if let Some(texts) = shot.style.as_ref().filter(|&t| keyed_style.as_ref() != Some(t)) {
         let mut keyed = Representation { sizes: style.sizes, ..Default::default() };
         if texts.iter().all(|t| keyed.add(t).is_ok()) && keyed != style.0 {
             style.0 = keyed;
         }
+        *keyed_style = shot.style.clone();
     }
     for (entity, mut transform, mut projection, dof, orbit, autofocus) in &mut cameras {
         let placed = look_transform(&shot.look);

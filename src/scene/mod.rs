@@ -230,12 +230,8 @@ fn restyle_atoms(
     // A new colouring or selection moves no sphere: the draw orders stay.
     if molecule.is_changed() || style.is_changed() {
         revision.geometry += 1;
-        let bonds = if style.draws_bonds() {
-            let styles = if styles.is_empty() { vec![style.base; structure.atoms.len()] } else { styles };
-            style.drawn_bonds(&perceived.of(structure).pairs, &styles)
-        } else {
-            Vec::new()
-        };
+        let bonds =
+            if style.draws_bonds() { style.drawn_bonds(&perceived.of(structure).pairs, style_of) } else { Vec::new() };
         if drawn.0 != bonds {
             drawn.0 = bonds;
             revision.bonds += 1;

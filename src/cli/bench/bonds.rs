@@ -9,7 +9,7 @@ use crate::headless::HeadlessRenderer;
 use crate::optics::LookAt;
 use crate::render::gpu_types::GpuBond;
 use crate::scene::Molecule;
-use crate::structure::{Structure, load_path};
+use crate::structure::{Loaded, Structure, load_path};
 use crate::style::{DrawnBond, Representation, Style};
 use std::error::Error;
 use std::path::Path;
@@ -22,12 +22,12 @@ pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Err
         "{:<32} {:>9} {:>9} {:>11} {:>9} {:>9}",
         "structure", "atoms", "bonds", "perceive ms", "fastest", "ns/atom"
     );
-    let oplsaa = load_path(Path::new("tests/data/adk_oplsaa.pdb"))?.structure;
+    let oplsaa = load_path(Path::new("tests/data/adk_oplsaa.pdb"))?;
     let water = load_path(Path::new("tests/data/writers/water_box_gemmi.pdb.gz"))?.structure;
-    let million = oplsaa.replicate(21);
+    let million = oplsaa.structure.replicate(21);
     let inputs: [(&str, &Structure); 4] = [
         ("adk_open.pdb", &load_path(Path::new("tests/data/adk_open.pdb"))?.structure),
-        ("adk_oplsaa.pdb", &oplsaa),
+        ("adk_oplsaa.pdb", &oplsaa.structure),
         ("water_box_gemmi.pdb.gz", &water),
         ("adk_oplsaa.pdb x 21", &million),
     ];
@@ -63,14 +63,11 @@ pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Err
 }
 
 /// The sharp frame of each style against the spheres frame, drawn in turn.
-fn style_frames(structure: Structure, (width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
+fn style_frames(oplsaa: Loaded, (width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
     let mut renderer = HeadlessRenderer::new(width, height)?;
-    let (centre, radius) = structure.bounding_sphere().unwrap_or_default();
+    let (centre, radius) = oplsaa.structure.bounding_sphere().unwrap_or_default();
     renderer.set_camera(&LookAt::framing(centre, radius, 40.0, width as f32 / height as f32))?;
-    renderer.set_molecule(Molecule::new(
-        "adk_oplsaa.pdb",
-        crate::structure::Loaded { structure, format: crate::structure::Format::Pdb, warnings: Vec::new() },
-    ));
+    renderer.set_molecule(Molecule::new("adk_oplsaa.pdb", oplsaa));
     println!("sharp frames of adk_oplsaa.pdb (47,681 atoms) at {width}x{height} on {}", device_name(&mut renderer));
     println!("{:<16} {:>10} {:>10}", "style", "ms", "/ spheres");
     let styles = Style::ALL.map(|base| Representation { base, ..Default::default() });

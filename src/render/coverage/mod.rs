@@ -73,7 +73,7 @@ pub fn prepare_sharp_passes(
             bonds,
         };
         let mut opaque =
-            |variant| OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, key(variant), bonds);
+            |variant| OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, key(variant));
         let mut view = commands.entity(entity);
         match dof.map(|d| d.mode) {
             Some(DofMode::Reference | DofMode::LensMask) => {
@@ -117,7 +117,7 @@ pub fn atom_pass(
             [atom_draw, bond_draw, None]
         }
         SharpPasses::Coverage { core, shell } => {
-            let shells = atoms.count + if core.draws_bonds() { atoms.bond_count } else { 0 };
+            let shells = atoms.primitive_count();
             let (Some([atom_draw, bond_draw]), Some(shell), Some(order)) =
                 (opaque(core), pipeline_cache.get_render_pipeline(*shell), orders.for_view(view_entity, shells))
             else {

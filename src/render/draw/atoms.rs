@@ -36,6 +36,13 @@ pub struct GpuAtoms {
     pub revision: AtomRevision,
 }
 
+impl GpuAtoms {
+    /// Atoms and drawn bonds: the primitives a draw order lists.
+    pub fn primitive_count(&self) -> u32 {
+        self.count + self.bond_count
+    }
+}
+
 /// Layout of [`GpuAtoms::bind_group`]; created in `RenderStartup`.
 #[derive(Resource)]
 pub struct AtomBindGroupLayout(pub BindGroupLayoutDescriptor);

@@ -14,8 +14,8 @@ pub struct DepthSorter {
 
 impl DepthSorter {
     /// Indices of `depths` (atoms in index order, then bonds) from the farthest to the nearest.
-    /// Depths behind the eye count as 0.
-    pub fn back_to_front(&mut self, depths: impl Iterator<Item = f32>) -> &[u32] {
+    /// Depths behind the eye count as 0. The slice is the sorter's own, for the caller to mark.
+    pub fn back_to_front(&mut self, depths: impl Iterator<Item = f32>) -> &mut [u32] {
         self.keys.clear();
         self.values.clear();
         // Non-negative floats order like their bits; inverting sorts farthest first.
@@ -46,7 +46,7 @@ impl DepthSorter {
             std::mem::swap(&mut self.keys, &mut self.keys_tmp);
             std::mem::swap(&mut self.values, &mut self.values_tmp);
         }
-        &self.values
+        &mut self.values
     }
 }
 

@@ -73,7 +73,6 @@ pub fn extract_draw_orders(
     queue: Res<RenderQueue>,
     mut sorter: Local<DepthSorter>,
     mut depths: Local<Vec<f32>>,
-    mut entries: Local<Vec<u32>>,
 ) {
     let atom_count = atoms.iter().len();
     let count = (atom_count + bonds.0.len()) as u32;
@@ -116,19 +115,15 @@ pub fn extract_draw_orders(
             orders.0.insert(view, GpuDrawOrder { buffer, capacity, count: 0, bind_group, key });
         }
         let gpu = orders.0.get_mut(&view).expect("inserted above");
+        // The sorter numbers bonds after the atoms, as the primitives are; the shaders tell
+        // them by their bit.
+        for entry in order.iter_mut().filter(|i| **i as usize >= atom_count) {
+            *entry |= BOND_ORDER_BIT;
+        }
         if let Some(size) = std::num::NonZeroU64::new(4 * count as u64)
             && let Some(mut staging) = queue.write_buffer_with(&gpu.buffer, 0, size)
         {
-            if bonds.0.is_empty() {
-                staging.copy_from_slice(bytemuck::cast_slice(order));
-            } else {
-                // The sorter numbers bonds after the atoms, as the primitives are; the shaders
-                // tell them by their bit.
-                let atoms = atom_count as u32;
-                entries.clear();
-                entries.extend(order.iter().map(|&i| if i < atoms { i } else { i | BOND_ORDER_BIT }));
-                staging.copy_from_slice(bytemuck::cast_slice(&entries));
-            }
+            staging.copy_from_slice(bytemuck::cast_slice(order));
         }
         gpu.count = count;
         gpu.key = key;

@@ -147,22 +147,16 @@ pub struct OpaquePipelines {
 }
 
 impl OpaquePipelines {
-    /// Specialises `key`'s variant for the atoms and, with `bonds`, for the bonds.
+    /// Specialises `key`'s variant for the atoms and, where `key.bonds`, for the bonds.
     pub fn specialize(
         pipelines: &mut SpecializedRenderPipelines<ImpostorPipeline>,
         cache: &PipelineCache,
         pipeline: &ImpostorPipeline,
         key: ImpostorPipelineKey,
-        bonds: bool,
     ) -> Self {
         let atoms = pipelines.specialize(cache, pipeline, ImpostorPipelineKey { bonds: false, ..key });
-        let bonds = bonds.then(|| pipelines.specialize(cache, pipeline, ImpostorPipelineKey { bonds: true, ..key }));
+        let bonds = key.bonds.then(|| pipelines.specialize(cache, pipeline, key));
         Self { atoms, bonds }
-    }
-
-    /// Whether the bonds are drawn.
-    pub fn draws_bonds(&self) -> bool {
-        self.bonds.is_some()
     }
 
     /// The draws, each pipeline with its instances (the atoms, then the bonds' primitives),
@@ -173,7 +167,7 @@ impl OpaquePipelines {
         atoms: &GpuAtoms,
     ) -> Option<[Option<(&'a RenderPipeline, Range<u32>)>; 2]> {
         let bonds = match self.bonds {
-            Some(id) => Some((cache.get_render_pipeline(id)?, atoms.count..atoms.count + atoms.bond_count)),
+            Some(id) => Some((cache.get_render_pipeline(id)?, atoms.count..atoms.primitive_count())),
             None => None,
         };
         Some([Some((cache.get_render_pipeline(self.atoms)?, 0..atoms.count)), bonds])

@@ -308,7 +308,7 @@ pub fn lens_mask_pass(
         pipeline_cache.get_render_pipeline(mask.occluder_pipeline),
         pipeline_cache.get_render_pipeline(mask.build_pipeline),
         pipeline_cache.get_render_pipeline(mask.resolve_pipeline),
-        orders.for_view(view_entity, atoms.count + atoms.bond_count),
+        orders.for_view(view_entity, atoms.primitive_count()),
     ) else {
         return;
     };
@@ -363,7 +363,7 @@ pub fn lens_mask_pass(
             pass.set_bind_group(2, &mask.group, &band);
             pass.set_bind_group(3, order, &[]);
             // The order lists the atoms and the bonds.
-            pass.draw(0..QUAD_VERTICES, 0..atoms.count + atoms.bond_count);
+            pass.draw(0..QUAD_VERTICES, 0..atoms.primitive_count());
         }
         let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
             label: Some("lens_mask_resolve"),

@@ -187,7 +187,7 @@ pub fn prepare_reference_samples(
             .collect();
         let key =
             ImpostorPipelineKey { format: REFERENCE_SAMPLE_FORMAT, samples: 1, variant: AtomPassVariant::Sharp, bonds };
-        let sample_pipelines = OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, key, bonds);
+        let sample_pipelines = OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, key);
         commands.entity(entity).insert(ReferencePasses { sample_pipelines, sample_offsets });
     }
 }
