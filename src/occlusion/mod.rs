@@ -1,7 +1,7 @@
 //! Ambient occlusion in object space, per atom, from the atoms alone (docs/method.md "Ambient
 //! occlusion"). For each atom, rays leave its surface along each of [`caps::DIRECTIONS`] normals
 //! ω and travel the radius of influence R; a neighbour blocks exactly a cap of those directions
-//! (worked out in [`blocked_cap`]), so the atom's radial visibility v(ω) is one mask, the union
+//! (worked out in [`blocked_sines`]), so the atom's radial visibility v(ω) is one mask, the union
 //! of its neighbours' caps looked up in a table. v is kept as its first-order spherical
 //! harmonics, and the cosine-weighted visibility of the surface point with normal n follows in
 //! closed form: AO(n) = v₀ + ⅔ v₁·n (the clamped-cosine kernel's band-1 factor, Ramamoorthi &
@@ -11,9 +11,10 @@
 pub mod caps;
 
 use crate::spatial::Grid;
-use caps::{DIRECTIONS, Mask, cap_table};
+use caps::{DIRECTIONS, EMPTY, Mask, cap_entries, cap_table};
 use glam::{Vec3, Vec4, Vec4Swizzles};
 use std::ops::ControlFlow;
+use wide::{CmpEq, CmpGe, CmpGt, CmpLt, f32x8, i32x8};
 
 /// An atom's ambient occlusion: the visible fraction of the sky at its surface point of unit
 /// normal n (world space) is `constant + linear · n`, clamped to [0, 1].
@@ -104,17 +105,25 @@ impl OcclusionSettings {
     }
 }
 
-/// The directions ω (as cos(ω, u) > the returned value, u the unit direction from `centre_distance`
-/// away) in which a ray from the surface of an atom of radius `r`, leaving along its normal ω
-/// and travelling `reach`, meets a neighbour of radius `r_j` whose centre is `d` away.
+/// The sine of the angular radius of the cap of directions ω (about u, the unit direction to
+/// the centre) in which rays from a point, travelling `reach`, meet eight spheres of radii
+/// `r_j` whose centres are `offset` away (d = |offset|).
 ///
-/// The ray is t ω for t in [r, r + reach]; it meets the neighbour where
-/// t² − 2 t d cos + d² < r_j², that is cos > g(t) = (t² + d² − r_j²) / (2 t d), for some t.
-/// g is smallest at t = √(d² − r_j²) (the tangent: the cap seen from the centre), so the
-/// blocked set is the cap cos > g(clamp(√(d² − r_j²), r, r + reach)).
-pub fn blocked_cap(r: f32, reach: f32, r_j: f32, d: f32) -> f32 {
-    let t = (d * d - r_j * r_j).max(0.0).sqrt().clamp(r, r + reach);
-    (t * t + d * d - r_j * r_j) / (2.0 * t * d)
+/// The ray is t ω for t in [0, reach]; it meets the sphere where t² − 2 t d cos + d² < r_j²,
+/// that is cos(ω, u) > g(t) = (t² + d² − r_j²) / (2 t d), for some t. g is smallest at the
+/// tangent t = √(d² − r_j²), where the cap is the tangent cone, sin = r_j / d; when the tangent
+/// lies past the ray's end, at t = reach: cos = (reach² + d² − r_j²) / (2 reach d). A sphere
+/// holding the point gives a sine above 1, which the table reads as a hemisphere.
+#[inline(always)]
+pub fn blocked_sines(offset: [f32x8; 3], r_j: f32x8, reach: f32) -> f32x8 {
+    let [x, y, z] = offset;
+    let d2 = x * x + y * y + z * z;
+    let inverse_d = f32x8::ONE / d2.sqrt();
+    let tangent = r_j * inverse_d;
+    let r2 = r_j * r_j;
+    let cos = (d2 - r2 + reach * reach) * inverse_d * (0.5 / reach);
+    let clipped = (f32x8::ONE - cos * cos).fast_max(f32x8::ZERO).sqrt();
+    d2.cmp_gt(r2 + reach * reach).blend(clipped, tangent)
 }
 
 /// Every atom's occlusion by the others within `radius` Å of its surface (`spheres`: centre
@@ -122,18 +131,20 @@ pub fn blocked_cap(r: f32, reach: f32, r_j: f32, d: f32) -> f32 {
 /// the machine's threads.
 pub fn ambient_occlusion(spheres: &[Vec4], radius: f32) -> Vec<Occlusion> {
     let r_max = spheres.iter().filter(|s| s.is_finite()).map(|s| s.w).fold(0.0f32, f32::max);
-    let grid = Grid::new(spheres, (radius + 2.0 * r_max) * 0.25);
+    let grid = Grid::new(spheres, (radius + 2.0 * r_max) / 3.0);
+    let columns = Columns::from_spheres(&grid.spheres);
     // Atoms are taken in the grid's order, so that neighbours' work reads the same memory.
     let mut sorted = vec![Occlusion::NONE; grid.spheres.len()];
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(sorted.len().div_ceil(1024).max(1));
     let chunk = sorted.len().div_ceil(threads).max(1);
     std::thread::scope(|scope| {
         for (c, part) in sorted.chunks_mut(chunk).enumerate() {
-            let grid = &grid;
+            let (grid, columns) = (&grid, &columns);
             scope.spawn(move || {
                 let mut scratch = Scratch::default();
                 for (k, o) in part.iter_mut().enumerate() {
-                    *o = atom_occlusion(grid.spheres[c * chunk + k], grid, radius, r_max, &mut scratch);
+                    let atom = Atom { sphere: grid.spheres[c * chunk + k], radius, r_max };
+                    *o = atom_occlusion(atom, grid, columns, &mut scratch);
                 }
             });
         }
@@ -151,9 +162,10 @@ const NEAR_GAP_ANGSTROM: f32 = 0.5;
 
 /// Bounds on an atom's work, so that a broken or hostile file (thousands of atoms heaped in a
 /// few Å) costs linear time rather than hanging: at most this many near neighbours are seen
-/// from each point (the rest from the centre, as far ones; real structures have at most 36 in
-/// our test files), and at most this many neighbours per Å³ of the ball the atom's rays reach
-/// are taken at all (real ones: at most 0.12, water 0.09; solid matter stays below 0.2).
+/// from each point (real structures have at most 36 in our test files; past it, every
+/// neighbour is also seen from the centre, as far ones), and at most this many neighbours per
+/// Å³ of the ball the atom's rays reach are taken at all (real ones: at most 0.12, water 0.09;
+/// solid matter stays below 0.2).
 const MAX_NEAR: usize = 128;
 const MAX_DENSITY: f32 = 0.5;
 
@@ -172,6 +184,8 @@ pub const SURFACE_POINTS: usize = 16;
 /// time, gives it in 16 reads whatever the set.
 struct SurfacePoints {
     normals: [Vec3; CANDIDATE_POINTS],
+    /// The normals' x, y and z, eight points a lane set, for the burial test.
+    normal_lanes: [[f32x8; 3]; CANDIDATE_POINTS / LANES],
     hemispheres: [Mask; CANDIDATE_POINTS],
     hemisphere_weights: [f32; CANDIDATE_POINTS],
     /// For byte b of a mask and each value of it, the sum of the directions whose bits it sets.
@@ -197,17 +211,147 @@ fn surface_points() -> &'static SurfacePoints {
                 std::array::from_fn(|value| (0..8).filter(|i| value & 1 << i != 0).map(|i| directions[8 * b + i]).sum())
             })
             .collect();
-        let mut points = SurfacePoints { normals, hemispheres, hemisphere_weights: [0.0; CANDIDATE_POINTS], byte_sums };
+        let normal_lanes = std::array::from_fn(|b| {
+            let lane = |axis: usize| f32x8::new(std::array::from_fn(|l| normals[b * LANES + l][axis]));
+            [lane(0), lane(1), lane(2)]
+        });
+        let mut points = SurfacePoints {
+            normals,
+            normal_lanes,
+            hemispheres,
+            hemisphere_weights: [0.0; CANDIDATE_POINTS],
+            byte_sums,
+        };
         points.hemisphere_weights =
             std::array::from_fn(|s| points.normals[s].dot(points.direction_sum(points.hemispheres[s])));
         points
     })
 }
 
+/// Spheres as four columns (centre x, y, z and radius), padded to a whole number of vector
+/// lanes, so that their caps are worked out eight at a time ([`caps_union`]).
+#[derive(Default)]
+struct Columns {
+    x: Vec<f32>,
+    y: Vec<f32>,
+    z: Vec<f32>,
+    w: Vec<f32>,
+    len: usize,
+}
+
+impl Columns {
+    fn clear(&mut self) {
+        self.len = 0;
+    }
+
+    /// Room for `more` spheres past the end, and the lanes of the last batch.
+    fn reserve(&mut self, more: usize) {
+        let size = (self.len + more).next_multiple_of(LANES);
+        if self.x.len() < size {
+            for column in [&mut self.x, &mut self.y, &mut self.z, &mut self.w] {
+                column.resize(size, 0.0);
+            }
+        }
+    }
+
+    /// Appends `sphere` when `keep`, without a branch (the loops that gather neighbours keep
+    /// about half of what they test, which a branch would mispredict). Needs the room of
+    /// [`Self::reserve`].
+    #[inline(always)]
+    fn push_if(&mut self, keep: bool, sphere: Vec4) {
+        let k = self.len;
+        (self.x[k], self.y[k], self.z[k], self.w[k]) = (sphere.x, sphere.y, sphere.z, sphere.w);
+        self.len += usize::from(keep);
+    }
+
+    /// Batch b's lanes: centre x, y, z and radius.
+    #[inline(always)]
+    fn lanes(&self, b: usize) -> [f32x8; 4] {
+        self.lanes_at(b * LANES)
+    }
+
+    /// The eight spheres from `start` on, as lanes (past the end, the padding).
+    #[inline(always)]
+    fn lanes_at(&self, start: usize) -> [f32x8; 4] {
+        let lane = |column: &[f32]| f32x8::new(column[start..start + LANES].try_into().expect("eight lanes"));
+        [lane(&self.x), lane(&self.y), lane(&self.z), lane(&self.w)]
+    }
+
+    /// Appends the spheres of `slots` of `columns` that `keep` accepts (given, a lane each,
+    /// the squared distance of the centre from `centre` and the radius), in order, without a
+    /// branch a sphere.
+    #[inline(always)]
+    fn gather(
+        &mut self,
+        columns: &Columns,
+        slots: std::ops::Range<usize>,
+        centre: Vec3,
+        keep: impl Fn(f32x8, f32x8) -> f32x8,
+    ) {
+        self.reserve(slots.len() + LANES);
+        for start in slots.clone().step_by(LANES) {
+            let [x, y, z, w] = columns.lanes_at(start);
+            let (dx, dy, dz) = (x - centre.x, y - centre.y, z - centre.z);
+            let within = lane_index().cmp_lt(f32x8::splat((slots.end - start) as f32));
+            let bits = (within & keep(dx * dx + dy * dy + dz * dz, w)).move_mask();
+            let [x, y, z, w] = [x, y, z, w].map(f32x8::to_array);
+            for l in 0..LANES {
+                self.push_if(bits & 1 << l != 0, Vec4::new(x[l], y[l], z[l], w[l]));
+            }
+        }
+    }
+
+    fn from_spheres(spheres: &[Vec4]) -> Self {
+        let mut columns = Self::default();
+        columns.reserve(spheres.len() + LANES);
+        for &s in spheres {
+            columns.push_if(true, s);
+        }
+        columns
+    }
+}
+
+/// Lanes of [`f32x8`].
+const LANES: usize = 8;
+
+/// Each lane's number.
+fn lane_index() -> f32x8 {
+    f32x8::from_i32x8(i32x8::new([0, 1, 2, 3, 4, 5, 6, 7]))
+}
+
+/// The union of the caps that the spheres of `spheres` block for rays that leave `origin` and
+/// travel `reach` ([`blocked_sines`]), of the spheres that `keep` (given the offsets to the
+/// centres and the radii, a lane mask) accepts.
+#[inline(always)]
+fn caps_union(spheres: &Columns, origin: Vec3, reach: f32, keep: impl Fn([f32x8; 3], f32x8) -> f32x8) -> Mask {
+    let table = cap_table();
+    let mut union = 0;
+    for b in 0..spheres.len.div_ceil(LANES) {
+        let [x, y, z, w] = spheres.lanes(b);
+        let offset = [x - origin.x, y - origin.y, z - origin.z];
+        let entries = cap_entries(offset, blocked_sines(offset, w, reach));
+        let filled = lane_index().cmp_lt(f32x8::splat((spheres.len - b * LANES) as f32));
+        let kept = (filled & keep(offset, w)).blend(entries, f32x8::splat(EMPTY as f32));
+        for index in kept.fast_trunc_int().to_array() {
+            union |= table.mask(index as u32);
+        }
+    }
+    union
+}
+
+/// An atom whose occlusion is worked out: its sphere, and the settings the whole molecule shares.
+#[derive(Clone, Copy)]
+struct Atom {
+    sphere: Vec4,
+    radius: f32,
+    r_max: f32,
+}
+
 /// What one thread reuses from atom to atom.
 #[derive(Default)]
 struct Scratch {
-    near: Vec<Vec4>,
+    near: Columns,
+    far: Columns,
     /// The near neighbours that overlap the atom (only they can bury a point of its surface),
     /// each as the offset o of its centre and the τ for which the surface point of normal n lies
     /// inside it when n · o >= τ: |r n - o|² <= r_j² is n · o >= (r² + |o|² - r_j²) / 2r.
@@ -215,78 +359,84 @@ struct Scratch {
     exposed: Vec<usize>,
 }
 
-fn atom_occlusion(sphere: Vec4, grid: &Grid, radius: f32, r_max: f32, scratch: &mut Scratch) -> Occlusion {
-    let table = cap_table();
+fn atom_occlusion(atom: Atom, grid: &Grid, columns: &Columns, scratch: &mut Scratch) -> Occlusion {
     let points = surface_points();
-    let (centre, r) = (sphere.truncate(), sphere.w);
+    let (centre, r, radius) = (atom.sphere.truncate(), atom.sphere.w, atom.radius);
     // Neighbours close to the surface shadow its points differently (each point sees them from
     // its own place); farther ones are seen alike from every point, as from the centre.
-    let (near, overlapping) = (&mut scratch.near, &mut scratch.overlapping);
+    let Scratch { near, far, overlapping, exposed } = scratch;
     near.clear();
     overlapping.clear();
-    let mut far: Mask = 0;
-    let ball = r + radius + r_max;
-    let mut budget = (MAX_DENSITY * 4.0 / 3.0 * std::f32::consts::PI * ball * ball * ball) as usize + 64;
-    grid.near(centre, ball, |run, _| {
-        for &other in run {
-            let offset = other.truncate() - centre;
-            let d2 = offset.length_squared();
-            let reach = r + radius + other.w;
-            // The atom itself, or a coincident one (a duplicated record), casts no shadow.
-            if d2 >= reach * reach || d2 < 1.0e-8 {
-                continue;
-            }
-            if budget == 0 {
-                return ControlFlow::Break(());
-            }
-            budget -= 1;
-            let close = r + other.w + NEAR_GAP_ANGSTROM;
-            if d2 < close * close && near.len() < MAX_NEAR {
-                near.push(other);
-                if d2 < (r + other.w) * (r + other.w) {
-                    overlapping.push(offset.extend((r * r + d2 - other.w * other.w) / (2.0 * r)));
-                }
-            } else {
-                let d = d2.sqrt();
-                far |= table.cap(offset, blocked_cap(0.0, r + radius, other.w, d));
-            }
+    // The near ones' centres lie within this of the atom's: within the gap of its surface and
+    // within reach of its rays.
+    let limit = |w: f32x8| w + (r + NEAR_GAP_ANGSTROM.min(radius));
+    let apart = f32x8::splat(1.0e-8);
+    grid.near(centre, r + atom.r_max + NEAR_GAP_ANGSTROM.min(radius), |run, first| {
+        // The atom itself, or a coincident one (a duplicated record), casts no shadow.
+        near.gather(columns, first..first + run.len(), centre, |d2, w| {
+            d2.cmp_lt(limit(w) * limit(w)) & d2.cmp_ge(apart)
+        });
+        if near.len >= MAX_NEAR {
+            near.len = MAX_NEAR;
+            return ControlFlow::Break(());
         }
         ControlFlow::Continue(())
     });
+    for k in 0..near.len {
+        let (offset, r_j) = (Vec3::new(near.x[k], near.y[k], near.z[k]) - centre, near.w[k]);
+        let d2 = offset.length_squared();
+        if d2 < (r + r_j) * (r + r_j) {
+            overlapping.push(offset.extend((r * r + d2 - r_j * r_j) / (2.0 * r)));
+        }
+    }
     // The candidate points no neighbour buries (only one that overlaps the atom can), and of
     // them at most SURFACE_POINTS, evenly through the lattice's order (which spirals over the
-    // sphere), so that they spread over the exposed part.
-    let exposed = &mut scratch.exposed;
+    // sphere), so that they spread over the exposed part. An atom with none is never seen.
     exposed.clear();
-    exposed.extend(
-        (0..CANDIDATE_POINTS).filter(|&s| !overlapping.iter().any(|o| points.normals[s].dot(o.truncate()) >= o.w)),
-    );
+    for (b, [x, y, z]) in points.normal_lanes.iter().enumerate() {
+        let buried = overlapping
+            .iter()
+            .fold(f32x8::ZERO, |buried, o| buried | (*x * o.x + *y * o.y + *z * o.z).cmp_ge(f32x8::splat(o.w)));
+        let mut free = !buried.move_mask() & 0xff;
+        while free != 0 {
+            exposed.push(b * LANES + free.trailing_zeros() as usize);
+            free &= free - 1;
+        }
+    }
     let count = exposed.len().min(SURFACE_POINTS);
+    if count == 0 {
+        return Occlusion::NONE;
+    }
     let pick = |k: usize| exposed[if count > 1 { k * (exposed.len() - 1) / (count - 1) } else { 0 }];
-    // The cosine-weighted visible fraction at each of them, then AO(n) = a + b·n fitted to
-    // them by least squares (normal equations, 4 × 4).
+    // The far neighbours, seen from the centre; with a heap past MAX_NEAR, every neighbour is.
+    let all_far = near.len == MAX_NEAR;
+    let ball = r + radius + atom.r_max;
+    let budget = (MAX_DENSITY * 4.0 / 3.0 * std::f32::consts::PI * ball * ball * ball) as usize + 64;
+    far.clear();
+    grid.near(centre, ball, |run, first| {
+        far.gather(columns, first..first + run.len(), centre, |d2, w| {
+            let reach = w + (r + radius);
+            let far_enough = if all_far { d2.cmp_eq(d2) } else { d2.cmp_ge(limit(w) * limit(w)) };
+            d2.cmp_lt(reach * reach) & d2.cmp_ge(apart) & far_enough
+        });
+        if far.len >= budget { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+    });
+    far.len = far.len.min(budget);
+    let far = caps_union(far, centre, r + radius, |_, w| w.cmp_eq(w));
+    // The cosine-weighted visible fraction at each point (the near neighbours seen from it),
+    // then AO(n) = a + b·n fitted to them by least squares (normal equations, 4 × 4).
     let mut normal_matrix = glam::Mat4::ZERO;
     let mut rhs = Vec4::ZERO;
     for s in (0..count).map(pick) {
         let n = points.normals[s];
         let p = centre + n * r;
-        let mut blocked: Mask = far | !points.hemispheres[s];
-        for other in near.iter() {
-            let offset = other.truncate() - p;
-            // Wholly below the point's horizon: its cap lies in directions not counted.
-            if offset.dot(n) <= -other.w {
-                continue;
-            }
-            let d = offset.length();
-            blocked |= table.cap(offset, blocked_cap(0.0, radius, other.w, d));
-        }
+        // A neighbour wholly below the point's horizon blocks only directions not counted.
+        let above = |[x, y, z]: [f32x8; 3], w: f32x8| (x * n.x + y * n.y + z * n.z).cmp_gt(-w);
+        let blocked = far | caps_union(near, p, radius, above) | !points.hemispheres[s];
         let seen = n.dot(points.direction_sum(!blocked));
         let x = Vec4::new(1.0, n.x, n.y, n.z);
         normal_matrix += glam::Mat4::from_cols(x * x.x, x * x.y, x * x.z, x * x.w);
         rhs += x * (seen / points.hemisphere_weights[s]).clamp(0.0, 1.0);
-    }
-    if normal_matrix.x_axis.x == 0.0 {
-        return Occlusion::NONE;
     }
     // A little ridge on the slope keeps the fit defined when only a few points are exposed.
     normal_matrix += glam::Mat4::from_diagonal(Vec4::new(0.0, 0.1, 0.1, 0.1));

@@ -1,5 +1,6 @@
 use super::*;
 use glam::DVec3;
+use wide::f32x8;
 
 /// Unit vector k of n on a Fibonacci lattice, in f64.
 fn lattice(k: usize, n: usize) -> DVec3 {
@@ -94,7 +95,7 @@ fn matches_brute_force_ray_casting_on_a_peptide() {
         spheres.len(),
         points.len()
     );
-    // Measured 0.948, 0.985, 0.085 and 0.041 (at the 16 points of a fixed lattice, before the
+    // Measured 0.948, 0.986, 0.085 and 0.041 (at the 16 points of a fixed lattice, before the
     // exposed points were picked from 96: 0.88, 0.87 and 0.11 per point). The best function
     // linear in n fitted to the brute force itself (48 points an atom) has a mean error of
     // 0.06-0.07 per point here: no 4-number linear representation reaches 0.05 per point on
@@ -148,13 +149,19 @@ fn a_neighbour_shadows_the_side_that_faces_it() {
 
 #[test]
 fn the_blocked_cap_is_the_tangent_cone_when_the_tangent_point_is_in_reach() {
-    // d = 5, r_j = 3: tangent at t = 4, cos = 4/5.
-    assert!((blocked_cap(1.0, 10.0, 3.0, 5.0) - 0.8).abs() < 1e-6);
-    // Out of reach: the ray ends at t = 2, cos > (4 + 25 - 9) / 20 = 1: nothing blocked.
-    assert!(blocked_cap(1.0, 1.0, 3.0, 5.0) >= 1.0);
-    // A neighbour holding the atom's centre blocks where the surface lies inside it.
-    let cos = blocked_cap(1.0, 5.0, 2.0, 1.5);
-    assert!((cos - (1.0 + 2.25 - 4.0) / 3.0).abs() < 1e-6);
+    let sine = |offset: Vec3, r_j: f32, reach: f32| {
+        let splat = f32x8::splat;
+        blocked_sines([splat(offset.x), splat(offset.y), splat(offset.z)], splat(r_j), reach).to_array()[0]
+    };
+    // d = 5, r_j = 3: tangent at t = 4, sin = 3/5.
+    assert!((sine(Vec3::new(0.0, 3.0, 4.0), 3.0, 10.0) - 0.6).abs() < 1e-6);
+    // The tangent out of reach: the ray ends at t = 2, cos = (4 + 25 - 9) / 20 = 1: nothing.
+    assert!(sine(Vec3::new(5.0, 0.0, 0.0), 3.0, 2.0).abs() < 1e-3);
+    // Ends at t = 3: cos = (9 + 25 - 9) / 30 = 5/6.
+    let clipped = (1.0f32 - 25.0 / 36.0).sqrt();
+    assert!((sine(Vec3::new(0.0, 0.0, -5.0), 3.0, 3.0) - clipped).abs() < 1e-6);
+    // A neighbour holding the point blocks at least its hemisphere.
+    assert!(sine(Vec3::new(1.0, 0.0, 0.0), 2.0, 5.0) > 1.0);
 }
 
 #[test]
