@@ -279,17 +279,22 @@ impl Columns {
 
     /// Appends the spheres of `slots` of `columns` that `keep` accepts (given, a lane each,
     /// the squared distance of the centre from `centre` and the radius), in order, without a
-    /// branch a sphere.
+    /// branch a sphere, until it holds `most` (a run of a heap can hold thousands, so the count
+    /// is checked a batch at a time). Whether it is full.
     #[inline(always)]
     fn gather(
         &mut self,
         columns: &Columns,
         slots: std::ops::Range<usize>,
         centre: Vec3,
+        most: usize,
         keep: impl Fn(f32x8, f32x8) -> f32x8,
-    ) {
-        self.reserve(slots.len() + LANES);
+    ) -> bool {
         for start in slots.clone().step_by(LANES) {
+            if self.len >= most {
+                break;
+            }
+            self.reserve(LANES);
             let [x, y, z, w] = columns.lanes_at(start);
             let (dx, dy, dz) = (x - centre.x, y - centre.y, z - centre.z);
             let within = lane_index().cmp_lt(f32x8::splat((slots.end - start) as f32));
@@ -299,6 +304,9 @@ impl Columns {
                 self.push_if(bits & 1 << l != 0, Vec4::new(x[l], y[l], z[l], w[l]));
             }
         }
+        let full = self.len >= most;
+        self.len = self.len.min(most);
+        full
     }
 
     fn from_spheres(spheres: &[Vec4]) -> Self {
@@ -373,14 +381,10 @@ fn atom_occlusion(atom: Atom, grid: &Grid, columns: &Columns, scratch: &mut Scra
     let apart = f32x8::splat(1.0e-8);
     grid.near(centre, r + atom.r_max + NEAR_GAP_ANGSTROM.min(radius), |run, first| {
         // The atom itself, or a coincident one (a duplicated record), casts no shadow.
-        near.gather(columns, first..first + run.len(), centre, |d2, w| {
+        let full = near.gather(columns, first..first + run.len(), centre, MAX_NEAR, |d2, w| {
             d2.cmp_lt(limit(w) * limit(w)) & d2.cmp_ge(apart)
         });
-        if near.len >= MAX_NEAR {
-            near.len = MAX_NEAR;
-            return ControlFlow::Break(());
-        }
-        ControlFlow::Continue(())
+        if full { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
     });
     for k in 0..near.len {
         let (offset, r_j) = (Vec3::new(near.x[k], near.y[k], near.z[k]) - centre, near.w[k]);
@@ -414,14 +418,13 @@ fn atom_occlusion(atom: Atom, grid: &Grid, columns: &Columns, scratch: &mut Scra
     let budget = (MAX_DENSITY * 4.0 / 3.0 * std::f32::consts::PI * ball * ball * ball) as usize + 64;
     far.clear();
     grid.near(centre, ball, |run, first| {
-        far.gather(columns, first..first + run.len(), centre, |d2, w| {
+        let full = far.gather(columns, first..first + run.len(), centre, budget, |d2, w| {
             let reach = w + (r + radius);
             let far_enough = if all_far { d2.cmp_eq(d2) } else { d2.cmp_ge(limit(w) * limit(w)) };
             d2.cmp_lt(reach * reach) & d2.cmp_ge(apart) & far_enough
         });
-        if far.len >= budget { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+        if full { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
     });
-    far.len = far.len.min(budget);
     let far = caps_union(far, centre, r + radius, |_, w| w.cmp_eq(w));
     // The cosine-weighted visible fraction at each point (the near neighbours seen from it),
     // then AO(n) = a + b·n fitted to them by least squares (normal equations, 4 × 4).

@@ -185,3 +185,21 @@ fn settings_refuse_absurd_values() {
     assert!(OcclusionSettings { radius_angstrom: f32::NAN, ..ok }.validate().is_err());
     assert!(OcclusionSettings { strength: 2.0, ..ok }.validate().is_err());
 }
+
+#[test]
+fn a_heap_of_atoms_stays_within_the_bounds() {
+    // 20,000 atoms in a 5 Å cube (a broken file): every list of neighbours stops at its bound
+    // (inside the grid's runs, which hold thousands here), past which the heap is seen in
+    // part, so its values mean little; they must still come, finite and packable.
+    let mut seed = 7u64;
+    let mut random = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 40) as f32 / (1u64 << 24) as f32 * 5.0
+    };
+    let spheres: Vec<Vec4> = (0..20_000).map(|_| Vec4::new(random(), random(), random(), 1.7)).collect();
+    let occlusion = ambient_occlusion(&spheres, 5.0);
+    assert_eq!(occlusion.len(), spheres.len());
+    for o in occlusion {
+        assert!(o.constant.is_finite() && o.linear.is_finite(), "{o:?}");
+    }
+}
