@@ -254,14 +254,12 @@ impl Columns {
         }
     }
 
-    /// Appends `sphere` when `keep`, without a branch (the loops that gather neighbours keep
-    /// about half of what they test, which a branch would mispredict). Needs the room of
-    /// [`Self::reserve`].
+    /// Appends `sphere`. Needs the room of [`Self::reserve`].
     #[inline(always)]
-    fn push_if(&mut self, keep: bool, sphere: Vec4) {
+    fn push(&mut self, sphere: Vec4) {
         let k = self.len;
         (self.x[k], self.y[k], self.z[k], self.w[k]) = (sphere.x, sphere.y, sphere.z, sphere.w);
-        self.len += usize::from(keep);
+        self.len += 1;
     }
 
     /// Batch b's lanes: centre x, y, z and radius.
@@ -278,9 +276,11 @@ impl Columns {
     }
 
     /// Appends the spheres of `slots` of `columns` that `keep` accepts (given, a lane each,
-    /// the squared distance of the centre from `centre` and the radius), in order, without a
-    /// branch a sphere, until it holds `most` (a run of a heap can hold thousands, so the count
-    /// is checked a batch at a time). Whether it is full.
+    /// the squared distance of the centre from `centre` and the radius), in order, until it
+    /// holds `most` (a run of a heap can hold thousands, so the count is checked a batch at a
+    /// time). Whether it is full. The lanes are tested together and only the kept ones (about
+    /// a third) copied, walking the mask's set bits: 1.1x faster than copying every lane and
+    /// counting only the kept.
     #[inline(always)]
     fn gather(
         &mut self,
@@ -300,8 +300,11 @@ impl Columns {
             let within = lane_index().cmp_lt(f32x8::splat((slots.end - start) as f32));
             let bits = (within & keep(dx * dx + dy * dy + dz * dz, w)).move_mask();
             let [x, y, z, w] = [x, y, z, w].map(f32x8::to_array);
-            for l in 0..LANES {
-                self.push_if(bits & 1 << l != 0, Vec4::new(x[l], y[l], z[l], w[l]));
+            let mut bits = bits;
+            while bits != 0 {
+                let l = bits.trailing_zeros() as usize;
+                self.push(Vec4::new(x[l], y[l], z[l], w[l]));
+                bits &= bits - 1;
             }
         }
         let full = self.len >= most;
@@ -313,7 +316,7 @@ impl Columns {
         let mut columns = Self::default();
         columns.reserve(spheres.len() + LANES);
         for &s in spheres {
-            columns.push_if(true, s);
+            columns.push(s);
         }
         columns
     }
