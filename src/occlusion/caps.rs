@@ -69,15 +69,6 @@ impl CapTable {
         Self { directions, masks }
     }
 
-    /// The directions within the cap about `axis` (any non-zero vector: only its direction
-    /// counts, so callers need not normalise it) whose angular radius has sine `sine` (0 to 1:
-    /// up to a hemisphere), to the table's resolution (axis to the nearest of its cells, radius
-    /// to the nearest of its steps).
-    pub fn cap(&self, axis: Vec3, sine: f32) -> Mask {
-        let splat = f32x8::splat;
-        self.mask(cap_entries([splat(axis.x), splat(axis.y), splat(axis.z)], splat(sine)).to_array()[0] as u32)
-    }
-
     /// The mask of entry `index` ([`cap_entries`]; [`EMPTY`] holds no direction).
     #[inline(always)]
     pub fn mask(&self, index: u32) -> Mask {
@@ -112,6 +103,13 @@ pub fn cap_entries(axis: [f32x8; 3], sine: f32x8) -> f32x8 {
 mod tests {
     use super::*;
 
+    /// The directions within the cap about `axis` whose angular radius has sine `sine`, to the
+    /// table's resolution, as the occlusion's vector lanes look them up.
+    fn cap(table: &CapTable, axis: Vec3, sine: f32) -> Mask {
+        let splat = f32x8::splat;
+        table.mask(cap_entries([splat(axis.x), splat(axis.y), splat(axis.z)], splat(sine)).to_array()[0] as u32)
+    }
+
     #[test]
     fn a_direction_falls_in_the_octahedral_cell_about_it() {
         for k in 0..200 {
@@ -128,13 +126,13 @@ mod tests {
     #[test]
     fn a_cap_holds_the_directions_near_its_axis() {
         let table = cap_table();
-        assert_eq!(table.cap(Vec3::Z, 0.0), 0, "an empty cap");
+        assert_eq!(cap(table, Vec3::Z, 0.0), 0, "an empty cap");
         // A hemisphere holds half the directions, to a few of the lattice's.
-        let half = table.cap(Vec3::new(0.3, -0.5, 0.8).normalize(), 1.0).count_ones() as i32;
+        let half = cap(table, Vec3::new(0.3, -0.5, 0.8).normalize(), 1.0).count_ones() as i32;
         assert!((half - DIRECTIONS as i32 / 2).abs() <= 6, "{half}");
         // Every direction of a 40° cap is within 40° plus the table's resolution of its axis.
         let axis = Vec3::new(-0.6, 0.2, -0.7).normalize();
-        let mask = table.cap(axis, 40f32.to_radians().sin());
+        let mask = cap(table, axis, 40f32.to_radians().sin());
         for (k, d) in table.directions.iter().enumerate() {
             let angle = d.dot(axis).acos().to_degrees();
             if mask & 1 << k != 0 {

@@ -262,12 +262,6 @@ impl Columns {
         self.len += 1;
     }
 
-    /// Batch b's lanes: centre x, y, z and radius.
-    #[inline(always)]
-    fn lanes(&self, b: usize) -> [f32x8; 4] {
-        self.lanes_at(b * LANES)
-    }
-
     /// The eight spheres from `start` on, as lanes (past the end, the padding).
     #[inline(always)]
     fn lanes_at(&self, start: usize) -> [f32x8; 4] {
@@ -297,10 +291,8 @@ impl Columns {
             self.reserve(LANES);
             let [x, y, z, w] = columns.lanes_at(start);
             let (dx, dy, dz) = (x - centre.x, y - centre.y, z - centre.z);
-            let within = lane_index().cmp_lt(f32x8::splat((slots.end - start) as f32));
-            let bits = (within & keep(dx * dx + dy * dy + dz * dz, w)).move_mask();
+            let mut bits = (first_lanes(slots.end - start) & keep(dx * dx + dy * dy + dz * dz, w)).move_mask();
             let [x, y, z, w] = [x, y, z, w].map(f32x8::to_array);
-            let mut bits = bits;
             while bits != 0 {
                 let l = bits.trailing_zeros() as usize;
                 self.push(Vec4::new(x[l], y[l], z[l], w[l]));
@@ -325,9 +317,16 @@ impl Columns {
 /// Lanes of [`f32x8`].
 const LANES: usize = 8;
 
-/// Each lane's number.
-fn lane_index() -> f32x8 {
-    f32x8::from_i32x8(i32x8::new([0, 1, 2, 3, 4, 5, 6, 7]))
+/// The lane mask of the first `count` lanes (all of them from eight on).
+#[inline(always)]
+fn first_lanes(count: usize) -> f32x8 {
+    f32x8::from_i32x8(i32x8::new([0, 1, 2, 3, 4, 5, 6, 7])).cmp_lt(f32x8::splat(count as f32))
+}
+
+/// The lane mask that keeps every lane.
+#[inline(always)]
+fn every_lane() -> f32x8 {
+    f32x8::ZERO.cmp_eq(f32x8::ZERO)
 }
 
 /// The union of the caps that the spheres of `spheres` block for rays that leave `origin` and
@@ -338,11 +337,10 @@ fn caps_union(spheres: &Columns, origin: Vec3, reach: f32, keep: impl Fn([f32x8;
     let table = cap_table();
     let mut union = 0;
     for b in 0..spheres.len.div_ceil(LANES) {
-        let [x, y, z, w] = spheres.lanes(b);
+        let [x, y, z, w] = spheres.lanes_at(b * LANES);
         let offset = [x - origin.x, y - origin.y, z - origin.z];
         let entries = cap_entries(offset, blocked_sines(offset, w, reach));
-        let filled = lane_index().cmp_lt(f32x8::splat((spheres.len - b * LANES) as f32));
-        let kept = (filled & keep(offset, w)).blend(entries, f32x8::splat(EMPTY as f32));
+        let kept = (first_lanes(spheres.len - b * LANES) & keep(offset, w)).blend(entries, f32x8::splat(EMPTY as f32));
         for index in kept.fast_trunc_int().to_array() {
             union |= table.mask(index as u32);
         }
@@ -423,12 +421,12 @@ fn atom_occlusion(atom: Atom, grid: &Grid, columns: &Columns, scratch: &mut Scra
     grid.near(centre, ball, |run, first| {
         let full = far.gather(columns, first..first + run.len(), centre, budget, |d2, w| {
             let reach = w + (r + radius);
-            let far_enough = if all_far { d2.cmp_eq(d2) } else { d2.cmp_ge(limit(w) * limit(w)) };
+            let far_enough = if all_far { every_lane() } else { d2.cmp_ge(limit(w) * limit(w)) };
             d2.cmp_lt(reach * reach) & d2.cmp_ge(apart) & far_enough
         });
         if full { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
     });
-    let far = caps_union(far, centre, r + radius, |_, w| w.cmp_eq(w));
+    let far = caps_union(far, centre, r + radius, |_, _| every_lane());
     // The cosine-weighted visible fraction at each point (the near neighbours seen from it),
     // then AO(n) = a + b·n fitted to them by least squares (normal equations, 4 × 4).
     let mut normal_matrix = glam::Mat4::ZERO;
