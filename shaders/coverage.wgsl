@@ -9,8 +9,8 @@
 //   FLAT_SHADING for a flat view's occlusion alone): the rest, out to
 //   d = r + c, with opacity alpha(d) =
 //   A(d; r, c) / (pi c^2) (optics.wgsl `disc_overlap_parts`), premultiplied and blended "over" back to front (atoms in
-//   view-depth order from `draw_order`), depth-tested against the cores at the surface point
-//   the pinhole ray hits, or beyond the radius at its closest approach (the silhouette).
+//   view-depth order from `draw_order`), depth-tested against the cores at the sphere's depth
+//   where the lens rays it stops pass on average (docs/method.md "Depth of a blurred atom").
 // `d` is the closest approach of the pixel's pinhole ray to the atom centre, so that c -> 0
 // gives back exactly the sharp sphere.
 // The shell's fragment work takes one path, with no branch on the atom: a CPU rasterizer
@@ -119,14 +119,12 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     if (c < r && d < (r - c) - 1.0e-3 * r) || alpha < 1.0 / 1024.0 {
         discard;
     }
-    // Depth is tested at the point nearest to the pinhole ray: its hit inside the radius,
-    // beyond it the silhouette, which lies in the centre plane.
-    var point: vec3<f32>;
-    if d < r {
-        point = ray.dir * sphere_entry(ray.approach, r);
-    } else {
-        point = ray.dir * ray.approach.x;
-    }
+    // Depth is tested where the lens rays that see the atom hit it at their centroid: the
+    // overlap's, d S / A from the centre (X = u S of "Lit shells"). The pinhole ray's own hit,
+    // or the centre plane past the radius, lies behind the core of a larger atom that this one
+    // covers from in front, and the core then showed through the blur as a sharp disc.
+    let centroid = d * overlap.y / max(overlap.x, 1.0e-30);
+    let point = ray.dir * sphere_entry(vec2<f32>(ray.approach.x, centroid), r);
     let albedo = in.albedo;
 #ifdef LENS_AVERAGED_SHADING
     // The footprint's centre lies on the pixel ray at its closest approach to the atom, at

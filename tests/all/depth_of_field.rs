@@ -151,7 +151,7 @@ fn coverage_is_close_to_the_reference_on_adenylate_kinase() {
     let coverage = render_linear(&mut r, DofMode::Coverage, lens, 1);
     let gaussian = render_linear(&mut r, DofMode::BevyGaussian, lens, 1);
     let (s, p) = (ssim(&coverage, &reference, None), psnr(&coverage, &reference, None));
-    assert!(s > 0.955 && p > 27.5, "coverage SSIM {s}, PSNR {p}");
+    assert!(s > 0.96 && p > 28.1, "coverage SSIM {s}, PSNR {p}");
     assert!(s > ssim(&gaussian, &reference, None) - 0.01);
 }
 
@@ -332,4 +332,42 @@ fn lens_mask_coverage_of_one_atom_counts_the_lens_samples_that_see_it() {
     assert!(exact * 10 >= pixels * 9, "only {exact} of {pixels} pixels count exactly the samples that see the atom");
     // A 64-point pattern follows the continuous coverage within a few samples.
     assert!(worst_alpha <= 4.0 / samples as f32, "{worst_alpha}");
+}
+
+/// A blurred carbon ringed by hydrogens a little in front of it, whose centres lie behind its
+/// front surface: the lens rays through its middle reach the hydrogens first from most of the
+/// lens, so in the reference the carbon's grey shows there only mixed with their white. The
+/// coverage mode must agree: its shells are depth-tested against the carbon's opaque core
+/// where the lens rays they stop pass at their centroid (docs/method.md "Depth of a blurred
+/// atom"). Tested at the pinhole ray's hit, or at the centre plane past the radius, they were
+/// hidden behind the core, which then showed as a sharp grey disc (0.28 here against the
+/// reference's 0.85): in a blurred protein, a scatter of dots.
+#[test]
+fn neighbours_in_front_blur_over_a_blurred_core() {
+    let ring = (0..6).map(|k| {
+        let angle = k as f32 * std::f32::consts::TAU / 6.0;
+        (Element::H, Vec3::new(1.5 * angle.cos(), 1.5 * angle.sin(), 1.2))
+    });
+    let list: Vec<_> = std::iter::once((Element::C, Vec3::ZERO)).chain(ring).collect();
+    // c = 4 x 20 / 80 = 1 Å at the atoms, 100 Å away: the carbon (1.7 Å) keeps a core.
+    let lens = Lens { focus_distance: 80.0, aperture_radius: 4.0 };
+    let look = LookAt { eye: Vec3::new(0.0, 0.0, 100.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 8.0 };
+    let centre = |mode: DofMode, samples: u32| {
+        let mut r = HeadlessRenderer::new(SIZE, SIZE).unwrap();
+        r.set_camera(&look).unwrap();
+        r.set_shading(Shading::Flat);
+        r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
+        r.set_molecule(Molecule::new("ring", atoms(&list)));
+        let image = linear(&r.render().unwrap());
+        // The mean of the middle 5 x 5 pixels (0.35 Å across, inside the 0.7 Å core).
+        let middle = SIZE / 2 - 2..SIZE / 2 + 3;
+        let sum: f32 = middle
+            .clone()
+            .flat_map(|y| middle.clone().map(move |x| (x, y)))
+            .map(|(x, y)| image.rgb[(y * SIZE + x) as usize].iter().sum::<f32>() / 3.0)
+            .sum();
+        sum / 25.0
+    };
+    let (reference, coverage) = (centre(DofMode::Reference, 256), centre(DofMode::Coverage, 1));
+    assert!((coverage - reference).abs() < 0.05, "middle: coverage {coverage}, reference {reference}");
 }
