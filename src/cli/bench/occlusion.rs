@@ -17,7 +17,9 @@ use std::time::{Duration, Instant};
 
 pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
     let settings_on = OcclusionSettings { enabled: true, ..OcclusionSettings::default() };
-    println!("molfocus bench --occlusion (radius {} Å)", settings_on.radius_angstrom);
+    // The work splits over the threads in equal parts, so its time scales with their number.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    println!("molfocus bench --occlusion (radius {} Å, {threads} threads)", settings_on.radius_angstrom);
     println!();
     println!("{:<36} {:>9} {:>9} {:>9} {:>9}", "structure", "atoms", "AO ms", "fastest", "ns/atom");
     let oplsaa = load_path(Path::new("tests/data/adk_oplsaa.pdb"))?.structure;
