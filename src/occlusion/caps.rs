@@ -99,6 +99,12 @@ pub fn cap_entries(axis: [f32x8; 3], sine: f32x8) -> f32x8 {
     (cell(fold(py, px)) * AXIS_CELLS as f32 + cell(fold(px, py))) * RADII as f32 + level
 }
 
+/// `v` in every lane, as the lane functions take a vector, for the tests.
+#[cfg(test)]
+pub(super) fn splat_lanes(v: Vec3) -> [f32x8; 3] {
+    [f32x8::splat(v.x), f32x8::splat(v.y), f32x8::splat(v.z)]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,16 +112,14 @@ mod tests {
     /// The directions within the cap about `axis` whose angular radius has sine `sine`, to the
     /// table's resolution, as the occlusion's vector lanes look them up.
     fn cap(table: &CapTable, axis: Vec3, sine: f32) -> Mask {
-        let splat = f32x8::splat;
-        table.mask(cap_entries([splat(axis.x), splat(axis.y), splat(axis.z)], splat(sine)).to_array()[0] as u32)
+        table.mask(cap_entries(splat_lanes(axis), f32x8::splat(sine)).to_array()[0] as u32)
     }
 
     #[test]
     fn a_direction_falls_in_the_octahedral_cell_about_it() {
         for k in 0..200 {
             let v = fibonacci(k, 200);
-            let splat = f32x8::splat;
-            let entry = cap_entries([splat(v.x), splat(v.y), splat(v.z)], splat(0.0)).to_array()[0] as usize;
+            let entry = cap_entries(splat_lanes(v), f32x8::ZERO).to_array()[0] as usize;
             let cell = entry / RADII;
             let centre = (Vec2::new((cell % AXIS_CELLS) as f32, (cell / AXIS_CELLS) as f32) + 0.5) / AXIS_CELLS as f32;
             // A cell reaches at most about 10° from its centre (where the map stretches most).

@@ -284,11 +284,11 @@ impl Columns {
         most: usize,
         keep: impl Fn(f32x8, f32x8) -> f32x8,
     ) -> bool {
+        self.reserve(slots.len());
         for start in slots.clone().step_by(LANES) {
             if self.len >= most {
                 break;
             }
-            self.reserve(LANES);
             let [x, y, z, w] = columns.lanes_at(start);
             let (dx, dy, dz) = (x - centre.x, y - centre.y, z - centre.z);
             let mut bits = (first_lanes(slots.end - start) & keep(dx * dx + dy * dy + dz * dz, w)).move_mask();

@@ -150,8 +150,7 @@ fn a_neighbour_shadows_the_side_that_faces_it() {
 #[test]
 fn the_blocked_cap_is_the_tangent_cone_when_the_tangent_point_is_in_reach() {
     let sine = |offset: Vec3, r_j: f32, reach: f32| {
-        let splat = f32x8::splat;
-        blocked_sines([splat(offset.x), splat(offset.y), splat(offset.z)], splat(r_j), reach).to_array()[0]
+        blocked_sines(caps::splat_lanes(offset), f32x8::splat(r_j), reach).to_array()[0]
     };
     // d = 5, r_j = 3: tangent at t = 4, sin = 3/5.
     assert!((sine(Vec3::new(0.0, 3.0, 4.0), 3.0, 10.0) - 0.6).abs() < 1e-6);

@@ -351,14 +351,13 @@ fn neighbours_in_front_blur_over_a_blurred_core() {
     let list: Vec<_> = std::iter::once((Element::C, Vec3::ZERO)).chain(ring).collect();
     // c = 4 x 20 / 80 = 1 Å at the atoms, 100 Å away: the carbon (1.7 Å) keeps a core.
     let lens = Lens { focus_distance: 80.0, aperture_radius: 4.0 };
-    let look = LookAt { eye: Vec3::new(0.0, 0.0, 100.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 8.0 };
-    let centre = |mode: DofMode, samples: u32| {
-        let mut r = HeadlessRenderer::new(SIZE, SIZE).unwrap();
-        r.set_camera(&look).unwrap();
-        r.set_shading(Shading::Flat);
-        r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
-        r.set_molecule(Molecule::new("ring", atoms(&list)));
-        let image = linear(&r.render().unwrap());
+    let mut r = HeadlessRenderer::new(SIZE, SIZE).unwrap();
+    r.set_camera(&LookAt { eye: Vec3::new(0.0, 0.0, 100.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 8.0 })
+        .unwrap();
+    r.set_shading(Shading::Flat);
+    r.set_molecule(Molecule::new("ring", atoms(&list)));
+    let mut centre = |mode: DofMode, samples: u32| {
+        let image = render_linear(&mut r, mode, lens, samples);
         // The mean of the middle 5 x 5 pixels (0.35 Å across, inside the 0.7 Å core).
         let middle = SIZE / 2 - 2..SIZE / 2 + 3;
         let sum: f32 = middle
