@@ -132,8 +132,8 @@ fn no_bond(out: ptr<function, ImpostorVertex>) {
 fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) -> ImpostorVertex {
     let centre = sphere.xyz;
     // A sphere around the eye or reaching behind it has no silhouette quad in front of the
-    // eye: a degenerate quad.
-    if dot(centre, centre) <= bound * bound * 1.0001 || centre.z > -bound {
+    // eye: a degenerate quad. So has a hidden atom (radius 0), in every pass.
+    if dot(centre, centre) <= bound * bound * 1.0001 || centre.z > -bound || sphere.w <= 0.0 {
         return culled_vertex(atom);
     }
     return quad_vertex(atom, atom, sphere, sphere_quad_vertex(centre, bound, quad_corner(vertex_index)));

@@ -1,6 +1,6 @@
 //! The interactive viewer: a window, the molecule plugins, camera control and the panel.
 
-use crate::focus::{Autofocus, FocusPlugin, SelectedResidues};
+use crate::focus::{Autofocus, FocusPlugin, SelectedAtoms};
 use crate::interact::{InteractPlugin, OrbitCamera};
 use crate::movie::preview::MoviePlugin;
 use crate::occlusion::OcclusionSettings;
@@ -153,11 +153,11 @@ fn select_initially(
     mut commands: Commands,
     initial: Res<InitialSelection>,
     molecule: Res<Molecule>,
-    mut selected: ResMut<SelectedResidues>,
+    mut selected: ResMut<SelectedAtoms>,
     mut problem: ResMut<LoadProblem>,
 ) {
-    match initial.0.residues(&molecule.structure) {
-        Ok(residues) => *selected = SelectedResidues { selection: Some(initial.0.clone()), residues },
+    match SelectedAtoms::typed(&molecule.structure, initial.0.clone()) {
+        Ok(selection) => *selected = selection,
         Err(e) => {
             error!("--select {}: {e}", initial.0);
             problem.0 = Some(format!("--select {}: {e}", initial.0));

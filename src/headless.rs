@@ -305,9 +305,9 @@ impl HeadlessRenderer {
         self.app.world_mut().insert_resource(Coloring(scheme));
     }
 
-    /// Tints these residues (structure indices) as the window tints its selection.
-    pub fn set_highlight(&mut self, residues: Vec<u32>) {
-        self.app.world_mut().insert_resource(Highlight(residues));
+    /// Tints these atoms (structure indices) as the window tints its selection.
+    pub fn set_highlight(&mut self, atoms: Vec<u32>) {
+        self.app.world_mut().insert_resource(Highlight(atoms));
     }
 
     /// Ambient occlusion, worked out in the frame that renders (each frame has its own).

@@ -16,11 +16,14 @@ pub enum Style {
     BallAndStick,
     /// Atoms and bonds at one radius.
     Licorice,
+    /// Not drawn at all, nor picked, nor shadowing others (`hidden:water`: MD files are mostly
+    /// water, and a figure hides it).
+    Hidden,
 }
 
 impl Style {
     /// Every style, in the panel's order.
-    pub const ALL: [Style; 3] = [Style::Spheres, Style::BallAndStick, Style::Licorice];
+    pub const ALL: [Style; 4] = [Style::Spheres, Style::BallAndStick, Style::Licorice, Style::Hidden];
 
     /// The name the command line and the panel use.
     pub fn name(self) -> &'static str {
@@ -28,6 +31,7 @@ impl Style {
             Style::Spheres => "spheres",
             Style::BallAndStick => "ball-and-stick",
             Style::Licorice => "licorice",
+            Style::Hidden => "hidden",
         }
     }
 
@@ -38,7 +42,7 @@ impl Style {
 
     /// Whether the style draws bonds.
     pub fn draws_bonds(self) -> bool {
-        self != Style::Spheres
+        matches!(self, Style::BallAndStick | Style::Licorice)
     }
 }
 
@@ -79,19 +83,21 @@ impl StyleSizes {
         self.bond_radius.map_or(Ok(()), |r| check("--bond-radius", r, 10.0))
     }
 
-    /// The radius an atom of van der Waals radius `vdw` is drawn at in `style`, Å.
+    /// The radius an atom of van der Waals radius `vdw` is drawn at in `style`, Å; 0 for a
+    /// hidden atom, which every pass culls.
     pub fn atom_radius(&self, style: Style, vdw: f32) -> f32 {
         match style {
             Style::Spheres => vdw * self.radius_scale,
             Style::BallAndStick => vdw * self.atom_scale,
             Style::Licorice => self.bond_radius(Style::Licorice).unwrap_or(LICORICE_RADIUS),
+            Style::Hidden => 0.0,
         }
     }
 
     /// The radius of a bond drawn in `style`, Å; None where the style draws no bonds.
     pub fn bond_radius(&self, style: Style) -> Option<f32> {
         let own = match style {
-            Style::Spheres => return None,
+            Style::Spheres | Style::Hidden => return None,
             Style::BallAndStick => BALL_AND_STICK_BOND_RADIUS,
             Style::Licorice => LICORICE_RADIUS,
         };
@@ -119,7 +125,7 @@ impl Representation {
         };
         let style = Style::from_name(name).ok_or_else(|| {
             format!(
-                "--style {text:?}: the style must be spheres, ball-and-stick or licorice (STYLE or STYLE:SELECTION)"
+                "--style {text:?}: the style must be spheres, ball-and-stick, licorice or hidden (STYLE or STYLE:SELECTION)"
             )
         })?;
         match selection {
@@ -150,11 +156,10 @@ impl Representation {
         let mut styles = vec![self.base; structure.atoms.len()];
         let mut problems = Vec::new();
         for (style, selection) in &self.rules {
-            match selection.residues(structure) {
-                Ok(residues) => {
-                    for r in residues {
-                        let atoms = &structure.residues[r as usize].atoms;
-                        styles[atoms.start as usize..atoms.end as usize].fill(*style);
+            match selection.atoms(structure) {
+                Ok(atoms) => {
+                    for i in atoms.indices() {
+                        styles[i as usize] = *style;
                     }
                 }
                 Err(e) => problems.push(e),
@@ -210,7 +215,7 @@ mod tests {
         let mut representation = Representation::default();
         representation.add("licorice:A:2").unwrap();
         representation.add("ball-and-stick:resname GLY").unwrap();
-        assert!(representation.add("cartoon").unwrap_err().contains("spheres, ball-and-stick or licorice"));
+        assert!(representation.add("cartoon").unwrap_err().contains("spheres, ball-and-stick, licorice or hidden"));
         assert!(representation.add("licorice:resname").is_err());
         let mut b = crate::structure::StructureBuilder::with_capacity(6);
         b.begin_chain_in_segment("A", "");

@@ -2,7 +2,7 @@
 //! focus, camera, trajectory frame) to a small `key value` text file whenever that changes, so that scripts and
 //! the end-to-end test can watch the real app react to real input events.
 
-use crate::focus::{Autofocus, SelectedResidues};
+use crate::focus::{Autofocus, SelectedAtoms};
 use crate::interact::{HoveredAtom, OrbitCamera};
 use crate::movie::preview::MovieDraft;
 use crate::playback::Playback;
@@ -33,7 +33,7 @@ pub fn write_state_file(
     mut file: ResMut<StateFile>,
     drawn: Res<DrawnFrames>,
     hovered: Res<HoveredAtom>,
-    selected: Res<SelectedResidues>,
+    selected: Res<SelectedAtoms>,
     playback: Option<Res<Playback>>,
     movie: Option<Res<MovieDraft>>,
     cameras: Query<(&DepthOfFieldSettings, &MoleculeView, Option<&Autofocus>, Option<&OrbitCamera>)>,

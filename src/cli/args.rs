@@ -61,7 +61,8 @@ pub struct StyleArgs {
     /// a cyan wash over what lies behind it.
     #[arg(long)]
     pub focal_plane: bool,
-    /// Tint these residues as the viewer tints its selection (A:42, 40-50, resname HEM, chain B, segid PROA).
+    /// Tint these atoms as the viewer tints its selection (VMD's selection language: A:42,
+    /// `sidechain and within 5 of resname ATP`).
     #[arg(long, value_name = "SELECTION")]
     pub highlight: Option<String>,
     /// Ambient occlusion.
@@ -72,8 +73,9 @@ pub struct StyleArgs {
 /// How atoms and bonds are drawn: styles and sizes.
 #[derive(Args, Clone)]
 pub struct RepresentationArgs {
-    /// spheres | ball-and-stick | licorice for every atom, or STYLE:SELECTION to restyle a
-    /// selection (repeat it: `--style spheres --style licorice:resname ATP`; later ones win).
+    /// spheres | ball-and-stick | licorice | hidden for every atom, or STYLE:SELECTION to
+    /// restyle a selection in VMD's language (repeat it: `--style spheres --style
+    /// licorice:"same residue as within 5 of resname ATP" --style hidden:water`; later ones win).
     #[arg(long, value_name = "STYLE[:SELECTION]")]
     pub style: Vec<String>,
     /// Spheres: multiplies the van der Waals radii.
@@ -159,8 +161,9 @@ impl StyleArgs {
         renderer.set_focal_plane_overlay(self.focal_plane);
         renderer.set_ambient_occlusion(self.occlusion.settings()?);
         if let Some(selection) = &self.highlight {
-            let selection: Selection = selection.parse()?;
-            renderer.set_highlight(selection.residues(structure).map_err(|e| format!("--highlight: {e}"))?);
+            let selection: Selection = selection.parse().map_err(|e| format!("--highlight: {e}"))?;
+            let atoms = selection.atoms(structure).map_err(|e| format!("--highlight: {e}"))?;
+            renderer.set_highlight(atoms.indices().collect());
         }
         Ok(())
     }
@@ -175,8 +178,8 @@ pub struct LensArgs {
     /// View depth of the plane in focus, Å (default: the distance from eye to target).
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
     pub focus_distance: Option<f32>,
-    /// Focus on a residue selection (A:42, A:40-50, 42, resname HEM, chain B, segid PROA): the focal plane
-    /// through the view depth of its centroid.
+    /// Focus on a selection (VMD's language: A:42, 40-50, `resname HEM and name FE`): the focal
+    /// plane through the view depth of its atoms' centroid.
     #[arg(long, value_name = "SELECTION", conflicts_with = "focus_distance")]
     pub focus: Option<String>,
     /// Lens (aperture) radius, Å.
@@ -195,47 +198,12 @@ pub struct LensArgs {
     pub lens_mask_budget: Option<u32>,
 }
 
-// The command line takes the modes and shadings themselves: the modes by the names the panel
-// and the state file show (`DofMode::ALL`, the one list of them), the shadings as the panel's
-// buttons read.
-impl ValueEnum for DofMode {
-    fn value_variants<'a>() -> &'a [Self] {
-        const MODES: [DofMode; 6] = {
-            let mut modes = [DofMode::Off; 6];
-            let mut i = 0;
-            while i < 6 {
-                modes[i] = DofMode::ALL[i].1;
-                i += 1;
-            }
-            modes
-        };
-        &MODES
-    }
-
-    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
-        Some(clap::builder::PossibleValue::new(self.name()))
-    }
-}
-
-impl ValueEnum for Shading {
-    fn value_variants<'a>() -> &'a [Self] {
-        &[Shading::Lit, Shading::Flat]
-    }
-
-    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
-        Some(clap::builder::PossibleValue::new(match self {
-            Shading::Lit => "lit",
-            Shading::Flat => "flat",
-        }))
-    }
-}
-
 impl LensArgs {
     /// The lens for a camera; errors name the offending option.
     pub fn lens(&self, look: &LookAt, structure: &Structure) -> Result<Lens, Box<dyn Error>> {
         let focus_distance = match (&self.focus, self.focus_distance) {
             (Some(selection), _) => {
-                let selection: Selection = selection.parse()?;
+                let selection: Selection = selection.parse().map_err(|e| format!("--focus: {e}"))?;
                 look.view_depth(selection.centroid(structure).map_err(|e| format!("--focus: {e}"))?)
             }
             (None, Some(distance)) => distance,

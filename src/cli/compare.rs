@@ -5,6 +5,7 @@
 
 use super::args::{SceneArgs, check_samples};
 use super::io::{load_molecule, report_lens_mask, save_png};
+use super::stats::median;
 use crate::headless::HeadlessRenderer;
 use crate::optics::NEAR_PLANE_ANGSTROM;
 use crate::quality::{LinearImage, psnr, silhouette_band, ssim};
@@ -56,11 +57,6 @@ struct Row {
 
 fn image_of(frame: &FrameCapture) -> LinearImage {
     LinearImage::from_srgb8(&frame.rgba, frame.width, frame.height)
-}
-
-fn median(mut times: Vec<Duration>) -> Duration {
-    times.sort();
-    times[times.len() / 2]
 }
 
 /// Renders the modes and prints their times and image quality.
@@ -121,7 +117,7 @@ pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
         renderer.set_depth_of_field(settings(mode, 1))?;
         let frame = renderer.render()?;
         renderer.set_benchmark_mode(true);
-        let times = (0..args.frames).map(|_| renderer.timed_frame()).collect();
+        let times: Vec<Duration> = (0..args.frames).map(|_| renderer.timed_frame()).collect();
         renderer.set_benchmark_mode(false);
         save(mode.name(), &frame)?;
         rows.push(score(&frame, mode.name().to_string(), median(times)));
@@ -134,7 +130,7 @@ pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
             report_lens_mask(stats);
         }
         renderer.set_benchmark_mode(true);
-        let times = (0..args.frames).map(|_| renderer.timed_frame()).collect();
+        let times: Vec<Duration> = (0..args.frames).map(|_| renderer.timed_frame()).collect();
         renderer.set_benchmark_mode(false);
         save(&lens_mask_name, &frame)?;
         rows.push(score(&frame, lens_mask_name.clone(), median(times)));

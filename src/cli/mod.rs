@@ -5,9 +5,11 @@
 pub mod args;
 pub mod bench;
 pub mod compare;
+pub mod info;
 pub mod io;
 pub mod record;
 pub mod render;
+pub mod stats;
 
 use crate::app::{ViewerOptions, run_viewer};
 use crate::optics::DofMode;
@@ -39,6 +41,8 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Record a movie from a camera path file (or a turntable) to MP4, GIF or PNG frames.
     Record(record::RecordArgs),
+    /// What a structure holds, or what a selection selects in it (text or JSON).
+    Info(info::InfoArgs),
 }
 
 #[derive(Args)]
@@ -55,7 +59,8 @@ struct ViewArgs {
     /// Lens (aperture) radius to start with, Å (default f/4).
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
     aperture: Option<f32>,
-    /// Residues to select at start (A:42, 40-50, resname HEM, chain B, segid PROA); the focus pulls to them.
+    /// Atoms to select at start, in VMD's selection language (A:42, `protein and name CA`,
+    /// `within 5 of resname HEM`); the focus pulls to them.
     #[arg(long, value_name = "SEL")]
     select: Option<String>,
     /// Start with the focal-plane overlay on.
@@ -85,6 +90,7 @@ pub fn main() -> ExitCode {
         Some(Command::Bench(args)) => bench::run(args),
         Some(Command::Compare(args)) => compare::run(args),
         Some(Command::Record(args)) => record::run(args),
+        Some(Command::Info(args)) => info::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

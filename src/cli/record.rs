@@ -60,7 +60,7 @@ pub struct RecordArgs {
     /// Length of a turntable, s.
     #[arg(long, default_value_t = 8.0, allow_hyphen_values = true)]
     seconds: f32,
-    /// Turntable focus: a residue selection (default: the molecule's centre).
+    /// Turntable focus: a selection (default: the molecule's centre).
     #[arg(long, value_name = "SELECTION")]
     focus: Option<String>,
     /// Turntable lens: f-number, 35 mm equivalent (default f/2; or --aperture).
@@ -112,7 +112,7 @@ fn load_script(args: &RecordArgs) -> Result<(Script, Molecule, Option<Trajectory
     let structure = &molecule.structure;
     let script = match (script_path, args.turntable) {
         (Some(path), _) => {
-            let focus = path.focus_residues(structure).map_err(|e| format!("{}: {e}", args.input.display()))?;
+            let focus = path.focus_atoms(structure).map_err(|e| format!("{}: {e}", args.input.display()))?;
             Script::Path { path, focus }
         }
         (None, Some(degrees)) => {
@@ -138,8 +138,9 @@ fn load_script(args: &RecordArgs) -> Result<(Script, Molecule, Option<Trajectory
                 .focus
                 .as_ref()
                 .map(|text| {
-                    let selection: Selection = text.parse()?;
-                    selection.residues(structure).map_err(|e| Box::<dyn Error>::from(format!("--focus: {e}")))
+                    let selection: Selection = text.parse().map_err(|e| format!("--focus: {e}"))?;
+                    let atoms = selection.atoms(structure).map_err(|e| format!("--focus: {e}"))?;
+                    Ok::<_, Box<dyn Error>>(atoms.indices().collect::<Vec<u32>>())
                 })
                 .transpose()?;
             let turn = Turntable { start, degrees, seconds: args.seconds, aperture_radius, mode: DofMode::Coverage };

@@ -1,4 +1,4 @@
-//! Focus as part of the camera: autofocus puts the focal plane on the selected residues, at
+//! Focus as part of the camera: autofocus puts the focal plane on the selected atoms, at
 //! the view depth of their centroid or of their nearest atom surface (with nothing selected, on
 //! the molecule's centre), and keeps it there as the camera or the atoms move, through a focus
 //! pull rather than a jump. Manual focus (the slider, a click on an atom) switches it off.
@@ -9,39 +9,60 @@ pub use pull::FocusPull;
 
 use crate::render::DepthOfFieldSettings;
 use crate::scene::{AtomBounds, AtomPosition, AtomRadius, Highlight, Molecule, MoleculeEntities, SceneSystems};
-use crate::selection::Selection;
+use crate::selection::{Selection, SelectionError};
 use crate::structure::Structure;
 use bevy::prelude::*;
 
-/// The residues the user selected (structure indices, in the order picked) and the typed
-/// selection they came from, if one names them all.
+/// The viewer's selection: a set of atoms, the residues that hold them, and the typed selection
+/// they came from (clicks select whole residues; a typed selection any atoms).
 #[derive(Resource, Default, Clone, Debug, PartialEq)]
-pub struct SelectedResidues {
-    /// The typed selection, when one names exactly the residues.
+pub struct SelectedAtoms {
+    /// The typed selection, when one names exactly the atoms.
     pub selection: Option<Selection>,
-    /// Structure residue indices, in the order picked.
+    /// Structure atom indices, in file order.
+    pub atoms: Vec<u32>,
+    /// The residues that hold them: in the order picked for clicks, in file order for a typed
+    /// selection.
     pub residues: Vec<u32>,
 }
 
-impl SelectedResidues {
+impl SelectedAtoms {
+    /// What a typed selection selects; selecting nothing is an error.
+    pub fn typed(structure: &Structure, selection: Selection) -> Result<Self, SelectionError> {
+        let atoms = selection.atoms(structure)?;
+        let residues = atoms.residues(structure);
+        Ok(Self { atoms: atoms.indices().collect(), residues, selection: Some(selection) })
+    }
+
     /// Just this residue, with the selection that names it.
     pub fn only(structure: &Structure, residue: u32) -> Self {
         let selection = Selection::of_residue(structure, &structure.residues[residue as usize]);
-        Self { selection: Some(selection), residues: vec![residue] }
+        Self {
+            selection: Some(selection),
+            atoms: structure.residues[residue as usize].atoms.clone().collect(),
+            residues: vec![residue],
+        }
     }
 
-    /// Adds the residue, or takes it out if it is already selected (shift-click).
+    /// Adds the residue's atoms, or takes them out if the residue is already selected
+    /// (shift-click).
     pub fn toggled(&self, structure: &Structure, residue: u32) -> Self {
         let mut residues = self.residues.clone();
+        let range = structure.residues[residue as usize].atoms.clone();
+        let mut atoms: Vec<u32> = self.atoms.iter().copied().filter(|a| !range.contains(a)).collect();
         match residues.iter().position(|&r| r == residue) {
             Some(i) => {
                 residues.remove(i);
             }
-            None => residues.push(residue),
+            None => {
+                residues.push(residue);
+                atoms.extend(range);
+                atoms.sort_unstable();
+            }
         }
         match residues[..] {
-            [one] => Self::only(structure, one),
-            _ => Self { selection: None, residues },
+            [one] if atoms.len() == structure.residues[one as usize].atoms.len() => Self::only(structure, one),
+            _ => Self { selection: None, atoms, residues },
         }
     }
 
@@ -56,7 +77,7 @@ impl SelectedResidues {
         (count > 0).then(|| Self::only(structure, next as u32))
     }
 
-    /// Whether the residue is selected.
+    /// Whether the residue holds a selected atom.
     pub fn contains(&self, residue: u32) -> bool {
         self.residues.contains(&residue)
     }
@@ -113,26 +134,26 @@ pub fn focus_target(
     })
 }
 
-/// Autofocus on the selected residues, and their highlight.
+/// Autofocus on the selected atoms, and their highlight.
 pub struct FocusPlugin;
 
 impl Plugin for FocusPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<SelectedResidues>().add_systems(
+        app.init_resource::<SelectedAtoms>().add_systems(
             PostUpdate,
             (
                 (engage_autofocus_on_new_selection, autofocus_on_selection_or_molecule)
                     .chain()
                     .after(bevy::transform::TransformSystems::Propagate),
-                highlight_selection.run_if(resource_changed::<SelectedResidues>).before(SceneSystems::Style),
+                highlight_selection.run_if(resource_changed::<SelectedAtoms>).before(SceneSystems::Style),
             ),
         );
     }
 }
 
 /// Picking a residue means "look here": a new selection switches autofocus back on.
-fn engage_autofocus_on_new_selection(selected: Res<SelectedResidues>, mut cameras: Query<&mut Autofocus>) {
-    if !selected.is_changed() || selected.residues.is_empty() {
+fn engage_autofocus_on_new_selection(selected: Res<SelectedAtoms>, mut cameras: Query<&mut Autofocus>) {
+    if !selected.is_changed() || selected.atoms.is_empty() {
         return;
     }
     for mut autofocus in &mut cameras {
@@ -142,23 +163,24 @@ fn engage_autofocus_on_new_selection(selected: Res<SelectedResidues>, mut camera
     }
 }
 
-fn highlight_selection(selected: Res<SelectedResidues>, mut highlight: ResMut<Highlight>) {
-    if highlight.0 != selected.residues {
-        highlight.0 = selected.residues.clone();
+fn highlight_selection(selected: Res<SelectedAtoms>, mut highlight: ResMut<Highlight>) {
+    if highlight.0 != selected.atoms {
+        highlight.0 = selected.atoms.clone();
     }
 }
 
 fn autofocus_on_selection_or_molecule(
     time: Res<Time>,
     molecule: Option<Res<Molecule>>,
-    selected: Res<SelectedResidues>,
+    selected: Res<SelectedAtoms>,
     bounds: Res<AtomBounds>,
     entities: Res<MoleculeEntities>,
     atoms: Query<(&AtomPosition, &AtomRadius)>,
     mut cameras: Query<(&GlobalTransform, &mut Autofocus, &mut DepthOfFieldSettings)>,
 ) {
-    let Some(molecule) = molecule else { return };
-    let structure = &molecule.structure;
+    if molecule.is_none() {
+        return;
+    }
     for (transform, mut autofocus, mut dof) in &mut cameras {
         if !autofocus.enabled {
             if autofocus.pull.is_some() || autofocus.target.is_some() {
@@ -167,15 +189,16 @@ fn autofocus_on_selection_or_molecule(
             continue;
         }
         let (eye, forward) = (transform.translation(), transform.forward().as_vec3());
-        let target = if selected.residues.is_empty() {
+        let target = if selected.atoms.is_empty() {
             // Nothing selected: the molecule's centre, so that a molecule opens in focus and
             // stays so as one zooms and orbits.
             bounds.0.map(|(centre, _)| forward.dot(centre - eye))
         } else {
-            let selected_atoms = selected.residues.iter().flat_map(|&r| {
-                let range = structure.residues[r as usize].atoms.clone();
-                range.filter_map(|i| entities.atoms.get(i as usize)).filter_map(|&e| atoms.get(e).ok())
-            });
+            let selected_atoms = selected
+                .atoms
+                .iter()
+                .filter_map(|&i| entities.atoms.get(i as usize))
+                .filter_map(|&e| atoms.get(e).ok());
             focus_target(eye, forward, autofocus.point, selected_atoms.map(|(p, r)| (p.0, r.0)))
         };
         let Some(target) = target.map(|t| t.max(0.01)) else { continue };
@@ -217,15 +240,16 @@ mod tests {
     #[test]
     fn clicks_and_steps_edit_the_selection() {
         let s = three_residues();
-        let one = SelectedResidues::only(&s, 1);
+        let one = SelectedAtoms::only(&s, 1);
         assert_eq!(one.selection.as_ref().map(|s| s.to_string()).as_deref(), Some("A:6"));
         let two = one.toggled(&s, 2);
         assert_eq!((two.residues.as_slice(), two.selection.is_none()), ([1, 2].as_slice(), true));
+        assert_eq!(two.atoms, [1, 2]);
         let back = two.toggled(&s, 1);
-        assert_eq!(back, SelectedResidues::only(&s, 2));
-        assert_eq!(back.stepped(&s, 1).unwrap(), SelectedResidues::only(&s, 0), "wraps");
-        assert_eq!(back.stepped(&s, -1).unwrap(), SelectedResidues::only(&s, 1));
-        assert_eq!(SelectedResidues::default().stepped(&s, -1).unwrap(), SelectedResidues::only(&s, 0));
-        assert!(SelectedResidues::default().stepped(&Structure::default(), 1).is_none());
+        assert_eq!(back, SelectedAtoms::only(&s, 2));
+        assert_eq!(back.stepped(&s, 1).unwrap(), SelectedAtoms::only(&s, 0), "wraps");
+        assert_eq!(back.stepped(&s, -1).unwrap(), SelectedAtoms::only(&s, 1));
+        assert_eq!(SelectedAtoms::default().stepped(&s, -1).unwrap(), SelectedAtoms::only(&s, 0));
+        assert!(SelectedAtoms::default().stepped(&Structure::default(), 1).is_none());
     }
 }

@@ -2,7 +2,7 @@
 //! one table of shortcuts (which the help panel shows), and the systems that carry the lens and
 //! selection commands out (the camera ones are in `orbit`, the help panel's in `ui`).
 
-use crate::focus::{Autofocus, SelectedResidues};
+use crate::focus::{Autofocus, SelectedAtoms};
 use crate::render::{DepthOfFieldSettings, DofMode, MoleculeView};
 use crate::scene::Molecule;
 use bevy::prelude::*;
@@ -135,7 +135,7 @@ pub fn apply_lens_commands(
 pub fn apply_selection_commands(
     mut requests: MessageReader<ViewerCommand>,
     molecule: Option<Res<Molecule>>,
-    mut selected: ResMut<SelectedResidues>,
+    mut selected: ResMut<SelectedAtoms>,
 ) {
     let Some(molecule) = molecule else { return };
     for request in requests.read() {
@@ -143,7 +143,7 @@ pub fn apply_selection_commands(
             ViewerCommand::NextResidue => 1,
             ViewerCommand::PreviousResidue => -1,
             ViewerCommand::ClearSelection => {
-                *selected = SelectedResidues::default();
+                *selected = SelectedAtoms::default();
                 continue;
             }
             _ => continue,

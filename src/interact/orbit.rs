@@ -5,7 +5,7 @@
 //! flights, not jumps.
 
 use super::commands::ViewerCommand;
-use crate::focus::{Autofocus, SelectedResidues};
+use crate::focus::{Autofocus, SelectedAtoms};
 use crate::optics::LookAt;
 use crate::render::DepthOfFieldSettings;
 use crate::scene::{AtomPosition, AtomRadius, Molecule, MoleculeEntities};
@@ -205,7 +205,7 @@ fn start_flights(
     mut commands: Commands,
     mut requests: MessageReader<ViewerCommand>,
     molecule: Option<Res<Molecule>>,
-    selected: Option<Res<SelectedResidues>>,
+    selected: Option<Res<SelectedAtoms>>,
     entities: Res<MoleculeEntities>,
     atoms: Query<(&AtomPosition, &AtomRadius)>,
     mut cameras: Query<(Entity, &OrbitCamera, &Projection, &Camera, Option<&mut Autofocus>)>,
@@ -217,13 +217,14 @@ fn start_flights(
                 ViewerCommand::FrameSelection => {
                     let Some(molecule) = &molecule else { continue };
                     let structure = &molecule.structure;
-                    let residues = selected.as_ref().map_or(&[][..], |s| &s.residues[..]);
+                    let chosen = selected.as_ref().map_or(&[][..], |s| &s.atoms[..]);
                     // Nothing selected frames everything, as ChimeraX `view` does.
-                    let atom_range = |r: &u32| structure.residues[*r as usize].atoms.clone();
-                    let indices: Vec<u32> = if residues.is_empty() {
-                        (0..structure.atoms.len() as u32).collect()
+                    let everything: Vec<u32>;
+                    let indices = if chosen.is_empty() {
+                        everything = (0..structure.atoms.len() as u32).collect();
+                        &everything[..]
                     } else {
-                        residues.iter().flat_map(atom_range).collect()
+                        chosen
                     };
                     let spheres = indices
                         .iter()
@@ -234,7 +235,7 @@ fn start_flights(
                     // Some room around the selection: a lone residue is seen among its neighbours.
                     let radius = (radius + FRAMING_MARGIN).max(MIN_FRAMED_RADIUS);
                     let (fov, aspect) = fov_and_aspect(projection, camera);
-                    if let Some(mut autofocus) = autofocus.filter(|a| !a.enabled && !residues.is_empty()) {
+                    if let Some(mut autofocus) = autofocus.filter(|a| !a.enabled && !chosen.is_empty()) {
                         autofocus.enabled = true;
                     }
                     orbit.framing(centre, radius, fov, aspect)

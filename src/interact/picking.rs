@@ -4,7 +4,7 @@
 //! background clears the selection, and ctrl + click puts the focal plane on the atom's
 //! surface by hand.
 
-use crate::focus::{Autofocus, SelectedResidues};
+use crate::focus::{Autofocus, SelectedAtoms};
 use crate::render::DepthOfFieldSettings;
 use crate::scene::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, DrawnBonds, Molecule, MoleculeEntities};
 use bevy::prelude::*;
@@ -20,7 +20,8 @@ pub fn nearest_hit<K>(origin: Vec3, dir: Vec3, spheres: impl Iterator<Item = (K,
             let t = oc.dot(dir);
             let closest2 = oc.length_squared() - t * t;
             let half = (radius * radius - closest2).sqrt();
-            (closest2 <= radius * radius && t + half > 0.0)
+            // A hidden atom (radius 0) is not there to pick.
+            (radius > 0.0 && closest2 <= radius * radius && t + half > 0.0)
                 .then_some((key, if t - half > 0.0 { t - half } else { t + half }))
         })
         .min_by(|a, b| a.1.total_cmp(&b.1))
@@ -141,7 +142,7 @@ pub fn pick_on_click(
     egui: Option<Res<EguiWantsInput>>,
     molecule: Option<Res<Molecule>>,
     targets: PickTargets,
-    mut selected: ResMut<SelectedResidues>,
+    mut selected: ResMut<SelectedAtoms>,
     mut cameras: Query<(&Camera, &GlobalTransform, &mut DepthOfFieldSettings, Option<&mut Autofocus>)>,
     mut pressed_at: Local<Option<Vec2>>,
 ) {
@@ -174,9 +175,9 @@ pub fn pick_on_click(
             let structure = &molecule.structure;
             let residue = structure.atoms[atom as usize].residue;
             *selected =
-                if shift { selected.toggled(structure, residue) } else { SelectedResidues::only(structure, residue) };
+                if shift { selected.toggled(structure, residue) } else { SelectedAtoms::only(structure, residue) };
         }
-        None if !shift && !ctrl && !selected.residues.is_empty() => *selected = SelectedResidues::default(),
+        None if !shift && !ctrl && !selected.residues.is_empty() => *selected = SelectedAtoms::default(),
         None => {}
     }
 }

@@ -1,4 +1,4 @@
-//! Camera path files: keyframes at times (s) with a look-at camera, focus (a residue selection
+//! Camera path files: keyframes at times (s) with a look-at camera, focus (a selection
 //! or a distance), lens and depth-of-field mode, an optional trajectory frame, and the easing
 //! of the segment each starts. RON, human-editable, versioned; see `docs/camera-path.md`.
 //! Evaluating a path at a time gives the shot: camera (eye and target on a C1 spline, the up
@@ -22,7 +22,8 @@ pub const PATH_VERSION: u32 = 1;
 pub enum Focus {
     /// View depth of the plane in focus, Å.
     Distance(f32),
-    /// The view depth of these residues' centroid (as `--focus`), following them as they move.
+    /// The view depth of the centroid of the atoms a selection names (as `--focus`: `"42"`,
+    /// `"resname ATP and noh"`), following them as they move.
     Residues(String),
 }
 
@@ -216,9 +217,9 @@ impl CameraPath {
         self.keyframes.iter().map(|k| k.time).collect()
     }
 
-    /// The residues each focus keyframe names, resolved against `structure` (an unknown
-    /// residue is an error naming the keyframe).
-    pub fn focus_residues(&self, structure: &Structure) -> Result<Vec<Option<Vec<u32>>>, String> {
+    /// The atoms each focus keyframe selects, resolved against `structure` (a selection that
+    /// selects nothing is an error naming the keyframe).
+    pub fn focus_atoms(&self, structure: &Structure) -> Result<Vec<Option<Vec<u32>>>, String> {
         self.keyframes
             .iter()
             .enumerate()
@@ -226,8 +227,8 @@ impl CameraPath {
                 Some(Focus::Residues(text)) => {
                     let selection: Selection = text.parse().map_err(|e| format!("keyframe {}: {e}", i + 1))?;
                     selection
-                        .residues(structure)
-                        .map(Some)
+                        .atoms(structure)
+                        .map(|atoms| Some(atoms.indices().collect()))
                         .map_err(|e| format!("keyframe {}: focus {text}: {e}", i + 1))
                 }
                 _ => Ok(None),
@@ -235,7 +236,7 @@ impl CameraPath {
             .collect()
     }
 
-    /// The shot at time `t`. `focus_point` gives the centroid of a focus keyframe's residues
+    /// The shot at time `t`. `focus_point` gives the centroid of a focus keyframe's atoms
     /// (by keyframe index) where the atoms are at this time.
     pub fn shot(&self, t: f32, focus_point: impl Fn(usize) -> Option<Vec3>) -> Shot {
         let keys = &self.keyframes;
@@ -392,7 +393,7 @@ mod tests {
             ),
             (
                 "(version: 1, keyframes: [(time: 0, eye: (0,0,5), target: (0,0,0), focus: Residues(\"A:\")), (time: 1, eye: (0,0,6), target: (0,0,0))])",
-                "cannot read selection",
+                "unknown word \"A:\" at column 1",
             ),
         ];
         for (text, needle) in cases {

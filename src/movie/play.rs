@@ -97,11 +97,11 @@ fn show_movie_moment(
         With<MoleculeView>,
     >,
 ) {
-    let centroid = |residues: &[u32]| {
-        let structure = &molecule.as_ref()?.structure;
-        let indices = residues.iter().filter_map(|&r| structure.residues.get(r as usize)).flat_map(|r| r.atoms.clone());
-        let (sum, n) = indices
-            .filter_map(|i| entities.atoms.get(i as usize).and_then(|&e| atoms.get(e).ok()))
+    let centroid = |selected: &[u32]| {
+        molecule.as_ref()?;
+        let (sum, n) = selected
+            .iter()
+            .filter_map(|&i| entities.atoms.get(i as usize).and_then(|&e| atoms.get(e).ok()))
             .fold((Vec3::ZERO, 0usize), |(s, n), p| (s + p.0, n + 1));
         (n > 0).then(|| sum / n as f32)
     };

@@ -4,7 +4,7 @@
 
 use super::play::MovieSystems;
 use super::{CameraPath, Focus, Keyframe, MovieMoment, MovieSamples, Script, path::PATH_VERSION};
-use crate::focus::{Autofocus, SelectedResidues};
+use crate::focus::{Autofocus, SelectedAtoms};
 use crate::interact::{OrbitCamera, ViewerCommand};
 use crate::occlusion::OcclusionSettings;
 use crate::playback::Playback;
@@ -100,7 +100,7 @@ fn keyframe_from_view(
     projection: &Projection,
     dof: &DepthOfFieldSettings,
     autofocus: Option<&Autofocus>,
-    selected: &SelectedResidues,
+    selected: &SelectedAtoms,
     (frame, style): (Option<f32>, Option<Vec<String>>),
     time: f32,
 ) -> Keyframe {
@@ -131,7 +131,7 @@ fn keyframe_from_view(
 fn add_keyframe_on_request(
     mut requests: MessageReader<ViewerCommand>,
     mut draft: ResMut<MovieDraft>,
-    selected: Option<Res<SelectedResidues>>,
+    selected: Option<Res<SelectedAtoms>>,
     playback: Option<Res<Playback>>,
     style: Option<Res<MoleculeStyle>>,
     cameras: Query<(&GlobalTransform, &OrbitCamera, &Projection, &DepthOfFieldSettings, Option<&Autofocus>)>,
@@ -172,7 +172,7 @@ fn preview_movie(
     }
     let Some(molecule) = molecule else { return };
     // Resolved each frame: the draft and the molecule may change while it plays.
-    let focus = match draft.path.focus_residues(&molecule.structure) {
+    let focus = match draft.path.focus_atoms(&molecule.structure) {
         Ok(focus) => focus,
         Err(e) => {
             (draft.preview, draft.message) = (None, Some(e));

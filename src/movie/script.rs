@@ -1,4 +1,4 @@
-//! What a movie shows when: a keyframed camera path or a turntable, with the residues each
+//! What a movie shows when: a keyframed camera path or a turntable, with the atoms each
 //! focus follows resolved against the structure. Plain Rust; `play` shows it through the app's
 //! systems, in the window's preview and in `molfocus record` alike.
 
@@ -9,18 +9,18 @@ use glam::Vec3;
 /// A movie: what it shows when.
 #[derive(Clone, Debug)]
 pub enum Script {
-    /// A camera path; `focus[k]` holds the residues keyframe `k` focuses on, if any.
+    /// A camera path; `focus[k]` holds the atoms keyframe `k` focuses on, if any.
     Path {
         /// The keyframes.
         path: CameraPath,
-        /// Per keyframe, the residues it focuses on.
+        /// Per keyframe, the atoms (structure indices) it focuses on.
         focus: Vec<Option<Vec<u32>>>,
     },
-    /// A turntable, focused on these residues (None: the centre of the turn).
+    /// A turntable, focused on these atoms (None: the centre of the turn).
     Turntable {
         /// The turn.
         turn: Turntable,
-        /// The residues it focuses on.
+        /// The atoms (structure indices) it focuses on.
         focus: Option<Vec<u32>>,
     },
 }
@@ -34,7 +34,7 @@ impl Script {
         }
     }
 
-    /// The shot at time `t`; `centroid` says where the centroid of some residues is now.
+    /// The shot at time `t`; `centroid` says where the centroid of some atoms is now.
     pub fn shot(&self, t: f32, centroid: impl Fn(&[u32]) -> Option<Vec3>) -> Shot {
         match self {
             Script::Path { path, focus } => path.shot(t, |key| focus[key].as_deref().and_then(&centroid)),

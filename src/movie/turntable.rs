@@ -1,5 +1,5 @@
 //! `molfocus record --turntable DEGREES --seconds S FILE`: the camera circles the molecule's
-//! vertical axis at constant angular speed, focused on its centre or on a residue selection.
+//! vertical axis at constant angular speed, focused on its centre or on a selection.
 
 use super::Shot;
 use crate::optics::{DofMode, Lens, LookAt};

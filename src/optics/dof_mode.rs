@@ -1,8 +1,9 @@
 //! The depth-of-field modes a camera can be in, and their lens-sample limits. Plain Rust, so
 //! that camera paths and command lines name modes without the renderer.
 
-/// How depth of field is drawn.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+/// How depth of field is drawn. The command line names the modes as `ALL` does (clap's
+/// kebab-case of the variants; a test ties the two).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
 pub enum DofMode {
     /// Pinhole camera: everything sharp.
     #[default]
@@ -63,3 +64,20 @@ pub const MAX_LENS_MASK_SAMPLES: u32 = 256;
 pub const MAX_SAMPLES: u32 = 65536;
 
 const _: () = assert!(MAX_LENS_MASK_SAMPLES.is_multiple_of(32));
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::ValueEnum;
+
+    #[test]
+    fn the_command_line_names_modes_as_the_panel_does() {
+        let derived: Vec<String> =
+            DofMode::value_variants().iter().map(|m| m.to_possible_value().unwrap().get_name().to_string()).collect();
+        let listed: Vec<&str> = DofMode::ALL.iter().map(|(name, _)| *name).collect();
+        assert_eq!(derived, listed);
+        for (name, mode) in DofMode::ALL {
+            assert_eq!(DofMode::from_str(name, false), Ok(mode));
+        }
+    }
+}

@@ -4,8 +4,9 @@ use bevy::math::{Mat4, Vec2, Vec4};
 use bevy::render::render_resource::{ShaderType, TextureFormat};
 
 /// How atoms are lit; the shaders get the values as the shader defs `SHADING_LIT` and
-/// `SHADING_FLAT` (`SHADING_*` in shaders/shading.wgsl).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+/// `SHADING_FLAT` (`SHADING_*` in shaders/shading.wgsl); the command line calls them `lit`
+/// and `flat`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum)]
 pub enum Shading {
     /// Blinn-Phong with a head light and a little ambient.
     #[default]

@@ -77,7 +77,7 @@ impl PerceivedBonds {
     }
 }
 
-/// Residues (structure indices) drawn with the selection tint.
+/// Atoms (structure indices) drawn with the selection tint.
 #[derive(Resource, Clone, Debug, Default, PartialEq, Eq)]
 pub struct Highlight(pub Vec<u32>);
 
@@ -215,16 +215,16 @@ fn restyle_atoms(
     let styles = if style.rules.is_empty() { Vec::new() } else { style.atom_styles(structure).0 };
     let style_of = |i: usize| styles.get(i).copied().unwrap_or(style.base);
     let palette = Palette::new(structure, coloring.0);
-    let mut highlighted_residue = vec![false; structure.residues.len()];
-    for &r in &highlight.0 {
-        if let Some(flag) = highlighted_residue.get_mut(r as usize) {
+    let mut highlighted_atom = vec![false; structure.atoms.len()];
+    for &a in &highlight.0 {
+        if let Some(flag) = highlighted_atom.get_mut(a as usize) {
             *flag = true;
         }
     }
     atoms.par_iter_mut().for_each(|(index, element, mut color, mut radius)| {
         let i = index.0 as usize;
         let base = palette.color(i);
-        color.0 = if highlighted_residue[structure.atoms[i].residue as usize] { highlighted(base) } else { base };
+        color.0 = if highlighted_atom[i] { highlighted(base) } else { base };
         radius.0 = style.sizes.atom_radius(style_of(i), element.0.vdw_radius_angstrom());
     });
     // A new colouring or selection moves no sphere: the draw orders stay.

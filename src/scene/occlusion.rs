@@ -50,7 +50,8 @@ fn spheres(atoms: &Query<(&AtomIndex, &AtomPosition, &AtomRadius, &mut AtomOcclu
     let mut spheres = vec![Vec4::ZERO; atoms.iter().len()];
     for (index, position, radius, _) in atoms {
         if let Some(s) = spheres.get_mut(index.0 as usize) {
-            *s = position.0.extend(radius.0);
+            // A hidden atom (radius 0) shadows nothing: the occlusion leaves out what is not finite.
+            *s = if radius.0 > 0.0 { position.0.extend(radius.0) } else { Vec4::splat(f32::NAN) };
         }
     }
     spheres

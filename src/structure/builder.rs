@@ -57,12 +57,33 @@ impl StructureBuilder {
         s.chains.last_mut().expect("a chain was opened above").residues.end += 1;
     }
 
-    /// Adds an atom to the current residue. Panics if no residue was begun: a reader bug.
-    pub fn push_atom(&mut self, name: ShortName<4>, element: Element, position: Vec3, b_factor: f32, hetero: bool) {
+    /// Adds an atom to the current residue, with occupancy 1, no alternate location and its
+    /// 1-based index for serial (for the reader to overwrite with what the file states).
+    /// Panics if no residue was begun: a reader bug.
+    pub fn push_atom(
+        &mut self,
+        name: ShortName<4>,
+        element: Element,
+        position: Vec3,
+        b_factor: f32,
+        hetero: bool,
+    ) -> &mut Atom {
         let s = &mut self.structure;
         let residue = s.residues.len().checked_sub(1).expect("push_atom before begin_residue");
-        s.atoms.push(Atom { name, element, position, b_factor, hetero, residue: residue as u32 });
+        let serial = i32::try_from(s.atoms.len() + 1).unwrap_or(i32::MAX);
+        s.atoms.push(Atom {
+            name,
+            element,
+            position,
+            b_factor,
+            occupancy: 1.0,
+            serial,
+            alt_loc: None,
+            hetero,
+            residue: residue as u32,
+        });
         s.residues[residue].atoms.end += 1;
+        s.atoms.last_mut().expect("pushed above")
     }
 
     /// The finished structure; residues and chains left without atoms are dropped.

@@ -101,6 +101,8 @@ struct AtomSite {
     insertion: Option<usize>,
     xyz: [Option<usize>; 3],
     b: Option<usize>,
+    occupancy: Option<usize>,
+    serial: Option<usize>,
     model: Option<usize>,
 }
 
@@ -122,6 +124,8 @@ impl AtomSite {
             insertion: find("pdbx_PDB_ins_code"),
             xyz: [find("Cartn_x"), find("Cartn_y"), find("Cartn_z")],
             b: find("B_iso_or_equiv"),
+            occupancy: find("occupancy"),
+            serial: find("id"),
             model: find("pdbx_PDB_model_num"),
         }
     }
@@ -167,6 +171,8 @@ impl AtomSite {
             segment: text(self.segment),
             position,
             b_factor: text(self.b).parse::<f32>().ok().filter(|b| b.is_finite()).unwrap_or(0.0),
+            occupancy: text(self.occupancy).parse::<f32>().ok().filter(|o| o.is_finite()).unwrap_or(1.0),
+            serial: text(self.serial).parse().ok(),
             element: Element::from_symbol(text(self.symbol)),
             hetero: text(self.group).eq_ignore_ascii_case("HETATM"),
         })

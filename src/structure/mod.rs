@@ -11,12 +11,14 @@ mod mmcif;
 mod name;
 pub(crate) mod pdb;
 mod records;
+mod secondary;
 
 pub use builder::StructureBuilder;
 pub use element::{Element, infer_element};
 pub use error::LoadError;
 pub use load::{Format, Loaded, load_bytes, load_path};
 pub use name::ShortName;
+pub use secondary::SecondaryStructure;
 
 use glam::Vec3;
 use std::ops::Range;
@@ -32,6 +34,13 @@ pub struct Atom {
     pub position: Vec3,
     /// Temperature factor, Å².
     pub b_factor: f32,
+    /// Occupancy (1 where the file gives none).
+    pub occupancy: f32,
+    /// The file's atom serial (PDB columns 7-11, mmCIF `id`; the 1-based index where the file
+    /// numbers atoms by position, as GRO does).
+    pub serial: i32,
+    /// The alternate location indicator, for atoms the file gives several positions.
+    pub alt_loc: Option<char>,
     /// `HETATM` in PDB, a non-polymer group in mmCIF.
     pub hetero: bool,
     /// Index into [`Structure::residues`].
@@ -77,6 +86,8 @@ pub struct Structure {
     pub model_count: usize,
     /// Bonds the file states (PDB `CONECT`), as pairs of atom indices, each once.
     pub bonds: Vec<[u32; 2]>,
+    /// Each residue's secondary structure, by residue index, where the file states it.
+    pub secondary: Option<Vec<SecondaryStructure>>,
 }
 
 impl Structure {
@@ -132,7 +143,9 @@ impl Structure {
                 for residue in &self.residues[chain.residues.start as usize..chain.residues.end as usize] {
                     out.begin_residue(residue.name, residue.number, residue.insertion_code);
                     for atom in &self.atoms[residue.atoms.start as usize..residue.atoms.end as usize] {
-                        out.push_atom(atom.name, atom.element, atom.position + offset, atom.b_factor, atom.hetero);
+                        let copy =
+                            out.push_atom(atom.name, atom.element, atom.position + offset, atom.b_factor, atom.hetero);
+                        (copy.occupancy, copy.alt_loc) = (atom.occupancy, atom.alt_loc);
                     }
                 }
             }

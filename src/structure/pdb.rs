@@ -19,6 +19,7 @@
 //! with no readable atom is refused. Only the first model is read; the others are counted.
 
 use super::records::{Assembler, AtomRecord, Skipped, check_position};
+use super::secondary::{self, SecondaryRecord, SecondaryStructure};
 use super::{Element, LoadError, Structure, hybrid36};
 use glam::Vec3;
 
@@ -32,6 +33,8 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
     let mut serials = Serials::default();
     let mut numbers = ResidueNumbers::default();
     let mut conects: Vec<(usize, &[u8])> = Vec::new();
+    let mut secondary_records = Vec::new();
+    let mut unreadable_secondary = Vec::new();
     let mut model_count = 0usize;
     let mut first_model_done = false;
     for (index, line) in text.split(|&b| b == b'\n').enumerate() {
@@ -42,13 +45,21 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
             first_model_done |= atoms.atom_count() > 0;
             continue;
         }
+        if record_is(line, b"HELIX ") || record_is(line, b"SHEET ") {
+            match secondary_record(line, number) {
+                Some(record) => secondary_records.push(record),
+                None => unreadable_secondary.push(number.to_string()),
+            }
+            continue;
+        }
         if first_model_done {
             continue;
         }
         if is_atom_record(line) {
             match read_atom(line, &mut numbers) {
-                Ok(atom) => {
+                Ok(mut atom) => {
                     let serial = serials.next(line.get(6..11).unwrap_or(b""));
+                    atom.serial = i32::try_from(serial).ok();
                     if atoms.push(number, &atom) {
                         serials.record(serial, atoms.atom_count() as u32 - 1);
                     }
@@ -85,9 +96,42 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
     }
     skipped.into_warnings(&mut warnings);
     let bonds = serials.bonds(&conects, &mut warnings);
+    if !unreadable_secondary.is_empty() {
+        warnings.push(format!(
+            "{} HELIX/SHEET record(s) could not be read and were ignored (line {})",
+            unreadable_secondary.len(),
+            unreadable_secondary.join(", ")
+        ));
+    }
     let mut structure = atoms.finish(model_count.max(1), &mut warnings);
     structure.bonds = bonds;
+    structure.secondary = secondary::assign(&structure, &secondary_records, &mut warnings);
     Ok((structure, warnings))
+}
+
+/// A `HELIX` or `SHEET` record: its chain and first and last residues by their columns
+/// (HELIX 20, 22-26, 32, 34-38 and its class in 39-40; SHEET 22, 23-27, 33, 34-38).
+fn secondary_record(line: &[u8], number: usize) -> Option<SecondaryRecord> {
+    let text = std::str::from_utf8(line).ok()?;
+    let helix = text.starts_with("HELIX");
+    let (chain, first, last) = if helix { (19, 21, 33) } else { (21, 22, 33) };
+    let residue = |at: usize| {
+        let number = hybrid36::decode(line.get(at..at + 4)?, 4)?;
+        let code = line.get(at + 4).filter(|c| c.is_ascii_alphanumeric()).map(|&c| c as char);
+        Some((i32::try_from(number).ok()?, code))
+    };
+    let kind = if helix {
+        secondary::helix_class(text.get(38..40).and_then(|c| c.trim().parse().ok()).unwrap_or(1))
+    } else {
+        SecondaryStructure::Strand
+    };
+    Some(SecondaryRecord {
+        line: number,
+        kind,
+        chain: text.get(chain..chain + 1)?.trim().to_string(),
+        first: residue(first)?,
+        last: residue(last)?,
+    })
 }
 
 /// `ATOM  ` (or `ATOM` and a tab) and `HETATM` records.
@@ -175,6 +219,8 @@ fn read_columns<'a>(bytes: &'a [u8], numbers: &mut ResidueNumbers) -> Result<Ato
         segment,
         position,
         b_factor: float(column(bytes, 60, 66)).filter(|b| b.is_finite()).unwrap_or(0.0),
+        occupancy: float(column(bytes, 54, 60)).filter(|o| o.is_finite()).unwrap_or(1.0),
+        serial: None,
         element: element(text(line, 76, 78)),
         hetero: line.starts_with("HETATM"),
     })
@@ -219,6 +265,8 @@ fn read_words<'a>(line: &'a [u8], numbers: &mut ResidueNumbers) -> Option<AtomRe
         segment: "",
         position,
         b_factor: tail.get(1).and_then(|b| b.parse::<f32>().ok()).filter(|b| b.is_finite()).unwrap_or(0.0),
+        occupancy: tail.first().and_then(|o| o.parse::<f32>().ok()).filter(|o| o.is_finite()).unwrap_or(1.0),
+        serial: None,
         element: tail.get(2..).and_then(|rest| rest.last()).and_then(|e| element(e)),
         hetero: record.starts_with("HETATM"),
     })
@@ -347,6 +395,30 @@ mod tests {
         );
         assert_eq!(s.chains[0].id, "A");
         assert_eq!((s.residues[0].name.as_str(), s.residues[0].number), ("ALA", 1));
+    }
+
+    #[test]
+    fn helix_and_sheet_records_give_residues_their_secondary_structure() {
+        let atom = |serial: usize, residue: usize, code: char| {
+            format!(
+                "ATOM  {serial:>5}  CA  ALA A{residue:>4}{code}      1.000   2.000   3.000  0.50 20.00           C\n"
+            )
+        };
+        let mut text = String::new();
+        text.push_str("HELIX    1   1 ALA A    2  ALA A    3  5                                   2\n");
+        text.push_str("SHEET    1   A 2 ALA A   4A ALA A   5  0\n");
+        text.push_str("HELIX    2   2 ALA B    1  ALA B    9  1                                   9\n");
+        for (k, (residue, code)) in [(1, ' '), (2, ' '), (3, ' '), (4, 'A'), (5, ' '), (6, ' ')].into_iter().enumerate()
+        {
+            text.push_str(&atom(k + 1, residue, code));
+        }
+        let (s, warnings) = read(&text);
+        let letters: String = s.secondary.as_ref().unwrap().iter().map(|ss| ss.letter()).collect();
+        assert_eq!(letters, "-GGEE-");
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(warnings[0].contains("line 3"), "the record naming chain B, which the file lacks: {warnings:?}");
+        assert_eq!((s.atoms[0].occupancy, s.atoms[3].serial, s.atoms[3].alt_loc), (0.5, 4, None));
+        assert!(read(ALA).0.secondary.is_none(), "no records, no secondary structure");
     }
 
     #[test]

@@ -20,6 +20,10 @@ pub(super) struct AtomRecord<'a> {
     pub segment: &'a str,
     pub position: Vec3,
     pub b_factor: f32,
+    /// 1 where the file gives none.
+    pub occupancy: f32,
+    /// The file's serial, where it numbers atoms.
+    pub serial: Option<i32>,
     /// The element column when it names an element; inferred from the names otherwise.
     pub element: Option<Element>,
     pub hetero: bool,
@@ -132,7 +136,12 @@ impl Assembler {
         let element = atom
             .element
             .unwrap_or_else(|| self.elements.get(name, residue_name, || infer_element(atom.name, atom.residue_name)));
-        self.builder.push_atom(name, element, atom.position, atom.b_factor, atom.hetero);
+        let pushed = self.builder.push_atom(name, element, atom.position, atom.b_factor, atom.hetero);
+        pushed.occupancy = atom.occupancy;
+        pushed.alt_loc = atom.alt_loc.map(char::from);
+        if let Some(serial) = atom.serial {
+            pushed.serial = serial;
+        }
         true
     }
 

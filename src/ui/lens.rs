@@ -64,7 +64,7 @@ pub fn lens_mask_readout(ui: &mut egui::Ui, readout: Option<&LensMaskReadout>) {
     ui.small(format!("{} fragments listed, at most {} in a pixel", stats.fragments, stats.longest_list));
     if stats.lost_fragments > 0 {
         let text = format!("{} fragments lost to a full pool (growing it)", stats.lost_fragments);
-        ui.colored_label(super::panel::ERROR_COLOR, egui::RichText::new(text).small());
+        ui.colored_label(super::theme::ERROR_COLOR, egui::RichText::new(text).small());
     }
 }
 

@@ -6,6 +6,7 @@ mod movie;
 mod panel;
 mod playback;
 mod residues;
+mod theme;
 
 use bevy::prelude::*;
 use bevy_egui::EguiPrimaryContextPass;

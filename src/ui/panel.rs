@@ -1,7 +1,8 @@
 //! The control window: what is loaded, how it is drawn, the selection, the lens, how fast.
 
+use super::theme::ERROR_COLOR;
 use super::{HelpVisible, OpenFile, lens, movie, playback, residues};
-use crate::focus::{Autofocus, SelectedResidues};
+use crate::focus::{Autofocus, SelectedAtoms};
 use crate::interact::ViewerCommand;
 use crate::movie::preview::MovieDraft;
 use crate::occlusion::MAX_RADIUS_ANGSTROM;
@@ -20,8 +21,6 @@ pub struct PanelState {
     frame_ms: f32,
 }
 
-pub const ERROR_COLOR: egui::Color32 = egui::Color32::from_rgb(255, 110, 100);
-
 type ViewControls<'a> = (
     &'a mut MoleculeView,
     Option<&'a mut DepthOfFieldSettings>,
@@ -39,7 +38,7 @@ pub fn side_panel(
     problem: Res<LoadProblem>,
     (mut coloring, mut style, mut occlusion): (ResMut<Coloring>, ResMut<MoleculeStyle>, ResMut<AmbientOcclusion>),
     mut views: Query<ViewControls>,
-    mut selected: ResMut<SelectedResidues>,
+    mut selected: ResMut<SelectedAtoms>,
     mut open: MessageWriter<OpenFile>,
     mut commands: MessageWriter<ViewerCommand>,
     help: Res<HelpVisible>,
@@ -191,7 +190,7 @@ fn occlusion_controls(ui: &mut egui::Ui, occlusion: &mut ResMut<AmbientOcclusion
 /// The style of the whole molecule, the selection's own style (a rule, as `--style
 /// STYLE:SEL` adds one; a later rule wins) and the size the style draws at. The style is
 /// written only when it changes: a write restyles every atom.
-fn style_controls(ui: &mut egui::Ui, style: &mut ResMut<MoleculeStyle>, selected: &SelectedResidues) {
+fn style_controls(ui: &mut egui::Ui, style: &mut ResMut<MoleculeStyle>, selected: &SelectedAtoms) {
     let mut base = style.base;
     egui::ComboBox::from_label("style").selected_text(base.name()).show_ui(ui, |ui| {
         for value in Style::ALL {
@@ -238,6 +237,7 @@ fn style_controls(ui: &mut egui::Ui, style: &mut ResMut<MoleculeStyle>, selected
                 sizes.bond_radius = Some(bond);
             }
         }
+        Style::Hidden => {}
     }
     if sizes != style.sizes {
         style.sizes = sizes;

@@ -58,7 +58,7 @@ pub fn playback_section(
     if problems > 0 {
         ui.collapsing(format!("{problems} trajectory problem(s)"), |ui| {
             for line in playback.warnings.iter().chain(&playback.errors) {
-                ui.colored_label(super::panel::ERROR_COLOR, line);
+                ui.colored_label(super::theme::ERROR_COLOR, line);
             }
         });
     }

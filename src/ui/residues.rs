@@ -1,8 +1,9 @@
-//! Selecting residues in the panel: a text field (A:42, 40-50, resname HEM, chain B), and a
-//! list of every residue per chain to click (shift + click adds or removes one).
+//! Selecting atoms in the panel: a text field in VMD's selection language (A:42, `protein and
+//! name CA`, `within 5 of resname HEM`), and a list of every residue per chain to click (shift
+//! + click adds or removes one).
 
-use super::panel::ERROR_COLOR;
-use crate::focus::SelectedResidues;
+use super::theme::ERROR_COLOR;
+use crate::focus::SelectedAtoms;
 use crate::interact::ViewerCommand;
 use crate::selection::{Selection, describe};
 use crate::structure::Structure;
@@ -15,14 +16,14 @@ pub struct SelectionField {
     error: Option<String>,
     /// The selection the text was last written from, so that picks elsewhere show up in the
     /// field without overwriting what the user is typing.
-    shown: Option<SelectedResidues>,
+    shown: Option<SelectedAtoms>,
 }
 
 pub fn selection_section(
     ui: &mut egui::Ui,
     field: &mut SelectionField,
     structure: &Structure,
-    selected: &mut ResMut<SelectedResidues>,
+    selected: &mut ResMut<SelectedAtoms>,
     commands: &mut MessageWriter<ViewerCommand>,
 ) {
     if field.shown.as_ref() != Some(&**selected) {
@@ -33,15 +34,16 @@ pub fn selection_section(
         field.shown = Some((**selected).clone());
     }
     let edit = ui.add(
-        egui::TextEdit::singleline(&mut field.text).hint_text("select: A:42, 40-50, resname HEM").desired_width(230.0),
+        egui::TextEdit::singleline(&mut field.text)
+            .hint_text("select: A:42, protein and name CA, within 5 of resname HEM")
+            .desired_width(230.0),
     );
     if edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
         let text = field.text.trim();
         let parsed = if text.is_empty() {
-            Ok(SelectedResidues::default())
+            Ok(SelectedAtoms::default())
         } else {
-            text.parse::<Selection>()
-                .and_then(|s| s.residues(structure).map(|residues| SelectedResidues { selection: Some(s), residues }))
+            text.parse::<Selection>().and_then(|s| SelectedAtoms::typed(structure, s))
         };
         match parsed {
             Ok(selection) => **selected = selection,
@@ -70,17 +72,18 @@ pub fn selection_section(
     ui.collapsing("residues", |ui| residue_list(ui, structure, selected));
 }
 
-fn summary(structure: &Structure, selected: &SelectedResidues) -> String {
+fn summary(structure: &Structure, selected: &SelectedAtoms) -> String {
+    let atoms = selected.atoms.len();
     match (&selected.selection, &selected.residues[..]) {
         (_, []) => "nothing selected: click an atom".into(),
-        (_, [one]) => format!("selected {}", describe(structure, &structure.residues[*one as usize])),
-        (Some(selection), many) => format!("selected {selection}: {} residues", many.len()),
-        (None, many) => format!("{} residues selected", many.len()),
+        (_, [one]) => format!("selected {} ({atoms} atoms)", describe(structure, &structure.residues[*one as usize])),
+        (Some(selection), many) => format!("selected {selection}: {atoms} atoms in {} residues", many.len()),
+        (None, many) => format!("{atoms} atoms in {} residues selected", many.len()),
     }
 }
 
 /// One collapsible, virtualised list per chain: a million-atom system lists fast.
-fn residue_list(ui: &mut egui::Ui, structure: &Structure, selected: &mut ResMut<SelectedResidues>) {
+fn residue_list(ui: &mut egui::Ui, structure: &Structure, selected: &mut ResMut<SelectedAtoms>) {
     let row_height = ui.text_style_height(&egui::TextStyle::Body);
     let shift = ui.input(|i| i.modifiers.shift);
     for (c, chain) in structure.chains.iter().enumerate() {
@@ -96,11 +99,8 @@ fn residue_list(ui: &mut egui::Ui, structure: &Structure, selected: &mut ResMut<
                         let residue = &structure.residues[r as usize];
                         let label = format!("{} {}", residue.name, residue.number);
                         if ui.selectable_label(selected.contains(r), label).clicked() {
-                            **selected = if shift {
-                                selected.toggled(structure, r)
-                            } else {
-                                SelectedResidues::only(structure, r)
-                            };
+                            **selected =
+                                if shift { selected.toggled(structure, r) } else { SelectedAtoms::only(structure, r) };
                         }
                     }
                 },

@@ -253,7 +253,10 @@ fn the_command_line_names_bad_styles() {
     let pdb = pdb.to_str().unwrap();
     let out = std::env::temp_dir().join("molfocus-bonds-cli.png");
     let out = out.to_str().unwrap();
-    fails_with(&["render", pdb, "-o", out, "--style", "cartoon"], &["--style", "spheres, ball-and-stick or licorice"]);
+    fails_with(
+        &["render", pdb, "-o", out, "--style", "cartoon"],
+        &["--style", "spheres, ball-and-stick, licorice or hidden"],
+    );
     fails_with(&["render", pdb, "-o", out, "--style", "licorice:resname XYZ"], &["--style", "XYZ"]);
     fails_with(&["render", pdb, "-o", out, "--style", "licorice", "--bond-radius", "0"], &["--bond-radius"]);
 }

@@ -44,7 +44,7 @@ fn bad_inputs_exit_1_with_the_file_named() {
         ["render", pdb, "-o", out, "--dof", "lens-mask"].into_iter().chain(extra.iter().copied()).collect()
     };
     fails_with(&lens_mask(&["--samples", "257"]), &["--samples 257", "1..=256", "lens-mask"]);
-    fails_with(&dof(&["--focus", "A:"]), &["cannot read selection"]);
+    fails_with(&dof(&["--focus", "A:"]), &["--focus: selection \"A:\": unknown word \"A:\" at column 1"]);
     for usage in [&["--color", "rainbow"][..], &["--lens-mask-budget", "0"]] {
         let clap = molfocus(&[&["render", pdb, "-o", out][..], usage].concat());
         assert_eq!(clap.status.code(), Some(2), "clap reports usage errors with 2: {usage:?}");

@@ -259,11 +259,5 @@ fn segments_and_wrapped_residue_numbers_select() {
     let found = last.residues(&box_).unwrap();
     assert_eq!(found.len(), 1);
     assert_eq!(box_.residues[found[0] as usize].name.as_str(), "NA+");
-    assert_eq!(
-        Selection::Residues { chain: None, first: 1302, last: 1302, insertion_code: None }
-            .residues(&box_)
-            .unwrap()
-            .len(),
-        1
-    );
+    assert_eq!("resid 1302".parse::<Selection>().unwrap().residues(&box_).unwrap().len(), 1);
 }

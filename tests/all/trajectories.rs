@@ -235,7 +235,7 @@ fn playback_writes_frames_into_the_same_atom_entities() {
 #[test]
 fn autofocus_follows_a_moving_residue() {
     use bevy::prelude::*;
-    use molfocus::focus::{Autofocus, FocusPlugin, SelectedResidues};
+    use molfocus::focus::{Autofocus, FocusPlugin, SelectedAtoms};
     use molfocus::optics::Lens;
     use molfocus::playback::{OpenTrajectoriesPlugin, OpenTrajectory, Playback, PlaybackPlugin};
     use molfocus::render::{DepthOfFieldSettings, DofMode};
@@ -244,7 +244,7 @@ fn autofocus_follows_a_moving_residue() {
     app.add_plugins((MinimalPlugins, ScenePlugin, PlaybackPlugin, OpenTrajectoriesPlugin, FocusPlugin));
     let structure = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
     let residue = 150u32;
-    app.insert_resource(SelectedResidues::only(&structure.structure, residue));
+    app.insert_resource(SelectedAtoms::only(&structure.structure, residue));
     app.insert_resource(Molecule::new("adk", structure));
     let eye = Vec3::new(0.0, 0.0, 150.0);
     let lens = Lens { focus_distance: 150.0, aperture_radius: 5.0 };
@@ -316,7 +316,7 @@ fn a_movie_moment_places_play_head_camera_and_focus_from_the_frame_it_shows() {
         ])"#,
     )
     .unwrap();
-    let focus = path.focus_residues(&structure).unwrap();
+    let focus = path.focus_atoms(&structure).unwrap();
     let script = Script::Path { path, focus };
     let residue = structure.residues[149].atoms.clone();
     let mut direct = open(&data("adk_dims.dcd"), 3341).unwrap();

@@ -3,8 +3,8 @@
 //! its spheres frame, drawn in turn.
 
 use super::suite::device_name;
-use super::{median, ms};
 use crate::bonds::perceive;
+use crate::cli::stats::{median, ms};
 use crate::headless::HeadlessRenderer;
 use crate::optics::LookAt;
 use crate::render::gpu_types::GpuBond;
@@ -42,7 +42,7 @@ pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Err
             })
             .collect();
         let fastest = times.iter().min().copied().unwrap_or_default();
-        let time = median(times.into_iter());
+        let time = median(times);
         let per_atom = time.as_secs_f64() * 1e9 / structure.atoms.len() as f64;
         println!(
             "{name:<32} {:>9} {bonds:>9} {:>11.1} {:>9.1} {per_atom:>9.0}",
@@ -81,7 +81,7 @@ fn style_frames(oplsaa: Loaded, (width, height): (u32, u32), frames: usize) -> R
         }
     }
     renderer.set_benchmark_mode(false);
-    let medians: Vec<Duration> = times.into_iter().map(|t| median(t.into_iter())).collect();
+    let medians: Vec<Duration> = times.into_iter().map(median).collect();
     for (style, time) in styles.iter().zip(&medians) {
         let ratio = time.as_secs_f64() / medians[0].as_secs_f64();
         println!("{:<16} {:>10.1} {ratio:>10.2}", style.base.name(), ms(*time));

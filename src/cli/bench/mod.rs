@@ -1,64 +1,104 @@
 //! `molfocus bench`: load time, time to the first frame, resident memory per atom, and frame
-//! times per resolution while the camera orbits (`--traj`: trajectory playback instead, in
-//! `playback`; `--readers`: the structure readers against gemmi, in `readers`; `--suite`:
-//! the headline figures as one table, in `suite`; `--occlusion`: what ambient occlusion
-//! costs, in `occlusion`; `--bonds`: what sticks cost, in `bonds`). A benchmark prints
-//! numbers; it asserts nothing.
+//! times per resolution while the camera orbits; its subcommands measure one thing each, in
+//! their own modules (`suite`: the headline figures as one table; `readers`: the structure
+//! readers against gemmi; `occlusion`: what ambient occlusion costs; `bonds`: what sticks
+//! cost; `selections`: what atom selections cost; `playback`: trajectory playback; `record`:
+//! what movie recording adds). A benchmark prints numbers; it asserts nothing.
 
 mod bonds;
 mod occlusion;
 mod playback;
 mod readers;
+mod selections;
 mod suite;
 
 use super::io::load_molecule;
+use super::stats::{ms, percentile};
 use crate::headless::HeadlessRenderer;
 use crate::optics::LookAt;
 use crate::scene::Molecule;
-use clap::Args;
+use clap::{Args, Subcommand};
 use std::error::Error;
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
-/// `molfocus bench`: what to measure.
+/// `molfocus bench`: the frame benchmark, or what a subcommand measures.
 #[derive(Args)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct BenchArgs {
+    #[command(subcommand)]
+    what: Option<BenchCommand>,
     /// Structure file (default: the embedded adenylate kinase).
     file: Option<PathBuf>,
     /// Tile this many copies of the structure (millions of atoms from a real molecule).
     #[arg(long, default_value_t = 1)]
     replicate: usize,
+    #[command(flatten)]
+    frames: FrameArgs,
+}
+
+/// How many frames, at which sizes.
+#[derive(Args)]
+struct FrameArgs {
     /// Timed frames per resolution.
     #[arg(long, default_value_t = 60)]
     frames: usize,
-    /// Measure what movie recording adds to drawing (readback, encoding) at the first size.
-    #[arg(long, conflicts_with = "traj")]
-    record: bool,
-    /// Measure trajectory playback (open, seek, decode, apply) instead of rendering.
-    #[arg(long, value_name = "TRAJ")]
-    traj: Option<PathBuf>,
-    /// Measure the structure readers instead of rendering: read time of each file against
-    /// gemmi's (when Python's gemmi is installed), and the bad files' refusal time and memory.
-    /// FILE and these files are read (default: the project's test files).
-    #[arg(long, num_args = 0.., value_name = "FILES", conflicts_with_all = ["traj", "record"])]
-    readers: Option<Vec<PathBuf>>,
-    /// The project's headline figures as one table (the standard views in every mode, lit
-    /// and flat, at the first of --sizes unless more are given; loads; a million atoms), with
-    /// the device's name: what to run on a GPU to report numbers.
-    #[arg(long, conflicts_with_all = ["traj", "record", "readers"])]
-    suite: bool,
-    /// What ambient occlusion costs: its CPU time from 3 thousand to a million atoms, and every
-    /// mode's frame with and without it in the standard views (at the first of --sizes).
-    #[arg(long, conflicts_with_all = ["traj", "record", "readers", "suite"])]
-    occlusion: bool,
-    /// What sticks cost: bond perception from 3 thousand to a million atoms, and the sharp
-    /// frame of each style against spheres (at the first of --sizes).
-    #[arg(long, conflicts_with_all = ["traj", "record", "readers", "suite", "occlusion"])]
-    bonds: bool,
     /// Resolutions, WIDTHxHEIGHT, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "640x360,1280x720,1920x1080", value_parser = parse_size)]
     sizes: Vec<(u32, u32)>,
+}
+
+impl FrameArgs {
+    fn validate(&self) -> Result<(), Box<dyn Error>> {
+        if self.frames == 0 || self.sizes.is_empty() {
+            return Err("--frames and --sizes must be positive".into());
+        }
+        Ok(())
+    }
+}
+
+/// What one benchmark measures.
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// The project's headline figures as one table (the standard views in every mode, lit and
+    /// flat, at each of --sizes; loads; a million atoms), with the device's name: what to run
+    /// on a GPU to report numbers. Run it from the repository root (it reads tests/data).
+    Suite(FrameArgs),
+    /// The structure readers: read time of each file against gemmi's (when Python's gemmi is
+    /// installed), and the bad files' refusal time and memory (default: the project's test
+    /// files).
+    Readers {
+        /// The files to read.
+        files: Vec<PathBuf>,
+    },
+    /// What ambient occlusion costs: its CPU time from 3 thousand to a million atoms, and every
+    /// mode's frame with and without it in the standard views (at the first of --sizes).
+    Occlusion(FrameArgs),
+    /// What sticks cost: bond perception from 3 thousand to a million atoms, and the sharp
+    /// frame of each style against spheres (at the first of --sizes).
+    Bonds(FrameArgs),
+    /// What atom selections cost: parse and evaluation times on a protein in water and on a
+    /// water box.
+    Selections,
+    /// Trajectory playback: open, seek, decode and apply frames of TRAJ over FILE.
+    Playback {
+        /// Structure file (default: the embedded adenylate kinase).
+        #[arg(long)]
+        file: Option<PathBuf>,
+        /// The trajectory.
+        traj: PathBuf,
+        /// Tile this many copies of the structure.
+        #[arg(long, default_value_t = 1)]
+        replicate: usize,
+    },
+    /// What movie recording adds to drawing (readback, encoding), at the first of --sizes.
+    Record {
+        /// Structure file (default: the embedded adenylate kinase).
+        file: Option<PathBuf>,
+        #[command(flatten)]
+        frames: FrameArgs,
+    },
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -80,49 +120,44 @@ fn status_bytes(field: &str) -> Option<u64> {
     Some(kb * 1024)
 }
 
-fn median(times: impl Iterator<Item = Duration>) -> Duration {
-    let mut times: Vec<Duration> = times.collect();
-    times.sort();
-    times[times.len() / 2]
-}
-
-fn ms(d: Duration) -> f64 {
-    d.as_secs_f64() * 1000.0
-}
-
 /// Runs the benchmark asked for and prints its table.
 pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
-    if args.replicate == 0 || args.frames == 0 || args.sizes.is_empty() {
-        return Err("--replicate, --frames and --sizes must be positive".into());
+    match args.what {
+        Some(BenchCommand::Suite(f)) => f.validate().and_then(|()| suite::run(&f.sizes, f.frames.min(15))),
+        Some(BenchCommand::Readers { files }) => readers::run(files),
+        Some(BenchCommand::Occlusion(f)) => f.validate().and_then(|()| occlusion::run(f.sizes[0], f.frames.min(5))),
+        Some(BenchCommand::Bonds(f)) => f.validate().and_then(|()| bonds::run(f.sizes[0], f.frames.min(15))),
+        Some(BenchCommand::Selections) => selections::run(),
+        Some(BenchCommand::Playback { file, traj, replicate }) => {
+            playback::run(load_molecule(file.as_deref())?, &traj, replicate.max(1))
+        }
+        Some(BenchCommand::Record { file, frames }) => {
+            frames.validate()?;
+            let (w, h) = frames.sizes[0];
+            super::record::bench(load_molecule(file.as_deref())?, w, h, frames.frames)
+        }
+        None => {
+            args.frames.validate()?;
+            if args.replicate == 0 {
+                return Err("--replicate must be positive".into());
+            }
+            frame_times(args.file, args.replicate, &args.frames)
+        }
     }
-    if args.suite {
-        return suite::run(&args.sizes, args.frames.min(15));
-    }
-    if args.occlusion {
-        return occlusion::run(args.sizes[0], args.frames.min(5));
-    }
-    if args.bonds {
-        return bonds::run(args.sizes[0], args.frames.min(15));
-    }
-    if let Some(files) = args.readers {
-        return readers::run(args.file.into_iter().chain(files).collect());
-    }
-    if let Some(traj) = &args.traj {
-        return playback::run(load_molecule(args.file.as_deref())?, traj, args.replicate);
-    }
-    let (w0, h0) = args.sizes[0];
-    if args.record {
-        return super::record::bench(load_molecule(args.file.as_deref())?, w0, h0, args.frames);
-    }
+}
+
+/// Load, spawn, first frame, memory per atom and orbiting frame times of one structure.
+fn frame_times(file: Option<PathBuf>, replicate: usize, frames: &FrameArgs) -> Result<(), Box<dyn Error>> {
+    let (w0, h0) = frames.sizes[0];
     let mut renderer = HeadlessRenderer::new(w0, h0)?;
     renderer.run_frames(3);
     let empty_app = resident_bytes();
 
     let start = Instant::now();
-    let mut molecule = load_molecule(args.file.as_deref())?;
+    let mut molecule = load_molecule(file.as_deref())?;
     let load = start.elapsed();
-    if args.replicate > 1 {
-        molecule = Molecule { structure: Arc::new(molecule.structure.replicate(args.replicate)), ..molecule };
+    if replicate > 1 {
+        molecule = Molecule { structure: Arc::new(molecule.structure.replicate(replicate)), ..molecule };
     }
     let atoms = molecule.structure.atoms.len();
     let (centre, radius) = molecule.structure.bounding_sphere().unwrap_or_default();
@@ -145,7 +180,7 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
     renderer.render()?;
     let with_molecule = resident_bytes();
 
-    println!("molfocus bench: {} x {} = {atoms} atoms", molecule.name, args.replicate);
+    println!("molfocus bench: {} x {replicate} = {atoms} atoms", molecule.name);
     println!("load (parse {}): {:.1} ms", molecule.name, ms(load));
     println!("spawn (entities, colours, radii): {:.1} ms", ms(spawn));
     println!("load + spawn: {:.1} ms", ms(load + spawn));
@@ -173,11 +208,11 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
     );
     renderer.set_benchmark_mode(true);
     let step = std::f32::consts::TAU / 360.0;
-    for &(w, h) in &args.sizes {
+    for &(w, h) in &frames.sizes {
         renderer.resize(w, h)?;
         look = LookAt::framing(centre, radius + 2.0, 40.0, w as f32 / h as f32);
-        let mut times = Vec::with_capacity(args.frames);
-        for i in 0..args.frames + 5 {
+        let mut times = Vec::with_capacity(frames.frames);
+        for i in 0..frames.frames + 5 {
             // Orbit one degree per frame about the vertical axis through the centre.
             let angle = i as f32 * step;
             let offset = bevy::math::Quat::from_rotation_y(angle) * (look.eye - look.target);
@@ -187,13 +222,13 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
                 times.push(t);
             }
         }
-        times.sort();
-        let pick = |q: f64| times[((times.len() - 1) as f64 * q).round() as usize];
+        let count = times.len();
+        let mut pick = |q: f64| percentile(&mut times, q);
         let median = pick(0.5);
         println!(
             "{:>11} {:>7} {:>10.2} {:>8.2} {:>8.2} {:>12.1}",
             format!("{w}x{h}"),
-            times.len(),
+            count,
             ms(median),
             ms(pick(0.1)),
             ms(pick(0.9)),

@@ -3,7 +3,7 @@
 //! and without it in the standard views, lit and flat.
 
 use super::suite::{STANDARD_EYE, STANDARD_TARGET, STANDARD_VIEWS, device_name, reference, settings};
-use super::{median, ms};
+use crate::cli::stats::{median, ms};
 use crate::headless::HeadlessRenderer;
 use crate::occlusion::OcclusionSettings;
 use crate::optics::{Lens, LookAt};
@@ -42,7 +42,7 @@ pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Err
             })
             .collect();
         let fastest = times.iter().min().copied().unwrap_or_default();
-        let time = median(times.into_iter());
+        let time = median(times);
         println!(
             "{name:<36} {:>9} {:>9.1} {:>9.1} {:>9.0}",
             spheres.len(),
@@ -128,6 +128,6 @@ fn with_and_without(
         }
         renderer.set_benchmark_mode(false);
     }
-    let [off, with] = times.map(|t| median(t.into_iter()));
+    let [off, with] = times.map(median);
     Ok((off, with))
 }

@@ -4,6 +4,7 @@
 //! `--replicate N`, the trajectory is replicated as the structure is (written once to a
 //! temporary XTC file), for millions of moving atoms.
 
+use crate::cli::stats::{ms, percentile};
 use crate::playback::{OpenTrajectoriesPlugin, Playback, PlaybackPlugin};
 use crate::scene::{Molecule, ScenePlugin};
 use crate::trajectory;
@@ -13,13 +14,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-fn ms(d: Duration) -> f64 {
-    d.as_secs_f64() * 1000.0
-}
-
 fn stats(mut times: Vec<Duration>) -> (f64, f64, f64) {
-    times.sort();
-    let pick = |q: f64| ms(times[((times.len() - 1) as f64 * q).round() as usize]);
+    let mut pick = |q: f64| ms(percentile(&mut times, q));
     (pick(0.5), pick(0.9), pick(1.0))
 }
 

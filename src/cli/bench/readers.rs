@@ -5,7 +5,8 @@
 //! Gzipped inputs are inflated to a temporary folder first, so that both readers parse the
 //! same plain text and the figures compare parsers, not inflaters.
 
-use super::{median, ms, status_bytes};
+use super::status_bytes;
+use crate::cli::stats::{median, ms};
 use crate::structure::load_path;
 use std::error::Error;
 use std::io::Write;

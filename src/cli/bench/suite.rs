@@ -4,7 +4,7 @@
 //! and flat, their ratios and coverage's quality against the 256-sample reference; then load
 //! times and the million-atom frame. It is what anyone with a GPU runs to report numbers.
 
-use super::{median, ms};
+use crate::cli::stats::{median, ms};
 use crate::headless::HeadlessRenderer;
 use crate::optics::{Lens, LookAt};
 use crate::quality::{LinearImage, psnr, ssim};
@@ -164,7 +164,7 @@ fn timed_in_turn(
         }
     }
     renderer.set_benchmark_mode(false);
-    Ok(times.into_iter().map(|t| median(t.into_iter())).zip(frames).collect())
+    Ok(times.into_iter().map(median).zip(frames).collect())
 }
 
 /// Both shadings' rows of one view: sharp and coverage frames drawn in turn, then lens-mask and

@@ -1,0 +1,161 @@
+//! `molfocus info`: what a structure holds (chains, residues, hetero groups, waters, models,
+//! frames), or what a selection selects in it, as text or JSON for scripts.
+
+use super::io::{at_trajectory_frame, load_molecule};
+use crate::selection::{Selection, chain_label, words};
+use crate::structure::Structure;
+use clap::Args;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::error::Error;
+use std::path::PathBuf;
+
+/// `molfocus info`: a structure's contents, or a selection's atoms.
+#[derive(Args)]
+pub struct InfoArgs {
+    /// Structure file.
+    file: PathBuf,
+    /// Trajectory of the structure, for `--frame` (and its frame count).
+    #[arg(long, value_name = "TRAJ")]
+    traj: Option<PathBuf>,
+    /// Trajectory frame whose positions the selection sees (`within`, `z > 10`), from 1.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    frame: Option<i64>,
+    /// Count what this selection selects (VMD's language: `protein and name CA`).
+    #[arg(long, value_name = "SEL")]
+    select: Option<String>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// What a selection selects.
+#[derive(Serialize)]
+struct Selected {
+    atoms: usize,
+    residues: usize,
+    /// 0-based atom indices in file order.
+    indices: Vec<u32>,
+}
+
+/// One chain of a structure's contents.
+#[derive(Serialize)]
+struct ChainContents {
+    id: String,
+    segid: String,
+    atoms: usize,
+    /// The residue numbers, in file order.
+    residues: Vec<i32>,
+}
+
+/// What a structure holds.
+#[derive(Serialize)]
+struct Contents {
+    atoms: usize,
+    residues: usize,
+    models: usize,
+    frames: Option<usize>,
+    chains: Vec<ChainContents>,
+    /// Hetero residues (neither protein nor nucleic, nor water) by name, with their count.
+    hetero: BTreeMap<String, usize>,
+    waters: usize,
+}
+
+fn contents(structure: &Structure, frames: Option<usize>) -> Contents {
+    let mut hetero = BTreeMap::new();
+    let mut waters = 0;
+    for residue in &structure.residues {
+        let name = residue.name.as_str();
+        if words::WATER_NAMES.contains(&name) {
+            waters += 1;
+        } else if !words::is_protein(structure, residue) && !words::is_nucleic(structure, residue) {
+            *hetero.entry(name.to_string()).or_insert(0) += 1;
+        }
+    }
+    let chains = structure
+        .chains
+        .iter()
+        .map(|chain| {
+            let residues = &structure.residues[chain.residues.start as usize..chain.residues.end as usize];
+            ChainContents {
+                id: chain.id.clone(),
+                segid: chain.segment.clone(),
+                atoms: residues.iter().map(|r| r.atoms.len()).sum(),
+                residues: residues.iter().map(|r| r.number).collect(),
+            }
+        })
+        .collect();
+    Contents {
+        atoms: structure.atoms.len(),
+        residues: structure.residues.len(),
+        models: structure.model_count,
+        frames,
+        chains,
+        hetero,
+        waters,
+    }
+}
+
+/// Prints the contents or the selection.
+pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
+    let mut molecule = load_molecule(Some(&args.file))?;
+    let frames = match &args.traj {
+        Some(trajectory) => {
+            Some(crate::trajectory::open(trajectory, molecule.structure.atoms.len())?.source.frame_count())
+        }
+        None => None,
+    };
+    if let Some(frame) = args.frame {
+        let trajectory = args.traj.as_deref().unwrap_or(&args.file);
+        molecule = at_trajectory_frame(molecule, trajectory, frame)?;
+    }
+    let structure = &molecule.structure;
+    if let Some(text) = &args.select {
+        let selection: Selection = text.parse().map_err(|e| format!("--select: {e}"))?;
+        let atoms = selection.evaluate(structure).map_err(|e| format!("--select: {e}"))?;
+        let selected = Selected {
+            atoms: atoms.len(),
+            residues: atoms.residues(structure).len(),
+            indices: atoms.indices().collect(),
+        };
+        if args.json {
+            println!("{}", serde_json::to_string(&selected)?);
+        } else if selected.atoms == 0 {
+            println!("selection {text:?} selects no atom of {}", molecule.name);
+        } else {
+            println!(
+                "selection {text:?}: {} atoms in {} residues of {}",
+                selected.atoms, selected.residues, molecule.name
+            );
+        }
+        return Ok(());
+    }
+    let contents = contents(structure, frames);
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&contents)?);
+        return Ok(());
+    }
+    let frames = contents.frames.map_or(String::new(), |f| format!(", {f} trajectory frames"));
+    println!(
+        "{}: {} atoms, {} residues, {} chains, {} models{frames}",
+        molecule.name,
+        contents.atoms,
+        contents.residues,
+        contents.chains.len(),
+        contents.models
+    );
+    for (chain, listed) in structure.chains.iter().zip(&contents.chains) {
+        let (first, last) =
+            (listed.residues.first().copied().unwrap_or(0), listed.residues.last().copied().unwrap_or(0));
+        println!(
+            "  {}: {} residues ({first} to {last}), {} atoms",
+            chain_label(chain),
+            listed.residues.len(),
+            listed.atoms
+        );
+    }
+    let hetero: Vec<String> = contents.hetero.iter().map(|(name, n)| format!("{name} x{n}")).collect();
+    println!("  hetero residues: {}", if hetero.is_empty() { "none".to_string() } else { hetero.join(", ") });
+    println!("  waters: {}", contents.waters);
+    Ok(())
+}
