@@ -1,5 +1,7 @@
 //! The interactive viewer: a window, the molecule plugins, camera control and the panel.
 
+pub mod state_file;
+
 use crate::focus::{Autofocus, FocusPlugin, SelectedAtoms};
 use crate::interact::{InteractPlugin, OrbitCamera};
 use crate::movie::preview::MoviePlugin;
@@ -8,17 +10,17 @@ use crate::optics::{DEFAULT_FOV_Y_DEGREES, Lens, LookAt, VIEWER_F_NUMBER};
 use crate::playback::{OpenTrajectoriesPlugin, OpenTrajectory};
 use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
+use crate::representation::style::Representation;
 use crate::scene::{AmbientOcclusion, LoadProblem, Molecule, MoleculeStyle, OcclusionTiming};
 use crate::selection::Selection;
 use crate::structure::{self, LoadError};
-use crate::style::Representation;
 use crate::ui::{OpenFile, UiPlugin};
-use crate::viewer_state::{StateFile, write_state_file};
 use bevy::ecs::system::ScheduleSystem;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use bevy::window::WindowResolution;
 use bevy_egui::EguiPlugin;
+use state_file::{StateFile, write_state_file};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 
@@ -41,7 +43,7 @@ pub struct ViewerOptions {
     pub select: Option<Selection>,
     /// Whether the focal-plane overlay starts on.
     pub show_focal_plane: bool,
-    /// Report the viewer's state to this file whenever it changes (`viewer_state`).
+    /// Report the viewer's state to this file whenever it changes (`state_file`).
     pub state_file: Option<PathBuf>,
     /// A trajectory of the structure to play.
     pub trajectory: Option<PathBuf>,

@@ -4,18 +4,18 @@
 use crate::movie::MovieMoment;
 use crate::occlusion::OcclusionSettings;
 use crate::optics::LookAt;
+use crate::pixels::supersample::{MAX_SUPERSAMPLE, downsample_depth, downsample_srgb8};
 use crate::playback::Playback;
 use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
 use crate::render::{
     CaptureView, DepthOfFieldSettings, DofMode, FrameCapture, LensMaskBudget, MoleculeView, PixelJitter, Shading,
     WaitForGpuEachFrame,
 };
+use crate::representation::style::Representation;
 use crate::scene::{
     AmbientOcclusion, AtomPosition, AtomRevision, ColorScheme, Coloring, Highlight, Molecule, MoleculeEntities,
     MoleculeStyle,
 };
-use crate::style::Representation;
-use crate::supersample::{MAX_SUPERSAMPLE, downsample_depth, downsample_srgb8};
 use crate::trajectory::{FrameStream, Trajectory, TrajectoryError};
 use bevy::app::{PluginGroupBuilder, PluginsState};
 use bevy::camera::RenderTarget;

@@ -6,7 +6,6 @@
 //! renderer ([`headless`]) compose the same plugins.
 
 pub mod app;
-pub mod bonds;
 pub mod cli;
 pub mod focus;
 pub mod headless;
@@ -14,18 +13,16 @@ pub mod interact;
 pub mod movie;
 pub mod occlusion;
 pub mod optics;
+pub mod pixels;
 pub mod playback;
-pub mod quality;
 pub mod render;
+pub mod representation;
 pub mod scene;
 pub mod selection;
 pub mod spatial;
 pub mod structure;
-pub mod style;
-pub mod supersample;
 pub mod trajectory;
 pub mod ui;
-pub mod viewer_state;
 
 use bevy::app::{PluginGroup, PluginGroupBuilder};
 

@@ -5,10 +5,10 @@ use crate::headless::HeadlessRenderer;
 use crate::occlusion::OcclusionSettings;
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt};
 use crate::render::{DepthOfFieldSettings, Shading};
+use crate::representation::style::{Representation, StyleSizes};
 use crate::scene::{ColorScheme, Molecule};
 use crate::selection::Selection;
 use crate::structure::Structure;
-use crate::style::{Representation, StyleSizes};
 use bevy::math::Vec3;
 use clap::{Args, ValueEnum};
 use std::error::Error;
@@ -82,7 +82,7 @@ pub struct RepresentationArgs {
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub radius_scale: f32,
     /// Ball-and-stick: the atoms' radius, times their van der Waals radius.
-    #[arg(long, default_value_t = crate::style::BALL_AND_STICK_ATOM_SCALE, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = crate::representation::style::BALL_AND_STICK_ATOM_SCALE, allow_hyphen_values = true)]
     pub atom_scale: f32,
     /// Every bond's radius, Å (default: 0.15 ball-and-stick, 0.25 licorice).
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]

@@ -72,7 +72,7 @@ pub struct RecordArgs {
     /// Antialiasing: N x N samples per pixel, filtered in linear light (1: none), so that
     /// edges do not crawl as the camera moves. The reference mode takes them from its lens
     /// samples at no extra cost.
-    #[arg(long, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=crate::supersample::MAX_SUPERSAMPLE as i64))]
+    #[arg(long, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=crate::pixels::supersample::MAX_SUPERSAMPLE as i64))]
     supersample: u32,
     #[command(flatten)]
     style: StyleArgs,

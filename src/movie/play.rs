@@ -11,8 +11,8 @@ use crate::optics::{DofMode, Lens, LookAt};
 use crate::playback::{Playback, PlaybackSystems};
 use crate::render::camera::look_transform;
 use crate::render::{DepthOfFieldSettings, MoleculeView};
+use crate::representation::style::Representation;
 use crate::scene::{AtomPosition, Molecule, MoleculeEntities, MoleculeStyle};
-use crate::style::Representation;
 use bevy::prelude::*;
 
 /// The movie on screen and the moment of it shown.

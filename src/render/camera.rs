@@ -3,7 +3,8 @@
 //! come from the ray cast, and renders must compare pixel for pixel with other renderers), and
 //! colour and depth textures that can be copied out.
 
-use super::{MoleculeView, Shading};
+use super::gpu_types::Shading;
+use super::view::MoleculeView;
 use crate::optics::{LookAt, NEAR_PLANE_ANGSTROM};
 use bevy::camera::CameraMainTextureUsages;
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};

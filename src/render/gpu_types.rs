@@ -58,8 +58,6 @@ pub struct GpuMaskParams {
     pub background: Vec4,
 }
 
-const _: () = assert!(size_of::<GpuMaskParams>() == 48);
-
 /// The lens-mask mode's counters (`counters` in shaders/lens_mask.wgsl and
 /// lens_mask_resolve.wgsl, an array of atomic words indexed by each field's word: the shader
 /// defs `LENS_MASK_STAT_*` of [`lens_mask_counter_words`]).
@@ -103,8 +101,6 @@ pub struct GpuResolveParams {
     pub padding: [f32; 3],
 }
 
-const _: () = assert!(size_of::<GpuResolveParams>() == 16);
-
 /// The reference's sample texture, which the sharp pass draws each lens sample into
 /// (render/reference/ accumulates it and draws the samples with the shared atom pipeline).
 pub const REFERENCE_SAMPLE_FORMAT: TextureFormat = TextureFormat::Rgba16Float;
@@ -126,7 +122,7 @@ pub struct GpuAtomLook {
 const _: () = assert!(size_of::<GpuAtomLook>() == 8);
 
 /// Per drawn bond, after the atoms' spheres in `primitives` (shaders/atoms.wgsl): its two atoms
-/// (indices of the atom buffers) and its radius, Å ([`crate::style::DrawnBond`]).
+/// (indices of the atom buffers) and its radius, Å ([`crate::representation::style::DrawnBond`]).
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuBond {
@@ -163,15 +159,7 @@ const _: () = assert!(size_of::<GpuMeanNormalRow>() == 48);
 
 #[cfg(test)]
 mod tests {
-    /// The uniform sizes the WGSL structs have (std140-like uniform layout: two mat4x4, three
-    /// scalars, a vec2 aligned to 8, the struct rounded up to 16; eight u32 and a vec4).
-    #[test]
-    fn uniform_layouts_have_their_wgsl_sizes() {
-        use bevy::render::render_resource::ShaderType;
-        assert_eq!(super::GpuViewParams::min_size().get(), 160);
-        assert_eq!(super::GpuMaskParams::min_size().get(), 48);
-    }
-
+    // The uniforms' sizes against their WGSL structs are the naga test's (render/shaders.rs).
     #[test]
     fn colours_pack_red_lowest_as_unpack4x8unorm_reads_them() {
         assert_eq!(super::pack_srgb8([0x11, 0x22, 0x33, 0x44]), 0x4433_2211);

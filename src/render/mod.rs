@@ -17,34 +17,20 @@ pub mod gpu_types;
 pub mod lens_mask;
 pub mod reference;
 pub mod shaders;
+pub mod view;
 
 pub use crate::optics::DofMode;
 pub use capture::{CaptureView, FrameCapture, WaitForGpuEachFrame};
 pub use dof::{DepthOfFieldSettings, PixelJitter};
 pub use gpu_types::Shading;
 pub use lens_mask::{LensMaskBudget, LensMaskReadout, LensMaskStats};
+pub use view::{DrawnFrames, MoleculeView};
 
 use bevy::ecs::query::QueryItem;
 use bevy::prelude::*;
 use bevy::render::RenderApp;
 use bevy::render::extract_component::{ExtractComponent, ExtractComponentPlugin};
 use bevy::render::sync_component::SyncComponent;
-use std::sync::Arc;
-use std::sync::atomic::AtomicU64;
-
-/// Frames in which the impostor pass drew atoms into some view, shared by both worlds (the app
-/// waits on it before a screenshot).
-#[derive(Resource, Clone, Default)]
-pub struct DrawnFrames(pub Arc<AtomicU64>);
-
-/// Put on a camera to draw the molecule in it.
-#[derive(Component, Clone, Copy, Debug, Default)]
-pub struct MoleculeView {
-    /// Flat or lit.
-    pub shading: Shading,
-    /// Marks where the focal plane cuts the atoms (shaders/focal_plane.wgsl).
-    pub show_focal_plane: bool,
-}
 
 // Render-world cleanup, declared: taking `MoleculeView` off a camera takes off what the shared
 // drawing and the direct passes prepared for its view; taking `DepthOfFieldSettings` off takes

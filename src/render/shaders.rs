@@ -72,7 +72,7 @@ pub const SHELL_FLAT_AVERAGED: &[&str] = &["SHELL", "LENS_AVERAGED_SHADING", "FL
 /// See [`SHELL_UNIFORM`].
 pub const SHELL_LIT_AVERAGED: &[&str] = &["SHELL", "LENS_AVERAGED_SHADING"];
 
-/// Added to a pipeline's shader defs where it draws bonds (molfocus::bonds).
+/// Added to a pipeline's shader defs where it draws bonds (molfocus::representation::bonds).
 pub const BONDS: &str = "BONDS";
 
 /// The shader-def sets each entry shader is specialised with (each is validated; the shell's

@@ -11,9 +11,9 @@ pub use components::*;
 pub use occlusion::{AmbientOcclusion, AtomOcclusion, OcclusionTiming};
 pub use palette::{ColorScheme, Palette, highlighted};
 
-use crate::bonds::Bonds;
+use crate::representation::bonds::Bonds;
+use crate::representation::style::{DrawnBond, Representation};
 use crate::structure::{Loaded, Structure};
-use crate::style::{DrawnBond, Representation};
 use bevy::prelude::*;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -67,7 +67,7 @@ struct PerceivedBonds(Option<(Arc<Structure>, Bonds)>);
 impl PerceivedBonds {
     fn of(&mut self, structure: &Arc<Structure>) -> &Bonds {
         if !self.0.as_ref().is_some_and(|(s, _)| Arc::ptr_eq(s, structure)) {
-            let bonds = crate::bonds::perceive(structure);
+            let bonds = crate::representation::bonds::perceive(structure);
             if let Some(warning) = bonds.warning() {
                 warn!("{warning}");
             }

@@ -8,8 +8,8 @@ use crate::movie::preview::MovieDraft;
 use crate::occlusion::MAX_RADIUS_ANGSTROM;
 use crate::playback::{OpeningTrajectory, Playback};
 use crate::render::{DepthOfFieldSettings, DofMode, LensMaskReadout, MoleculeView, Shading};
+use crate::representation::style::Style;
 use crate::scene::{AmbientOcclusion, AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, MoleculeStyle};
-use crate::style::Style;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 

@@ -1,10 +1,10 @@
 //! Supersampling: images without staircases. The supersampled image is close to one sampled
 //! far more finely, and the reference gets the same from its lens samples at no extra cost.
 
-use super::depth_of_field::{linear, standard_view};
+use super::support::{linear, standard_view};
 use molfocus::headless::HeadlessRenderer;
 use molfocus::optics::Lens;
-use molfocus::quality::psnr;
+use molfocus::pixels::quality::psnr;
 use molfocus::render::{DepthOfFieldSettings, DofMode, FrameCapture, Shading};
 
 fn sharp(r: &mut HeadlessRenderer, factor: u32) -> FrameCapture {

@@ -2,16 +2,17 @@
 //! blurred bond's coverage against its area and the reference, lens-mask against the reference,
 //! the styles on real files, and what the command line refuses.
 
-use super::depth_of_field::{lens_mask_against_reference, linear, render_linear, standard_view};
-use super::support::{atoms, data, fails_with, pixel_ray, pixel_size};
+use super::support::{
+    atoms, data, fails_with, lens_mask_against_reference, linear, pixel_ray, pixel_size, render_linear, standard_view,
+};
 use bevy::math::{DVec3, Vec3};
 use molfocus::headless::HeadlessRenderer;
 use molfocus::optics::{Lens, LookAt, NEAR_PLANE_ANGSTROM};
-use molfocus::quality::{psnr, ssim};
+use molfocus::pixels::quality::{psnr, ssim};
 use molfocus::render::{DepthOfFieldSettings, DofMode, FrameCapture, Shading};
+use molfocus::representation::style::{Representation, Style, StyleSizes};
 use molfocus::scene::{ColorScheme, Molecule};
 use molfocus::structure::Element;
-use molfocus::style::{Representation, Style, StyleSizes};
 
 const W: u32 = 240;
 const H: u32 = 160;
@@ -181,7 +182,7 @@ fn bonds_follow_the_files_and_the_rules() {
     // twice each and nothing else; the four Na+ ions bond nothing.
     let loaded = molfocus::structure::load_path(&data("adk_oplsaa.pdb")).unwrap();
     let s = &loaded.structure;
-    let bonds = molfocus::bonds::perceive(s);
+    let bonds = molfocus::representation::bonds::perceive(s);
     let mut per_atom = vec![0u32; s.atoms.len()];
     for &[a, b] in &bonds.pairs {
         per_atom[a as usize] += 1;
@@ -189,7 +190,7 @@ fn bonds_follow_the_files_and_the_rules() {
         let d = s.atoms[a as usize].position.distance(s.atoms[b as usize].position);
         let reach = s.atoms[a as usize].element.covalent_radius_angstrom()
             + s.atoms[b as usize].element.covalent_radius_angstrom()
-            + molfocus::bonds::BOND_TOLERANCE_ANGSTROM;
+            + molfocus::representation::bonds::BOND_TOLERANCE_ANGSTROM;
         assert!(d > 0.4 && d < reach, "{d}");
     }
     let mut waters = 0;
@@ -206,7 +207,7 @@ fn bonds_follow_the_files_and_the_rules() {
     }
     // The protein (adk_open.pdb, with its hydrogens): no atom has more than four bonds.
     let adk = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap().structure;
-    let bonds = molfocus::bonds::perceive(&adk);
+    let bonds = molfocus::representation::bonds::perceive(&adk);
     let mut per_atom = vec![0u32; adk.atoms.len()];
     for &[a, b] in &bonds.pairs {
         per_atom[a as usize] += 1;

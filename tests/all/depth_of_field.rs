@@ -1,11 +1,11 @@
 //! Depth of field on the real renderer: the coverage mode against the analytic coverage
 //! function and against the accumulation reference; Bevy's baseline against our lens.
 
-use super::support::{atoms, data};
+use super::support::{atoms, lens_mask_against_reference, linear, render_linear, standard_view};
 use bevy::math::Vec3;
 use molfocus::headless::HeadlessRenderer;
 use molfocus::optics::{Lens, LookAt, lens_coverage};
-use molfocus::quality::{LinearImage, psnr, ssim};
+use molfocus::pixels::quality::{psnr, ssim};
 use molfocus::render::{DepthOfFieldSettings, DofMode, FrameCapture, Shading};
 use molfocus::scene::{ColorScheme, Molecule};
 use molfocus::structure::Element;
@@ -27,10 +27,6 @@ fn single_atom_shaded(mode: DofMode, lens: Lens, samples: u32, shading: Shading)
     r.set_depth_of_field((mode != DofMode::Off).then_some(settings)).unwrap();
     r.set_molecule(Molecule::new("one", atoms(&[(Element::C, Vec3::ZERO)])));
     r.render().unwrap()
-}
-
-pub(super) fn linear(frame: &FrameCapture) -> LinearImage {
-    LinearImage::from_srgb8(&frame.rgba, frame.width, frame.height)
 }
 
 /// Å per pixel in the atom's plane (depth 100 Å, 20 degrees, 200 px).
@@ -120,27 +116,6 @@ fn bevy_blur_matches_our_circle_of_confusion_on_one_atom() {
     assert!(bevy > sharp + 5.0, "Bevy blurs: {bevy} vs sharp {sharp}");
 }
 
-/// adk_open.pdb in the standard views' camera (docs/method.md), at this size.
-pub(super) fn standard_view(width: u32, height: u32) -> HeadlessRenderer {
-    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
-    let mut r = HeadlessRenderer::new(width, height).unwrap();
-    let look = LookAt {
-        eye: Vec3::new(-3.7, 9.6, 134.3),
-        target: Vec3::new(-3.7, 9.6, 14.3),
-        up: Vec3::Y,
-        fov_y_degrees: 40.0,
-    };
-    r.set_camera(&look).unwrap();
-    r.set_molecule(Molecule::new("adk", loaded));
-    r
-}
-
-/// `r`'s frame in `mode` through `lens`, in linear light.
-pub(super) fn render_linear(r: &mut HeadlessRenderer, mode: DofMode, lens: Lens, samples: u32) -> LinearImage {
-    r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
-    linear(&r.render().unwrap())
-}
-
 #[test]
 fn coverage_is_close_to_the_reference_on_adenylate_kinase() {
     // The moderate standard view at a quarter of its pixels, against a 256-sample reference.
@@ -193,25 +168,6 @@ fn highlight_and_focal_plane_show_in_every_mode() {
 /// The lens-mask mode equals the accumulation reference with the same lens samples: same
 /// lens points, same rays, nearest entry per sample, lit or flat, in the moderate standard
 /// view and the strong one (lists of hundreds of fragments a pixel), with nothing degraded.
-/// `r`'s lens-mask frame through `lens`, the absolute differences of its bytes from the
-/// reference's with the same samples, and their mean.
-pub(super) fn lens_mask_against_reference(
-    r: &mut HeadlessRenderer,
-    lens: Lens,
-    samples: u32,
-) -> (FrameCapture, Vec<f64>, f64) {
-    let mut render = |mode| {
-        r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
-        r.render().unwrap()
-    };
-    let reference = render(DofMode::Reference);
-    let mask = render(DofMode::LensMask);
-    let differences: Vec<f64> =
-        mask.rgba.iter().zip(&reference.rgba).map(|(a, b)| (*a as f64 - *b as f64).abs()).collect();
-    let mean = differences.iter().sum::<f64>() / differences.len() as f64;
-    (mask, differences, mean)
-}
-
 #[test]
 fn lens_mask_equals_the_reference_with_the_same_samples() {
     let mut r = standard_view(320, 180);

@@ -126,7 +126,7 @@ fn check(name: &str, reader: Reader, input: &[u8]) -> Result<Duration, String> {
     let outcome = catch_unwind(AssertUnwindSafe(|| match reader {
         // What the reader keeps goes on to bond perception (mutated CONECT records and heaps).
         Reader::Structure => load_bytes(name, input)
-            .map(|loaded| drop(molfocus::bonds::perceive(&loaded.structure)))
+            .map(|loaded| drop(molfocus::representation::bonds::perceive(&loaded.structure)))
             .map_err(|e| e.to_string()),
         Reader::Trajectory { atoms } => {
             let mut opened =

@@ -216,40 +216,88 @@ fn record_movie(name: &str, path_text: String) -> Vec<(String, Vec<u8>)> {
     frames
 }
 
+/// Frame k of a movie that moves one trajectory frame per movie frame, against `molfocus render`
+/// of that trajectory frame from the same camera: the same picture, byte for byte.
+fn assert_frames_show_their_trajectory_frames(
+    name: &str,
+    frames: &[(String, Vec<u8>)],
+    structure: &str,
+    trajectory: &str,
+) {
+    let dir = scratch(&format!("render-{name}"));
+    for k in [0, 7, 14] {
+        let out = dir.join(format!("frame-{k}.png"));
+        let frame = (k + 1).to_string();
+        let run = molfocus(&[
+            "render",
+            structure,
+            "--traj",
+            trajectory,
+            "--frame",
+            &frame,
+            "-o",
+            out.to_str().unwrap(),
+            "--eye",
+            "0,0,150",
+            "--target",
+            "0,0,0",
+            "--width",
+            "96",
+            "--height",
+            "64",
+            "--dof",
+            "off",
+            "--supersample",
+            "2",
+        ]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        assert!(std::fs::read(&out).unwrap() == frames[k].1, "movie frame {k} shows trajectory frame {frame}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_movie_plays_its_trajectory_on_the_movie_clock() {
+    // 15 frames a second, trajectory frame 1 at 0 s and 16 at 1 s: movie frame k shows frame k + 1.
+    let (structure, trajectory) = (data("adk_open.pdb"), data("adk_dims.dcd"));
     let frames = record_movie(
         "trajectory",
         format!(
             r#"(version: 1, structure: "{}", trajectory: "{}", keyframes: [
-            (time: 0, eye: (0, 0, 150), target: (0, 0, 0), dof: Off, frame: 1),
-            (time: 1, eye: (0, 0, 150), target: (0, 0, 0), frame: 98),
+            (time: 0, eye: (0, 0, 150), target: (0, 0, 0), dof: Off, frame: 1, easing: Linear),
+            (time: 1, eye: (0, 0, 150), target: (0, 0, 0), frame: 16),
         ])"#,
-            data("adk_open.pdb").display(),
-            data("adk_dims.dcd").display()
+            structure.display(),
+            trajectory.display()
         ),
     );
     assert_eq!(frames.len(), 15);
-    // The camera stands still: only the closed -> open motion changes the picture.
-    assert!(frames[0].1 != frames[14].1, "the first and last frames differ");
+    assert_frames_show_their_trajectory_frames(
+        "trajectory",
+        &frames,
+        structure.to_str().unwrap(),
+        trajectory.to_str().unwrap(),
+    );
 }
 
 /// A multi-model structure is its own trajectory, as in the window: a path that names no
 /// trajectory but moves through frames plays the models.
 #[test]
 fn a_movie_over_a_multi_model_file_plays_its_models() {
+    let models = data("nmr_neopetrosiamide.pdb");
     let frames = record_movie(
         "models",
         format!(
             r#"(version: 1, structure: "{}", keyframes: [
-            (time: 0, eye: (0, 0, 60), target: (0, 0, 0), dof: Off, frame: 1),
-            (time: 1, eye: (0, 0, 60), target: (0, 0, 0), frame: 24),
+            (time: 0, eye: (0, 0, 150), target: (0, 0, 0), dof: Off, frame: 1, easing: Linear),
+            (time: 1, eye: (0, 0, 150), target: (0, 0, 0), frame: 16),
         ])"#,
-            data("nmr_neopetrosiamide.pdb").display()
+            models.display()
         ),
     );
     assert_eq!(frames.len(), 15);
-    assert!(frames[0].1 != frames[14].1, "model 1 and model 23 differ");
+    let models = models.to_str().unwrap();
+    assert_frames_show_their_trajectory_frames("models", &frames, models, models);
 }
 
 /// The window's preview plays the draft through the same movie systems as `record`: the

@@ -2,8 +2,7 @@
 //! alike (lens-mask still equals the reference, an in-focus atom is the sharp pass, a blurred
 //! occluded atom is the reference's), and each trajectory frame gets its own.
 
-use super::depth_of_field::{linear, standard_view};
-use super::support::atoms;
+use super::support::{atoms, linear, standard_view};
 use bevy::math::Vec3;
 use molfocus::headless::HeadlessRenderer;
 use molfocus::occlusion::OcclusionSettings;
@@ -49,7 +48,7 @@ fn occlusion_darkens_the_facing_sides_and_nothing_else() {
     // Flat and unoccluded, every covered pixel is white; occluded, none is brighter, the gap
     // between the atoms is darkest and their outer sides stay white.
     assert!(a.rgb.iter().zip(&b.rgb).all(|(p, q)| q[0] <= p[0] + 1e-6));
-    let at = |image: &molfocus::quality::LinearImage, x: u32| image.rgb[(100 * 200 + x) as usize][0];
+    let at = |image: &molfocus::pixels::quality::LinearImage, x: u32| image.rgb[(100 * 200 + x) as usize][0];
     let (inner, outer) = (at(&b, 97).max(at(&b, 103)), at(&b, 82).min(at(&b, 118)));
     assert!(inner < 0.9 && outer > 0.97, "inner {inner}, outer {outer}");
     assert!(mean_luminance(&shaded) < mean_luminance(&plain) - 1.0e-4);

@@ -5,9 +5,9 @@ use bevy::math::{Vec2, Vec3};
 use molfocus::headless::HeadlessRenderer;
 use molfocus::optics::{LookAt, NEAR_PLANE_ANGSTROM};
 use molfocus::render::{FrameCapture, Shading};
+use molfocus::representation::style::{Representation, StyleSizes};
 use molfocus::scene::{ColorScheme, Molecule};
 use molfocus::structure::Element;
-use molfocus::style::{Representation, StyleSizes};
 
 const W: u32 = 320;
 const H: u32 = 240;

@@ -2,15 +2,15 @@
 //! committed truth of tests/data/selections), the shorthands, `--focus` putting the focal plane
 //! on them, `info --select`, and the `hidden` style leaving atoms out of every pass.
 
-use super::support::{atoms, data, fails_with, molfocus};
+use super::support::{PdbColumns, atoms, data, fails_with, molfocus, pdb_columns};
 use bevy::math::Vec3;
 use molfocus::headless::HeadlessRenderer;
 use molfocus::optics::{Lens, LookAt};
 use molfocus::render::{DepthOfFieldSettings, DofMode};
+use molfocus::representation::style::Representation;
 use molfocus::scene::Molecule;
 use molfocus::selection::{Selection, SelectionError};
 use molfocus::structure::{Element, load_path};
-use molfocus::style::Representation;
 use std::collections::HashMap;
 
 fn indices_from_runs(runs: &[serde_json::Value]) -> Vec<u32> {
@@ -57,38 +57,19 @@ fn selections_resolve_on_files_with_and_without_chains() {
     let residues = sel.residues(&adk).unwrap();
     assert_eq!(residues.len(), 1);
     assert_eq!(adk.residues[residues[0] as usize].number, 42);
-    // The centroid from the file's own columns, independently of the reader.
-    let text = std::fs::read_to_string(data("adk_open.pdb")).unwrap();
-    let atoms: Vec<Vec3> = text
-        .lines()
-        .filter(|l| l.starts_with("ATOM") && l[22..26].trim() == "42")
-        .map(|l| {
-            Vec3::new(
-                l[30..38].trim().parse().unwrap(),
-                l[38..46].trim().parse().unwrap(),
-                l[46..54].trim().parse().unwrap(),
-            )
-        })
-        .collect();
-    let expected = atoms.iter().copied().sum::<Vec3>() / atoms.len() as f32;
+    // The centroids from the file's own columns, independently of the reader.
+    let records = pdb_columns("adk_open.pdb");
+    let centroid_of = |keep: &dyn Fn(&PdbColumns) -> bool| {
+        let atoms: Vec<Vec3> = records.iter().filter(|r| keep(r)).map(|r| r.position).collect();
+        (atoms.iter().copied().sum::<Vec3>() / atoms.len() as f32, atoms.len())
+    };
+    let (expected, _) = centroid_of(&|r| r.residue == 42);
     assert!(sel.centroid(&adk).unwrap().distance(expected) < 1e-4);
-    // A centroid of atoms, not residues: the alpha carbons of 40-42 from the file's columns.
-    let cas: Vec<Vec3> = text
-        .lines()
-        .filter(|l| {
-            l.starts_with("ATOM") && l[12..16].trim() == "CA" && (40..=42).contains(&l[22..26].trim().parse().unwrap())
-        })
-        .map(|l| {
-            Vec3::new(
-                l[30..38].trim().parse().unwrap(),
-                l[38..46].trim().parse().unwrap(),
-                l[46..54].trim().parse().unwrap(),
-            )
-        })
-        .collect();
-    assert_eq!(cas.len(), 3);
+    // A centroid of atoms, not residues: the alpha carbons of 40-42.
+    let (cas, count) = centroid_of(&|r| r.name == "CA" && (40..=42).contains(&r.residue));
+    assert_eq!(count, 3);
     let ca_centroid = "40-42 and name CA".parse::<Selection>().unwrap().centroid(&adk).unwrap();
-    assert!(ca_centroid.distance(cas.iter().copied().sum::<Vec3>() / 3.0) < 1e-4);
+    assert!(ca_centroid.distance(cas) < 1e-4);
     assert_eq!("40-50".parse::<Selection>().unwrap().residues(&adk).unwrap().len(), 11);
     assert_eq!("resname GLY".parse::<Selection>().unwrap().residues(&adk).unwrap().len(), 20);
     let Err(SelectionError::Empty { hint, .. }) = "A:42".parse::<Selection>().unwrap().residues(&adk) else {
@@ -130,12 +111,10 @@ fn info_prints_what_a_selection_selects_and_names_bad_ones() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     // The alpha carbons of residues 1-3, counted from the file's columns.
-    let text = std::fs::read_to_string(data("adk_open.pdb")).unwrap();
-    let expected: Vec<u64> = text
-        .lines()
-        .filter(|l| l.starts_with("ATOM"))
+    let expected: Vec<u64> = pdb_columns("adk_open.pdb")
+        .iter()
         .enumerate()
-        .filter(|(_, l)| l[12..16].trim() == "CA" && (1..=3).contains(&l[22..26].trim().parse::<i32>().unwrap()))
+        .filter(|(_, r)| r.name == "CA" && (1..=3).contains(&r.residue))
         .map(|(i, _)| i as u64)
         .collect();
     assert_eq!(json["atoms"], 3);

@@ -1,13 +1,41 @@
 //! Shared test helpers: fixture paths, synthetic structures, an analytic ray caster.
 
 use bevy::math::{DVec3, Vec2, Vec3};
-use molfocus::optics::LookAt;
+use molfocus::headless::HeadlessRenderer;
+use molfocus::optics::{Lens, LookAt};
+use molfocus::pixels::quality::LinearImage;
+use molfocus::render::{DepthOfFieldSettings, DofMode, FrameCapture};
+use molfocus::scene::Molecule;
 use molfocus::structure::{Element, Loaded, ShortName, StructureBuilder};
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
 pub fn data(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
+}
+
+/// An ATOM record of a fixture as its columns give it, read without the project's reader.
+pub struct PdbColumns {
+    /// The atom name, trimmed (columns 13-16).
+    pub name: String,
+    /// The residue number (columns 23-26).
+    pub residue: i32,
+    /// Columns 31-54, Å.
+    pub position: Vec3,
+}
+
+/// Every ATOM record of a PDB fixture, in file order.
+pub fn pdb_columns(name: &str) -> Vec<PdbColumns> {
+    let text = std::fs::read_to_string(data(name)).unwrap();
+    let number = |l: &str, from: usize, to: usize| l[from..to].trim().parse::<f32>().unwrap();
+    text.lines()
+        .filter(|l| l.starts_with("ATOM"))
+        .map(|l| PdbColumns {
+            name: l[12..16].trim().to_string(),
+            residue: l[22..26].trim().parse().unwrap(),
+            position: Vec3::new(number(l, 30, 38), number(l, 38, 46), number(l, 46, 54)),
+        })
+        .collect()
 }
 
 /// Atoms of the given elements at the given positions, each in its own residue and chain (so
@@ -66,4 +94,49 @@ pub fn fails_with(args: &[&str], needles: &[&str]) {
         assert!(stderr.contains(needle), "{args:?}: expected {needle:?} in {stderr}");
     }
     assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+/// A frame in linear light.
+pub fn linear(frame: &FrameCapture) -> LinearImage {
+    LinearImage::from_srgb8(&frame.rgba, frame.width, frame.height)
+}
+
+/// adk_open.pdb in the standard views' camera (docs/method.md), at this size.
+pub fn standard_view(width: u32, height: u32) -> HeadlessRenderer {
+    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
+    let mut r = HeadlessRenderer::new(width, height).unwrap();
+    let look = LookAt {
+        eye: Vec3::new(-3.7, 9.6, 134.3),
+        target: Vec3::new(-3.7, 9.6, 14.3),
+        up: Vec3::Y,
+        fov_y_degrees: 40.0,
+    };
+    r.set_camera(&look).unwrap();
+    r.set_molecule(Molecule::new("adk", loaded));
+    r
+}
+
+/// `r`'s frame in `mode` through `lens`, in linear light.
+pub fn render_linear(r: &mut HeadlessRenderer, mode: DofMode, lens: Lens, samples: u32) -> LinearImage {
+    r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
+    linear(&r.render().unwrap())
+}
+
+/// `r`'s lens-mask frame through `lens`, the absolute differences of its bytes from the
+/// reference's with the same samples, and their mean.
+pub fn lens_mask_against_reference(
+    r: &mut HeadlessRenderer,
+    lens: Lens,
+    samples: u32,
+) -> (FrameCapture, Vec<f64>, f64) {
+    let mut render = |mode| {
+        r.set_depth_of_field(Some(DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
+        r.render().unwrap()
+    };
+    let reference = render(DofMode::Reference);
+    let mask = render(DofMode::LensMask);
+    let differences: Vec<f64> =
+        mask.rgba.iter().zip(&reference.rgba).map(|(a, b)| (*a as f64 - *b as f64).abs()).collect();
+    let mean = differences.iter().sum::<f64>() / differences.len() as f64;
+    (mask, differences, mean)
 }

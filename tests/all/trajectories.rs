@@ -50,8 +50,18 @@ fn random_access_equals_sequential_reading() {
         let mut t = open(&data(file), atoms).unwrap();
         let n = t.source.frame_count();
         let sequential = frames_of(&mut t, 0..n);
-        let mut shuffled: Vec<usize> = (0..n).map(|i| (i * 7 + 3) % n).collect();
-        shuffled.dedup();
+        // A permutation of every frame: a stride prime to the count, from an offset.
+        let gcd = |mut a: usize, mut b: usize| {
+            while b != 0 {
+                (a, b) = (b, a % b);
+            }
+            a
+        };
+        let stride = (7..).find(|&s| gcd(s, n) == 1).unwrap();
+        let shuffled: Vec<usize> = (0..n).map(|i| (i * stride + 3) % n).collect();
+        let mut visited = shuffled.clone();
+        visited.sort();
+        assert_eq!(visited, (0..n).collect::<Vec<_>>(), "{file}: every frame once");
         for (i, frame) in frames_of(&mut t, shuffled.into_iter()) {
             assert_eq!(frame, sequential[i].1, "{file} frame {i}");
         }

@@ -3,14 +3,14 @@
 //! its spheres frame, drawn in turn.
 
 use super::suite::device_name;
-use crate::bonds::perceive;
 use crate::cli::stats::{median, ms};
 use crate::headless::HeadlessRenderer;
 use crate::optics::LookAt;
 use crate::render::gpu_types::GpuBond;
+use crate::representation::bonds::perceive;
+use crate::representation::style::{DrawnBond, Representation, Style};
 use crate::scene::Molecule;
 use crate::structure::{Loaded, Structure, load_path};
-use crate::style::{DrawnBond, Representation, Style};
 use std::error::Error;
 use std::path::Path;
 use std::time::{Duration, Instant};

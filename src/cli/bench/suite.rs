@@ -7,7 +7,7 @@
 use crate::cli::stats::{median, ms};
 use crate::headless::HeadlessRenderer;
 use crate::optics::{Lens, LookAt};
-use crate::quality::{LinearImage, psnr, ssim};
+use crate::pixels::quality::{LinearImage, psnr, ssim};
 use crate::render::{DepthOfFieldSettings, DofMode, FrameCapture, Shading};
 use crate::scene::Molecule;
 use crate::structure::load_path;

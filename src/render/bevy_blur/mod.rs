@@ -3,7 +3,7 @@
 //! room, as each of our modes has one: it meets the rest only through [`DepthOfFieldSettings`].
 
 use crate::optics::{DofMode, Lens};
-use crate::render::DepthOfFieldSettings;
+use crate::render::dof::DepthOfFieldSettings;
 use crate::scene::Molecule;
 use bevy::post_process::dof::{DepthOfField, DepthOfFieldMode};
 use bevy::prelude::*;

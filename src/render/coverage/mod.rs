@@ -5,7 +5,6 @@
 //! the spheres and write exact depth, so atoms and Bevy meshes occlude each other correctly.
 
 use crate::optics::DofMode;
-use crate::render::MoleculeView;
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::atoms::GpuAtoms;
@@ -15,6 +14,7 @@ use crate::render::draw::pipeline::{
 };
 use crate::render::draw::views::{AtomDraw, AtomView};
 use crate::render::gpu_types::Shading;
+use crate::render::view::MoleculeView;
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::prelude::*;

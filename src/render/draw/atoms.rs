@@ -112,7 +112,7 @@ pub fn extract_atoms(
 }
 
 /// The drawn bonds, after the `atoms` spheres, straight into the queue's staging memory.
-fn write_bonds(queue: &RenderQueue, buffer: &Buffer, atoms: u32, bonds: &[crate::style::DrawnBond]) {
+fn write_bonds(queue: &RenderQueue, buffer: &Buffer, atoms: u32, bonds: &[crate::representation::style::DrawnBond]) {
     let stride = size_of::<GpuBond>();
     let Some(size) = std::num::NonZeroU64::new((stride * bonds.len()) as u64) else { return };
     let offset = (size_of::<GpuAtomSphere>() * atoms as usize) as u64;

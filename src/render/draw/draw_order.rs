@@ -94,7 +94,7 @@ pub fn extract_draw_orders(
             }
         }
         // Depth is linear: a bond's middle lies at the mean of its atoms' depths.
-        let bond_depth = |b: &crate::style::DrawnBond| {
+        let bond_depth = |b: &crate::representation::style::DrawnBond| {
             let [a, b] = b.atoms.map(|i| depths.get(i as usize).copied().unwrap_or(0.0));
             0.5 * (a + b)
         };

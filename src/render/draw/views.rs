@@ -7,7 +7,7 @@ use super::pipeline::ImpostorPipeline;
 use crate::optics::{DofMode, Lens};
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::gpu_types::GpuViewParams;
-use crate::render::{DrawnFrames, MoleculeView};
+use crate::render::view::{DrawnFrames, MoleculeView};
 use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
 use bevy::render::render_resource::*;

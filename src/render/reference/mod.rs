@@ -8,7 +8,6 @@
 //! frame while the view stands still, and the sum restarts when anything changes.
 
 use crate::optics::{DofMode, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
-use crate::render::MoleculeView;
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::atoms::GpuAtoms;
@@ -16,6 +15,7 @@ use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorP
 use crate::render::draw::views::{AtomDraw, AtomViewSystems, ImpostorViewUniforms, focal_plane_overlay, view_params};
 use crate::render::gpu_types::{GpuResolveParams, REFERENCE_SAMPLE_FORMAT};
 use crate::render::shaders::ACCUMULATE_SHADER;
+use crate::render::view::MoleculeView;
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;

@@ -2,7 +2,7 @@
 //! down with a box filter in linear light (averaging sRGB bytes would darken every edge), as
 //! ChimeraX's `save ... supersample N` does. Plain Rust.
 
-use crate::quality::{linear_to_srgb8, srgb8_to_linear_table};
+use crate::pixels::quality::{linear_to_srgb8, srgb8_to_linear_table};
 
 /// The most samples per pixel side accepted.
 pub const MAX_SUPERSAMPLE: u32 = 8;

@@ -1,0 +1,6 @@
+//! Images as numbers, in plain Rust: `quality` measures one against another (PSNR and SSIM in
+//! linear light, the silhouette band); `supersample` filters antialiasing samples down to
+//! pixels.
+
+pub mod quality;
+pub mod supersample;
