@@ -5,7 +5,7 @@ use crate::headless::HeadlessRenderer;
 use crate::occlusion::OcclusionSettings;
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt};
 use crate::render::{DepthOfFieldSettings, Shading};
-use crate::representation::style::{Representation, StyleSizes};
+use crate::representation::style::{Representation, StyleError, StyleSizes};
 use crate::scene::{ColorScheme, Molecule};
 use crate::selection::Selection;
 use crate::structure::Structure;
@@ -95,10 +95,13 @@ impl RepresentationArgs {
     pub fn representation(&self) -> Result<Representation, Box<dyn Error>> {
         let sizes =
             StyleSizes { radius_scale: self.radius_scale, atom_scale: self.atom_scale, bond_radius: self.bond_radius };
-        sizes.validate()?;
+        sizes.validate().map_err(|e| match e {
+            StyleError::Size { name, .. } => format!("--{}: {e}", name.replace(' ', "-")),
+            e => e.to_string(),
+        })?;
         let mut representation = Representation { sizes, ..Default::default() };
         for text in &self.style {
-            representation.add(text)?;
+            representation.add(text).map_err(|e| format!("--style {e}"))?;
         }
         Ok(representation)
     }

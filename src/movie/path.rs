@@ -191,7 +191,9 @@ impl CameraPath {
                 s.parse::<Selection>().map_err(|e| at(e.to_string()))?;
             }
             for text in key.style.iter().flatten() {
-                crate::representation::style::Representation::default().add(text).map_err(at)?;
+                crate::representation::style::Representation::default()
+                    .add(text)
+                    .map_err(|e| at(format!("style {e}")))?;
             }
             if let Some(f) = key.frame.filter(|f| !(f.is_finite() && *f >= 1.0)) {
                 return Err(at(format!("frame {f} must be 1 or more")));

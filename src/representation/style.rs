@@ -53,6 +53,32 @@ pub const BALL_AND_STICK_BOND_RADIUS: f32 = 0.15;
 /// Licorice atoms' and bonds' radius, Å.
 pub const LICORICE_RADIUS: f32 = 0.25;
 
+/// Why a style text or a size cannot be used; the command line adds the option's name.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum StyleError {
+    /// The name is no style.
+    #[error("{0:?}: the style must be spheres, ball-and-stick, licorice or hidden (STYLE or STYLE:SELECTION)")]
+    UnknownStyle(String),
+    /// The selection after the colon does not read.
+    #[error("{text:?}: {error}")]
+    Selection {
+        /// The whole style text.
+        text: String,
+        /// What is wrong with its selection.
+        error: SelectionError,
+    },
+    /// A size out of its range.
+    #[error("{name} {value} must be in (0, {high}]")]
+    Size {
+        /// Which size (`radius scale`, `atom scale`, `bond radius`).
+        name: &'static str,
+        /// The value given.
+        value: String,
+        /// The largest accepted.
+        high: f32,
+    },
+}
+
 /// The sizes the styles draw at.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StyleSizes {
@@ -71,16 +97,18 @@ impl Default for StyleSizes {
 }
 
 impl StyleSizes {
-    /// Checks the sizes; the error names the option.
-    pub fn validate(&self) -> Result<(), String> {
-        let check = |name: &str, value: f32, high: f32| {
-            (value.is_finite() && value > 0.0 && value <= high)
-                .then_some(())
-                .ok_or_else(|| format!("{name} {value} must be in (0, {high}]"))
+    /// Checks the sizes; the error names the size.
+    pub fn validate(&self) -> Result<(), StyleError> {
+        let check = |name: &'static str, value: f32, high: f32| {
+            (value.is_finite() && value > 0.0 && value <= high).then_some(()).ok_or(StyleError::Size {
+                name,
+                value: value.to_string(),
+                high,
+            })
         };
-        check("--radius-scale", self.radius_scale, 100.0)?;
-        check("--atom-scale", self.atom_scale, 100.0)?;
-        self.bond_radius.map_or(Ok(()), |r| check("--bond-radius", r, 10.0))
+        check("radius scale", self.radius_scale, 100.0)?;
+        check("atom scale", self.atom_scale, 100.0)?;
+        self.bond_radius.map_or(Ok(()), |r| check("bond radius", r, 10.0))
     }
 
     /// The radius an atom of van der Waals radius `vdw` is drawn at in `style`, Å; 0 for a
@@ -118,20 +146,17 @@ pub struct Representation {
 
 impl Representation {
     /// Reads `STYLE` (the base) or `STYLE:SELECTION` (a rule) into this representation.
-    pub fn add(&mut self, text: &str) -> Result<(), String> {
+    pub fn add(&mut self, text: &str) -> Result<(), StyleError> {
         let (name, selection) = match text.split_once(':') {
             Some((name, selection)) => (name, Some(selection)),
             None => (text, None),
         };
-        let style = Style::from_name(name).ok_or_else(|| {
-            format!(
-                "--style {text:?}: the style must be spheres, ball-and-stick, licorice or hidden (STYLE or STYLE:SELECTION)"
-            )
-        })?;
+        let style = Style::from_name(name).ok_or_else(|| StyleError::UnknownStyle(text.to_string()))?;
         match selection {
             None => self.base = style,
             Some(selection) => {
-                let selection = selection.parse().map_err(|e: SelectionError| format!("--style {text:?}: {e}"))?;
+                let selection =
+                    selection.parse().map_err(|error| StyleError::Selection { text: text.to_string(), error })?;
                 self.rules.push((style, selection));
             }
         }
@@ -206,8 +231,12 @@ mod tests {
         let thick = StyleSizes { bond_radius: Some(0.4), atom_scale: 0.3, ..sizes };
         assert_eq!((thick.bond_radius(Style::BallAndStick), thick.atom_radius(Style::Licorice, 1.7)), (Some(0.4), 0.4));
         assert_eq!(thick.atom_radius(Style::BallAndStick, 2.0), 0.6);
-        assert!(StyleSizes { bond_radius: Some(0.0), ..sizes }.validate().unwrap_err().contains("--bond-radius"));
-        assert!(StyleSizes { atom_scale: f32::NAN, ..sizes }.validate().unwrap_err().contains("--atom-scale"));
+        assert!(
+            StyleSizes { bond_radius: Some(0.0), ..sizes }.validate().unwrap_err().to_string().contains("bond radius")
+        );
+        assert!(
+            StyleSizes { atom_scale: f32::NAN, ..sizes }.validate().unwrap_err().to_string().contains("atom scale")
+        );
     }
 
     #[test]
@@ -215,7 +244,13 @@ mod tests {
         let mut representation = Representation::default();
         representation.add("licorice:A:2").unwrap();
         representation.add("ball-and-stick:resname GLY").unwrap();
-        assert!(representation.add("cartoon").unwrap_err().contains("spheres, ball-and-stick, licorice or hidden"));
+        assert!(
+            representation
+                .add("cartoon")
+                .unwrap_err()
+                .to_string()
+                .contains("spheres, ball-and-stick, licorice or hidden")
+        );
         assert!(representation.add("licorice:resname").is_err());
         let mut b = crate::structure::StructureBuilder::with_capacity(6);
         b.begin_chain_in_segment("A", "");
