@@ -18,6 +18,7 @@ pub mod playback;
 pub mod render;
 pub mod representation;
 pub mod scene;
+pub mod secondary;
 pub mod selection;
 pub mod spatial;
 pub mod structure;

@@ -2,6 +2,7 @@
 //! frames), or what a selection selects in it, as text or JSON for scripts.
 
 use super::io::{at_trajectory_frame, load_molecule};
+use crate::secondary::{SecondarySource, letters, secondary_structure};
 use crate::selection::{Selection, chain_label, words};
 use crate::structure::Structure;
 use clap::Args;
@@ -27,6 +28,10 @@ pub struct InfoArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
+    /// Where the secondary structure comes from: the file's records (DSSP where it has none),
+    /// or DSSP whatever the file says.
+    #[arg(long, value_enum, default_value_t = SecondarySource::File)]
+    ss: SecondarySource,
 }
 
 /// What a selection selects.
@@ -46,6 +51,8 @@ struct ChainContents {
     atoms: usize,
     /// The residue numbers, in file order.
     residues: Vec<i32>,
+    /// One DSSP letter a residue (`H G I E B T S`, `-` for coil).
+    ss: String,
 }
 
 /// What a structure holds.
@@ -59,9 +66,12 @@ struct Contents {
     /// Hetero residues (neither protein nor nucleic, nor water) by name, with their count.
     hetero: BTreeMap<String, usize>,
     waters: usize,
+    /// `file` (its HELIX/SHEET records) or `dssp`.
+    ss_source: &'static str,
 }
 
-fn contents(structure: &Structure, frames: Option<usize>) -> Contents {
+fn contents(structure: &Structure, frames: Option<usize>, source: SecondarySource) -> Contents {
+    let (secondary, source) = secondary_structure(structure, source);
     let mut hetero = BTreeMap::new();
     let mut waters = 0;
     for residue in &structure.residues {
@@ -82,6 +92,7 @@ fn contents(structure: &Structure, frames: Option<usize>) -> Contents {
                 segid: chain.segment.clone(),
                 atoms: residues.iter().map(|r| r.atoms.len()).sum(),
                 residues: residues.iter().map(|r| r.number).collect(),
+                ss: letters(&secondary[chain.residues.start as usize..chain.residues.end as usize]),
             }
         })
         .collect();
@@ -93,6 +104,10 @@ fn contents(structure: &Structure, frames: Option<usize>) -> Contents {
         chains,
         hetero,
         waters,
+        ss_source: match source {
+            SecondarySource::File => "file",
+            SecondarySource::Dssp => "dssp",
+        },
     }
 }
 
@@ -112,7 +127,7 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
     let structure = &molecule.structure;
     if let Some(text) = &args.select {
         let selection: Selection = text.parse().map_err(|e| format!("--select: {e}"))?;
-        let atoms = selection.evaluate(structure).map_err(|e| format!("--select: {e}"))?;
+        let atoms = selection.evaluate(structure);
         let selected = Selected {
             atoms: atoms.len(),
             residues: atoms.residues(structure).len(),
@@ -130,7 +145,7 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
         }
         return Ok(());
     }
-    let contents = contents(structure, frames);
+    let contents = contents(structure, frames, args.ss);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&contents)?);
         return Ok(());
@@ -153,6 +168,7 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
             listed.residues.len(),
             listed.atoms
         );
+        println!("    {} ({})", listed.ss, contents.ss_source);
     }
     let hetero: Vec<String> = contents.hetero.iter().map(|(name, n)| format!("{name} x{n}")).collect();
     println!("  hetero residues: {}", if hetero.is_empty() { "none".to_string() } else { hetero.join(", ") });

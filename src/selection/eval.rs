@@ -5,19 +5,13 @@ use super::parser::{Expr, NumberValue, Shorthand};
 use super::pattern::Pattern;
 use super::words::{self, NumberField, SameKey, TextField, Word};
 use super::{AtomSet, chain_name};
+use crate::secondary::{SecondarySource, secondary_structure};
 use crate::spatial::Grid;
-use crate::structure::Structure;
+use crate::structure::{SecondaryStructure, Structure};
 use fixedbitset::FixedBitSet;
 use glam::{Vec3, Vec4};
 use std::collections::HashSet;
 use std::ops::ControlFlow;
-
-/// What an evaluation needs that the expression alone cannot give.
-#[derive(Debug, PartialEq, Eq)]
-pub(super) enum Unavailable {
-    /// `helix`, `sheet` or `coil` on a structure without secondary structure.
-    SecondaryStructure(&'static str),
-}
 
 /// Per-residue classes, worked out once per evaluation when a word needs them.
 struct Classes {
@@ -25,14 +19,21 @@ struct Classes {
     nucleic: Vec<bool>,
 }
 
+/// The secondary structure the words `helix`, `sheet` and `coil` read: the file's, or DSSP's
+/// where the file has none, worked out once per evaluation.
+fn secondary(structure: &Structure, cached: &mut Option<Vec<SecondaryStructure>>) -> Vec<SecondaryStructure> {
+    cached.get_or_insert_with(|| secondary_structure(structure, SecondarySource::File).0).clone()
+}
+
 pub(super) struct Evaluator<'a> {
     structure: &'a Structure,
     classes: Option<Classes>,
+    secondary: Option<Vec<SecondaryStructure>>,
 }
 
 impl<'a> Evaluator<'a> {
     pub fn new(structure: &'a Structure) -> Self {
-        Self { structure, classes: None }
+        Self { structure, classes: None, secondary: None }
     }
 
     fn n(&self) -> usize {
@@ -67,13 +68,13 @@ impl<'a> Evaluator<'a> {
         set
     }
 
-    pub fn evaluate(&mut self, expr: &Expr) -> Result<AtomSet, Unavailable> {
-        self.set(expr).map(AtomSet)
+    pub fn evaluate(&mut self, expr: &Expr) -> AtomSet {
+        AtomSet(self.set(expr))
     }
 
-    fn set(&mut self, expr: &Expr) -> Result<FixedBitSet, Unavailable> {
-        Ok(match expr {
-            Expr::Word(word) => self.word(*word)?,
+    fn set(&mut self, expr: &Expr) -> FixedBitSet {
+        match expr {
+            Expr::Word(word) => self.word(*word),
             Expr::Text(field, patterns) => self.text(*field, patterns),
             Expr::Number(field, values) => self.numbers(*field, values),
             Expr::Compare(field, op, value) => {
@@ -82,42 +83,42 @@ impl<'a> Evaluator<'a> {
             }
             Expr::Residues(shorthand) => self.shorthand(shorthand),
             Expr::Not(inner) => {
-                let mut set = self.set(inner)?;
+                let mut set = self.set(inner);
                 set.toggle_range(..);
                 set
             }
             Expr::And(terms) => {
-                let mut set = self.set(&terms[0])?;
+                let mut set = self.set(&terms[0]);
                 for term in &terms[1..] {
                     if set.is_clear() {
                         break;
                     }
-                    set.intersect_with(&self.set(term)?);
+                    set.intersect_with(&self.set(term));
                 }
                 set
             }
             Expr::Or(terms) => {
-                let mut set = self.set(&terms[0])?;
+                let mut set = self.set(&terms[0]);
                 for term in &terms[1..] {
-                    set.union_with(&self.set(term)?);
+                    set.union_with(&self.set(term));
                 }
                 set
             }
             Expr::Within { distance, exclusive, of } => {
-                let of = self.set(of)?;
+                let of = self.set(of);
                 self.within(&of, *distance as f32, *exclusive)
             }
             Expr::Same(key, of) => {
-                let of = self.set(of)?;
+                let of = self.set(of);
                 self.same(*key, &of)
             }
-        })
+        }
     }
 
-    fn word(&mut self, word: Word) -> Result<FixedBitSet, Unavailable> {
+    fn word(&mut self, word: Word) -> FixedBitSet {
         let s = self.structure;
         let n = self.n();
-        Ok(match word {
+        match word {
             Word::All => {
                 let mut set = FixedBitSet::with_capacity(n);
                 set.insert_range(..);
@@ -158,13 +159,7 @@ impl<'a> Evaluator<'a> {
             Word::Hydrogen => self.by_atom(|i| words::is_hydrogen(&s.atoms[i])),
             Word::NoHydrogen => self.by_atom(|i| !words::is_hydrogen(&s.atoms[i])),
             Word::Helix | Word::Sheet | Word::Coil => {
-                let Some(secondary) = s.secondary.as_deref() else {
-                    return Err(Unavailable::SecondaryStructure(match word {
-                        Word::Helix => "helix",
-                        Word::Sheet => "sheet",
-                        _ => "coil",
-                    }));
-                };
+                let secondary = secondary(s, &mut self.secondary);
                 let protein = self.classes().protein.clone();
                 self.by_residue(|r| match word {
                     Word::Helix => secondary[r].is_helix(),
@@ -172,7 +167,7 @@ impl<'a> Evaluator<'a> {
                     _ => protein[r] && !secondary[r].is_helix() && !secondary[r].is_strand(),
                 })
             }
-        })
+        }
     }
 
     fn text(&self, field: TextField, patterns: &[Pattern]) -> FixedBitSet {

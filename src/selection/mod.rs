@@ -48,14 +48,6 @@ pub enum SelectionError {
         /// What the structure has instead (chains, nearest residues), with a leading "; ".
         hint: String,
     },
-    /// It reads, but needs data the structure lacks.
-    #[error("selection {text:?}: {message}")]
-    Unavailable {
-        /// The selection as typed.
-        text: String,
-        /// What is missing.
-        message: String,
-    },
 }
 
 impl SelectionError {
@@ -65,7 +57,7 @@ impl SelectionError {
 
     /// The same error with `suffix` added to its message.
     pub(crate) fn with_suffix(mut self, suffix: &str) -> Self {
-        if let SelectionError::Syntax { message, .. } | SelectionError::Unavailable { message, .. } = &mut self {
+        if let SelectionError::Syntax { message, .. } = &mut self {
             message.push_str(suffix);
         }
         self
@@ -160,20 +152,13 @@ impl Selection {
     }
 
     /// The atoms it selects, possibly none.
-    pub fn evaluate(&self, structure: &Structure) -> Result<AtomSet, SelectionError> {
-        eval::Evaluator::new(structure).evaluate(&self.expr).map_err(|eval::Unavailable::SecondaryStructure(word)| {
-            SelectionError::Unavailable {
-                text: self.text.clone(),
-                message: format!(
-                    "\"{word}\" needs the secondary structure, and this file has none (no HELIX or SHEET records)"
-                ),
-            }
-        })
+    pub fn evaluate(&self, structure: &Structure) -> AtomSet {
+        eval::Evaluator::new(structure).evaluate(&self.expr)
     }
 
     /// The atoms it selects; selecting none is an error that says what the structure has.
     pub fn atoms(&self, structure: &Structure) -> Result<AtomSet, SelectionError> {
-        let atoms = self.evaluate(structure)?;
+        let atoms = self.evaluate(structure);
         if atoms.is_empty() {
             return Err(SelectionError::Empty { text: self.text.clone(), hint: self.empty_hint(structure) });
         }

@@ -52,7 +52,7 @@ fn toy() -> Structure {
 
 fn select(structure: &Structure, text: &str) -> Vec<u32> {
     let selection: Selection = text.parse().unwrap_or_else(|e| panic!("{text}: {e}"));
-    selection.evaluate(structure).unwrap_or_else(|e| panic!("{text}: {e}")).indices().collect()
+    selection.evaluate(structure).indices().collect()
 }
 
 fn error(text: &str) -> String {
@@ -195,8 +195,8 @@ fn errors_name_the_word_and_its_column() {
     assert_eq!(empty, "selection \"resname HEM\" selects no atom of this structure");
     let missing = "A:5".parse::<Selection>().unwrap().atoms(&s).unwrap_err().to_string();
     assert!(missing.contains("chains: A, B") && missing.contains("nearest: "), "{missing}");
-    let helix = "helix".parse::<Selection>().unwrap().evaluate(&s).unwrap_err().to_string();
-    assert!(helix.contains("secondary structure"), "{helix}");
+    // No records, no complete protein helix: DSSP finds none, and helix selects nothing.
+    assert!("helix".parse::<Selection>().unwrap().evaluate(&s).is_empty());
 }
 
 #[test]

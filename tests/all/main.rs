@@ -8,6 +8,7 @@ mod fuzz;
 mod movies;
 mod occlusion;
 mod rendering;
+mod secondary;
 mod selections;
 mod structures;
 mod support;

@@ -37,7 +37,7 @@ fn selections_select_what_mdanalysis_selects_on_three_real_files() {
         let expected = indices_from_runs(case["runs"].as_array().unwrap());
         assert_eq!(expected.len() as u64, case["count"].as_u64().unwrap());
         let selection: Selection = text.parse().unwrap_or_else(|e| panic!("{text}: {e}"));
-        let found: Vec<u32> = selection.evaluate(structure).unwrap().indices().collect();
+        let found: Vec<u32> = selection.evaluate(structure).indices().collect();
         if found != expected {
             failures.push(format!(
                 "{file}: {text:?} selects {} atoms, MDAnalysis's {:?} {}",

@@ -2,13 +2,14 @@
 //! times per resolution while the camera orbits; its subcommands measure one thing each, in
 //! their own modules (`suite`: the headline figures as one table; `readers`: the structure
 //! readers against gemmi; `occlusion`: what ambient occlusion costs; `bonds`: what sticks
-//! cost; `selections`: what atom selections cost; `playback`: trajectory playback; `record`:
+//! cost; `selections`: what atom selections cost; `secondary`: what DSSP costs; `playback`: trajectory playback; `record`:
 //! what movie recording adds). A benchmark prints numbers; it asserts nothing.
 
 mod bonds;
 mod occlusion;
 mod playback;
 mod readers;
+mod secondary;
 mod selections;
 mod suite;
 
@@ -81,6 +82,8 @@ enum BenchCommand {
     /// What atom selections cost: parse and evaluation times on a protein in water and on a
     /// water box.
     Selections,
+    /// What DSSP costs, from 214 to 30,000 residues.
+    Secondary,
     /// Trajectory playback: open, seek, decode and apply frames of TRAJ over FILE.
     Playback {
         /// Structure file (default: the embedded adenylate kinase).
@@ -128,6 +131,7 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
         Some(BenchCommand::Occlusion(f)) => f.validate().and_then(|()| occlusion::run(f.sizes[0], f.frames.min(5))),
         Some(BenchCommand::Bonds(f)) => f.validate().and_then(|()| bonds::run(f.sizes[0], f.frames.min(15))),
         Some(BenchCommand::Selections) => selections::run(),
+        Some(BenchCommand::Secondary) => secondary::run(),
         Some(BenchCommand::Playback { file, traj, replicate }) => {
             playback::run(load_molecule(file.as_deref())?, &traj, replicate.max(1))
         }

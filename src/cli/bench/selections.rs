@@ -51,7 +51,7 @@ pub fn run() -> Result<(), Box<dyn Error>> {
         let (eval, fastest, atoms) = timed(|| selection.evaluate(structure));
         println!(
             "{file:<24} {text:<52} {:>8} {:>9.1} {:>9.2} {:>9.2}",
-            atoms?.len(),
+            atoms.len(),
             parse.as_secs_f64() * 1e6,
             ms(eval),
             ms(fastest)

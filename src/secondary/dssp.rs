@@ -1,0 +1,403 @@
+//! DSSP (Kabsch & Sander 1983) as mkdssp 4.x computes it: backbone hydrogen bonds from the
+//! electrostatic energy `E = 0.084 * 332 * (1/r_ON + 1/r_CH - 1/r_OH - 1/r_CN)` kcal/mol (a
+//! bond where E < -0.5), the amide H placed 1 Å from N opposite the previous carbonyl; n-turns;
+//! helices H (alpha), G (3-10) and I (pi, preferred over alpha as mkdssp 4 prefers it); bridges
+//! and ladders (with bulges) for E and B; turns T and bends S (CA kappa angle over 70°).
+//! Candidate pairs come from the shared spatial grid (CA atoms within 9 Å), so the cost is
+//! linear in the residues.
+
+use crate::spatial::Grid;
+use crate::structure::{SecondaryStructure, Structure};
+use glam::{DVec3, Vec4};
+use std::ops::ControlFlow;
+
+/// Hydrogen bonds weaker than this do not count, kcal/mol.
+const MAX_HBOND_ENERGY: f64 = -0.5;
+/// Energies are clamped to this floor, kcal/mol.
+const MIN_HBOND_ENERGY: f64 = -9.9;
+/// `0.084 * 332`: the partial charges (0.42 e, 0.20 e) times the unit conversion.
+const COUPLING: f64 = 27.888;
+/// Closer than this an atom pair is a clash, taken as the strongest bond, Å.
+const MIN_DISTANCE: f64 = 0.5;
+/// Residues whose CA atoms are farther apart than this cannot bond, Å.
+const MAX_CA_DISTANCE: f64 = 9.0;
+/// A C-N distance over this breaks the chain, Å.
+const MAX_PEPTIDE_BOND: f64 = 2.5;
+/// A CA kappa angle over this is a bend, degrees.
+const BEND_ANGLE: f64 = 70.0;
+
+/// One residue with a complete backbone.
+struct Backbone {
+    /// Its index in the structure.
+    residue: usize,
+    n: DVec3,
+    ca: DVec3,
+    c: DVec3,
+    o: DVec3,
+    /// The amide hydrogen; none for proline and after a chain break.
+    h: Option<DVec3>,
+    /// A break (another chain, or a peptide bond too long) lies before this residue.
+    break_before: bool,
+}
+
+/// The two strongest bonds a residue's NH donates (to carbonyls of other residues).
+#[derive(Clone, Copy)]
+struct Acceptors([(usize, f64); 2]);
+
+impl Default for Acceptors {
+    fn default() -> Self {
+        Acceptors([(usize::MAX, 0.0); 2])
+    }
+}
+
+impl Acceptors {
+    fn offer(&mut self, acceptor: usize, energy: f64) {
+        if energy < self.0[0].1 {
+            self.0[1] = self.0[0];
+            self.0[0] = (acceptor, energy);
+        } else if energy < self.0[1].1 {
+            self.0[1] = (acceptor, energy);
+        }
+    }
+
+    fn bonds(&self, acceptor: usize) -> bool {
+        self.0.iter().any(|&(a, e)| a == acceptor && e < MAX_HBOND_ENERGY)
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum HelixFlag {
+    None,
+    Start,
+    End,
+    StartAndEnd,
+    Middle,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum BridgeKind {
+    Parallel,
+    Antiparallel,
+}
+
+struct Ladder {
+    kind: BridgeKind,
+    i: Vec<usize>,
+    j: std::collections::VecDeque<usize>,
+}
+
+fn atom(structure: &Structure, residue: usize, names: &[&str]) -> Option<DVec3> {
+    let range = &structure.residues[residue].atoms;
+    names.iter().find_map(|name| {
+        structure.atoms[range.start as usize..range.end as usize]
+            .iter()
+            .find(|a| a.name.as_str() == *name)
+            .map(|a| a.position.as_dvec3())
+    })
+}
+
+fn backbones(structure: &Structure) -> Vec<Backbone> {
+    let mut out: Vec<Backbone> = Vec::new();
+    for (index, residue) in structure.residues.iter().enumerate() {
+        let (Some(n), Some(ca), Some(c), Some(o)) = (
+            atom(structure, index, &["N"]),
+            atom(structure, index, &["CA"]),
+            atom(structure, index, &["C"]),
+            atom(structure, index, &["O", "OT1", "O1", "OC1"]),
+        ) else {
+            continue;
+        };
+        let previous = out.last().filter(|p| {
+            structure.residues[p.residue].chain == residue.chain
+                && index == p.residue + 1
+                && p.c.distance(n) <= MAX_PEPTIDE_BOND
+        });
+        let h = match previous {
+            Some(p) if residue.name.as_str() != "PRO" => Some(n + (p.c - p.o).normalize_or_zero()),
+            _ => None,
+        };
+        let break_before = previous.is_none();
+        out.push(Backbone { residue: index, n, ca, c, o, h, break_before });
+    }
+    out
+}
+
+/// mkdssp's energy, rounded to 0.001 kcal/mol as its DSSP-compatible output rounds it.
+fn energy(donor: &Backbone, acceptor: &Backbone) -> Option<f64> {
+    let h = donor.h?;
+    let (ho, hc, nc, no) =
+        (h.distance(acceptor.o), h.distance(acceptor.c), donor.n.distance(acceptor.c), donor.n.distance(acceptor.o));
+    let e = if ho < MIN_DISTANCE || hc < MIN_DISTANCE || nc < MIN_DISTANCE || no < MIN_DISTANCE {
+        MIN_HBOND_ENERGY
+    } else {
+        COUPLING * (1.0 / no + 1.0 / hc - 1.0 / ho - 1.0 / nc)
+    };
+    Some(((e * 1000.0).round() / 1000.0).max(MIN_HBOND_ENERGY))
+}
+
+/// `b - a` as mkdssp's unsigned arithmetic has it: huge where `b < a`.
+fn gap(b: usize, a: usize) -> usize {
+    b.checked_sub(a).unwrap_or(usize::MAX)
+}
+
+/// DSSP's assignment for every residue of `structure`, by residue index; residues without a
+/// complete backbone (N, CA, C, O) are coil and split their chain.
+pub fn assign(structure: &Structure) -> Vec<SecondaryStructure> {
+    let residues = backbones(structure);
+    let n = residues.len();
+    let mut out = vec![SecondaryStructure::Coil; structure.residues.len()];
+    if n == 0 {
+        return out;
+    }
+    // breaks[k]: breaks before residues 0..k, so a run i..=j is unbroken when
+    // breaks[j + 1] == breaks[i + 1].
+    let mut breaks = vec![0usize; n + 1];
+    for k in 0..n {
+        breaks[k + 1] = breaks[k] + residues[k].break_before as usize;
+    }
+    let unbroken = |i: usize, j: usize| i <= j && breaks[j + 1] == breaks[i + 1];
+
+    // Hydrogen bonds between residues whose CA atoms are within 9 Å.
+    let mut acceptors = vec![Acceptors::default(); n];
+    let centres: Vec<Vec4> = residues.iter().map(|r| r.ca.as_vec3().extend(0.0)).collect();
+    let grid = Grid::new(&centres, MAX_CA_DISTANCE as f32);
+    let mut near = Vec::new();
+    for i in 0..n {
+        near.clear();
+        grid.near(residues[i].ca.as_vec3(), MAX_CA_DISTANCE as f32, |run, first| {
+            near.extend((first..first + run.len()).map(|slot| grid.indices[slot] as usize).filter(|&j| j > i));
+            ControlFlow::Continue(())
+        });
+        near.sort_unstable();
+        for &j in &near {
+            if residues[i].ca.distance(residues[j].ca) >= MAX_CA_DISTANCE {
+                continue;
+            }
+            if let Some(e) = energy(&residues[i], &residues[j]) {
+                acceptors[i].offer(j, e);
+            }
+            if j != i + 1
+                && let Some(e) = energy(&residues[j], &residues[i])
+            {
+                acceptors[j].offer(i, e);
+            }
+        }
+    }
+    let bond = |donor: usize, acceptor: usize| acceptors[donor].bonds(acceptor);
+
+    // n-turns: the carbonyl of i bonded to the NH of i + n.
+    let mut flags = [vec![HelixFlag::None; n], vec![HelixFlag::None; n], vec![HelixFlag::None; n]];
+    for stride in 3..=5usize {
+        let flags = &mut flags[stride - 3];
+        for i in 0..n.saturating_sub(stride) {
+            if unbroken(i, i + stride) && bond(i + stride, i) {
+                flags[i + stride] = HelixFlag::End;
+                for flag in &mut flags[i + 1..i + stride] {
+                    if *flag == HelixFlag::None {
+                        *flag = HelixFlag::Middle;
+                    }
+                }
+                flags[i] = if flags[i] == HelixFlag::End { HelixFlag::StartAndEnd } else { HelixFlag::Start };
+            }
+        }
+    }
+    let starts = |stride: usize, i: usize| matches!(flags[stride - 3][i], HelixFlag::Start | HelixFlag::StartAndEnd);
+
+    let mut ss = vec![SecondaryStructure::Coil; n];
+
+    // Bridges, joined into ladders, ladders joined across bulges.
+    // Every bridge test names a bond between i - 1..=i + 1 and j - 1..=j + 1, so only residues
+    // next to a bonding partner of i's neighbourhood can bridge with it: linear, where testing
+    // every pair (as mkdssp does) is quadratic.
+    let mut donors = vec![Vec::new(); n];
+    for (donor, bonds) in acceptors.iter().enumerate() {
+        for &(acceptor, e) in &bonds.0 {
+            if acceptor != usize::MAX && e < MAX_HBOND_ENERGY {
+                donors[acceptor].push(donor);
+            }
+        }
+    }
+    let mut ladders: Vec<Ladder> = Vec::new();
+    let mut candidates = Vec::new();
+    for i in 1..n.saturating_sub(4) {
+        candidates.clear();
+        for k in i - 1..=i + 1 {
+            let partners =
+                acceptors[k].0.iter().map(|&(a, _)| a).filter(|&a| a != usize::MAX).chain(donors[k].iter().copied());
+            for p in partners {
+                candidates.extend((p.saturating_sub(1)..=p + 1).filter(|&j| j >= i + 3 && j + 1 < n));
+            }
+        }
+        candidates.sort_unstable();
+        candidates.dedup();
+        for &j in &candidates {
+            if !(unbroken(i - 1, i + 1) && unbroken(j - 1, j + 1)) {
+                continue;
+            }
+            let (a, b, c, d, e, f) = (i - 1, i, i + 1, j - 1, j, j + 1);
+            let kind = if (bond(c, e) && bond(e, a)) || (bond(f, b) && bond(b, d)) {
+                BridgeKind::Parallel
+            } else if (bond(c, d) && bond(f, a)) || (bond(e, b) && bond(b, e)) {
+                BridgeKind::Antiparallel
+            } else {
+                continue;
+            };
+            let extends = ladders.iter_mut().find(|l| {
+                l.kind == kind
+                    && i == l.i.last().copied().unwrap_or(usize::MAX).wrapping_add(1)
+                    && match kind {
+                        BridgeKind::Parallel => l.j.back().is_some_and(|&b| b + 1 == j),
+                        BridgeKind::Antiparallel => l.j.front().is_some_and(|&f| f.wrapping_sub(1) == j),
+                    }
+            });
+            match extends {
+                Some(ladder) => {
+                    ladder.i.push(i);
+                    match kind {
+                        BridgeKind::Parallel => ladder.j.push_back(j),
+                        BridgeKind::Antiparallel => ladder.j.push_front(j),
+                    }
+                }
+                None => ladders.push(Ladder { kind, i: vec![i], j: [j].into() }),
+            }
+        }
+    }
+    ladders.sort_by_key(|l| l.i[0]);
+    let mut a = 0;
+    while a < ladders.len() {
+        let mut b = a + 1;
+        while b < ladders.len() {
+            let (first, second) = (&ladders[a], &ladders[b]);
+            let (ibi, iei, jbi, jei) = (first.i[0], *first.i.last().unwrap(), first.j[0], *first.j.back().unwrap());
+            let (ibj, iej, jbj, jej) = (second.i[0], *second.i.last().unwrap(), second.j[0], *second.j.back().unwrap());
+            let joinable = first.kind == second.kind
+                && unbroken(ibi.min(ibj), iei.max(iej))
+                && unbroken(jbi.min(jbj), jei.max(jej))
+                && gap(ibj, iei) < 6
+                && !(iei >= ibj && ibi <= iej);
+            let bulge = joinable
+                && match first.kind {
+                    BridgeKind::Parallel => (gap(jbj, jei) < 6 && gap(ibj, iei) < 3) || gap(jbj, jei) < 3,
+                    BridgeKind::Antiparallel => (gap(jbi, jej) < 6 && gap(ibj, iei) < 3) || gap(jbi, jej) < 3,
+                };
+            if bulge {
+                let second = ladders.remove(b);
+                let first = &mut ladders[a];
+                first.i.extend(second.i);
+                match first.kind {
+                    BridgeKind::Parallel => first.j.extend(second.j),
+                    BridgeKind::Antiparallel => {
+                        for j in second.j.into_iter().rev() {
+                            first.j.push_front(j);
+                        }
+                    }
+                }
+            } else {
+                b += 1;
+            }
+        }
+        a += 1;
+    }
+    for ladder in &ladders {
+        let kind = if ladder.i.len() > 1 { SecondaryStructure::Strand } else { SecondaryStructure::Bridge };
+        let (i0, i1) = (ladder.i[0], *ladder.i.last().unwrap());
+        let (j0, j1) = (ladder.j[0], *ladder.j.back().unwrap());
+        for k in (i0..=i1).chain(j0..=j1) {
+            if ss[k] != SecondaryStructure::Strand {
+                ss[k] = kind;
+            }
+        }
+    }
+
+    // Helices: two consecutive n-turns. Alpha first, 3-10 only over coil, pi over coil and alpha.
+    for i in 1..n.saturating_sub(4) {
+        if starts(4, i) && starts(4, i - 1) {
+            ss[i..=i + 3].fill(SecondaryStructure::AlphaHelix);
+        }
+    }
+    for i in 1..n.saturating_sub(3) {
+        if starts(3, i)
+            && starts(3, i - 1)
+            && ss[i..=i + 2].iter().all(|s| matches!(s, SecondaryStructure::Coil | SecondaryStructure::Helix310))
+        {
+            ss[i..=i + 2].fill(SecondaryStructure::Helix310);
+        }
+    }
+    for i in 1..n.saturating_sub(5) {
+        if starts(5, i)
+            && starts(5, i - 1)
+            && ss[i..=i + 4].iter().all(|s| {
+                matches!(s, SecondaryStructure::Coil | SecondaryStructure::PiHelix | SecondaryStructure::AlphaHelix)
+            })
+        {
+            ss[i..=i + 4].fill(SecondaryStructure::PiHelix);
+        }
+    }
+
+    // Turns and bends, over what is left.
+    for i in 1..n.saturating_sub(1) {
+        if ss[i] != SecondaryStructure::Coil {
+            continue;
+        }
+        let turn = (3..=5).any(|stride| (1..stride).any(|k| i >= k && starts(stride, i - k)));
+        if turn {
+            ss[i] = SecondaryStructure::Turn;
+        } else if i > 1 && i + 2 < n && unbroken(i - 2, i + 2) {
+            let (u, v) = (residues[i].ca - residues[i - 2].ca, residues[i + 2].ca - residues[i].ca);
+            let cosine = u.dot(v) / (u.length() * v.length());
+            if cosine.clamp(-1.0, 1.0).acos().to_degrees() > BEND_ANGLE {
+                ss[i] = SecondaryStructure::Bend;
+            }
+        }
+    }
+    for (k, residue) in residues.iter().enumerate() {
+        out[residue.residue] = ss[k];
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::structure::{Element, ShortName, StructureBuilder};
+
+    fn backbone_at(x: f64) -> Backbone {
+        let p = |dx: f64| DVec3::new(x + dx, 0.0, 0.0);
+        Backbone { residue: 0, n: p(0.0), ca: p(1.0), c: p(2.0), o: p(3.0), h: None, break_before: false }
+    }
+
+    #[test]
+    fn the_energy_is_kabsch_and_sanders() {
+        // A straight N-H ... O=C: r_ON 2.9, r_CH 3.13, r_OH 1.9, r_CN 4.13 Å.
+        let donor = Backbone { h: Some(DVec3::X), ..backbone_at(0.0) };
+        let acceptor = Backbone { o: DVec3::new(2.9, 0.0, 0.0), c: DVec3::new(4.13, 0.0, 0.0), ..backbone_at(10.0) };
+        let expected = 0.084 * 332.0 * (1.0 / 2.9 + 1.0 / 3.13 - 1.0 / 1.9 - 1.0 / 4.13);
+        assert!((energy(&donor, &acceptor).unwrap() - expected).abs() < 1e-3);
+        assert!(expected < MAX_HBOND_ENERGY, "a bond: {expected}");
+        // Atoms on top of each other clash: the floor, not an infinity.
+        let clash = Backbone { o: DVec3::new(1.2, 0.0, 0.0), ..acceptor };
+        assert_eq!(energy(&donor, &clash), Some(MIN_HBOND_ENERGY));
+        // Proline and chain starts have no amide hydrogen.
+        assert_eq!(energy(&backbone_at(0.0), &acceptor), None);
+    }
+
+    #[test]
+    fn traces_missing_atoms_and_lone_residues_are_coil() {
+        let mut b = StructureBuilder::default();
+        b.begin_chain("A");
+        for k in 0..30 {
+            b.begin_residue(ShortName::new("ALA"), k, None);
+            let p = glam::Vec3::new(k as f32 * 3.8, 0.0, 0.0);
+            b.push_atom(ShortName::new("CA"), Element::C, p, 0.0, false);
+        }
+        let trace = b.finish(1);
+        assert_eq!(assign(&trace), vec![SecondaryStructure::Coil; 30], "a CA-only trace");
+        assert!(assign(&Structure::default()).is_empty());
+        let mut b = StructureBuilder::default();
+        b.begin_residue(ShortName::new("GLY"), 1, None);
+        for name in ["N", "CA", "C", "O"] {
+            b.push_atom(ShortName::new(name), Element::C, glam::Vec3::ZERO, 0.0, false);
+        }
+        assert_eq!(assign(&b.finish(1)), [SecondaryStructure::Coil], "one residue, its atoms on one point");
+    }
+}
