@@ -5,9 +5,12 @@
 //! Names follow what PyMOL, ChimeraX and the PDB's own PDB-format files show: `auth_` atom,
 //! residue, sequence and chain identifiers where present, `label_` ones otherwise; the label
 //! asym id is kept as the segment. The first model (`pdbx_PDB_model_num`) is read, the others
-//! counted. A row that cannot be read is skipped with a warning naming its line.
+//! counted. A row that cannot be read is skipped with a warning naming its line. The
+//! secondary structure comes from `_struct_conf` (helices) and `_struct_sheet_range` (strands)
+//! where they stand before the atoms, as the PDB and gemmi write them.
 
 use super::records::{Assembler, AtomRecord, Skipped, check_position};
+use super::secondary::{self, SecondaryRecord, SecondaryStructure};
 use super::{Element, LoadError, Structure};
 use glam::Vec3;
 use std::collections::HashSet;
@@ -19,6 +22,9 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
     let mut rows: Option<AtomSite> = None;
     // Find `_atom_site` items: a loop whose tags are the category's, or tag-value pairs.
     let mut single: Vec<(&[u8], Token)> = Vec::new();
+    let mut secondary_records = Vec::new();
+    // Categories of one row are written as tag-value pairs rather than loops.
+    let mut secondary_items: Vec<(SecondaryLoop, &[u8], Token)> = Vec::new();
     while let Some(token) = tokens.next().map_err(|(line, m)| error(line, m))? {
         match token.kind {
             Kind::Loop => {
@@ -29,6 +35,16 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
                 if tags.first().is_some_and(|t| is_atom_site(t)) {
                     rows = Some(AtomSite::new(&tags));
                     break;
+                }
+                if let Some(kind) = tags.first().and_then(|t| SecondaryLoop::of(t)) {
+                    let table = loop_rows(&mut tokens, tags.len()).map_err(|(line, m)| error(line, m))?;
+                    secondary_records.extend(table.iter().filter_map(|row| kind.record(&tags, row)));
+                }
+            }
+            Kind::Tag if SecondaryLoop::of(token.text).is_some() => {
+                let value = tokens.next().map_err(|(line, m)| error(line, m))?.filter(|v| v.kind == Kind::Value);
+                if let (Some(kind), Some(value)) = (SecondaryLoop::of(token.text), value) {
+                    secondary_items.push((kind, token.text, value));
                 }
             }
             Kind::Tag if is_atom_site(token.text) => {
@@ -80,7 +96,92 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
         });
     }
     skipped.into_warnings(&mut warnings);
-    Ok((atoms.finish(models.count(), &mut warnings), warnings))
+    for kind in [SecondaryLoop::Conf, SecondaryLoop::SheetRange] {
+        let items: Vec<&(SecondaryLoop, &[u8], Token)> =
+            secondary_items.iter().filter(|(k, _, _)| *k == kind).collect();
+        let tags: Vec<&[u8]> = items.iter().map(|(_, t, _)| *t).collect();
+        let row: Vec<Token> = items.iter().map(|(_, _, v)| *v).collect();
+        secondary_records.extend(kind.record(&tags, &row));
+    }
+    let mut structure = atoms.finish(models.count(), &mut warnings);
+    structure.secondary = secondary::assign(&structure, &secondary_records, &mut warnings);
+    Ok((structure, warnings))
+}
+
+/// The rows of a loop of `width` tags, up to the first token that is no value (left unread).
+fn loop_rows<'a>(tokens: &mut Tokens<'a>, width: usize) -> Result<Vec<Vec<Token<'a>>>, (usize, String)> {
+    let mut values = Vec::new();
+    loop {
+        let (at, line) = (tokens.at, tokens.line);
+        match tokens.next()? {
+            Some(t) if t.kind == Kind::Value => values.push(t),
+            _ => {
+                (tokens.at, tokens.line) = (at, line);
+                break;
+            }
+        }
+    }
+    Ok(values.chunks_exact(width.max(1)).map(<[Token]>::to_vec).collect())
+}
+
+/// The two categories that state secondary structure.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum SecondaryLoop {
+    /// `_struct_conf`: helices (and turns, which are left to DSSP's reading).
+    Conf,
+    /// `_struct_sheet_range`: strands.
+    SheetRange,
+}
+
+impl SecondaryLoop {
+    fn of(tag: &[u8]) -> Option<SecondaryLoop> {
+        let lower = tag.to_ascii_lowercase();
+        if lower.starts_with(b"_struct_conf.") {
+            Some(SecondaryLoop::Conf)
+        } else if lower.starts_with(b"_struct_sheet_range.") {
+            Some(SecondaryLoop::SheetRange)
+        } else {
+            None
+        }
+    }
+
+    /// A row as a run of residues (by the `auth_` chain and number, as the atoms are read).
+    fn record(self, tags: &[&[u8]], row: &[Token]) -> Option<SecondaryRecord> {
+        let field = |name: &str| {
+            let column = tags.iter().position(|t| {
+                t.split(|&c| c == b'.').nth(1).is_some_and(|n| n.eq_ignore_ascii_case(name.as_bytes()))
+            })?;
+            row[column].value()
+        };
+        let kind = match self {
+            SecondaryLoop::SheetRange => SecondaryStructure::Strand,
+            SecondaryLoop::Conf => {
+                let conf = field("conf_type_id")?.to_ascii_uppercase();
+                if !conf.starts_with("HELX") {
+                    return None;
+                }
+                match field("pdbx_PDB_helix_class").and_then(|c| c.parse().ok()) {
+                    Some(class) => secondary::helix_class(class),
+                    None if conf.contains("3T") => SecondaryStructure::Helix310,
+                    None if conf.contains("PI") => SecondaryStructure::PiHelix,
+                    None => SecondaryStructure::AlphaHelix,
+                }
+            }
+        };
+        let residue = |end: &str| {
+            let number = field(&format!("{end}_auth_seq_id")).or_else(|| field(&format!("{end}_label_seq_id")))?;
+            let code = field(&format!("pdbx_{end}_PDB_ins_code")).and_then(|c| c.chars().next());
+            Some((number.parse().ok()?, code))
+        };
+        let chain = field("beg_auth_asym_id").or_else(|| field("beg_label_asym_id"))?;
+        Some(SecondaryRecord {
+            line: row.first()?.line,
+            kind,
+            chain: chain.to_string(),
+            first: residue("beg")?,
+            last: residue("end")?,
+        })
+    }
 }
 
 fn is_atom_site(tag: &[u8]) -> bool {
@@ -345,6 +446,21 @@ ATOM 3 C CA . ALA A 7 ? 1 1 1 0 H 2\n#\nloop_\n_other.x\n;text\n;\n";
         assert_eq!((s.atoms[1].name.as_str(), s.atoms[1].hetero), ("O'", true));
         assert_eq!((s.residues[1].number, s.residues[1].insertion_code), (8, Some('A')));
         assert_eq!((s.chains[0].id.as_str(), s.chains[0].segment.as_str()), ("H", "A"));
+    }
+
+    #[test]
+    fn struct_conf_and_sheet_ranges_before_the_atoms_give_the_secondary_structure() {
+        let header = "data_T\nloop_\n_struct_conf.conf_type_id\n_struct_conf.beg_auth_asym_id\n\
+_struct_conf.beg_auth_seq_id\n_struct_conf.end_auth_asym_id\n_struct_conf.end_auth_seq_id\n\
+_struct_conf.pdbx_PDB_helix_class\nHELX_P H 7 H 7 5\nTURN_P H 8 H 8 ?\n#\n\
+_struct_sheet_range.sheet_id A\n_struct_sheet_range.beg_auth_asym_id H\n_struct_sheet_range.beg_auth_seq_id 8\n\
+_struct_sheet_range.pdbx_beg_PDB_ins_code A\n_struct_sheet_range.end_auth_seq_id 8\n\
+_struct_sheet_range.pdbx_end_PDB_ins_code A\n";
+        let text = CIF.replacen("data_T\n", header, 1);
+        let (s, warnings) = parse("t.cif", text.as_bytes()).unwrap();
+        assert_eq!(s.atoms.len(), 2, "the atom loop after them is still read");
+        let letters: String = s.secondary.as_ref().unwrap().iter().map(|ss| ss.letter()).collect();
+        assert_eq!(letters, "GE", "{warnings:?}");
     }
 
     #[test]
