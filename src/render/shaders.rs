@@ -75,26 +75,6 @@ pub const SHELL_LIT_AVERAGED: &[&str] = &["SHELL", "LENS_AVERAGED_SHADING"];
 /// Added to a pipeline's shader defs where it draws bonds (molfocus::representation::bonds).
 pub const BONDS: &str = "BONDS";
 
-/// The shader-def sets each entry shader is specialised with (each is validated; the shell's
-/// with bonds too).
-pub const SHADER_VARIANTS: &[(&str, &[&[&str]])] = &[
-    ("impostor.wgsl", &[&[BONDS]]),
-    (
-        "coverage.wgsl",
-        &[
-            SHELL_UNIFORM,
-            SHELL_FLAT_AVERAGED,
-            SHELL_LIT_AVERAGED,
-            &[BONDS],
-            &["SHELL", BONDS],
-            &["SHELL", "LENS_AVERAGED_SHADING", "FLAT_SHADING", BONDS],
-            &["SHELL", "LENS_AVERAGED_SHADING", BONDS],
-        ],
-    ),
-    ("lens_mask.wgsl", &[&["EARLY_DEPTH_TEST"], &[BONDS], &["EARLY_DEPTH_TEST", BONDS]]),
-    ("lens_mask_resolve.wgsl", &[&[BONDS]]),
-];
-
 /// Sizes the shaders share with Rust, handed to every pipeline as shader defs (as Bevy hands
 /// over `MAX_DIRECTIONAL_LIGHTS`), so that each is defined once.
 pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
@@ -153,8 +133,14 @@ mod tests {
             }
         }
         assert!(!entries.is_empty());
-        for (_, path, source) in entries {
-            let variants = super::SHADER_VARIANTS.iter().filter(|(p, _)| p == path).flat_map(|(_, defs)| defs.iter());
+        // The variants the pipelines build, from the functions their `specialize` calls.
+        let built: Vec<(bevy::asset::Handle<bevy::shader::Shader>, Vec<&str>)> = [
+            crate::render::draw::pipeline::atom_shader_variants(),
+            crate::render::lens_mask::pipeline::lens_mask_shader_variants(),
+        ]
+        .concat();
+        for (handle, path, source) in entries {
+            let variants = built.iter().filter(|(h, _)| h == handle).map(|(_, defs)| defs);
             for def in std::iter::once(None).chain(variants.map(Some)) {
                 let shared = super::shared_shader_defs().into_iter().map(|d| match d {
                     bevy::shader::ShaderDefVal::UInt(name, value) => (name, ShaderDefValue::UInt(value)),

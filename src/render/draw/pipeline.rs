@@ -11,6 +11,7 @@ use crate::render::shaders::{
 };
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
+use bevy::shader::ShaderDefVal;
 use bevy::render::render_resource::binding_types::uniform_buffer;
 use bevy::render::render_resource::*;
 use std::ops::Range;
@@ -53,6 +54,64 @@ pub enum ShellShading {
     LitAveraged,
 }
 
+impl AtomPassVariant {
+    /// Every variant (the shader test validates each one's shaders).
+    pub const ALL: [AtomPassVariant; 5] = [
+        AtomPassVariant::Sharp,
+        AtomPassVariant::CoverageCore,
+        AtomPassVariant::CoverageShell(ShellShading::Uniform),
+        AtomPassVariant::CoverageShell(ShellShading::FlatAveraged),
+        AtomPassVariant::CoverageShell(ShellShading::LitAveraged),
+    ];
+}
+
+/// An atom pipeline's shaders with their entry points, and the shader defs both take (besides
+/// the shared ones).
+pub struct AtomShaders {
+    /// The vertex shader and its entry point.
+    pub vertex: (Handle<Shader>, &'static str),
+    /// The fragment shader and its entry point.
+    pub fragment: (Handle<Shader>, &'static str),
+    /// The variant's shader defs.
+    pub defs: Vec<&'static str>,
+}
+
+/// The shaders a variant draws with, with or without bonds: what `specialize` builds from, and
+/// what the shader test validates.
+pub fn atom_shaders(variant: AtomPassVariant, bonds: bool) -> AtomShaders {
+    let (vertex, fragment, mut defs) = match (variant, bonds) {
+        (AtomPassVariant::Sharp, false) => ((IMPOSTOR_SHADER, "vs_main"), (IMPOSTOR_SHADER, "fs_main"), vec![]),
+        (AtomPassVariant::Sharp, true) => ((IMPOSTOR_SHADER, "vs_bond"), (IMPOSTOR_SHADER, "fs_bond"), vec![]),
+        (AtomPassVariant::CoverageCore, false) => ((COVERAGE_SHADER, "vs_main"), (COVERAGE_SHADER, "fs_core"), vec![]),
+        // A bond's core quad is its sharp quad.
+        (AtomPassVariant::CoverageCore, true) => {
+            ((IMPOSTOR_SHADER, "vs_bond"), (COVERAGE_SHADER, "fs_bond_core"), vec![])
+        }
+        (AtomPassVariant::CoverageShell(shading), _) => {
+            let defs = match shading {
+                ShellShading::Uniform => SHELL_UNIFORM,
+                ShellShading::FlatAveraged => SHELL_FLAT_AVERAGED,
+                ShellShading::LitAveraged => SHELL_LIT_AVERAGED,
+            };
+            ((COVERAGE_SHADER, "vs_shell"), (COVERAGE_SHADER, "fs_shell"), defs.to_vec())
+        }
+    };
+    if bonds {
+        defs.push(BONDS);
+    }
+    AtomShaders { vertex, fragment, defs }
+}
+
+/// Every atom pipeline's shaders with their defs, for the shader test.
+#[cfg(test)]
+pub fn atom_shader_variants() -> Vec<(Handle<Shader>, Vec<&'static str>)> {
+    AtomPassVariant::ALL
+        .into_iter()
+        .flat_map(|variant| [false, true].map(|bonds| atom_shaders(variant, bonds)))
+        .flat_map(|s| [(s.vertex.0, s.defs.clone()), (s.fragment.0, s.defs)])
+        .collect()
+}
+
 /// What an atom pipeline is specialised for.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub struct ImpostorPipelineKey {
@@ -72,31 +131,9 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
         let shell = matches!(key.variant, AtomPassVariant::CoverageShell(_));
-        // (vertex shader and entry, fragment shader and entry, shader defs).
-        let ((vertex_shader, vertex_entry), (shader, fragment_entry), mut shader_defs) = match (key.variant, key.bonds)
-        {
-            (AtomPassVariant::Sharp, false) => ((IMPOSTOR_SHADER, "vs_main"), (IMPOSTOR_SHADER, "fs_main"), vec![]),
-            (AtomPassVariant::Sharp, true) => ((IMPOSTOR_SHADER, "vs_bond"), (IMPOSTOR_SHADER, "fs_bond"), vec![]),
-            (AtomPassVariant::CoverageCore, false) => {
-                ((COVERAGE_SHADER, "vs_main"), (COVERAGE_SHADER, "fs_core"), vec![])
-            }
-            // A bond's core quad is its sharp quad.
-            (AtomPassVariant::CoverageCore, true) => {
-                ((IMPOSTOR_SHADER, "vs_bond"), (COVERAGE_SHADER, "fs_bond_core"), vec![])
-            }
-            (AtomPassVariant::CoverageShell(shading), _) => {
-                let defs = match shading {
-                    ShellShading::Uniform => SHELL_UNIFORM,
-                    ShellShading::FlatAveraged => SHELL_FLAT_AVERAGED,
-                    ShellShading::LitAveraged => SHELL_LIT_AVERAGED,
-                };
-                let defs = defs.iter().map(|&d| d.into()).collect();
-                ((COVERAGE_SHADER, "vs_shell"), (COVERAGE_SHADER, "fs_shell"), defs)
-            }
-        };
-        if key.bonds {
-            shader_defs.push(BONDS.into());
-        }
+        let AtomShaders { vertex: (vertex_shader, vertex_entry), fragment: (shader, fragment_entry), defs } =
+            atom_shaders(key.variant, key.bonds);
+        let mut shader_defs: Vec<ShaderDefVal> = defs.into_iter().map(Into::into).collect();
         shader_defs.extend(shared_shader_defs());
         let mut layout = vec![self.view_layout.clone(), self.atoms_layout.clone()];
         if shell {

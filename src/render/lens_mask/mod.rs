@@ -12,7 +12,7 @@
 //! the shaders) and are counted in [`LensMaskStats`], which captured frames carry and the
 //! window reads back; a view without a set budget then grows its pool.
 
-mod pipeline;
+pub(crate) mod pipeline;
 mod pool;
 mod stats;
 

@@ -8,6 +8,7 @@ use crate::render::gpu_types::GpuMaskParams;
 use crate::render::shaders::{BONDS, LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
 use bevy::core_pipeline::FullscreenShader;
 use bevy::prelude::*;
+use bevy::shader::ShaderDefVal;
 use bevy::render::render_resource::binding_types::{
     storage_buffer_read_only_sized, storage_buffer_sized, uniform_buffer,
 };
@@ -34,6 +35,40 @@ pub enum LensMaskStage {
     Resolve(TextureFormat),
 }
 
+/// A stage's fragment shader and the shader defs of its vertex and fragment stages (besides the
+/// shared ones): what `specialize` builds from, and what the shader test validates.
+pub fn stage_shaders(
+    stage: LensMaskStage,
+    bonds: bool,
+    early_depth_test: bool,
+) -> (Handle<Shader>, Vec<&'static str>, Vec<&'static str>) {
+    let vertex: Vec<&'static str> = if bonds { vec![BONDS] } else { vec![] };
+    let mut fragment = vertex.clone();
+    if matches!(stage, LensMaskStage::Build(_)) && early_depth_test {
+        fragment.push("EARLY_DEPTH_TEST");
+    }
+    let shader = if matches!(stage, LensMaskStage::Resolve(_)) { LENS_MASK_RESOLVE_SHADER } else { LENS_MASK_SHADER };
+    (shader, vertex, fragment)
+}
+
+/// Every lens-mask pipeline's shaders with their defs, for the shader test (the resolve's
+/// vertex stage is Bevy's fullscreen triangle).
+#[cfg(test)]
+pub fn lens_mask_shader_variants() -> Vec<(Handle<Shader>, Vec<&'static str>)> {
+    let format = TextureFormat::Rgba8UnormSrgb;
+    let mut variants = Vec::new();
+    for stage in [LensMaskStage::Occluders, LensMaskStage::Build(format), LensMaskStage::Resolve(format)] {
+        for (bonds, early) in [(false, false), (false, true), (true, false), (true, true)] {
+            let (shader, vertex, fragment) = stage_shaders(stage, bonds, early);
+            if !matches!(stage, LensMaskStage::Resolve(_)) {
+                variants.push((LENS_MASK_SHADER, vertex));
+            }
+            variants.push((shader, fragment));
+        }
+    }
+    variants
+}
+
 /// The occluders' depth buffer (reverse-Z, as the view's).
 pub const OCCLUDER_DEPTH_FORMAT: TextureFormat = TextureFormat::Depth32Float;
 
@@ -53,14 +88,17 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
 
     fn specialize(&self, (key, bonds): Self::Key) -> RenderPipelineDescriptor {
         let layout = vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()];
-        let mut shader_defs = shared_shader_defs();
-        if bonds {
-            shader_defs.push(BONDS.into());
-        }
+        let (fragment_shader, vertex_defs, fragment_defs) = stage_shaders(key, bonds, self.early_depth_test);
+        let with_shared = |defs: Vec<&'static str>| {
+            let mut defs: Vec<ShaderDefVal> = defs.into_iter().map(Into::into).collect();
+            defs.extend(shared_shader_defs());
+            defs
+        };
+        let (vertex_defs, shader_defs) = (with_shared(vertex_defs), with_shared(fragment_defs));
         // The two atom draws: the instanced quads of lens_mask.wgsl.
         let atom_vertex = |entry: &str| VertexState {
             shader: LENS_MASK_SHADER,
-            shader_defs: shader_defs.clone(),
+            shader_defs: vertex_defs.clone(),
             entry_point: Some(entry.to_string().into()),
             ..default()
         };
@@ -73,7 +111,7 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
                 primitive: strip,
                 depth_stencil: Some(occluder_depth(true)),
                 fragment: Some(FragmentState {
-                    shader: LENS_MASK_SHADER,
+                    shader: fragment_shader,
                     shader_defs,
                     entry_point: Some("fs_occluder".into()),
                     targets: vec![],
@@ -87,12 +125,8 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
                 primitive: strip,
                 depth_stencil: Some(occluder_depth(false)),
                 fragment: Some(FragmentState {
-                    shader: LENS_MASK_SHADER,
-                    shader_defs: [
-                        shader_defs,
-                        self.early_depth_test.then(|| "EARLY_DEPTH_TEST".into()).into_iter().collect(),
-                    ]
-                    .concat(),
+                    shader: fragment_shader,
+                    shader_defs,
                     entry_point: Some("fs_build".into()),
                     // The fragments write storage buffers only.
                     targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::empty() })],
@@ -104,7 +138,7 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
                 layout,
                 vertex: self.fullscreen.to_vertex_state(),
                 fragment: Some(FragmentState {
-                    shader: LENS_MASK_RESOLVE_SHADER,
+                    shader: fragment_shader,
                     shader_defs,
                     entry_point: Some("fs_resolve".into()),
                     targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::ALL })],
