@@ -1,12 +1,14 @@
 //! The options the headless commands share: image, camera, look, lens, ambient occlusion, and
 //! how their values are parsed. Errors name the option.
 
+use super::io::with_secondary;
 use crate::headless::HeadlessRenderer;
 use crate::occlusion::OcclusionSettings;
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt};
 use crate::render::{DepthOfFieldSettings, Shading};
 use crate::representation::style::{Representation, StyleError, StyleSizes};
 use crate::scene::{ColorScheme, Molecule};
+use crate::secondary::SecondarySource;
 use crate::selection::Selection;
 use crate::structure::Structure;
 use bevy::math::Vec3;
@@ -57,6 +59,10 @@ pub struct StyleArgs {
     /// Styles and sizes.
     #[command(flatten)]
     pub representation: RepresentationArgs,
+    /// Where the secondary structure (the selection words helix, sheet, coil) comes from: the
+    /// file's records (DSSP where it has none), or DSSP whatever the file says.
+    #[arg(long, value_enum, default_value_t = SecondarySource::File)]
+    pub ss: SecondarySource,
     /// Show the focal plane as the viewer's overlay does: a cyan line where it cuts the atoms,
     /// a cyan wash over what lies behind it.
     #[arg(long)]
@@ -268,6 +274,7 @@ impl SceneArgs {
 
     /// A headless renderer showing `molecule` as these arguments say.
     pub fn renderer(&self, molecule: Molecule) -> Result<HeadlessRenderer, Box<dyn Error>> {
+        let molecule = with_secondary(molecule, self.style.ss);
         let look = self.look_at(&molecule.structure)?;
         let dof = self.lens.settings(&look, &molecule.structure)?;
         let mut renderer = HeadlessRenderer::new(self.width, self.height)?;

@@ -1,7 +1,7 @@
 //! `molfocus info`: what a structure holds (chains, residues, hetero groups, waters, models,
 //! frames), or what a selection selects in it, as text or JSON for scripts.
 
-use super::io::{at_trajectory_frame, load_molecule};
+use super::io::{at_trajectory_frame, load_molecule, with_secondary};
 use crate::secondary::{SecondarySource, letters, secondary_structure};
 use crate::selection::{Selection, chain_label, words};
 use crate::structure::Structure;
@@ -124,6 +124,7 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
         let trajectory = args.traj.as_deref().unwrap_or(&args.file);
         molecule = at_trajectory_frame(molecule, trajectory, frame)?;
     }
+    let molecule = with_secondary(molecule, args.ss);
     let structure = &molecule.structure;
     if let Some(text) = &args.select {
         let selection: Selection = text.parse().map_err(|e| format!("--select: {e}"))?;

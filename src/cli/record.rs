@@ -5,7 +5,7 @@
 //! how far it got. `--frames A..B` renders part of a movie, for splitting one across machines.
 
 use super::args::{StyleArgs, check_samples};
-use super::io::load_molecule;
+use super::io::{load_molecule, with_secondary};
 use crate::headless::HeadlessRenderer;
 use crate::movie::record::{Progress, Sink};
 use crate::movie::{CameraPath, MovieMoment, MovieSamples, Script, Turntable};
@@ -108,7 +108,7 @@ fn load_script(args: &RecordArgs) -> Result<(Script, Molecule, Option<Trajectory
         }
     };
     // A path written in the viewer over its embedded molecule names no structure.
-    let molecule = load_molecule(structure_file.as_deref())?;
+    let molecule = with_secondary(load_molecule(structure_file.as_deref())?, args.style.ss);
     let structure = &molecule.structure;
     let script = match (script_path, args.turntable) {
         (Some(path), _) => {

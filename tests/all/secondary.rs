@@ -54,3 +54,52 @@ fn dssp_agrees_with_mkdssp_on_real_chains() {
     assert!(residues > 7_000, "{residues} residues");
     assert!(q8 >= 0.97 && q3 >= 0.98, "8-state {q8:.4}, 3-state {q3:.4}\n{}", report.join("\n"));
 }
+
+/// `--ss`: the file's records or DSSP, in `info` and in what the selection words select.
+#[test]
+fn the_command_line_takes_the_secondary_structure_from_the_file_or_from_dssp() {
+    use super::support::molfocus;
+    let file = data("nmr_neopetrosiamide.pdb");
+    let file = file.to_str().unwrap();
+    let ss = |source: &str| {
+        let out = molfocus(&["info", file, "--ss", source, "--json"]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        (json["chains"][0]["ss"].as_str().unwrap().to_string(), json["ss_source"].as_str().unwrap().to_string())
+    };
+    // The file's SHEET records against mkdssp's reading (tests/data/dssp/mkdssp.json, where
+    // the methionine sulfoxide is left out) and ours.
+    assert_eq!(ss("file"), ("------------------EE-----EE-".to_string(), "file".to_string()));
+    assert_eq!(ss("dssp"), ("---SSSSTTTTS-TTS--EEEETTEEE-".to_string(), "dssp".to_string()));
+    // Showing only the strands shows different atoms by the two readings, in info and in a render.
+    let dir = std::env::temp_dir().join(format!("molfocus-ss-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let render = |source: &str| {
+        let out = dir.join(format!("{source}.png"));
+        let run = molfocus(&[
+            "render",
+            file,
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "96",
+            "--height",
+            "64",
+            "--supersample",
+            "1",
+            "--style",
+            "hidden:not sheet",
+            "--ss",
+            source,
+        ]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        std::fs::read(out).unwrap()
+    };
+    assert_ne!(render("file"), render("dssp"));
+    let count = |source: &str| {
+        let out = molfocus(&["info", file, "--select", "sheet", "--ss", source, "--json"]);
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()["residues"].as_u64().unwrap()
+    };
+    assert_eq!((count("file"), count("dssp")), (4, 7));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -11,9 +11,9 @@ use crate::render::shaders::{
 };
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
-use bevy::shader::ShaderDefVal;
 use bevy::render::render_resource::binding_types::uniform_buffer;
 use bevy::render::render_resource::*;
+use bevy::shader::ShaderDefVal;
 use std::ops::Range;
 
 /// The atom pipelines: the shared layouts (views, atoms, draw order) and their variants.

@@ -8,12 +8,12 @@ use crate::render::gpu_types::GpuMaskParams;
 use crate::render::shaders::{BONDS, LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
 use bevy::core_pipeline::FullscreenShader;
 use bevy::prelude::*;
-use bevy::shader::ShaderDefVal;
 use bevy::render::render_resource::binding_types::{
     storage_buffer_read_only_sized, storage_buffer_sized, uniform_buffer,
 };
 use bevy::render::render_resource::*;
 use bevy::render::renderer::RenderDevice;
+use bevy::shader::ShaderDefVal;
 
 /// The lens-mask pipelines' layouts and shaders.
 #[derive(Resource)]
