@@ -281,3 +281,23 @@ fn a_trajectory_plays_pauses_and_steps_from_the_keyboard() {
     viewer.keys(&["End"]);
     viewer.wait_for("End to go to frame 98", |s| frame(s) == Some(98));
 }
+
+/// `--select` in VMD's language selects atoms in the real app: the state file names the typed
+/// selection and the residues holding its atoms, and autofocus holds their centroid.
+#[test]
+fn a_typed_selection_of_atoms_selects_and_focuses_in_the_real_window() {
+    use molfocus::selection::Selection;
+    let text = "sidechain and within 6 of resid 42";
+    let (viewer, _) = Viewer::start("typed", &["--aperture", "2", "--select", text]);
+    let structure = load_bytes(DEFAULT_MOLECULE.0, DEFAULT_MOLECULE.1).unwrap().structure;
+    let selection: Selection = text.parse().unwrap();
+    let atoms = selection.atoms(&structure).unwrap();
+    let residues: Vec<String> = atoms.residues(&structure).iter().map(u32::to_string).collect();
+    let state = viewer.wait_for("the typed selection", |s| s.get("residues").is_some_and(|r| *r == residues.join(",")));
+    assert_eq!(state["selection"], text);
+    let z = atoms.indices().map(|i| structure.atoms[i as usize].position.z).sum::<f32>() / atoms.len() as f32;
+    let centroid = depth_from_home(z, &state);
+    viewer.wait_for("autofocus on the selected atoms' centroid", |s| {
+        s.get("autofocus_target").and_then(|t| t.parse::<f32>().ok()).is_some_and(|t| (t - centroid).abs() < 0.05)
+    });
+}
