@@ -231,8 +231,8 @@ pub const WATER_NAMES: &[&str] = &[
 pub const ION_NAMES: &[&str] = &[
     "AL", "BA", "CA", "CAL", "CD", "CES", "CLA", "CL", "CO", "CS", "CU", "CU1", "CUA", "HG", "IN", "IOD", "K", "MG",
     "MN3", "MO3", "MO4", "MO5", "MO6", "NA", "NAW", "OC7", "PB", "POT", "PT", "RB", "SOD", "TB", "TL", "WO4", "YB",
-    "ZN", "ZN1", "ZN2", "LI", "F", "BR", "I", "MN", "FE", "FE2", "NI", "SR", "NA+", "CL-", "K+", "LI+", "MG2",
-    "CA2", "ZN2+", "Na+", "Cl-", "Li+", "Mg2+", "Ca2+", "Zn2+",
+    "ZN", "ZN1", "ZN2", "LI", "F", "BR", "I", "MN", "FE", "FE2", "NI", "SR", "NA+", "CL-", "K+", "LI+", "MG2", "CA2",
+    "ZN2+", "Na+", "Cl-", "Li+", "Mg2+", "Ca2+", "Zn2+",
 ];
 
 /// Atom names a protein residue's carbonyl (or terminal carboxyl) oxygen goes by.

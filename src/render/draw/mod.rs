@@ -11,7 +11,7 @@ pub mod views;
 
 use bevy::prelude::*;
 use bevy::render::render_resource::SpecializedRenderPipelines;
-use bevy::render::{ExtractSchedule, Render, RenderApp, RenderStartup, RenderSystems};
+use bevy::render::{ExtractSchedule, GpuResourceAppExt, Render, RenderApp, RenderStartup, RenderSystems};
 use views::AtomViewSystems;
 
 /// Vertices of the quad most atom passes draw per atom (a triangle strip).
@@ -25,7 +25,7 @@ impl Plugin for DrawPlugin {
     fn build(&self, app: &mut App) {
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
         render_app
-            .init_resource::<SpecializedRenderPipelines<pipeline::ImpostorPipeline>>()
+            .init_gpu_resource::<SpecializedRenderPipelines<pipeline::ImpostorPipeline>>()
             .init_resource::<views::ImpostorViewUniforms>()
             .init_resource::<views::ImpostorDrawLog>()
             .init_resource::<draw_order::DrawOrders>()

@@ -35,6 +35,7 @@ use crate::render::gpu_types::GpuMaskParams;
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::prelude::*;
+use bevy::render::GpuResourceAppExt;
 use bevy::render::camera::ExtractedCamera;
 use bevy::render::extract_component::ExtractComponent;
 use bevy::render::extract_component::ExtractComponentPlugin;
@@ -74,7 +75,7 @@ impl Plugin for LensMaskPlugin {
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
         render_app
             .insert_resource(reports)
-            .init_resource::<SpecializedRenderPipelines<LensMaskPipelines>>()
+            .init_gpu_resource::<SpecializedRenderPipelines<LensMaskPipelines>>()
             .add_systems(RenderStartup, init_lens_mask_pipelines.after(init_impostor_pipeline))
             .add_systems(
                 Render,

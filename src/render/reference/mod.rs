@@ -21,6 +21,7 @@ use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::prelude::*;
+use bevy::render::GpuResourceAppExt;
 use bevy::render::camera::ExtractedCamera;
 use bevy::render::render_resource::binding_types::{texture_2d, uniform_buffer};
 use bevy::render::render_resource::*;
@@ -89,7 +90,7 @@ impl Plugin for ReferencePlugin {
     fn build(&self, app: &mut App) {
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
         render_app
-            .init_resource::<SpecializedRenderPipelines<ReferencePipelines>>()
+            .init_gpu_resource::<SpecializedRenderPipelines<ReferencePipelines>>()
             .add_systems(RenderStartup, init_reference_pipelines)
             .add_systems(
                 Render,
