@@ -1,11 +1,12 @@
 //! Reading a view back to the CPU, for headless renders, tests and recordings: the final
 //! colour (sRGB bytes) and the depth buffer (reverse-Z) of every camera that carries
 //! [`CaptureView`], each frame, sent over a channel once the GPU has finished the frame; and
-//! writing an image to a PNG file without ever leaving a truncated one.
+//! writing an image to a PNG file without ever leaving a truncated one. A mode that counts
+//! something per frame fills the view's [`FrameReports`] in [`CaptureSystems::Collect`], after
+//! the GPU has finished the frame; capture reads it without knowing the mode.
 
 use super::draw::atoms::GpuAtoms;
 use super::draw::views::ImpostorDrawLog;
-use super::lens_mask::{LensMask, LensMaskReports, LensMaskStats, StatsReadInFrame};
 use crate::scene::AtomRevision;
 use bevy::core_pipeline::{Core3d, Core3dSystems};
 use bevy::ecs::query::QueryItem;
@@ -14,7 +15,6 @@ use bevy::render::extract_component::{ExtractComponent, ExtractComponentPlugin};
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, ViewQuery};
 use bevy::render::sync_component::SyncComponent;
-use bevy::render::sync_world::MainEntity;
 use bevy::render::view::{ViewDepthTexture, ViewTarget};
 use bevy::render::{Render, RenderApp, RenderSystems};
 use std::sync::mpsc::Sender;
@@ -28,13 +28,22 @@ impl Plugin for CapturePlugin {
         app.add_plugins(ExtractComponentPlugin::<CaptureView>::default());
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
         render_app
+            .init_resource::<CapturedFrameFinished>()
+            .configure_sets(
+                Render,
+                (CaptureSystems::Map, CaptureSystems::Poll, CaptureSystems::Collect, CaptureSystems::Send)
+                    .chain()
+                    .in_set(RenderSystems::Cleanup),
+            )
             .add_systems(
                 Render,
                 (
                     prepare_capture_buffers.in_set(RenderSystems::PrepareResources),
+                    map_captures.in_set(CaptureSystems::Map),
+                    wait_for_captured_frame.in_set(CaptureSystems::Poll),
                     (send_captures, wait_for_gpu.run_if(resource_exists::<WaitForGpuEachFrame>), clear_draw_log)
                         .chain()
-                        .in_set(RenderSystems::Cleanup),
+                        .in_set(CaptureSystems::Send),
                 ),
             )
             .add_systems(Core3d, capture_view_textures.after(Core3dSystems::PostProcess));
@@ -45,21 +54,59 @@ impl Plugin for CapturePlugin {
 #[derive(Component, Clone)]
 pub struct CaptureView(pub Sender<FrameCapture>);
 
-// A captured view reads its lens-mask counters back in the frame it draws (`send_captures`),
-// so it tells the lens-mask readout, which reads them a frame late, to leave them.
+/// The steps of reading a captured frame back, in order, at the end of the render frame.
+#[derive(SystemSet, Debug, Clone, PartialEq, Eq, Hash)]
+pub enum CaptureSystems {
+    /// Readback buffers start mapping (a mode maps its own counters here too).
+    Map,
+    /// The CPU waits for the GPU to finish the frame.
+    Poll,
+    /// Modes put what they counted into the view's [`FrameReports`].
+    Collect,
+    /// Frames go to their channels.
+    Send,
+}
+
+/// What modes counted in a captured view's frame, filled in [`CaptureSystems::Collect`]; made
+/// anew with each frame's extraction.
+#[derive(Component, Clone, Debug, Default)]
+pub struct FrameReports {
+    /// Lens-mask's counts.
+    pub lens_mask: Option<LensMaskStats>,
+}
+
+/// What the last frame of a lens-mask view counted (`counters` in the shaders, after the
+/// pool's node counter).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LensMaskStats {
+    /// Pixels that lost fragments to a full pool while samples were still open.
+    pub degraded_pixels: u32,
+    /// Fragments that found the pool spent (resolved as scalar coverage).
+    pub lost_fragments: u32,
+    /// Fragments in the pixels' lists, all together.
+    pub fragments: u32,
+    /// The longest list of a pixel.
+    pub longest_list: u32,
+}
+
 impl SyncComponent for CaptureView {
-    type Target = (CaptureView, StatsReadInFrame);
+    type Target = (CaptureView, FrameReports);
 }
 
 impl ExtractComponent for CaptureView {
     type QueryData = &'static CaptureView;
     type QueryFilter = ();
-    type Out = (CaptureView, StatsReadInFrame);
+    type Out = (CaptureView, FrameReports);
 
     fn extract_component(capture: QueryItem<'_, '_, Self::QueryData>) -> Option<Self::Out> {
-        Some((capture.clone(), StatsReadInFrame))
+        Some((capture.clone(), FrameReports::default()))
     }
 }
+
+/// Whether the GPU finished this frame's work for the captures (the wait can fail when the
+/// device is lost).
+#[derive(Resource, Default)]
+pub struct CapturedFrameFinished(bool);
 
 /// One rendered frame of a view.
 #[derive(Clone, Debug)]
@@ -185,35 +232,44 @@ pub fn capture_view_textures(
     );
 }
 
-/// A capturing view, with its lens-mask counters when it has them.
-type CapturedView<'a> = (Entity, &'a CaptureView, &'a CaptureBuffers, Option<(&'a LensMask, &'a MainEntity)>);
+/// Starts mapping every capturing view's readback buffers.
+pub fn map_captures(views: Query<&CaptureBuffers, With<CaptureView>>) {
+    for buffers in &views {
+        buffers.color.slice(..).map_async(MapMode::Read, |_| {});
+        buffers.depth.slice(..).map_async(MapMode::Read, |_| {});
+    }
+}
 
-/// Sends each read-back frame to its view's capture channel.
-pub fn send_captures(
-    views: Query<CapturedView>,
-    reports: Res<LensMaskReports>,
+/// Waits for the GPU to finish the frame, where a view captures it.
+pub fn wait_for_captured_frame(
+    views: Query<(), With<CaptureView>>,
     device: Res<RenderDevice>,
+    mut finished: ResMut<CapturedFrameFinished>,
+) {
+    finished.0 = false;
+    if views.is_empty() {
+        return;
+    }
+    match device.poll(PollType::wait_indefinitely()) {
+        Ok(_) => finished.0 = true,
+        Err(e) => error!("waiting for the GPU to finish a captured frame failed: {e}"),
+    }
+}
+
+/// Sends each read-back frame, with what the modes reported, to its view's capture channel.
+pub fn send_captures(
+    mut views: Query<(Entity, &CaptureView, &CaptureBuffers, &mut FrameReports)>,
+    finished: Res<CapturedFrameFinished>,
     draw_log: Res<ImpostorDrawLog>,
     atoms: Option<Res<GpuAtoms>>,
     pipeline_cache: Res<PipelineCache>,
 ) {
-    if views.is_empty() {
+    if !finished.0 {
         return;
     }
     let pipelines_ready = pipeline_cache.waiting_pipelines().next().is_none();
-    for (_, _, buffers, lens_mask) in &views {
-        buffers.color.slice(..).map_async(MapMode::Read, |_| {});
-        buffers.depth.slice(..).map_async(MapMode::Read, |_| {});
-        if let Some((mask, _)) = lens_mask {
-            mask.request_stats();
-        }
-    }
-    if let Err(e) = device.poll(PollType::wait_indefinitely()) {
-        error!("waiting for the GPU to finish a captured frame failed: {e}");
-        return;
-    }
     let drawn = draw_log.0.lock().unwrap_or_else(|e| e.into_inner());
-    for (entity, capture, buffers, lens_mask) in &views {
+    for (entity, capture, buffers, mut reports) in &mut views {
         let (w, h) = (buffers.size.x as usize, buffers.size.y as usize);
         let unpad = |buffer: &Buffer| {
             let data = buffer.slice(..).get_mapped_range();
@@ -235,7 +291,7 @@ pub fn send_captures(
             depth,
             atoms_drawn: pipelines_ready && drawn.contains(&entity),
             atoms: atoms.as_ref().map(|a| a.revision).unwrap_or_default(),
-            lens_mask: lens_mask.and_then(|(mask, camera)| mask.take_stats(&reports, camera)),
+            lens_mask: reports.lens_mask.take(),
         });
     }
 }

@@ -20,10 +20,11 @@ pub mod shaders;
 pub mod view;
 
 pub use crate::optics::DofMode;
+pub use capture::LensMaskStats;
 pub use capture::{CaptureView, FrameCapture, WaitForGpuEachFrame};
 pub use dof::{DepthOfFieldSettings, PixelJitter};
 pub use gpu_types::Shading;
-pub use lens_mask::{LensMaskBudget, LensMaskReadout, LensMaskStats};
+pub use lens_mask::{LensMaskBudget, LensMaskReadout};
 pub use view::{DrawnFrames, MoleculeView};
 
 use bevy::ecs::query::QueryItem;

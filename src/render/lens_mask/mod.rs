@@ -19,12 +19,14 @@ mod stats;
 pub use pipeline::{LensMaskPipelines, init_lens_mask_pipelines};
 pub use pool::POOL_BYTES;
 pub use stats::{
-    LensMaskReadout, LensMaskReports, LensMaskStats, StatsReadInFrame, publish_lens_mask_readouts, read_lens_mask_stats,
+    LensMaskReadout, LensMaskReports, collect_captured_stats, publish_lens_mask_readouts, read_lens_mask_stats,
+    request_captured_stats,
 };
 
 use crate::optics::DofMode;
 use crate::optics::lens_pattern::{convex_hull, lens_grid};
 use crate::optics::{MAX_LENS_MASK_SAMPLES, fibonacci_disc, pixel_jitter};
+use crate::render::capture::CaptureSystems;
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::atoms::GpuAtoms;
@@ -82,6 +84,8 @@ impl Plugin for LensMaskPlugin {
                 (
                     prepare_lens_masks.in_set(RenderSystems::PrepareResources),
                     read_lens_mask_stats.in_set(RenderSystems::Cleanup),
+                    request_captured_stats.in_set(CaptureSystems::Map),
+                    collect_captured_stats.in_set(CaptureSystems::Collect),
                 ),
             )
             .add_systems(Core3d, lens_mask_pass.after(main_opaque_pass_3d).before(main_transparent_pass_3d));

@@ -2,6 +2,7 @@
 //! back from the GPU a frame late and published to the main world for the window's readout.
 
 use super::{LensMask, LensMaskBudget};
+use crate::render::capture::{CaptureView, FrameReports, LensMaskStats};
 use crate::render::gpu_types::GpuLensMaskCounters;
 use bevy::prelude::*;
 use bevy::render::render_resource::*;
@@ -40,20 +41,6 @@ pub fn publish_lens_mask_readouts(
             commands.entity(entity).insert(LensMaskReadout(stats));
         }
     }
-}
-
-/// What the last frame of a lens-mask view counted (`counters` in the shaders, after the
-/// pool's node counter).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct LensMaskStats {
-    /// Pixels that lost fragments to a full pool while samples were still open.
-    pub degraded_pixels: u32,
-    /// Fragments that found the pool spent (resolved as scalar coverage).
-    pub lost_fragments: u32,
-    /// Fragments in the pixels' lists, all together.
-    pub fragments: u32,
-    /// The longest list of a pixel.
-    pub longest_list: u32,
 }
 
 /// The counters buffer's size.
@@ -113,14 +100,26 @@ impl LensMask {
     }
 }
 
-/// On a lens-mask view whose counters are read back in the frame that drew them (a captured
-/// view, render/capture.rs): the readout below, a frame late, leaves them alone.
-#[derive(Component, Clone, Copy, Debug, Default)]
-pub struct StatsReadInFrame;
+/// Starts mapping a captured view's counters with its frame, to be read in the same frame.
+pub fn request_captured_stats(views: Query<&LensMask, With<CaptureView>>) {
+    for mask in &views {
+        mask.request_stats();
+    }
+}
+
+/// Puts a captured view's counters, mapped with its frame, into the frame's reports.
+pub fn collect_captured_stats(
+    mut views: Query<(&LensMask, &MainEntity, &mut FrameReports)>,
+    reports: Res<LensMaskReports>,
+) {
+    for (mask, camera, mut frame) in &mut views {
+        frame.lens_mask = mask.take_stats(&reports, camera);
+    }
+}
 
 /// Reads back the counters of views no capture waits for, a frame or more late.
 pub fn read_lens_mask_stats(
-    views: Query<(&LensMask, &MainEntity), Without<StatsReadInFrame>>,
+    views: Query<(&LensMask, &MainEntity), Without<CaptureView>>,
     reports: Res<LensMaskReports>,
 ) {
     for (mask, camera) in &views {
