@@ -479,18 +479,14 @@ fn write_list<T: std::fmt::Display>(f: &mut std::fmt::Formatter<'_>, items: &[T]
     Ok(())
 }
 
-fn format_number(v: f64) -> String {
-    format!("{v}")
-}
-
 impl std::fmt::Display for NumberValue {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&format_number(self.lo))?;
+        write!(f, "{}", self.lo)?;
         if let Some(code) = self.insertion_code {
             write!(f, "{code}")?;
         }
         if self.hi != self.lo {
-            write!(f, " to {}", format_number(self.hi))?;
+            write!(f, " to {}", self.hi)?;
         }
         Ok(())
     }
@@ -519,7 +515,7 @@ impl std::fmt::Display for Expr {
                 write_list(f, values, " ")
             }
             Expr::Compare(field, op, v) => {
-                write!(f, "{} {} {}", spelling(Keyword::Number(*field)), op.symbol(), format_number(*v))
+                write!(f, "{} {} {}", spelling(Keyword::Number(*field)), op.symbol(), v)
             }
             Expr::Residues(shorthand) => write!(f, "{shorthand}"),
             Expr::Not(e) => {
@@ -538,7 +534,7 @@ impl std::fmt::Display for Expr {
             }
             Expr::Within { distance, exclusive, of } => {
                 let word = if *exclusive { "exwithin" } else { "within" };
-                write!(f, "{word} {} of ", format_number(*distance))?;
+                write!(f, "{word} {distance} of ")?;
                 grouped(f, of)
             }
             Expr::Same(key, of) => {
