@@ -25,6 +25,26 @@ fn secondary(structure: &Structure, cached: &mut Option<Vec<SecondaryStructure>>
     cached.get_or_insert_with(|| secondary_structure(structure, SecondarySource::File).0).clone()
 }
 
+/// Atoms of the residues for which `keep(residue index)` holds.
+fn by_residue(structure: &Structure, mut keep: impl FnMut(usize) -> bool) -> FixedBitSet {
+    let mut set = FixedBitSet::with_capacity(structure.atoms.len());
+    for (i, residue) in structure.residues.iter().enumerate() {
+        if keep(i) {
+            set.insert_range(residue.atoms.start as usize..residue.atoms.end as usize);
+        }
+    }
+    set
+}
+
+/// Atoms for which `keep(atom index)` holds.
+fn by_atom(structure: &Structure, keep: impl Fn(usize) -> bool) -> FixedBitSet {
+    let mut set = FixedBitSet::with_capacity(structure.atoms.len());
+    for i in (0..structure.atoms.len()).filter(|&i| keep(i)) {
+        set.insert(i);
+    }
+    set
+}
+
 pub(super) struct Evaluator<'a> {
     structure: &'a Structure,
     classes: Option<Classes>,
@@ -48,26 +68,6 @@ impl<'a> Evaluator<'a> {
         })
     }
 
-    /// Atoms of the residues for which `keep(residue index)` holds.
-    fn by_residue(&self, mut keep: impl FnMut(usize) -> bool) -> FixedBitSet {
-        let mut set = FixedBitSet::with_capacity(self.n());
-        for (i, residue) in self.structure.residues.iter().enumerate() {
-            if keep(i) {
-                set.insert_range(residue.atoms.start as usize..residue.atoms.end as usize);
-            }
-        }
-        set
-    }
-
-    /// Atoms for which `keep(atom index)` holds.
-    fn by_atom(&self, keep: impl Fn(usize) -> bool) -> FixedBitSet {
-        let mut set = FixedBitSet::with_capacity(self.n());
-        for i in (0..self.n()).filter(|&i| keep(i)) {
-            set.insert(i);
-        }
-        set
-    }
-
     pub fn evaluate(&mut self, expr: &Expr) -> AtomSet {
         AtomSet(self.set(expr))
     }
@@ -79,7 +79,7 @@ impl<'a> Evaluator<'a> {
             Expr::Number(field, values) => self.numbers(*field, values),
             Expr::Compare(field, op, value) => {
                 let s = self.structure;
-                self.by_atom(|i| op.holds(field.value(s, i), *value))
+                by_atom(s, |i| op.holds(field.value(s, i), *value))
             }
             Expr::Residues(shorthand) => self.shorthand(shorthand),
             Expr::Not(inner) => {
@@ -126,29 +126,27 @@ impl<'a> Evaluator<'a> {
             }
             Word::None => FixedBitSet::with_capacity(n),
             Word::Protein => {
-                let protein = self.classes().protein.clone();
-                self.by_residue(|r| protein[r])
+                let classes = self.classes();
+                by_residue(s, |r| classes.protein[r])
             }
             Word::Nucleic => {
-                let nucleic = self.classes().nucleic.clone();
-                self.by_residue(|r| nucleic[r])
+                let classes = self.classes();
+                by_residue(s, |r| classes.nucleic[r])
             }
             Word::Backbone | Word::Sidechain => {
                 let Classes { protein, nucleic } = self.classes();
-                let (protein, nucleic) = (protein.clone(), nucleic.clone());
-                self.by_atom(|i| {
+                by_atom(s, |i| {
                     let atom = &s.atoms[i];
                     let r = atom.residue as usize;
                     let backbone = words::is_backbone(atom, protein[r], nucleic[r]);
                     if word == Word::Backbone { backbone } else { protein[r] && !backbone }
                 })
             }
-            Word::Water => self.by_residue(|r| words::WATER_NAMES.contains(&s.residues[r].name.as_str())),
-            Word::Ion => self.by_residue(|r| words::ION_NAMES.contains(&s.residues[r].name.as_str())),
+            Word::Water => by_residue(s, |r| words::WATER_NAMES.contains(&s.residues[r].name.as_str())),
+            Word::Ion => by_residue(s, |r| words::ION_NAMES.contains(&s.residues[r].name.as_str())),
             Word::Hetero | Word::Ligand => {
                 let Classes { protein, nucleic } = self.classes();
-                let (protein, nucleic) = (protein.clone(), nucleic.clone());
-                self.by_residue(|r| {
+                by_residue(s, |r| {
                     let name = s.residues[r].name.as_str();
                     let hetero = !protein[r] && !nucleic[r];
                     hetero
@@ -156,12 +154,12 @@ impl<'a> Evaluator<'a> {
                             || !(words::WATER_NAMES.contains(&name) || words::ION_NAMES.contains(&name)))
                 })
             }
-            Word::Hydrogen => self.by_atom(|i| words::is_hydrogen(&s.atoms[i])),
-            Word::NoHydrogen => self.by_atom(|i| !words::is_hydrogen(&s.atoms[i])),
+            Word::Hydrogen => by_atom(s, |i| words::is_hydrogen(&s.atoms[i])),
+            Word::NoHydrogen => by_atom(s, |i| !words::is_hydrogen(&s.atoms[i])),
             Word::Helix | Word::Sheet | Word::Coil => {
                 let secondary = secondary(s, &mut self.secondary);
-                let protein = self.classes().protein.clone();
-                self.by_residue(|r| match word {
+                let protein = &self.classes().protein;
+                by_residue(s, |r| match word {
                     Word::Helix => secondary[r].is_helix(),
                     Word::Sheet => secondary[r].is_strand(),
                     _ => protein[r] && !secondary[r].is_helix() && !secondary[r].is_strand(),
@@ -174,18 +172,18 @@ impl<'a> Evaluator<'a> {
         let s = self.structure;
         let any = |value: &str| patterns.iter().any(|p| p.matches(value));
         match field {
-            TextField::Name => self.by_atom(|i| any(s.atoms[i].name.as_str())),
-            TextField::Element => self.by_atom(|i| any(&s.atoms[i].element.symbol().to_ascii_uppercase())),
+            TextField::Name => by_atom(s, |i| any(s.atoms[i].name.as_str())),
+            TextField::Element => by_atom(s, |i| any(&s.atoms[i].element.symbol().to_ascii_uppercase())),
             TextField::AltLoc => {
                 let empty = any("");
-                self.by_atom(|i| match s.atoms[i].alt_loc {
+                by_atom(s, |i| match s.atoms[i].alt_loc {
                     Some(c) => any(c.encode_utf8(&mut [0u8; 4])),
                     None => empty,
                 })
             }
-            TextField::ResidueName => self.by_residue(|r| any(s.residues[r].name.as_str())),
-            TextField::Chain => self.by_residue(|r| any(&s.chain_of(&s.residues[r]).id)),
-            TextField::Segment => self.by_residue(|r| any(&s.chain_of(&s.residues[r]).segment)),
+            TextField::ResidueName => by_residue(s, |r| any(s.residues[r].name.as_str())),
+            TextField::Chain => by_residue(s, |r| any(&s.chain_of(&s.residues[r]).id)),
+            TextField::Segment => by_residue(s, |r| any(&s.chain_of(&s.residues[r]).segment)),
         }
     }
 
@@ -209,12 +207,12 @@ impl<'a> Evaluator<'a> {
             k > 0 && v <= merged[k - 1].1
         };
         match field {
-            NumberField::ResidueNumber => self.by_residue(|r| {
+            NumberField::ResidueNumber => by_residue(s, |r| {
                 let residue = &s.residues[r];
                 in_intervals(residue.number as f64)
                     || residue.insertion_code.is_some_and(|c| coded.contains(&(residue.number, c)))
             }),
-            NumberField::ResidueIndex => self.by_residue(|r| in_intervals(r as f64)),
+            NumberField::ResidueIndex => by_residue(s, |r| in_intervals(r as f64)),
             NumberField::Index => {
                 let mut set = FixedBitSet::with_capacity(self.n());
                 for &(lo, hi) in &merged {
@@ -225,13 +223,13 @@ impl<'a> Evaluator<'a> {
                 }
                 set
             }
-            field => self.by_atom(|i| in_intervals(field.value(s, i))),
+            field => by_atom(s, |i| in_intervals(field.value(s, i))),
         }
     }
 
     fn shorthand(&self, shorthand: &Shorthand) -> FixedBitSet {
         let s = self.structure;
-        self.by_residue(|r| {
+        by_residue(s, |r| {
             let residue = &s.residues[r];
             shorthand.chain.as_ref().is_none_or(|c| c == chain_name(s.chain_of(residue)))
                 && (shorthand.first..=shorthand.last).contains(&residue.number)
@@ -283,11 +281,11 @@ impl<'a> Evaluator<'a> {
                 for i in of.ones() {
                     residues.insert(s.atoms[i].residue as usize);
                 }
-                self.by_residue(|r| residues.contains(r))
+                by_residue(s, |r| residues.contains(r))
             }
             SameKey::ResidueNumber => {
                 let numbers: HashSet<i32> = of.ones().map(|i| s.residue_of(&s.atoms[i]).number).collect();
-                self.by_residue(|r| numbers.contains(&s.residues[r].number))
+                by_residue(s, |r| numbers.contains(&s.residues[r].number))
             }
             SameKey::Text(field) => {
                 let value = |i: usize| -> String {
@@ -303,7 +301,7 @@ impl<'a> Evaluator<'a> {
                     }
                 };
                 let values: HashSet<String> = of.ones().map(value).collect();
-                self.by_atom(|i| values.contains(&value(i)))
+                by_atom(s, |i| values.contains(&value(i)))
             }
         }
     }
