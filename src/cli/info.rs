@@ -111,6 +111,11 @@ fn contents(structure: &Structure, frames: Option<usize>, source: SecondarySourc
     }
 }
 
+/// `1 chain`, `2 chains`.
+fn counted(n: usize, noun: &str) -> String {
+    format!("{n} {noun}{}", if n == 1 { "" } else { "s" })
+}
+
 /// Prints the contents or the selection.
 pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
     let mut molecule = load_molecule(Some(&args.file))?;
@@ -153,12 +158,12 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
     }
     let frames = contents.frames.map_or(String::new(), |f| format!(", {f} trajectory frames"));
     println!(
-        "{}: {} atoms, {} residues, {} chains, {} models{frames}",
+        "{}: {}, {}, {}, {}{frames}",
         molecule.name,
-        contents.atoms,
-        contents.residues,
-        contents.chains.len(),
-        contents.models
+        counted(contents.atoms, "atom"),
+        counted(contents.residues, "residue"),
+        counted(contents.chains.len(), "chain"),
+        counted(contents.models, "model")
     );
     for (chain, listed) in structure.chains.iter().zip(&contents.chains) {
         let (first, last) =
