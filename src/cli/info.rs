@@ -129,9 +129,11 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
         let trajectory = args.traj.as_deref().unwrap_or(&args.file);
         molecule = at_trajectory_frame(molecule, trajectory, frame)?;
     }
-    let molecule = with_secondary(molecule, args.ss);
     let structure = &molecule.structure;
     if let Some(text) = &args.select {
+        // The words helix, sheet and coil read the source asked for.
+        let molecule = with_secondary(molecule.clone(), args.ss);
+        let structure = &molecule.structure;
         let selection: Selection = text.parse().map_err(|e| format!("--select: {e}"))?;
         let atoms = selection.evaluate(structure);
         let selected = Selected {

@@ -19,10 +19,18 @@ struct Classes {
     nucleic: Vec<bool>,
 }
 
+/// The residue classes, worked out on first use.
+fn classes<'a>(structure: &Structure, cached: &'a mut Option<Classes>) -> &'a Classes {
+    cached.get_or_insert_with(|| Classes {
+        protein: structure.residues.iter().map(|r| words::is_protein(structure, r)).collect(),
+        nucleic: structure.residues.iter().map(|r| words::is_nucleic(structure, r)).collect(),
+    })
+}
+
 /// The secondary structure the words `helix`, `sheet` and `coil` read: the file's, or DSSP's
 /// where the file has none, worked out once per evaluation.
-fn secondary(structure: &Structure, cached: &mut Option<Vec<SecondaryStructure>>) -> Vec<SecondaryStructure> {
-    cached.get_or_insert_with(|| secondary_structure(structure, SecondarySource::File).0).clone()
+fn secondary<'a>(structure: &Structure, cached: &'a mut Option<Vec<SecondaryStructure>>) -> &'a [SecondaryStructure] {
+    cached.get_or_insert_with(|| secondary_structure(structure, SecondarySource::File).0)
 }
 
 /// Atoms of the residues for which `keep(residue index)` holds.
@@ -61,11 +69,7 @@ impl<'a> Evaluator<'a> {
     }
 
     fn classes(&mut self) -> &Classes {
-        let s = self.structure;
-        self.classes.get_or_insert_with(|| Classes {
-            protein: s.residues.iter().map(|r| words::is_protein(s, r)).collect(),
-            nucleic: s.residues.iter().map(|r| words::is_nucleic(s, r)).collect(),
-        })
+        classes(self.structure, &mut self.classes)
     }
 
     pub fn evaluate(&mut self, expr: &Expr) -> AtomSet {
@@ -158,7 +162,7 @@ impl<'a> Evaluator<'a> {
             Word::NoHydrogen => by_atom(s, |i| !words::is_hydrogen(&s.atoms[i])),
             Word::Helix | Word::Sheet | Word::Coil => {
                 let secondary = secondary(s, &mut self.secondary);
-                let protein = &self.classes().protein;
+                let protein = &classes(s, &mut self.classes).protein;
                 by_residue(s, |r| match word {
                     Word::Helix => secondary[r].is_helix(),
                     Word::Sheet => secondary[r].is_strand(),
