@@ -3,7 +3,7 @@
 
 use crate::movie::MovieMoment;
 use crate::occlusion::OcclusionSettings;
-use crate::optics::LookAt;
+use crate::optics::{LookAt, OpticsError};
 use crate::pixels::supersample::{MAX_SUPERSAMPLE, downsample_depth, downsample_srgb8};
 use crate::playback::Playback;
 use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
@@ -49,9 +49,9 @@ pub enum RenderError {
     #[error("image size {0}x{1} is outside 1..={MAX_IMAGE_SIDE} pixels per side")]
     /// The image size asked for (width, height).
     BadSize(u32, u32),
-    #[error("{0}")]
-    /// The camera or lens cannot be set (the reason).
-    Camera(String),
+    #[error(transparent)]
+    /// The camera or lens cannot be set.
+    Camera(#[from] OpticsError),
     #[error(transparent)]
     /// A trajectory frame under the play head could not be read.
     Trajectory(#[from] TrajectoryError),
@@ -245,7 +245,7 @@ impl HeadlessRenderer {
 
     /// Places the camera; the error says why a look cannot be used.
     pub fn set_camera(&mut self, look: &LookAt) -> Result<(), RenderError> {
-        look.validate().map_err(RenderError::Camera)?;
+        look.validate()?;
         let mut camera = self.app.world_mut().entity_mut(self.camera);
         camera.insert((look_transform(look), projection(look)));
         Ok(())
@@ -279,7 +279,7 @@ impl HeadlessRenderer {
         let mut camera = self.app.world_mut().entity_mut(self.camera);
         match settings {
             Some(settings) => {
-                settings.validate().map_err(RenderError::Camera)?;
+                settings.validate()?;
                 camera.insert(DepthOfFieldSettings { samples_per_frame: settings.samples, ..settings });
             }
             None => {

@@ -3,8 +3,8 @@
 
 use super::io::with_secondary;
 use crate::headless::HeadlessRenderer;
-use crate::occlusion::OcclusionSettings;
-use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt};
+use crate::occlusion::{OcclusionSettings, OcclusionSettingsError};
+use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt, OpticsError};
 use crate::render::{DepthOfFieldSettings, Shading};
 use crate::representation::style::{Representation, StyleError, StyleSizes};
 use crate::scene::{ColorScheme, Molecule};
@@ -144,7 +144,13 @@ impl OcclusionArgs {
             radius_angstrom: self.ao_radius,
             strength: self.ao_strength,
         };
-        settings.validate().map_err(|e| format!("--ao-radius/--ao-strength: {e}"))?;
+        settings.validate().map_err(|e| {
+            let flag = match e {
+                OcclusionSettingsError::Radius(_) => "--ao-radius",
+                OcclusionSettingsError::Strength(_) => "--ao-strength",
+            };
+            format!("{flag}: {e}")
+        })?;
         Ok(settings)
     }
 }
@@ -228,7 +234,7 @@ impl LensArgs {
             }
             (None, None) => Lens::from_f_number(focus_distance, DEFAULT_F_NUMBER, look.fov_y_degrees),
         };
-        lens.validate().map_err(|e| format!("--focus-distance/--aperture: {e}"))?;
+        lens.validate().map_err(with_flag)?;
         Ok(lens)
     }
 
@@ -240,6 +246,20 @@ impl LensArgs {
         let lens = self.lens(look, structure)?;
         Ok(DepthOfFieldSettings::new(mode, lens, samples))
     }
+}
+
+/// An optics error with the option it is about.
+fn with_flag(e: OpticsError) -> String {
+    let flag = match e {
+        OpticsError::FocusDistance(_) => "--focus-distance",
+        OpticsError::ApertureRadius(_) | OpticsError::AbsurdAperture(_) => "--aperture",
+        OpticsError::NotFinite => "--eye/--target/--up/--fov",
+        OpticsError::EyeIsTarget(_) => "--eye/--target",
+        OpticsError::Up(_) => "--up",
+        OpticsError::FieldOfView(_) => "--fov",
+        OpticsError::Samples(_) | OpticsError::SamplesPerFrame => "--samples",
+    };
+    format!("{flag}: {e}")
 }
 
 /// `--samples`, or the mode's default; the reference takes up to 65536, lens-mask 256.
@@ -262,7 +282,7 @@ impl SceneArgs {
         let target = self.target.unwrap_or(centre);
         let eye = self.eye.unwrap_or(target + (framed.eye - framed.target));
         let look = LookAt { eye, target, up: self.up, fov_y_degrees: self.fov };
-        look.validate()?;
+        look.validate().map_err(with_flag)?;
         Ok(look)
     }
 

@@ -175,7 +175,9 @@ impl CameraPath {
             if i > 0 && key.time <= self.keyframes[i - 1].time {
                 return Err(at("keyframe times must increase".into()));
             }
-            LookAt { eye: key.eye, target: key.target, up: key.up, fov_y_degrees: key.fov }.validate().map_err(at)?;
+            LookAt { eye: key.eye, target: key.target, up: key.up, fov_y_degrees: key.fov }
+                .validate()
+                .map_err(|e| at(e.to_string()))?;
             if let Some(a) = key.aperture.filter(|a| !(a.is_finite() && *a >= 0.0)) {
                 return Err(at(format!("aperture {a} must be zero or a positive number of Å")));
             }

@@ -73,17 +73,25 @@ pub const DEFAULT_RADIUS_ANGSTROM: f32 = 5.0;
 /// and the cost grows with its cube.
 pub const MAX_RADIUS_ANGSTROM: f32 = 20.0;
 
+/// An ambient-occlusion setting out of its range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OcclusionSettingsError {
+    /// The radius of influence is outside 0..=MAX_RADIUS_ANGSTROM.
+    #[error("ambient occlusion radius must be between 0 and {MAX_RADIUS_ANGSTROM} Å, not {0}")]
+    Radius(f32),
+    /// The strength is outside 0..=1.
+    #[error("ambient occlusion strength must be between 0 and 1, not {0}")]
+    Strength(f32),
+}
+
 impl OcclusionSettings {
     /// Checks the ranges; the error names the setting.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), OcclusionSettingsError> {
         if !(0.0..=MAX_RADIUS_ANGSTROM).contains(&self.radius_angstrom) {
-            return Err(format!(
-                "ambient occlusion radius must be between 0 and {MAX_RADIUS_ANGSTROM} Å, not {}",
-                self.radius_angstrom
-            ));
+            return Err(OcclusionSettingsError::Radius(self.radius_angstrom));
         }
         if !(0.0..=1.0).contains(&self.strength) {
-            return Err(format!("ambient occlusion strength must be between 0 and 1, not {}", self.strength));
+            return Err(OcclusionSettingsError::Strength(self.strength));
         }
         Ok(())
     }

@@ -1,6 +1,7 @@
 //! The standard look-at perspective camera (right-handed, vertical field of view), as
 //! molfocus and other renderers define it, so that renders are reproducible and comparable.
 
+use crate::optics::OpticsError;
 use glam::{Mat4, Vec2, Vec3};
 
 /// Near plane of every molfocus camera, in Å. Depth is reverse-Z with an infinite far plane,
@@ -35,20 +36,20 @@ impl LookAt {
     }
 
     /// Checks what a user could get wrong on the command line.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), OpticsError> {
         let finite = [self.eye, self.target, self.up].iter().all(|v| v.is_finite());
         if !finite || !self.fov_y_degrees.is_finite() {
-            return Err("camera vectors and field of view must be finite numbers".into());
+            return Err(OpticsError::NotFinite);
         }
         let forward = self.target - self.eye;
         if forward.length() < 1e-4 {
-            return Err(format!("eye and target are the same point ({})", self.eye));
+            return Err(OpticsError::EyeIsTarget(self.eye));
         }
         if self.up.length() < 1e-6 || forward.normalize().cross(self.up.normalize()).length() < 1e-4 {
-            return Err(format!("up {} must not be zero or parallel to the view direction", self.up));
+            return Err(OpticsError::Up(self.up));
         }
         if !(self.fov_y_degrees > 0.5 && self.fov_y_degrees < 179.0) {
-            return Err(format!("field of view {} degrees is outside 0.5..179", self.fov_y_degrees));
+            return Err(OpticsError::FieldOfView(self.fov_y_degrees));
         }
         Ok(())
     }

@@ -1,6 +1,8 @@
 //! The thin lens of docs/method.md ("The thin lens"): focus distance and aperture radius in
 //! scene units (Å), the circle of confusion, and the f-number interface.
 
+use crate::optics::OpticsError;
+
 /// A thin lens. Computations use the aperture radius `a`; f-numbers map onto it through
 /// [`Lens::from_f_number`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,18 +40,15 @@ impl Lens {
 
     /// Checks that focus distance and aperture are finite, the focus positive and the aperture
     /// not negative.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), OpticsError> {
         if !(self.focus_distance.is_finite() && self.focus_distance > 0.0) {
-            return Err(format!("focus distance must be a positive number of Å, not {}", self.focus_distance));
+            return Err(OpticsError::FocusDistance(self.focus_distance));
         }
         if !(self.aperture_radius.is_finite() && self.aperture_radius >= 0.0) {
-            return Err(format!(
-                "aperture radius must be zero or a positive number of Å, not {}",
-                self.aperture_radius
-            ));
+            return Err(OpticsError::ApertureRadius(self.aperture_radius));
         }
         if self.aperture_radius > 1.0e4 {
-            return Err(format!("aperture radius {} Å is absurd (at most 10000 Å)", self.aperture_radius));
+            return Err(OpticsError::AbsurdAperture(self.aperture_radius));
         }
         Ok(())
     }

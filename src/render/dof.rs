@@ -1,12 +1,12 @@
 //! Depth-of-field settings of a camera: what every mode's room reads (the mode, the lens and
 //! the lens samples), and the pixel jitter of the modes that draw lens samples.
 
-use crate::optics::{DofMode, Lens, MAX_SAMPLES};
+use crate::optics::{DofMode, Lens, MAX_SAMPLES, OpticsError};
 use bevy::prelude::*;
 use bevy::render::extract_component::ExtractComponent;
 
 /// Put on a molecule camera to give it depth of field.
-#[derive(Component, Clone, Copy, Debug, PartialEq)]
+#[derive(Component, Clone, Copy, Debug, PartialEq, ExtractComponent)]
 pub struct DepthOfFieldSettings {
     /// How depth of field is drawn.
     pub mode: DofMode,
@@ -34,13 +34,13 @@ pub struct PixelJitter;
 
 impl DepthOfFieldSettings {
     /// Checks the lens and the sample counts.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), OpticsError> {
         self.lens.validate()?;
         if !(1..=MAX_SAMPLES).contains(&self.samples) {
-            return Err(format!("samples must be 1..={MAX_SAMPLES}, not {}", self.samples));
+            return Err(OpticsError::Samples(self.samples));
         }
         if self.samples_per_frame == 0 {
-            return Err("samples per frame must be at least 1".into());
+            return Err(OpticsError::SamplesPerFrame);
         }
         Ok(())
     }

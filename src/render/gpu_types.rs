@@ -1,7 +1,7 @@
 //! Every layout the GPU sees, in one place. Each says which WGSL declaration it mirrors.
 
 use bevy::math::{Mat4, Vec2, Vec4};
-use bevy::render::render_resource::{ShaderType, TextureFormat};
+use bevy::render::render_resource::ShaderType;
 
 /// How atoms are lit; the shaders get the values as the shader defs `SHADING_LIT` and
 /// `SHADING_FLAT` (`SHADING_*` in shaders/shading.wgsl); the command line calls them `lit`
@@ -33,77 +33,6 @@ pub struct GpuViewParams {
     /// Å of depth (0: no overlay).
     pub focal_plane: Vec2,
 }
-
-/// The lens-mask mode's view. Keep in sync with `MaskParams` in shaders/lens_mask_params.wgsl.
-#[derive(ShaderType, Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-#[repr(C)]
-pub struct GpuMaskParams {
-    /// Viewport width, pixels.
-    pub width: u32,
-    /// Viewport height, pixels.
-    pub height: u32,
-    /// Lens samples N.
-    pub samples: u32,
-    /// Mask words per fragment, N / 32 rounded up.
-    pub words: u32,
-    /// Fragment nodes in the pool.
-    pub capacity: u32,
-    /// Lens points on the pattern's convex hull.
-    pub hull: u32,
-    /// The first pixel row of the band drawn in this pass.
-    pub band_top: u32,
-    /// 1: each lens sample looks through its own point of the pixel (antialiasing).
-    pub jitter: u32,
-    /// The background colour, linear.
-    pub background: Vec4,
-}
-
-/// The lens-mask mode's counters (`counters` in shaders/lens_mask.wgsl and
-/// lens_mask_resolve.wgsl, an array of atomic words indexed by each field's word: the shader
-/// defs `LENS_MASK_STAT_*` of [`lens_mask_counter_words`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
-#[repr(C)]
-pub struct GpuLensMaskCounters {
-    /// Nodes taken from the pool (it runs past the capacity when fragments are lost).
-    pub nodes: u32,
-    /// Pixels where lost fragments were composited with scalar coverage.
-    pub degraded_pixels: u32,
-    /// Fragments that found the pool spent.
-    pub lost_fragments: u32,
-    /// Fragments listed.
-    pub fragments: u32,
-    /// The longest list of one pixel.
-    pub longest_list: u32,
-}
-
-const _: () = assert!(size_of::<GpuLensMaskCounters>() == 20);
-
-/// The word of each counter, as the shaders index `counters`.
-pub fn lens_mask_counter_words() -> [(&'static str, u32); 5] {
-    let word = |offset: usize| (offset / size_of::<u32>()) as u32;
-    [
-        ("LENS_MASK_STAT_NODES", word(std::mem::offset_of!(GpuLensMaskCounters, nodes))),
-        ("LENS_MASK_STAT_DEGRADED_PIXELS", word(std::mem::offset_of!(GpuLensMaskCounters, degraded_pixels))),
-        ("LENS_MASK_STAT_LOST_FRAGMENTS", word(std::mem::offset_of!(GpuLensMaskCounters, lost_fragments))),
-        ("LENS_MASK_STAT_FRAGMENTS", word(std::mem::offset_of!(GpuLensMaskCounters, fragments))),
-        ("LENS_MASK_STAT_LONGEST_LIST", word(std::mem::offset_of!(GpuLensMaskCounters, longest_list))),
-    ]
-}
-
-/// The reference's resolve: how many lens samples its sum holds. Keep in sync with
-/// `ResolveParams` in shaders/accumulate.wgsl.
-#[derive(ShaderType, Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-#[repr(C)]
-pub struct GpuResolveParams {
-    /// Lens samples in the sum.
-    pub samples: f32,
-    /// To 16 bytes, as uniforms are laid out.
-    pub padding: [f32; 3],
-}
-
-/// The reference's sample texture, which the sharp pass draws each lens sample into
-/// (render/reference/ accumulates it and draws the samples with the shared atom pipeline).
-pub const REFERENCE_SAMPLE_FORMAT: TextureFormat = TextureFormat::Rgba16Float;
 
 /// Per atom, `primitives` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
 pub type GpuAtomSphere = Vec4;

@@ -4,8 +4,10 @@
 //! cameras) and the shared view components (`MoleculeView`, `DepthOfFieldSettings`,
 //! `PixelJitter`): `coverage` (the sharp pass and coverage depth of field), `reference`,
 //! `lens_mask`, and Bevy's image-based depth of field, the baseline (`bevy_blur`); `dof` holds
-//! the settings they all read; `capture` reads views back to the CPU. A new mode is a new folder and one line in the plugin list below.
-//! Every GPU layout is in `gpu_types`, every shader in `shaders`.
+//! the settings they all read; `capture` reads views back to the CPU. A new mode is a new folder
+//! and one line in the plugin list below: it declares its own per-view state's cleanup
+//! (`view::remove_with`), its GPU layouts and its shaders. `gpu_types` holds the layouts the
+//! rooms share, `shaders` the shared WGSL libraries and the constants handed to every shader.
 
 pub mod bevy_blur;
 pub mod camera;
@@ -27,42 +29,9 @@ pub use gpu_types::Shading;
 pub use lens_mask::{LensMaskBudget, LensMaskReadout};
 pub use view::{DrawnFrames, MoleculeView};
 
-use bevy::ecs::query::QueryItem;
 use bevy::prelude::*;
 use bevy::render::RenderApp;
-use bevy::render::extract_component::{ExtractComponent, ExtractComponentPlugin};
-use bevy::render::sync_component::SyncComponent;
-
-// Render-world cleanup, declared: taking `MoleculeView` off a camera takes off what the shared
-// drawing and the direct passes prepared for its view; taking `DepthOfFieldSettings` off takes
-// off each mode's per-view state. (A mode switch with the settings kept is each mode's own
-// prepare system's to clean.)
-impl SyncComponent for MoleculeView {
-    type Target = (MoleculeView, draw::views::AtomView, coverage::SharpPasses);
-}
-
-impl SyncComponent for DepthOfFieldSettings {
-    type Target =
-        (DepthOfFieldSettings, reference::ReferenceAccumulation, reference::ReferencePasses, lens_mask::LensMask);
-}
-
-/// `ExtractComponent` for a component copied into the render world as it is, for those whose
-/// sync target is declared above (the derive would declare the component alone).
-macro_rules! extract_as_is {
-    ($($component:ty),*) => {$(
-        impl ExtractComponent for $component {
-            type QueryData = &'static Self;
-            type QueryFilter = ();
-            type Out = Self;
-
-            fn extract_component(component: QueryItem<'_, '_, Self::QueryData>) -> Option<Self> {
-                Some(*component)
-            }
-        }
-    )*};
-}
-
-extract_as_is!(MoleculeView, DepthOfFieldSettings);
+use bevy::render::extract_component::ExtractComponentPlugin;
 
 /// Our renderer: the shared atom drawing and every depth-of-field mode's plugin.
 pub struct MoleculeRenderPlugin;

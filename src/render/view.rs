@@ -1,8 +1,9 @@
-//! What a camera shares with every pass: that it draws the molecule, and how; and the count of
-//! frames drawn, which both worlds read.
+//! What a camera shares with every pass: that it draws the molecule, and how; the count of
+//! frames drawn, which both worlds read; and how a room's per-view state leaves a view.
 
 use super::gpu_types::Shading;
 use bevy::prelude::*;
+use bevy::render::extract_component::ExtractComponent;
 use std::sync::Arc;
 use std::sync::atomic::AtomicU64;
 
@@ -12,10 +13,20 @@ use std::sync::atomic::AtomicU64;
 pub struct DrawnFrames(pub Arc<AtomicU64>);
 
 /// Put on a camera to draw the molecule in it.
-#[derive(Component, Clone, Copy, Debug, Default)]
+#[derive(Component, Clone, Copy, Debug, Default, ExtractComponent)]
 pub struct MoleculeView {
     /// Flat or lit.
     pub shading: Shading,
     /// Marks where the focal plane cuts the atoms (shaders/focal_plane.wgsl).
     pub show_focal_plane: bool,
+}
+
+/// Takes a room's per-view render state `S` off a view when the view loses `C` (the camera's
+/// component taken off in the main world, or the view despawned), so that each room declares
+/// its own cleanup where it declares its state, as Bevy's lights do with observers.
+/// Register it in the render world: `render_app.world_mut().add_observer(remove_with::<C, S>)`.
+pub fn remove_with<C: Component, S: Bundle>(removed: On<Remove, C>, mut commands: Commands) {
+    if let Ok(mut view) = commands.get_entity(removed.entity) {
+        view.try_remove::<S>();
+    }
 }

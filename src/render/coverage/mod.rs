@@ -14,7 +14,7 @@ use crate::render::draw::pipeline::{
 };
 use crate::render::draw::views::{AtomDraw, AtomView};
 use crate::render::gpu_types::Shading;
-use crate::render::view::MoleculeView;
+use crate::render::view::{MoleculeView, remove_with};
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::prelude::*;
@@ -30,6 +30,7 @@ pub struct CoveragePlugin;
 impl Plugin for CoveragePlugin {
     fn build(&self, app: &mut App) {
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
+        render_app.world_mut().add_observer(remove_with::<MoleculeView, SharpPasses>);
         render_app
             .add_systems(Render, prepare_sharp_passes.in_set(RenderSystems::PrepareResources))
             .add_systems(Core3d, atom_pass.after(main_opaque_pass_3d).before(main_transparent_pass_3d));

@@ -2,7 +2,7 @@
 //! by the view depth of their centres (a bond's: its middle's; docs/method.md "Compositing"),
 //! so that the shells composite with "over". A bond's entry is its primitive index (after the
 //! atoms') with [`BOND_ORDER_BIT`]. The lens-mask mode draws in the same order, so that its
-//! per-pixel lists come out nearly sorted front to back (shaders/lens_mask.wgsl). Sorted during
+//! per-pixel lists come out nearly sorted front to back (render/lens_mask/lens_mask.wgsl). Sorted during
 //! extraction straight from the atom components into the queue's staging memory, and only when
 //! the camera or the atoms moved.
 

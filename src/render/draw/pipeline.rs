@@ -1,14 +1,14 @@
 //! The atom pipeline every pass draws with: one instanced quad per atom (shaders/atoms.wgsl)
-//! or per bond (shaders/bonds.wgsl) in the sharp, coverage-core and coverage-shell variants,
+//! or per bond (shaders/bonds.wgsl) in the sharp (impostor.wgsl), coverage-core and
+//! coverage-shell (coverage.wgsl) variants, whose shaders lie beside this file,
 //! and the bind group layouts of the views' cameras (group 0), the atoms and bonds (group 1)
 //! and the draw order (group 2). Bond instances are numbered by their primitive, after the atoms.
 
 use super::atoms::{AtomBindGroupLayout, GpuAtoms};
 use super::draw_order::DrawOrderLayout;
 use crate::render::gpu_types::GpuViewParams;
-use crate::render::shaders::{
-    BONDS, COVERAGE_SHADER, IMPOSTOR_SHADER, SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED, SHELL_UNIFORM, shared_shader_defs,
-};
+use crate::render::shaders::{BONDS, SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED, SHELL_UNIFORM, shared_shader_defs};
+use bevy::asset::load_embedded_asset;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
 use bevy::render::render_resource::binding_types::uniform_buffer;
@@ -22,6 +22,8 @@ pub struct ImpostorPipeline {
     view_layout: BindGroupLayoutDescriptor,
     atoms_layout: BindGroupLayoutDescriptor,
     order_layout: BindGroupLayoutDescriptor,
+    /// impostor.wgsl and coverage.wgsl, as [`AtomShader`] orders them.
+    shaders: [Handle<Shader>; 2],
 }
 
 impl ImpostorPipeline {
@@ -29,16 +31,20 @@ impl ImpostorPipeline {
     pub fn layouts(&self) -> (BindGroupLayoutDescriptor, BindGroupLayoutDescriptor) {
         (self.view_layout.clone(), self.atoms_layout.clone())
     }
+
+    fn shader(&self, shader: AtomShader) -> Handle<Shader> {
+        self.shaders[shader as usize].clone()
+    }
 }
 
 /// Which of the atom shaders a pipeline runs.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub enum AtomPassVariant {
-    /// shaders/impostor.wgsl: opaque spheres.
+    /// impostor.wgsl: opaque spheres.
     Sharp,
-    /// shaders/coverage.wgsl `fs_core`: the fully covered cores, opaque.
+    /// coverage.wgsl `fs_core`: the fully covered cores, opaque.
     CoverageCore,
-    /// shaders/coverage.wgsl with `SHELL`: the translucent shells, blended back to front.
+    /// coverage.wgsl with `SHELL`: the translucent shells, blended back to front.
     CoverageShell(ShellShading),
 }
 
@@ -65,51 +71,73 @@ impl AtomPassVariant {
     ];
 }
 
-/// An atom pipeline's shaders with their entry points, and the shader defs both take (besides
-/// the shared ones).
+/// The atom pipeline's two entry shaders, beside this file.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum AtomShader {
+    /// impostor.wgsl: sharp spheres and cylinders.
+    Impostor,
+    /// coverage.wgsl: coverage cores and shells.
+    Coverage,
+}
+
+#[cfg(test)]
+impl AtomShader {
+    /// Its WGSL file, beside this file (the shader test finds it by name).
+    pub const fn file(self) -> &'static str {
+        match self {
+            AtomShader::Impostor => "impostor.wgsl",
+            AtomShader::Coverage => "coverage.wgsl",
+        }
+    }
+}
+
+/// An atom pipeline's shaders with their entry points, and every shader def both take.
 pub struct AtomShaders {
     /// The vertex shader and its entry point.
-    pub vertex: (Handle<Shader>, &'static str),
+    pub vertex: (AtomShader, &'static str),
     /// The fragment shader and its entry point.
-    pub fragment: (Handle<Shader>, &'static str),
-    /// The variant's shader defs.
-    pub defs: Vec<&'static str>,
+    pub fragment: (AtomShader, &'static str),
+    /// The variant's shader defs and the shared ones.
+    pub defs: Vec<ShaderDefVal>,
 }
 
 /// The shaders a variant draws with, with or without bonds: what `specialize` builds from, and
 /// what the shader test validates.
 pub fn atom_shaders(variant: AtomPassVariant, bonds: bool) -> AtomShaders {
+    use AtomShader::{Coverage, Impostor};
     let (vertex, fragment, mut defs) = match (variant, bonds) {
-        (AtomPassVariant::Sharp, false) => ((IMPOSTOR_SHADER, "vs_main"), (IMPOSTOR_SHADER, "fs_main"), vec![]),
-        (AtomPassVariant::Sharp, true) => ((IMPOSTOR_SHADER, "vs_bond"), (IMPOSTOR_SHADER, "fs_bond"), vec![]),
-        (AtomPassVariant::CoverageCore, false) => ((COVERAGE_SHADER, "vs_main"), (COVERAGE_SHADER, "fs_core"), vec![]),
+        (AtomPassVariant::Sharp, false) => ((Impostor, "vs_main"), (Impostor, "fs_main"), vec![]),
+        (AtomPassVariant::Sharp, true) => ((Impostor, "vs_bond"), (Impostor, "fs_bond"), vec![]),
+        (AtomPassVariant::CoverageCore, false) => ((Coverage, "vs_main"), (Coverage, "fs_core"), vec![]),
         // A bond's core quad is its sharp quad.
-        (AtomPassVariant::CoverageCore, true) => {
-            ((IMPOSTOR_SHADER, "vs_bond"), (COVERAGE_SHADER, "fs_bond_core"), vec![])
-        }
+        (AtomPassVariant::CoverageCore, true) => ((Impostor, "vs_bond"), (Coverage, "fs_bond_core"), vec![]),
         (AtomPassVariant::CoverageShell(shading), _) => {
             let defs = match shading {
                 ShellShading::Uniform => SHELL_UNIFORM,
                 ShellShading::FlatAveraged => SHELL_FLAT_AVERAGED,
                 ShellShading::LitAveraged => SHELL_LIT_AVERAGED,
             };
-            ((COVERAGE_SHADER, "vs_shell"), (COVERAGE_SHADER, "fs_shell"), defs.to_vec())
+            ((Coverage, "vs_shell"), (Coverage, "fs_shell"), defs.to_vec())
         }
     };
     if bonds {
         defs.push(BONDS);
     }
+    let mut defs: Vec<ShaderDefVal> = defs.into_iter().map(Into::into).collect();
+    defs.extend(shared_shader_defs());
     AtomShaders { vertex, fragment, defs }
 }
 
 /// Every atom pipeline's shaders with their defs, for the shader test.
 #[cfg(test)]
-pub fn atom_shader_variants() -> Vec<(Handle<Shader>, Vec<&'static str>)> {
-    AtomPassVariant::ALL
+pub fn atom_shader_checks() -> crate::render::shaders::ShaderChecks {
+    let variants = AtomPassVariant::ALL
         .into_iter()
         .flat_map(|variant| [false, true].map(|bonds| atom_shaders(variant, bonds)))
-        .flat_map(|s| [(s.vertex.0, s.defs.clone()), (s.fragment.0, s.defs)])
-        .collect()
+        .flat_map(|s| [(s.vertex.0.file(), s.defs.clone()), (s.fragment.0.file(), s.defs)])
+        .collect();
+    let layouts = vec![("ViewParams", GpuViewParams::min_size().get())];
+    crate::render::shaders::ShaderChecks { variants, layouts }
 }
 
 /// What an atom pipeline is specialised for.
@@ -131,10 +159,11 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
         let shell = matches!(key.variant, AtomPassVariant::CoverageShell(_));
-        let AtomShaders { vertex: (vertex_shader, vertex_entry), fragment: (shader, fragment_entry), defs } =
-            atom_shaders(key.variant, key.bonds);
-        let mut shader_defs: Vec<ShaderDefVal> = defs.into_iter().map(Into::into).collect();
-        shader_defs.extend(shared_shader_defs());
+        let AtomShaders {
+            vertex: (vertex_shader, vertex_entry),
+            fragment: (shader, fragment_entry),
+            defs: shader_defs,
+        } = atom_shaders(key.variant, key.bonds);
         let mut layout = vec![self.view_layout.clone(), self.atoms_layout.clone()];
         if shell {
             layout.push(self.order_layout.clone());
@@ -143,7 +172,7 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
             label: Some(format!("atom_pipeline_{:?}{}", key.variant, if key.bonds { "_bonds" } else { "" }).into()),
             layout,
             vertex: VertexState {
-                shader: vertex_shader,
+                shader: self.shader(vertex_shader),
                 shader_defs: shader_defs.clone(),
                 entry_point: Some(vertex_entry.into()),
                 ..default()
@@ -160,7 +189,7 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
             }),
             multisample: MultisampleState { count: key.samples, ..default() },
             fragment: Some(FragmentState {
-                shader,
+                shader: self.shader(shader),
                 shader_defs,
                 entry_point: Some(fragment_entry.into()),
                 targets: vec![Some(ColorTargetState {
@@ -212,7 +241,7 @@ impl OpaquePipelines {
 }
 
 /// Creates the shared atom layouts (at start-up).
-pub fn init_impostor_pipeline(mut commands: Commands) {
+pub fn init_impostor_pipeline(mut commands: Commands, asset_server: Res<AssetServer>) {
     let view_layout = BindGroupLayoutDescriptor::new(
         "atom_view_layout",
         &BindGroupLayoutEntries::single(ShaderStages::VERTEX_FRAGMENT, uniform_buffer::<GpuViewParams>(true)),
@@ -230,5 +259,9 @@ pub fn init_impostor_pipeline(mut commands: Commands) {
     );
     commands.insert_resource(AtomBindGroupLayout(atoms_layout.clone()));
     commands.insert_resource(DrawOrderLayout(order_layout.clone()));
-    commands.insert_resource(ImpostorPipeline { view_layout, atoms_layout, order_layout });
+    let shaders = [
+        load_embedded_asset!(asset_server.as_ref(), "impostor.wgsl"),
+        load_embedded_asset!(asset_server.as_ref(), "coverage.wgsl"),
+    ];
+    commands.insert_resource(ImpostorPipeline { view_layout, atoms_layout, order_layout, shaders });
 }

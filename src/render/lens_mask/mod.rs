@@ -1,5 +1,5 @@
 //! Exact lens-sample depth of field from one draw of the enlarged impostors
-//! (shaders/lens_mask.wgsl, shaders/lens_mask_resolve.wgsl): every fragment carries the mask of
+//! (lens_mask.wgsl, lens_mask_resolve.wgsl beside this file): every fragment carries the mask of
 //! the lens samples whose rays pass through its atom and joins its pixel's list; a fullscreen
 //! pass resolves the lists per lens sample, nearest entry first, as the accumulation reference
 //! with the same samples does, in one geometry pass instead of one sharp render per sample.
@@ -12,6 +12,7 @@
 //! the shaders) and are counted in [`LensMaskStats`], which captured frames carry and the
 //! window reads back; a view without a set budget then grows its pool.
 
+pub mod gpu;
 pub(crate) mod pipeline;
 mod pool;
 mod stats;
@@ -33,7 +34,8 @@ use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::init_impostor_pipeline;
 use crate::render::draw::views::{AtomDraw, AtomView};
-use crate::render::gpu_types::GpuMaskParams;
+use crate::render::view::remove_with;
+use bevy::asset::embedded_asset;
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::prelude::*;
@@ -45,6 +47,8 @@ use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
 use bevy::render::view::ViewTarget;
 use bevy::render::{Render, RenderApp, RenderStartup, RenderSystems};
+use bevy::shader::load_shader_library;
+use gpu::GpuMaskParams;
 use pipeline::{LensMaskStage, OCCLUDER_DEPTH_FORMAT};
 use pool::{LOST_BYTES_PER_PIXEL, Pool, mask_words, pool_for};
 use stats::{COUNTER_BYTES, READBACK_COPIED, READBACK_IDLE};
@@ -70,11 +74,16 @@ pub struct LensMaskPlugin;
 
 impl Plugin for LensMaskPlugin {
     fn build(&self, app: &mut App) {
+        embedded_asset!(app, "lens_mask.wgsl");
+        embedded_asset!(app, "lens_mask_resolve.wgsl");
+        load_shader_library!(app, "lens_mask_params.wgsl");
+        load_shader_library!(app, "lens_mask_bindings.wgsl");
         let reports = LensMaskReports::default();
         app.add_plugins(ExtractComponentPlugin::<LensMaskBudget>::default())
             .insert_resource(reports.clone())
             .add_systems(PreUpdate, publish_lens_mask_readouts);
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
+        render_app.world_mut().add_observer(remove_with::<DepthOfFieldSettings, LensMask>);
         render_app
             .insert_resource(reports)
             .init_gpu_resource::<SpecializedRenderPipelines<LensMaskPipelines>>()

@@ -2,10 +2,12 @@
 //! atom quads, with the shared atom layouts) and the fullscreen resolve, and the layout of the
 //! mode's own buffers (group 2).
 
+use super::gpu::GpuMaskParams;
+use super::gpu::lens_mask_shader_defs;
 use crate::render::draw::draw_order::DrawOrderLayout;
 use crate::render::draw::pipeline::ImpostorPipeline;
-use crate::render::gpu_types::GpuMaskParams;
-use crate::render::shaders::{BONDS, LENS_MASK_RESOLVE_SHADER, LENS_MASK_SHADER, shared_shader_defs};
+use crate::render::shaders::{BONDS, shared_shader_defs};
+use bevy::asset::load_embedded_asset;
 use bevy::core_pipeline::FullscreenShader;
 use bevy::prelude::*;
 use bevy::render::render_resource::binding_types::{
@@ -26,6 +28,14 @@ pub struct LensMaskPipelines {
     /// Whether the build pass may force early depth tests (wgpu's SHADER_EARLY_DEPTH_TEST):
     /// without, hidden fragments are still listed, which costs time, not correctness.
     early_depth_test: bool,
+    /// lens_mask.wgsl and lens_mask_resolve.wgsl, as [`LensMaskShader`] orders them.
+    shaders: [Handle<Shader>; 2],
+}
+
+impl LensMaskPipelines {
+    fn shader(&self, shader: LensMaskShader) -> Handle<Shader> {
+        self.shaders[shader as usize].clone()
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
@@ -35,38 +45,75 @@ pub enum LensMaskStage {
     Resolve(TextureFormat),
 }
 
-/// A stage's fragment shader and the shader defs of its vertex and fragment stages (besides the
-/// shared ones): what `specialize` builds from, and what the shader test validates.
-pub fn stage_shaders(
-    stage: LensMaskStage,
-    bonds: bool,
-    early_depth_test: bool,
-) -> (Handle<Shader>, Vec<&'static str>, Vec<&'static str>) {
+/// The lens-mask mode's two shaders, beside this file.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum LensMaskShader {
+    /// lens_mask.wgsl: the occluders and the list build.
+    Build,
+    /// lens_mask_resolve.wgsl: the fullscreen resolve.
+    Resolve,
+}
+
+#[cfg(test)]
+impl LensMaskShader {
+    /// Its WGSL file, beside this file (the shader test finds it by name).
+    pub const fn file(self) -> &'static str {
+        match self {
+            LensMaskShader::Build => "lens_mask.wgsl",
+            LensMaskShader::Resolve => "lens_mask_resolve.wgsl",
+        }
+    }
+}
+
+/// A stage's shaders and every shader def of its vertex and fragment stages: what
+/// `specialize` builds from, and what the shader test validates. The vertex stage of the
+/// occluders and the build is [`LensMaskShader::Build`]'s; the resolve's is Bevy's fullscreen
+/// triangle.
+pub struct StageShaders {
+    /// The fragment stage's shader.
+    pub fragment: LensMaskShader,
+    /// The vertex stage's defs.
+    pub vertex_defs: Vec<ShaderDefVal>,
+    /// The fragment stage's defs.
+    pub fragment_defs: Vec<ShaderDefVal>,
+}
+
+/// The shaders of `stage`, with or without bonds, with or without forced early depth tests.
+pub fn stage_shaders(stage: LensMaskStage, bonds: bool, early_depth_test: bool) -> StageShaders {
     let vertex: Vec<&'static str> = if bonds { vec![BONDS] } else { vec![] };
     let mut fragment = vertex.clone();
     if matches!(stage, LensMaskStage::Build(_)) && early_depth_test {
         fragment.push("EARLY_DEPTH_TEST");
     }
-    let shader = if matches!(stage, LensMaskStage::Resolve(_)) { LENS_MASK_RESOLVE_SHADER } else { LENS_MASK_SHADER };
-    (shader, vertex, fragment)
+    let with_shared = |defs: Vec<&'static str>| {
+        let mut defs: Vec<ShaderDefVal> = defs.into_iter().map(Into::into).collect();
+        defs.extend(shared_shader_defs());
+        defs.extend(lens_mask_shader_defs());
+        defs
+    };
+    let shader =
+        if matches!(stage, LensMaskStage::Resolve(_)) { LensMaskShader::Resolve } else { LensMaskShader::Build };
+    StageShaders { fragment: shader, vertex_defs: with_shared(vertex), fragment_defs: with_shared(fragment) }
 }
 
-/// Every lens-mask pipeline's shaders with their defs, for the shader test (the resolve's
-/// vertex stage is Bevy's fullscreen triangle).
+/// Every lens-mask pipeline's shaders with their defs, and the mode's uniform layouts, for
+/// the shader test.
 #[cfg(test)]
-pub fn lens_mask_shader_variants() -> Vec<(Handle<Shader>, Vec<&'static str>)> {
+pub fn lens_mask_shader_checks() -> crate::render::shaders::ShaderChecks {
+    use super::gpu::GpuMaskParams;
     let format = TextureFormat::Rgba8UnormSrgb;
     let mut variants = Vec::new();
     for stage in [LensMaskStage::Occluders, LensMaskStage::Build(format), LensMaskStage::Resolve(format)] {
         for (bonds, early) in [(false, false), (false, true), (true, false), (true, true)] {
-            let (shader, vertex, fragment) = stage_shaders(stage, bonds, early);
+            let shaders = stage_shaders(stage, bonds, early);
             if !matches!(stage, LensMaskStage::Resolve(_)) {
-                variants.push((LENS_MASK_SHADER, vertex));
+                variants.push((LensMaskShader::Build.file(), shaders.vertex_defs));
             }
-            variants.push((shader, fragment));
+            variants.push((shaders.fragment.file(), shaders.fragment_defs));
         }
     }
-    variants
+    let layouts = vec![("MaskParams", GpuMaskParams::min_size().get())];
+    crate::render::shaders::ShaderChecks { variants, layouts }
 }
 
 /// The occluders' depth buffer (reverse-Z, as the view's).
@@ -88,16 +135,12 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
 
     fn specialize(&self, (key, bonds): Self::Key) -> RenderPipelineDescriptor {
         let layout = vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()];
-        let (fragment_shader, vertex_defs, fragment_defs) = stage_shaders(key, bonds, self.early_depth_test);
-        let with_shared = |defs: Vec<&'static str>| {
-            let mut defs: Vec<ShaderDefVal> = defs.into_iter().map(Into::into).collect();
-            defs.extend(shared_shader_defs());
-            defs
-        };
-        let (vertex_defs, shader_defs) = (with_shared(vertex_defs), with_shared(fragment_defs));
+        let StageShaders { fragment, vertex_defs, fragment_defs: shader_defs } =
+            stage_shaders(key, bonds, self.early_depth_test);
+        let fragment_shader = self.shader(fragment);
         // The two atom draws: the instanced quads of lens_mask.wgsl.
         let atom_vertex = |entry: &str| VertexState {
-            shader: LENS_MASK_SHADER,
+            shader: self.shader(LensMaskShader::Build),
             shader_defs: vertex_defs.clone(),
             entry_point: Some(entry.to_string().into()),
             ..default()
@@ -156,6 +199,7 @@ pub fn init_lens_mask_pipelines(
     order_layout: Res<DrawOrderLayout>,
     fullscreen: Res<FullscreenShader>,
     device: Res<RenderDevice>,
+    asset_server: Res<AssetServer>,
 ) {
     let mask_layout = BindGroupLayoutDescriptor::new(
         "lens_mask_layout",
@@ -182,5 +226,9 @@ pub fn init_lens_mask_pipelines(
         order_layout: order_layout.0.clone(),
         fullscreen: fullscreen.clone(),
         early_depth_test: device.features().contains(WgpuFeatures::SHADER_EARLY_DEPTH_TEST),
+        shaders: [
+            load_embedded_asset!(asset_server.as_ref(), "lens_mask.wgsl"),
+            load_embedded_asset!(asset_server.as_ref(), "lens_mask_resolve.wgsl"),
+        ],
     });
 }

@@ -1,9 +1,9 @@
 //! What a lens-mask view counted (fragments, the longest list, what a full pool lost), read
 //! back from the GPU a frame late and published to the main world for the window's readout.
 
+use super::gpu::GpuLensMaskCounters;
 use super::{LensMask, LensMaskBudget};
 use crate::render::capture::{CaptureView, FrameReports, LensMaskStats};
-use crate::render::gpu_types::GpuLensMaskCounters;
 use bevy::prelude::*;
 use bevy::render::render_resource::*;
 use bevy::render::sync_world::MainEntity;

@@ -7,15 +7,16 @@
 //! headless renders draw every sample in one frame; in the window a few samples are added per
 //! frame while the view stands still, and the sum restarts when anything changes.
 
+pub mod gpu;
+
 use crate::optics::{DofMode, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, OpaquePipelines};
 use crate::render::draw::views::{AtomDraw, AtomViewSystems, ImpostorViewUniforms, focal_plane_overlay, view_params};
-use crate::render::gpu_types::{GpuResolveParams, REFERENCE_SAMPLE_FORMAT};
-use crate::render::shaders::ACCUMULATE_SHADER;
-use crate::render::view::MoleculeView;
+use crate::render::view::{MoleculeView, remove_with};
+use bevy::asset::{embedded_asset, load_embedded_asset};
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::FullscreenShader;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
@@ -28,6 +29,7 @@ use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
 use bevy::render::view::{ExtractedView, ViewTarget};
 use bevy::render::{Render, RenderApp, RenderStartup, RenderSystems};
+use gpu::{GpuResolveParams, REFERENCE_SAMPLE_FORMAT};
 use std::hash::{Hash, Hasher};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -36,6 +38,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub struct ReferencePipelines {
     layout: BindGroupLayoutDescriptor,
     fullscreen: FullscreenShader,
+    /// accumulate.wgsl, beside this file.
+    shader: Handle<Shader>,
 }
 
 /// Which fullscreen step of the reference a pipeline runs.
@@ -60,7 +64,7 @@ impl SpecializedRenderPipeline for ReferencePipelines {
             layout: vec![self.layout.clone()],
             vertex: self.fullscreen.to_vertex_state(),
             fragment: Some(FragmentState {
-                shader: ACCUMULATE_SHADER,
+                shader: self.shader.clone(),
                 entry_point: Some(entry_point.into()),
                 targets: vec![Some(ColorTargetState { format, blend: None, write_mask: ColorWrites::ALL })],
                 ..default()
@@ -70,8 +74,20 @@ impl SpecializedRenderPipeline for ReferencePipelines {
     }
 }
 
+/// The reference's shaders (accumulate.wgsl, no defs) and its uniform layout, for the shader
+/// test.
+#[cfg(test)]
+pub fn reference_shader_checks() -> crate::render::shaders::ShaderChecks {
+    let layouts = vec![("ResolveParams", GpuResolveParams::min_size().get())];
+    crate::render::shaders::ShaderChecks { variants: vec![("accumulate.wgsl", vec![])], layouts }
+}
+
 /// Creates the reference's layout (at start-up).
-pub fn init_reference_pipelines(mut commands: Commands, fullscreen: Res<FullscreenShader>) {
+pub fn init_reference_pipelines(
+    mut commands: Commands,
+    fullscreen: Res<FullscreenShader>,
+    asset_server: Res<AssetServer>,
+) {
     let unfilterable = TextureSampleType::Float { filterable: false };
     let layout = BindGroupLayoutDescriptor::new(
         "reference_layout",
@@ -80,7 +96,8 @@ pub fn init_reference_pipelines(mut commands: Commands, fullscreen: Res<Fullscre
             (texture_2d(unfilterable), texture_2d(unfilterable), uniform_buffer::<GpuResolveParams>(false)),
         ),
     );
-    commands.insert_resource(ReferencePipelines { layout, fullscreen: fullscreen.clone() });
+    let shader = load_embedded_asset!(asset_server.as_ref(), "accumulate.wgsl");
+    commands.insert_resource(ReferencePipelines { layout, fullscreen: fullscreen.clone(), shader });
 }
 
 /// The accumulation reference: its sum, its lens-sample cameras and its pass.
@@ -88,7 +105,11 @@ pub struct ReferencePlugin;
 
 impl Plugin for ReferencePlugin {
     fn build(&self, app: &mut App) {
+        embedded_asset!(app, "accumulate.wgsl");
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
+        render_app
+            .world_mut()
+            .add_observer(remove_with::<DepthOfFieldSettings, (ReferenceAccumulation, ReferencePasses)>);
         render_app
             .init_gpu_resource::<SpecializedRenderPipelines<ReferencePipelines>>()
             .add_systems(RenderStartup, init_reference_pipelines)
