@@ -1,7 +1,8 @@
-//! Colour schemes: element (Jmol CPK), chain, residue type and B-factor. Plain functions of
-//! the structure, so they are tested without a GPU or an ECS.
+//! Colour schemes: element (Jmol CPK), chain, residue type, B-factor and secondary structure.
+//! Plain functions of the structure, so they are tested without a GPU or an ECS.
 
-use crate::structure::{Residue, Structure};
+use crate::secondary::{SecondarySource, secondary_structure};
+use crate::structure::{Residue, SecondaryStructure, Structure};
 
 /// How atoms are coloured.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -15,17 +16,21 @@ pub enum ColorScheme {
     ResidueType,
     /// Blue (lowest B-factor in the structure) through white to red (highest).
     BFactor,
+    /// By secondary structure (the file's records, DSSP where it has none), in Jmol's
+    /// "structure" colours; hetero residues by element.
+    SecondaryStructure,
     /// One sRGB colour for every atom.
     Uniform([u8; 3]),
 }
 
 impl ColorScheme {
     /// The schemes with a name, by that name.
-    pub const NAMED: [(&'static str, ColorScheme); 4] = [
+    pub const NAMED: [(&'static str, ColorScheme); 5] = [
         ("element", ColorScheme::Element),
         ("chain", ColorScheme::Chain),
         ("residue", ColorScheme::ResidueType),
         ("bfactor", ColorScheme::BFactor),
+        ("ss", ColorScheme::SecondaryStructure),
     ];
 
     /// The scheme's name (command line and panel).
@@ -35,6 +40,7 @@ impl ColorScheme {
             ColorScheme::Chain => "chain",
             ColorScheme::ResidueType => "residue",
             ColorScheme::BFactor => "bfactor",
+            ColorScheme::SecondaryStructure => "ss",
             ColorScheme::Uniform(_) => "uniform",
         }
     }
@@ -74,6 +80,19 @@ pub fn residue_type_color(residue: &Residue) -> [u8; 3] {
     }
 }
 
+/// Jmol's "structure" colours (Mol*'s too): helices magenta to purple by class, strands and
+/// bridges yellow, turns blue, bends and coil white.
+pub fn secondary_structure_color(secondary: SecondaryStructure) -> [u8; 3] {
+    match secondary {
+        SecondaryStructure::AlphaHelix => [0xFF, 0x00, 0x80],
+        SecondaryStructure::Helix310 => [0xA0, 0x00, 0x80],
+        SecondaryStructure::PiHelix => [0x60, 0x00, 0x80],
+        SecondaryStructure::Strand | SecondaryStructure::Bridge => [0xFF, 0xC8, 0x00],
+        SecondaryStructure::Turn => [0x60, 0x80, 0xFF],
+        SecondaryStructure::Bend | SecondaryStructure::Coil => [0xFF, 0xFF, 0xFF],
+    }
+}
+
 /// Blue-white-red for t in 0..=1.
 fn diverging(t: f32) -> [u8; 3] {
     let t = t.clamp(0.0, 1.0);
@@ -100,6 +119,8 @@ pub struct Palette<'a> {
     structure: &'a Structure,
     scheme: ColorScheme,
     b_range: (f32, f32),
+    /// Each residue's secondary structure, for [`ColorScheme::SecondaryStructure`] only.
+    secondary: Vec<SecondaryStructure>,
 }
 
 impl<'a> Palette<'a> {
@@ -113,7 +134,11 @@ impl<'a> Palette<'a> {
         } else {
             (0.0, 0.0)
         };
-        Self { structure, scheme, b_range }
+        let secondary = match scheme {
+            ColorScheme::SecondaryStructure => secondary_structure(structure, SecondarySource::File).0,
+            _ => Vec::new(),
+        };
+        Self { structure, scheme, b_range, secondary }
     }
 
     /// The colour of atom `atom_index`, sRGB with alpha.
@@ -127,6 +152,8 @@ impl<'a> Palette<'a> {
                 let (lo, hi) = self.b_range;
                 diverging(if hi > lo { (atom.b_factor - lo) / (hi - lo) } else { 0.5 })
             }
+            ColorScheme::SecondaryStructure if atom.hetero => atom.element.cpk_color(),
+            ColorScheme::SecondaryStructure => secondary_structure_color(self.secondary[atom.residue as usize]),
             ColorScheme::Uniform(rgb) => rgb,
         };
         [rgb[0], rgb[1], rgb[2], 255]
@@ -161,6 +188,13 @@ mod tests {
         assert_eq!(&b.color(0)[..3], &[0x21, 0x66, 0xAC]);
         assert_eq!(&b.color(1)[..3], &[0xB2, 0x18, 0x2B]);
         assert_eq!(Palette::new(&s, ColorScheme::Uniform([1, 2, 3])).color(1), [1, 2, 3, 255]);
+        let mut helix = s.clone();
+        helix.secondary = Some(vec![SecondaryStructure::AlphaHelix, SecondaryStructure::Strand]);
+        let ss = Palette::new(&helix, ColorScheme::SecondaryStructure);
+        assert_eq!(&ss.color(0)[..3], &[0xFF, 0x00, 0x80]);
+        assert_eq!(&ss.color(1)[..3], &[0xFF, 0xC8, 0x00]);
+        // Without records, DSSP: two lone atoms are coil.
+        assert_eq!(&Palette::new(&s, ColorScheme::SecondaryStructure).color(0)[..3], &[0xFF, 0xFF, 0xFF]);
     }
 
     #[test]
