@@ -53,7 +53,8 @@ pub struct StyleArgs {
     /// Background colour, sRGB 0-255.
     #[arg(long, value_name = "R,G,B", value_parser = parse_rgb, default_value = "0,0,0")]
     pub background: [u8; 3],
-    /// element | chain | residue | bfactor | R,G,B (one sRGB colour for all atoms).
+    /// element | chain | residue | bfactor | ss (secondary structure) | R,G,B (one sRGB colour
+    /// for all atoms).
     #[arg(long, value_name = "SCHEME", value_parser = parse_color_scheme, default_value = "element")]
     pub color: ColorScheme,
     /// Styles and sizes.
@@ -294,16 +295,23 @@ impl SceneArgs {
 
     /// A headless renderer showing `molecule` as these arguments say.
     pub fn renderer(&self, molecule: Molecule) -> Result<HeadlessRenderer, Box<dyn Error>> {
+        let mut renderer = HeadlessRenderer::new(self.width, self.height)?;
+        self.configure(&mut renderer, molecule)?;
+        Ok(renderer)
+    }
+
+    /// Sets everything but the image size on `renderer` as these arguments say, and shows
+    /// `molecule` (a renderer kept between images, as the Python package keeps one).
+    pub fn configure(&self, renderer: &mut HeadlessRenderer, molecule: Molecule) -> Result<(), Box<dyn Error>> {
         let molecule = with_secondary(molecule, self.style.ss);
         let look = self.look_at(&molecule.structure)?;
         let dof = self.lens.settings(&look, &molecule.structure)?;
-        let mut renderer = HeadlessRenderer::new(self.width, self.height)?;
         renderer.set_camera(&look)?;
         renderer.set_depth_of_field(Some(dof))?;
         renderer.set_lens_mask_budget(self.lens.lens_mask_budget);
-        self.style.apply(&mut renderer, &molecule.structure)?;
+        self.style.apply(renderer, &molecule.structure)?;
         renderer.set_molecule(molecule);
-        Ok(renderer)
+        Ok(())
     }
 }
 
@@ -340,7 +348,7 @@ pub fn parse_color_scheme(s: &str) -> Result<ColorScheme, String> {
     }
     parse_rgb(s)
         .map(ColorScheme::Uniform)
-        .map_err(|_| format!("unknown colouring {s:?}: use element, chain, residue, bfactor or R,G,B"))
+        .map_err(|_| format!("unknown colouring {s:?}: use element, chain, residue, bfactor, ss or R,G,B"))
 }
 
 #[cfg(test)]

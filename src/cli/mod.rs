@@ -9,6 +9,7 @@ pub mod info;
 pub mod io;
 pub mod record;
 pub mod render;
+pub mod script;
 pub mod stats;
 
 use crate::app::{ViewerOptions, run_viewer};
@@ -145,7 +146,7 @@ mod tests {
         let cli =
             Cli::try_parse_from(["molfocus", "render", "a.pdb", "-o", "x.png", "--target", "-3.7,9.6,14.3"]).unwrap();
         let Some(Command::Render(render)) = cli.command else { panic!("render") };
-        assert_eq!(render.scene.target, Some(Vec3::new(-3.7, 9.6, 14.3)));
+        assert_eq!(render.image.scene.target, Some(Vec3::new(-3.7, 9.6, 14.3)));
         let cli = Cli::try_parse_from(["molfocus", "a.pdb"]).unwrap();
         assert_eq!(cli.view.file.as_deref(), Some(Path::new("a.pdb")));
     }

@@ -91,9 +91,13 @@ fn parse_range(text: &str, total: usize) -> Result<std::ops::Range<usize>, Strin
     Ok(a..b)
 }
 
-/// The movie, the molecule it shows and the trajectory it plays: the one named, or the
-/// structure file's own models when the path moves through frames (as the window plays them).
-fn load_script(args: &RecordArgs) -> Result<(Script, Molecule, Option<Trajectory>), Box<dyn Error>> {
+/// The movie, the molecule it shows (`handed`, or the structure file's) and the trajectory it
+/// plays: the one named, or the structure file's own models when the path moves through frames
+/// (as the window plays them).
+fn load_script(
+    args: &RecordArgs,
+    handed: Option<Molecule>,
+) -> Result<(Script, Molecule, Option<Trajectory>), Box<dyn Error>> {
     if args.focus.is_some() && args.turntable.is_none() {
         return Err("--focus is for --turntable; a path file focuses per keyframe (focus: Residues(\"A:42\"))".into());
     }
@@ -108,7 +112,11 @@ fn load_script(args: &RecordArgs) -> Result<(Script, Molecule, Option<Trajectory
         }
     };
     // A path written in the viewer over its embedded molecule names no structure.
-    let molecule = with_secondary(load_molecule(structure_file.as_deref())?, args.style.ss);
+    let molecule = match handed {
+        Some(molecule) => molecule,
+        None => load_molecule(structure_file.as_deref())?,
+    };
+    let molecule = with_secondary(molecule, args.style.ss);
     let structure = &molecule.structure;
     let script = match (script_path, args.turntable) {
         (Some(path), _) => {
@@ -173,12 +181,18 @@ fn check_movie(
 
 /// Records the movie, frame by frame, into its sink.
 pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
+    run_with(args, None)
+}
+
+/// Records the movie of `molecule` where one is handed over (the Python package's scenes),
+/// else of the structure file the arguments name.
+pub fn run_with(args: RecordArgs, molecule: Option<Molecule>) -> Result<(), Box<dyn Error>> {
     crate::headless::check_size(args.width, args.height)?;
     if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 1000.0) {
         return Err(format!("--fps {} must be a positive number of frames per second (at most 1000)", args.fps).into());
     }
     args.style.validate()?;
-    let (script, molecule, trajectory) = load_script(&args)?;
+    let (script, molecule, trajectory) = load_script(&args, molecule)?;
     let total = (script.duration() * args.fps).round() as usize;
     if total == 0 {
         return Err("the movie is shorter than one frame".into());

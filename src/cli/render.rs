@@ -2,9 +2,11 @@
 
 use super::args::SceneArgs;
 use super::io::{at_trajectory_frame, load_molecule, report_lens_mask, save_png};
+use crate::render::FrameCapture;
+use crate::scene::Molecule;
 use clap::Args;
 use std::error::Error;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// `molfocus render`: one image of a structure (or a trajectory frame).
 #[derive(Args)]
@@ -14,36 +16,56 @@ pub struct RenderArgs {
     /// Output PNG.
     #[arg(short, long, value_name = "PNG")]
     output: PathBuf,
+    #[command(flatten)]
+    pub(super) image: ImageArgs,
+}
+
+/// What an image shows and how it is sampled, wherever it goes: the options of `render`
+/// besides its files, which the Python package reads too.
+#[derive(Args)]
+pub struct ImageArgs {
     /// Trajectory of the structure (XTC, DCD, multi-model PDB, multi-frame GRO); with a
     /// multi-model or multi-frame structure file, the file itself.
     #[arg(long, value_name = "TRAJ")]
-    traj: Option<PathBuf>,
+    pub traj: Option<PathBuf>,
     /// Trajectory frame to render, counting from 1 as the frame display does.
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
-    frame: Option<i64>,
+    pub frame: Option<i64>,
     /// Antialiasing: N x N samples per pixel, filtered in linear light (1: none). The
     /// reference mode takes them from its lens samples at no extra cost.
     #[arg(long, value_name = "N", default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=crate::pixels::supersample::MAX_SUPERSAMPLE as i64))]
-    supersample: u32,
+    pub supersample: u32,
+    /// The scene: size, camera, style, lens.
     #[command(flatten)]
-    pub(super) scene: SceneArgs,
+    pub scene: SceneArgs,
+}
+
+impl ImageArgs {
+    /// The molecule at `--frame` of `--traj` (or of `file`'s own models), or as it is.
+    pub fn at_frame(&self, molecule: Molecule, file: Option<&Path>) -> Result<Molecule, Box<dyn Error>> {
+        match (self.frame, self.traj.as_deref().or(file)) {
+            (Some(frame), Some(trajectory)) => at_trajectory_frame(molecule, trajectory, frame),
+            (Some(_), None) => Err("--frame needs --traj (a molecule handed over has no file of its own)".into()),
+            (None, Some(_)) if self.traj.is_some() => Err("--traj needs --frame N (which frame to render)".into()),
+            (None, _) => Ok(molecule),
+        }
+    }
 }
 
 /// Renders the image and saves it as PNG.
 pub fn run(args: RenderArgs) -> Result<(), Box<dyn Error>> {
-    let mut molecule = load_molecule(Some(&args.file))?;
-    if let Some(frame) = args.frame {
-        let trajectory = args.traj.as_deref().unwrap_or(&args.file);
-        molecule = at_trajectory_frame(molecule, trajectory, frame)?;
-    } else if args.traj.is_some() {
-        return Err("--traj needs --frame N (which frame to render)".into());
-    }
-    let mut renderer = args.scene.renderer(molecule)?;
-    renderer.set_supersample(args.supersample)?;
+    let molecule = args.image.at_frame(load_molecule(Some(&args.file))?, Some(&args.file))?;
+    let mut renderer = args.image.scene.renderer(molecule)?;
+    renderer.set_supersample(args.image.supersample)?;
     let frame = renderer.render()?;
-    if let Some(stats) = frame.lens_mask {
-        report_lens_mask(&stats);
-    }
+    report(&frame);
     save_png(&frame.to_image(), &args.output)?;
     Ok(())
+}
+
+/// Says what a frame's lens-mask counters tell (on stderr), if it has them.
+pub fn report(frame: &FrameCapture) {
+    if let Some(stats) = &frame.lens_mask {
+        report_lens_mask(stats);
+    }
 }

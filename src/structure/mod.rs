@@ -12,6 +12,7 @@ mod name;
 pub(crate) mod pdb;
 mod records;
 mod secondary;
+pub mod table;
 
 pub use builder::StructureBuilder;
 pub use element::{Element, infer_element};

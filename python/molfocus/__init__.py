@@ -1,0 +1,273 @@
+"""molfocus from Python: molecular images and movies with object-based depth of field.
+
+A :class:`Scene` is a structure (read from a file, or handed over from MDAnalysis or mdtraj)
+with the command line's options: styles, colours, camera and lens. ``render`` returns a NumPy
+image, ``save`` writes the PNG ``molfocus render`` writes, ``record`` the movie ``molfocus
+record`` records. Every option reads as the command line's does: ``dof="lens-mask"`` is
+``--dof lens-mask``, ``background=(0, 0, 0)`` is ``--background 0,0,0``, and trajectory frames
+count from 1. Rendering is headless (Vulkan; without a GPU, Mesa's lavapipe) and releases the
+GIL while it draws.
+
+>>> import molfocus as mf
+>>> scene = mf.Scene("adk.pdb")
+>>> scene.style("licorice", "resid 1 to 20")
+>>> scene.lens(f_number=2.8, focus="resid 141")
+>>> img = scene.render(640, 360, dof="coverage")   # numpy uint8, (360, 640, 4)
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Iterable, Optional, Sequence
+
+import numpy as np
+
+from . import _molfocus
+
+__all__ = ["Scene", "Image", "render_options", "record_options"]
+
+
+def render_options() -> list:
+    """The long options of ``molfocus render`` that :meth:`Scene.render` takes, as keywords
+    with ``_`` for ``-`` (``focus_distance=`` is ``--focus-distance``)."""
+    return list(_molfocus.render_options())
+
+
+def record_options() -> list:
+    """The long options of ``molfocus record`` that :meth:`Scene.record` takes."""
+    return list(_molfocus.record_options())
+
+
+class Image(np.ndarray):
+    """An RGBA image, ``uint8`` of shape (height, width, 4), top row first, sRGB; in Jupyter
+    it shows itself."""
+
+    def _repr_png_(self) -> bytes:
+        pixels = np.ascontiguousarray(self, dtype=np.uint8)
+        if pixels.ndim != 3 or pixels.shape[2] != 4:
+            raise ValueError(f"an image is (height, width, 4), not {pixels.shape}")
+        height, width = pixels.shape[:2]
+        return _molfocus.png(width, height, pixels.tobytes())
+
+
+def _text(value: Any) -> str:
+    """A value as the command line spells it: numbers as Python writes them (read back
+    exactly), sequences comma-separated."""
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{value!r} is a switch, not a value")
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        return repr(float(value))
+    if isinstance(value, (str, os.PathLike)):
+        return os.fspath(value)
+    if isinstance(value, (Sequence, np.ndarray)):
+        return ",".join(_text(v) for v in value)
+    raise ValueError(f"{value!r} is not a value the command line takes")
+
+
+def _options(known: Iterable[str], what: str, **options: Any) -> list:
+    """Keyword options as command-line arguments: ``None`` and ``False`` leave an option
+    out, ``True`` gives a switch, a list repeats it."""
+    known = set(known)
+    argv = []
+    for key, value in options.items():
+        flag = key.replace("_", "-")
+        if flag not in known:
+            raise ValueError(f"{what} has no option {key!r} (it takes: {', '.join(sorted(k.replace('-', '_') for k in known))})")
+        if value is None or value is False:
+            continue
+        if value is True:
+            argv.append("--" + flag)
+            continue
+        values = value if isinstance(value, list) else [value]
+        for v in values:
+            argv += ["--" + flag, _text(v)]
+    return argv
+
+
+def _point(value: Any, name: str) -> tuple:
+    point = np.asarray(value, dtype=np.float64)
+    if point.shape != (3,) or not np.all(np.isfinite(point)):
+        raise ValueError(f"{name} must be three finite numbers, not {value!r}")
+    return tuple(float(v) for v in point)
+
+
+class Scene:
+    """A structure and how to show it.
+
+    ``Scene(path, trajectory=None)`` reads any file molfocus reads (PDB, mmCIF, GRO, gzipped
+    or not); ``trajectory`` (XTC, DCD, multi-model PDB) is what ``frame=`` counts in.
+    """
+
+    def __init__(self, path: "os.PathLike | str", trajectory: "Optional[os.PathLike | str]" = None):
+        self._native = _molfocus.NativeScene.open(os.fspath(path))
+        self._init(trajectory)
+
+    def _init(self, trajectory) -> None:
+        self._trajectory = None if trajectory is None else os.fspath(trajectory)
+        self._styles: list = []
+        self._options: dict = {}
+
+    @classmethod
+    def _from_columns(cls, name: str, positions: np.ndarray, **columns: Any) -> "Scene":
+        scene = cls.__new__(cls)
+        points = np.ascontiguousarray(positions, dtype=np.float32)
+        if points.ndim != 2 or points.shape[1] != 3:
+            raise ValueError(f"positions must have shape (N, 3), not {points.shape}")
+        scene._native = _molfocus.NativeScene.from_columns(name=name, positions=points.tobytes(), **columns)
+        scene._init(None)
+        return scene
+
+    @classmethod
+    def from_mdanalysis(cls, atoms: Any) -> "Scene":
+        """A scene of an MDAnalysis Universe or AtomGroup at its current frame: the atoms'
+        names, residues, chains (chain ids and segments), elements, B-factors, occupancies and
+        positions. Residues and chains are grouped as molfocus groups them reading a file, so
+        a Universe read from a file gives the scene of that file."""
+        group = atoms.atoms
+
+        def column(attribute, convert):
+            try:
+                values = getattr(group, attribute)
+            except Exception:  # MDAnalysis raises NoDataError for a missing attribute
+                return None
+            return [convert(v) for v in values]
+
+        record_types = column("record_types", str)
+        segments = column("segids", str)
+        # MDAnalysis names the one segment of a topology without segments "SYSTEM".
+        if segments is not None and set(segments) == {"SYSTEM"}:
+            segments = None
+        filename = getattr(getattr(group, "universe", None), "filename", None)
+        return cls._from_columns(
+            os.path.basename(filename) if filename else "MDAnalysis",
+            group.positions,
+            names=column("names", str),
+            residue_names=column("resnames", str),
+            residue_numbers=column("resids", int),
+            insertion_codes=column("icodes", str),
+            chains=column("chainIDs", str),
+            segments=segments,
+            elements=column("elements", str),
+            b_factors=column("tempfactors", float),
+            occupancies=column("occupancies", float),
+            serials=column("ids", int),
+            hetero=None if record_types is None else [t == "HETATM" for t in record_types],
+        )
+
+    @classmethod
+    def from_mdtraj(cls, trajectory: Any, frame: int = 1, elements: str = "names") -> "Scene":
+        """A scene of an mdtraj Trajectory at ``frame`` (from 1): its topology's names,
+        residues, chains, segments and serials, and the frame's positions (nm to Å).
+
+        ``elements="names"`` (the default) infers each atom's element from its name and
+        residue, as molfocus reads a file without an element column: mdtraj guesses elements
+        from names alone and makes calcium of every alpha carbon (``CA``) and mercury of
+        ``HG1``. ``elements="topology"`` takes the topology's (right where it read them from
+        the file, a PSF or a prmtop)."""
+        if elements not in ("names", "topology"):
+            raise ValueError(f'elements must be "names" or "topology", not {elements!r}')
+        count = trajectory.n_frames
+        if not 1 <= frame <= count:
+            raise ValueError(f"frame {frame}: the trajectory has frames 1 to {count}")
+        atoms = list(trajectory.topology.atoms)
+        positions = (trajectory.xyz[frame - 1].astype(np.float64) * 10.0).astype(np.float32)
+        return cls._from_columns(
+            "mdtraj",
+            positions,
+            names=[a.name for a in atoms],
+            residue_names=[a.residue.name for a in atoms],
+            residue_numbers=[int(a.residue.resSeq) for a in atoms],
+            chains=[getattr(a.residue.chain, "chain_id", None) or "" for a in atoms],
+            segments=[getattr(a.residue, "segment_id", "") or "" for a in atoms],
+            elements=None if elements == "names" else ["" if a.element is None else a.element.symbol for a in atoms],
+            serials=[int(a.serial) if a.serial is not None else i + 1 for i, a in enumerate(atoms)],
+        )
+
+    @property
+    def atom_count(self) -> int:
+        """The number of atoms."""
+        return self._native.atom_count
+
+    @property
+    def positions(self) -> np.ndarray:
+        """The atoms' positions, Å, float32 of shape (N, 3). Setting them (any array of that
+        shape, e.g. ``universe.atoms.positions`` of another frame) moves the atoms."""
+        return np.frombuffer(self._native.positions(), dtype=np.float32).reshape(-1, 3).copy()
+
+    @positions.setter
+    def positions(self, value: Any) -> None:
+        points = np.ascontiguousarray(value, dtype=np.float32)
+        if points.shape != (self.atom_count, 3):
+            raise ValueError(f"positions must have shape ({self.atom_count}, 3), not {points.shape}")
+        self._native.set_positions(points.tobytes())
+
+    def style(self, name: str, selection: Optional[str] = None) -> "Scene":
+        """Adds a style, for every atom or for a selection in VMD's language, as ``--style
+        NAME[:SELECTION]`` does (later styles win where they overlap)."""
+        self._styles.append(name if selection is None else f"{name}:{selection}")
+        return self
+
+    def color(self, scheme: "str | Sequence[int]") -> "Scene":
+        """Colours by a scheme (``element``, ``chain``, ``residue``, ...) or one colour (r, g, b)."""
+        self._options["color"] = scheme
+        return self
+
+    def camera(self, eye=None, target=None, up=(0.0, 1.0, 0.0), fov: Optional[float] = None) -> "Scene":
+        """Places the camera (Å); what is left out is framed on the molecule."""
+        self._options.update(
+            eye=None if eye is None else _point(eye, "eye"),
+            target=None if target is None else _point(target, "target"),
+            up=_point(up, "up"),
+            fov=fov,
+        )
+        return self
+
+    def frame(self, selection: str, fov: Optional[float] = None) -> "Scene":
+        """Points the camera at a selection's atoms, near enough that they fill the view."""
+        fov = 40.0 if fov is None else float(fov)
+        eye, target = self._native.framing(selection, fov)
+        return self.camera(eye=eye, target=target, fov=fov)
+
+    def lens(self, f_number=None, focus: Optional[str] = None, focus_distance=None, aperture=None) -> "Scene":
+        """The lens: an f-number (35 mm equivalent) or an aperture radius (Å), focused on a
+        selection or at a distance (Å)."""
+        self._options.update(f_number=f_number, focus=focus, focus_distance=focus_distance, aperture=aperture)
+        return self
+
+    def _argv(self, options: dict, known: Iterable[str], what: str) -> list:
+        """The scene's options that ``what`` takes (a movie's camera is its path's), then
+        ``options``, each of which it must take."""
+        known = list(known)
+        scene = {k: v for k, v in self._options.items() if k.replace("_", "-") in known}
+        if self._styles:
+            scene["style"] = list(self._styles)
+        return _options(known, what, **{**scene, **options})
+
+    def _render_argv(self, width: int, height: int, options: dict) -> list:
+        if options.get("frame") is not None and "traj" not in options:
+            options = {**options, "traj": self._trajectory}
+        return self._argv({"width": width, "height": height, **options}, render_options(), "render")
+
+    def render(self, width: int = 1280, height: int = 720, **options: Any) -> Image:
+        """An image, as ``molfocus render`` with these options draws it (``dof``, ``frame``,
+        ``supersample``, ``background``, ``samples``, ``shading``, ``ao`` and every other
+        option of :func:`render_options`). Returns a :class:`Image`."""
+        w, h, rgba = self._native.render(self._render_argv(width, height, options))
+        return np.frombuffer(rgba, dtype=np.uint8).reshape(h, w, 4).copy().view(Image)
+
+    def save(self, path: "os.PathLike | str", width: int = 1280, height: int = 720, **options: Any) -> None:
+        """Writes the PNG ``molfocus render -o PATH`` writes with these options."""
+        self._native.save(os.fspath(path), self._render_argv(width, height, options))
+
+    def record(self, output: "os.PathLike | str", path: "Optional[os.PathLike | str]" = None,
+               turntable: Optional[float] = None, **options: Any) -> None:
+        """Records a movie (.mp4, .gif, or a PNG pattern such as ``frames/%05d.png``), as
+        ``molfocus record`` does, along a camera path file or turning ``turntable`` degrees."""
+        if (path is None) == (turntable is None):
+            raise ValueError("record takes a camera path file (path=) or a turntable (turntable=), one of them")
+        if self._trajectory is not None and "traj" not in options:
+            options = {**options, "traj": self._trajectory}
+        argv = self._argv({"output": output, "turntable": turntable, **options}, record_options(), "record")
+        self._native.record(os.fspath(path) if path is not None else "scene", argv)

@@ -1,0 +1,272 @@
+//! The native module of the molfocus Python package (`molfocus._molfocus`). A scene lives on
+//! a thread of its own, because Bevy's app cannot move between threads; each call hands that
+//! thread its work and waits with the interpreter released, so a render never holds the GIL.
+//! A panic on that thread (no Vulkan device, a bug) becomes a `RuntimeError`, never a crash of
+//! the interpreter.
+
+use glam::Vec3;
+use molfocus::cli::script::{self, ScriptScene};
+use molfocus::headless::RenderError;
+use molfocus::structure::LoadError;
+use molfocus::structure::table::AtomColumns;
+use pyo3::exceptions::{PyFileNotFoundError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyBytes;
+use std::error::Error;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
+use std::sync::mpsc::{Sender, channel};
+
+/// Why a call failed, as the Python exception it raises.
+enum Failure {
+    Value(String),
+    NotFound(String),
+    Runtime(String),
+}
+
+impl Failure {
+    /// The exception for an error of molfocus: a missing file, no usable GPU, or bad input.
+    fn of(error: &(dyn Error + 'static)) -> Self {
+        let message = error.to_string();
+        let mut cause: Option<&(dyn Error + 'static)> = Some(error);
+        while let Some(e) = cause {
+            if let Some(LoadError::Io { source, .. }) = e.downcast_ref::<LoadError>()
+                && source.kind() == std::io::ErrorKind::NotFound
+            {
+                return Failure::NotFound(message);
+            }
+            if let Some(RenderError::NotReady(_)) = e.downcast_ref::<RenderError>() {
+                return Failure::Runtime(message);
+            }
+            cause = e.source();
+        }
+        Failure::Value(message)
+    }
+
+    fn into_py(self) -> PyErr {
+        match self {
+            Failure::Value(m) => PyValueError::new_err(m),
+            Failure::NotFound(m) => PyFileNotFoundError::new_err(m),
+            Failure::Runtime(m) => PyRuntimeError::new_err(m),
+        }
+    }
+}
+
+type Outcome<T> = Result<T, Failure>;
+type Job = Box<dyn FnOnce(&mut Option<ScriptScene>) + Send>;
+
+fn panic_message(payload: Box<dyn std::any::Any + Send>) -> String {
+    let text = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into());
+    format!(
+        "molfocus's renderer stopped: {text} (is a Vulkan driver installed? Without a GPU: Mesa's lavapipe, Debian package mesa-vulkan-drivers)"
+    )
+}
+
+/// Runs `work` on the scene's thread, catching a panic there.
+fn guarded<T>(work: impl FnOnce() -> Outcome<T>) -> Outcome<T> {
+    catch_unwind(AssertUnwindSafe(work)).unwrap_or_else(|payload| Err(Failure::Runtime(panic_message(payload))))
+}
+
+/// A scene on its own thread; the Python class `molfocus.Scene` wraps it.
+#[pyclass(module = "molfocus._molfocus")]
+struct NativeScene {
+    jobs: Sender<Job>,
+    atoms: usize,
+}
+
+impl NativeScene {
+    /// Starts the scene's thread, building the scene there.
+    fn start(
+        py: Python<'_>,
+        build: impl FnOnce() -> Result<ScriptScene, Box<dyn Error>> + Send + 'static,
+    ) -> PyResult<Self> {
+        let (jobs, inbox) = channel::<Job>();
+        let (built, outcome) = channel();
+        std::thread::Builder::new()
+            .name("molfocus-scene".into())
+            .spawn(move || {
+                let mut scene = None;
+                let result = guarded(|| build().map_err(|e| Failure::of(e.as_ref()))).map(|s| {
+                    let atoms = s.atom_count();
+                    scene = Some(s);
+                    atoms
+                });
+                let _ = built.send(result);
+                for job in inbox {
+                    job(&mut scene);
+                }
+            })
+            .map_err(|e| PyRuntimeError::new_err(format!("cannot start the scene's thread: {e}")))?;
+        let atoms = py
+            .detach(move || outcome.recv())
+            .map_err(|_| PyRuntimeError::new_err("the scene's thread stopped"))?
+            .map_err(Failure::into_py)?;
+        Ok(Self { jobs, atoms })
+    }
+
+    /// Runs `work` on the scene's thread and waits for it with the interpreter released. A
+    /// panic leaves the scene unusable: later calls raise.
+    fn call<T: Send + 'static>(
+        &self,
+        py: Python<'_>,
+        work: impl FnOnce(&mut ScriptScene) -> Result<T, Box<dyn Error>> + Send + 'static,
+    ) -> PyResult<T> {
+        let (done, outcome) = channel();
+        let job: Job = Box::new(move |scene: &mut Option<ScriptScene>| {
+            let result = match scene.as_mut() {
+                Some(s) => guarded(|| work(s).map_err(|e| Failure::of(e.as_ref()))),
+                None => Err(Failure::Runtime("this scene's renderer stopped after an earlier failure".into())),
+            };
+            if matches!(result, Err(Failure::Runtime(_))) {
+                *scene = None;
+            }
+            let _ = done.send(result);
+        });
+        let stopped = || PyRuntimeError::new_err("this scene's renderer has stopped");
+        self.jobs.send(job).map_err(|_| stopped())?;
+        py.detach(move || outcome.recv()).map_err(|_| stopped())?.map_err(Failure::into_py)
+    }
+}
+
+/// Little-endian f32 triples as points.
+fn points(bytes: &[u8]) -> PyResult<Vec<Vec3>> {
+    if !bytes.len().is_multiple_of(12) {
+        return Err(PyValueError::new_err("positions: expected float32 triples"));
+    }
+    let value = |b: &[u8]| f32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+    Ok(bytes.chunks_exact(12).map(|p| Vec3::new(value(&p[0..4]), value(&p[4..8]), value(&p[8..12]))).collect())
+}
+
+#[pymethods]
+impl NativeScene {
+    /// A scene of a structure file, read as `molfocus render` reads it.
+    #[staticmethod]
+    fn open(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        Self::start(py, move || ScriptScene::open(&path))
+    }
+
+    /// A scene of a structure handed over as columns (one entry an atom).
+    #[staticmethod]
+    #[pyo3(signature = (name, names, residue_names, residue_numbers, positions, insertion_codes=None, chains=None, segments=None, elements=None, b_factors=None, occupancies=None, serials=None, hetero=None))]
+    fn from_columns(
+        py: Python<'_>,
+        name: String,
+        names: Vec<String>,
+        residue_names: Vec<String>,
+        residue_numbers: Vec<i32>,
+        positions: &[u8],
+        insertion_codes: Option<Vec<String>>,
+        chains: Option<Vec<String>>,
+        segments: Option<Vec<String>>,
+        elements: Option<Vec<String>>,
+        b_factors: Option<Vec<f32>>,
+        occupancies: Option<Vec<f32>>,
+        serials: Option<Vec<i32>>,
+        hetero: Option<Vec<bool>>,
+    ) -> PyResult<Self> {
+        let columns = AtomColumns {
+            names,
+            residue_names,
+            residue_numbers,
+            insertion_codes,
+            chains,
+            segments,
+            elements,
+            positions: points(positions)?,
+            b_factors,
+            occupancies,
+            serials,
+            hetero,
+        };
+        Self::start(py, move || ScriptScene::from_columns(&name, &columns))
+    }
+
+    /// The number of atoms.
+    #[getter]
+    fn atom_count(&self) -> usize {
+        self.atoms
+    }
+
+    /// The positions as little-endian float32 triples, Å.
+    fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let positions = self.call(py, |scene| Ok(scene.positions()))?;
+        let bytes: Vec<u8> = positions.iter().flat_map(|p| p.to_array()).flat_map(f32::to_le_bytes).collect();
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// Moves every atom (little-endian float32 triples, Å).
+    fn set_positions(&self, py: Python<'_>, positions: &[u8]) -> PyResult<()> {
+        let positions = points(positions)?;
+        self.call(py, move |scene| scene.set_positions(&positions))
+    }
+
+    /// The eye and target framing a selection.
+    fn framing(&self, py: Python<'_>, selection: String, fov: f32) -> PyResult<([f32; 3], [f32; 3])> {
+        let (eye, target) = self.call(py, move |scene| scene.framing(&selection, fov))?;
+        Ok((eye.to_array(), target.to_array()))
+    }
+
+    /// An image, as `molfocus render` with these options draws it: (width, height, RGBA bytes).
+    fn render<'py>(&self, py: Python<'py>, options: Vec<String>) -> PyResult<(u32, u32, Bound<'py, PyBytes>)> {
+        let frame = self.call(py, move |scene| scene.render(&options))?;
+        Ok((frame.width, frame.height, PyBytes::new(py, &frame.rgba)))
+    }
+
+    /// The image as `molfocus render -o PATH` writes it.
+    fn save(&self, py: Python<'_>, path: PathBuf, options: Vec<String>) -> PyResult<()> {
+        self.call(py, move |scene| {
+            let frame = scene.render(&options)?;
+            molfocus::cli::io::save_png(&frame.to_image(), &path)
+        })
+    }
+
+    /// For `python/bench.py`: the seconds of `frames` renders by a renderer made as `molfocus
+    /// render` makes its one.
+    fn command_line_frame_times(&self, py: Python<'_>, options: Vec<String>, frames: usize) -> PyResult<Vec<f64>> {
+        let times = self.call(py, move |scene| scene.command_line_frame_times(&options, frames))?;
+        Ok(times.iter().map(|t| t.as_secs_f64()).collect())
+    }
+
+    /// A movie, as `molfocus record INPUT` with these options records it.
+    fn record(&self, py: Python<'_>, input: String, options: Vec<String>) -> PyResult<()> {
+        self.call(py, move |scene| scene.record(&input, &options))
+    }
+
+    /// The structure file the scene was read from, if any.
+    #[getter]
+    fn path(&self, py: Python<'_>) -> PyResult<Option<PathBuf>> {
+        self.call(py, |scene| Ok(scene.path().cloned()))
+    }
+}
+
+/// RGBA bytes as PNG bytes, encoded as `molfocus render` encodes them.
+#[pyfunction]
+fn png<'py>(py: Python<'py>, width: u32, height: u32, rgba: Vec<u8>) -> PyResult<Bound<'py, PyBytes>> {
+    let png = script::png_bytes(width, height, rgba).map_err(PyValueError::new_err)?;
+    Ok(PyBytes::new(py, &png))
+}
+
+/// The long options of `molfocus render` a scene's `render` takes.
+#[pyfunction]
+fn render_options() -> Vec<String> {
+    script::render_options()
+}
+
+/// The long options of `molfocus record` a scene's `record` takes.
+#[pyfunction]
+fn record_options() -> Vec<String> {
+    script::record_options()
+}
+
+#[pymodule]
+fn _molfocus(module: &Bound<'_, PyModule>) -> PyResult<()> {
+    module.add_class::<NativeScene>()?;
+    module.add_function(wrap_pyfunction!(png, module)?)?;
+    module.add_function(wrap_pyfunction!(render_options, module)?)?;
+    module.add_function(wrap_pyfunction!(record_options, module)?)?;
+    Ok(())
+}

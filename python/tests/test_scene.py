@@ -1,0 +1,184 @@
+"""molfocus from Python against the command line: the same scene gives the same bytes."""
+
+import math
+import pathlib
+import re
+
+import numpy as np
+import pytest
+
+import molfocus as mf
+from conftest import DATA, cli
+
+PDB = DATA / "adk_open.pdb"
+DCD = DATA / "adk_dims.dcd"
+# The standard view of the README's comparisons, small.
+VIEW = dict(eye=(-3.7, 9.6, 134.3), target=(-3.7, 9.6, 14.3), fov=40)
+VIEW_ARGS = ["--eye", "-3.7,9.6,134.3", "--target", "-3.7,9.6,14.3", "--fov", "40"]
+SIZE = (160, 90)
+
+
+def standard_scene(scene: mf.Scene) -> mf.Scene:
+    return scene.camera(**VIEW).lens(focus_distance=120, aperture=10)
+
+
+def cli_png(tmp_path: pathlib.Path, name: str, *args: str) -> bytes:
+    out = tmp_path / f"{name}.png"
+    cli("render", str(PDB), "-o", str(out), "--width", str(SIZE[0]), "--height", str(SIZE[1]), *VIEW_ARGS,
+        "--focus-distance", "120", "--aperture", "10", *args)
+    return out.read_bytes()
+
+
+@pytest.mark.parametrize("dof", ["off", "coverage", "reference", "lens-mask", "bevy-gaussian", "bevy-bokeh"])
+def test_every_mode_saves_the_png_render_writes_and_render_returns_its_pixels(tmp_path, dof):
+    scene = standard_scene(mf.Scene(PDB))
+    options = dict(dof=dof, supersample=2, samples=16 if dof in ("reference", "lens-mask") else None)
+    scene.save(tmp_path / "python.png", *SIZE, **options)
+    args = ["--dof", dof, "--supersample", "2"] + (["--samples", "16"] if options["samples"] else [])
+    expected = cli_png(tmp_path, dof, *args)
+    assert (tmp_path / "python.png").read_bytes() == expected
+    image = scene.render(*SIZE, **options)
+    assert isinstance(image, mf.Image) and image.shape == (SIZE[1], SIZE[0], 4) and image.dtype == np.uint8
+    assert image._repr_png_() == expected
+
+
+def test_one_scene_renders_each_mode_as_a_new_one_does(tmp_path):
+    """The kept renderer, reconfigured from mode to mode and back, draws what a fresh one draws."""
+    scene = standard_scene(mf.Scene(PDB)).style("licorice").color("chain")
+    first = scene.render(*SIZE, dof="coverage", shading="flat")
+    for dof in ["lens-mask", "reference", "off", "coverage"]:
+        image = scene.render(*SIZE, dof=dof, shading="flat", samples=8 if dof in ("reference", "lens-mask") else None)
+        fresh = standard_scene(mf.Scene(PDB)).style("licorice").color("chain").render(
+            *SIZE, dof=dof, shading="flat", samples=8 if dof in ("reference", "lens-mask") else None)
+        assert np.array_equal(image, fresh), dof
+    assert np.array_equal(scene.render(*SIZE, dof="coverage", shading="flat"), first)
+
+
+def test_styles_colours_focus_and_background_read_as_the_command_line_reads_them(tmp_path):
+    scene = standard_scene(mf.Scene(PDB))
+    scene.style("licorice").style("spheres", "resid 1 to 20").color("residue")
+    scene.lens(f_number=2.8, focus="resid 141")
+    scene.save(tmp_path / "python.png", *SIZE, dof="coverage", background=(20, 30, 40), supersample=1, ao="on")
+    out = tmp_path / "cli.png"
+    cli("render", str(PDB), "-o", str(out), "--width", str(SIZE[0]), "--height", str(SIZE[1]), *VIEW_ARGS,
+        "--style", "licorice", "--style", "spheres:resid 1 to 20", "--color", "residue", "--f-number", "2.8",
+        "--focus", "resid 141", "--dof", "coverage", "--background", "20,30,40", "--supersample", "1", "--ao", "on")
+    assert (tmp_path / "python.png").read_bytes() == out.read_bytes()
+
+
+def long_options(help_text: str) -> set:
+    """The long options a `--help` text defines (its option lines, not its prose)."""
+    return set(re.findall(r"^\s*(?:-\w, )?--([a-z0-9-]+)", help_text, flags=re.MULTILINE)) - {"help"}
+
+
+def test_every_option_of_render_and_record_is_a_keyword():
+    assert long_options(cli("render", "--help").stdout) - {"output"} == set(mf.render_options())
+    assert long_options(cli("record", "--help").stdout) == set(mf.record_options())
+    assert {"dof", "frame", "supersample", "background", "samples", "style", "ao"} <= set(mf.render_options())
+
+
+def test_a_trajectory_frame_counts_from_one_as_on_the_command_line(tmp_path):
+    scene = standard_scene(mf.Scene(PDB, trajectory=DCD))
+    scene.save(tmp_path / "python.png", *SIZE, frame=40, supersample=1)
+    assert (tmp_path / "python.png").read_bytes() == cli_png(tmp_path, "frame", "--traj", str(DCD), "--frame", "40",
+                                                             "--supersample", "1")
+
+
+def test_positions_of_frame_k_render_as_that_frame(tmp_path):
+    mda = pytest.importorskip("MDAnalysis")
+    universe = mda.Universe(str(PDB), str(DCD))
+    scene = standard_scene(mf.Scene(PDB))
+    first, original = scene.render(*SIZE, supersample=1), scene.positions
+    for k in (2, 57, 98):
+        universe.trajectory[k - 1]
+        scene.positions = universe.atoms.positions
+        assert np.allclose(scene.positions, universe.atoms.positions)
+        scene.save(tmp_path / "python.png", *SIZE, supersample=1)
+        expected = cli_png(tmp_path, f"frame{k}", "--traj", str(DCD), "--frame", str(k), "--supersample", "1")
+        assert (tmp_path / "python.png").read_bytes() == expected, k
+    scene.positions = original
+    assert np.array_equal(scene.render(*SIZE, supersample=1), first)
+
+
+def test_a_scene_from_mdanalysis_renders_as_the_scene_from_its_file():
+    mda = pytest.importorskip("MDAnalysis")
+    for path in (PDB, DATA / "adk_oplsaa.gro"):
+        universe = mda.Universe(str(path))
+        from_file = standard_scene(mf.Scene(path)).color("chain").render(*SIZE, supersample=1)
+        handed = standard_scene(mf.Scene.from_mdanalysis(universe)).color("chain").render(*SIZE, supersample=1)
+        assert np.array_equal(handed, from_file), path.name
+    # An AtomGroup is a scene of its atoms.
+    protein = mda.Universe(str(PDB)).select_atoms("protein and name CA")
+    assert mf.Scene.from_mdanalysis(protein).atom_count == len(protein)
+
+
+def test_a_scene_from_mdtraj_renders_as_the_scene_from_its_file():
+    """mdtraj keeps positions in float32 nm, so they come back within 4e-6 Å of the file's,
+    not to the bit: the two scenes render alike once they hold the same points."""
+    md = pytest.importorskip("mdtraj")
+    trajectory = md.load_pdb(str(PDB), standard_names=False)
+    from_file, handed = mf.Scene(PDB), mf.Scene.from_mdtraj(trajectory)
+    assert handed.atom_count == from_file.atom_count
+    assert np.abs(handed.positions - from_file.positions).max() < 1e-5
+    from_file.positions = handed.positions
+    expected = standard_scene(from_file).color("chain").render(*SIZE, supersample=1)
+    assert np.array_equal(standard_scene(handed).color("chain").render(*SIZE, supersample=1), expected)
+    # The topology's own elements, as mdtraj guessed them (calcium alpha carbons), differ.
+    guessed = standard_scene(mf.Scene.from_mdtraj(trajectory, elements="topology"))
+    assert not np.array_equal(guessed.color("chain").render(*SIZE, supersample=1), expected)
+    with pytest.raises(ValueError, match="frames 1 to 1"):
+        mf.Scene.from_mdtraj(trajectory, frame=2)
+
+
+def test_a_recorded_movie_has_the_frames_record_writes(tmp_path):
+    scene = mf.Scene(PDB)
+    scene.record(tmp_path / "py%03d.png", turntable=90, seconds=1, fps=4, width=SIZE[0], height=SIZE[1],
+                 frames="1..3", supersample=1)
+    cli("record", str(PDB), "-o", str(tmp_path / "cli%03d.png"), "--turntable", "90", "--seconds", "1", "--fps", "4",
+        "--width", str(SIZE[0]), "--height", str(SIZE[1]), "--frames", "1..3", "--supersample", "1")
+    for k in (1, 2):
+        assert (tmp_path / f"py{k:03d}.png").read_bytes() == (tmp_path / f"cli{k:03d}.png").read_bytes()
+    assert not (tmp_path / "py000.png").exists()
+
+
+def test_frame_points_the_camera_at_a_selection():
+    scene = mf.Scene(PDB).frame("resid 141")
+    image = scene.render(*SIZE, supersample=1)
+    # The residue fills the middle of the view.
+    centre = image[SIZE[1] // 2 - 5: SIZE[1] // 2 + 5, SIZE[0] // 2 - 5: SIZE[0] // 2 + 5, :3]
+    assert centre.max() > 0
+
+
+def test_bad_input_raises_and_never_crashes(tmp_path):
+    with pytest.raises(FileNotFoundError, match="missing.pdb"):
+        mf.Scene(tmp_path / "missing.pdb")
+    bad = tmp_path / "bad.pdb"
+    bad.write_text("ATOM      1  CA  ALA A   1      xx.000  0.000  0.000\n")
+    with pytest.raises(ValueError, match="bad.pdb"):
+        mf.Scene(bad)
+    scene = mf.Scene(PDB)
+    with pytest.raises(ValueError, match=r"shape \(3341, 3\)"):
+        scene.positions = np.zeros((10, 3))
+    with pytest.raises(ValueError, match="not a finite point"):
+        scene.positions = np.full((scene.atom_count, 3), math.nan)
+    with pytest.raises(ValueError, match="no option 'depth'"):
+        scene.render(*SIZE, depth=3)
+    with pytest.raises(ValueError, match="unicorn"):
+        scene.style("unicorn").render(*SIZE)
+    scene = mf.Scene(PDB)
+    with pytest.raises(ValueError, match="frame"):
+        scene.render(*SIZE, dof="off", frame=0)
+    with pytest.raises(ValueError):
+        scene.render(*SIZE, dof="blurry")
+    with pytest.raises(ValueError, match="image size"):
+        scene.render(0, 10)
+    with pytest.raises(ValueError, match="selects no atoms|resname NOPE"):
+        scene.lens(focus="resname NOPE").render(*SIZE)
+    with pytest.raises(ValueError, match="positions must have shape"):
+        mf.Scene._from_columns("x", np.zeros((2, 2)), names=["CA", "CA"], residue_names=["ALA"] * 2,
+                               residue_numbers=[1, 2])
+    with pytest.raises(ValueError, match="residue numbers has 1 entries for 2 atoms"):
+        mf.Scene._from_columns("x", np.zeros((2, 3)), names=["CA", "CA"], residue_names=["ALA"] * 2,
+                               residue_numbers=[1])
+    # The scene still renders after all of that.
+    assert mf.Scene(PDB).render(*SIZE, supersample=1).shape == (SIZE[1], SIZE[0], 4)

@@ -1,0 +1,194 @@
+//! The command line driven from a script (the Python package): a scene kept between images,
+//! whose options are read by the same parsers as `molfocus render`'s and `record`'s, so that an
+//! image from a script is the image the command line makes of the same scene.
+//!
+//! A second image of an unchanged scene reuses the renderer as it stands (no upload); new
+//! positions move the atoms in place, as trajectory playback does; other changed options
+//! configure the kept renderer as `render` configures a new one.
+
+use super::record::{RecordArgs, run_with};
+use super::render::{ImageArgs, report};
+use crate::headless::HeadlessRenderer;
+use crate::render::FrameCapture;
+use crate::scene::Molecule;
+use crate::selection::Selection;
+use crate::structure::table::AtomColumns;
+use crate::structure::{self, Loaded};
+use clap::{Args, Command, FromArgMatches};
+use glam::Vec3;
+use std::error::Error;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// A scene a script builds and renders.
+pub struct ScriptScene {
+    molecule: Molecule,
+    /// Bumped whenever the positions change.
+    positions_revision: u64,
+    renderer: Option<Shown>,
+}
+
+/// The kept renderer and what it shows.
+struct Shown {
+    renderer: HeadlessRenderer,
+    size: (u32, u32),
+    options: Vec<String>,
+    positions_revision: u64,
+}
+
+/// Parses `options` as the arguments of the command line's `Args` type `A`, under `name`.
+fn parse<A: Args + FromArgMatches>(name: &'static str, options: &[String]) -> Result<A, Box<dyn Error>> {
+    let command = A::augment_args(Command::new(name).no_binary_name(true));
+    let matches = command.try_get_matches_from(options).map_err(|e| e.render().to_string())?;
+    Ok(A::from_arg_matches(&matches)?)
+}
+
+/// The long option names of `A`, as the command line spells them (without `--`).
+fn long_options<A: Args>() -> Vec<String> {
+    A::augment_args(Command::new("options")).get_arguments().filter_map(|a| a.get_long().map(str::to_string)).collect()
+}
+
+impl ScriptScene {
+    /// A scene of the structure in `path`, read as `molfocus render` reads it.
+    pub fn open(path: &Path) -> Result<Self, Box<dyn Error>> {
+        Ok(Self::new(super::io::load_molecule(Some(path))?))
+    }
+
+    /// A scene of a structure handed over as columns.
+    pub fn from_columns(name: &str, columns: &AtomColumns) -> Result<Self, Box<dyn Error>> {
+        let structure = columns.structure()?;
+        let loaded = Loaded { structure, format: structure::Format::Pdb, warnings: Vec::new() };
+        Ok(Self::new(Molecule::new(name, loaded)))
+    }
+
+    fn new(molecule: Molecule) -> Self {
+        Self { molecule, positions_revision: 0, renderer: None }
+    }
+
+    /// The atoms' positions, Å, in structure order.
+    pub fn positions(&self) -> Vec<Vec3> {
+        self.molecule.structure.atoms.iter().map(|a| a.position).collect()
+    }
+
+    /// The atom count.
+    pub fn atom_count(&self) -> usize {
+        self.molecule.structure.atoms.len()
+    }
+
+    /// Moves every atom (structure order, Å); the count must match and every value be finite.
+    pub fn set_positions(&mut self, positions: &[Vec3]) -> Result<(), Box<dyn Error>> {
+        let atoms = self.atom_count();
+        if positions.len() != atoms {
+            return Err(format!("positions: {} rows for {atoms} atoms", positions.len()).into());
+        }
+        if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(format!("positions: atom {i} is at {}, not a finite point", positions[i]).into());
+        }
+        let structure = std::sync::Arc::make_mut(&mut self.molecule.structure);
+        for (atom, &p) in structure.atoms.iter_mut().zip(positions) {
+            atom.position = p;
+        }
+        self.positions_revision += 1;
+        if let Some(shown) = &mut self.renderer {
+            shown.renderer.set_atom_positions(positions);
+            shown.positions_revision = self.positions_revision;
+        }
+        Ok(())
+    }
+
+    /// The eye and target that frame the atoms `selection` selects (centred, all in view for
+    /// any image at least as wide as tall), as the command line frames a molecule.
+    pub fn framing(&self, selection: &str, fov_y_degrees: f32) -> Result<(Vec3, Vec3), Box<dyn Error>> {
+        let selection: Selection = selection.parse()?;
+        let atoms = selection.atoms(&self.molecule.structure)?;
+        let points: Vec<Vec3> = atoms.indices().map(|i| self.molecule.structure.atoms[i as usize].position).collect();
+        let centre = points.iter().sum::<Vec3>() / points.len() as f32;
+        let radius = points.iter().map(|p| p.distance(centre)).fold(0.0, f32::max);
+        let look = crate::optics::LookAt::framing(centre, radius + 2.0, fov_y_degrees, 1.0);
+        Ok((look.eye, look.target))
+    }
+
+    /// One image, as `molfocus render FILE` with these options draws it (`--traj`, `--frame`,
+    /// `--supersample` and every scene option). Lens-mask's counters go to stderr as there.
+    pub fn render(&mut self, options: &[String]) -> Result<FrameCapture, Box<dyn Error>> {
+        let args: ImageArgs = parse("render", options)?;
+        let size = (args.scene.width, args.scene.height);
+        let current = self
+            .renderer
+            .as_ref()
+            .is_some_and(|s| s.size == size && s.options == options && s.positions_revision == self.positions_revision);
+        if !current {
+            let molecule = args.at_frame(self.molecule.clone(), self.molecule.path.as_deref())?;
+            let mut shown = match self.renderer.take().filter(|s| s.size == size) {
+                Some(shown) => shown,
+                None => Shown {
+                    renderer: HeadlessRenderer::new(size.0, size.1)?,
+                    size,
+                    options: Vec::new(),
+                    positions_revision: 0,
+                },
+            };
+            args.scene.configure(&mut shown.renderer, molecule)?;
+            shown.renderer.set_supersample(args.supersample)?;
+            shown.options = options.to_vec();
+            shown.positions_revision = self.positions_revision;
+            self.renderer = Some(shown);
+        }
+        let shown = self.renderer.as_mut().expect("set above");
+        let frame = shown.renderer.render()?;
+        report(&frame);
+        Ok(frame)
+    }
+
+    /// For benchmarks: `frames` renders, each timed, by a renderer made as `molfocus render`
+    /// makes its one (after one untimed render that compiles the pipelines): the command
+    /// line's frame time, to hold a script's against.
+    pub fn command_line_frame_times(&self, options: &[String], frames: usize) -> Result<Vec<Duration>, Box<dyn Error>> {
+        let args: ImageArgs = parse("render", options)?;
+        let molecule = args.at_frame(self.molecule.clone(), self.molecule.path.as_deref())?;
+        let mut renderer = args.scene.renderer(molecule)?;
+        renderer.set_supersample(args.supersample)?;
+        renderer.render()?;
+        (0..frames)
+            .map(|_| {
+                let start = Instant::now();
+                renderer.render()?;
+                Ok(start.elapsed())
+            })
+            .collect()
+    }
+
+    /// A movie, as `molfocus record INPUT` with these options records it, of this scene's
+    /// molecule (`input` is the camera path file, or with `--turntable` any name).
+    pub fn record(&self, input: &str, options: &[String]) -> Result<(), Box<dyn Error>> {
+        let mut argv = vec![input.to_string()];
+        argv.extend_from_slice(options);
+        let args: RecordArgs = parse("record", &argv)?;
+        run_with(args, Some(self.molecule.clone()))
+    }
+
+    /// The file the scene was read from, if any.
+    pub fn path(&self) -> Option<&PathBuf> {
+        self.molecule.path.as_ref()
+    }
+}
+
+/// The long options `render` takes besides its files, the ones a script's `render` reads.
+pub fn render_options() -> Vec<String> {
+    long_options::<ImageArgs>()
+}
+
+/// The long options `record` takes.
+pub fn record_options() -> Vec<String> {
+    long_options::<RecordArgs>()
+}
+
+/// RGBA bytes (a `width` x `height` image, top row first) as PNG bytes, as `render` writes them.
+pub fn png_bytes(width: u32, height: u32, rgba: Vec<u8>) -> Result<Vec<u8>, String> {
+    let bytes = rgba.len();
+    let image = image::RgbaImage::from_raw(width, height, rgba)
+        .ok_or_else(|| format!("{bytes} bytes are not a {width}x{height} RGBA image"))?;
+    let mut png = Vec::new();
+    image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).map_err(|e| e.to_string())?;
+    Ok(png)
+}
