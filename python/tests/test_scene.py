@@ -1,8 +1,11 @@
 """molfocus from Python against the command line: the same scene gives the same bytes."""
 
 import math
+import os
 import pathlib
 import re
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -182,3 +185,20 @@ def test_bad_input_raises_and_never_crashes(tmp_path):
                                residue_numbers=[1])
     # The scene still renders after all of that.
     assert mf.Scene(PDB).render(*SIZE, supersample=1).shape == (SIZE[1], SIZE[0], 4)
+
+
+def test_no_vulkan_device_is_a_runtime_error_not_a_crash(tmp_path):
+    """Without a Vulkan driver (here: a loader pointed at none) rendering raises RuntimeError
+    and the interpreter goes on."""
+    script = (
+        "import molfocus as mf\n"
+        f"scene = mf.Scene({str(PDB)!r})\n"
+        "try:\n    scene.render(32, 32)\nexcept RuntimeError as e:\n    print('raised:', e)\n"
+        "print('alive')\n"
+    )
+    env = {**os.environ, "VK_ICD_FILENAMES": str(tmp_path / "no-driver.json")}
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env, cwd=tmp_path,
+                         timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert "raised: molfocus's renderer stopped" in run.stdout and "Vulkan" in run.stdout
+    assert run.stdout.rstrip().endswith("alive")
