@@ -202,3 +202,27 @@ def test_no_vulkan_device_is_a_runtime_error_not_a_crash(tmp_path):
     assert run.returncode == 0, run.stderr
     assert "raised: molfocus's renderer stopped" in run.stdout and "Vulkan" in run.stdout
     assert run.stdout.rstrip().endswith("alive")
+
+
+def test_a_movie_along_a_camera_path_of_a_handed_over_universe_has_the_frames_record_writes(tmp_path):
+    """A path file playing the DCD, recorded from an MDAnalysis scene, against `record` of the
+    files themselves."""
+    mda = pytest.importorskip("MDAnalysis")
+    path = tmp_path / "fly.ron"
+    path.write_text(
+        "(version: 1, keyframes: [\n"
+        "  (time: 0, eye: (-3.7, 9.6, 160), target: (-3.7, 9.6, 14.3), focus: Residues(\"120-160\"), aperture: 10,"
+        " frame: 1),\n"
+        "  (time: 1, eye: (40, 9.6, 120), target: (-3.7, 9.6, 14.3), focus: Distance(110), frame: 20),\n"
+        "])\n")
+    scene = mf.Scene.from_mdanalysis(mda.Universe(str(PDB)))
+    scene.record(tmp_path / "py%03d.png", path=path, traj=DCD, fps=4, width=SIZE[0], height=SIZE[1],
+                 supersample=1)
+    cli("record", str(path), "--structure", str(PDB), "--traj", str(DCD), "-o", str(tmp_path / "cli%03d.png"),
+        "--fps", "4", "--width", str(SIZE[0]), "--height", str(SIZE[1]), "--supersample", "1")
+    frames = sorted(tmp_path.glob("cli*.png"))
+    assert len(frames) == 4
+    for frame in frames:
+        assert (tmp_path / frame.name.replace("cli", "py")).read_bytes() == frame.read_bytes(), frame.name
+    # Frames differ from one another: the camera and the trajectory move.
+    assert len({f.read_bytes() for f in frames}) == 4
