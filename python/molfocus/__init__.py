@@ -236,11 +236,11 @@ class Scene:
         self._options.update(f_number=f_number, focus=focus, focus_distance=focus_distance, aperture=aperture)
         return self
 
-    def _argv(self, options: dict, known: Iterable[str], what: str) -> list:
-        """The scene's options that ``what`` takes (a movie's camera is its path's), then
-        ``options``, each of which it must take."""
+    def _argv(self, options: dict, known: Iterable[str], what: str, skip: Iterable[str] = ()) -> list:
+        """The scene's options that ``what`` takes (a movie's camera is its path's or the
+        turntable's) but those in ``skip``, then ``options``, each of which it must take."""
         known = list(known)
-        scene = {k: v for k, v in self._options.items() if k.replace("_", "-") in known}
+        scene = {k: v for k, v in self._options.items() if k.replace("_", "-") in known and k not in skip}
         if self._styles:
             scene["style"] = list(self._styles)
         return _options(known, what, **{**scene, **options})
@@ -264,10 +264,14 @@ class Scene:
     def record(self, output: "os.PathLike | str", path: "Optional[os.PathLike | str]" = None,
                turntable: Optional[float] = None, **options: Any) -> None:
         """Records a movie (.mp4, .gif, or a PNG pattern such as ``frames/%05d.png``), as
-        ``molfocus record`` does, along a camera path file or turning ``turntable`` degrees."""
+        ``molfocus record`` does, along a camera path file (its keyframes hold camera and lens)
+        or turning ``turntable`` degrees (with the scene's lens: ``focus``, ``f_number`` or
+        ``aperture``). Styles and colours are the scene's."""
         if (path is None) == (turntable is None):
             raise ValueError("record takes a camera path file (path=) or a turntable (turntable=), one of them")
         if self._trajectory is not None and "traj" not in options:
             options = {**options, "traj": self._trajectory}
-        argv = self._argv({"output": output, "turntable": turntable, **options}, record_options(), "record")
+        # A path's keyframes hold its lens; a turntable takes the scene's.
+        skip = ("focus", "f_number", "aperture") if path is not None else ()
+        argv = self._argv({"output": output, "turntable": turntable, **options}, record_options(), "record", skip)
         self._native.record(os.fspath(path) if path is not None else "scene", argv)

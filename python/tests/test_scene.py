@@ -134,11 +134,11 @@ def test_a_scene_from_mdtraj_renders_as_the_scene_from_its_file():
 
 
 def test_a_recorded_movie_has_the_frames_record_writes(tmp_path):
-    scene = mf.Scene(PDB)
+    scene = mf.Scene(PDB).lens(focus="resid 141", f_number=2.8)
     scene.record(tmp_path / "py%03d.png", turntable=90, seconds=1, fps=4, width=SIZE[0], height=SIZE[1],
                  frames="1..3", supersample=1)
     cli("record", str(PDB), "-o", str(tmp_path / "cli%03d.png"), "--turntable", "90", "--seconds", "1", "--fps", "4",
-        "--width", str(SIZE[0]), "--height", str(SIZE[1]), "--frames", "1..3", "--supersample", "1")
+        "--width", str(SIZE[0]), "--height", str(SIZE[1]), "--frames", "1..3", "--supersample", "1", "--focus", "resid 141", "--f-number", "2.8")
     for k in (1, 2):
         assert (tmp_path / f"py{k:03d}.png").read_bytes() == (tmp_path / f"cli{k:03d}.png").read_bytes()
     assert not (tmp_path / "py000.png").exists()
@@ -215,7 +215,8 @@ def test_a_movie_along_a_camera_path_of_a_handed_over_universe_has_the_frames_re
         " frame: 1),\n"
         "  (time: 1, eye: (40, 9.6, 120), target: (-3.7, 9.6, 14.3), focus: Distance(110), frame: 20),\n"
         "])\n")
-    scene = mf.Scene.from_mdanalysis(mda.Universe(str(PDB)))
+    # The scene's lens is a turntable's; the path's keyframes hold their own.
+    scene = mf.Scene.from_mdanalysis(mda.Universe(str(PDB))).lens(focus="resid 141", f_number=2)
     scene.record(tmp_path / "py%03d.png", path=path, traj=DCD, fps=4, width=SIZE[0], height=SIZE[1],
                  supersample=1)
     cli("record", str(path), "--structure", str(PDB), "--traj", str(DCD), "-o", str(tmp_path / "cli%03d.png"),
