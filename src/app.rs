@@ -12,6 +12,7 @@ use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
 use crate::representation::style::Representation;
 use crate::scene::{AmbientOcclusion, LoadProblem, Molecule, MoleculeStyle, OcclusionTiming};
+use crate::secondary::SecondarySource;
 use crate::selection::Selection;
 use crate::structure::{self, LoadError};
 use crate::ui::{OpenFile, UiPlugin};
@@ -41,6 +42,8 @@ pub struct ViewerOptions {
     pub aperture: Option<f32>,
     /// Residues to select once the molecule is loaded (the focus pulls to them).
     pub select: Option<Selection>,
+    /// Where every opened molecule's secondary structure comes from.
+    pub secondary: SecondarySource,
     /// Whether the focal-plane overlay starts on.
     pub show_focal_plane: bool,
     /// Report the viewer's state to this file whenever it changes (`state_file`).
@@ -68,6 +71,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, OpenTrajectoriesPlugin, MoviePlugin, UiPlugin))
     .insert_resource(AmbientOcclusion(options.occlusion))
     .insert_resource(MoleculeStyle(options.style))
+    .insert_resource(SecondaryChoice(options.secondary))
     .insert_resource(OcclusionTiming::Background)
     .insert_resource(InitialView {
         mode: options.dof,
@@ -92,7 +96,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
         None => {
             let (name, bytes) = DEFAULT_MOLECULE;
             let loaded = structure::load_bytes(name, bytes).expect("the embedded molecule loads");
-            app.insert_resource(Molecule::new(name, loaded));
+            app.insert_resource(Molecule::new(name, loaded).with_secondary(options.secondary));
         }
     }
     if let Some(path) = options.screenshot {
@@ -170,11 +174,16 @@ fn select_initially(
 
 /// Loads files asked for in the panel or dropped on the window. A file that fails keeps the
 /// current molecule on screen and shows why.
+/// Where the viewer takes every opened molecule's secondary structure from (`--ss`).
+#[derive(Resource, Clone, Copy)]
+struct SecondaryChoice(SecondarySource);
+
 fn open_requested_files(
     mut commands: Commands,
     mut requests: MessageReader<OpenFile>,
     mut drops: MessageReader<FileDragAndDrop>,
     mut problem: ResMut<LoadProblem>,
+    secondary: Res<SecondaryChoice>,
 ) {
     let dropped = drops.read().filter_map(|d| match d {
         FileDragAndDrop::DroppedFile { path_buf, .. } => Some(path_buf.clone()),
@@ -182,7 +191,7 @@ fn open_requested_files(
     });
     let paths: Vec<PathBuf> = requests.read().map(|r| r.0.clone()).chain(dropped).collect();
     for path in paths {
-        match load(&path) {
+        match load(&path).map(|m| m.with_secondary(secondary.0)) {
             Ok(molecule) => {
                 for warning in &molecule.warnings {
                     warn!("{warning}");

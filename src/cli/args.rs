@@ -1,7 +1,6 @@
 //! The options the headless commands share: image, camera, look, lens, ambient occlusion, and
 //! how their values are parsed. Errors name the option.
 
-use super::io::with_secondary;
 use crate::headless::HeadlessRenderer;
 use crate::occlusion::{OcclusionSettings, OcclusionSettingsError};
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt, OpticsError};
@@ -303,7 +302,7 @@ impl SceneArgs {
     /// Sets everything but the image size on `renderer` as these arguments say, and shows
     /// `molecule` (a renderer kept between images, as the Python package keeps one).
     pub fn configure(&self, renderer: &mut HeadlessRenderer, molecule: Molecule) -> Result<(), Box<dyn Error>> {
-        let molecule = with_secondary(molecule, self.style.ss);
+        let molecule = molecule.with_secondary(self.style.ss);
         let look = self.look_at(&molecule.structure)?;
         let dof = self.lens.settings(&look, &molecule.structure)?;
         renderer.set_camera(&look)?;

@@ -1,7 +1,7 @@
 //! `molfocus info`: what a structure holds (chains, residues, hetero groups, waters, models,
 //! frames), or what a selection selects in it, as text or JSON for scripts.
 
-use super::io::{at_trajectory_frame, load_molecule, with_secondary};
+use super::io::{at_trajectory_frame, load_molecule};
 use crate::secondary::{SecondarySource, letters, secondary_structure};
 use crate::selection::{Selection, chain_label, words};
 use crate::structure::Structure;
@@ -132,7 +132,7 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
     let structure = &molecule.structure;
     if let Some(text) = &args.select {
         // The words helix, sheet and coil read the source asked for.
-        let molecule = with_secondary(molecule.clone(), args.ss);
+        let molecule = molecule.clone().with_secondary(args.ss);
         let structure = &molecule.structure;
         let selection: Selection = text.parse().map_err(|e| format!("--select: {e}"))?;
         let atoms = selection.evaluate(structure);

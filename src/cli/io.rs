@@ -5,7 +5,6 @@ use crate::app::DEFAULT_MOLECULE;
 use crate::render::LensMaskStats;
 pub use crate::render::capture::save_png;
 use crate::scene::Molecule;
-use crate::secondary::SecondarySource;
 use crate::structure;
 use std::error::Error;
 use std::path::Path;
@@ -27,17 +26,6 @@ pub fn at_trajectory_frame(molecule: Molecule, trajectory: &Path, frame: i64) ->
         atom.position = p;
     }
     Ok(Molecule { structure: std::sync::Arc::new(structure), ..molecule })
-}
-
-/// The molecule with DSSP's secondary structure in place of the file's where `source` asks
-/// for it (the words helix, sheet and coil read it).
-pub fn with_secondary(molecule: Molecule, source: SecondarySource) -> Molecule {
-    if source != SecondarySource::Dssp {
-        return molecule;
-    }
-    let mut structure = (*molecule.structure).clone();
-    structure.secondary = Some(crate::secondary::dssp::assign(&structure));
-    Molecule { structure: std::sync::Arc::new(structure), ..molecule }
 }
 
 /// Loads a structure file for a headless command, printing what the readers tolerated.

@@ -14,6 +14,7 @@ pub mod stats;
 
 use crate::app::{ViewerOptions, run_viewer};
 use crate::optics::DofMode;
+use crate::secondary::SecondarySource;
 use args::{OcclusionArgs, RepresentationArgs};
 use clap::{Args, Parser, Subcommand};
 use std::error::Error;
@@ -64,6 +65,10 @@ struct ViewArgs {
     /// `within 5 of resname HEM`); the focus pulls to them.
     #[arg(long, value_name = "SEL")]
     select: Option<String>,
+    /// Where the secondary structure comes from (the words helix, sheet and coil; `--color
+    /// ss`): the file's records (DSSP where it has none), or DSSP whatever the file says.
+    #[arg(long, value_enum, default_value_t = SecondarySource::File)]
+    ss: SecondarySource,
     /// Start with the focal-plane overlay on.
     #[arg(long)]
     focal_plane: bool,
@@ -116,6 +121,7 @@ fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
         dof: args.dof,
         aperture: args.aperture,
         select,
+        secondary: args.ss,
         show_focal_plane: args.focal_plane,
         state_file: args.state_file,
         trajectory: args.traj,

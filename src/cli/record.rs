@@ -5,7 +5,7 @@
 //! how far it got. `--frames A..B` renders part of a movie, for splitting one across machines.
 
 use super::args::{StyleArgs, check_samples};
-use super::io::{load_molecule, with_secondary};
+use super::io::load_molecule;
 use crate::headless::HeadlessRenderer;
 use crate::movie::record::{Progress, Sink};
 use crate::movie::{CameraPath, MovieMoment, MovieSamples, Script, Turntable};
@@ -116,7 +116,7 @@ fn load_script(
         Some(molecule) => molecule,
         None => load_molecule(structure_file.as_deref())?,
     };
-    let molecule = with_secondary(molecule, args.style.ss);
+    let molecule = molecule.with_secondary(args.style.ss);
     let structure = &molecule.structure;
     let script = match (script_path, args.turntable) {
         (Some(path), _) => {

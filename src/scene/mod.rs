@@ -13,6 +13,7 @@ pub use palette::{ColorScheme, Palette, highlighted};
 
 use crate::representation::bonds::Bonds;
 use crate::representation::style::{DrawnBond, Representation};
+use crate::secondary::SecondarySource;
 use crate::structure::{Loaded, Structure};
 use bevy::prelude::*;
 use std::path::PathBuf;
@@ -40,6 +41,17 @@ impl Molecule {
     /// The same molecule, read from this file.
     pub fn with_path(self, path: impl Into<PathBuf>) -> Self {
         Self { path: Some(path.into()), ..self }
+    }
+
+    /// The same molecule with DSSP's secondary structure in place of the file's where
+    /// `source` asks for it (the words helix, sheet and coil and `--color ss` read it).
+    pub fn with_secondary(self, source: SecondarySource) -> Self {
+        if source != SecondarySource::Dssp {
+            return self;
+        }
+        let mut structure = (*self.structure).clone();
+        structure.secondary = Some(crate::secondary::dssp::assign(&structure));
+        Self { structure: Arc::new(structure), ..self }
     }
 }
 

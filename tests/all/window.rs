@@ -301,3 +301,24 @@ fn a_typed_selection_of_atoms_selects_and_focuses_in_the_real_window() {
         s.get("autofocus_target").and_then(|t| t.parse::<f32>().ok()).is_some_and(|t| (t - centroid).abs() < 0.05)
     });
 }
+
+/// `--ss dssp` in the window: the selection words read DSSP's assignment, not the file's
+/// SHEET records (the two differ on this NMR structure: 7 residues against 4).
+#[test]
+fn the_viewer_takes_secondary_structure_from_dssp_when_asked() {
+    use molfocus::selection::Selection;
+    let file = "tests/data/nmr_neopetrosiamide.pdb";
+    let text = "helix or sheet";
+    let mut structure = molfocus::structure::load_path(Path::new(file)).unwrap().structure;
+    let selection: Selection = text.parse().unwrap();
+    let residues = |structure: &Structure| -> String {
+        let atoms = selection.atoms(structure).unwrap();
+        atoms.residues(structure).iter().map(u32::to_string).collect::<Vec<_>>().join(",")
+    };
+    let from_records = residues(&structure);
+    structure.secondary = Some(molfocus::secondary::dssp::assign(&structure));
+    let from_dssp = residues(&structure);
+    assert_ne!(from_records, from_dssp);
+    let (viewer, _) = Viewer::start("dssp", &[file, "--ss", "dssp", "--select", text]);
+    viewer.wait_for("the DSSP selection", |s| s.get("residues").is_some_and(|r| *r == from_dssp));
+}
