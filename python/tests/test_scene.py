@@ -83,8 +83,12 @@ def test_every_option_of_render_and_record_is_a_keyword():
 def test_a_trajectory_frame_counts_from_one_as_on_the_command_line(tmp_path):
     scene = standard_scene(mf.Scene(PDB, trajectory=DCD))
     scene.save(tmp_path / "python.png", *SIZE, frame=40, supersample=1)
-    assert (tmp_path / "python.png").read_bytes() == cli_png(tmp_path, "frame", "--traj", str(DCD), "--frame", "40",
-                                                             "--supersample", "1")
+    expected = cli_png(tmp_path, "frame", "--traj", str(DCD), "--frame", "40", "--supersample", "1")
+    assert (tmp_path / "python.png").read_bytes() == expected
+    # frame= shows the frame whatever the scene's positions are.
+    scene.positions = scene.positions + 1.0
+    scene.save(tmp_path / "again.png", *SIZE, frame=40, supersample=1)
+    assert (tmp_path / "again.png").read_bytes() == expected
 
 
 def test_positions_of_frame_k_render_as_that_frame(tmp_path):

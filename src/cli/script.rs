@@ -34,6 +34,8 @@ struct Shown {
     size: (u32, u32),
     options: Vec<String>,
     positions_revision: u64,
+    /// Whether it shows a trajectory frame (`--frame`) rather than the scene's positions.
+    shows_frame: bool,
 }
 
 /// Parses `options` as the arguments of the command line's `Args` type `A`, under `name`.
@@ -89,7 +91,9 @@ impl ScriptScene {
             atom.position = p;
         }
         self.positions_revision += 1;
-        if let Some(shown) = &mut self.renderer {
+        // Moved in place where the renderer shows the scene's positions; one showing a
+        // trajectory frame is configured anew by the next render.
+        if let Some(shown) = self.renderer.as_mut().filter(|s| !s.shows_frame) {
             shown.renderer.set_atom_positions(positions);
             shown.positions_revision = self.positions_revision;
         }
@@ -126,12 +130,14 @@ impl ScriptScene {
                     size,
                     options: Vec::new(),
                     positions_revision: 0,
+                    shows_frame: false,
                 },
             };
             args.scene.configure(&mut shown.renderer, molecule)?;
             shown.renderer.set_supersample(args.supersample)?;
             shown.options = options.to_vec();
             shown.positions_revision = self.positions_revision;
+            shown.shows_frame = args.frame.is_some();
             self.renderer = Some(shown);
         }
         let shown = self.renderer.as_mut().expect("set above");
