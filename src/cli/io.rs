@@ -21,11 +21,7 @@ pub fn at_trajectory_frame(molecule: Molecule, trajectory: &Path, frame: i64) ->
     }
     let mut positions = Vec::new();
     opened.source.read_frame(frame as usize - 1, &mut positions)?;
-    let mut structure = (*molecule.structure).clone();
-    for (atom, p) in structure.atoms.iter_mut().zip(positions) {
-        atom.position = p;
-    }
-    Ok(Molecule { structure: std::sync::Arc::new(structure), ..molecule })
+    Ok(molecule.with_positions(&positions))
 }
 
 /// Loads a structure file for a headless command, printing what the readers tolerated.

@@ -2,6 +2,7 @@
 
 use super::args::SceneArgs;
 use super::io::{at_trajectory_frame, load_molecule, report_lens_mask, save_png};
+use crate::headless::HeadlessRenderer;
 use crate::render::FrameCapture;
 use crate::scene::Molecule;
 use clap::Args;
@@ -50,13 +51,31 @@ impl ImageArgs {
             (None, _) => Ok(molecule),
         }
     }
+
+    /// Sets `renderer` up as `render` does for `molecule` (read from `file`, if from a file):
+    /// the trajectory frame, the scene and the antialiasing.
+    pub fn configure(
+        &self,
+        renderer: &mut HeadlessRenderer,
+        molecule: Molecule,
+        file: Option<&Path>,
+    ) -> Result<(), Box<dyn Error>> {
+        self.scene.configure(renderer, self.at_frame(molecule, file)?)?;
+        renderer.set_supersample(self.supersample)?;
+        Ok(())
+    }
+
+    /// A new renderer set up as [`ImageArgs::configure`] sets one up.
+    pub fn renderer(&self, molecule: Molecule, file: Option<&Path>) -> Result<HeadlessRenderer, Box<dyn Error>> {
+        let mut renderer = HeadlessRenderer::new(self.scene.width, self.scene.height)?;
+        self.configure(&mut renderer, molecule, file)?;
+        Ok(renderer)
+    }
 }
 
 /// Renders the image and saves it as PNG.
 pub fn run(args: RenderArgs) -> Result<(), Box<dyn Error>> {
-    let molecule = args.image.at_frame(load_molecule(Some(&args.file))?, Some(&args.file))?;
-    let mut renderer = args.image.scene.renderer(molecule)?;
-    renderer.set_supersample(args.image.supersample)?;
+    let mut renderer = args.image.renderer(load_molecule(Some(&args.file))?, Some(&args.file))?;
     let frame = renderer.render()?;
     report(&frame);
     save_png(&frame.to_image(), &args.output)?;

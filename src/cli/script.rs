@@ -13,16 +13,20 @@ use crate::render::FrameCapture;
 use crate::scene::Molecule;
 use crate::selection::Selection;
 use crate::structure::table::AtomColumns;
-use crate::structure::{self, Loaded};
 use clap::{Args, Command, FromArgMatches};
 use glam::Vec3;
 use std::error::Error;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// A scene a script builds and renders.
 pub struct ScriptScene {
+    /// The molecule as read or handed over.
     molecule: Molecule,
+    /// Positions set since (structure order, Å): kept apart, so that moving the atoms copies
+    /// no structure; a molecule is made with them only when a renderer is configured.
+    positions: Option<Vec<Vec3>>,
     /// Bumped whenever the positions change.
     positions_revision: u64,
     renderer: Option<Shown>,
@@ -58,18 +62,28 @@ impl ScriptScene {
 
     /// A scene of a structure handed over as columns.
     pub fn from_columns(name: &str, columns: &AtomColumns) -> Result<Self, Box<dyn Error>> {
-        let structure = columns.structure()?;
-        let loaded = Loaded { structure, format: structure::Format::Pdb, warnings: Vec::new() };
-        Ok(Self::new(Molecule::new(name, loaded)))
+        let structure = Arc::new(columns.structure()?);
+        Ok(Self::new(Molecule { structure, name: name.to_string(), warnings: Vec::new(), path: None }))
     }
 
     fn new(molecule: Molecule) -> Self {
-        Self { molecule, positions_revision: 0, renderer: None }
+        Self { molecule, positions: None, positions_revision: 0, renderer: None }
     }
 
     /// The atoms' positions, Å, in structure order.
     pub fn positions(&self) -> Vec<Vec3> {
-        self.molecule.structure.atoms.iter().map(|a| a.position).collect()
+        match &self.positions {
+            Some(positions) => positions.clone(),
+            None => self.molecule.structure.atoms.iter().map(|a| a.position).collect(),
+        }
+    }
+
+    /// The molecule with the positions set since it was read.
+    fn current(&self) -> Molecule {
+        match &self.positions {
+            Some(positions) => self.molecule.clone().with_positions(positions),
+            None => self.molecule.clone(),
+        }
     }
 
     /// The atom count.
@@ -86,10 +100,7 @@ impl ScriptScene {
         if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
             return Err(format!("positions: atom {i} is at {}, not a finite point", positions[i]).into());
         }
-        let structure = std::sync::Arc::make_mut(&mut self.molecule.structure);
-        for (atom, &p) in structure.atoms.iter_mut().zip(positions) {
-            atom.position = p;
-        }
+        self.positions = Some(positions.to_vec());
         self.positions_revision += 1;
         // Moved in place where the renderer shows the scene's positions; one showing a
         // trajectory frame is configured anew by the next render.
@@ -104,10 +115,11 @@ impl ScriptScene {
     /// any image at least as wide as tall), as the command line frames a molecule.
     pub fn framing(&self, selection: &str, fov_y_degrees: f32) -> Result<(Vec3, Vec3), Box<dyn Error>> {
         let selection: Selection = selection.parse()?;
-        let atoms = selection.atoms(&self.molecule.structure)?;
-        let points: Vec<Vec3> = atoms.indices().map(|i| self.molecule.structure.atoms[i as usize].position).collect();
-        let centre = points.iter().sum::<Vec3>() / points.len() as f32;
-        let radius = points.iter().map(|p| p.distance(centre)).fold(0.0, f32::max);
+        let molecule = self.current();
+        let structure = &molecule.structure;
+        let atoms = selection.atoms(structure)?;
+        let centre = atoms.centroid(structure);
+        let radius = atoms.indices().map(|i| structure.atoms[i as usize].position.distance(centre)).fold(0.0, f32::max);
         let look = crate::optics::LookAt::framing(centre, radius + 2.0, fov_y_degrees, 1.0);
         Ok((look.eye, look.target))
     }
@@ -122,7 +134,6 @@ impl ScriptScene {
             .as_ref()
             .is_some_and(|s| s.size == size && s.options == options && s.positions_revision == self.positions_revision);
         if !current {
-            let molecule = args.at_frame(self.molecule.clone(), self.molecule.path.as_deref())?;
             let mut shown = match self.renderer.take().filter(|s| s.size == size) {
                 Some(shown) => shown,
                 None => Shown {
@@ -133,8 +144,7 @@ impl ScriptScene {
                     shows_frame: false,
                 },
             };
-            args.scene.configure(&mut shown.renderer, molecule)?;
-            shown.renderer.set_supersample(args.supersample)?;
+            args.configure(&mut shown.renderer, self.current(), self.molecule.path.as_deref())?;
             shown.options = options.to_vec();
             shown.positions_revision = self.positions_revision;
             shown.shows_frame = args.frame.is_some();
@@ -151,9 +161,7 @@ impl ScriptScene {
     /// line's frame time, to hold a script's against.
     pub fn command_line_frame_times(&self, options: &[String], frames: usize) -> Result<Vec<Duration>, Box<dyn Error>> {
         let args: ImageArgs = parse("render", options)?;
-        let molecule = args.at_frame(self.molecule.clone(), self.molecule.path.as_deref())?;
-        let mut renderer = args.scene.renderer(molecule)?;
-        renderer.set_supersample(args.supersample)?;
+        let mut renderer = args.renderer(self.current(), self.molecule.path.as_deref())?;
         renderer.render()?;
         (0..frames)
             .map(|_| {
@@ -170,7 +178,7 @@ impl ScriptScene {
         let mut argv = vec![input.to_string()];
         argv.extend_from_slice(options);
         let args: RecordArgs = parse("record", &argv)?;
-        run_with(args, Some(self.molecule.clone()))
+        run_with(args, Some(self.current()))
     }
 
     /// The file the scene was read from, if any.

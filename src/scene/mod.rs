@@ -43,6 +43,15 @@ impl Molecule {
         Self { path: Some(path.into()), ..self }
     }
 
+    /// The same molecule with its atoms at `positions` (structure order, Å; as many as atoms).
+    pub fn with_positions(self, positions: &[Vec3]) -> Self {
+        let mut structure = (*self.structure).clone();
+        for (atom, &p) in structure.atoms.iter_mut().zip(positions) {
+            atom.position = p;
+        }
+        Self { structure: Arc::new(structure), ..self }
+    }
+
     /// The same molecule with DSSP's secondary structure in place of the file's where
     /// `source` asks for it (the words helix, sheet and coil and `--color ss` read it).
     pub fn with_secondary(self, source: SecondarySource) -> Self {

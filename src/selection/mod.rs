@@ -89,6 +89,12 @@ impl AtomSet {
         self.0.contains(index)
     }
 
+    /// Centre of its atoms (unweighted), Å; NaN where it is empty.
+    pub fn centroid(&self, structure: &Structure) -> Vec3 {
+        let sum = self.indices().fold(Vec3::ZERO, |s, i| s + structure.atoms[i as usize].position);
+        sum / self.len() as f32
+    }
+
     /// The residues that hold at least one of its atoms, in file order.
     pub fn residues(&self, structure: &Structure) -> Vec<u32> {
         let mut residues: Vec<u32> = self.indices().map(|i| structure.atoms[i as usize].residue).collect();
@@ -172,9 +178,7 @@ impl Selection {
 
     /// Centre of the selected atoms (unweighted), Å.
     pub fn centroid(&self, structure: &Structure) -> Result<Vec3, SelectionError> {
-        let atoms = self.atoms(structure)?;
-        let sum = atoms.indices().fold(Vec3::ZERO, |s, i| s + structure.atoms[i as usize].position);
-        Ok(sum / atoms.len() as f32)
+        Ok(self.atoms(structure)?.centroid(structure))
     }
 
     /// For a residue shorthand that names nothing: the chains the file has, the residues
