@@ -90,6 +90,14 @@ fn view_occlusion(atom: u32) -> vec4<f32> {
     return vec4<f32>(o.x, (view.view_from_world * vec4<f32>(o.yzw, 0.0)).xyz);
 }
 
+// A cartoon node that only fills a joint between two segments of its radius (its colour's
+// alpha byte `JOINT_ALPHA` of src/render/gpu_types.rs): coverage gives it a core and no shell.
+const JOINT_ALPHA: u32 = #{JOINT_ALPHA}u;
+
+fn is_joint(atom: u32) -> bool {
+    return (atom_looks[atom].x >> 24u) == JOINT_ALPHA;
+}
+
 fn atom_albedo(atom: u32) -> vec3<f32> {
     return unpack_srgb8(atom_looks[atom].x).rgb;
 }

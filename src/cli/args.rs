@@ -79,9 +79,11 @@ pub struct StyleArgs {
 /// How atoms and bonds are drawn: styles and sizes.
 #[derive(Args, Clone)]
 pub struct RepresentationArgs {
-    /// spheres | ball-and-stick | licorice | hidden for every atom, or STYLE:SELECTION to
-    /// restyle a selection in VMD's language (repeat it: `--style spheres --style
-    /// licorice:"same residue as within 5 of resname ATP" --style hidden:water`; later ones win).
+    /// spheres | ball-and-stick | licorice | cartoon | hidden for every atom, or STYLE:SELECTION
+    /// to restyle a selection in VMD's language (repeat it: `--style cartoon --style
+    /// licorice:"same residue as within 5 of resname ATP" --style hidden:water`; later ones win;
+    /// cartoon draws the backbone of protein and nucleic chains and hides their atoms, which a
+    /// later style shows beside it).
     #[arg(long, value_name = "STYLE[:SELECTION]")]
     pub style: Vec<String>,
     /// Spheres: multiplies the van der Waals radii.

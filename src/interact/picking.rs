@@ -1,12 +1,15 @@
-//! Exact ray-sphere and ray-cylinder picking against the atoms and bonds as drawn, the nearest
-//! hit winning, no mesh colliders; a bond picks the atom of the half it was hit on. The atom under the cursor is the hovered atom (the panel shows
+//! Exact ray-sphere and ray-cylinder picking against the atoms, bonds and cartoon as drawn, the
+//! nearest hit winning, no mesh colliders; a bond picks the atom of the half it was hit on, the
+//! cartoon the trace atom (CA, P) of the residue it was hit on. The atom under the cursor is the hovered atom (the panel shows
 //! its tooltip); a click selects its residue, shift + click adds or removes one, a click on the
 //! background clears the selection, and ctrl + click puts the focal plane on the atom's
 //! surface by hand.
 
 use crate::focus::{Autofocus, SelectedAtoms};
 use crate::render::DepthOfFieldSettings;
-use crate::scene::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, DrawnBonds, Molecule, MoleculeEntities};
+use crate::scene::{
+    AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds, Molecule, MoleculeEntities,
+};
 use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_egui::input::EguiWantsInput;
@@ -59,11 +62,12 @@ const CLICK_SLOP: f32 = 4.0;
 
 type AtomSpheres<'w, 's> = Query<'w, 's, (&'static AtomIndex, &'static AtomPosition, &'static AtomRadius)>;
 
-/// The atoms and the bonds drawn between them, as picking sees them.
+/// The atoms, the bonds drawn between them and the cartoon, as picking sees them.
 #[derive(bevy::ecs::system::SystemParam)]
 pub struct PickTargets<'w, 's> {
     atoms: AtomSpheres<'w, 's>,
     bonds: Res<'w, DrawnBonds>,
+    cartoon: Res<'w, CartoonShape>,
     entities: Res<'w, MoleculeEntities>,
 }
 
@@ -73,15 +77,25 @@ impl PickTargets<'_, '_> {
     fn atom_at(&self, camera: &Camera, transform: &GlobalTransform, pixel: Vec2) -> Option<(u32, Vec3)> {
         let ray = camera.viewport_to_world(transform, pixel).ok()?;
         let (origin, dir) = (ray.origin, *ray.direction);
-        let sphere = nearest_hit(origin, dir, self.atoms.iter().map(|(i, p, r)| (i.0, p.0, r.0)));
-        let position = |i: u32| Some(self.atoms.get(*self.entities.atoms.get(i as usize)?).ok()?.1.0);
+        let nodes = &self.cartoon.cartoon.nodes;
+        let spheres = self.atoms.iter().map(|(i, p, r)| (i.0, p.0, r.0));
+        let sphere = nearest_hit(origin, dir, spheres.chain(nodes.iter().map(|n| (n.atom, n.position, n.radius))));
+        // Primitive `k` past the atoms is cartoon node `k - atoms`, as the GPU numbers them.
+        let atoms = self.entities.atoms.len();
+        let end = |i: u32| -> Option<(u32, Vec3)> {
+            match (i as usize).checked_sub(atoms) {
+                Some(k) => nodes.get(k).map(|n| (n.atom, n.position)),
+                None => Some((i, self.atoms.get(*self.entities.atoms.get(i as usize)?).ok()?.1.0)),
+            }
+        };
         let bond = self
             .bonds
             .0
             .iter()
+            .chain(&self.cartoon.bonds)
             .filter_map(|bond| {
-                let [a, b] = bond.atoms;
-                let (t, along) = cylinder_hit(origin, dir, position(a)?, position(b)?, bond.radius)?;
+                let [(a, pa), (b, pb)] = [end(bond.atoms[0])?, end(bond.atoms[1])?];
+                let (t, along) = cylinder_hit(origin, dir, pa, pb, bond.radius)?;
                 Some((if along < 0.5 { a } else { b }, t))
             })
             .min_by(|x, y| x.1.total_cmp(&y.1));

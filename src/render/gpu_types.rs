@@ -37,7 +37,8 @@ pub struct GpuViewParams {
 /// Per atom, `primitives` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
 pub type GpuAtomSphere = Vec4;
 
-/// Per atom, `atom_looks` in shaders/atoms.wgsl: its colour ([`pack_srgb8`]) and its ambient
+/// Per atom (and cartoon node), `atom_looks` in shaders/atoms.wgsl: its colour
+/// ([`pack_srgb8`]; the alpha byte [`SURFACE_ALPHA`] or [`JOINT_ALPHA`]) and its ambient
 /// occlusion ([`crate::occlusion::Occlusion::pack_snorm8`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
@@ -70,6 +71,13 @@ const _: () = assert!(size_of::<GpuBond>() == size_of::<GpuAtomSphere>());
 /// entries are their index), so that one sorted list holds both (shaders/bonds.wgsl
 /// `BOND_ORDER_BIT`).
 pub const BOND_ORDER_BIT: u32 = 1 << 31;
+
+/// The alpha byte of an atom's colour, and of a cartoon node that is the tube's surface.
+pub const SURFACE_ALPHA: u8 = 255;
+/// The alpha byte of a cartoon node that only fills a joint between two segments
+/// ([`crate::representation::cartoon::CartoonNode::joint`]): coverage draws its core, not its
+/// shell (shaders/atoms.wgsl `is_joint`).
+pub const JOINT_ALPHA: u8 = 0;
 
 /// sRGB bytes r, g, b, a as one u32, r lowest (`unpack4x8unorm` order).
 pub fn pack_srgb8(rgba: [u8; 4]) -> u32 {

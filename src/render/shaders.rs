@@ -2,8 +2,8 @@
 //! handles so that `#import` finds them; the constants every atom pipeline hands its shaders;
 //! and the test that composes and validates every shader of every room.
 
-use super::gpu_types::BOND_ORDER_BIT;
 use super::gpu_types::Shading;
+use super::gpu_types::{BOND_ORDER_BIT, JOINT_ALPHA};
 use crate::occlusion::Occlusion;
 use crate::optics::MEAN_NORMAL_ROWS;
 use crate::optics::SHARP_COC_INVERSE;
@@ -57,6 +57,7 @@ pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
         ShaderDefVal::UInt("SHADING_FLAT".into(), Shading::Flat as u32),
         ShaderDefVal::UInt("UNOCCLUDED".into(), Occlusion::NONE.pack_snorm8()),
         ShaderDefVal::UInt("BOND_ORDER_BIT".into(), BOND_ORDER_BIT),
+        ShaderDefVal::UInt("JOINT_ALPHA".into(), JOINT_ALPHA as u32),
     ]
 }
 

@@ -1,6 +1,8 @@
 //! Representations: how a structure is drawn, in plain Rust. `style` says how each atom and
-//! bond is drawn (spheres, ball-and-stick, licorice, hidden; sizes; per-selection rules);
-//! `bonds` perceives the bonds sticks are drawn for.
+//! bond is drawn (spheres, ball-and-stick, licorice, cartoon, hidden; sizes; per-selection
+//! rules); `bonds` perceives the bonds sticks are drawn for; `cartoon` builds the polymer's
+//! tube.
 
 pub mod bonds;
+pub mod cartoon;
 pub mod style;

@@ -1,7 +1,8 @@
 //! Representations: how each atom and bond is drawn. Spheres are space-filling (van der Waals
 //! radii); ball-and-stick draws atoms small and bonds as sticks; licorice draws both at one
-//! radius, so that each bond and its atoms make a capsule. One style for the whole structure,
-//! then selections restyled in turn (`licorice` and `ball-and-stick:resname ATP`). Plain Rust.
+//! radius, so that each bond and its atoms make a capsule; cartoon draws the residues' backbone
+//! curve (`representation::cartoon`) and hides their atoms. One style for the whole structure,
+//! then selections restyled in turn (`cartoon` and `licorice:resname ATP`). Plain Rust.
 
 use crate::selection::{Selection, SelectionError};
 use crate::structure::Structure;
@@ -16,6 +17,9 @@ pub enum Style {
     BallAndStick,
     /// Atoms and bonds at one radius.
     Licorice,
+    /// The polymer's backbone as a tube through its CA (P) atoms, the residues' atoms hidden
+    /// unless a later rule styles them; atoms of residues with no backbone are hidden too.
+    Cartoon,
     /// Not drawn at all, nor picked, nor shadowing others (`hidden:water`: MD files are mostly
     /// water, and a figure hides it).
     Hidden,
@@ -23,7 +27,7 @@ pub enum Style {
 
 impl Style {
     /// Every style, in the panel's order.
-    pub const ALL: [Style; 4] = [Style::Spheres, Style::BallAndStick, Style::Licorice, Style::Hidden];
+    pub const ALL: [Style; 5] = [Style::Spheres, Style::BallAndStick, Style::Licorice, Style::Cartoon, Style::Hidden];
 
     /// The name the command line and the panel use.
     pub fn name(self) -> &'static str {
@@ -31,6 +35,7 @@ impl Style {
             Style::Spheres => "spheres",
             Style::BallAndStick => "ball-and-stick",
             Style::Licorice => "licorice",
+            Style::Cartoon => "cartoon",
             Style::Hidden => "hidden",
         }
     }
@@ -57,7 +62,7 @@ pub const LICORICE_RADIUS: f32 = 0.25;
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum StyleError {
     /// The name is no style.
-    #[error("{0:?}: the style must be spheres, ball-and-stick, licorice or hidden (STYLE or STYLE:SELECTION)")]
+    #[error("{0:?}: the style must be spheres, ball-and-stick, licorice, cartoon or hidden (STYLE or STYLE:SELECTION)")]
     UnknownStyle(String),
     /// The selection after the colon does not read.
     #[error("{text:?}: {error}")]
@@ -118,14 +123,14 @@ impl StyleSizes {
             Style::Spheres => vdw * self.radius_scale,
             Style::BallAndStick => vdw * self.atom_scale,
             Style::Licorice => self.bond_radius(Style::Licorice).unwrap_or(LICORICE_RADIUS),
-            Style::Hidden => 0.0,
+            Style::Cartoon | Style::Hidden => 0.0,
         }
     }
 
     /// The radius of a bond drawn in `style`, Å; None where the style draws no bonds.
     pub fn bond_radius(&self, style: Style) -> Option<f32> {
         let own = match style {
-            Style::Spheres | Style::Hidden => return None,
+            Style::Spheres | Style::Cartoon | Style::Hidden => return None,
             Style::BallAndStick => BALL_AND_STICK_BOND_RADIUS,
             Style::Licorice => LICORICE_RADIUS,
         };
@@ -175,16 +180,30 @@ impl Representation {
         self.base.draws_bonds() || self.rules.iter().any(|(s, _)| s.draws_bonds())
     }
 
-    /// Each atom's style, by structure index. A rule that selects nothing in this structure
-    /// restyles nothing (the error says which, for the command line to report).
-    pub fn atom_styles(&self, structure: &Structure) -> (Vec<Style>, Vec<SelectionError>) {
-        let mut styles = vec![self.base; structure.atoms.len()];
+    /// Whether any residue can be drawn as cartoon.
+    pub fn draws_cartoon(&self) -> bool {
+        self.base == Style::Cartoon || self.rules.iter().any(|(s, _)| *s == Style::Cartoon)
+    }
+
+    /// Each atom's style and whether its residue's cartoon takes it, by structure index. A
+    /// rule that selects nothing in this structure restyles nothing (the error says which, for
+    /// the command line to report).
+    pub fn atom_styles(&self, structure: &Structure) -> (AtomStyles, Vec<SelectionError>) {
+        let n = structure.atoms.len();
+        let mut styles = AtomStyles { styles: vec![self.base; n], cartoon: vec![self.base == Style::Cartoon; n] };
         let mut problems = Vec::new();
         for (style, selection) in &self.rules {
             match selection.atoms(structure) {
                 Ok(atoms) => {
                     for i in atoms.indices() {
-                        styles[i as usize] = *style;
+                        styles.styles[i as usize] = *style;
+                        // A cartoon rule adds the cartoon, hidden takes it away; the other
+                        // styles show atoms beside it.
+                        match style {
+                            Style::Cartoon => styles.cartoon[i as usize] = true,
+                            Style::Hidden => styles.cartoon[i as usize] = false,
+                            _ => {}
+                        }
                     }
                 }
                 Err(e) => problems.push(e),
@@ -203,6 +222,32 @@ impl Representation {
                 Some(DrawnBond { atoms, radius: a?.min(b?) })
             })
             .collect()
+    }
+}
+
+/// Each atom's style, and whether the cartoon runs through it (when it is its residue's trace
+/// atom), by structure index.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AtomStyles {
+    /// Each atom's style.
+    pub styles: Vec<Style>,
+    /// Whether a cartoon rule (and no later `hidden`) took the atom.
+    pub cartoon: Vec<bool>,
+}
+
+impl AtomStyles {
+    /// Side chains shown as sticks join the cartoon at its trace atoms (`trace`, the atoms the
+    /// curve runs through): a cartoon-styled trace atom bonded to an atom that draws bonds
+    /// takes that atom's style, so that the stick ends at the curve, as in Mol* and ChimeraX.
+    pub fn join_side_chains(&mut self, bonds: &[[u32; 2]], trace: impl Fn(u32) -> bool) {
+        for &[a, b] in bonds {
+            for (from, to) in [(a, b), (b, a)] {
+                let (f, t) = (from as usize, to as usize);
+                if self.styles[f] == Style::Cartoon && self.styles[t].draws_bonds() && trace(from) {
+                    self.styles[f] = self.styles[t];
+                }
+            }
+        }
     }
 }
 
@@ -246,10 +291,10 @@ mod tests {
         representation.add("ball-and-stick:resname GLY").unwrap();
         assert!(
             representation
-                .add("cartoon")
+                .add("ribbon")
                 .unwrap_err()
                 .to_string()
-                .contains("spheres, ball-and-stick, licorice or hidden")
+                .contains("spheres, ball-and-stick, licorice, cartoon or hidden")
         );
         assert!(representation.add("licorice:resname").is_err());
         let mut b = crate::structure::StructureBuilder::with_capacity(6);
@@ -265,7 +310,7 @@ mod tests {
         let (styles, problems) = representation.atom_styles(&structure);
         // The later rule wins on residue 2.
         assert_eq!(
-            styles,
+            styles.styles,
             [Style::Spheres, Style::Spheres, Style::BallAndStick, Style::BallAndStick, Style::Spheres, Style::Spheres]
         );
         assert!(problems.is_empty());
@@ -279,7 +324,7 @@ mod tests {
         }
         assert_eq!(again, representation);
         let (styles, _) = representation.atom_styles(&structure);
-        let drawn = representation.drawn_bonds(&[[0, 1], [1, 2], [2, 3], [3, 4], [4, 5]], |i| styles[i]);
+        let drawn = representation.drawn_bonds(&[[0, 1], [1, 2], [2, 3], [3, 4], [4, 5]], |i| styles.styles[i]);
         assert_eq!(
             drawn,
             [
@@ -288,5 +333,35 @@ mod tests {
                 DrawnBond { atoms: [4, 5], radius: 0.25 },
             ]
         );
+    }
+
+    #[test]
+    fn cartoon_rules_keep_the_cartoon_under_later_styles_and_hidden_takes_it() {
+        let mut representation = Representation::default();
+        for text in ["cartoon", "licorice:resid 2", "hidden:resid 3", "spheres:resid 4"] {
+            representation.add(text).unwrap();
+        }
+        assert!(representation.draws_cartoon() && representation.draws_bonds());
+        let mut b = crate::structure::StructureBuilder::with_capacity(8);
+        b.begin_chain_in_segment("A", "");
+        for number in 1..=4 {
+            b.begin_residue(crate::structure::ShortName::new("ALA"), number, None);
+            for (k, name) in ["CA", "CB"].into_iter().enumerate() {
+                let p = glam::Vec3::new(number as f32 * 3.8, k as f32 * 1.5, 0.0);
+                b.push_atom(crate::structure::ShortName::new(name), crate::structure::Element::C, p, 0.0, false);
+            }
+        }
+        let structure = b.finish(1);
+        let (mut styles, problems) = representation.atom_styles(&structure);
+        assert!(problems.is_empty());
+        use Style::*;
+        assert_eq!(styles.styles, [Cartoon, Cartoon, Licorice, Licorice, Hidden, Hidden, Spheres, Spheres]);
+        assert_eq!(styles.cartoon, [true, true, true, true, false, false, true, true]);
+        // Residue 1 with its side chain as sticks: its CA joins them.
+        styles.styles[1] = Licorice;
+        styles.join_side_chains(&[[0, 1], [2, 3], [6, 7]], |a| a % 2 == 0);
+        assert_eq!(&styles.styles[..2], [Licorice, Licorice]);
+        assert_eq!(styles.styles[6], Spheres, "spheres draw no bonds to join");
+        assert_eq!(StyleSizes::default().atom_radius(Cartoon, 1.7), 0.0);
     }
 }

@@ -3,18 +3,20 @@
 //! change atom components bump [`AtomRevision`]; the renderer re-extracts only then, so an
 //! unchanged scene costs no per-atom work per frame.
 
+pub mod cartoon;
 pub mod components;
 pub mod occlusion;
 pub mod palette;
 
+pub use cartoon::CartoonShape;
 pub use components::*;
 pub use occlusion::{AmbientOcclusion, AtomOcclusion, OcclusionTiming};
 pub use palette::{ColorScheme, Palette, highlighted};
 
-use crate::representation::bonds::Bonds;
-use crate::representation::style::{DrawnBond, Representation};
-use crate::secondary::SecondarySource;
-use crate::structure::{Loaded, Structure};
+use crate::representation::cartoon::Trace;
+use crate::representation::style::{AtomStyles, DrawnBond, Representation};
+use crate::secondary::{SecondarySource, secondary_structure};
+use crate::structure::{Loaded, SecondaryStructure, Structure};
 use bevy::prelude::*;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -81,20 +83,47 @@ pub struct MoleculeStyle(pub Representation);
 #[derive(Resource, Clone, Debug, Default, PartialEq)]
 pub struct DrawnBonds(pub Vec<DrawnBond>);
 
-/// The structure's bonds, perceived once per structure, when a style first draws bonds.
-#[derive(Resource, Default)]
-struct PerceivedBonds(Option<(Arc<Structure>, Bonds)>);
+/// Something worked out once per structure (its perceived bonds, its secondary structure),
+/// when a style first needs it.
+struct PerStructure<T>(Option<(Arc<Structure>, T)>);
 
-impl PerceivedBonds {
-    fn of(&mut self, structure: &Arc<Structure>) -> &Bonds {
+impl<T> Default for PerStructure<T> {
+    fn default() -> Self {
+        Self(None)
+    }
+}
+
+impl<T> PerStructure<T> {
+    fn of(&mut self, structure: &Arc<Structure>, make: impl FnOnce(&Structure) -> T) -> &T {
         if !self.0.as_ref().is_some_and(|(s, _)| Arc::ptr_eq(s, structure)) {
+            self.0 = Some((structure.clone(), make(structure)));
+        }
+        &self.0.as_ref().expect("set above").1
+    }
+}
+
+/// The structure's bonds (as pairs) and its secondary structure, each worked out once.
+#[derive(Resource, Default)]
+struct Perceived {
+    bonds: PerStructure<Vec<[u32; 2]>>,
+    secondary: PerStructure<Vec<SecondaryStructure>>,
+}
+
+impl Perceived {
+    fn bonds(&mut self, structure: &Arc<Structure>) -> &[[u32; 2]] {
+        self.bonds.of(structure, |structure| {
             let bonds = crate::representation::bonds::perceive(structure);
             if let Some(warning) = bonds.warning() {
                 warn!("{warning}");
             }
-            self.0 = Some((structure.clone(), bonds));
-        }
-        &self.0.as_ref().expect("set above").1
+            bonds.pairs
+        })
+    }
+
+    /// The file's secondary structure, DSSP's where it has none (or where `--ss dssp` put
+    /// DSSP's in the structure).
+    fn secondary(&mut self, structure: &Arc<Structure>) -> &[SecondaryStructure] {
+        self.secondary.of(structure, |structure| secondary_structure(structure, SecondarySource::File).0)
     }
 }
 
@@ -115,6 +144,8 @@ pub struct AtomRevision {
     pub occlusion: u64,
     /// The drawn bonds ([`DrawnBonds`]).
     pub bonds: u64,
+    /// The cartoon ([`CartoonShape`]): its nodes, segments and colours.
+    pub cartoon: u64,
 }
 
 /// A sphere around every atom as it is now (centre, radius in Å, radii included), for the
@@ -152,7 +183,8 @@ impl Plugin for ScenePlugin {
         app.init_resource::<Coloring>()
             .init_resource::<MoleculeStyle>()
             .init_resource::<DrawnBonds>()
-            .init_resource::<PerceivedBonds>()
+            .init_resource::<Perceived>()
+            .init_resource::<CartoonShape>()
             .init_resource::<AtomRevision>()
             .init_resource::<MoleculeEntities>()
             .init_resource::<LoadProblem>()
@@ -168,7 +200,8 @@ impl Plugin for ScenePlugin {
                     spawn_molecule.run_if(resource_exists_and_changed::<Molecule>).in_set(SceneSystems::Spawn),
                     restyle_atoms.run_if(style_inputs_changed).in_set(SceneSystems::Style),
                     measure_atom_bounds.after(SceneSystems::Style),
-                    occlusion::update_ambient_occlusion.after(SceneSystems::Style),
+                    cartoon::build_cartoon.after(SceneSystems::Style),
+                    occlusion::update_ambient_occlusion.after(cartoon::build_cartoon),
                 ),
             );
     }
@@ -226,15 +259,33 @@ fn restyle_atoms(
     style: Res<MoleculeStyle>,
     highlight: Res<Highlight>,
     mut revision: ResMut<AtomRevision>,
-    mut perceived: ResMut<PerceivedBonds>,
+    mut perceived: ResMut<Perceived>,
     mut drawn: ResMut<DrawnBonds>,
+    mut cartoon: ResMut<CartoonShape>,
     mut atoms: Query<(&AtomIndex, &AtomElement, &mut AtomColor, &mut AtomRadius)>,
 ) {
     let Some(molecule) = molecule else { return };
     let structure = &molecule.structure;
+    let reshaped = molecule.is_changed() || style.is_changed();
     // A rule that selects nothing here restyles nothing (the command line reports it).
-    let styles = if style.rules.is_empty() { Vec::new() } else { style.atom_styles(structure).0 };
-    let style_of = |i: usize| styles.get(i).copied().unwrap_or(style.base);
+    let mut styles = AtomStyles::default();
+    if !style.rules.is_empty() || style.draws_cartoon() {
+        styles = style.atom_styles(structure).0;
+    }
+    if reshaped {
+        let trace = if style.draws_cartoon() {
+            Trace::new(structure, perceived.secondary(structure), |a| styles.cartoon[a as usize])
+        } else {
+            Trace::default()
+        };
+        cartoon.set_trace(trace);
+    }
+    if style.draws_bonds() && style.draws_cartoon() {
+        let mut on_trace = vec![false; structure.atoms.len()];
+        cartoon.trace.atoms().for_each(|a| on_trace[a as usize] = true);
+        styles.join_side_chains(perceived.bonds(structure), |a| on_trace[a as usize]);
+    }
+    let style_of = |i: usize| styles.styles.get(i).copied().unwrap_or(style.base);
     let palette = Palette::new(structure, coloring.0);
     let mut highlighted_atom = vec![false; structure.atoms.len()];
     for &a in &highlight.0 {
@@ -249,10 +300,10 @@ fn restyle_atoms(
         radius.0 = style.sizes.atom_radius(style_of(i), element.0.vdw_radius_angstrom());
     });
     // A new colouring or selection moves no sphere: the draw orders stay.
-    if molecule.is_changed() || style.is_changed() {
+    if reshaped {
         revision.geometry += 1;
         let bonds =
-            if style.draws_bonds() { style.drawn_bonds(&perceived.of(structure).pairs, style_of) } else { Vec::new() };
+            if style.draws_bonds() { style.drawn_bonds(perceived.bonds(structure), style_of) } else { Vec::new() };
         if drawn.0 != bonds {
             drawn.0 = bonds;
             revision.bonds += 1;

@@ -2,9 +2,10 @@
 //! scale, a trajectory frame) or the settings change, each atom's [`AtomOcclusion`] is worked
 //! out afresh from all spheres ([`crate::occlusion`]). Headless renders and recordings do it
 //! at once, so every frame has its own; the window does it on a worker thread and shows the
-//! previous occlusion until the new one is ready, so playback never waits for it.
+//! previous occlusion until the new one is ready, so playback never waits for it. The
+//! cartoon's spheres shadow and are shadowed alike, after the atoms.
 
-use super::{AtomIndex, AtomPosition, AtomRadius, AtomRevision};
+use super::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape};
 use crate::occlusion::{Occlusion, OcclusionSettings};
 use bevy::prelude::*;
 use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
@@ -45,8 +46,11 @@ pub struct OcclusionState {
 
 type OcclusionKey = (Option<u64>, OcclusionSettings);
 
-/// Each atom's sphere in structure order, as the occlusion maths takes it.
-fn spheres(atoms: &Query<(&AtomIndex, &AtomPosition, &AtomRadius, &mut AtomOcclusion)>) -> Vec<Vec4> {
+type OccludedAtoms<'w, 's> =
+    Query<'w, 's, (&'static AtomIndex, &'static AtomPosition, &'static AtomRadius, &'static mut AtomOcclusion)>;
+
+/// Each atom's sphere in structure order, then the cartoon's, as the occlusion maths takes them.
+fn spheres(atoms: &OccludedAtoms, cartoon: &CartoonShape) -> Vec<Vec4> {
     let mut spheres = vec![Vec4::ZERO; atoms.iter().len()];
     for (index, position, radius, _) in atoms {
         if let Some(s) = spheres.get_mut(index.0 as usize) {
@@ -54,15 +58,25 @@ fn spheres(atoms: &Query<(&AtomIndex, &AtomPosition, &AtomRadius, &mut AtomOcclu
             *s = if radius.0 > 0.0 { position.0.extend(radius.0) } else { Vec4::splat(f32::NAN) };
         }
     }
+    spheres.extend(cartoon.spheres());
     spheres
 }
 
-fn write(atoms: &mut Query<(&AtomIndex, &AtomPosition, &AtomRadius, &mut AtomOcclusion)>, packed: &[u32]) {
+/// Writes the atoms' and the cartoon's occlusion, where `packed` was worked out for as many
+/// spheres as there are now.
+fn write(atoms: &mut OccludedAtoms, cartoon: &mut CartoonShape, packed: &[u32]) -> bool {
+    let count = atoms.iter().len();
+    if packed.len() != count + cartoon.cartoon.nodes.len() {
+        return false;
+    }
     atoms.par_iter_mut().for_each(|(index, _, _, mut occlusion)| {
         if let Some(&p) = packed.get(index.0 as usize) {
             occlusion.0 = p;
         }
     });
+    cartoon.occlusion.clear();
+    cartoon.occlusion.extend_from_slice(&packed[count..]);
+    true
 }
 
 /// Works the atoms' occlusion out when the atoms or the settings changed.
@@ -71,7 +85,8 @@ pub fn update_ambient_occlusion(
     timing: Res<OcclusionTiming>,
     mut state: ResMut<OcclusionState>,
     mut revision: ResMut<AtomRevision>,
-    mut atoms: Query<(&AtomIndex, &AtomPosition, &AtomRadius, &mut AtomOcclusion)>,
+    mut cartoon: ResMut<CartoonShape>,
+    mut atoms: OccludedAtoms,
 ) {
     // Off, the atoms keep the unoccluded value they were spawned with, whatever moves them.
     let wanted = (settings.active().then_some(revision.geometry), settings.0);
@@ -80,8 +95,7 @@ pub fn update_ambient_occlusion(
     {
         let key = *key;
         state.running = None;
-        if packed.len() == atoms.iter().len() {
-            write(&mut atoms, &packed);
+        if write(&mut atoms, &mut cartoon, &packed) {
             state.shown = Some(key);
             revision.occlusion += 1;
         }
@@ -91,14 +105,14 @@ pub fn update_ambient_occlusion(
     }
     match *timing {
         OcclusionTiming::Immediate => {
-            let packed = settings.packed(&spheres(&atoms));
-            write(&mut atoms, &packed);
+            let packed = settings.packed(&spheres(&atoms, &cartoon));
+            write(&mut atoms, &mut cartoon, &packed);
             state.shown = Some(wanted);
             revision.occlusion += 1;
         }
         // One computation at a time: a newer frame waits for the one under way to finish.
         OcclusionTiming::Background if state.running.is_none() => {
-            let (settings, spheres) = (settings.0, spheres(&atoms));
+            let (settings, spheres) = (settings.0, spheres(&atoms, &cartoon));
             let task = AsyncComputeTaskPool::get().spawn(async move { settings.packed(&spheres) });
             state.running = Some((wanted, task));
         }

@@ -237,7 +237,7 @@ fn style_controls(ui: &mut egui::Ui, style: &mut ResMut<MoleculeStyle>, selected
                 sizes.bond_radius = Some(bond);
             }
         }
-        Style::Hidden => {}
+        Style::Cartoon | Style::Hidden => {}
     }
     if sizes != style.sizes {
         style.sizes = sizes;

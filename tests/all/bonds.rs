@@ -255,8 +255,8 @@ fn the_command_line_names_bad_styles() {
     let out = std::env::temp_dir().join("molfocus-bonds-cli.png");
     let out = out.to_str().unwrap();
     fails_with(
-        &["render", pdb, "-o", out, "--style", "cartoon"],
-        &["--style", "spheres, ball-and-stick, licorice or hidden"],
+        &["render", pdb, "-o", out, "--style", "ribbons"],
+        &["--style", "spheres, ball-and-stick, licorice, cartoon or hidden"],
     );
     fails_with(&["render", pdb, "-o", out, "--style", "licorice:resname XYZ"], &["--style", "XYZ"]);
     fails_with(&["render", pdb, "-o", out, "--style", "licorice", "--bond-radius", "0"], &["--bond-radius"]);

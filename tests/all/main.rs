@@ -2,6 +2,7 @@
 
 mod antialiasing;
 mod bonds;
+mod cartoon;
 mod cli;
 mod depth_of_field;
 mod fuzz;

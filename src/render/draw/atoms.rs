@@ -1,13 +1,18 @@
-//! Atom data on the GPU: two storage buffers filled from the atom entities and [`DrawnBonds`]:
-//! the primitives (each atom's sphere, then each drawn bond's atoms and radius, so that an
-//! instance index or a draw-order entry names either, and every stage that reads atoms reads
-//! bonds), and the atoms' colours with their occlusion. Extraction copies only what [`AtomRevision`] says changed, and nothing at
+//! Atom data on the GPU: two storage buffers filled from the atom entities, [`DrawnBonds`] and
+//! the [`CartoonShape`]: the primitives (each atom's sphere, each cartoon node's sphere, then
+//! each drawn bond's atoms and radius, then each cartoon segment's nodes and radius, so that an
+//! instance index or a draw-order entry names any, and every stage that reads atoms and bonds
+//! reads the cartoon: its tube is spheres and cylinders), and the spheres' colours with their
+//! occlusion. Extraction copies only what [`AtomRevision`] says changed, and nothing at
 //! all while the scene stands still; the render world keeps no CPU copy of the atoms. Bonds
 //! read their atoms' buffers, so a trajectory frame moves them without touching theirs.
 
 use crate::occlusion::Occlusion;
-use crate::render::gpu_types::{GpuAtomLook, GpuAtomSphere, GpuBond, pack_srgb8};
-use crate::scene::{AtomColor, AtomIndex, AtomOcclusion, AtomPosition, AtomRadius, AtomRevision, DrawnBonds};
+use crate::render::gpu_types::{GpuAtomLook, GpuAtomSphere, GpuBond, JOINT_ALPHA, SURFACE_ALPHA, pack_srgb8};
+use crate::representation::style::DrawnBond;
+use crate::scene::{
+    AtomColor, AtomIndex, AtomOcclusion, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds,
+};
 use bevy::prelude::*;
 use bevy::render::Extract;
 use bevy::render::render_resource::{
@@ -18,15 +23,19 @@ use bevy::render::renderer::{RenderDevice, RenderQueue};
 /// The atom buffers and their bind group (group 1 of the atom pipelines).
 #[derive(Resource)]
 pub struct GpuAtoms {
-    /// `primitives`: [`GpuAtomSphere`] per atom, then [`GpuBond`] per drawn bond.
+    /// `primitives`: [`GpuAtomSphere`] per atom and per cartoon node, then [`GpuBond`] per
+    /// drawn bond and per cartoon segment.
     pub primitives: Buffer,
-    /// `atom_looks`: [`GpuAtomLook`] per atom.
+    /// `atom_looks`: [`GpuAtomLook`] per atom and per cartoon node.
     pub looks: Buffer,
-    /// Whether any atom is occluded: the passes then shade even flat atoms by their normals.
+    /// Whether any atom or node is occluded: the passes then shade even flat atoms by their
+    /// normals.
     pub occluded: bool,
-    /// Atoms in the buffers.
+    /// Whether any atom is, and whether any node is.
+    occluded_parts: [bool; 2],
+    /// Spheres in the buffers: the atoms, then the cartoon's nodes.
     pub count: u32,
-    /// Bonds drawn: primitives `count..count + bond_count`.
+    /// Bonds drawn, the cartoon's segments last: primitives `count..count + bond_count`.
     pub bond_count: u32,
     /// Primitives the buffer holds.
     capacity: u32,
@@ -55,6 +64,7 @@ pub fn extract_atoms(
     revision: Extract<Res<AtomRevision>>,
     atoms: Extract<Query<(&AtomIndex, &AtomPosition, &AtomRadius, &AtomColor, &AtomOcclusion)>>,
     bonds: Extract<Res<DrawnBonds>>,
+    cartoon: Extract<Res<CartoonShape>>,
     gpu: Option<ResMut<GpuAtoms>>,
     layout: Res<AtomBindGroupLayout>,
     pipeline_cache: Res<PipelineCache>,
@@ -62,35 +72,37 @@ pub fn extract_atoms(
     queue: Res<RenderQueue>,
 ) {
     let revision = **revision;
-    let count = atoms.iter().len() as u32;
-    let bond_count = bonds.0.len() as u32;
+    let atom_count = atoms.iter().len() as u32;
+    let count = atom_count + cartoon.cartoon.nodes.len() as u32;
+    let bond_count = (bonds.0.len() + cartoon.bonds.len()) as u32;
     let mut fresh = None;
     let gpu = match gpu {
         Some(gpu) if gpu.capacity >= count + bond_count => {
-            if gpu.revision == revision && gpu.count == count {
+            if gpu.revision == revision && gpu.count == count && gpu.bond_count == bond_count {
                 return;
             }
             gpu.into_inner()
         }
         _ => fresh.insert(allocate(&device, &pipeline_cache, &layout.0, count, bond_count)),
     };
-    // New buffers (or a new atom count) need everything.
-    let whole = gpu.count != count || gpu.revision == AtomRevision::default();
-    if whole || gpu.revision.bonds != revision.bonds {
-        write_bonds(&queue, &gpu.primitives, count, &bonds.0);
+    // New buffers (or new atom, node or bond counts) need everything.
+    let whole = gpu.count != count || gpu.bond_count != bond_count || gpu.revision == AtomRevision::default();
+    let cartoon_changed = whole || gpu.revision.cartoon != revision.cartoon;
+    if whole || gpu.revision.bonds != revision.bonds || cartoon_changed {
+        write_bonds(&queue, &gpu.primitives, count, bonds.0.iter().chain(&cartoon.bonds), bond_count);
         gpu.bond_count = bond_count;
     }
     let write_geometry = whole || gpu.revision.geometry != revision.geometry;
     let write_looks = whole || gpu.revision.colors != revision.colors || gpu.revision.occlusion != revision.occlusion;
     let staging = |buffer: &Buffer, stride: usize, write: bool| {
-        let size = std::num::NonZeroU64::new(stride as u64 * count as u64).filter(|_| write)?;
+        let size = std::num::NonZeroU64::new(stride as u64 * atom_count as u64).filter(|_| write)?;
         queue.write_buffer_with(buffer, 0, size)
     };
     let mut spheres = staging(&gpu.primitives, size_of::<GpuAtomSphere>(), write_geometry);
     let mut looks = staging(&gpu.looks, size_of::<GpuAtomLook>(), write_looks);
     let unoccluded = Occlusion::NONE.pack_snorm8();
     if write_looks {
-        gpu.occluded = false;
+        gpu.occluded_parts[0] = false;
     }
     for (index, position, radius, color, occluded) in &atoms {
         let i = index.0 as usize;
@@ -101,9 +113,28 @@ pub fn extract_atoms(
         if let Some(view) = looks.as_mut() {
             let look = GpuAtomLook { color: pack_srgb8(color.0), occlusion: occluded.0 };
             view.slice(8 * i..8 * i + 8).copy_from_slice(bytemuck::bytes_of(&look));
-            gpu.occluded |= occluded.0 != unoccluded;
+            gpu.occluded_parts[0] |= occluded.0 != unoccluded;
         }
     }
+    // The cartoon's few thousand nodes are written whole whenever anything of them changed.
+    if cartoon_changed || write_looks {
+        let nodes = &cartoon.cartoon.nodes;
+        let node_spheres: Vec<GpuAtomSphere> = nodes.iter().map(|n| n.position.extend(n.radius)).collect();
+        let node_looks: Vec<GpuAtomLook> = (0..nodes.len())
+            .map(|k| {
+                let [r, g, b, _] = cartoon.colors.get(k).copied().unwrap_or([255; 4]);
+                let alpha = if nodes[k].joint { JOINT_ALPHA } else { SURFACE_ALPHA };
+                GpuAtomLook {
+                    color: pack_srgb8([r, g, b, alpha]),
+                    occlusion: cartoon.occlusion.get(k).copied().unwrap_or(unoccluded),
+                }
+            })
+            .collect();
+        gpu.occluded_parts[1] = node_looks.iter().any(|l| l.occlusion != unoccluded);
+        queue.write_buffer(&gpu.primitives, 16 * atom_count as u64, bytemuck::cast_slice(&node_spheres));
+        queue.write_buffer(&gpu.looks, 8 * atom_count as u64, bytemuck::cast_slice(&node_looks));
+    }
+    gpu.occluded = gpu.occluded_parts.contains(&true);
     gpu.count = count;
     gpu.revision = revision;
     if let Some(fresh) = fresh {
@@ -111,13 +142,20 @@ pub fn extract_atoms(
     }
 }
 
-/// The drawn bonds, after the `atoms` spheres, straight into the queue's staging memory.
-fn write_bonds(queue: &RenderQueue, buffer: &Buffer, atoms: u32, bonds: &[crate::representation::style::DrawnBond]) {
+/// The drawn bonds, after the `spheres` (atoms and cartoon nodes), straight into the queue's
+/// staging memory.
+fn write_bonds<'a>(
+    queue: &RenderQueue,
+    buffer: &Buffer,
+    spheres: u32,
+    bonds: impl Iterator<Item = &'a DrawnBond>,
+    count: u32,
+) {
     let stride = size_of::<GpuBond>();
-    let Some(size) = std::num::NonZeroU64::new((stride * bonds.len()) as u64) else { return };
-    let offset = (size_of::<GpuAtomSphere>() * atoms as usize) as u64;
+    let Some(size) = std::num::NonZeroU64::new((stride * count as usize) as u64) else { return };
+    let offset = (size_of::<GpuAtomSphere>() * spheres as usize) as u64;
     let Some(mut view) = queue.write_buffer_with(buffer, offset, size) else { return };
-    for (k, bond) in bonds.iter().enumerate() {
+    for (k, bond) in bonds.enumerate() {
         let gpu = GpuBond { atoms: bond.atoms, radius: bond.radius, padding: 0 };
         view.slice(stride * k..stride * (k + 1)).copy_from_slice(bytemuck::bytes_of(&gpu));
     }
@@ -152,6 +190,7 @@ fn allocate(
         primitives,
         looks,
         occluded: false,
+        occluded_parts: [false; 2],
         count: 0,
         bond_count: 0,
         capacity,

@@ -16,7 +16,7 @@
 // The shell's fragment work takes one path, with no branch on the atom: a CPU rasterizer
 // (lavapipe) runs every side of a branch under a mask, so the cost of each case would be paid
 // by every fragment.
-#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, culled_vertex, pixel_ray}
+#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, culled_vertex, pixel_ray, is_joint}
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::{shade, shade_averaged, half_vector_to, sky_visibility}
 #import molfocus::optics::{coc_radius, disc_overlap_parts, disc_part_between, PI, SHARP_COC_RATIO}
@@ -63,8 +63,9 @@ fn vs_shell(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) i
 #endif
     let sphere = view_sphere(atom);
     let c = atom_coc(sphere);
-    if c <= SHARP_COC_RATIO * sphere.w {
-        // In focus: all core.
+    // In focus: all core. A cartoon's joint: its segments' shells hold the blurred tube, and
+    // its own would be counted over theirs.
+    if c <= SHARP_COC_RATIO * sphere.w || is_joint(atom) {
         return culled_vertex(atom);
     }
     var out = impostor_vertex(atom, vertex_index, sphere, sphere.w + c);

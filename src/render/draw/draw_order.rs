@@ -1,4 +1,5 @@
-//! Draw order for coverage depth of field: per view, the atoms and bonds sorted back to front
+//! Draw order for coverage depth of field: per view, the atoms and bonds (and the cartoon's
+//! nodes and segments, which are spheres and bonds) sorted back to front
 //! by the view depth of their centres (a bond's: its middle's; docs/method.md "Compositing"),
 //! so that the shells composite with "over". A bond's entry is its primitive index (after the
 //! atoms') with [`BOND_ORDER_BIT`]. The lens-mask mode draws in the same order, so that its
@@ -11,7 +12,7 @@ use crate::optics::DofMode;
 use crate::optics::MeanNormalFit;
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::gpu_types::{BOND_ORDER_BIT, GpuMeanNormalRow};
-use crate::scene::{AtomIndex, AtomPosition, AtomRevision, DrawnBonds};
+use crate::scene::{AtomIndex, AtomPosition, AtomRevision, CartoonShape, DrawnBonds};
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 use bevy::render::Extract;
@@ -44,8 +45,8 @@ struct GpuDrawOrder {
     capacity: u32,
     count: u32,
     bind_group: BindGroup,
-    /// What the order was sorted for: camera matrix, atom geometry, bonds, entries.
-    key: ([f32; 16], u64, u64, u32),
+    /// What the order was sorted for: camera matrix, atom geometry, bonds, cartoon, entries.
+    key: ([f32; 16], u64, u64, u64, u32),
 }
 
 /// Draw orders by render-world view entity.
@@ -64,6 +65,7 @@ pub fn extract_draw_orders(
     cameras: Extract<Query<(RenderEntity, &GlobalTransform, &DepthOfFieldSettings)>>,
     atoms: Extract<Query<(&AtomIndex, &AtomPosition)>>,
     bonds: Extract<Res<DrawnBonds>>,
+    cartoon: Extract<Res<CartoonShape>>,
     revision: Extract<Res<AtomRevision>>,
     mut orders: ResMut<DrawOrders>,
     layout: Res<DrawOrderLayout>,
@@ -75,12 +77,14 @@ pub fn extract_draw_orders(
     mut depths: Local<Vec<f32>>,
 ) {
     let atom_count = atoms.iter().len();
-    let count = (atom_count + bonds.0.len()) as u32;
+    // The primitives' order (render/draw/atoms.rs): atoms, cartoon nodes, bonds, segments.
+    let sphere_count = atom_count + cartoon.cartoon.nodes.len();
+    let count = (sphere_count + bonds.0.len() + cartoon.bonds.len()) as u32;
     let sorted_views: Vec<_> =
         cameras.iter().filter(|(_, _, dof)| matches!(dof.mode, DofMode::Coverage | DofMode::LensMask)).collect();
     orders.0.retain(|view, _| sorted_views.iter().any(|(v, _, _)| v == view));
     for (view, transform, _) in sorted_views {
-        let key = (transform.to_matrix().to_cols_array(), revision.geometry, revision.bonds, count);
+        let key = (transform.to_matrix().to_cols_array(), revision.geometry, revision.bonds, revision.cartoon, count);
         if orders.0.get(&view).is_some_and(|o| o.key == key) {
             continue;
         }
@@ -93,12 +97,14 @@ pub fn extract_draw_orders(
                 *d = forward.dot(position.0 - eye);
             }
         }
+        depths.extend(cartoon.cartoon.nodes.iter().map(|n| forward.dot(n.position - eye)));
         // Depth is linear: a bond's middle lies at the mean of its atoms' depths.
         let bond_depth = |b: &crate::representation::style::DrawnBond| {
             let [a, b] = b.atoms.map(|i| depths.get(i as usize).copied().unwrap_or(0.0));
             0.5 * (a + b)
         };
-        let order = sorter.back_to_front(depths.iter().copied().chain(bonds.0.iter().map(bond_depth)));
+        let all_bonds = bonds.0.iter().chain(&cartoon.bonds);
+        let order = sorter.back_to_front(depths.iter().copied().chain(all_bonds.map(bond_depth)));
         if orders.0.get(&view).is_none_or(|o| o.capacity < count) {
             let capacity = count.max(1);
             let buffer = device.create_buffer(&BufferDescriptor {
@@ -115,9 +121,9 @@ pub fn extract_draw_orders(
             orders.0.insert(view, GpuDrawOrder { buffer, capacity, count: 0, bind_group, key });
         }
         let gpu = orders.0.get_mut(&view).expect("inserted above");
-        // The sorter numbers bonds after the atoms, as the primitives are; the shaders tell
+        // The sorter numbers bonds after the spheres, as the primitives are; the shaders tell
         // them by their bit.
-        for entry in order.iter_mut().filter(|i| **i as usize >= atom_count) {
+        for entry in order.iter_mut().filter(|i| **i as usize >= sphere_count) {
             *entry |= BOND_ORDER_BIT;
         }
         if let Some(size) = std::num::NonZeroU64::new(4 * count as u64)

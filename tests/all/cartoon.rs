@@ -1,0 +1,231 @@
+//! The cartoon on the real renderer: the tube the GPU draws against an f64 ray cast of the
+//! scene's own spheres and cylinders (depth against sticks included), every depth-of-field mode
+//! against the reference, ambient occlusion on the tube, trajectory frames, and bad input.
+
+use super::support::{data, lens_mask_against_reference, linear, molfocus, pixel_ray, ray_sphere, standard_view};
+use bevy::math::{DVec3, Vec2, Vec3};
+use molfocus::headless::HeadlessRenderer;
+use molfocus::occlusion::OcclusionSettings;
+use molfocus::optics::{Lens, LookAt};
+use molfocus::pixels::quality::{psnr, ssim};
+use molfocus::render::{DofMode, FrameCapture, Shading};
+use molfocus::representation::style::Representation;
+use molfocus::scene::{AtomColor, AtomIndex, AtomPosition, AtomRadius, CartoonShape, DrawnBonds, Molecule};
+
+fn cartoon(rules: &[&str]) -> Representation {
+    let mut representation = Representation::default();
+    for text in std::iter::once(&"cartoon").chain(rules) {
+        representation.add(text).unwrap();
+    }
+    representation
+}
+
+/// Where the ray enters the cylinder of `radius` around a-b between its ends (the flat ends
+/// are not surfaces: spheres cap them), f64: the roots of |w + t u|² = r² for the parts w, u
+/// of origin - a and dir perpendicular to the axis.
+fn ray_cylinder(origin: DVec3, dir: DVec3, a: DVec3, b: DVec3, radius: f64) -> Option<(f64, f64)> {
+    let axis = (b - a).normalize();
+    let length = (b - a).length();
+    let w = (origin - a) - axis * (origin - a).dot(axis);
+    let u = dir - axis * dir.dot(axis);
+    let (qa, qb, qc) = (u.dot(u), 2.0 * w.dot(u), w.dot(w) - radius * radius);
+    let disc = qb * qb - 4.0 * qa * qc;
+    if disc < 0.0 || qa < 1e-18 {
+        return None;
+    }
+    let t = (-qb - disc.sqrt()) / (2.0 * qa);
+    let along = (origin + dir * t - a).dot(axis);
+    (t > 0.0 && (0.0..=length).contains(&along)).then_some((t, along / length))
+}
+
+/// The flat colour of what each pixel's ray meets first among the scene's spheres (atoms and
+/// cartoon nodes) and cylinders (bonds and cartoon segments, each half its end's colour).
+fn ray_cast(r: &mut HeadlessRenderer, look: &LookAt, width: u32, height: u32) -> Vec<Option<[u8; 3]>> {
+    let world = r.world_mut();
+    let mut spheres: Vec<(DVec3, f64, [u8; 3])> = Vec::new();
+    let mut query = world.query::<(&AtomIndex, &AtomPosition, &AtomRadius, &AtomColor)>();
+    let mut atoms: Vec<_> = query.iter(world).map(|(i, p, r, c)| (i.0, p.0, r.0, c.0)).collect();
+    atoms.sort_by_key(|a| a.0);
+    spheres.extend(atoms.iter().map(|a| (a.1.as_dvec3(), a.2 as f64, [a.3[0], a.3[1], a.3[2]])));
+    let shape = world.resource::<CartoonShape>();
+    for (node, color) in shape.cartoon.nodes.iter().zip(&shape.colors) {
+        spheres.push((node.position.as_dvec3(), node.radius as f64, [color[0], color[1], color[2]]));
+    }
+    let bonds: Vec<_> = world.resource::<DrawnBonds>().0.iter().chain(&shape.bonds).copied().collect();
+    assert!(!shape.bonds.is_empty() && spheres.len() > atoms.len());
+    let size = Vec2::new(width as f32, height as f32);
+    let mut out = Vec::with_capacity((width * height) as usize);
+    for y in 0..height {
+        for x in 0..width {
+            let (origin, dir) = pixel_ray(look, size, x, y);
+            let mut best: Option<(f64, [u8; 3])> = None;
+            let mut keep = |t: f64, color: [u8; 3]| {
+                if best.is_none_or(|(b, _)| t < b) {
+                    best = Some((t, color));
+                }
+            };
+            for &(centre, radius, color) in spheres.iter().filter(|s| s.1 > 0.0) {
+                if let (Some(t), _) = ray_sphere(origin, dir, centre, radius) {
+                    keep(t, color);
+                }
+            }
+            for bond in &bonds {
+                let [a, b] = bond.atoms.map(|i| spheres[i as usize]);
+                if let Some((t, along)) = ray_cylinder(origin, dir, a.0, b.0, bond.radius as f64) {
+                    keep(t, if along < 0.5 { a.2 } else { b.2 });
+                }
+            }
+            out.push(best.map(|b| b.1));
+        }
+    }
+    out
+}
+
+/// A close-up of adenylate kinase's core: strands with arrow heads, helices, coil.
+fn close_up() -> LookAt {
+    LookAt { eye: Vec3::new(-3.7, 9.6, 50.0), target: Vec3::new(-3.7, 9.6, 14.3), up: Vec3::Y, fov_y_degrees: 30.0 }
+}
+
+/// Every pixel of a sharp, flat close-up shows the colour of what an f64 ray cast of the same
+/// spheres and cylinders meets first: no cracks at the joints, tapers or arrow heads, and the
+/// sticks of the side chains in front of or behind the tube as their depth says.
+#[test]
+fn the_drawn_cartoon_is_the_ray_cast_one_with_sticks_in_depth() {
+    let (width, height) = (320, 180);
+    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
+    let mut r = HeadlessRenderer::new(width, height).unwrap();
+    r.set_camera(&close_up()).unwrap();
+    r.set_shading(Shading::Flat);
+    r.set_coloring(molfocus::scene::ColorScheme::SecondaryStructure);
+    r.set_style(cartoon(&["licorice:resname ARG LYS and not backbone"]));
+    r.set_molecule(Molecule::new("adk", loaded));
+    let frame = r.render().unwrap();
+    let expected = ray_cast(&mut r, &close_up(), width, height);
+    let (mut covered, mut wrong) = (0, 0);
+    for (i, want) in expected.iter().enumerate() {
+        let got = [frame.rgba[4 * i], frame.rgba[4 * i + 1], frame.rgba[4 * i + 2]];
+        let want = want.unwrap_or([0, 0, 0]);
+        covered += (want != [0, 0, 0]) as usize;
+        wrong += (got.iter().zip(&want).any(|(g, w)| g.abs_diff(*w) > 2)) as usize;
+    }
+    // Only pixels whose centre grazes a silhouette or a seam between two primitives' colours
+    // may go either way.
+    assert!(covered > width as usize * height as usize / 3, "{covered} pixels show the cartoon");
+    assert!(wrong * 200 < covered, "{wrong} of {covered} pixels differ from the ray cast");
+}
+
+/// The cartoon hides its residues' atoms (a spheres render covers far more) and a later style
+/// shows some of them beside it.
+#[test]
+fn the_cartoon_hides_its_atoms_unless_a_later_style_shows_them() {
+    let mut r = standard_view(320, 180);
+    r.set_shading(Shading::Flat);
+    let lit = |frame: &FrameCapture| frame.rgba.chunks(4).filter(|p| p[..3].iter().any(|&c| c > 0)).count();
+    r.set_style(Representation::default());
+    let spheres = lit(&r.render().unwrap());
+    r.set_style(cartoon(&[]));
+    let tube = lit(&r.render().unwrap());
+    r.set_style(cartoon(&["licorice:resid 100 to 160 and not backbone"]));
+    let both = lit(&r.render().unwrap());
+    assert!(tube * 2 < spheres && tube > 1000, "cartoon {tube} pixels, spheres {spheres}");
+    assert!(both > tube + 100, "side chains add pixels: {both} vs {tube}");
+}
+
+/// Depth of field in the strong standard view: coverage close to the 256-sample reference,
+/// lens-mask equal to the reference with its samples (lit and occluded too), nothing degraded.
+#[test]
+fn every_mode_blurs_the_cartoon_as_the_reference_does() {
+    let mut r = standard_view(320, 180);
+    r.set_style(cartoon(&[]));
+    r.set_coloring(molfocus::scene::ColorScheme::SecondaryStructure);
+    let lens = Lens { focus_distance: 120.0, aperture_radius: 30.0 };
+    let mut render = |r: &mut HeadlessRenderer, mode, samples| {
+        r.set_depth_of_field(Some(molfocus::render::DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
+        linear(&r.render().unwrap())
+    };
+    let reference = render(&mut r, DofMode::Reference, 256);
+    let coverage = render(&mut r, DofMode::Coverage, 1);
+    let (s, p) = (ssim(&coverage, &reference, None), psnr(&coverage, &reference, None));
+    assert!(s > 0.93 && p > 25.0, "coverage SSIM {s}, PSNR {p}");
+    r.set_ambient_occlusion(OcclusionSettings { enabled: true, ..Default::default() });
+    for shading in [Shading::Flat, Shading::Lit] {
+        r.set_shading(shading);
+        let (mask, differences, mean) = lens_mask_against_reference(&mut r, lens, 64);
+        assert!(mean < 0.25, "{shading:?}: mean absolute difference {mean} of 255");
+        let off = differences.chunks(4).filter(|px| px[..3].iter().any(|&d| d > 12.0)).count();
+        assert!(off <= 3, "{shading:?}: {off} pixels differ by more than 12 of 255");
+        let stats = mask.lens_mask.unwrap();
+        assert_eq!((stats.degraded_pixels, stats.lost_fragments), (0, 0), "{stats:?}");
+    }
+}
+
+/// Ambient occlusion reaches the tube: it darkens the sharp cartoon where the chain packs and
+/// leaves it nearly alone where it does not (a thin tube shadows little: a few percent).
+#[test]
+fn ambient_occlusion_shades_the_cartoon() {
+    let mut r = standard_view(320, 180);
+    r.set_shading(Shading::Flat);
+    r.set_style(cartoon(&[]));
+    let off = r.render().unwrap();
+    r.set_ambient_occlusion(OcclusionSettings { enabled: true, ..Default::default() });
+    let on = r.render().unwrap();
+    let darkening: Vec<u8> = on
+        .rgba
+        .chunks(4)
+        .zip(off.rgba.chunks(4))
+        .filter(|(_, b)| b[0] > 0)
+        .map(|(a, b)| b[0].saturating_sub(a[0]))
+        .collect();
+    let count = |f: &dyn Fn(u8) -> bool| darkening.iter().filter(|&&d| f(d)).count();
+    let (lit, shaded, open) = (darkening.len(), count(&|d| d > 8), count(&|d| d < 3));
+    assert!(shaded * 5 > lit && open * 10 > lit, "of {lit} pixels {shaded} darkened, {open} nearly not");
+}
+
+/// The tube follows the atoms: a frame's positions draw the cartoon a fresh renderer draws of
+/// a structure with the atoms there.
+#[test]
+fn the_cartoon_follows_each_frame() {
+    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
+    let mut frame = molfocus::trajectory::open(&data("adk_dims.dcd"), loaded.structure.atoms.len()).unwrap();
+    let mut positions = Vec::new();
+    frame.source.read_frame(60, &mut positions).unwrap();
+    // The first frame's secondary structure, as playback keeps it (the file has no records).
+    let molecule = Molecule::new("adk", loaded).with_secondary(molfocus::secondary::SecondarySource::Dssp);
+    let mut r = standard_view(240, 135);
+    r.set_style(cartoon(&[]));
+    let first = r.render().unwrap();
+    r.set_atom_positions(&positions);
+    let moved = r.render().unwrap();
+    let mut fresh = standard_view(240, 135);
+    fresh.set_style(cartoon(&[]));
+    fresh.set_molecule(molecule.with_positions(&positions));
+    assert!(moved.rgba != first.rgba, "frame 60 differs from the structure");
+    assert!(moved.rgba == fresh.render().unwrap().rgba);
+}
+
+/// A CA-only trace, a chain of one residue, residues without backbone atoms and a HELIX record
+/// for residues the file lacks: a cartoon where one can be drawn, a warning naming the record,
+/// never a panic.
+#[test]
+fn awkward_chains_draw_what_can_be_drawn() {
+    let path = data("cartoon_awkward.pdb");
+    let out = std::env::temp_dir().join("molfocus_cartoon_awkward.png");
+    let result = molfocus(&[
+        "render",
+        path.to_str().unwrap(),
+        "--style",
+        "cartoon",
+        "--width",
+        "160",
+        "--height",
+        "90",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(result.status.success(), "{stderr}");
+    assert!(stderr.contains("secondary-structure record") && !stderr.contains("panicked"), "{stderr}");
+    let image = image::open(&out).unwrap().to_rgba8();
+    let lit = image.pixels().filter(|p| p.0[..3].iter().any(|&c| c > 0)).count();
+    assert!(lit > 200, "the trace is drawn: {lit} pixels");
+}
