@@ -11,7 +11,7 @@ use crate::playback::{OpenTrajectoriesPlugin, OpenTrajectory};
 use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
 use crate::representation::style::Representation;
-use crate::scene::{AmbientOcclusion, LoadProblem, Molecule, MoleculeStyle, OcclusionTiming};
+use crate::scene::{AmbientOcclusion, LoadProblem, Molecule, MoleculeStyle, OcclusionTiming, OpeningLook};
 use crate::secondary::SecondarySource;
 use crate::selection::Selection;
 use crate::structure::{self, LoadError};
@@ -54,6 +54,9 @@ pub struct ViewerOptions {
     pub occlusion: OcclusionSettings,
     /// Styles to start with.
     pub style: Representation,
+    /// Whether each molecule opens in its own look ([`Representation::opening`]) rather than in
+    /// `style` (no `--style` given).
+    pub opening_look: bool,
 }
 
 /// Opens the window and runs the viewer until it is closed.
@@ -71,6 +74,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, OpenTrajectoriesPlugin, MoviePlugin, UiPlugin))
     .insert_resource(AmbientOcclusion(options.occlusion))
     .insert_resource(MoleculeStyle(options.style))
+    .insert_resource(OpeningLook(options.opening_look))
     .insert_resource(SecondaryChoice(options.secondary))
     .insert_resource(OcclusionTiming::Background)
     .insert_resource(InitialView {

@@ -149,9 +149,9 @@ def test_a_recorded_movie_has_the_frames_record_writes(tmp_path):
 
 
 def test_frame_points_the_camera_at_a_selection():
-    scene = mf.Scene(PDB).frame("resid 141")
+    scene = mf.Scene(PDB).style("spheres").frame("resid 141")
     image = scene.render(*SIZE, supersample=1)
-    # The residue fills the middle of the view.
+    # The residue's atoms fill the middle of the view.
     centre = image[SIZE[1] // 2 - 5: SIZE[1] // 2 + 5, SIZE[0] // 2 - 5: SIZE[0] // 2 + 5, :3]
     assert centre.max() > 0
 

@@ -71,6 +71,10 @@ pub struct StyleArgs {
     /// `sidechain and within 5 of resname ATP`).
     #[arg(long, value_name = "SELECTION")]
     pub highlight: Option<String>,
+    /// Whether these set up a measurement (`compare`): its fixed look, spheres and no occlusion,
+    /// where no option says otherwise, rather than the viewer's.
+    #[arg(skip)]
+    pub measuring: bool,
     /// Ambient occlusion.
     #[command(flatten)]
     pub occlusion: OcclusionArgs,
@@ -118,9 +122,10 @@ impl RepresentationArgs {
 /// Ambient occlusion, worked out per atom so that every depth-of-field mode shades it alike.
 #[derive(Args, Clone)]
 pub struct OcclusionArgs {
-    /// Per-atom ambient occlusion: crevices and pockets darkened by the atoms around them.
-    #[arg(long, value_enum, default_value_t = Switch::Off)]
-    pub ao: Switch,
+    /// Per-atom ambient occlusion: crevices and pockets darkened by the atoms around them (on
+    /// unless switched off; `compare` measures without it unless switched on).
+    #[arg(long, value_enum)]
+    pub ao: Option<Switch>,
     /// How far from an atom's surface other atoms shadow it, Å (0 to 20).
     #[arg(long, value_name = "ANGSTROM", default_value_t = crate::occlusion::DEFAULT_RADIUS_ANGSTROM, allow_hyphen_values = true)]
     pub ao_radius: f32,
@@ -139,10 +144,11 @@ pub enum Switch {
 }
 
 impl OcclusionArgs {
-    /// The occlusion settings these options ask for, their ranges checked.
-    pub fn settings(&self) -> Result<OcclusionSettings, Box<dyn Error>> {
+    /// The occlusion settings these options ask for (on where `--ao` is not given, unless
+    /// `measuring`), their ranges checked.
+    pub fn settings(&self, measuring: bool) -> Result<OcclusionSettings, Box<dyn Error>> {
         let settings = OcclusionSettings {
-            enabled: self.ao == Switch::On,
+            enabled: self.ao.map_or(!measuring, |ao| ao == Switch::On),
             radius_angstrom: self.ao_radius,
             strength: self.ao_strength,
         };
@@ -161,22 +167,26 @@ impl StyleArgs {
     /// Checks the style options' ranges; the error names the option.
     pub fn validate(&self) -> Result<(), Box<dyn Error>> {
         self.representation.representation()?;
-        self.occlusion.settings()?;
+        self.occlusion.settings(self.measuring)?;
         Ok(())
     }
 
-    /// Applies these to a renderer about to show `structure`.
+    /// Applies these to a renderer about to show `structure`: where no `--style` is given, the
+    /// structure's opening look (spheres when `measuring`).
     pub fn apply(&self, renderer: &mut HeadlessRenderer, structure: &Structure) -> Result<(), Box<dyn Error>> {
         renderer.set_shading(self.shading);
         renderer.set_background(self.background);
         renderer.set_coloring(self.color);
-        let representation = self.representation.representation()?;
+        let mut representation = self.representation.representation()?;
+        if self.representation.style.is_empty() && !self.measuring {
+            representation = Representation::opening(structure, representation.sizes);
+        }
         if let Some(problem) = representation.atom_styles(structure).1.first() {
             return Err(format!("--style: {problem}").into());
         }
         renderer.set_style(representation);
         renderer.set_focal_plane_overlay(self.focal_plane);
-        renderer.set_ambient_occlusion(self.occlusion.settings()?);
+        renderer.set_ambient_occlusion(self.occlusion.settings(self.measuring)?);
         if let Some(selection) = &self.highlight {
             let selection: Selection = selection.parse().map_err(|e| format!("--highlight: {e}"))?;
             let atoms = selection.atoms(structure).map_err(|e| format!("--highlight: {e}"))?;

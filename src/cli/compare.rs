@@ -191,7 +191,8 @@ fn row_of(rows: &[Row], mode: DofMode) -> &Row {
 }
 
 /// Renders the modes and prints their times and image quality.
-pub fn run(args: CompareArgs) -> Result<(), Box<dyn Error>> {
+pub fn run(mut args: CompareArgs) -> Result<(), Box<dyn Error>> {
+    args.scene.style.measuring = true;
     if args.frames == 0 || !(1..=crate::optics::MAX_SAMPLES).contains(&args.reference_samples) {
         return Err("--frames must be positive and --reference-samples 1..=65536".into());
     }

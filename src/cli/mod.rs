@@ -125,8 +125,9 @@ fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
         show_focal_plane: args.focal_plane,
         state_file: args.state_file,
         trajectory: args.traj,
-        occlusion: args.occlusion.settings()?,
+        occlusion: args.occlusion.settings(false)?,
         style: args.representation.representation()?,
+        opening_look: args.representation.style.is_empty(),
     });
     if exit.is_error() {
         return Err("the viewer stopped with an error".into());

@@ -45,7 +45,15 @@ impl ImageArgs {
     /// The molecule at `--frame` of `--traj` (or of `file`'s own models), or as it is.
     pub fn at_frame(&self, molecule: Molecule, file: Option<&Path>) -> Result<Molecule, Box<dyn Error>> {
         match (self.frame, self.traj.as_deref().or(file)) {
-            (Some(frame), Some(trajectory)) => at_trajectory_frame(molecule, trajectory, frame),
+            // The cartoon keeps the first frame's secondary structure, as playback and movies
+            // do: DSSP of the structure's own positions where the file has no records.
+            (Some(frame), Some(trajectory)) => {
+                let molecule = match molecule.structure.secondary {
+                    Some(_) => molecule,
+                    None => molecule.with_secondary(crate::secondary::SecondarySource::Dssp),
+                };
+                at_trajectory_frame(molecule, trajectory, frame)
+            }
             (Some(_), None) => Err("--frame needs --traj (a molecule handed over has no file of its own)".into()),
             (None, Some(_)) if self.traj.is_some() => Err("--traj needs --frame N (which frame to render)".into()),
             (None, _) => Ok(molecule),

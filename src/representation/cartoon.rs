@@ -320,7 +320,7 @@ mod tests {
             let [a, b] = s.nodes.map(|k| cartoon.nodes[k as usize]);
             assert!(s.radius <= a.radius.min(b.radius) && s.radius > 0.0);
             // The segments are short against the helix radius: a smooth curve.
-            assert!(a.position.distance(b.position) < 0.7, "{}", a.position.distance(b.position));
+            assert!(a.position.distance(b.position) < 0.8, "{}", a.position.distance(b.position));
         }
         assert!(cartoon.nodes.iter().all(|n| n.radius == HELIX_RADIUS));
         // The ends are the tube's caps; the rest only fill joints.

@@ -51,6 +51,9 @@ impl Style {
     }
 }
 
+/// The ligands of the opening look ([`Representation::opening`]).
+const OPENING_LIGANDS: &str = "ligand and not same residue as name CA";
+
 /// Ball-and-stick atoms, times their van der Waals radius.
 pub const BALL_AND_STICK_ATOM_SCALE: f32 = 0.25;
 /// Ball-and-stick bonds' radius, Å.
@@ -178,6 +181,25 @@ impl Representation {
     /// Whether any atom can be drawn with bonds.
     pub fn draws_bonds(&self) -> bool {
         self.base.draws_bonds() || self.rules.iter().any(|(s, _)| s.draws_bonds())
+    }
+
+    /// The look a structure opens in where no style is asked for, as Mol* and ChimeraX open
+    /// one: a structure with a protein or nucleic chain (two joined residues or more) as
+    /// cartoon, with its ligands (hetero residues other than water and ions) as ball-and-stick
+    /// and its ions as spheres, the rest (water) hidden; one without as spheres.
+    pub fn opening(structure: &Structure, sizes: StyleSizes) -> Representation {
+        let trace = super::cartoon::Trace::new(structure, &[], |_| true);
+        if !trace.runs.iter().any(|run| run.atoms.len() >= 2) {
+            return Representation { sizes, ..Default::default() };
+        }
+        // Only the rules that select something here, as `--style` asks of its own. A CA-only
+        // trace is `ligand` by VMD's rule (no N, C, O): its residues stay cartoon.
+        let rules = [(Style::BallAndStick, OPENING_LIGANDS), (Style::Spheres, "ion")]
+            .into_iter()
+            .map(|(style, text)| (style, text.parse::<Selection>().expect("the opening look's selections read")))
+            .filter(|(_, selection)| selection.atoms(structure).is_ok())
+            .collect();
+        Representation { base: Style::Cartoon, rules, sizes }
     }
 
     /// Whether any residue can be drawn as cartoon.
@@ -333,6 +355,40 @@ mod tests {
                 DrawnBond { atoms: [4, 5], radius: 0.25 },
             ]
         );
+    }
+
+    #[test]
+    fn polymers_open_as_cartoon_with_ligands_and_ions_and_the_rest_as_spheres() {
+        let mut b = crate::structure::StructureBuilder::with_capacity(8);
+        b.begin_chain_in_segment("A", "");
+        for number in 1..=2 {
+            b.begin_residue(crate::structure::ShortName::new("GLY"), number, None);
+            let p = glam::Vec3::new(number as f32 * 3.8, 0.0, 0.0);
+            b.push_atom(crate::structure::ShortName::new("CA"), crate::structure::Element::C, p, 0.0, false);
+        }
+        let polymer = b.finish(1);
+        let sizes = StyleSizes { radius_scale: 0.5, ..Default::default() };
+        let opening = Representation::opening(&polymer, sizes);
+        assert_eq!(opening.texts(), ["cartoon"], "no ligand, no ion");
+        assert_eq!(opening.sizes, sizes);
+        let mut b = crate::structure::StructureBuilder::with_capacity(8);
+        b.begin_chain_in_segment("A", "");
+        for (number, name, atom, element) in
+            [(1, "GLY", "CA", crate::structure::Element::C), (2, "GLY", "CA", crate::structure::Element::C)]
+                .into_iter()
+                .chain([(3, "ATP", "PG", crate::structure::Element::P), (4, "CA", "CA", crate::structure::Element::CA)])
+        {
+            b.begin_residue(crate::structure::ShortName::new(name), number, None);
+            let p = glam::Vec3::new(number as f32 * 3.8, 0.0, 0.0);
+            b.push_atom(crate::structure::ShortName::new(atom), element, p, 0.0, number > 2);
+        }
+        let opening = Representation::opening(&b.finish(1), sizes);
+        assert_eq!(opening.texts(), ["cartoon", &format!("ball-and-stick:{OPENING_LIGANDS}"), "spheres:ion"]);
+        let mut b = crate::structure::StructureBuilder::with_capacity(1);
+        b.begin_chain_in_segment("W", "");
+        b.begin_residue(crate::structure::ShortName::new("HOH"), 1, None);
+        b.push_atom(crate::structure::ShortName::new("O"), crate::structure::Element::O, glam::Vec3::ZERO, 0.0, true);
+        assert_eq!(Representation::opening(&b.finish(1), sizes), Representation { sizes, ..Default::default() });
     }
 
     #[test]

@@ -78,6 +78,12 @@ pub struct Coloring(pub ColorScheme);
 #[derive(Resource, Clone, Debug, Default, PartialEq, Deref, DerefMut)]
 pub struct MoleculeStyle(pub Representation);
 
+/// Whether each new molecule takes its opening look ([`Representation::opening`]: cartoon with
+/// ligands and ions for polymers, spheres otherwise), as the viewer does where no `--style` was
+/// given; off, the style stays what it was.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpeningLook(pub bool);
+
 /// The bonds the styles draw, for the renderer (and picking): a molecule-level list, not
 /// entities, 12 bytes a bond.
 #[derive(Resource, Clone, Debug, Default, PartialEq)]
@@ -182,6 +188,7 @@ impl Plugin for ScenePlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<Coloring>()
             .init_resource::<MoleculeStyle>()
+            .init_resource::<OpeningLook>()
             .init_resource::<DrawnBonds>()
             .init_resource::<Perceived>()
             .init_resource::<CartoonShape>()
@@ -197,7 +204,10 @@ impl Plugin for ScenePlugin {
             .add_systems(
                 PostUpdate,
                 (
-                    spawn_molecule.run_if(resource_exists_and_changed::<Molecule>).in_set(SceneSystems::Spawn),
+                    (take_opening_look, spawn_molecule)
+                        .chain()
+                        .run_if(resource_exists_and_changed::<Molecule>)
+                        .in_set(SceneSystems::Spawn),
                     restyle_atoms.run_if(style_inputs_changed).in_set(SceneSystems::Style),
                     measure_atom_bounds.after(SceneSystems::Style),
                     cartoon::build_cartoon.after(SceneSystems::Style),
@@ -242,6 +252,13 @@ fn spawn_molecule(world: &mut World) {
     let mut revision = world.resource_mut::<AtomRevision>();
     revision.geometry += 1;
     revision.colors += 1;
+}
+
+fn take_opening_look(molecule: Res<Molecule>, opening: Res<OpeningLook>, mut style: ResMut<MoleculeStyle>) {
+    if opening.0 {
+        let look = Representation::opening(&molecule.structure, style.sizes);
+        style.set_if_neq(MoleculeStyle(look));
+    }
 }
 
 fn style_inputs_changed(

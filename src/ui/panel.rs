@@ -222,6 +222,13 @@ fn style_controls(ui: &mut egui::Ui, style: &mut ResMut<MoleculeStyle>, selected
     {
         style.rules.clear();
     }
+    // A polymer opens as cartoon (scene::OpeningLook); one click gives every atom as a sphere.
+    if (style.base != Style::Spheres || !style.rules.is_empty())
+        && ui.small_button("every atom as spheres").on_hover_text("the space-filling look, no cartoon").clicked()
+    {
+        style.base = Style::Spheres;
+        style.rules.clear();
+    }
     let mut sizes = style.sizes;
     match base {
         Style::Spheres => {

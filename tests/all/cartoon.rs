@@ -139,7 +139,7 @@ fn every_mode_blurs_the_cartoon_as_the_reference_does() {
     r.set_style(cartoon(&[]));
     r.set_coloring(molfocus::scene::ColorScheme::SecondaryStructure);
     let lens = Lens { focus_distance: 120.0, aperture_radius: 30.0 };
-    let mut render = |r: &mut HeadlessRenderer, mode, samples| {
+    let render = |r: &mut HeadlessRenderer, mode, samples| {
         r.set_depth_of_field(Some(molfocus::render::DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
         linear(&r.render().unwrap())
     };

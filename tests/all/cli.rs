@@ -78,7 +78,8 @@ fn render_writes_the_png_it_is_asked_for() {
     let image = image::open(&out).unwrap().to_rgba8();
     assert_eq!(image.dimensions(), (200, 150));
     assert_eq!(image.get_pixel(0, 0).0, [10, 20, 30, 255], "background as given");
-    assert!(image.pixels().filter(|p| p.0 != [10, 20, 30, 255]).count() > 3000, "the molecule is drawn");
+    // Its opening look: the cartoon.
+    assert!(image.pixels().filter(|p| p.0 != [10, 20, 30, 255]).count() > 1000, "the molecule is drawn");
     std::fs::remove_dir_all(dir).unwrap();
 }
 

@@ -226,11 +226,11 @@ fn clicks_and_keys_in_the_real_window_select_and_refocus() {
     wait_for(&state_path, "K to add a keyframe", 30, |s| s.get("movie_keyframes").is_some_and(|v| v == "1"));
     xdotool(&display, &["key", "f"]);
     let picked = [next.parse::<usize>().unwrap(), residue];
+    // The molecule opens as cartoon, whose residues' atoms are hidden (radius 0): F frames
+    // their centres.
     let spheres = picked.iter().flat_map(|&r| {
         let range = structure.residues[r].atoms.clone();
-        structure.atoms[range.start as usize..range.end as usize]
-            .iter()
-            .map(|a| (a.position, a.element.vdw_radius_angstrom()))
+        structure.atoms[range.start as usize..range.end as usize].iter().map(|a| (a.position, 0.0))
     });
     let (centre, _) = molfocus::interact::orbit::sphere_around(spheres).unwrap();
     wait_for(&state_path, "F to frame the selection", 30, |s| {

@@ -59,18 +59,25 @@ pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Err
         size_of::<GpuBond>()
     );
     println!();
-    style_frames(oplsaa, (width, height), frames)
+    let styles = Style::ALL.map(|base| Representation { base, ..Default::default() });
+    style_frames("adk_oplsaa.pdb", oplsaa, &styles, (width, height), frames)
 }
 
-/// The sharp frame of each style against the spheres frame, drawn in turn.
-fn style_frames(oplsaa: Loaded, (width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
+/// The sharp frame of each style (the first: spheres) against the first's, drawn in turn.
+pub(super) fn style_frames(
+    name: &str,
+    loaded: Loaded,
+    styles: &[Representation],
+    (width, height): (u32, u32),
+    frames: usize,
+) -> Result<(), Box<dyn Error>> {
     let mut renderer = HeadlessRenderer::new(width, height)?;
-    let (centre, radius) = oplsaa.structure.bounding_sphere().unwrap_or_default();
+    let (centre, radius) = loaded.structure.bounding_sphere().unwrap_or_default();
+    let atoms = loaded.structure.atoms.len();
     renderer.set_camera(&LookAt::framing(centre, radius, 40.0, width as f32 / height as f32))?;
-    renderer.set_molecule(Molecule::new("adk_oplsaa.pdb", oplsaa));
-    println!("sharp frames of adk_oplsaa.pdb (47,681 atoms) at {width}x{height} on {}", device_name(&mut renderer));
+    renderer.set_molecule(Molecule::new(name, loaded));
+    println!("sharp frames of {name} ({atoms} atoms) at {width}x{height} on {}", device_name(&mut renderer));
     println!("{:<16} {:>10} {:>10}", "style", "ms", "/ spheres");
-    let styles = Style::ALL.map(|base| Representation { base, ..Default::default() });
     let mut times = vec![Vec::new(); styles.len()];
     renderer.set_benchmark_mode(true);
     for _ in 0..frames {
@@ -84,7 +91,7 @@ fn style_frames(oplsaa: Loaded, (width, height): (u32, u32), frames: usize) -> R
     let medians: Vec<Duration> = times.into_iter().map(median).collect();
     for (style, time) in styles.iter().zip(&medians) {
         let ratio = time.as_secs_f64() / medians[0].as_secs_f64();
-        println!("{:<16} {:>10.1} {ratio:>10.2}", style.base.name(), ms(*time));
+        println!("{:<16} {:>10.1} {ratio:>10.2}", style.texts().join(" "), ms(*time));
     }
     println!("(medians of {frames} rounds drawing each style in turn after one settling frame)");
     Ok(())

@@ -2,10 +2,11 @@
 //! times per resolution while the camera orbits; its subcommands measure one thing each, in
 //! their own modules (`suite`: the headline figures as one table; `readers`: the structure
 //! readers against gemmi; `occlusion`: what ambient occlusion costs; `bonds`: what sticks
-//! cost; `selections`: what atom selections cost; `secondary`: what DSSP costs; `playback`: trajectory playback; `record`:
+//! cost; `cartoon`: what the cartoon costs; `selections`: what atom selections cost; `secondary`: what DSSP costs; `playback`: trajectory playback; `record`:
 //! what movie recording adds). A benchmark prints numbers; it asserts nothing.
 
 mod bonds;
+mod cartoon;
 mod occlusion;
 mod playback;
 mod readers;
@@ -79,6 +80,9 @@ enum BenchCommand {
     /// What sticks cost: bond perception from 3 thousand to a million atoms, and the sharp
     /// frame of each style against spheres (at the first of --sizes).
     Bonds(FrameArgs),
+    /// What the cartoon costs: its trace and its per-frame tube from 214 to 3,000 residues,
+    /// and its sharp frame against spheres (at the first of --sizes).
+    Cartoon(FrameArgs),
     /// What atom selections cost: parse and evaluation times on a protein in water and on a
     /// water box.
     Selections,
@@ -130,6 +134,7 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
         Some(BenchCommand::Readers { files }) => readers::run(files),
         Some(BenchCommand::Occlusion(f)) => f.validate().and_then(|()| occlusion::run(f.sizes[0], f.frames.min(5))),
         Some(BenchCommand::Bonds(f)) => f.validate().and_then(|()| bonds::run(f.sizes[0], f.frames.min(15))),
+        Some(BenchCommand::Cartoon(f)) => f.validate().and_then(|()| cartoon::run(f.sizes[0], f.frames.min(15))),
         Some(BenchCommand::Selections) => selections::run(),
         Some(BenchCommand::Secondary) => secondary::run(),
         Some(BenchCommand::Playback { file, traj, replicate }) => {
