@@ -90,10 +90,10 @@ fn trace_atom(structure: &Structure, residue: u32) -> Option<(u32, f32)> {
         })
     };
     let hetero = structure.atoms.get(r.atoms.start as usize).is_some_and(|a| a.hetero);
-    if is_protein(structure, r) || !hetero {
-        if let Some(ca) = named("CA") {
-            return Some((ca, MAX_CA_STEP));
-        }
+    if (is_protein(structure, r) || !hetero)
+        && let Some(ca) = named("CA")
+    {
+        return Some((ca, MAX_CA_STEP));
     }
     if is_nucleic(structure, r) {
         return named("P").map(|p| (p, MAX_P_STEP));
