@@ -66,6 +66,8 @@ pub fn write_state_file(
             let t = orbit.target;
             let _ = writeln!(text, "camera_target {:.4},{:.4},{:.4}", t.x, t.y, t.z);
             let _ = writeln!(text, "camera_distance {:.4}", orbit.distance);
+            let f = orbit.rotation * Vec3::NEG_Z;
+            let _ = writeln!(text, "camera_forward {:.6},{:.6},{:.6}", f.x, f.y, f.z);
         }
     }
     if text == file.written {

@@ -23,15 +23,17 @@ pub struct SceneArgs {
     /// Image height, pixels.
     #[arg(long, default_value_t = 720)]
     pub height: u32,
-    /// Camera position, Å (default: framing the molecule from +z).
+    /// Camera position, Å (default: the molecule's oriented view, along its smallest principal
+    /// axis with its longest across the image; `compare`: framing it from +z).
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     pub eye: Option<Vec3>,
     /// Point looked at, Å (default: the molecule's centre).
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     pub target: Option<Vec3>,
-    /// Camera up vector (default: +Y).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, default_value = "0,1,0", allow_hyphen_values = true)]
-    pub up: Vec3,
+    /// Camera up vector (default: the oriented view's, or +Y where --eye is given or `compare`
+    /// measures).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub up: Option<Vec3>,
     /// Vertical field of view, degrees.
     #[arg(long, value_name = "DEGREES_VERTICAL", default_value_t = DEFAULT_FOV_Y_DEGREES, allow_hyphen_values = true)]
     pub fov: f32,
@@ -285,15 +287,22 @@ pub fn check_samples(samples: Option<i64>, mode: DofMode) -> Result<u32, Box<dyn
 }
 
 impl SceneArgs {
-    /// The camera: as given, with what is missing framed on the molecule.
+    /// The camera: as given, with what is missing framed on the molecule (its oriented view,
+    /// or from +z when measuring).
     pub fn look_at(&self, structure: &Structure) -> Result<LookAt, Box<dyn Error>> {
         self.validate()?;
-        let (centre, radius) = structure.bounding_sphere().unwrap_or((Vec3::ZERO, 10.0));
         let aspect = self.width as f32 / self.height.max(1) as f32;
-        let framed = LookAt::framing(centre, radius + 2.0, self.fov, aspect);
-        let target = self.target.unwrap_or(centre);
+        let framed = match self.style.measuring {
+            false => opening_view(structure, self.fov, aspect),
+            true => {
+                let (centre, radius) = structure.bounding_sphere().unwrap_or((Vec3::ZERO, 10.0));
+                LookAt::framing(centre, radius + 2.0, self.fov, aspect)
+            }
+        };
+        let target = self.target.unwrap_or(framed.target);
         let eye = self.eye.unwrap_or(target + (framed.eye - framed.target));
-        let look = LookAt { eye, target, up: self.up, fov_y_degrees: self.fov };
+        let up = self.up.unwrap_or(if self.eye.is_some() { Vec3::Y } else { framed.up });
+        let look = LookAt { eye, target, up, fov_y_degrees: self.fov };
         look.validate().map_err(with_flag)?;
         Ok(look)
     }
@@ -324,6 +333,15 @@ impl SceneArgs {
         renderer.set_molecule(molecule);
         Ok(())
     }
+}
+
+/// A structure's first view where no camera is given (the viewer's, `render`'s, `record`'s):
+/// oriented along its solute's principal axes ([`LookAt::orienting`], 2 Å left for what is
+/// drawn around the atoms' centres).
+pub fn opening_view(structure: &Structure, fov_y_degrees: f32, aspect: f32) -> LookAt {
+    let points = crate::selection::words::solute_positions(structure);
+    LookAt::orienting(&points, 2.0, fov_y_degrees, aspect)
+        .unwrap_or_else(|| LookAt::framing(Vec3::ZERO, 10.0, fov_y_degrees, aspect))
 }
 
 fn parse_numbers<const N: usize>(s: &str) -> Result<[f32; N], String> {

@@ -131,9 +131,8 @@ fn load_script(
                 )
                 .into());
             }
-            let (centre, radius) = structure.bounding_sphere().unwrap_or((Vec3::ZERO, 10.0));
             let aspect = args.width as f32 / args.height.max(1) as f32;
-            let start = LookAt::framing(centre, radius + 2.0, DEFAULT_FOV_Y_DEGREES, aspect);
+            let start = super::args::opening_view(structure, DEFAULT_FOV_Y_DEGREES, aspect);
             let aperture_radius = match (args.aperture, args.f_number) {
                 (Some(a), _) if a.is_finite() && a >= 0.0 => a,
                 (None, Some(n)) if n.is_finite() && n > 0.0 => {

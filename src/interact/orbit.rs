@@ -171,29 +171,35 @@ fn fov_and_aspect(projection: &Projection, camera: &Camera) -> (f32, f32) {
 pub struct FrameAtoms;
 
 /// Frames a new molecule (its structure's coordinates) or, on [`FrameAtoms`], the atoms where
-/// they are, and puts the focal plane through the centre.
+/// they are, in its oriented view (along the smallest principal axis of the atoms not in
+/// water, the longest across the window: PyMOL's `orient`), and puts the focal plane through
+/// the centre.
 fn frame_new_molecule(
     mut commands: Commands,
     molecule: Option<Res<Molecule>>,
     mut requests: MessageReader<FrameAtoms>,
-    atoms: Query<(&AtomPosition, &AtomRadius)>,
+    entities: Res<MoleculeEntities>,
+    atoms: Query<&AtomPosition>,
     mut cameras: Query<(Entity, &mut OrbitCamera, &Projection, &Camera, Option<&mut DepthOfFieldSettings>)>,
 ) {
     let requested = requests.read().count() > 0;
     let Some(molecule) = molecule else { return };
-    let sphere = if requested {
-        sphere_around(atoms.iter().map(|(p, r)| (p.0, r.0)))
-    } else if molecule.is_changed() {
-        // Leave room for the atoms' radii around their centres.
-        molecule.structure.bounding_sphere().map(|(c, r)| (c, r + 2.0))
-    } else {
+    if !requested && !molecule.is_changed() {
         return;
+    }
+    let solute = crate::selection::words::solute_atoms(&molecule.structure);
+    let points: Vec<Vec3> = if requested {
+        let now = |i: &u32| Some(atoms.get(*entities.atoms.get(*i as usize)?).ok()?.0);
+        solute.iter().filter_map(now).collect()
+    } else {
+        solute.iter().map(|&i| molecule.structure.atoms[i as usize].position).collect()
     };
-    let Some((centre, radius)) = sphere else { return };
     for (entity, mut orbit, projection, camera, dof) in &mut cameras {
-        commands.entity(entity).remove::<OrbitFlight>();
         let (fov, aspect) = fov_and_aspect(projection, camera);
-        *orbit = OrbitCamera::from_look_at(&LookAt::framing(centre, radius, fov, aspect));
+        // Room for the atoms' radii around their centres.
+        let Some(look) = LookAt::orienting(&points, 2.0, fov, aspect) else { continue };
+        commands.entity(entity).remove::<OrbitFlight>();
+        *orbit = OrbitCamera::from_look_at(&look);
         if let Some(mut dof) = dof {
             dof.lens.focus_distance = orbit.distance;
         }

@@ -1,6 +1,6 @@
-//! Camera and lens maths, plain Rust: the look-at pinhole camera, the thin lens and its
-//! circle of confusion, the coverage function, the lens-averaged normal and the lens sample
-//! patterns.
+//! Camera and lens maths, plain Rust: the look-at pinhole camera and a structure's oriented
+//! first view, the thin lens and its circle of confusion, the coverage function, the
+//! lens-averaged normal and the lens sample patterns.
 
 pub mod camera;
 pub mod coverage;
@@ -9,6 +9,7 @@ pub mod error;
 pub mod lens;
 pub mod lens_average;
 pub mod lens_pattern;
+pub mod orient;
 
 pub use camera::{DEFAULT_FOV_Y_DEGREES, LookAt, NEAR_PLANE_ANGSTROM};
 pub use coverage::{SHARP_COC_INVERSE, disc_overlap, lens_coverage};

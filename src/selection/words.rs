@@ -2,6 +2,7 @@
 //! (and in `docs/selections.md`'s table), following VMD's definitions where VMD has one.
 
 use crate::structure::{Atom, Residue, Structure};
+use glam::Vec3;
 
 /// A field that holds text, matched against words, globs or regular expressions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -224,6 +225,19 @@ pub const WATER_NAMES: &[&str] = &[
     "H2O", "HHO", "OHH", "HOH", "OH2", "SOL", "WAT", "TIP", "TIP2", "TIP3", "TIP4", "TIP5", "SPC", "SPCE", "T3P",
     "T4P", "T5P", "D2O", "DOD",
 ];
+
+/// The atoms neither in water nor ions, by which a structure is oriented and framed (every atom
+/// where there is nothing else: a water box), by structure index.
+pub fn solute_atoms(structure: &Structure) -> Vec<u32> {
+    let wet = |r: &Residue| WATER_NAMES.contains(&r.name.as_str()) || ION_NAMES.contains(&r.name.as_str());
+    let solute: Vec<u32> = structure.residues.iter().filter(|r| !wet(r)).flat_map(|r| r.atoms.clone()).collect();
+    if solute.is_empty() { (0..structure.atoms.len() as u32).collect() } else { solute }
+}
+
+/// The positions of [`solute_atoms`], as the structure has them.
+pub fn solute_positions(structure: &Structure) -> Vec<Vec3> {
+    solute_atoms(structure).into_iter().map(|i| structure.atoms[i as usize].position).collect()
+}
 
 /// Monatomic ion residue names: VMD's `ion` macro (AL BA CA CAL CD CES CLA CL CO CS CU CU1 CUA
 /// HG IN IOD K MG MN3 MO3 MO4 MO5 MO6 NA NAW OC7 PB POT PT RB SOD TB TL WO4 YB ZN ZN1 ZN2), with

@@ -79,15 +79,20 @@ fn xdotool(display: &str, args: &[&str]) -> String {
 
 /// The view depth of a point at height `z` from the first view of a molecule, which looks
 /// down -z from +z (LookAt::framing).
-fn depth_from_home(z: f32, state: &HashMap<String, String>) -> f32 {
-    let target: Vec<f32> = state["camera_target"].split(',').map(|v| v.parse().unwrap()).collect();
-    target[2] + number(state, "camera_distance") - z
+/// The view depth of `point` from the camera's home pose, as the state reports the pose (the
+/// viewer opens in the molecule's oriented view, not from +z).
+fn depth_from_home(point: bevy::math::Vec3, state: &HashMap<String, String>) -> f32 {
+    let vector = |key: &str| {
+        let v: Vec<f32> = state[key].split(',').map(|v| v.parse().unwrap()).collect();
+        bevy::math::Vec3::from_slice(&v)
+    };
+    vector("camera_forward").dot(point - vector("camera_target")) + number(state, "camera_distance")
 }
 
 fn centroid_depth_from_home(structure: &Structure, residue: usize, state: &HashMap<String, String>) -> f32 {
     let atoms = &structure.atoms
         [structure.residues[residue].atoms.start as usize..structure.residues[residue].atoms.end as usize];
-    depth_from_home(atoms.iter().map(|a| a.position.z).sum::<f32>() / atoms.len() as f32, state)
+    depth_from_home(atoms.iter().map(|a| a.position).sum::<bevy::math::Vec3>() / atoms.len() as f32, state)
 }
 
 /// The real app on its own X server, ready for input.
@@ -157,10 +162,7 @@ fn clicks_and_keys_in_the_real_window_select_and_refocus() {
     // The viewer opens with coverage depth of field, autofocus holding the molecule's centre
     // (its bounding box's) while nothing is selected.
     assert_eq!((first["residues"].as_str(), first["dof"].as_str()), ("-", "coverage"));
-    let (low, high) = structure
-        .atoms
-        .iter()
-        .fold((f32::INFINITY, f32::NEG_INFINITY), |(low, high), a| (low.min(a.position.z), high.max(a.position.z)));
+    let (low, high) = structure.bounds().unwrap();
     let centre = depth_from_home((low + high) * 0.5, &first);
     let first = wait_for(&state_path, "autofocus on the molecule's centre", 30, |s| {
         s.get("autofocus_target").and_then(|t| t.parse::<f32>().ok()).is_some_and(|t| (t - centre).abs() < 0.05)
@@ -295,8 +297,8 @@ fn a_typed_selection_of_atoms_selects_and_focuses_in_the_real_window() {
     let residues: Vec<String> = atoms.residues(&structure).iter().map(u32::to_string).collect();
     let state = viewer.wait_for("the typed selection", |s| s.get("residues").is_some_and(|r| *r == residues.join(",")));
     assert_eq!(state["selection"], text);
-    let z = atoms.indices().map(|i| structure.atoms[i as usize].position.z).sum::<f32>() / atoms.len() as f32;
-    let centroid = depth_from_home(z, &state);
+    let sum = atoms.indices().map(|i| structure.atoms[i as usize].position).sum::<bevy::math::Vec3>();
+    let centroid = depth_from_home(sum / atoms.len() as f32, &state);
     viewer.wait_for("autofocus on the selected atoms' centroid", |s| {
         s.get("autofocus_target").and_then(|t| t.parse::<f32>().ok()).is_some_and(|t| (t - centroid).abs() < 0.05)
     });
