@@ -44,6 +44,8 @@ pub struct ViewerOptions {
     pub select: Option<Selection>,
     /// Where every opened molecule's secondary structure comes from.
     pub secondary: SecondarySource,
+    /// Whether it is assigned afresh for every trajectory frame.
+    pub secondary_per_frame: bool,
     /// Whether the focal-plane overlay starts on.
     pub show_focal_plane: bool,
     /// Report the viewer's state to this file whenever it changes (`state_file`).
@@ -76,6 +78,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     .insert_resource(MoleculeStyle(options.style))
     .insert_resource(OpeningLook(options.opening_look))
     .insert_resource(SecondaryChoice(options.secondary))
+    .insert_resource(crate::scene::SecondaryPerFrame(options.secondary_per_frame))
     .insert_resource(OcclusionTiming::Background)
     .insert_resource(InitialView {
         mode: options.dof,

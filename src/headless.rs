@@ -315,6 +315,12 @@ impl HeadlessRenderer {
         self.app.world_mut().insert_resource(AmbientOcclusion(settings));
     }
 
+    /// Assigns the secondary structure afresh for every frame (`--ss-per-frame`), or keeps the
+    /// structure's.
+    pub fn set_secondary_per_frame(&mut self, on: bool) {
+        self.app.world_mut().insert_resource(crate::scene::SecondaryPerFrame(on));
+    }
+
     /// Draws atoms and bonds in these styles, at these sizes.
     pub fn set_style(&mut self, representation: Representation) {
         self.app.world_mut().insert_resource(MoleculeStyle(representation));

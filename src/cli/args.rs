@@ -65,6 +65,10 @@ pub struct StyleArgs {
     /// file's records (DSSP where it has none), or DSSP whatever the file says.
     #[arg(long, value_enum, default_value_t = SecondarySource::File)]
     pub ss: SecondarySource,
+    /// Assign the secondary structure by DSSP afresh for every trajectory frame (the cartoon and
+    /// `--color ss` follow it), rather than keeping the first frame's.
+    #[arg(long)]
+    pub ss_per_frame: bool,
     /// Show the focal plane as the viewer's overlay does: a cyan line where it cuts the atoms,
     /// a cyan wash over what lies behind it.
     #[arg(long)]
@@ -188,6 +192,7 @@ impl StyleArgs {
         }
         renderer.set_style(representation);
         renderer.set_focal_plane_overlay(self.focal_plane);
+        renderer.set_secondary_per_frame(self.ss_per_frame);
         renderer.set_ambient_occlusion(self.occlusion.settings(self.measuring)?);
         if let Some(selection) = &self.highlight {
             let selection: Selection = selection.parse().map_err(|e| format!("--highlight: {e}"))?;

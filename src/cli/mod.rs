@@ -69,6 +69,10 @@ struct ViewArgs {
     /// ss`): the file's records (DSSP where it has none), or DSSP whatever the file says.
     #[arg(long, value_enum, default_value_t = SecondarySource::File)]
     ss: SecondarySource,
+    /// Assign the secondary structure by DSSP afresh for every trajectory frame (the cartoon and
+    /// `--color ss` follow it; the panel switches it), rather than keeping the first frame's.
+    #[arg(long)]
+    ss_per_frame: bool,
     /// Start with the focal-plane overlay on.
     #[arg(long)]
     focal_plane: bool,
@@ -122,6 +126,7 @@ fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
         aperture: args.aperture,
         select,
         secondary: args.ss,
+        secondary_per_frame: args.ss_per_frame,
         show_focal_plane: args.focal_plane,
         state_file: args.state_file,
         trajectory: args.traj,

@@ -7,11 +7,13 @@ pub mod cartoon;
 pub mod components;
 pub mod occlusion;
 pub mod palette;
+pub mod secondary;
 
 pub use cartoon::CartoonShape;
 pub use components::*;
 pub use occlusion::{AmbientOcclusion, AtomOcclusion, OcclusionTiming};
 pub use palette::{ColorScheme, Palette, highlighted};
+pub use secondary::{FrameSecondary, SecondaryPerFrame};
 
 use crate::representation::cartoon::Trace;
 use crate::representation::style::{AtomStyles, DrawnBond, Representation};
@@ -192,6 +194,8 @@ impl Plugin for ScenePlugin {
             .init_resource::<DrawnBonds>()
             .init_resource::<Perceived>()
             .init_resource::<CartoonShape>()
+            .init_resource::<SecondaryPerFrame>()
+            .init_resource::<FrameSecondary>()
             .init_resource::<AtomRevision>()
             .init_resource::<MoleculeEntities>()
             .init_resource::<LoadProblem>()
@@ -208,6 +212,7 @@ impl Plugin for ScenePlugin {
                         .chain()
                         .run_if(resource_exists_and_changed::<Molecule>)
                         .in_set(SceneSystems::Spawn),
+                    secondary::assign_frame_secondary.after(SceneSystems::Spawn).before(SceneSystems::Style),
                     restyle_atoms.run_if(style_inputs_changed).in_set(SceneSystems::Style),
                     measure_atom_bounds.after(SceneSystems::Style),
                     cartoon::build_cartoon.after(SceneSystems::Style),
@@ -266,8 +271,13 @@ fn style_inputs_changed(
     coloring: Res<Coloring>,
     style: Res<MoleculeStyle>,
     highlight: Res<Highlight>,
+    frame_secondary: Res<FrameSecondary>,
 ) -> bool {
-    molecule.is_some_and(|m| m.is_changed()) || coloring.is_changed() || style.is_changed() || highlight.is_changed()
+    molecule.is_some_and(|m| m.is_changed())
+        || coloring.is_changed()
+        || style.is_changed()
+        || highlight.is_changed()
+        || frame_secondary.is_changed()
 }
 
 fn restyle_atoms(
@@ -279,19 +289,25 @@ fn restyle_atoms(
     mut perceived: ResMut<Perceived>,
     mut drawn: ResMut<DrawnBonds>,
     mut cartoon: ResMut<CartoonShape>,
+    frame_secondary: Res<FrameSecondary>,
     mut atoms: Query<(&AtomIndex, &AtomElement, &mut AtomColor, &mut AtomRadius)>,
 ) {
     let Some(molecule) = molecule else { return };
     let structure = &molecule.structure;
     let reshaped = molecule.is_changed() || style.is_changed();
+    // This frame's secondary structure (`--ss-per-frame`), or the structure's.
+    let secondary = match &frame_secondary.0 {
+        Some(frame) if frame.len() == structure.residues.len() => frame.clone(),
+        _ => perceived.secondary(structure).to_vec(),
+    };
     // A rule that selects nothing here restyles nothing (the command line reports it).
     let mut styles = AtomStyles::default();
     if !style.rules.is_empty() || style.draws_cartoon() {
         styles = style.atom_styles(structure).0;
     }
-    if reshaped {
+    if reshaped || frame_secondary.is_changed() {
         let trace = if style.draws_cartoon() {
-            Trace::new(structure, perceived.secondary(structure), |a| styles.cartoon[a as usize])
+            Trace::new(structure, &secondary, |a| styles.cartoon[a as usize])
         } else {
             Trace::default()
         };
@@ -303,7 +319,7 @@ fn restyle_atoms(
         styles.join_side_chains(perceived.bonds(structure), |a| on_trace[a as usize]);
     }
     let style_of = |i: usize| styles.styles.get(i).copied().unwrap_or(style.base);
-    let palette = Palette::new(structure, coloring.0);
+    let palette = Palette::with_secondary(structure, coloring.0, secondary);
     let mut highlighted_atom = vec![false; structure.atoms.len()];
     for &a in &highlight.0 {
         if let Some(flag) = highlighted_atom.get_mut(a as usize) {

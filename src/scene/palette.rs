@@ -124,8 +124,19 @@ pub struct Palette<'a> {
 }
 
 impl<'a> Palette<'a> {
-    /// Colours for `structure` by `scheme`.
+    /// Colours for `structure` by `scheme`, its secondary structure the file's (DSSP's where
+    /// it has none).
     pub fn new(structure: &'a Structure, scheme: ColorScheme) -> Self {
+        let secondary = match scheme {
+            ColorScheme::SecondaryStructure => secondary_structure(structure, SecondarySource::File).0,
+            _ => Vec::new(),
+        };
+        Self::with_secondary(structure, scheme, secondary)
+    }
+
+    /// Colours for `structure` by `scheme`, with this secondary structure (by residue index: a
+    /// trajectory frame's, `--ss-per-frame`).
+    pub fn with_secondary(structure: &'a Structure, scheme: ColorScheme, secondary: Vec<SecondaryStructure>) -> Self {
         let b_range = if scheme == ColorScheme::BFactor {
             structure
                 .atoms
@@ -134,10 +145,7 @@ impl<'a> Palette<'a> {
         } else {
             (0.0, 0.0)
         };
-        let secondary = match scheme {
-            ColorScheme::SecondaryStructure => secondary_structure(structure, SecondarySource::File).0,
-            _ => Vec::new(),
-        };
+        let secondary = if scheme == ColorScheme::SecondaryStructure { secondary } else { Vec::new() };
         Self { structure, scheme, b_range, secondary }
     }
 
@@ -153,7 +161,9 @@ impl<'a> Palette<'a> {
                 diverging(if hi > lo { (atom.b_factor - lo) / (hi - lo) } else { 0.5 })
             }
             ColorScheme::SecondaryStructure if atom.hetero => atom.element.cpk_color(),
-            ColorScheme::SecondaryStructure => secondary_structure_color(self.secondary[atom.residue as usize]),
+            ColorScheme::SecondaryStructure => {
+                secondary_structure_color(self.secondary.get(atom.residue as usize).copied().unwrap_or_default())
+            }
             ColorScheme::Uniform(rgb) => rgb,
         };
         [rgb[0], rgb[1], rgb[2], 255]

@@ -8,7 +8,7 @@
 
 use crate::spatial::Grid;
 use crate::structure::{SecondaryStructure, Structure};
-use glam::{DVec3, Vec4};
+use glam::{DVec3, Vec3, Vec4};
 use std::ops::ControlFlow;
 
 /// Hydrogen bonds weaker than this do not count, kcal/mol.
@@ -86,25 +86,22 @@ struct Ladder {
     j: std::collections::VecDeque<usize>,
 }
 
-fn atom(structure: &Structure, residue: usize, names: &[&str]) -> Option<DVec3> {
+fn atom(structure: &Structure, positions: &[Vec3], residue: usize, names: &[&str]) -> Option<DVec3> {
     let range = &structure.residues[residue].atoms;
     names.iter().find_map(|name| {
-        structure.atoms[range.start as usize..range.end as usize]
-            .iter()
-            .find(|a| a.name.as_str() == *name)
-            .map(|a| a.position.as_dvec3())
+        (range.start..range.end)
+            .find(|&i| structure.atoms[i as usize].name.as_str() == *name)
+            .map(|i| positions[i as usize].as_dvec3())
     })
 }
 
-fn backbones(structure: &Structure) -> Vec<Backbone> {
+fn backbones(structure: &Structure, positions: &[Vec3]) -> Vec<Backbone> {
     let mut out: Vec<Backbone> = Vec::new();
     for (index, residue) in structure.residues.iter().enumerate() {
-        let (Some(n), Some(ca), Some(c), Some(o)) = (
-            atom(structure, index, &["N"]),
-            atom(structure, index, &["CA"]),
-            atom(structure, index, &["C"]),
-            atom(structure, index, &["O", "OT1", "O1", "OC1"]),
-        ) else {
+        let atom = |names: &[&str]| atom(structure, positions, index, names);
+        let (Some(n), Some(ca), Some(c), Some(o)) =
+            (atom(&["N"]), atom(&["CA"]), atom(&["C"]), atom(&["O", "OT1", "O1", "OC1"]))
+        else {
             continue;
         };
         let previous = out.last().filter(|p| {
@@ -143,7 +140,17 @@ fn gap(b: usize, a: usize) -> usize {
 /// DSSP's assignment for every residue of `structure`, by residue index; residues without a
 /// complete backbone (N, CA, C, O) are coil and split their chain.
 pub fn assign(structure: &Structure) -> Vec<SecondaryStructure> {
-    let residues = backbones(structure);
+    let positions: Vec<Vec3> = structure.atoms.iter().map(|a| a.position).collect();
+    assign_at(structure, &positions)
+}
+
+/// DSSP's assignment with the atoms at `positions` (structure order, as many as atoms): a
+/// trajectory frame's (`--ss-per-frame`).
+pub fn assign_at(structure: &Structure, positions: &[Vec3]) -> Vec<SecondaryStructure> {
+    if positions.len() != structure.atoms.len() {
+        return vec![SecondaryStructure::Coil; structure.residues.len()];
+    }
+    let residues = backbones(structure, positions);
     let n = residues.len();
     let mut out = vec![SecondaryStructure::Coil; structure.residues.len()];
     if n == 0 {
@@ -358,6 +365,22 @@ pub fn assign(structure: &Structure) -> Vec<SecondaryStructure> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn an_assignment_at_other_positions_is_the_assignment_of_the_moved_structure() {
+        let mut structure =
+            crate::structure::load_path(std::path::Path::new("tests/data/adk_open.pdb")).unwrap().structure;
+        let positions: Vec<glam::Vec3> =
+            structure.atoms.iter().map(|a| a.position * if a.residue < 100 { 1.0 } else { 1.03 }).collect();
+        let before = super::assign(&structure);
+        let at = super::assign_at(&structure, &positions);
+        for (atom, &p) in structure.atoms.iter_mut().zip(&positions) {
+            atom.position = p;
+        }
+        assert_eq!(at, super::assign(&structure));
+        assert!(at != before, "stretching half the protein by 3% breaks some of its hydrogen bonds");
+        assert!(super::assign_at(&structure, &positions[1..]).iter().all(|s| *s == SecondaryStructure::Coil));
+    }
+
     use super::*;
     use crate::structure::{Element, ShortName, StructureBuilder};
 

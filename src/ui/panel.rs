@@ -9,7 +9,9 @@ use crate::occlusion::MAX_RADIUS_ANGSTROM;
 use crate::playback::{OpeningTrajectory, Playback};
 use crate::render::{DepthOfFieldSettings, DofMode, LensMaskReadout, MoleculeView, Shading};
 use crate::representation::style::Style;
-use crate::scene::{AmbientOcclusion, AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, MoleculeStyle};
+use crate::scene::{
+    AmbientOcclusion, AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, MoleculeStyle, SecondaryPerFrame,
+};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 
@@ -36,7 +38,12 @@ pub fn side_panel(
     mut state: ResMut<PanelState>,
     molecule: Option<Res<Molecule>>,
     problem: Res<LoadProblem>,
-    (mut coloring, mut style, mut occlusion): (ResMut<Coloring>, ResMut<MoleculeStyle>, ResMut<AmbientOcclusion>),
+    (mut coloring, mut style, mut occlusion, mut per_frame): (
+        ResMut<Coloring>,
+        ResMut<MoleculeStyle>,
+        ResMut<AmbientOcclusion>,
+        ResMut<SecondaryPerFrame>,
+    ),
     mut views: Query<ViewControls>,
     mut selected: ResMut<SelectedAtoms>,
     mut open: MessageWriter<OpenFile>,
@@ -72,6 +79,12 @@ pub fn side_panel(
             if let Some(playback) = trajectory.as_mut() {
                 ui.separator();
                 playback::playback_section(ui, playback, &mut commands);
+                let mut on = per_frame.0;
+                ui.checkbox(&mut on, "secondary structure per frame")
+                    .on_hover_text("DSSP afresh for every frame: the cartoon and the ss colours follow it");
+                if on != per_frame.0 {
+                    per_frame.0 = on;
+                }
             } else if opening.is_some() {
                 ui.separator();
                 ui.label("opening the trajectory…");

@@ -203,6 +203,38 @@ fn the_cartoon_follows_each_frame() {
     assert!(moved.rgba == fresh.render().unwrap().rgba);
 }
 
+/// `--ss-per-frame`: each frame's own DSSP assignment shapes and colours the cartoon (a fresh
+/// scene of the atoms there, assigned there, is the same picture), where by default the first
+/// frame's holds.
+#[test]
+fn secondary_structure_per_frame_follows_the_atoms() {
+    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
+    let mut frame = molfocus::trajectory::open(&data("adk_dims.dcd"), loaded.structure.atoms.len()).unwrap();
+    let mut positions = Vec::new();
+    frame.source.read_frame(97, &mut positions).unwrap();
+    let molecule = Molecule::new("adk", loaded);
+    let first = molfocus::secondary::dssp::assign(&molecule.structure);
+    let moved = molecule.clone().with_positions(&positions);
+    let last = molfocus::secondary::dssp::assign(&moved.structure);
+    assert!(first != last, "the test needs a frame whose assignment differs");
+    let scene = |per_frame: bool| {
+        let mut r = standard_view(240, 135);
+        r.set_style(cartoon(&[]));
+        r.set_coloring(molfocus::scene::ColorScheme::SecondaryStructure);
+        r.set_secondary_per_frame(per_frame);
+        r.render().unwrap();
+        r.set_atom_positions(&positions);
+        r.render().unwrap()
+    };
+    let mut fresh = standard_view(240, 135);
+    fresh.set_style(cartoon(&[]));
+    fresh.set_coloring(molfocus::scene::ColorScheme::SecondaryStructure);
+    fresh.set_molecule(moved.with_secondary(molfocus::secondary::SecondarySource::Dssp));
+    let own = fresh.render().unwrap();
+    assert!(scene(true).rgba == own.rgba, "per frame: the frame's own assignment");
+    assert!(scene(false).rgba != own.rgba, "by default the first frame's holds");
+}
+
 /// A CA-only trace, a chain of one residue, residues without backbone atoms and a HELIX record
 /// for residues the file lacks: a cartoon where one can be drawn, a warning naming the record,
 /// never a panic.
