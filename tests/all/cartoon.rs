@@ -159,6 +159,44 @@ fn every_mode_blurs_the_cartoon_as_the_reference_does() {
     }
 }
 
+/// A tube seen end-on, in focus at its middle and blurred before and behind: its joints' spheres
+/// have no shells (their cylinders' bands hold the blur) and no cores once blurred. Its light
+/// stays near the reference's: coverage keeps about seven tenths of it here (the bands of a
+/// tube seen end-on are short on the screen), where shells at every joint gave four times too
+/// much.
+#[test]
+fn a_blurred_tube_seen_end_on_keeps_its_coverage() {
+    let mut b = molfocus::structure::StructureBuilder::with_capacity(12);
+    b.begin_chain("A");
+    for i in 0..12 {
+        b.begin_residue(molfocus::structure::ShortName::new("GLY"), i + 1, None);
+        let p = Vec3::new(0.0, 0.0, -3.8 * i as f32);
+        b.push_atom(molfocus::structure::ShortName::new("CA"), molfocus::structure::Element::C, p, 0.0, false);
+    }
+    let loaded = molfocus::structure::Loaded {
+        structure: b.finish(1),
+        format: molfocus::structure::Format::Pdb,
+        warnings: vec![],
+    };
+    let look = LookAt { eye: Vec3::new(0.0, 0.0, 30.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 20.0 };
+    let mut r = HeadlessRenderer::new(160, 160).unwrap();
+    r.set_camera(&look).unwrap();
+    r.set_shading(Shading::Flat);
+    r.set_coloring(molfocus::scene::ColorScheme::Uniform([255; 3]));
+    r.set_style(cartoon(&[]));
+    r.set_molecule(Molecule::new("rod", loaded));
+    let lens = Lens { focus_distance: 60.0, aperture_radius: 2.0 };
+    let light = |r: &mut HeadlessRenderer, mode, samples| {
+        r.set_depth_of_field(Some(molfocus::render::DepthOfFieldSettings::new(mode, lens, samples))).unwrap();
+        linear(&r.render().unwrap()).rgb.iter().map(|p| p[0] as f64).sum::<f64>()
+    };
+    let reference = light(&mut r, DofMode::Reference, 256);
+    let coverage = light(&mut r, DofMode::Coverage, 1);
+    assert!(reference > 50.0, "the rod is in the picture: {reference}");
+    let ratio = coverage / reference;
+    assert!((0.5..1.5).contains(&ratio), "coverage {coverage} against the reference's {reference}");
+}
+
 /// Ambient occlusion reaches the tube: it darkens the sharp cartoon where the chain packs and
 /// leaves it nearly alone where it does not (a thin tube shadows little: a few percent).
 #[test]

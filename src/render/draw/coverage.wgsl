@@ -43,12 +43,15 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
     let atom = instance;
     let sphere = view_sphere(atom);
     let c = atom_coc(sphere);
-    if c >= sphere.w {
-        // Blurred past its own radius: no part of the atom is seen by the whole lens.
+    let sharp = c <= SHARP_COC_RATIO * sphere.w;
+    // Blurred past its own radius: no part of the atom is seen by the whole lens. A cartoon's
+    // joint once blurred at all: its segments' cores and bands hold the tube (the crease it
+    // fills is under the blur), and its own core would show through their blur as a speck.
+    if c >= sphere.w || (is_joint(atom) && !sharp) {
         return culled_vertex(atom);
     }
     // The quad bounds the core, d <= r - c, which is all that fs_core draws.
-    let core = select(sphere.w - c, sphere.w, c <= SHARP_COC_RATIO * sphere.w);
+    let core = select(sphere.w - c, sphere.w, sharp);
     return impostor_vertex(atom, vertex_index, sphere, core);
 }
 
