@@ -51,7 +51,11 @@ impl Style {
     }
 }
 
-/// The ligands of the opening look ([`Representation::opening`]).
+/// The nucleotides' bases (with their sugar ring, which the backbone curve through P passes
+/// by) in the opening look ([`Representation::opening`]), as Mol* and ChimeraX show them beside
+/// the tube.
+const OPENING_BASES: &str = "nucleic and not hydrogen and (not backbone or name C3' C4')";
+/// The ligands of the opening look.
 const OPENING_LIGANDS: &str = "ligand and not same residue as name CA";
 
 /// Ball-and-stick atoms, times their van der Waals radius.
@@ -185,8 +189,9 @@ impl Representation {
 
     /// The look a structure opens in where no style is asked for, as Mol* and ChimeraX open
     /// one: a structure with a protein or nucleic chain (two joined residues or more) as
-    /// cartoon, with its ligands (hetero residues other than water and ions) as ball-and-stick
-    /// and its ions as spheres, the rest (water) hidden; one without as spheres.
+    /// cartoon, with its nucleotides' bases as licorice, its ligands (hetero residues other
+    /// than water and ions) as ball-and-stick and its ions as spheres, the rest (water) hidden;
+    /// one without as spheres.
     pub fn opening(structure: &Structure, sizes: StyleSizes) -> Representation {
         let trace = super::cartoon::Trace::new(structure, &[], |_| true);
         if !trace.runs.iter().any(|run| run.atoms.len() >= 2) {
@@ -194,7 +199,7 @@ impl Representation {
         }
         // Only the rules that select something here, as `--style` asks of its own. A CA-only
         // trace is `ligand` by VMD's rule (no N, C, O): its residues stay cartoon.
-        let rules = [(Style::BallAndStick, OPENING_LIGANDS), (Style::Spheres, "ion")]
+        let rules = [(Style::Licorice, OPENING_BASES), (Style::BallAndStick, OPENING_LIGANDS), (Style::Spheres, "ion")]
             .into_iter()
             .map(|(style, text)| (style, text.parse::<Selection>().expect("the opening look's selections read")))
             .filter(|(_, selection)| selection.atoms(structure).is_ok())

@@ -273,6 +273,32 @@ fn secondary_structure_per_frame_follows_the_atoms() {
     assert!(scene(false).rgba != own.rgba, "by default the first frame's holds");
 }
 
+/// A nucleic acid opens as a tube through its P atoms (every P on the curve) with its bases as
+/// sticks beside it.
+#[test]
+fn nucleic_acids_open_as_a_tube_through_their_phosphates_with_their_bases() {
+    let loaded = molfocus::structure::load_path(&data("rna_1k5i.pdb")).unwrap();
+    let molecule = Molecule::new("rna", loaded);
+    let structure = &molecule.structure.clone();
+    let opening = Representation::opening(structure, Default::default());
+    assert_eq!(opening.base, molfocus::representation::style::Style::Cartoon);
+    assert!(opening.texts()[1].starts_with("licorice:nucleic"), "{:?}", opening.texts());
+    let trace = molfocus::representation::cartoon::Trace::new(structure, &[], |_| true);
+    let phosphates = structure.atoms.iter().filter(|a| a.name.as_str() == "P").count();
+    assert_eq!(trace.atoms().count(), phosphates);
+    assert!(trace.atoms().all(|a| structure.atoms[a as usize].name.as_str() == "P"));
+    let mut r = standard_view(160, 90);
+    r.set_camera(&molfocus::cli::args::opening_view(structure, 40.0, 16.0 / 9.0)).unwrap();
+    r.set_shading(Shading::Flat);
+    let lit = |r: &mut HeadlessRenderer| r.render().unwrap().rgba.chunks(4).filter(|p| p[0] > 0).count();
+    r.set_molecule(molecule);
+    r.set_style(cartoon(&[]));
+    let tube = lit(&mut r);
+    r.set_style(opening);
+    let with_bases = lit(&mut r);
+    assert!(tube > 300 && with_bases > tube + 300, "tube {tube} pixels, with bases {with_bases}");
+}
+
 /// A CA-only trace, a chain of one residue, residues without backbone atoms and a HELIX record
 /// for residues the file lacks: a cartoon where one can be drawn, a warning naming the record,
 /// never a panic.
