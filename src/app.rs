@@ -11,7 +11,9 @@ use crate::playback::{OpenTrajectoriesPlugin, OpenTrajectory};
 use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
 use crate::representation::style::Representation;
-use crate::scene::{AmbientOcclusion, LoadProblem, Molecule, MoleculeStyle, OcclusionTiming, OpeningLook};
+use crate::scene::{
+    AmbientOcclusion, ColorScheme, Coloring, LoadProblem, Molecule, MoleculeStyle, OcclusionTiming, OpeningLook,
+};
 use crate::secondary::SecondarySource;
 use crate::selection::Selection;
 use crate::structure::{self, LoadError};
@@ -76,6 +78,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     .add_plugins((crate::MolfocusPlugins, FocusPlugin, InteractPlugin, OpenTrajectoriesPlugin, MoviePlugin, UiPlugin))
     .insert_resource(AmbientOcclusion(options.occlusion))
     .insert_resource(MoleculeStyle(options.style))
+    .insert_resource(Coloring(ColorScheme::Auto))
     .insert_resource(OpeningLook(options.opening_look))
     .insert_resource(SecondaryChoice(options.secondary))
     .insert_resource(crate::scene::SecondaryPerFrame(options.secondary_per_frame))

@@ -54,10 +54,11 @@ pub struct StyleArgs {
     /// Background colour, sRGB 0-255.
     #[arg(long, value_name = "R,G,B", value_parser = parse_rgb, default_value = "0,0,0")]
     pub background: [u8; 3],
+    /// auto (carbon by chain, the rest by element; the default, `compare`'s is element) |
     /// element | chain | residue | bfactor | ss (secondary structure) | R,G,B (one sRGB colour
     /// for all atoms).
-    #[arg(long, value_name = "SCHEME", value_parser = parse_color_scheme, default_value = "element")]
-    pub color: ColorScheme,
+    #[arg(long, value_name = "SCHEME", value_parser = parse_color_scheme)]
+    pub color: Option<ColorScheme>,
     /// Styles and sizes.
     #[command(flatten)]
     pub representation: RepresentationArgs,
@@ -182,7 +183,8 @@ impl StyleArgs {
     pub fn apply(&self, renderer: &mut HeadlessRenderer, structure: &Structure) -> Result<(), Box<dyn Error>> {
         renderer.set_shading(self.shading);
         renderer.set_background(self.background);
-        renderer.set_coloring(self.color);
+        let default = if self.measuring { ColorScheme::Element } else { ColorScheme::Auto };
+        renderer.set_coloring(self.color.unwrap_or(default));
         let mut representation = self.representation.representation()?;
         if self.representation.style.is_empty() && !self.measuring {
             representation = Representation::opening(structure, representation.sizes);
@@ -382,7 +384,7 @@ pub fn parse_color_scheme(s: &str) -> Result<ColorScheme, String> {
     }
     parse_rgb(s)
         .map(ColorScheme::Uniform)
-        .map_err(|_| format!("unknown colouring {s:?}: use element, chain, residue, bfactor, ss or R,G,B"))
+        .map_err(|_| format!("unknown colouring {s:?}: use auto, element, chain, residue, bfactor, ss or R,G,B"))
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! Plain functions of the structure, so they are tested without a GPU or an ECS.
 
 use crate::secondary::{SecondarySource, secondary_structure};
-use crate::structure::{Residue, SecondaryStructure, Structure};
+use crate::structure::{Atom, Element, Residue, SecondaryStructure, Structure};
 
 /// How atoms are coloured.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -21,11 +21,16 @@ pub enum ColorScheme {
     SecondaryStructure,
     /// One sRGB colour for every atom.
     Uniform([u8; 3]),
+    /// As ChimeraX's and Mol*'s first look colours: carbon (and a polymer's backbone
+    /// phosphorus) by chain, and so the cartoon, which takes its CA's (P's) colour; every other
+    /// element by element.
+    Auto,
 }
 
 impl ColorScheme {
     /// The schemes with a name, by that name.
-    pub const NAMED: [(&'static str, ColorScheme); 5] = [
+    pub const NAMED: [(&'static str, ColorScheme); 6] = [
+        ("auto", ColorScheme::Auto),
         ("element", ColorScheme::Element),
         ("chain", ColorScheme::Chain),
         ("residue", ColorScheme::ResidueType),
@@ -42,6 +47,7 @@ impl ColorScheme {
             ColorScheme::BFactor => "bfactor",
             ColorScheme::SecondaryStructure => "ss",
             ColorScheme::Uniform(_) => "uniform",
+            ColorScheme::Auto => "auto",
         }
     }
 }
@@ -149,12 +155,20 @@ impl<'a> Palette<'a> {
         Self { structure, scheme, b_range, secondary }
     }
 
+    fn chain_color(&self, atom: &Atom) -> [u8; 3] {
+        CHAIN_COLORS[self.structure.residue_of(atom).chain as usize % CHAIN_COLORS.len()]
+    }
+
     /// The colour of atom `atom_index`, sRGB with alpha.
     pub fn color(&self, atom_index: usize) -> [u8; 4] {
         let atom = &self.structure.atoms[atom_index];
         let rgb = match self.scheme {
             ColorScheme::Element => atom.element.cpk_color(),
-            ColorScheme::Chain => CHAIN_COLORS[self.structure.residue_of(atom).chain as usize % CHAIN_COLORS.len()],
+            ColorScheme::Chain => self.chain_color(atom),
+            ColorScheme::Auto if atom.element == Element::C || (atom.name.as_str() == "P" && !atom.hetero) => {
+                self.chain_color(atom)
+            }
+            ColorScheme::Auto => atom.element.cpk_color(),
             ColorScheme::ResidueType => residue_type_color(self.structure.residue_of(atom)),
             ColorScheme::BFactor => {
                 let (lo, hi) = self.b_range;
@@ -198,6 +212,28 @@ mod tests {
         assert_eq!(&b.color(0)[..3], &[0x21, 0x66, 0xAC]);
         assert_eq!(&b.color(1)[..3], &[0xB2, 0x18, 0x2B]);
         assert_eq!(Palette::new(&s, ColorScheme::Uniform([1, 2, 3])).color(1), [1, 2, 3, 255]);
+        let mut b = StructureBuilder::default();
+        for chain in ["A", "B"] {
+            b.begin_chain(chain);
+            b.begin_residue(ShortName::new("DA"), 1, None);
+            for (name, element, hetero) in [
+                ("N1", Element::N, false),
+                ("CA", Element::C, false),
+                ("P", Element::P, false),
+                ("P", Element::P, true),
+            ] {
+                b.push_atom(ShortName::new(name), element, Vec3::ZERO, 0.0, hetero);
+            }
+        }
+        let nucleic = b.finish(1);
+        let auto = Palette::new(&nucleic, ColorScheme::Auto);
+        let (chain, element) =
+            (Palette::new(&nucleic, ColorScheme::Chain), Palette::new(&nucleic, ColorScheme::Element));
+        // Carbon and a polymer's phosphorus by chain, the rest (a ligand's phosphorus too) by element.
+        for (i, by_chain) in [false, true, true, false].into_iter().cycle().take(8).enumerate() {
+            assert_eq!(auto.color(i), if by_chain { chain.color(i) } else { element.color(i) }, "atom {i}");
+        }
+        assert_ne!(auto.color(1), auto.color(5), "chains apart");
         let mut helix = s.clone();
         helix.secondary = Some(vec![SecondaryStructure::AlphaHelix, SecondaryStructure::Strand]);
         let ss = Palette::new(&helix, ColorScheme::SecondaryStructure);
