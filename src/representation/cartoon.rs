@@ -76,6 +76,9 @@ pub struct TraceRun {
 pub struct Trace {
     /// The runs, chain by chain.
     pub runs: Vec<TraceRun>,
+    /// Per nucleotide on the curve, its P and its sugar's C4': where a tether joins bases drawn
+    /// beside the tube to it, as ChimeraX tethers them.
+    pub tethers: Vec<[u32; 2]>,
 }
 
 /// The atom a residue's curve runs through, and the longest step to the next one: CA for a
@@ -107,6 +110,7 @@ impl Trace {
     /// too far from the previous one, ends a run.
     pub fn new(structure: &Structure, secondary: &[SecondaryStructure], drawn: impl Fn(u32) -> bool) -> Trace {
         let mut runs = Vec::new();
+        let mut tethers = Vec::new();
         for chain in &structure.chains {
             let mut run = TraceRun::default();
             let mut previous: Option<(Vec3, f32)> = None;
@@ -124,11 +128,17 @@ impl Trace {
                 }
                 run.atoms.push(atom);
                 run.pieces.push(Piece::of(secondary.get(residue as usize).copied().unwrap_or_default()));
+                let r = &structure.residues[residue as usize];
+                let sugar = (r.atoms.start..r.atoms.end)
+                    .find(|&i| matches!(structure.atoms[i as usize].name.as_str(), "C4'" | "C4*"));
+                if let Some(sugar) = sugar.filter(|_| step == MAX_P_STEP) {
+                    tethers.push([atom, sugar]);
+                }
                 previous = Some((position, step));
             }
             runs.extend((!run.atoms.is_empty()).then_some(run));
         }
-        Trace { runs }
+        Trace { runs, tethers }
     }
 
     /// Every trace atom.
@@ -169,6 +179,8 @@ pub struct Cartoon {
     pub nodes: Vec<CartoonNode>,
     /// The cylinders between them.
     pub segments: Vec<CartoonSegment>,
+    /// Each trace atom and the node at it (the curve passes through it), by trace atom.
+    trace_nodes: Vec<[u32; 2]>,
 }
 
 /// Centripetal Catmull-Rom (Barry-Goldman's pyramid with knots spaced by the square root of the
@@ -201,11 +213,19 @@ fn span_radius(a: Piece, b: Piece, t: f32) -> f32 {
 }
 
 impl Cartoon {
+    /// The node the curve has at trace atom `atom`, if the atom is on it.
+    pub fn node_at(&self, atom: u32) -> Option<u32> {
+        // Trace atoms come in structure order, chain by chain.
+        let k = self.trace_nodes.binary_search_by_key(&atom, |pair| pair[0]).ok()?;
+        Some(self.trace_nodes[k][1])
+    }
+
     /// The tube through the trace atoms at `position(atom)` (their current positions: a
     /// trajectory frame's), into `self` (its vectors reused).
     pub fn build(&mut self, trace: &Trace, position: impl Fn(u32) -> Vec3) {
         self.nodes.clear();
         self.segments.clear();
+        self.trace_nodes.clear();
         for run in &trace.runs {
             let points: Vec<Vec3> = run.atoms.iter().map(|&a| position(a)).collect();
             let last = points.len() - 1;
@@ -223,6 +243,7 @@ impl Cartoon {
                 // An arrow head is its strand's, whole.
                 let arrow = a == Piece::Strand && b != Piece::Strand;
                 let n = SEGMENTS_PER_RESIDUE * if a == b { 1 } else { TAPER_REFINEMENT };
+                self.trace_nodes.push([run.atoms[span], self.nodes.len() as u32]);
                 for k in 0..n {
                     let t = k as f32 / n as f32;
                     let atom = if 2 * k < n || arrow { run.atoms[span] } else { run.atoms[span + 1] };
@@ -236,6 +257,7 @@ impl Cartoon {
                 }
             }
             let (radius, atom) = (run.pieces[last].radius(), run.atoms[last]);
+            self.trace_nodes.push([atom, self.nodes.len() as u32]);
             self.nodes.push(CartoonNode { position: points[last], radius, atom, joint: false });
             let count = self.nodes.len() as u32;
             for k in first..count - 1 {
@@ -402,6 +424,15 @@ mod tests {
         let lengths: Vec<usize> = trace.runs.iter().map(|r| r.atoms.len()).collect();
         assert_eq!(lengths, [3, 2]);
         assert_eq!(trace.runs[1].atoms, [4, 9]);
+        // Each nucleotide's P tethers its sugar's C4'; the curve has a node at every P.
+        assert_eq!(trace.tethers, [[4, 6], [9, 11]]);
+        let mut cartoon = Cartoon::default();
+        cartoon.build(&trace, |a| structure.atoms[a as usize].position);
+        for p in [4, 9] {
+            let node = cartoon.nodes[cartoon.node_at(p).unwrap() as usize];
+            assert_eq!((node.position, node.atom), (structure.atoms[p as usize].position, p));
+        }
+        assert_eq!(cartoon.node_at(5), None);
         assert!(trace.runs.iter().all(|r| r.pieces.iter().all(|&p| p == Piece::Coil)));
     }
 }

@@ -4,7 +4,7 @@
 //! movies. The renderer, picking and ambient occlusion read [`CartoonShape`] beside the atoms:
 //! its nodes are spheres numbered after the structure's atoms, its segments bonds between them.
 
-use super::{AtomColor, AtomPosition, AtomRevision, MoleculeEntities};
+use super::{AtomColor, AtomPosition, AtomRadius, AtomRevision, MoleculeEntities};
 use crate::occlusion::Occlusion;
 use crate::representation::cartoon::{Cartoon, Trace};
 use crate::representation::style::DrawnBond;
@@ -24,7 +24,8 @@ pub struct CartoonShape {
     /// Per node, its ambient occlusion ([`Occlusion::pack_snorm8`]).
     pub occlusion: Vec<u32>,
     /// The segments as bonds between primitives: node `k` is primitive `atoms + k`, after the
-    /// structure's atoms, as the GPU buffers number them.
+    /// structure's atoms, as the GPU buffers number them. Then the tethers of bases drawn
+    /// beside the tube: a stick from a sugar's C4' to its P's node.
     pub bonds: Vec<DrawnBond>,
 }
 
@@ -48,7 +49,7 @@ pub fn build_cartoon(
     mut shape: ResMut<CartoonShape>,
     mut revision: ResMut<AtomRevision>,
     entities: Res<MoleculeEntities>,
-    atoms: Query<(&AtomPosition, &AtomColor)>,
+    atoms: Query<(&AtomPosition, &AtomColor, &AtomRadius)>,
     mut built: Local<Option<(u64, u64, u64)>>,
 ) {
     let key = (shape.trace_revision, revision.geometry, revision.colors);
@@ -61,15 +62,23 @@ pub fn build_cartoon(
     }
     let atom = |a: u32| entities.atoms.get(a as usize).and_then(|&e| atoms.get(e).ok());
     let shape = &mut *shape;
-    shape.cartoon.build(&shape.trace, |a| atom(a).map_or(Vec3::ZERO, |(p, _)| p.0));
+    shape.cartoon.build(&shape.trace, |a| atom(a).map_or(Vec3::ZERO, |(p, _, _)| p.0));
     let nodes = &shape.cartoon.nodes;
     shape.colors.clear();
-    shape.colors.extend(nodes.iter().map(|n| atom(n.atom).map_or([255; 4], |(_, c)| c.0)));
+    shape.colors.extend(nodes.iter().map(|n| atom(n.atom).map_or([255; 4], |(_, c, _)| c.0)));
     // A new frame keeps the occlusion shown until the new one is worked out, as the atoms do.
     shape.occlusion.resize(nodes.len(), Occlusion::NONE.pack_snorm8());
     let first = entities.atoms.len() as u32;
     shape.bonds.clear();
     let segments = shape.cartoon.segments.iter();
     shape.bonds.extend(segments.map(|s| DrawnBond { atoms: s.nodes.map(|k| first + k), radius: s.radius }));
+    // A drawn sugar (its base shown beside the tube) is tethered at the radius it is drawn at.
+    for &[p, sugar] in &shape.trace.tethers {
+        let (Some(node), Some((_, _, radius))) = (shape.cartoon.node_at(p), atom(sugar)) else { continue };
+        let radius = radius.0.min(shape.cartoon.nodes[node as usize].radius);
+        if radius > 0.0 {
+            shape.bonds.push(DrawnBond { atoms: [sugar, first + node], radius });
+        }
+    }
     revision.cartoon += 1;
 }

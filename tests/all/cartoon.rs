@@ -274,7 +274,7 @@ fn secondary_structure_per_frame_follows_the_atoms() {
 }
 
 /// A nucleic acid opens as a tube through its P atoms (every P on the curve) with its bases as
-/// sticks beside it.
+/// sticks beside it, each sugar tethered to the tube.
 #[test]
 fn nucleic_acids_open_as_a_tube_through_their_phosphates_with_their_bases() {
     let loaded = molfocus::structure::load_path(&data("rna_1k5i.pdb")).unwrap();
@@ -297,6 +297,10 @@ fn nucleic_acids_open_as_a_tube_through_their_phosphates_with_their_bases() {
     r.set_style(opening);
     let with_bases = lit(&mut r);
     assert!(tube > 300 && with_bases > tube + 300, "tube {tube} pixels, with bases {with_bases}");
+    // Each drawn sugar is tethered to its P's node on the tube.
+    let shape = r.world_mut().resource::<CartoonShape>();
+    let tethers = shape.bonds.len() - shape.cartoon.segments.len();
+    assert_eq!(tethers, phosphates);
 }
 
 /// A CA-only trace, a chain of one residue, residues without backbone atoms and a HELIX record
