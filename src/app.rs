@@ -182,12 +182,12 @@ fn select_initially(
     commands.remove_resource::<InitialSelection>();
 }
 
-/// Loads files asked for in the panel or dropped on the window. A file that fails keeps the
-/// current molecule on screen and shows why.
 /// Where the viewer takes every opened molecule's secondary structure from (`--ss`).
 #[derive(Resource, Clone, Copy)]
 struct SecondaryChoice(SecondarySource);
 
+/// Loads files asked for in the panel or dropped on the window. A file that fails keeps the
+/// current molecule on screen and shows why.
 fn open_requested_files(
     mut commands: Commands,
     mut requests: MessageReader<OpenFile>,

@@ -342,12 +342,11 @@ impl SceneArgs {
     }
 }
 
-/// A structure's first view where no camera is given (the viewer's, `render`'s, `record`'s):
-/// oriented along its solute's principal axes ([`LookAt::orienting`], 2 Å left for what is
-/// drawn around the atoms' centres).
+/// A structure's first view where no camera is given ([`LookAt::opening`] of its solute), as
+/// the viewer opens it.
 pub fn opening_view(structure: &Structure, fov_y_degrees: f32, aspect: f32) -> LookAt {
     let points = crate::selection::words::solute_positions(structure);
-    LookAt::orienting(&points, 2.0, fov_y_degrees, aspect)
+    LookAt::opening(&points, fov_y_degrees, aspect)
         .unwrap_or_else(|| LookAt::framing(Vec3::ZERO, 10.0, fov_y_degrees, aspect))
 }
 

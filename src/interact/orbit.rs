@@ -171,9 +171,9 @@ fn fov_and_aspect(projection: &Projection, camera: &Camera) -> (f32, f32) {
 pub struct FrameAtoms;
 
 /// Frames a new molecule (its structure's coordinates) or, on [`FrameAtoms`], the atoms where
-/// they are, in its oriented view (along the smallest principal axis of the atoms not in
-/// water, the longest across the window: PyMOL's `orient`), and puts the focal plane through
-/// the centre.
+/// they are, in its opening view (`LookAt::opening`: along the smallest principal axis of the
+/// atoms neither water nor ions, the longest across the window, PyMOL's `orient`), and puts
+/// the focal plane through the centre.
 fn frame_new_molecule(
     mut commands: Commands,
     molecule: Option<Res<Molecule>>,
@@ -187,17 +187,16 @@ fn frame_new_molecule(
     if !requested && !molecule.is_changed() {
         return;
     }
-    let solute = crate::selection::words::solute_atoms(&molecule.structure);
+    use crate::selection::words::{solute_atoms, solute_positions};
     let points: Vec<Vec3> = if requested {
-        let now = |i: &u32| Some(atoms.get(*entities.atoms.get(*i as usize)?).ok()?.0);
-        solute.iter().filter_map(now).collect()
+        let now = |i: u32| Some(atoms.get(*entities.atoms.get(i as usize)?).ok()?.0);
+        solute_atoms(&molecule.structure).into_iter().filter_map(now).collect()
     } else {
-        solute.iter().map(|&i| molecule.structure.atoms[i as usize].position).collect()
+        solute_positions(&molecule.structure)
     };
     for (entity, mut orbit, projection, camera, dof) in &mut cameras {
         let (fov, aspect) = fov_and_aspect(projection, camera);
-        // Room for the atoms' radii around their centres.
-        let Some(look) = LookAt::orienting(&points, 2.0, fov, aspect) else { continue };
+        let Some(look) = LookAt::opening(&points, fov, aspect) else { continue };
         commands.entity(entity).remove::<OrbitFlight>();
         *orbit = OrbitCamera::from_look_at(&look);
         if let Some(mut dof) = dof {

@@ -9,6 +9,10 @@ use glam::{DMat3, DVec3, Vec3};
 /// view in its tighter direction.
 const FILL_MARGIN: f32 = 1.1;
 
+/// Room left around atom centres for what is drawn about them (a van der Waals radius, a
+/// cartoon's width), Å.
+const DRAWN_RADIUS: f32 = 2.0;
+
 /// The eigenvalues (descending) and unit eigenvectors of a symmetric 3x3 matrix, by cyclic
 /// Jacobi rotations (Golub & Van Loan, Algorithm 8.4.3): each rotation zeroes one
 /// off-diagonal pair; a few sweeps converge to machine precision.
@@ -69,6 +73,13 @@ pub fn principal_axes(points: &[Vec3]) -> Option<[Vec3; 3]> {
 }
 
 impl LookAt {
+    /// A structure's first view (the viewer's, `render`'s, `record`'s) from its atom centres
+    /// (those neither water nor ions: `selection::words::solute_atoms`): [`LookAt::orienting`]
+    /// with room for what is drawn around them.
+    pub fn opening(points: &[Vec3], fov_y_degrees: f32, aspect: f32) -> Option<Self> {
+        Self::orienting(points, DRAWN_RADIUS, fov_y_degrees, aspect)
+    }
+
     /// The oriented first view of `points` (each within `radius` of what is drawn around it,
     /// Å): the eye on the smallest principal axis, the largest across the screen, the view
     /// centred on the points' box in that frame and as close as lets every point, grown by

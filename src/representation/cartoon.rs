@@ -128,11 +128,11 @@ impl Trace {
                 }
                 run.atoms.push(atom);
                 run.pieces.push(Piece::of(secondary.get(residue as usize).copied().unwrap_or_default()));
-                let r = &structure.residues[residue as usize];
-                let sugar = (r.atoms.start..r.atoms.end)
-                    .find(|&i| matches!(structure.atoms[i as usize].name.as_str(), "C4'" | "C4*"));
-                if let Some(sugar) = sugar.filter(|_| step == MAX_P_STEP) {
-                    tethers.push([atom, sugar]);
+                if step == MAX_P_STEP {
+                    let r = &structure.residues[residue as usize];
+                    let sugar = (r.atoms.start..r.atoms.end)
+                        .find(|&i| matches!(structure.atoms[i as usize].name.as_str(), "C4'" | "C4*"));
+                    tethers.extend(sugar.map(|sugar| [atom, sugar]));
                 }
                 previous = Some((position, step));
             }

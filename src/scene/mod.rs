@@ -110,16 +110,17 @@ impl<T> PerStructure<T> {
     }
 }
 
-/// The structure's bonds (as pairs) and its secondary structure, each worked out once.
+/// The structure's bonds (as pairs) and its secondary structure, each worked out once, when a
+/// style (or a colouring) first needs it.
 #[derive(Resource, Default)]
 struct Perceived {
     bonds: PerStructure<Vec<[u32; 2]>>,
     secondary: PerStructure<Vec<SecondaryStructure>>,
 }
 
-impl Perceived {
+impl PerStructure<Vec<[u32; 2]>> {
     fn bonds(&mut self, structure: &Arc<Structure>) -> &[[u32; 2]] {
-        self.bonds.of(structure, |structure| {
+        self.of(structure, |structure| {
             let bonds = crate::representation::bonds::perceive(structure);
             if let Some(warning) = bonds.warning() {
                 warn!("{warning}");
@@ -127,11 +128,13 @@ impl Perceived {
             bonds.pairs
         })
     }
+}
 
+impl PerStructure<Vec<SecondaryStructure>> {
     /// The file's secondary structure, DSSP's where it has none (or where `--ss dssp` put
     /// DSSP's in the structure).
     fn secondary(&mut self, structure: &Arc<Structure>) -> &[SecondaryStructure] {
-        self.secondary.of(structure, |structure| secondary_structure(structure, SecondarySource::File).0)
+        self.of(structure, |structure| secondary_structure(structure, SecondarySource::File).0)
     }
 }
 
@@ -295,10 +298,14 @@ fn restyle_atoms(
     let Some(molecule) = molecule else { return };
     let structure = &molecule.structure;
     let reshaped = molecule.is_changed() || style.is_changed();
-    // This frame's secondary structure (`--ss-per-frame`), or the structure's.
-    let secondary = match &frame_secondary.0 {
-        Some(frame) if frame.len() == structure.residues.len() => frame.clone(),
-        _ => perceived.secondary(structure).to_vec(),
+    let Perceived { bonds: perceived_bonds, secondary: perceived_secondary } = &mut *perceived;
+    // This frame's secondary structure (`--ss-per-frame`), or the structure's, where the
+    // cartoon or the colours need one.
+    let needs_secondary = style.draws_cartoon() || coloring.0 == ColorScheme::SecondaryStructure;
+    let secondary: &[SecondaryStructure] = match &frame_secondary.0 {
+        Some(frame) if frame.len() == structure.residues.len() => frame,
+        _ if needs_secondary => perceived_secondary.secondary(structure),
+        _ => &[],
     };
     // A rule that selects nothing here restyles nothing (the command line reports it).
     let mut styles = AtomStyles::default();
@@ -307,7 +314,7 @@ fn restyle_atoms(
     }
     if reshaped || frame_secondary.is_changed() {
         let trace = if style.draws_cartoon() {
-            Trace::new(structure, &secondary, |a| styles.cartoon[a as usize])
+            Trace::new(structure, secondary, |a| styles.cartoon[a as usize])
         } else {
             Trace::default()
         };
@@ -316,7 +323,7 @@ fn restyle_atoms(
     if style.draws_bonds() && style.draws_cartoon() {
         let mut on_trace = vec![false; structure.atoms.len()];
         cartoon.trace.atoms().for_each(|a| on_trace[a as usize] = true);
-        styles.join_side_chains(perceived.bonds(structure), |a| on_trace[a as usize]);
+        styles.join_side_chains(perceived_bonds.bonds(structure), |a| on_trace[a as usize]);
     }
     let style_of = |i: usize| styles.styles.get(i).copied().unwrap_or(style.base);
     let palette = Palette::with_secondary(structure, coloring.0, secondary);
@@ -335,8 +342,11 @@ fn restyle_atoms(
     // A new colouring or selection moves no sphere: the draw orders stay.
     if reshaped {
         revision.geometry += 1;
-        let bonds =
-            if style.draws_bonds() { style.drawn_bonds(perceived.bonds(structure), style_of) } else { Vec::new() };
+        let bonds = if style.draws_bonds() {
+            style.drawn_bonds(perceived_bonds.bonds(structure), style_of)
+        } else {
+            Vec::new()
+        };
         if drawn.0 != bonds {
             drawn.0 = bonds;
             revision.bonds += 1;

@@ -3,6 +3,7 @@
 
 use crate::secondary::{SecondarySource, secondary_structure};
 use crate::structure::{Atom, Element, Residue, SecondaryStructure, Structure};
+use std::borrow::Cow;
 
 /// How atoms are coloured.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -126,7 +127,7 @@ pub struct Palette<'a> {
     scheme: ColorScheme,
     b_range: (f32, f32),
     /// Each residue's secondary structure, for [`ColorScheme::SecondaryStructure`] only.
-    secondary: Vec<SecondaryStructure>,
+    secondary: Cow<'a, [SecondaryStructure]>,
 }
 
 impl<'a> Palette<'a> {
@@ -137,12 +138,12 @@ impl<'a> Palette<'a> {
             ColorScheme::SecondaryStructure => secondary_structure(structure, SecondarySource::File).0,
             _ => Vec::new(),
         };
-        Self::with_secondary(structure, scheme, secondary)
+        Self { secondary: Cow::Owned(secondary), ..Self::with_secondary(structure, scheme, &[]) }
     }
 
     /// Colours for `structure` by `scheme`, with this secondary structure (by residue index: a
     /// trajectory frame's, `--ss-per-frame`).
-    pub fn with_secondary(structure: &'a Structure, scheme: ColorScheme, secondary: Vec<SecondaryStructure>) -> Self {
+    pub fn with_secondary(structure: &'a Structure, scheme: ColorScheme, secondary: &'a [SecondaryStructure]) -> Self {
         let b_range = if scheme == ColorScheme::BFactor {
             structure
                 .atoms
@@ -151,8 +152,7 @@ impl<'a> Palette<'a> {
         } else {
             (0.0, 0.0)
         };
-        let secondary = if scheme == ColorScheme::SecondaryStructure { secondary } else { Vec::new() };
-        Self { structure, scheme, b_range, secondary }
+        Self { structure, scheme, b_range, secondary: Cow::Borrowed(secondary) }
     }
 
     fn chain_color(&self, atom: &Atom) -> [u8; 3] {

@@ -219,16 +219,22 @@ fn ambient_occlusion_shades_the_cartoon() {
     assert!(shaded * 5 > lit && open * 10 > lit, "of {lit} pixels {shaded} darkened, {open} nearly not");
 }
 
+/// adk_open.pdb, and the positions of frame `index` (from 0) of adk_dims.dcd.
+fn adk_at_frame(index: usize) -> (Molecule, Vec<Vec3>) {
+    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
+    let mut frames = molfocus::trajectory::open(&data("adk_dims.dcd"), loaded.structure.atoms.len()).unwrap();
+    let mut positions = Vec::new();
+    frames.source.read_frame(index, &mut positions).unwrap();
+    (Molecule::new("adk", loaded), positions)
+}
+
 /// The tube follows the atoms: a frame's positions draw the cartoon a fresh renderer draws of
 /// a structure with the atoms there.
 #[test]
 fn the_cartoon_follows_each_frame() {
-    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
-    let mut frame = molfocus::trajectory::open(&data("adk_dims.dcd"), loaded.structure.atoms.len()).unwrap();
-    let mut positions = Vec::new();
-    frame.source.read_frame(60, &mut positions).unwrap();
+    let (molecule, positions) = adk_at_frame(60);
     // The first frame's secondary structure, as playback keeps it (the file has no records).
-    let molecule = Molecule::new("adk", loaded).with_secondary(molfocus::secondary::SecondarySource::Dssp);
+    let molecule = molecule.with_secondary(molfocus::secondary::SecondarySource::Dssp);
     let mut r = standard_view(240, 135);
     r.set_style(cartoon(&[]));
     let first = r.render().unwrap();
@@ -246,11 +252,7 @@ fn the_cartoon_follows_each_frame() {
 /// frame's holds.
 #[test]
 fn secondary_structure_per_frame_follows_the_atoms() {
-    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
-    let mut frame = molfocus::trajectory::open(&data("adk_dims.dcd"), loaded.structure.atoms.len()).unwrap();
-    let mut positions = Vec::new();
-    frame.source.read_frame(97, &mut positions).unwrap();
-    let molecule = Molecule::new("adk", loaded);
+    let (molecule, positions) = adk_at_frame(97);
     let first = molfocus::secondary::dssp::assign(&molecule.structure);
     let moved = molecule.clone().with_positions(&positions);
     let last = molfocus::secondary::dssp::assign(&moved.structure);

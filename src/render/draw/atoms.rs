@@ -87,19 +87,26 @@ pub fn extract_atoms(
     };
     // New buffers (or new atom, node or bond counts) need everything.
     let whole = gpu.count != count || gpu.bond_count != bond_count || gpu.revision == AtomRevision::default();
+    // A trajectory frame rebuilds the cartoon: its segments are written again, the atoms'
+    // bonds only when they changed.
     let cartoon_changed = whole || gpu.revision.cartoon != revision.cartoon;
-    if whole || gpu.revision.bonds != revision.bonds || cartoon_changed {
-        write_bonds(&queue, &gpu.primitives, count, bonds.0.iter().chain(&cartoon.bonds), bond_count);
-        gpu.bond_count = bond_count;
+    if whole || gpu.revision.bonds != revision.bonds {
+        write_bonds(&queue, &gpu.primitives, count, &bonds.0);
     }
+    if cartoon_changed {
+        write_bonds(&queue, &gpu.primitives, count + bonds.0.len() as u32, &cartoon.bonds);
+    }
+    gpu.bond_count = bond_count;
     let write_geometry = whole || gpu.revision.geometry != revision.geometry;
     let write_looks = whole || gpu.revision.colors != revision.colors || gpu.revision.occlusion != revision.occlusion;
-    let staging = |buffer: &Buffer, stride: usize, write: bool| {
-        let size = std::num::NonZeroU64::new(stride as u64 * atom_count as u64).filter(|_| write)?;
-        queue.write_buffer_with(buffer, 0, size)
+    // Staging memory for `length` elements of `stride` bytes from element `first`.
+    let staging = |buffer: &Buffer, stride: usize, first: u32, length: usize, write: bool| {
+        let size = std::num::NonZeroU64::new((stride * length) as u64).filter(|_| write)?;
+        queue.write_buffer_with(buffer, stride as u64 * first as u64, size)
     };
-    let mut spheres = staging(&gpu.primitives, size_of::<GpuAtomSphere>(), write_geometry);
-    let mut looks = staging(&gpu.looks, size_of::<GpuAtomLook>(), write_looks);
+    let (sphere_size, look_size) = (size_of::<GpuAtomSphere>(), size_of::<GpuAtomLook>());
+    let mut spheres = staging(&gpu.primitives, sphere_size, 0, atom_count as usize, write_geometry);
+    let mut looks = staging(&gpu.looks, look_size, 0, atom_count as usize, write_looks);
     let unoccluded = Occlusion::NONE.pack_snorm8();
     if write_looks {
         gpu.occluded_parts[0] = false;
@@ -117,22 +124,24 @@ pub fn extract_atoms(
         }
     }
     // The cartoon's few thousand nodes are written whole whenever anything of them changed.
-    if cartoon_changed || write_looks {
-        let nodes = &cartoon.cartoon.nodes;
-        let node_spheres: Vec<GpuAtomSphere> = nodes.iter().map(|n| n.position.extend(n.radius)).collect();
-        let node_looks: Vec<GpuAtomLook> = (0..nodes.len())
-            .map(|k| {
-                let [r, g, b, _] = cartoon.colors.get(k).copied().unwrap_or([255; 4]);
-                let alpha = if nodes[k].joint { JOINT_ALPHA } else { SURFACE_ALPHA };
-                GpuAtomLook {
-                    color: pack_srgb8([r, g, b, alpha]),
-                    occlusion: cartoon.occlusion.get(k).copied().unwrap_or(unoccluded),
-                }
-            })
-            .collect();
-        gpu.occluded_parts[1] = node_looks.iter().any(|l| l.occlusion != unoccluded);
-        queue.write_buffer(&gpu.primitives, 16 * atom_count as u64, bytemuck::cast_slice(&node_spheres));
-        queue.write_buffer(&gpu.looks, 8 * atom_count as u64, bytemuck::cast_slice(&node_looks));
+    let nodes = &cartoon.cartoon.nodes;
+    let write_nodes = cartoon_changed || write_looks;
+    let mut node_spheres = staging(&gpu.primitives, sphere_size, atom_count, nodes.len(), write_nodes);
+    let mut node_looks = staging(&gpu.looks, look_size, atom_count, nodes.len(), write_nodes);
+    if let (Some(spheres), Some(looks)) = (node_spheres.as_mut(), node_looks.as_mut()) {
+        gpu.occluded_parts[1] = false;
+        for (k, node) in nodes.iter().enumerate() {
+            let sphere: GpuAtomSphere = node.position.extend(node.radius);
+            spheres.slice(16 * k..16 * k + 16).copy_from_slice(bytemuck::bytes_of(&sphere));
+            let [r, g, b, _] = cartoon.colors.get(k).copied().unwrap_or([255; 4]);
+            let alpha = if node.joint { JOINT_ALPHA } else { SURFACE_ALPHA };
+            let occlusion = cartoon.occlusion.get(k).copied().unwrap_or(unoccluded);
+            let look = GpuAtomLook { color: pack_srgb8([r, g, b, alpha]), occlusion };
+            looks.slice(8 * k..8 * k + 8).copy_from_slice(bytemuck::bytes_of(&look));
+            gpu.occluded_parts[1] |= occlusion != unoccluded;
+        }
+    } else if nodes.is_empty() {
+        gpu.occluded_parts[1] = false;
     }
     gpu.occluded = gpu.occluded_parts.contains(&true);
     gpu.count = count;
@@ -142,20 +151,13 @@ pub fn extract_atoms(
     }
 }
 
-/// The drawn bonds, after the `spheres` (atoms and cartoon nodes), straight into the queue's
-/// staging memory.
-fn write_bonds<'a>(
-    queue: &RenderQueue,
-    buffer: &Buffer,
-    spheres: u32,
-    bonds: impl Iterator<Item = &'a DrawnBond>,
-    count: u32,
-) {
+/// Bonds as primitives `first..`, straight into the queue's staging memory.
+fn write_bonds(queue: &RenderQueue, buffer: &Buffer, first: u32, bonds: &[DrawnBond]) {
     let stride = size_of::<GpuBond>();
-    let Some(size) = std::num::NonZeroU64::new((stride * count as usize) as u64) else { return };
-    let offset = (size_of::<GpuAtomSphere>() * spheres as usize) as u64;
+    let Some(size) = std::num::NonZeroU64::new((stride * bonds.len()) as u64) else { return };
+    let offset = (size_of::<GpuAtomSphere>() * first as usize) as u64;
     let Some(mut view) = queue.write_buffer_with(buffer, offset, size) else { return };
-    for (k, bond) in bonds.enumerate() {
+    for (k, bond) in bonds.iter().enumerate() {
         let gpu = GpuBond { atoms: bond.atoms, radius: bond.radius, padding: 0 };
         view.slice(stride * k..stride * (k + 1)).copy_from_slice(bytemuck::bytes_of(&gpu));
     }
