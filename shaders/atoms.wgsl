@@ -21,8 +21,8 @@ struct ViewParams {
 // The camera of the view (or lens sample) being drawn, a dynamic offset each.
 @group(0) @binding(0) var<uniform> view: ViewParams;
 // Per atom: centre in Å (world) in xyz, radius in Å in w.
-// Then, after the atoms, per drawn bond its two atoms and its radius as f32 bits (`GpuBond`,
-// read by molfocus::bonds): an instance index or a draw-order entry names either.
+// Then, after the atoms, per drawn bond its two atoms, its radius as f32 bits and its ribbon
+// section (`GpuBond`, read by molfocus::bonds): an instance index or a draw-order entry names either.
 @group(1) @binding(0) var<storage, read> primitives: array<vec4<f32>>;
 // Per atom, how its surface looks (`GpuAtomLook` in src/render/gpu_types.rs): x its sRGB colour
 // bytes r, g, b, a; y its ambient occlusion a + b·n (n the world normal) as four signed bytes
@@ -54,11 +54,16 @@ struct ImpostorVertex {
     // A bond (molfocus::bonds; `sphere`, `albedo` and `occlusion` are then its first atom's
     // centre with the bond radius, colour and occlusion): the unit axis towards the second
     // atom and the length (w 0: an atom, not a bond), the part of the axis outside both atoms'
-    // spheres, and the second atom's colour and occlusion.
+    // spheres, the second atom's colour and occlusion, and a ribbon's section with its thin
+    // axis in view space (molfocus::ribbon; 0: a round bond) with its ends' half-widths (as
+    // 16-bit fractions of its radius), and its shading's turns at its ends (`Ribbon::bend_a`,
+    // `bend_b`, as six signed 16-bit fractions).
     @location(10) @interpolate(flat) bond_axis: vec4<f32>,
     @location(11) @interpolate(flat) bond_visible: vec2<f32>,
     @location(12) @interpolate(flat) albedo_b: vec3<f32>,
     @location(13) @interpolate(flat) occlusion_b: vec4<f32>,
+    @location(14) @interpolate(flat) bond_ribbon: vec2<u32>,
+    @location(15) @interpolate(flat) bond_bends: vec3<u32>,
 #endif
 }
 
@@ -131,6 +136,8 @@ fn no_bond(out: ptr<function, ImpostorVertex>) {
     (*out).bond_visible = vec2<f32>(0.0);
     (*out).albedo_b = vec3<f32>(0.0);
     (*out).occlusion_b = vec4<f32>(1.0, 0.0, 0.0, 0.0);
+    (*out).bond_ribbon = vec2<u32>(0u);
+    (*out).bond_bends = vec3<u32>(0u);
 #endif
 }
 

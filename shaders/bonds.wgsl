@@ -2,29 +2,127 @@
 // that they follow the atoms through a trajectory with nothing re-uploaded but the atoms. A
 // bond is drawn in two halves, each in its atom's colour and occlusion; its flat ends lie inside
 // the atoms' spheres (licorice draws the atoms at the bond radius: the spheres are its round
-// caps). Every pass that draws bonds builds their vertices here, into the atoms' vertex
-// struct (molfocus::atoms `ImpostorVertex`, its BONDS fields).
+// caps). The cartoon's flat ribbon segments are bonds too, with a section (molfocus::ribbon):
+// their ends are their own. Every pass that draws bonds builds their vertices here, into the
+// atoms' vertex struct (molfocus::atoms `ImpostorVertex`, its BONDS fields).
 #define_import_path molfocus::bonds
 
 #import molfocus::atoms::{view, primitives, ImpostorVertex, ShadedFragment, BOND_ORDER_BIT, view_sphere, view_occlusion, atom_albedo, culled_vertex, quad_vertex, clip_depth}
 #import molfocus::shading::shade
 #import molfocus::focal_plane::with_focal_plane
 #import molfocus::sphere::quad_corner
-#import molfocus::cylinder::{cylinder_quad_vertex, ray_axis_approach, cylinder_entry_offset}
+#import molfocus::cylinder::{cylinder_quad_vertex, ray_axis_approach, cylinder_entry_offset, cylinder_entry}
+#import molfocus::ribbon::{Ribbon, RIBBON_JOINS_PREVIOUS, RIBBON_JOINS_NEXT, is_ribbon, ribbon_flag, rotate_ribbon, ribbon_normal_of, unpack_ribbon, ribbon_bend, ribbon_entry, ribbon_normal, ribbon_shading_normal, ribbon_half_width}
 
 
-// A bond in view space: its atoms' centres and radii, and its own radius.
+// A bond in view space: its atoms' centres and radii, its own radius, and its ribbon section
+// with the thin axis turned into view space (0: round) and its shading's turns at its ends.
 struct BondView {
     atoms: vec2<u32>,
     a: vec4<f32>,
     b: vec4<f32>,
     radius: f32,
+    ribbon: u32,
+    // A ribbon's half-widths at its ends (its nodes' spheres', negative where they have none:
+    // `CartoonNode::gpu_sphere`); a round bond's radius twice.
+    radii: vec2<f32>,
+    bends: array<vec3<f32>, 2>,
 }
 
-// The bond that is primitive `bond` (`GpuBond`: its atoms and radius, as f32 bits).
+fn view_rotation() -> mat3x3<f32> {
+    let m = view.view_from_world;
+    return mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz);
+}
+
+// The bond that is primitive `bond` (`GpuBond`: its atoms, radius as f32 bits, ribbon).
 fn view_bond(bond: u32) -> BondView {
     let record = bitcast<vec4<u32>>(primitives[bond]);
-    return BondView(record.xy, view_sphere(record.x), view_sphere(record.y), bitcast<f32>(record.z));
+    let radius = bitcast<f32>(record.z);
+    var v = BondView(record.xy, view_sphere(record.x), view_sphere(record.y), radius, 0u, vec2<f32>(radius), array<vec3<f32>, 2>(vec3<f32>(0.0), vec3<f32>(0.0)));
+    if is_ribbon(record.w) {
+        v.ribbon = rotate_ribbon(record.w, view_rotation());
+        v.radii = abs(vec2<f32>(v.a.w, v.b.w));
+        let axis = normalize(v.b.xyz - v.a.xyz);
+        let normal = ribbon_normal_of(v.ribbon, axis);
+        // The ribbon segments it joins are the bonds beside it (`RibbonSection::joins`).
+        if ribbon_flag(record.w, RIBBON_JOINS_PREVIOUS) {
+            v.bends[0] = neighbour_bend(bond - 1u, axis, normal);
+        }
+        if ribbon_flag(record.w, RIBBON_JOINS_NEXT) {
+            v.bends[1] = neighbour_bend(bond + 1u, axis, normal);
+        }
+    }
+    return v;
+}
+
+// The turn from a ribbon segment's frame (axis, normal) to halfway to the neighbouring
+// segment's, primitive `bond`.
+fn neighbour_bend(bond: u32, axis: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
+    let record = bitcast<vec4<u32>>(primitives[bond]);
+    let other_axis = normalize(view_sphere(record.y).xyz - view_sphere(record.x).xyz);
+    let other_normal = ribbon_normal_of(rotate_ribbon(record.w, view_rotation()), other_axis);
+    return ribbon_bend(axis, normal, other_axis, other_normal);
+}
+
+// The turns as the vertex stage hands them on (ImpostorVertex `bond_bends`) and back.
+fn pack_bends(bends: array<vec3<f32>, 2>) -> vec3<u32> {
+    return vec3<u32>(pack2x16snorm(bends[0].xy), pack2x16snorm(vec2<f32>(bends[0].z, bends[1].x)), pack2x16snorm(bends[1].yz));
+}
+
+fn unpack_bends(packed: vec3<u32>) -> array<vec3<f32>, 2> {
+    let xy = unpack2x16snorm(packed.x);
+    let zx = unpack2x16snorm(packed.y);
+    let yz = unpack2x16snorm(packed.z);
+    return array<vec3<f32>, 2>(vec3<f32>(xy, zx.x), vec3<f32>(zx.y, yz));
+}
+
+// A bond as the ray tests take it: its first atom's centre, unit axis, length, radius and
+// ribbon section (view space).
+struct Segment {
+    a: vec3<f32>,
+    axis: vec3<f32>,
+    length: f32,
+    radius: f32,
+    ribbon: u32,
+    radii: vec2<f32>,
+    bends: array<vec3<f32>, 2>,
+}
+
+fn view_segment(v: BondView) -> Segment {
+    let axis = bond_axis(v);
+    return Segment(v.a.xyz, axis.xyz, axis.w, v.radius, v.ribbon, v.radii, v.bends);
+}
+
+// The segment of a bond's vertex: a ribbon's half-widths come as fractions of its radius.
+fn fragment_segment(in: ImpostorVertex) -> Segment {
+    let radii = unpack2x16unorm(in.bond_ribbon.y) * in.sphere.w;
+    return Segment(in.sphere.xyz, in.bond_axis.xyz, in.bond_axis.w, in.sphere.w, in.bond_ribbon.x, radii, unpack_bends(in.bond_bends));
+}
+
+fn segment_ribbon(s: Segment) -> Ribbon {
+    return unpack_ribbon(s.ribbon, s.a, s.axis, s.length, s.radii, s.bends);
+}
+
+// Where the ray origin + t dir (|dir| = 1) enters the bond in front of its origin, t or -1: the
+// test the sharp pass makes, for any ray (lens-mask's lens samples).
+fn segment_entry(origin: vec3<f32>, dir: vec3<f32>, s: Segment) -> f32 {
+    if is_ribbon(s.ribbon) {
+        return ribbon_entry(origin, dir, segment_ribbon(s));
+    }
+    return cylinder_entry(origin, dir, s.a, s.axis, s.length, s.radius);
+}
+
+// The outward unit normal at a point of the bond's surface as it is shaded (a ribbon's turned
+// into its neighbours', ribbon_shading_normal), and the point's position along the axis from
+// the first atom (w).
+fn segment_normal(point: vec3<f32>, s: Segment) -> vec4<f32> {
+    if is_ribbon(s.ribbon) {
+        let ribbon = segment_ribbon(s);
+        let normal = ribbon_normal(point, ribbon);
+        return vec4<f32>(ribbon_shading_normal(normal.xyz, normal.w, ribbon), normal.w);
+    }
+    let along = dot(point - s.a, s.axis);
+    return vec4<f32>((point - s.a - s.axis * along) / s.radius, along);
 }
 
 // The bond's unit axis (from its first atom) and length.
@@ -53,6 +151,8 @@ fn bond_vertex(bond: u32, vertex_index: u32, v: BondView, bound: f32) -> Imposto
     out.bond_visible = visible;
     out.albedo_b = atom_albedo(v.atoms.y);
     out.occlusion_b = view_occlusion(v.atoms.y);
+    out.bond_ribbon = vec2<u32>(v.ribbon, pack2x16unorm(v.radii / v.radius));
+    out.bond_bends = pack_bends(v.bends);
     return out;
 }
 
@@ -68,21 +168,50 @@ fn bond_ray(in: ImpostorVertex) -> BondRay {
     return BondRay(dir, ray_axis_approach(dir, in.sphere.xyz, in.bond_axis.xyz));
 }
 
-// Where the ray enters the bond's cylinder (approach distance within the radius): the point,
-// and its position along the axis from the first atom, Å.
-fn bond_entry(in: ImpostorVertex, ray: BondRay) -> vec4<f32> {
-    let hit = ray.dir * (ray.approach.x - cylinder_entry_offset(ray.approach, in.sphere.w));
-    return vec4<f32>(hit, dot(hit - in.sphere.xyz, in.bond_axis.xyz));
+// Where the pinhole ray enters the bond as the sharp pass draws it (`hit`): the point, the
+// outward normal there and its position along the axis from the first atom, Å. A cylinder's
+// ends past its atoms are not its own (the spheres cap it); a ribbon's are.
+struct BondHit {
+    point: vec3<f32>,
+    normal: vec3<f32>,
+    along: f32,
+    hit: bool,
 }
 
-// The bond where the pinhole ray enters it (`entry`: bond_entry) as the sharp pass draws it:
-// the half's atom's colour and occlusion at the cylinder's outward normal there, lit, at the
+fn bond_hit(in: ImpostorVertex, ray: BondRay) -> BondHit {
+    if is_ribbon(in.bond_ribbon.x) {
+        let segment = fragment_segment(in);
+        let t = ribbon_entry(vec3<f32>(0.0), ray.dir, segment_ribbon(segment));
+        let point = ray.dir * t;
+        let normal = segment_normal(point, segment);
+        return BondHit(point, normal.xyz, normal.w, t > 0.0);
+    }
+    let point = ray.dir * (ray.approach.x - cylinder_entry_offset(ray.approach, in.sphere.w));
+    let along = dot(point - in.sphere.xyz, in.bond_axis.xyz);
+    let normal = (point - in.sphere.xyz - in.bond_axis.xyz * along) / in.sphere.w;
+    return BondHit(point, normal, along, ray.approach.z <= in.sphere.w && along >= 0.0 && along <= in.bond_axis.w);
+}
+
+// The half the bond shows across from the axis where the pinhole ray passes it (the lateral
+// extent of its band on the screen): a cylinder's radius, a ribbon's cross-section's support
+// across the ray.
+fn bond_band_radius(in: ImpostorVertex, ray: BondRay) -> f32 {
+    if is_ribbon(in.bond_ribbon.x) {
+        let across = cross(in.bond_axis.xyz, ray.dir);
+        let ribbon = segment_ribbon(fragment_segment(in));
+        let width = ribbon_half_width(ribbon, across * inverseSqrt(max(dot(across, across), 1.0e-12)), ray.approach.y);
+        return max(width, 1.0e-6);
+    }
+    return in.sphere.w;
+}
+
+// The bond where the pinhole ray enters it (`hit`: bond_hit) as the sharp pass draws it: the
+// half's atom's colour and occlusion at the surface's outward normal there, lit, at the
 // entry's depth.
-fn sharp_bond_fragment(in: ImpostorVertex, ray: BondRay, entry: vec4<f32>) -> ShadedFragment {
-    let second = entry.w > 0.5 * in.bond_axis.w;
+fn sharp_bond_fragment(in: ImpostorVertex, ray: BondRay, hit: BondHit) -> ShadedFragment {
+    let second = hit.along > 0.5 * in.bond_axis.w;
     let albedo = select(in.albedo, in.albedo_b, second);
     let occlusion = select(in.occlusion, in.occlusion_b, second);
-    let normal = (entry.xyz - in.sphere.xyz - in.bond_axis.xyz * entry.w) / in.sphere.w;
-    let color = with_focal_plane(shade(albedo, normal, -ray.dir, view.shading, occlusion), -entry.z, view.focal_plane);
-    return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(entry.xyz));
+    let color = with_focal_plane(shade(albedo, hit.normal, -ray.dir, view.shading, occlusion), -hit.point.z, view.focal_plane);
+    return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit.point));
 }

@@ -1,12 +1,13 @@
-//! Exact ray-sphere and ray-cylinder picking against the atoms, bonds and cartoon as drawn, the
-//! nearest hit winning, no mesh colliders; a bond picks the atom of the half it was hit on, the
-//! cartoon the trace atom (CA, P) of the residue it was hit on. The atom under the cursor is the hovered atom (the panel shows
-//! its tooltip); a click selects its residue, shift + click adds or removes one, a click on the
-//! background clears the selection, and ctrl + click puts the focal plane on the atom's
-//! surface by hand.
+//! Exact ray-sphere, ray-cylinder and ray-ribbon picking against the atoms, bonds and cartoon
+//! as drawn, the nearest hit winning, no mesh colliders; a bond picks the atom of the half it
+//! was hit on, the cartoon the trace atom (CA, P) of the residue it was hit on. The atom under
+//! the cursor is the hovered atom (the panel shows its tooltip); a click selects its residue,
+//! shift + click adds or removes one, a click on the background clears the selection, and
+//! ctrl + click puts the focal plane on the atom's surface by hand.
 
 use crate::focus::{Autofocus, SelectedAtoms};
 use crate::render::DepthOfFieldSettings;
+use crate::representation::cartoon::RibbonSection;
 use crate::scene::{
     AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds, Molecule, MoleculeEntities,
 };
@@ -53,6 +54,58 @@ pub fn cylinder_hit(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, radius: f32) -> O
     (t > 0.0 && (0.0..=length).contains(&along)).then_some((t, along / length))
 }
 
+/// Where the ray (origin, unit direction) enters the ribbon segment a-b of half-widths `radii`
+/// at its ends with `section`, in front of its origin: the distance along the ray and the axial
+/// fraction there (below 0 or past 1 on its ends). As shaders/ribbon.wgsl `ribbon_entry` finds
+/// it: for the ray stretched by 1/s along the thin axis and the axis (at the same t), the
+/// nearest entry into the rounded cone of the ends' spheres (Quilez), an arrow head's base cut
+/// flat.
+pub fn ribbon_hit(
+    origin: Vec3,
+    dir: Vec3,
+    a: Vec3,
+    b: Vec3,
+    radii: [f32; 2],
+    section: RibbonSection,
+) -> Option<(f32, f32)> {
+    let (length, axis) = ((b - a).length(), (b - a).normalize_or_zero());
+    if length <= 0.0 {
+        return None;
+    }
+    let normal = (section.normal - axis * section.normal.dot(axis)).normalize_or_zero();
+    let k = 1.0 / section.thinness - 1.0;
+    let stretch = |v: Vec3| v + (normal * v.dot(normal) + axis * v.dot(axis)) * k;
+    let t0 = (a - origin).dot(dir);
+    let o = stretch(origin + dir * t0 - a);
+    let stretched = stretch(dir);
+    let (scale, d) = (stretched.length(), stretched.normalize_or_zero());
+    let ba = axis * (length / section.thinness);
+    let ob = o - ba;
+    let [ra, rb] = radii;
+    let rr = ra - rb;
+    let (m0, m1, m2, m3) = (ba.dot(ba), ba.dot(o), ba.dot(d), d.dot(o));
+    let (m5, m6, m7) = (o.dot(o), ob.dot(d), ob.dot(ob));
+    let d2 = m0 - rr * rr;
+    let (k2, k1) = (d2 - m2 * m2, d2 * m3 - m1 * m2 + m2 * rr * ra);
+    let k0 = d2 * m5 - m1 * m1 + m1 * rr * ra * 2.0 - m0 * ra * ra;
+    let h = k1 * k1 - k0 * k2;
+    let body = (h >= 0.0 && k2 > 1e-12 * m0)
+        .then(|| (-h.sqrt() - k1) / k2)
+        .filter(|u| (0.0..d2).contains(&(m1 - ra * rr + u * m2)));
+    let h1 = m3 * m3 - m5 + ra * ra;
+    let cap_a = (h1 >= 0.0).then(|| -m3 - h1.sqrt()).filter(|u| !section.flat_start || (o + d * *u).dot(axis) >= 0.0);
+    let h2 = m6 * m6 - m7 + rb * rb;
+    let cap_b = (h2 >= 0.0).then(|| -m6 - h2.sqrt());
+    let face = section.flat_start.then(|| {
+        let e = d.dot(axis);
+        -o.dot(axis) / if e.abs() > 1e-6 { e } else { 1e-6 }
+    });
+    let face = face.filter(|u| (o + d * *u).length_squared() <= ra * ra);
+    let u = [body, cap_a, cap_b, face].into_iter().flatten().min_by(f32::total_cmp)?;
+    let world = t0 + u / scale;
+    (world > 0.0).then(|| (world, (origin + dir * world - a).dot(axis) / length))
+}
+
 /// The atom under the cursor (structure index), if any.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
 pub struct HoveredAtom(pub Option<u32>);
@@ -82,10 +135,11 @@ impl PickTargets<'_, '_> {
         let sphere = nearest_hit(origin, dir, spheres.chain(nodes.iter().map(|n| (n.atom, n.position, n.radius))));
         // Primitive `k` past the atoms is cartoon node `k - atoms`, as the GPU numbers them.
         let atoms = self.entities.atoms.len();
-        let end = |i: u32| -> Option<(u32, Vec3)> {
+        // A bond's end: its atom (a node's residue's), position and, for a node, half-width.
+        let end = |i: u32| -> Option<(u32, Vec3, f32)> {
             match (i as usize).checked_sub(atoms) {
-                Some(k) => nodes.get(k).map(|n| (n.atom, n.position)),
-                None => Some((i, self.atoms.get(*self.entities.atoms.get(i as usize)?).ok()?.1.0)),
+                Some(k) => nodes.get(k).map(|n| (n.atom, n.position, n.section.half_width)),
+                None => Some((i, self.atoms.get(*self.entities.atoms.get(i as usize)?).ok()?.1.0, 0.0)),
             }
         };
         let bond = self
@@ -94,8 +148,11 @@ impl PickTargets<'_, '_> {
             .iter()
             .chain(&self.cartoon.bonds)
             .filter_map(|bond| {
-                let [(a, pa), (b, pb)] = [end(bond.atoms[0])?, end(bond.atoms[1])?];
-                let (t, along) = cylinder_hit(origin, dir, pa, pb, bond.radius)?;
+                let [(a, pa, ra), (b, pb, rb)] = [end(bond.atoms[0])?, end(bond.atoms[1])?];
+                let (t, along) = match RibbonSection::unpack(bond.ribbon) {
+                    Some(section) => ribbon_hit(origin, dir, pa, pb, [ra, rb], section)?,
+                    None => cylinder_hit(origin, dir, pa, pb, bond.radius)?,
+                };
                 Some((if along < 0.5 { a } else { b }, t))
             })
             .min_by(|x, y| x.1.total_cmp(&y.1));

@@ -52,16 +52,25 @@ pub struct GpuAtomLook {
 const _: () = assert!(size_of::<GpuAtomLook>() == 8);
 
 /// Per drawn bond, after the atoms' spheres in `primitives` (shaders/atoms.wgsl): its two atoms
-/// (indices of the atom buffers) and its radius, Å ([`crate::representation::style::DrawnBond`]).
+/// (indices of the atom buffers), its radius, Å ([`crate::representation::style::DrawnBond`]),
+/// and for a cartoon's flat ribbon its section
+/// ([`crate::representation::cartoon::RibbonSection::pack`], shaders/ribbon.wgsl).
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuBond {
     /// The atoms it joins.
     pub atoms: [u32; 2],
-    /// Its radius, Å.
+    /// Its radius, Å: a ribbon's half-width.
     pub radius: f32,
-    /// To the sphere's 16 bytes, one vec4 read.
-    pub padding: u32,
+    /// 0 for a round bond; a ribbon's packed section.
+    pub ribbon: u32,
+}
+
+impl GpuBond {
+    /// The bond as the shaders read it.
+    pub fn new(bond: &crate::representation::style::DrawnBond) -> GpuBond {
+        GpuBond { atoms: bond.atoms, radius: bond.radius, ribbon: bond.ribbon }
+    }
 }
 
 // Bonds share the spheres' buffer, one vec4 each.

@@ -7,6 +7,7 @@ use super::gpu_types::{BOND_ORDER_BIT, JOINT_ALPHA};
 use crate::occlusion::Occlusion;
 use crate::optics::MEAN_NORMAL_ROWS;
 use crate::optics::SHARP_COC_INVERSE;
+use crate::representation::cartoon::RibbonSection;
 use bevy::asset::{Assets, Handle, uuid_handle};
 use bevy::prelude::*;
 use bevy::shader::{Shader, ShaderDefVal};
@@ -33,6 +34,7 @@ const LIBRARIES: &[(Handle<Shader>, &str, &str)] = &[
         "cylinder.wgsl",
         include_str!("../../shaders/cylinder.wgsl"),
     ),
+    (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a0b"), "ribbon.wgsl", include_str!("../../shaders/ribbon.wgsl")),
     (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a0a"), "bonds.wgsl", include_str!("../../shaders/bonds.wgsl")),
 ];
 
@@ -58,6 +60,10 @@ pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
         ShaderDefVal::UInt("UNOCCLUDED".into(), Occlusion::NONE.pack_snorm8()),
         ShaderDefVal::UInt("BOND_ORDER_BIT".into(), BOND_ORDER_BIT),
         ShaderDefVal::UInt("JOINT_ALPHA".into(), JOINT_ALPHA as u32),
+        ShaderDefVal::UInt("RIBBON_THINNESS_STEPS".into(), RibbonSection::THINNESS_STEPS),
+        ShaderDefVal::UInt("RIBBON_JOINS_PREVIOUS".into(), RibbonSection::JOINS_PREVIOUS),
+        ShaderDefVal::UInt("RIBBON_JOINS_NEXT".into(), RibbonSection::JOINS_NEXT),
+        ShaderDefVal::UInt("RIBBON_FLAT_START".into(), RibbonSection::FLAT_START),
     ]
 }
 

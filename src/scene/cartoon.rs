@@ -2,7 +2,8 @@
 //! changes, and `build_cartoon` rebuilds the tube through the trace atoms' current positions
 //! and colours whenever they change (every trajectory frame), so that it follows playback and
 //! movies. The renderer, picking and ambient occlusion read [`CartoonShape`] beside the atoms:
-//! its nodes are spheres numbered after the structure's atoms, its segments bonds between them.
+//! its nodes are spheres numbered after the structure's atoms, its segments bonds (cylinders or
+//! ribbons) between them.
 
 use super::{AtomColor, AtomPosition, AtomRadius, AtomRevision, MoleculeEntities};
 use crate::occlusion::Occlusion;
@@ -30,9 +31,10 @@ pub struct CartoonShape {
 }
 
 impl CartoonShape {
-    /// Each node's sphere, as the occlusion and picking take spheres.
+    /// Each node's sphere as ambient occlusion takes it
+    /// ([`crate::representation::cartoon::CartoonNode::occluding_sphere`]).
     pub fn spheres(&self) -> impl Iterator<Item = Vec4> + '_ {
-        self.cartoon.nodes.iter().map(|n| n.position.extend(n.radius))
+        self.cartoon.nodes.iter().map(|n| n.occluding_sphere())
     }
 
     /// A new trace (or none): the tube is rebuilt on the next frame.
@@ -71,13 +73,17 @@ pub fn build_cartoon(
     let first = entities.atoms.len() as u32;
     shape.bonds.clear();
     let segments = shape.cartoon.segments.iter();
-    shape.bonds.extend(segments.map(|s| DrawnBond { atoms: s.nodes.map(|k| first + k), radius: s.radius }));
+    shape.bonds.extend(segments.map(|s| DrawnBond {
+        atoms: s.nodes.map(|k| first + k),
+        radius: s.radius,
+        ribbon: s.ribbon.map_or(0, |r| r.pack()),
+    }));
     // A drawn sugar (its base shown beside the tube) is tethered at the radius it is drawn at.
     for &[p, sugar] in &shape.trace.tethers {
         let (Some(node), Some((_, _, radius))) = (shape.cartoon.node_at(p), atom(sugar)) else { continue };
         let radius = radius.0.min(shape.cartoon.nodes[node as usize].radius);
         if radius > 0.0 {
-            shape.bonds.push(DrawnBond { atoms: [sugar, first + node], radius });
+            shape.bonds.push(DrawnBond { atoms: [sugar, first + node], radius, ribbon: 0 });
         }
     }
     revision.cartoon += 1;

@@ -1,5 +1,5 @@
-//! The cartoon on the real renderer: the tube the GPU draws against an f64 ray cast of the
-//! scene's own spheres and cylinders (depth against sticks included), every depth-of-field mode
+//! The cartoon on the real renderer: the tube and ribbons the GPU draws against an f64 ray cast
+//! of the scene's own spheres, cylinders and ribbon shapes (depth against sticks included), every depth-of-field mode
 //! against the reference, ambient occlusion on the tube, trajectory frames, and bad input.
 
 use super::support::{data, lens_mask_against_reference, linear, molfocus, pixel_ray, ray_sphere, standard_view};
@@ -9,6 +9,7 @@ use molfocus::occlusion::OcclusionSettings;
 use molfocus::optics::{Lens, LookAt};
 use molfocus::pixels::quality::{psnr, ssim};
 use molfocus::render::{DofMode, FrameCapture, Shading};
+use molfocus::representation::cartoon::RibbonSection;
 use molfocus::representation::style::Representation;
 use molfocus::scene::{AtomColor, AtomIndex, AtomPosition, AtomRadius, CartoonShape, DrawnBonds, Molecule};
 
@@ -38,8 +39,75 @@ fn ray_cylinder(origin: DVec3, dir: DVec3, a: DVec3, b: DVec3, radius: f64) -> O
     (t > 0.0 && (0.0..=length).contains(&along)).then_some((t, along / length))
 }
 
+/// A ribbon segment as its definition has it (shaders/ribbon.wgsl): the points whose image
+/// under stretching by 1/s along the thin axis n and along the axis lies in the convex hull of
+/// the spheres of radii `radii` at the stretched segment's ends (cut at a flat start's end).
+struct RibbonShape {
+    a: DVec3,
+    axis: DVec3,
+    length: f64,
+    radii: [f64; 2],
+    normal: DVec3,
+    thinness: f64,
+    flat_start: bool,
+}
+
+impl RibbonShape {
+    fn new(a: DVec3, b: DVec3, radii: [f64; 2], section: RibbonSection) -> RibbonShape {
+        let axis = (b - a).normalize();
+        let n = section.normal.as_dvec3();
+        let normal = (n - axis * n.dot(axis)).normalize();
+        let (length, thinness, flat_start) = ((b - a).length(), section.thinness as f64, section.flat_start);
+        RibbonShape { a, axis, length, radii, normal, thinness, flat_start }
+    }
+
+    /// In the hull of two circles (the stretched shape's half-plane through the axis): in either
+    /// circle, or in the quadrilateral of their centres and the points where their outer
+    /// tangent touches them (its normal leans by sin β = (R_a - R_b) / d).
+    fn contains(&self, p: DVec3) -> bool {
+        let rel = p - self.a;
+        let along = rel.dot(self.axis);
+        if self.flat_start && along < 0.0 {
+            return false;
+        }
+        let y = along / self.thinness;
+        let thin = rel.dot(self.normal) / self.thinness;
+        let x = ((rel - self.axis * along - self.normal * rel.dot(self.normal)).length_squared() + thin * thin).sqrt();
+        let d = self.length / self.thinness;
+        let [ra, rb] = self.radii;
+        let sin = (ra - rb) / d;
+        let cos = (1.0 - sin * sin).sqrt();
+        let across = -x * sin + y * cos;
+        x.hypot(y) <= ra || x.hypot(y - d) <= rb || ((0.0..=d * cos).contains(&across) && x * cos + y * sin <= ra)
+    }
+
+    /// Where the ray first enters it, by brute force: steps of 0.005 Å through its bounding
+    /// sphere, then bisection. The distance and the axial fraction there.
+    fn first_entry(&self, origin: DVec3, dir: DVec3) -> Option<(f64, f64)> {
+        let centre = self.a + self.axis * (0.5 * self.length);
+        let (bound, _) = ray_sphere(origin, dir, centre, 0.5 * self.length + self.radii[0].max(self.radii[1]));
+        let start = bound?;
+        let end = start + self.length + 2.0 * self.radii[0].max(self.radii[1]);
+        let step = 0.005;
+        let mut t = start;
+        while t < end {
+            if self.contains(origin + dir * (t + step)) {
+                let (mut low, mut high) = (t, t + step);
+                for _ in 0..40 {
+                    let mid = 0.5 * (low + high);
+                    if self.contains(origin + dir * mid) { high = mid } else { low = mid }
+                }
+                return Some((high, (origin + dir * high - self.a).dot(self.axis) / self.length));
+            }
+            t += step;
+        }
+        None
+    }
+}
+
 /// The flat colour of what each pixel's ray meets first among the scene's spheres (atoms and
-/// cartoon nodes) and cylinders (bonds and cartoon segments, each half its end's colour).
+/// cartoon nodes), cylinders (bonds and the tube's segments) and ribbon segments, each bond's
+/// half its end's colour.
 fn ray_cast(r: &mut HeadlessRenderer, look: &LookAt, width: u32, height: u32) -> Vec<Option<[u8; 3]>> {
     let world = r.world_mut();
     let mut spheres: Vec<(DVec3, f64, [u8; 3])> = Vec::new();
@@ -48,11 +116,14 @@ fn ray_cast(r: &mut HeadlessRenderer, look: &LookAt, width: u32, height: u32) ->
     atoms.sort_by_key(|a| a.0);
     spheres.extend(atoms.iter().map(|a| (a.1.as_dvec3(), a.2 as f64, [a.3[0], a.3[1], a.3[2]])));
     let shape = world.resource::<CartoonShape>();
+    let mut half_widths = vec![0.0; spheres.len()];
     for (node, color) in shape.cartoon.nodes.iter().zip(&shape.colors) {
         spheres.push((node.position.as_dvec3(), node.radius as f64, [color[0], color[1], color[2]]));
+        half_widths.push(node.section.half_width as f64);
     }
     let bonds: Vec<_> = world.resource::<DrawnBonds>().0.iter().chain(&shape.bonds).copied().collect();
     assert!(!shape.bonds.is_empty() && spheres.len() > atoms.len());
+    assert!(shape.bonds.iter().any(|b| b.ribbon != 0), "helices and strands are ribbons");
     let size = Vec2::new(width as f32, height as f32);
     let mut out = Vec::with_capacity((width * height) as usize);
     for y in 0..height {
@@ -71,7 +142,14 @@ fn ray_cast(r: &mut HeadlessRenderer, look: &LookAt, width: u32, height: u32) ->
             }
             for bond in &bonds {
                 let [a, b] = bond.atoms.map(|i| spheres[i as usize]);
-                if let Some((t, along)) = ray_cylinder(origin, dir, a.0, b.0, bond.radius as f64) {
+                let hit = match RibbonSection::unpack(bond.ribbon) {
+                    Some(section) => {
+                        let radii = bond.atoms.map(|i| half_widths[i as usize]);
+                        RibbonShape::new(a.0, b.0, radii, section).first_entry(origin, dir)
+                    }
+                    None => ray_cylinder(origin, dir, a.0, b.0, bond.radius as f64),
+                };
+                if let Some((t, along)) = hit {
                     keep(t, if along < 0.5 { a.2 } else { b.2 });
                 }
             }

@@ -131,7 +131,7 @@ pub fn extract_atoms(
     if let (Some(spheres), Some(looks)) = (node_spheres.as_mut(), node_looks.as_mut()) {
         gpu.occluded_parts[1] = false;
         for (k, node) in nodes.iter().enumerate() {
-            let sphere: GpuAtomSphere = node.position.extend(node.radius);
+            let sphere: GpuAtomSphere = node.gpu_sphere();
             spheres.slice(16 * k..16 * k + 16).copy_from_slice(bytemuck::bytes_of(&sphere));
             let [r, g, b, _] = cartoon.colors.get(k).copied().unwrap_or([255; 4]);
             let alpha = if node.joint { JOINT_ALPHA } else { SURFACE_ALPHA };
@@ -158,7 +158,7 @@ fn write_bonds(queue: &RenderQueue, buffer: &Buffer, first: u32, bonds: &[DrawnB
     let offset = (size_of::<GpuAtomSphere>() * first as usize) as u64;
     let Some(mut view) = queue.write_buffer_with(buffer, offset, size) else { return };
     for (k, bond) in bonds.iter().enumerate() {
-        let gpu = GpuBond { atoms: bond.atoms, radius: bond.radius, padding: 0 };
+        let gpu = GpuBond::new(bond);
         view.slice(stride * k..stride * (k + 1)).copy_from_slice(bytemuck::bytes_of(&gpu));
     }
 }

@@ -26,7 +26,8 @@
 #endif
 #ifdef BONDS
 #import molfocus::atoms::{BOND_ORDER_BIT, is_bond}
-#import molfocus::bonds::{BondRay, BondView, view_bond, bond_vertex, bond_ray, bond_entry, sharp_bond_fragment}
+#import molfocus::bonds::{BondRay, BondView, BondHit, view_bond, bond_vertex, bond_ray, bond_hit, bond_band_radius, sharp_bond_fragment, fragment_segment, segment_ribbon}
+#import molfocus::ribbon::{is_ribbon, packed_thinness, ribbon_body_normal, ribbon_radius_at, ribbon_shading_normal}
 #endif
 
 #ifdef SHELL
@@ -163,14 +164,17 @@ fn bond_coc(in: ImpostorVertex, ray: BondRay) -> f32 {
     return coc_radius(-nearest.z, view.focus_distance, view.aperture_radius);
 }
 
-// Where the whole lens sees the bond: within r - c of the axis, on its part outside the atoms
-// (all of it, sharp, where the bond is in focus at this fragment). `entry`: bond_entry.
-fn in_bond_core(in: ImpostorVertex, ray: BondRay, entry: vec4<f32>, c: f32, margin: f32) -> bool {
-    let r = in.sphere.w;
+// Where the whole lens sees the bond: within r - c of the axis (r its band's half-width,
+// bond_band_radius), on its part outside the atoms (all of it, sharp, where the bond is in
+// focus at this fragment). A ribbon's ends are its own: they fill the joints of its bends, where
+// the straight segments' bands leave wedges on the outside, so its core is all of it within
+// r - c of the axis.
+fn in_bond_core(in: ImpostorVertex, ray: BondRay, hit: BondHit, r: f32, c: f32, margin: f32) -> bool {
     if c <= SHARP_COC_RATIO * r {
-        return ray.approach.z < r && entry.w >= 0.0 && entry.w <= in.bond_axis.w;
+        return hit.hit;
     }
-    return ray.approach.z < r - c - margin && entry.w >= in.bond_visible.x && entry.w <= in.bond_visible.y;
+    let on_body = (hit.along >= in.bond_visible.x && hit.along <= in.bond_visible.y) || is_ribbon(in.bond_ribbon.x);
+    return hit.hit && ray.approach.z < r - c - margin && on_body;
 }
 
 // The bond's largest circle of confusion: at one of its ends (c is linear in depth on each
@@ -186,18 +190,19 @@ fn bond_coc_bound(v: BondView) -> f32 {
 @fragment
 fn fs_bond_core(in: ImpostorVertex) -> ShadedFragment {
     let ray = bond_ray(in);
-    let entry = bond_entry(in, ray);
-    if !in_bond_core(in, ray, entry, bond_coc(in, ray), 0.0) {
+    let hit = bond_hit(in, ray);
+    if !in_bond_core(in, ray, hit, bond_band_radius(in, ray), bond_coc(in, ray), 0.0) {
         discard;
     }
-    return sharp_bond_fragment(in, ray, entry);
+    return sharp_bond_fragment(in, ray, hit);
 }
 
 #ifdef SHELL
 fn bond_shell_vertex(bond: u32, vertex_index: u32) -> ImpostorVertex {
     let v = view_bond(bond);
     let c = bond_coc_bound(v);
-    if c <= SHARP_COC_RATIO * v.radius {
+    // A ribbon's band is never narrower than its thinner end's thickness.
+    if c <= SHARP_COC_RATIO * min(v.radii.x, v.radii.y) * packed_thinness(v.ribbon) {
         return culled_vertex(bond | BOND_ORDER_BIT);
     }
     var out = bond_vertex(bond, vertex_index, v, v.radius + c);
@@ -207,14 +212,15 @@ fn bond_shell_vertex(bond: u32, vertex_index: u32) -> ImpostorVertex {
 
 // The bond's shell: opacity the lens coverage of its band (optics::coverage::bond_coverage),
 // split between the halves by the lens's part on each side of the middle, so that a blurred
-// bond blends its two colours as the reference does.
+// bond blends its two colours as the reference does. A ribbon's band is as wide as its
+// cross-section seen across the pinhole ray (bond_band_radius).
 fn bond_shell(in: ImpostorVertex) -> ShadedFragment {
     let ray = bond_ray(in);
-    let r = in.sphere.w;
+    let r = bond_band_radius(in, ray);
     let c = bond_coc(in, ray);
-    let entry = bond_entry(in, ray);
+    let hit = bond_hit(in, ray);
     // As for atoms, the shell starts a hair inside the core's edge.
-    if in_bond_core(in, ray, entry, c, 1.0e-3 * r) || c <= SHARP_COC_RATIO * r {
+    if in_bond_core(in, ray, hit, r, c, 1.0e-3 * r) || c <= SHARP_COC_RATIO * r {
         discard;
     }
     let d = ray.approach.z;
@@ -229,10 +235,15 @@ fn bond_shell(in: ImpostorVertex) -> ShadedFragment {
         discard;
     }
     let weight_b = part_b / max(part_a + part_b, 1.0e-30);
-    // Depth at the ray's entry inside the radius, beyond it at its closest approach.
-    let point = select(ray.dir * ray.approach.x, entry.xyz, d < r);
+    // Depth at the ray's entry where it meets the bond, beyond it at its closest approach.
+    let point = select(ray.dir * ray.approach.x, hit.point, hit.hit && d < r);
 #ifdef LENS_AVERAGED_SHADING
-    let mean = bond_mean_normal(in, ray, c);
+    var mean: vec3<f32>;
+    if is_ribbon(in.bond_ribbon.x) {
+        mean = ribbon_mean_normal(in, ray, r, c);
+    } else {
+        mean = bond_mean_normal(in, ray, c);
+    }
     let shaded_a = shade_bond_half(in.albedo, mean, in.half_vector, in.occlusion);
     let shaded_b = shade_bond_half(in.albedo_b, mean, in.half_vector, in.occlusion_b);
     let color = mix(shaded_a, shaded_b, weight_b);
@@ -277,6 +288,35 @@ fn bond_mean_normal(in: ImpostorVertex, ray: BondRay, c: f32) -> vec3<f32> {
     let across = select(vec3<f32>(0.0), offset / d, d > 1.0e-6 * r);
     let to_eye = normalize(in.bond_axis.xyz * dot(ray.dir, in.bond_axis.xyz) - ray.dir);
     return across * (moment / (max(weight, 1.0e-30) * r)) + to_eye * towards;
+}
+
+// A ribbon's mean normal over the footprint's part of its band, |x| < r (r its half-width
+// across the pinhole ray, x the lateral position along the common perpendicular of the ray and
+// the axis, the ray at x = d): the normals where lines along the ray at x first meet the
+// ribbon's body (molfocus::ribbon `ribbon_body_normal`), weighted by the footprint's chord
+// sqrt(c² - (x - d)²), summed by three-point Gauss-Legendre over the overlap.
+fn ribbon_mean_normal(in: ImpostorVertex, ray: BondRay, r: f32, c: f32) -> vec3<f32> {
+    let ribbon = segment_ribbon(fragment_segment(in));
+    let across = normalize(cross(in.bond_axis.xyz, ray.dir));
+    let offset = ray.dir * ray.approach.x - (in.sphere.xyz + in.bond_axis.xyz * ray.approach.y);
+    let d = dot(offset, across);
+    let radius = ribbon_radius_at(ribbon, ray.approach.y);
+    let low = max(-r, d - c);
+    let high = min(r, d + c);
+    let half = 0.5 * (high - low);
+    let mid = 0.5 * (high + low);
+    var sum = vec3<f32>(0.0);
+    var weight = 0.0;
+    // Nodes 0 and ±sqrt(3/5), weights 8/9 and 5/9.
+    for (var i = 0; i < 3; i++) {
+        let x = mid + half * 0.7745967 * f32(i - 1);
+        let w = select(0.5555556, 0.8888889, i == 1) * sqrt(max(c * c - (x - d) * (x - d), 0.0));
+        sum += ribbon_body_normal(ribbon, ray.dir, across, x, radius) * w;
+        weight += w;
+    }
+    let mean = sum / max(weight, 1.0e-30);
+    // Turned as the sharp pass shades it, keeping its length (the spread of the normals).
+    return ribbon_shading_normal(mean, ray.approach.y, ribbon) * length(mean);
 }
 
 // The normal's part towards the viewer at lateral position x, times the footprint's chord.

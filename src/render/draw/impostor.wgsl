@@ -8,7 +8,7 @@
 #import molfocus::shading::shade
 #import molfocus::focal_plane::with_focal_plane
 #ifdef BONDS
-#import molfocus::bonds::{view_bond, bond_vertex, bond_ray, bond_entry, sharp_bond_fragment}
+#import molfocus::bonds::{view_bond, bond_vertex, bond_ray, bond_hit, sharp_bond_fragment}
 #endif
 
 @vertex
@@ -40,14 +40,11 @@ fn vs_bond(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) bo
 @fragment
 fn fs_bond(in: ImpostorVertex) -> ShadedFragment {
     let ray = bond_ray(in);
-    if ray.approach.z > in.sphere.w {
+    // A cylinder past its ends: the atoms' spheres take over.
+    let hit = bond_hit(in, ray);
+    if !hit.hit {
         discard;
     }
-    let entry = bond_entry(in, ray);
-    // Past the ends the atoms' spheres take over.
-    if entry.w < 0.0 || entry.w > in.bond_axis.w {
-        discard;
-    }
-    return sharp_bond_fragment(in, ray, entry);
+    return sharp_bond_fragment(in, ray, hit);
 }
 #endif

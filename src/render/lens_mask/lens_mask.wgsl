@@ -16,9 +16,7 @@
 #import molfocus::sphere::sphere_entry
 #import molfocus::lens_mask_bindings::{params, lens_pattern, cell_starts, heads, links, masks, counters, lost}
 #ifdef BONDS
-#import molfocus::bonds::view_bond
-#import molfocus::bonds::bond_vertex
-#import molfocus::cylinder::cylinder_entry
+#import molfocus::bonds::{view_bond, bond_vertex, fragment_segment, segment_entry}
 #endif
 #import molfocus::lens_mask_params::{MAX_WORDS, STAT_NODES, STAT_LOST_FRAGMENTS, LOST_FIXED, band_pixel, focal_point, jitter_slot, jitter_reach}
 
@@ -207,13 +205,13 @@ fn quadric_sees(f: LensQuadric, lens_point: vec2<f32>) -> bool {
 }
 
 // Whether the ray of lens sample k, through the focal-plane point q_k, meets the fragment's
-// atom (its quadric from q, or from q_k with jitter) or bond (the cylinder test the sharp pass
-// makes, on the sample's ray).
+// atom (its quadric from q, or from q_k with jitter) or bond (the cylinder or ribbon test the
+// sharp pass makes, on the sample's ray).
 fn sample_sees(in: ImpostorVertex, quadric: LensQuadric, q_k: vec3<f32>, k: u32) -> bool {
 #ifdef BONDS
     if in.bond_axis.w > 0.0 {
         let origin = vec3<f32>(lens_pattern[k] * view.aperture_radius, 0.0);
-        return cylinder_entry(origin, normalize(q_k - origin), in.sphere.xyz, in.bond_axis.xyz, in.bond_axis.w, in.sphere.w) > 0.0;
+        return segment_entry(origin, normalize(q_k - origin), fragment_segment(in)) > 0.0;
     }
 #endif
     if params.jitter == 0u {

@@ -12,17 +12,15 @@
 //   walk stops once every sample is settled;
 // - the colour is the mean over the samples, each shaded at its own entry point as the
 //   reference shades it (the flat colour of an unoccluded atom needs no point).
-// Bonds (BONDS) take the same walk: a bond's samples enter its cylinder where the build's test
-// found them (cylinder.wgsl `cylinder_entry`), and are shaded at that point as the sharp pass
-// shades it. Exact for lists of any length. Fragments that found the pool spent are composited over the
+// Bonds (BONDS) take the same walk: a bond's samples enter its cylinder or ribbon where the
+// build's test found them (bonds.wgsl `segment_entry`), and are shaded at that point as the
+// sharp pass shades it. Exact for lists of any length. Fragments that found the pool spent are composited over the
 // result with their mean colour and summed lens coverage (scalar coverage): the one
 // degradation, counted in `counters`.
 // The vertex stage is Bevy's fullscreen triangle.
 #import molfocus::atoms::{view, BOND_ORDER_BIT, is_bond, view_sphere, atom_albedo, atom_occluded, view_occlusion}
 #ifdef BONDS
-#import molfocus::atoms::primitives
-#import molfocus::bonds::{view_bond, bond_axis}
-#import molfocus::cylinder::cylinder_entry
+#import molfocus::bonds::{Segment, view_bond, view_segment, segment_entry, segment_normal}
 #endif
 #import molfocus::shading::{shade, SHADING_FLAT}
 #import molfocus::focal_plane::with_focal_plane
@@ -60,37 +58,22 @@ fn node_front(primitive: u32) -> vec4<f32> {
 }
 
 #ifdef BONDS
-// A bond in the form the sample tests take: its first atom's centre, unit axis, length, radius.
-struct BondAxis {
-    a: vec3<f32>,
-    axis: vec3<f32>,
-    length: f32,
-    radius: f32,
-}
-
-fn node_bond(primitive: u32) -> BondAxis {
-    let v = view_bond(primitive & ~BOND_ORDER_BIT);
-    let axis = bond_axis(v);
-    return BondAxis(v.a.xyz, axis.xyz, axis.w, v.radius);
-}
-
 // The view depth where a lens sample's ray enters the bond, as the build tested it.
-fn bond_entry_depth(ray: SampleRay, bond: BondAxis) -> f32 {
+fn bond_entry_depth(ray: SampleRay, bond: Segment) -> f32 {
     let dir = normalize(ray.dir);
-    let t = cylinder_entry(ray.origin, dir, bond.a, bond.axis, bond.length, bond.radius);
+    let t = segment_entry(ray.origin, dir, bond);
     return select(FAR, -(ray.origin.z + dir.z * t), t > 0.0);
 }
 
 // A sample's colour where its ray enters the bond at `depth`: the half's atom's colour and
-// occlusion at the cylinder's normal there, shaded as the sharp pass shades it.
+// occlusion at the surface's normal there, shaded as the sharp pass shades it.
 fn bond_sample_colour(primitive: u32, ray: SampleRay, depth: f32) -> vec3<f32> {
-    let record = bitcast<vec4<u32>>(primitives[primitive & ~BOND_ORDER_BIT]);
-    let bond = node_bond(primitive);
+    let v = view_bond(primitive & ~BOND_ORDER_BIT);
+    let bond = view_segment(v);
     let hit = ray.origin + ray.dir * (depth / view.focus_distance);
-    let s = dot(hit - bond.a, bond.axis);
-    let atom = select(record.x, record.y, s > 0.5 * bond.length);
-    let normal = (hit - bond.a - bond.axis * s) / bond.radius;
-    return shade(atom_albedo(atom), normal, normalize(-ray.dir), view.shading, view_occlusion(atom));
+    let normal = segment_normal(hit, bond);
+    let atom = select(v.atoms.x, v.atoms.y, normal.w > 0.5 * bond.length);
+    return shade(atom_albedo(atom), normal.xyz, normalize(-ray.dir), view.shading, view_occlusion(atom));
 }
 #endif
 
@@ -163,9 +146,9 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
             let sphere = kept_sphere[j];
             let primitive = links[node].y;
 #ifdef BONDS
-            var bond: BondAxis;
+            var bond: Segment;
             if is_bond(primitive) {
-                bond = node_bond(primitive);
+                bond = view_segment(view_bond(primitive & ~BOND_ORDER_BIT));
             }
 #endif
             var changed = false;
