@@ -59,7 +59,12 @@ fn view_bond(bond: u32) -> BondView {
 // segment's, primitive `bond`.
 fn neighbour_bend(bond: u32, axis: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
     let record = bitcast<vec4<u32>>(primitives[bond]);
-    let other_axis = normalize(view_sphere(record.y).xyz - view_sphere(record.x).xyz);
+    let along = view_sphere(record.y).xyz - view_sphere(record.x).xyz;
+    // A segment of no length (two trace atoms at one place) has no frame to blend into.
+    if dot(along, along) < 1.0e-12 {
+        return vec3<f32>(0.0);
+    }
+    let other_axis = normalize(along);
     let other_normal = ribbon_normal_of(rotate_ribbon(record.w, view_rotation()), other_axis);
     return ribbon_bend(axis, normal, other_axis, other_normal);
 }
