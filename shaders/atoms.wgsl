@@ -54,16 +54,19 @@ struct ImpostorVertex {
     // A bond (molfocus::bonds; `sphere`, `albedo` and `occlusion` are then its first atom's
     // centre with the bond radius, colour and occlusion): the unit axis towards the second
     // atom and the length (w 0: an atom, not a bond), the part of the axis outside both atoms'
-    // spheres, the second atom's colour and occlusion, and a ribbon's section with its thin
-    // axis in view space (molfocus::ribbon; 0: a round bond) with its ends' half-widths (as
-    // 16-bit fractions of its radius), and its shading's turns at its ends (`Ribbon::bend_a`,
-    // `bend_b`, as six signed 16-bit fractions).
+    // spheres, the second atom's colour and occlusion, and (RIBBONS) a ribbon's section with
+    // its thin axis in view space (molfocus::ribbon; 0: a round bond) with its ends'
+    // half-widths (as 16-bit fractions of its radius), and its shading's turns at its ends
+    // (`Ribbon::bend_a`, `bend_b`, as six signed 16-bit fractions): a scene without ribbons
+    // hands its fragments none of these.
     @location(10) @interpolate(flat) bond_axis: vec4<f32>,
     @location(11) @interpolate(flat) bond_visible: vec2<f32>,
     @location(12) @interpolate(flat) albedo_b: vec3<f32>,
     @location(13) @interpolate(flat) occlusion_b: vec4<f32>,
+#ifdef RIBBONS
     @location(14) @interpolate(flat) bond_ribbon: vec2<u32>,
     @location(15) @interpolate(flat) bond_bends: vec3<u32>,
+#endif
 #endif
 }
 
@@ -136,8 +139,10 @@ fn no_bond(out: ptr<function, ImpostorVertex>) {
     (*out).bond_visible = vec2<f32>(0.0);
     (*out).albedo_b = vec3<f32>(0.0);
     (*out).occlusion_b = vec4<f32>(1.0, 0.0, 0.0, 0.0);
+#ifdef RIBBONS
     (*out).bond_ribbon = vec2<u32>(0u);
     (*out).bond_bends = vec3<u32>(0u);
+#endif
 #endif
 }
 

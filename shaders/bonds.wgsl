@@ -3,8 +3,10 @@
 // bond is drawn in two halves, each in its atom's colour and occlusion; its flat ends lie inside
 // the atoms' spheres (licorice draws the atoms at the bond radius: the spheres are its round
 // caps). The cartoon's flat ribbon segments are bonds too, with a section (molfocus::ribbon):
-// their ends are their own. Every pass that draws bonds builds their vertices here, into the
-// atoms' vertex struct (molfocus::atoms `ImpostorVertex`, its BONDS fields).
+// their ends are their own; the passes test for them only where a scene has them (RIBBONS:
+// lavapipe would run the ribbons' maths for every bond). Every pass that draws bonds builds
+// their vertices here, into the atoms' vertex struct (molfocus::atoms `ImpostorVertex`, its
+// BONDS fields).
 #define_import_path molfocus::bonds
 
 #import molfocus::atoms::{view, primitives, ImpostorVertex, ShadedFragment, BOND_ORDER_BIT, view_sphere, view_occlusion, atom_albedo, culled_vertex, quad_vertex, clip_depth}
@@ -39,6 +41,7 @@ fn view_bond(bond: u32) -> BondView {
     let record = bitcast<vec4<u32>>(primitives[bond]);
     let radius = bitcast<f32>(record.z);
     var v = BondView(record.xy, view_sphere(record.x), view_sphere(record.y), radius, 0u, vec2<f32>(radius), array<vec3<f32>, 2>(vec3<f32>(0.0), vec3<f32>(0.0)));
+#ifdef RIBBONS
     if is_ribbon(record.w) {
         v.ribbon = rotate_ribbon(record.w, view_rotation());
         v.radii = abs(vec2<f32>(v.a.w, v.b.w));
@@ -52,6 +55,7 @@ fn view_bond(bond: u32) -> BondView {
             v.bends[1] = neighbour_bend(bond + 1u, axis, normal);
         }
     }
+#endif
     return v;
 }
 
@@ -100,8 +104,13 @@ fn view_segment(v: BondView) -> Segment {
 
 // The segment of a bond's vertex: a ribbon's half-widths come as fractions of its radius.
 fn fragment_segment(in: ImpostorVertex) -> Segment {
+#ifdef RIBBONS
     let radii = unpack2x16unorm(in.bond_ribbon.y) * in.sphere.w;
     return Segment(in.sphere.xyz, in.bond_axis.xyz, in.bond_axis.w, in.sphere.w, in.bond_ribbon.x, radii, unpack_bends(in.bond_bends));
+#else
+    let none = array<vec3<f32>, 2>(vec3<f32>(0.0), vec3<f32>(0.0));
+    return Segment(in.sphere.xyz, in.bond_axis.xyz, in.bond_axis.w, in.sphere.w, 0u, vec2<f32>(in.sphere.w), none);
+#endif
 }
 
 fn segment_ribbon(s: Segment) -> Ribbon {
@@ -111,9 +120,11 @@ fn segment_ribbon(s: Segment) -> Ribbon {
 // Where the ray origin + t dir (|dir| = 1) enters the bond in front of its origin, t or -1: the
 // test the sharp pass makes, for any ray (lens-mask's lens samples).
 fn segment_entry(origin: vec3<f32>, dir: vec3<f32>, s: Segment) -> f32 {
+#ifdef RIBBONS
     if is_ribbon(s.ribbon) {
         return ribbon_entry(origin, dir, segment_ribbon(s));
     }
+#endif
     return cylinder_entry(origin, dir, s.a, s.axis, s.length, s.radius);
 }
 
@@ -121,11 +132,13 @@ fn segment_entry(origin: vec3<f32>, dir: vec3<f32>, s: Segment) -> f32 {
 // into its neighbours', ribbon_shading_normal), and the point's position along the axis from
 // the first atom (w).
 fn segment_normal(point: vec3<f32>, s: Segment) -> vec4<f32> {
+#ifdef RIBBONS
     if is_ribbon(s.ribbon) {
         let ribbon = segment_ribbon(s);
         let normal = ribbon_normal(point, ribbon);
         return vec4<f32>(ribbon_shading_normal(normal.xyz, normal.w, ribbon), normal.w);
     }
+#endif
     let along = dot(point - s.a, s.axis);
     return vec4<f32>((point - s.a - s.axis * along) / s.radius, along);
 }
@@ -156,8 +169,10 @@ fn bond_vertex(bond: u32, vertex_index: u32, v: BondView, bound: f32) -> Imposto
     out.bond_visible = visible;
     out.albedo_b = atom_albedo(v.atoms.y);
     out.occlusion_b = view_occlusion(v.atoms.y);
+#ifdef RIBBONS
     out.bond_ribbon = vec2<u32>(v.ribbon, pack2x16unorm(v.radii / v.radius));
     out.bond_bends = pack_bends(v.bends);
+#endif
     return out;
 }
 
@@ -184,6 +199,7 @@ struct BondHit {
 }
 
 fn bond_hit(in: ImpostorVertex, ray: BondRay) -> BondHit {
+#ifdef RIBBONS
     if is_ribbon(in.bond_ribbon.x) {
         let segment = fragment_segment(in);
         let t = ribbon_entry(vec3<f32>(0.0), ray.dir, segment_ribbon(segment));
@@ -191,6 +207,7 @@ fn bond_hit(in: ImpostorVertex, ray: BondRay) -> BondHit {
         let normal = segment_normal(point, segment);
         return BondHit(point, normal.xyz, normal.w, t > 0.0);
     }
+#endif
     let point = ray.dir * (ray.approach.x - cylinder_entry_offset(ray.approach, in.sphere.w));
     let along = dot(point - in.sphere.xyz, in.bond_axis.xyz);
     let normal = (point - in.sphere.xyz - in.bond_axis.xyz * along) / in.sphere.w;
@@ -201,12 +218,14 @@ fn bond_hit(in: ImpostorVertex, ray: BondRay) -> BondHit {
 // extent of its band on the screen): a cylinder's radius, a ribbon's cross-section's support
 // across the ray.
 fn bond_band_radius(in: ImpostorVertex, ray: BondRay) -> f32 {
+#ifdef RIBBONS
     if is_ribbon(in.bond_ribbon.x) {
         let across = cross(in.bond_axis.xyz, ray.dir);
         let ribbon = segment_ribbon(fragment_segment(in));
         let width = ribbon_half_width(ribbon, across * inverseSqrt(max(dot(across, across), 1.0e-12)), ray.approach.y);
         return max(width, 1.0e-6);
     }
+#endif
     return in.sphere.w;
 }
 

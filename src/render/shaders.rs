@@ -46,8 +46,39 @@ pub const SHELL_FLAT_AVERAGED: &[&str] = &["SHELL", "LENS_AVERAGED_SHADING", "FL
 /// See [`SHELL_UNIFORM`].
 pub const SHELL_LIT_AVERAGED: &[&str] = &["SHELL", "LENS_AVERAGED_SHADING"];
 
-/// Added to a pipeline's shader defs where it draws bonds (molfocus::representation::bonds).
-pub const BONDS: &str = "BONDS";
+/// What bonds a pipeline draws: none, round ones, or round ones and the cartoon's flat ribbons
+/// (the shader defs `BONDS` and `RIBBONS`). lavapipe runs both sides of a branch, so the ribbons'
+/// maths is compiled in only for a scene that has ribbons: every bond would pay for it.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Default)]
+pub enum BondKinds {
+    /// No bonds.
+    #[default]
+    None,
+    /// Round bonds (sticks, the cartoon's tube).
+    Round,
+    /// Round bonds and ribbon segments.
+    Ribbons,
+}
+
+impl BondKinds {
+    /// Every kind, for the shader test.
+    #[cfg(test)]
+    pub const ALL: [BondKinds; 3] = [BondKinds::None, BondKinds::Round, BondKinds::Ribbons];
+
+    /// Whether any bond is drawn.
+    pub fn any(self) -> bool {
+        self != BondKinds::None
+    }
+
+    /// The shader defs it adds.
+    pub fn defs(self) -> &'static [&'static str] {
+        match self {
+            BondKinds::None => &[],
+            BondKinds::Round => &["BONDS"],
+            BondKinds::Ribbons => &["BONDS", "RIBBONS"],
+        }
+    }
+}
 
 /// Sizes the shared shaders share with Rust, handed to every atom pipeline as shader defs (as
 /// Bevy hands over `MAX_DIRECTIONAL_LIGHTS`), so that each is defined once. A room adds its own.

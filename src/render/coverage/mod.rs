@@ -7,6 +7,7 @@
 use crate::optics::DofMode;
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::draw::QUAD_VERTICES;
+use crate::render::shaders::BondKinds;
 use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::{
@@ -65,7 +66,7 @@ pub fn prepare_sharp_passes(
     atoms: Option<Res<GpuAtoms>>,
 ) {
     let occluded = atoms.as_ref().is_some_and(|a| a.occluded);
-    let bonds = atoms.is_some_and(|a| a.bond_count > 0);
+    let bonds = atoms.map_or(BondKinds::None, |a| a.bond_kinds());
     for (entity, target, msaa, settings, dof) in &views {
         let key = |variant| ImpostorPipelineKey {
             format: target.main_texture_format(),

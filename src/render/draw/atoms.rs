@@ -8,6 +8,7 @@
 //! read their atoms' buffers, so a trajectory frame moves them without touching theirs.
 
 use crate::occlusion::Occlusion;
+use crate::render::shaders::BondKinds;
 use crate::render::gpu_types::{GpuAtomLook, GpuAtomSphere, GpuBond, JOINT_ALPHA, SURFACE_ALPHA, pack_srgb8};
 use crate::representation::style::DrawnBond;
 use crate::scene::{
@@ -37,6 +38,8 @@ pub struct GpuAtoms {
     pub count: u32,
     /// Bonds drawn, the cartoon's segments last: primitives `count..count + bond_count`.
     pub bond_count: u32,
+    /// Whether any of them is a ribbon segment.
+    ribbons: bool,
     /// Primitives the buffer holds.
     capacity: u32,
     /// Group 1 of every atom pass: both buffers.
@@ -49,6 +52,15 @@ impl GpuAtoms {
     /// Atoms and drawn bonds: the primitives a draw order lists.
     pub fn primitive_count(&self) -> u32 {
         self.count + self.bond_count
+    }
+
+    /// The bonds the pipelines must draw.
+    pub fn bond_kinds(&self) -> BondKinds {
+        match (self.bond_count > 0, self.ribbons) {
+            (false, _) => BondKinds::None,
+            (true, false) => BondKinds::Round,
+            (true, true) => BondKinds::Ribbons,
+        }
     }
 }
 
@@ -95,6 +107,7 @@ pub fn extract_atoms(
     }
     if cartoon_changed {
         write_bonds(&queue, &gpu.primitives, count + bonds.0.len() as u32, &cartoon.bonds);
+        gpu.ribbons = cartoon.bonds.iter().any(|b| b.ribbon != 0);
     }
     gpu.bond_count = bond_count;
     let write_geometry = whole || gpu.revision.geometry != revision.geometry;
@@ -195,6 +208,7 @@ fn allocate(
         occluded_parts: [false; 2],
         count: 0,
         bond_count: 0,
+        ribbons: false,
         capacity,
         bind_group,
         revision: AtomRevision::default(),

@@ -173,7 +173,10 @@ fn in_bond_core(in: ImpostorVertex, ray: BondRay, hit: BondHit, r: f32, c: f32, 
     if c <= SHARP_COC_RATIO * r {
         return hit.hit;
     }
-    let on_body = (hit.along >= in.bond_visible.x && hit.along <= in.bond_visible.y) || is_ribbon(in.bond_ribbon.x);
+    var on_body = hit.along >= in.bond_visible.x && hit.along <= in.bond_visible.y;
+#ifdef RIBBONS
+    on_body = on_body || is_ribbon(in.bond_ribbon.x);
+#endif
     return hit.hit && ray.approach.z < r - c - margin && on_body;
 }
 
@@ -190,6 +193,10 @@ fn bond_coc_bound(v: BondView) -> f32 {
 @fragment
 fn fs_bond_core(in: ImpostorVertex) -> ShadedFragment {
     let ray = bond_ray(in);
+    // Most of the quad lies further from the axis than any of the bond (a ribbon's too).
+    if ray.approach.z > in.sphere.w {
+        discard;
+    }
     let hit = bond_hit(in, ray);
     if !in_bond_core(in, ray, hit, bond_band_radius(in, ray), bond_coc(in, ray), 0.0) {
         discard;
@@ -238,12 +245,12 @@ fn bond_shell(in: ImpostorVertex) -> ShadedFragment {
     // Depth at the ray's entry where it meets the bond, beyond it at its closest approach.
     let point = select(ray.dir * ray.approach.x, hit.point, hit.hit && d < r);
 #ifdef LENS_AVERAGED_SHADING
-    var mean: vec3<f32>;
+    var mean = bond_mean_normal(in, ray, c);
+#ifdef RIBBONS
     if is_ribbon(in.bond_ribbon.x) {
         mean = ribbon_mean_normal(in, ray, r, c);
-    } else {
-        mean = bond_mean_normal(in, ray, c);
     }
+#endif
     let shaded_a = shade_bond_half(in.albedo, mean, in.half_vector, in.occlusion);
     let shaded_b = shade_bond_half(in.albedo_b, mean, in.half_vector, in.occlusion_b);
     let color = mix(shaded_a, shaded_b, weight_b);

@@ -40,6 +40,10 @@ fn vs_bond(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) bo
 @fragment
 fn fs_bond(in: ImpostorVertex) -> ShadedFragment {
     let ray = bond_ray(in);
+    // Most of the quad lies further from the axis than any of the bond (a ribbon's too).
+    if ray.approach.z > in.sphere.w {
+        discard;
+    }
     // A cylinder past its ends: the atoms' spheres take over.
     let hit = bond_hit(in, ray);
     if !hit.hit {

@@ -7,7 +7,7 @@
 use super::atoms::{AtomBindGroupLayout, GpuAtoms};
 use super::draw_order::DrawOrderLayout;
 use crate::render::gpu_types::GpuViewParams;
-use crate::render::shaders::{BONDS, SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED, SHELL_UNIFORM, shared_shader_defs};
+use crate::render::shaders::{BondKinds, SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED, SHELL_UNIFORM, shared_shader_defs};
 use bevy::asset::load_embedded_asset;
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
@@ -103,9 +103,9 @@ pub struct AtomShaders {
 
 /// The shaders a variant draws with, with or without bonds: what `specialize` builds from, and
 /// what the shader test validates.
-pub fn atom_shaders(variant: AtomPassVariant, bonds: bool) -> AtomShaders {
+pub fn atom_shaders(variant: AtomPassVariant, bonds: BondKinds) -> AtomShaders {
     use AtomShader::{Coverage, Impostor};
-    let (vertex, fragment, mut defs) = match (variant, bonds) {
+    let (vertex, fragment, mut defs) = match (variant, bonds.any()) {
         (AtomPassVariant::Sharp, false) => ((Impostor, "vs_main"), (Impostor, "fs_main"), vec![]),
         (AtomPassVariant::Sharp, true) => ((Impostor, "vs_bond"), (Impostor, "fs_bond"), vec![]),
         (AtomPassVariant::CoverageCore, false) => ((Coverage, "vs_main"), (Coverage, "fs_core"), vec![]),
@@ -120,9 +120,7 @@ pub fn atom_shaders(variant: AtomPassVariant, bonds: bool) -> AtomShaders {
             ((Coverage, "vs_shell"), (Coverage, "fs_shell"), defs.to_vec())
         }
     };
-    if bonds {
-        defs.push(BONDS);
-    }
+    defs.extend(bonds.defs());
     let mut defs: Vec<ShaderDefVal> = defs.into_iter().map(Into::into).collect();
     defs.extend(shared_shader_defs());
     AtomShaders { vertex, fragment, defs }
@@ -133,7 +131,7 @@ pub fn atom_shaders(variant: AtomPassVariant, bonds: bool) -> AtomShaders {
 pub fn atom_shader_checks() -> crate::render::shaders::ShaderChecks {
     let variants = AtomPassVariant::ALL
         .into_iter()
-        .flat_map(|variant| [false, true].map(|bonds| atom_shaders(variant, bonds)))
+        .flat_map(|variant| BondKinds::ALL.map(|bonds| atom_shaders(variant, bonds)))
         .flat_map(|s| [(s.vertex.0.file(), s.defs.clone()), (s.fragment.0.file(), s.defs)])
         .collect();
     let layouts = vec![("ViewParams", GpuViewParams::min_size().get())];
@@ -151,7 +149,7 @@ pub struct ImpostorPipelineKey {
     pub variant: AtomPassVariant,
     /// Bonds: the sharp and core variants draw the bonds (one instance each, after the atoms'
     /// draw), the shell draws the shells of atoms and bonds in one sorted draw.
-    pub bonds: bool,
+    pub bonds: BondKinds,
 }
 
 impl SpecializedRenderPipeline for ImpostorPipeline {
@@ -169,7 +167,7 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
             layout.push(self.order_layout.clone());
         }
         RenderPipelineDescriptor {
-            label: Some(format!("atom_pipeline_{:?}{}", key.variant, if key.bonds { "_bonds" } else { "" }).into()),
+            label: Some(format!("atom_pipeline_{:?}{}", key.variant, if key.bonds.any() { "_bonds" } else { "" }).into()),
             layout,
             vertex: VertexState {
                 shader: self.shader(vertex_shader),
@@ -220,8 +218,8 @@ impl OpaquePipelines {
         pipeline: &ImpostorPipeline,
         key: ImpostorPipelineKey,
     ) -> Self {
-        let atoms = pipelines.specialize(cache, pipeline, ImpostorPipelineKey { bonds: false, ..key });
-        let bonds = key.bonds.then(|| pipelines.specialize(cache, pipeline, key));
+        let atoms = pipelines.specialize(cache, pipeline, ImpostorPipelineKey { bonds: BondKinds::None, ..key });
+        let bonds = key.bonds.any().then(|| pipelines.specialize(cache, pipeline, key));
         Self { atoms, bonds }
     }
 

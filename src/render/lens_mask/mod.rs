@@ -30,6 +30,7 @@ use crate::optics::{MAX_LENS_MASK_SAMPLES, fibonacci_disc, pixel_jitter};
 use crate::render::capture::CaptureSystems;
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
+use crate::render::shaders::BondKinds;
 use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::init_impostor_pipeline;
@@ -148,7 +149,7 @@ pub fn prepare_lens_masks(
     queue: Res<RenderQueue>,
     atoms: Option<Res<GpuAtoms>>,
 ) {
-    let bonds = atoms.is_some_and(|a| a.bond_count > 0);
+    let bonds = atoms.map_or(BondKinds::None, |a| a.bond_kinds());
     for (entity, camera, target, dof, budget, existing, jitter) in views {
         let Some(dof) = dof.filter(|d| d.mode == DofMode::LensMask) else {
             if existing.is_some() {

@@ -6,7 +6,7 @@ use super::gpu::GpuMaskParams;
 use super::gpu::lens_mask_shader_defs;
 use crate::render::draw::draw_order::DrawOrderLayout;
 use crate::render::draw::pipeline::ImpostorPipeline;
-use crate::render::shaders::{BONDS, shared_shader_defs};
+use crate::render::shaders::{BondKinds, shared_shader_defs};
 use bevy::asset::load_embedded_asset;
 use bevy::core_pipeline::FullscreenShader;
 use bevy::prelude::*;
@@ -79,8 +79,8 @@ pub struct StageShaders {
 }
 
 /// The shaders of `stage`, with or without bonds, with or without forced early depth tests.
-pub fn stage_shaders(stage: LensMaskStage, bonds: bool, early_depth_test: bool) -> StageShaders {
-    let vertex: Vec<&'static str> = if bonds { vec![BONDS] } else { vec![] };
+pub fn stage_shaders(stage: LensMaskStage, bonds: BondKinds, early_depth_test: bool) -> StageShaders {
+    let vertex: Vec<&'static str> = bonds.defs().to_vec();
     let mut fragment = vertex.clone();
     if matches!(stage, LensMaskStage::Build(_)) && early_depth_test {
         fragment.push("EARLY_DEPTH_TEST");
@@ -104,7 +104,7 @@ pub fn lens_mask_shader_checks() -> crate::render::shaders::ShaderChecks {
     let format = TextureFormat::Rgba8UnormSrgb;
     let mut variants = Vec::new();
     for stage in [LensMaskStage::Occluders, LensMaskStage::Build(format), LensMaskStage::Resolve(format)] {
-        for (bonds, early) in [(false, false), (false, true), (true, false), (true, true)] {
+        for (bonds, early) in BondKinds::ALL.into_iter().flat_map(|b| [(b, false), (b, true)]) {
             let shaders = stage_shaders(stage, bonds, early);
             if !matches!(stage, LensMaskStage::Resolve(_)) {
                 variants.push((LensMaskShader::Build.file(), shaders.vertex_defs));
@@ -130,8 +130,8 @@ fn occluder_depth(write: bool) -> DepthStencilState {
 }
 
 impl SpecializedRenderPipeline for LensMaskPipelines {
-    /// The stage, and whether bonds are drawn (the shader def `BONDS`).
-    type Key = (LensMaskStage, bool);
+    /// The stage, and the bonds drawn (the shader defs `BONDS`, `RIBBONS`).
+    type Key = (LensMaskStage, BondKinds);
 
     fn specialize(&self, (key, bonds): Self::Key) -> RenderPipelineDescriptor {
         let layout = vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()];

@@ -12,6 +12,7 @@ pub mod gpu;
 use crate::optics::{DofMode, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
+use crate::render::shaders::BondKinds;
 use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, OpaquePipelines};
 use crate::render::draw::views::{AtomDraw, AtomViewSystems, ImpostorViewUniforms, focal_plane_overlay, view_params};
@@ -188,7 +189,7 @@ pub fn prepare_reference_samples(
     atoms: Option<Res<GpuAtoms>>,
     mut pattern: Local<(u32, Vec<Vec2>)>,
 ) {
-    let bonds = atoms.is_some_and(|a| a.bond_count > 0);
+    let bonds = atoms.map_or(BondKinds::None, |a| a.bond_kinds());
     for (entity, view, settings, dof, accumulation, jitter) in &views {
         if pattern.0 != dof.samples {
             *pattern = (dof.samples, fibonacci_disc(dof.samples as usize));
