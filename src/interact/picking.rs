@@ -298,7 +298,9 @@ mod tests {
         // A ribbon along x from 0 to 4, 2 Å wide across y, 0.4 Å thick along z.
         let (a, b) = (Vec3::ZERO, Vec3::new(4.0, 0.0, 0.0));
         let flat = |flat_start| RibbonSection { normal: Vec3::Z, thinness: 0.2, flat_start, joins: [false; 2] };
-        let hit = |origin: Vec3, dir: Vec3, radii, flat_start| ribbon_hit(origin, dir.normalize(), a, b, radii, flat(flat_start));
+        let hit = |origin: Vec3, dir: Vec3, radii, flat_start| {
+            ribbon_hit(origin, dir.normalize(), a, b, radii, flat(flat_start))
+        };
         let (t, along) = hit(Vec3::new(1.0, 0.5, 10.0), Vec3::NEG_Z, [1.0, 1.0], false).unwrap();
         // The face at x = 1, y = 0.5: the ellipse's half-thickness 0.2 sqrt(1 - 0.25).
         assert!((t - (10.0 - 0.2 * 0.75f32.sqrt())).abs() < 1e-4 && (along - 0.25).abs() < 1e-5, "{t} {along}");

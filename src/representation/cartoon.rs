@@ -674,6 +674,33 @@ mod tests {
         assert!(inner.radius == 0.0 && inner.gpu_sphere().w == -RIBBON_HALF_WIDTH);
     }
 
+    /// Too short a helix to bend, a CA-only one, or one whose atoms sit at one place: a ribbon
+    /// with a finite orientation, never NaN.
+    #[test]
+    fn ribbons_without_bends_or_guides_or_length_stay_finite() {
+        let secondary = vec![SecondaryStructure::AlphaHelix; 3];
+        let mut structure = helix(2);
+        for guided in [true, false] {
+            let (mut trace, _) = cartoon_of(&structure, &secondary);
+            if !guided {
+                trace.runs[0].guides.clear();
+            }
+            let mut cartoon = Cartoon::default();
+            cartoon.build(&trace, |a| structure.atoms[a as usize].position);
+            assert_eq!(cartoon.segments.len(), (SEGMENTS_PER_RESIDUE * RIBBON_REFINEMENT) as usize);
+            for s in &cartoon.segments {
+                let ribbon = s.ribbon.unwrap();
+                assert!(ribbon.normal.is_finite() && (ribbon.normal.length() - 1.0).abs() < 1e-4, "{ribbon:?}");
+            }
+        }
+        for atom in &mut structure.atoms {
+            atom.position = Vec3::ONE;
+        }
+        let (_, cartoon) = cartoon_of(&structure, &secondary);
+        assert!(cartoon.segments.iter().all(|s| s.ribbon.unwrap().normal.is_finite()));
+        assert!(cartoon.nodes.iter().all(|n| n.position.is_finite()));
+    }
+
     #[test]
     fn breaks_missing_atoms_single_residues_and_undrawn_residues_split_the_curve() {
         let mut structure = helix(10);

@@ -7,7 +7,6 @@
 use crate::optics::DofMode;
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::draw::QUAD_VERTICES;
-use crate::render::shaders::BondKinds;
 use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::{
@@ -15,6 +14,7 @@ use crate::render::draw::pipeline::{
 };
 use crate::render::draw::views::{AtomDraw, AtomView};
 use crate::render::gpu_types::Shading;
+use crate::render::shaders::BondKinds;
 use crate::render::view::{MoleculeView, remove_with};
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};

@@ -8,8 +8,8 @@
 //! read their atoms' buffers, so a trajectory frame moves them without touching theirs.
 
 use crate::occlusion::Occlusion;
-use crate::render::shaders::BondKinds;
 use crate::render::gpu_types::{GpuAtomLook, GpuAtomSphere, GpuBond, JOINT_ALPHA, SURFACE_ALPHA, pack_srgb8};
+use crate::render::shaders::BondKinds;
 use crate::representation::style::DrawnBond;
 use crate::scene::{
     AtomColor, AtomIndex, AtomOcclusion, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds,

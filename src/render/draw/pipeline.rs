@@ -167,7 +167,9 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
             layout.push(self.order_layout.clone());
         }
         RenderPipelineDescriptor {
-            label: Some(format!("atom_pipeline_{:?}{}", key.variant, if key.bonds.any() { "_bonds" } else { "" }).into()),
+            label: Some(
+                format!("atom_pipeline_{:?}{}", key.variant, if key.bonds.any() { "_bonds" } else { "" }).into(),
+            ),
             layout,
             vertex: VertexState {
                 shader: self.shader(vertex_shader),
