@@ -2,6 +2,7 @@
 //! frames), or what a selection selects in it, as text or JSON for scripts.
 
 use super::io::{at_trajectory_frame, load_molecule};
+use crate::representation::cartoon;
 use crate::secondary::{SecondarySource, letters, secondary_structure};
 use crate::selection::{Selection, chain_label, words};
 use crate::structure::Structure;
@@ -74,11 +75,15 @@ fn contents(structure: &Structure, frames: Option<usize>, source: SecondarySourc
     let (secondary, source) = secondary_structure(structure, source);
     let mut hetero = BTreeMap::new();
     let mut waters = 0;
-    for residue in &structure.residues {
+    for (index, residue) in structure.residues.iter().enumerate() {
         let name = residue.name.as_str();
+        // A CA-only trace's residues (and residues missing backbone atoms) are the polymer's.
+        let polymer = words::is_protein(structure, residue)
+            || words::is_nucleic(structure, residue)
+            || cartoon::is_traced(structure, index as u32);
         if words::WATER_NAMES.contains(&name) {
             waters += 1;
-        } else if !words::is_protein(structure, residue) && !words::is_nucleic(structure, residue) {
+        } else if !polymer {
             *hetero.entry(name.to_string()).or_insert(0) += 1;
         }
     }

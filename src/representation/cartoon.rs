@@ -204,6 +204,13 @@ fn carbonyl(structure: &Structure, residue: u32) -> Option<[u32; 2]> {
     Some([named("C")?, named("O")?])
 }
 
+/// Whether the cartoon's curve runs through residue `residue`: a protein residue, a nucleotide
+/// with its P, or a polymer residue of a CA-only trace (or one missing backbone atoms), which
+/// VMD's rule alone would call hetero.
+pub fn is_traced(structure: &Structure, residue: u32) -> bool {
+    trace_atom(structure, residue).is_some()
+}
+
 impl Trace {
     /// The trace through the residues whose trace atom `drawn` takes (by structure index),
     /// with their secondary structure (by residue index). A residue without a trace atom, or

@@ -408,4 +408,8 @@ fn awkward_chains_draw_what_can_be_drawn() {
     let image = image::open(&out).unwrap().to_rgba8();
     let lit = image.pixels().filter(|p| p.0[..3].iter().any(|&c| c > 0)).count();
     assert!(lit > 200, "the trace is drawn: {lit} pixels");
+    // `info` counts the trace's residues as the chain's, not as hetero groups.
+    let info = molfocus(&["info", path.to_str().unwrap(), "--json"]);
+    let json: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    assert_eq!(json["hetero"], serde_json::json!({}), "{}", json["hetero"]);
 }
