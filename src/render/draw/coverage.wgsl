@@ -242,8 +242,13 @@ fn bond_shell(in: ImpostorVertex) -> ShadedFragment {
         discard;
     }
     let weight_b = part_b / max(part_a + part_b, 1.0e-30);
-    // Depth at the ray's entry where it meets the bond, beyond it at its closest approach.
-    let point = select(ray.dir * ray.approach.x, hit.point, hit.hit && d < r);
+    // Depth at the ray's entry inside the radius (a ribbon's where it meets it), beyond it at
+    // its closest approach.
+    var entered = d < r;
+#ifdef RIBBONS
+    entered = entered && (hit.hit || !is_ribbon(in.bond_ribbon.x));
+#endif
+    let point = select(ray.dir * ray.approach.x, hit.point, entered);
 #ifdef LENS_AVERAGED_SHADING
     var mean = bond_mean_normal(in, ray, c);
 #ifdef RIBBONS
