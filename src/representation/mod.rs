@@ -1,7 +1,7 @@
 //! Representations: how a structure is drawn, in plain Rust. `style` says how each atom and
 //! bond is drawn (spheres, ball-and-stick, licorice, cartoon, hidden; sizes; per-selection
 //! rules); `bonds` perceives the bonds sticks are drawn for; `cartoon` builds the polymer's
-//! tube.
+//! tube and ribbons.
 
 pub mod bonds;
 pub mod cartoon;

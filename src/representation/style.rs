@@ -17,7 +17,8 @@ pub enum Style {
     BallAndStick,
     /// Atoms and bonds at one radius.
     Licorice,
-    /// The polymer's backbone as a tube through its CA (P) atoms, the residues' atoms hidden
+    /// The polymer's backbone through its CA (P) atoms, a tube with flat ribbons for helices
+    /// and strands, the residues' atoms hidden
     /// unless a later rule styles them; atoms of residues with no backbone are hidden too.
     Cartoon,
     /// Not drawn at all, nor picked, nor shadowing others (`hidden:water`: MD files are mostly

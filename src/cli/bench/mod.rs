@@ -80,7 +80,7 @@ enum BenchCommand {
     /// What sticks cost: bond perception from 3 thousand to a million atoms, and the sharp
     /// frame of each style against spheres (at the first of --sizes).
     Bonds(FrameArgs),
-    /// What the cartoon costs: its trace and its per-frame tube from 214 to 3,000 residues,
+    /// What the cartoon costs: its trace and its per-frame build from 214 to 3,000 residues,
     /// and its sharp frame against spheres (at the first of --sizes).
     Cartoon(FrameArgs),
     /// What atom selections cost: parse and evaluation times on a protein in water and on a

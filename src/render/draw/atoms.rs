@@ -2,7 +2,7 @@
 //! the [`CartoonShape`]: the primitives (each atom's sphere, each cartoon node's sphere, then
 //! each drawn bond's atoms and radius, then each cartoon segment's nodes and radius, so that an
 //! instance index or a draw-order entry names any, and every stage that reads atoms and bonds
-//! reads the cartoon: its tube is spheres and cylinders), and the spheres' colours with their
+//! reads the cartoon: spheres, cylinders and ribbon segments), and the spheres' colours with their
 //! occlusion. Extraction copies only what [`AtomRevision`] says changed, and nothing at
 //! all while the scene stands still; the render world keeps no CPU copy of the atoms. Bonds
 //! read their atoms' buffers, so a trajectory frame moves them without touching theirs.
