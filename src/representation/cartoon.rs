@@ -60,10 +60,10 @@ impl Section {
     }
 }
 
-/// A flat ribbon segment as the GPU and picking ray-cast it (shaders/ribbon.wgsl): an elliptic
-/// capsule of half-width [`crate::representation::style::DrawnBond::radius`] whose thin axis
-/// is `normal`, `thinness` (thickness over width) as thick, with half-ellipsoid ends or, at an
-/// arrow head's base, a flat first end.
+/// A flat ribbon segment as the GPU and picking ray-cast it (shaders/ribbon.wgsl): a rounded
+/// cone flattened along its thin axis `normal` to `thinness` (thickness over width) and along
+/// its length as much, tapering from one node's half-width to the other's, with half-ellipsoid
+/// ends or, at an arrow head's base, a flat first end.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RibbonSection {
     /// The thin axis, unit, perpendicular to the segment.
