@@ -56,8 +56,33 @@ impl Style {
 /// by) in the opening look ([`Representation::opening`]), as Mol* and ChimeraX show them beside
 /// the tube.
 const OPENING_BASES: &str = "nucleic and not hydrogen and (not backbone or name C3' C4')";
-/// The ligands of the opening look.
-const OPENING_LIGANDS: &str = "ligand and not same residue as name CA";
+/// The ligands of the opening look; a residue the cartoon traces is left out by index
+/// ([`opening_ligands`]).
+const OPENING_LIGANDS: &str = "ligand";
+
+/// The opening look's ligand rule: `ligand` less the residues the cartoon traces. A CA-only
+/// trace (or a polymer residue missing backbone atoms) is `ligand` by VMD's rule (no N, C, O),
+/// yet it is drawn as cartoon; a HETATM ligand with an atom named CA is still a ligand. The
+/// language has no word for the record type, so the traced residues are named by index, in
+/// runs (`residue 0 to 213`).
+fn opening_ligands(structure: &Structure) -> String {
+    let ligands = OPENING_LIGANDS.parse::<Selection>().expect("the opening look's ligands read").evaluate(structure);
+    let traced: Vec<u32> =
+        ligands.residues(structure).into_iter().filter(|&r| super::cartoon::is_traced(structure, r)).collect();
+    let mut runs: Vec<(u32, u32)> = Vec::new();
+    for r in traced {
+        match runs.last_mut() {
+            Some((_, last)) if *last + 1 == r => *last = r,
+            _ => runs.push((r, r)),
+        }
+    }
+    if runs.is_empty() {
+        return OPENING_LIGANDS.to_string();
+    }
+    let named: Vec<String> =
+        runs.iter().map(|&(a, b)| if a == b { a.to_string() } else { format!("{a} to {b}") }).collect();
+    format!("{OPENING_LIGANDS} and not residue {}", named.join(" "))
+}
 
 /// Ball-and-stick atoms, times their van der Waals radius.
 pub const BALL_AND_STICK_ATOM_SCALE: f32 = 0.25;
@@ -198,13 +223,14 @@ impl Representation {
         if !trace.runs.iter().any(|run| run.atoms.len() >= 2) {
             return Representation { sizes, ..Default::default() };
         }
-        // Only the rules that select something here, as `--style` asks of its own. A CA-only
-        // trace is `ligand` by VMD's rule (no N, C, O): its residues stay cartoon.
-        let rules = [(Style::Licorice, OPENING_BASES), (Style::BallAndStick, OPENING_LIGANDS), (Style::Spheres, "ion")]
-            .into_iter()
-            .map(|(style, text)| (style, text.parse::<Selection>().expect("the opening look's selections read")))
-            .filter(|(_, selection)| selection.atoms(structure).is_ok())
-            .collect();
+        // Only the rules that select something here, as `--style` asks of its own.
+        let ligands = opening_ligands(structure);
+        let rules =
+            [(Style::Licorice, OPENING_BASES), (Style::BallAndStick, ligands.as_str()), (Style::Spheres, "ion")]
+                .into_iter()
+                .map(|(style, text)| (style, text.parse::<Selection>().expect("the opening look's selections read")))
+                .filter(|(_, selection)| selection.atoms(structure).is_ok())
+                .collect();
         Representation { base: Style::Cartoon, rules, sizes }
     }
 
@@ -386,13 +412,23 @@ mod tests {
             [(1, "GLY", "CA", crate::structure::Element::C), (2, "GLY", "CA", crate::structure::Element::C)]
                 .into_iter()
                 .chain([(3, "ATP", "PG", crate::structure::Element::P), (4, "CA", "CA", crate::structure::Element::CA)])
+                .chain([(5, "LIG", "CA", crate::structure::Element::C)])
         {
             b.begin_residue(crate::structure::ShortName::new(name), number, None);
             let p = glam::Vec3::new(number as f32 * 3.8, 0.0, 0.0);
             b.push_atom(crate::structure::ShortName::new(atom), element, p, 0.0, number > 2);
         }
-        let opening = Representation::opening(&b.finish(1), sizes);
-        assert_eq!(opening.texts(), ["cartoon", &format!("ball-and-stick:{OPENING_LIGANDS}"), "spheres:ion"]);
+        let structure = b.finish(1);
+        let opening = Representation::opening(&structure, sizes);
+        // The CA-only trace (VMD's `ligand`) stays cartoon; a HETATM ligand with a carbon
+        // named CA is a ligand all the same.
+        let ligands = "ball-and-stick:ligand and not residue 0 to 1";
+        assert_eq!(opening.texts(), ["cartoon", ligands, "spheres:ion"]);
+        let (styles, _) = opening.atom_styles(&structure);
+        assert_eq!(
+            styles.styles,
+            [Style::Cartoon, Style::Cartoon, Style::BallAndStick, Style::Spheres, Style::BallAndStick]
+        );
         let mut b = crate::structure::StructureBuilder::with_capacity(1);
         b.begin_chain_in_segment("W", "");
         b.begin_residue(crate::structure::ShortName::new("HOH"), 1, None);
