@@ -4,7 +4,8 @@
 //! curve (`representation::cartoon`) and hides their atoms. One style for the whole structure,
 //! then selections restyled in turn (`cartoon` and `licorice:resname ATP`). Plain Rust.
 
-use crate::selection::{Selection, SelectionError};
+use crate::selection::words::{NumberField, Word};
+use crate::selection::{Expr, NumberValue, Selection, SelectionError};
 use crate::structure::Structure;
 
 /// How atoms (and the bonds between them) are drawn.
@@ -56,32 +57,27 @@ impl Style {
 /// by) in the opening look ([`Representation::opening`]), as Mol* and ChimeraX show them beside
 /// the tube.
 const OPENING_BASES: &str = "nucleic and not hydrogen and (not backbone or name C3' C4')";
-/// The ligands of the opening look; a residue the cartoon traces is left out by index
-/// ([`opening_ligands`]).
-const OPENING_LIGANDS: &str = "ligand";
-
-/// The opening look's ligand rule: `ligand` less the residues the cartoon traces. A CA-only
-/// trace (or a polymer residue missing backbone atoms) is `ligand` by VMD's rule (no N, C, O),
-/// yet it is drawn as cartoon; a HETATM ligand with an atom named CA is still a ligand. The
+/// The opening look's ligands: `ligand` less the residues the cartoon traces (`trace`). A
+/// CA-only trace (or a polymer residue missing backbone atoms) is `ligand` by VMD's rule (no
+/// N, C, O), yet drawn as cartoon; a HETATM ligand with an atom named CA is still a ligand. The
 /// language has no word for the record type, so the traced residues are named by index, in
-/// runs (`residue 0 to 213`).
-fn opening_ligands(structure: &Structure) -> String {
-    let ligands = OPENING_LIGANDS.parse::<Selection>().expect("the opening look's ligands read").evaluate(structure);
-    let traced: Vec<u32> =
-        ligands.residues(structure).into_iter().filter(|&r| super::cartoon::is_traced(structure, r)).collect();
-    let mut runs: Vec<(u32, u32)> = Vec::new();
-    for r in traced {
+/// runs (`ligand and not residue 0 to 213`).
+fn opening_ligands(structure: &Structure, trace: &super::cartoon::Trace) -> Selection {
+    let ligand = Expr::Word(Word::Ligand);
+    let ligands = Selection::from(ligand.clone()).evaluate(structure);
+    let mut runs: Vec<NumberValue> = Vec::new();
+    for &atom in trace.runs.iter().flat_map(|run| &run.atoms).filter(|&&atom| ligands.contains(atom as usize)) {
+        let residue = f64::from(structure.atoms[atom as usize].residue);
         match runs.last_mut() {
-            Some((_, last)) if *last + 1 == r => *last = r,
-            _ => runs.push((r, r)),
+            Some(run) if run.hi + 1.0 == residue => run.hi = residue,
+            _ => runs.push(NumberValue { lo: residue, hi: residue, insertion_code: None }),
         }
     }
     if runs.is_empty() {
-        return OPENING_LIGANDS.to_string();
+        return Selection::from(ligand);
     }
-    let named: Vec<String> =
-        runs.iter().map(|&(a, b)| if a == b { a.to_string() } else { format!("{a} to {b}") }).collect();
-    format!("{OPENING_LIGANDS} and not residue {}", named.join(" "))
+    let traced = Expr::Number(NumberField::ResidueIndex, runs);
+    Selection::from(Expr::And(vec![ligand, Expr::Not(Box::new(traced))]))
 }
 
 /// Ball-and-stick atoms, times their van der Waals radius.
@@ -224,13 +220,15 @@ impl Representation {
             return Representation { sizes, ..Default::default() };
         }
         // Only the rules that select something here, as `--style` asks of its own.
-        let ligands = opening_ligands(structure);
-        let rules =
-            [(Style::Licorice, OPENING_BASES), (Style::BallAndStick, ligands.as_str()), (Style::Spheres, "ion")]
-                .into_iter()
-                .map(|(style, text)| (style, text.parse::<Selection>().expect("the opening look's selections read")))
-                .filter(|(_, selection)| selection.atoms(structure).is_ok())
-                .collect();
+        let read = |text: &str| text.parse::<Selection>().expect("the opening look's selections read");
+        let rules = [
+            (Style::Licorice, read(OPENING_BASES)),
+            (Style::BallAndStick, opening_ligands(structure, &trace)),
+            (Style::Spheres, read("ion")),
+        ]
+        .into_iter()
+        .filter(|(_, selection)| selection.atoms(structure).is_ok())
+        .collect();
         Representation { base: Style::Cartoon, rules, sizes }
     }
 

@@ -112,6 +112,13 @@ impl std::str::FromStr for Selection {
     }
 }
 
+/// A selection built rather than typed: its text is the expression's canonical one.
+impl From<Expr> for Selection {
+    fn from(expr: Expr) -> Self {
+        Selection { text: expr.to_string(), expr }
+    }
+}
+
 /// The text as typed.
 impl std::fmt::Display for Selection {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -154,7 +161,7 @@ impl Selection {
             last: residue.number,
             insertion_code: residue.insertion_code,
         };
-        Selection { text: shorthand.to_string(), expr: Expr::Residues(shorthand) }
+        Selection::from(Expr::Residues(shorthand))
     }
 
     /// The atoms it selects, possibly none.
