@@ -7,6 +7,7 @@
 
 pub mod app;
 pub mod cli;
+pub mod compression;
 pub mod focus;
 pub mod headless;
 pub mod interact;

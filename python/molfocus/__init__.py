@@ -96,8 +96,8 @@ def _point(value: Any, name: str) -> tuple:
 class Scene:
     """A structure and how to show it.
 
-    ``Scene(path, trajectory=None)`` reads any file molfocus reads (PDB, mmCIF, GRO, gzipped
-    or not); ``trajectory`` (XTC, DCD, multi-model PDB) is what ``frame=`` counts in.
+    ``Scene(path, trajectory=None)`` reads any file molfocus reads (PDB, mmCIF, GRO; plain, or
+    gzip, bzip2, xz or zstd compressed); ``trajectory`` (XTC, DCD, multi-model PDB) is what ``frame=`` counts in.
     """
 
     def __init__(self, path: "os.PathLike | str", trajectory: "Optional[os.PathLike | str]" = None):
@@ -224,10 +224,12 @@ class Scene:
         )
         return self
 
-    def frame(self, selection: str, fov: Optional[float] = None) -> "Scene":
-        """Points the camera at a selection's atoms, near enough that they fill the view."""
+    def frame(self, selection: str, fov: Optional[float] = None, frame: Optional[int] = None) -> "Scene":
+        """Points the camera at a selection's atoms, near enough that they fill the view:
+        where the atoms are now, or where trajectory frame ``frame`` (from 1, as
+        ``render(frame=)`` counts) puts them."""
         fov = 40.0 if fov is None else float(fov)
-        eye, target = self._native.framing(selection, fov)
+        eye, target = self._native.framing(selection, fov, self._trajectory, None if frame is None else int(frame))
         return self.camera(eye=eye, target=target, fov=fov)
 
     def lens(self, f_number=None, focus: Optional[str] = None, focus_distance=None, aperture=None) -> "Scene":

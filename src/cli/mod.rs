@@ -49,7 +49,7 @@ enum Command {
 
 #[derive(Args)]
 struct ViewArgs {
-    /// Structure file: PDB, mmCIF (.cif, .pdbx) or GRO, optionally gzipped. Default: the
+    /// Structure file: PDB, mmCIF (.cif, .pdbx) or GRO, optionally compressed (gz, bz2, xz, zst). Default: the
     /// embedded adenylate kinase (PDB 4AKE).
     file: Option<PathBuf>,
     /// Save a screenshot of the window here once the molecule is drawn, then exit.

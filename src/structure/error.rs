@@ -14,7 +14,7 @@ pub enum LoadError {
         source: std::io::Error,
     },
     #[error(
-        "{path}: unknown file type {extension:?}; molfocus reads .pdb, .ent, .cif, .mmcif, .pdbx and .gro files, optionally gzipped (.gz)"
+        "{path}: unknown file type {extension:?}; molfocus reads .pdb, .ent, .cif, .mmcif, .pdbx and .gro files, optionally compressed (.gz, .bz2, .xz, .zst)"
     )]
     /// The extension names no format molfocus reads.
     UnknownFormat {
@@ -31,17 +31,32 @@ pub enum LoadError {
         /// The most molfocus reads, bytes.
         limit: u64,
     },
-    #[error(
-        "{path}: refused while inflating: {consumed} compressed bytes gave {inflated} bytes, more than a structure file holds (a gzip bomb, or not a structure)"
-    )]
-    /// Gzip data inflating far beyond what a structure file holds.
-    Inflate {
+    #[error("{path}: {source}")]
+    /// A compressed file that cannot be undone: corrupt, truncated, or a decompression bomb.
+    Decompress {
         /// The file.
         path: String,
-        /// Bytes inflated when it was refused.
-        inflated: u64,
-        /// Compressed bytes read by then.
-        consumed: u64,
+        /// What went wrong.
+        #[source]
+        source: crate::compression::DecompressError,
+    },
+    #[error("{path}: {what}")]
+    /// A tar archive that does not hold exactly one file.
+    Archive {
+        /// The file.
+        path: String,
+        /// What it holds.
+        what: String,
+    },
+    #[error(
+        "{path}: {what}, which molfocus does not read; it reads gzip, bzip2, xz and zstd compressed files (unpack the file first)"
+    )]
+    /// An archive or compressed format molfocus does not read.
+    Unsupported {
+        /// The file.
+        path: String,
+        /// What its first bytes say it is.
+        what: &'static str,
     },
     #[error("{path}:{line}: {message}")]
     /// A line that cannot be read.

@@ -1,18 +1,12 @@
 //! Entry point of the structure room: picks the reader from the file name and content,
-//! undoes gzip (within bounds), and rejects files without atoms.
+//! undoes gzip, bzip2, xz or zstd (told by the magic bytes, within bounds), and rejects files
+//! without atoms.
 
 use super::{LoadError, Structure, gro, mmcif, pdb};
+pub use crate::compression::MAX_TEXT_BYTES;
+use crate::compression::{self, Sniffed};
 use std::io::Read;
 use std::path::Path;
-
-/// The largest structure text molfocus reads, gzipped or not: 16 times a 1.5-million-atom PDB
-/// file (81 bytes an atom), far past what fits on a GPU as spheres.
-pub const MAX_TEXT_BYTES: u64 = 2 << 30;
-
-/// Past this much inflated text, gzip input must keep a ratio that text can have.
-const INFLATE_CHECK_AFTER: u64 = 32 << 20;
-/// Structure files compress 3-8 times; a gzip bomb (a long run of one byte) hundreds of times.
-const MAX_INFLATE_RATIO: u64 = 64;
 
 /// The structure file formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -47,7 +41,7 @@ pub struct Loaded {
     pub warnings: Vec<String>,
 }
 
-/// Reads a structure file (optionally gzipped), its format told by its extension.
+/// Reads a structure file (optionally compressed), its format told by its extension.
 pub fn load_path(path: &Path) -> Result<Loaded, LoadError> {
     let name = path.display().to_string();
     let io_error = |source| LoadError::Io { path: name.clone(), source };
@@ -61,17 +55,29 @@ pub fn load_path(path: &Path) -> Result<Loaded, LoadError> {
     load_bytes(&name, &bytes)
 }
 
-/// Loads from memory; `name` is the file name (its extension picks the reader) used in
-/// messages.
+/// Loads from memory; `name` is the file name (its extension, less a compression one, picks
+/// the reader) used in messages. Compressed data is told by its first bytes, whatever the name.
 pub fn load_bytes(name: &str, bytes: &[u8]) -> Result<Loaded, LoadError> {
     let family = family_from_name(name)?;
-    let inflated;
-    let text = if bytes.starts_with(&[0x1f, 0x8b]) {
-        inflated = inflate(name, bytes)?;
-        &inflated[..]
-    } else {
-        bytes
-    };
+    // A compressed stream, a tar of one file, or both (a .tar.gz), undone in turn.
+    let mut text = std::borrow::Cow::Borrowed(bytes);
+    for _ in 0..2 {
+        text = match compression::sniff(&text) {
+            Sniffed::Plain => break,
+            Sniffed::Compressed(codec) => {
+                let mut out = Vec::with_capacity(text.len().saturating_mul(4).min(compression::CHECK_AFTER as usize));
+                compression::decompress(codec, &text[..], &mut out)
+                    .map_err(|source| LoadError::Decompress { path: name.to_string(), source })?;
+                out.into()
+            }
+            Sniffed::Tar => compression::tar_member(&text)
+                .map_err(|what| LoadError::Archive { path: name.to_string(), what })?
+                .to_vec()
+                .into(),
+            Sniffed::Unsupported(what) => return Err(LoadError::Unsupported { path: name.to_string(), what }),
+        };
+    }
+    let text = &text[..];
     let (structure, format, warnings) = match family {
         Family::Gro => {
             let (s, w) = gro::parse(name, &String::from_utf8_lossy(text))?;
@@ -92,42 +98,6 @@ pub fn load_bytes(name: &str, bytes: &[u8]) -> Result<Loaded, LoadError> {
     Ok(Loaded { structure, format, warnings })
 }
 
-/// Undoes gzip (concatenated members too), refusing output past [`MAX_TEXT_BYTES`] or, after
-/// the first 32 MiB, at a compression ratio no structure file has, so that a gzip bomb costs
-/// a fraction of a second and tens of megabytes, not gigabytes.
-fn inflate(name: &str, compressed: &[u8]) -> Result<Vec<u8>, LoadError> {
-    let mut counted = CountingReader { inner: compressed, read: 0 };
-    let mut decoder = flate2::read::MultiGzDecoder::new(&mut counted);
-    let mut out = Vec::with_capacity(compressed.len().saturating_mul(4).min(INFLATE_CHECK_AFTER as usize));
-    let mut chunk = vec![0u8; 1 << 16];
-    loop {
-        let n = decoder.read(&mut chunk).map_err(|source| LoadError::Io { path: name.to_string(), source })?;
-        if n == 0 {
-            return Ok(out);
-        }
-        out.extend_from_slice(&chunk[..n]);
-        let inflated = out.len() as u64;
-        let consumed = decoder.get_ref().read.max(1);
-        let bomb = inflated > INFLATE_CHECK_AFTER && inflated / consumed > MAX_INFLATE_RATIO;
-        if bomb || inflated > MAX_TEXT_BYTES {
-            return Err(LoadError::Inflate { path: name.to_string(), inflated, consumed });
-        }
-    }
-}
-
-struct CountingReader<'a> {
-    inner: &'a [u8],
-    read: u64,
-}
-
-impl Read for CountingReader<'_> {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let n = self.inner.read(buf)?;
-        self.read += n as u64;
-        Ok(n)
-    }
-}
-
 enum Family {
     PdbOrMmcif,
     Gro,
@@ -135,7 +105,7 @@ enum Family {
 
 fn family_from_name(name: &str) -> Result<Family, LoadError> {
     let lower = name.to_ascii_lowercase();
-    let stem = lower.strip_suffix(".gz").unwrap_or(&lower);
+    let stem = compression::strip_extension(&lower);
     let extension = Path::new(stem).extension().and_then(|e| e.to_str()).unwrap_or("");
     match extension {
         "pdb" | "ent" | "pdb1" | "cif" | "mmcif" | "pdbx" => Ok(Family::PdbOrMmcif),
@@ -159,6 +129,8 @@ mod tests {
     #[test]
     fn extension_picks_the_family_and_content_the_dialect() {
         assert!(matches!(family_from_name("a.PDB.gz"), Ok(Family::PdbOrMmcif)));
+        assert!(matches!(family_from_name("a.gro.zst"), Ok(Family::Gro)));
+        assert!(matches!(family_from_name("a.cif.bz2"), Ok(Family::PdbOrMmcif)));
         assert!(matches!(family_from_name("a.gro"), Ok(Family::Gro)));
         let err = family_from_name("x/a.xyz").err().unwrap().to_string();
         assert!(err.contains("x/a.xyz") && err.contains("\"xyz\""), "{err}");
@@ -187,9 +159,20 @@ mod tests {
         let bomb = member.repeat(1024);
         let started = std::time::Instant::now();
         let err = load_bytes("bomb.pdb.gz", &bomb).unwrap_err();
-        assert!(matches!(err, LoadError::Inflate { inflated, .. } if inflated < 40 << 20), "{err}");
+        assert!(
+            matches!(&err, LoadError::Decompress { source: compression::DecompressError::Bomb { inflated, .. }, .. } if *inflated < 40 << 20),
+            "{err}"
+        );
         assert!(err.to_string().starts_with("bomb.pdb.gz: "), "{err}");
         assert!(started.elapsed().as_secs_f32() < 2.0);
+    }
+
+    #[test]
+    fn archives_molfocus_does_not_read_are_named() {
+        let err = load_bytes("x.pdb", b"PK\x03\x04\x14\x00 rest of a zip").unwrap_err().to_string();
+        assert!(err.starts_with("x.pdb: ") && err.contains("zip archive"), "{err}");
+        let err = load_bytes("x.pdb.bz2", b"BZh9 truncated").unwrap_err().to_string();
+        assert!(err.starts_with("x.pdb.bz2: ") && err.contains("bzip2"), "{err}");
     }
 
     #[test]

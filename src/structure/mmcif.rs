@@ -245,6 +245,11 @@ impl AtomSite {
     }
 
     fn record<'a>(&self, text: &impl Fn(Option<usize>) -> &'a str) -> Result<AtomRecord<'a>, &'static str> {
+        // A row the dictionary does not allow (group_PDB is ATOM or HETATM, where a file has it).
+        let group = text(self.group);
+        if self.group.is_some() && !(group.eq_ignore_ascii_case("ATOM") || group.eq_ignore_ascii_case("HETATM")) {
+            return Err("group_PDB is neither ATOM nor HETATM");
+        }
         let mut xyz = [0.0f32; 3];
         for (value, column) in xyz.iter_mut().zip(self.xyz) {
             *value = text(column).parse().map_err(|_| "unreadable coordinates (Cartn_x, _y, _z)")?;
@@ -275,7 +280,7 @@ impl AtomSite {
             occupancy: text(self.occupancy).parse::<f32>().ok().filter(|o| o.is_finite()).unwrap_or(1.0),
             serial: text(self.serial).parse().ok(),
             element: Element::from_symbol(text(self.symbol)),
-            hetero: text(self.group).eq_ignore_ascii_case("HETATM"),
+            hetero: group.eq_ignore_ascii_case("HETATM"),
         })
     }
 }
@@ -469,6 +474,10 @@ _struct_sheet_range.pdbx_end_PDB_ins_code A\n";
         let (s, warnings) = parse("t.cif", text.as_bytes()).unwrap();
         assert_eq!(s.atoms.len(), 1);
         assert!(warnings[0].contains("line 20"), "{warnings:?}");
+        let text = CIF.replacen("\nHETATM 2", "\nWRONG 2", 1);
+        let (s, warnings) = parse("t.cif", text.as_bytes()).unwrap();
+        assert_eq!(s.atoms.len(), 1);
+        assert!(warnings[0].contains("neither ATOM nor HETATM") && warnings[0].contains("line 20"), "{warnings:?}");
         let e = parse("t.cif", b"data_x\n_atom_site.Cartn_x 'open\n").unwrap_err().to_string();
         assert!(e.starts_with("t.cif:2:"), "{e}");
         assert!(matches!(parse("e.cif", b"data_x\n_cell.a 1\n"), Err(LoadError::Empty { .. })));

@@ -11,6 +11,7 @@ mod xtc;
 
 pub use stream::{Decoded, FrameStream, open_in_background};
 
+use crate::compression::{self, Sniffed, Spooled};
 use glam::Vec3;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
@@ -141,11 +142,44 @@ pub fn open(path: &Path, topology_atoms: usize) -> Result<Trajectory, Trajectory
     open_input(path, file, topology_atoms)
 }
 
-/// [`open`] on any input; `path` names it in messages and its extension picks the reader.
-pub fn open_input(path: &Path, input: impl Input, topology_atoms: usize) -> Result<Trajectory, TrajectoryError> {
-    let format = TrajectoryFormat::of(path).ok_or_else(|| {
-        TrajectoryError::file(path, "unknown trajectory type; molfocus reads .xtc, .dcd, multi-model .pdb and .gro")
+/// [`open`] on any input; `path` names it in messages and its extension (less a compression
+/// one) picks the reader. A compressed input (gzip, bzip2, xz, zstd: told by its first bytes) is
+/// undone into a spool first, within the structure readers' bounds, since frames are read by
+/// seeking.
+pub fn open_input(path: &Path, mut input: impl Input, topology_atoms: usize) -> Result<Trajectory, TrajectoryError> {
+    let name = path.to_string_lossy();
+    let format = Path::new(compression::strip_extension(&name));
+    let format = TrajectoryFormat::of(format).ok_or_else(|| {
+        TrajectoryError::file(
+            path,
+            "unknown trajectory type; molfocus reads .xtc, .dcd, multi-model .pdb and .gro, optionally compressed (.gz, .bz2, .xz, .zst)",
+        )
     })?;
+    let io_error = |e: std::io::Error| TrajectoryError::file(path, format!("cannot read: {e}"));
+    let mut head = Vec::with_capacity(compression::SNIFF_BYTES);
+    (&mut input).take(compression::SNIFF_BYTES as u64).read_to_end(&mut head).map_err(io_error)?;
+    input.seek(SeekFrom::Start(0)).map_err(io_error)?;
+    match compression::sniff(&head) {
+        Sniffed::Plain => open_format(path, format, input, topology_atoms),
+        Sniffed::Compressed(codec) => {
+            let spool = Spooled::decompress(codec, input).map_err(|e| TrajectoryError::file(path, e.to_string()))?;
+            open_format(path, format, spool, topology_atoms)
+        }
+        Sniffed::Tar => Err(TrajectoryError::file(path, "a tar archive: unpack it first")),
+        Sniffed::Unsupported(what) => Err(TrajectoryError::file(
+            path,
+            format!("{what}, which molfocus does not read; it reads gzip, bzip2, xz and zstd compressed files"),
+        )),
+    }
+}
+
+/// Opens `input` as `format`, checking it against the topology.
+fn open_format(
+    path: &Path,
+    format: TrajectoryFormat,
+    input: impl Input,
+    topology_atoms: usize,
+) -> Result<Trajectory, TrajectoryError> {
     let mut warnings = Vec::new();
     let source: Box<dyn FrameSource> = match format {
         TrajectoryFormat::Xtc => Box::new(xtc::XtcSource::open(path, input, &mut warnings)?),

@@ -1,5 +1,6 @@
 //! Deterministic mutation fuzzing of every reader, from memory: small real files of each
-//! format (PDB, PDB.gz, mmCIF, GRO, XTC, DCD, multi-model PDB) are bit-flipped, truncated,
+//! format (PDB; PDB in gzip, bzip2, xz and zstd; mmCIF, GRO, XTC, DCD, multi-model PDB; a
+//! zstd multi-frame GRO) are bit-flipped, truncated,
 //! given extreme counts, duplicated and deleted lines and garbage numbers. Every input must
 //! return `Ok` or a non-empty error naming the file, never panic, and finish within a second;
 //! what a structure reader keeps also goes through bond perception.
@@ -7,6 +8,7 @@
 
 use super::support::data;
 use bevy::math::Vec3;
+use molfocus::compression::Codec;
 use molfocus::structure::load_bytes;
 use molfocus::trajectory::{dcd, open_input};
 use std::io::Cursor;
@@ -91,11 +93,8 @@ fn mutate(seed: &[u8], rng: &mut Rng) -> Vec<u8> {
     out
 }
 
-fn gzip(bytes: &[u8]) -> Vec<u8> {
-    use std::io::Write;
-    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
-    gz.write_all(bytes).unwrap();
-    gz.finish().unwrap()
+fn compressed(codec: Codec, bytes: &[u8]) -> Vec<u8> {
+    molfocus::compression::compress(codec, bytes).unwrap()
 }
 
 fn head(name: &str, lines: usize) -> Vec<u8> {
@@ -194,12 +193,20 @@ fn sixty_thousand_mutated_files_never_panic_or_hang() {
         ("hybrid36.pdb", Reader::Structure, hybrid),
         ("cryo.pdb", Reader::Structure, head("writers/cryo_em_cell.pdb", 40)),
         ("conect.pdb", Reader::Structure, std::fs::read(data("bad/conect_error.pdb")).unwrap()),
-        ("seed.pdb.gz", Reader::Structure, gzip(&pdb)),
+        ("seed.pdb.gz", Reader::Structure, compressed(Codec::Gzip, &pdb)),
+        ("seed.pdb.bz2", Reader::Structure, compressed(Codec::Bzip2, &pdb)),
+        ("seed.pdb.xz", Reader::Structure, compressed(Codec::Xz, &pdb)),
+        ("seed.pdb.zst", Reader::Structure, compressed(Codec::Zstd, &pdb)),
         ("seed.cif", Reader::Structure, std::fs::read(data("4x8u.pdbx")).unwrap()),
         ("seed.gro", Reader::Structure, std::fs::read(data("two_water_gro_multiframe.gro")).unwrap()),
         ("models.pdb", Reader::Structure, models.clone()),
         ("models.pdb", Reader::Trajectory { atoms: 20 }, models),
         ("frames.gro", Reader::Trajectory { atoms: 6 }, std::fs::read(data("two_water_gro_multiframe.gro")).unwrap()),
+        (
+            "frames.gro.zst",
+            Reader::Trajectory { atoms: 6 },
+            compressed(Codec::Zstd, &std::fs::read(data("two_water_gro_multiframe.gro")).unwrap()),
+        ),
         (
             "seed.xtc",
             Reader::Trajectory { atoms: 10 },

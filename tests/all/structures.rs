@@ -92,16 +92,91 @@ fn multi_frame_gro() {
     assert!((s.atoms[0].position.x - 2.30).abs() < 1e-5);
 }
 
+/// Each committed file as bzip2, xz and zstd write it (their C tools, `compressed/make.sh`) and
+/// as gzip (flate2) opens with the plain file's atoms, where they are; named without a
+/// compression extension too (the magic bytes tell), and as trajectories frame for frame.
 #[test]
-fn gzip_by_extension() {
+fn every_compressed_variant_opens_as_the_plain_file() {
     use std::io::Write;
-    let dir = std::env::temp_dir().join(format!("molfocus-gz-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("molfocus-compressed-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("adk.pdb.gz");
-    let mut gz = flate2::write::GzEncoder::new(std::fs::File::create(&path).unwrap(), flate2::Compression::fast());
-    gz.write_all(&std::fs::read(data("adk_open.pdb")).unwrap()).unwrap();
-    gz.finish().unwrap();
-    assert_eq!(load_path(&path).unwrap().structure.atoms.len(), 3341);
+    for file in ["adk_open.pdb", "4x8u.pdbx", "two_water_gro_multiframe.gro", "nmr_neopetrosiamide.pdb"] {
+        let plain = load_path(&data(file)).unwrap().structure;
+        let gz = dir.join(format!("{file}.gz"));
+        let mut encoder =
+            flate2::write::GzEncoder::new(std::fs::File::create(&gz).unwrap(), flate2::Compression::fast());
+        encoder.write_all(&std::fs::read(data(file)).unwrap()).unwrap();
+        encoder.finish().unwrap();
+        let variants = ["bz2", "xz", "zst"].map(|ext| data(&format!("compressed/{file}.{ext}")));
+        for path in variants.iter().chain([&gz]) {
+            let loaded = load_path(path).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(loaded.structure.atoms, plain.atoms, "{}", path.display());
+            assert_eq!(loaded.structure.model_count, plain.model_count, "{}", path.display());
+            // Named as if it were plain text: the first bytes tell.
+            let renamed = dir.join(format!("renamed-{file}"));
+            std::fs::copy(path, &renamed).unwrap();
+            assert_eq!(load_path(&renamed).unwrap().structure.atoms, plain.atoms, "{}", path.display());
+            if plain.model_count > 1 || file.ends_with(".gro") {
+                let atoms = plain.atoms.len();
+                let mut expected = molfocus::trajectory::open(&data(file), atoms).unwrap();
+                let mut opened = molfocus::trajectory::open(path, atoms).unwrap_or_else(|e| panic!("{e}"));
+                assert_eq!(opened.source.frame_count(), expected.source.frame_count(), "{}", path.display());
+                let (mut a, mut b) = (Vec::new(), Vec::new());
+                for frame in [0, expected.source.frame_count() - 1] {
+                    expected.source.read_frame(frame, &mut a).unwrap();
+                    opened.source.read_frame(frame, &mut b).unwrap();
+                    assert_eq!(a, b, "{} frame {frame}", path.display());
+                }
+            }
+        }
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// MDAnalysisTests' own bzip2 files, with the atom counts MDAnalysis 2.11 reads from them
+/// (`cryst_then_model.pdb.bz2` is in truth a tar of one PDB file, which both read through).
+#[test]
+fn mdanalysis_bzip2_files_open_with_its_atom_counts() {
+    let files = [
+        ("6msm.pdb.bz2", 9703),
+        ("villin_folded.gro.bz2", 10940),
+        ("mdanalysis_test.gro.bz2", 5),
+        ("cryst_then_model.pdb.bz2", 4),
+    ];
+    for (file, atoms) in files {
+        let loaded = load_path(&data(&format!("compressed/{file}"))).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(loaded.structure.atoms.len(), atoms, "{file}");
+    }
+}
+
+/// Bombs and streams cut short, in each format: refused at once, naming the file and format.
+#[test]
+fn compressed_bombs_and_truncated_streams_are_refused_quickly() {
+    use molfocus::compression::{Codec, compress};
+    let dir = std::env::temp_dir().join(format!("molfocus-bombs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read(data("adk_open.pdb")).unwrap();
+    let blanks = vec![b' '; 1 << 20];
+    for codec in Codec::ALL {
+        let bomb = dir.join(format!("bomb.pdb.{}", codec.extension()));
+        std::fs::write(&bomb, compress(codec, &blanks).unwrap().repeat(1024)).unwrap();
+        let cut = dir.join(format!("cut.gro.{}", codec.extension()));
+        let whole = compress(codec, &text).unwrap();
+        std::fs::write(&cut, &whole[..whole.len() * 2 / 3]).unwrap();
+        for (path, needle) in [(&bomb, "decompression bomb"), (&cut, "not a complete")] {
+            let started = std::time::Instant::now();
+            let err = load_path(path).unwrap_err().to_string();
+            assert!(started.elapsed().as_secs_f32() < 1.0, "{err}: {:?}", started.elapsed());
+            assert!(err.starts_with(&path.display().to_string()), "{err}");
+            assert!(err.contains(needle) && err.contains(codec.name()), "{err}");
+        }
+        let traj = molfocus::trajectory::open(&cut, 3341).unwrap_err().to_string();
+        assert!(traj.contains("cut.gro") && traj.contains("not a complete"), "{traj}");
+    }
+    let zip = dir.join("archive.pdb");
+    std::fs::write(&zip, b"PK\x03\x04\x14\x00\x00\x00 a zip archive").unwrap();
+    let err = load_path(&zip).unwrap_err().to_string();
+    assert!(err.contains("archive.pdb") && err.contains("a zip archive") && err.contains("does not read"), "{err}");
     std::fs::remove_dir_all(dir).unwrap();
 }
 

@@ -3,10 +3,13 @@
 //! and how fast and how frugally the bad files are refused.
 //!
 //! Gzipped inputs are inflated to a temporary folder first, so that both readers parse the
-//! same plain text and the figures compare parsers, not inflaters.
+//! same plain text and the figures compare parsers, not inflaters. The decoders are measured on
+//! their own: the water box compressed by each format's default level, loaded, and decoded
+//! beside the format's own C tool (`gzip`, `bzip2`, `xz`, `zstd`, where installed).
 
 use super::status_bytes;
 use crate::cli::stats::{median, ms};
+use crate::compression::{self, Codec};
 use crate::structure::load_path;
 use std::error::Error;
 use std::io::Write;
@@ -32,7 +35,8 @@ pub fn run(files: Vec<PathBuf>) -> Result<(), Box<dyn Error>> {
     let files: Vec<PathBuf> = if files.is_empty() { DEFAULT_FILES.iter().map(PathBuf::from).collect() } else { files };
     let scratch = std::env::temp_dir().join(format!("molfocus-bench-readers-{}", std::process::id()));
     std::fs::create_dir_all(&scratch)?;
-    let result = compare_readers(&files, &scratch).and_then(|()| bad_files(&scratch));
+    let result =
+        compare_readers(&files, &scratch).and_then(|()| compare_decoders(&scratch)).and_then(|()| bad_files(&scratch));
     let _ = std::fs::remove_dir_all(&scratch);
     result
 }
@@ -81,6 +85,71 @@ fn plain_copy(file: &Path, scratch: &Path) -> Result<PathBuf, Box<dyn Error>> {
     Ok(plain)
 }
 
+/// The water box (132,303 atoms) in each format at its tool's default level.
+const DECODER_FILE: &str = "tests/data/writers/water_box_gemmi.pdb.gz";
+
+/// Each decoder's load of the water box against the gzipped file's, and its decoding alone
+/// against the C tool's (`TOOL -dc FILE > /dev/null`, process start included: about 1 ms).
+fn compare_decoders(scratch: &Path) -> Result<(), Box<dyn Error>> {
+    let plain = plain_copy(Path::new(DECODER_FILE), scratch)?;
+    let text = std::fs::read(&plain)?;
+    println!();
+    println!("decoders: {} ({:.1} MB of text), median of {RUNS}", DECODER_FILE, text.len() as f64 / 1e6);
+    println!(
+        "{:<8} {:>8} {:>9} {:>10} {:>11} {:>9} {:>8}",
+        "format", "MB", "load ms", "vs gzip", "decode ms", "C tool ms", "vs C"
+    );
+    let mut gzip_load = None;
+    for codec in Codec::ALL {
+        let data = compression::compress(codec, &text)?;
+        let file = scratch.join(format!("water_box.pdb.{}", codec.extension()));
+        std::fs::write(&file, &data)?;
+        let load = median((0..RUNS).map(|_| {
+            let start = Instant::now();
+            let _ = load_path(&file);
+            start.elapsed()
+        }));
+        let decode = median((0..RUNS).map(|_| {
+            let start = Instant::now();
+            let _ = compression::decompress(codec, &data[..], &mut std::io::sink());
+            start.elapsed()
+        }));
+        let tool = c_tool_ms(codec, &file);
+        let gzip = *gzip_load.get_or_insert(load);
+        let (tool_text, versus) = match tool {
+            Some(t) => (format!("{t:.1}"), format!("{:.2}x", ms(decode) / t)),
+            None => ("-".into(), "-".into()),
+        };
+        println!(
+            "{:<8} {:>8.2} {:>9.1} {:>9.2}x {:>11.1} {tool_text:>9} {versus:>8}",
+            codec.name(),
+            data.len() as f64 / 1e6,
+            ms(load),
+            ms(load) / ms(gzip),
+            ms(decode)
+        );
+    }
+    Ok(())
+}
+
+/// The median time of the format's own C tool decoding `file` to nowhere, where installed.
+fn c_tool_ms(codec: Codec, file: &Path) -> Option<f64> {
+    let tool = match codec {
+        Codec::Gzip => "gzip",
+        Codec::Bzip2 => "bzip2",
+        Codec::Xz => "xz",
+        Codec::Zstd => "zstd",
+    };
+    let times: Option<Vec<_>> = (0..RUNS)
+        .map(|_| {
+            let start = Instant::now();
+            let out = Command::new(tool).arg("-dc").arg(file).stdout(std::process::Stdio::null()).status().ok()?;
+            out.success().then(|| start.elapsed())
+        })
+        .collect();
+    Some(ms(median(times?)))
+}
+
 fn gemmi_available() -> bool {
     Command::new("python3").args(["-c", "import gemmi"]).output().is_ok_and(|o| o.status.success())
 }
@@ -94,17 +163,28 @@ fn gemmi_read_ms(path: &Path) -> Option<f64> {
     String::from_utf8_lossy(&out.stdout).trim().parse().ok()
 }
 
-/// Hostile files (truncated, oversized counts, gzip bombs, binary junk), each refused or read: time, and the peak
-/// resident memory it added.
+/// Hostile files (bombs and truncated streams of each compressed format, oversized counts,
+/// binary junk), each refused or read: time, and the peak resident memory it added.
 fn bad_files(scratch: &Path) -> Result<(), Box<dyn Error>> {
-    let bomb = scratch.join("bomb.pdb.gz");
-    write_gzip_bomb(&bomb, 4096)?;
-    let cases: [(&str, PathBuf); 4] = [
-        ("gzip bomb (4 GiB inflated)", bomb),
-        ("GRO count 2147483647", PathBuf::from("tests/data/bad/huge_count.gro")),
-        ("garbage atom record", PathBuf::from("tests/data/bad/garbage_atom.pdb")),
-        ("cryo-EM CRYST1", PathBuf::from("tests/data/writers/cryo_em_cell.pdb")),
-    ];
+    let mut cases: Vec<(String, PathBuf)> = Vec::new();
+    let blanks = vec![b' '; 1 << 20];
+    let text = std::fs::read(plain_copy(Path::new(DECODER_FILE), scratch)?)?;
+    for codec in Codec::ALL {
+        let bomb = scratch.join(format!("bomb.pdb.{}", codec.extension()));
+        write_bomb(&compression::compress(codec, &blanks)?, &bomb, 4096)?;
+        cases.push((format!("{} bomb (4 GiB)", codec.name()), bomb));
+        let cut = scratch.join(format!("cut.pdb.{}", codec.extension()));
+        let whole = compression::compress(codec, &text)?;
+        std::fs::write(&cut, &whole[..whole.len() / 2])?;
+        cases.push((format!("{} cut in half", codec.name()), cut));
+    }
+    for (what, path) in [
+        ("GRO count 2147483647", "tests/data/bad/huge_count.gro"),
+        ("garbage atom record", "tests/data/bad/garbage_atom.pdb"),
+        ("cryo-EM CRYST1", "tests/data/writers/cryo_em_cell.pdb"),
+    ] {
+        cases.push((what.to_string(), PathBuf::from(path)));
+    }
     println!();
     println!("{:<28} {:>9} {:>14} outcome", "bad or odd file", "ms", "peak +MB");
     for (what, path) in cases {
@@ -125,14 +205,12 @@ fn bad_files(scratch: &Path) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
-/// `members` gzip members of 1 MiB of blanks each: 1 KiB on disk per MiB inflated.
-fn write_gzip_bomb(path: &Path, members: usize) -> std::io::Result<()> {
-    let mut member = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
-    member.write_all(&vec![b' '; 1 << 20])?;
-    let member = member.finish()?;
+/// `members` copies of one compressed stream (of 1 MiB of blanks): a file that decompresses,
+/// as its tool reads concatenated streams, to `members` MiB.
+fn write_bomb(stream: &[u8], path: &Path, members: usize) -> std::io::Result<()> {
     let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
     for _ in 0..members {
-        file.write_all(&member)?;
+        file.write_all(stream)?;
     }
     file.flush()
 }
