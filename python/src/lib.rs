@@ -204,9 +204,18 @@ impl NativeScene {
         self.call(py, move |scene| scene.set_positions(&positions))
     }
 
-    /// The eye and target framing a selection.
-    fn framing(&self, py: Python<'_>, selection: String, fov: f32) -> PyResult<([f32; 3], [f32; 3])> {
-        let (eye, target) = self.call(py, move |scene| scene.framing(&selection, fov))?;
+    /// The eye and target framing a selection, where the atoms are now or at a trajectory
+    /// frame (from 1).
+    #[pyo3(signature = (selection, fov, trajectory=None, frame=None))]
+    fn framing(
+        &self,
+        py: Python<'_>,
+        selection: String,
+        fov: f32,
+        trajectory: Option<PathBuf>,
+        frame: Option<i64>,
+    ) -> PyResult<([f32; 3], [f32; 3])> {
+        let (eye, target) = self.call(py, move |scene| scene.framing(&selection, fov, trajectory.as_deref(), frame))?;
         Ok((eye.to_array(), target.to_array()))
     }
 

@@ -156,6 +156,42 @@ def test_frame_points_the_camera_at_a_selection():
     assert centre.max() > 0
 
 
+def covered(image) -> np.ndarray:
+    return image[..., :3].max(axis=2) > 0
+
+
+def test_a_turntable_of_a_trajectory_turns_about_its_first_frame(tmp_path):
+    """The XTC mdtraj writes of adk_dims.dcd sits elsewhere than adk_open.pdb: the turntable
+    frames its first frame, as render(frame=1) does, and keeps the molecule in every frame."""
+    pil = pytest.importorskip("PIL.Image")  # Pillow comes with MDAnalysis (matplotlib)
+    xtc = DATA / "writers" / "adk_dims_mdtraj.xtc"
+    scene = mf.Scene(PDB, trajectory=xtc).style("spheres")
+    size = dict(width=320, height=180)
+    still = scene.render(**size, frame=1, dof="off", ao="off", supersample=1)
+    scene.record(tmp_path / "turn%02d.png", turntable=60, seconds=1, fps=4, dof="off", ao="off", supersample=1, **size)
+    frames = [np.asarray(pil.open(tmp_path / f"turn{k:02d}.png")) for k in range(4)]
+    first, expected = covered(frames[0]), covered(still)
+    assert (first & expected).sum() / (first | expected).sum() >= 0.98
+    for image in frames:
+        mask = covered(image)
+        assert not (mask[0].any() or mask[-1].any() or mask[:, 0].any() or mask[:, -1].any())
+
+
+def test_frame_of_a_trajectory_frame_aims_where_that_frame_puts_the_atoms():
+    mda = pytest.importorskip("MDAnalysis")
+    universe = mda.Universe(str(PDB), str(DCD))
+    universe.trajectory[39]
+    centroid = universe.select_atoms("resid 141").positions.astype(np.float64).mean(axis=0)
+    scene = mf.Scene(PDB, trajectory=DCD).frame("resid 141", frame=40)
+    assert np.allclose(scene._options["target"], centroid, atol=1e-3)
+    # Without frame=, the topology's atoms.
+    universe.trajectory.close()
+    topology = mda.Universe(str(PDB)).select_atoms("resid 141").positions.astype(np.float64).mean(axis=0)
+    assert np.allclose(mf.Scene(PDB, trajectory=DCD).frame("resid 141")._options["target"], topology, atol=1e-3)
+    with pytest.raises(ValueError, match="frames 1 to 98"):
+        mf.Scene(PDB, trajectory=DCD).frame("resid 141", frame=99)
+
+
 def test_bad_input_raises_and_never_crashes(tmp_path):
     with pytest.raises(FileNotFoundError, match="missing.pdb"):
         mf.Scene(tmp_path / "missing.pdb")

@@ -117,6 +117,23 @@ fn load_script(
         None => load_molecule(structure_file.as_deref())?,
     };
     let molecule = molecule.with_secondary(args.style.ss);
+    let own_models = (molecule.structure.model_count > 1
+        && script_path.as_ref().is_some_and(CameraPath::plays_trajectory))
+    .then(|| molecule.path.clone())
+    .flatten();
+    let mut trajectory =
+        trajectory_file.or(own_models).map(|t| trajectory::open(&t, molecule.structure.atoms.len())).transpose()?;
+    // A turntable shows the trajectory's first frame: its framing, pivot, orientation and
+    // default focus come from the atoms there, as `render --frame 1` frames them, not from the
+    // topology's coordinates (which an MD engine may have centred anywhere).
+    let molecule = match (&mut trajectory, args.turntable) {
+        (Some(trajectory), Some(_)) => {
+            let mut positions = Vec::new();
+            trajectory.source.read_frame(0, &mut positions)?;
+            molecule.with_positions(&positions)
+        }
+        _ => molecule,
+    };
     let structure = &molecule.structure;
     let script = match (script_path, args.turntable) {
         (Some(path), _) => {
@@ -155,8 +172,6 @@ fn load_script(
         }
         (None, None) => unreachable!("a path file unless --turntable"),
     };
-    let own_models = (structure.model_count > 1 && script.plays_trajectory()).then(|| molecule.path.clone()).flatten();
-    let trajectory = trajectory_file.or(own_models).map(|t| trajectory::open(&t, structure.atoms.len())).transpose()?;
     Ok((script, molecule, trajectory))
 }
 

@@ -112,10 +112,24 @@ impl ScriptScene {
     }
 
     /// The eye and target that frame the atoms `selection` selects (centred, all in view for
-    /// any image at least as wide as tall), as the command line frames a molecule.
-    pub fn framing(&self, selection: &str, fov_y_degrees: f32) -> Result<(Vec3, Vec3), Box<dyn Error>> {
+    /// any image at least as wide as tall), as the command line frames a molecule: where the
+    /// atoms are now, or at frame `frame` (from 1) of `trajectory` (default: the scene's own
+    /// file's models), where a render with `frame=` will draw them.
+    pub fn framing(
+        &self,
+        selection: &str,
+        fov_y_degrees: f32,
+        trajectory: Option<&Path>,
+        frame: Option<i64>,
+    ) -> Result<(Vec3, Vec3), Box<dyn Error>> {
         let selection: Selection = selection.parse()?;
-        let molecule = self.current();
+        let molecule = match (frame, trajectory.or(self.molecule.path.as_deref())) {
+            (Some(frame), Some(trajectory)) => super::io::at_trajectory_frame(self.current(), trajectory, frame)?,
+            (Some(_), None) => {
+                return Err("frame= needs a trajectory (a molecule handed over has no file of its own)".into());
+            }
+            (None, _) => self.current(),
+        };
         let structure = &molecule.structure;
         let atoms = selection.atoms(structure)?;
         let centre = atoms.centroid(structure);

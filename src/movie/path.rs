@@ -212,6 +212,11 @@ impl CameraPath {
         path_file.parent().map_or_else(|| named.to_path_buf(), |dir| dir.join(named))
     }
 
+    /// Whether the path moves through trajectory frames (a rate, or a keyframe's frame).
+    pub fn plays_trajectory(&self) -> bool {
+        self.trajectory_rate.is_some() || self.keyframes.iter().any(|k| k.frame.is_some())
+    }
+
     /// The time of the last keyframe, s.
     pub fn duration(&self) -> f32 {
         self.keyframes.last().map_or(0.0, |k| k.time)

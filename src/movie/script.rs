@@ -42,16 +42,6 @@ impl Script {
         }
     }
 
-    /// Whether the movie moves through trajectory frames (a turntable never does).
-    pub fn plays_trajectory(&self) -> bool {
-        match self {
-            Script::Path { path, .. } => {
-                path.trajectory_rate.is_some() || path.keyframes.iter().any(|k| k.frame.is_some())
-            }
-            Script::Turntable { .. } => false,
-        }
-    }
-
     /// Every depth-of-field mode the movie shows, so that settings which depend on the mode
     /// (the lens samples) are checked before the first frame rather than halfway through.
     pub fn modes(&self) -> Vec<DofMode> {

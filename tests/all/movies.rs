@@ -350,3 +350,52 @@ fn the_window_preview_shows_the_draft_through_the_movie_systems() {
     app.update();
     assert!(app.world().get_resource::<MovieMoment>().is_none(), "a stopped preview shows no movie");
 }
+
+/// The pixels of a PNG that are not the black background.
+fn covered(png: &[u8]) -> (u32, u32, Vec<bool>) {
+    let image = image::load_from_memory(png).unwrap().to_rgba8();
+    let mask = image.pixels().map(|p| p.0[..3].iter().any(|&c| c > 0)).collect();
+    (image.width(), image.height(), mask)
+}
+
+fn iou(a: &[bool], b: &[bool]) -> f64 {
+    let both = a.iter().zip(b).filter(|(x, y)| **x && **y).count();
+    let either = a.iter().zip(b).filter(|(x, y)| **x || **y).count();
+    both as f64 / either.max(1) as f64
+}
+
+/// A turntable of a trajectory whose frames sit elsewhere than its topology's coordinates (a
+/// CHARMM DCD, and the XTC mdtraj writes of it) frames and turns about the frame it shows: its
+/// first frame is `render --frame 1` (the opening view of that frame), and no frame of the
+/// turn cuts the molecule at the image's edge.
+#[test]
+fn a_turntable_of_a_trajectory_turns_about_its_first_frame() {
+    let pdb = data("adk_open.pdb");
+    for (name, trajectory) in [("dcd", data("adk_dims.dcd")), ("xtc", data("writers/adk_dims_mdtraj.xtc"))] {
+        let dir = scratch(&format!("turntable-traj-{name}"));
+        let common = ["--width", "320", "--height", "180", "--style", "spheres", "--ao", "off", "--dof", "off"];
+        let common = [&common[..], &["--supersample", "1", "--traj", trajectory.to_str().unwrap()]].concat();
+        let pattern = dir.join("%02d.png");
+        let turn = ["record", pdb.to_str().unwrap(), "--turntable", "60", "--seconds", "1", "--fps", "6", "-o"];
+        let run = molfocus(&[&turn[..], &[pattern.to_str().unwrap()], &common].concat());
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let still = dir.join("still.png");
+        let render = ["render", pdb.to_str().unwrap(), "--frame", "1", "-o", still.to_str().unwrap()];
+        let run = molfocus(&[&render[..], &common].concat());
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let still = covered(&std::fs::read(&still).unwrap()).2;
+        let frames: Vec<_> = pngs(&dir).into_iter().filter(|(n, _)| n != "still.png").collect();
+        assert_eq!(frames.len(), 6, "{name}");
+        let first = covered(&frames[0].1).2;
+        let overlap = iou(&first, &still);
+        assert!(overlap >= 0.98, "{name}: the turntable's first frame against render --frame 1: IoU {overlap:.3}");
+        for (file, png) in &frames {
+            let (w, h, mask) = covered(png);
+            let edge = (0..w).any(|x| mask[x as usize] || mask[((h - 1) * w + x) as usize])
+                || (0..h).any(|y| mask[(y * w) as usize] || mask[(y * w + w - 1) as usize]);
+            assert!(!edge, "{name}: {file} cuts the molecule at the image's edge");
+            assert!(mask.iter().filter(|&&c| c).count() > (w * h / 20) as usize, "{name}: {file} shows the molecule");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -96,3 +96,8 @@ with open(f"{OUT}/cryo_em_cell.pdb", "w") as f:
 # mdtraj's own PDB of adk_open (CRYST1, MODEL, element column, CONECT-free protein).
 t = mdtraj.load(f"{DATA}/adk_open.pdb")
 t.save_pdb(f"{OUT}/adk_open_mdtraj.pdb")
+
+# The first five frames of adk_dims.dcd as mdtraj writes an XTC (nm, GROMACS precision): a
+# trajectory centred away from its topology's coordinates, as CHARMM-GUI and NAMD leave them.
+dims = mdtraj.load(f"{DATA}/adk_dims.dcd", top=f"{DATA}/adk_open.pdb")[:5]
+dims.save_xtc(f"{OUT}/adk_dims_mdtraj.xtc")
