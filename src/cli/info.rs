@@ -64,27 +64,27 @@ struct Contents {
     models: usize,
     frames: Option<usize>,
     chains: Vec<ChainContents>,
-    /// Hetero residues (neither protein nor nucleic, nor water) by name, with their count.
+    /// Hetero residues (neither protein nor nucleic, nor water, nor a monatomic ion) by name,
+    /// with their count.
     hetero: BTreeMap<String, usize>,
     waters: usize,
+    /// Monatomic ions by residue name, with their count.
+    ions: BTreeMap<String, usize>,
     /// `file` (its HELIX/SHEET records) or `dssp`.
     ss_source: &'static str,
 }
 
 fn contents(structure: &Structure, frames: Option<usize>, source: SecondarySource) -> Contents {
     let (secondary, source) = secondary_structure(structure, source);
-    let mut hetero = BTreeMap::new();
+    let (mut hetero, mut ions) = (BTreeMap::new(), BTreeMap::new());
     let mut waters = 0;
     for (index, residue) in structure.residues.iter().enumerate() {
         let name = residue.name.as_str();
-        // A CA-only trace's residues (and residues missing backbone atoms) are the polymer's.
-        let polymer = words::is_protein(structure, residue)
-            || words::is_nucleic(structure, residue)
-            || cartoon::is_traced(structure, index as u32);
-        if words::WATER_NAMES.contains(&name) {
-            waters += 1;
-        } else if !polymer {
-            *hetero.entry(name.to_string()).or_insert(0) += 1;
+        match kind(structure, index) {
+            Kind::Water => waters += 1,
+            Kind::Ion => *ions.entry(name.to_string()).or_insert(0) += 1,
+            Kind::Other => *hetero.entry(name.to_string()).or_insert(0) += 1,
+            Kind::Polymer => {}
         }
     }
     let chains = structure
@@ -109,6 +109,7 @@ fn contents(structure: &Structure, frames: Option<usize>, source: SecondarySourc
         chains,
         hetero,
         waters,
+        ions,
         ss_source: match source {
             SecondarySource::File => "file",
             SecondarySource::Dssp => "dssp",
@@ -116,10 +117,53 @@ fn contents(structure: &Structure, frames: Option<usize>, source: SecondarySourc
     }
 }
 
+/// What a residue is, for the summary: waters and ions are counted, not listed.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Polymer,
+    Water,
+    Ion,
+    Other,
+}
+
+fn kind(structure: &Structure, index: usize) -> Kind {
+    let residue = &structure.residues[index];
+    let name = residue.name.as_str();
+    // A CA-only trace's residues (and residues missing backbone atoms) are the polymer's.
+    if words::is_protein(structure, residue)
+        || words::is_nucleic(structure, residue)
+        || cartoon::is_traced(structure, index as u32)
+    {
+        Kind::Polymer
+    } else if words::WATER_NAMES.contains(&name) {
+        Kind::Water
+    } else if residue.atoms.len() == 1 && words::ION_NAMES.contains(&name) {
+        Kind::Ion
+    } else {
+        Kind::Other
+    }
+}
+
 /// `1 chain`, `2 chains`.
 fn counted(n: usize, noun: &str) -> String {
     format!("{n} {noun}{}", if n == 1 { "" } else { "s" })
 }
+
+/// `44101` as `44,101`: the solvent's counts, read at a glance.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// The letters a line of the summary holds, so that no line passes 80 columns.
+const SS_LINE: usize = 72;
 
 /// Prints the contents or the selection.
 pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
@@ -173,18 +217,39 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
         counted(contents.models, "model")
     );
     for (chain, listed) in structure.chains.iter().zip(&contents.chains) {
-        let (first, last) =
-            (listed.residues.first().copied().unwrap_or(0), listed.residues.last().copied().unwrap_or(0));
-        println!(
-            "  {}: {} residues ({first} to {last}), {} atoms",
-            chain_label(chain),
-            listed.residues.len(),
-            listed.atoms
-        );
-        println!("    {} ({})", listed.ss, contents.ss_source);
+        // Waters and ions are counted; a chain's residues and secondary structure are the rest.
+        let range = chain.residues.start as usize..chain.residues.end as usize;
+        let kinds: Vec<Kind> = range.clone().map(|r| kind(structure, r)).collect();
+        let kept: Vec<usize> = (0..kinds.len()).filter(|&i| !matches!(kinds[i], Kind::Water | Kind::Ion)).collect();
+        let solvent = kinds.len() - kept.len();
+        let label = chain_label(chain);
+        if kept.is_empty() {
+            println!(
+                "  {label}: {} solvent residues (waters and ions), {} atoms",
+                thousands(solvent),
+                thousands(listed.atoms)
+            );
+            continue;
+        }
+        let numbers: Vec<i32> = kept.iter().map(|&i| listed.residues[i]).collect();
+        let atoms: usize = kept.iter().map(|&i| structure.residues[range.start + i].atoms.len()).sum();
+        let (first, last) = (numbers[0], numbers[numbers.len() - 1]);
+        let and_solvent =
+            if solvent > 0 { format!(", and {} solvent residues", thousands(solvent)) } else { String::new() };
+        println!("  {label}: {} ({first} to {last}), {atoms} atoms{and_solvent}", counted(numbers.len(), "residue"));
+        let letters: Vec<char> = listed.ss.chars().collect();
+        let polymer: String = (0..kinds.len()).filter(|&i| kinds[i] == Kind::Polymer).map(|i| letters[i]).collect();
+        let polymer: Vec<char> = polymer.chars().collect();
+        for (k, line) in polymer.chunks(SS_LINE).enumerate() {
+            let source = if k == 0 { format!(" ({})", contents.ss_source) } else { String::new() };
+            println!("    {}{source}", line.iter().collect::<String>());
+        }
     }
     let hetero: Vec<String> = contents.hetero.iter().map(|(name, n)| format!("{name} x{n}")).collect();
     println!("  hetero residues: {}", if hetero.is_empty() { "none".to_string() } else { hetero.join(", ") });
-    println!("  waters: {}", contents.waters);
+    let waters = (contents.waters > 0).then(|| format!("{} waters", thousands(contents.waters)));
+    let ions = contents.ions.iter().map(|(name, n)| format!("{} {name}", thousands(*n)));
+    let solvent: Vec<String> = waters.into_iter().chain(ions).collect();
+    println!("  solvent: {}", if solvent.is_empty() { "none".to_string() } else { solvent.join(", ") });
     Ok(())
 }

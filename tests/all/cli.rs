@@ -132,3 +132,36 @@ fn a_trajectory_frame_renders_where_its_atoms_moved() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `info` counts waters and ions instead of listing them as a chain's residues, prints the
+/// secondary structure of the polymer alone, and folds it: the water box in a few short lines.
+#[test]
+fn info_summarises_solvent_in_short_lines() {
+    let text = |file: &str| {
+        let out = molfocus(&["info", data(file).to_str().unwrap()]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    for file in ["writers/water_box_gemmi.pdb.gz", "adk_oplsaa.gro", "adk_open.pdb"] {
+        let summary = text(file);
+        assert!(summary.lines().count() < 20, "{file}:\n{summary}");
+        assert!(summary.lines().all(|l| l.chars().count() <= 100), "{file}:\n{summary}");
+    }
+    assert!(text("writers/water_box_gemmi.pdb.gz").contains("solvent: 44,101 waters\n"));
+    // adenylate kinase's 214 residues and their 214 letters, then its solvent, counted from the
+    // file (11,084 SOL residues and 4 NA+).
+    let adk = text("adk_oplsaa.gro");
+    assert!(adk.contains("214 residues (1 to 214), 3341 atoms, and 11,088 solvent residues"), "{adk}");
+    let letters: usize =
+        adk.lines().filter(|l| l.starts_with("    ")).map(|l| l.trim().split(' ').next().unwrap().len()).sum();
+    assert_eq!(letters, 214, "{adk}");
+    assert!(adk.contains("solvent: 11,084 waters, 4 NA+"), "{adk}");
+    let out = molfocus(&["info", data("adk_oplsaa.gro").to_str().unwrap(), "--json"]);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        (json["waters"].clone(), json["ions"].clone()),
+        (serde_json::json!(11084), serde_json::json!({"NA+": 4}))
+    );
+    assert_eq!(json["hetero"], serde_json::json!({}));
+    assert!(text("adk_open.pdb").contains("solvent: none"));
+}
