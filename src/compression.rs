@@ -61,18 +61,19 @@ impl Codec {
     }
 
     /// A decoder of this format over `input`.
-    fn decoder<'a>(self, input: impl BufRead + 'a) -> Box<dyn Read + 'a> {
-        match self {
+    fn decoder<'a>(self, input: impl BufRead + 'a) -> io::Result<Box<dyn Read + 'a>> {
+        Ok(match self {
             Codec::Gzip => Box::new(flate2::bufread::MultiGzDecoder::new(input)),
             Codec::Bzip2 => Box::new(bzip2::bufread::MultiBzDecoder::new(input)),
-            Codec::Xz => match liblzma::stream::Stream::new_stream_decoder(XZ_MEMORY, liblzma::stream::CONCATENATED) {
-                Ok(stream) => Box::new(liblzma::bufread::XzDecoder::new_stream(input, stream)),
-                Err(e) => Box::new(Failed(Some(io::Error::other(e)))),
-            },
+            Codec::Xz => {
+                let stream = liblzma::stream::Stream::new_stream_decoder(XZ_MEMORY, liblzma::stream::CONCATENATED)
+                    .map_err(io::Error::other)?;
+                Box::new(liblzma::bufread::XzDecoder::new_stream(input, stream))
+            }
             Codec::Zstd => {
                 Box::new(ZstdFrames { source: input, decoder: ruzstd::decoding::FrameDecoder::new(), in_frame: false })
             }
-        }
+        })
     }
 }
 
@@ -143,6 +144,13 @@ pub fn tar_member(archive: &[u8]) -> Result<&[u8], String> {
     }
 }
 
+/// What molfocus says of a file in a format it does not read ([`Sniffed::Unsupported`]).
+pub fn not_read(what: &str) -> String {
+    format!(
+        "{what}, which molfocus does not read; it reads gzip, bzip2, xz and zstd compressed files (unpack the file first)"
+    )
+}
+
 /// `name` without the extension of a compressed format, if it has one (`1abc.pdb.bz2` ->
 /// `1abc.pdb`), so that the extension inside still picks the reader.
 pub fn strip_extension(name: &str) -> &str {
@@ -190,7 +198,9 @@ pub enum DecompressError {
 /// first [`CHECK_AFTER`] bytes, at a ratio above [`MAX_RATIO`]. Returns the bytes written.
 pub fn decompress(codec: Codec, input: impl Read, out: &mut impl Write) -> Result<u64, DecompressError> {
     let read = Cell::new(0u64);
-    let mut decoder = codec.decoder(BufReader::with_capacity(1 << 16, Counting { inner: input, read: &read }));
+    let mut decoder = codec
+        .decoder(BufReader::with_capacity(1 << 16, Counting { inner: input, read: &read }))
+        .map_err(|source| DecompressError::Corrupt { codec, source })?;
     let mut chunk = vec![0u8; 1 << 16];
     let mut inflated = 0u64;
     loop {
@@ -232,15 +242,6 @@ pub fn compress(codec: Codec, bytes: &[u8]) -> io::Result<Vec<u8>> {
         }
         Codec::Zstd => ruzstd::encoding::compress_to_vec(bytes, ruzstd::encoding::CompressionLevel::Fastest),
     })
-}
-
-/// A decoder that could not start: its first read says why.
-struct Failed(Option<io::Error>);
-
-impl Read for Failed {
-    fn read(&mut self, _: &mut [u8]) -> io::Result<usize> {
-        Err(self.0.take().unwrap_or_else(|| io::Error::other("the decoder could not start")))
-    }
 }
 
 /// Counts the bytes read through it.

@@ -74,13 +74,14 @@ struct Contents {
     ss_source: &'static str,
 }
 
-fn contents(structure: &Structure, frames: Option<usize>, source: SecondarySource) -> Contents {
+/// `kinds`: each residue's [`Kind`].
+fn contents(structure: &Structure, kinds: &[Kind], frames: Option<usize>, source: SecondarySource) -> Contents {
     let (secondary, source) = secondary_structure(structure, source);
     let (mut hetero, mut ions) = (BTreeMap::new(), BTreeMap::new());
     let mut waters = 0;
     for (index, residue) in structure.residues.iter().enumerate() {
         let name = residue.name.as_str();
-        match kind(structure, index) {
+        match kinds[index] {
             Kind::Water => waters += 1,
             Kind::Ion => *ions.entry(name.to_string()).or_insert(0) += 1,
             Kind::Other => *hetero.entry(name.to_string()).or_insert(0) += 1,
@@ -202,7 +203,8 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
         }
         return Ok(());
     }
-    let contents = contents(structure, frames, args.ss);
+    let kinds: Vec<Kind> = (0..structure.residues.len()).map(|r| kind(structure, r)).collect();
+    let contents = contents(structure, &kinds, frames, args.ss);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&contents)?);
         return Ok(());
@@ -219,7 +221,7 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
     for (chain, listed) in structure.chains.iter().zip(&contents.chains) {
         // Waters and ions are counted; a chain's residues and secondary structure are the rest.
         let range = chain.residues.start as usize..chain.residues.end as usize;
-        let kinds: Vec<Kind> = range.clone().map(|r| kind(structure, r)).collect();
+        let kinds = &kinds[range.clone()];
         let kept: Vec<usize> = (0..kinds.len()).filter(|&i| !matches!(kinds[i], Kind::Water | Kind::Ion)).collect();
         let solvent = kinds.len() - kept.len();
         let label = chain_label(chain);
@@ -237,9 +239,13 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
         let and_solvent =
             if solvent > 0 { format!(", and {} solvent residues", thousands(solvent)) } else { String::new() };
         println!("  {label}: {} ({first} to {last}), {atoms} atoms{and_solvent}", counted(numbers.len(), "residue"));
-        let letters: Vec<char> = listed.ss.chars().collect();
-        let polymer: String = (0..kinds.len()).filter(|&i| kinds[i] == Kind::Polymer).map(|i| letters[i]).collect();
-        let polymer: Vec<char> = polymer.chars().collect();
+        let polymer: Vec<char> = listed
+            .ss
+            .chars()
+            .zip(kinds)
+            .filter(|(_, kind)| **kind == Kind::Polymer)
+            .map(|(letter, _)| letter)
+            .collect();
         for (k, line) in polymer.chunks(SS_LINE).enumerate() {
             let source = if k == 0 { format!(" ({})", contents.ss_source) } else { String::new() };
             println!("    {}{source}", line.iter().collect::<String>());

@@ -24,6 +24,20 @@ pub fn at_trajectory_frame(molecule: Molecule, trajectory: &Path, frame: i64) ->
     Ok(molecule.with_positions(&positions))
 }
 
+/// The molecule at frame `frame` (1-based) of `trajectory`, or as it is where no frame is asked
+/// for; a frame without a trajectory (a molecule handed over has no file of its own) is an error.
+pub fn at_optional_frame(
+    molecule: Molecule,
+    trajectory: Option<&Path>,
+    frame: Option<i64>,
+) -> Result<Molecule, Box<dyn Error>> {
+    match (frame, trajectory) {
+        (Some(frame), Some(trajectory)) => at_trajectory_frame(molecule, trajectory, frame),
+        (Some(_), None) => Err("--frame needs --traj (a molecule handed over has no file of its own)".into()),
+        (None, _) => Ok(molecule),
+    }
+}
+
 /// Loads a structure file for a headless command, printing what the readers tolerated.
 pub fn load_molecule(path: Option<&Path>) -> Result<Molecule, Box<dyn Error>> {
     let (name, loaded) = match path {

@@ -1,7 +1,7 @@
 //! `molfocus render`: one image without a window.
 
 use super::args::SceneArgs;
-use super::io::{at_trajectory_frame, load_molecule, report_lens_mask, save_png};
+use super::io::{at_optional_frame, load_molecule, report_lens_mask, save_png};
 use crate::headless::HeadlessRenderer;
 use crate::render::FrameCapture;
 use crate::scene::Molecule;
@@ -44,20 +44,16 @@ pub struct ImageArgs {
 impl ImageArgs {
     /// The molecule at `--frame` of `--traj` (or of `file`'s own models), or as it is.
     pub fn at_frame(&self, molecule: Molecule, file: Option<&Path>) -> Result<Molecule, Box<dyn Error>> {
-        match (self.frame, self.traj.as_deref().or(file)) {
-            // The cartoon keeps the first frame's secondary structure, as playback and movies
-            // do: DSSP of the structure's own positions where the file has no records.
-            (Some(frame), Some(trajectory)) => {
-                let molecule = match molecule.structure.secondary {
-                    Some(_) => molecule,
-                    None => molecule.with_secondary(crate::secondary::SecondarySource::Dssp),
-                };
-                at_trajectory_frame(molecule, trajectory, frame)
-            }
-            (Some(_), None) => Err("--frame needs --traj (a molecule handed over has no file of its own)".into()),
-            (None, Some(_)) if self.traj.is_some() => Err("--traj needs --frame N (which frame to render)".into()),
-            (None, _) => Ok(molecule),
+        if self.frame.is_none() && self.traj.is_some() {
+            return Err("--traj needs --frame N (which frame to render)".into());
         }
+        // The cartoon keeps the first frame's secondary structure, as playback and movies do:
+        // DSSP of the structure's own positions where the file has no records.
+        let molecule = match (self.frame, &molecule.structure.secondary) {
+            (Some(_), None) => molecule.with_secondary(crate::secondary::SecondarySource::Dssp),
+            _ => molecule,
+        };
+        at_optional_frame(molecule, self.traj.as_deref().or(file), self.frame)
     }
 
     /// Sets `renderer` up as `render` does for `molecule` (read from `file`, if from a file):

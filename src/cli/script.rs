@@ -123,13 +123,8 @@ impl ScriptScene {
         frame: Option<i64>,
     ) -> Result<(Vec3, Vec3), Box<dyn Error>> {
         let selection: Selection = selection.parse()?;
-        let molecule = match (frame, trajectory.or(self.molecule.path.as_deref())) {
-            (Some(frame), Some(trajectory)) => super::io::at_trajectory_frame(self.current(), trajectory, frame)?,
-            (Some(_), None) => {
-                return Err("frame= needs a trajectory (a molecule handed over has no file of its own)".into());
-            }
-            (None, _) => self.current(),
-        };
+        let molecule =
+            super::io::at_optional_frame(self.current(), trajectory.or(self.molecule.path.as_deref()), frame)?;
         let structure = &molecule.structure;
         let atoms = selection.atoms(structure)?;
         let centre = atoms.centroid(structure);

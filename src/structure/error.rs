@@ -48,9 +48,7 @@ pub enum LoadError {
         /// What it holds.
         what: String,
     },
-    #[error(
-        "{path}: {what}, which molfocus does not read; it reads gzip, bzip2, xz and zstd compressed files (unpack the file first)"
-    )]
+    #[error("{path}: {}", crate::compression::not_read(what))]
     /// An archive or compressed format molfocus does not read.
     Unsupported {
         /// The file.

@@ -166,10 +166,7 @@ pub fn open_input(path: &Path, mut input: impl Input, topology_atoms: usize) -> 
             open_format(path, format, spool, topology_atoms)
         }
         Sniffed::Tar => Err(TrajectoryError::file(path, "a tar archive: unpack it first")),
-        Sniffed::Unsupported(what) => Err(TrajectoryError::file(
-            path,
-            format!("{what}, which molfocus does not read; it reads gzip, bzip2, xz and zstd compressed files"),
-        )),
+        Sniffed::Unsupported(what) => Err(TrajectoryError::file(path, compression::not_read(what))),
     }
 }
 

@@ -35,8 +35,14 @@ pub fn run(files: Vec<PathBuf>) -> Result<(), Box<dyn Error>> {
     let files: Vec<PathBuf> = if files.is_empty() { DEFAULT_FILES.iter().map(PathBuf::from).collect() } else { files };
     let scratch = std::env::temp_dir().join(format!("molfocus-bench-readers-{}", std::process::id()));
     std::fs::create_dir_all(&scratch)?;
-    let result =
-        compare_readers(&files, &scratch).and_then(|()| compare_decoders(&scratch)).and_then(|()| bad_files(&scratch));
+    let result = compare_readers(&files, &scratch).and_then(|()| {
+        // The water box in each format, made once for both tables.
+        let water_box = std::fs::read(plain_copy(Path::new(DECODER_FILE), &scratch)?)?;
+        let compressed = Codec::ALL.map(|codec| compression::compress(codec, &water_box).map(|data| (codec, data)));
+        let compressed: Vec<(Codec, Vec<u8>)> = compressed.into_iter().collect::<Result<_, _>>()?;
+        compare_decoders(&scratch, water_box.len(), &compressed)?;
+        bad_files(&scratch, &compressed)
+    });
     let _ = std::fs::remove_dir_all(&scratch);
     result
 }
@@ -88,34 +94,39 @@ fn plain_copy(file: &Path, scratch: &Path) -> Result<PathBuf, Box<dyn Error>> {
 /// The water box (132,303 atoms) in each format at its tool's default level.
 const DECODER_FILE: &str = "tests/data/writers/water_box_gemmi.pdb.gz";
 
-/// Each decoder's load of the water box against the gzipped file's, and its decoding alone
+/// Each decoder's load of the water box against the gzipped file's (`compressed` starts with
+/// gzip), and its decoding alone
 /// against the C tool's (`TOOL -dc FILE > /dev/null`, process start included: about 1 ms).
-fn compare_decoders(scratch: &Path) -> Result<(), Box<dyn Error>> {
-    let plain = plain_copy(Path::new(DECODER_FILE), scratch)?;
-    let text = std::fs::read(&plain)?;
+fn compare_decoders(scratch: &Path, text_bytes: usize, compressed: &[(Codec, Vec<u8>)]) -> Result<(), Box<dyn Error>> {
     println!();
-    println!("decoders: {} ({:.1} MB of text), median of {RUNS}", DECODER_FILE, text.len() as f64 / 1e6);
+    println!("decoders: {} ({:.1} MB of text), median of {RUNS}", DECODER_FILE, text_bytes as f64 / 1e6);
     println!(
         "{:<8} {:>8} {:>9} {:>10} {:>11} {:>9} {:>8}",
         "format", "MB", "load ms", "vs gzip", "decode ms", "C tool ms", "vs C"
     );
-    let mut gzip_load = None;
-    for codec in Codec::ALL {
-        let data = compression::compress(codec, &text)?;
-        let file = scratch.join(format!("water_box.pdb.{}", codec.extension()));
-        std::fs::write(&file, &data)?;
-        let load = median((0..RUNS).map(|_| {
+    let files: Vec<PathBuf> =
+        compressed.iter().map(|(codec, _)| scratch.join(format!("water_box.pdb.{}", codec.extension()))).collect();
+    for (file, (_, data)) in files.iter().zip(compressed) {
+        std::fs::write(file, data)?;
+    }
+    // Loads interleaved, one of each format a round, so that the ratios to gzip's do not drift.
+    let mut loads = vec![Vec::with_capacity(RUNS); files.len()];
+    for _ in 0..RUNS {
+        for (times, file) in loads.iter_mut().zip(&files) {
             let start = Instant::now();
-            let _ = load_path(&file);
-            start.elapsed()
-        }));
+            let _ = load_path(file);
+            times.push(start.elapsed());
+        }
+    }
+    let loads: Vec<_> = loads.into_iter().map(median).collect();
+    for ((&(codec, ref data), file), &load) in compressed.iter().zip(&files).zip(&loads) {
         let decode = median((0..RUNS).map(|_| {
             let start = Instant::now();
             let _ = compression::decompress(codec, &data[..], &mut std::io::sink());
             start.elapsed()
         }));
-        let tool = c_tool_ms(codec, &file);
-        let gzip = *gzip_load.get_or_insert(load);
+        let tool = c_tool_ms(codec, file);
+        let gzip = loads[0];
         let (tool_text, versus) = match tool {
             Some(t) => (format!("{t:.1}"), format!("{:.2}x", ms(decode) / t)),
             None => ("-".into(), "-".into()),
@@ -132,14 +143,10 @@ fn compare_decoders(scratch: &Path) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
-/// The median time of the format's own C tool decoding `file` to nowhere, where installed.
+/// The median time of the format's own C tool (named as the format is: `gzip`, `bzip2`, `xz`,
+/// `zstd`) decoding `file` to nowhere, where installed.
 fn c_tool_ms(codec: Codec, file: &Path) -> Option<f64> {
-    let tool = match codec {
-        Codec::Gzip => "gzip",
-        Codec::Bzip2 => "bzip2",
-        Codec::Xz => "xz",
-        Codec::Zstd => "zstd",
-    };
+    let tool = codec.name();
     let times: Option<Vec<_>> = (0..RUNS)
         .map(|_| {
             let start = Instant::now();
@@ -163,18 +170,17 @@ fn gemmi_read_ms(path: &Path) -> Option<f64> {
     String::from_utf8_lossy(&out.stdout).trim().parse().ok()
 }
 
-/// Hostile files (bombs and truncated streams of each compressed format, oversized counts,
-/// binary junk), each refused or read: time, and the peak resident memory it added.
-fn bad_files(scratch: &Path) -> Result<(), Box<dyn Error>> {
+/// Hostile files (bombs and truncated streams of each compressed format, `compressed` being the
+/// water box in each, oversized counts, binary junk), each refused or read: time, and the peak
+/// resident memory it added.
+fn bad_files(scratch: &Path, compressed: &[(Codec, Vec<u8>)]) -> Result<(), Box<dyn Error>> {
     let mut cases: Vec<(String, PathBuf)> = Vec::new();
     let blanks = vec![b' '; 1 << 20];
-    let text = std::fs::read(plain_copy(Path::new(DECODER_FILE), scratch)?)?;
-    for codec in Codec::ALL {
+    for (codec, whole) in compressed {
         let bomb = scratch.join(format!("bomb.pdb.{}", codec.extension()));
-        write_bomb(&compression::compress(codec, &blanks)?, &bomb, 4096)?;
+        write_bomb(&compression::compress(*codec, &blanks)?, &bomb, 4096)?;
         cases.push((format!("{} bomb (4 GiB)", codec.name()), bomb));
         let cut = scratch.join(format!("cut.pdb.{}", codec.extension()));
-        let whole = compression::compress(codec, &text)?;
         std::fs::write(&cut, &whole[..whole.len() / 2])?;
         cases.push((format!("{} cut in half", codec.name()), cut));
     }

@@ -9,7 +9,8 @@ use std::error::Error;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-/// Selections timed on each file: the targets first, then the other kinds of word.
+/// Selections timed on each file: the two docs/benchmarks.md sets targets for first, then the
+/// other kinds of word.
 const CASES: &[(&str, &str)] = &[
     ("adk_oplsaa.pdb", "water and same residue as (within 5 of protein)"),
     ("water_box_gemmi.pdb.gz", "within 3 of index 0 to 9999"),
