@@ -7,12 +7,14 @@ use crate::interact::{InteractPlugin, OrbitCamera};
 use crate::movie::preview::MoviePlugin;
 use crate::occlusion::OcclusionSettings;
 use crate::optics::{DEFAULT_FOV_Y_DEGREES, Lens, LookAt, VIEWER_F_NUMBER};
-use crate::playback::{OpenTrajectoriesPlugin, OpenTrajectory};
+use crate::pbc::PbcMode;
+use crate::playback::{OpenTrajectoriesPlugin, OpenTrajectory, Playback};
 use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
 use crate::representation::style::Representation;
 use crate::scene::{
     AmbientOcclusion, ColorScheme, Coloring, LoadProblem, Molecule, MoleculeStyle, OcclusionTiming, OpeningLook,
+    PbcChoice,
 };
 use crate::secondary::SecondarySource;
 use crate::selection::Selection;
@@ -48,6 +50,8 @@ pub struct ViewerOptions {
     pub secondary: SecondarySource,
     /// Whether it is assigned afresh for every trajectory frame.
     pub secondary_per_frame: bool,
+    /// How every opened molecule is shown across its periodic box.
+    pub pbc: PbcMode,
     /// Whether the focal-plane overlay starts on.
     pub show_focal_plane: bool,
     /// Report the viewer's state to this file whenever it changes (`state_file`).
@@ -81,6 +85,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     .insert_resource(Coloring(ColorScheme::Auto))
     .insert_resource(OpeningLook(options.opening_look))
     .insert_resource(SecondaryChoice(options.secondary))
+    .insert_resource(PbcChoice(options.pbc))
     .insert_resource(crate::scene::SecondaryPerFrame(options.secondary_per_frame))
     .insert_resource(OcclusionTiming::Background)
     .insert_resource(InitialView {
@@ -89,7 +94,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
         focal_plane: options.show_focal_plane,
     })
     .add_systems(Startup, spawn_viewer_camera)
-    .add_systems(Update, (open_requested_files, set_window_title));
+    .add_systems(Update, (reopen_in_new_pbc_mode, open_requested_files, reopen_trajectory, set_window_title).chain());
     if let Some(selection) = options.select {
         once_molecule_loaded(&mut app, InitialSelection(selection), select_initially);
     }
@@ -106,6 +111,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
         None => {
             let (name, bytes) = DEFAULT_MOLECULE;
             let loaded = structure::load_bytes(name, bytes).expect("the embedded molecule loads");
+            // The embedded molecule states no box: --pbc leaves it as it is.
             app.insert_resource(Molecule::new(name, loaded).with_secondary(options.secondary));
         }
     }
@@ -186,6 +192,41 @@ fn select_initially(
 #[derive(Resource, Clone, Copy)]
 struct SecondaryChoice(SecondarySource);
 
+/// A new `--pbc` mode opens the molecule on screen again in it, and the trajectory it plays
+/// once the molecule is back (a file's own models reopen with it).
+fn reopen_in_new_pbc_mode(
+    mut commands: Commands,
+    pbc: Res<PbcChoice>,
+    molecule: Option<Res<Molecule>>,
+    playback: Option<Res<Playback>>,
+    mut open: MessageWriter<OpenFile>,
+) {
+    if !pbc.is_changed() || pbc.is_added() {
+        return;
+    }
+    let Some(path) = molecule.and_then(|m| m.path.clone()) else { return };
+    if let Some(playback) = playback.filter(|p| p.path != path) {
+        commands.insert_resource(TrajectoryToReopen(playback.path.clone()));
+    }
+    open.write(OpenFile(path));
+}
+
+/// The trajectory to open again over the molecule once it is back in its new `--pbc` mode.
+#[derive(Resource)]
+struct TrajectoryToReopen(PathBuf);
+
+fn reopen_trajectory(
+    mut commands: Commands,
+    reopen: Option<Res<TrajectoryToReopen>>,
+    molecule: Option<Res<Molecule>>,
+    mut open: MessageWriter<OpenTrajectory>,
+) {
+    if let (Some(reopen), true) = (reopen, molecule.is_some_and(|m| m.is_changed())) {
+        open.write(OpenTrajectory(reopen.0.clone()));
+        commands.remove_resource::<TrajectoryToReopen>();
+    }
+}
+
 /// Loads files asked for in the panel or dropped on the window. A file that fails keeps the
 /// current molecule on screen and shows why.
 fn open_requested_files(
@@ -194,6 +235,7 @@ fn open_requested_files(
     mut drops: MessageReader<FileDragAndDrop>,
     mut problem: ResMut<LoadProblem>,
     secondary: Res<SecondaryChoice>,
+    pbc: Res<PbcChoice>,
 ) {
     let dropped = drops.read().filter_map(|d| match d {
         FileDragAndDrop::DroppedFile { path_buf, .. } => Some(path_buf.clone()),
@@ -201,8 +243,10 @@ fn open_requested_files(
     });
     let paths: Vec<PathBuf> = requests.read().map(|r| r.0.clone()).chain(dropped).collect();
     for path in paths {
-        match load(&path).map(|m| m.with_secondary(secondary.0)) {
-            Ok(molecule) => {
+        let loaded = load(&path).map_err(|e| e.to_string());
+        match loaded.and_then(|m| m.with_pbc(&pbc.0)).map(|m| m.with_secondary(secondary.0)) {
+            Ok(mut molecule) => {
+                molecule.warnings.extend(molecule.pbc_note());
                 for warning in &molecule.warnings {
                     warn!("{warning}");
                 }

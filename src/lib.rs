@@ -14,6 +14,7 @@ pub mod interact;
 pub mod movie;
 pub mod occlusion;
 pub mod optics;
+pub mod pbc;
 pub mod pixels;
 pub mod playback;
 pub mod render;

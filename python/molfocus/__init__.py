@@ -96,13 +96,20 @@ def _point(value: Any, name: str) -> tuple:
 class Scene:
     """A structure and how to show it.
 
-    ``Scene(path, trajectory=None)`` reads any file molfocus reads (PDB, mmCIF, GRO; plain, or
-    gzip, bzip2, xz or zstd compressed); ``trajectory`` (XTC, DCD, multi-model PDB) is what ``frame=`` counts in.
+    ``Scene(path, trajectory=None, pbc=None)`` reads any file molfocus reads (PDB, mmCIF, GRO;
+    plain, or gzip, bzip2, xz or zstd compressed); ``trajectory`` (XTC, DCD, multi-model PDB) is
+    what ``frame=`` counts in. ``pbc`` shows molecules across the periodic box as ``--pbc``
+    does: ``"whole"`` makes every molecule whole, ``"center:protein"`` also centres the protein
+    in the box and wraps the rest around it (images, movies and :meth:`frame`; ``positions``
+    stay the file's).
     """
 
-    def __init__(self, path: "os.PathLike | str", trajectory: "Optional[os.PathLike | str]" = None):
+    def __init__(self, path: "os.PathLike | str", trajectory: "Optional[os.PathLike | str]" = None,
+                 pbc: Optional[str] = None):
         self._native = _molfocus.NativeScene.open(os.fspath(path))
         self._init(trajectory)
+        if pbc is not None:
+            self._options["pbc"] = pbc
 
     def _init(self, trajectory) -> None:
         self._trajectory = None if trajectory is None else os.fspath(trajectory)
@@ -229,7 +236,8 @@ class Scene:
         where the atoms are now, or where trajectory frame ``frame`` (from 1, as
         ``render(frame=)`` counts) puts them."""
         fov = 40.0 if fov is None else float(fov)
-        eye, target = self._native.framing(selection, fov, self._trajectory, None if frame is None else int(frame))
+        frame = None if frame is None else int(frame)
+        eye, target = self._native.framing(selection, fov, self._trajectory, frame, self._options.get("pbc"))
         return self.camera(eye=eye, target=target, fov=fov)
 
     def lens(self, f_number=None, focus: Optional[str] = None, focus_distance=None, aperture=None) -> "Scene":

@@ -205,8 +205,8 @@ impl NativeScene {
     }
 
     /// The eye and target framing a selection, where the atoms are now or at a trajectory
-    /// frame (from 1).
-    #[pyo3(signature = (selection, fov, trajectory=None, frame=None))]
+    /// frame (from 1), shown as `pbc` (`--pbc`'s words) shows them.
+    #[pyo3(signature = (selection, fov, trajectory=None, frame=None, pbc=None))]
     fn framing(
         &self,
         py: Python<'_>,
@@ -214,8 +214,12 @@ impl NativeScene {
         fov: f32,
         trajectory: Option<PathBuf>,
         frame: Option<i64>,
+        pbc: Option<String>,
     ) -> PyResult<([f32; 3], [f32; 3])> {
-        let (eye, target) = self.call(py, move |scene| scene.framing(&selection, fov, trajectory.as_deref(), frame))?;
+        let (eye, target) = self.call(py, move |scene| {
+            let pbc = pbc.as_deref().unwrap_or("off").parse().map_err(|e: String| e)?;
+            scene.framing(&selection, fov, trajectory.as_deref(), frame, &pbc)
+        })?;
         Ok((eye.to_array(), target.to_array()))
     }
 

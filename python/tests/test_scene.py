@@ -192,6 +192,26 @@ def test_frame_of_a_trajectory_frame_aims_where_that_frame_puts_the_atoms():
         mf.Scene(PDB, trajectory=DCD).frame("resid 141", frame=99)
 
 
+def test_pbc_shows_molecules_whole_as_mdanalysis_unwrap_writes_them():
+    # adk_oplsaa.gro's protein is cut by its box; MDAnalysis's unwrap of it (tests/data/pbc).
+    gro, whole = DATA / "adk_oplsaa.gro", DATA / "pbc" / "adk_oplsaa_whole.gro.xz"
+    options = dict(style="spheres:protein", ao="off", dof="off", supersample=1)
+    scene = mf.Scene(gro, pbc="whole").frame("protein")
+    reference = mf.Scene(whole).frame("protein")
+    assert np.allclose(scene._options["target"], reference._options["target"], atol=1e-2)
+    assert np.allclose(scene._options["eye"], reference._options["eye"], atol=1e-2)
+    covered = lambda image: np.asarray(image)[..., :3].max(axis=2) > 0
+    shown, wanted = covered(scene.render(*SIZE, **options)), covered(reference.render(*SIZE, **options))
+    assert (shown & wanted).sum() / (shown | wanted).sum() >= 0.99
+    # As read, the cut protein spans the box: its framing is farther out.
+    as_read = mf.Scene(gro).frame("protein")
+    assert np.linalg.norm(np.subtract(as_read._options["eye"], as_read._options["target"])) > 1.2 * np.linalg.norm(
+        np.subtract(reference._options["eye"], reference._options["target"]))
+    assert "pbc" in mf.render_options() and "pbc" in mf.record_options()
+    with pytest.raises(ValueError, match="--pbc wrap"):
+        mf.Scene(gro, pbc="wrap").render(*SIZE)
+
+
 def test_bad_input_raises_and_never_crashes(tmp_path):
     with pytest.raises(FileNotFoundError, match="missing.pdb"):
         mf.Scene(tmp_path / "missing.pdb")

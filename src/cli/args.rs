@@ -4,6 +4,7 @@
 use crate::headless::HeadlessRenderer;
 use crate::occlusion::{OcclusionSettings, OcclusionSettingsError};
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt, OpticsError};
+use crate::pbc::PbcMode;
 use crate::render::{DepthOfFieldSettings, Shading};
 use crate::representation::style::{Representation, StyleError, StyleSizes};
 use crate::scene::{ColorScheme, Molecule};
@@ -70,6 +71,11 @@ pub struct StyleArgs {
     /// `--color ss` follow it), rather than keeping the first frame's.
     #[arg(long)]
     pub ss_per_frame: bool,
+    /// Molecules across the periodic box: `whole` makes every molecule whole (MDAnalysis's
+    /// unwrap); `center:SELECTION` also puts the selection's centre at the box centre and wraps
+    /// the other molecules into the box around it; `off` shows the file's coordinates.
+    #[arg(long, value_name = "whole|center:SEL|off", default_value = "off", value_parser = parse_pbc)]
+    pub pbc: PbcMode,
     /// Show the focal plane as the viewer's overlay does: a cyan line where it cuts the atoms,
     /// a cyan wash over what lies behind it.
     #[arg(long)]
@@ -330,7 +336,10 @@ impl SceneArgs {
     /// Sets everything but the image size on `renderer` as these arguments say, and shows
     /// `molecule` (a renderer kept between images, as the Python package keeps one).
     pub fn configure(&self, renderer: &mut HeadlessRenderer, molecule: Molecule) -> Result<(), Box<dyn Error>> {
-        let molecule = molecule.with_secondary(self.style.ss);
+        let molecule = molecule.with_pbc(&self.style.pbc)?.with_secondary(self.style.ss);
+        if let Some(note) = molecule.pbc_note() {
+            eprintln!("molfocus: warning: {note}");
+        }
         let look = self.look_at(&molecule.structure)?;
         let dof = self.lens.settings(&look, &molecule.structure)?;
         renderer.set_camera(&look)?;
@@ -374,6 +383,11 @@ pub fn parse_rgb(s: &str) -> Result<[u8; 3], String> {
         return Err(format!("colour components must be whole numbers 0-255, got {s:?}"));
     }
     Ok(v.map(|c| c as u8))
+}
+
+/// Reads a `--pbc` mode.
+pub fn parse_pbc(s: &str) -> Result<PbcMode, String> {
+    s.parse()
 }
 
 /// Reads a colour scheme by the name the help lists.

@@ -9,9 +9,10 @@ use crate::structure;
 use std::error::Error;
 use std::path::Path;
 
-/// The molecule with its atoms where frame `frame` (1-based) of the trajectory puts them.
+/// The molecule with its atoms where frame `frame` (1-based) of the trajectory puts them (as its
+/// `--pbc` shows them).
 pub fn at_trajectory_frame(molecule: Molecule, trajectory: &Path, frame: i64) -> Result<Molecule, Box<dyn Error>> {
-    let mut opened = crate::trajectory::open(trajectory, molecule.structure.atoms.len())?;
+    let mut opened = molecule.open_trajectory(trajectory)?;
     for warning in &opened.warnings {
         eprintln!("molfocus: warning: {warning}");
     }

@@ -73,6 +73,11 @@ struct ViewArgs {
     /// `--color ss` follow it; the panel switches it), rather than keeping the first frame's.
     #[arg(long)]
     ss_per_frame: bool,
+    /// Molecules across the periodic box: `whole` makes every molecule whole; `center:SEL`
+    /// also centres the selection in the box and wraps the other molecules around it; `off`
+    /// shows the file's coordinates (the panel switches it).
+    #[arg(long, value_name = "whole|center:SEL|off", default_value = "off", value_parser = args::parse_pbc)]
+    pbc: crate::pbc::PbcMode,
     /// Start with the focal-plane overlay on.
     #[arg(long)]
     focal_plane: bool,
@@ -127,6 +132,7 @@ fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
         select,
         secondary: args.ss,
         secondary_per_frame: args.ss_per_frame,
+        pbc: args.pbc,
         show_focal_plane: args.focal_plane,
         state_file: args.state_file,
         trajectory: args.traj,

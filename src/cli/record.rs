@@ -13,7 +13,7 @@ use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, Lens, LookAt};
 use crate::render::DofMode;
 use crate::scene::Molecule;
 use crate::selection::Selection;
-use crate::trajectory::{self, Trajectory};
+use crate::trajectory::Trajectory;
 use clap::Args;
 use glam::Vec3;
 use std::error::Error;
@@ -116,13 +116,12 @@ fn load_script(
         Some(molecule) => molecule,
         None => load_molecule(structure_file.as_deref())?,
     };
-    let molecule = molecule.with_secondary(args.style.ss);
+    let molecule = molecule.with_pbc(&args.style.pbc)?.with_secondary(args.style.ss);
     let own_models = (molecule.structure.model_count > 1
         && script_path.as_ref().is_some_and(CameraPath::plays_trajectory))
     .then(|| molecule.path.clone())
     .flatten();
-    let mut trajectory =
-        trajectory_file.or(own_models).map(|t| trajectory::open(&t, molecule.structure.atoms.len())).transpose()?;
+    let mut trajectory = trajectory_file.or(own_models).map(|t| molecule.open_trajectory(&t)).transpose()?;
     // A turntable shows the trajectory's first frame: its framing, pivot, orientation and
     // default focus come from the atoms there, as `render --frame 1` frames them, not from the
     // topology's coordinates (which an MD engine may have centred anywhere).

@@ -47,6 +47,8 @@ impl ImageArgs {
         if self.frame.is_none() && self.traj.is_some() {
             return Err("--traj needs --frame N (which frame to render)".into());
         }
+        // Frames are opened over the molecule as `--pbc` shows it.
+        let molecule = molecule.with_pbc(&self.scene.style.pbc)?;
         // The cartoon keeps the first frame's secondary structure, as playback and movies do:
         // DSSP of the structure's own positions where the file has no records.
         let molecule = match (self.frame, &molecule.structure.secondary) {

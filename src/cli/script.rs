@@ -9,6 +9,7 @@
 use super::record::{RecordArgs, run_with};
 use super::render::{ImageArgs, report};
 use crate::headless::HeadlessRenderer;
+use crate::pbc::PbcMode;
 use crate::render::FrameCapture;
 use crate::scene::Molecule;
 use crate::selection::Selection;
@@ -63,7 +64,7 @@ impl ScriptScene {
     /// A scene of a structure handed over as columns.
     pub fn from_columns(name: &str, columns: &AtomColumns) -> Result<Self, Box<dyn Error>> {
         let structure = Arc::new(columns.structure()?);
-        Ok(Self::new(Molecule { structure, name: name.to_string(), warnings: Vec::new(), path: None }))
+        Ok(Self::new(Molecule { structure, name: name.to_string(), warnings: Vec::new(), path: None, periodic: None }))
     }
 
     fn new(molecule: Molecule) -> Self {
@@ -114,17 +115,19 @@ impl ScriptScene {
     /// The eye and target that frame the atoms `selection` selects (centred, all in view for
     /// any image at least as wide as tall), as the command line frames a molecule: where the
     /// atoms are now, or at frame `frame` (from 1) of `trajectory` (default: the scene's own
-    /// file's models), where a render with `frame=` will draw them.
+    /// file's models), shown as `pbc` shows them: where a render with `frame=` and `pbc=` will
+    /// draw them.
     pub fn framing(
         &self,
         selection: &str,
         fov_y_degrees: f32,
         trajectory: Option<&Path>,
         frame: Option<i64>,
+        pbc: &PbcMode,
     ) -> Result<(Vec3, Vec3), Box<dyn Error>> {
         let selection: Selection = selection.parse()?;
-        let molecule =
-            super::io::at_optional_frame(self.current(), trajectory.or(self.molecule.path.as_deref()), frame)?;
+        let molecule = self.current().with_pbc(pbc)?;
+        let molecule = super::io::at_optional_frame(molecule, trajectory.or(self.molecule.path.as_deref()), frame)?;
         let structure = &molecule.structure;
         let atoms = selection.atoms(structure)?;
         let centre = atoms.centroid(structure);

@@ -180,7 +180,9 @@ fn start_opening_trajectories(
     // A trajectory the user named wins over the models of the structure file itself.
     let own = molecule.path.as_ref();
     let chosen = requests.iter().rev().find(|p| Some(*p) != own).unwrap_or(last);
-    let receiver = open_in_background(chosen.clone(), molecule.structure.atoms.len());
+    // Frames come out as the molecule's `--pbc` shows them.
+    let (molecule, chosen) = ((**molecule).clone(), chosen.clone());
+    let receiver = open_in_background(move || molecule.open_trajectory(&chosen));
     commands.insert_resource(OpeningTrajectory(Mutex::new(receiver)));
 }
 

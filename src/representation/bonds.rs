@@ -8,8 +8,8 @@
 //! neighbours come from a grid, the atoms split over the machine's threads. Plain Rust.
 
 use crate::spatial::Grid;
-use crate::structure::{Element, Structure};
-use glam::Vec4;
+use crate::structure::{Element, Structure, UnitCell};
+use glam::{Vec3, Vec4};
 use std::ops::ControlFlow;
 
 /// Added to the two covalent radii: Jmol's bond tolerance, Å.
@@ -51,6 +51,14 @@ fn forms_covalent_bonds(element: Element) -> bool {
 
 /// The structure's bonds: its stated ones and those its distances imply.
 pub fn perceive(structure: &Structure) -> Bonds {
+    perceive_in(structure, None)
+}
+
+/// [`perceive`] in a periodic box: distances are minimum-image ones, so that the bonds of a
+/// molecule the simulation wrote across the box's faces are found too. Each atom is searched
+/// for at its place in the box and, where it lies within a bond's length of faces, at the
+/// images of that place across them.
+pub fn perceive_in(structure: &Structure, cell: Option<&UnitCell>) -> Bonds {
     let atoms = &structure.atoms;
     let lone = |a: &crate::structure::Atom| structure.residue_of(a).atoms.len() == 1;
     // Ions are left out of the grid (a non-finite sphere is); the radius is each atom's
@@ -61,41 +69,48 @@ pub fn perceive(structure: &Structure) -> Bonds {
             if lone(a) && !forms_covalent_bonds(a.element) {
                 Vec4::NAN
             } else {
-                a.position.extend(a.element.covalent_radius_angstrom())
+                let p = cell.map_or(a.position, |cell| a.position + cell.into_box(a.position));
+                p.extend(a.element.covalent_radius_angstrom())
             }
         })
         .collect();
     let r_max = spheres.iter().filter(|s| s.is_finite()).map(|s| s.w).fold(0.0f32, f32::max);
-    let grid = Grid::new(&spheres, 2.0 * r_max + BOND_TOLERANCE_ANGSTROM);
+    let longest_bond = 2.0 * r_max + BOND_TOLERANCE_ANGSTROM;
+    let grid = Grid::new(&spheres, longest_bond);
     let min2 = MIN_BOND_ANGSTROM * MIN_BOND_ANGSTROM;
     // The atoms a thread searches from, in the grid's order (neighbours' searches read the same
     // memory); its pairs and crowded atoms.
     let search = |slots: std::ops::Range<usize>| {
         let (mut pairs, mut crowded) = (Vec::new(), 0);
+        let mut images = [Vec3::ZERO; 27];
         for (&sphere, &i) in grid.spheres[slots.clone()].iter().zip(&grid.indices[slots]) {
-            let p = sphere.truncate();
             let hydrogen = atoms[i as usize].element == Element::H;
             let mut seen = 0;
-            grid.near(p, sphere.w + r_max + BOND_TOLERANCE_ANGSTROM, |run, first| {
-                for (other, &j) in run.iter().zip(&grid.indices[first..]) {
-                    let reach = sphere.w + other.w + BOND_TOLERANCE_ANGSTROM;
-                    let d2 = p.distance_squared(other.truncate());
-                    // Each pair once, from its lower index.
-                    if j > i
-                        && d2 > min2
-                        && d2 < reach * reach
-                        && !(hydrogen && atoms[j as usize].element == Element::H)
-                    {
-                        pairs.push([i, j]);
+            let image_count =
+                cell.map_or(1, |cell| images_near_faces(cell, sphere.truncate(), longest_bond, &mut images));
+            for offset in &images[..image_count] {
+                let p = sphere.truncate() + *offset;
+                grid.near(p, sphere.w + r_max + BOND_TOLERANCE_ANGSTROM, |run, first| {
+                    for (other, &j) in run.iter().zip(&grid.indices[first..]) {
+                        let reach = sphere.w + other.w + BOND_TOLERANCE_ANGSTROM;
+                        let d2 = p.distance_squared(other.truncate());
+                        // Each pair once, from its lower index.
+                        if j > i
+                            && d2 > min2
+                            && d2 < reach * reach
+                            && !(hydrogen && atoms[j as usize].element == Element::H)
+                        {
+                            pairs.push([i, j]);
+                        }
                     }
-                }
-                seen += run.len();
-                if seen >= MAX_CANDIDATES {
-                    crowded += 1;
-                    return ControlFlow::Break(());
-                }
-                ControlFlow::Continue(())
-            });
+                    seen += run.len();
+                    if seen >= MAX_CANDIDATES {
+                        return ControlFlow::Break(());
+                    }
+                    ControlFlow::Continue(())
+                });
+            }
+            crowded += (seen >= MAX_CANDIDATES) as usize;
         }
         (pairs, crowded)
     };
@@ -122,6 +137,30 @@ pub fn perceive(structure: &Structure) -> Bonds {
     pairs.sort_unstable();
     pairs.dedup();
     Bonds { pairs, crowded_atoms }
+}
+
+/// The places to search from for an atom at `p` (in the box) in a periodic `cell`: `p` itself
+/// (offset zero, first) and its images across each face closer than `reach` (the distance to
+/// the faces `a` crosses is `f.x` times that height, `f` the box coordinates). Writes the offsets
+/// into `out` and returns how many.
+fn images_near_faces(cell: &UnitCell, p: Vec3, reach: f32, out: &mut [Vec3; 27]) -> usize {
+    let f = cell.fractional(p);
+    let heights = cell.heights();
+    let steps = |k: usize| {
+        let near_low = f[k] * heights[k] < reach;
+        let near_high = (1.0 - f[k]) * heights[k] < reach;
+        [Some(0.0), near_low.then_some(1.0), near_high.then_some(-1.0)]
+    };
+    let mut count = 0;
+    for x in steps(0).into_iter().flatten() {
+        for y in steps(1).into_iter().flatten() {
+            for z in steps(2).into_iter().flatten() {
+                out[count] = cell.translation(Vec3::new(x, y, z));
+                count += 1;
+            }
+        }
+    }
+    count
 }
 
 #[cfg(test)]
@@ -233,6 +272,27 @@ mod tests {
         ]);
         let bonds = perceive(&s);
         assert_eq!(names(&s, &bonds), ["CA-CB", "CB-SG", "SG-SG", "SG-CB", "CB-CA"]);
+    }
+
+    #[test]
+    fn bonds_cut_by_a_periodic_box_are_found_under_the_minimum_image() {
+        // A water cut by every face of a triclinic box, its hydrogens at the far corners'
+        // images; a second water far from any face.
+        let cell = UnitCell::from_lengths_angles([30.0, 30.0, 30.0], [60.0, 60.0, 90.0]).unwrap();
+        let [a, b, c] = cell.vectors;
+        let o = Vec3::new(0.1, 0.2, 0.1);
+        let h1 = o + Vec3::new(0.9572, 0.0, 0.0) + a + b + c;
+        let h2 = o + Vec3::new(-0.2399, -0.9266, 0.0) + b;
+        let mut s = molecule(&[
+            ("HOH", &[("O", "O", o.into()), ("H1", "H", h1.into()), ("H2", "H", h2.into())]),
+            (
+                "HOH",
+                &[("O", "O", [10.0, 10.0, 10.0]), ("H1", "H", [10.9572, 10.0, 10.0]), ("H2", "H", [10.0, 10.96, 10.0])],
+            ),
+        ]);
+        assert_eq!(names(&s, &perceive(&s)), ["O-H1", "O-H2"], "without the box, only the whole water");
+        s.cell = Some(cell);
+        assert_eq!(names(&s, &perceive_in(&s, s.cell.as_ref())), ["O-H1", "O-H2", "O-H1", "O-H2"]);
     }
 
     #[test]

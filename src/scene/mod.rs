@@ -15,12 +15,14 @@ pub use occlusion::{AmbientOcclusion, AtomOcclusion, OcclusionTiming};
 pub use palette::{ColorScheme, Palette, highlighted};
 pub use secondary::{FrameSecondary, SecondaryPerFrame};
 
+use crate::pbc::{PbcMode, Periodic, PeriodicFrames};
 use crate::representation::cartoon::Trace;
 use crate::representation::style::{AtomStyles, DrawnBond, Representation};
 use crate::secondary::{SecondarySource, secondary_structure};
 use crate::structure::{Loaded, SecondaryStructure, Structure};
+use crate::trajectory::{Trajectory, TrajectoryError};
 use bevy::prelude::*;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// The structure on screen and where it came from.
@@ -34,12 +36,21 @@ pub struct Molecule {
     pub warnings: Vec<String>,
     /// The file it was read from, if any (a multi-model file plays as a trajectory).
     pub path: Option<PathBuf>,
+    /// How molecules crossing the periodic box are shown (`--pbc`): applied to the structure's
+    /// own coordinates and to every trajectory frame opened over it.
+    pub periodic: Option<Arc<Periodic>>,
 }
 
 impl Molecule {
     /// The structure as read, named for the user; no file (see [`Molecule::with_path`]).
     pub fn new(name: impl Into<String>, loaded: Loaded) -> Self {
-        Self { structure: Arc::new(loaded.structure), name: name.into(), warnings: loaded.warnings, path: None }
+        Self {
+            structure: Arc::new(loaded.structure),
+            name: name.into(),
+            warnings: loaded.warnings,
+            path: None,
+            periodic: None,
+        }
     }
 
     /// The same molecule, read from this file.
@@ -56,6 +67,58 @@ impl Molecule {
         Self { structure: Arc::new(structure), ..self }
     }
 
+    /// The same molecule with `mode` applied to its coordinates (in its own box) and to the
+    /// frames of every trajectory opened over it ([`Molecule::open_trajectory`]). A structure
+    /// without a box keeps its coordinates ([`Molecule::pbc_note`] says so); its trajectories'
+    /// frames are made whole in the boxes they state.
+    /// Asking again for the mode a molecule is shown in changes nothing.
+    pub fn with_pbc(self, mode: &PbcMode) -> Result<Self, String> {
+        if self.periodic.as_ref().map_or(&PbcMode::AsRead, |p| &p.mode) == mode {
+            return Ok(self);
+        }
+        let Some(periodic) = Periodic::new(&self.structure, mode)? else {
+            return Ok(Self { periodic: None, ..self });
+        };
+        let mut structure = (*self.structure).clone();
+        if structure.cell.is_some() {
+            let mut positions: Vec<Vec3> = structure.atoms.iter().map(|a| a.position).collect();
+            periodic.apply(&mut positions, None)?;
+            structure.atoms.iter_mut().zip(positions).for_each(|(atom, p)| atom.position = p);
+        }
+        Ok(Self { structure: Arc::new(structure), periodic: Some(Arc::new(periodic)), ..self })
+    }
+
+    /// What to tell the user about the periodic box, once, where there is something to tell:
+    /// that the file's coordinates cut molecules at the box and no `--pbc` mode makes them
+    /// whole (how many, and the option that does), or that `--pbc` was asked of a file that
+    /// states no box.
+    pub fn pbc_note(&self) -> Option<String> {
+        if let Some(periodic) = &self.periodic {
+            return self.structure.cell.is_none().then(|| {
+                format!(
+                    "{}: the file states no periodic box (a GRO box line, CRYST1, _cell), so --pbc {} leaves its coordinates as they are; trajectory frames are made whole in the boxes they state",
+                    self.name, periodic.mode
+                )
+            });
+        }
+        let broken = crate::pbc::broken_molecules(&self.structure);
+        (broken.molecules > 0).then(|| {
+            format!(
+                "{}: {} molecule(s) cross the periodic box and are drawn in pieces ({} bonds cut, {} of them in molecules of more than one residue); --pbc whole draws them whole",
+                self.name, broken.molecules, broken.cut_bonds, broken.polymer_cut_bonds
+            )
+        })
+    }
+
+    /// Opens a trajectory of this molecule, its frames shown as [`Molecule::with_pbc`] asked.
+    pub fn open_trajectory(&self, path: &Path) -> Result<Trajectory, TrajectoryError> {
+        let trajectory = crate::trajectory::open(path, self.structure.atoms.len())?;
+        Ok(match &self.periodic {
+            Some(periodic) => PeriodicFrames::wrap(trajectory, periodic.clone()),
+            None => trajectory,
+        })
+    }
+
     /// The same molecule with DSSP's secondary structure in place of the file's where
     /// `source` asks for it (the words helix, sheet and coil and `--color ss` read it).
     pub fn with_secondary(self, source: SecondarySource) -> Self {
@@ -67,6 +130,11 @@ impl Molecule {
         Self { structure: Arc::new(structure), ..self }
     }
 }
+
+/// How the viewer shows every molecule it opens across its periodic box (`--pbc`; the panel
+/// changes it, and the molecule on screen is opened again in the new mode).
+#[derive(Resource, Clone, Debug, Default, PartialEq)]
+pub struct PbcChoice(pub PbcMode);
 
 /// Why the last requested file is not on screen; shown in the window instead of crashing.
 #[derive(Resource, Default, Clone)]

@@ -4,9 +4,12 @@
 //! Columns of an atom line: residue number 1-5, residue name 6-10, atom name 11-15, atom
 //! number 16-20, then x, y, z of `w` characters each (`w` = 8 for `%8.3f`; GROMACS writes wider
 //! fields at higher precision, so `w` is read off the distance between decimal points).
+//!
+//! The last line of a frame is the box: `v1(x) v2(y) v3(z)` for a rectangular box, followed by
+//! `v1(y) v1(z) v2(x) v2(z) v3(x) v3(y)` for a triclinic one (nm).
 
 use super::records::ElementCache;
-use super::{LoadError, ShortName, Structure, StructureBuilder, infer_element};
+use super::{LoadError, ShortName, Structure, StructureBuilder, UnitCell, infer_element};
 use glam::Vec3;
 
 const NM_TO_ANGSTROM: f32 = 10.0;
@@ -64,7 +67,19 @@ pub(super) fn parse(path: &str, text: &str) -> Result<(Structure, Vec<String>), 
             "{path}: the last {rest} line(s) after frame {frames} do not make a whole frame and were ignored"
         ));
     }
-    Ok((builder.finish(frames), warnings))
+    let mut structure = builder.finish(frames);
+    structure.cell = parse_box(lines[box_line - 1]);
+    Ok((structure, warnings))
+}
+
+/// The box a GRO box line states; `None` for no box (zeros) or a line that is not one.
+pub(crate) fn parse_box(line: &str) -> Option<UnitCell> {
+    let numbers: Vec<f32> = line.split_whitespace().map(str::parse).collect::<Result<_, _>>().ok()?;
+    let v = |k: usize| numbers.get(k).copied().unwrap_or(0.0) * NM_TO_ANGSTROM;
+    if numbers.len() != 3 && numbers.len() != 9 {
+        return None;
+    }
+    UnitCell::from_vectors(Vec3::new(v(0), v(3), v(4)), Vec3::new(v(5), v(1), v(6)), Vec3::new(v(7), v(8), v(2)))
 }
 
 struct AtomLine<'a> {
@@ -133,6 +148,19 @@ mod tests {
         assert_eq!(s.atoms[2].element.symbol(), "Na");
         assert!((s.atoms[0].position - Vec3::new(2.30, 6.28, 1.13)).length() < 1e-5);
         assert_eq!(s.model_count, 1);
+        assert_eq!(s.cell.unwrap().vectors, [Vec3::X * 10.0, Vec3::Y * 10.0, Vec3::Z * 10.0]);
+    }
+
+    #[test]
+    fn triclinic_and_missing_boxes() {
+        // GROMACS's rhombic dodecahedron (xy-square) of 5 nm.
+        let cell =
+            parse_box("   5.00000   5.00000   3.53553   0.00000   0.00000   0.00000   0.00000   2.50000   2.50000")
+                .unwrap();
+        assert_eq!(cell.vectors[2], Vec3::new(25.0, 25.0, 35.3553));
+        assert_eq!(parse_box("   0.00000   0.00000   0.00000"), None);
+        assert_eq!(parse_box("   5.0 5.0"), None);
+        assert_eq!(parse_box("   5.0 5.0 x"), None);
     }
 
     #[test]

@@ -7,11 +7,12 @@
 //! asym id is kept as the segment. The first model (`pdbx_PDB_model_num`) is read, the others
 //! counted. A row that cannot be read is skipped with a warning naming its line. The
 //! secondary structure comes from `_struct_conf` (helices) and `_struct_sheet_range` (strands)
-//! where they stand before the atoms, as the PDB and gemmi write them.
+//! where they stand before the atoms, as the PDB and gemmi write them; the periodic box from
+//! `_cell` (lengths and angles).
 
 use super::records::{Assembler, AtomRecord, Skipped, check_position};
 use super::secondary::{self, SecondaryRecord, SecondaryStructure};
-use super::{Element, LoadError, Structure};
+use super::{Element, LoadError, Structure, UnitCell};
 use glam::Vec3;
 use std::collections::HashSet;
 
@@ -25,6 +26,8 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
     let mut secondary_records = Vec::new();
     // Categories of one row are written as tag-value pairs rather than loops.
     let mut secondary_items: Vec<(SecondaryLoop, &[u8], Token)> = Vec::new();
+    // `_cell.length_a` .. `_cell.angle_gamma`, as the six numbers CRYST1 holds.
+    let mut cell = [None::<f64>; 6];
     while let Some(token) = tokens.next().map_err(|(line, m)| error(line, m))? {
         match token.kind {
             Kind::Loop => {
@@ -45,6 +48,12 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
                 let value = tokens.next().map_err(|(line, m)| error(line, m))?.filter(|v| v.kind == Kind::Value);
                 if let (Some(kind), Some(value)) = (SecondaryLoop::of(token.text), value) {
                     secondary_items.push((kind, token.text, value));
+                }
+            }
+            Kind::Tag if cell_item(token.text).is_some() => {
+                let value = tokens.next().map_err(|(line, m)| error(line, m))?.filter(|v| v.kind == Kind::Value);
+                if let (Some(k), Some(number)) = (cell_item(token.text), value.and_then(|v| v.value()?.parse().ok())) {
+                    cell[k] = Some(number);
                 }
             }
             Kind::Tag if is_atom_site(token.text) => {
@@ -105,7 +114,17 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
     }
     let mut structure = atoms.finish(models.count(), &mut warnings);
     structure.secondary = secondary::assign(&structure, &secondary_records, &mut warnings);
+    if let [Some(a), Some(b), Some(c), Some(alpha), Some(beta), Some(gamma)] = cell {
+        structure.cell = UnitCell::from_lengths_angles([a, b, c], [alpha, beta, gamma]);
+    }
     Ok((structure, warnings))
+}
+
+/// Which of the six `_cell` numbers a tag names (lengths a, b, c, then angles alpha, beta, gamma).
+fn cell_item(tag: &[u8]) -> Option<usize> {
+    const ITEMS: [&[u8]; 6] = [b"length_a", b"length_b", b"length_c", b"angle_alpha", b"angle_beta", b"angle_gamma"];
+    let item = tag.get(..6).filter(|p| p.eq_ignore_ascii_case(b"_cell.")).map(|_| &tag[6..])?;
+    ITEMS.iter().position(|name| item.eq_ignore_ascii_case(name))
 }
 
 /// The rows of a loop of `width` tags, up to the first token that is no value (left unread).

@@ -2,6 +2,7 @@
 //! GRO files. No Bevy here: the scene room turns a [`Structure`] into entities.
 
 mod builder;
+mod cell;
 pub mod element;
 mod error;
 pub(crate) mod gro;
@@ -15,6 +16,7 @@ mod secondary;
 pub mod table;
 
 pub use builder::StructureBuilder;
+pub use cell::UnitCell;
 pub use element::{Element, infer_element};
 pub use error::LoadError;
 pub use load::{Format, Loaded, load_bytes, load_path};
@@ -89,6 +91,8 @@ pub struct Structure {
     pub bonds: Vec<[u32; 2]>,
     /// Each residue's secondary structure, by residue index, where the file states it.
     pub secondary: Option<Vec<SecondaryStructure>>,
+    /// The periodic box, where the file states one (GRO's box line, PDB `CRYST1`, mmCIF `cell`).
+    pub cell: Option<UnitCell>,
 }
 
 impl Structure {

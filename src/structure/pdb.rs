@@ -12,15 +12,15 @@
 //! - CRLF line ends, tabs (a line with tabs is read by its words), missing `END`/`ENDMDL`;
 //! - alternate locations: the first of each residue is kept, and the others are skipped with
 //!   one warning;
-//! - records molfocus does not use (`CRYST1` in any form, cryo-EM's blank one included,
-//!   `REMARK`s without numbers, `ANISOU`, ...) are ignored.
+//! - `CRYST1` is the periodic box; cryo-EM's `1.000 1.000 1.000` placeholder is no box;
+//! - records molfocus does not use (`REMARK`s without numbers, `ANISOU`, ...) are ignored.
 //!
 //! An atom record that cannot be read is skipped with a warning naming its line; only a file
 //! with no readable atom is refused. Only the first model is read; the others are counted.
 
 use super::records::{Assembler, AtomRecord, Skipped, check_position};
 use super::secondary::{self, SecondaryRecord, SecondaryStructure};
-use super::{Element, LoadError, Structure, hybrid36};
+use super::{Element, LoadError, Structure, UnitCell, hybrid36};
 use glam::Vec3;
 
 /// Bytes of the shortest atom record that holds coordinates (columns 1-54).
@@ -37,6 +37,7 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
     let mut unreadable_secondary = Vec::new();
     let mut model_count = 0usize;
     let mut first_model_done = false;
+    let mut cell = None;
     for (index, line) in text.split(|&b| b == b'\n').enumerate() {
         let line = line.strip_suffix(b"\r").unwrap_or(line);
         let number = index + 1;
@@ -73,6 +74,8 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
             first_model_done |= atoms.atom_count() > 0;
         } else if record_is(line, b"CONECT") {
             conects.push((number, line));
+        } else if record_is(line, b"CRYST1") && cell.is_none() {
+            cell = Some(cryst1(line));
         } else if line == b"END" || record_is(line, b"END ") {
             break;
         }
@@ -105,8 +108,19 @@ pub(super) fn parse(path: &str, text: &[u8]) -> Result<(Structure, Vec<String>),
     }
     let mut structure = atoms.finish(model_count.max(1), &mut warnings);
     structure.bonds = bonds;
+    structure.cell = cell.flatten();
     structure.secondary = secondary::assign(&structure, &secondary_records, &mut warnings);
     Ok((structure, warnings))
+}
+
+/// The box a `CRYST1` record states: lengths a, b, c in columns 7-15, 16-24, 25-33 (Å), angles
+/// alpha, beta, gamma in 34-40, 41-47, 48-54 (degrees); `None` for a placeholder or a record
+/// that cannot be read.
+pub(crate) fn cryst1(line: &[u8]) -> Option<UnitCell> {
+    let field = |from: usize, to: usize| line.get(from..to.min(line.len())).and_then(float).map(f64::from);
+    let lengths = [field(6, 15)?, field(15, 24)?, field(24, 33)?];
+    let angles = [field(33, 40)?, field(40, 47)?, field(47, 54)?];
+    UnitCell::from_lengths_angles(lengths, angles)
 }
 
 /// A `HELIX` or `SHEET` record: its chain and first and last residues by their columns

@@ -10,6 +10,7 @@
 //! at 11, the CHARMM version at 19); record 2 = titles; record 3 = NATOM.
 
 use super::{FrameInfo, FrameSource, Input, TrajectoryError, input_len};
+use crate::structure::UnitCell;
 use glam::Vec3;
 use std::io::{Read, SeekFrom, Write};
 use std::path::{Path, PathBuf};
@@ -33,6 +34,15 @@ impl Endian {
 
     fn f32(self, b: [u8; 4]) -> f32 {
         f32::from_bits(self.i32(b) as u32)
+    }
+
+    /// The double in the 8 bytes `b` (a slice of that length).
+    fn f64(self, b: &[u8]) -> f64 {
+        let bytes: [u8; 8] = b.try_into().unwrap_or([0; 8]);
+        match self {
+            Endian::Little => f64::from_le_bytes(bytes),
+            Endian::Big => f64::from_be_bytes(bytes),
+        }
     }
 }
 
@@ -102,11 +112,7 @@ impl<R: Input> DcdSource<R> {
             endian.f32(word(9)) as f64
         } else {
             let (a, b) = (word(9), word(10));
-            let bytes = [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]];
-            match endian {
-                Endian::Little => f64::from_le_bytes(bytes),
-                Endian::Big => f64::from_be_bytes(bytes),
-            }
+            endian.f64(&[a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]])
         };
         if icntrl(8) != 0 {
             return Err(fail(format!(
@@ -209,10 +215,13 @@ impl<R: Input> FrameSource for DcdSource<R> {
         let endian = self.endian;
         let int_at = |raw: &[u8], at: usize| endian.i32([raw[at], raw[at + 1], raw[at + 2], raw[at + 3]]);
         let mut at = 0;
+        let mut cell = None;
         if self.header.unit_cell {
             if int_at(&self.raw, 0) != 48 || int_at(&self.raw, 52) != 48 {
                 return Err(fail("corrupted unit cell record".into()));
             }
+            let values: Vec<f64> = self.raw[4..52].chunks_exact(8).map(|b| endian.f64(b)).collect();
+            cell = unit_cell(&values);
             at = 56;
         }
         let record = 4 * n;
@@ -233,8 +242,29 @@ impl<R: Input> FrameSource for DcdSource<R> {
         Ok(FrameInfo {
             time_ps: timed.then_some((step as f64 * h.time_step_ps) as f32),
             step: (h.steps_per_frame > 0 && step >= 0).then_some(step as u64),
+            cell,
         })
     }
+}
+
+/// The box of a CHARMM unit-cell record, six doubles read as VMD and MDAnalysis read them:
+/// `A, gamma, B, beta, alpha, C` (Å), the angles as their cosines where all three lie in
+/// [-1, 1] (NAMD after 2.5, CHARMM) or in degrees (NAMD 2.5); where a value is negative or an
+/// "angle" passes 180, the record is CHARMM's symmetric box matrix (c36 and later) `h11, h12,
+/// h22, h13, h23, h33`, whose columns are the box vectors in the coordinates' frame.
+fn unit_cell(values: &[f64]) -> Option<UnitCell> {
+    let &[a, gamma, b, beta, alpha, c] = values else { return None };
+    let angles = [alpha, beta, gamma];
+    if angles.iter().all(|x| (-1.0..=1.0).contains(x)) {
+        // 90 - asin(cos θ) rather than acos: a right angle comes out exactly 90.
+        return UnitCell::from_lengths_angles([a, b, c], angles.map(|cosine| 90.0 - cosine.asin().to_degrees()));
+    }
+    if values.iter().any(|&v| v < 0.0) || angles.iter().any(|&x| x > 180.0) {
+        let [h11, h12, h22, h13, h23, h33] = [a, gamma, b, beta, alpha, c].map(|v| v as f32);
+        let column = |x: f32, y: f32, z: f32| glam::Vec3::new(x, y, z);
+        return UnitCell::from_vectors(column(h11, h12, h13), column(h12, h22, h23), column(h13, h23, h33));
+    }
+    UnitCell::from_lengths_angles([a, b, c], angles)
 }
 
 /// How [`write()`] lays a DCD file out (for tests and benchmark inputs).
@@ -361,10 +391,36 @@ mod tests {
                     assert_eq!(&out, frame, "{layout:?} frame {i}");
                     // 20.45483 AKMA is 1 ps; 10 steps a frame.
                     assert!((info.time_ps.unwrap() - 10.0 * i as f32).abs() < 1e-3, "{info:?}");
+                    let cube = UnitCell::from_lengths_angles([50.0; 3], [90.0; 3]);
+                    assert_eq!(info.cell, if charmm && unit_cell { cube } else { None }, "{layout:?}");
                 }
                 assert!(source.read_frame(5, &mut out).is_err());
             }
         }
+    }
+
+    #[test]
+    fn unit_cells_in_each_convention() {
+        let cube = UnitCell::from_lengths_angles([50.0; 3], [90.0; 3]);
+        assert_eq!(unit_cell(&[50.0, 0.0, 50.0, 0.0, 0.0, 50.0]), cube, "cosines");
+        assert_eq!(unit_cell(&[50.0, 90.0, 50.0, 90.0, 90.0, 50.0]), cube, "degrees");
+        assert_eq!(unit_cell(&[0.0; 6]), None, "no box");
+        // CHARMM c36's box matrix (MDAnalysisTests' tip125_tric_C36.dcd, frame 1): its columns,
+        // of lengths 35.446, 35.062 and 34.159 Å as MDAnalysis reads them.
+        let matrix = [
+            30.841835874369185,
+            14.578634601928778,
+            31.78008803979591,
+            9.626322604979867,
+            -2.6081501523385464,
+            32.670090342078865,
+        ];
+        let cell = unit_cell(&matrix).unwrap();
+        let lengths = cell.vectors.map(|v| v.length());
+        for (got, want) in lengths.iter().zip([35.446, 35.0616, 34.1585]) {
+            assert!((got - want).abs() < 1e-3, "{lengths:?}");
+        }
+        assert!((cell.vectors[0] - Vec3::new(30.841836, 14.578635, 9.626323)).length() < 1e-5, "the matrix's first column");
     }
 
     #[test]

@@ -12,6 +12,7 @@ mod xtc;
 pub use stream::{Decoded, FrameStream, open_in_background};
 
 use crate::compression::{self, Sniffed, Spooled};
+use crate::structure::UnitCell;
 use glam::Vec3;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
@@ -35,6 +36,8 @@ pub struct FrameInfo {
     pub time_ps: Option<f32>,
     /// Integration step, where the format records it.
     pub step: Option<u64>,
+    /// The periodic box, where the frame states one.
+    pub cell: Option<UnitCell>,
 }
 
 /// A trajectory file opened for random access.

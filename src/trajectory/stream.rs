@@ -182,12 +182,14 @@ impl Drop for FrameStream {
     }
 }
 
-/// Opens (and indexes) a trajectory on a thread of its own: a big file does not freeze the
-/// window while its frame index is built.
-pub fn open_in_background(path: PathBuf, topology_atoms: usize) -> Receiver<Result<FrameStream, TrajectoryError>> {
+/// Opens (and indexes) a trajectory on a thread of its own, by `open`: a big file does not
+/// freeze the window while its frame index is built.
+pub fn open_in_background(
+    open: impl FnOnce() -> Result<Trajectory, TrajectoryError> + Send + 'static,
+) -> Receiver<Result<FrameStream, TrajectoryError>> {
     let (send, receive) = channel();
     std::thread::spawn(move || {
-        let _ = send.send(super::open(&path, topology_atoms).map(FrameStream::new));
+        let _ = send.send(open().map(FrameStream::new));
     });
     receive
 }

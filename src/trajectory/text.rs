@@ -3,8 +3,8 @@
 //! reading a frame reads that range into a reused buffer and parses only the coordinates.
 
 use super::{FrameInfo, FrameSource, Input, TrajectoryError};
-use crate::structure::gro::{coordinate_width, parse_position};
-use crate::structure::pdb::{float, is_atom_record};
+use crate::structure::gro::{coordinate_width, parse_box, parse_position};
+use crate::structure::pdb::{cryst1, float, is_atom_record};
 use glam::Vec3;
 use std::io::{BufRead, BufReader, SeekFrom};
 use std::path::{Path, PathBuf};
@@ -178,7 +178,11 @@ impl<R: Input> TextFrames<R> {
     fn parse_pdb(&self, index: usize, out: &mut Vec<Vec3>) -> Result<FrameInfo, TrajectoryError> {
         let first_line = self.frames[index].2;
         out.clear();
+        let mut cell = None;
         for (k, line) in self.buffer.split(|&b| b == b'\n').enumerate() {
+            if line.starts_with(b"CRYST1") {
+                cell = cryst1(line);
+            }
             if !is_atom_record(line) {
                 continue;
             }
@@ -195,7 +199,7 @@ impl<R: Input> TextFrames<R> {
                 }
             }
         }
-        Ok(FrameInfo::default())
+        Ok(FrameInfo { cell, ..FrameInfo::default() })
     }
 
     fn parse_gro(&self, index: usize, out: &mut Vec<Vec3>) -> Result<FrameInfo, TrajectoryError> {
@@ -207,15 +211,16 @@ impl<R: Input> TextFrames<R> {
         lines.next();
         out.clear();
         let mut width = None;
-        for (k, line) in lines.take(self.atom_count).enumerate() {
+        for (k, line) in lines.by_ref().take(self.atom_count).enumerate() {
             let width = *width.get_or_insert_with(|| coordinate_width(line));
             let position = parse_position(line, width)
                 .map_err(|m| TrajectoryError::frame(&self.path, index, format!("line {}: {m}", first_line + 2 + k)))?;
             out.push(position);
         }
+        let cell = lines.next().and_then(parse_box);
         // GROMACS writes the time into the title as "t= 10.00000".
         let time_ps = title.split("t=").nth(1).and_then(|t| t.split_whitespace().next()).and_then(|t| t.parse().ok());
-        Ok(FrameInfo { time_ps, step: None })
+        Ok(FrameInfo { time_ps, step: None, cell })
     }
 }
 

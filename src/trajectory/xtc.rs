@@ -4,6 +4,7 @@
 //! compressed block): every call into it is guarded, and a bad frame is an error naming it.
 
 use super::{FrameInfo, FrameSource, Input, TrajectoryError, guarded, input_len};
+use crate::structure::UnitCell;
 use glam::Vec3;
 use molly::XTCReader;
 use molly::selection::AtomSelection;
@@ -99,7 +100,12 @@ impl<R: Input> FrameSource for XtcSource<R> {
         if out.iter().any(|p| !p.is_finite()) {
             return Err(TrajectoryError::frame(&self.path, index, "non-finite coordinates: the data is corrupted"));
         }
-        Ok(FrameInfo { time_ps: Some(self.frame.time), step: Some(self.frame.step as u64) })
+        let [a, b, c] = self.frame.boxvec_cols_2d().map(|v| Vec3::from_array(v) * NM_TO_ANGSTROM);
+        Ok(FrameInfo {
+            time_ps: Some(self.frame.time),
+            step: Some(self.frame.step as u64),
+            cell: UnitCell::from_vectors(a, b, c),
+        })
     }
 }
 

@@ -6,11 +6,13 @@ use crate::focus::{Autofocus, SelectedAtoms};
 use crate::interact::ViewerCommand;
 use crate::movie::preview::MovieDraft;
 use crate::occlusion::MAX_RADIUS_ANGSTROM;
+use crate::pbc::PbcMode;
 use crate::playback::{OpeningTrajectory, Playback};
 use crate::render::{DepthOfFieldSettings, DofMode, LensMaskReadout, MoleculeView, Shading};
 use crate::representation::style::Style;
 use crate::scene::{
-    AmbientOcclusion, AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, MoleculeStyle, SecondaryPerFrame,
+    AmbientOcclusion, AtomBounds, ColorScheme, Coloring, LoadProblem, Molecule, MoleculeStyle, PbcChoice,
+    SecondaryPerFrame,
 };
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
@@ -38,11 +40,12 @@ pub fn side_panel(
     mut state: ResMut<PanelState>,
     molecule: Option<Res<Molecule>>,
     problem: Res<LoadProblem>,
-    (mut coloring, mut style, mut occlusion, mut per_frame): (
+    (mut coloring, mut style, mut occlusion, mut per_frame, mut pbc): (
         ResMut<Coloring>,
         ResMut<MoleculeStyle>,
         ResMut<AmbientOcclusion>,
         ResMut<SecondaryPerFrame>,
+        ResMut<PbcChoice>,
     ),
     mut views: Query<ViewControls>,
     mut selected: ResMut<SelectedAtoms>,
@@ -64,6 +67,9 @@ pub fn side_panel(
         .default_width(250.0)
         .show(ctx, |ui| {
             file_section(ui, &mut state, molecule.as_deref(), &problem, &mut open);
+            if let Some(m) = molecule.as_deref().filter(|m| m.structure.cell.is_some()) {
+                pbc_controls(ui, &mut pbc, m);
+            }
             ui.separator();
             let mut scheme = coloring.0;
             egui::ComboBox::from_label("colour").selected_text(scheme.label()).show_ui(ui, |ui| {
@@ -184,6 +190,32 @@ fn file_section(
         }
     });
     ui.small("or drop a file on the window");
+}
+
+/// How molecules crossing the periodic box are shown, for a file that states a box. The choice
+/// changes only when the user picks another (the molecule is then opened again in it).
+fn pbc_controls(ui: &mut egui::Ui, pbc: &mut ResMut<PbcChoice>, molecule: &Molecule) {
+    let s = &molecule.structure;
+    let centre: PbcMode = match s.residues.iter().any(|r| crate::selection::words::is_protein(s, r)) {
+        true => "center:protein",
+        false => "center:not water and not ion",
+    }
+    .parse()
+    .expect("a fixed selection parses");
+    let mut mode = pbc.0.clone();
+    ui.horizontal(|ui| {
+        ui.label("periodic box");
+        egui::ComboBox::from_id_salt("pbc").selected_text(mode.to_string()).show_ui(ui, |ui| {
+            ui.selectable_value(&mut mode, PbcMode::AsRead, "off").on_hover_text("the file's coordinates");
+            ui.selectable_value(&mut mode, PbcMode::Whole, "whole").on_hover_text("every molecule made whole");
+            let label = centre.to_string();
+            ui.selectable_value(&mut mode, centre, label)
+                .on_hover_text("whole, the solute centred in the box, the rest wrapped around it");
+        });
+    });
+    if mode != pbc.0 {
+        pbc.0 = mode;
+    }
 }
 
 /// Ambient occlusion on or off, its reach and strength. The settings change only when a value

@@ -8,6 +8,7 @@ mod depth_of_field;
 mod fuzz;
 mod movies;
 mod occlusion;
+mod periodic;
 mod rendering;
 mod secondary;
 mod selections;

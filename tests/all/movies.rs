@@ -1,7 +1,7 @@
 //! `molfocus record` end to end: frame counts and sizes, determinism, split ranges that
 //! concatenate to the whole movie, interruption, and bad input.
 
-use super::support::{data, fails_with, molfocus};
+use super::support::{covered, data, fails_with, iou, molfocus};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -349,19 +349,6 @@ fn the_window_preview_shows_the_draft_through_the_movie_systems() {
     app.world_mut().resource_mut::<MovieDraft>().preview = None;
     app.update();
     assert!(app.world().get_resource::<MovieMoment>().is_none(), "a stopped preview shows no movie");
-}
-
-/// The pixels of a PNG that are not the black background.
-fn covered(png: &[u8]) -> (u32, u32, Vec<bool>) {
-    let image = image::load_from_memory(png).unwrap().to_rgba8();
-    let mask = image.pixels().map(|p| p.0[..3].iter().any(|&c| c > 0)).collect();
-    (image.width(), image.height(), mask)
-}
-
-fn iou(a: &[bool], b: &[bool]) -> f64 {
-    let both = a.iter().zip(b).filter(|(x, y)| **x && **y).count();
-    let either = a.iter().zip(b).filter(|(x, y)| **x || **y).count();
-    both as f64 / either.max(1) as f64
 }
 
 /// A turntable of a trajectory whose frames sit elsewhere than its topology's coordinates (a

@@ -140,3 +140,17 @@ pub fn lens_mask_against_reference(
     let mean = differences.iter().sum::<f64>() / differences.len() as f64;
     (mask, differences, mean)
 }
+
+/// The pixels of a PNG that are not the black background: width, height and the mask.
+pub fn covered(png: &[u8]) -> (u32, u32, Vec<bool>) {
+    let image = image::load_from_memory(png).unwrap().to_rgba8();
+    let mask = image.pixels().map(|p| p.0[..3].iter().any(|&c| c > 0)).collect();
+    (image.width(), image.height(), mask)
+}
+
+/// Intersection over union of two masks.
+pub fn iou(a: &[bool], b: &[bool]) -> f64 {
+    let both = a.iter().zip(b).filter(|(x, y)| **x && **y).count();
+    let either = a.iter().zip(b).filter(|(x, y)| **x || **y).count();
+    both as f64 / either.max(1) as f64
+}

@@ -1,13 +1,17 @@
 //! `molfocus bench FILE --traj TRAJ [--replicate N]`: what trajectory playback costs. Opening
-//! (the frame index) and seeking; decoding a frame (the decoder thread's work); applying it to
-//! the atoms (the main thread's work, one `App::update` of the playback systems). With
+//! (the frame index) and seeking; decoding a frame (the decoder thread's work); `--pbc whole`
+//! and `center:protein` on a decoded frame (the decoder thread's work too, where the frames
+//! state a box); applying it to the atoms (the main thread's work, one `App::update` of the
+//! playback systems). With
 //! `--replicate N`, the trajectory is replicated as the structure is (written once to a
 //! temporary XTC file), for millions of moving atoms.
 
 use crate::cli::stats::{ms, percentile};
+use crate::pbc::{PbcMode, Periodic};
 use crate::playback::{OpenTrajectoriesPlugin, Playback, PlaybackPlugin};
 use crate::scene::{Molecule, ScenePlugin};
-use crate::trajectory;
+use crate::selection::words::is_protein;
+use crate::trajectory::{self, FrameSource};
 use bevy::prelude::*;
 use std::error::Error;
 use std::path::{Path, PathBuf};
@@ -67,6 +71,38 @@ pub fn run(molecule: Molecule, trajectory_path: &Path, copies: usize) -> Result<
     result
 }
 
+/// What `--pbc` adds to each frame: each mode applied to every frame of `source`, in the box the
+/// frame states, and the work done once per structure before. None where there is no box.
+fn pbc_costs(
+    molecule: &Molecule,
+    source: &mut dyn FrameSource,
+) -> Result<Vec<(PbcMode, Duration, Vec<Duration>)>, Box<dyn Error>> {
+    let structure = &molecule.structure;
+    let mut modes = vec![PbcMode::Whole];
+    if structure.residues.iter().any(|r| is_protein(structure, r)) {
+        modes.push("center:protein".parse()?);
+    }
+    let mut rows = Vec::new();
+    let mut frame = Vec::new();
+    for mode in modes {
+        let start = Instant::now();
+        let Some(periodic) = Periodic::new(structure, &mode)? else { continue };
+        let prepare = start.elapsed();
+        let mut times = Vec::new();
+        for index in 0..source.frame_count() {
+            let info = source.read_frame(index, &mut frame)?;
+            if periodic.cell_for(info.cell.as_ref()).is_none() {
+                return Ok(Vec::new());
+            }
+            let start = Instant::now();
+            periodic.apply(&mut frame, info.cell.as_ref())?;
+            times.push(start.elapsed());
+        }
+        rows.push((mode, prepare, times));
+    }
+    Ok(rows)
+}
+
 fn measure(molecule: Molecule, path: &Path, atoms: usize) -> Result<(), Box<dyn Error>> {
     // Opening and seeking, as scrubbing does: open, then read frames in a scattered order.
     let start = Instant::now();
@@ -94,6 +130,7 @@ fn measure(molecule: Molecule, path: &Path, atoms: usize) -> Result<(), Box<dyn 
             opened.source.read_frame(i, &mut out).map(|_| t.elapsed())
         })
         .collect::<Result<_, _>>()?;
+    let pbc = pbc_costs(&molecule, opened.source.as_mut())?;
 
     // The main thread: the playback systems in an app with the molecule's entities.
     let mut app = App::new();
@@ -132,9 +169,16 @@ fn measure(molecule: Molecule, path: &Path, atoms: usize) -> Result<(), Box<dyn 
     println!("{:<40} {:>10} {:>8} {:>8}", "per frame", "median ms", "p90 ms", "max ms");
     let (d50, d90, dmax) = stats(decode);
     println!("{:<40} {d50:>10.2} {d90:>8.2} {dmax:>8.2}", "decode (decoder thread)");
+    for (mode, _, times) in &pbc {
+        let (p50, p90, pmax) = stats(times.clone());
+        println!("{:<40} {p50:>10.2} {p90:>8.2} {pmax:>8.2}", format!("--pbc {mode} (decoder thread)"));
+    }
     let (a50, a90, amax) = stats(apply);
     println!("{:<40} {a50:>10.2} {a90:>8.2} {amax:>8.2}", "apply (main thread, one app update)");
     println!();
+    for (mode, prepare, _) in &pbc {
+        println!("--pbc {mode}: bonds under the box and molecules, once per structure: {:.1} ms", ms(*prepare));
+    }
     println!(
         "sustained playback (CPU side, decoder and main thread in parallel): {:.0} frames/s",
         1000.0 / d50.max(a50)
