@@ -72,6 +72,8 @@ struct Contents {
     ions: BTreeMap<String, usize>,
     /// `file` (its HELIX/SHEET records) or `dssp`.
     ss_source: &'static str,
+    /// The periodic box the file states: a, b, c (Å), alpha, beta, gamma (degrees).
+    cell: Option<[f32; 6]>,
 }
 
 /// `kinds`: each residue's [`Kind`].
@@ -103,6 +105,7 @@ fn contents(structure: &Structure, kinds: &[Kind], frames: Option<usize>, source
         })
         .collect();
     Contents {
+        cell: structure.cell.map(|cell| cell.lengths_angles()),
         atoms: structure.atoms.len(),
         residues: structure.residues.len(),
         models: structure.model_count,
@@ -257,5 +260,8 @@ pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
     let ions = contents.ions.iter().map(|(name, n)| format!("{} {name}", thousands(*n)));
     let solvent: Vec<String> = waters.into_iter().chain(ions).collect();
     println!("  solvent: {}", if solvent.is_empty() { "none".to_string() } else { solvent.join(", ") });
+    if let Some([a, b, c, alpha, beta, gamma]) = contents.cell {
+        println!("  periodic box: {a:.3} x {b:.3} x {c:.3} Å, angles {alpha:.2} {beta:.2} {gamma:.2} degrees");
+    }
     Ok(())
 }

@@ -52,6 +52,14 @@ impl UnitCell {
         Self::from_vectors(a.as_vec3(), b.as_vec3(), DVec3::new(cx, cy, cz2.sqrt()).as_vec3())
     }
 
+    /// The edge lengths a, b, c (Å) and the angles alpha (between b and c), beta (a, c) and
+    /// gamma (a, b) in degrees, as `CRYST1` and MDAnalysis's `dimensions` state a box.
+    pub fn lengths_angles(&self) -> [f32; 6] {
+        let [a, b, c] = self.vectors;
+        let angle = |u: Vec3, v: Vec3| u.angle_between(v).to_degrees();
+        [a.length(), b.length(), c.length(), angle(b, c), angle(a, c), angle(a, b)]
+    }
+
     /// The box centre: half the sum of the box vectors.
     pub fn centre(&self) -> Vec3 {
         (self.vectors[0] + self.vectors[1] + self.vectors[2]) * 0.5
@@ -110,9 +118,8 @@ mod tests {
         for v in [a, b, c] {
             assert!((v.length() - 50.0).abs() < 1e-3, "{v}");
         }
-        let angle = |u: Vec3, v: Vec3| u.angle_between(v).to_degrees();
-        assert!((angle(b, c) - 60.0).abs() < 1e-3 && (angle(a, c) - 60.0).abs() < 1e-3);
-        assert!((angle(a, b) - 90.0).abs() < 1e-3);
+        let [.., alpha, beta, gamma] = cell.lengths_angles();
+        assert!((alpha - 60.0).abs() < 1e-3 && (beta - 60.0).abs() < 1e-3 && (gamma - 90.0).abs() < 1e-3);
         // Its volume is that of the cube it replaces times 1/sqrt(2).
         let volume = a.dot(b.cross(c));
         assert!((volume / 125_000.0 - std::f32::consts::FRAC_1_SQRT_2).abs() < 1e-4);

@@ -420,7 +420,10 @@ mod tests {
         for (got, want) in lengths.iter().zip([35.446, 35.0616, 34.1585]) {
             assert!((got - want).abs() < 1e-3, "{lengths:?}");
         }
-        assert!((cell.vectors[0] - Vec3::new(30.841836, 14.578635, 9.626323)).length() < 1e-5, "the matrix's first column");
+        assert!(
+            (cell.vectors[0] - Vec3::new(30.841836, 14.578635, 9.626323)).length() < 1e-5,
+            "the matrix's first column"
+        );
     }
 
     #[test]

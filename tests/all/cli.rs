@@ -156,6 +156,7 @@ fn info_summarises_solvent_in_short_lines() {
         adk.lines().filter(|l| l.starts_with("    ")).map(|l| l.trim().split(' ').next().unwrap().len()).sum();
     assert_eq!(letters, 214, "{adk}");
     assert!(adk.contains("solvent: 11,084 waters, 4 NA+"), "{adk}");
+    assert!(adk.contains("periodic box: 80.017 x 80.017 x 80.017 Å, angles 60.00 60.00 90.00 degrees"), "{adk}");
     let out = molfocus(&["info", data("adk_oplsaa.gro").to_str().unwrap(), "--json"]);
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(
@@ -163,5 +164,7 @@ fn info_summarises_solvent_in_short_lines() {
         (serde_json::json!(11084), serde_json::json!({"NA+": 4}))
     );
     assert_eq!(json["hetero"], serde_json::json!({}));
+    assert!((json["cell"][5].as_f64().unwrap() - 90.0).abs() < 1e-3, "{}", json["cell"]);
     assert!(text("adk_open.pdb").contains("solvent: none"));
+    assert!(!text("writers/cryo_em_cell.pdb").contains("periodic box"), "a 1 Å CRYST1 is no box");
 }

@@ -17,13 +17,6 @@ fn positions(molecule: &Molecule) -> Vec<Vec3> {
     molecule.structure.atoms.iter().map(|a| a.position).collect()
 }
 
-/// Lengths (Å) and angles alpha, beta, gamma (degrees), as MDAnalysis's `dimensions`.
-fn dimensions(cell: &UnitCell) -> [f32; 6] {
-    let [a, b, c] = cell.vectors;
-    let angle = |u: Vec3, v: Vec3| u.angle_between(v).to_degrees();
-    [a.length(), b.length(), c.length(), angle(b, c), angle(a, c), angle(a, b)]
-}
-
 #[test]
 fn every_reader_finds_the_box_mdanalysis_finds() {
     let expected: serde_json::Value =
@@ -47,7 +40,7 @@ fn every_reader_finds_the_box_mdanalysis_finds() {
     let files = expected.as_object().unwrap();
     assert_eq!(files.len(), 5);
     for (name, want) in files {
-        let got = dimensions(&cell_of(name));
+        let got = cell_of(name).lengths_angles();
         let want: Vec<f32> = want.as_array().unwrap().iter().map(|v| v.as_f64().unwrap() as f32).collect();
         for k in 0..6 {
             assert!(
