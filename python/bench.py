@@ -1,6 +1,7 @@
 """The Python package's speed against the command line's, in one process and one run.
 
     python python/bench.py [--frames N]
+    python python/bench.py --dask [--runs R]
 
 Rows, each the median of N renders at 640x360 (no antialiasing), with its ratio to the
 command line's frame (a renderer made as `molfocus render` makes its one, timed before and
@@ -10,8 +11,12 @@ after in the same process):
 - new positions of all 47,681 atoms of adk_oplsaa (the next XTC frame, read by MDAnalysis),
   then a render.
 
-Targets (issue #28): the first at most 1.0x, the second at most 1.2x. The figures go into
-docs/benchmarks.md.
+Targets: the first at most 1.0x, the second at most 1.2x.
+
+With --dask: a 60-frame turntable movie (MP4, 640x360, coverage depth of field) recorded alone
+and on a two-worker dask LocalCluster (one thread each), interleaved R times, with the median
+ratio: what splitting a movie costs where the workers share the machine's cores. The figures go
+into docs/benchmarks.md.
 """
 
 import argparse
@@ -32,10 +37,41 @@ def median_ms(times):
     return 1000.0 * statistics.median(times)
 
 
+def dask_movie(runs):
+    import tempfile
+
+    from distributed import Client, LocalCluster
+
+    movie = dict(turntable=90, seconds=2, fps=30, width=640, height=360, dof="coverage", progress=False)
+    scene = mf.Scene(DATA / "adk_open.pdb").lens(focus="resid 141", f_number=2.8)
+    alone, cluster = [], []
+    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as local, Client(local) as client, \
+            tempfile.TemporaryDirectory() as out:
+        # Each side once untimed: pipelines compile, workers import molfocus.
+        scene.record(f"{out}/warm.mp4", **movie)
+        scene.record(f"{out}/warm.mp4", client=client, **movie)
+        for _ in range(runs):
+            for times, extra in [(alone, {}), (cluster, {"client": client})]:
+                start = time.perf_counter()
+                scene.record(f"{out}/movie.mp4", **movie, **extra)
+                times.append(time.perf_counter() - start)
+    ratios = sorted(c / a for a, c in zip(alone, cluster))
+    print(f"60 frames, 640x360, coverage; {runs} interleaved runs each")
+    print(f"{'recorded':<36} {'median s':>9}")
+    print(f"{'alone':<36} {statistics.median(alone):>9.2f}")
+    print(f"{'on a LocalCluster of 2 workers':<36} {statistics.median(cluster):>9.2f}")
+    print(f"ratio, cluster to alone: median {statistics.median(ratios):.2f} (range {ratios[0]:.2f}-{ratios[-1]:.2f})")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--frames", type=int, default=20)
+    parser.add_argument("--dask", action="store_true")
+    parser.add_argument("--runs", type=int, default=3)
     args = parser.parse_args()
+    if args.dask:
+        dask_movie(args.runs)
+        return
     import MDAnalysis as mda
 
     gro, xtc = DATA / "adk_oplsaa.gro", DATA / "adk_oplsaa.xtc"

@@ -7,6 +7,7 @@ use crate::optics::{LookAt, OpticsError};
 use crate::pixels::supersample::{MAX_SUPERSAMPLE, downsample_depth, downsample_srgb8};
 use crate::playback::Playback;
 use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
+use crate::render::reference::ReferenceProgress;
 use crate::render::{
     CaptureView, DepthOfFieldSettings, DofMode, FrameCapture, LensMaskBudget, MoleculeView, PixelJitter, Shading,
     WaitForGpuEachFrame,
@@ -26,6 +27,7 @@ use bevy::render::render_resource::TextureFormat;
 use bevy::render::{RenderApp, RenderPlugin};
 use bevy::window::ExitCondition;
 use bevy::winit::WinitPlugin;
+use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, channel};
 use std::time::{Duration, Instant};
@@ -35,6 +37,10 @@ const FRAME_DECODE_TIMEOUT: Duration = Duration::from_secs(120);
 /// Frames to wait for the first complete image (pipelines compile synchronously headless, so
 /// two or three suffice; the rest is a margin for slow drivers).
 const MAX_FRAMES_UNTIL_READY: u32 = 120;
+/// Lens samples of the reference drawn per update: a reference image is drawn over several
+/// updates (summed as the window sums its samples), so that a render reports its progress and
+/// can be stopped between them.
+const REFERENCE_SAMPLES_PER_UPDATE: u32 = 64;
 /// The largest image side the renderer draws, pixels.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
 
@@ -46,6 +52,9 @@ pub enum RenderError {
     )]
     /// No complete image within this many frames.
     NotReady(u32),
+    #[error("stopped before the image was complete")]
+    /// The caller's report asked to stop.
+    Stopped,
     #[error("image size {0}x{1} is outside 1..={MAX_IMAGE_SIDE} pixels per side")]
     /// The image size asked for (width, height).
     BadSize(u32, u32),
@@ -273,14 +282,15 @@ impl HeadlessRenderer {
         }
     }
 
-    /// Depth of field of the camera (`None`: sharp). Reference samples are all drawn in each
-    /// rendered frame.
+    /// Depth of field of the camera (`None`: sharp). A reference image's samples are drawn
+    /// [`REFERENCE_SAMPLES_PER_UPDATE`] an update, all within one [`Self::render`].
     pub fn set_depth_of_field(&mut self, settings: Option<DepthOfFieldSettings>) -> Result<(), RenderError> {
         let mut camera = self.app.world_mut().entity_mut(self.camera);
         match settings {
             Some(settings) => {
                 settings.validate()?;
-                camera.insert(DepthOfFieldSettings { samples_per_frame: settings.samples, ..settings });
+                let per_update = settings.samples.min(REFERENCE_SAMPLES_PER_UPDATE);
+                camera.insert(DepthOfFieldSettings { samples_per_frame: per_update, ..settings });
             }
             None => {
                 camera.remove::<DepthOfFieldSettings>();
@@ -341,15 +351,26 @@ impl HeadlessRenderer {
     /// uploaded, the trajectory frame under the play head decoded) and returns it. In the lens-mask mode without a set budget, a frame that lost
     /// fragments to a full pool is drawn again with a pool twice the size.
     pub fn render(&mut self) -> Result<FrameCapture, RenderError> {
+        self.render_reporting(&mut |_, _| ControlFlow::Continue(()))
+    }
+
+    /// [`Self::render`], telling `report` after each update how many of the reference's lens
+    /// samples are summed, of how many (0 of 0 in the other modes); a `Break` stops the render
+    /// with [`RenderError::Stopped`].
+    pub fn render_reporting(
+        &mut self,
+        report: &mut dyn FnMut(u32, u32) -> ControlFlow<()>,
+    ) -> Result<FrameCapture, RenderError> {
+        self.app.world().resource::<ReferenceProgress>().0.store(0, Ordering::Relaxed);
         // The render world doubles a pool that lost fragments, up to its limit.
         let doublings = (LensMaskBudget::MAX_GROWN / LensMaskBudget::DEFAULT.0).ilog2();
-        let mut frame = self.render_once()?;
+        let mut frame = self.render_once(report)?;
         for _ in 0..doublings {
             let lost = frame.lens_mask.is_some_and(|s| s.lost_fragments > 0);
             if !lost || self.app.world().entity(self.camera).contains::<LensMaskBudget>() {
                 break;
             }
-            frame = self.render_once()?;
+            frame = self.render_once(report)?;
         }
         let factor = self.target_factor;
         if factor > 1 {
@@ -361,9 +382,27 @@ impl HeadlessRenderer {
         Ok(frame)
     }
 
-    fn render_once(&mut self) -> Result<FrameCapture, RenderError> {
-        for _ in 0..MAX_FRAMES_UNTIL_READY {
+    /// The reference's lens samples of the image being drawn: (per update, all), where it draws.
+    fn reference_samples(&self) -> Option<(u32, u32)> {
+        let dof = self.app.world().entity(self.camera).get::<DepthOfFieldSettings>()?;
+        (dof.mode == DofMode::Reference).then_some((dof.samples_per_frame.max(1), dof.samples))
+    }
+
+    fn render_once(
+        &mut self,
+        report: &mut dyn FnMut(u32, u32) -> ControlFlow<()>,
+    ) -> Result<FrameCapture, RenderError> {
+        let updates = self.reference_samples().map_or(0, |(per_update, all)| all.div_ceil(per_update));
+        let limit = MAX_FRAMES_UNTIL_READY + updates;
+        for _ in 0..limit {
             self.app.update();
+            let (done, all) = match self.reference_samples() {
+                Some((_, all)) => (self.app.world().resource::<ReferenceProgress>().0.load(Ordering::Relaxed), all),
+                None => (0, 0),
+            };
+            if report(done, all).is_break() {
+                return Err(RenderError::Stopped);
+            }
             // A movie may have changed the mode, and with it how antialiasing is done.
             self.apply_sampling();
             let trajectory_shown = self.wait_for_trajectory_frame()?;
@@ -378,7 +417,7 @@ impl HeadlessRenderer {
                 return Ok(frame);
             }
         }
-        Err(RenderError::NotReady(MAX_FRAMES_UNTIL_READY))
+        Err(RenderError::NotReady(limit))
     }
 
     /// Whether the atoms show the trajectory frame under the play head (or there is no

@@ -17,8 +17,9 @@ GIL while it draws.
 
 from __future__ import annotations
 
+import contextlib
 import os
-from typing import Any, Iterable, Optional, Sequence
+from typing import Any, Callable, Iterable, Iterator, Optional, Sequence
 
 import numpy as np
 
@@ -93,6 +94,35 @@ def _point(value: Any, name: str) -> tuple:
     return tuple(float(v) for v in point)
 
 
+@contextlib.contextmanager
+def progress_bar(show: bool, name: str, unit: str = "frame") -> Iterator[Optional[Callable[[int, int], None]]]:
+    """A tqdm bar (a widget in a notebook) of a movie's frames or an image's lens samples,
+    yielded as the ``report(done, total)`` the native side calls; the bar opens at the first
+    report with something to count. ``None`` where ``show`` is false."""
+    if not show:
+        yield None
+        return
+    bars = []
+
+    def report(done: int, total: int) -> None:
+        if not bars:
+            if not total:
+                return
+            from tqdm.auto import tqdm
+
+            bars.append(tqdm(total=total, unit=unit, desc=os.path.basename(name) or name))
+        bar = bars[0]
+        if total and bar.total != total:
+            bar.total = total
+        bar.update(done - bar.n)
+
+    try:
+        yield report
+    finally:
+        for bar in bars:
+            bar.close()
+
+
 class Scene:
     """A structure and how to show it.
 
@@ -108,13 +138,32 @@ class Scene:
                  pbc: Optional[str] = None):
         self._native = _molfocus.NativeScene.open(os.fspath(path))
         self._init(trajectory)
+        self._source = {"path": os.path.abspath(os.fspath(path))}
         if pbc is not None:
             self._options["pbc"] = pbc
 
     def _init(self, trajectory) -> None:
-        self._trajectory = None if trajectory is None else os.fspath(trajectory)
+        # Absolute, so that Dask workers started elsewhere read the same file.
+        self._trajectory = None if trajectory is None else os.path.abspath(os.fspath(trajectory))
         self._styles: list = []
         self._options: dict = {}
+        self._moved = False
+
+    def _spec(self) -> dict:
+        """What a Dask worker rebuilds this scene from (styles and options travel as
+        ``record``'s arguments): the file it was read from (a path the workers can reach) or the
+        columns it was handed, and its positions where they were set since."""
+        return {**self._source, "positions": self.positions if self._moved else None}
+
+    @classmethod
+    def _from_spec(cls, spec: dict) -> "Scene":
+        if "path" in spec:
+            scene = cls(spec["path"])
+        else:
+            scene = cls._from_columns(spec["name"], spec["columns_positions"], **spec["columns"])
+        if spec.get("positions") is not None:
+            scene.positions = spec["positions"]
+        return scene
 
     @classmethod
     def _from_columns(cls, name: str, positions: np.ndarray, **columns: Any) -> "Scene":
@@ -124,6 +173,7 @@ class Scene:
             raise ValueError(f"positions must have shape (N, 3), not {points.shape}")
         scene._native = _molfocus.NativeScene.from_columns(name=name, positions=points.tobytes(), **columns)
         scene._init(None)
+        scene._source = {"name": name, "columns_positions": points, "columns": columns}
         return scene
 
     @classmethod
@@ -209,6 +259,7 @@ class Scene:
         if points.shape != (self.atom_count, 3):
             raise ValueError(f"positions must have shape ({self.atom_count}, 3), not {points.shape}")
         self._native.set_positions(points.tobytes())
+        self._moved = True
 
     def style(self, name: str, selection: Optional[str] = None) -> "Scene":
         """Adds a style, for every atom or for a selection in VMD's language, as ``--style
@@ -267,16 +318,27 @@ class Scene:
         w, h, rgba = self._native.render(self._render_argv(width, height, options))
         return np.frombuffer(rgba, dtype=np.uint8).reshape(h, w, 4).copy().view(Image)
 
-    def save(self, path: "os.PathLike | str", width: int = 1280, height: int = 720, **options: Any) -> None:
-        """Writes the PNG ``molfocus render -o PATH`` writes with these options."""
-        self._native.save(os.fspath(path), self._render_argv(width, height, options))
+    def save(self, path: "os.PathLike | str", width: int = 1280, height: int = 720, progress: bool = True,
+             **options: Any) -> None:
+        """Writes the PNG ``molfocus render -o PATH`` writes with these options. A reference
+        image shows a progress bar of its lens samples (``progress``); Ctrl-C
+        (KeyboardInterrupt) stops it between them, writing nothing."""
+        with progress_bar(progress, os.fspath(path), unit="sample") as report:
+            self._native.save(os.fspath(path), self._render_argv(width, height, options), report)
 
     def record(self, output: "os.PathLike | str", path: "Optional[os.PathLike | str]" = None,
-               turntable: Optional[float] = None, **options: Any) -> None:
+               turntable: Optional[float] = None, client: Any = None, progress: bool = True,
+               **options: Any) -> None:
         """Records a movie (.mp4, .gif, or a PNG pattern such as ``frames/%05d.png``), as
         ``molfocus record`` does, along a camera path file (its keyframes hold camera and lens)
         or turning ``turntable`` degrees (with the scene's lens: ``focus``, ``f_number`` or
-        ``aperture``). Styles and colours are the scene's."""
+        ``aperture``). Styles and colours are the scene's.
+
+        ``client``, a ``dask.distributed.Client``, renders frame ranges on its workers (each
+        with its own renderer; they read the scene's files from the same paths) and writes the
+        movie here: the same frames ``record`` writes alone. ``progress`` shows a tqdm bar of
+        frames done and the time left. Ctrl-C (KeyboardInterrupt) stops the movie before its
+        next frame and leaves nothing under ``output``."""
         if (path is None) == (turntable is None):
             raise ValueError("record takes a camera path file (path=) or a turntable (turntable=), one of them")
         if self._trajectory is not None and "traj" not in options:
@@ -284,4 +346,11 @@ class Scene:
         # A path's keyframes hold its lens; a turntable takes the scene's.
         skip = ("focus", "f_number", "aperture") if path is not None else ()
         argv = self._argv({"output": output, "turntable": turntable, **options}, record_options(), "record", skip)
-        self._native.record(os.fspath(path) if path is not None else "scene", argv)
+        source = os.path.abspath(os.fspath(path)) if path is not None else "scene"
+        if client is not None:
+            from . import distributed
+
+            distributed.record(self, client, source, argv, os.fspath(output), progress)
+            return
+        with progress_bar(progress, os.fspath(output)) as report:
+            self._native.record(source, argv, report)

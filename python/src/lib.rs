@@ -5,6 +5,7 @@
 //! the interpreter.
 
 use glam::Vec3;
+use molfocus::cli::record::Watch;
 use molfocus::cli::script::{self, ScriptScene};
 use molfocus::headless::RenderError;
 use molfocus::structure::LoadError;
@@ -15,7 +16,10 @@ use pyo3::types::PyBytes;
 use std::error::Error;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
-use std::sync::mpsc::{Sender, channel};
+use std::sync::Arc;
+use std::sync::atomic::Ordering::SeqCst;
+use std::sync::mpsc::{RecvTimeoutError, Sender, channel};
+use std::time::Duration;
 
 /// Why a call failed, as the Python exception it raises.
 enum Failure {
@@ -130,6 +134,58 @@ impl NativeScene {
         self.jobs.send(job).map_err(|_| stopped())?;
         py.detach(move || outcome.recv()).map_err(|_| stopped())?.map_err(Failure::into_py)
     }
+
+    /// [`NativeScene::call`] for a recording: while it runs, `progress(done, total)` is called
+    /// with its frame counts every tenth of a second, and Ctrl-C (or any exception `progress`
+    /// raises) stops it before its next frame, waits for it to clean up (nothing is left under
+    /// the output's name) and raises that exception.
+    fn call_watched(
+        &self,
+        py: Python<'_>,
+        progress: Option<Py<PyAny>>,
+        work: impl FnOnce(&mut ScriptScene, &Watch) -> Result<(), Box<dyn Error>> + Send + 'static,
+    ) -> PyResult<()> {
+        let watch = Arc::new(Watch { quiet: true, ..Watch::default() });
+        let (done, mut outcome) = channel();
+        let job_watch = watch.clone();
+        let job: Job = Box::new(move |scene: &mut Option<ScriptScene>| {
+            let result = match scene.as_mut() {
+                Some(s) => guarded(|| work(s, &job_watch).map_err(|e| Failure::of(e.as_ref()))),
+                None => Err(Failure::Runtime("this scene's renderer stopped after an earlier failure".into())),
+            };
+            if matches!(result, Err(Failure::Runtime(_))) {
+                *scene = None;
+            }
+            let _ = done.send(result);
+        });
+        let stopped = || PyRuntimeError::new_err("this scene's renderer has stopped");
+        self.jobs.send(job).map_err(|_| stopped())?;
+        loop {
+            // The receiver goes to the detached wait and back: it may not be shared.
+            let received;
+            (received, outcome) = py.detach(move || (outcome.recv_timeout(Duration::from_millis(100)), outcome));
+            match received {
+                Ok(result) => {
+                    let report =
+                        progress.as_ref().map(|p| p.call1(py, (watch.done.load(SeqCst), watch.total.load(SeqCst))));
+                    result.map_err(Failure::into_py)?;
+                    return report.transpose().map(|_| ());
+                }
+                Err(RecvTimeoutError::Disconnected) => return Err(stopped()),
+                Err(RecvTimeoutError::Timeout) => {}
+            }
+            let counts = (watch.done.load(SeqCst), watch.total.load(SeqCst));
+            let interrupted = py.check_signals().and_then(|()| match &progress {
+                Some(progress) => progress.call1(py, counts).map(|_| ()),
+                None => Ok(()),
+            });
+            if let Err(interruption) = interrupted {
+                watch.cancel.store(true, SeqCst);
+                let _ = py.detach(move || outcome.recv());
+                return Err(interruption);
+            }
+        }
+    }
 }
 
 /// Little-endian f32 triples as points.
@@ -229,24 +285,27 @@ impl NativeScene {
         Ok((frame.width, frame.height, PyBytes::new(py, &frame.rgba)))
     }
 
-    /// The image as `molfocus render -o PATH` writes it.
-    fn save(&self, py: Python<'_>, path: PathBuf, options: Vec<String>) -> PyResult<()> {
-        self.call(py, move |scene| {
-            let frame = scene.render(&options)?;
+    /// The image as `molfocus render -o PATH` writes it; `progress(done, total)` hears of the
+    /// reference's lens samples as they are drawn, and Ctrl-C stops it between them, before
+    /// anything is written.
+    #[pyo3(signature = (path, options, progress=None))]
+    fn save(&self, py: Python<'_>, path: PathBuf, options: Vec<String>, progress: Option<Py<PyAny>>) -> PyResult<()> {
+        self.call_watched(py, progress, move |scene, watch| {
+            let frame = scene.render_watched(&options, watch)?;
             molfocus::cli::io::save_png(&frame.to_image(), &path)
         })
     }
 
-    /// For `python/bench.py`: the seconds of `frames` renders by a renderer made as `molfocus
-    /// render` makes its one.
-    fn command_line_frame_times(&self, py: Python<'_>, options: Vec<String>, frames: usize) -> PyResult<Vec<f64>> {
-        let times = self.call(py, move |scene| scene.command_line_frame_times(&options, frames))?;
-        Ok(times.iter().map(|t| t.as_secs_f64()).collect())
+    /// A movie, as `molfocus record` with these options records it; `progress(done, total)`
+    /// hears of its frames, and Ctrl-C stops it.
+    #[pyo3(signature = (input, options, progress=None))]
+    fn record(&self, py: Python<'_>, input: String, options: Vec<String>, progress: Option<Py<PyAny>>) -> PyResult<()> {
+        self.call_watched(py, progress, move |scene, watch| scene.record(&input, &options, watch))
     }
 
-    /// A movie, as `molfocus record INPUT` with these options records it.
-    fn record(&self, py: Python<'_>, input: String, options: Vec<String>) -> PyResult<()> {
-        self.call(py, move |scene| scene.record(&input, &options))
+    /// The frames a movie of these `record` options has, all shards together.
+    fn frame_count(&self, py: Python<'_>, input: String, options: Vec<String>) -> PyResult<usize> {
+        self.call(py, move |scene| scene.frame_count(&input, &options))
     }
 
     /// The structure file the scene was read from, if any.
@@ -275,9 +334,17 @@ fn record_options() -> Vec<String> {
     script::record_options()
 }
 
+/// `molfocus join FOLDER -o OUTPUT`: the movie from a folder of finished shards.
+#[pyfunction]
+fn join(py: Python<'_>, folder: PathBuf, output: String) -> PyResult<()> {
+    let joined = py.detach(move || script::join(&folder, &output).map_err(|e| e.to_string()));
+    joined.map_err(PyValueError::new_err)
+}
+
 #[pymodule]
 fn _molfocus(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<NativeScene>()?;
+    module.add_function(wrap_pyfunction!(join, module)?)?;
     module.add_function(wrap_pyfunction!(png, module)?)?;
     module.add_function(wrap_pyfunction!(render_options, module)?)?;
     module.add_function(wrap_pyfunction!(record_options, module)?)?;

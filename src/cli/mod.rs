@@ -7,6 +7,7 @@ pub mod bench;
 pub mod compare;
 pub mod info;
 pub mod io;
+pub mod join;
 pub mod record;
 pub mod render;
 pub mod script;
@@ -45,6 +46,8 @@ enum Command {
     Record(record::RecordArgs),
     /// What a structure holds, or what a selection selects in it (text or JSON).
     Info(info::InfoArgs),
+    /// Make the movie from the shards `record --shard K/N` rendered, once all are there.
+    Join(join::JoinArgs),
 }
 
 #[derive(Args)]
@@ -106,6 +109,7 @@ pub fn main() -> ExitCode {
         Some(Command::Compare(args)) => compare::run(args),
         Some(Command::Record(args)) => record::run(args),
         Some(Command::Info(args)) => info::run(args),
+        Some(Command::Join(args)) => join::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -8,6 +8,7 @@ use super::args::{StyleArgs, check_samples};
 use super::io::load_molecule;
 use crate::headless::HeadlessRenderer;
 use crate::movie::record::{Progress, Sink};
+use crate::movie::shard::{self, Shard};
 use crate::movie::{CameraPath, MovieMoment, MovieSamples, Script, Turntable};
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, Lens, LookAt};
 use crate::render::DofMode;
@@ -18,8 +19,8 @@ use clap::Args;
 use glam::Vec3;
 use std::error::Error;
 use std::io::IsTerminal;
-use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// `molfocus record`: a movie from a camera path or a turntable.
@@ -46,8 +47,13 @@ pub struct RecordArgs {
     #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
     fps: f32,
     /// Render only frames A..B (from 0, B excluded) of the movie.
-    #[arg(long, value_name = "A..B")]
+    #[arg(long, value_name = "A..B", conflicts_with = "shard")]
     frames: Option<String>,
+    /// Render the K-th of N equal parts of the movie (K from 1; a Slurm array task's
+    /// `$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`) into the folder -o names, as PNG frames
+    /// and a manifest; `molfocus join FOLDER -o movie.mp4` checks the parts and makes the movie.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
     /// Depth-of-field mode for every frame, overriding the path's.
     #[arg(long, value_enum)]
     dof: Option<DofMode>,
@@ -78,7 +84,26 @@ pub struct RecordArgs {
     style: StyleArgs,
 }
 
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+/// The error a stopped recording ends with (a script raises KeyboardInterrupt for it).
+pub const INTERRUPTED: &str = "interrupted";
+
+/// How a recording is watched and stopped from outside: frames done of how many, and a flag
+/// that stops it before the next frame (the command line's Ctrl-C; a script's KeyboardInterrupt).
+#[derive(Debug, Default)]
+pub struct Watch {
+    /// Set to stop before the next frame.
+    pub cancel: AtomicBool,
+    /// Frames recorded.
+    pub done: AtomicUsize,
+    /// Frames to record (0 until the movie is loaded).
+    pub total: AtomicUsize,
+    /// Whether progress goes only to these counts (a script shows its own), not to stderr.
+    pub quiet: bool,
+}
+
+/// The command line's recording, which Ctrl-C stops.
+static COMMAND_LINE: Watch =
+    Watch { cancel: AtomicBool::new(false), done: AtomicUsize::new(0), total: AtomicUsize::new(0), quiet: false };
 
 fn parse_range(text: &str, total: usize) -> Result<std::ops::Range<usize>, String> {
     let bad = || format!("--frames {text:?}: expected A..B with 0 <= A < B <= {total} (the movie has {total} frames)");
@@ -194,12 +219,39 @@ fn check_movie(
 
 /// Records the movie, frame by frame, into its sink.
 pub fn run(args: RecordArgs) -> Result<(), Box<dyn Error>> {
-    run_with(args, None)
+    let _ = ctrlc::set_handler(|| COMMAND_LINE.cancel.store(true, Ordering::SeqCst));
+    run_with(args, None, &COMMAND_LINE)
+}
+
+/// The movie's frames, all shards together, as `record` with these arguments would record them.
+pub fn frame_count(args: &RecordArgs, molecule: Option<Molecule>) -> Result<usize, Box<dyn Error>> {
+    let (script, _, _) = load_script(args, molecule)?;
+    Ok((script.duration() * args.fps).round() as usize)
+}
+
+/// Where a recording's frames go: the output named, or for a shard the folder named.
+fn open_sink(args: &RecordArgs) -> Result<Sink, Box<dyn Error>> {
+    let Some(shard) = args.shard else { return Sink::open(&args.output, args.width, args.height, args.fps) };
+    let folder = Path::new(&args.output);
+    let lower = args.output.to_ascii_lowercase();
+    if [".mp4", ".gif", ".png"].iter().any(|e| lower.ends_with(e)) {
+        return Err(format!(
+            "--shard {}/{}: -o names the folder its frames go to (parts/), not {}: `molfocus join parts/ -o movie.mp4` makes the movie",
+            shard.index, shard.count, args.output
+        )
+        .into());
+    }
+    std::fs::create_dir_all(folder).map_err(|e| format!("{}: cannot make the folder: {e}", folder.display()))?;
+    // Not finished until its manifest is written anew.
+    shard::forget_manifest(folder, shard)?;
+    Sink::open(&shard::frame_pattern(folder), args.width, args.height, args.fps)
 }
 
 /// Records the movie of `molecule` where one is handed over (the Python package's scenes),
-/// else of the structure file the arguments name.
-pub fn run_with(args: RecordArgs, molecule: Option<Molecule>) -> Result<(), Box<dyn Error>> {
+/// else of the structure file the arguments name; `watch` counts the frames and can stop it.
+pub fn run_with(args: RecordArgs, molecule: Option<Molecule>, watch: &Watch) -> Result<(), Box<dyn Error>> {
+    watch.cancel.store(false, Ordering::SeqCst);
+    watch.done.store(0, Ordering::SeqCst);
     crate::headless::check_size(args.width, args.height)?;
     if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 1000.0) {
         return Err(format!("--fps {} must be a positive number of frames per second (at most 1000)", args.fps).into());
@@ -210,10 +262,12 @@ pub fn run_with(args: RecordArgs, molecule: Option<Molecule>) -> Result<(), Box<
     if total == 0 {
         return Err("the movie is shorter than one frame".into());
     }
-    let range = match &args.frames {
-        Some(text) => parse_range(text, total)?,
-        None => 0..total,
+    let range = match (&args.frames, args.shard) {
+        (Some(text), _) => parse_range(text, total)?,
+        (None, Some(shard)) => shard.frames(total)?,
+        (None, None) => 0..total,
     };
+    watch.total.store(range.len(), Ordering::SeqCst);
     let samples = check_movie(&args, &script, &range)?;
     let mut renderer = HeadlessRenderer::new(args.width, args.height)?;
     renderer.set_supersample(args.supersample)?;
@@ -226,39 +280,52 @@ pub fn run_with(args: RecordArgs, molecule: Option<Molecule>) -> Result<(), Box<
         renderer.set_trajectory(trajectory);
     }
     renderer.play_movie(MovieMoment { script, time: 0.0, mode: args.dof, samples: MovieSamples::EachFrame(samples) });
-    let mut sink = Sink::open(&args.output, args.width, args.height, args.fps)?;
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    let mut sink = open_sink(&args)?;
     let now = Instant::now();
-    let mut progress =
-        Progress { total: range.len(), done: 0, start: now, terminal: std::io::stderr().is_terminal(), last_line: now };
+    let terminal = std::io::stderr().is_terminal();
+    let mut progress = Progress { total: range.len(), done: 0, start: now, terminal, last_line: now };
     let (mut render_time, mut encode_time) = (Duration::ZERO, Duration::ZERO);
     let outcome = (|| -> Result<(), Box<dyn Error>> {
         for k in range.clone() {
-            if INTERRUPTED.load(Ordering::SeqCst) {
-                return Err("interrupted".into());
+            if watch.cancel.load(Ordering::SeqCst) {
+                return Err(INTERRUPTED.into());
             }
             renderer.set_movie_time(k as f32 / args.fps);
             let started = Instant::now();
             let capture = renderer.render().map_err(|e| format!("frame {k}: {e}"))?;
             render_time += started.elapsed();
             let started = Instant::now();
-            sink.write(k, &capture)?;
+            sink.write(k, &capture.to_image())?;
             encode_time += started.elapsed();
-            progress.tick();
+            watch.done.fetch_add(1, Ordering::SeqCst);
+            match watch.quiet {
+                true => progress.done += 1,
+                false => progress.tick(),
+            }
         }
         Ok(())
     })();
     let done = progress.done;
     match outcome {
-        Ok(()) => sink.finish()?,
+        Ok(()) => {
+            sink.finish()?;
+            if let Some(shard) = args.shard {
+                let movie = (total, args.width, args.height, args.fps);
+                shard::write_manifest(Path::new(&args.output), shard, range.clone(), movie)?;
+            }
+        }
         Err(error) => {
             sink.abandon();
-            if progress.terminal {
+            if progress.terminal && !watch.quiet {
                 eprintln!();
             }
-            let kept = match args.output.to_ascii_lowercase().ends_with(".png") {
-                true => format!("the {done} PNG frames written are complete"),
-                false => format!("nothing was written to {}", args.output),
+            let kept = match (args.shard, args.output.to_ascii_lowercase().ends_with(".png")) {
+                (Some(shard), _) => format!(
+                    "the shard is unfinished (no {}): render it again",
+                    Path::new(&args.output).join(shard.manifest_name()).display()
+                ),
+                (None, true) => format!("the {done} PNG frames written are complete"),
+                (None, false) => format!("nothing was written to {}", args.output),
             };
             return Err(format!(
                 "{error} after {done} of {} frames (frames {}..{}); {kept}",
@@ -268,6 +335,10 @@ pub fn run_with(args: RecordArgs, molecule: Option<Molecule>) -> Result<(), Box<
             )
             .into());
         }
+    }
+    if watch.quiet {
+        // A script's own bar said it all.
+        return Ok(());
     }
     let per = |d: Duration| d.as_secs_f64() * 1000.0 / done.max(1) as f64;
     println!(
@@ -315,7 +386,7 @@ pub fn bench(molecule: crate::scene::Molecule, width: u32, height: u32, frames: 
         let capture = renderer.render()?;
         readback.push(t.elapsed());
         let t = Instant::now();
-        sink.write(k, &capture)?;
+        sink.write(k, &capture.to_image())?;
         encode.push(t.elapsed());
     }
     let t = Instant::now();

@@ -6,7 +6,7 @@
 //! positions move the atoms in place, as trajectory playback does; other changed options
 //! configure the kept renderer as `render` configures a new one.
 
-use super::record::{RecordArgs, run_with};
+use super::record::{RecordArgs, Watch, run_with};
 use super::render::{ImageArgs, report};
 use crate::headless::HeadlessRenderer;
 use crate::pbc::PbcMode;
@@ -17,8 +17,10 @@ use crate::structure::table::AtomColumns;
 use clap::{Args, Command, FromArgMatches};
 use glam::Vec3;
 use std::error::Error;
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
 /// A scene a script builds and renders.
@@ -139,6 +141,27 @@ impl ScriptScene {
     /// One image, as `molfocus render FILE` with these options draws it (`--traj`, `--frame`,
     /// `--supersample` and every scene option). Lens-mask's counters go to stderr as there.
     pub fn render(&mut self, options: &[String]) -> Result<FrameCapture, Box<dyn Error>> {
+        self.render_reporting(options, &mut |_, _| ControlFlow::Continue(()))
+    }
+
+    /// [`ScriptScene::render`], counting the reference's lens samples into `watch` as they are
+    /// drawn and stopping where it is cancelled.
+    pub fn render_watched(&mut self, options: &[String], watch: &Watch) -> Result<FrameCapture, Box<dyn Error>> {
+        self.render_reporting(options, &mut |done, all| {
+            watch.done.store(done as usize, Ordering::SeqCst);
+            watch.total.store(all as usize, Ordering::SeqCst);
+            match watch.cancel.load(Ordering::SeqCst) {
+                true => ControlFlow::Break(()),
+                false => ControlFlow::Continue(()),
+            }
+        })
+    }
+
+    fn render_reporting(
+        &mut self,
+        options: &[String],
+        samples: &mut dyn FnMut(u32, u32) -> ControlFlow<()>,
+    ) -> Result<FrameCapture, Box<dyn Error>> {
         let args: ImageArgs = parse("render", options)?;
         let size = (args.scene.width, args.scene.height);
         let current = self
@@ -163,7 +186,7 @@ impl ScriptScene {
             self.renderer = Some(shown);
         }
         let shown = self.renderer.as_mut().expect("set above");
-        let frame = shown.renderer.render()?;
+        let frame = shown.renderer.render_reporting(samples)?;
         report(&frame);
         Ok(frame)
     }
@@ -186,17 +209,34 @@ impl ScriptScene {
 
     /// A movie, as `molfocus record INPUT` with these options records it, of this scene's
     /// molecule (`input` is the camera path file, or with `--turntable` any name).
-    pub fn record(&self, input: &str, options: &[String]) -> Result<(), Box<dyn Error>> {
-        let mut argv = vec![input.to_string()];
-        argv.extend_from_slice(options);
-        let args: RecordArgs = parse("record", &argv)?;
-        run_with(args, Some(self.current()))
+    /// `watch` counts its frames and stops it.
+    pub fn record(&self, input: &str, options: &[String], watch: &Watch) -> Result<(), Box<dyn Error>> {
+        run_with(record_args(input, options)?, Some(self.current()), watch)
+    }
+
+    /// The frames of the movie [`ScriptScene::record`] would record with these options, all
+    /// shards together.
+    pub fn frame_count(&self, input: &str, options: &[String]) -> Result<usize, Box<dyn Error>> {
+        super::record::frame_count(&record_args(input, options)?, Some(self.current()))
     }
 
     /// The file the scene was read from, if any.
     pub fn path(&self) -> Option<&PathBuf> {
         self.molecule.path.as_ref()
     }
+}
+
+/// `record`'s arguments: the camera path file (or any name, for a turntable) and options.
+fn record_args(input: &str, options: &[String]) -> Result<RecordArgs, Box<dyn Error>> {
+    let mut argv = vec![input.to_string()];
+    argv.extend_from_slice(options);
+    parse("record", &argv)
+}
+
+/// `molfocus join FOLDER -o OUTPUT`, for a script that gathered a movie's shards there.
+pub fn join(folder: &Path, output: &str) -> Result<(), Box<dyn Error>> {
+    super::join::write_movie(&super::join::JoinArgs { folder: folder.to_path_buf(), output: output.to_string() })?;
+    Ok(())
 }
 
 /// The long options `render` takes besides its files, the ones a script's `render` reads.

@@ -3,8 +3,8 @@
 //! comes from `play`, as in the window. No command line here: `molfocus record`
 //! (`crate::cli::record`) drives it.
 
-use crate::render::FrameCapture;
 use crate::render::capture::save_png;
+use image::RgbaImage;
 use std::error::Error;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -94,12 +94,12 @@ impl Sink {
     }
 
     /// Writes frame `frame` (global movie frame number).
-    pub fn write(&mut self, frame: usize, capture: &FrameCapture) -> Result<(), Box<dyn Error>> {
+    pub fn write(&mut self, frame: usize, image: &RgbaImage) -> Result<(), Box<dyn Error>> {
         match self {
-            Sink::Png { pattern } => save_png(&capture.to_image(), Path::new(&png_name(pattern, frame)?)),
+            Sink::Png { pattern } => save_png(image, Path::new(&png_name(pattern, frame)?)),
             Sink::Ffmpeg { stdin, .. } => {
                 let pipe = stdin.as_mut().ok_or("ffmpeg's input is closed")?;
-                pipe.write_all(&capture.rgba).map_err(|e| format!("ffmpeg stopped taking frames: {e}").into())
+                pipe.write_all(image.as_raw()).map_err(|e| format!("ffmpeg stopped taking frames: {e}").into())
             }
         }
     }

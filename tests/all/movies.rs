@@ -386,3 +386,85 @@ fn a_turntable_of_a_trajectory_turns_about_its_first_frame() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+/// A movie rendered as the Slurm job array of docs/record-array.sbatch renders it (its tasks one
+/// after another here), then joined, is the movie `record` writes alone: the same PNG frames,
+/// byte for byte, and the same MP4. A shard run again writes the same files; a missing,
+/// unfinished or damaged shard is named by `join`, which then writes nothing.
+#[test]
+fn a_movie_in_shards_joins_into_the_movie_record_writes_alone() {
+    let dir = scratch("shards");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/record-array.sbatch");
+    let camera = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/adk_flythrough.ron");
+    let options = "--ao off --supersample 1 --dof coverage";
+    let size =
+        ["--width", "160", "--height", "90", "--fps", "2", "--ao", "off", "--supersample", "1", "--dof", "coverage"];
+    let alone = dir.join("alone");
+    std::fs::create_dir_all(&alone).unwrap();
+    for output in [alone.join("%05d.png"), dir.join("alone.mp4")] {
+        let run =
+            molfocus(&[&["record", camera.to_str().unwrap(), "-o", output.to_str().unwrap()][..], &size].concat());
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    }
+    let parts = dir.join("parts");
+    let shard = |k: usize| {
+        let run = Command::new("bash")
+            .arg(&script)
+            .env("MOLFOCUS", env!("CARGO_BIN_EXE_molfocus"))
+            .env("CAMERA_PATH", &camera)
+            .env("PARTS", &parts)
+            .envs([("WIDTH", "160"), ("HEIGHT", "90"), ("FPS", "2"), ("MOLFOCUS_OPTIONS", options)])
+            .envs([("SLURM_ARRAY_TASK_ID", k.to_string()), ("SLURM_ARRAY_TASK_COUNT", "4".to_string())])
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "shard {k}: {}", String::from_utf8_lossy(&run.stderr));
+    };
+    (1..=4).for_each(shard);
+    let join = |output: &Path| molfocus(&["join", parts.to_str().unwrap(), "-o", output.to_str().unwrap()]);
+    let joined = dir.join("joined.mp4");
+    let run = join(&joined);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let frames = pngs(&parts);
+    let expected = pngs(&alone);
+    assert_eq!(expected.len(), 12);
+    assert_eq!(frames.len(), expected.len());
+    for ((name, bytes), (alone_name, alone_bytes)) in frames.iter().zip(&expected) {
+        assert!(bytes == alone_bytes, "{name} differs from {alone_name}, the frame record wrote alone");
+    }
+    assert!(std::fs::read(&joined).unwrap() == std::fs::read(dir.join("alone.mp4")).unwrap(), "the joined MP4");
+    // Run again, a shard writes the same files.
+    let before = pngs(&parts);
+    shard(2);
+    assert!(pngs(&parts) == before, "shard 2 run twice");
+
+    let refused = |what: &str, needles: &[&str]| {
+        let out = dir.join(format!("{what}.mp4"));
+        let run = join(&out);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{what}: {stderr}");
+        for needle in needles {
+            assert!(stderr.contains(needle), "{what}: expected {needle:?} in {stderr}");
+        }
+        assert!(!out.exists() && !dir.join(format!("{what}.mp4.partial")).exists(), "{what}: nothing is written");
+    };
+    let frame = parts.join("frame_0000007.png");
+    let bytes = std::fs::read(&frame).unwrap();
+    std::fs::write(&frame, &bytes[..bytes.len() / 2]).unwrap();
+    refused("truncated", &["frame 7", "is not what shard 3 wrote", "render their shards again"]);
+    std::fs::remove_file(parts.join("shard_3_of_4.json")).unwrap();
+    std::fs::remove_file(parts.join("shard_1_of_4.json")).unwrap();
+    refused("missing", &["shard(s) 1, 3 of 4 missing or unfinished"]);
+    fails_with(
+        &[&["record", camera.to_str().unwrap(), "--shard", "2/4", "-o", "movie.mp4"][..], &size].concat(),
+        &["-o names the folder", "molfocus join"],
+    );
+    let run = molfocus(&[&["record", camera.to_str().unwrap(), "--shard", "5/4", "-o", "p"][..], &size].concat());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success() && stderr.contains("expected K/N with 1 <= K <= N"), "{stderr}");
+    fails_with(
+        &[&["record", camera.to_str().unwrap(), "--shard", "13/13", "-o", "p"][..], &size].concat(),
+        &["12 frames, fewer than 13 shards"],
+    );
+    fails_with(&["join", dir.join("alone").to_str().unwrap(), "-o", "x.mp4"], &["no shard manifest"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -32,7 +32,8 @@ use bevy::render::view::{ExtractedView, ViewTarget};
 use bevy::render::{Render, RenderApp, RenderStartup, RenderSystems};
 use gpu::{GpuResolveParams, REFERENCE_SAMPLE_FORMAT};
 use std::hash::{Hash, Hasher};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 
 /// The reference's accumulate and resolve pipelines.
 #[derive(Resource)]
@@ -101,13 +102,22 @@ pub fn init_reference_pipelines(
     commands.insert_resource(ReferencePipelines { layout, fullscreen: fullscreen.clone(), shader });
 }
 
+/// The lens samples summed so far into the image being drawn, shared by the main and render
+/// worlds: a headless render that draws its samples over several updates reports it as its
+/// progress.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct ReferenceProgress(pub Arc<AtomicU32>);
+
 /// The accumulation reference: its sum, its lens-sample cameras and its pass.
 pub struct ReferencePlugin;
 
 impl Plugin for ReferencePlugin {
     fn build(&self, app: &mut App) {
         embedded_asset!(app, "accumulate.wgsl");
+        let progress = ReferenceProgress::default();
+        app.insert_resource(progress.clone());
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
+        render_app.insert_resource(progress);
         render_app
             .world_mut()
             .add_observer(remove_with::<DepthOfFieldSettings, (ReferenceAccumulation, ReferencePasses)>);
@@ -367,6 +377,7 @@ fn allocate(
 pub fn reference_pass(
     view: ViewQuery<(&ViewTarget, &ReferencePasses, &ReferenceAccumulation)>,
     draw: AtomDraw,
+    progress: Res<ReferenceProgress>,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
@@ -448,6 +459,7 @@ pub fn reference_pass(
     pass.set_bind_group(0, &accumulation.groups[source], &[]);
     pass.draw(0..3, 0..1);
     accumulation.drawn.store(true, Ordering::Relaxed);
+    progress.0.store(accumulation.done, Ordering::Relaxed);
     if accumulation.complete() {
         draw.drawn(view_entity, atoms.count);
     }
