@@ -150,3 +150,42 @@ fn a_cut_molecule_is_noted_once_and_a_box_less_file_says_it_has_no_box() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Boxes no simulation writes (a 5 Å box around a protein, a box of 10^30 nm, NaN, a flat one)
+/// are refused as boxes or make a bounded, finite mess: never a panic, a hang or a NaN.
+#[test]
+fn hostile_boxes_cost_bounded_work_and_stay_finite() {
+    let text = std::fs::read_to_string(data("adk_oplsaa.gro")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // The protein's 3,341 atoms, with a box line of our choosing.
+    let protein = |box_line: &str| {
+        let mut gro = String::from("protein\n 3341\n");
+        lines[2..2 + 3341].iter().for_each(|l| gro.push_str(&format!("{l}\n")));
+        gro + box_line + "\n"
+    };
+    let whole: PbcMode = "whole".parse().unwrap();
+    let centred: PbcMode = "center:protein".parse().unwrap();
+    for (what, box_line, is_box) in [
+        ("a 5 Å box", "   0.50000   0.50000   0.50000", true),
+        (
+            "a needle",
+            "   0.20000   0.20000   9.00000   0.00000   0.00000   0.00000   0.00000   0.19000   0.00000",
+            true,
+        ),
+        ("10^30 nm", "   1e30   1e30   1e30", false),
+        ("NaN", "   nan   nan   nan", false),
+        ("flat", "   5.00000   5.00000   0.00000", false),
+    ] {
+        let gro = protein(box_line);
+        let molecule =
+            Molecule::new("hostile.gro", molfocus::structure::load_bytes("hostile.gro", gro.as_bytes()).unwrap());
+        assert_eq!(molecule.structure.cell.is_some(), is_box, "{what}");
+        let start = std::time::Instant::now();
+        for mode in [&whole, &centred] {
+            let shown = molecule.clone().with_pbc(mode).unwrap();
+            assert!(shown.structure.atoms.iter().all(|a| a.position.is_finite()), "{what} --pbc {mode}");
+        }
+        let _ = molecule.pbc_note();
+        assert!(start.elapsed() < std::time::Duration::from_secs(20), "{what}: {:?}", start.elapsed());
+    }
+}
