@@ -28,7 +28,7 @@ use bevy::render::{RenderApp, RenderPlugin};
 use bevy::window::ExitCondition;
 use bevy::winit::WinitPlugin;
 use std::ops::ControlFlow;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 use std::sync::mpsc::{Receiver, channel};
 use std::time::{Duration, Instant};
 
@@ -112,8 +112,35 @@ pub fn headless_default_plugins() -> PluginGroupBuilder {
     if LOGGING_INSTALLED.swap(true, Ordering::SeqCst) {
         plugins.disable::<LogPlugin>()
     } else {
-        plugins.set(LogPlugin { level: bevy::log::Level::WARN, filter: "wgpu=error,naga=warn".into(), ..default() })
+        let level = LOG_LEVELS[LOG_LEVEL.load(Ordering::SeqCst) as usize].1;
+        plugins.set(LogPlugin { level, filter: "wgpu=error,naga=warn".into(), ..default() })
     }
+}
+
+/// The levels of the renderer's log by name, the least said first.
+const LOG_LEVELS: [(&str, bevy::log::Level); 5] = [
+    ("error", bevy::log::Level::ERROR),
+    ("warn", bevy::log::Level::WARN),
+    ("info", bevy::log::Level::INFO),
+    ("debug", bevy::log::Level::DEBUG),
+    ("trace", bevy::log::Level::TRACE),
+];
+
+/// The level the process's log is installed at, an index into [`LOG_LEVELS`] (`warn`).
+static LOG_LEVEL: AtomicU8 = AtomicU8::new(1);
+
+/// How much of the renderer's log (Bevy, wgpu) reaches stderr, by name (`error`, `warn`,
+/// `info`, `debug`, `trace`): for a process's renderers, so before the first.
+pub fn set_log_level(name: &str) -> Result<(), String> {
+    let index = LOG_LEVELS
+        .iter()
+        .position(|(n, _)| *n == name.trim().to_ascii_lowercase())
+        .ok_or_else(|| format!("log level {name:?}: use {}", LOG_LEVELS.map(|(n, _)| n).join(", ")))?;
+    if LOGGING_INSTALLED.load(Ordering::SeqCst) {
+        return Err("the log level is set before the first scene (the process's log is installed with it)".into());
+    }
+    LOG_LEVEL.store(index as u8, Ordering::SeqCst);
+    Ok(())
 }
 
 /// Checks an image size against [`MAX_IMAGE_SIDE`].

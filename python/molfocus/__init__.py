@@ -19,13 +19,33 @@ from __future__ import annotations
 
 import contextlib
 import os
-from typing import Any, Callable, Iterable, Iterator, Optional, Sequence
+from typing import Any, Callable, Iterable, Iterator, Literal, Optional, Sequence
 
 import numpy as np
 
 from . import _molfocus
 
-__all__ = ["Scene", "Image", "render_options", "record_options"]
+__all__ = ["Scene", "Image", "render_options", "record_options", "set_log_level", "DofMode", "StyleName", "LogLevel"]
+
+#: The depth-of-field modes (``--dof``).
+DofMode = Literal["off", "coverage", "reference", "lens-mask", "bevy-gaussian", "bevy-bokeh"]
+#: The styles (``--style``).
+StyleName = Literal["spheres", "ball-and-stick", "licorice", "cartoon", "hidden"]
+#: How much of the renderer's own log (Bevy, wgpu) reaches stderr.
+LogLevel = Literal["error", "warn", "info", "debug", "trace"]
+
+
+def set_log_level(level: LogLevel) -> None:
+    """How much of the renderer's log (Bevy's and wgpu's, such as the note that the Vulkan
+    driver renders in software) reaches stderr: ``"error"`` by default, so that a notebook
+    shows only what went wrong; ``"warn"`` or more to see the rest. It holds for every scene of
+    the process, so it is set before the first; molfocus's own messages (what a reader
+    tolerated, a molecule cut by its periodic box) are printed whatever it is."""
+    _molfocus.set_log_level(level)
+
+
+# A notebook's output is the figure, not the adapter's warnings.
+_molfocus.set_log_level("error")
 
 
 def render_options() -> list:
@@ -261,11 +281,37 @@ class Scene:
         self._native.set_positions(points.tobytes())
         self._moved = True
 
-    def style(self, name: str, selection: Optional[str] = None) -> "Scene":
+    def style(self, name: StyleName, selection: Optional[str] = None) -> "Scene":
         """Adds a style, for every atom or for a selection in VMD's language, as ``--style
-        NAME[:SELECTION]`` does (later styles win where they overlap)."""
-        self._styles.append(name if selection is None else f"{name}:{selection}")
+        NAME[:SELECTION]`` does (later styles win where they overlap). An unknown style or a
+        selection that does not parse raises here."""
+        text = name if selection is None else f"{name}:{selection}"
+        _molfocus.check_style(text)
+        self._styles.append(text)
         return self
+
+    def close(self) -> None:
+        """Lets the scene's renderer, Vulkan device and thread go; later calls raise
+        ``RuntimeError``. ``with mf.Scene(path) as scene:`` closes it at the block's end."""
+        self._native.close()
+
+    def __enter__(self) -> "Scene":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        source = os.path.basename(self._source["path"]) if "path" in self._source else self._source["name"]
+        parts = [repr(source), f"{self.atom_count} atoms"]
+        if self._trajectory is not None:
+            parts.append(f"trajectory={os.path.basename(self._trajectory)!r}")
+        if self._styles:
+            parts.append(f"styles={self._styles!r}")
+        eye, target = self._options.get("eye"), self._options.get("target")
+        parts.append("camera=framed" if eye is None and target is None else f"camera=(eye={eye}, target={target})")
+        parts += [f"{k}={v!r}" for k, v in self._options.items() if k not in ("eye", "target", "up", "fov") and v is not None]
+        return f"Scene({', '.join(parts)})"
 
     def color(self, scheme: "str | Sequence[int]") -> "Scene":
         """Colours by a scheme (``element``, ``chain``, ``residue``, ...) or one colour (r, g, b)."""

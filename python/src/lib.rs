@@ -17,8 +17,10 @@ use std::error::Error;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 use std::sync::Arc;
+use std::sync::Mutex;
 use std::sync::atomic::Ordering::SeqCst;
-use std::sync::mpsc::{RecvTimeoutError, Sender, channel};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, channel};
+use std::thread::JoinHandle;
 use std::time::Duration;
 
 /// Why a call failed, as the Python exception it raises.
@@ -78,7 +80,9 @@ fn guarded<T>(work: impl FnOnce() -> Outcome<T>) -> Outcome<T> {
 /// A scene on its own thread; the Python class `molfocus.Scene` wraps it.
 #[pyclass(module = "molfocus._molfocus")]
 struct NativeScene {
-    jobs: Sender<Job>,
+    /// The scene's thread's inbox; `None` once closed.
+    jobs: Mutex<Option<Sender<Job>>>,
+    thread: Mutex<Option<JoinHandle<()>>>,
     atoms: usize,
 }
 
@@ -90,7 +94,7 @@ impl NativeScene {
     ) -> PyResult<Self> {
         let (jobs, inbox) = channel::<Job>();
         let (built, outcome) = channel();
-        std::thread::Builder::new()
+        let thread = std::thread::Builder::new()
             .name("molfocus-scene".into())
             .spawn(move || {
                 let mut scene = None;
@@ -109,16 +113,15 @@ impl NativeScene {
             .detach(move || outcome.recv())
             .map_err(|_| PyRuntimeError::new_err("the scene's thread stopped"))?
             .map_err(Failure::into_py)?;
-        Ok(Self { jobs, atoms })
+        Ok(Self { jobs: Mutex::new(Some(jobs)), thread: Mutex::new(Some(thread)), atoms })
     }
 
-    /// Runs `work` on the scene's thread and waits for it with the interpreter released. A
-    /// panic leaves the scene unusable: later calls raise.
-    fn call<T: Send + 'static>(
+    /// Hands `work` to the scene's thread, catching a panic there (which leaves the scene
+    /// unusable: later calls raise); its outcome comes on the receiver.
+    fn submit<T: Send + 'static>(
         &self,
-        py: Python<'_>,
         work: impl FnOnce(&mut ScriptScene) -> Result<T, Box<dyn Error>> + Send + 'static,
-    ) -> PyResult<T> {
+    ) -> PyResult<Receiver<Outcome<T>>> {
         let (done, outcome) = channel();
         let job: Job = Box::new(move |scene: &mut Option<ScriptScene>| {
             let result = match scene.as_mut() {
@@ -130,8 +133,19 @@ impl NativeScene {
             }
             let _ = done.send(result);
         });
-        let stopped = || PyRuntimeError::new_err("this scene's renderer has stopped");
-        self.jobs.send(job).map_err(|_| stopped())?;
+        let jobs = self.jobs.lock().unwrap_or_else(|e| e.into_inner());
+        let jobs = jobs.as_ref().ok_or_else(|| PyRuntimeError::new_err("this scene is closed"))?;
+        jobs.send(job).map_err(|_| stopped())?;
+        Ok(outcome)
+    }
+
+    /// Runs `work` on the scene's thread and waits for it with the interpreter released.
+    fn call<T: Send + 'static>(
+        &self,
+        py: Python<'_>,
+        work: impl FnOnce(&mut ScriptScene) -> Result<T, Box<dyn Error>> + Send + 'static,
+    ) -> PyResult<T> {
+        let outcome = self.submit(work)?;
         py.detach(move || outcome.recv()).map_err(|_| stopped())?.map_err(Failure::into_py)
     }
 
@@ -146,20 +160,8 @@ impl NativeScene {
         work: impl FnOnce(&mut ScriptScene, &Watch) -> Result<(), Box<dyn Error>> + Send + 'static,
     ) -> PyResult<()> {
         let watch = Arc::new(Watch { quiet: true, ..Watch::default() });
-        let (done, mut outcome) = channel();
         let job_watch = watch.clone();
-        let job: Job = Box::new(move |scene: &mut Option<ScriptScene>| {
-            let result = match scene.as_mut() {
-                Some(s) => guarded(|| work(s, &job_watch).map_err(|e| Failure::of(e.as_ref()))),
-                None => Err(Failure::Runtime("this scene's renderer stopped after an earlier failure".into())),
-            };
-            if matches!(result, Err(Failure::Runtime(_))) {
-                *scene = None;
-            }
-            let _ = done.send(result);
-        });
-        let stopped = || PyRuntimeError::new_err("this scene's renderer has stopped");
-        self.jobs.send(job).map_err(|_| stopped())?;
+        let mut outcome = self.submit(move |scene| work(scene, &job_watch))?;
         loop {
             // The receiver goes to the detached wait and back: it may not be shared.
             let received;
@@ -186,6 +188,11 @@ impl NativeScene {
             }
         }
     }
+}
+
+/// The error of a scene whose thread is gone.
+fn stopped() -> PyErr {
+    PyRuntimeError::new_err("this scene's renderer has stopped")
 }
 
 /// Little-endian f32 triples as points.
@@ -254,6 +261,15 @@ impl NativeScene {
         Ok(PyBytes::new(py, &bytes))
     }
 
+    /// Ends the scene: its renderer and Vulkan device are let go and its thread stops (after
+    /// the call in hand, if any). Later calls raise; closing twice does nothing.
+    fn close(&self, py: Python<'_>) {
+        drop(self.jobs.lock().unwrap_or_else(|e| e.into_inner()).take());
+        if let Some(thread) = self.thread.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            let _ = py.detach(move || thread.join());
+        }
+    }
+
     /// Moves every atom (little-endian float32 triples, Å).
     fn set_positions(&self, py: Python<'_>, positions: &[u8]) -> PyResult<()> {
         let positions = points(positions)?;
@@ -296,6 +312,13 @@ impl NativeScene {
         })
     }
 
+    /// For `python/bench.py`: the seconds of `frames` renders by a renderer made as `molfocus
+    /// render` makes its one.
+    fn command_line_frame_times(&self, py: Python<'_>, options: Vec<String>, frames: usize) -> PyResult<Vec<f64>> {
+        let times = self.call(py, move |scene| scene.command_line_frame_times(&options, frames))?;
+        Ok(times.iter().map(|t| t.as_secs_f64()).collect())
+    }
+
     /// A movie, as `molfocus record` with these options records it; `progress(done, total)`
     /// hears of its frames, and Ctrl-C stops it.
     #[pyo3(signature = (input, options, progress=None))]
@@ -334,6 +357,20 @@ fn record_options() -> Vec<String> {
     script::record_options()
 }
 
+/// Checks a `--style NAME[:SELECTION]` as the command line reads it (the name, the selection's
+/// syntax), so that a script hears of a mistake where it made it.
+#[pyfunction]
+fn check_style(text: &str) -> PyResult<()> {
+    script::check_style(text).map_err(PyValueError::new_err)
+}
+
+/// How much of the renderer's log (Bevy, wgpu) reaches stderr: `error`, `warn`, `info`,
+/// `debug` or `trace`, for the scenes of this process; before its first scene.
+#[pyfunction]
+fn set_log_level(level: &str) -> PyResult<()> {
+    molfocus::headless::set_log_level(level).map_err(PyValueError::new_err)
+}
+
 /// `molfocus join FOLDER -o OUTPUT`: the movie from a folder of finished shards.
 #[pyfunction]
 fn join(py: Python<'_>, folder: PathBuf, output: String) -> PyResult<()> {
@@ -345,6 +382,8 @@ fn join(py: Python<'_>, folder: PathBuf, output: String) -> PyResult<()> {
 fn _molfocus(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<NativeScene>()?;
     module.add_function(wrap_pyfunction!(join, module)?)?;
+    module.add_function(wrap_pyfunction!(check_style, module)?)?;
+    module.add_function(wrap_pyfunction!(set_log_level, module)?)?;
     module.add_function(wrap_pyfunction!(png, module)?)?;
     module.add_function(wrap_pyfunction!(render_options, module)?)?;
     module.add_function(wrap_pyfunction!(record_options, module)?)?;

@@ -287,3 +287,56 @@ def test_a_movie_along_a_camera_path_of_a_handed_over_universe_has_the_frames_re
         assert (tmp_path / frame.name.replace("cli", "py")).read_bytes() == frame.read_bytes(), frame.name
     # Frames differ from one another: the camera and the trajectory move.
     assert len({f.read_bytes() for f in frames}) == 4
+
+
+def test_a_scene_closes_and_serves_as_a_context_manager():
+    with mf.Scene(PDB) as scene:
+        assert scene.render(*SIZE, supersample=1).shape == (SIZE[1], SIZE[0], 4)
+    with pytest.raises(RuntimeError, match="closed"):
+        scene.render(*SIZE)
+    scene.close()  # twice: nothing
+
+
+def test_repr_names_the_file_atoms_styles_and_camera():
+    scene = mf.Scene(PDB, trajectory=DCD).style("licorice", "resid 1 to 20").color("chain")
+    text = repr(scene)
+    for part in ["'adk_open.pdb'", "3341 atoms", "trajectory='adk_dims.dcd'", "licorice:resid 1 to 20",
+                 "camera=framed", "color='chain'"]:
+        assert part in text, text
+    assert "camera=(eye=(1.0, 2.0, 3.0)" in repr(scene.camera(eye=(1, 2, 3), target=(0, 0, 0)))
+
+
+def test_a_bad_style_raises_where_it_is_given():
+    scene = mf.Scene(PDB)
+    with pytest.raises(ValueError, match="resname XYZ and"):
+        scene.style("licorice", "resname XYZ and")
+    with pytest.raises(ValueError, match="unicorn"):
+        scene.style("unicorn")
+    assert "licorice" not in repr(scene), "a refused style is not kept"
+
+
+def test_the_stubs_and_the_native_module_name_the_same_things():
+    import ast
+    import importlib.resources
+
+    package = importlib.resources.files("molfocus")
+    assert package.joinpath("py.typed").is_file()
+    stub = ast.parse(package.joinpath("_molfocus.pyi").read_text())
+    functions = {n.name for n in stub.body if isinstance(n, ast.FunctionDef)}
+    (scene_class,) = [n for n in stub.body if isinstance(n, ast.ClassDef)]
+    methods = {n.name for n in scene_class.body if isinstance(n, ast.FunctionDef)}
+    native = mf._molfocus
+    assert functions == {n for n in dir(native) if not n.startswith("_") and n != "NativeScene"}
+    assert methods == {n for n in dir(native.NativeScene) if not n.startswith("_")}
+
+
+def test_the_renderers_log_stays_out_unless_asked_for():
+    script = f"import molfocus as mf; mf.Scene({str(PDB)!r}).render(64, 36, supersample=1)"
+    quiet = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert quiet.returncode == 0, quiet.stderr
+    assert "WARN" not in quiet.stderr and "bevy_render" not in quiet.stderr, quiet.stderr
+    mf.Scene(PDB).render(16, 16, supersample=1)  # this process's log is installed
+    with pytest.raises(ValueError, match="before the first scene"):
+        mf.set_log_level("warn")
+    with pytest.raises(ValueError, match="use error, warn"):
+        mf.set_log_level("loud")

@@ -233,6 +233,11 @@ fn record_args(input: &str, options: &[String]) -> Result<RecordArgs, Box<dyn Er
     parse("record", &argv)
 }
 
+/// Checks a `--style NAME[:SELECTION]`: the style's name and the selection's syntax.
+pub fn check_style(text: &str) -> Result<(), String> {
+    crate::representation::style::Representation::default().add(text).map_err(|e| format!("--style {e}"))
+}
+
 /// `molfocus join FOLDER -o OUTPUT`, for a script that gathered a movie's shards there.
 pub fn join(folder: &Path, output: &str) -> Result<(), Box<dyn Error>> {
     super::join::write_movie(&super::join::JoinArgs { folder: folder.to_path_buf(), output: output.to_string() })?;
