@@ -52,6 +52,14 @@ pub enum RenderError {
     )]
     /// No complete image within this many frames.
     NotReady(u32),
+    #[error("{positions} positions for the molecule's {atoms} atoms")]
+    /// Positions that are not one per atom.
+    PositionCount {
+        /// Positions given.
+        positions: usize,
+        /// Atoms of the molecule.
+        atoms: usize,
+    },
     #[error("stopped before the image was complete")]
     /// The caller's report asked to stop.
     Stopped,
@@ -244,10 +252,14 @@ impl HeadlessRenderer {
     }
 
     /// Moves the atoms of the molecule (structure order, Å) in place, as trajectory playback
-    /// does; the molecule must have been set.
-    pub fn set_atom_positions(&mut self, positions: &[Vec3]) {
+    /// does; the molecule must have been set, and the positions be as many as its atoms.
+    pub fn set_atom_positions(&mut self, positions: &[Vec3]) -> Result<(), RenderError> {
         if self.app.world().resource::<MoleculeEntities>().atoms.len() != positions.len() {
             self.update_main_world();
+        }
+        let atoms = self.app.world().get_resource::<Molecule>().map_or(0, |m| m.structure.atoms.len());
+        if positions.len() != atoms {
+            return Err(RenderError::PositionCount { positions: positions.len(), atoms });
         }
         let world = self.app.world_mut();
         let atoms = std::mem::take(&mut world.resource_mut::<MoleculeEntities>().atoms);
@@ -258,6 +270,7 @@ impl HeadlessRenderer {
         }
         world.resource_mut::<MoleculeEntities>().atoms = atoms;
         world.resource_mut::<AtomRevision>().geometry += 1;
+        Ok(())
     }
 
     /// Plays this trajectory over the molecule, as the window does: a movie set with

@@ -108,7 +108,7 @@ impl ScriptScene {
         // Moved in place where the renderer shows the scene's positions; one showing a
         // trajectory frame is configured anew by the next render.
         if let Some(shown) = self.renderer.as_mut().filter(|s| !s.shows_frame) {
-            shown.renderer.set_atom_positions(positions);
+            shown.renderer.set_atom_positions(positions)?;
             shown.positions_revision = self.positions_revision;
         }
         Ok(())

@@ -42,8 +42,11 @@ pub fn assign_frame_secondary(
     let positions: Vec<Vec3> = (0..structure.atoms.len())
         .map(|i| entities.atoms.get(i).and_then(|&e| atoms.get(e).ok()).map_or(structure.atoms[i].position, |p| p.0))
         .collect();
-    let secondary = Some(crate::secondary::dssp::assign_at(structure, &positions));
-    if frame.0 != secondary {
-        frame.0 = secondary;
+    // The positions are one per atom by construction; were they not, the frame keeps the
+    // assignment it had, and the log says why.
+    match crate::secondary::dssp::assign_at(structure, &positions) {
+        Ok(secondary) if frame.0.as_ref() != Some(&secondary) => frame.0 = Some(secondary),
+        Ok(_) => {}
+        Err(error) => warn!("{error}"),
     }
 }

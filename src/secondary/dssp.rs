@@ -141,15 +141,20 @@ fn gap(b: usize, a: usize) -> usize {
 /// complete backbone (N, CA, C, O) are coil and split their chain.
 pub fn assign(structure: &Structure) -> Vec<SecondaryStructure> {
     let positions: Vec<Vec3> = structure.atoms.iter().map(|a| a.position).collect();
-    assign_at(structure, &positions)
+    assign_positions(structure, &positions)
 }
 
-/// DSSP's assignment with the atoms at `positions` (structure order, as many as atoms): a
-/// trajectory frame's (`--ss-per-frame`).
-pub fn assign_at(structure: &Structure, positions: &[Vec3]) -> Vec<SecondaryStructure> {
+/// DSSP's assignment with the atoms at `positions` (structure order): a trajectory frame's
+/// (`--ss-per-frame`). Positions that are not one per atom are an error naming both counts.
+pub fn assign_at(structure: &Structure, positions: &[Vec3]) -> Result<Vec<SecondaryStructure>, String> {
     if positions.len() != structure.atoms.len() {
-        return vec![SecondaryStructure::Coil; structure.residues.len()];
+        return Err(format!("DSSP: {} positions for the structure's {} atoms", positions.len(), structure.atoms.len()));
     }
+    Ok(assign_positions(structure, positions))
+}
+
+/// [`assign_at`] of positions known to be one per atom.
+fn assign_positions(structure: &Structure, positions: &[Vec3]) -> Vec<SecondaryStructure> {
     let residues = backbones(structure, positions);
     let n = residues.len();
     let mut out = vec![SecondaryStructure::Coil; structure.residues.len()];
@@ -372,13 +377,14 @@ mod tests {
         let positions: Vec<glam::Vec3> =
             structure.atoms.iter().map(|a| a.position * if a.residue < 100 { 1.0 } else { 1.03 }).collect();
         let before = super::assign(&structure);
-        let at = super::assign_at(&structure, &positions);
+        let at = super::assign_at(&structure, &positions).unwrap();
         for (atom, &p) in structure.atoms.iter_mut().zip(&positions) {
             atom.position = p;
         }
         assert_eq!(at, super::assign(&structure));
         assert!(at != before, "stretching half the protein by 3% breaks some of its hydrogen bonds");
-        assert!(super::assign_at(&structure, &positions[1..]).iter().all(|s| *s == SecondaryStructure::Coil));
+        let error = super::assign_at(&structure, &positions[1..]).unwrap_err();
+        assert_eq!(error, "DSSP: 3340 positions for the structure's 3341 atoms");
     }
 
     use super::*;

@@ -147,7 +147,7 @@ fn sticks_follow_their_atoms_through_a_trajectory() {
     moving.set_molecule(Molecule::new("pair", atoms(&[(Element::C, Vec3::ZERO), (Element::C, Vec3::X * 1.5)])));
     moving.render().unwrap();
     let (a, b) = (Vec3::new(-4.0, 1.0, 0.0), Vec3::new(4.0, 1.0, 0.0));
-    moving.set_atom_positions(&[a, b]);
+    moving.set_atom_positions(&[a, b]).unwrap();
     let moved = moving.render().unwrap();
     let mut stated = atoms(&[(Element::C, a), (Element::C, b)]);
     stated.structure.bonds = vec![[0, 1]];

@@ -316,7 +316,7 @@ fn the_cartoon_follows_each_frame() {
     let mut r = standard_view(240, 135);
     r.set_style(cartoon(&[]));
     let first = r.render().unwrap();
-    r.set_atom_positions(&positions);
+    r.set_atom_positions(&positions).unwrap();
     let moved = r.render().unwrap();
     let mut fresh = standard_view(240, 135);
     fresh.set_style(cartoon(&[]));
@@ -341,7 +341,7 @@ fn secondary_structure_per_frame_follows_the_atoms() {
         r.set_coloring(molfocus::scene::ColorScheme::SecondaryStructure);
         r.set_secondary_per_frame(per_frame);
         r.render().unwrap();
-        r.set_atom_positions(&positions);
+        r.set_atom_positions(&positions).unwrap();
         r.render().unwrap()
     };
     let mut fresh = standard_view(240, 135);

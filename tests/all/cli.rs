@@ -58,27 +58,19 @@ fn render_writes_the_png_it_is_asked_for() {
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("adk.png");
     let pdb = data("adk_open.pdb");
-    let result = molfocus(&[
-        "render",
-        pdb.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "--width",
-        "200",
-        "--height",
-        "150",
-        "--shading",
-        "flat",
-        "--background",
-        "10,20,30",
-        "--color",
-        "chain",
-    ]);
+    let options =
+        ["--width", "200", "--height", "150", "--shading", "flat", "--background", "10,20,30", "--color", "chain"];
+    let result = molfocus(&[&["render", pdb.to_str().unwrap(), "-o", out.to_str().unwrap()][..], &options].concat());
     assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
     let image = image::open(&out).unwrap().to_rgba8();
     assert_eq!(image.dimensions(), (200, 150));
     assert_eq!(image.get_pixel(0, 0).0, [10, 20, 30, 255], "background as given");
-    // Its opening look: the cartoon.
+    // The image a headless renderer in this process draws of the same file and options (its
+    // opening look: the cartoon), byte for byte.
+    let mut scene = molfocus::cli::script::ScriptScene::open(&pdb).unwrap();
+    let options: Vec<String> = options.iter().map(|o| o.to_string()).collect();
+    let frame = scene.render(&options).unwrap();
+    assert!(frame.to_image() == image, "the command line's PNG is the headless frame");
     assert!(image.pixels().filter(|p| p.0 != [10, 20, 30, 255]).count() > 1000, "the molecule is drawn");
     std::fs::remove_dir_all(dir).unwrap();
 }
@@ -167,4 +159,15 @@ fn info_summarises_solvent_in_short_lines() {
     assert!((json["cell"][5].as_f64().unwrap() - 90.0).abs() < 1e-3, "{}", json["cell"]);
     assert!(text("adk_open.pdb").contains("solvent: none"));
     assert!(!text("writers/cryo_em_cell.pdb").contains("periodic box"), "a 1 Å CRYST1 is no box");
+}
+
+/// The benchmarks read the repository's test files; run elsewhere (or pointed at a folder
+/// without them) they say which file they need and how to give it.
+#[test]
+fn benchmarks_name_the_test_files_they_need() {
+    fails_with(
+        &["bench", "selections", "--data", "/nonexistent"],
+        &["/nonexistent/adk_oplsaa.pdb: not found", "run `molfocus bench` from the repository's root, or give --data"],
+    );
+    fails_with(&["bench", "readers", "--data", "/nonexistent"], &["/nonexistent/adk_open.pdb: not found"]);
 }

@@ -116,7 +116,7 @@ fn each_frame_of_moving_atoms_has_its_own_occlusion() {
     r.set_shading(Shading::Flat);
     r.set_ambient_occlusion(ON);
     let before = r.render().unwrap();
-    r.set_atom_positions(&moved);
+    r.set_atom_positions(&moved).unwrap();
     let after = r.render().unwrap();
     let mut structure = loaded.structure.clone();
     for (atom, &p) in structure.atoms.iter_mut().zip(&moved) {
@@ -174,7 +174,7 @@ fn moving_atoms_without_occlusion_leaves_it_alone() {
     r.render().unwrap();
     let occlusion = |r: &mut HeadlessRenderer| r.world_mut().resource::<molfocus::scene::AtomRevision>().occlusion;
     let before = occlusion(&mut r);
-    r.set_atom_positions(&moved);
+    r.set_atom_positions(&moved).unwrap();
     r.render().unwrap();
     assert_eq!(occlusion(&mut r), before);
     r.set_ambient_occlusion(ON);

@@ -98,7 +98,7 @@ fn multi_model_pdb_and_multi_frame_gro_play_as_trajectories() {
         assert_close(atom.position, *p, 1e-4);
     }
     let mut gro = open(&data("two_water_gro_multiframe.gro"), 6).unwrap();
-    assert!(gro.source.frame_count() >= 2);
+    assert_eq!(gro.source.frame_count(), 2, "the file holds two frames of two waters");
     gro.source.read_frame(1, &mut out).unwrap();
     assert_close(out[0], Vec3::new(12.30, 16.28, 11.13), 1e-4);
 }

@@ -2,6 +2,7 @@
 //! atoms, the bytes a bond takes, and the sharp frame of adk_oplsaa.pdb in each style against
 //! its spheres frame, drawn in turn.
 
+use super::data;
 use super::suite::device_name;
 use crate::cli::stats::{median, ms};
 use crate::headless::HeadlessRenderer;
@@ -10,9 +11,8 @@ use crate::render::gpu_types::GpuBond;
 use crate::representation::bonds::perceive;
 use crate::representation::style::{DrawnBond, Representation, Style};
 use crate::scene::Molecule;
-use crate::structure::{Loaded, Structure, load_path};
+use crate::structure::{Loaded, Structure};
 use std::error::Error;
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
@@ -22,11 +22,11 @@ pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Err
         "{:<32} {:>9} {:>9} {:>11} {:>9} {:>9}",
         "structure", "atoms", "bonds", "perceive ms", "fastest", "ns/atom"
     );
-    let oplsaa = load_path(Path::new("tests/data/adk_oplsaa.pdb"))?;
-    let water = load_path(Path::new("tests/data/writers/water_box_gemmi.pdb.gz"))?.structure;
+    let oplsaa = data::load("adk_oplsaa.pdb")?;
+    let water = data::load("writers/water_box_gemmi.pdb.gz")?.structure;
     let million = oplsaa.structure.replicate(21);
     let inputs: [(&str, &Structure); 4] = [
-        ("adk_open.pdb", &load_path(Path::new("tests/data/adk_open.pdb"))?.structure),
+        ("adk_open.pdb", &data::load("adk_open.pdb")?.structure),
         ("adk_oplsaa.pdb", &oplsaa.structure),
         ("water_box_gemmi.pdb.gz", &water),
         ("adk_oplsaa.pdb x 21", &million),

@@ -4,13 +4,12 @@
 //! against its spheres frame, drawn in turn.
 
 use super::bonds::style_frames;
+use super::data;
 use crate::cli::stats::{median, ms};
 use crate::representation::cartoon::{Cartoon, Trace};
 use crate::representation::style::{Representation, Style};
 use crate::secondary::{SecondarySource, secondary_structure};
-use crate::structure::load_path;
 use std::error::Error;
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// The median of `runs` timings of `work`.
@@ -27,7 +26,7 @@ fn timed(runs: usize, mut work: impl FnMut()) -> Duration {
 }
 
 pub fn run(size: (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
-    let adk = load_path(Path::new("tests/data/adk_open.pdb"))?;
+    let adk = data::load("adk_open.pdb")?;
     println!("molfocus bench cartoon (one thread)");
     println!();
     println!(

@@ -7,6 +7,7 @@
 
 mod bonds;
 mod cartoon;
+mod data;
 mod occlusion;
 mod playback;
 mod readers;
@@ -38,6 +39,10 @@ pub struct BenchArgs {
     replicate: usize,
     #[command(flatten)]
     frames: FrameArgs,
+    /// The folder of the repository's test files the benchmarks read (default: tests/data
+    /// under the working folder, as when run from the repository's root).
+    #[arg(long, global = true, value_name = "DIR")]
+    data: Option<PathBuf>,
 }
 
 /// How many frames, at which sizes.
@@ -65,7 +70,8 @@ impl FrameArgs {
 enum BenchCommand {
     /// The project's headline figures as one table (the standard views in every mode, lit and
     /// flat, at each of --sizes; loads; a million atoms), with the device's name: what to run
-    /// on a GPU to report numbers. Run it from the repository root (it reads tests/data).
+    /// on a GPU to report numbers. Run it from the repository root (it reads tests/data; or
+    /// give --data).
     Suite(FrameArgs),
     /// The structure readers: read time of each file against gemmi's (when Python's gemmi is
     /// installed), and the bad files' refusal time and memory (default: the project's test
@@ -129,6 +135,7 @@ fn status_bytes(field: &str) -> Option<u64> {
 
 /// Runs the benchmark asked for and prints its table.
 pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
+    data::set_folder(args.data);
     match args.what {
         Some(BenchCommand::Suite(f)) => f.validate().and_then(|()| suite::run(&f.sizes, f.frames.min(15))),
         Some(BenchCommand::Readers { files }) => readers::run(files),

@@ -2,6 +2,7 @@
 //! CPU for molecules from 3 thousand to a million atoms, and the frame time of every mode with
 //! and without it in the standard views, lit and flat.
 
+use super::data;
 use super::suite::{STANDARD_EYE, STANDARD_TARGET, STANDARD_VIEWS, device_name, reference, settings};
 use crate::cli::stats::{median, ms};
 use crate::headless::HeadlessRenderer;
@@ -9,10 +10,9 @@ use crate::occlusion::OcclusionSettings;
 use crate::optics::{Lens, LookAt};
 use crate::render::{DofMode, Shading};
 use crate::scene::Molecule;
-use crate::structure::{Structure, load_path};
+use crate::structure::Structure;
 use bevy::math::{Vec3, Vec4};
 use std::error::Error;
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Error>> {
@@ -22,12 +22,12 @@ pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Err
     println!("molfocus bench --occlusion (radius {} Å, {threads} threads)", settings_on.radius_angstrom);
     println!();
     println!("{:<36} {:>9} {:>9} {:>9} {:>9}", "structure", "atoms", "AO ms", "fastest", "ns/atom");
-    let oplsaa = load_path(Path::new("tests/data/adk_oplsaa.pdb"))?.structure;
+    let oplsaa = data::load("adk_oplsaa.pdb")?.structure;
     let million = oplsaa.replicate(21);
     let inputs: [(&str, Structure); 4] = [
-        ("adk_open.pdb", load_path(Path::new("tests/data/adk_open.pdb"))?.structure),
+        ("adk_open.pdb", data::load("adk_open.pdb")?.structure),
         ("adk_oplsaa.pdb", oplsaa),
-        ("water_box_gemmi.pdb.gz", load_path(Path::new("tests/data/writers/water_box_gemmi.pdb.gz"))?.structure),
+        ("water_box_gemmi.pdb.gz", data::load("writers/water_box_gemmi.pdb.gz")?.structure),
         ("adk_oplsaa.pdb x 21", million),
     ];
     for (name, structure) in &inputs {
@@ -60,7 +60,7 @@ pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Err
 
 /// Each mode's frame with and without occlusion, in the standard views.
 fn frame_costs((width, height): (u32, u32), frames: usize, on: OcclusionSettings) -> Result<(), Box<dyn Error>> {
-    let adk = Molecule::new("adk_open.pdb", load_path(Path::new("tests/data/adk_open.pdb"))?);
+    let adk = Molecule::new("adk_open.pdb", data::load("adk_open.pdb")?);
     let mut renderer = HeadlessRenderer::new(width, height)?;
     renderer.set_molecule(adk);
     renderer.set_camera(&LookAt { eye: STANDARD_EYE, target: STANDARD_TARGET, up: Vec3::Y, fov_y_degrees: 40.0 })?;

@@ -7,6 +7,7 @@
 //! their own: the water box compressed by each format's default level, loaded, and decoded
 //! beside the format's own C tool (`gzip`, `bzip2`, `xz`, `zstd`, where installed).
 
+use super::data;
 use super::status_bytes;
 use crate::cli::stats::{median, ms};
 use crate::compression::{self, Codec};
@@ -22,22 +23,25 @@ const RUNS: usize = 5;
 
 /// The project's own test files that stand for what users open.
 const DEFAULT_FILES: [&str; 7] = [
-    "tests/data/adk_open.pdb",
-    "tests/data/adk_oplsaa.pdb",
-    "tests/data/adk_oplsaa.gro",
-    "tests/data/writers/water_box_gemmi.pdb.gz",
-    "tests/data/writers/water_box_mdtraj.pdb.gz",
-    "tests/data/writers/water_box_gemmi.cif.gz",
-    "tests/data/writers/adk_oplsaa_gemmi.cif.gz",
+    "adk_open.pdb",
+    "adk_oplsaa.pdb",
+    "adk_oplsaa.gro",
+    "writers/water_box_gemmi.pdb.gz",
+    "writers/water_box_mdtraj.pdb.gz",
+    "writers/water_box_gemmi.cif.gz",
+    "writers/adk_oplsaa_gemmi.cif.gz",
 ];
 
 pub fn run(files: Vec<PathBuf>) -> Result<(), Box<dyn Error>> {
-    let files: Vec<PathBuf> = if files.is_empty() { DEFAULT_FILES.iter().map(PathBuf::from).collect() } else { files };
+    let files: Vec<PathBuf> = match files.is_empty() {
+        true => DEFAULT_FILES.iter().map(|f| data::file(f)).collect::<Result<_, _>>()?,
+        false => files,
+    };
     let scratch = std::env::temp_dir().join(format!("molfocus-bench-readers-{}", std::process::id()));
     std::fs::create_dir_all(&scratch)?;
     let result = compare_readers(&files, &scratch).and_then(|()| {
         // The water box in each format, made once for both tables.
-        let water_box = std::fs::read(plain_copy(Path::new(DECODER_FILE), &scratch)?)?;
+        let water_box = std::fs::read(plain_copy(&data::file(DECODER_FILE)?, &scratch)?)?;
         let compressed = Codec::ALL.map(|codec| compression::compress(codec, &water_box).map(|data| (codec, data)));
         let compressed: Vec<(Codec, Vec<u8>)> = compressed.into_iter().collect::<Result<_, _>>()?;
         compare_decoders(&scratch, water_box.len(), &compressed)?;
@@ -92,7 +96,7 @@ fn plain_copy(file: &Path, scratch: &Path) -> Result<PathBuf, Box<dyn Error>> {
 }
 
 /// The water box (132,303 atoms) in each format at its tool's default level.
-const DECODER_FILE: &str = "tests/data/writers/water_box_gemmi.pdb.gz";
+const DECODER_FILE: &str = "writers/water_box_gemmi.pdb.gz";
 
 /// Each decoder's load of the water box against the gzipped file's (`compressed` starts with
 /// gzip), and its decoding alone
@@ -185,11 +189,11 @@ fn bad_files(scratch: &Path, compressed: &[(Codec, Vec<u8>)]) -> Result<(), Box<
         cases.push((format!("{} cut in half", codec.name()), cut));
     }
     for (what, path) in [
-        ("GRO count 2147483647", "tests/data/bad/huge_count.gro"),
-        ("garbage atom record", "tests/data/bad/garbage_atom.pdb"),
-        ("cryo-EM CRYST1", "tests/data/writers/cryo_em_cell.pdb"),
+        ("GRO count 2147483647", "bad/huge_count.gro"),
+        ("garbage atom record", "bad/garbage_atom.pdb"),
+        ("cryo-EM CRYST1", "writers/cryo_em_cell.pdb"),
     ] {
-        cases.push((what.to_string(), PathBuf::from(path)));
+        cases.push((what.to_string(), data::file(path)?));
     }
     println!();
     println!("{:<28} {:>9} {:>14} outcome", "bad or odd file", "ms", "peak +MB");

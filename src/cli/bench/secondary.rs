@@ -1,15 +1,14 @@
 //! `molfocus bench secondary`: what DSSP costs, on adenylate kinase (214 residues) and on
 //! copies of it tiled to 10,000 residues and more.
 
+use super::data;
 use crate::cli::stats::{median, ms};
 use crate::secondary::dssp;
-use crate::structure::load_path;
 use std::error::Error;
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 pub fn run() -> Result<(), Box<dyn Error>> {
-    let adk = load_path(Path::new("tests/data/adk_open.pdb"))?.structure;
+    let adk = data::load("adk_open.pdb")?.structure;
     println!("molfocus bench secondary (DSSP, one thread)");
     println!();
     println!("{:<24} {:>9} {:>10} {:>9} {:>11}", "structure", "residues", "median ms", "fastest", "us/residue");

@@ -2,11 +2,11 @@
 //! its evaluation on a protein in water (adk_oplsaa.pdb, 47,681 atoms) and on the water box
 //! (132,303 atoms), the median and the fastest of several runs.
 
+use super::data;
 use crate::cli::stats::{median, ms};
 use crate::selection::Selection;
-use crate::structure::{Structure, load_path};
+use crate::structure::Structure;
 use std::error::Error;
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// Selections timed on each file: the two docs/benchmarks.md sets targets for first, then the
@@ -39,8 +39,8 @@ fn timed<T>(mut f: impl FnMut() -> T) -> (Duration, Duration, T) {
 
 pub fn run() -> Result<(), Box<dyn Error>> {
     let files: [(&str, Structure); 2] = [
-        ("adk_oplsaa.pdb", load_path(Path::new("tests/data/adk_oplsaa.pdb"))?.structure),
-        ("water_box_gemmi.pdb.gz", load_path(Path::new("tests/data/writers/water_box_gemmi.pdb.gz"))?.structure),
+        ("adk_oplsaa.pdb", data::load("adk_oplsaa.pdb")?.structure),
+        ("water_box_gemmi.pdb.gz", data::load("writers/water_box_gemmi.pdb.gz")?.structure),
     ];
     println!("molfocus bench selections");
     println!();

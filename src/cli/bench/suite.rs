@@ -4,17 +4,16 @@
 //! and flat, their ratios and coverage's quality against the 256-sample reference; then load
 //! times and the million-atom frame. It is what anyone with a GPU runs to report numbers.
 
+use super::data;
 use crate::cli::stats::{median, ms};
 use crate::headless::HeadlessRenderer;
 use crate::optics::{Lens, LookAt};
 use crate::pixels::quality::{LinearImage, psnr, ssim};
 use crate::render::{DepthOfFieldSettings, DofMode, FrameCapture, Shading};
 use crate::scene::Molecule;
-use crate::structure::load_path;
 use bevy::math::Vec3;
 use bevy::render::renderer::RenderAdapterInfo;
 use std::error::Error;
-use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -26,7 +25,7 @@ const LENS_MASK_SAMPLES: u32 = 64;
 const QUALITY_REFERENCE_SAMPLES: u32 = 256;
 
 pub fn run(sizes: &[(u32, u32)], frames: usize) -> Result<(), Box<dyn Error>> {
-    let adk = Molecule::new("adk_open.pdb", load_path(Path::new("tests/data/adk_open.pdb"))?);
+    let adk = Molecule::new("adk_open.pdb", data::load("adk_open.pdb")?);
     let (w0, h0) = sizes[0];
     let mut renderer = HeadlessRenderer::new(w0, h0)?;
     renderer.set_molecule(adk);
@@ -207,13 +206,12 @@ fn loads_and_a_million_atoms(
     (width, height): (u32, u32),
     frames: usize,
 ) -> Result<(), Box<dyn Error>> {
-    for file in ["tests/data/adk_oplsaa.pdb", "tests/data/adk_oplsaa.gro", "tests/data/writers/water_box_gemmi.pdb.gz"]
-    {
+    for file in ["adk_oplsaa.pdb", "adk_oplsaa.gro", "writers/water_box_gemmi.pdb.gz"] {
         let start = Instant::now();
-        let loaded = load_path(Path::new(file))?;
+        let loaded = data::load(file)?;
         println!("load {file}: {} atoms in {:.1} ms", loaded.structure.atoms.len(), ms(start.elapsed()));
     }
-    let box_ = load_path(Path::new("tests/data/adk_oplsaa.pdb"))?;
+    let box_ = data::load("adk_oplsaa.pdb")?;
     let million = Arc::new(box_.structure.replicate(21));
     let (centre, radius) = million.bounding_sphere().unwrap_or_default();
     let atoms = million.atoms.len();
