@@ -153,23 +153,63 @@ pub fn assign_at(structure: &Structure, positions: &[Vec3]) -> Result<Vec<Second
     Ok(assign_positions(structure, positions))
 }
 
-/// [`assign_at`] of positions known to be one per atom.
+/// [`assign_at`] of positions known to be one per atom: mkdssp's phases in its order.
 fn assign_positions(structure: &Structure, positions: &[Vec3]) -> Vec<SecondaryStructure> {
     let residues = backbones(structure, positions);
-    let n = residues.len();
     let mut out = vec![SecondaryStructure::Coil; structure.residues.len()];
-    if n == 0 {
+    if residues.is_empty() {
         return out;
     }
-    // breaks[k]: breaks before residues 0..k, so a run i..=j is unbroken when
-    // breaks[j + 1] == breaks[i + 1].
-    let mut breaks = vec![0usize; n + 1];
-    for k in 0..n {
-        breaks[k + 1] = breaks[k] + residues[k].break_before as usize;
+    let breaks = Breaks::of(&residues);
+    let bonds = hydrogen_bonds(&residues);
+    let turns = Turns::of(&breaks, &bonds);
+    let mut ss = vec![SecondaryStructure::Coil; residues.len()];
+    let ladders = join_across_bulges(ladders(&breaks, &bonds), &breaks);
+    mark_ladders(&ladders, &mut ss);
+    mark_helices(&turns, &mut ss);
+    mark_turns_and_bends(&residues, &breaks, &turns, &mut ss);
+    for (k, residue) in residues.iter().enumerate() {
+        out[residue.residue] = ss[k];
     }
-    let unbroken = |i: usize, j: usize| i <= j && breaks[j + 1] == breaks[i + 1];
+    out
+}
 
-    // Hydrogen bonds between residues whose CA atoms are within 9 Å.
+/// Where the chain breaks (another chain, or a peptide bond too long), as counts: `k[j]`
+/// breaks lie before residues `0..j`.
+struct Breaks(Vec<usize>);
+
+impl Breaks {
+    fn of(residues: &[Backbone]) -> Self {
+        let mut breaks = vec![0usize; residues.len() + 1];
+        for (k, residue) in residues.iter().enumerate() {
+            breaks[k + 1] = breaks[k] + residue.break_before as usize;
+        }
+        Self(breaks)
+    }
+
+    /// Whether residues `i..=j` are one unbroken run.
+    fn unbroken(&self, i: usize, j: usize) -> bool {
+        i <= j && self.0[j + 1] == self.0[i + 1]
+    }
+}
+
+/// Each residue's two strongest NH -> O bonds (mkdssp's `CalculateHBondEnergies`), between
+/// residues whose CA atoms lie within 9 Å, and who donates to whom.
+struct HydrogenBonds {
+    acceptors: Vec<Acceptors>,
+    /// `donors[a]`: the residues whose NH bonds the carbonyl of `a`.
+    donors: Vec<Vec<usize>>,
+}
+
+impl HydrogenBonds {
+    /// Whether the NH of `donor` bonds the carbonyl of `acceptor`.
+    fn bond(&self, donor: usize, acceptor: usize) -> bool {
+        self.acceptors[donor].bonds(acceptor)
+    }
+}
+
+fn hydrogen_bonds(residues: &[Backbone]) -> HydrogenBonds {
+    let n = residues.len();
     let mut acceptors = vec![Acceptors::default(); n];
     let centres: Vec<Vec4> = residues.iter().map(|r| r.ca.as_vec3().extend(0.0)).collect();
     let grid = Grid::new(&centres, MAX_CA_DISTANCE as f32);
@@ -195,32 +235,6 @@ fn assign_positions(structure: &Structure, positions: &[Vec3]) -> Vec<SecondaryS
             }
         }
     }
-    let bond = |donor: usize, acceptor: usize| acceptors[donor].bonds(acceptor);
-
-    // n-turns: the carbonyl of i bonded to the NH of i + n.
-    let mut flags = [vec![HelixFlag::None; n], vec![HelixFlag::None; n], vec![HelixFlag::None; n]];
-    for stride in 3..=5usize {
-        let flags = &mut flags[stride - 3];
-        for i in 0..n.saturating_sub(stride) {
-            if unbroken(i, i + stride) && bond(i + stride, i) {
-                flags[i + stride] = HelixFlag::End;
-                for flag in &mut flags[i + 1..i + stride] {
-                    if *flag == HelixFlag::None {
-                        *flag = HelixFlag::Middle;
-                    }
-                }
-                flags[i] = if flags[i] == HelixFlag::End { HelixFlag::StartAndEnd } else { HelixFlag::Start };
-            }
-        }
-    }
-    let starts = |stride: usize, i: usize| matches!(flags[stride - 3][i], HelixFlag::Start | HelixFlag::StartAndEnd);
-
-    let mut ss = vec![SecondaryStructure::Coil; n];
-
-    // Bridges, joined into ladders, ladders joined across bulges.
-    // Every bridge test names a bond between i - 1..=i + 1 and j - 1..=j + 1, so only residues
-    // next to a bonding partner of i's neighbourhood can bridge with it: linear, where testing
-    // every pair (as mkdssp does) is quadratic.
     let mut donors = vec![Vec::new(); n];
     for (donor, bonds) in acceptors.iter().enumerate() {
         for &(acceptor, e) in &bonds.0 {
@@ -229,21 +243,64 @@ fn assign_positions(structure: &Structure, positions: &[Vec3]) -> Vec<SecondaryS
             }
         }
     }
+    HydrogenBonds { acceptors, donors }
+}
+
+/// The n-turns for n = 3, 4, 5 (mkdssp's helix flags): a turn at i where the carbonyl of i
+/// bonds the NH of i + n; i is marked its start, i + n its end, the residues between it.
+struct Turns([Vec<HelixFlag>; 3]);
+
+impl Turns {
+    fn of(breaks: &Breaks, bonds: &HydrogenBonds) -> Self {
+        let n = bonds.acceptors.len();
+        let mut flags = [vec![HelixFlag::None; n], vec![HelixFlag::None; n], vec![HelixFlag::None; n]];
+        for stride in 3..=5usize {
+            let flags = &mut flags[stride - 3];
+            for i in 0..n.saturating_sub(stride) {
+                if breaks.unbroken(i, i + stride) && bonds.bond(i + stride, i) {
+                    flags[i + stride] = HelixFlag::End;
+                    for flag in &mut flags[i + 1..i + stride] {
+                        if *flag == HelixFlag::None {
+                            *flag = HelixFlag::Middle;
+                        }
+                    }
+                    flags[i] = if flags[i] == HelixFlag::End { HelixFlag::StartAndEnd } else { HelixFlag::Start };
+                }
+            }
+        }
+        Self(flags)
+    }
+
+    /// Whether an n-turn starts at `i`.
+    fn starts(&self, stride: usize, i: usize) -> bool {
+        matches!(self.0[stride - 3][i], HelixFlag::Start | HelixFlag::StartAndEnd)
+    }
+}
+
+/// Bridges (mkdssp's `CalculateBetaSheets`, Kabsch & Sander's rules; x -> y: the carbonyl of x
+/// bonds the NH of y): i and j bridge in parallel where (i-1 -> j and j -> i+1) or (j-1 -> i
+/// and i -> j+1), antiparallel where (i -> j and j -> i) or (i-1 -> j+1 and j-1 -> i+1);
+/// consecutive bridges of one kind extend a ladder. Every test names
+/// a bond between i - 1..=i + 1 and j - 1..=j + 1, so only residues next to a bonding partner of
+/// i's neighbourhood can bridge with it: linear, where testing every pair (as mkdssp does) is
+/// quadratic.
+fn ladders(breaks: &Breaks, bonds: &HydrogenBonds) -> Vec<Ladder> {
+    let n = bonds.acceptors.len();
+    let bond = |donor: usize, acceptor: usize| bonds.bond(donor, acceptor);
     let mut ladders: Vec<Ladder> = Vec::new();
     let mut candidates = Vec::new();
     for i in 1..n.saturating_sub(4) {
         candidates.clear();
         for k in i - 1..=i + 1 {
-            let partners =
-                acceptors[k].0.iter().map(|&(a, _)| a).filter(|&a| a != usize::MAX).chain(donors[k].iter().copied());
-            for p in partners {
+            let accepting = bonds.acceptors[k].0.iter().map(|&(a, _)| a).filter(|&a| a != usize::MAX);
+            for p in accepting.chain(bonds.donors[k].iter().copied()) {
                 candidates.extend((p.saturating_sub(1)..=p + 1).filter(|&j| j >= i + 3 && j + 1 < n));
             }
         }
         candidates.sort_unstable();
         candidates.dedup();
         for &j in &candidates {
-            if !(unbroken(i - 1, i + 1) && unbroken(j - 1, j + 1)) {
+            if !(breaks.unbroken(i - 1, i + 1) && breaks.unbroken(j - 1, j + 1)) {
                 continue;
             }
             let (a, b, c, d, e, f) = (i - 1, i, i + 1, j - 1, j, j + 1);
@@ -274,17 +331,23 @@ fn assign_positions(structure: &Structure, positions: &[Vec3]) -> Vec<SecondaryS
             }
         }
     }
+    ladders
+}
+
+/// Ladders of one kind joined across a beta bulge: gaps of fewer than 6 residues on one strand
+/// and 3 on the other (or fewer than 3 on one alone), on unbroken runs, as mkdssp joins them.
+fn join_across_bulges(mut ladders: Vec<Ladder>, breaks: &Breaks) -> Vec<Ladder> {
     ladders.sort_by_key(|l| l.i[0]);
+    let ends = |l: &Ladder| (l.i[0], *l.i.last().unwrap(), l.j[0], *l.j.back().unwrap());
     let mut a = 0;
     while a < ladders.len() {
         let mut b = a + 1;
         while b < ladders.len() {
             let (first, second) = (&ladders[a], &ladders[b]);
-            let (ibi, iei, jbi, jei) = (first.i[0], *first.i.last().unwrap(), first.j[0], *first.j.back().unwrap());
-            let (ibj, iej, jbj, jej) = (second.i[0], *second.i.last().unwrap(), second.j[0], *second.j.back().unwrap());
+            let ((ibi, iei, jbi, jei), (ibj, iej, jbj, jej)) = (ends(first), ends(second));
             let joinable = first.kind == second.kind
-                && unbroken(ibi.min(ibj), iei.max(iej))
-                && unbroken(jbi.min(jbj), jei.max(jej))
+                && breaks.unbroken(ibi.min(ibj), iei.max(iej))
+                && breaks.unbroken(jbi.min(jbj), jei.max(jej))
                 && gap(ibj, iei) < 6
                 && !(iei >= ibj && ibi <= iej);
             let bulge = joinable
@@ -292,25 +355,26 @@ fn assign_positions(structure: &Structure, positions: &[Vec3]) -> Vec<SecondaryS
                     BridgeKind::Parallel => (gap(jbj, jei) < 6 && gap(ibj, iei) < 3) || gap(jbj, jei) < 3,
                     BridgeKind::Antiparallel => (gap(jbi, jej) < 6 && gap(ibj, iei) < 3) || gap(jbi, jej) < 3,
                 };
-            if bulge {
-                let second = ladders.remove(b);
-                let first = &mut ladders[a];
-                first.i.extend(second.i);
-                match first.kind {
-                    BridgeKind::Parallel => first.j.extend(second.j),
-                    BridgeKind::Antiparallel => {
-                        for j in second.j.into_iter().rev() {
-                            first.j.push_front(j);
-                        }
-                    }
-                }
-            } else {
+            if !bulge {
                 b += 1;
+                continue;
+            }
+            let second = ladders.remove(b);
+            let first = &mut ladders[a];
+            first.i.extend(second.i);
+            match first.kind {
+                BridgeKind::Parallel => first.j.extend(second.j),
+                BridgeKind::Antiparallel => second.j.into_iter().rev().for_each(|j| first.j.push_front(j)),
             }
         }
         a += 1;
     }
-    for ladder in &ladders {
+    ladders
+}
+
+/// E over ladders of more than one bridge, B over lone bridges (E wins where they meet).
+fn mark_ladders(ladders: &[Ladder], ss: &mut [SecondaryStructure]) {
+    for ladder in ladders {
         let kind = if ladder.i.len() > 1 { SecondaryStructure::Strand } else { SecondaryStructure::Bridge };
         let (i0, i1) = (ladder.i[0], *ladder.i.last().unwrap());
         let (j0, j1) = (ladder.j[0], *ladder.j.back().unwrap());
@@ -320,24 +384,28 @@ fn assign_positions(structure: &Structure, positions: &[Vec3]) -> Vec<SecondaryS
             }
         }
     }
+}
 
-    // Helices: two consecutive n-turns. Alpha first, 3-10 only over coil, pi over coil and alpha.
+/// Helices where two consecutive n-turns start: alpha (H) first, 3-10 (G) only over coil, pi
+/// (I) over coil and alpha, as mkdssp 4 prefers pi.
+fn mark_helices(turns: &Turns, ss: &mut [SecondaryStructure]) {
+    let n = ss.len();
     for i in 1..n.saturating_sub(4) {
-        if starts(4, i) && starts(4, i - 1) {
+        if turns.starts(4, i) && turns.starts(4, i - 1) {
             ss[i..=i + 3].fill(SecondaryStructure::AlphaHelix);
         }
     }
     for i in 1..n.saturating_sub(3) {
-        if starts(3, i)
-            && starts(3, i - 1)
+        if turns.starts(3, i)
+            && turns.starts(3, i - 1)
             && ss[i..=i + 2].iter().all(|s| matches!(s, SecondaryStructure::Coil | SecondaryStructure::Helix310))
         {
             ss[i..=i + 2].fill(SecondaryStructure::Helix310);
         }
     }
     for i in 1..n.saturating_sub(5) {
-        if starts(5, i)
-            && starts(5, i - 1)
+        if turns.starts(5, i)
+            && turns.starts(5, i - 1)
             && ss[i..=i + 4].iter().all(|s| {
                 matches!(s, SecondaryStructure::Coil | SecondaryStructure::PiHelix | SecondaryStructure::AlphaHelix)
             })
@@ -345,16 +413,20 @@ fn assign_positions(structure: &Structure, positions: &[Vec3]) -> Vec<SecondaryS
             ss[i..=i + 4].fill(SecondaryStructure::PiHelix);
         }
     }
+}
 
-    // Turns and bends, over what is left.
+/// Over what is left: T inside an n-turn, else S where the CA kappa angle (between CA i-2 -> i
+/// and i -> i+2) passes 70 degrees.
+fn mark_turns_and_bends(residues: &[Backbone], breaks: &Breaks, turns: &Turns, ss: &mut [SecondaryStructure]) {
+    let n = ss.len();
     for i in 1..n.saturating_sub(1) {
         if ss[i] != SecondaryStructure::Coil {
             continue;
         }
-        let turn = (3..=5).any(|stride| (1..stride).any(|k| i >= k && starts(stride, i - k)));
+        let turn = (3..=5).any(|stride| (1..stride).any(|k| i >= k && turns.starts(stride, i - k)));
         if turn {
             ss[i] = SecondaryStructure::Turn;
-        } else if i > 1 && i + 2 < n && unbroken(i - 2, i + 2) {
+        } else if i > 1 && i + 2 < n && breaks.unbroken(i - 2, i + 2) {
             let (u, v) = (residues[i].ca - residues[i - 2].ca, residues[i + 2].ca - residues[i].ca);
             let cosine = u.dot(v) / (u.length() * v.length());
             if cosine.clamp(-1.0, 1.0).acos().to_degrees() > BEND_ANGLE {
@@ -362,10 +434,6 @@ fn assign_positions(structure: &Structure, positions: &[Vec3]) -> Vec<SecondaryS
             }
         }
     }
-    for (k, residue) in residues.iter().enumerate() {
-        out[residue.residue] = ss[k];
-    }
-    out
 }
 
 #[cfg(test)]
