@@ -1,8 +1,9 @@
 //! Evaluates an [`Expr`] over a structure into the set of atoms it selects, in time linear in
 //! the atoms for every operator; `within` uses the shared spatial grid.
 
-use super::parser::{Expr, NumberValue, Shorthand};
+use super::parser::{Expr, NumberValue};
 use super::pattern::Pattern;
+use super::shorthand::Shorthand;
 use super::words::{self, NumberField, SameKey, TextField, Word};
 use super::{AtomSet, chain_name};
 use crate::secondary::{SecondarySource, secondary_structure};

@@ -6,15 +6,18 @@
 //! A chain prefix (`A:42`) names a chain identifier, or a segment in files whose chains have
 //! none (CHARMM and NAMD files: `PROA:42`), so that every residue has a name that selects it.
 
+mod display;
 mod eval;
 mod lexer;
 mod parser;
 mod pattern;
+mod shorthand;
 pub mod words;
 
 pub use lexer::Comparison;
-pub use parser::{Expr, MAX_DEPTH, MAX_TEXT, NumberValue, Shorthand};
+pub use parser::{Expr, MAX_DEPTH, MAX_TEXT, NumberValue};
 pub use pattern::{Pattern, PatternKind};
+pub use shorthand::Shorthand;
 
 use crate::structure::{Chain, Residue, Structure};
 use fixedbitset::FixedBitSet;

@@ -16,6 +16,7 @@
 use super::SelectionError;
 use super::lexer::{Comparison, Token, TokenKind, tokenize};
 use super::pattern::Pattern;
+use super::shorthand::{Shorthand, number_and_code, split_range};
 use super::words::{Keyword, NumberField, SameKey, TextField, Word, keyword, spelling, suggestion};
 
 /// Parentheses, `not`, `within` and `same` nested deeper than this are refused.
@@ -35,19 +36,6 @@ pub struct NumberValue {
     /// The last value (equal to `lo` for a single one).
     pub hi: f64,
     /// The insertion code (`resid 60B`).
-    pub insertion_code: Option<char>,
-}
-
-/// Residues as the shorthand names them (`A:42`, `A:40-50`, `A:60B`, `42`, `40-50`).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Shorthand {
-    /// The chain identifier, or the segment where the file has no chain identifiers.
-    pub chain: Option<String>,
-    /// The first residue number.
-    pub first: i32,
-    /// The last residue number.
-    pub last: i32,
-    /// The insertion code, for a single residue.
     pub insertion_code: Option<char>,
 }
 
@@ -85,63 +73,6 @@ pub enum Expr {
 
 fn number(text: &str) -> Option<f64> {
     text.parse::<f64>().ok().filter(|v| v.is_finite())
-}
-
-/// A residue number with an optional one-letter insertion code (`60`, `60B`, `-3`).
-fn number_and_code(s: &str) -> Option<(i32, Option<char>)> {
-    let split = s.find(|c: char| c.is_ascii_alphabetic()).filter(|&i| i > 0).unwrap_or(s.len());
-    let number = s[..split].parse().ok()?;
-    let code = s[split..].chars().next();
-    (s[split..].chars().count() <= 1).then_some((number, code))
-}
-
-/// A range written in one word, `10:20` or `10-20`; a minus after the first character
-/// separates (the first number may be negative).
-fn split_range(s: &str) -> Option<(&str, &str)> {
-    if let Some(pair) = s.split_once(':') {
-        return Some(pair);
-    }
-    let i = s.get(1..)?.find('-')? + 1;
-    Some((&s[..i], &s[i + 1..]))
-}
-
-impl Shorthand {
-    /// Reads `A:42`, `A:40-50`, `A:60B`, `PROA:42`, `42`, `40-50`; None if the word is none.
-    pub fn parse(word: &str) -> Option<Shorthand> {
-        let (chain, numbers) = match word.split_once(':') {
-            Some((chain, rest)) if !chain.is_empty() => (Some(chain.to_string()), rest),
-            Some(_) => return None,
-            None => (None, word),
-        };
-        let ((first, insertion_code), last) = match split_range(numbers) {
-            Some((a, b)) => {
-                let (a, _) = number_and_code(a).filter(|(_, c)| c.is_none())?;
-                let (b, _) = number_and_code(b).filter(|(_, c)| c.is_none())?;
-                ((a, None), b)
-            }
-            None => {
-                let (n, code) = number_and_code(numbers)?;
-                ((n, code), n)
-            }
-        };
-        (first <= last).then_some(Shorthand { chain, first, last, insertion_code })
-    }
-}
-
-impl std::fmt::Display for Shorthand {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        if let Some(chain) = &self.chain {
-            write!(f, "{chain}:")?;
-        }
-        write!(f, "{}", self.first)?;
-        if let Some(code) = self.insertion_code {
-            write!(f, "{code}")?;
-        }
-        if self.last != self.first {
-            write!(f, "-{}", self.last)?;
-        }
-        Ok(())
-    }
 }
 
 struct Parser<'a> {
@@ -466,86 +397,5 @@ impl Parser<'_> {
         }
         self.require("as")?;
         self.nested(token.column, |p| Ok(Expr::Same(key, Box::new(p.or()?))))
-    }
-}
-
-fn write_list<T: std::fmt::Display>(f: &mut std::fmt::Formatter<'_>, items: &[T], separator: &str) -> std::fmt::Result {
-    for (i, item) in items.iter().enumerate() {
-        if i > 0 {
-            f.write_str(separator)?;
-        }
-        write!(f, "{item}")?;
-    }
-    Ok(())
-}
-
-impl std::fmt::Display for NumberValue {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}", self.lo)?;
-        if let Some(code) = self.insertion_code {
-            write!(f, "{code}")?;
-        }
-        if self.hi != self.lo {
-            write!(f, " to {}", self.hi)?;
-        }
-        Ok(())
-    }
-}
-
-fn text_field_name(field: TextField) -> &'static str {
-    spelling(Keyword::Text(field))
-}
-
-/// Canonical text: it parses back to the same expression (every operand of `and`, `or`, `not`,
-/// `within` and `same` in parentheses where it holds an operator).
-impl std::fmt::Display for Expr {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let grouped = |f: &mut std::fmt::Formatter<'_>, e: &Expr| match e {
-            Expr::And(_) | Expr::Or(_) | Expr::Within { .. } | Expr::Same(..) => write!(f, "({e})"),
-            _ => write!(f, "{e}"),
-        };
-        match self {
-            Expr::Word(word) => f.write_str(spelling(Keyword::Word(*word))),
-            Expr::Text(field, patterns) => {
-                write!(f, "{} ", text_field_name(*field))?;
-                write_list(f, patterns, " ")
-            }
-            Expr::Number(field, values) => {
-                write!(f, "{} ", spelling(Keyword::Number(*field)))?;
-                write_list(f, values, " ")
-            }
-            Expr::Compare(field, op, v) => {
-                write!(f, "{} {} {}", spelling(Keyword::Number(*field)), op.symbol(), v)
-            }
-            Expr::Residues(shorthand) => write!(f, "{shorthand}"),
-            Expr::Not(e) => {
-                f.write_str("not ")?;
-                grouped(f, e)
-            }
-            Expr::And(terms) | Expr::Or(terms) => {
-                let separator = if matches!(self, Expr::And(_)) { " and " } else { " or " };
-                for (i, term) in terms.iter().enumerate() {
-                    if i > 0 {
-                        f.write_str(separator)?;
-                    }
-                    grouped(f, term)?;
-                }
-                Ok(())
-            }
-            Expr::Within { distance, exclusive, of } => {
-                let word = if *exclusive { "exwithin" } else { "within" };
-                write!(f, "{word} {distance} of ")?;
-                grouped(f, of)
-            }
-            Expr::Same(key, of) => {
-                let key = match key {
-                    SameKey::Residue => "residue",
-                    SameKey::ResidueNumber => "resid",
-                    SameKey::Text(field) => text_field_name(*field),
-                };
-                write!(f, "same {key} as ")?;
-                grouped(f, of)
-            }
-        }
     }
 }
