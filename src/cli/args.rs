@@ -47,7 +47,7 @@ pub struct SceneArgs {
 }
 
 /// How the atoms look, headless: shading, colours, radii, overlays.
-#[derive(Args, Clone)]
+#[derive(Args, Clone, Debug)]
 pub struct StyleArgs {
     /// Shading of the atoms.
     #[arg(long, value_enum, default_value_t = Shading::Lit)]
@@ -94,7 +94,7 @@ pub struct StyleArgs {
 }
 
 /// How atoms and bonds are drawn: styles and sizes.
-#[derive(Args, Clone)]
+#[derive(Args, Clone, Debug)]
 pub struct RepresentationArgs {
     /// spheres | ball-and-stick | licorice | cartoon | hidden for every atom, or STYLE:SELECTION
     /// to restyle a selection in VMD's language (repeat it: `--style cartoon --style
@@ -133,7 +133,7 @@ impl RepresentationArgs {
 }
 
 /// Ambient occlusion, worked out per atom so that every depth-of-field mode shades it alike.
-#[derive(Args, Clone)]
+#[derive(Args, Clone, Debug)]
 pub struct OcclusionArgs {
     /// Per-atom ambient occlusion: crevices and pockets darkened by the atoms around them (on
     /// unless switched off; `compare` measures without it unless switched on).
@@ -148,7 +148,7 @@ pub struct OcclusionArgs {
 }
 
 /// A feature switched on or off on the command line.
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Switch {
     /// On.
     On,

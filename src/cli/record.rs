@@ -8,7 +8,7 @@ use super::args::{StyleArgs, check_samples};
 use super::io::load_molecule;
 use crate::headless::HeadlessRenderer;
 use crate::movie::record::{Progress, Sink};
-use crate::movie::shard::{self, Shard};
+use crate::movie::shard::{self, Movie, Shard};
 use crate::movie::{CameraPath, MovieMoment, MovieSamples, Script, Turntable};
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, Lens, LookAt};
 use crate::render::DofMode;
@@ -247,6 +247,38 @@ fn open_sink(args: &RecordArgs) -> Result<Sink, Box<dyn Error>> {
     Sink::open(&shard::frame_pattern(folder), args.width, args.height, args.fps)
 }
 
+/// A CRC-32 of what a movie shows: its camera path file's text and every option but where the
+/// frames go and which shard this is. Files are named by their file names, not their folders, so
+/// that a shard rendered again from another folder is still the same movie's.
+fn settings(args: &RecordArgs) -> u32 {
+    let mut hasher = crc32fast::Hasher::new();
+    if args.turntable.is_none() {
+        hasher.update(&std::fs::read(&args.input).unwrap_or_default());
+    }
+    let name = |p: &Option<PathBuf>| p.as_ref().and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned());
+    let described = format!(
+        "{:?} {:?} {:?} {} {} {} {:?} {:?} {:?} {:?} {} {:?} {:?} {:?} {} {:?}",
+        args.input.file_name(),
+        name(&args.structure),
+        name(&args.traj),
+        args.width,
+        args.height,
+        args.fps,
+        args.frames,
+        args.dof,
+        args.samples,
+        args.turntable,
+        args.seconds,
+        args.focus,
+        args.f_number,
+        args.aperture,
+        args.supersample,
+        args.style
+    );
+    hasher.update(described.as_bytes());
+    hasher.finalize()
+}
+
 /// Records the movie of `molecule` where one is handed over (the Python package's scenes),
 /// else of the structure file the arguments name; `watch` counts the frames and can stop it.
 pub fn run_with(args: RecordArgs, molecule: Option<Molecule>, watch: &Watch) -> Result<(), Box<dyn Error>> {
@@ -310,7 +342,8 @@ pub fn run_with(args: RecordArgs, molecule: Option<Molecule>, watch: &Watch) -> 
         Ok(()) => {
             sink.finish()?;
             if let Some(shard) = args.shard {
-                let movie = (total, args.width, args.height, args.fps);
+                let movie =
+                    Movie { total, width: args.width, height: args.height, fps: args.fps, settings: settings(&args) };
                 shard::write_manifest(Path::new(&args.output), shard, range.clone(), movie)?;
             }
         }

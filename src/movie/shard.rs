@@ -76,14 +76,10 @@ pub struct FrameFile {
     pub crc32: u32,
 }
 
-/// What a finished shard wrote.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Manifest {
-    /// K, from 1.
-    pub shard: usize,
-    /// N.
-    pub shards: usize,
-    /// The movie's frame count, all shards together.
+/// The movie a shard belongs to: what every shard of it shares.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Movie {
+    /// Its frame count, all shards together.
     pub total: usize,
     /// Frame size, pixels.
     pub width: u32,
@@ -91,6 +87,20 @@ pub struct Manifest {
     pub height: u32,
     /// Frames per second.
     pub fps: f32,
+    /// A CRC-32 of its settings (the camera path file and every option but where the frames
+    /// go), so that shards of two cuts of one path are told apart.
+    pub settings: u32,
+}
+
+/// What a finished shard wrote.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// K, from 1.
+    pub shard: usize,
+    /// N.
+    pub shards: usize,
+    /// The movie.
+    pub movie: Movie,
     /// Its frames, in order.
     pub frames: Vec<FrameFile>,
 }
@@ -111,12 +121,7 @@ fn fingerprint(path: &Path) -> std::io::Result<(u64, u32)> {
 
 /// Writes shard `shard`'s manifest into `folder` once its frames `frames` are there: to a
 /// temporary name, renamed, so that a manifest is only ever whole.
-pub fn write_manifest(
-    folder: &Path,
-    shard: Shard,
-    frames: Range<usize>,
-    (total, width, height, fps): (usize, u32, u32, f32),
-) -> Result<(), String> {
+pub fn write_manifest(folder: &Path, shard: Shard, frames: Range<usize>, movie: Movie) -> Result<(), String> {
     let frames = frames
         .map(|frame| {
             let path = folder.join(frame_name(frame));
@@ -124,7 +129,7 @@ pub fn write_manifest(
             Ok(FrameFile { frame, bytes, crc32 })
         })
         .collect::<Result<Vec<_>, String>>()?;
-    let manifest = Manifest { shard: shard.index, shards: shard.count, total, width, height, fps, frames };
+    let manifest = Manifest { shard: shard.index, shards: shard.count, movie, frames };
     let path = folder.join(shard.manifest_name());
     let partial = path.with_extension("json.partial");
     let text = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())?;
@@ -182,27 +187,23 @@ pub fn check(folder: &Path) -> Result<Checked, String> {
             folder.display()
         )
     })?;
-    let (n, total, width, height, fps) = (first.shards, first.total, first.width, first.height, first.fps);
-    if let Some(other) =
-        manifests.iter().find(|m| (m.shards, m.total, m.width, m.height, m.fps) != (n, total, width, height, fps))
-    {
+    let (n, movie) = (first.shards, first.movie);
+    if let Some(other) = manifests.iter().find(|m| (m.shards, m.movie) != (n, movie)) {
+        let describe = |m: &Manifest| {
+            let Movie { total, width, height, fps, settings } = m.movie;
+            format!(
+                "shard {} of {} is {total} frames of {width}x{height} at {fps} fps, settings {settings:08x}",
+                m.shard, m.shards
+            )
+        };
         return Err(format!(
-            "{}: shards of different movies: shard {} of {} is {} frames of {}x{} at {} fps, shard {} of {} is {} frames of {}x{} at {} fps",
+            "{}: shards of different movies: {}, {}: render each movie into a folder of its own",
             folder.display(),
-            first.shard,
-            n,
-            total,
-            width,
-            height,
-            fps,
-            other.shard,
-            other.shards,
-            other.total,
-            other.width,
-            other.height,
-            other.fps
+            describe(first),
+            describe(other)
         ));
     }
+    let Movie { total, width, height, fps, .. } = movie;
     manifests.sort_by_key(|m| m.shard);
     let missing: Vec<String> =
         (1..=n).filter(|k| manifests.binary_search_by_key(k, |m| m.shard).is_err()).map(|k| k.to_string()).collect();
@@ -280,7 +281,7 @@ mod tests {
         let folder = std::env::temp_dir().join(format!("molfocus-shards-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&folder);
         std::fs::create_dir_all(&folder).unwrap();
-        let movie = (5, 4, 2, 30.0);
+        let movie = Movie { total: 5, width: 4, height: 2, fps: 30.0, settings: 7 };
         for k in 1..=2 {
             let shard = Shard { index: k, count: 2 };
             let frames = shard.frames(5).unwrap();
@@ -295,6 +296,12 @@ mod tests {
         std::fs::write(folder.join(frame_name(3)), "fram").unwrap();
         let error = check(&folder).unwrap_err();
         assert!(error.contains("frame 3") && error.contains("4 bytes, it wrote 7"), "{error}");
+        // Shard 2 of another cut of the movie (same length, other settings).
+        std::fs::write(folder.join(frame_name(3)), "frame 3").unwrap();
+        let frames = Shard { index: 2, count: 2 }.frames(5).unwrap();
+        write_manifest(&folder, Shard { index: 2, count: 2 }, frames, Movie { settings: 8, ..movie }).unwrap();
+        let error = check(&folder).unwrap_err();
+        assert!(error.contains("shards of different movies") && error.contains("settings 00000008"), "{error}");
         forget_manifest(&folder, Shard { index: 2, count: 2 }).unwrap();
         let error = check(&folder).unwrap_err();
         assert!(error.contains("shard(s) 2 of 2 missing"), "{error}");
