@@ -340,3 +340,24 @@ def test_the_renderers_log_stays_out_unless_asked_for():
         mf.set_log_level("warn")
     with pytest.raises(ValueError, match="use error, warn"):
         mf.set_log_level("loud")
+
+
+def test_info_distance_is_mdanalysis_centroid_distance_in_every_frame():
+    import json
+
+    mda = pytest.importorskip("MDAnalysis")
+    first, second = "resid 141 and name CA", "resid 10 to 12 and not hydrogen"
+    universe = mda.Universe(str(PDB), str(DCD))
+    a, b = universe.select_atoms(first), universe.select_atoms("resid 10:12 and not name H*")
+    assert len(b) > 1, "a centroid of several atoms"
+    want = [float(np.linalg.norm(a.positions.astype(np.float64).mean(axis=0) - b.positions.astype(np.float64).mean(axis=0)))
+            for _ in universe.trajectory]
+    got = json.loads(cli("info", str(PDB), "--traj", str(DCD), "--distance", first, second, "--json").stdout)
+    assert got["frames"] == list(range(1, len(want) + 1)) and len(want) == 98
+    assert np.allclose(got["distance"], want, atol=0.01)
+    # The structure's own positions, without a trajectory.
+    universe = mda.Universe(str(PDB))
+    a, b = universe.select_atoms(first), universe.select_atoms("resid 10:12 and not name H*")
+    own = float(np.linalg.norm(a.positions.mean(axis=0) - b.positions.mean(axis=0)))
+    got = json.loads(cli("info", str(PDB), "--distance", first, second, "--json").stdout)
+    assert got["frames"] == [] and abs(got["distance"][0] - own) < 0.01

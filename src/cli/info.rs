@@ -3,14 +3,16 @@
 
 use super::io::{at_trajectory_frame, load_molecule};
 use crate::representation::cartoon;
+use crate::scene::Molecule;
 use crate::secondary::{SecondarySource, letters, secondary_structure};
 use crate::selection::{Selection, chain_label, words};
 use crate::structure::Structure;
 use clap::Args;
+use glam::{DVec3, Vec3};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::error::Error;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// `molfocus info`: a structure's contents, or a selection's atoms.
 #[derive(Args)]
@@ -26,6 +28,11 @@ pub struct InfoArgs {
     /// Count what this selection selects (VMD's language: `protein and name CA`).
     #[arg(long, value_name = "SEL")]
     select: Option<String>,
+    /// The distance between two selections' centres (of one atom each: the atoms'), Å; with
+    /// --traj, in every frame (the selections are taken on the structure, as MDAnalysis's
+    /// static selections are; their atoms are followed through the frames).
+    #[arg(long, num_args = 2, value_names = ["SEL1", "SEL2"])]
+    distance: Option<Vec<String>>,
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
@@ -169,9 +176,68 @@ fn thousands(n: usize) -> String {
 /// The letters a line of the summary holds, so that no line passes 80 columns.
 const SS_LINE: usize = 72;
 
+/// The distance between two selections' centres, per frame.
+#[derive(Serialize)]
+struct Distances {
+    /// Trajectory frames, from 1; none where the structure's own positions were measured.
+    frames: Vec<usize>,
+    /// Å, one a frame (one in all without a trajectory).
+    distance: Vec<f32>,
+}
+
+/// `--distance SEL1 SEL2`: the centres' distance at the structure's positions, or (with
+/// `--traj`) in every frame.
+fn distances(
+    molecule: &Molecule,
+    selections: &[String],
+    trajectory: Option<&Path>,
+) -> Result<Distances, Box<dyn Error>> {
+    let structure = &molecule.structure;
+    let atoms = selections
+        .iter()
+        .map(|text| {
+            let selection: Selection = text.parse().map_err(|e| format!("--distance: {e}"))?;
+            let atoms = selection.atoms(structure).map_err(|e| format!("--distance: {e}"))?;
+            Ok(atoms.indices().collect::<Vec<u32>>())
+        })
+        .collect::<Result<Vec<_>, Box<dyn Error>>>()?;
+    let measure = |positions: &[Vec3]| {
+        let centre =
+            |set: &[u32]| set.iter().map(|&i| positions[i as usize].as_dvec3()).sum::<DVec3>() / set.len() as f64;
+        centre(&atoms[0]).distance(centre(&atoms[1])) as f32
+    };
+    let Some(trajectory) = trajectory else {
+        let positions: Vec<Vec3> = structure.atoms.iter().map(|a| a.position).collect();
+        return Ok(Distances { frames: Vec::new(), distance: vec![measure(&positions)] });
+    };
+    let mut opened = molecule.open_trajectory(trajectory)?;
+    let mut positions = Vec::new();
+    let mut out = Distances { frames: Vec::new(), distance: Vec::new() };
+    for frame in 0..opened.source.frame_count() {
+        opened.source.read_frame(frame, &mut positions)?;
+        out.frames.push(frame + 1);
+        out.distance.push(measure(&positions));
+    }
+    Ok(out)
+}
+
 /// Prints the contents or the selection.
 pub fn run(args: InfoArgs) -> Result<(), Box<dyn Error>> {
     let mut molecule = load_molecule(Some(&args.file))?;
+    if let Some(selections) = &args.distance {
+        let measured = distances(&molecule, selections, args.traj.as_deref())?;
+        if args.json {
+            println!("{}", serde_json::to_string(&measured)?);
+        } else if measured.frames.is_empty() {
+            println!("distance {:?} to {:?}: {:.3} Å", selections[0], selections[1], measured.distance[0]);
+        } else {
+            println!("frame  distance {:?} to {:?}, Å", selections[0], selections[1]);
+            for (frame, d) in measured.frames.iter().zip(&measured.distance) {
+                println!("{frame:>5}  {d:.3}");
+            }
+        }
+        return Ok(());
+    }
     let frames = match &args.traj {
         Some(trajectory) => {
             Some(crate::trajectory::open(trajectory, molecule.structure.atoms.len())?.source.frame_count())

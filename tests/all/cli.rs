@@ -171,3 +171,18 @@ fn benchmarks_name_the_test_files_they_need() {
     );
     fails_with(&["bench", "readers", "--data", "/nonexistent"], &["/nonexistent/adk_open.pdb: not found"]);
 }
+
+/// `info --distance` names a selection that selects nothing, and takes exactly two.
+#[test]
+fn info_distance_names_what_it_cannot_measure() {
+    let pdb = data("adk_open.pdb");
+    let pdb = pdb.to_str().unwrap();
+    fails_with(
+        &["info", pdb, "--distance", "resname XYZ", "resid 10"],
+        &["--distance", "\"resname XYZ\" selects no atom"],
+    );
+    let out = molfocus(&["info", pdb, "--distance", "resid 10"]);
+    assert!(!out.status.success(), "one selection is not a distance");
+    let out = molfocus(&["info", pdb, "--distance", "resid 10 and name CA", "resid 10 and name CA"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains(": 0.000 Å"), "{}", String::from_utf8_lossy(&out.stdout));
+}
