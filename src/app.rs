@@ -246,7 +246,7 @@ fn open_requested_files(
         let loaded = load(&path).map_err(|e| e.to_string());
         match loaded.and_then(|m| m.with_pbc(&pbc.0)).map(|m| m.with_secondary(secondary.0)) {
             Ok(mut molecule) => {
-                molecule.warnings.extend(molecule.pbc_note());
+                molecule.warnings.extend(molecule.take_pbc_note());
                 for warning in &molecule.warnings {
                     warn!("{warning}");
                 }

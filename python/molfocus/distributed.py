@@ -72,9 +72,8 @@ def record(scene: Any, client: Any, source: str, argv: list, output: str, progre
         for k in range(1, shards + 1)
     }
     # Frames done of each shard: the most any try of it reported (a try on a worker that died
-    # starts again from zero), all of it once it is back.
+    # starts again from zero), all its frames once it is back.
     done = {k: 0 for k in futures.values()}
-    lengths = {k: (k * total // shards) - ((k - 1) * total // shards) for k in done}
     try:
         with progress_bar(progress, output) as report, tempfile.TemporaryDirectory(prefix="molfocus-parts-") as parts:
             pending = dict(futures)
@@ -82,11 +81,11 @@ def record(scene: Any, client: Any, source: str, argv: list, output: str, progre
                 for shard, count in queue.get(batch=True):
                     done[shard] = max(done[shard], count)
                 for future in [f for f in pending if f.done()]:
-                    shard = pending.pop(future)
-                    for file, data in future.result().items():
+                    shard, files = pending.pop(future), future.result()
+                    for file, data in files.items():
                         with open(os.path.join(parts, file), "wb") as f:
                             f.write(data)
-                    done[shard] = lengths[shard]
+                    done[shard] = sum(1 for file in files if file.endswith(".png"))
                 if report is not None:
                     report(sum(done.values()), total)
                 if pending:

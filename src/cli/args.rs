@@ -337,9 +337,7 @@ impl SceneArgs {
     /// `molecule` (a renderer kept between images, as the Python package keeps one).
     pub fn configure(&self, renderer: &mut HeadlessRenderer, molecule: Molecule) -> Result<(), Box<dyn Error>> {
         let molecule = molecule.with_pbc(&self.style.pbc)?.with_secondary(self.style.ss);
-        if let Some(note) = molecule.pbc_note() {
-            eprintln!("molfocus: warning: {note}");
-        }
+        super::io::report_pbc_note(&molecule);
         let look = self.look_at(&molecule.structure)?;
         let dof = self.lens.settings(&look, &molecule.structure)?;
         renderer.set_camera(&look)?;

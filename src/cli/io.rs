@@ -39,6 +39,14 @@ pub fn at_optional_frame(
     }
 }
 
+/// Prints what the periodic box has to say about `molecule` (once per molecule: a script's next
+/// image of it says nothing again).
+pub fn report_pbc_note(molecule: &Molecule) {
+    if let Some(note) = molecule.take_pbc_note() {
+        eprintln!("molfocus: warning: {note}");
+    }
+}
+
 /// Loads a structure file for a headless command, printing what the readers tolerated.
 pub fn load_molecule(path: Option<&Path>) -> Result<Molecule, Box<dyn Error>> {
     let (name, loaded) = match path {

@@ -84,9 +84,6 @@ pub struct RecordArgs {
     style: StyleArgs,
 }
 
-/// The error a stopped recording ends with (a script raises KeyboardInterrupt for it).
-pub const INTERRUPTED: &str = "interrupted";
-
 /// How a recording is watched and stopped from outside: frames done of how many, and a flag
 /// that stops it before the next frame (the command line's Ctrl-C; a script's KeyboardInterrupt).
 #[derive(Debug, Default)]
@@ -142,6 +139,7 @@ fn load_script(
         None => load_molecule(structure_file.as_deref())?,
     };
     let molecule = molecule.with_pbc(&args.style.pbc)?.with_secondary(args.style.ss);
+    super::io::report_pbc_note(&molecule);
     let own_models = (molecule.structure.model_count > 1
         && script_path.as_ref().is_some_and(CameraPath::plays_trajectory))
     .then(|| molecule.path.clone())
@@ -320,14 +318,14 @@ pub fn run_with(args: RecordArgs, molecule: Option<Molecule>, watch: &Watch) -> 
     let outcome = (|| -> Result<(), Box<dyn Error>> {
         for k in range.clone() {
             if watch.cancel.load(Ordering::SeqCst) {
-                return Err(INTERRUPTED.into());
+                return Err("interrupted".into());
             }
             renderer.set_movie_time(k as f32 / args.fps);
             let started = Instant::now();
             let capture = renderer.render().map_err(|e| format!("frame {k}: {e}"))?;
             render_time += started.elapsed();
             let started = Instant::now();
-            sink.write(k, &capture.to_image())?;
+            sink.write(k, &capture.into_image())?;
             encode_time += started.elapsed();
             watch.done.fetch_add(1, Ordering::SeqCst);
             match watch.quiet {
@@ -419,7 +417,7 @@ pub fn bench(molecule: crate::scene::Molecule, width: u32, height: u32, frames: 
         let capture = renderer.render()?;
         readback.push(t.elapsed());
         let t = Instant::now();
-        sink.write(k, &capture.to_image())?;
+        sink.write(k, &capture.into_image())?;
         encode.push(t.elapsed());
     }
     let t = Instant::now();

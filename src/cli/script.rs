@@ -66,7 +66,7 @@ impl ScriptScene {
     /// A scene of a structure handed over as columns.
     pub fn from_columns(name: &str, columns: &AtomColumns) -> Result<Self, Box<dyn Error>> {
         let structure = Arc::new(columns.structure()?);
-        Ok(Self::new(Molecule { structure, name: name.to_string(), warnings: Vec::new(), path: None, periodic: None }))
+        Ok(Self::new(Molecule::of_structure(name, structure)))
     }
 
     fn new(molecule: Molecule) -> Self {

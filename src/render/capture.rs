@@ -145,6 +145,11 @@ impl FrameCapture {
     pub fn to_image(&self) -> image::RgbaImage {
         image::RgbaImage::from_raw(self.width, self.height, self.rgba.clone()).expect("capture size matches its pixels")
     }
+
+    /// The frame as an image, its pixels moved rather than copied (a movie's every frame).
+    pub fn into_image(self) -> image::RgbaImage {
+        image::RgbaImage::from_raw(self.width, self.height, self.rgba).expect("capture size matches its pixels")
+    }
 }
 
 /// Render-world readback buffers of one capturing view.

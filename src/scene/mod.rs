@@ -24,6 +24,7 @@ use crate::trajectory::{Trajectory, TrajectoryError};
 use bevy::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The structure on screen and where it came from.
 #[derive(Resource, Clone)]
@@ -39,17 +40,26 @@ pub struct Molecule {
     /// How molecules crossing the periodic box are shown (`--pbc`): applied to the structure's
     /// own coordinates and to every trajectory frame opened over it.
     pub periodic: Option<Arc<Periodic>>,
+    /// Whether its periodic-box note was taken ([`Molecule::take_pbc_note`]); shared by its
+    /// clones, so that a molecule shown again (a script's next image) is not noted again.
+    pub pbc_noted: Arc<AtomicBool>,
 }
 
 impl Molecule {
     /// The structure as read, named for the user; no file (see [`Molecule::with_path`]).
     pub fn new(name: impl Into<String>, loaded: Loaded) -> Self {
+        Self { warnings: loaded.warnings, ..Self::of_structure(name, Arc::new(loaded.structure)) }
+    }
+
+    /// A structure built in memory (a script's columns), named for the user; no file.
+    pub fn of_structure(name: impl Into<String>, structure: Arc<Structure>) -> Self {
         Self {
-            structure: Arc::new(loaded.structure),
+            structure,
             name: name.into(),
-            warnings: loaded.warnings,
+            warnings: Vec::new(),
             path: None,
             periodic: None,
+            pbc_noted: Arc::default(),
         }
     }
 
@@ -69,7 +79,7 @@ impl Molecule {
 
     /// The same molecule with `mode` applied to its coordinates (in its own box) and to the
     /// frames of every trajectory opened over it ([`Molecule::open_trajectory`]). A structure
-    /// without a box keeps its coordinates ([`Molecule::pbc_note`] says so); its trajectories'
+    /// without a box keeps its coordinates ([`Molecule::take_pbc_note`] says so); its trajectories'
     /// frames are made whole in the boxes they state.
     /// Asking again for the mode a molecule is shown in changes nothing.
     pub fn with_pbc(self, mode: &PbcMode) -> Result<Self, String> {
@@ -88,11 +98,14 @@ impl Molecule {
         Ok(Self { structure: Arc::new(structure), periodic: Some(Arc::new(periodic)), ..self })
     }
 
-    /// What to tell the user about the periodic box, once, where there is something to tell:
-    /// that the file's coordinates cut molecules at the box and no `--pbc` mode makes them
-    /// whole (how many, and the option that does), or that `--pbc` was asked of a file that
-    /// states no box.
-    pub fn pbc_note(&self) -> Option<String> {
+    /// What to tell the user about the periodic box, where there is something to tell: that
+    /// the file's coordinates cut molecules at the box and no `--pbc` mode makes them whole (how
+    /// many, and the option that does), or that `--pbc` was asked of a file that states no box.
+    /// Worked out and told once per molecule: later calls (on it or its clones) return `None`.
+    pub fn take_pbc_note(&self) -> Option<String> {
+        if self.pbc_noted.swap(true, Ordering::Relaxed) {
+            return None;
+        }
         if let Some(periodic) = &self.periodic {
             return self.structure.cell.is_none().then(|| {
                 format!(

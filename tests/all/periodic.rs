@@ -136,6 +136,10 @@ fn a_cut_molecule_is_noted_once_and_a_box_less_file_says_it_has_no_box() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(run.status.success(), "{stderr}");
     assert_eq!(stderr.matches("cross the periodic box").count(), 1, "{stderr}");
+    // Told once per molecule: a script's next image of it (a clone) says nothing again.
+    let cut = molecule("adk_oplsaa.gro");
+    assert!(cut.take_pbc_note().is_some_and(|n| n.contains("1 molecule(s) cross the periodic box")));
+    assert_eq!(cut.clone().take_pbc_note(), None);
     assert!(stderr.contains("--pbc whole"), "{stderr}");
     let pdb = data("writers/cryo_em_cell.pdb");
     let run = molfocus(&[&["render", pdb.to_str().unwrap(), "--pbc", "whole"][..], &small].concat());
@@ -185,7 +189,7 @@ fn hostile_boxes_cost_bounded_work_and_stay_finite() {
             let shown = molecule.clone().with_pbc(mode).unwrap();
             assert!(shown.structure.atoms.iter().all(|a| a.position.is_finite()), "{what} --pbc {mode}");
         }
-        let _ = molecule.pbc_note();
+        let _ = molecule.take_pbc_note();
         assert!(start.elapsed() < std::time::Duration::from_secs(20), "{what}: {:?}", start.elapsed());
     }
 }
