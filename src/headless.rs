@@ -1,6 +1,9 @@
 //! Rendering without a window: the same scene and render plugins as the app, pumped frame by
 //! frame, every frame read back. `molfocus render`, `bench` and the tests use it.
 
+use crate::annotate::Annotations;
+use crate::annotate::overlay::{self, Palette};
+use crate::annotate::text::TextPainter;
 use crate::movie::MovieMoment;
 use crate::occlusion::OcclusionSettings;
 use crate::optics::{LookAt, OpticsError};
@@ -13,13 +16,15 @@ use crate::render::{
     WaitForGpuEachFrame,
 };
 use crate::representation::style::Representation;
+use crate::scene::annotations::camera_annotations;
 use crate::scene::{
     AmbientOcclusion, AtomPosition, AtomRevision, ColorScheme, Coloring, Highlight, Molecule, MoleculeEntities,
-    MoleculeStyle,
+    MoleculeStyle, SceneAnnotations,
 };
 use crate::trajectory::{FrameStream, Trajectory, TrajectoryError};
 use bevy::app::{PluginGroupBuilder, PluginsState};
 use bevy::camera::RenderTarget;
+use bevy::ecs::system::RunSystemOnce;
 use bevy::log::LogPlugin;
 use bevy::prelude::*;
 use bevy::render::pipelined_rendering::PipelinedRenderingPlugin;
@@ -27,6 +32,7 @@ use bevy::render::render_resource::TextureFormat;
 use bevy::render::{RenderApp, RenderPlugin};
 use bevy::window::ExitCondition;
 use bevy::winit::WinitPlugin;
+use image::RgbaImage;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 use std::sync::mpsc::{Receiver, channel};
@@ -419,7 +425,31 @@ impl HeadlessRenderer {
             frame.depth = downsample_depth(&frame.depth, w, h, factor);
             (frame.width, frame.height) = (w, h);
         }
+        self.draw_annotations(&mut frame);
         Ok(frame)
+    }
+
+    /// Labels and distances to draw over every image from now on (none: the image as drawn).
+    pub fn set_annotations(&mut self, annotations: Annotations) {
+        self.app.world_mut().resource_mut::<SceneAnnotations>().0 = annotations;
+    }
+
+    /// Draws the labels and distances over a finished frame, where there are any.
+    fn draw_annotations(&mut self, frame: &mut FrameCapture) {
+        if self.app.world().resource::<SceneAnnotations>().0.is_empty() {
+            return;
+        }
+        let size = Vec2::new(frame.width as f32, frame.height as f32);
+        let world = self.app.world_mut();
+        let Ok((labels, lines)) = world.run_system_once_with(camera_annotations, (self.camera, size)) else { return };
+        let background = world.get::<Camera>(self.camera).map_or([0; 3], |c| match c.clear_color {
+            ClearColorConfig::Custom(color) => color.to_srgba().to_u8_array_no_alpha(),
+            _ => [0; 3],
+        });
+        let mut image = RgbaImage::from_raw(frame.width, frame.height, std::mem::take(&mut frame.rgba))
+            .expect("capture size matches its pixels");
+        overlay::draw(&mut image, &TextPainter::default(), &labels, &lines, Palette::for_background(background));
+        frame.rgba = image.into_raw();
     }
 
     /// The reference's lens samples of the image being drawn: (per update, all), where it draws.

@@ -5,6 +5,7 @@
 //! with its own impostor pass ([`render`]). The window app ([`app`]) and the headless
 //! renderer ([`headless`]) compose the same plugins.
 
+pub mod annotate;
 pub mod app;
 pub mod cli;
 pub mod compression;

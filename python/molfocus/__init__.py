@@ -103,8 +103,13 @@ def _options(known: Iterable[str], what: str, **options: Any) -> list:
             continue
         values = value if isinstance(value, list) else [value]
         for v in values:
-            argv += ["--" + flag, _text(v)]
+            argv += ["--" + flag, *(map(_text, v) if isinstance(v, _Values) else [_text(v)])]
     return argv
+
+
+class _Values(tuple):
+    """An option's several values after one flag (``--distance SEL1 SEL2``), where a plain
+    tuple is one comma-separated value (``--eye X,Y,Z``)."""
 
 
 def _point(value: Any, name: str) -> tuple:
@@ -166,6 +171,8 @@ class Scene:
         # Absolute, so that Dask workers started elsewhere read the same file.
         self._trajectory = None if trajectory is None else os.path.abspath(os.fspath(trajectory))
         self._styles: list = []
+        self._labels: list = []
+        self._distances: list = []
         self._options: dict = {}
         self._moved = False
 
@@ -290,6 +297,24 @@ class Scene:
         self._styles.append(text)
         return self
 
+    def label(self, selection: str, fmt: Optional[str] = None) -> "Scene":
+        """Labels the residues of a selection (VMD's language), as ``--label SEL[:FORMAT]``
+        does: ``{resname}{resid}`` at each CA by default; ``fmt`` may name ``{resname}``,
+        ``{resid}``, ``{chain}``, ``{name}``, ``{index}``, ``{element}`` (the last three label
+        each atom) beside free text. Labels are drawn crisp over every image and movie frame,
+        following the atoms; ``label_occluded=True`` shows those the molecule hides. A
+        selection that does not parse or an unknown field raises here."""
+        text = selection if fmt is None else f"{selection}:{fmt}"
+        _molfocus.check_label(text)
+        self._labels.append(text)
+        return self
+
+    def distance(self, first: str, second: str) -> "Scene":
+        """Draws the distance between two selections' centres (one atom each: the atoms') as a
+        dashed line captioned with its length in Å, as ``--distance SEL1 SEL2`` does."""
+        self._distances.append(_Values((first, second)))
+        return self
+
     def close(self) -> None:
         """Lets the scene's renderer, Vulkan device and thread go; later calls raise
         ``RuntimeError``. ``with mf.Scene(path) as scene:`` closes it at the block's end."""
@@ -308,6 +333,8 @@ class Scene:
             parts.append(f"trajectory={os.path.basename(self._trajectory)!r}")
         if self._styles:
             parts.append(f"styles={self._styles!r}")
+        if self._labels:
+            parts.append(f"labels={self._labels!r}")
         eye, target = self._options.get("eye"), self._options.get("target")
         parts.append("camera=framed" if eye is None and target is None else f"camera=(eye={eye}, target={target})")
         parts += [f"{k}={v!r}" for k, v in self._options.items() if k not in ("eye", "target", "up", "fov") and v is not None]
@@ -350,6 +377,10 @@ class Scene:
         scene = {k: v for k, v in self._options.items() if k.replace("_", "-") in known and k not in skip}
         if self._styles:
             scene["style"] = list(self._styles)
+        if self._labels:
+            scene["label"] = list(self._labels)
+        if self._distances:
+            scene["distance"] = list(self._distances)
         return _options(known, what, **{**scene, **options})
 
     def _render_argv(self, width: int, height: int, options: dict) -> list:

@@ -364,6 +364,13 @@ fn check_style(text: &str) -> PyResult<()> {
     script::check_style(text).map_err(PyValueError::new_err)
 }
 
+/// Checks a `--label SEL[:FORMAT]` as the command line reads it (the selection's syntax, the
+/// format's fields).
+#[pyfunction]
+fn check_label(text: &str) -> PyResult<()> {
+    script::check_label(text).map_err(PyValueError::new_err)
+}
+
 /// How much of the renderer's log (Bevy, wgpu) reaches stderr: `error`, `warn`, `info`,
 /// `debug` or `trace`, for the scenes of this process; before its first scene.
 #[pyfunction]
@@ -383,6 +390,7 @@ fn _molfocus(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<NativeScene>()?;
     module.add_function(wrap_pyfunction!(join, module)?)?;
     module.add_function(wrap_pyfunction!(check_style, module)?)?;
+    module.add_function(wrap_pyfunction!(check_label, module)?)?;
     module.add_function(wrap_pyfunction!(set_log_level, module)?)?;
     module.add_function(wrap_pyfunction!(png, module)?)?;
     module.add_function(wrap_pyfunction!(render_options, module)?)?;

@@ -315,6 +315,24 @@ def test_a_bad_style_raises_where_it_is_given():
     assert "licorice" not in repr(scene), "a refused style is not kept"
 
 
+def test_labels_and_distances_draw_what_the_command_line_draws(tmp_path):
+    scene = standard_scene(mf.Scene(PDB)).label("resid 25 120", "{resname}{resid}").label("resid 60")
+    scene.distance("resid 30 and name CA", "resid 160 and name CA")
+    assert "labels=['resid 25 120:{resname}{resid}', 'resid 60']" in repr(scene)
+    out = tmp_path / "labelled.png"
+    scene.save(out, *SIZE, progress=False, dof="off")
+    want = cli_png(tmp_path, "cli", "--dof", "off", "--label", "resid 25 120:{resname}{resid}", "--label", "resid 60",
+                   "--distance", "resid 30 and name CA", "resid 160 and name CA")
+    assert out.read_bytes() == want
+    plain = standard_scene(mf.Scene(PDB)).render(*SIZE, dof="off")
+    labelled = scene.render(*SIZE, dof="off", label_occluded=True)
+    assert (np.asarray(plain) != np.asarray(labelled)).any(axis=2).sum() > 200
+    with pytest.raises(ValueError, match="unknown label field"):
+        scene.label("resid 25", "{resnum}")
+    with pytest.raises(ValueError, match="resid 25 andd"):
+        scene.label("resid 25 andd")
+
+
 def test_the_stubs_and_the_native_module_name_the_same_things():
     import ast
     import importlib.resources

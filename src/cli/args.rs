@@ -1,6 +1,7 @@
 //! The options the headless commands share: image, camera, look, lens, ambient occlusion, and
 //! how their values are parsed. Errors name the option.
 
+use crate::annotate::{Annotations, DistanceSpec, LabelSpec};
 use crate::headless::HeadlessRenderer;
 use crate::occlusion::{OcclusionSettings, OcclusionSettingsError};
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt, OpticsError};
@@ -91,6 +92,19 @@ pub struct StyleArgs {
     /// Ambient occlusion.
     #[command(flatten)]
     pub occlusion: OcclusionArgs,
+    /// Label a selection's residues (repeat it): `SELECTION[:FORMAT]`, the format after the
+    /// last colon, `{resname}{resid}` by default; fields `{resname}` `{resid}` `{chain}`
+    /// `{name}` `{index}` `{element}` and free text (`{name}` or `{index}` labels each atom).
+    /// A label sits beside its residue's CA, drawn crisp over the image.
+    #[arg(long, value_name = "SEL[:FORMAT]")]
+    pub label: Vec<String>,
+    /// Show the labels whose anchor the molecule hides too.
+    #[arg(long)]
+    pub label_occluded: bool,
+    /// Draw the distance between two selections' centres (each one atom, or the centroid of
+    /// several) as a dashed line with its length in Å; repeat it for more.
+    #[arg(long, num_args = 2, value_names = ["SEL1", "SEL2"], action = clap::ArgAction::Append)]
+    pub distance: Vec<String>,
 }
 
 /// How atoms and bonds are drawn: styles and sizes.
@@ -181,7 +195,35 @@ impl StyleArgs {
     pub fn validate(&self) -> Result<(), Box<dyn Error>> {
         self.representation.representation()?;
         self.occlusion.settings(self.measuring)?;
+        self.label_specs()?;
+        self.distance_specs()?;
         Ok(())
+    }
+
+    fn label_specs(&self) -> Result<Vec<LabelSpec>, Box<dyn Error>> {
+        let parse = |t: &String| LabelSpec::parse(t).map_err(|e| format!("--label {t:?}: {e}").into());
+        self.label.iter().map(parse).collect()
+    }
+
+    fn distance_specs(&self) -> Result<Vec<DistanceSpec>, Box<dyn Error>> {
+        let parse = |p: &[String]| DistanceSpec::parse(&p[0], &p[1]).map_err(|e| format!("--distance: {e}").into());
+        self.distance.chunks(2).map(parse).collect()
+    }
+
+    /// The labels and distances these ask for on `structure`; a label selection that names no
+    /// atom labels nothing, with a warning.
+    pub fn annotations(&self, structure: &Structure) -> Result<Annotations, Box<dyn Error>> {
+        let mut labels = Vec::new();
+        for (spec, text) in self.label_specs()?.iter().zip(&self.label) {
+            let found = spec.labels(structure);
+            if found.is_empty() {
+                eprintln!("molfocus: warning: --label {text:?} names no atom: nothing labelled");
+            }
+            labels.extend(found);
+        }
+        let distances = self.distance_specs()?.iter().map(|d| d.resolve(structure)).collect::<Result<_, _>>();
+        let distances = distances.map_err(|e| format!("--distance: {e}"))?;
+        Ok(Annotations { labels, distances, show_occluded: self.label_occluded })
     }
 
     /// Applies these to a renderer about to show `structure`: where no `--style` is given, the
@@ -207,6 +249,7 @@ impl StyleArgs {
             let atoms = selection.atoms(structure).map_err(|e| format!("--highlight: {e}"))?;
             renderer.set_highlight(atoms.indices().collect());
         }
+        renderer.set_annotations(self.annotations(structure)?);
         Ok(())
     }
 }

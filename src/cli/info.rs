@@ -2,13 +2,14 @@
 //! frames), or what a selection selects in it, as text or JSON for scripts.
 
 use super::io::{at_trajectory_frame, load_molecule};
+use crate::annotate::DistanceSpec;
 use crate::representation::cartoon;
 use crate::scene::Molecule;
 use crate::secondary::{SecondarySource, letters, secondary_structure};
 use crate::selection::{Selection, chain_label, words};
 use crate::structure::Structure;
 use clap::Args;
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::error::Error;
@@ -193,19 +194,9 @@ fn distances(
     trajectory: Option<&Path>,
 ) -> Result<Distances, Box<dyn Error>> {
     let structure = &molecule.structure;
-    let atoms = selections
-        .iter()
-        .map(|text| {
-            let selection: Selection = text.parse().map_err(|e| format!("--distance: {e}"))?;
-            let atoms = selection.atoms(structure).map_err(|e| format!("--distance: {e}"))?;
-            Ok(atoms.indices().collect::<Vec<u32>>())
-        })
-        .collect::<Result<Vec<_>, Box<dyn Error>>>()?;
-    let measure = |positions: &[Vec3]| {
-        let centre =
-            |set: &[u32]| set.iter().map(|&i| positions[i as usize].as_dvec3()).sum::<DVec3>() / set.len() as f64;
-        centre(&atoms[0]).distance(centre(&atoms[1])) as f32
-    };
+    let spec = DistanceSpec::parse(&selections[0], &selections[1]).map_err(|e| format!("--distance: {e}"))?;
+    let distance = spec.resolve(structure).map_err(|e| format!("--distance: {e}"))?;
+    let measure = |positions: &[Vec3]| distance.length(|i| positions[i as usize]) as f32;
     let Some(trajectory) = trajectory else {
         let positions: Vec<Vec3> = structure.atoms.iter().map(|a| a.position).collect();
         return Ok(Distances { frames: Vec::new(), distance: vec![measure(&positions)] });

@@ -238,6 +238,12 @@ pub fn check_style(text: &str) -> Result<(), String> {
     crate::representation::style::Representation::default().add(text).map_err(|e| format!("--style {e}"))
 }
 
+/// Checks a `--label SEL[:FORMAT]` as the command line reads it (the selection's syntax, the
+/// format's fields).
+pub fn check_label(text: &str) -> Result<(), String> {
+    crate::annotate::LabelSpec::parse(text).map(|_| ()).map_err(|e| format!("--label {text:?}: {e}"))
+}
+
 /// `molfocus join FOLDER -o OUTPUT`, for a script that gathered a movie's shards there.
 pub fn join(folder: &Path, output: &str) -> Result<(), Box<dyn Error>> {
     super::join::write_movie(&super::join::JoinArgs { folder: folder.to_path_buf(), output: output.to_string() })?;

@@ -6,7 +6,7 @@ pub mod picking;
 
 pub use commands::{MOUSE_CONTROLS, SHORTCUTS, ViewerCommand};
 pub use orbit::{OrbitCamera, OrbitPlugin};
-pub use picking::{HoveredAtom, nearest_hit};
+pub use picking::HoveredAtom;
 
 use bevy::prelude::*;
 

@@ -1,110 +1,16 @@
-//! Exact ray-sphere, ray-cylinder and ray-ribbon picking against the atoms, bonds and cartoon
-//! as drawn, the nearest hit winning, no mesh colliders; a bond picks the atom of the half it
-//! was hit on, the cartoon the trace atom (CA, P) of the residue it was hit on. The atom under
+//! Picking by the scene's exact ray cast ([`PickTargets`]: the atoms, bonds and cartoon as
+//! drawn, the nearest hit winning, no mesh colliders). The atom under
 //! the cursor is the hovered atom (the panel shows its tooltip); a click selects its residue,
 //! shift + click adds or removes one, a click on the background clears the selection, and
 //! ctrl + click puts the focal plane on the atom's surface by hand.
 
 use crate::focus::{Autofocus, SelectedAtoms};
 use crate::render::DepthOfFieldSettings;
-use crate::representation::cartoon::RibbonSection;
-use crate::scene::{
-    AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds, Molecule, MoleculeEntities,
-};
+use crate::scene::ray_cast::PickTargets;
+use crate::scene::{AtomRevision, Molecule};
 use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_egui::input::EguiWantsInput;
-
-/// The nearest sphere the ray (origin, unit direction) enters in front of its origin, as its
-/// key and the distance along the ray.
-pub fn nearest_hit<K>(origin: Vec3, dir: Vec3, spheres: impl Iterator<Item = (K, Vec3, f32)>) -> Option<(K, f32)> {
-    spheres
-        .filter_map(|(key, centre, radius)| {
-            let oc = centre - origin;
-            let t = oc.dot(dir);
-            let closest2 = oc.length_squared() - t * t;
-            let half = (radius * radius - closest2).sqrt();
-            // A hidden atom (radius 0) is not there to pick.
-            (radius > 0.0 && closest2 <= radius * radius && t + half > 0.0)
-                .then_some((key, if t - half > 0.0 { t - half } else { t + half }))
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-}
-
-/// Where the ray (origin, unit direction) enters the cylinder of `radius` around the segment
-/// a-b, in front of its origin: the distance along the ray and the axial fraction there (0 at
-/// a, 1 at b). The flat ends are not surfaces (the atoms' spheres cover them). The ray's
-/// closest approach to the axis (the common perpendicular of the two lines) as in
-/// shaders/cylinder.wgsl `ray_axis_approach`.
-pub fn cylinder_hit(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, radius: f32) -> Option<(f32, f32)> {
-    let (length, axis) = ((b - a).length(), (b - a).normalize_or_zero());
-    let a = a - origin;
-    let e = dir.dot(axis);
-    let sin2 = (1.0 - e * e).max(1e-12);
-    let (da, ua) = (dir.dot(a), axis.dot(a));
-    let (t, s) = ((da - e * ua) / sin2, (e * da - ua) / sin2);
-    let distance = (dir * t - (a + axis * s)).length();
-    if length <= 0.0 || distance > radius {
-        return None;
-    }
-    let offset = ((radius * radius - distance * distance) / sin2).sqrt();
-    // The entry, or from inside the cylinder its exit.
-    let t = if t - offset > 0.0 { t - offset } else { t + offset };
-    let along = (dir * t - a).dot(axis);
-    (t > 0.0 && (0.0..=length).contains(&along)).then_some((t, along / length))
-}
-
-/// Where the ray (origin, unit direction) enters the ribbon segment a-b of half-widths `radii`
-/// at its ends with `section`, in front of its origin: the distance along the ray and the axial
-/// fraction there (below 0 or past 1 on its ends). As shaders/ribbon.wgsl `ribbon_entry` finds
-/// it: for the ray stretched by 1/s along the thin axis and the axis (at the same t), the
-/// nearest entry into the rounded cone of the ends' spheres (Quilez), an arrow head's base cut
-/// flat.
-pub fn ribbon_hit(
-    origin: Vec3,
-    dir: Vec3,
-    a: Vec3,
-    b: Vec3,
-    radii: [f32; 2],
-    section: RibbonSection,
-) -> Option<(f32, f32)> {
-    let (length, axis) = ((b - a).length(), (b - a).normalize_or_zero());
-    if length <= 0.0 {
-        return None;
-    }
-    let normal = (section.normal - axis * section.normal.dot(axis)).normalize_or_zero();
-    let k = 1.0 / section.thinness - 1.0;
-    let stretch = |v: Vec3| v + (normal * v.dot(normal) + axis * v.dot(axis)) * k;
-    let t0 = (a - origin).dot(dir);
-    let o = stretch(origin + dir * t0 - a);
-    let stretched = stretch(dir);
-    let (scale, d) = (stretched.length(), stretched.normalize_or_zero());
-    let ba = axis * (length / section.thinness);
-    let ob = o - ba;
-    let [ra, rb] = radii;
-    let rr = ra - rb;
-    let (m0, m1, m2, m3) = (ba.dot(ba), ba.dot(o), ba.dot(d), d.dot(o));
-    let (m5, m6, m7) = (o.dot(o), ob.dot(d), ob.dot(ob));
-    let d2 = m0 - rr * rr;
-    let (k2, k1) = (d2 - m2 * m2, d2 * m3 - m1 * m2 + m2 * rr * ra);
-    let k0 = d2 * m5 - m1 * m1 + m1 * rr * ra * 2.0 - m0 * ra * ra;
-    let h = k1 * k1 - k0 * k2;
-    let body = (h >= 0.0 && k2 > 1e-12 * m0)
-        .then(|| (-h.sqrt() - k1) / k2)
-        .filter(|u| (0.0..d2).contains(&(m1 - ra * rr + u * m2)));
-    let h1 = m3 * m3 - m5 + ra * ra;
-    let cap_a = (h1 >= 0.0).then(|| -m3 - h1.sqrt()).filter(|u| !section.flat_start || (o + d * *u).dot(axis) >= 0.0);
-    let h2 = m6 * m6 - m7 + rb * rb;
-    let cap_b = (h2 >= 0.0).then(|| -m6 - h2.sqrt());
-    let face = section.flat_start.then(|| {
-        let e = d.dot(axis);
-        -o.dot(axis) / if e.abs() > 1e-6 { e } else { 1e-6 }
-    });
-    let face = face.filter(|u| (o + d * *u).length_squared() <= ra * ra);
-    let u = [body, cap_a, cap_b, face].into_iter().flatten().min_by(f32::total_cmp)?;
-    let world = t0 + u / scale;
-    (world > 0.0).then(|| (world, (origin + dir * world - a).dot(axis) / length))
-}
 
 /// The atom under the cursor (structure index), if any.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
@@ -112,54 +18,6 @@ pub struct HoveredAtom(pub Option<u32>);
 
 /// Pixels the mouse may move between press and release for the release to count as a click.
 const CLICK_SLOP: f32 = 4.0;
-
-type AtomSpheres<'w, 's> = Query<'w, 's, (&'static AtomIndex, &'static AtomPosition, &'static AtomRadius)>;
-
-/// The atoms, the bonds drawn between them and the cartoon, as picking sees them.
-#[derive(bevy::ecs::system::SystemParam)]
-pub struct PickTargets<'w, 's> {
-    atoms: AtomSpheres<'w, 's>,
-    bonds: Res<'w, DrawnBonds>,
-    cartoon: Res<'w, CartoonShape>,
-    entities: Res<'w, MoleculeEntities>,
-}
-
-impl PickTargets<'_, '_> {
-    /// The atom the pixel's ray hits first through this camera (on its sphere, or on its half
-    /// of a bond), and the hit point.
-    fn atom_at(&self, camera: &Camera, transform: &GlobalTransform, pixel: Vec2) -> Option<(u32, Vec3)> {
-        let ray = camera.viewport_to_world(transform, pixel).ok()?;
-        let (origin, dir) = (ray.origin, *ray.direction);
-        let nodes = &self.cartoon.cartoon.nodes;
-        let spheres = self.atoms.iter().map(|(i, p, r)| (i.0, p.0, r.0));
-        let sphere = nearest_hit(origin, dir, spheres.chain(nodes.iter().map(|n| (n.atom, n.position, n.radius))));
-        // Primitive `k` past the atoms is cartoon node `k - atoms`, as the GPU numbers them.
-        let atoms = self.entities.atoms.len();
-        // A bond's end: its atom (a node's residue's), position and, for a node, half-width.
-        let end = |i: u32| -> Option<(u32, Vec3, f32)> {
-            match (i as usize).checked_sub(atoms) {
-                Some(k) => nodes.get(k).map(|n| (n.atom, n.position, n.section.half_width)),
-                None => Some((i, self.atoms.get(*self.entities.atoms.get(i as usize)?).ok()?.1.0, 0.0)),
-            }
-        };
-        let bond = self
-            .bonds
-            .0
-            .iter()
-            .chain(&self.cartoon.bonds)
-            .filter_map(|bond| {
-                let [(a, pa, ra), (b, pb, rb)] = [end(bond.atoms[0])?, end(bond.atoms[1])?];
-                let (t, along) = match RibbonSection::unpack(bond.ribbon) {
-                    Some(section) => ribbon_hit(origin, dir, pa, pb, [ra, rb], section)?,
-                    None => cylinder_hit(origin, dir, pa, pb, bond.radius)?,
-                };
-                Some((if along < 0.5 { a } else { b }, t))
-            })
-            .min_by(|x, y| x.1.total_cmp(&y.1));
-        let (atom, t) = sphere.into_iter().chain(bond).min_by(|x, y| x.1.total_cmp(&y.1))?;
-        Some((atom, origin + dir * t))
-    }
-}
 
 fn cursor_over_scene(
     windows: &Query<&Window, With<PrimaryWindow>>,
@@ -250,75 +108,5 @@ pub fn pick_on_click(
         }
         None if !shift && !ctrl && !selected.residues.is_empty() => *selected = SelectedAtoms::default(),
         None => {}
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_front_atom_wins() {
-        let spheres = [
-            ('a', Vec3::new(0.0, 0.0, -20.0), 1.5),
-            ('b', Vec3::new(0.2, 0.0, -10.0), 1.5),
-            ('c', Vec3::new(5.0, 0.0, -5.0), 1.0),
-        ];
-        let (key, t) = nearest_hit(Vec3::ZERO, Vec3::NEG_Z, spheres.into_iter()).unwrap();
-        assert_eq!(key, 'b');
-        assert!((t - (10.0 - (1.5f32 * 1.5 - 0.04).sqrt())).abs() < 1e-4);
-        assert!(nearest_hit(Vec3::ZERO, Vec3::Z, spheres.into_iter()).is_none(), "behind the eye");
-        assert!(nearest_hit(Vec3::ZERO, Vec3::X, spheres.into_iter()).is_none());
-        // From inside a sphere, its far wall is what the ray meets.
-        let (key, t) = nearest_hit(Vec3::new(0.0, 0.0, -20.0), Vec3::NEG_Z, spheres.into_iter()).unwrap();
-        assert_eq!((key, t), ('a', 1.5));
-    }
-
-    #[test]
-    fn a_ray_meets_a_bond_on_its_side_and_not_past_its_ends() {
-        // A bond along x at depth 10, radius 0.5; rays from the origin.
-        let (a, b) = (Vec3::new(-1.0, 0.0, -10.0), Vec3::new(3.0, 0.0, -10.0));
-        let (t, along) = cylinder_hit(Vec3::ZERO, Vec3::NEG_Z, a, b, 0.5).unwrap();
-        assert!((t - 9.5).abs() < 1e-5 && (along - 0.25).abs() < 1e-6, "{t} {along}");
-        // Tilted rays: the entry lies on the surface, 0.5 from the axis.
-        for dir in [Vec3::new(0.2, 0.03, -1.0), Vec3::new(-0.05, -0.04, -1.0)] {
-            let dir = dir.normalize();
-            let (t, along) = cylinder_hit(Vec3::ZERO, dir, a, b, 0.5).unwrap();
-            let p = dir * t;
-            let on_axis = a + (b - a) * along;
-            assert!(((p - on_axis).length() - 0.5).abs() < 1e-4 && (p - on_axis).dot(b - a).abs() < 1e-4);
-        }
-        assert!(cylinder_hit(Vec3::ZERO, Vec3::new(0.5, 0.0, -1.0).normalize(), a, b, 0.5).is_none(), "past b");
-        assert!(cylinder_hit(Vec3::ZERO, Vec3::new(0.0, 0.07, -1.0).normalize(), a, b, 0.5).is_none(), "above it");
-        assert!(cylinder_hit(Vec3::ZERO, Vec3::Z, a, b, 0.5).is_none(), "behind the eye");
-    }
-
-    #[test]
-    fn a_ray_meets_a_ribbon_on_its_faces_edges_ends_and_arrow_base() {
-        // A ribbon along x from 0 to 4, 2 Å wide across y, 0.4 Å thick along z.
-        let (a, b) = (Vec3::ZERO, Vec3::new(4.0, 0.0, 0.0));
-        let flat = |flat_start| RibbonSection { normal: Vec3::Z, thinness: 0.2, flat_start, joins: [false; 2] };
-        let hit = |origin: Vec3, dir: Vec3, radii, flat_start| {
-            ribbon_hit(origin, dir.normalize(), a, b, radii, flat(flat_start))
-        };
-        let (t, along) = hit(Vec3::new(1.0, 0.5, 10.0), Vec3::NEG_Z, [1.0, 1.0], false).unwrap();
-        // The face at x = 1, y = 0.5: the ellipse's half-thickness 0.2 sqrt(1 - 0.25).
-        assert!((t - (10.0 - 0.2 * 0.75f32.sqrt())).abs() < 1e-4 && (along - 0.25).abs() < 1e-5, "{t} {along}");
-        // Edge-on, from +y: the edge at y = 1; past the width, nothing.
-        let (t, _) = hit(Vec3::new(2.0, 10.0, 0.0), Vec3::NEG_Y, [1.0, 1.0], false).unwrap();
-        assert!((t - 9.0).abs() < 1e-4, "{t}");
-        assert!(hit(Vec3::new(2.0, 1.05, 10.0), Vec3::NEG_Z, [1.0, 1.0], false).is_none());
-        assert!(hit(Vec3::new(2.0, 0.0, 10.0), Vec3::Z, [1.0, 1.0], false).is_none(), "behind the origin");
-        // End-on: a half ellipsoid reaching the half-thickness past the end, or a flat face.
-        let (t, along) = hit(Vec3::new(-10.0, 0.0, 0.0), Vec3::X, [1.0, 1.0], false).unwrap();
-        assert!((t - 9.8).abs() < 1e-4 && along < 0.0, "{t} {along}");
-        let (t, _) = hit(Vec3::new(-10.0, 0.3, 0.05), Vec3::X, [1.0, 1.0], true).unwrap();
-        assert!((t - 10.0).abs() < 1e-4, "the flat base at x = 0: {t}");
-        // An arrow head tapering from 1.8 to 0.25: at its middle it is 1.025 wide each side.
-        let arrow = [1.8, 0.25];
-        assert!(hit(Vec3::new(2.0, 1.0, 10.0), Vec3::NEG_Z, arrow, true).is_some());
-        assert!(hit(Vec3::new(2.0, 1.06, 10.0), Vec3::NEG_Z, arrow, true).is_none());
-        assert!(hit(Vec3::new(0.5, 1.5, 10.0), Vec3::NEG_Z, arrow, true).is_some());
-        assert!(hit(Vec3::new(-0.01, 1.0, 10.0), Vec3::NEG_Z, arrow, true).is_none(), "before the base");
     }
 }

@@ -70,6 +70,11 @@ pub struct Keyframe {
     /// command line's before the first that sets one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub style: Option<Vec<String>>,
+    /// Labels from this keyframe on, as `--label` takes them (`["resname XK2:{resname}",
+    /// "A:25"]`, `[]` for none). Default: the previous keyframe's (the command line's before
+    /// the first that sets them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<Vec<String>>,
     /// How the segment from this keyframe to the next moves.
     #[serde(default)]
     pub easing: Easing,
@@ -119,6 +124,8 @@ pub struct Shot {
     pub frame: Option<f32>,
     /// The styles from the last keyframe that set them (`--style` texts), if any did.
     pub style: Option<Vec<String>>,
+    /// The labels from the last keyframe that set them (`--label` texts), if any did.
+    pub label: Option<Vec<String>>,
 }
 
 fn ron_options() -> ron::Options {
@@ -196,6 +203,9 @@ impl CameraPath {
                 crate::representation::style::Representation::default()
                     .add(text)
                     .map_err(|e| at(format!("style {e}")))?;
+            }
+            for text in key.label.iter().flatten() {
+                crate::annotate::LabelSpec::parse(text).map_err(|e| at(format!("label {text:?}: {e}")))?;
             }
             if let Some(f) = key.frame.filter(|f| !(f.is_finite() && *f >= 1.0)) {
                 return Err(at(format!("frame {f} must be 1 or more")));
@@ -279,7 +289,8 @@ impl CameraPath {
             mode => mode,
         };
         let style = keys[..=k].iter().rev().find_map(|key| key.style.clone());
-        Shot { look, lens, mode, frame: self.frame_at(t), style }
+        let label = keys[..=k].iter().rev().find_map(|key| key.label.clone());
+        Shot { look, lens, mode, frame: self.frame_at(t), style, label }
     }
 
     /// Orientation of each key (looking from eye to target), slerped the short way round,

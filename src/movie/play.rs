@@ -5,6 +5,7 @@
 //! after it, so that a focus on residues follows the atoms where this frame puts them.
 
 use super::Script;
+use crate::annotate::LabelSpec;
 use crate::focus::Autofocus;
 use crate::interact::{OrbitCamera, orbit::OrbitPose};
 use crate::optics::{DofMode, Lens, LookAt};
@@ -12,7 +13,7 @@ use crate::playback::{Playback, PlaybackSystems};
 use crate::render::camera::look_transform;
 use crate::render::{DepthOfFieldSettings, MoleculeView};
 use crate::representation::style::Representation;
-use crate::scene::{AtomPosition, Molecule, MoleculeEntities, MoleculeStyle};
+use crate::scene::{AtomPosition, Molecule, MoleculeEntities, MoleculeStyle, SceneAnnotations};
 use bevy::prelude::*;
 
 /// The movie on screen and the moment of it shown.
@@ -82,6 +83,7 @@ fn show_movie_moment(
     moment: Res<MovieMoment>,
     mut style: ResMut<MoleculeStyle>,
     mut keyed_style: Local<Option<Vec<String>>>,
+    (mut annotations, mut keyed_labels): (ResMut<SceneAnnotations>, Local<Option<Vec<String>>>),
     molecule: Option<Res<Molecule>>,
     entities: Res<MoleculeEntities>,
     atoms: Query<&AtomPosition>,
@@ -111,6 +113,7 @@ fn show_movie_moment(
     // frame; checked when the path was read, and the sizes stay the user's.
     if moment.is_added() {
         *keyed_style = None;
+        *keyed_labels = None;
     }
     if let Some(texts) = shot.style.as_ref().filter(|&t| keyed_style.as_ref() != Some(t)) {
         let mut keyed = Representation { sizes: style.sizes, ..Default::default() };
@@ -118,6 +121,16 @@ fn show_movie_moment(
             style.0 = keyed;
         }
         *keyed_style = shot.style.clone();
+    }
+    if let (Some(texts), Some(molecule)) =
+        (shot.label.as_ref().filter(|&t| keyed_labels.as_ref() != Some(t)), &molecule)
+    {
+        let specs = texts.iter().filter_map(|t| LabelSpec::parse(t).ok());
+        let labels: Vec<_> = specs.flat_map(|spec| spec.labels(&molecule.structure)).collect();
+        if annotations.0.labels != labels {
+            annotations.0.labels = labels;
+        }
+        *keyed_labels = shot.label.clone();
     }
     for (entity, mut transform, mut projection, dof, orbit, autofocus) in &mut cameras {
         let placed = look_transform(&shot.look);

@@ -124,6 +124,7 @@ fn keyframe_from_view(
         dof: Some(dof.mode),
         frame,
         style,
+        label: None,
         easing: Default::default(),
     }
 }

@@ -34,6 +34,7 @@ impl Turntable {
             mode: self.mode,
             frame: None,
             style: None,
+            label: None,
         }
     }
 }

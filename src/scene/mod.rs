@@ -3,12 +3,15 @@
 //! change atom components bump [`AtomRevision`]; the renderer re-extracts only then, so an
 //! unchanged scene costs no per-atom work per frame.
 
+pub mod annotations;
 pub mod cartoon;
 pub mod components;
 pub mod occlusion;
 pub mod palette;
+pub mod ray_cast;
 pub mod secondary;
 
+pub use annotations::SceneAnnotations;
 pub use cartoon::CartoonShape;
 pub use components::*;
 pub use occlusion::{AmbientOcclusion, AtomOcclusion, OcclusionTiming};
@@ -282,6 +285,7 @@ impl Plugin for ScenePlugin {
             .init_resource::<FrameSecondary>()
             .init_resource::<AtomRevision>()
             .init_resource::<MoleculeEntities>()
+            .init_resource::<SceneAnnotations>()
             .init_resource::<LoadProblem>()
             .init_resource::<Highlight>()
             .init_resource::<AtomBounds>()

@@ -1,5 +1,6 @@
 //! The one integration-test binary (each file in tests/ would link Bevy again).
 
+mod annotations;
 mod antialiasing;
 mod bonds;
 mod cartoon;

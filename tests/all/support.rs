@@ -64,6 +64,19 @@ pub fn pixel_ray(look: &LookAt, size: Vec2, x: u32, y: u32) -> (DVec3, DVec3) {
     (look.eye.as_dvec3(), dir)
 }
 
+/// Where `point` projects on an image of `size` through `look`'s pinhole camera, pixels from
+/// the top left (f64, independent of the renderer's matrices).
+pub fn project(look: &LookAt, size: Vec2, point: Vec3) -> (f64, f64) {
+    let forward = (look.target - look.eye).as_dvec3().normalize();
+    let right = forward.cross(look.up.as_dvec3()).normalize();
+    let up = right.cross(forward);
+    let v = (point - look.eye).as_dvec3();
+    let tan = ((look.fov_y_degrees as f64).to_radians() * 0.5).tan();
+    let (x, y) = (v.dot(right) / (v.dot(forward) * tan), v.dot(up) / (v.dot(forward) * tan));
+    let aspect = size.x as f64 / size.y as f64;
+    ((x / aspect + 1.0) * 0.5 * size.x as f64, (1.0 - y) * 0.5 * size.y as f64)
+}
+
 /// Entry distance along the ray and the miss margin (closest approach minus radius, negative
 /// inside the silhouette), for a sphere.
 pub fn ray_sphere(origin: DVec3, dir: DVec3, centre: DVec3, radius: f64) -> (Option<f64>, f64) {
