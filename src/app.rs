@@ -2,6 +2,7 @@
 
 pub mod state_file;
 
+use crate::annotate::AnnotationSpecs;
 use crate::focus::{Autofocus, FocusPlugin, SelectedAtoms};
 use crate::interact::{InteractPlugin, OrbitCamera};
 use crate::movie::preview::MoviePlugin;
@@ -14,15 +15,15 @@ use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Sh
 use crate::representation::style::Representation;
 use crate::scene::{
     AmbientOcclusion, ColorScheme, Coloring, LoadProblem, Molecule, MoleculeStyle, OcclusionTiming, OpeningLook,
-    PbcChoice,
+    PbcChoice, PendingDistance, SceneAnnotations,
 };
 use crate::secondary::SecondarySource;
 use crate::selection::Selection;
 use crate::structure::{self, LoadError};
-use crate::ui::{OpenFile, UiPlugin};
+use crate::ui::{OpenFile, PanelHidden, UiPlugin};
 use bevy::ecs::system::ScheduleSystem;
 use bevy::prelude::*;
-use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
+use bevy::render::view::screenshot::{self, ScreenshotCaptured};
 use bevy::window::WindowResolution;
 use bevy_egui::EguiPlugin;
 use state_file::{StateFile, write_state_file};
@@ -38,8 +39,10 @@ const BACKGROUND: [u8; 3] = [18, 20, 24];
 pub struct ViewerOptions {
     /// The structure file to open (none: the embedded default molecule).
     pub file: Option<PathBuf>,
-    /// Save a screenshot of the window here once the molecule has been drawn, then exit.
-    pub screenshot: Option<PathBuf>,
+    /// Save a screenshot here once the molecule has been drawn, then exit.
+    pub screenshot: Option<Screenshot>,
+    /// Labels and distances to draw over the first molecule.
+    pub annotations: AnnotationSpecs,
     /// The depth-of-field mode to open with.
     pub dof: DofMode,
     /// Aperture radius to start with, Å (default [`VIEWER_F_NUMBER`]).
@@ -65,6 +68,15 @@ pub struct ViewerOptions {
     /// Whether each molecule opens in its own look ([`Representation::opening`]) rather than in
     /// `style` (no `--style` given).
     pub opening_look: bool,
+}
+
+/// A screenshot to save once the molecule is drawn.
+pub struct Screenshot {
+    /// The PNG.
+    pub path: PathBuf,
+    /// With the panel, as the window shows it; without, the 3D view alone, framed for the
+    /// whole window (the panel is not shown).
+    pub with_ui: bool,
 }
 
 /// Opens the window and runs the viewer until it is closed.
@@ -98,6 +110,9 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     if let Some(selection) = options.select {
         once_molecule_loaded(&mut app, InitialSelection(selection), select_initially);
     }
+    if !options.annotations.labels.is_empty() || !options.annotations.distances.is_empty() {
+        once_molecule_loaded(&mut app, InitialAnnotations(options.annotations), annotate_initially);
+    }
     if let Some(path) = options.trajectory {
         once_molecule_loaded(&mut app, InitialTrajectory(path), open_initial_trajectory);
     }
@@ -115,8 +130,10 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
             app.insert_resource(Molecule::new(name, loaded).with_secondary(options.secondary));
         }
     }
-    if let Some(path) = options.screenshot {
-        app.insert_resource(ScreenshotRequest { path, taken: false }).add_systems(Update, screenshot_when_drawn);
+    if let Some(Screenshot { path, with_ui }) = options.screenshot {
+        app.insert_resource(ScreenshotRequest { path, taken: false })
+            .insert_resource(PanelHidden(!with_ui))
+            .add_systems(Update, screenshot_when_drawn);
     }
     app.run()
 }
@@ -164,6 +181,31 @@ fn open_initial_trajectory(
 ) {
     open.write(OpenTrajectory(initial.0.clone()));
     commands.remove_resource::<InitialTrajectory>();
+}
+
+#[derive(Resource)]
+struct InitialAnnotations(AnnotationSpecs);
+
+/// Draws `--label` and `--distance` over the first molecule that loads; a distance whose end
+/// names nothing there is shown as the problem, a label that names nothing as a warning.
+fn annotate_initially(
+    mut commands: Commands,
+    initial: Res<InitialAnnotations>,
+    molecule: Res<Molecule>,
+    mut annotations: ResMut<SceneAnnotations>,
+    mut problem: ResMut<LoadProblem>,
+) {
+    match initial.0.resolve(&molecule.structure) {
+        Ok((resolved, warnings)) => {
+            warnings.iter().for_each(|w| warn!("{w}"));
+            annotations.0 = resolved;
+        }
+        Err(e) => {
+            error!("{e}");
+            problem.0 = Some(e);
+        }
+    }
+    commands.remove_resource::<InitialAnnotations>();
 }
 
 #[derive(Resource)]
@@ -236,6 +278,8 @@ fn open_requested_files(
     mut problem: ResMut<LoadProblem>,
     secondary: Res<SecondaryChoice>,
     pbc: Res<PbcChoice>,
+    current: Option<Res<Molecule>>,
+    (mut annotations, mut pending): (ResMut<SceneAnnotations>, ResMut<PendingDistance>),
 ) {
     let dropped = drops.read().filter_map(|d| match d {
         FileDragAndDrop::DroppedFile { path_buf, .. } => Some(path_buf.clone()),
@@ -249,6 +293,11 @@ fn open_requested_files(
                 molecule.warnings.extend(molecule.take_pbc_note());
                 for warning in &molecule.warnings {
                     warn!("{warning}");
+                }
+                // Labels and distances name atoms by index: another structure's are not these.
+                if current.as_ref().is_none_or(|c| c.structure.atoms.len() != molecule.structure.atoms.len()) {
+                    *annotations = SceneAnnotations::default();
+                    *pending = PendingDistance::default();
                 }
                 commands.insert_resource(molecule);
                 problem.0 = None;
@@ -301,7 +350,7 @@ fn screenshot_when_drawn(
     }
     request.taken = true;
     let path = request.path.clone();
-    commands.spawn(Screenshot::primary_window()).observe(
+    commands.spawn(screenshot::Screenshot::primary_window()).observe(
         move |captured: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>| {
             let saved = captured
                 .image

@@ -41,11 +41,16 @@ pub struct LabelSpec {
 }
 
 impl LabelSpec {
-    /// Reads `SEL[:FORMAT]`. The whole text is a selection where it reads as one (`A:42`
-    /// is the residue shorthand); otherwise the format is what follows the last colon.
+    /// Reads `SEL[:FORMAT]`. The format is what follows the last colon where that holds a
+    /// field in braces (braces never occur in a selection); otherwise the whole text is a
+    /// selection where it reads as one (`A:42` is the residue shorthand, `resid 10:20` a
+    /// range), and failing that the text after the last colon is a format of free text.
     pub fn parse(text: &str) -> Result<Self, AnnotateError> {
-        let whole = text.parse::<Selection>();
-        match (whole, text.rsplit_once(':')) {
+        let split = text.rsplit_once(':');
+        if let Some((selection, format)) = split.filter(|(_, f)| f.contains('{')) {
+            return Ok(Self { selection: selection.parse()?, format: LabelFormat::parse(format)? });
+        }
+        match (text.parse::<Selection>(), split) {
             (Ok(selection), _) => Ok(Self { selection, format: LabelFormat::default() }),
             (Err(_), Some((selection, format))) if selection.parse::<Selection>().is_ok() => {
                 Ok(Self { selection: selection.parse()?, format: LabelFormat::parse(format)? })
@@ -59,12 +64,17 @@ impl LabelSpec {
     /// A selection that names no atom gives none.
     pub fn labels(&self, structure: &Structure) -> Vec<Label> {
         let atoms = self.selection.evaluate(structure);
-        let anchors: Vec<u32> = match self.format.per_atom() {
-            true => atoms.indices().collect(),
-            false => atoms.residues(structure).into_iter().map(|r| residue_anchor(structure, r)).collect(),
-        };
-        anchors.into_iter().map(|atom| Label { atom, text: self.format.text(structure, atom) }).collect()
+        match self.format.per_atom() {
+            true => atoms.indices().map(|atom| Label { atom, text: self.format.text(structure, atom) }).collect(),
+            false => residue_labels(structure, &atoms.residues(structure), &self.format),
+        }
     }
+}
+
+/// One label per residue (structure indices), anchored as [`LabelSpec::labels`] anchors them.
+pub fn residue_labels(structure: &Structure, residues: &[u32], format: &LabelFormat) -> Vec<Label> {
+    let anchors = residues.iter().map(|&r| residue_anchor(structure, r));
+    anchors.map(|atom| Label { atom, text: format.text(structure, atom) }).collect()
 }
 
 /// The atom a residue's label is anchored at: its CA, or its atom nearest its centre.
@@ -140,6 +150,37 @@ impl Distance {
     /// How a figure writes its length: one decimal, as PyMOL and the viewer's line show it.
     pub fn caption(length: f64) -> String {
         format!("{length:.1} Å")
+    }
+}
+
+/// Labels and distances as asked for (`--label`, `--distance`), before a structure resolves
+/// them.
+#[derive(Clone, Debug, Default)]
+pub struct AnnotationSpecs {
+    /// Each `--label` text and what it says.
+    pub labels: Vec<(String, LabelSpec)>,
+    /// Each `--distance`.
+    pub distances: Vec<DistanceSpec>,
+    /// `--label-occluded`.
+    pub show_occluded: bool,
+}
+
+impl AnnotationSpecs {
+    /// The annotations on `structure`, and a warning for each label that names no atom there;
+    /// a distance whose end selects nothing is an error (`--distance: ...`).
+    pub fn resolve(&self, structure: &Structure) -> Result<(Annotations, Vec<String>), String> {
+        let mut warnings = Vec::new();
+        let mut labels = Vec::new();
+        for (text, spec) in &self.labels {
+            let found = spec.labels(structure);
+            if found.is_empty() {
+                warnings.push(format!("--label {text:?} names no atom: nothing labelled"));
+            }
+            labels.extend(found);
+        }
+        let distances = self.distances.iter().map(|d| d.resolve(structure)).collect::<Result<_, _>>();
+        let distances = distances.map_err(|e| format!("--distance: {e}"))?;
+        Ok((Annotations { labels, distances, show_occluded: self.show_occluded }, warnings))
     }
 }
 

@@ -34,6 +34,11 @@ pub fn text_pixels(height: f32) -> f32 {
     (height / 32.0).max(11.0)
 }
 
+/// The width of the halo around text and lines, for text of `px`.
+pub fn halo_width(px: f32) -> f32 {
+    (px / 7.0).max(1.0)
+}
+
 /// A dashed line's width for text of `px`.
 pub fn line_width(px: f32) -> f32 {
     (px / 10.0).max(1.5)
@@ -93,7 +98,7 @@ pub fn draw(
     palette: Palette,
 ) {
     let px = text_pixels(image.height() as f32);
-    let halo = (px / 7.0).max(1.0);
+    let halo = halo_width(px);
     let pad = halo.ceil() as usize + 1;
     let width = line_width(px);
     for line in lines {

@@ -32,6 +32,9 @@ fn the_format_follows_the_last_colon_and_a_residue_shorthand_is_a_selection() {
     let shorthand = LabelSpec::parse("4AKE:42").unwrap();
     assert_eq!(shorthand.format, LabelFormat::default());
     assert_eq!(shorthand.labels(&s).len(), 1);
+    let braces = LabelSpec::parse("resname ALA:{resname}").unwrap();
+    assert_eq!(braces.labels(&s)[0].text, "ALA", "a word before a colon and a field is still the selection");
+    assert_eq!(LabelSpec::parse("resid 10:20").unwrap().labels(&s).len(), 11, "a range, not a format");
     let free = LabelSpec::parse("resid 42:the lid").unwrap();
     assert_eq!(free.labels(&s)[0].text, "the lid");
     let error = LabelSpec::parse("resid 42:{resnum}").unwrap_err().to_string();

@@ -1,12 +1,13 @@
 //! `molfocus --state-file PATH`: the viewer writes what it shows (selection, hovered atom,
-//! focus, camera, trajectory frame) to a small `key value` text file whenever that changes, so that scripts and
+//! focus, camera, trajectory frame, labels and distances) to a small `key value` text file whenever that changes, so that scripts and
 //! the end-to-end test can watch the real app react to real input events.
 
 use crate::focus::{Autofocus, SelectedAtoms};
-use crate::interact::{HoveredAtom, OrbitCamera};
+use crate::interact::{HoveredAtom, OrbitCamera, ViewInset};
 use crate::movie::preview::MovieDraft;
 use crate::playback::Playback;
 use crate::render::{DepthOfFieldSettings, DrawnFrames, MoleculeView};
+use crate::scene::{AtomPosition, MoleculeEntities, SceneAnnotations};
 use bevy::prelude::*;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -37,12 +38,19 @@ pub fn write_state_file(
     playback: Option<Res<Playback>>,
     movie: Option<Res<MovieDraft>>,
     cameras: Query<(&DepthOfFieldSettings, &MoleculeView, Option<&Autofocus>, Option<&OrbitCamera>)>,
+    inset: Res<ViewInset>,
+    (annotations, entities, atoms): (Res<SceneAnnotations>, Res<MoleculeEntities>, Query<&AtomPosition>),
 ) {
     let mut text = String::new();
     let ready = drawn.0.load(Ordering::Relaxed) >= READY_AFTER_DRAWN_FRAMES;
     let residues: Vec<String> = selected.residues.iter().map(u32::to_string).collect();
     let _ = writeln!(text, "ready {ready}");
     let _ = writeln!(text, "hovered {}", or_dash(hovered.0));
+    let _ = writeln!(text, "view_inset {:.1}", inset.left);
+    let _ = writeln!(text, "labels {}", annotations.0.labels.len());
+    let position = |i: u32| entities.atoms.get(i as usize).and_then(|&e| atoms.get(e).ok()).map_or(Vec3::NAN, |p| p.0);
+    let lengths: Vec<String> = annotations.0.distances.iter().map(|d| format!("{:.3}", d.length(position))).collect();
+    let _ = writeln!(text, "distances {}", if lengths.is_empty() { "-".into() } else { lengths.join(",") });
     let _ = writeln!(text, "selection {}", or_dash(selected.selection.as_ref()));
     let _ = writeln!(text, "residues {}", if residues.is_empty() { "-".into() } else { residues.join(",") });
     if let Some(movie) = &movie {

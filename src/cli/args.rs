@@ -1,7 +1,7 @@
 //! The options the headless commands share: image, camera, look, lens, ambient occlusion, and
 //! how their values are parsed. Errors name the option.
 
-use crate::annotate::{Annotations, DistanceSpec, LabelSpec};
+use crate::annotate::{AnnotationSpecs, Annotations, DistanceSpec, LabelSpec};
 use crate::headless::HeadlessRenderer;
 use crate::occlusion::{OcclusionSettings, OcclusionSettingsError};
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt, OpticsError};
@@ -92,6 +92,14 @@ pub struct StyleArgs {
     /// Ambient occlusion.
     #[command(flatten)]
     pub occlusion: OcclusionArgs,
+    /// Labels and distances.
+    #[command(flatten)]
+    pub annotations: AnnotationArgs,
+}
+
+/// Labels and distances drawn over the image (the window's and the headless commands').
+#[derive(Args, Clone, Debug, Default)]
+pub struct AnnotationArgs {
     /// Label a selection's residues (repeat it): `SELECTION[:FORMAT]`, the format after the
     /// last colon, `{resname}{resid}` by default; fields `{resname}` `{resid}` `{chain}`
     /// `{name}` `{index}` `{element}` and free text (`{name}` or `{index}` labels each atom).
@@ -105,6 +113,34 @@ pub struct StyleArgs {
     /// several) as a dashed line with its length in Å; repeat it for more.
     #[arg(long, num_args = 2, value_names = ["SEL1", "SEL2"], action = clap::ArgAction::Append)]
     pub distance: Vec<String>,
+}
+
+impl AnnotationArgs {
+    /// Checks the labels' selections and formats and the distances' selections.
+    pub fn validate(&self) -> Result<(), Box<dyn Error>> {
+        self.specs().map(|_| ())
+    }
+
+    /// What these ask for, parsed; the error names the option.
+    pub fn specs(&self) -> Result<AnnotationSpecs, Box<dyn Error>> {
+        let label = |t: &String| LabelSpec::parse(t).map(|s| (t.clone(), s)).map_err(|e| format!("--label {t:?}: {e}"));
+        let distance = |p: &[String]| DistanceSpec::parse(&p[0], &p[1]).map_err(|e| format!("--distance: {e}"));
+        Ok(AnnotationSpecs {
+            labels: self.label.iter().map(label).collect::<Result<_, _>>()?,
+            distances: self.distance.chunks(2).map(distance).collect::<Result<_, _>>()?,
+            show_occluded: self.label_occluded,
+        })
+    }
+
+    /// The labels and distances these ask for on `structure`; a label selection that names no
+    /// atom labels nothing, with a warning.
+    pub fn annotations(&self, structure: &Structure) -> Result<Annotations, Box<dyn Error>> {
+        let (annotations, warnings) = self.specs()?.resolve(structure)?;
+        for warning in warnings {
+            eprintln!("molfocus: warning: {warning}");
+        }
+        Ok(annotations)
+    }
 }
 
 /// How atoms and bonds are drawn: styles and sizes.
@@ -195,35 +231,7 @@ impl StyleArgs {
     pub fn validate(&self) -> Result<(), Box<dyn Error>> {
         self.representation.representation()?;
         self.occlusion.settings(self.measuring)?;
-        self.label_specs()?;
-        self.distance_specs()?;
-        Ok(())
-    }
-
-    fn label_specs(&self) -> Result<Vec<LabelSpec>, Box<dyn Error>> {
-        let parse = |t: &String| LabelSpec::parse(t).map_err(|e| format!("--label {t:?}: {e}").into());
-        self.label.iter().map(parse).collect()
-    }
-
-    fn distance_specs(&self) -> Result<Vec<DistanceSpec>, Box<dyn Error>> {
-        let parse = |p: &[String]| DistanceSpec::parse(&p[0], &p[1]).map_err(|e| format!("--distance: {e}").into());
-        self.distance.chunks(2).map(parse).collect()
-    }
-
-    /// The labels and distances these ask for on `structure`; a label selection that names no
-    /// atom labels nothing, with a warning.
-    pub fn annotations(&self, structure: &Structure) -> Result<Annotations, Box<dyn Error>> {
-        let mut labels = Vec::new();
-        for (spec, text) in self.label_specs()?.iter().zip(&self.label) {
-            let found = spec.labels(structure);
-            if found.is_empty() {
-                eprintln!("molfocus: warning: --label {text:?} names no atom: nothing labelled");
-            }
-            labels.extend(found);
-        }
-        let distances = self.distance_specs()?.iter().map(|d| d.resolve(structure)).collect::<Result<_, _>>();
-        let distances = distances.map_err(|e| format!("--distance: {e}"))?;
-        Ok(Annotations { labels, distances, show_occluded: self.label_occluded })
+        self.annotations.validate()
     }
 
     /// Applies these to a renderer about to show `structure`: where no `--style` is given, the
@@ -249,7 +257,7 @@ impl StyleArgs {
             let atoms = selection.atoms(structure).map_err(|e| format!("--highlight: {e}"))?;
             renderer.set_highlight(atoms.indices().collect());
         }
-        renderer.set_annotations(self.annotations(structure)?);
+        renderer.set_annotations(self.annotations.annotations(structure)?);
         Ok(())
     }
 }

@@ -13,10 +13,10 @@ pub mod render;
 pub mod script;
 pub mod stats;
 
-use crate::app::{ViewerOptions, run_viewer};
+use crate::app::{Screenshot, ViewerOptions, run_viewer};
 use crate::optics::DofMode;
 use crate::secondary::SecondarySource;
-use args::{OcclusionArgs, RepresentationArgs};
+use args::{AnnotationArgs, OcclusionArgs, RepresentationArgs};
 use clap::{Args, Parser, Subcommand};
 use std::error::Error;
 use std::path::PathBuf;
@@ -55,7 +55,8 @@ struct ViewArgs {
     /// Structure file: PDB, mmCIF (.cif, .pdbx) or GRO, optionally compressed (gz, bz2, xz, zst). Default: the
     /// embedded adenylate kinase (PDB 4AKE).
     file: Option<PathBuf>,
-    /// Save a screenshot of the window here once the molecule is drawn, then exit.
+    /// Save a screenshot of the 3D view at the window's size (the panel put away) here once the
+    /// molecule is drawn, then exit.
     #[arg(long, value_name = "PNG")]
     screenshot: Option<PathBuf>,
     /// Depth-of-field mode to start in (D switches it off and on).
@@ -96,6 +97,12 @@ struct ViewArgs {
     occlusion: OcclusionArgs,
     #[command(flatten)]
     representation: RepresentationArgs,
+    #[command(flatten)]
+    annotations: AnnotationArgs,
+    /// Save a screenshot of the window as shown, panel included, here once the molecule is
+    /// drawn, then exit (`--screenshot` saves the 3D view alone).
+    #[arg(long, value_name = "PNG")]
+    screenshot_ui: Option<PathBuf>,
 }
 
 /// Parses the command line and runs the command; errors are printed, not panicked.
@@ -128,9 +135,16 @@ fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
         .select
         .map(|s| s.parse::<crate::selection::Selection>().map_err(|e| format!("--select: {e}")))
         .transpose()?;
+    let screenshot = match (args.screenshot, args.screenshot_ui) {
+        (Some(_), Some(_)) => return Err("--screenshot and --screenshot-ui: one screenshot at a time".into()),
+        (Some(path), None) => Some(Screenshot { path, with_ui: false }),
+        (None, Some(path)) => Some(Screenshot { path, with_ui: true }),
+        (None, None) => None,
+    };
     let exit = run_viewer(ViewerOptions {
         file: args.file,
-        screenshot: args.screenshot,
+        screenshot,
+        annotations: args.annotations.specs()?,
         dof: args.dof,
         aperture: args.aperture,
         select,

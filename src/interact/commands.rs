@@ -76,6 +76,7 @@ pub const MOUSE_CONTROLS: &[(&str, &str)] = &[
     ("click an atom", "select its residue; the focus pulls to it"),
     ("shift + click", "add or remove a residue"),
     ("ctrl + click", "focus on that atom's surface (autofocus off)"),
+    ("ctrl + shift + click two atoms", "measure their distance (listed in the panel)"),
     ("click the background", "clear the selection"),
 ];
 

@@ -5,6 +5,7 @@
 //! flights, not jumps.
 
 use super::commands::ViewerCommand;
+use super::view_area::{ViewInset, free_aspect};
 use crate::focus::{Autofocus, SelectedAtoms};
 use crate::optics::LookAt;
 use crate::render::DepthOfFieldSettings;
@@ -154,13 +155,11 @@ impl Plugin for OrbitPlugin {
     }
 }
 
-/// Frames a new molecule and puts the focal plane through its centre.
-/// Vertical field of view in degrees and aspect ratio of a camera.
-fn fov_and_aspect(projection: &Projection, camera: &Camera) -> (f32, f32) {
+/// Vertical field of view in degrees and the aspect ratio of the part of the window the
+/// camera shows its subject in (beside the panel).
+fn fov_and_aspect(projection: &Projection, camera: &Camera, inset: ViewInset) -> (f32, f32) {
     match projection {
-        Projection::Perspective(p) => {
-            (p.fov.to_degrees(), camera.logical_viewport_size().map_or(p.aspect_ratio, |s| s.x / s.y))
-        }
+        Projection::Perspective(p) => (p.fov.to_degrees(), free_aspect(camera, inset).unwrap_or(p.aspect_ratio)),
         _ => (40.0, 1.0),
     }
 }
@@ -181,10 +180,15 @@ fn frame_new_molecule(
     entities: Res<MoleculeEntities>,
     atoms: Query<&AtomPosition>,
     mut cameras: Query<(Entity, &mut OrbitCamera, &Projection, &Camera, Option<&mut DepthOfFieldSettings>)>,
+    inset: Res<ViewInset>,
+    mut measured_before: Local<bool>,
 ) {
     let requested = requests.read().count() > 0;
+    // The first view waits for the panel to say how much of the window it covers.
+    let first_measured = inset.measured && !*measured_before;
+    *measured_before = inset.measured;
     let Some(molecule) = molecule else { return };
-    if !requested && !molecule.is_changed() {
+    if !inset.measured || !(requested || molecule.is_changed() || first_measured) {
         return;
     }
     use crate::selection::words::{solute_atoms, solute_positions};
@@ -195,7 +199,7 @@ fn frame_new_molecule(
         solute_positions(&molecule.structure)
     };
     for (entity, mut orbit, projection, camera, dof) in &mut cameras {
-        let (fov, aspect) = fov_and_aspect(projection, camera);
+        let (fov, aspect) = fov_and_aspect(projection, camera, *inset);
         let Some(look) = LookAt::opening(&points, fov, aspect) else { continue };
         commands.entity(entity).remove::<OrbitFlight>();
         *orbit = OrbitCamera::from_look_at(&look);
@@ -214,6 +218,7 @@ fn start_flights(
     entities: Res<MoleculeEntities>,
     atoms: Query<(&AtomPosition, &AtomRadius)>,
     mut cameras: Query<(Entity, &OrbitCamera, &Projection, &Camera, Option<&mut Autofocus>)>,
+    inset: Res<ViewInset>,
 ) {
     for request in requests.read() {
         for (entity, orbit, projection, camera, autofocus) in &mut cameras {
@@ -239,7 +244,7 @@ fn start_flights(
                     let Some((centre, radius)) = sphere_around(spheres) else { continue };
                     // Some room around the selection: a lone residue is seen among its neighbours.
                     let radius = (radius + FRAMING_MARGIN).max(MIN_FRAMED_RADIUS);
-                    let (fov, aspect) = fov_and_aspect(projection, camera);
+                    let (fov, aspect) = fov_and_aspect(projection, camera, *inset);
                     if let Some(mut autofocus) = autofocus.filter(|a| !a.enabled && !chosen.is_empty()) {
                         autofocus.enabled = true;
                     }

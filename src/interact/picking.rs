@@ -1,13 +1,14 @@
 //! Picking by the scene's exact ray cast ([`PickTargets`]: the atoms, bonds and cartoon as
 //! drawn, the nearest hit winning, no mesh colliders). The atom under
 //! the cursor is the hovered atom (the panel shows its tooltip); a click selects its residue,
-//! shift + click adds or removes one, a click on the background clears the selection, and
-//! ctrl + click puts the focal plane on the atom's surface by hand.
+//! shift + click adds or removes one, a click on the background clears the selection,
+//! ctrl + click puts the focal plane on the atom's surface by hand, and ctrl + shift + click on
+//! two atoms measures the distance between them.
 
 use crate::focus::{Autofocus, SelectedAtoms};
 use crate::render::DepthOfFieldSettings;
 use crate::scene::ray_cast::PickTargets;
-use crate::scene::{AtomRevision, Molecule};
+use crate::scene::{AtomRevision, Molecule, PendingDistance, SceneAnnotations};
 use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_egui::input::EguiWantsInput;
@@ -72,6 +73,7 @@ pub fn pick_on_click(
     molecule: Option<Res<Molecule>>,
     targets: PickTargets,
     mut selected: ResMut<SelectedAtoms>,
+    (mut pending, mut annotations): (ResMut<PendingDistance>, ResMut<SceneAnnotations>),
     mut cameras: Query<(&Camera, &GlobalTransform, &mut DepthOfFieldSettings, Option<&mut Autofocus>)>,
     mut pressed_at: Local<Option<Vec2>>,
 ) {
@@ -93,6 +95,7 @@ pub fn pick_on_click(
     let Some((camera, transform, mut dof, autofocus)) = cameras.iter_mut().next() else { return };
     let hit = targets.atom_at(camera, transform, start);
     match hit {
+        Some((atom, _)) if ctrl && shift => pending.click(atom, &mut annotations.0),
         Some((_, point)) if ctrl => {
             dof.lens.focus_distance = transform.forward().dot(point - transform.translation()).max(0.01);
             // Manual focus wins until autofocus is switched back on.
@@ -106,6 +109,7 @@ pub fn pick_on_click(
             *selected =
                 if shift { selected.toggled(structure, residue) } else { SelectedAtoms::only(structure, residue) };
         }
+        None if ctrl && shift => pending.0 = None,
         None if !shift && !ctrl && !selected.residues.is_empty() => *selected = SelectedAtoms::default(),
         None => {}
     }

@@ -82,9 +82,10 @@ impl LookAt {
 
     /// The oriented first view of `points` (each within `radius` of what is drawn around it,
     /// Å): the eye on the smallest principal axis, the largest across the screen, the view
-    /// centred on the points' box in that frame and as close as lets every point, grown by
-    /// `radius`, into nine tenths of the field of view (in perspective: a point nearer the
-    /// eye needs more room).
+    /// centred across the screen on the points' centroid (where the drawn molecule's weight
+    /// is: a lopsided molecule framed by its box looks off centre) and in depth on the middle
+    /// of their box, and as close as lets every point, grown by `radius`, into nine tenths of
+    /// the field of view (in perspective: a point nearer the eye needs more room).
     pub fn orienting(points: &[Vec3], radius: f32, fov_y_degrees: f32, aspect: f32) -> Option<Self> {
         let axes = principal_axes(points)?;
         let along = |p: Vec3| Vec3::new(p.dot(axes[0]), p.dot(axes[1]), p.dot(axes[2]));
@@ -92,7 +93,8 @@ impl LookAt {
             let q = along(p);
             (lo.min(q), hi.max(q))
         });
-        let middle = (lo + hi) * 0.5;
+        let mean = points.iter().map(|&p| along(p).as_dvec3()).sum::<glam::DVec3>() / points.len() as f64;
+        let middle = Vec3::new(mean.x as f32, mean.y as f32, (lo.z + hi.z) * 0.5);
         let centre = axes[0] * middle.x + axes[1] * middle.y + axes[2] * middle.z;
         let tan_y = (fov_y_degrees.to_radians() * 0.5).tan() / FILL_MARGIN;
         let tan_x = tan_y * aspect;

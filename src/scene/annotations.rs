@@ -12,6 +12,24 @@ use bevy::prelude::*;
 #[derive(Resource, Clone, Debug, Default, PartialEq)]
 pub struct SceneAnnotations(pub Annotations);
 
+/// The first atom of a distance being measured in the window (ctrl + shift + click), until the
+/// second is clicked.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct PendingDistance(pub Option<u32>);
+
+impl PendingDistance {
+    /// Takes a clicked atom: the first end, or the second, which makes the distance.
+    pub fn click(&mut self, atom: u32, annotations: &mut Annotations) {
+        match self.0.take() {
+            Some(first) if first != atom => {
+                annotations.distances.push(crate::annotate::Distance { a: vec![first], b: vec![atom] });
+            }
+            Some(_) => {}
+            None => self.0 = Some(atom),
+        }
+    }
+}
+
 /// A label is hidden where the ray from the eye to its anchor meets another residue more than
 /// this in front of the anchor, Å: the ribbon through a CA (at most about 2 Å across) and its
 /// neighbours' bonds to it never hide it.

@@ -11,7 +11,7 @@ pub mod palette;
 pub mod ray_cast;
 pub mod secondary;
 
-pub use annotations::SceneAnnotations;
+pub use annotations::{PendingDistance, SceneAnnotations};
 pub use cartoon::CartoonShape;
 pub use components::*;
 pub use occlusion::{AmbientOcclusion, AtomOcclusion, OcclusionTiming};
@@ -286,6 +286,7 @@ impl Plugin for ScenePlugin {
             .init_resource::<AtomRevision>()
             .init_resource::<MoleculeEntities>()
             .init_resource::<SceneAnnotations>()
+            .init_resource::<PendingDistance>()
             .init_resource::<LoadProblem>()
             .init_resource::<Highlight>()
             .init_resource::<AtomBounds>()

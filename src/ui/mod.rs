@@ -1,5 +1,6 @@
 //! egui panels. They read state and change settings resources or send messages; nothing else.
 
+mod annotations;
 mod help;
 mod lens;
 mod movie;
@@ -16,6 +17,11 @@ use std::path::PathBuf;
 #[derive(Message, Clone, Debug)]
 pub struct OpenFile(pub PathBuf);
 
+/// Whether the panel is put away (a screenshot of the 3D view alone): the view is then the
+/// whole window.
+#[derive(Resource, Default)]
+pub struct PanelHidden(pub bool);
+
 /// Whether the shortcuts window is open.
 #[derive(Resource, Default)]
 pub struct HelpVisible(pub bool);
@@ -28,7 +34,11 @@ impl Plugin for UiPlugin {
         app.add_message::<OpenFile>()
             .init_resource::<panel::PanelState>()
             .init_resource::<HelpVisible>()
+            .init_resource::<PanelHidden>()
             .add_systems(Update, help::toggle_help)
-            .add_systems(EguiPrimaryContextPass, (panel::side_panel, help::help_window, help::atom_tooltip));
+            .add_systems(
+                EguiPrimaryContextPass,
+                (annotations::draw_scene_annotations, panel::side_panel, help::help_window, help::atom_tooltip).chain(),
+            );
     }
 }

@@ -1,9 +1,10 @@
 //! The control window: what is loaded, how it is drawn, the selection, the lens, how fast.
 
+use super::annotations::{self, AnnotationControls};
 use super::theme::ERROR_COLOR;
-use super::{HelpVisible, OpenFile, lens, movie, playback, residues};
+use super::{HelpVisible, OpenFile, PanelHidden, lens, movie, playback, residues};
 use crate::focus::{Autofocus, SelectedAtoms};
-use crate::interact::ViewerCommand;
+use crate::interact::{ViewInset, ViewerCommand};
 use crate::movie::preview::MovieDraft;
 use crate::occlusion::MAX_RADIUS_ANGSTROM;
 use crate::pbc::PbcMode;
@@ -40,12 +41,13 @@ pub fn side_panel(
     mut state: ResMut<PanelState>,
     molecule: Option<Res<Molecule>>,
     problem: Res<LoadProblem>,
-    (mut coloring, mut style, mut occlusion, mut per_frame, mut pbc): (
+    (mut coloring, mut style, mut occlusion, mut per_frame, mut pbc, mut inset): (
         ResMut<Coloring>,
         ResMut<MoleculeStyle>,
         ResMut<AmbientOcclusion>,
         ResMut<SecondaryPerFrame>,
         ResMut<PbcChoice>,
+        ResMut<ViewInset>,
     ),
     mut views: Query<ViewControls>,
     mut selected: ResMut<SelectedAtoms>,
@@ -57,14 +59,23 @@ pub fn side_panel(
     bounds: Res<AtomBounds>,
     mut draft: ResMut<MovieDraft>,
     time: Res<Time>,
+    (mut annotation_controls, hidden): (AnnotationControls, Res<PanelHidden>),
 ) -> Result {
+    if hidden.0 {
+        inset.set_if_neq(ViewInset { left: 0.0, measured: true });
+        return Ok(());
+    }
     let dt_ms = time.delta_secs() * 1000.0;
     state.frame_ms = if state.frame_ms == 0.0 { dt_ms } else { state.frame_ms * 0.95 + dt_ms * 0.05 };
     let ctx = contexts.ctx_mut()?;
-    egui::Window::new("molfocus")
-        .anchor(egui::Align2::LEFT_TOP, [8.0, 8.0])
+    // Room for the panel's content below its title bar, within the window.
+    let height = ctx.content_rect().height() - 2.0 * PANEL_MARGIN - PANEL_TITLE_HEIGHT;
+    let shown = egui::Window::new("molfocus")
+        .anchor(egui::Align2::LEFT_TOP, [PANEL_MARGIN, PANEL_MARGIN])
         .resizable(false)
-        .default_width(250.0)
+        .fixed_size([PANEL_WIDTH, height])
+        // Taller than the window, the panel scrolls.
+        .vscroll(true)
         .show(ctx, |ui| {
             file_section(ui, &mut state, molecule.as_deref(), &problem, &mut open);
             if let Some(m) = molecule.as_deref().filter(|m| m.structure.cell.is_some()) {
@@ -98,6 +109,7 @@ pub fn side_panel(
             if let Some(m) = &molecule {
                 ui.separator();
                 residues::selection_section(ui, &mut state.selection, &m.structure, &mut selected, &mut commands);
+                annotations::annotations_section(ui, &mut annotation_controls, m, &selected);
             }
             for (mut view, dof, autofocus, projection, camera, transform, readout) in &mut views {
                 ui.separator();
@@ -142,8 +154,22 @@ pub fn side_panel(
                 }
             });
         });
+    // The 3D view is what the open panel leaves free (a collapsed one covers only its title).
+    let left = shown.filter(|w| w.inner.is_some()).map_or(0.0, |w| w.response.rect.right() + PANEL_MARGIN);
+    inset.set_if_neq(ViewInset { left, measured: true });
     Ok(())
 }
+
+/// Room between the panel and the 3D view's free part, logical pixels: the panel's own margin
+/// from the window's edge.
+const PANEL_MARGIN: f32 = 8.0;
+
+/// The panel's title bar and frame, logical pixels.
+const PANEL_TITLE_HEIGHT: f32 = 40.0;
+
+/// The panel's width, logical pixels: fixed, so that the 3D view beside it does not move as
+/// its content changes (wide rows wrap).
+const PANEL_WIDTH: f32 = 270.0;
 
 fn file_section(
     ui: &mut egui::Ui,
@@ -245,7 +271,7 @@ fn style_controls(ui: &mut egui::Ui, style: &mut ResMut<MoleculeStyle>, selected
     if base != style.base {
         style.base = base;
     }
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         match &selected.selection {
             Some(selection) => {
                 ui.label("selection as").on_hover_text(format!("restyle {selection}"));

@@ -376,7 +376,7 @@ fn nucleic_acids_open_as_a_tube_through_their_phosphates_with_their_bases() {
     let tube = lit(&mut r);
     r.set_style(opening);
     let with_bases = lit(&mut r);
-    assert!(tube > 300 && with_bases > tube + 300, "tube {tube} pixels, with bases {with_bases}");
+    assert!(tube > 250 && with_bases > tube + 300, "tube {tube} pixels, with bases {with_bases}");
     // Each drawn sugar is tethered to its P's node on the tube.
     let shape = r.world_mut().resource::<CartoonShape>();
     let tethers = shape.bonds.len() - shape.cartoon.segments.len();

@@ -324,3 +324,118 @@ fn the_viewer_takes_secondary_structure_from_dssp_when_asked() {
     let (viewer, _) = Viewer::start("dssp", &[file, "--ss", "dssp", "--select", text]);
     viewer.wait_for("the DSSP selection", |s| s.get("residues").is_some_and(|r| *r == from_dssp));
 }
+
+/// The centroid of the pixels of `png` right of `left` that are not the viewer's background,
+/// and how many there are.
+fn drawn_centroid(png: &Path, left: u32) -> (f64, f64, usize) {
+    let image = image::open(png).unwrap().to_rgb8();
+    let background = [18u8, 20, 24];
+    let (mut sx, mut sy, mut n) = (0.0, 0.0, 0usize);
+    for (x, y, p) in image.enumerate_pixels().filter(|(x, _, _)| *x > left) {
+        if p.0.iter().zip(background).any(|(&c, b)| c.abs_diff(b) > 12) {
+            (sx, sy, n) = (sx + x as f64 + 0.5, sy + y as f64 + 0.5, n + 1);
+        }
+    }
+    (sx / n.max(1) as f64, sy / n.max(1) as f64, n)
+}
+
+/// Asserts the drawn pixels of `png` are centred in the part of a 1280 x 720 window right of
+/// `inset`: within 5 % of that part's width (and of the height).
+fn assert_centred_beside_panel(png: &Path, inset: f32, what: &str) {
+    let (cx, cy, n) = drawn_centroid(png, inset.ceil() as u32 + 2);
+    let free = 1280.0 - inset as f64;
+    let centre = inset as f64 + free / 2.0;
+    assert!(n > 500, "{what}: {n} pixels drawn beside the panel");
+    assert!((cx - centre).abs() <= 0.05 * free, "{what}: drawn centroid x {cx:.0}, the free part's centre {centre:.0}");
+    assert!((cy - 360.0).abs() <= 0.05 * 720.0, "{what}: drawn centroid y {cy:.0}");
+}
+
+#[test]
+fn the_molecule_opens_centred_beside_the_panel_and_f_centres_the_selection_there() {
+    // The first view, as --screenshot-ui saves the window, panel and all.
+    let (_xvfb, display) = start_xvfb();
+    let dir = std::env::temp_dir().join(format!("molfocus-window-{}-beside", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (shot, state_path) = (dir.join("first.png"), dir.join("state.txt"));
+    let status = Command::new(env!("CARGO_BIN_EXE_molfocus"))
+        .args(["--screenshot-ui", shot.to_str().unwrap(), "--state-file", state_path.to_str().unwrap()])
+        .env("DISPLAY", &display)
+        .env("XDG_RUNTIME_DIR", &dir)
+        .env_remove("WAYLAND_DISPLAY")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .expect("molfocus runs");
+    assert!(status.success(), "the viewer saves its screenshot and exits");
+    let inset = number(&read_state(&state_path), "view_inset");
+    assert!(inset > 150.0 && inset < 640.0, "the panel covers the window's left: {inset}");
+    assert_centred_beside_panel(&shot, inset, "the first view");
+
+    // F on a selection: only it is drawn, so its pixels are where its atoms project.
+    let (viewer, _) =
+        Viewer::start("frame", &["--style", "hidden", "--style", "spheres:resid 150", "--select", "resid 150"]);
+    let structure = load_bytes(DEFAULT_MOLECULE.0, DEFAULT_MOLECULE.1).unwrap().structure;
+    let range = structure.residues.iter().find(|r| r.number == 150).unwrap().atoms.clone();
+    let atoms = &structure.atoms[range.start as usize..range.end as usize];
+    let centroid = atoms.iter().map(|a| a.position).sum::<bevy::math::Vec3>() / atoms.len() as f32;
+    viewer.keys(&["f"]);
+    viewer.wait_for("F to frame the selection", |s| {
+        let target: Vec<f32> = s["camera_target"].split(',').map(|v| v.parse().unwrap()).collect();
+        bevy::math::Vec3::from_slice(&target).distance(centroid) < 1.5
+    });
+    // The flight lands and the frame after it is drawn.
+    std::thread::sleep(Duration::from_secs(3));
+    let framed = viewer.dir.join("framed.png");
+    let out = tool("import")
+        .args(["-window", "root", framed.to_str().unwrap()])
+        .env("DISPLAY", &viewer.display)
+        .output()
+        .expect("ImageMagick's import runs");
+    assert!(out.status.success(), "import: {}", String::from_utf8_lossy(&out.stderr));
+    let inset = number(&read_state(&viewer.state_path), "view_inset");
+    assert_centred_beside_panel(&framed, inset, "F on resid 150");
+}
+
+#[test]
+fn ctrl_shift_clicks_on_two_atoms_measure_the_distance_between_them() {
+    let (viewer, _) = Viewer::start("measure", &["--style", "spheres", "--dof", "off"]);
+    let structure = load_bytes(DEFAULT_MOLECULE.0, DEFAULT_MOLECULE.1).unwrap().structure;
+    // Two pixels over two different atoms, as the app reports what is under the pointer.
+    let hovered_at = |x: u32, y: u32| {
+        viewer.xdotool(&["mousemove", "--window", &viewer.window, "1270", "700"]);
+        viewer.wait_for("the pointer to leave the molecule", |s| s.get("hovered").is_some_and(|h| h == "-"));
+        viewer.xdotool(&["mousemove", "--window", &viewer.window, &x.to_string(), &y.to_string()]);
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(5) {
+            if let Some(atom) = read_state(&viewer.state_path).get("hovered").and_then(|a| a.parse::<usize>().ok()) {
+                return Some(atom);
+            }
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        None
+    };
+    let candidates = [(700, 360), (760, 300), (820, 420), (660, 250), (900, 330), (780, 480)];
+    let mut picked: Vec<(u32, u32, usize)> = Vec::new();
+    for (x, y) in candidates {
+        if let Some(atom) = hovered_at(x, y).filter(|a| picked.iter().all(|p| p.2 != *a)) {
+            picked.push((x, y, atom));
+        }
+        if picked.len() == 2 {
+            break;
+        }
+    }
+    assert_eq!(picked.len(), 2, "two atoms under the pointer: {picked:?}");
+    // Modifier keys reach the window once it has the keyboard focus.
+    viewer.xdotool(&["windowfocus", "--sync", &viewer.window]);
+    for &(x, y, _) in &picked {
+        viewer.xdotool(&["mousemove", "--window", &viewer.window, &x.to_string(), &y.to_string()]);
+        viewer.xdotool(&["keydown", "ctrl+shift", "sleep", "0.5", "click", "1", "sleep", "0.5", "keyup", "ctrl+shift"]);
+    }
+    let [a, b] = [picked[0].2, picked[1].2].map(|i| structure.atoms[i].position.as_dvec3());
+    let expected = a.distance(b);
+    let state = viewer
+        .wait_for("ctrl + shift + clicks to measure a distance", |s| s.get("distances").is_some_and(|d| d != "-"));
+    let measured: f64 = state["distances"].parse().unwrap();
+    assert!((measured - expected).abs() < 0.01, "measured {measured} Å, the atoms are {expected} Å apart");
+    assert_eq!(state["residues"], "-", "measuring selects nothing");
+}
