@@ -7,6 +7,7 @@ use crate::annotate::text::TextPainter;
 use crate::movie::MovieMoment;
 use crate::occlusion::OcclusionSettings;
 use crate::optics::{LookAt, OpticsError};
+use crate::pixels::matte::matte_srgb8;
 use crate::pixels::supersample::{MAX_SUPERSAMPLE, downsample_depth, downsample_srgb8};
 use crate::playback::Playback;
 use crate::render::camera::{background_color, look_transform, molecule_camera, projection};
@@ -105,6 +106,30 @@ pub struct HeadlessRenderer {
     supersample: u32,
     /// How many times larger than `size` the camera's target is now.
     target_factor: u32,
+    /// What the image is drawn over.
+    background: Background,
+}
+
+/// What an image is drawn over: an opaque sRGB colour, or nothing (an image with straight
+/// alpha, `--background transparent`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Background {
+    /// An opaque colour, sRGB.
+    Color([u8; 3]),
+    /// Transparent: the frame is drawn on black and on white and matted
+    /// ([`crate::pixels::matte`]), so it costs two renders.
+    Transparent,
+}
+
+impl Background {
+    /// The colour labels take their palette from: transparent images get the one for a dark
+    /// background (light text in a dark halo reads over any colour).
+    pub fn label_backdrop(self) -> [u8; 3] {
+        match self {
+            Background::Color(rgb) => rgb,
+            Background::Transparent => [0; 3],
+        }
+    }
 }
 
 static LOGGING_INSTALLED: AtomicBool = AtomicBool::new(false);
@@ -196,7 +221,16 @@ impl HeadlessRenderer {
         let look = LookAt { eye: Vec3::Z * 50.0, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
         let camera =
             app.world_mut().spawn((molecule_camera(&look, Shading::Lit, [0, 0, 0]), target, capture.clone())).id();
-        Ok(Self { app, camera, frames, capture, size: UVec2::new(width, height), supersample: 1, target_factor: 1 })
+        Ok(Self {
+            app,
+            camera,
+            frames,
+            capture,
+            size: UVec2::new(width, height),
+            supersample: 1,
+            target_factor: 1,
+            background: Background::Color([0; 3]),
+        })
     }
 
     /// Renders into a new image of this size from the next frame on.
@@ -320,8 +354,13 @@ impl HeadlessRenderer {
         self.app.world_mut().get_mut::<MoleculeView>(self.camera).expect("the renderer's camera is a molecule view")
     }
 
-    /// The background colour, sRGB.
-    pub fn set_background(&mut self, rgb: [u8; 3]) {
+    /// What the image is drawn over.
+    pub fn set_background(&mut self, background: Background) {
+        self.background = background;
+        self.clear_to(background.label_backdrop());
+    }
+
+    fn clear_to(&mut self, rgb: [u8; 3]) {
         let mut camera = self.app.world_mut().entity_mut(self.camera);
         if let Some(mut camera) = camera.get_mut::<Camera>() {
             camera.clear_color = ClearColorConfig::Custom(background_color(rgb));
@@ -407,6 +446,28 @@ impl HeadlessRenderer {
         &mut self,
         report: &mut dyn FnMut(u32, u32) -> ControlFlow<()>,
     ) -> Result<FrameCapture, RenderError> {
+        let mut frame = match self.background {
+            Background::Color(_) => self.render_opaque(report)?,
+            // On black, then on white, each counting half of the reference's samples.
+            Background::Transparent => {
+                self.clear_to([0; 3]);
+                let black = self.render_opaque(&mut |done, all| report(done, 2 * all))?;
+                self.clear_to([255; 3]);
+                let mut white = self.render_opaque(&mut |done, all| report(all + done, 2 * all))?;
+                self.clear_to([0; 3]);
+                white.rgba = matte_srgb8(&black.rgba, &white.rgba);
+                white
+            }
+        };
+        self.draw_annotations(&mut frame);
+        Ok(frame)
+    }
+
+    /// One frame on the camera's own (opaque) background, antialiased.
+    fn render_opaque(
+        &mut self,
+        report: &mut dyn FnMut(u32, u32) -> ControlFlow<()>,
+    ) -> Result<FrameCapture, RenderError> {
         self.app.world().resource::<ReferenceProgress>().0.store(0, Ordering::Relaxed);
         // The render world doubles a pool that lost fragments, up to its limit.
         let doublings = (LensMaskBudget::MAX_GROWN / LensMaskBudget::DEFAULT.0).ilog2();
@@ -425,7 +486,6 @@ impl HeadlessRenderer {
             frame.depth = downsample_depth(&frame.depth, w, h, factor);
             (frame.width, frame.height) = (w, h);
         }
-        self.draw_annotations(&mut frame);
         Ok(frame)
     }
 
@@ -442,10 +502,7 @@ impl HeadlessRenderer {
         let size = Vec2::new(frame.width as f32, frame.height as f32);
         let world = self.app.world_mut();
         let Ok((labels, lines)) = world.run_system_once_with(camera_annotations, (self.camera, size)) else { return };
-        let background = world.get::<Camera>(self.camera).map_or([0; 3], |c| match c.clear_color {
-            ClearColorConfig::Custom(color) => color.to_srgba().to_u8_array_no_alpha(),
-            _ => [0; 3],
-        });
+        let background = self.background.label_backdrop();
         let mut image = RgbaImage::from_raw(frame.width, frame.height, std::mem::take(&mut frame.rgba))
             .expect("capture size matches its pixels");
         overlay::draw(&mut image, &TextPainter::default(), &labels, &lines, Palette::for_background(background));

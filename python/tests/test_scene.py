@@ -315,6 +315,16 @@ def test_a_bad_style_raises_where_it_is_given():
     assert "licorice" not in repr(scene), "a refused style is not kept"
 
 
+def test_a_transparent_background_is_the_images_alpha(tmp_path):
+    scene = standard_scene(mf.Scene(PDB))
+    img = np.asarray(scene.render(*SIZE, dof="coverage", background="transparent"))
+    assert img[0, 0, 3] == 0 and img[..., 3].max() == 255
+    assert ((img[..., 3] > 10) & (img[..., 3] < 245)).sum() > 50, "blurred edges are partly transparent"
+    out = tmp_path / "transparent.png"
+    scene.save(out, *SIZE, progress=False, dof="coverage", background="transparent")
+    assert out.read_bytes() == cli_png(tmp_path, "cli", "--dof", "coverage", "--background", "transparent")
+
+
 def test_labels_and_distances_draw_what_the_command_line_draws(tmp_path):
     scene = standard_scene(mf.Scene(PDB)).label("resid 25 120", "{resname}{resid}").label("resid 60")
     scene.distance("resid 30 and name CA", "resid 160 and name CA")

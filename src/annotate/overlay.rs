@@ -1,10 +1,11 @@
 //! Labels and distance lines drawn over a finished image, crisp (after the depth of field, as
 //! ChimeraX and PyMOL draw their 2D labels): text with a soft halo in the background's
-//! opposite, dashed lines with their length. Composited "over" in sRGB values, as the image's
+//! opposite, dashed lines with their length. Composited "over" in linear light, as the image's
 //! other layers are.
 
 use super::layout::{Rect, Wanted, place};
 use super::text::{Mask, TextPainter};
+use crate::pixels::quality::{linear_to_srgb8, srgb8_to_linear_table};
 use glam::Vec2;
 use image::RgbaImage;
 
@@ -168,22 +169,37 @@ fn paint(image: &mut RgbaImage, mask: &Mask, origin: (i64, i64), color: [u8; 3],
             if ix < 0 || iy < 0 || ix >= image.width() as i64 || iy >= image.height() as i64 {
                 continue;
             }
-            blend(image, ix as u32, iy as u32, color, mask.coverage[y * mask.width + x] * opacity);
+            blend(image, ix as u32, iy as u32, color, perceived(mask.coverage[y * mask.width + x], color) * opacity);
         }
     }
 }
 
-/// Straight-alpha "over" of `color` at coverage `alpha` onto the pixel, in sRGB values.
+/// Coverage mapped so that ink blended in linear light has the weight it has blended in sRGB
+/// values, as text renderers draw it (linear blending alone thins dark text on light and
+/// thickens light text on dark): with sRGB ≈ linear^(1/2.2), dark ink over light takes
+/// 1 − (1 − α)^2.2 and light ink over dark α^2.2, both exact at 0 and 1.
+fn perceived(alpha: f32, color: [u8; 3]) -> f32 {
+    let [r, g, b] = color.map(f32::from);
+    match 0.2126 * r + 0.7152 * g + 0.0722 * b > 127.5 {
+        true => alpha.powf(2.2),
+        false => 1.0 - (1.0 - alpha).powf(2.2),
+    }
+}
+
+/// Straight-alpha "over" of `color` at coverage `alpha` onto the pixel, in linear light (the
+/// rule every image layer follows, so that a transparent image with labels composited over a
+/// colour is the image with labels rendered on it).
 fn blend(image: &mut RgbaImage, x: u32, y: u32, color: [u8; 3], alpha: f32) {
     if alpha <= 0.0 {
         return;
     }
+    let lut = srgb8_to_linear_table();
     let pixel = image.get_pixel_mut(x, y);
     let below = pixel[3] as f32 / 255.0;
     let out = alpha + below * (1.0 - alpha);
     for c in 0..3 {
-        let value = (color[c] as f32 * alpha + pixel[c] as f32 * below * (1.0 - alpha)) / out.max(1e-6);
-        pixel[c] = value.round().clamp(0.0, 255.0) as u8;
+        let value = (lut[color[c] as usize] * alpha + lut[pixel[c] as usize] * below * (1.0 - alpha)) / out.max(1e-6);
+        pixel[c] = linear_to_srgb8(value);
     }
     pixel[3] = (out * 255.0).round() as u8;
 }

@@ -2,7 +2,7 @@
 //! how their values are parsed. Errors name the option.
 
 use crate::annotate::{AnnotationSpecs, Annotations, DistanceSpec, LabelSpec};
-use crate::headless::HeadlessRenderer;
+use crate::headless::{Background, HeadlessRenderer};
 use crate::occlusion::{OcclusionSettings, OcclusionSettingsError};
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt, OpticsError};
 use crate::pbc::PbcMode;
@@ -53,9 +53,11 @@ pub struct StyleArgs {
     /// Shading of the atoms.
     #[arg(long, value_enum, default_value_t = Shading::Lit)]
     pub shading: Shading,
-    /// Background colour, sRGB 0-255.
-    #[arg(long, value_name = "R,G,B", value_parser = parse_rgb, default_value = "0,0,0")]
-    pub background: [u8; 3],
+    /// Background colour, sRGB 0-255, or `transparent`: a PNG with straight alpha which,
+    /// composited over any colour in linear light, is the image rendered on that colour
+    /// (blurred edges included; it costs two renders, on black and on white).
+    #[arg(long, value_name = "R,G,B|transparent", value_parser = parse_background, default_value = "0,0,0")]
+    pub background: Background,
     /// auto (carbon by chain, the rest by element; the default, `compare`'s is element) |
     /// element | chain | residue | bfactor | ss (secondary structure) | R,G,B (one sRGB colour
     /// for all atoms).
@@ -432,6 +434,14 @@ pub fn parse_rgb(s: &str) -> Result<[u8; 3], String> {
         return Err(format!("colour components must be whole numbers 0-255, got {s:?}"));
     }
     Ok(v.map(|c| c as u8))
+}
+
+/// Reads a background: `transparent` or a colour.
+pub fn parse_background(s: &str) -> Result<Background, String> {
+    match s.trim().eq_ignore_ascii_case("transparent") {
+        true => Ok(Background::Transparent),
+        false => parse_rgb(s).map(Background::Color).map_err(|e| format!("{e}, or transparent")),
+    }
 }
 
 /// Reads a `--pbc` mode.

@@ -6,7 +6,7 @@
 
 use super::args::{StyleArgs, check_samples};
 use super::io::load_molecule;
-use crate::headless::HeadlessRenderer;
+use crate::headless::{Background, HeadlessRenderer};
 use crate::movie::record::{Progress, Sink};
 use crate::movie::shard::{self, Movie, Shard};
 use crate::movie::{CameraPath, MovieMoment, MovieSamples, Script, Turntable};
@@ -232,7 +232,7 @@ fn open_sink(args: &RecordArgs) -> Result<Sink, Box<dyn Error>> {
     let Some(shard) = args.shard else { return Sink::open(&args.output, args.width, args.height, args.fps) };
     let folder = Path::new(&args.output);
     let lower = args.output.to_ascii_lowercase();
-    if [".mp4", ".gif", ".png"].iter().any(|e| lower.ends_with(e)) {
+    if [".mp4", ".mov", ".gif", ".png"].iter().any(|e| lower.ends_with(e)) {
         return Err(format!(
             "--shard {}/{}: -o names the folder its frames go to (parts/), not {}: `molfocus join parts/ -o movie.mp4` makes the movie",
             shard.index, shard.count, args.output
@@ -311,6 +311,12 @@ pub fn run_with(args: RecordArgs, molecule: Option<Molecule>, watch: &Watch) -> 
     }
     renderer.play_movie(MovieMoment { script, time: 0.0, mode: args.dof, samples: MovieSamples::EachFrame(samples) });
     let mut sink = open_sink(&args)?;
+    if args.style.background == Background::Transparent && !sink.keeps_alpha() {
+        eprintln!(
+            "molfocus: warning: {} holds no alpha: its frames are composited over black (write .mov, ProRes 4444, or PNG frames to keep the transparent background)",
+            args.output
+        );
+    }
     let now = Instant::now();
     let terminal = std::io::stderr().is_terminal();
     let mut progress = Progress { total: range.len(), done: 0, start: now, terminal, last_line: now };

@@ -1,8 +1,9 @@
-//! The recording engine's output: where frames go (MP4 or GIF through ffmpeg, or PNG files,
+//! The recording engine's output: where frames go (MP4, GIF or MOV through ffmpeg, or PNG files,
 //! never a truncated file under the final name) and progress on stderr. What each frame shows
 //! comes from `play`, as in the window. No command line here: `molfocus record`
 //! (`crate::cli::record`) drives it.
 
+use crate::pixels::matte::over_srgb8;
 use crate::render::capture::save_png;
 use image::RgbaImage;
 use std::error::Error;
@@ -18,8 +19,12 @@ pub enum Sink {
         /// The file name with its frame-number pattern (`frames/%05d.png`).
         pattern: String,
     },
-    /// MP4 or GIF, encoded by an ffmpeg process fed raw frames over a pipe.
+    /// MP4, GIF or QuickTime (ProRes 4444), encoded by an ffmpeg process fed raw frames over a
+    /// pipe.
     Ffmpeg {
+        /// Whether the format holds alpha (ProRes 4444); MP4 and GIF frames with any are
+        /// composited over black first.
+        alpha: bool,
         /// The ffmpeg process.
         child: Child,
         /// Its input (closed to end the movie).
@@ -44,12 +49,15 @@ fn png_name(pattern: &str, frame: usize) -> Result<String, String> {
 }
 
 impl Sink {
-    /// Opens the output for frames of this size: PNG files, or ffmpeg for MP4 and GIF (checked
-    /// before anything is rendered).
+    /// Opens the output for frames of this size: PNG files, or ffmpeg for MP4, GIF and MOV
+    /// (ProRes 4444 with alpha, the format video editors take; checked before anything is
+    /// rendered).
     pub fn open(output: &str, width: u32, height: u32, fps: f32) -> Result<Sink, Box<dyn Error>> {
         let lower = output.to_ascii_lowercase();
         let format = if lower.ends_with(".mp4") {
             "mp4"
+        } else if lower.ends_with(".mov") {
+            "mov"
         } else if lower.ends_with(".gif") {
             "gif"
         } else if lower.ends_with(".png") {
@@ -60,7 +68,7 @@ impl Sink {
             }
             return Ok(Sink::Png { pattern: output.to_string() });
         } else {
-            return Err(format!("{output}: write .mp4, .gif or a PNG pattern such as frames/%05d.png").into());
+            return Err(format!("{output}: write .mp4, .mov, .gif or a PNG pattern such as frames/%05d.png").into());
         };
         if format == "mp4" && (width % 2 == 1 || height % 2 == 1) {
             return Err(
@@ -85,28 +93,45 @@ impl Sink {
         command.args(["-s", &format!("{width}x{height}"), "-r", &fps.to_string(), "-i", "-"]);
         match format {
             "mp4" => command.args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18", "-movflags", "+faststart"]),
+            "mov" => command.args(["-c:v", "prores_ks", "-profile:v", "4444", "-pix_fmt", "yuva444p10le"]),
             _ => command.args(["-vf", "split[a][b];[a]palettegen[p];[b][p]paletteuse"]),
         };
         command.args(["-f", format]).arg(&partial).stdin(Stdio::piped()).stdout(Stdio::null());
         let mut child = command.spawn().map_err(|e| format!("cannot start ffmpeg: {e}"))?;
         let stdin = child.stdin.take();
-        Ok(Sink::Ffmpeg { child, stdin, partial, output: output_path })
+        Ok(Sink::Ffmpeg { alpha: format == "mov", child, stdin, partial, output: output_path })
     }
 
     /// Writes frame `frame` (global movie frame number).
     pub fn write(&mut self, frame: usize, image: &RgbaImage) -> Result<(), Box<dyn Error>> {
         match self {
             Sink::Png { pattern } => save_png(image, Path::new(&png_name(pattern, frame)?)),
-            Sink::Ffmpeg { stdin, .. } => {
+            Sink::Ffmpeg { stdin, alpha, .. } => {
                 let pipe = stdin.as_mut().ok_or("ffmpeg's input is closed")?;
-                pipe.write_all(image.as_raw()).map_err(|e| format!("ffmpeg stopped taking frames: {e}").into())
+                let flat;
+                let bytes = match *alpha || image.pixels().all(|p| p[3] == 255) {
+                    true => image.as_raw(),
+                    false => {
+                        flat = over_srgb8(image.as_raw(), [0; 3]);
+                        &flat
+                    }
+                };
+                pipe.write_all(bytes).map_err(|e| format!("ffmpeg stopped taking frames: {e}").into())
             }
+        }
+    }
+
+    /// Whether the frames keep their alpha (PNG frames, ProRes 4444); MP4 and GIF are opaque.
+    pub fn keeps_alpha(&self) -> bool {
+        match self {
+            Sink::Png { .. } => true,
+            Sink::Ffmpeg { alpha, .. } => *alpha,
         }
     }
 
     /// Completes the file under its final name.
     pub fn finish(mut self) -> Result<(), Box<dyn Error>> {
-        if let Sink::Ffmpeg { child, stdin, partial, output } = &mut self {
+        if let Sink::Ffmpeg { child, stdin, partial, output, .. } = &mut self {
             drop(stdin.take());
             let status = child.wait()?;
             if !status.success() {

@@ -1,6 +1,7 @@
 //! Images as numbers, in plain Rust: `quality` measures one against another (PSNR and SSIM in
 //! linear light, the silhouette band); `supersample` filters antialiasing samples down to
-//! pixels.
+//! pixels; `matte` gives a transparent background from renders on black and white.
 
+pub mod matte;
 pub mod quality;
 pub mod supersample;

@@ -205,3 +205,50 @@ fn a_distance_line_is_captioned_with_its_length_in_every_frame() {
         assert!(read.iter().any(|w| w.starts_with(&want)), "frame {frame}: {want} Å expected, OCR read {read:?}");
     }
 }
+
+/// `--background transparent` in every mode: the straight-alpha PNG composited over a colour in
+/// linear light is the render on that colour, blurred edges and labels included (to the 8-bit
+/// rounding of each blended layer: measured at most 5 levels, 0.08 on average); nothing drawn
+/// is transparent, the molecule's middle opaque.
+#[test]
+fn a_transparent_render_composited_over_a_colour_is_the_render_on_that_colour() {
+    let file = data("1hvr.pdb");
+    let dir = out_dir("transparent");
+    let colour = [200u8, 60, 30];
+    for mode in ["off", "coverage", "lens-mask", "reference", "bevy-gaussian", "bevy-bokeh"] {
+        let render_on = |background: &str| {
+            let png = dir.join(format!("{mode}-{}.png", background.replace(',', "-")));
+            let args: Vec<String> = ["--width", "320", "--height", "180", "--dof", mode, "--focus", "resname XK2"]
+                .into_iter()
+                .chain(["--f-number", "2.8", "--background", background, "--label", "resname XK2:{resname}"])
+                .chain(if mode == "reference" { &["--samples", "32"][..] } else { &[] }.iter().copied())
+                .map(String::from)
+                .collect();
+            render(&file, &png, &args);
+            image::open(&png).unwrap().to_rgba8()
+        };
+        let transparent = render_on("transparent");
+        let opaque = render_on("200,60,30");
+        let composited = molfocus::pixels::matte::over_srgb8(transparent.as_raw(), colour);
+        let diffs: Vec<u8> = composited
+            .iter()
+            .zip(opaque.as_raw())
+            .enumerate()
+            .filter(|(i, _)| i % 4 != 3)
+            .map(|(_, (a, b))| a.abs_diff(*b))
+            .collect();
+        let worst = *diffs.iter().max().unwrap();
+        let mean = diffs.iter().map(|&d| d as f64).sum::<f64>() / diffs.len() as f64;
+        assert!(
+            worst <= 8 && mean < 0.15,
+            "{mode}: composited over the colour, {worst} worst and {mean:.3} mean levels from the render on it"
+        );
+        let alpha: Vec<u8> = transparent.pixels().map(|p| p[3]).collect();
+        assert_eq!(alpha[0], 0, "{mode}: the corner is background");
+        assert!(alpha.iter().filter(|&&a| a >= 250).count() > 500, "{mode}: the molecule is opaque where it is drawn");
+        if mode != "off" {
+            let partial = alpha.iter().filter(|&&a| a > 10 && a < 245).count();
+            assert!(partial > 500, "{mode}: blurred edges are partly transparent ({partial} pixels)");
+        }
+    }
+}

@@ -160,7 +160,7 @@ fn bad_recordings_are_clear_errors_and_write_nothing() {
     fails(&["record", p, "-o", m, "--fps", "-5"], "--fps");
     fails(&["record", p, "-o", m, "--width", "0"], "image size");
     fails(&["record", p, "-o", "/no/such/folder/x.mp4"], "/no/such/folder/x.mp4");
-    fails(&["record", p, "-o", dir.join("frames-%d.txt").to_str().unwrap()], "write .mp4, .gif or a PNG pattern");
+    fails(&["record", p, "-o", dir.join("frames-%d.txt").to_str().unwrap()], "write .mp4, .mov, .gif or a PNG pattern");
     let malformed = dir.join("malformed.ron");
     std::fs::write(&malformed, "(version: 1,\n  keyframes: [\n    (time: 0, eye: (1, 2), target: (0, 0, 0)),\n  ])")
         .unwrap();
@@ -467,4 +467,46 @@ fn a_movie_in_shards_joins_into_the_movie_record_writes_alone() {
     );
     fails_with(&["join", dir.join("alone").to_str().unwrap(), "-o", "x.mp4"], &["no shard manifest"]);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `--background transparent`: PNG frames and QuickTime ProRes 4444 keep the alpha (the frame
+/// ffmpeg decodes from the .mov is the PNG frame, alpha and all, to ProRes's rounding); MP4
+/// says it cannot and composites over black.
+#[test]
+fn a_transparent_movie_keeps_its_alpha_in_png_frames_and_prores_4444() {
+    assert!(ffmpeg_present(), "this test needs ffmpeg and ffprobe (Debian: apt-get install ffmpeg)");
+    let dir = scratch("transparent");
+    let path = path_file(&dir);
+    let transparent = ["--background", "transparent"];
+    let frames = dir.join("%02d.png");
+    assert!(record(&path, frames.to_str().unwrap(), &transparent).status.success());
+    let png = image::open(dir.join("01.png")).unwrap().to_rgba8();
+    let alpha: Vec<u8> = png.pixels().map(|p| p[3]).collect();
+    assert!(alpha.contains(&0) && alpha.contains(&255), "background transparent, molecule opaque");
+    let movie = dir.join("movie.mov");
+    let run = record(&path, movie.to_str().unwrap(), &transparent);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let probe = Command::new("ffprobe")
+        .args(["-v", "error", "-show_entries", "stream=codec_name,profile,pix_fmt", "-of", "csv=p=0"])
+        .arg(&movie)
+        .output()
+        .unwrap();
+    let probed = String::from_utf8_lossy(&probe.stdout).trim().to_string();
+    assert!(probed.starts_with("prores,4444,yuva444p"), "{probed}");
+    let decoded = dir.join("decoded.png");
+    let out = Command::new("ffmpeg")
+        .args(["-v", "error", "-i"])
+        .arg(&movie)
+        .args(["-vf", r"select=eq(n\,1)", "-frames:v", "1", "-pix_fmt", "rgba", "-y"])
+        .arg(&decoded)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let decoded = image::open(&decoded).unwrap().to_rgba8();
+    let worst_alpha = decoded.pixels().zip(png.pixels()).map(|(a, b)| a[3].abs_diff(b[3])).max().unwrap();
+    assert!(worst_alpha <= 2, "the .mov's alpha is the frame's, {worst_alpha} levels off at worst");
+    let mp4 = dir.join("movie.mp4");
+    let run = record(&path, mp4.to_str().unwrap(), &transparent);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success() && stderr.contains("holds no alpha") && stderr.contains(".mov"), "{stderr}");
 }
