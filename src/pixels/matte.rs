@@ -7,19 +7,27 @@
 use crate::pixels::quality::{linear_to_srgb8, srgb8_to_linear_table};
 
 /// The straight-alpha sRGB image (4 bytes a pixel) of the two opaque renders of one frame, on
-/// black and on white (4 bytes a pixel each, alpha ignored). Coverage is the mean over the
-/// three channels of what the white background added; a pixel with none is (0, 0, 0, 0).
+/// black and on white (4 bytes a pixel each, alpha ignored). Coverage is one less the mean over
+/// the three channels of what the white background added, and never less than the colour on
+/// black; a pixel with none is (0, 0, 0, 0).
 pub fn matte_srgb8(on_black: &[u8], on_white: &[u8]) -> Vec<u8> {
     assert_eq!(on_black.len(), on_white.len(), "two renders of one frame");
     let lut = srgb8_to_linear_table();
     let mut out = vec![0u8; on_black.len()];
     for ((o, b), w) in out.chunks_exact_mut(4).zip(on_black.chunks_exact(4)).zip(on_white.chunks_exact(4)) {
         let added: f32 = (0..3).map(|k| lut[w[k] as usize] - lut[b[k] as usize]).sum::<f32>() / 3.0;
-        let alpha = (1.0 - added).clamp(0.0, 1.0);
-        let a8 = (alpha * 255.0).round() as u8;
+        // Near white one sRGB level spans 0.009 in linear light, so a faint glow reads as no
+        // coverage on white while black shows it; a straight colour is at most 1, so the
+        // coverage is at least the premultiplied colour's largest channel.
+        let floor = (0..3).map(|k| lut[b[k] as usize]).fold(0.0f32, f32::max);
+        // Stored in 8 bits: rounded, but never below the floor rounded up, so that a faint
+        // glow keeps some alpha and the colour over it stays at most 1 (composited over black,
+        // the pixel is then the render on black).
+        let a8 = ((1.0 - added).clamp(0.0, 1.0) * 255.0).round().max((floor * 255.0 - 1e-3).ceil()).min(255.0) as u8;
         if a8 == 0 {
             continue;
         }
+        let alpha = a8 as f32 / 255.0;
         for k in 0..3 {
             o[k] = linear_to_srgb8((lut[b[k] as usize] / alpha).min(1.0));
         }
@@ -57,7 +65,7 @@ mod tests {
         let black = [enc(0.5), 0, 0, 255, 0, 0, 0, 255];
         let white = [255, enc(0.5), enc(0.5), 255, 255, 255, 255, 255];
         let matte = matte_srgb8(&black, &white);
-        assert_eq!(matte[0], 255);
+        assert!(matte[0] >= 253, "red, to the rounding of its 8-bit alpha: {matte:?}");
         assert!((matte[3] as f32 / 255.0 - 0.5).abs() < 0.01, "{matte:?}");
         assert_eq!(&matte[4..], &[0, 0, 0, 0], "nothing drawn: transparent");
         // Over grey it is what a render on grey would be: 0.5 red + 0.5 grey.

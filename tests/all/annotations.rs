@@ -207,43 +207,52 @@ fn a_distance_line_is_captioned_with_its_length_in_every_frame() {
 }
 
 /// `--background transparent` in every mode: the straight-alpha PNG composited over a colour in
-/// linear light is the render on that colour, blurred edges and labels included (to the 8-bit
-/// rounding of each blended layer: measured at most 5 levels, 0.08 on average); nothing drawn
-/// is transparent, the molecule's middle opaque.
+/// linear light is the render on that colour, blurred edges and labels included, to the 8-bit
+/// rounding of each blended layer; nothing drawn is transparent, the molecule's middle opaque.
 #[test]
 fn a_transparent_render_composited_over_a_colour_is_the_render_on_that_colour() {
     let file = data("1hvr.pdb");
     let dir = out_dir("transparent");
     let colour = [200u8, 60, 30];
     for mode in ["off", "coverage", "lens-mask", "reference", "bevy-gaussian", "bevy-bokeh"] {
-        let render_on = |background: &str| {
-            let png = dir.join(format!("{mode}-{}.png", background.replace(',', "-")));
+        // A label on the transparent image takes the palette of a dark background, as it does
+        // on the dark red: there it is compared too; over white and black, without.
+        let render_on = |background: &str, label: &str| {
+            let png = dir.join(format!("{mode}-{}-{}.png", background.replace(',', "-"), label.len()));
             let args: Vec<String> = ["--width", "320", "--height", "180", "--dof", mode, "--focus", "resname XK2"]
                 .into_iter()
-                .chain(["--f-number", "2.8", "--background", background, "--label", "resname XK2:{resname}"])
+                .chain(["--f-number", "2.8", "--background", background, "--label", label])
                 .chain(if mode == "reference" { &["--samples", "32"][..] } else { &[] }.iter().copied())
                 .map(String::from)
                 .collect();
             render(&file, &png, &args);
             image::open(&png).unwrap().to_rgba8()
         };
-        let transparent = render_on("transparent");
-        let opaque = render_on("200,60,30");
-        let composited = molfocus::pixels::matte::over_srgb8(transparent.as_raw(), colour);
-        let diffs: Vec<u8> = composited
-            .iter()
-            .zip(opaque.as_raw())
-            .enumerate()
-            .filter(|(i, _)| i % 4 != 3)
-            .map(|(_, (a, b))| a.abs_diff(*b))
-            .collect();
-        let worst = *diffs.iter().max().unwrap();
-        let mean = diffs.iter().map(|&d| d as f64).sum::<f64>() / diffs.len() as f64;
+        // Levels by which the transparent render composited over `rgb` differs from the render
+        // on `rgb`, each channel of each pixel.
+        let diffs = |rgb: [u8; 3], label: &str| -> Vec<u8> {
+            let transparent = render_on("transparent", label);
+            let opaque = render_on(&format!("{},{},{}", rgb[0], rgb[1], rgb[2]), label);
+            let composited = molfocus::pixels::matte::over_srgb8(transparent.as_raw(), rgb);
+            let pairs = composited.iter().zip(opaque.as_raw()).enumerate().filter(|(i, _)| i % 4 != 3);
+            pairs.map(|(_, (a, b))| a.abs_diff(*b)).collect()
+        };
+        let coloured = diffs(colour, "resname XK2:{resname}");
+        let worst = *coloured.iter().max().unwrap();
+        let mean = coloured.iter().map(|&d| d as f64).sum::<f64>() / coloured.len() as f64;
         assert!(
             worst <= 8 && mean < 0.15,
             "{mode}: composited over the colour, {worst} worst and {mean:.3} mean levels from the render on it"
         );
-        let alpha: Vec<u8> = transparent.pixels().map(|p| p[3]).collect();
+        // Over white and over black, within one level on 99.9 % of the pixels' channels (Bevy's
+        // blurs, an image filter of 8-bit layers, only as above).
+        let exact = ["off", "coverage", "lens-mask", "reference"].contains(&mode);
+        for rgb in [[255u8; 3], [0; 3]].into_iter().filter(|_| exact) {
+            let d = diffs(rgb, "resname NONE");
+            let off = d.iter().filter(|&&x| x > 1).count() as f64 / d.len() as f64;
+            assert!(off <= 0.001, "{mode} over {rgb:?}: {:.3} % of channels more than one level off", 100.0 * off);
+        }
+        let alpha: Vec<u8> = render_on("transparent", "resname NONE").pixels().map(|p| p[3]).collect();
         assert_eq!(alpha[0], 0, "{mode}: the corner is background");
         assert!(alpha.iter().filter(|&&a| a >= 250).count() > 500, "{mode}: the molecule is opaque where it is drawn");
         if mode != "off" {
