@@ -344,13 +344,21 @@ fn secondary_structure_per_frame_follows_the_atoms() {
         r.set_atom_positions(&positions).unwrap();
         r.render().unwrap()
     };
-    let mut fresh = standard_view(240, 135);
-    fresh.set_style(cartoon(&[]));
-    fresh.set_coloring(molfocus::scene::ColorScheme::SecondaryStructure);
-    fresh.set_molecule(moved.with_secondary(molfocus::secondary::SecondarySource::Dssp));
-    let own = fresh.render().unwrap();
+    // A fresh scene of the atoms where the frame puts them, with the secondary structure
+    // assigned there (per frame) or at the structure's positions (the default).
+    let fresh = |molecule: Molecule| {
+        let mut r = standard_view(240, 135);
+        r.set_style(cartoon(&[]));
+        r.set_coloring(molfocus::scene::ColorScheme::SecondaryStructure);
+        r.set_molecule(molecule);
+        r.render().unwrap()
+    };
+    let dssp = molfocus::secondary::SecondarySource::Dssp;
+    let own = fresh(moved.with_secondary(dssp));
+    let kept = fresh(molecule.with_secondary(dssp).with_positions(&positions));
+    assert!(own.rgba != kept.rgba, "the two assignments draw differently");
     assert!(scene(true).rgba == own.rgba, "per frame: the frame's own assignment");
-    assert!(scene(false).rgba != own.rgba, "by default the first frame's holds");
+    assert!(scene(false).rgba == kept.rgba, "by default the first frame's holds");
 }
 
 /// A nucleic acid opens as a tube through its P atoms (every P on the curve) with its bases as

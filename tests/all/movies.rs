@@ -65,7 +65,20 @@ fn two_seconds_at_15_fps_are_30_frames_and_split_ranges_concatenate() {
         let image = image::load_from_memory(bytes).unwrap();
         assert_eq!((image.width(), image.height()), (96, 64), "{name}");
     }
-    assert_ne!(frames[0].1, frames[29].1, "the camera moved");
+    // A frame on a keyframe is `render` of that keyframe's camera and lens (coverage, the
+    // recording's 2 x 2 antialiasing), byte for byte: the first, and the second at t = 1 s.
+    let keyframe = |name: &str, look: &[&str]| {
+        let png = dir.join(format!("{name}.png"));
+        let (pdb, out) = (data("adk_open.pdb"), png.to_str().unwrap().to_string());
+        let base = ["render", pdb.to_str().unwrap(), "-o", &out, "--width", "96", "--height", "64", "--up", "0,1,0"];
+        let lens = ["--aperture", "6", "--dof", "coverage", "--supersample", "2"];
+        let run = molfocus(&[&base[..], &lens, look].concat());
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        std::fs::read(&png).unwrap()
+    };
+    assert!(frames[0].1 == keyframe("key0", &["--eye=-3.7,9.6,140", "--target=-3.7,9.6,14.3"]), "frame 0");
+    let key1 = keyframe("key1", &["--eye=40,9.6,110", "--target=-3.7,9.6,14.3", "--focus", "150"]);
+    assert!(frames[15].1 == key1, "frame 15, at the second keyframe, focused on residue 150");
     // Two halves, as two cluster nodes would render them, give the same files.
     for range in ["0..12", "12..30"] {
         let run = record(&path, &pattern(&split), &["--frames", range]);
@@ -199,7 +212,29 @@ fn a_turntable_needs_no_path_file() {
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let frames = pngs(&dir);
     assert_eq!(frames.len(), 8);
-    assert_ne!(frames[0].1, frames[4].1, "half a turn shows the other side");
+    // Frame 0 is `render`'s opening view; frame 4, half a turn later, the same view with the eye
+    // turned 180 degrees about the view's up through the target (each focused on residue 150).
+    let structure = molfocus::structure::load_path(&pdb).unwrap().structure;
+    let start = molfocus::cli::args::opening_view(&structure, 40.0, 64.0 / 48.0);
+    let turned =
+        bevy::math::Quat::from_axis_angle(start.up.normalize(), 180f32.to_radians()) * (start.eye - start.target);
+    let view = |name: &str, look: &[String]| {
+        let png = dir.join(format!("{name}.png"));
+        let out = png.to_str().unwrap();
+        let base = ["render", pdb.to_str().unwrap(), "-o", out, "--width", "64", "--height", "48", "--focus", "150"];
+        let look: Vec<&str> = look.iter().map(String::as_str).collect();
+        let run = molfocus(&[&base[..], &["--dof", "coverage", "--supersample", "2"], &look].concat());
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        std::fs::read(&png).unwrap()
+    };
+    assert!(frames[0].1 == view("start", &[]), "the turntable starts at the opening view");
+    let v = |p: bevy::math::Vec3| format!("{},{},{}", p.x, p.y, p.z);
+    let half = [
+        format!("--eye={}", v(start.target + turned)),
+        format!("--target={}", v(start.target)),
+        format!("--up={}", v(start.up)),
+    ];
+    assert!(frames[4].1 == view("half", &half), "half a turn");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
