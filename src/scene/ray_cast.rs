@@ -215,9 +215,20 @@ mod tests {
         assert!((t - 10.0).abs() < 1e-4, "the flat base at x = 0: {t}");
         // An arrow head tapering from 1.8 to 0.25: at its middle it is 1.025 wide each side.
         let arrow = [1.8, 0.25];
-        assert!(hit(Vec3::new(2.0, 1.0, 10.0), Vec3::NEG_Z, arrow, true).is_some());
+        // The face is where the rounded cone of the ends' spheres, in the space stretched by
+        // 1/0.2 along the normal and the axis, passes: the cone's tangent line, sin φ =
+        // (1.8 − 0.25) / (4 / 0.2), puts its radius at stretched u = x / 0.2 at
+        // ρ = (1.8 − u sin φ) / cos φ, and the face 0.2 √(ρ² − y²) above the middle plane.
+        let sin = (1.8f32 - 0.25) / 20.0;
+        let face = |x: f32, y: f32| {
+            let rho = (1.8 - x / 0.2 * sin) / (1.0 - sin * sin).sqrt();
+            0.2 * (rho * rho - y * y).sqrt()
+        };
+        for (x, y) in [(2.0, 1.0), (0.5, 1.5), (3.0, 0.3)] {
+            let (t, along) = hit(Vec3::new(x, y, 10.0), Vec3::NEG_Z, arrow, true).unwrap();
+            assert!((t - (10.0 - face(x, y))).abs() < 1e-4 && (along - x / 4.0).abs() < 1e-5, "{t} at {x}, {y}");
+        }
         assert!(hit(Vec3::new(2.0, 1.06, 10.0), Vec3::NEG_Z, arrow, true).is_none());
-        assert!(hit(Vec3::new(0.5, 1.5, 10.0), Vec3::NEG_Z, arrow, true).is_some());
         assert!(hit(Vec3::new(-0.01, 1.0, 10.0), Vec3::NEG_Z, arrow, true).is_none(), "before the base");
     }
 }
