@@ -122,9 +122,10 @@ pub enum Background {
 }
 
 impl Background {
-    /// The colour labels take their palette from: transparent images get the one for a dark
-    /// background (light text in a dark halo reads over any colour).
-    pub fn label_backdrop(self) -> [u8; 3] {
+    /// The colour the camera clears to and labels take their palette from: black for a
+    /// transparent image (its renders on black and white are made apart; light text in a dark
+    /// halo reads over any colour).
+    pub fn backdrop(self) -> [u8; 3] {
         match self {
             Background::Color(rgb) => rgb,
             Background::Transparent => [0; 3],
@@ -357,7 +358,7 @@ impl HeadlessRenderer {
     /// What the image is drawn over.
     pub fn set_background(&mut self, background: Background) {
         self.background = background;
-        self.clear_to(background.label_backdrop());
+        self.clear_to(background.backdrop());
     }
 
     fn clear_to(&mut self, rgb: [u8; 3]) {
@@ -502,7 +503,7 @@ impl HeadlessRenderer {
         let size = Vec2::new(frame.width as f32, frame.height as f32);
         let world = self.app.world_mut();
         let Ok((labels, lines)) = world.run_system_once_with(camera_annotations, (self.camera, size)) else { return };
-        let background = self.background.label_backdrop();
+        let background = self.background.backdrop();
         let mut image = RgbaImage::from_raw(frame.width, frame.height, std::mem::take(&mut frame.rgba))
             .expect("capture size matches its pixels");
         overlay::draw(&mut image, &TextPainter::default(), &labels, &lines, Palette::for_background(background));

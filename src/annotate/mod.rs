@@ -50,12 +50,13 @@ impl LabelSpec {
         if let Some((selection, format)) = split.filter(|(_, f)| f.contains('{')) {
             return Ok(Self { selection: selection.parse()?, format: LabelFormat::parse(format)? });
         }
-        match (text.parse::<Selection>(), split) {
-            (Ok(selection), _) => Ok(Self { selection, format: LabelFormat::default() }),
-            (Err(_), Some((selection, format))) if selection.parse::<Selection>().is_ok() => {
-                Ok(Self { selection: selection.parse()?, format: LabelFormat::parse(format)? })
-            }
-            (Err(e), _) => Err(e.into()),
+        let whole = match text.parse::<Selection>() {
+            Ok(selection) => return Ok(Self { selection, format: LabelFormat::default() }),
+            Err(e) => e,
+        };
+        match split.map(|(selection, format)| (selection.parse::<Selection>(), format)) {
+            Some((Ok(selection), format)) => Ok(Self { selection, format: LabelFormat::parse(format)? }),
+            _ => Err(whole.into()),
         }
     }
 

@@ -40,6 +40,9 @@ pub fn halo_width(px: f32) -> f32 {
     (px / 7.0).max(1.0)
 }
 
+/// A distance line's dashes and gaps, in line widths.
+pub const DASH_WIDTHS: [f32; 2] = [3.0, 2.0];
+
 /// A dashed line's width for text of `px`.
 pub fn line_width(px: f32) -> f32 {
     (px / 10.0).max(1.5)
@@ -61,12 +64,17 @@ pub struct Palette {
 impl Palette {
     /// The palette for an sRGB `background` (by its Rec. 709 luma).
     pub fn for_background(background: [u8; 3]) -> Self {
-        let [r, g, b] = background.map(f32::from);
-        match 0.2126 * r + 0.7152 * g + 0.0722 * b > 140.0 {
+        match luma(background) > 140.0 {
             true => Palette { text: [0, 0, 0], halo: [255, 255, 255], line: [176, 112, 0] },
             false => Palette { text: [255, 255, 255], halo: [0, 0, 0], line: [255, 214, 40] },
         }
     }
+}
+
+/// An sRGB colour's Rec. 709 luma, 0-255.
+fn luma(rgb: [u8; 3]) -> f32 {
+    let [r, g, b] = rgb.map(f32::from);
+    0.2126 * r + 0.7152 * g + 0.0722 * b
 }
 
 /// The texts to draw and their boxes: the labels (nearest first) and then each line's caption
@@ -111,8 +119,9 @@ pub fn draw(
         Vec2::new(w, h) + Vec2::splat(2.0 * pad as f32)
     };
     for (text, rect) in arrange(labels, lines, size, px * 0.2, measure) {
-        // Ubuntu Light, emboldened by a thirtieth of its size: a regular weight that reads
-        // at a glance over a busy image.
+        // Ubuntu Light, emboldened by a fortieth of its size: a regular weight that reads at
+        // a glance over a busy image (and that OCR reads, where the light face's 0 and 5
+        // read as O and S).
         let mask = painter.rasterize(&text, px, pad).grown(px / 40.0);
         let origin = (rect.min.x.round() as i64, rect.min.y.round() as i64);
         paint(image, &mask.grown(halo).softened(), origin, palette.halo, 1.0);
@@ -120,7 +129,7 @@ pub fn draw(
     }
 }
 
-/// A gold dashed line with a soft halo: capsule dashes of `width`, three widths on and two off,
+/// A gold dashed line with a soft halo: capsule dashes of `width`, [`DASH_WIDTHS`] on and off,
 /// from the first end.
 fn dashed_line(image: &mut RgbaImage, ends: [Vec2; 2], width: f32, halo: f32, palette: Palette) {
     let [a, b] = ends;
@@ -129,7 +138,7 @@ fn dashed_line(image: &mut RgbaImage, ends: [Vec2; 2], width: f32, halo: f32, pa
         return;
     }
     let dir = (b - a) / length;
-    let (on, period) = (3.0 * width, 5.0 * width);
+    let (on, period) = (DASH_WIDTHS[0] * width, (DASH_WIDTHS[0] + DASH_WIDTHS[1]) * width);
     let r = width * 0.5;
     // The distance from a point to the nearest dash: the capsule of the dash its projection
     // falls in or next to.
@@ -179,8 +188,7 @@ fn paint(image: &mut RgbaImage, mask: &Mask, origin: (i64, i64), color: [u8; 3],
 /// thickens light text on dark): with sRGB ≈ linear^(1/2.2), dark ink over light takes
 /// 1 − (1 − α)^2.2 and light ink over dark α^2.2, both exact at 0 and 1.
 fn perceived(alpha: f32, color: [u8; 3]) -> f32 {
-    let [r, g, b] = color.map(f32::from);
-    match 0.2126 * r + 0.7152 * g + 0.0722 * b > 127.5 {
+    match luma(color) > 127.5 {
         true => alpha.powf(2.2),
         false => 1.0 - (1.0 - alpha).powf(2.2),
     }

@@ -7,7 +7,7 @@ use crate::interact::{HoveredAtom, OrbitCamera, ViewInset};
 use crate::movie::preview::MovieDraft;
 use crate::playback::Playback;
 use crate::render::{DepthOfFieldSettings, DrawnFrames, MoleculeView};
-use crate::scene::{AtomPosition, MoleculeEntities, SceneAnnotations};
+use crate::scene::{AtomPositions, SceneAnnotations};
 use bevy::prelude::*;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -39,7 +39,7 @@ pub fn write_state_file(
     movie: Option<Res<MovieDraft>>,
     cameras: Query<(&DepthOfFieldSettings, &MoleculeView, Option<&Autofocus>, Option<&OrbitCamera>)>,
     inset: Res<ViewInset>,
-    (annotations, entities, atoms): (Res<SceneAnnotations>, Res<MoleculeEntities>, Query<&AtomPosition>),
+    (annotations, positions): (Res<SceneAnnotations>, AtomPositions),
 ) {
     let mut text = String::new();
     let ready = drawn.0.load(Ordering::Relaxed) >= READY_AFTER_DRAWN_FRAMES;
@@ -48,7 +48,7 @@ pub fn write_state_file(
     let _ = writeln!(text, "hovered {}", or_dash(hovered.0));
     let _ = writeln!(text, "view_inset {:.1}", inset.left);
     let _ = writeln!(text, "labels {}", annotations.0.labels.len());
-    let position = |i: u32| entities.atoms.get(i as usize).and_then(|&e| atoms.get(e).ok()).map_or(Vec3::NAN, |p| p.0);
+    let position = |i: u32| positions.get(i).unwrap_or(Vec3::NAN);
     let lengths: Vec<String> = annotations.0.distances.iter().map(|d| format!("{:.3}", d.length(position))).collect();
     let _ = writeln!(text, "distances {}", if lengths.is_empty() { "-".into() } else { lengths.join(",") });
     let _ = writeln!(text, "selection {}", or_dash(selected.selection.as_ref()));

@@ -9,7 +9,7 @@ use super::view_area::{ViewInset, free_aspect};
 use crate::focus::{Autofocus, SelectedAtoms};
 use crate::optics::LookAt;
 use crate::render::DepthOfFieldSettings;
-use crate::scene::{AtomPosition, AtomRadius, Molecule, MoleculeEntities};
+use crate::scene::{AtomPosition, AtomPositions, AtomRadius, Molecule, MoleculeEntities};
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll, MouseScrollUnit};
 use bevy::prelude::*;
 use bevy_egui::input::EguiWantsInput;
@@ -177,8 +177,7 @@ fn frame_new_molecule(
     mut commands: Commands,
     molecule: Option<Res<Molecule>>,
     mut requests: MessageReader<FrameAtoms>,
-    entities: Res<MoleculeEntities>,
-    atoms: Query<&AtomPosition>,
+    positions: AtomPositions,
     mut cameras: Query<(Entity, &mut OrbitCamera, &Projection, &Camera, Option<&mut DepthOfFieldSettings>)>,
     inset: Res<ViewInset>,
     mut measured_before: Local<bool>,
@@ -193,8 +192,7 @@ fn frame_new_molecule(
     }
     use crate::selection::words::{solute_atoms, solute_positions};
     let points: Vec<Vec3> = if requested {
-        let now = |i: u32| Some(atoms.get(*entities.atoms.get(i as usize)?).ok()?.0);
-        solute_atoms(&molecule.structure).into_iter().filter_map(now).collect()
+        solute_atoms(&molecule.structure).into_iter().filter_map(|i| positions.get(i)).collect()
     } else {
         solute_positions(&molecule.structure)
     };

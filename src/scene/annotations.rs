@@ -3,7 +3,7 @@
 //! the result with egui, a headless render over its image (`annotate::overlay`).
 
 use super::ray_cast::PickTargets;
-use super::{AtomPosition, Molecule, MoleculeEntities};
+use super::{AtomPositions, Molecule};
 use crate::annotate::Annotations;
 use crate::annotate::overlay::{ScreenLabel, ScreenLine};
 use bevy::prelude::*;
@@ -112,14 +112,12 @@ pub fn camera_annotations(
     In((camera, size)): In<(Entity, Vec2)>,
     annotations: Res<SceneAnnotations>,
     cameras: Query<(&Camera, &GlobalTransform)>,
-    entities: Res<MoleculeEntities>,
-    atoms: Query<&AtomPosition>,
+    positions: AtomPositions,
     molecule: Option<Res<Molecule>>,
     targets: PickTargets,
 ) -> (Vec<ScreenLabel>, Vec<ScreenLine>) {
     let Ok((camera, transform)) = cameras.get(camera) else { return Default::default() };
     let view = OverlayView::of(camera, transform, size);
-    let position = |i: u32| Some(atoms.get(*entities.atoms.get(i as usize)?).ok()?.0);
     let residue = |i: u32| Some(molecule.as_ref()?.structure.atoms.get(i as usize)?.residue);
-    screen_annotations(&annotations.0, &view, position, residue, &targets)
+    screen_annotations(&annotations.0, &view, |i| positions.get(i), residue, &targets)
 }

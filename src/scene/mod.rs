@@ -261,6 +261,20 @@ pub struct MoleculeEntities {
     pub chains: Vec<Entity>,
 }
 
+/// Where the atoms are now, by structure index: the molecule's atom entities' positions.
+#[derive(bevy::ecs::system::SystemParam)]
+pub struct AtomPositions<'w, 's> {
+    entities: Res<'w, MoleculeEntities>,
+    atoms: Query<'w, 's, &'static AtomPosition>,
+}
+
+impl AtomPositions<'_, '_> {
+    /// Atom `atom`'s position, Å, if the molecule on screen has it.
+    pub fn get(&self, atom: u32) -> Option<Vec3> {
+        Some(self.atoms.get(*self.entities.atoms.get(atom as usize)?).ok()?.0)
+    }
+}
+
 /// The steps of turning a molecule into entities.
 #[derive(SystemSet, Debug, Clone, PartialEq, Eq, Hash)]
 pub enum SceneSystems {

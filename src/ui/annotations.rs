@@ -3,13 +3,15 @@
 //! the selection, the distances measured with ctrl + shift + click, each removable).
 
 use crate::annotate::format::LabelFormat;
-use crate::annotate::overlay::{Palette, ScreenLabel, ScreenLine, arrange, halo_width, line_width, text_pixels};
+use crate::annotate::overlay::{
+    DASH_WIDTHS, Palette, ScreenLabel, ScreenLine, arrange, halo_width, line_width, text_pixels,
+};
 use crate::annotate::{Distance, residue_labels};
 use crate::focus::SelectedAtoms;
 use crate::render::DepthOfFieldSettings;
 use crate::scene::annotations::{OverlayView, screen_annotations};
 use crate::scene::ray_cast::PickTargets;
-use crate::scene::{AtomPosition, AtomRevision, Molecule, MoleculeEntities, PendingDistance, SceneAnnotations};
+use crate::scene::{AtomPositions, AtomRevision, Molecule, PendingDistance, SceneAnnotations};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 
@@ -32,8 +34,7 @@ pub fn draw_scene_annotations(
     annotations: Res<SceneAnnotations>,
     pending: Res<PendingDistance>,
     cameras: Query<(&Camera, &GlobalTransform), With<DepthOfFieldSettings>>,
-    entities: Res<MoleculeEntities>,
-    atoms: Query<&AtomPosition>,
+    positions: AtomPositions,
     molecule: Option<Res<Molecule>>,
     revision: Res<AtomRevision>,
     targets: PickTargets,
@@ -45,7 +46,7 @@ pub fn draw_scene_annotations(
         return Ok(());
     }
     let view = OverlayView::of(camera, transform, size);
-    let position = |i: u32| Some(atoms.get(*entities.atoms.get(i as usize)?).ok()?.0);
+    let position = |i: u32| positions.get(i);
     let key = Some((view.clip_from_world.to_cols_array(), size, *revision));
     if drawn.key != key || annotations.is_changed() {
         let residue = |i: u32| Some(molecule.as_ref()?.structure.atoms.get(i as usize)?.residue);
@@ -69,14 +70,14 @@ pub fn draw_scene_annotations(
         painter.extend(egui::Shape::dashed_line(
             &points,
             egui::Stroke::new(width + 2.0 * halo, color(palette.halo)),
-            3.0 * width,
-            2.0 * width,
+            DASH_WIDTHS[0] * width,
+            DASH_WIDTHS[1] * width,
         ));
         painter.extend(egui::Shape::dashed_line(
             &points,
             egui::Stroke::new(width, color(palette.line)),
-            3.0 * width,
-            2.0 * width,
+            DASH_WIDTHS[0] * width,
+            DASH_WIDTHS[1] * width,
         ));
     }
     let measure = |t: &str| {
@@ -104,8 +105,7 @@ pub fn draw_scene_annotations(
 #[derive(bevy::ecs::system::SystemParam)]
 pub struct AnnotationControls<'w, 's> {
     annotations: ResMut<'w, SceneAnnotations>,
-    entities: Res<'w, MoleculeEntities>,
-    atoms: Query<'w, 's, &'static AtomPosition>,
+    positions: AtomPositions<'w, 's>,
 }
 
 /// The panel's labels and distances: label the selection, clear the labels, the distances
@@ -117,8 +117,8 @@ pub fn annotations_section(
     selected: &SelectedAtoms,
 ) {
     let structure = &molecule.structure;
-    let AnnotationControls { annotations, entities, atoms } = controls;
-    let positions = |i: u32| Some(atoms.get(*entities.atoms.get(i as usize)?).ok()?.0);
+    let AnnotationControls { annotations, positions } = controls;
+    let positions = |i: u32| positions.get(i);
     ui.horizontal_wrapped(|ui| {
         let label = ui.add_enabled(!selected.residues.is_empty(), egui::Button::new("label selection"));
         if label.on_hover_text("label each selected residue at its CA").clicked() {
