@@ -1,20 +1,22 @@
 //! Ambient occlusion in object space, per atom, from the atoms alone (docs/method.md "Ambient
-//! occlusion"). For each atom, rays leave its surface along each of [`caps::DIRECTIONS`] normals
-//! ω and travel the radius of influence R; a neighbour blocks exactly a cap of those directions
-//! (worked out in [`blocked_sines`]), so the atom's radial visibility v(ω) is one mask, the union
-//! of its neighbours' caps looked up in a table. v is kept as its first-order spherical
-//! harmonics, and the cosine-weighted visibility of the surface point with normal n follows in
-//! closed form: AO(n) = v₀ + ⅔ v₁·n (the clamped-cosine kernel's band-1 factor, Ramamoorthi &
-//! Hanrahan 2001). Four numbers per atom, linear in n, so the lens-averaged shading of a blurred
-//! atom averages it exactly by evaluating it at the mean normal.
+//! occlusion"). Each neighbour j of an atom blocks, at the atom's surface point facing it, the
+//! cosine-weighted fraction β_j = sin²θ_j of the sky (θ_j its angular radius seen from there,
+//! shortened where the rays' reach ends inside it); the blocked fractions add up to an optical
+//! depth B(n) = B₀ + B₁·n over the atom's normals (B₀ from Σ β_j, B₁ from Σ β_j u_j, u_j the unit
+//! direction to j), and the visible sky is exp(−B(n)) (overlapping occluders combine as
+//! independent ones), kept as its first-order spherical harmonics: AO(n) = a + b·n. Four numbers
+//! per atom, linear in n, so the lens-averaged shading of a blurred atom averages it exactly by
+//! evaluating it at the mean normal. Neighbours in the 27 grid cells about an atom's cell count
+//! one by one ([`kernel::near_sums`]); farther ones by their cell's moments, worked out once for
+//! every atom of a cell ([`kernel::far_sums`]).
 
-pub mod caps;
+mod cells;
+mod kernel;
 
 use crate::spatial::Grid;
-use caps::{DIRECTIONS, EMPTY, Mask, cap_entries, cap_table};
-use glam::{Vec3, Vec4, Vec4Swizzles};
-use std::ops::ControlFlow;
-use wide::{CmpEq, CmpGe, CmpGt, CmpLt, f32x8, i32x8};
+use cells::{CellMoments, Columns};
+use glam::{IVec3, Vec3, Vec4};
+use kernel::Sums;
 
 /// An atom's ambient occlusion: the visible fraction of the sky at its surface point of unit
 /// normal n (world space) is `constant + linear · n`, clamped to [0, 1].
@@ -113,46 +115,52 @@ impl OcclusionSettings {
     }
 }
 
-/// The sine of the angular radius of the cap of directions ω (about u, the unit direction to
-/// the centre) in which rays from a point, travelling `reach`, meet eight spheres of radii
-/// `r_j` whose centres are `offset` away (d = |offset|).
-///
-/// The ray is t ω for t in [0, reach]; it meets the sphere where t² − 2 t d cos + d² < r_j²,
-/// that is cos(ω, u) > g(t) = (t² + d² − r_j²) / (2 t d), for some t. g is smallest at the
-/// tangent t = √(d² − r_j²), where the cap is the tangent cone, sin = r_j / d; when the tangent
-/// lies past the ray's end, at t = reach: cos = (reach² + d² − r_j²) / (2 reach d). A sphere
-/// holding the point gives a sine above 1, which the table reads as a hemisphere.
-#[inline(always)]
-pub fn blocked_sines(offset: [f32x8; 3], r_j: f32x8, reach: f32) -> f32x8 {
-    let [x, y, z] = offset;
-    let d2 = x * x + y * y + z * z;
-    let inverse_d = f32x8::ONE / d2.sqrt();
-    let tangent = r_j * inverse_d;
-    let r2 = r_j * r_j;
-    let cos = (d2 - r2 + reach * reach) * inverse_d * (0.5 / reach);
-    let clipped = (f32x8::ONE - cos * cos).fast_max(f32x8::ZERO).sqrt();
-    d2.cmp_gt(r2 + reach * reach).blend(clipped, tangent)
-}
-
 /// Every atom's occlusion by the others within `radius` Å of its surface (`spheres`: centre
-/// xyz and radius w, Å). Linear time: neighbours come from a grid; the atoms are split over
-/// the machine's threads.
+/// xyz and radius w, Å). Linear time: neighbours come from a grid whose cells hold the whole
+/// reach in three cells either way; the cells are split over the machine's threads.
 pub fn ambient_occlusion(spheres: &[Vec4], radius: f32) -> Vec<Occlusion> {
     let r_max = spheres.iter().filter(|s| s.is_finite()).map(|s| s.w).fold(0.0f32, f32::max);
+    // An atom's rays reach neighbours whose centres are within r + radius + r_max <= 3 cells.
     let grid = Grid::new(spheres, (radius + 2.0 * r_max) / 3.0);
     let columns = Columns::from_spheres(&grid.spheres);
-    // Atoms are taken in the grid's order, so that neighbours' work reads the same memory.
+    let moments = CellMoments::new(&grid);
+    let far_rows = kernel::FarRows::new(&grid, radius, r_max);
     let mut sorted = vec![Occlusion::NONE; grid.spheres.len()];
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(sorted.len().div_ceil(1024).max(1));
-    let chunk = sorted.len().div_ceil(threads).max(1);
+    let dims = grid.dims();
+    let cells: Vec<IVec3> = (0..dims.z)
+        .flat_map(|z| (0..dims.y).flat_map(move |y| (0..dims.x).map(move |x| IVec3::new(x, y, z))))
+        .collect();
+    let slots_of = |c: IVec3| grid.row_slots(c.y, c.z, c.x..=c.x);
+    // Whole cells to each thread, about as many atoms each (cells are in slot order).
+    let per_thread = sorted.len().div_ceil(threads).max(1);
+    let mut parts = Vec::with_capacity(threads);
+    let (mut rest, mut first_cell, mut first_slot): (&mut [Occlusion], usize, usize) = (&mut sorted, 0, 0);
+    for t in 1..=threads {
+        let last = if t == threads {
+            cells.len()
+        } else {
+            first_cell + cells[first_cell..].partition_point(|&c| slots_of(c).end <= t * per_thread)
+        };
+        let end_slot = if last == 0 { 0 } else { slots_of(cells[last - 1]).end };
+        let (mine, later) = std::mem::take(&mut rest).split_at_mut(end_slot - first_slot);
+        parts.push((&cells[first_cell..last], mine, first_slot));
+        (rest, first_cell, first_slot) = (later, last, end_slot);
+    }
     std::thread::scope(|scope| {
-        for (c, part) in sorted.chunks_mut(chunk).enumerate() {
-            let (grid, columns) = (&grid, &columns);
+        for (cells, out, first) in parts {
+            let (grid, columns, moments, far_rows) = (&grid, &columns, &moments, &far_rows);
             scope.spawn(move || {
-                let mut scratch = Scratch::default();
-                for (k, o) in part.iter_mut().enumerate() {
-                    let atom = Atom { sphere: grid.spheres[c * chunk + k], radius, r_max };
-                    *o = atom_occlusion(atom, grid, columns, &mut scratch);
+                for &cell in cells {
+                    let slots = slots_of(cell);
+                    if slots.is_empty() {
+                        continue;
+                    }
+                    let far = kernel::far_sums(cell, grid, moments, far_rows, radius);
+                    for slot in slots {
+                        let near = kernel::near_sums(grid.spheres[slot], cell, grid, columns, radius);
+                        out[slot - first] = visible_sky(far + near);
+                    }
                 }
             });
         }
@@ -164,296 +172,40 @@ pub fn ambient_occlusion(spheres: &[Vec4], radius: f32) -> Vec<Occlusion> {
     out
 }
 
-/// Neighbours whose surface is within this of the atom's are treated as near (seen from each
-/// surface point), Å.
-const NEAR_GAP_ANGSTROM: f32 = 0.5;
+/// The optical depth B(n) = B₀ + B₁·n per unit of the blocked fractions: B₀ = K₀ Σ β_j and
+/// B₁ = K₁ Σ β_j u_j. A lone far occluder's β(n) = β max(n·u, 0) projects onto the first
+/// spherical harmonics as β (1/4 + n·u / 2); the factors are fitted to brute-force ray casting
+/// (the tests' peptide, 1HVR and adenylate kinase, docs/method.md "Ambient occlusion").
+const DEPTH_PER_BLOCKED: f32 = 0.1;
+const SLOPE_PER_BLOCKED: f32 = 0.25;
 
-/// Bounds on an atom's work, so that a broken or hostile file (thousands of atoms heaped in a
-/// few Å) costs linear time rather than hanging: at most this many near neighbours are seen
-/// from each point (real structures have at most 36 in our test files; past it, every
-/// neighbour is also seen from the centre, as far ones), and at most this many neighbours per
-/// Å³ of the ball the atom's rays reach are taken at all (real ones: at most 0.12, water 0.09;
-/// solid matter stays below 0.2).
-const MAX_NEAR: usize = 128;
-const MAX_DENSITY: f32 = 0.5;
+/// |B₁| at most this times B₀: exp(−B(n)) then passes 1 on the side facing away from one-sided
+/// occluders (which the shading clamps), as the fit asked for (held to B₀ itself, the mean
+/// error against ray casting grew by a third).
+const MAX_SLOPE_PER_DEPTH: f32 = 1.5;
+/// B₀ past which the sky is taken as wholly blocked: e^{−50} is nothing, and the exponentials
+/// below stay finite (m − B₀ <= B₀ / 2).
+const MAX_DEPTH: f32 = 50.0;
 
-/// Candidate surface points per atom (normals on a Fibonacci lattice): the occlusion is measured
-/// at those that no neighbour buries, at most [`SURFACE_POINTS`] of them spread over the exposed
-/// part, so that a mostly buried atom is measured over what can be seen of it rather than at
-/// the two or three points of a coarse lattice that happen to be free.
-pub const CANDIDATE_POINTS: usize = 96;
-/// Surface points per atom at which occlusion is measured before the linear fit, at most.
-pub const SURFACE_POINTS: usize = 16;
-
-/// Per candidate surface point s: its normal n_s, the directions of its hemisphere
-/// (ω_k · n_s > 0) and their cosine weights' sum; and for a set of directions, the sum of its
-/// vectors. The cosine-weighted count of a set F of a point's hemisphere is
-/// Σ_{k ∈ F} ω_k · n_s = n_s · Σ_{k ∈ F} ω_k, so the vector sum, read a byte of the mask at a
-/// time, gives it in 16 reads whatever the set.
-struct SurfacePoints {
-    normals: [Vec3; CANDIDATE_POINTS],
-    /// The normals' x, y and z, eight points a lane set, for the burial test.
-    normal_lanes: [[f32x8; 3]; CANDIDATE_POINTS / LANES],
-    hemispheres: [Mask; CANDIDATE_POINTS],
-    hemisphere_weights: [f32; CANDIDATE_POINTS],
-    /// For byte b of a mask and each value of it, the sum of the directions whose bits it sets.
-    byte_sums: Vec<[Vec3; 256]>,
-}
-
-impl SurfacePoints {
-    fn direction_sum(&self, mask: Mask) -> Vec3 {
-        self.byte_sums.iter().enumerate().map(|(b, sums)| sums[(mask >> (8 * b)) as usize & 0xff]).sum()
+/// The first-order spherical harmonics of exp(−B₀ − B₁·n) over the sphere of normals:
+/// a = e^{−B₀} sinh m / m and b = −B̂₁ 3 e^{−B₀} (m cosh m − sinh m) / m², m = |B₁|.
+fn visible_sky(sums: Sums) -> Occlusion {
+    let depth = DEPTH_PER_BLOCKED * sums.blocked;
+    if depth.is_nan() || depth >= MAX_DEPTH {
+        // No light reaches it (a broken file's heap, where the sums grow without bound).
+        return Occlusion { constant: 0.0, linear: Vec3::ZERO };
     }
-}
-
-fn surface_points() -> &'static SurfacePoints {
-    static POINTS: std::sync::OnceLock<SurfacePoints> = std::sync::OnceLock::new();
-    POINTS.get_or_init(|| {
-        let directions = &cap_table().directions;
-        let normals = std::array::from_fn(|s| caps::fibonacci(s, CANDIDATE_POINTS));
-        let hemispheres = std::array::from_fn(|s| {
-            (0..DIRECTIONS).filter(|&k| directions[k].dot(normals[s]) > 0.0).fold(0, |m, k| m | 1 << k)
-        });
-        let byte_sums = (0..DIRECTIONS / 8)
-            .map(|b| {
-                std::array::from_fn(|value| (0..8).filter(|i| value & 1 << i != 0).map(|i| directions[8 * b + i]).sum())
-            })
-            .collect();
-        let normal_lanes = std::array::from_fn(|b| {
-            let lane = |axis: usize| f32x8::new(std::array::from_fn(|l| normals[b * LANES + l][axis]));
-            [lane(0), lane(1), lane(2)]
-        });
-        let mut points = SurfacePoints {
-            normals,
-            normal_lanes,
-            hemispheres,
-            hemisphere_weights: [0.0; CANDIDATE_POINTS],
-            byte_sums,
-        };
-        points.hemisphere_weights =
-            std::array::from_fn(|s| points.normals[s].dot(points.direction_sum(points.hemispheres[s])));
-        points
-    })
-}
-
-/// Spheres as four columns (centre x, y, z and radius), padded to a whole number of vector
-/// lanes, so that their caps are worked out eight at a time ([`caps_union`]).
-#[derive(Default)]
-struct Columns {
-    x: Vec<f32>,
-    y: Vec<f32>,
-    z: Vec<f32>,
-    w: Vec<f32>,
-    len: usize,
-}
-
-impl Columns {
-    fn clear(&mut self) {
-        self.len = 0;
+    let slope = (SLOPE_PER_BLOCKED * sums.towards).clamp_length_max(MAX_SLOPE_PER_DEPTH * depth);
+    let m = slope.length();
+    if m < 1.0e-3 {
+        // sinh m / m -> 1 and the slope's factor -> m: the series' first terms.
+        let e = (-depth).exp();
+        return Occlusion { constant: e, linear: -e * slope };
     }
-
-    /// Room for `more` spheres past the end, and the lanes of the last batch.
-    fn reserve(&mut self, more: usize) {
-        let size = (self.len + more).next_multiple_of(LANES);
-        if self.x.len() < size {
-            for column in [&mut self.x, &mut self.y, &mut self.z, &mut self.w] {
-                column.resize(size, 0.0);
-            }
-        }
-    }
-
-    /// Appends `sphere`. Needs the room of [`Self::reserve`].
-    #[inline(always)]
-    fn push(&mut self, sphere: Vec4) {
-        let k = self.len;
-        (self.x[k], self.y[k], self.z[k], self.w[k]) = (sphere.x, sphere.y, sphere.z, sphere.w);
-        self.len += 1;
-    }
-
-    /// The eight spheres from `start` on, as lanes (past the end, the padding).
-    #[inline(always)]
-    fn lanes_at(&self, start: usize) -> [f32x8; 4] {
-        let lane = |column: &[f32]| f32x8::new(column[start..start + LANES].try_into().expect("eight lanes"));
-        [lane(&self.x), lane(&self.y), lane(&self.z), lane(&self.w)]
-    }
-
-    /// Appends the spheres of `slots` of `columns` that `keep` accepts (given, a lane each,
-    /// the squared distance of the centre from `centre` and the radius), in order, until it
-    /// holds `most` (a run of a heap can hold thousands, so the count is checked a batch at a
-    /// time). Whether it is full. The lanes are tested together and only the kept ones (about
-    /// a third) copied, walking the mask's set bits: 1.1x faster than copying every lane and
-    /// counting only the kept.
-    #[inline(always)]
-    fn gather(
-        &mut self,
-        columns: &Columns,
-        slots: std::ops::Range<usize>,
-        centre: Vec3,
-        most: usize,
-        keep: impl Fn(f32x8, f32x8) -> f32x8,
-    ) -> bool {
-        self.reserve(slots.len());
-        for start in slots.clone().step_by(LANES) {
-            if self.len >= most {
-                break;
-            }
-            let [x, y, z, w] = columns.lanes_at(start);
-            let (dx, dy, dz) = (x - centre.x, y - centre.y, z - centre.z);
-            let mut bits = (first_lanes(slots.end - start) & keep(dx * dx + dy * dy + dz * dz, w)).move_mask();
-            let [x, y, z, w] = [x, y, z, w].map(f32x8::to_array);
-            while bits != 0 {
-                let l = bits.trailing_zeros() as usize;
-                self.push(Vec4::new(x[l], y[l], z[l], w[l]));
-                bits &= bits - 1;
-            }
-        }
-        let full = self.len >= most;
-        self.len = self.len.min(most);
-        full
-    }
-
-    fn from_spheres(spheres: &[Vec4]) -> Self {
-        let mut columns = Self::default();
-        columns.reserve(spheres.len() + LANES);
-        for &s in spheres {
-            columns.push(s);
-        }
-        columns
-    }
-}
-
-/// Lanes of [`f32x8`].
-const LANES: usize = 8;
-
-/// The lane mask of the first `count` lanes (all of them from eight on).
-#[inline(always)]
-fn first_lanes(count: usize) -> f32x8 {
-    f32x8::from_i32x8(i32x8::new([0, 1, 2, 3, 4, 5, 6, 7])).cmp_lt(f32x8::splat(count as f32))
-}
-
-/// The lane mask that keeps every lane.
-#[inline(always)]
-fn every_lane() -> f32x8 {
-    f32x8::ZERO.cmp_eq(f32x8::ZERO)
-}
-
-/// The union of the caps that the spheres of `spheres` block for rays that leave `origin` and
-/// travel `reach` ([`blocked_sines`]), of the spheres that `keep` (given the offsets to the
-/// centres and the radii, a lane mask) accepts.
-#[inline(always)]
-fn caps_union(spheres: &Columns, origin: Vec3, reach: f32, keep: impl Fn([f32x8; 3], f32x8) -> f32x8) -> Mask {
-    let table = cap_table();
-    let mut union = 0;
-    for b in 0..spheres.len.div_ceil(LANES) {
-        let [x, y, z, w] = spheres.lanes_at(b * LANES);
-        let offset = [x - origin.x, y - origin.y, z - origin.z];
-        let entries = cap_entries(offset, blocked_sines(offset, w, reach));
-        let kept = (first_lanes(spheres.len - b * LANES) & keep(offset, w)).blend(entries, f32x8::splat(EMPTY as f32));
-        for index in kept.fast_trunc_int().to_array() {
-            union |= table.mask(index as u32);
-        }
-    }
-    union
-}
-
-/// An atom whose occlusion is worked out: its sphere, and the settings the whole molecule shares.
-#[derive(Clone, Copy)]
-struct Atom {
-    sphere: Vec4,
-    radius: f32,
-    r_max: f32,
-}
-
-/// What one thread reuses from atom to atom.
-#[derive(Default)]
-struct Scratch {
-    near: Columns,
-    far: Columns,
-    /// The near neighbours that overlap the atom (only they can bury a point of its surface),
-    /// each as the offset o of its centre and the τ for which the surface point of normal n lies
-    /// inside it when n · o >= τ: |r n - o|² <= r_j² is n · o >= (r² + |o|² - r_j²) / 2r.
-    overlapping: Vec<Vec4>,
-    exposed: Vec<usize>,
-}
-
-fn atom_occlusion(atom: Atom, grid: &Grid, columns: &Columns, scratch: &mut Scratch) -> Occlusion {
-    let points = surface_points();
-    let (centre, r, radius) = (atom.sphere.truncate(), atom.sphere.w, atom.radius);
-    // Neighbours close to the surface shadow its points differently (each point sees them from
-    // its own place); farther ones are seen alike from every point, as from the centre.
-    let Scratch { near, far, overlapping, exposed } = scratch;
-    near.clear();
-    overlapping.clear();
-    // The near ones' centres lie within this of the atom's: within the gap of its surface and
-    // within reach of its rays.
-    let limit = |w: f32x8| w + (r + NEAR_GAP_ANGSTROM.min(radius));
-    let apart = f32x8::splat(1.0e-8);
-    grid.near(centre, r + atom.r_max + NEAR_GAP_ANGSTROM.min(radius), |run, first| {
-        // The atom itself, or a coincident one (a duplicated record), casts no shadow.
-        let full = near.gather(columns, first..first + run.len(), centre, MAX_NEAR, |d2, w| {
-            d2.cmp_lt(limit(w) * limit(w)) & d2.cmp_ge(apart)
-        });
-        if full { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
-    });
-    for k in 0..near.len {
-        let (offset, r_j) = (Vec3::new(near.x[k], near.y[k], near.z[k]) - centre, near.w[k]);
-        let d2 = offset.length_squared();
-        if d2 < (r + r_j) * (r + r_j) {
-            overlapping.push(offset.extend((r * r + d2 - r_j * r_j) / (2.0 * r)));
-        }
-    }
-    // The candidate points no neighbour buries (only one that overlaps the atom can), and of
-    // them at most SURFACE_POINTS, evenly through the lattice's order (which spirals over the
-    // sphere), so that they spread over the exposed part. An atom with none is never seen.
-    exposed.clear();
-    for (b, [x, y, z]) in points.normal_lanes.iter().enumerate() {
-        let buried = overlapping
-            .iter()
-            .fold(f32x8::ZERO, |buried, o| buried | (*x * o.x + *y * o.y + *z * o.z).cmp_ge(f32x8::splat(o.w)));
-        let mut free = !buried.move_mask() & 0xff;
-        while free != 0 {
-            exposed.push(b * LANES + free.trailing_zeros() as usize);
-            free &= free - 1;
-        }
-    }
-    let count = exposed.len().min(SURFACE_POINTS);
-    if count == 0 {
-        return Occlusion::NONE;
-    }
-    let pick = |k: usize| exposed[if count > 1 { k * (exposed.len() - 1) / (count - 1) } else { 0 }];
-    // The far neighbours, seen from the centre; with a heap past MAX_NEAR, every neighbour is.
-    let all_far = near.len == MAX_NEAR;
-    let ball = r + radius + atom.r_max;
-    let budget = (MAX_DENSITY * 4.0 / 3.0 * std::f32::consts::PI * ball * ball * ball) as usize + 64;
-    far.clear();
-    grid.near(centre, ball, |run, first| {
-        let full = far.gather(columns, first..first + run.len(), centre, budget, |d2, w| {
-            let reach = w + (r + radius);
-            let far_enough = if all_far { every_lane() } else { d2.cmp_ge(limit(w) * limit(w)) };
-            d2.cmp_lt(reach * reach) & d2.cmp_ge(apart) & far_enough
-        });
-        if full { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
-    });
-    let far = caps_union(far, centre, r + radius, |_, _| every_lane());
-    // The cosine-weighted visible fraction at each point (the near neighbours seen from it),
-    // then AO(n) = a + b·n fitted to them by least squares (normal equations, 4 × 4).
-    let mut normal_matrix = glam::Mat4::ZERO;
-    let mut rhs = Vec4::ZERO;
-    for s in (0..count).map(pick) {
-        let n = points.normals[s];
-        let p = centre + n * r;
-        // A neighbour wholly below the point's horizon blocks only directions not counted.
-        let above = |[x, y, z]: [f32x8; 3], w: f32x8| (x * n.x + y * n.y + z * n.z).cmp_gt(-w);
-        let blocked = far | caps_union(near, p, radius, above) | !points.hemispheres[s];
-        let seen = n.dot(points.direction_sum(!blocked));
-        let x = Vec4::new(1.0, n.x, n.y, n.z);
-        normal_matrix += glam::Mat4::from_cols(x * x.x, x * x.y, x * x.z, x * x.w);
-        rhs += x * (seen / points.hemisphere_weights[s]).clamp(0.0, 1.0);
-    }
-    // A little ridge on the slope keeps the fit defined when only a few points are exposed.
-    normal_matrix += glam::Mat4::from_diagonal(Vec4::new(0.0, 0.1, 0.1, 0.1));
-    let fit = normal_matrix.inverse() * rhs;
-    Occlusion { constant: fit.x, linear: fit.yzw() }
+    let (up, down) = ((m - depth).exp(), (-m - depth).exp());
+    let (sinh, cosh) = (0.5 * (up - down), 0.5 * (up + down));
+    let linear = 3.0 * (m * cosh - sinh) / (m * m);
+    Occlusion { constant: (sinh / m).min(1.0), linear: -slope.normalize_or_zero() * linear }
 }
 
 #[cfg(test)]

@@ -1,6 +1,5 @@
 use super::*;
 use glam::DVec3;
-use wide::f32x8;
 
 /// Unit vector k of n on a Fibonacci lattice, in f64.
 fn lattice(k: usize, n: usize) -> DVec3 {
@@ -53,59 +52,6 @@ fn pearson(pairs: &[(f64, f64)]) -> f64 {
     ab / (aa * bb).sqrt()
 }
 
-fn peptide() -> Vec<Vec4> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/nmr_neopetrosiamide.pdb");
-    let loaded = crate::structure::load_path(std::path::Path::new(path)).unwrap();
-    loaded.structure.atoms.iter().map(|a| a.position.extend(a.element.vdw_radius_angstrom())).collect()
-}
-
-#[test]
-fn matches_brute_force_ray_casting_on_a_peptide() {
-    let spheres = peptide();
-    let radius = DEFAULT_RADIUS_ANGSTROM;
-    let ours = ambient_occlusion(&spheres, radius);
-    // Surface points of every atom that no other sphere buries (a hidden point shades nothing).
-    let (mut points, mut means) = (Vec::new(), Vec::new());
-    for (i, s) in spheres.iter().enumerate() {
-        let (c, r) = (s.truncate().as_dvec3(), s.w as f64);
-        let others: Vec<Vec4> = (0..spheres.len())
-            .filter(|&j| j != i && spheres[j].truncate().distance(s.truncate()) < s.w + radius + spheres[j].w)
-            .map(|j| spheres[j])
-            .collect();
-        let mut atom = Vec::new();
-        for k in 0..24 {
-            let n = lattice(k, 24);
-            let p = c + n * r;
-            let buried = others.iter().any(|o| p.distance(o.truncate().as_dvec3()) < o.w as f64);
-            if !buried {
-                atom.push((ours[i].at(n.as_vec3()) as f64, brute_force(&others, p, n, radius as f64, 256)));
-            }
-        }
-        if !atom.is_empty() {
-            let len = atom.len() as f64;
-            means.push(atom.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0 / len, b + p.1 / len)));
-        }
-        points.extend(atom);
-    }
-    let mean_error = |pairs: &[(f64, f64)]| pairs.iter().map(|(a, b)| (a - b).abs()).sum::<f64>() / pairs.len() as f64;
-    let (mae, atom_mae) = (mean_error(&points), mean_error(&means));
-    let (per_point, per_atom) = (pearson(&points), pearson(&means));
-    println!(
-        "{} atoms, {} points: Pearson {per_point:.3} per point, {per_atom:.3} per atom; mean absolute error {mae:.3} per point, {atom_mae:.3} per atom",
-        spheres.len(),
-        points.len()
-    );
-    // Measured 0.948, 0.986, 0.085 and 0.041 (at the 16 points of a fixed lattice, before the
-    // exposed points were picked from 96: 0.88, 0.87 and 0.11 per point). The best function
-    // linear in n fitted to the brute force itself (48 points an atom) has a mean error of
-    // 0.06-0.07 per point here: no 4-number linear representation reaches 0.05 per point on
-    // this peptide (docs/method.md "Ambient occlusion").
-    assert!(per_atom >= 0.95, "per-atom Pearson {per_atom}");
-    assert!(per_point >= 0.93, "per-point Pearson {per_point}");
-    assert!(atom_mae <= 0.05, "per-atom mean absolute error {atom_mae}");
-    assert!(mae <= 0.095, "per-point mean absolute error {mae}");
-}
-
 #[test]
 fn an_isolated_atom_sees_the_whole_sky() {
     let spheres = [Vec4::new(0.0, 0.0, 0.0, 1.7), Vec4::new(20.0, 0.0, 0.0, 1.7)];
@@ -148,22 +94,6 @@ fn a_neighbour_shadows_the_side_that_faces_it() {
 }
 
 #[test]
-fn the_blocked_cap_is_the_tangent_cone_when_the_tangent_point_is_in_reach() {
-    let sine = |offset: Vec3, r_j: f32, reach: f32| {
-        blocked_sines(caps::splat_lanes(offset), f32x8::splat(r_j), reach).to_array()[0]
-    };
-    // d = 5, r_j = 3: tangent at t = 4, sin = 3/5.
-    assert!((sine(Vec3::new(0.0, 3.0, 4.0), 3.0, 10.0) - 0.6).abs() < 1e-6);
-    // The tangent out of reach: the ray ends at t = 2, cos = (4 + 25 - 9) / 20 = 1: nothing.
-    assert!(sine(Vec3::new(5.0, 0.0, 0.0), 3.0, 2.0).abs() < 1e-3);
-    // Ends at t = 3: cos = (9 + 25 - 9) / 30 = 5/6.
-    let clipped = (1.0f32 - 25.0 / 36.0).sqrt();
-    assert!((sine(Vec3::new(0.0, 0.0, -5.0), 3.0, 3.0) - clipped).abs() < 1e-6);
-    // A neighbour holding the point blocks at least its hemisphere.
-    assert!(sine(Vec3::new(1.0, 0.0, 0.0), 2.0, 5.0) > 1.0);
-}
-
-#[test]
 fn packing_keeps_no_occlusion_exact_and_the_rest_to_a_byte() {
     assert_eq!(Occlusion::NONE.pack_snorm8(), 0x0000_007f);
     let o = Occlusion { constant: 0.4, linear: Vec3::new(-0.3, 0.2, 0.05) };
@@ -187,9 +117,9 @@ fn settings_refuse_absurd_values() {
 
 #[test]
 fn a_heap_of_atoms_stays_within_the_bounds() {
-    // 20,000 atoms in a 5 Å cube (a broken file): every list of neighbours stops at its bound
-    // (inside the grid's runs, which hold thousands here), past which the heap is seen in
-    // part, so its values mean little; they must still come, finite and packable.
+    // 20,000 atoms in a 5 Å cube (a broken file): each near run of cells is taken up to its
+    // bound and the far cells' sums grow past the depth that is black, so the values mean
+    // little; they must still come, finite and packable.
     let mut seed = 7u64;
     let mut random = || {
         seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -200,5 +130,113 @@ fn a_heap_of_atoms_stays_within_the_bounds() {
     assert_eq!(occlusion.len(), spheres.len());
     for o in occlusion {
         assert!(o.constant.is_finite() && o.linear.is_finite(), "{o:?}");
+    }
+}
+
+/// Spearman's rank correlation: Pearson's of the ranks.
+fn spearman(pairs: &[(f64, f64)]) -> f64 {
+    let rank = |v: Vec<f64>| {
+        let mut order: Vec<usize> = (0..v.len()).collect();
+        order.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
+        let mut ranks = vec![0.0; v.len()];
+        for (k, &i) in order.iter().enumerate() {
+            ranks[i] = k as f64;
+        }
+        ranks
+    };
+    let ours = rank(pairs.iter().map(|p| p.0).collect());
+    let truth = rank(pairs.iter().map(|p| p.1).collect());
+    pearson(&ours.into_iter().zip(truth).collect::<Vec<_>>())
+}
+
+/// An atom's exposed surface points (normals) with their brute-force occlusion.
+struct AtomTruth {
+    atom: usize,
+    points: Vec<(Vec3, f64)>,
+}
+
+/// The brute-force occlusion of about `atoms` atoms spread through `spheres` (every k-th): at
+/// each of 24 lattice points of its surface that no other sphere buries, 256 rays.
+fn truth(spheres: &[Vec4], radius: f32, atoms: usize) -> Vec<AtomTruth> {
+    let step = (spheres.len() / atoms).max(1);
+    (0..spheres.len())
+        .step_by(step)
+        .filter_map(|i| {
+            let s = spheres[i];
+            let (c, r) = (s.truncate().as_dvec3(), s.w as f64);
+            let others: Vec<Vec4> = (0..spheres.len())
+                .filter(|&j| j != i && spheres[j].truncate().distance(s.truncate()) < s.w + radius + spheres[j].w)
+                .map(|j| spheres[j])
+                .collect();
+            let mut points = Vec::new();
+            for k in 0..24 {
+                let n = lattice(k, 24);
+                let p = c + n * r;
+                if !others.iter().any(|o| p.distance(o.truncate().as_dvec3()) < o.w as f64) {
+                    points.push((n.as_vec3(), brute_force(&others, p, n, radius as f64, 256)));
+                }
+            }
+            (!points.is_empty()).then_some(AtomTruth { atom: i, points })
+        })
+        .collect()
+}
+
+/// How ours compares with the truth: per atom (the means over its points) and per point.
+struct Score {
+    atom_pearson: f64,
+    atom_spearman: f64,
+    atom_error: f64,
+    point_pearson: f64,
+    point_error: f64,
+}
+
+fn score(truth: &[AtomTruth], ours: &[Occlusion]) -> Score {
+    let (mut points, mut means) = (Vec::new(), Vec::new());
+    for t in truth {
+        let pairs: Vec<(f64, f64)> = t.points.iter().map(|(n, b)| (ours[t.atom].at(*n) as f64, *b)).collect();
+        let len = pairs.len() as f64;
+        means.push(pairs.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0 / len, b + p.1 / len)));
+        points.extend(pairs);
+    }
+    let error = |p: &[(f64, f64)]| p.iter().map(|(a, b)| (a - b).abs()).sum::<f64>() / p.len() as f64;
+    Score {
+        atom_pearson: pearson(&means),
+        atom_spearman: spearman(&means),
+        atom_error: error(&means),
+        point_pearson: pearson(&points),
+        point_error: error(&points),
+    }
+}
+
+/// The spheres of a test file's first model (Bondi radii).
+fn spheres_of(file: &str) -> Vec<Vec4> {
+    let path = format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"));
+    let loaded = crate::structure::load_path(std::path::Path::new(&path)).unwrap();
+    loaded.structure.atoms.iter().map(|a| a.position.extend(a.element.vdw_radius_angstrom())).collect()
+}
+
+#[test]
+fn matches_brute_force_ray_casting() {
+    // A peptide, HIV protease with its inhibitor and adenylate kinase: up to 600 atoms of each.
+    for file in ["nmr_neopetrosiamide.pdb", "1hvr.pdb", "adk_open.pdb"] {
+        let spheres = spheres_of(file);
+        let truth = truth(&spheres, DEFAULT_RADIUS_ANGSTROM, 600);
+        let s = score(&truth, &ambient_occlusion(&spheres, DEFAULT_RADIUS_ANGSTROM));
+        println!(
+            "{file}: {} atoms: per atom Pearson {:.3}, Spearman {:.3}, mean absolute error {:.3}; per point Pearson {:.3}, mean absolute error {:.3}",
+            truth.len(),
+            s.atom_pearson,
+            s.atom_spearman,
+            s.atom_error,
+            s.point_pearson,
+            s.point_error
+        );
+        // Measured over the three: 0.935-0.950, 0.896-0.940, 0.062-0.078; 0.894-0.912,
+        // 0.101-0.118.
+        assert!(s.atom_spearman >= 0.88, "{file}: per-atom Spearman {}", s.atom_spearman);
+        assert!(s.atom_pearson >= 0.92, "{file}: per-atom Pearson {}", s.atom_pearson);
+        assert!(s.point_pearson >= 0.88, "{file}: per-point Pearson {}", s.point_pearson);
+        assert!(s.atom_error <= 0.085, "{file}: per-atom mean absolute error {}", s.atom_error);
+        assert!(s.point_error <= 0.125, "{file}: per-point mean absolute error {}", s.point_error);
     }
 }

@@ -74,7 +74,24 @@ impl Grid {
         grid
     }
 
-    fn cell_count(&self) -> usize {
+    /// Cells per axis.
+    pub fn dims(&self) -> IVec3 {
+        self.dims
+    }
+
+    /// A cell's edge, Å.
+    pub fn cell_size(&self) -> f32 {
+        self.cell_size
+    }
+
+    /// Slots of `spheres` in cells `x` of row (`y`, `z`), in cell order: one contiguous run.
+    pub fn row_slots(&self, y: i32, z: i32, x: std::ops::RangeInclusive<i32>) -> std::ops::Range<usize> {
+        let row = self.cell_index(IVec3::new(0, y, z)) as usize;
+        self.starts[row + *x.start() as usize] as usize..self.starts[row + *x.end() as usize + 1] as usize
+    }
+
+    /// Cells in the grid.
+    pub fn cell_count(&self) -> usize {
         (self.dims.x * self.dims.y * self.dims.z) as usize
     }
 
@@ -83,7 +100,8 @@ impl Grid {
         ((p - self.origin) / self.cell_size).floor().as_ivec3().clamp(IVec3::ZERO, self.dims - IVec3::ONE)
     }
 
-    fn cell_index(&self, c: IVec3) -> u32 {
+    /// Cell `c`'s index: x fastest, then y, then z, so a row's cells are consecutive.
+    pub fn cell_index(&self, c: IVec3) -> u32 {
         (c.x + self.dims.x * (c.y + self.dims.y * c.z)) as u32
     }
 

@@ -1,12 +1,14 @@
 //! `molfocus bench FILE --traj TRAJ [--replicate N]`: what trajectory playback costs. Opening
 //! (the frame index) and seeking; decoding a frame (the decoder thread's work); `--pbc whole`
 //! and `center:protein` on a decoded frame (the decoder thread's work too, where the frames
-//! state a box); applying it to the atoms (the main thread's work, one `App::update` of the
-//! playback systems). With
+//! state a box); the frame's ambient occlusion (the occlusion worker's work, as the window does
+//! it for every frame it shows); applying it to the atoms (the main thread's work, one
+//! `App::update` of the playback systems). With
 //! `--replicate N`, the trajectory is replicated as the structure is (written once to a
 //! temporary XTC file), for millions of moving atoms.
 
 use crate::cli::stats::{ms, percentile};
+use crate::occlusion::OcclusionSettings;
 use crate::pbc::{PbcMode, Periodic};
 use crate::playback::{OpenTrajectoriesPlugin, Playback, PlaybackPlugin};
 use crate::scene::{Molecule, ScenePlugin};
@@ -103,6 +105,22 @@ fn pbc_costs(
     Ok(rows)
 }
 
+/// The default ambient occlusion of every frame of `source`, as the window's worker works it out.
+fn occlusion_costs(molecule: &Molecule, source: &mut dyn FrameSource) -> Result<Vec<Duration>, Box<dyn Error>> {
+    let settings = OcclusionSettings { enabled: true, ..OcclusionSettings::default() };
+    let radii: Vec<f32> = molecule.structure.atoms.iter().map(|a| a.element.vdw_radius_angstrom()).collect();
+    let mut frame = Vec::new();
+    (0..source.frame_count())
+        .map(|index| {
+            source.read_frame(index, &mut frame)?;
+            let spheres: Vec<_> = frame.iter().zip(&radii).map(|(p, r)| p.extend(*r)).collect();
+            let start = Instant::now();
+            std::hint::black_box(settings.packed(&spheres));
+            Ok(start.elapsed())
+        })
+        .collect()
+}
+
 fn measure(molecule: Molecule, path: &Path, atoms: usize) -> Result<(), Box<dyn Error>> {
     // Opening and seeking, as scrubbing does: open, then read frames in a scattered order.
     let start = Instant::now();
@@ -131,6 +149,7 @@ fn measure(molecule: Molecule, path: &Path, atoms: usize) -> Result<(), Box<dyn 
         })
         .collect::<Result<_, _>>()?;
     let pbc = pbc_costs(&molecule, opened.source.as_mut())?;
+    let occlusion = occlusion_costs(&molecule, opened.source.as_mut())?;
 
     // The main thread: the playback systems in an app with the molecule's entities.
     let mut app = App::new();
@@ -173,6 +192,8 @@ fn measure(molecule: Molecule, path: &Path, atoms: usize) -> Result<(), Box<dyn 
         let (p50, p90, pmax) = stats(times.clone());
         println!("{:<40} {p50:>10.2} {p90:>8.2} {pmax:>8.2}", format!("--pbc {mode} (decoder thread)"));
     }
+    let (o50, o90, omax) = stats(occlusion);
+    println!("{:<40} {o50:>10.2} {o90:>8.2} {omax:>8.2}", "ambient occlusion (worker thread)");
     let (a50, a90, amax) = stats(apply);
     println!("{:<40} {a50:>10.2} {a90:>8.2} {amax:>8.2}", "apply (main thread, one app update)");
     println!();
@@ -180,8 +201,9 @@ fn measure(molecule: Molecule, path: &Path, atoms: usize) -> Result<(), Box<dyn 
         println!("--pbc {mode}: bonds under the box and molecules, once per structure: {:.1} ms", ms(*prepare));
     }
     println!(
-        "sustained playback (CPU side, decoder and main thread in parallel): {:.0} frames/s",
-        1000.0 / d50.max(a50)
+        "sustained playback (CPU side, decoder and main thread in parallel): {:.0} frames/s, {:.0} with occlusion (its worker in parallel too)",
+        1000.0 / d50.max(a50),
+        1000.0 / d50.max(a50).max(o50)
     );
     Ok(())
 }
