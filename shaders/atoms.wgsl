@@ -16,6 +16,9 @@ struct ViewParams {
     // Focal-plane overlay: the plane's view depth and its line's half-width per unit depth
     // (0: off).
     focal_plane: vec2<f32>,
+    // The view depths (near, far) of the centres of the primitives whose cores are drawn
+    // (coverage's coarse layers each draw a part; everything elsewhere).
+    depth_range: vec2<f32>,
 }
 
 // The camera of the view (or lens sample) being drawn, a dynamic offset each.
@@ -108,6 +111,11 @@ fn is_joint(atom: u32) -> bool {
 
 fn atom_albedo(atom: u32) -> vec3<f32> {
     return unpack_srgb8(atom_looks[atom].x).rgb;
+}
+
+// Whether a primitive whose centre lies at view depth `depth` has its core drawn by this view.
+fn in_depth_range(depth: f32) -> bool {
+    return depth >= view.depth_range.x && depth <= view.depth_range.y;
 }
 
 // Reverse-Z depth of a view-space point under the view's own projection.

@@ -77,6 +77,24 @@ impl Lens {
         let far = if k < 1.0 { self.focus_distance / (1.0 - k) } else { f32::INFINITY };
         (self.focus_distance / (1.0 + k), far)
     }
+
+    /// The view depths (near, far) outside which every point is blurred by at least
+    /// `min_pixels` on the screen and `min_radius` Å in the scene, for a camera that shows
+    /// `pixels_per_unit` pixels per Å at depth 1 Å (`P[1][1] H / 2`). On each side of the focal
+    /// plane both grow with the distance from it: behind it `c_px(z) = (a p / z_f)(1 - z_f / z)`
+    /// passes m at `z_f / (1 - m z_f / (a p))` and `c(z)` passes R at `z_f (1 + R / a)`; in
+    /// front `c_px = (a p / z_f)(z_f / z - 1)` passes m at `z_f / (1 + m z_f / (a p))` and `c` at
+    /// `z_f (1 - R / a)`. A pinhole blurs nothing: (0, infinity).
+    pub fn blurred_beyond(&self, pixels_per_unit: f32, min_pixels: f32, min_radius: f32) -> (f32, f32) {
+        let (z_f, a) = (self.focus_distance, self.aperture_radius);
+        if !(a > 0.0 && pixels_per_unit > 0.0) {
+            return (0.0, f32::INFINITY);
+        }
+        let k = min_pixels * z_f / (a * pixels_per_unit);
+        let far = if k < 1.0 { (z_f / (1.0 - k)).max(z_f * (1.0 + min_radius / a)) } else { f32::INFINITY };
+        let near = (z_f / (1.0 + k)).min(z_f * (1.0 - min_radius / a)).max(0.0);
+        (near, far)
+    }
 }
 
 fn focal_length_mm(fov_y_degrees: f32) -> f32 {
@@ -86,6 +104,31 @@ fn focal_length_mm(fov_y_degrees: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn past_the_blurred_depths_the_circle_of_confusion_passes_both_bounds() {
+        let lens = Lens { focus_distance: 120.0, aperture_radius: 30.0 };
+        // 40 degrees at 360 px: p = 180 / tan(20 degrees).
+        let p = 180.0 / 20f32.to_radians().tan();
+        let (near, far) = lens.blurred_beyond(p, 4.0, 2.0);
+        let pixels = |z: f32| lens.coc_radius(z) * p / z;
+        // At each bound one of the two is met exactly and the other at least.
+        for z in [near, far] {
+            let (px, c) = (pixels(z), lens.coc_radius(z));
+            assert!(px >= 4.0 - 1e-3 && c >= 2.0 - 1e-3, "{z}: {px} px, {c} Å");
+            assert!((px - 4.0).abs() < 1e-3 || (c - 2.0).abs() < 1e-3, "{z}: {px} px, {c} Å");
+        }
+        // Between them, nearer the focus, one of them fails.
+        for z in [near + 0.5, far - 0.5] {
+            assert!(pixels(z) < 4.0 || lens.coc_radius(z) < 2.0, "{z}");
+        }
+        assert!(near < 120.0 && far > 120.0);
+        let pinhole = Lens { aperture_radius: 0.0, ..lens };
+        assert_eq!(pinhole.blurred_beyond(p, 4.0, 2.0), (0.0, f32::INFINITY));
+        // A lens that never blurs 4 px behind the focus: nothing there is far enough.
+        let weak = Lens { aperture_radius: 0.5, ..lens };
+        assert_eq!(weak.blurred_beyond(p, 4.0, 0.1).1, f32::INFINITY);
+    }
 
     #[test]
     fn circle_of_confusion() {

@@ -32,7 +32,13 @@ pub struct GpuViewParams {
     /// The focal-plane overlay: the plane's view depth, Å, and the half-width of its line per
     /// Å of depth (0: no overlay).
     pub focal_plane: Vec2,
+    /// The view depths (near, far), Å, of the centres of the primitives whose cores this
+    /// camera draws ([`ALL_DEPTHS`]: all; coverage's coarse layers draw a part each).
+    pub depth_range: Vec2,
 }
+
+/// [`GpuViewParams::depth_range`] that holds every depth.
+pub const ALL_DEPTHS: Vec2 = Vec2::new(-f32::MAX, f32::MAX);
 
 /// Per atom, `primitives` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
 pub type GpuAtomSphere = Vec4;

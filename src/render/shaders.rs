@@ -148,6 +148,7 @@ mod tests {
             crate::render::draw::pipeline::atom_shader_checks(),
             crate::render::lens_mask::pipeline::lens_mask_shader_checks(),
             crate::render::reference::reference_shader_checks(),
+            crate::render::coverage::coarse::coarse_shader_checks(),
         ];
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         let mut files = BTreeMap::new();

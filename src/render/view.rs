@@ -1,9 +1,11 @@
 //! What a camera shares with every pass: that it draws the molecule, and how; the count of
-//! frames drawn, which both worlds read; and how a room's per-view state leaves a view.
+//! frames drawn, which both worlds read; how a room's per-view state leaves a view; and the
+//! shape of the rooms' own view-sized textures.
 
 use super::gpu_types::Shading;
 use bevy::prelude::*;
 use bevy::render::extract_component::ExtractComponent;
+use bevy::render::render_resource::{Extent3d, TextureDescriptor, TextureDimension, TextureFormat, TextureUsages};
 use std::sync::Arc;
 use std::sync::atomic::AtomicU64;
 
@@ -28,5 +30,25 @@ pub struct MoleculeView {
 pub fn remove_with<C: Component, S: Bundle>(removed: On<Remove, C>, mut commands: Commands) {
     if let Ok(mut view) = commands.get_entity(removed.entity) {
         view.try_remove::<S>();
+    }
+}
+
+/// A view-sized (or layer-sized) 2D texture of one sample and one mip level, as the modes'
+/// own targets are.
+pub fn plain_texture(
+    label: &'static str,
+    size: UVec2,
+    format: TextureFormat,
+    usage: TextureUsages,
+) -> TextureDescriptor<'static> {
+    TextureDescriptor {
+        label: Some(label),
+        size: Extent3d { width: size.x, height: size.y, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
     }
 }

@@ -3,6 +3,9 @@
 //! (docs/method.md "The shell and its opacity"), in Bevy's `Core3d` schedule right after the
 //! opaque mesh pass and sharing its colour and depth attachments. The fragment shaders ray-cast
 //! the spheres and write exact depth, so atoms and Bevy meshes occlude each other correctly.
+//! Shells blurred past a few pixels are drawn at a coarser resolution ([`coarse`]).
+
+pub mod coarse;
 
 use crate::optics::DofMode;
 use crate::render::dof::DepthOfFieldSettings;
@@ -12,28 +15,38 @@ use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::{
     AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, OpaquePipelines, ShellShading,
 };
-use crate::render::draw::views::{AtomDraw, AtomView};
-use crate::render::gpu_types::Shading;
+use crate::render::draw::views::{AtomDraw, AtomView, AtomViewSystems, ImpostorViewUniforms, own_view_params};
+use crate::render::gpu_types::{GpuViewParams, Shading};
 use crate::render::shaders::BondKinds;
 use crate::render::view::{MoleculeView, remove_with};
+use bevy::camera::Viewport;
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::prelude::*;
 use bevy::render::camera::ExtractedCamera;
+use bevy::render::render_phase::TrackedRenderPass;
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, ViewQuery};
-use bevy::render::view::{Msaa, ViewDepthTexture, ViewTarget};
+use bevy::render::view::{ExtractedView, Msaa, ViewDepthTexture, ViewTarget};
 use bevy::render::{Render, RenderApp, RenderSystems};
+use coarse::{CoarseMaking, CoarseShells, CoarseTarget, MIDDLE, ShellLayers};
 
 /// The sharp and coverage passes.
 pub struct CoveragePlugin;
 
 impl Plugin for CoveragePlugin {
     fn build(&self, app: &mut App) {
+        app.add_plugins(coarse::CoarsePlugin);
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
         render_app.world_mut().add_observer(remove_with::<MoleculeView, SharpPasses>);
         render_app
-            .add_systems(Render, prepare_sharp_passes.in_set(RenderSystems::PrepareResources))
+            .add_systems(
+                Render,
+                (
+                    prepare_sharp_passes.in_set(RenderSystems::PrepareResources),
+                    prepare_coarse_shells.in_set(AtomViewSystems::AddCameras),
+                ),
+            )
             .add_systems(Core3d, atom_pass.after(main_opaque_pass_3d).before(main_transparent_pass_3d));
     }
 }
@@ -51,6 +64,8 @@ pub enum SharpPasses {
         core: OpaquePipelines,
         /// The shells' pipeline.
         shell: CachedRenderPipelineId,
+        /// The cores' and the shells' pipelines into a coarse layer (one sample a pixel).
+        coarse: (OpaquePipelines, CachedRenderPipelineId),
     },
 }
 
@@ -87,10 +102,16 @@ pub fn prepare_sharp_passes(
                     (Shading::Flat, true) => ShellShading::FlatAveraged,
                     (Shading::Flat, false) => ShellShading::Uniform,
                 };
-                let core = opaque(AtomPassVariant::CoverageCore);
-                let shell =
-                    pipelines.specialize(&pipeline_cache, &pipeline, key(AtomPassVariant::CoverageShell(shading)));
-                view.insert(SharpPasses::Coverage { core, shell });
+                let (core_key, shell_key) =
+                    (key(AtomPassVariant::CoverageCore), key(AtomPassVariant::CoverageShell(shading)));
+                let core = OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, core_key);
+                let shell = pipelines.specialize(&pipeline_cache, &pipeline, shell_key);
+                let coarse_core = ImpostorPipelineKey { samples: 1, ..core_key };
+                let coarse = (
+                    OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, coarse_core),
+                    pipelines.specialize(&pipeline_cache, &pipeline, ImpostorPipelineKey { samples: 1, ..shell_key }),
+                );
+                view.insert(SharpPasses::Coverage { core, shell, coarse });
             }
             _ => {
                 view.insert(SharpPasses::Sharp(opaque(AtomPassVariant::Sharp)));
@@ -99,56 +120,227 @@ pub fn prepare_sharp_passes(
     }
 }
 
-/// The sharp pass, or the coverage core and shell passes, straight into the view.
+/// Splits each coverage view's shells into its coarse and fine runs ([`ShellLayers`]) and
+/// gives the view its coarse layer and a camera for each layer where any shell is coarse.
+#[allow(clippy::type_complexity, reason = "one query of the seven parts of a view that the split reads")]
+pub fn prepare_coarse_shells(
+    mut commands: Commands,
+    views: Query<(Entity, &ExtractedView, &ExtractedCamera, &ViewTarget, &Msaa, &MoleculeView, &DepthOfFieldSettings)>,
+    orders: Res<DrawOrders>,
+    atoms: Option<Res<GpuAtoms>>,
+    pipeline_cache: Res<PipelineCache>,
+    mut uniforms: ResMut<ImpostorViewUniforms>,
+    mut making: CoarseMaking,
+) {
+    for (entity, view, camera, target, msaa, settings, dof) in &views {
+        let depths = atoms.as_ref().and_then(|a| orders.depths(entity, a.primitive_count()));
+        // A pixel spans 2 z / (P[1][1] H) Å at depth z.
+        let pixels_per_unit = 0.5 * view.clip_from_view.y_axis.y * view.viewport.w as f32;
+        let layers = depths
+            .filter(|_| dof.mode == DofMode::Coverage)
+            .map(|depths| ShellLayers::split(depths, &dof.lens, pixels_per_unit))
+            .filter(ShellLayers::any_coarse);
+        match (layers, camera.physical_viewport_size) {
+            (Some(layers), Some(size)) => {
+                let own = own_view_params(view, settings, Some(dof));
+                let offsets =
+                    layers.core_depths().map(|depth_range| uniforms.push(&GpuViewParams { depth_range, ..own }));
+                let format = (target.main_texture_format(), msaa.samples());
+                commands.entity(entity).insert(making.make(layers, offsets, size, format, &pipeline_cache));
+            }
+            _ => {
+                commands.entity(entity).remove::<CoarseShells>();
+            }
+        }
+    }
+}
+
+/// The sharp pass, or the coverage core and shell passes, straight into the view; coverage's
+/// coarse shells into their layer, laid on before the fine shells (the far ones) and after
+/// them (the near ones).
 pub fn atom_pass(
-    view: ViewQuery<(&ViewTarget, &ViewDepthTexture, &AtomView, &SharpPasses, &ExtractedCamera)>,
+    view: ViewQuery<(&ViewTarget, &ViewDepthTexture, &AtomView, &SharpPasses, &ExtractedCamera, Option<&CoarseShells>)>,
     orders: Res<DrawOrders>,
     draw: AtomDraw,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
-    let (target, depth, atom_view, passes, camera) = view.into_inner();
+    let (target, depth, atom_view, passes, camera, coarse) = view.into_inner();
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
     // The opaque draws: atoms, then bonds.
     let opaque = |p: &OpaquePipelines| Some(p.draws(pipeline_cache, atoms)?.map(|d| d.map(|(p, n)| (p, n, None))));
-    // (pipeline, instances, bind group 2) per draw, all ready or nothing is drawn.
-    let draws: [Option<(&RenderPipeline, std::ops::Range<u32>, Option<&BindGroup>)>; 3] = match passes {
+    let pipeline = |id: CachedRenderPipelineId| pipeline_cache.get_render_pipeline(id);
+    let viewport = camera.viewport.as_ref();
+    // Every pipeline of a view ready, or nothing is drawn.
+    match passes {
         SharpPasses::Sharp(p) => {
             let Some([atom_draw, bond_draw]) = opaque(p) else { return };
-            [atom_draw, bond_draw, None]
+            if atoms.count > 0 {
+                let bound = (view_bind_group, atom_view.uniform_offset, atoms);
+                draw_atoms(
+                    &mut view_pass(&mut ctx, target, depth, "atom_pass"),
+                    viewport,
+                    bound,
+                    &[atom_draw, bond_draw],
+                );
+            }
         }
-        SharpPasses::Coverage { core, shell } => {
+        SharpPasses::Coverage { core, shell, coarse: (coarse_core, coarse_shell) } => {
             let shells = atoms.primitive_count();
             let (Some([atom_draw, bond_draw]), Some(shell), Some(order)) =
-                (opaque(core), pipeline_cache.get_render_pipeline(*shell), orders.for_view(view_entity, shells))
+                (opaque(core), pipeline(*shell), orders.for_view(view_entity, shells))
             else {
                 return;
             };
-            [atom_draw, bond_draw, Some((shell, 0..shells, Some(order)))]
-        }
-    };
-    if atoms.count > 0 {
-        let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
-            label: Some("atom_pass"),
-            color_attachments: &[Some(target.get_color_attachment())],
-            depth_stencil_attachment: Some(depth.get_attachment(StoreOp::Store)),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        if let Some(viewport) = camera.viewport.as_ref() {
-            pass.set_camera_viewport(viewport);
-        }
-        pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
-        pass.set_bind_group(1, &atoms.bind_group, &[]);
-        for (pipeline, instances, order) in draws.into_iter().flatten() {
-            pass.set_render_pipeline(pipeline);
-            if let Some(order) = order {
-                pass.set_bind_group(2, order, &[]);
+            let Some(c) = coarse else {
+                if atoms.count > 0 {
+                    let bound = (view_bind_group, atom_view.uniform_offset, atoms);
+                    let draws = [atom_draw, bond_draw, Some((shell, 0..shells, Some(order)))];
+                    draw_atoms(&mut view_pass(&mut ctx, target, depth, "atom_pass"), viewport, bound, &draws);
+                }
+                draw.drawn(view_entity, atoms.count);
+                return;
+            };
+            let (Some([coarse_atoms, coarse_bonds]), Some(coarse_shell), Some(behind), Some(over)) =
+                (opaque(coarse_core), pipeline(*coarse_shell), pipeline(c.behind), pipeline(c.over))
+            else {
+                return;
+            };
+            if atoms.count > 0 {
+                let bound = |run: usize| (view_bind_group, c.offsets[run], atoms);
+                let runs = &c.layers.runs;
+                // A coarse run: its cores and shells into its layer, cleared.
+                let draw_coarse = |ctx: &mut RenderContext, k: usize, target: &CoarseTarget| {
+                    let draws = [
+                        coarse_atoms.clone(),
+                        coarse_bonds.clone(),
+                        Some((coarse_shell, runs[k].clone(), Some(order))),
+                    ];
+                    draw_atoms(&mut coarse_pass(ctx, target), None, bound(k), &draws);
+                };
+                // The far layers into their targets; the middle's cores; the far layers laid
+                // behind them, farthest first; the middle's shells (each step its pass: the
+                // composite binds a group 0 of its own); each near layer, laid over all.
+                let far: Vec<(usize, &CoarseTarget)> =
+                    (0..MIDDLE).filter_map(|k| Some((k, c.targets[k].as_ref()?))).collect();
+                for &(k, target) in &far {
+                    draw_coarse(&mut ctx, k, target);
+                }
+                draw_atoms(
+                    &mut view_pass(&mut ctx, target, depth, "atom_pass"),
+                    viewport,
+                    bound(MIDDLE),
+                    &[atom_draw, bond_draw],
+                );
+                for &(_, coarse_target) in &far {
+                    lay_coarse(
+                        &mut view_pass(&mut ctx, target, depth, "coarse_shells_behind"),
+                        viewport,
+                        behind,
+                        coarse_target,
+                    );
+                }
+                let middle = [Some((shell, runs[MIDDLE].clone(), Some(order)))];
+                draw_atoms(&mut view_pass(&mut ctx, target, depth, "atom_shells"), viewport, bound(MIDDLE), &middle);
+                for k in MIDDLE + 1..runs.len() {
+                    if let Some(coarse_target) = c.targets[k].as_ref() {
+                        draw_coarse(&mut ctx, k, coarse_target);
+                        lay_coarse(
+                            &mut view_pass(&mut ctx, target, depth, "coarse_shells_over"),
+                            viewport,
+                            over,
+                            coarse_target,
+                        );
+                    }
+                }
             }
-            pass.draw(0..QUAD_VERTICES, instances);
         }
     }
     draw.drawn(view_entity, atoms.count);
+}
+
+/// One draw of the atom pipelines: (pipeline, instances, bind group 2).
+type AtomDrawCall<'a> = Option<(&'a RenderPipeline, std::ops::Range<u32>, Option<&'a BindGroup>)>;
+
+/// What every atom draw binds: the views' cameras with this view's offset (group 0) and the
+/// atoms (group 1).
+type Bound<'a> = (&'a BindGroup, u32, &'a GpuAtoms);
+
+/// A pass into the view's colour and depth.
+fn view_pass<'a>(
+    ctx: &'a mut RenderContext,
+    target: &ViewTarget,
+    depth: &ViewDepthTexture,
+    label: &'static str,
+) -> TrackedRenderPass<'a> {
+    begin_pass(ctx, label, target.get_color_attachment(), depth.get_attachment(StoreOp::Store))
+}
+
+fn begin_pass<'a>(
+    ctx: &'a mut RenderContext,
+    label: &'static str,
+    color: RenderPassColorAttachment,
+    depth: RenderPassDepthStencilAttachment,
+) -> TrackedRenderPass<'a> {
+    ctx.begin_tracked_render_pass(RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(color)],
+        depth_stencil_attachment: Some(depth),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
+fn draw_atoms<'a>(
+    pass: &mut TrackedRenderPass<'a>,
+    viewport: Option<&Viewport>,
+    bound: Bound<'a>,
+    draws: &[AtomDrawCall<'a>],
+) {
+    let (view_bind_group, offset, atoms) = bound;
+    if let Some(viewport) = viewport {
+        pass.set_camera_viewport(viewport);
+    }
+    pass.set_bind_group(0, view_bind_group, &[offset]);
+    pass.set_bind_group(1, &atoms.bind_group, &[]);
+    for (pipeline, instances, order) in draws.iter().flatten() {
+        pass.set_render_pipeline(pipeline);
+        if let Some(order) = order {
+            pass.set_bind_group(2, order, &[]);
+        }
+        pass.draw(0..QUAD_VERTICES, instances.clone());
+    }
+}
+
+/// A pass into the coarse layer, cleared (the whole layer is the view's viewport).
+fn coarse_pass<'a>(ctx: &'a mut RenderContext, coarse: &CoarseTarget) -> TrackedRenderPass<'a> {
+    let color = RenderPassColorAttachment {
+        view: &coarse.color.default_view,
+        depth_slice: None,
+        resolve_target: None,
+        ops: Operations { load: LoadOp::Clear(LinearRgba::NONE.into()), store: StoreOp::Store },
+    };
+    let depth = RenderPassDepthStencilAttachment {
+        view: &coarse.depth.default_view,
+        depth_ops: Some(Operations { load: LoadOp::Clear(0.0), store: StoreOp::Discard }),
+        stencil_ops: None,
+    };
+    begin_pass(ctx, "coarse_shells", color, depth)
+}
+
+/// Lays a coarse layer onto the view's viewport (the fullscreen triangle).
+fn lay_coarse<'a>(
+    pass: &mut TrackedRenderPass<'a>,
+    viewport: Option<&Viewport>,
+    pipeline: &'a RenderPipeline,
+    coarse: &'a CoarseTarget,
+) {
+    if let Some(viewport) = viewport {
+        pass.set_camera_viewport(viewport);
+    }
+    pass.set_render_pipeline(pipeline);
+    pass.set_bind_group(0, &coarse.bind_group, &[]);
+    pass.draw(0..3, 0..1);
 }

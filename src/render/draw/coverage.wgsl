@@ -16,7 +16,7 @@
 // The shell's fragment work takes one path, with no branch on the atom: a CPU rasterizer
 // (lavapipe) runs every side of a branch under a mask, so the cost of each case would be paid
 // by every fragment.
-#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, culled_vertex, pixel_ray, is_joint}
+#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, culled_vertex, pixel_ray, is_joint, in_depth_range}
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::{shade, shade_averaged, half_vector_to, sky_visibility}
 #import molfocus::optics::{coc_radius, disc_overlap_parts, disc_part_between, PI, SHARP_COC_RATIO}
@@ -48,7 +48,8 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
     // Blurred past its own radius: no part of the atom is seen by the whole lens. A cartoon's
     // joint once blurred at all: its segments' cores and bands hold the tube (the crease it
     // fills is under the blur), and its own core would show through their blur as a speck.
-    if c >= sphere.w || (is_joint(atom) && !sharp) {
+    // (Another layer draws it: coverage's coarse layers split the atoms by depth.)
+    if c >= sphere.w || (is_joint(atom) && !sharp) || !in_depth_range(-sphere.z) {
         return culled_vertex(atom);
     }
     // The quad bounds the core, d <= r - c, which is all that fs_core draws.

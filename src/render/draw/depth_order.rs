@@ -48,6 +48,11 @@ impl DepthSorter {
         }
         &mut self.values
     }
+
+    /// The depths of the last sort's entries, in its order (farthest first; behind the eye 0).
+    pub fn sorted_depths(&self) -> impl Iterator<Item = f32> + '_ {
+        self.keys.iter().map(|k| f32::from_bits(!k))
+    }
 }
 
 #[cfg(test)]
@@ -61,7 +66,8 @@ mod tests {
         let order = sorter.back_to_front(depths.iter().copied()).to_vec();
         assert_eq!(order, vec![4, 1, 3, 6, 0, 2, 5]);
         let many: Vec<f32> = (0..10_000u32).map(|i| ((i.wrapping_mul(2654435761)) % 100_000) as f32 * 0.01).collect();
-        let order = sorter.back_to_front(many.iter().copied());
+        let order = sorter.back_to_front(many.iter().copied()).to_vec();
         assert!(order.windows(2).all(|w| many[w[0] as usize] >= many[w[1] as usize]));
+        assert!(sorter.sorted_depths().zip(&order).all(|(d, &i)| d == many[i as usize]));
     }
 }

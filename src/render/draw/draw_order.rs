@@ -45,6 +45,8 @@ struct GpuDrawOrder {
     capacity: u32,
     count: u32,
     bind_group: BindGroup,
+    /// The entries' view depths, in the order's (farthest first), for the passes that split it.
+    depths: Vec<f32>,
     /// What the order was sorted for: camera matrix, atom geometry, bonds, cartoon, entries.
     key: ([f32; 16], u64, u64, u64, u32),
 }
@@ -57,6 +59,11 @@ impl DrawOrders {
     /// The order's bind group for a view, if it covers `count` atoms and bonds.
     pub fn for_view(&self, view: Entity, count: u32) -> Option<&BindGroup> {
         self.0.get(&view).filter(|o| o.count == count).map(|o| &o.bind_group)
+    }
+
+    /// The view depths of a view's order, farthest first, if it covers `count` atoms and bonds.
+    pub fn depths(&self, view: Entity, count: u32) -> Option<&[f32]> {
+        self.0.get(&view).filter(|o| o.count == count).map(|o| o.depths.as_slice())
     }
 }
 
@@ -118,7 +125,7 @@ pub fn extract_draw_orders(
                 &pipeline_cache.get_bind_group_layout(&layout.0),
                 &BindGroupEntries::sequential((buffer.as_entire_binding(), fit.0.as_entire_binding())),
             );
-            orders.0.insert(view, GpuDrawOrder { buffer, capacity, count: 0, bind_group, key });
+            orders.0.insert(view, GpuDrawOrder { buffer, capacity, count: 0, bind_group, depths: Vec::new(), key });
         }
         let gpu = orders.0.get_mut(&view).expect("inserted above");
         // The sorter numbers bonds after the spheres, as the primitives are; the shaders tell
@@ -131,6 +138,8 @@ pub fn extract_draw_orders(
         {
             staging.copy_from_slice(bytemuck::cast_slice(order));
         }
+        gpu.depths.clear();
+        gpu.depths.extend(sorter.sorted_depths());
         gpu.count = count;
         gpu.key = key;
     }

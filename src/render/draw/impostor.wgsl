@@ -4,6 +4,9 @@
 // projection, so spheres intersect each other and Bevy meshes correctly) and shades it.
 // The accumulation reference draws this same pass once per lens sample.
 #import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, pixel_ray}
+#ifdef BONDS
+#import molfocus::atoms::{culled_vertex, in_depth_range, BOND_ORDER_BIT}
+#endif
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::shade
 #import molfocus::focal_plane::with_focal_plane
@@ -34,6 +37,10 @@ fn fs_main(in: ImpostorVertex) -> ShadedFragment {
 @vertex
 fn vs_bond(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) bond: u32) -> ImpostorVertex {
     let v = view_bond(bond);
+    // Coverage's coarse layers split the bonds' cores by the depth of their middles.
+    if !in_depth_range(-0.5 * (v.a.z + v.b.z)) {
+        return culled_vertex(bond | BOND_ORDER_BIT);
+    }
     return bond_vertex(bond, vertex_index, v, v.radius);
 }
 

@@ -6,7 +6,7 @@ use super::atoms::GpuAtoms;
 use super::pipeline::ImpostorPipeline;
 use crate::optics::{DofMode, Lens};
 use crate::render::dof::DepthOfFieldSettings;
-use crate::render::gpu_types::GpuViewParams;
+use crate::render::gpu_types::{ALL_DEPTHS, GpuViewParams};
 use crate::render::view::{DrawnFrames, MoleculeView};
 use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
@@ -128,7 +128,20 @@ pub fn view_params(
         focus_distance: lens.map_or(1.0, |l| l.focus_distance),
         aperture_radius: lens.map_or(0.0, |l| l.aperture_radius),
         focal_plane,
+        depth_range: ALL_DEPTHS,
     }
+}
+
+/// A molecule view's own camera for the atom passes, as [`prepare_atom_views`] gives it.
+pub fn own_view_params(
+    view: &ExtractedView,
+    settings: &MoleculeView,
+    dof: Option<&DepthOfFieldSettings>,
+) -> GpuViewParams {
+    let view_from_world = view.world_from_view.to_matrix().inverse();
+    let overlay = focal_plane_overlay(settings, dof, view.clip_from_view, view.viewport.w);
+    let coverage_lens = dof.filter(|d| matches!(d.mode, DofMode::Coverage | DofMode::LensMask)).map(|d| d.lens);
+    view_params(view_from_world, view.clip_from_view, settings, coverage_lens, overlay)
 }
 
 /// Gives every molecule view its camera slot ([`AtomView`]) for this frame, first in the
@@ -140,11 +153,7 @@ pub fn prepare_atom_views(
 ) {
     uniforms.buffer.clear();
     for (entity, view, settings, dof) in &views {
-        let view_from_world = view.world_from_view.to_matrix().inverse();
-        let overlay = focal_plane_overlay(settings, dof, view.clip_from_view, view.viewport.w);
-        let coverage_lens = dof.filter(|d| matches!(d.mode, DofMode::Coverage | DofMode::LensMask)).map(|d| d.lens);
-        let uniform_offset =
-            uniforms.push(&view_params(view_from_world, view.clip_from_view, settings, coverage_lens, overlay));
+        let uniform_offset = uniforms.push(&own_view_params(view, settings, dof));
         commands.entity(entity).insert(AtomView { uniform_offset });
     }
 }

@@ -35,7 +35,7 @@ use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::init_impostor_pipeline;
 use crate::render::draw::views::{AtomDraw, AtomView};
 use crate::render::shaders::BondKinds;
-use crate::render::view::remove_with;
+use crate::render::view::{plain_texture, remove_with};
 use bevy::asset::embedded_asset;
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
@@ -254,16 +254,12 @@ fn allocate(
     let params_buffer = buffer("lens_mask_params", bands.len() as u64, BufferUsages::UNIFORM | BufferUsages::COPY_DST);
     queue.write_buffer(&params_buffer, 0, &bands);
     let occluders = device
-        .create_texture(&TextureDescriptor {
-            label: Some("lens_mask_occluders"),
-            size: Extent3d { width: size.x, height: size.y, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: TextureDimension::D2,
-            format: OCCLUDER_DEPTH_FORMAT,
-            usage: TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        })
+        .create_texture(&plain_texture(
+            "lens_mask_occluders",
+            size,
+            OCCLUDER_DEPTH_FORMAT,
+            TextureUsages::RENDER_ATTACHMENT,
+        ))
         .create_view(&default());
     let pattern_buffer = buffer("lens_mask_pattern", (pattern.len() * 8) as u64, storage);
     queue.write_buffer(&pattern_buffer, 0, bytemuck::cast_slice(&pattern));

@@ -16,7 +16,7 @@ use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, OpaquePipelines};
 use crate::render::draw::views::{AtomDraw, AtomViewSystems, ImpostorViewUniforms, focal_plane_overlay, view_params};
 use crate::render::shaders::BondKinds;
-use crate::render::view::{MoleculeView, remove_with};
+use crate::render::view::{MoleculeView, plain_texture, remove_with};
 use bevy::asset::{embedded_asset, load_embedded_asset};
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::FullscreenShader;
@@ -319,18 +319,7 @@ fn allocate(
     accumulate_pipeline: CachedRenderPipelineId,
 ) -> ReferenceAccumulation {
     let texture = |label, format, usage| {
-        device
-            .create_texture(&TextureDescriptor {
-                label: Some(label),
-                size: Extent3d { width: size.x, height: size.y, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-            .create_view(&TextureViewDescriptor::default())
+        device.create_texture(&plain_texture(label, size, format, usage)).create_view(&TextureViewDescriptor::default())
     };
     let readable = TextureUsages::RENDER_ATTACHMENT | TextureUsages::TEXTURE_BINDING;
     let sums = [
