@@ -9,6 +9,8 @@
 //! coarse layer is whole: its cores and shells sort among themselves at its resolution.
 
 use crate::optics::Lens;
+use crate::render::draw::draw_order::DrawOrderLayout;
+use crate::render::draw::pipeline::{ImpostorPipeline, init_impostor_pipeline};
 use crate::render::view::{MoleculeView, plain_texture, remove_with};
 use bevy::asset::{embedded_asset, load_embedded_asset};
 use bevy::core_pipeline::FullscreenShader;
@@ -131,9 +133,11 @@ pub enum CoarseStage {
     Over,
 }
 
-/// The composite's pipelines: its layout, the filter and coarse.wgsl.
+/// The composite's pipelines: its layouts (the atom passes' three, which stay bound around it
+/// in the view's one pass, and its own layer's as group 3), the filter and coarse.wgsl.
 #[derive(Resource)]
 pub struct CoarsePipelines {
+    atom_layouts: [BindGroupLayoutDescriptor; 3],
     layout: BindGroupLayoutDescriptor,
     sampler: Sampler,
     fullscreen: FullscreenShader,
@@ -147,7 +151,7 @@ impl SpecializedRenderPipeline for CoarsePipelines {
     fn specialize(&self, (stage, format, samples): Self::Key) -> RenderPipelineDescriptor {
         RenderPipelineDescriptor {
             label: Some(format!("coarse_shells_{stage:?}").into()),
-            layout: vec![self.layout.clone()],
+            layout: self.atom_layouts.iter().chain([&self.layout]).cloned().collect(),
             vertex: self.fullscreen.to_vertex_state(),
             // The fullscreen triangle lies on the far plane (reverse-Z depth 0).
             depth_stencil: Some(DepthStencilState {
@@ -184,6 +188,8 @@ pub fn coarse_shader_checks() -> crate::render::shaders::ShaderChecks {
 
 fn init_coarse_pipelines(
     mut commands: Commands,
+    atoms: Res<ImpostorPipeline>,
+    order: Res<DrawOrderLayout>,
     fullscreen: Res<FullscreenShader>,
     asset_server: Res<AssetServer>,
     device: Res<RenderDevice>,
@@ -202,7 +208,9 @@ fn init_coarse_pipelines(
         ..default()
     });
     let shader = load_embedded_asset!(asset_server.as_ref(), "coarse.wgsl");
-    commands.insert_resource(CoarsePipelines { layout, sampler, fullscreen: fullscreen.clone(), shader });
+    let (view_layout, atoms_layout) = atoms.layouts();
+    let atom_layouts = [view_layout, atoms_layout, order.0.clone()];
+    commands.insert_resource(CoarsePipelines { atom_layouts, layout, sampler, fullscreen: fullscreen.clone(), shader });
 }
 
 /// A coverage view's coarse layers this frame: the runs, each coarse run's layer (colour and
@@ -286,7 +294,7 @@ impl Plugin for CoarsePlugin {
         render_app.world_mut().add_observer(remove_with::<MoleculeView, CoarseShells>);
         render_app
             .init_gpu_resource::<SpecializedRenderPipelines<CoarsePipelines>>()
-            .add_systems(RenderStartup, init_coarse_pipelines);
+            .add_systems(RenderStartup, init_coarse_pipelines.after(init_impostor_pipeline));
     }
 }
 

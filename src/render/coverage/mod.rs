@@ -219,40 +219,24 @@ pub fn atom_pass(
                     ];
                     draw_atoms(&mut coarse_pass(ctx, target), None, bound(k), &draws);
                 };
-                // The far layers into their targets; the middle's cores; the far layers laid
-                // behind them, farthest first; the middle's shells (each step its pass: the
-                // composite binds a group 0 of its own); each near layer, laid over all.
-                let far: Vec<(usize, &CoarseTarget)> =
-                    (0..MIDDLE).filter_map(|k| Some((k, c.targets[k].as_ref()?))).collect();
-                for &(k, target) in &far {
-                    draw_coarse(&mut ctx, k, target);
+                // Every coarse layer into its target; then in the view's one pass the middle's
+                // cores, the far layers laid behind them (farthest first), the middle's shells
+                // and the near layers laid over all (nearest last).
+                let layers: Vec<(usize, &CoarseTarget)> =
+                    (0..runs.len()).filter_map(|k| Some((k, c.targets[k].as_ref()?))).collect();
+                for &(k, coarse_target) in &layers {
+                    draw_coarse(&mut ctx, k, coarse_target);
                 }
-                draw_atoms(
-                    &mut view_pass(&mut ctx, target, depth, "atom_pass"),
-                    viewport,
-                    bound(MIDDLE),
-                    &[atom_draw, bond_draw],
-                );
-                for &(_, coarse_target) in &far {
-                    lay_coarse(
-                        &mut view_pass(&mut ctx, target, depth, "coarse_shells_behind"),
-                        viewport,
-                        behind,
-                        coarse_target,
-                    );
+                let mut pass = view_pass(&mut ctx, target, depth, "atom_pass");
+                draw_atoms(&mut pass, viewport, bound(MIDDLE), &[atom_draw, bond_draw]);
+                // The composite's layout has the shells' three groups before its own.
+                pass.set_bind_group(2, order, &[]);
+                for &(_, coarse_target) in layers.iter().filter(|(k, _)| *k < MIDDLE) {
+                    lay_coarse(&mut pass, behind, coarse_target);
                 }
-                let middle = [Some((shell, runs[MIDDLE].clone(), Some(order)))];
-                draw_atoms(&mut view_pass(&mut ctx, target, depth, "atom_shells"), viewport, bound(MIDDLE), &middle);
-                for k in MIDDLE + 1..runs.len() {
-                    if let Some(coarse_target) = c.targets[k].as_ref() {
-                        draw_coarse(&mut ctx, k, coarse_target);
-                        lay_coarse(
-                            &mut view_pass(&mut ctx, target, depth, "coarse_shells_over"),
-                            viewport,
-                            over,
-                            coarse_target,
-                        );
-                    }
+                draw_atoms(&mut pass, None, bound(MIDDLE), &[Some((shell, runs[MIDDLE].clone(), Some(order)))]);
+                for &(_, coarse_target) in layers.iter().filter(|(k, _)| *k > MIDDLE) {
+                    lay_coarse(&mut pass, over, coarse_target);
                 }
             }
         }
@@ -330,17 +314,10 @@ fn coarse_pass<'a>(ctx: &'a mut RenderContext, coarse: &CoarseTarget) -> Tracked
     begin_pass(ctx, "coarse_shells", color, depth)
 }
 
-/// Lays a coarse layer onto the view's viewport (the fullscreen triangle).
-fn lay_coarse<'a>(
-    pass: &mut TrackedRenderPass<'a>,
-    viewport: Option<&Viewport>,
-    pipeline: &'a RenderPipeline,
-    coarse: &'a CoarseTarget,
-) {
-    if let Some(viewport) = viewport {
-        pass.set_camera_viewport(viewport);
-    }
+/// Lays a coarse layer onto the view (the fullscreen triangle, within the pass's viewport; the
+/// atom draws' groups stay bound).
+fn lay_coarse<'a>(pass: &mut TrackedRenderPass<'a>, pipeline: &'a RenderPipeline, coarse: &'a CoarseTarget) {
     pass.set_render_pipeline(pipeline);
-    pass.set_bind_group(0, &coarse.bind_group, &[]);
+    pass.set_bind_group(3, &coarse.bind_group, &[]);
     pass.draw(0..3, 0..1);
 }
