@@ -65,35 +65,27 @@ impl Lens {
     }
 
     /// The depth of field: the view depths (near, far) between which the circle of confusion is
-    /// at most `max_pixels`. With `k = 2 m tan(fov / 2) z_f / (a H)`, `c_px(z) <= m` where
-    /// `|z - z_f| / z <= k`: from `z_f / (1 + k)` to `z_f / (1 - k)`, and to infinity once
-    /// `k >= 1`.
+    /// at most `max_pixels` in an image `image_height` pixels high ([`Lens::blurred_beyond`]
+    /// with `p = H / (2 tan(fov / 2))`).
     pub fn depth_of_field(&self, fov_y_degrees: f32, image_height: f32, max_pixels: f32) -> (f32, f32) {
-        if self.aperture_radius <= 0.0 {
-            return (0.0, f32::INFINITY);
-        }
         let tan = (0.5 * fov_y_degrees.to_radians()).tan();
-        let k = 2.0 * max_pixels * tan * self.focus_distance / (self.aperture_radius * image_height);
-        let far = if k < 1.0 { self.focus_distance / (1.0 - k) } else { f32::INFINITY };
-        (self.focus_distance / (1.0 + k), far)
+        self.blurred_beyond(0.5 * image_height / tan, max_pixels)
     }
 
     /// The view depths (near, far) outside which every point is blurred by at least
-    /// `min_pixels` on the screen and `min_radius` Å in the scene, for a camera that shows
-    /// `pixels_per_unit` pixels per Å at depth 1 Å (`P[1][1] H / 2`). On each side of the focal
-    /// plane both grow with the distance from it: behind it `c_px(z) = (a p / z_f)(1 - z_f / z)`
-    /// passes m at `z_f / (1 - m z_f / (a p))` and `c(z)` passes R at `z_f (1 + R / a)`; in
-    /// front `c_px = (a p / z_f)(z_f / z - 1)` passes m at `z_f / (1 + m z_f / (a p))` and `c` at
-    /// `z_f (1 - R / a)`. A pinhole blurs nothing: (0, infinity).
-    pub fn blurred_beyond(&self, pixels_per_unit: f32, min_pixels: f32, min_radius: f32) -> (f32, f32) {
+    /// `min_pixels` on the screen, for a camera that shows `pixels_per_unit` pixels per Å at
+    /// depth 1 Å (`P[1][1] H / 2`). On each side of the focal plane `c_px` grows with the
+    /// distance from it: behind it `c_px(z) = (a p / z_f)(1 - z_f / z)` passes m at
+    /// `z_f / (1 - m z_f / (a p))` (never, where `m z_f >= a p`), in front
+    /// `c_px = (a p / z_f)(z_f / z - 1)` at `z_f / (1 + m z_f / (a p))`. A pinhole blurs
+    /// nothing: (0, infinity).
+    pub fn blurred_beyond(&self, pixels_per_unit: f32, min_pixels: f32) -> (f32, f32) {
         let (z_f, a) = (self.focus_distance, self.aperture_radius);
         if !(a > 0.0 && pixels_per_unit > 0.0) {
             return (0.0, f32::INFINITY);
         }
         let k = min_pixels * z_f / (a * pixels_per_unit);
-        let far = if k < 1.0 { (z_f / (1.0 - k)).max(z_f * (1.0 + min_radius / a)) } else { f32::INFINITY };
-        let near = (z_f / (1.0 + k)).min(z_f * (1.0 - min_radius / a)).max(0.0);
-        (near, far)
+        (z_f / (1.0 + k), if k < 1.0 { z_f / (1.0 - k) } else { f32::INFINITY })
     }
 }
 
@@ -106,28 +98,26 @@ mod tests {
     use super::*;
 
     #[test]
-    fn past_the_blurred_depths_the_circle_of_confusion_passes_both_bounds() {
+    fn past_the_blurred_depths_the_circle_of_confusion_passes_its_bound() {
         let lens = Lens { focus_distance: 120.0, aperture_radius: 30.0 };
         // 40 degrees at 360 px: p = 180 / tan(20 degrees).
         let p = 180.0 / 20f32.to_radians().tan();
-        let (near, far) = lens.blurred_beyond(p, 4.0, 2.0);
+        let (near, far) = lens.blurred_beyond(p, 4.0);
         let pixels = |z: f32| lens.coc_radius(z) * p / z;
-        // At each bound one of the two is met exactly and the other at least.
         for z in [near, far] {
-            let (px, c) = (pixels(z), lens.coc_radius(z));
-            assert!(px >= 4.0 - 1e-3 && c >= 2.0 - 1e-3, "{z}: {px} px, {c} Å");
-            assert!((px - 4.0).abs() < 1e-3 || (c - 2.0).abs() < 1e-3, "{z}: {px} px, {c} Å");
+            assert!((pixels(z) - 4.0).abs() < 1e-3, "{z}: {} px", pixels(z));
         }
-        // Between them, nearer the focus, one of them fails.
-        for z in [near + 0.5, far - 0.5] {
-            assert!(pixels(z) < 4.0 || lens.coc_radius(z) < 2.0, "{z}");
+        for z in [near - 0.5, far + 0.5] {
+            assert!(pixels(z) > 4.0, "{z}");
         }
-        assert!(near < 120.0 && far > 120.0);
+        for z in [near + 0.5, 120.0, far - 0.5] {
+            assert!(pixels(z) < 4.0, "{z}");
+        }
         let pinhole = Lens { aperture_radius: 0.0, ..lens };
-        assert_eq!(pinhole.blurred_beyond(p, 4.0, 2.0), (0.0, f32::INFINITY));
+        assert_eq!(pinhole.blurred_beyond(p, 4.0), (0.0, f32::INFINITY));
         // A lens that never blurs 4 px behind the focus: nothing there is far enough.
         let weak = Lens { aperture_radius: 0.5, ..lens };
-        assert_eq!(weak.blurred_beyond(p, 4.0, 0.1).1, f32::INFINITY);
+        assert_eq!(weak.blurred_beyond(p, 4.0).1, f32::INFINITY);
     }
 
     #[test]

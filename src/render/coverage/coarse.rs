@@ -68,7 +68,7 @@ impl ShellLayers {
     /// lens and a camera that shows `pixels_per_unit` pixels per Å at depth 1 Å
     /// ([`Lens::blurred_beyond`]).
     pub fn split(depths: &[f32], lens: &Lens, pixels_per_unit: f32) -> Self {
-        let blurred = COARSE_LEVELS.map(|level| lens.blurred_beyond(pixels_per_unit, level.min_pixels, 0.0));
+        let blurred = COARSE_LEVELS.map(|level| lens.blurred_beyond(pixels_per_unit, level.min_pixels));
         // Farthest first: the far bounds from the coarsest level in, then the near ones out.
         let mut bounds: [f32; RUNS - 1] =
             std::array::from_fn(|k| if k < MIDDLE { blurred[MIDDLE - 1 - k].1 } else { blurred[k - MIDDLE].0 });
@@ -335,7 +335,7 @@ mod tests {
             assert!(drawn.len() == 1 || (drawn.len() == 2 && drawn[1] == drawn[0] + 1), "{d}: {drawn:?}");
         }
         // A run of few primitives joins the finer one beside it: here the coarsest far one.
-        let (_, far_8px) = lens.blurred_beyond(p, COARSE_LEVELS[1].min_pixels, 0.0);
+        let (_, far_8px) = lens.blurred_beyond(p, COARSE_LEVELS[1].min_pixels);
         let mostly_near: Vec<f32> = depths.iter().copied().filter(|&d| d < far_8px + 1.0).collect();
         let merged = ShellLayers::split(&mostly_near, &lens, p);
         assert!(merged.runs[0].is_empty() && !merged.runs[1].is_empty(), "{:?}", merged.runs);

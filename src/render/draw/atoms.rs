@@ -34,11 +34,6 @@ pub struct GpuAtoms {
     pub occluded: bool,
     /// Whether any atom is, and whether any node is.
     occluded_parts: [bool; 2],
-    /// The largest radius of a sphere or bond drawn, Å: where the circle of confusion passes
-    /// it, nothing has a core (coverage's coarse shells).
-    pub max_radius: f32,
-    /// The largest of the atoms', the nodes' and the bonds'.
-    radius_parts: [f32; 3],
     /// Spheres in the buffers: the atoms, then the cartoon's nodes.
     pub count: u32,
     /// Bonds drawn, the cartoon's segments last: primitives `count..count + bond_count`.
@@ -107,16 +102,12 @@ pub fn extract_atoms(
     // A trajectory frame rebuilds the cartoon: its segments are written again, the atoms'
     // bonds only when they changed.
     let cartoon_changed = whole || gpu.revision.cartoon != revision.cartoon;
-    let bonds_changed = whole || gpu.revision.bonds != revision.bonds;
-    if bonds_changed {
+    if whole || gpu.revision.bonds != revision.bonds {
         write_bonds(&queue, &gpu.primitives, count, &bonds.0);
     }
     if cartoon_changed {
         write_bonds(&queue, &gpu.primitives, count + bonds.0.len() as u32, &cartoon.bonds);
         gpu.ribbons = cartoon.bonds.iter().any(|b| b.ribbon != 0);
-    }
-    if bonds_changed || cartoon_changed {
-        gpu.radius_parts[2] = bonds.0.iter().chain(&cartoon.bonds).map(|b| b.radius).fold(0.0, f32::max);
     }
     gpu.bond_count = bond_count;
     let write_geometry = whole || gpu.revision.geometry != revision.geometry;
@@ -133,15 +124,11 @@ pub fn extract_atoms(
     if write_looks {
         gpu.occluded_parts[0] = false;
     }
-    if write_geometry {
-        gpu.radius_parts[0] = 0.0;
-    }
     for (index, position, radius, color, occluded) in &atoms {
         let i = index.0 as usize;
         if let Some(view) = spheres.as_mut() {
             let sphere: GpuAtomSphere = position.0.extend(radius.0);
             view.slice(16 * i..16 * i + 16).copy_from_slice(bytemuck::bytes_of(&sphere));
-            gpu.radius_parts[0] = gpu.radius_parts[0].max(radius.0);
         }
         if let Some(view) = looks.as_mut() {
             let look = GpuAtomLook { color: pack_srgb8(color.0), occlusion: occluded.0 };
@@ -156,10 +143,8 @@ pub fn extract_atoms(
     let mut node_looks = staging(&gpu.looks, look_size, atom_count, nodes.len(), write_nodes);
     if let (Some(spheres), Some(looks)) = (node_spheres.as_mut(), node_looks.as_mut()) {
         gpu.occluded_parts[1] = false;
-        gpu.radius_parts[1] = 0.0;
         for (k, node) in nodes.iter().enumerate() {
             let sphere: GpuAtomSphere = node.gpu_sphere();
-            gpu.radius_parts[1] = gpu.radius_parts[1].max(sphere.w.abs());
             spheres.slice(16 * k..16 * k + 16).copy_from_slice(bytemuck::bytes_of(&sphere));
             let [r, g, b, _] = cartoon.colors.get(k).copied().unwrap_or([255; 4]);
             let alpha = if node.joint { JOINT_ALPHA } else { SURFACE_ALPHA };
@@ -170,10 +155,8 @@ pub fn extract_atoms(
         }
     } else if nodes.is_empty() {
         gpu.occluded_parts[1] = false;
-        gpu.radius_parts[1] = 0.0;
     }
     gpu.occluded = gpu.occluded_parts.contains(&true);
-    gpu.max_radius = gpu.radius_parts.into_iter().fold(0.0, f32::max);
     gpu.count = count;
     gpu.revision = revision;
     if let Some(fresh) = fresh {
@@ -223,8 +206,6 @@ fn allocate(
         looks,
         occluded: false,
         occluded_parts: [false; 2],
-        max_radius: 0.0,
-        radius_parts: [0.0; 3],
         count: 0,
         bond_count: 0,
         ribbons: false,
