@@ -2,7 +2,8 @@
 //! whatever GPU (or CPU rasterizer) the machine has, with its name: frame times of the sharp
 //! frame, coverage, lens-mask and the 16- and 64-sample reference in both standard views, lit
 //! and flat, their ratios and coverage's quality against the 256-sample reference; then load
-//! times and the million-atom frame. It is what anyone with a GPU runs to report numbers.
+//! times, the million-atom frame and the CPU work of its frames that grows with the atoms. It is
+//! what anyone with a GPU runs to report numbers.
 
 use super::data;
 use crate::cli::stats::{median, ms};
@@ -200,7 +201,7 @@ fn measure(
     Ok([row(0)?, row(1)?])
 }
 
-/// Read times of the project's larger test files, and the sharp frame of a million atoms.
+/// Read times of the project's larger test files, and the frames of a million atoms.
 fn loads_and_a_million_atoms(
     renderer: &mut HeadlessRenderer,
     (width, height): (u32, u32),
@@ -219,7 +220,7 @@ fn loads_and_a_million_atoms(
     renderer.set_shading(Shading::Lit);
     renderer.set_camera(&LookAt::framing(centre, radius + 2.0, 40.0, width as f32 / height as f32))?;
     let start = Instant::now();
-    renderer.set_molecule(Molecule { structure: million, ..Molecule::new("million", box_) });
+    renderer.set_molecule(Molecule { structure: million.clone(), ..Molecule::new("million", box_) });
     renderer.update_main_world();
     let spawn = start.elapsed();
     let (sharp, _) = timed(renderer, None, frames)?;
@@ -231,7 +232,41 @@ fn loads_and_a_million_atoms(
         ms(sharp),
         ms(coverage)
     );
+    million_cpu_parts(&million, centre);
     Ok(())
+}
+
+/// The CPU work of a frame that grows with the atoms, each part alone (medians of 5): the draw
+/// order (view depths and their sort, when the camera or the atoms move in coverage and
+/// lens-mask) and the ambient occlusion (each trajectory frame, off the frame loop in the window).
+fn million_cpu_parts(structure: &crate::structure::Structure, centre: Vec3) {
+    let spheres: Vec<bevy::math::Vec4> =
+        structure.atoms.iter().map(|a| a.position.extend(a.element.vdw_radius_angstrom())).collect();
+    let time = |work: &mut dyn FnMut()| {
+        let runs: Vec<Duration> = (0..5)
+            .map(|_| {
+                let start = Instant::now();
+                work();
+                start.elapsed()
+            })
+            .collect();
+        median(runs)
+    };
+    let (eye, forward) = (centre + Vec3::Z * 500.0, -Vec3::Z);
+    let mut sorter = crate::render::draw::depth_order::DepthSorter::default();
+    let order = time(&mut || {
+        std::hint::black_box(sorter.back_to_front(spheres.iter().map(|s| forward.dot(s.truncate() - eye))));
+    });
+    let settings = crate::occlusion::OcclusionSettings { enabled: true, ..Default::default() };
+    let occlusion = time(&mut || {
+        std::hint::black_box(settings.packed(&spheres));
+    });
+    println!(
+        "per-frame CPU work at {} atoms: draw order (depths and sort) {:.0} ms, ambient occlusion {:.0} ms",
+        spheres.len(),
+        ms(order),
+        ms(occlusion)
+    );
 }
 
 pub(super) fn device_name(renderer: &mut HeadlessRenderer) -> String {
