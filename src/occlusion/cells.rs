@@ -4,7 +4,7 @@
 //! block.
 
 use crate::spatial::Grid;
-use glam::{IVec3, Vec3, Vec4};
+use glam::{Vec3, Vec4};
 use wide::{CmpLt, f32x8, i32x8};
 
 /// Lanes of [`f32x8`].
@@ -70,22 +70,16 @@ impl CellMoments {
             squared_radii: vec![0.0; cells],
             rms_radius: vec![0.0; cells],
         };
-        let dims = grid.dims();
-        for z in 0..dims.z {
-            for y in 0..dims.y {
-                for x in 0..dims.x {
-                    let spheres = &grid.spheres[grid.row_slots(y, z, x..=x)];
-                    if spheres.is_empty() {
-                        continue;
-                    }
-                    let c = grid.cell_index(IVec3::new(x, y, z)) as usize;
-                    let n = spheres.len() as f32;
-                    let centroid = spheres.iter().map(|s| s.truncate()).sum::<Vec3>() / n;
-                    let squared: f32 = spheres.iter().map(|s| s.w * s.w).sum();
-                    (m.x[c], m.y[c], m.z[c]) = (centroid.x, centroid.y, centroid.z);
-                    (m.squared_radii[c], m.rms_radius[c]) = (squared, (squared / n).sqrt());
-                }
+        for c in 0..grid.cell_count() {
+            let spheres = &grid.spheres[grid.cell_slots(c)];
+            if spheres.is_empty() {
+                continue;
             }
+            let n = spheres.len() as f32;
+            let centroid = spheres.iter().map(|s| s.truncate()).sum::<Vec3>() / n;
+            let squared: f32 = spheres.iter().map(|s| s.w * s.w).sum();
+            (m.x[c], m.y[c], m.z[c]) = (centroid.x, centroid.y, centroid.z);
+            (m.squared_radii[c], m.rms_radius[c]) = (squared, (squared / n).sqrt());
         }
         m
     }

@@ -15,7 +15,7 @@ mod kernel;
 
 use crate::spatial::Grid;
 use cells::{CellMoments, Columns};
-use glam::{IVec3, Vec3, Vec4};
+use glam::{Vec3, Vec4};
 use kernel::Sums;
 
 /// An atom's ambient occlusion: the visible fraction of the sky at its surface point of unit
@@ -127,35 +127,27 @@ pub fn ambient_occlusion(spheres: &[Vec4], radius: f32) -> Vec<Occlusion> {
     let far_rows = kernel::FarRows::new(&grid, radius, r_max);
     let mut sorted = vec![Occlusion::NONE; grid.spheres.len()];
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(sorted.len().div_ceil(1024).max(1));
-    let dims = grid.dims();
-    let cells: Vec<IVec3> = (0..dims.z)
-        .flat_map(|z| (0..dims.y).flat_map(move |y| (0..dims.x).map(move |x| IVec3::new(x, y, z))))
-        .collect();
-    let slots_of = |c: IVec3| grid.row_slots(c.y, c.z, c.x..=c.x);
     // Whole cells to each thread, about as many atoms each (cells are in slot order).
     let per_thread = sorted.len().div_ceil(threads).max(1);
     let mut parts = Vec::with_capacity(threads);
     let (mut rest, mut first_cell, mut first_slot): (&mut [Occlusion], usize, usize) = (&mut sorted, 0, 0);
     for t in 1..=threads {
-        let last = if t == threads {
-            cells.len()
-        } else {
-            first_cell + cells[first_cell..].partition_point(|&c| slots_of(c).end <= t * per_thread)
-        };
-        let end_slot = if last == 0 { 0 } else { slots_of(cells[last - 1]).end };
+        let last = if t == threads { grid.cell_count() } else { grid.cells_before(t * per_thread).max(first_cell) };
+        let end_slot = if last == 0 { 0 } else { grid.cell_slots(last - 1).end };
         let (mine, later) = std::mem::take(&mut rest).split_at_mut(end_slot - first_slot);
-        parts.push((&cells[first_cell..last], mine, first_slot));
+        parts.push((first_cell..last, mine, first_slot));
         (rest, first_cell, first_slot) = (later, last, end_slot);
     }
     std::thread::scope(|scope| {
         for (cells, out, first) in parts {
             let (grid, columns, moments, far_rows) = (&grid, &columns, &moments, &far_rows);
             scope.spawn(move || {
-                for &cell in cells {
-                    let slots = slots_of(cell);
+                for index in cells {
+                    let slots = grid.cell_slots(index);
                     if slots.is_empty() {
                         continue;
                     }
+                    let cell = grid.cell_at(index);
                     let far = kernel::far_sums(cell, grid, moments, far_rows, radius);
                     for slot in slots {
                         let near = kernel::near_sums(grid.spheres[slot], cell, grid, columns, radius);

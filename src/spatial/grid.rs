@@ -90,6 +90,22 @@ impl Grid {
         self.starts[row + *x.start() as usize] as usize..self.starts[row + *x.end() as usize + 1] as usize
     }
 
+    /// Slots of `spheres` in cell `cell` (by [`Self::cell_index`]).
+    pub fn cell_slots(&self, cell: usize) -> std::ops::Range<usize> {
+        self.starts[cell] as usize..self.starts[cell + 1] as usize
+    }
+
+    /// The cell whose index is `cell`.
+    pub fn cell_at(&self, cell: usize) -> IVec3 {
+        let (x, y) = (self.dims.x as usize, self.dims.y as usize);
+        IVec3::new((cell % x) as i32, (cell / x % y) as i32, (cell / (x * y)) as i32)
+    }
+
+    /// How many cells, from the first, hold only slots before `slot` (cells are in slot order).
+    pub fn cells_before(&self, slot: usize) -> usize {
+        self.starts[1..].partition_point(|&end| end as usize <= slot)
+    }
+
     /// Cells in the grid.
     pub fn cell_count(&self) -> usize {
         (self.dims.x * self.dims.y * self.dims.z) as usize
@@ -168,6 +184,18 @@ mod tests {
             assert_eq!(found, expected, "sphere {k}");
         }
         assert!(grid.indices.iter().enumerate().all(|(slot, &i)| grid.spheres[slot] == spheres[i as usize]));
+        // Cells by index tile the slots in order.
+        let mut next = 0;
+        for cell in 0..grid.cell_count() {
+            assert_eq!(grid.cell_index(grid.cell_at(cell)) as usize, cell);
+            let slots = grid.cell_slots(cell);
+            assert_eq!(slots.start, next);
+            next = slots.end;
+            if !slots.is_empty() {
+                assert!(grid.cells_before(slots.start) <= cell && grid.cells_before(slots.end) > cell, "{cell}");
+            }
+        }
+        assert_eq!(next, grid.spheres.len());
     }
 
     #[test]

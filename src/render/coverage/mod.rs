@@ -222,20 +222,19 @@ pub fn atom_pass(
                 // Every coarse layer into its target; then in the view's one pass the middle's
                 // cores, the far layers laid behind them (farthest first), the middle's shells
                 // and the near layers laid over all (nearest last).
-                let layers: Vec<(usize, &CoarseTarget)> =
-                    (0..runs.len()).filter_map(|k| Some((k, c.targets[k].as_ref()?))).collect();
-                for &(k, coarse_target) in &layers {
+                let layers = || c.targets.iter().enumerate().filter_map(|(k, t)| Some((k, t.as_ref()?)));
+                for (k, coarse_target) in layers() {
                     draw_coarse(&mut ctx, k, coarse_target);
                 }
                 let mut pass = view_pass(&mut ctx, target, depth, "atom_pass");
                 draw_atoms(&mut pass, viewport, bound(MIDDLE), &[atom_draw, bond_draw]);
                 // The composite's layout has the shells' three groups before its own.
                 pass.set_bind_group(2, order, &[]);
-                for &(_, coarse_target) in layers.iter().filter(|(k, _)| *k < MIDDLE) {
+                for (_, coarse_target) in layers().filter(|(k, _)| *k < MIDDLE) {
                     lay_coarse(&mut pass, behind, coarse_target);
                 }
                 draw_atoms(&mut pass, None, bound(MIDDLE), &[Some((shell, runs[MIDDLE].clone(), Some(order)))]);
-                for &(_, coarse_target) in layers.iter().filter(|(k, _)| *k > MIDDLE) {
+                for (_, coarse_target) in layers().filter(|(k, _)| *k > MIDDLE) {
                     lay_coarse(&mut pass, over, coarse_target);
                 }
             }

@@ -45,7 +45,8 @@ struct GpuDrawOrder {
     capacity: u32,
     count: u32,
     bind_group: BindGroup,
-    /// The entries' view depths, in the order's (farthest first), for the passes that split it.
+    /// The entries' view depths, in the order's (farthest first), for coverage, which splits it
+    /// (empty in lens-mask).
     depths: Vec<f32>,
     /// What the order was sorted for: camera matrix, atom geometry, bonds, cartoon, entries.
     key: ([f32; 16], u64, u64, u64, u32),
@@ -90,7 +91,7 @@ pub fn extract_draw_orders(
     let sorted_views: Vec<_> =
         cameras.iter().filter(|(_, _, dof)| matches!(dof.mode, DofMode::Coverage | DofMode::LensMask)).collect();
     orders.0.retain(|view, _| sorted_views.iter().any(|(v, _, _)| v == view));
-    for (view, transform, _) in sorted_views {
+    for (view, transform, dof) in sorted_views {
         let key = (transform.to_matrix().to_cols_array(), revision.geometry, revision.bonds, revision.cartoon, count);
         if orders.0.get(&view).is_some_and(|o| o.key == key) {
             continue;
@@ -138,8 +139,11 @@ pub fn extract_draw_orders(
         {
             staging.copy_from_slice(bytemuck::cast_slice(order));
         }
+        // Only coverage splits its order by depth (its coarse shells).
         gpu.depths.clear();
-        gpu.depths.extend(sorter.sorted_depths());
+        if dof.mode == DofMode::Coverage {
+            gpu.depths.extend(sorter.sorted_depths());
+        }
         gpu.count = count;
         gpu.key = key;
     }
