@@ -464,6 +464,20 @@ impl HeadlessRenderer {
         Ok(frame)
     }
 
+    /// The sharp frame's view depth at each pixel's centre (`render --depth`): Å along the
+    /// camera's forward axis from the eye, NaN where nothing is drawn, row-major, top row
+    /// first. Drawn as a frame of its own, pinhole and without antialiasing, whatever the mode
+    /// and supersampling, which are as they were afterwards.
+    pub fn render_view_depth(&mut self) -> Result<Vec<f32>, RenderError> {
+        let dof = self.app.world().entity(self.camera).get::<DepthOfFieldSettings>().copied();
+        let supersample = std::mem::replace(&mut self.supersample, 1);
+        let frame =
+            self.set_depth_of_field(None).and_then(|()| self.render_opaque(&mut |_, _| ControlFlow::Continue(())));
+        self.supersample = supersample;
+        self.set_depth_of_field(dof)?;
+        Ok(frame?.view_depths())
+    }
+
     /// One frame on the camera's own (opaque) background, antialiased.
     fn render_opaque(
         &mut self,

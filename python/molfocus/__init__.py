@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import os
-from typing import Any, Callable, Iterable, Iterator, Literal, Optional, Sequence
+from typing import Any, Callable, Iterable, Iterator, Literal, Optional, Sequence, overload
 
 import numpy as np
 
@@ -388,11 +388,25 @@ class Scene:
             options = {**options, "traj": self._trajectory}
         return self._argv({"width": width, "height": height, **options}, render_options(), "render")
 
-    def render(self, width: int = 1280, height: int = 720, **options: Any) -> Image:
+    @overload
+    def render(self, width: int = ..., height: int = ..., *, depth: Literal[False] = ..., **options: Any) -> Image: ...
+
+    @overload
+    def render(self, width: int = ..., height: int = ..., *, depth: Literal[True], **options: Any) -> tuple[Image, np.ndarray]: ...
+
+    def render(self, width: int = 1280, height: int = 720, *, depth: bool = False, **options: Any) -> "Image | tuple[Image, np.ndarray]":
         """An image, as ``molfocus render`` with these options draws it (``dof``, ``frame``,
         ``supersample``, ``background``, ``samples``, ``shading``, ``ao`` and every other
-        option of :func:`render_options`). Returns a :class:`Image`."""
-        w, h, rgba = self._native.render(self._render_argv(width, height, options))
+        option of :func:`render_options`). Returns a :class:`Image`; with ``depth=True``,
+        ``(image, depth)``: the sharp frame's view depth that ``render --depth`` writes
+        (``float32`` of shape (height, width), Å along the camera's forward axis from the eye,
+        NaN where nothing is drawn, at the pixels' centres, whatever the mode)."""
+        argv = self._render_argv(width, height, options)
+        if depth:
+            w, h, rgba, z = self._native.render_with_depth(argv)
+            image = np.frombuffer(rgba, dtype=np.uint8).reshape(h, w, 4).copy().view(Image)
+            return image, np.frombuffer(z, dtype="<f4").reshape(h, w).astype(np.float32)
+        w, h, rgba = self._native.render(argv)
         return np.frombuffer(rgba, dtype=np.uint8).reshape(h, w, 4).copy().view(Image)
 
     def save(self, path: "os.PathLike | str", width: int = 1280, height: int = 720, progress: bool = True,

@@ -301,6 +301,18 @@ impl NativeScene {
         Ok((frame.width, frame.height, PyBytes::new(py, &frame.rgba)))
     }
 
+    /// The image of `render` and the sharp frame's view depth `molfocus render --depth` writes:
+    /// (width, height, RGBA bytes, little-endian float32 depths, Å, NaN where nothing is drawn).
+    fn render_with_depth<'py>(
+        &self,
+        py: Python<'py>,
+        options: Vec<String>,
+    ) -> PyResult<(u32, u32, Bound<'py, PyBytes>, Bound<'py, PyBytes>)> {
+        let (frame, depth) = self.call(py, move |scene| scene.render_with_depth(&options))?;
+        let depth: Vec<u8> = depth.iter().flat_map(|d| d.to_le_bytes()).collect();
+        Ok((frame.width, frame.height, PyBytes::new(py, &frame.rgba), PyBytes::new(py, &depth)))
+    }
+
     /// The image as `molfocus render -o PATH` writes it; `progress(done, total)` hears of the
     /// reference's lens samples as they are drawn, and Ctrl-C stops it between them, before
     /// anything is written.

@@ -325,6 +325,23 @@ def test_a_transparent_background_is_the_images_alpha(tmp_path):
     assert out.read_bytes() == cli_png(tmp_path, "cli", "--dof", "coverage", "--background", "transparent")
 
 
+def test_depth_is_the_view_depth_render_depth_writes(tmp_path):
+    scene = standard_scene(mf.Scene(PDB)).style("licorice")
+    image, depth = scene.render(*SIZE, depth=True, dof="coverage", background="transparent", supersample=1)
+    assert depth.dtype == np.float32 and depth.shape == (SIZE[1], SIZE[0])
+    out, npy = tmp_path / "cli.png", tmp_path / "cli.npy"
+    cli("render", str(PDB), "-o", str(out), "--depth", str(npy), "--width", str(SIZE[0]), "--height", str(SIZE[1]),
+        *VIEW_ARGS, "--focus-distance", "120", "--aperture", "10", "--style", "licorice", "--dof", "coverage",
+        "--background", "transparent", "--supersample", "1")
+    np.testing.assert_array_equal(np.load(npy), depth)
+    # The sharp frame's depth, not the blurred image's: NaN exactly where the sharp frame is
+    # empty.
+    sharp = scene.render(*SIZE, background="transparent", supersample=1)
+    assert np.array_equal(np.isnan(depth), sharp[..., 3] == 0)
+    assert ((image[..., 3] > 0) & np.isnan(depth)).sum() > 50, "the blur reaches past the sharp silhouette"
+    assert np.nanmin(depth) > 80 and np.nanmax(depth) < 160
+
+
 def test_labels_and_distances_draw_what_the_command_line_draws(tmp_path):
     scene = standard_scene(mf.Scene(PDB)).label("resid 25 120", "{resname}{resid}").label("resid 60")
     scene.distance("resid 30 and name CA", "resid 160 and name CA")

@@ -7,7 +7,6 @@ use super::args::{SceneArgs, check_samples};
 use super::io::{load_molecule, report_lens_mask, save_png};
 use super::stats::{median, ms};
 use crate::headless::HeadlessRenderer;
-use crate::optics::NEAR_PLANE_ANGSTROM;
 use crate::pixels::quality::{LinearImage, psnr, silhouette_band, ssim};
 use crate::render::{DepthOfFieldSettings, DofMode, FrameCapture};
 use clap::Args;
@@ -213,9 +212,8 @@ pub fn run(mut args: CompareArgs) -> Result<(), Box<dyn Error>> {
     // The pinhole depth buffer gives the silhouette band.
     set_mode(&mut renderer, DofMode::Off, 1)?;
     let pinhole = renderer.render()?;
-    let view_depth: Vec<f32> =
-        pinhole.depth.iter().map(|&d| if d > 0.0 { NEAR_PLANE_ANGSTROM / d } else { f32::INFINITY }).collect();
-    let band = silhouette_band(&view_depth, pinhole.width, pinhole.height, args.band_radius, BAND_DEPTH_JUMP);
+    let band =
+        silhouette_band(&pinhole.view_depths(), pinhole.width, pinhole.height, args.band_radius, BAND_DEPTH_JUMP);
     set_mode(&mut renderer, DofMode::Reference, args.reference_samples)?;
     let (reference_frame, reference_time) = measure_reference(&mut renderer)?;
     let scorer = Scorer { reference: image_of(&reference_frame), band };

@@ -1,9 +1,9 @@
-//! What the commands read and write: structure files and trajectory frames in, PNGs and the
-//! lens-mask report out.
+//! What the commands read and write: structure files and trajectory frames in, PNGs, depth
+//! images and the lens-mask report out.
 
 use crate::app::DEFAULT_MOLECULE;
 use crate::render::LensMaskStats;
-pub use crate::render::capture::save_png;
+pub use crate::render::capture::{save_npy, save_png};
 use crate::scene::Molecule;
 use crate::structure;
 use std::error::Error;

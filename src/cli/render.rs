@@ -1,7 +1,7 @@
 //! `molfocus render`: one image without a window.
 
 use super::args::SceneArgs;
-use super::io::{at_optional_frame, load_molecule, report_lens_mask, save_png};
+use super::io::{at_optional_frame, load_molecule, report_lens_mask, save_npy, save_png};
 use crate::headless::HeadlessRenderer;
 use crate::render::FrameCapture;
 use crate::scene::Molecule;
@@ -17,6 +17,11 @@ pub struct RenderArgs {
     /// Output PNG.
     #[arg(short, long, value_name = "PNG")]
     output: PathBuf,
+    /// Also writes the sharp frame's view depth as NumPy's .npy (float32, height x width, Å
+    /// along the camera's forward axis from the eye, NaN where nothing is drawn), at the pixels'
+    /// centres, whatever the mode: the Z pass a compositor takes.
+    #[arg(long, value_name = "NPY")]
+    depth: Option<PathBuf>,
     #[command(flatten)]
     pub(super) image: ImageArgs,
 }
@@ -85,6 +90,9 @@ pub fn run(args: RenderArgs) -> Result<(), Box<dyn Error>> {
     let frame = renderer.render()?;
     report(&frame);
     save_png(&frame.to_image(), &args.output)?;
+    if let Some(path) = &args.depth {
+        save_npy(&renderer.render_view_depth()?, frame.width, frame.height, path)?;
+    }
     Ok(())
 }
 

@@ -162,6 +162,22 @@ impl ScriptScene {
         options: &[String],
         samples: &mut dyn FnMut(u32, u32) -> ControlFlow<()>,
     ) -> Result<FrameCapture, Box<dyn Error>> {
+        let frame = self.renderer_for(options)?.render_reporting(samples)?;
+        report(&frame);
+        Ok(frame)
+    }
+
+    /// The image of [`ScriptScene::render`] and the sharp frame's view depth that `render
+    /// --depth` writes ([`HeadlessRenderer::render_view_depth`]).
+    pub fn render_with_depth(&mut self, options: &[String]) -> Result<(FrameCapture, Vec<f32>), Box<dyn Error>> {
+        let frame = self.render(options)?;
+        let depth = self.renderer_for(options)?.render_view_depth()?;
+        Ok((frame, depth))
+    }
+
+    /// The renderer, set up for these `render` options (kept from the last call when they are
+    /// the same and the atoms have not moved since).
+    fn renderer_for(&mut self, options: &[String]) -> Result<&mut HeadlessRenderer, Box<dyn Error>> {
         let args: ImageArgs = parse("render", options)?;
         let size = (args.scene.width, args.scene.height);
         let current = self
@@ -185,10 +201,7 @@ impl ScriptScene {
             shown.shows_frame = args.frame.is_some();
             self.renderer = Some(shown);
         }
-        let shown = self.renderer.as_mut().expect("set above");
-        let frame = shown.renderer.render_reporting(samples)?;
-        report(&frame);
-        Ok(frame)
+        Ok(&mut self.renderer.as_mut().expect("set above").renderer)
     }
 
     /// For benchmarks: `frames` renders, each timed, by a renderer made as `molfocus render`

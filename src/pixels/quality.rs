@@ -130,8 +130,8 @@ fn blur(src: &[f32], w: usize, h: usize, kernel: &[f32]) -> Vec<f32> {
 }
 
 /// Pixels within `radius` px of a depth discontinuity: neighbours whose view depths differ by
-/// more than `jump` Å, or where one is background. `view_depth` is per pixel, infinite for
-/// background.
+/// more than `jump` Å, or where one is background. `view_depth` is per pixel, not finite (NaN
+/// or infinite) for background.
 pub fn silhouette_band(view_depth: &[f32], width: u32, height: u32, radius: u32, jump: f32) -> Vec<bool> {
     let (w, h) = (width as usize, height as usize);
     let differs = |a: f32, b: f32| (a.is_finite() != b.is_finite()) || (a.is_finite() && (a - b).abs() > jump);

@@ -17,6 +17,7 @@ use bevy::render::renderer::{RenderContext, RenderDevice, ViewQuery};
 use bevy::render::sync_component::SyncComponent;
 use bevy::render::view::{ViewDepthTexture, ViewTarget};
 use bevy::render::{Render, RenderApp, RenderSystems};
+use std::path::Path;
 use std::sync::mpsc::Sender;
 
 /// Reading views back: their readback buffers, the copy after post-processing, and the frame
@@ -136,9 +137,17 @@ impl FrameCapture {
         [self.rgba[i], self.rgba[i + 1], self.rgba[i + 2], self.rgba[i + 3]]
     }
 
-    /// The depth at (x, y): the view depth of what the pixel shows, Å.
+    /// The reverse-Z depth at (x, y) (`NEAR_PLANE_ANGSTROM` over the view depth; 0: nothing).
     pub fn depth_at(&self, x: u32, y: u32) -> f32 {
         self.depth[(y * self.width + x) as usize]
+    }
+
+    /// Each pixel's view depth, Å along the camera's forward axis from the eye (the infinite
+    /// reverse-Z projection's depth is `NEAR_PLANE_ANGSTROM / z`), NaN where nothing is
+    /// drawn; row-major, top row first.
+    pub fn view_depths(&self) -> Vec<f32> {
+        let near = crate::optics::NEAR_PLANE_ANGSTROM;
+        self.depth.iter().map(|&d| if d > 0.0 { near / d } else { f32::NAN }).collect()
     }
 
     /// The frame as an image (for saving).
@@ -313,12 +322,34 @@ pub fn wait_for_gpu(device: Res<RenderDevice>) {
     }
 }
 
-/// Writes next to the destination and renames, so that a failed write never leaves a
-/// truncated file under the final name.
-pub fn save_png(image: &image::RgbaImage, path: &std::path::Path) -> Result<(), Box<dyn std::error::Error>> {
-    let partial = path.with_extension("png.partial");
-    let described = |e: &dyn std::fmt::Display| format!("{}: cannot write the image: {e}", path.display());
-    image.save_with_format(&partial, image::ImageFormat::Png).map_err(|e| described(&e))?;
+/// Writes the image as PNG next to the destination and renames, so that a failed write never
+/// leaves a truncated file under the final name.
+pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
+    save_atomically(path, "image", |partial| image.save_with_format(partial, image::ImageFormat::Png))
+}
+
+/// Writes a float image (`height` rows of `width` values, top row first; the view depth) as
+/// NumPy's `.npy`, as [`save_png`] writes its PNG.
+pub fn save_npy(values: &[f32], width: u32, height: u32, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
+    let bytes = crate::pixels::npy::npy_f32(height as usize, width as usize, values);
+    save_atomically(path, "depth", |partial| std::fs::write(partial, &bytes))
+}
+
+/// `write` to a file beside `path`, renamed to `path` once whole; an error names the file and
+/// `what` it held.
+fn save_atomically<E: std::fmt::Display>(
+    path: &Path,
+    what: &str,
+    write: impl FnOnce(&Path) -> Result<(), E>,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let mut partial = path.as_os_str().to_owned();
+    partial.push(".partial");
+    let partial = std::path::PathBuf::from(partial);
+    let described = |e: &dyn std::fmt::Display| format!("{}: cannot write the {what}: {e}", path.display());
+    write(&partial).map_err(|e| {
+        let _ = std::fs::remove_file(&partial);
+        described(&e)
+    })?;
     std::fs::rename(&partial, path).map_err(|e| {
         let _ = std::fs::remove_file(&partial);
         described(&e)

@@ -186,3 +186,43 @@ fn info_distance_names_what_it_cannot_measure() {
     let out = molfocus(&["info", pdb, "--distance", "resid 10 and name CA", "resid 10 and name CA"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains(": 0.000 Å"), "{}", String::from_utf8_lossy(&out.stdout));
 }
+
+/// `render --depth` writes the view depth as NumPy's .npy, the values the headless renderer
+/// gives (`render_with_depth`, as Python's `depth=True` has them), and an unwritable depth file
+/// is an error naming it.
+#[test]
+fn render_writes_the_view_depth_it_is_asked_for() {
+    let dir = std::env::temp_dir().join(format!("molfocus-cli-depth-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (png, npy) = (dir.join("adk.png"), dir.join("adk.npy"));
+    let pdb = data("adk_open.pdb");
+    let options = ["--width", "120", "--height", "90", "--style", "licorice", "--dof", "coverage", "--f-number", "2"];
+    let files = ["-o", png.to_str().unwrap(), "--depth", npy.to_str().unwrap()];
+    let result = molfocus(&[&["render", pdb.to_str().unwrap()][..], &files, &options].concat());
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let bytes = std::fs::read(&npy).unwrap();
+    let header_end = 10 + u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let header = std::str::from_utf8(&bytes[10..header_end]).unwrap();
+    assert!(header.contains("'descr': '<f4'") && header.contains("'shape': (90, 120)"), "{header}");
+    let depth: Vec<f32> =
+        bytes[header_end..].chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect();
+    let mut scene = molfocus::cli::script::ScriptScene::open(&pdb).unwrap();
+    let owned: Vec<String> = options.iter().map(|o| o.to_string()).collect();
+    let (frame, expected) = scene.render_with_depth(&owned).unwrap();
+    assert!(image::open(&png).unwrap().to_rgba8() == frame.to_image(), "the PNG is the mode's image");
+    assert_eq!(depth.len(), expected.len());
+    assert!(
+        depth.iter().zip(&expected).all(|(a, b)| a.to_bits() == b.to_bits()),
+        "the file holds the renderer's depth"
+    );
+    let drawn: Vec<f32> = depth.iter().copied().filter(|d| !d.is_nan()).collect();
+    assert!(drawn.len() > 1000 && drawn.len() < depth.len(), "the molecule and the background");
+    assert!(drawn.iter().all(|&d| d > 10.0 && d < 500.0), "depths in Å in front of the camera");
+    let missing = dir.join("no/such/dir/adk.npy");
+    let files = ["-o", png.to_str().unwrap(), "--depth", missing.to_str().unwrap()];
+    fails_with(
+        &[&["render", pdb.to_str().unwrap()][..], &files, &options[..2]].concat(),
+        &["no/such/dir/adk.npy", "cannot write the depth"],
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -256,3 +256,57 @@ fn renderer_rejects_absurd_sizes_and_cameras() {
     let bad = LookAt { eye: Vec3::ZERO, target: Vec3::ZERO, up: Vec3::Y, fov_y_degrees: 40.0 };
     assert!(r.set_camera(&bad).is_err());
 }
+
+/// `render --depth`: the sharp frame's view depth at the pixels' centres (Å along the forward
+/// axis, NaN where nothing is drawn), the same whatever the mode and antialiasing, which it
+/// leaves as they were.
+#[test]
+fn the_view_depth_is_the_analytic_depth_at_pixel_centres_in_every_mode() {
+    use molfocus::optics::{DofMode, Lens};
+    use molfocus::render::DepthOfFieldSettings;
+    // A carbon and an oxygen at three times their van der Waals radii, one partly before the other.
+    let scale = 3.0;
+    let list = [(Element::C, Vec3::new(-3.0, 1.0, 2.0)), (Element::O, Vec3::new(4.0, 3.0, -6.0))];
+    let spheres = list.map(|(e, c)| (c, e.vdw_radius_angstrom() * scale));
+    let mut r = HeadlessRenderer::new(W, H).unwrap();
+    r.set_camera(&look()).unwrap();
+    r.set_shading(Shading::Flat);
+    r.set_style(Representation {
+        sizes: StyleSizes { radius_scale: scale, ..Default::default() },
+        ..Default::default()
+    });
+    r.set_molecule(Molecule::new("test", atoms(&list)));
+    let sharp = r.render_view_depth().unwrap();
+    let lens = Lens { focus_distance: 30.0, aperture_radius: 4.0 };
+    r.set_supersample(3).unwrap();
+    r.set_depth_of_field(Some(DepthOfFieldSettings::new(DofMode::Coverage, lens, 1))).unwrap();
+    let blurred = r.render().unwrap();
+    let depth = r.render_view_depth().unwrap();
+    assert!(sharp.iter().zip(&depth).all(|(a, b)| a.to_bits() == b.to_bits()), "the mode does not change the depth");
+    assert!(r.render().unwrap().rgba == blurred.rgba, "the mode and supersampling are as they were");
+    let forward = (look().target - look().eye).as_dvec3().normalize();
+    let (mut checked, mut background, mut worst) = (0, 0, 0.0f64);
+    for y in 0..H {
+        for x in 0..W {
+            let (o, d) = pixel_ray(&look(), size(), x, y);
+            let hits: Vec<_> =
+                spheres.iter().map(|&(c, radius)| ray_sphere(o, d, c.as_dvec3(), radius as f64)).collect();
+            let nearest = hits.iter().filter_map(|(t, _)| *t).fold(f64::INFINITY, f64::min);
+            let clear = hits.iter().all(|&(_, margin)| margin.abs() > 0.05);
+            let value = depth[(y * W + x) as usize] as f64;
+            if !clear {
+                continue;
+            }
+            if nearest.is_finite() {
+                let expected = (d * nearest).dot(forward);
+                worst = worst.max((value - expected).abs() / expected);
+                checked += 1;
+            } else {
+                assert!(value.is_nan(), "({x}, {y}): nothing is drawn there, not {value}");
+                background += 1;
+            }
+        }
+    }
+    assert!(checked > 5000 && background > 5000, "{checked} drawn, {background} background pixels");
+    assert!(worst < 1e-4, "worst relative view-depth error {worst}");
+}
