@@ -75,7 +75,8 @@ def long_options(help_text: str) -> set:
 
 
 def test_every_option_of_render_and_record_is_a_keyword():
-    assert long_options(cli("render", "--help").stdout) - {"output"} == set(mf.render_options())
+    # The files render writes are the image and its depth, which Python returns instead.
+    assert long_options(cli("render", "--help").stdout) - {"output", "depth"} == set(mf.render_options())
     assert long_options(cli("record", "--help").stdout) == set(mf.record_options())
     assert {"dof", "frame", "supersample", "background", "samples", "style", "ao"} <= set(mf.render_options())
 
@@ -224,8 +225,8 @@ def test_bad_input_raises_and_never_crashes(tmp_path):
         scene.positions = np.zeros((10, 3))
     with pytest.raises(ValueError, match="not a finite point"):
         scene.positions = np.full((scene.atom_count, 3), math.nan)
-    with pytest.raises(ValueError, match="no option 'depth'"):
-        scene.render(*SIZE, depth=3)
+    with pytest.raises(ValueError, match="no option 'focus_depth'"):
+        scene.render(*SIZE, focus_depth=3)
     with pytest.raises(ValueError, match="unicorn"):
         scene.style("unicorn").render(*SIZE)
     scene = mf.Scene(PDB)
