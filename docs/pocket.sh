@@ -15,3 +15,4 @@ render() {
 }
 render --background 255,255,255 -o docs/pocket.png
 render --background transparent -o docs/pocket-transparent.png
+render --look illustrative -o docs/pocket-illustrative.png

@@ -3,7 +3,17 @@
 #define_import_path molfocus::atoms
 
 #import molfocus::sphere::{quad_corner, sphere_quad_vertex, ray_closest_approach}
-#import molfocus::shading::unpack_srgb8
+#import molfocus::shading::{unpack_srgb8, UNLIT_OCCLUSION}
+
+// The outlines' halos (`GpuOutline` in src/render/gpu_types.rs; src/optics/outline.rs): the
+// eye they are pushed back from (w: the depth jump, Å), the width as an angle, the colour, and
+// the first halo (primitive `first + k` is primitive k's halo; none without outlines).
+struct OutlineParams {
+    eye: vec4<f32>,
+    angle: f32,
+    color: u32,
+    first: u32,
+}
 
 // Keep in sync with `GpuViewParams` in src/render/gpu_types.rs.
 struct ViewParams {
@@ -19,6 +29,7 @@ struct ViewParams {
     // The view depths (near, far) of the centres of the primitives whose cores are drawn
     // (coverage's coarse layers each draw a part; everything elsewhere).
     depth_range: vec2<f32>,
+    outline: OutlineParams,
 }
 
 // The camera of the view (or lens sample) being drawn, a dynamic offset each.
@@ -35,8 +46,9 @@ struct ViewParams {
 
 struct ImpostorVertex {
     @builtin(position) clip_position: vec4<f32>,
-    // View-space point of the quad: the pinhole ray through this fragment.
-    @location(0) view_position: vec3<f32>,
+    // View-space point of the quad: the pinhole ray through this fragment; w the primitive's
+    // depth bias (`sphere_depth_bias`; the same at every corner).
+    @location(0) view_position: vec4<f32>,
     @location(1) @interpolate(flat) atom: u32,
     // The atom's view-space centre and radius, and its linear colour: worked out once per
     // vertex rather than per fragment (the passes are fragment-bound).
@@ -73,9 +85,67 @@ struct ImpostorVertex {
 #endif
 }
 
-// The atom's centre in view space (xyz) and radius (w).
+// Whether a primitive (an atom, a node or a bond, without BOND_ORDER_BIT) is a halo, and the
+// primitive it is the halo of (itself if it is none).
+fn is_halo(primitive: u32) -> bool {
+    return primitive >= view.outline.first;
+}
+
+fn own_primitive(primitive: u32) -> u32 {
+    return select(primitive, primitive - view.outline.first, is_halo(primitive));
+}
+
+// `halo_radius` of src/optics/outline.rs: the halo of a sphere (or round section) of radius
+// r at distance d from the eye, seen under its angle plus the outline's,
+// d sin(asin(r / d) + θ).
+fn halo_radius(r: f32, d: f32) -> f32 {
+    let sine = min(r / d, 1.0);
+    return d * (sine * cos(view.outline.angle) + sqrt(1.0 - sine * sine) * sin(view.outline.angle));
+}
+
+// `halo_bias` of src/optics/outline.rs: how much farther than its surface a halo of radius
+// r_h at distance d counts in every depth test, view depth, Å.
+fn halo_bias(r_h: f32, d: f32) -> f32 {
+    return max(view.outline.eye.w, 1.5 * sqrt(2.0 * r_h * d * view.outline.angle));
+}
+
+// `halo_sphere` of src/optics/outline.rs: the halo of a world sphere (centre, radius; a
+// negative radius keeps its sign, zero stays hidden), about the same centre.
+fn halo_sphere(s: vec4<f32>) -> vec4<f32> {
+    let r = abs(s.w);
+    let d = distance(s.xyz, view.outline.eye.xyz);
+    if r == 0.0 || d <= r {
+        return s;
+    }
+    return vec4<f32>(s.xyz, sign(s.w) * halo_radius(r, d));
+}
+
+// The depth bias of an atom's primitive: a halo's (`halo_bias`), 0 for the rest.
+fn sphere_depth_bias(atom: u32) -> f32 {
+    if !is_halo(atom) {
+        return 0.0;
+    }
+    let s = halo_sphere(primitives[own_primitive(atom)]);
+    return halo_bias(abs(s.w), distance(s.xyz, view.outline.eye.xyz));
+}
+
+// The view depth the draw order sorts an atom at (docs/method.md "Outlines": a halo behind its
+// primitive by its bias), from its view sphere.
+fn order_depth(atom: u32, sphere: vec4<f32>) -> f32 {
+    return -sphere.z + sphere_depth_bias(atom);
+}
+
+// A point's reverse-Z depth as a primitive of depth bias `bias` writes it: `bias` farther.
+fn biased_clip_depth(p: vec3<f32>, bias: f32) -> f32 {
+    return clip_depth(vec3<f32>(p.xy, p.z - bias));
+}
+
+// The atom's centre in view space (xyz) and radius (w); a halo's, grown.
 fn view_sphere(atom: u32) -> vec4<f32> {
-    let s = primitives[atom];
+    var s = primitives[own_primitive(atom)];
+    if is_halo(atom) {
+        s = halo_sphere(s);
+    }
     return vec4<f32>((view.view_from_world * vec4<f32>(s.xyz, 1.0)).xyz, s.w);
 }
 
@@ -92,11 +162,15 @@ fn is_bond(primitive: u32) -> bool {
 const UNOCCLUDED: u32 = #{UNOCCLUDED}u;
 
 fn atom_occluded(atom: u32) -> bool {
-    return atom_looks[atom].y != UNOCCLUDED;
+    return !is_halo(atom) && atom_looks[atom].y != UNOCCLUDED;
 }
 
-// The atom's occlusion (a, b) for view-space normals: b turned by the view's rotation.
+// The atom's occlusion (a, b) for view-space normals: b turned by the view's rotation. A halo
+// is unlit.
 fn view_occlusion(atom: u32) -> vec4<f32> {
+    if is_halo(atom) {
+        return UNLIT_OCCLUSION;
+    }
     let o = unpack4x8snorm(atom_looks[atom].y);
     return vec4<f32>(o.x, (view.view_from_world * vec4<f32>(o.yzw, 0.0)).xyz);
 }
@@ -106,10 +180,14 @@ fn view_occlusion(atom: u32) -> vec4<f32> {
 const JOINT_ALPHA: u32 = #{JOINT_ALPHA}u;
 
 fn is_joint(atom: u32) -> bool {
-    return (atom_looks[atom].x >> 24u) == JOINT_ALPHA;
+    return (atom_looks[own_primitive(atom)].x >> 24u) == JOINT_ALPHA;
 }
 
+// The atom's colour; a halo's is the outline's.
 fn atom_albedo(atom: u32) -> vec3<f32> {
+    if is_halo(atom) {
+        return unpack_srgb8(view.outline.color).rgb;
+    }
     return unpack_srgb8(atom_looks[atom].x).rgb;
 }
 
@@ -135,7 +213,7 @@ fn culled_vertex(atom: u32) -> ImpostorVertex {
     out.half_vector = vec3<f32>(0.0);
     out.occlusion = vec4<f32>(1.0, 0.0, 0.0, 0.0);
     out.clip_position = vec4<f32>(0.0, 0.0, -1.0, 1.0);
-    out.view_position = vec3<f32>(0.0, 0.0, -1.0);
+    out.view_position = vec4<f32>(0.0, 0.0, -1.0, 0.0);
     no_bond(&out);
     return out;
 }
@@ -164,13 +242,14 @@ fn impostor_vertex(atom: u32, vertex_index: u32, sphere: vec4<f32>, bound: f32) 
     if dot(centre, centre) <= bound * bound * 1.0001 || centre.z > -bound || sphere.w <= 0.0 {
         return culled_vertex(atom);
     }
-    return quad_vertex(atom, atom, sphere, sphere_quad_vertex(centre, bound, quad_corner(vertex_index)));
+    return quad_vertex(atom, atom, sphere, sphere_quad_vertex(centre, bound, quad_corner(vertex_index)), sphere_depth_bias(atom));
 }
 
 // The vertex at view-space quad point p of primitive `primitive` (an atom, or a bond whose
 // first atom is `atom`), drawn around `sphere` (centre and radius) in `atom`'s colour and
-// occlusion; the lit shells' and the bonds' fields cleared, for the passes that use them to set.
-fn quad_vertex(primitive: u32, atom: u32, sphere: vec4<f32>, p: vec3<f32>) -> ImpostorVertex {
+// occlusion with the primitive's depth bias; the lit shells' and the bonds' fields cleared, for
+// the passes that use them to set.
+fn quad_vertex(primitive: u32, atom: u32, sphere: vec4<f32>, p: vec3<f32>, bias: f32) -> ImpostorVertex {
     var out: ImpostorVertex;
     out.atom = primitive;
     out.sphere = sphere;
@@ -182,7 +261,7 @@ fn quad_vertex(primitive: u32, atom: u32, sphere: vec4<f32>, p: vec3<f32>) -> Im
     out.half_vector = vec3<f32>(0.0);
     out.occlusion = view_occlusion(atom);
     no_bond(&out);
-    out.view_position = p;
+    out.view_position = vec4<f32>(p, bias);
     out.clip_position = view.clip_from_view * vec4<f32>(p, 1.0);
     return out;
 }
@@ -196,7 +275,7 @@ struct PixelRay {
 }
 
 fn pixel_ray(in: ImpostorVertex) -> PixelRay {
-    let dir = normalize(in.view_position);
+    let dir = normalize(in.view_position.xyz);
     return PixelRay(in.sphere, dir, ray_closest_approach(dir, in.sphere.xyz));
 }
 

@@ -9,12 +9,12 @@
 // BONDS fields).
 #define_import_path molfocus::bonds
 
-#import molfocus::atoms::{view, primitives, ImpostorVertex, ShadedFragment, BOND_ORDER_BIT, view_sphere, view_occlusion, atom_albedo, culled_vertex, quad_vertex, clip_depth}
+#import molfocus::atoms::{view, primitives, ImpostorVertex, ShadedFragment, BOND_ORDER_BIT, view_sphere, view_occlusion, atom_albedo, culled_vertex, quad_vertex, clip_depth, is_halo, own_primitive, halo_radius, sphere_depth_bias, biased_clip_depth}
 #import molfocus::shading::shade
 #import molfocus::focal_plane::with_focal_plane
 #import molfocus::sphere::quad_corner
 #import molfocus::cylinder::{cylinder_quad_vertex, ray_axis_approach, cylinder_entry_offset, cylinder_entry}
-#import molfocus::ribbon::{Ribbon, RIBBON_JOINS_PREVIOUS, RIBBON_JOINS_NEXT, is_ribbon, ribbon_flag, rotate_ribbon, ribbon_normal_of, unpack_ribbon, ribbon_bend, ribbon_entry, ribbon_normal, ribbon_shading_normal, ribbon_half_width}
+#import molfocus::ribbon::{Ribbon, RIBBON_JOINS_PREVIOUS, RIBBON_JOINS_NEXT, is_ribbon, ribbon_flag, rotate_ribbon, ribbon_normal_of, unpack_ribbon, ribbon_bend, ribbon_entry, ribbon_normal, ribbon_shading_normal, ribbon_half_width, ribbon_thickened}
 
 
 // A bond in view space: its atoms' centres and radii, its own radius, and its ribbon section
@@ -36,10 +36,26 @@ fn view_rotation() -> mat3x3<f32> {
     return mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz);
 }
 
-// The bond that is primitive `bond` (`GpuBond`: its atoms, radius as f32 bits, ribbon).
+// The record of primitive `bond` (`GpuBond`: its atoms, radius as f32 bits, ribbon); a
+// halo's joins its atoms' halos.
+fn bond_record(bond: u32) -> vec4<u32> {
+    let record = bitcast<vec4<u32>>(primitives[own_primitive(bond)]);
+    return select(record, vec4<u32>(record.xy + view.outline.first, record.zw), is_halo(bond));
+}
+
+// The bond that is primitive `bond`. A halo's radius grows as its atoms' do (seen from its
+// middle: src/optics/outline.rs), and a ribbon's thickness with it.
 fn view_bond(bond: u32) -> BondView {
-    let record = bitcast<vec4<u32>>(primitives[bond]);
-    let radius = bitcast<f32>(record.z);
+    var record = bond_record(bond);
+    var radius = bitcast<f32>(record.z);
+    if is_halo(bond) {
+        let middle = 0.5 * (primitives[record.x - view.outline.first].xyz + primitives[record.y - view.outline.first].xyz);
+        let grown = halo_radius(radius, max(distance(middle, view.outline.eye.xyz), radius));
+#ifdef RIBBONS
+        record.w = ribbon_thickened(record.w, radius, grown);
+#endif
+        radius = grown;
+    }
     var v = BondView(record.xy, view_sphere(record.x), view_sphere(record.y), radius, 0u, vec2<f32>(radius), array<vec3<f32>, 2>(vec3<f32>(0.0), vec3<f32>(0.0)));
 #ifdef RIBBONS
     if is_ribbon(record.w) {
@@ -62,7 +78,7 @@ fn view_bond(bond: u32) -> BondView {
 // The turn from a ribbon segment's frame (axis, normal) to halfway to the neighbouring
 // segment's, primitive `bond`.
 fn neighbour_bend(bond: u32, axis: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
-    let record = bitcast<vec4<u32>>(primitives[bond]);
+    let record = bond_record(bond);
     let along = view_sphere(record.y).xyz - view_sphere(record.x).xyz;
     // A segment of no length (two trace atoms at one place) has no frame to blend into.
     if dot(along, along) < 1.0e-12 {
@@ -71,6 +87,17 @@ fn neighbour_bend(bond: u32, axis: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
     let other_axis = normalize(along);
     let other_normal = ribbon_normal_of(rotate_ribbon(record.w, view_rotation()), other_axis);
     return ribbon_bend(axis, normal, other_axis, other_normal);
+}
+
+// A bond's depth bias: a halo's is its atoms' mean (so that it sorts between them, as the draw
+// order has it), 0 for the rest.
+fn bond_depth_bias(v: BondView) -> f32 {
+    return 0.5 * (sphere_depth_bias(v.atoms.x) + sphere_depth_bias(v.atoms.y));
+}
+
+// The view depth the draw order sorts a bond at: its middle's, with its bias.
+fn bond_order_depth(v: BondView) -> f32 {
+    return -0.5 * (v.a.z + v.b.z) + bond_depth_bias(v);
 }
 
 // The turns as the vertex stage hands them on (ImpostorVertex `bond_bends`) and back.
@@ -164,7 +191,7 @@ fn bond_vertex(bond: u32, vertex_index: u32, v: BondView, bound: f32) -> Imposto
         return culled_vertex(bond | BOND_ORDER_BIT);
     }
     let p = cylinder_quad_vertex(v.a.xyz, v.b.xyz, bound, quad_corner(vertex_index));
-    var out = quad_vertex(bond | BOND_ORDER_BIT, v.atoms.x, vec4<f32>(v.a.xyz, v.radius), p);
+    var out = quad_vertex(bond | BOND_ORDER_BIT, v.atoms.x, vec4<f32>(v.a.xyz, v.radius), p, bond_depth_bias(v));
     out.bond_axis = axis;
     out.bond_visible = visible;
     out.albedo_b = atom_albedo(v.atoms.y);
@@ -184,7 +211,7 @@ struct BondRay {
 }
 
 fn bond_ray(in: ImpostorVertex) -> BondRay {
-    let dir = normalize(in.view_position);
+    let dir = normalize(in.view_position.xyz);
     return BondRay(dir, ray_axis_approach(dir, in.sphere.xyz, in.bond_axis.xyz));
 }
 
@@ -237,5 +264,5 @@ fn sharp_bond_fragment(in: ImpostorVertex, ray: BondRay, hit: BondHit) -> Shaded
     let albedo = select(in.albedo, in.albedo_b, second);
     let occlusion = select(in.occlusion, in.occlusion_b, second);
     let color = with_focal_plane(shade(albedo, hit.normal, -ray.dir, view.shading, occlusion), -hit.point.z, view.focal_plane);
-    return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit.point));
+    return ShadedFragment(vec4<f32>(color, 1.0), biased_clip_depth(hit.point, in.view_position.w));
 }

@@ -59,6 +59,18 @@ fn packed_thinness(packed: u32) -> f32 {
     return select(1.0, f32((packed >> 24u) & RIBBON_THINNESS_STEPS) / f32(RIBBON_THINNESS_STEPS), is_ribbon(packed));
 }
 
+// The packed section of a ribbon of half-width `radius` grown to `grown` (an outline's halo,
+// src/optics/outline.rs) as thick as it grew wide: thinness (s r + g - r) / g, rounded up to
+// its steps. A round bond's word stays 0.
+fn ribbon_thickened(packed: u32, radius: f32, grown: f32) -> u32 {
+    if !is_ribbon(packed) {
+        return packed;
+    }
+    let thinness = (packed_thinness(packed) * radius + grown - radius) / grown;
+    let steps = clamp(u32(ceil(thinness * f32(RIBBON_THINNESS_STEPS))), 1u, RIBBON_THINNESS_STEPS);
+    return (packed & ~(RIBBON_THINNESS_STEPS << 24u)) | (steps << 24u);
+}
+
 // The packed ribbon with its thin axis turned by `rotation` (world to view), for the vertex
 // stage to hand the fragments.
 fn rotate_ribbon(packed: u32, rotation: mat3x3<f32>) -> u32 {

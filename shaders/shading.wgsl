@@ -28,6 +28,14 @@ const DIFFUSE: f32 = 0.82;
 const SPECULAR: f32 = 0.3;
 const SHININESS: f32 = 48.0;
 
+// An occlusion whose a exceeds 1 marks an unlit primitive (an outline's halo): `shade` and
+// `shade_averaged` give its colour as it is.
+const UNLIT_OCCLUSION: vec4<f32> = vec4<f32>(2.0, 0.0, 0.0, 0.0);
+
+fn is_unlit(occlusion: vec4<f32>) -> bool {
+    return occlusion.x > 1.0;
+}
+
 // The visible fraction of the sky at the surface point of normal `normal` of an atom whose
 // occlusion is `occlusion` (a, b): a + b·n, linear in n (docs/method.md "Ambient occlusion"),
 // so that at a mean normal it is the mean occlusion.
@@ -40,7 +48,7 @@ fn sky_visibility(occlusion: vec4<f32>, normal: vec3<f32>) -> f32 {
 // the eye. Flat shading is the colour times the occlusion.
 fn shade(albedo: vec3<f32>, normal: vec3<f32>, to_eye: vec3<f32>, mode: u32, occlusion: vec4<f32>) -> vec3<f32> {
     let sky = sky_visibility(occlusion, normal);
-    if mode == SHADING_FLAT {
+    if mode == SHADING_FLAT || is_unlit(occlusion) {
         return albedo * sky;
     }
     let diffuse = max(dot(normal, to_light()), 0.0);
@@ -61,7 +69,7 @@ fn shade(albedo: vec3<f32>, normal: vec3<f32>, to_eye: vec3<f32>, mode: u32, occ
 // The occlusion is linear in the normal: at the mean normal it is its exact mean.
 fn shade_averaged(albedo: vec3<f32>, mean_normal: vec3<f32>, half_vector: vec3<f32>, mode: u32, occlusion: vec4<f32>) -> vec3<f32> {
     let sky = sky_visibility(occlusion, mean_normal);
-    if mode == SHADING_FLAT {
+    if mode == SHADING_FLAT || is_unlit(occlusion) {
         return albedo * sky;
     }
     let diffuse = max(dot(mean_normal, to_light()), 0.0);

@@ -7,7 +7,7 @@ use crate::focus::{Autofocus, FocusPlugin, SelectedAtoms};
 use crate::interact::{InteractPlugin, OrbitCamera};
 use crate::movie::preview::MoviePlugin;
 use crate::occlusion::OcclusionSettings;
-use crate::optics::{DEFAULT_FOV_Y_DEGREES, Lens, LookAt, VIEWER_F_NUMBER};
+use crate::optics::{DEFAULT_FOV_Y_DEGREES, Lens, LookAt, Outline, VIEWER_F_NUMBER};
 use crate::pbc::PbcMode;
 use crate::playback::{OpenTrajectoriesPlugin, OpenTrajectory, Playback};
 use crate::render::camera::molecule_camera;
@@ -57,6 +57,8 @@ pub struct ViewerOptions {
     pub pbc: PbcMode,
     /// Whether the focal-plane overlay starts on.
     pub show_focal_plane: bool,
+    /// Whether outlines start on.
+    pub outline: bool,
     /// Report the viewer's state to this file whenever it changes (`state_file`).
     pub state_file: Option<PathBuf>,
     /// A trajectory of the structure to play.
@@ -104,6 +106,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
         mode: options.dof,
         aperture: options.aperture,
         focal_plane: options.show_focal_plane,
+        outline: options.outline,
     })
     .add_systems(Startup, spawn_viewer_camera)
     .add_systems(Update, (reopen_in_new_pbc_mode, open_requested_files, reopen_trajectory, set_window_title).chain());
@@ -143,6 +146,7 @@ struct InitialView {
     mode: DofMode,
     aperture: Option<f32>,
     focal_plane: bool,
+    outline: bool,
 }
 
 fn spawn_viewer_camera(mut commands: Commands, initial: Res<InitialView>) {
@@ -158,9 +162,11 @@ fn spawn_viewer_camera(mut commands: Commands, initial: Res<InitialView>) {
         dof,
         Autofocus::default(),
     ));
-    if initial.focal_plane {
-        camera.entry::<MoleculeView>().and_modify(|mut v| v.show_focal_plane = true);
-    }
+    let (focal_plane, outline) = (initial.focal_plane, initial.outline);
+    camera.entry::<MoleculeView>().and_modify(move |mut v| {
+        v.show_focal_plane = focal_plane;
+        v.outline = outline.then_some(Outline::DEFAULT);
+    });
 }
 
 /// Runs `system` once the first molecule has loaded; the system removes `start` when done.

@@ -6,7 +6,7 @@ use crate::annotate::overlay::{self, Palette};
 use crate::annotate::text::TextPainter;
 use crate::movie::MovieMoment;
 use crate::occlusion::OcclusionSettings;
-use crate::optics::{LookAt, OpticsError};
+use crate::optics::{LookAt, OpticsError, Outline};
 use crate::pixels::matte::matte_srgb8;
 use crate::pixels::supersample::{MAX_SUPERSAMPLE, downsample_depth, downsample_srgb8};
 use crate::playback::Playback;
@@ -67,6 +67,9 @@ pub enum RenderError {
         /// Atoms of the molecule.
         atoms: usize,
     },
+    #[error("{0}")]
+    /// Outline settings out of range.
+    Outline(String),
     #[error("stopped before the image was complete")]
     /// The caller's report asked to stop.
     Stopped,
@@ -108,6 +111,9 @@ pub struct HeadlessRenderer {
     target_factor: u32,
     /// What the image is drawn over.
     background: Background,
+    /// Outlines as asked for, their width in the image's pixels (the camera's are the
+    /// target's, `target_factor` times as many).
+    outline: Option<Outline>,
 }
 
 /// What an image is drawn over: an opaque sRGB colour, or nothing (an image with straight
@@ -231,6 +237,7 @@ impl HeadlessRenderer {
             supersample: 1,
             target_factor: 1,
             background: Background::Color([0; 3]),
+            outline: None,
         })
     }
 
@@ -276,6 +283,7 @@ impl HeadlessRenderer {
             let target = target_image(&mut self.app, self.size.x * factor, self.size.y * factor);
             self.app.world_mut().entity_mut(self.camera).insert(target);
             self.target_factor = factor;
+            self.apply_outline();
         }
     }
 
@@ -349,6 +357,23 @@ impl HeadlessRenderer {
     /// Marks where the focal plane cuts the atoms, as the window's overlay does.
     pub fn set_focal_plane_overlay(&mut self, show: bool) {
         self.molecule_view().show_focal_plane = show;
+    }
+
+    /// Outlines (`None`: none), drawn as every primitive's halo in every mode.
+    pub fn set_outline(&mut self, outline: Option<Outline>) -> Result<(), RenderError> {
+        if let Some(outline) = &outline {
+            outline.validate().map_err(RenderError::Outline)?;
+        }
+        self.outline = outline;
+        self.apply_outline();
+        Ok(())
+    }
+
+    /// The camera's outlines: as wide in the target's pixels as asked in the image's.
+    fn apply_outline(&mut self) {
+        let factor = self.target_factor.max(1) as f32;
+        let outline = self.outline.map(|o| Outline { width_pixels: o.width_pixels * factor, ..o });
+        self.molecule_view().outline = outline;
     }
 
     fn molecule_view(&mut self) -> Mut<'_, MoleculeView> {

@@ -343,6 +343,17 @@ def test_depth_is_the_view_depth_render_depth_writes(tmp_path):
     assert np.nanmin(depth) > 80 and np.nanmax(depth) < 160
 
 
+def test_outlines_and_the_illustrative_look_read_as_the_command_line_reads_them(tmp_path):
+    scene = standard_scene(mf.Scene(PDB))
+    out = tmp_path / "outlined.png"
+    scene.save(out, *SIZE, progress=False, dof="coverage", outline=True, outline_width=2, outline_color=(200, 0, 0))
+    assert out.read_bytes() == cli_png(tmp_path, "cli", "--dof", "coverage", "--outline", "--outline-width", "2",
+                                       "--outline-color", "200,0,0")
+    look = scene.render(*SIZE, look="illustrative")
+    assert tuple(look[0, 0]) == (255, 255, 255, 255), "the look's white background"
+    assert not np.array_equal(look, scene.render(*SIZE, background=(255, 255, 255), shading="flat"))
+
+
 def test_labels_and_distances_draw_what_the_command_line_draws(tmp_path):
     scene = standard_scene(mf.Scene(PDB)).label("resid 25 120", "{resname}{resid}").label("resid 60")
     scene.distance("resid 30 and name CA", "resid 160 and name CA")

@@ -4,7 +4,7 @@
 use crate::annotate::{AnnotationSpecs, Annotations, DistanceSpec, LabelSpec};
 use crate::headless::{Background, HeadlessRenderer};
 use crate::occlusion::{OcclusionSettings, OcclusionSettingsError};
-use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt, OpticsError};
+use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt, OpticsError, Outline};
 use crate::pbc::PbcMode;
 use crate::render::{DepthOfFieldSettings, Shading};
 use crate::representation::style::{Representation, StyleError, StyleSizes};
@@ -50,14 +50,32 @@ pub struct SceneArgs {
 /// How the atoms look, headless: shading, colours, radii, overlays.
 #[derive(Args, Clone, Debug)]
 pub struct StyleArgs {
-    /// Shading of the atoms.
-    #[arg(long, value_enum, default_value_t = Shading::Lit)]
-    pub shading: Shading,
+    /// A figure preset: `illustrative` is a white background, outlines, flat shading and
+    /// ambient occlusion; options given with it win.
+    #[arg(long, value_enum)]
+    pub look: Option<FigureLook>,
+    /// Shading of the atoms [default: lit; flat in the illustrative look].
+    #[arg(long, value_enum)]
+    pub shading: Option<Shading>,
     /// Background colour, sRGB 0-255, or `transparent`: a PNG with straight alpha which,
     /// composited over any colour in linear light, is the image rendered on that colour
-    /// (blurred edges included; it costs two renders, on black and on white).
-    #[arg(long, value_name = "R,G,B|transparent", value_parser = parse_background, default_value = "0,0,0")]
-    pub background: Background,
+    /// (blurred edges included; it costs two renders, on black and on white) [default: 0,0,0;
+    /// 255,255,255 in the illustrative look].
+    #[arg(long, value_name = "R,G,B|transparent", value_parser = parse_background)]
+    pub background: Option<Background>,
+    /// Outlines: silhouettes around the molecule and where its depth jumps, drawn as geometry
+    /// (each primitive's halo) so that every depth-of-field mode blurs them as what they outline.
+    #[arg(long)]
+    pub outline: bool,
+    /// The outline's width past the silhouette, pixels.
+    #[arg(long, value_name = "PIXELS", default_value_t = Outline::DEFAULT_WIDTH_PIXELS, requires = "outline", allow_hyphen_values = true)]
+    pub outline_width: f32,
+    /// The outline's colour, sRGB 0-255.
+    #[arg(long, value_name = "R,G,B", value_parser = parse_rgb, default_value = "0,0,0", requires = "outline")]
+    pub outline_color: [u8; 3],
+    /// How much farther than an object's silhouette what lies behind it must be to be outlined, Å.
+    #[arg(long, value_name = "ANGSTROM", default_value_t = Outline::DEFAULT_DEPTH_JUMP, requires = "outline", allow_hyphen_values = true)]
+    pub outline_depth_jump: f32,
     /// auto (carbon by chain, the rest by element; the default, `compare`'s is element) |
     /// element | chain | residue | bfactor | ss (secondary structure) | R,G,B (one sRGB colour
     /// for all atoms).
@@ -228,19 +246,60 @@ impl OcclusionArgs {
     }
 }
 
+/// Figure presets (`--look`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FigureLook {
+    /// White background, outlines, flat shading, ambient occlusion: the look of textbook and
+    /// cover figures (ChimeraX's silhouettes, Goodsell's style).
+    Illustrative,
+}
+
 impl StyleArgs {
     /// Checks the style options' ranges; the error names the option.
     pub fn validate(&self) -> Result<(), Box<dyn Error>> {
         self.representation.representation()?;
-        self.occlusion.settings(self.measuring)?;
+        self.occlusion.settings(self.measuring && !self.illustrative())?;
+        self.outline()?;
         self.annotations.validate()
+    }
+
+    fn illustrative(&self) -> bool {
+        self.look == Some(FigureLook::Illustrative)
+    }
+
+    /// The shading asked for, or the look's.
+    pub fn shading(&self) -> Shading {
+        self.shading.unwrap_or(if self.illustrative() { Shading::Flat } else { Shading::Lit })
+    }
+
+    /// The background asked for, or the look's.
+    pub fn background(&self) -> Background {
+        self.background.unwrap_or(Background::Color(if self.illustrative() { [255; 3] } else { [0; 3] }))
+    }
+
+    /// The outlines asked for (or the look's), their ranges checked; the error names the option.
+    pub fn outline(&self) -> Result<Option<Outline>, Box<dyn Error>> {
+        if !self.outline && !self.illustrative() {
+            return Ok(None);
+        }
+        let outline = Outline {
+            width_pixels: self.outline_width,
+            color: self.outline_color,
+            depth_jump: self.outline_depth_jump,
+        };
+        outline.validate().map_err(|e| {
+            let flag = if e.contains("width") { "--outline-width" } else { "--outline-depth-jump" };
+            format!("{flag}: {e}")
+        })?;
+        Ok(Some(outline))
     }
 
     /// Applies these to a renderer about to show `structure`: where no `--style` is given, the
     /// structure's opening look (spheres when `measuring`).
     pub fn apply(&self, renderer: &mut HeadlessRenderer, structure: &Structure) -> Result<(), Box<dyn Error>> {
-        renderer.set_shading(self.shading);
-        renderer.set_background(self.background);
+        renderer.set_shading(self.shading());
+        renderer.set_background(self.background());
+        renderer.set_outline(self.outline()?)?;
         let default = if self.measuring { ColorScheme::Element } else { ColorScheme::Auto };
         renderer.set_coloring(self.color.unwrap_or(default));
         let mut representation = self.representation.representation()?;
@@ -253,7 +312,7 @@ impl StyleArgs {
         renderer.set_style(representation);
         renderer.set_focal_plane_overlay(self.focal_plane);
         renderer.set_secondary_per_frame(self.ss_per_frame);
-        renderer.set_ambient_occlusion(self.occlusion.settings(self.measuring)?);
+        renderer.set_ambient_occlusion(self.occlusion.settings(self.measuring && !self.illustrative())?);
         if let Some(selection) = &self.highlight {
             let selection: Selection = selection.parse().map_err(|e| format!("--highlight: {e}"))?;
             let atoms = selection.atoms(structure).map_err(|e| format!("--highlight: {e}"))?;

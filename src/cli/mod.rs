@@ -85,6 +85,9 @@ struct ViewArgs {
     /// Start with the focal-plane overlay on.
     #[arg(long)]
     focal_plane: bool,
+    /// Start with outlines (black, one pixel; the panel switches them).
+    #[arg(long)]
+    outline: bool,
     /// Write the viewer's state (selection, hovered atom, focus, camera) to this file whenever it
     /// changes, for scripts and tests.
     #[arg(long, value_name = "PATH")]
@@ -152,6 +155,7 @@ fn view(args: ViewArgs) -> Result<(), Box<dyn Error>> {
         secondary_per_frame: args.ss_per_frame,
         pbc: args.pbc,
         show_focal_plane: args.focal_plane,
+        outline: args.outline,
         state_file: args.state_file,
         trajectory: args.traj,
         occlusion: args.occlusion.settings(false)?,

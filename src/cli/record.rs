@@ -311,7 +311,7 @@ pub fn run_with(args: RecordArgs, molecule: Option<Molecule>, watch: &Watch) -> 
     }
     renderer.play_movie(MovieMoment { script, time: 0.0, mode: args.dof, samples: MovieSamples::EachFrame(samples) });
     let mut sink = open_sink(&args)?;
-    if args.style.background == Background::Transparent && !sink.keeps_alpha() {
+    if args.style.background() == Background::Transparent && !sink.keeps_alpha() {
         eprintln!(
             "molfocus: warning: {} holds no alpha: its frames are composited over black (write .mov, ProRes 4444, or PNG frames to keep the transparent background)",
             args.output

@@ -35,6 +35,29 @@ pub struct GpuViewParams {
     /// The view depths (near, far), Å, of the centres of the primitives whose cores this
     /// camera draws ([`ALL_DEPTHS`]: all; coverage's coarse layers draw a part each).
     pub depth_range: Vec2,
+    /// The outlines' halos ([`crate::optics::outline`]).
+    pub outline: GpuOutline,
+}
+
+/// How a view builds its outlines' halos, `OutlineParams` in shaders/atoms.wgsl: the same for
+/// the view and each of its lens samples, so that every sample sees one geometry.
+#[derive(ShaderType, Clone, Copy, Debug, PartialEq)]
+pub struct GpuOutline {
+    /// The eye the halos are pushed back from (the view's own, at the lens centre), world, Å;
+    /// w: the depth jump, Å.
+    pub eye: Vec4,
+    /// The outline's width as an angle from the eye, radians.
+    pub angle: f32,
+    /// Its colour, [`pack_srgb8`].
+    pub color: u32,
+    /// The first halo: primitive `first + k` is primitive k's halo, so `first` is the count
+    /// of primitives (`u32::MAX` without outlines: no primitive is a halo).
+    pub first: u32,
+}
+
+impl GpuOutline {
+    /// No outlines.
+    pub const NONE: GpuOutline = GpuOutline { eye: Vec4::ZERO, angle: 0.0, color: 0, first: u32::MAX };
 }
 
 /// [`GpuViewParams::depth_range`] that holds every depth.

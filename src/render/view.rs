@@ -3,6 +3,7 @@
 //! shape of the rooms' own view-sized textures.
 
 use super::gpu_types::Shading;
+use crate::optics::Outline;
 use bevy::prelude::*;
 use bevy::render::extract_component::ExtractComponent;
 use bevy::render::render_resource::{Extent3d, TextureDescriptor, TextureDimension, TextureFormat, TextureUsages};
@@ -21,6 +22,8 @@ pub struct MoleculeView {
     pub shading: Shading,
     /// Marks where the focal plane cuts the atoms (shaders/focal_plane.wgsl).
     pub show_focal_plane: bool,
+    /// Outlines, drawn as every primitive's halo ([`crate::optics::outline`]).
+    pub outline: Option<Outline>,
 }
 
 /// Takes a room's per-view render state `S` off a view when the view loses `C` (the camera's

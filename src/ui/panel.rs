@@ -7,6 +7,7 @@ use crate::focus::{Autofocus, SelectedAtoms};
 use crate::interact::{ViewInset, ViewerCommand};
 use crate::movie::preview::MovieDraft;
 use crate::occlusion::MAX_RADIUS_ANGSTROM;
+use crate::optics::Outline;
 use crate::pbc::PbcMode;
 use crate::playback::{OpeningTrajectory, Playback};
 use crate::render::{DepthOfFieldSettings, DofMode, LensMaskReadout, MoleculeView, Shading};
@@ -121,6 +122,12 @@ pub fn side_panel(
                 });
                 if shading != view.shading {
                     view.shading = shading;
+                }
+                let mut outlined = view.outline.is_some();
+                ui.checkbox(&mut outlined, "outlines")
+                    .on_hover_text("Silhouettes around the molecule and where its depth steps, blurred by the lens as what they outline");
+                if outlined != view.outline.is_some() {
+                    view.outline = outlined.then_some(Outline::DEFAULT);
                 }
                 if let (Some(mut dof), Projection::Perspective(p)) = (dof, projection) {
                     let fov = p.fov.to_degrees();

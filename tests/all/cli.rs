@@ -30,6 +30,8 @@ fn bad_inputs_exit_1_with_the_file_named() {
     );
     fails_with(&["render", pdb, "-o", out, "--ao", "on", "--ao-radius", "1e9"], &["ambient occlusion radius"]);
     fails_with(&["render", pdb, "-o", out, "--ao-strength", "-1"], &["ambient occlusion strength"]);
+    fails_with(&["render", pdb, "-o", out, "--outline", "--outline-width", "0"], &["--outline-width", "above 0"]);
+    fails_with(&["render", pdb, "-o", out, "--outline", "--outline-depth-jump", "-1"], &["--outline-depth-jump"]);
     let dof = |extra: &[&'static str]| -> Vec<&str> {
         ["render", pdb, "-o", out, "--dof", "coverage"].into_iter().chain(extra.iter().copied()).collect()
     };
@@ -45,7 +47,7 @@ fn bad_inputs_exit_1_with_the_file_named() {
     };
     fails_with(&lens_mask(&["--samples", "257"]), &["--samples 257", "1..=256", "lens-mask"]);
     fails_with(&dof(&["--focus", "A:"]), &["--focus: selection \"A:\": unknown word \"A:\" at column 1"]);
-    for usage in [&["--color", "rainbow"][..], &["--lens-mask-budget", "0"]] {
+    for usage in [&["--color", "rainbow"][..], &["--lens-mask-budget", "0"], &["--outline-width", "2"]] {
         let clap = molfocus(&[&["render", pdb, "-o", out][..], usage].concat());
         assert_eq!(clap.status.code(), Some(2), "clap reports usage errors with 2: {usage:?}");
     }
@@ -223,6 +225,33 @@ fn render_writes_the_view_depth_it_is_asked_for() {
     fails_with(
         &[&["render", pdb.to_str().unwrap()][..], &files, &options[..2]].concat(),
         &["no/such/dir/adk.npy", "cannot write the depth"],
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// `--look illustrative` is its parts: a white background, outlines, flat shading and
+/// occlusion, byte for byte; an option given with it wins.
+#[test]
+fn the_illustrative_look_is_its_options() {
+    let dir = std::env::temp_dir().join(format!("molfocus-cli-look-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pdb = data("adk_open.pdb");
+    let render = |name: &str, options: &[&str]| {
+        let out = dir.join(name);
+        let args = ["render", pdb.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "160", "--height", "90"];
+        let run = molfocus(&[&args[..], options].concat());
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        std::fs::read(out).unwrap()
+    };
+    let look = render("look.png", &["--look", "illustrative"]);
+    let parts = render("parts.png", &["--background", "255,255,255", "--outline", "--shading", "flat", "--ao", "on"]);
+    assert!(look == parts, "the look is its parts");
+    assert!(look != render("plain.png", &["--background", "255,255,255", "--shading", "flat"]), "it outlines");
+    let black = render("black.png", &["--look", "illustrative", "--background", "0,0,0"]);
+    assert_eq!(
+        image::load_from_memory(&black).unwrap().to_rgba8().get_pixel(0, 0).0,
+        [0, 0, 0, 255],
+        "--background wins"
     );
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -9,6 +9,7 @@ mod depth_of_field;
 mod fuzz;
 mod movies;
 mod occlusion;
+mod outlines;
 mod periodic;
 mod rendering;
 mod secondary;

@@ -97,13 +97,14 @@ pub fn prepare_sharp_passes(
                 view.remove::<SharpPasses>();
             }
             Some(DofMode::Coverage) => {
+                let outlined = settings.outline.is_some();
                 let shading = match (settings.shading, occluded) {
                     (Shading::Lit, _) => ShellShading::LitAveraged,
                     (Shading::Flat, true) => ShellShading::FlatAveraged,
                     (Shading::Flat, false) => ShellShading::Uniform,
                 };
                 let (core_key, shell_key) =
-                    (key(AtomPassVariant::CoverageCore), key(AtomPassVariant::CoverageShell(shading)));
+                    (key(AtomPassVariant::CoverageCore), key(AtomPassVariant::CoverageShell { shading, outlined }));
                 let core = OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, core_key);
                 let shell = pipelines.specialize(&pipeline_cache, &pipeline, shell_key);
                 let coarse_core = ImpostorPipelineKey { samples: 1, ..core_key };
@@ -133,7 +134,7 @@ pub fn prepare_coarse_shells(
     mut making: CoarseMaking,
 ) {
     for (entity, view, camera, target, msaa, settings, dof) in &views {
-        let depths = atoms.as_ref().and_then(|a| orders.depths(entity, a.primitive_count()));
+        let depths = atoms.as_ref().and_then(|a| orders.depths(entity, a.drawn_count(settings.outline.is_some())));
         // A pixel spans 2 z / (P[1][1] H) Å at depth z.
         let pixels_per_unit = 0.5 * view.clip_from_view.y_axis.y * view.viewport.w as f32;
         let layers = depths
@@ -142,7 +143,7 @@ pub fn prepare_coarse_shells(
             .filter(ShellLayers::any_coarse);
         match (layers, camera.physical_viewport_size) {
             (Some(layers), Some(size)) => {
-                let own = own_view_params(view, settings, Some(dof));
+                let own = own_view_params(view, settings, Some(dof), atoms.as_deref());
                 let offsets =
                     layers.core_depths().map(|depth_range| uniforms.push(&GpuViewParams { depth_range, ..own }));
                 let format = (target.main_texture_format(), msaa.samples());
@@ -168,27 +169,24 @@ pub fn atom_pass(
     let (target, depth, atom_view, passes, camera, coarse) = view.into_inner();
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
-    // The opaque draws: atoms, then bonds.
-    let opaque = |p: &OpaquePipelines| Some(p.draws(pipeline_cache, atoms)?.map(|d| d.map(|(p, n)| (p, n, None))));
+    // The opaque draws: atoms, then bonds, then their halos.
+    let outlined = atom_view.primitives > atoms.primitive_count();
+    let opaque =
+        |p: &OpaquePipelines| Some(p.draws(pipeline_cache, atoms, outlined)?.map(|d| d.map(|(p, n)| (p, n, None))));
     let pipeline = |id: CachedRenderPipelineId| pipeline_cache.get_render_pipeline(id);
     let viewport = camera.viewport.as_ref();
     // Every pipeline of a view ready, or nothing is drawn.
     match passes {
         SharpPasses::Sharp(p) => {
-            let Some([atom_draw, bond_draw]) = opaque(p) else { return };
+            let Some(opaque_draws) = opaque(p) else { return };
             if atoms.count > 0 {
                 let bound = (view_bind_group, atom_view.uniform_offset, atoms);
-                draw_atoms(
-                    &mut view_pass(&mut ctx, target, depth, "atom_pass"),
-                    viewport,
-                    bound,
-                    &[atom_draw, bond_draw],
-                );
+                draw_atoms(&mut view_pass(&mut ctx, target, depth, "atom_pass"), viewport, bound, &opaque_draws);
             }
         }
         SharpPasses::Coverage { core, shell, coarse: (coarse_core, coarse_shell) } => {
-            let shells = atoms.primitive_count();
-            let (Some([atom_draw, bond_draw]), Some(shell), Some(order)) =
+            let shells = atom_view.primitives;
+            let (Some(core_draws), Some(shell), Some(order)) =
                 (opaque(core), pipeline(*shell), orders.for_view(view_entity, shells))
             else {
                 return;
@@ -196,13 +194,14 @@ pub fn atom_pass(
             let Some(c) = coarse else {
                 if atoms.count > 0 {
                     let bound = (view_bind_group, atom_view.uniform_offset, atoms);
-                    let draws = [atom_draw, bond_draw, Some((shell, 0..shells, Some(order)))];
-                    draw_atoms(&mut view_pass(&mut ctx, target, depth, "atom_pass"), viewport, bound, &draws);
+                    let mut pass = view_pass(&mut ctx, target, depth, "atom_pass");
+                    draw_atoms(&mut pass, viewport, bound, &core_draws);
+                    draw_atoms(&mut pass, None, bound, &[Some((shell, 0..shells, Some(order)))]);
                 }
                 draw.drawn(view_entity, atoms.count);
                 return;
             };
-            let (Some([coarse_atoms, coarse_bonds]), Some(coarse_shell), Some(behind), Some(over)) =
+            let (Some(coarse_cores), Some(coarse_shell), Some(behind), Some(over)) =
                 (opaque(coarse_core), pipeline(*coarse_shell), pipeline(c.behind), pipeline(c.over))
             else {
                 return;
@@ -212,12 +211,9 @@ pub fn atom_pass(
                 let runs = &c.layers.runs;
                 // A coarse run: its cores and shells into its layer, cleared.
                 let draw_coarse = |ctx: &mut RenderContext, k: usize, target: &CoarseTarget| {
-                    let draws = [
-                        coarse_atoms.clone(),
-                        coarse_bonds.clone(),
-                        Some((coarse_shell, runs[k].clone(), Some(order))),
-                    ];
-                    draw_atoms(&mut coarse_pass(ctx, target), None, bound(k), &draws);
+                    let mut pass = coarse_pass(ctx, target);
+                    draw_atoms(&mut pass, None, bound(k), &coarse_cores);
+                    draw_atoms(&mut pass, None, bound(k), &[Some((coarse_shell, runs[k].clone(), Some(order)))]);
                 };
                 // Every coarse layer into its target; then in the view's one pass the middle's
                 // cores, the far layers laid behind them (farthest first), the middle's shells
@@ -227,7 +223,7 @@ pub fn atom_pass(
                     draw_coarse(&mut ctx, k, coarse_target);
                 }
                 let mut pass = view_pass(&mut ctx, target, depth, "atom_pass");
-                draw_atoms(&mut pass, viewport, bound(MIDDLE), &[atom_draw, bond_draw]);
+                draw_atoms(&mut pass, viewport, bound(MIDDLE), &core_draws);
                 // The composite's layout has the shells' three groups before its own.
                 pass.set_bind_group(2, order, &[]);
                 for (_, coarse_target) in layers().filter(|(k, _)| *k < MIDDLE) {

@@ -49,9 +49,15 @@ pub struct GpuAtoms {
 }
 
 impl GpuAtoms {
-    /// Atoms and drawn bonds: the primitives a draw order lists.
+    /// Atoms and drawn bonds: the primitives in the buffers.
     pub fn primitive_count(&self) -> u32 {
         self.count + self.bond_count
+    }
+
+    /// The primitives a view draws (its draw order lists): with outlines each one's halo too,
+    /// numbered after them (`GpuOutline::first`).
+    pub fn drawn_count(&self, outlined: bool) -> u32 {
+        self.primitive_count() * (1 + outlined as u32)
     }
 
     /// The bonds the pipelines must draw.

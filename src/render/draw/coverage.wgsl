@@ -16,7 +16,10 @@
 // The shell's fragment work takes one path, with no branch on the atom: a CPU rasterizer
 // (lavapipe) runs every side of a branch under a mask, so the cost of each case would be paid
 // by every fragment.
-#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, culled_vertex, pixel_ray, is_joint, in_depth_range}
+#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, BOND_ORDER_BIT, view_sphere, biased_clip_depth, impostor_vertex, culled_vertex, pixel_ray, is_joint, in_depth_range, order_depth}
+#ifdef OUTLINES
+#import molfocus::atoms::is_halo
+#endif
 #import molfocus::sphere::sphere_entry
 #import molfocus::shading::{shade, shade_averaged, half_vector_to, sky_visibility}
 #import molfocus::optics::{coc_radius, disc_overlap_parts, disc_part_between, PI, SHARP_COC_RATIO}
@@ -25,7 +28,7 @@
 #import molfocus::lens_average::{LensFit, lens_fit, lens_mean_towards}
 #endif
 #ifdef BONDS
-#import molfocus::atoms::{BOND_ORDER_BIT, is_bond}
+#import molfocus::atoms::is_bond
 #import molfocus::bonds::{BondRay, BondView, BondHit, view_bond, bond_vertex, bond_ray, bond_hit, bond_band_radius, sharp_bond_fragment, fragment_segment, segment_ribbon}
 #import molfocus::ribbon::{is_ribbon, packed_thinness, ribbon_body_normal, ribbon_radius_at, ribbon_shading_normal}
 #endif
@@ -33,6 +36,26 @@
 #ifdef SHELL
 // Atom indices sorted back to front by view depth, for this view.
 @group(2) @binding(0) var<storage, read> draw_order: array<u32>;
+#endif
+
+#ifdef OUTLINES
+// A halo's opacity, drawn before its primitive and so under it (docs/method.md "Outlines"):
+// the halo holds its primitive's footprint, so of its coverage a only a - a_own shows beside
+// the primitive's a_own, which under "over" takes the opacity (a - a_own) / (1 - a_own).
+// Other primitives' opacities are their own.
+fn halo_alpha(primitive: u32, alpha: f32, alpha_own: f32) -> f32 {
+    if !is_halo(primitive & ~BOND_ORDER_BIT) {
+        return alpha;
+    }
+    return max(alpha - alpha_own, 0.0) / max(1.0 - alpha_own, 1.0e-6);
+}
+
+// The radius of a halo's own sphere: the halo's angle less the outline's
+// (src/optics/outline.rs), D sin(asin(r / D) - θ) = r cos θ - √(D² - r²) sin θ.
+fn halo_own_radius(r: f32, distance: f32) -> f32 {
+    let t = view.outline.angle;
+    return max(r * cos(t) - sqrt(max(distance * distance - r * r, 0.0)) * sin(t), 0.0);
+}
 #endif
 
 fn atom_coc(sphere: vec4<f32>) -> f32 {
@@ -49,7 +72,7 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
     // joint once blurred at all: its segments' cores and bands hold the tube (the crease it
     // fills is under the blur), and its own core would show through their blur as a speck.
     // (Another layer draws it: coverage's coarse layers split the atoms by depth.)
-    if c >= sphere.w || (is_joint(atom) && !sharp) || !in_depth_range(-sphere.z) {
+    if c >= sphere.w || (is_joint(atom) && !sharp) || !in_depth_range(order_depth(atom, sphere)) {
         return culled_vertex(atom);
     }
     // The quad bounds the core, d <= r - c, which is all that fs_core draws.
@@ -101,7 +124,7 @@ fn fs_core(in: ImpostorVertex) -> ShadedFragment {
     // average there, and cores cover most pixels, so they skip the averaging.
     let shaded = shade(in.albedo, (hit - ray.sphere.xyz) / r, -ray.dir, view.shading, in.occlusion);
     let color = with_focal_plane(shaded, -hit.z, view.focal_plane);
-    return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit));
+    return ShadedFragment(vec4<f32>(color, 1.0), biased_clip_depth(hit, in.view_position.w));
 }
 
 #ifdef SHELL
@@ -118,7 +141,11 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     let d = ray.approach.y;
     // alpha = A / (pi c^2) (an atom in focus has no shell).
     let overlap = disc_overlap_parts(d, r, c);
-    let alpha = min(overlap.x / (PI * c * c), 1.0);
+    var alpha = min(overlap.x / (PI * c * c), 1.0);
+#ifdef OUTLINES
+    let own = min(disc_overlap_parts(d, halo_own_radius(r, length(ray.sphere.xyz)), c).x / (PI * c * c), 1.0);
+    alpha = halo_alpha(in.atom, alpha, own);
+#endif
     // The core pass drew d <= r - c from its own quad; the two quads interpolate the ray
     // slightly differently, so the shell starts a hair inside the core's edge: an overlap
     // blends invisibly where a gap would show what is behind.
@@ -153,7 +180,7 @@ fn fs_shell(in: ImpostorVertex) -> ShadedFragment {
     let color = albedo;
 #endif
     let overlaid = with_focal_plane(color, -point.z, view.focal_plane);
-    return ShadedFragment(vec4<f32>(overlaid * alpha, alpha), clip_depth(point));
+    return ShadedFragment(vec4<f32>(overlaid * alpha, alpha), biased_clip_depth(point, in.view_position.w));
 }
 #endif
 
@@ -238,7 +265,13 @@ fn bond_shell(in: ImpostorVertex) -> ShadedFragment {
     let across = disc_part_between(d - r, d + r, c);
     let part_a = disc_part_between((in.bond_visible.x - s) * sin_angle, (middle - s) * sin_angle, c);
     let part_b = disc_part_between((middle - s) * sin_angle, (in.bond_visible.y - s) * sin_angle, c);
-    let alpha = min(across * (part_a + part_b), 1.0);
+    var alpha = min(across * (part_a + part_b), 1.0);
+#ifdef OUTLINES
+    // The primitive's band: narrower by the outline's angle at its distance.
+    let own_r = max(r - view.outline.angle * ray.approach.x, 0.0);
+    let own = min(disc_part_between(d - own_r, d + own_r, c) * (part_a + part_b), 1.0);
+    alpha = halo_alpha(in.atom, alpha, own);
+#endif
     if alpha < 1.0 / 1024.0 {
         discard;
     }
@@ -264,7 +297,7 @@ fn bond_shell(in: ImpostorVertex) -> ShadedFragment {
     let color = mix(in.albedo, in.albedo_b, weight_b);
 #endif
     let overlaid = with_focal_plane(color, -point.z, view.focal_plane);
-    return ShadedFragment(vec4<f32>(overlaid * alpha, alpha), clip_depth(point));
+    return ShadedFragment(vec4<f32>(overlaid * alpha, alpha), biased_clip_depth(point, in.view_position.w));
 }
 
 #ifdef LENS_AVERAGED_SHADING

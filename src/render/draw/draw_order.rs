@@ -10,9 +10,11 @@
 use super::depth_order::DepthSorter;
 use crate::optics::DofMode;
 use crate::optics::MeanNormalFit;
+use crate::optics::outline::{Outline, halo_sphere};
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::gpu_types::{BOND_ORDER_BIT, GpuMeanNormalRow};
-use crate::scene::{AtomIndex, AtomPosition, AtomRevision, CartoonShape, DrawnBonds};
+use crate::render::view::MoleculeView;
+use crate::scene::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds};
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 use bevy::render::Extract;
@@ -48,8 +50,9 @@ struct GpuDrawOrder {
     /// The entries' view depths, in the order's (farthest first), for coverage, which splits it
     /// (empty in lens-mask).
     depths: Vec<f32>,
-    /// What the order was sorted for: camera matrix, atom geometry, bonds, cartoon, entries.
-    key: ([f32; 16], u64, u64, u64, u32),
+    /// What the order was sorted for: camera matrix, atom geometry, bonds, cartoon, entries,
+    /// and the halos' width, depth jump and angle.
+    key: ([f32; 16], u64, u64, u64, u32, Option<[u32; 3]>),
 }
 
 /// Draw orders by render-world view entity.
@@ -70,8 +73,10 @@ impl DrawOrders {
 
 /// Sorts each view's atoms back to front when its camera or the atoms moved, and uploads the order.
 pub fn extract_draw_orders(
-    cameras: Extract<Query<(RenderEntity, &GlobalTransform, &DepthOfFieldSettings)>>,
-    atoms: Extract<Query<(&AtomIndex, &AtomPosition)>>,
+    cameras: Extract<
+        Query<(RenderEntity, &GlobalTransform, &DepthOfFieldSettings, &MoleculeView, &Camera, &Projection)>,
+    >,
+    atoms: Extract<Query<(&AtomIndex, &AtomPosition, &AtomRadius)>>,
     bonds: Extract<Res<DrawnBonds>>,
     cartoon: Extract<Res<CartoonShape>>,
     revision: Extract<Res<AtomRevision>>,
@@ -83,36 +88,58 @@ pub fn extract_draw_orders(
     queue: Res<RenderQueue>,
     mut sorter: Local<DepthSorter>,
     mut depths: Local<Vec<f32>>,
+    mut spheres: Local<Vec<Vec4>>,
 ) {
     let atom_count = atoms.iter().len();
     // The primitives' order (render/draw/atoms.rs): atoms, cartoon nodes, bonds, segments.
     let sphere_count = atom_count + cartoon.cartoon.nodes.len();
-    let count = (sphere_count + bonds.0.len() + cartoon.bonds.len()) as u32;
+    let primitives = (sphere_count + bonds.0.len() + cartoon.bonds.len()) as u32;
     let sorted_views: Vec<_> =
-        cameras.iter().filter(|(_, _, dof)| matches!(dof.mode, DofMode::Coverage | DofMode::LensMask)).collect();
-    orders.0.retain(|view, _| sorted_views.iter().any(|(v, _, _)| v == view));
-    for (view, transform, dof) in sorted_views {
-        let key = (transform.to_matrix().to_cols_array(), revision.geometry, revision.bonds, revision.cartoon, count);
+        cameras.iter().filter(|(_, _, dof, ..)| matches!(dof.mode, DofMode::Coverage | DofMode::LensMask)).collect();
+    orders.0.retain(|view, _| sorted_views.iter().any(|(v, ..)| v == view));
+    for (view, transform, dof, settings, camera, projection) in sorted_views {
+        // With outlines, each primitive's halo after all of them (`GpuOutline::first`), sorted
+        // where the shaders build it: from the eye, its width the angle of the view's pixels.
+        let halos = settings.outline.and_then(|o| Some((o, halo_angle(&o, camera, projection)?)));
+        let count = primitives * (1 + halos.is_some() as u32);
+        let halo_key = halos.map(|(o, angle)| [o.width_pixels, o.depth_jump, angle].map(f32::to_bits));
+        let matrix = transform.to_matrix().to_cols_array();
+        let key = (matrix, revision.geometry, revision.bonds, revision.cartoon, count, halo_key);
         if orders.0.get(&view).is_some_and(|o| o.key == key) {
             continue;
         }
         let eye = transform.translation();
         let forward = transform.forward().as_vec3();
-        depths.clear();
-        depths.resize(atom_count, 0.0);
-        for (index, position) in &atoms {
-            if let Some(d) = depths.get_mut(index.0 as usize) {
-                *d = forward.dot(position.0 - eye);
+        spheres.clear();
+        spheres.resize(atom_count, Vec4::ZERO);
+        for (index, position, radius) in &atoms {
+            if let Some(s) = spheres.get_mut(index.0 as usize) {
+                *s = position.0.extend(radius.0);
             }
         }
-        depths.extend(cartoon.cartoon.nodes.iter().map(|n| forward.dot(n.position - eye)));
+        spheres.extend(cartoon.cartoon.nodes.iter().map(|n| n.gpu_sphere()));
+        depths.clear();
+        depths.extend(spheres.iter().map(|s| forward.dot(s.xyz() - eye)));
+        let all_bonds = || bonds.0.iter().chain(&cartoon.bonds);
         // Depth is linear: a bond's middle lies at the mean of its atoms' depths.
-        let bond_depth = |b: &crate::representation::style::DrawnBond| {
-            let [a, b] = b.atoms.map(|i| depths.get(i as usize).copied().unwrap_or(0.0));
-            0.5 * (a + b)
+        let bond_depths = |depths: &[f32]| -> Vec<f32> {
+            let depth_of = |i: u32| depths.get(i as usize).copied().unwrap_or(0.0);
+            all_bonds().map(|b| 0.5 * (depth_of(b.atoms[0]) + depth_of(b.atoms[1]))).collect()
         };
-        let all_bonds = bonds.0.iter().chain(&cartoon.bonds);
-        let order = sorter.back_to_front(depths.iter().copied().chain(all_bonds.map(bond_depth)));
+        let real_bonds = bond_depths(&depths);
+        depths.extend(real_bonds);
+        if let Some((outline, angle)) = halos {
+            // Behind its primitive by its depth bias.
+            let halo_depths: Vec<f32> = spheres
+                .iter()
+                .zip(&depths)
+                .map(|(s, depth)| depth + halo_sphere(s.xyz(), s.w, eye, angle, outline.depth_jump).1)
+                .collect();
+            let halo_bonds = bond_depths(&halo_depths);
+            depths.extend(halo_depths);
+            depths.extend(halo_bonds);
+        }
+        let order = sorter.back_to_front(depths.iter().copied());
         if orders.0.get(&view).is_none_or(|o| o.capacity < count) {
             let capacity = count.max(1);
             let buffer = device.create_buffer(&BufferDescriptor {
@@ -129,9 +156,9 @@ pub fn extract_draw_orders(
             orders.0.insert(view, GpuDrawOrder { buffer, capacity, count: 0, bind_group, depths: Vec::new(), key });
         }
         let gpu = orders.0.get_mut(&view).expect("inserted above");
-        // The sorter numbers bonds after the spheres, as the primitives are; the shaders tell
-        // them by their bit.
-        for entry in order.iter_mut().filter(|i| **i as usize >= sphere_count) {
+        // The sorter numbers bonds after the spheres, as the primitives are (and the halos
+        // so after theirs); the shaders tell them by their bit.
+        for entry in order.iter_mut().filter(|i| (**i % primitives) as usize >= sphere_count) {
             *entry |= BOND_ORDER_BIT;
         }
         if let Some(size) = std::num::NonZeroU64::new(4 * count as u64)
@@ -147,4 +174,12 @@ pub fn extract_draw_orders(
         gpu.count = count;
         gpu.key = key;
     }
+}
+
+/// The angle the outline's width spans ([`Outline::angle`]) from the camera's perspective
+/// projection and viewport height, as the render world's view has them.
+fn halo_angle(outline: &Outline, camera: &Camera, projection: &Projection) -> Option<f32> {
+    let Projection::Perspective(perspective) = projection else { return None };
+    let height = camera.physical_viewport_size()?.y as f32;
+    Some(outline.angle(1.0 / (perspective.fov * 0.5).tan(), height))
 }

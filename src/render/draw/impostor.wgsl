@@ -3,7 +3,7 @@
 // sphere, writes the exact reverse-Z depth of the hit (clip.z / clip.w from the view's own
 // projection, so spheres intersect each other and Bevy meshes correctly) and shades it.
 // The accumulation reference draws this same pass once per lens sample.
-#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, clip_depth, impostor_vertex, pixel_ray}
+#import molfocus::atoms::{view, ImpostorVertex, ShadedFragment, view_sphere, biased_clip_depth, impostor_vertex, pixel_ray}
 #ifdef BONDS
 #import molfocus::atoms::{culled_vertex, in_depth_range, BOND_ORDER_BIT}
 #endif
@@ -11,7 +11,7 @@
 #import molfocus::shading::shade
 #import molfocus::focal_plane::with_focal_plane
 #ifdef BONDS
-#import molfocus::bonds::{view_bond, bond_vertex, bond_ray, bond_hit, sharp_bond_fragment}
+#import molfocus::bonds::{view_bond, bond_vertex, bond_ray, bond_hit, sharp_bond_fragment, bond_order_depth}
 #endif
 
 @vertex
@@ -29,7 +29,7 @@ fn fs_main(in: ImpostorVertex) -> ShadedFragment {
     let hit = ray.dir * sphere_entry(ray.approach, ray.sphere.w);
     let normal = (hit - ray.sphere.xyz) / ray.sphere.w;
     let color = with_focal_plane(shade(in.albedo, normal, -ray.dir, view.shading, in.occlusion), -hit.z, view.focal_plane);
-    return ShadedFragment(vec4<f32>(color, 1.0), clip_depth(hit));
+    return ShadedFragment(vec4<f32>(color, 1.0), biased_clip_depth(hit, in.view_position.w));
 }
 
 #ifdef BONDS
@@ -38,7 +38,7 @@ fn fs_main(in: ImpostorVertex) -> ShadedFragment {
 fn vs_bond(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) bond: u32) -> ImpostorVertex {
     let v = view_bond(bond);
     // Coverage's coarse layers split the bonds' cores by the depth of their middles.
-    if !in_depth_range(-0.5 * (v.a.z + v.b.z)) {
+    if !in_depth_range(bond_order_depth(v)) {
         return culled_vertex(bond | BOND_ORDER_BIT);
     }
     return bond_vertex(bond, vertex_index, v, v.radius);

@@ -44,8 +44,15 @@ pub enum AtomPassVariant {
     Sharp,
     /// coverage.wgsl `fs_core`: the fully covered cores, opaque.
     CoverageCore,
-    /// coverage.wgsl with `SHELL`: the translucent shells, blended back to front.
-    CoverageShell(ShellShading),
+    /// coverage.wgsl with `SHELL`: the translucent shells, blended back to front; with
+    /// `OUTLINES` where the view has halos (a halo's shell shows only where its primitive's
+    /// does not), which costs the other views nothing.
+    CoverageShell {
+        /// How the shells colour their fragments.
+        shading: ShellShading,
+        /// Whether the order holds halos.
+        outlined: bool,
+    },
 }
 
 /// How a coverage shell colours its fragments.
@@ -62,12 +69,15 @@ pub enum ShellShading {
 
 impl AtomPassVariant {
     /// Every variant (the shader test validates each one's shaders).
-    pub const ALL: [AtomPassVariant; 5] = [
+    pub const ALL: [AtomPassVariant; 8] = [
         AtomPassVariant::Sharp,
         AtomPassVariant::CoverageCore,
-        AtomPassVariant::CoverageShell(ShellShading::Uniform),
-        AtomPassVariant::CoverageShell(ShellShading::FlatAveraged),
-        AtomPassVariant::CoverageShell(ShellShading::LitAveraged),
+        AtomPassVariant::CoverageShell { shading: ShellShading::Uniform, outlined: false },
+        AtomPassVariant::CoverageShell { shading: ShellShading::FlatAveraged, outlined: false },
+        AtomPassVariant::CoverageShell { shading: ShellShading::LitAveraged, outlined: false },
+        AtomPassVariant::CoverageShell { shading: ShellShading::Uniform, outlined: true },
+        AtomPassVariant::CoverageShell { shading: ShellShading::FlatAveraged, outlined: true },
+        AtomPassVariant::CoverageShell { shading: ShellShading::LitAveraged, outlined: true },
     ];
 }
 
@@ -111,13 +121,17 @@ pub fn atom_shaders(variant: AtomPassVariant, bonds: BondKinds) -> AtomShaders {
         (AtomPassVariant::CoverageCore, false) => ((Coverage, "vs_main"), (Coverage, "fs_core"), vec![]),
         // A bond's core quad is its sharp quad.
         (AtomPassVariant::CoverageCore, true) => ((Impostor, "vs_bond"), (Coverage, "fs_bond_core"), vec![]),
-        (AtomPassVariant::CoverageShell(shading), _) => {
+        (AtomPassVariant::CoverageShell { shading, outlined }, _) => {
             let defs = match shading {
                 ShellShading::Uniform => SHELL_UNIFORM,
                 ShellShading::FlatAveraged => SHELL_FLAT_AVERAGED,
                 ShellShading::LitAveraged => SHELL_LIT_AVERAGED,
             };
-            ((Coverage, "vs_shell"), (Coverage, "fs_shell"), defs.to_vec())
+            let mut defs = defs.to_vec();
+            if outlined {
+                defs.push("OUTLINES");
+            }
+            ((Coverage, "vs_shell"), (Coverage, "fs_shell"), defs)
         }
     };
     defs.extend(bonds.defs());
@@ -156,7 +170,7 @@ impl SpecializedRenderPipeline for ImpostorPipeline {
     type Key = ImpostorPipelineKey;
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
-        let shell = matches!(key.variant, AtomPassVariant::CoverageShell(_));
+        let shell = matches!(key.variant, AtomPassVariant::CoverageShell { .. });
         let AtomShaders {
             vertex: (vertex_shader, vertex_entry),
             fragment: (shader, fragment_entry),
@@ -225,18 +239,28 @@ impl OpaquePipelines {
         Self { atoms, bonds }
     }
 
-    /// The draws, each pipeline with its instances (the atoms, then the bonds' primitives),
-    /// once every pipeline is compiled.
+    /// The draws, each pipeline with its instances (the atoms, then the bonds' primitives, and
+    /// where the view is `outlined` their halos, numbered after them), once every pipeline is
+    /// compiled.
     pub fn draws<'a>(
         &self,
         cache: &'a PipelineCache,
         atoms: &GpuAtoms,
-    ) -> Option<[Option<(&'a RenderPipeline, Range<u32>)>; 2]> {
+        outlined: bool,
+    ) -> Option<[Option<(&'a RenderPipeline, Range<u32>)>; 4]> {
+        let spheres = cache.get_render_pipeline(self.atoms)?;
         let bonds = match self.bonds {
-            Some(id) => Some((cache.get_render_pipeline(id)?, atoms.count..atoms.primitive_count())),
+            Some(id) => Some(cache.get_render_pipeline(id)?),
             None => None,
         };
-        Some([Some((cache.get_render_pipeline(self.atoms)?, 0..atoms.count)), bonds])
+        let (count, all) = (atoms.count, atoms.primitive_count());
+        let halos = outlined.then_some(all);
+        Some([
+            Some((spheres, 0..count)),
+            bonds.map(|p| (p, count..all)),
+            halos.map(|first| (spheres, first..first + count)),
+            halos.zip(bonds).map(|(first, p)| (p, first + count..first + all)),
+        ])
     }
 }
 

@@ -6,7 +6,7 @@ use super::atoms::GpuAtoms;
 use super::pipeline::ImpostorPipeline;
 use crate::optics::{DofMode, Lens};
 use crate::render::dof::DepthOfFieldSettings;
-use crate::render::gpu_types::{ALL_DEPTHS, GpuViewParams};
+use crate::render::gpu_types::{ALL_DEPTHS, GpuOutline, GpuViewParams, pack_srgb8};
 use crate::render::view::{DrawnFrames, MoleculeView};
 use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
@@ -51,6 +51,9 @@ impl ImpostorViewUniforms {
 pub struct AtomView {
     /// The dynamic offset of the view's camera.
     pub uniform_offset: u32,
+    /// The primitives it draws: with outlines each primitive's halo too
+    /// ([`GpuAtoms::drawn_count`]).
+    pub primitives: u32,
 }
 
 /// Which views the atom passes drew into this frame (a capture is only complete once its
@@ -113,13 +116,14 @@ pub fn focal_plane_overlay(
     }
 }
 
-/// A view's camera for the atom passes, from its matrices, shading and lens.
+/// A view's camera for the atom passes, from its matrices, shading, lens and outlines.
 pub fn view_params(
     view_from_world: Mat4,
     clip_from_view: Mat4,
     settings: &MoleculeView,
     lens: Option<Lens>,
     focal_plane: Vec2,
+    outline: GpuOutline,
 ) -> GpuViewParams {
     GpuViewParams {
         clip_from_view,
@@ -129,6 +133,21 @@ pub fn view_params(
         aperture_radius: lens.map_or(0.0, |l| l.aperture_radius),
         focal_plane,
         depth_range: ALL_DEPTHS,
+        outline,
+    }
+}
+
+/// How a view's outlines are built (the same for its lens samples): from its own eye and
+/// projection, the halos numbered after the `atoms`' primitives.
+pub fn outline_params(view: &ExtractedView, settings: &MoleculeView, atoms: Option<&GpuAtoms>) -> GpuOutline {
+    match (settings.outline, atoms) {
+        (Some(outline), Some(atoms)) => GpuOutline {
+            eye: view.world_from_view.translation().extend(outline.depth_jump),
+            angle: outline.angle(view.clip_from_view.y_axis.y, view.viewport.w as f32),
+            color: pack_srgb8([outline.color[0], outline.color[1], outline.color[2], 255]),
+            first: atoms.primitive_count(),
+        },
+        _ => GpuOutline::NONE,
     }
 }
 
@@ -137,11 +156,13 @@ pub fn own_view_params(
     view: &ExtractedView,
     settings: &MoleculeView,
     dof: Option<&DepthOfFieldSettings>,
+    atoms: Option<&GpuAtoms>,
 ) -> GpuViewParams {
     let view_from_world = view.world_from_view.to_matrix().inverse();
     let overlay = focal_plane_overlay(settings, dof, view.clip_from_view, view.viewport.w);
     let coverage_lens = dof.filter(|d| matches!(d.mode, DofMode::Coverage | DofMode::LensMask)).map(|d| d.lens);
-    view_params(view_from_world, view.clip_from_view, settings, coverage_lens, overlay)
+    let outline = outline_params(view, settings, atoms);
+    view_params(view_from_world, view.clip_from_view, settings, coverage_lens, overlay, outline)
 }
 
 /// Gives every molecule view its camera slot ([`AtomView`]) for this frame, first in the
@@ -149,12 +170,15 @@ pub fn own_view_params(
 pub fn prepare_atom_views(
     mut commands: Commands,
     views: Query<(Entity, &ExtractedView, &MoleculeView, Option<&DepthOfFieldSettings>)>,
+    atoms: Option<Res<GpuAtoms>>,
     mut uniforms: ResMut<ImpostorViewUniforms>,
 ) {
     uniforms.buffer.clear();
+    let atoms = atoms.as_deref();
     for (entity, view, settings, dof) in &views {
-        let uniform_offset = uniforms.push(&own_view_params(view, settings, dof));
-        commands.entity(entity).insert(AtomView { uniform_offset });
+        let uniform_offset = uniforms.push(&own_view_params(view, settings, dof, atoms));
+        let primitives = atoms.map_or(0, |a| a.drawn_count(settings.outline.is_some()));
+        commands.entity(entity).insert(AtomView { uniform_offset, primitives });
     }
 }
 

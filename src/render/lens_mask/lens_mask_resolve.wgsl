@@ -18,9 +18,9 @@
 // result with their mean colour and summed lens coverage (scalar coverage): the one
 // degradation, counted in `counters`.
 // The vertex stage is Bevy's fullscreen triangle.
-#import molfocus::atoms::{view, BOND_ORDER_BIT, is_bond, view_sphere, atom_albedo, atom_occluded, view_occlusion}
+#import molfocus::atoms::{view, BOND_ORDER_BIT, is_bond, view_sphere, atom_albedo, atom_occluded, view_occlusion, sphere_depth_bias}
 #ifdef BONDS
-#import molfocus::bonds::{Segment, view_bond, view_segment, segment_entry, segment_normal}
+#import molfocus::bonds::{Segment, view_bond, view_segment, segment_entry, segment_normal, bond_depth_bias}
 #endif
 #import molfocus::shading::{shade, SHADING_FLAT}
 #import molfocus::focal_plane::with_focal_plane
@@ -145,11 +145,19 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
             let node = kept_node[j];
             let sphere = kept_sphere[j];
             let primitive = links[node].y;
+            // A halo counts its bias farther in every depth test (docs/method.md "Outlines").
+            var bias = 0.0;
 #ifdef BONDS
             var bond: Segment;
             if is_bond(primitive) {
-                bond = view_segment(view_bond(primitive & ~BOND_ORDER_BIT));
+                let v = view_bond(primitive & ~BOND_ORDER_BIT);
+                bond = view_segment(v);
+                bias = bond_depth_bias(v);
+            } else {
+                bias = sphere_depth_bias(primitive);
             }
+#else
+            bias = sphere_depth_bias(primitive);
 #endif
             var changed = false;
             for (var w = 0u; w < params.words; w++) {
@@ -171,6 +179,7 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
 #else
                     t = ray_entry_depth(ray, sphere, view.focus_distance);
 #endif
+                    t += bias;
                     if t < depth[k] {
                         covered += select(0u, 1u, owner[k] == NO_ATOM);
                         depth[k] = t;

@@ -319,7 +319,7 @@ pub fn lens_mask_pass(
         pipeline_cache.get_render_pipeline(mask.occluder_pipeline),
         pipeline_cache.get_render_pipeline(mask.build_pipeline),
         pipeline_cache.get_render_pipeline(mask.resolve_pipeline),
-        orders.for_view(view_entity, atoms.primitive_count()),
+        orders.for_view(view_entity, atom_view.primitives),
     ) else {
         return;
     };
@@ -373,8 +373,8 @@ pub fn lens_mask_pass(
             pass.set_bind_group(1, &atoms.bind_group, &[]);
             pass.set_bind_group(2, &mask.group, &band);
             pass.set_bind_group(3, order, &[]);
-            // The order lists the atoms and the bonds.
-            pass.draw(0..QUAD_VERTICES, 0..atoms.primitive_count());
+            // The order lists the atoms and the bonds (and their halos).
+            pass.draw(0..QUAD_VERTICES, 0..atom_view.primitives);
         }
         let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
             label: Some("lens_mask_resolve"),

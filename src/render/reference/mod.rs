@@ -14,7 +14,9 @@ use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, OpaquePipelines};
-use crate::render::draw::views::{AtomDraw, AtomViewSystems, ImpostorViewUniforms, focal_plane_overlay, view_params};
+use crate::render::draw::views::{
+    AtomDraw, AtomViewSystems, ImpostorViewUniforms, focal_plane_overlay, outline_params, view_params,
+};
 use crate::render::shaders::BondKinds;
 use crate::render::view::{MoleculeView, plain_texture, remove_with};
 use bevy::asset::{embedded_asset, load_embedded_asset};
@@ -177,6 +179,8 @@ impl ReferenceAccumulation {
 pub struct ReferencePasses {
     sample_pipelines: OpaquePipelines,
     sample_offsets: Vec<u32>,
+    /// Whether the samples draw the primitives' halos (outlines).
+    outlined: bool,
 }
 
 /// Adds the cameras of this frame's lens samples (docs/method.md "The reference": the eye
@@ -199,13 +203,15 @@ pub fn prepare_reference_samples(
     atoms: Option<Res<GpuAtoms>>,
     mut pattern: Local<(u32, Vec<Vec2>)>,
 ) {
-    let bonds = atoms.map_or(BondKinds::None, |a| a.bond_kinds());
+    let bonds = atoms.as_ref().map_or(BondKinds::None, |a| a.bond_kinds());
     for (entity, view, settings, dof, accumulation, jitter) in &views {
         if pattern.0 != dof.samples {
             *pattern = (dof.samples, fibonacci_disc(dof.samples as usize));
         }
         let view_from_world = view.world_from_view.to_matrix().inverse();
         let overlay = focal_plane_overlay(settings, Some(dof), view.clip_from_view, view.viewport.w);
+        // Every sample sees the halos of the view's own eye: one geometry for the lens.
+        let outline = outline_params(view, settings, atoms.as_deref());
         let sample_offsets = (accumulation.first..accumulation.done)
             .map(|i| {
                 let sample = pattern.1[i as usize] * dof.lens.aperture_radius;
@@ -215,13 +221,14 @@ pub fn prepare_reference_samples(
                     // The image moves the other way from where the sample looks.
                     c = jitter_projection(c, -pixel_jitter(i), view.viewport.zw().as_vec2());
                 }
-                uniforms.push(&view_params(v, c, settings, None, overlay))
+                uniforms.push(&view_params(v, c, settings, None, overlay, outline))
             })
             .collect();
         let key =
             ImpostorPipelineKey { format: REFERENCE_SAMPLE_FORMAT, samples: 1, variant: AtomPassVariant::Sharp, bonds };
         let sample_pipelines = OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, key);
-        commands.entity(entity).insert(ReferencePasses { sample_pipelines, sample_offsets });
+        let outlined = settings.outline.is_some();
+        commands.entity(entity).insert(ReferencePasses { sample_pipelines, sample_offsets, outlined });
     }
 }
 
@@ -241,6 +248,7 @@ fn accumulation_key(
     let floats = floats.chain([dof.lens.focus_distance, dof.lens.aperture_radius]).chain(background.to_f32_array());
     floats.for_each(|f| f.to_bits().hash(&mut hasher));
     (settings.shading, dof.samples, size, jitter).hash(&mut hasher);
+    settings.outline.map(|o| (o.width_pixels.to_bits(), o.color, o.depth_jump.to_bits())).hash(&mut hasher);
     atoms.map(|a| (a.revision, a.count)).hash(&mut hasher);
     hasher.finish()
 }
@@ -371,11 +379,11 @@ pub fn reference_pass(
 ) {
     let view_entity = view.entity();
     let (target, passes, accumulation) = view.into_inner();
-    let ReferencePasses { sample_pipelines, sample_offsets } = passes;
+    let ReferencePasses { sample_pipelines, sample_offsets, outlined } = passes;
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
     let (Some(sample_draws), Some(accumulate), Some(resolve)) = (
-        sample_pipelines.draws(pipeline_cache, atoms),
+        sample_pipelines.draws(pipeline_cache, atoms, *outlined),
         pipeline_cache.get_render_pipeline(accumulation.accumulate_pipeline),
         pipeline_cache.get_render_pipeline(accumulation.resolve_pipeline),
     ) else {
