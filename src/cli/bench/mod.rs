@@ -1,8 +1,9 @@
 //! `molfocus bench`: load time, time to the first frame, resident memory per atom, and frame
 //! times per resolution while the camera orbits; its subcommands measure one thing each, in
 //! their own modules (`suite`: the headline figures as one table; `readers`: the structure
-//! readers against gemmi; `occlusion`: what ambient occlusion costs; `bonds`: what sticks
-//! cost; `cartoon`: what the cartoon costs; `selections`: what atom selections cost; `secondary`: what DSSP costs; `playback`: trajectory playback; `record`:
+//! readers against gemmi; `occlusion`: what ambient occlusion costs; `outlines` (in
+//! `toggle`, which times every mode with and without a feature): what outlines cost; `bonds`:
+//! what sticks cost; `cartoon`: what the cartoon costs; `selections`: what atom selections cost; `secondary`: what DSSP costs; `playback`: trajectory playback; `record`:
 //! what movie recording adds). A benchmark prints numbers; it asserts nothing.
 
 mod bonds;
@@ -14,6 +15,7 @@ mod readers;
 mod secondary;
 mod selections;
 mod suite;
+mod toggle;
 
 use super::io::load_molecule;
 use super::stats::{ms, percentile};
@@ -83,6 +85,9 @@ enum BenchCommand {
     /// What ambient occlusion costs: its CPU time from 3 thousand to a million atoms, and every
     /// mode's frame with and without it in the standard views (at the first of --sizes).
     Occlusion(FrameArgs),
+    /// What outlines cost: every mode's frame with and without them in the standard views (at
+    /// the first of --sizes).
+    Outlines(FrameArgs),
     /// What sticks cost: bond perception from 3 thousand to a million atoms, and the sharp
     /// frame of each style against spheres (at the first of --sizes).
     Bonds(FrameArgs),
@@ -140,6 +145,12 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
         Some(BenchCommand::Suite(f)) => f.validate().and_then(|()| suite::run(&f.sizes, f.frames.min(15))),
         Some(BenchCommand::Readers { files }) => readers::run(files),
         Some(BenchCommand::Occlusion(f)) => f.validate().and_then(|()| occlusion::run(f.sizes[0], f.frames.min(5))),
+        Some(BenchCommand::Outlines(f)) => f.validate().and_then(|()| {
+            let note = "black, one pixel wide, on every primitive";
+            toggle::frame_costs(f.sizes[0], f.frames.min(5), "outlines", note, &mut |renderer, on| {
+                Ok(renderer.set_outline(on.then_some(crate::optics::Outline::DEFAULT))?)
+            })
+        }),
         Some(BenchCommand::Bonds(f)) => f.validate().and_then(|()| bonds::run(f.sizes[0], f.frames.min(15))),
         Some(BenchCommand::Cartoon(f)) => f.validate().and_then(|()| cartoon::run(f.sizes[0], f.frames.min(15))),
         Some(BenchCommand::Selections) => selections::run(),
