@@ -88,7 +88,6 @@ pub fn extract_draw_orders(
     queue: Res<RenderQueue>,
     mut sorter: Local<DepthSorter>,
     mut depths: Local<Vec<f32>>,
-    mut spheres: Local<Vec<Vec4>>,
 ) {
     let atom_count = atoms.iter().len();
     // The primitives' order (render/draw/atoms.rs): atoms, cartoon nodes, bonds, segments.
@@ -110,34 +109,40 @@ pub fn extract_draw_orders(
         }
         let eye = transform.translation();
         let forward = transform.forward().as_vec3();
-        spheres.clear();
-        spheres.resize(atom_count, Vec4::ZERO);
-        for (index, position, radius) in &atoms {
-            if let Some(s) = spheres.get_mut(index.0 as usize) {
-                *s = position.0.extend(radius.0);
+        depths.clear();
+        depths.resize(atom_count, 0.0);
+        for (index, position, _) in &atoms {
+            if let Some(d) = depths.get_mut(index.0 as usize) {
+                *d = forward.dot(position.0 - eye);
             }
         }
-        spheres.extend(cartoon.cartoon.nodes.iter().map(|n| n.gpu_sphere()));
-        depths.clear();
-        depths.extend(spheres.iter().map(|s| forward.dot(s.xyz() - eye)));
-        let all_bonds = || bonds.0.iter().chain(&cartoon.bonds);
-        // Depth is linear: a bond's middle lies at the mean of its atoms' depths.
-        let bond_depths = |depths: &[f32]| -> Vec<f32> {
-            let depth_of = |i: u32| depths.get(i as usize).copied().unwrap_or(0.0);
-            all_bonds().map(|b| 0.5 * (depth_of(b.atoms[0]) + depth_of(b.atoms[1]))).collect()
+        let nodes = &cartoon.cartoon.nodes;
+        depths.extend(nodes.iter().map(|n| forward.dot(n.position - eye)));
+        // Depth is linear: a bond's middle lies at the mean of its atoms' depths (the spheres'
+        // from `first` on: the primitives', or their halos').
+        let push_bonds = |depths: &mut Vec<f32>, first: usize| {
+            for bond in bonds.0.iter().chain(&cartoon.bonds) {
+                let [a, b] = bond.atoms.map(|i| depths.get(first + i as usize).copied().unwrap_or(0.0));
+                depths.push(0.5 * (a + b));
+            }
         };
-        let real_bonds = bond_depths(&depths);
-        depths.extend(real_bonds);
+        push_bonds(&mut depths, 0);
         if let Some((outline, angle)) = halos {
-            // Behind its primitive by its depth bias.
-            let halo_depths: Vec<f32> = spheres
-                .iter()
-                .zip(&depths)
-                .map(|(s, depth)| depth + halo_sphere(s.xyz(), s.w, eye, angle, outline.depth_jump).1)
-                .collect();
-            let halo_bonds = bond_depths(&halo_depths);
-            depths.extend(halo_depths);
-            depths.extend(halo_bonds);
+            // Each halo behind its primitive by its depth bias.
+            let bias = |centre: Vec3, radius: f32| halo_sphere(centre, radius, eye, angle, outline.depth_jump).1;
+            let first = depths.len();
+            depths.resize(first + atom_count, 0.0);
+            for (index, position, radius) in &atoms {
+                let i = index.0 as usize;
+                if i < atom_count {
+                    depths[first + i] = depths[i] + bias(position.0, radius.0);
+                }
+            }
+            for (k, node) in nodes.iter().enumerate() {
+                let depth = depths[atom_count + k] + bias(node.position, node.gpu_sphere().w);
+                depths.push(depth);
+            }
+            push_bonds(&mut depths, first);
         }
         let order = sorter.back_to_front(depths.iter().copied());
         if orders.0.get(&view).is_none_or(|o| o.capacity < count) {
