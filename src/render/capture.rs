@@ -5,8 +5,8 @@
 //! something per frame fills the view's [`FrameReports`] in [`CaptureSystems::Collect`], after
 //! the GPU has finished the frame; capture reads it without knowing the mode.
 
-use super::draw::atoms::GpuAtoms;
-use super::draw::views::ImpostorDrawLog;
+use super::draw::primitives::GpuPrimitives;
+use super::draw::views::PrimitiveDrawLog;
 use crate::scene::AtomRevision;
 use bevy::core_pipeline::{Core3d, Core3dSystems};
 use bevy::ecs::query::QueryItem;
@@ -274,8 +274,8 @@ pub fn wait_for_captured_frame(
 pub fn send_captures(
     mut views: Query<(Entity, &CaptureView, &CaptureBuffers, &mut FrameReports)>,
     finished: Res<CapturedFrameFinished>,
-    draw_log: Res<ImpostorDrawLog>,
-    atoms: Option<Res<GpuAtoms>>,
+    draw_log: Res<PrimitiveDrawLog>,
+    atoms: Option<Res<GpuPrimitives>>,
     pipeline_cache: Res<PipelineCache>,
 ) {
     if !finished.0 {
@@ -311,7 +311,7 @@ pub fn send_captures(
 }
 
 /// Empties the draw log for the next frame.
-pub fn clear_draw_log(draw_log: Res<ImpostorDrawLog>) {
+pub fn clear_draw_log(draw_log: Res<PrimitiveDrawLog>) {
     draw_log.0.lock().unwrap_or_else(|e| e.into_inner()).clear();
 }
 

@@ -1,6 +1,6 @@
 //! Rendering: atom entities are extracted into GPU buffers and drawn by our own passes in
 //! Bevy's `Core3d` schedule. One room per mode, each its own plugin, meeting only in the shared
-//! drawing (`draw`: atom buffers, draw order, the atom pipeline and layouts, the views'
+//! drawing (`draw`: atom buffers, draw order, the primitive pipeline and layouts, the views'
 //! cameras) and the shared view components (`MoleculeView`, `DepthOfFieldSettings`,
 //! `PixelJitter`): `coverage` (the sharp pass and coverage depth of field), `reference`,
 //! `lens_mask`, and Bevy's image-based depth of field, the baseline (`bevy_blur`); `dof` holds

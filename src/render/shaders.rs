@@ -1,5 +1,5 @@
 //! The shared WGSL libraries in shaders/, embedded in the binary and registered under fixed
-//! handles so that `#import` finds them; the constants every atom pipeline hands its shaders;
+//! handles so that `#import` finds them; the constants every primitive pipeline hands its shaders;
 //! and the test that composes and validates every shader of every room.
 
 use super::gpu_types::Shading;
@@ -80,7 +80,7 @@ impl BondKinds {
     }
 }
 
-/// Sizes the shared shaders share with Rust, handed to every atom pipeline as shader defs (as
+/// Sizes the shared shaders share with Rust, handed to every primitive pipeline as shader defs (as
 /// Bevy hands over `MAX_DIRECTIONAL_LIGHTS`), so that each is defined once. A room adds its own.
 pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
     vec![

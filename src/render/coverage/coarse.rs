@@ -10,7 +10,7 @@
 
 use crate::optics::Lens;
 use crate::render::draw::draw_order::DrawOrderLayout;
-use crate::render::draw::pipeline::{ImpostorPipeline, init_impostor_pipeline};
+use crate::render::draw::pipeline::{PrimitivePipeline, init_primitive_pipeline};
 use crate::render::view::{MoleculeView, plain_texture, remove_with};
 use bevy::asset::{embedded_asset, load_embedded_asset};
 use bevy::core_pipeline::FullscreenShader;
@@ -188,7 +188,7 @@ pub fn coarse_shader_checks() -> crate::render::shaders::ShaderChecks {
 
 fn init_coarse_pipelines(
     mut commands: Commands,
-    atoms: Res<ImpostorPipeline>,
+    atoms: Res<PrimitivePipeline>,
     order: Res<DrawOrderLayout>,
     fullscreen: Res<FullscreenShader>,
     asset_server: Res<AssetServer>,
@@ -294,7 +294,7 @@ impl Plugin for CoarsePlugin {
         render_app.world_mut().add_observer(remove_with::<MoleculeView, CoarseShells>);
         render_app
             .init_gpu_resource::<SpecializedRenderPipelines<CoarsePipelines>>()
-            .add_systems(RenderStartup, init_coarse_pipelines.after(init_impostor_pipeline));
+            .add_systems(RenderStartup, init_coarse_pipelines.after(init_primitive_pipeline));
     }
 }
 

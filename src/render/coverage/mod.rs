@@ -10,12 +10,12 @@ pub mod coarse;
 use crate::optics::DofMode;
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::draw::QUAD_VERTICES;
-use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::{
-    AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, OpaquePipelines, ShellShading,
+    OpaquePipelines, PrimitivePass, PrimitivePipeline, PrimitivePipelineKey, ShellShading,
 };
-use crate::render::draw::views::{AtomDraw, AtomView, AtomViewSystems, ImpostorViewUniforms, own_view_params};
+use crate::render::draw::primitives::GpuPrimitives;
+use crate::render::draw::views::{AtomDraw, AtomView, AtomViewSystems, PrimitiveViewUniforms, own_view_params};
 use crate::render::gpu_types::{GpuViewParams, Shading};
 use crate::render::shaders::BondKinds;
 use crate::render::view::{MoleculeView, remove_with};
@@ -75,15 +75,15 @@ pub enum SharpPasses {
 pub fn prepare_sharp_passes(
     mut commands: Commands,
     views: Query<(Entity, &ViewTarget, &Msaa, &MoleculeView, Option<&DepthOfFieldSettings>)>,
-    pipeline: Res<ImpostorPipeline>,
-    mut pipelines: ResMut<SpecializedRenderPipelines<ImpostorPipeline>>,
+    pipeline: Res<PrimitivePipeline>,
+    mut pipelines: ResMut<SpecializedRenderPipelines<PrimitivePipeline>>,
     pipeline_cache: Res<PipelineCache>,
-    atoms: Option<Res<GpuAtoms>>,
+    atoms: Option<Res<GpuPrimitives>>,
 ) {
     let occluded = atoms.as_ref().is_some_and(|a| a.occluded);
     let bonds = atoms.map_or(BondKinds::None, |a| a.bond_kinds());
     for (entity, target, msaa, settings, dof) in &views {
-        let key = |variant| ImpostorPipelineKey {
+        let key = |variant| PrimitivePipelineKey {
             format: target.main_texture_format(),
             samples: msaa.samples(),
             variant,
@@ -104,18 +104,18 @@ pub fn prepare_sharp_passes(
                     (Shading::Flat, false) => ShellShading::Uniform,
                 };
                 let (core_key, shell_key) =
-                    (key(AtomPassVariant::CoverageCore), key(AtomPassVariant::CoverageShell { shading, outlined }));
+                    (key(PrimitivePass::CoverageCore), key(PrimitivePass::CoverageShell { shading, outlined }));
                 let core = OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, core_key);
                 let shell = pipelines.specialize(&pipeline_cache, &pipeline, shell_key);
-                let coarse_core = ImpostorPipelineKey { samples: 1, ..core_key };
+                let coarse_core = PrimitivePipelineKey { samples: 1, ..core_key };
                 let coarse = (
                     OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, coarse_core),
-                    pipelines.specialize(&pipeline_cache, &pipeline, ImpostorPipelineKey { samples: 1, ..shell_key }),
+                    pipelines.specialize(&pipeline_cache, &pipeline, PrimitivePipelineKey { samples: 1, ..shell_key }),
                 );
                 view.insert(SharpPasses::Coverage { core, shell, coarse });
             }
             _ => {
-                view.insert(SharpPasses::Sharp(opaque(AtomPassVariant::Sharp)));
+                view.insert(SharpPasses::Sharp(opaque(PrimitivePass::Sharp)));
             }
         }
     }
@@ -128,9 +128,9 @@ pub fn prepare_coarse_shells(
     mut commands: Commands,
     views: Query<(Entity, &ExtractedView, &ExtractedCamera, &ViewTarget, &Msaa, &MoleculeView, &DepthOfFieldSettings)>,
     orders: Res<DrawOrders>,
-    atoms: Option<Res<GpuAtoms>>,
+    atoms: Option<Res<GpuPrimitives>>,
     pipeline_cache: Res<PipelineCache>,
-    mut uniforms: ResMut<ImpostorViewUniforms>,
+    mut uniforms: ResMut<PrimitiveViewUniforms>,
     mut making: CoarseMaking,
 ) {
     for (entity, view, camera, target, msaa, settings, dof) in &views {
@@ -179,7 +179,7 @@ pub fn atom_pass(
     match passes {
         SharpPasses::Sharp(p) => {
             let Some(opaque_draws) = opaque(p) else { return };
-            if atoms.count > 0 {
+            if atoms.sphere_count > 0 {
                 let bound = (view_bind_group, atom_view.uniform_offset, atoms);
                 draw_atoms(&mut view_pass(&mut ctx, target, depth, "atom_pass"), viewport, bound, &opaque_draws);
             }
@@ -192,13 +192,13 @@ pub fn atom_pass(
                 return;
             };
             let Some(c) = coarse else {
-                if atoms.count > 0 {
+                if atoms.sphere_count > 0 {
                     let bound = (view_bind_group, atom_view.uniform_offset, atoms);
                     let mut pass = view_pass(&mut ctx, target, depth, "atom_pass");
                     draw_atoms(&mut pass, viewport, bound, &core_draws);
                     draw_atoms(&mut pass, None, bound, &[Some((shell, 0..shells, Some(order)))]);
                 }
-                draw.drawn(view_entity, atoms.count);
+                draw.drawn(view_entity, atoms.sphere_count);
                 return;
             };
             let (Some(coarse_cores), Some(coarse_shell), Some(behind), Some(over)) =
@@ -206,7 +206,7 @@ pub fn atom_pass(
             else {
                 return;
             };
-            if atoms.count > 0 {
+            if atoms.sphere_count > 0 {
                 let bound = |run: usize| (view_bind_group, c.offsets[run], atoms);
                 let runs = &c.layers.runs;
                 // A coarse run: its cores and shells into its layer, cleared.
@@ -236,15 +236,15 @@ pub fn atom_pass(
             }
         }
     }
-    draw.drawn(view_entity, atoms.count);
+    draw.drawn(view_entity, atoms.sphere_count);
 }
 
-/// One draw of the atom pipelines: (pipeline, instances, bind group 2).
+/// One draw of the primitive pipelines: (pipeline, instances, bind group 2).
 type AtomDrawCall<'a> = Option<(&'a RenderPipeline, std::ops::Range<u32>, Option<&'a BindGroup>)>;
 
 /// What every atom draw binds: the views' cameras with this view's offset (group 0) and the
 /// atoms (group 1).
-type Bound<'a> = (&'a BindGroup, u32, &'a GpuAtoms);
+type Bound<'a> = (&'a BindGroup, u32, &'a GpuPrimitives);
 
 /// A pass into the view's colour and depth.
 fn view_pass<'a>(

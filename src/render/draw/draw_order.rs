@@ -90,7 +90,7 @@ pub fn extract_draw_orders(
     mut depths: Local<Vec<f32>>,
 ) {
     let atom_count = atoms.iter().len();
-    // The primitives' order (render/draw/atoms.rs): atoms, cartoon nodes, bonds, segments.
+    // The primitives' order (render/draw/primitives.rs): atoms, cartoon nodes, bonds, segments.
     let sphere_count = atom_count + cartoon.cartoon.nodes.len();
     let primitives = (sphere_count + bonds.0.len() + cartoon.bonds.len()) as u32;
     let sorted_views: Vec<_> =

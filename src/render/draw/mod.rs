@@ -1,12 +1,12 @@
-//! What every atom pass shares: the atoms on the GPU (`atoms`), the back-to-front draw order
-//! (`draw_order`, `depth_order`), the atom pipeline and its layouts (`pipeline`), and the views'
-//! cameras (`views`). The modes (coverage, reference, lens-mask) meet here and in the shared
+//! What every pass over the primitives shares: the primitives on the GPU (`primitives`), the
+//! back-to-front draw order (`draw_order`, `depth_order`), the primitive pipeline and its
+//! layouts (`pipeline`), and the views' cameras (`views`). The modes (coverage, reference, lens-mask) meet here and in the shared
 //! view components, never in each other.
 
-pub mod atoms;
 pub mod depth_order;
 pub mod draw_order;
 pub mod pipeline;
+pub mod primitives;
 pub mod views;
 
 use crate::render::view::{MoleculeView, remove_with};
@@ -19,7 +19,7 @@ use views::AtomViewSystems;
 /// Vertices of the quad most atom passes draw per atom (a triangle strip).
 pub const QUAD_VERTICES: u32 = 4;
 
-/// The shared drawing: atom and draw-order extraction, the atom pipeline's layouts, and the
+/// The shared drawing: atom and draw-order extraction, the primitive pipeline's layouts, and the
 /// views' cameras, each frame in the order of [`AtomViewSystems`].
 pub struct DrawPlugin;
 
@@ -30,9 +30,9 @@ impl Plugin for DrawPlugin {
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
         render_app.world_mut().add_observer(remove_with::<MoleculeView, views::AtomView>);
         render_app
-            .init_gpu_resource::<SpecializedRenderPipelines<pipeline::ImpostorPipeline>>()
-            .init_resource::<views::ImpostorViewUniforms>()
-            .init_resource::<views::ImpostorDrawLog>()
+            .init_gpu_resource::<SpecializedRenderPipelines<pipeline::PrimitivePipeline>>()
+            .init_resource::<views::PrimitiveViewUniforms>()
+            .init_resource::<views::PrimitiveDrawLog>()
             .init_resource::<draw_order::DrawOrders>()
             .configure_sets(
                 Render,
@@ -40,8 +40,8 @@ impl Plugin for DrawPlugin {
                     .chain()
                     .in_set(RenderSystems::PrepareResources),
             )
-            .add_systems(RenderStartup, (pipeline::init_impostor_pipeline, draw_order::init_mean_normal_fit))
-            .add_systems(ExtractSchedule, (atoms::extract_atoms, draw_order::extract_draw_orders))
+            .add_systems(RenderStartup, (pipeline::init_primitive_pipeline, draw_order::init_mean_normal_fit))
+            .add_systems(ExtractSchedule, (primitives::extract_primitives, draw_order::extract_draw_orders))
             .add_systems(
                 Render,
                 (

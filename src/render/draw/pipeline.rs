@@ -1,11 +1,11 @@
-//! The atom pipeline every pass draws with: one instanced quad per atom (shaders/atoms.wgsl)
+//! The primitive pipeline every pass draws with: one instanced quad per atom (shaders/atoms.wgsl)
 //! or per bond (shaders/bonds.wgsl) in the sharp (impostor.wgsl), coverage-core and
 //! coverage-shell (coverage.wgsl) variants, whose shaders lie beside this file,
 //! and the bind group layouts of the views' cameras (group 0), the atoms and bonds (group 1)
 //! and the draw order (group 2). Bond instances are numbered by their primitive, after the atoms.
 
-use super::atoms::{AtomBindGroupLayout, GpuAtoms};
 use super::draw_order::DrawOrderLayout;
+use super::primitives::{GpuPrimitives, PrimitiveBindGroupLayout};
 use crate::render::gpu_types::GpuViewParams;
 use crate::render::shaders::{BondKinds, SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED, SHELL_UNIFORM, shared_shader_defs};
 use bevy::asset::load_embedded_asset;
@@ -16,9 +16,9 @@ use bevy::render::render_resource::*;
 use bevy::shader::ShaderDefVal;
 use std::ops::Range;
 
-/// The atom pipelines: the shared layouts (views, atoms, draw order) and their variants.
+/// The primitive pipelines: the shared layouts (views, atoms, draw order) and their variants.
 #[derive(Resource)]
-pub struct ImpostorPipeline {
+pub struct PrimitivePipeline {
     view_layout: BindGroupLayoutDescriptor,
     atoms_layout: BindGroupLayoutDescriptor,
     order_layout: BindGroupLayoutDescriptor,
@@ -26,7 +26,7 @@ pub struct ImpostorPipeline {
     shaders: [Handle<Shader>; 2],
 }
 
-impl ImpostorPipeline {
+impl PrimitivePipeline {
     /// The view and atom layouts (groups 0 and 1), for other passes over the atoms.
     pub fn layouts(&self) -> (BindGroupLayoutDescriptor, BindGroupLayoutDescriptor) {
         (self.view_layout.clone(), self.atoms_layout.clone())
@@ -39,7 +39,7 @@ impl ImpostorPipeline {
 
 /// Which of the atom shaders a pipeline runs.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
-pub enum AtomPassVariant {
+pub enum PrimitivePass {
     /// impostor.wgsl: opaque spheres.
     Sharp,
     /// coverage.wgsl `fs_core`: the fully covered cores, opaque.
@@ -67,21 +67,21 @@ pub enum ShellShading {
     LitAveraged,
 }
 
-impl AtomPassVariant {
+impl PrimitivePass {
     /// Every variant (the shader test validates each one's shaders).
-    pub const ALL: [AtomPassVariant; 8] = [
-        AtomPassVariant::Sharp,
-        AtomPassVariant::CoverageCore,
-        AtomPassVariant::CoverageShell { shading: ShellShading::Uniform, outlined: false },
-        AtomPassVariant::CoverageShell { shading: ShellShading::FlatAveraged, outlined: false },
-        AtomPassVariant::CoverageShell { shading: ShellShading::LitAveraged, outlined: false },
-        AtomPassVariant::CoverageShell { shading: ShellShading::Uniform, outlined: true },
-        AtomPassVariant::CoverageShell { shading: ShellShading::FlatAveraged, outlined: true },
-        AtomPassVariant::CoverageShell { shading: ShellShading::LitAveraged, outlined: true },
+    pub const ALL: [PrimitivePass; 8] = [
+        PrimitivePass::Sharp,
+        PrimitivePass::CoverageCore,
+        PrimitivePass::CoverageShell { shading: ShellShading::Uniform, outlined: false },
+        PrimitivePass::CoverageShell { shading: ShellShading::FlatAveraged, outlined: false },
+        PrimitivePass::CoverageShell { shading: ShellShading::LitAveraged, outlined: false },
+        PrimitivePass::CoverageShell { shading: ShellShading::Uniform, outlined: true },
+        PrimitivePass::CoverageShell { shading: ShellShading::FlatAveraged, outlined: true },
+        PrimitivePass::CoverageShell { shading: ShellShading::LitAveraged, outlined: true },
     ];
 }
 
-/// The atom pipeline's two entry shaders, beside this file.
+/// The primitive pipeline's two entry shaders, beside this file.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum AtomShader {
     /// impostor.wgsl: sharp spheres and cylinders.
@@ -101,7 +101,7 @@ impl AtomShader {
     }
 }
 
-/// An atom pipeline's shaders with their entry points, and every shader def both take.
+/// A primitive pipeline's shaders with their entry points, and every shader def both take.
 pub struct AtomShaders {
     /// The vertex shader and its entry point.
     pub vertex: (AtomShader, &'static str),
@@ -113,15 +113,15 @@ pub struct AtomShaders {
 
 /// The shaders a variant draws with, with or without bonds: what `specialize` builds from, and
 /// what the shader test validates.
-pub fn atom_shaders(variant: AtomPassVariant, bonds: BondKinds) -> AtomShaders {
+pub fn atom_shaders(variant: PrimitivePass, bonds: BondKinds) -> AtomShaders {
     use AtomShader::{Coverage, Impostor};
     let (vertex, fragment, mut defs) = match (variant, bonds.any()) {
-        (AtomPassVariant::Sharp, false) => ((Impostor, "vs_main"), (Impostor, "fs_main"), vec![]),
-        (AtomPassVariant::Sharp, true) => ((Impostor, "vs_bond"), (Impostor, "fs_bond"), vec![]),
-        (AtomPassVariant::CoverageCore, false) => ((Coverage, "vs_main"), (Coverage, "fs_core"), vec![]),
+        (PrimitivePass::Sharp, false) => ((Impostor, "vs_main"), (Impostor, "fs_main"), vec![]),
+        (PrimitivePass::Sharp, true) => ((Impostor, "vs_bond"), (Impostor, "fs_bond"), vec![]),
+        (PrimitivePass::CoverageCore, false) => ((Coverage, "vs_main"), (Coverage, "fs_core"), vec![]),
         // A bond's core quad is its sharp quad.
-        (AtomPassVariant::CoverageCore, true) => ((Impostor, "vs_bond"), (Coverage, "fs_bond_core"), vec![]),
-        (AtomPassVariant::CoverageShell { shading, outlined }, _) => {
+        (PrimitivePass::CoverageCore, true) => ((Impostor, "vs_bond"), (Coverage, "fs_bond_core"), vec![]),
+        (PrimitivePass::CoverageShell { shading, outlined }, _) => {
             let defs = match shading {
                 ShellShading::Uniform => SHELL_UNIFORM,
                 ShellShading::FlatAveraged => SHELL_FLAT_AVERAGED,
@@ -140,10 +140,10 @@ pub fn atom_shaders(variant: AtomPassVariant, bonds: BondKinds) -> AtomShaders {
     AtomShaders { vertex, fragment, defs }
 }
 
-/// Every atom pipeline's shaders with their defs, for the shader test.
+/// Every primitive pipeline's shaders with their defs, for the shader test.
 #[cfg(test)]
 pub fn atom_shader_checks() -> crate::render::shaders::ShaderChecks {
-    let variants = AtomPassVariant::ALL
+    let variants = PrimitivePass::ALL
         .into_iter()
         .flat_map(|variant| BondKinds::ALL.map(|bonds| atom_shaders(variant, bonds)))
         .flat_map(|s| [(s.vertex.0.file(), s.defs.clone()), (s.fragment.0.file(), s.defs)])
@@ -152,25 +152,25 @@ pub fn atom_shader_checks() -> crate::render::shaders::ShaderChecks {
     crate::render::shaders::ShaderChecks { variants, layouts }
 }
 
-/// What an atom pipeline is specialised for.
+/// What a primitive pipeline is specialised for.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
-pub struct ImpostorPipelineKey {
+pub struct PrimitivePipelineKey {
     /// The target's colour format.
     pub format: TextureFormat,
     /// The target's MSAA sample count.
     pub samples: u32,
     /// Which atom shader and pass.
-    pub variant: AtomPassVariant,
+    pub variant: PrimitivePass,
     /// Bonds: the sharp and core variants draw the bonds (one instance each, after the atoms'
     /// draw), the shell draws the shells of atoms and bonds in one sorted draw.
     pub bonds: BondKinds,
 }
 
-impl SpecializedRenderPipeline for ImpostorPipeline {
-    type Key = ImpostorPipelineKey;
+impl SpecializedRenderPipeline for PrimitivePipeline {
+    type Key = PrimitivePipelineKey;
 
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
-        let shell = matches!(key.variant, AtomPassVariant::CoverageShell { .. });
+        let shell = matches!(key.variant, PrimitivePass::CoverageShell { .. });
         let AtomShaders {
             vertex: (vertex_shader, vertex_entry),
             fragment: (shader, fragment_entry),
@@ -229,12 +229,12 @@ pub struct OpaquePipelines {
 impl OpaquePipelines {
     /// Specialises `key`'s variant for the atoms and, where `key.bonds`, for the bonds.
     pub fn specialize(
-        pipelines: &mut SpecializedRenderPipelines<ImpostorPipeline>,
+        pipelines: &mut SpecializedRenderPipelines<PrimitivePipeline>,
         cache: &PipelineCache,
-        pipeline: &ImpostorPipeline,
-        key: ImpostorPipelineKey,
+        pipeline: &PrimitivePipeline,
+        key: PrimitivePipelineKey,
     ) -> Self {
-        let atoms = pipelines.specialize(cache, pipeline, ImpostorPipelineKey { bonds: BondKinds::None, ..key });
+        let atoms = pipelines.specialize(cache, pipeline, PrimitivePipelineKey { bonds: BondKinds::None, ..key });
         let bonds = key.bonds.any().then(|| pipelines.specialize(cache, pipeline, key));
         Self { atoms, bonds }
     }
@@ -245,7 +245,7 @@ impl OpaquePipelines {
     pub fn draws<'a>(
         &self,
         cache: &'a PipelineCache,
-        atoms: &GpuAtoms,
+        atoms: &GpuPrimitives,
         outlined: bool,
     ) -> Option<[Option<(&'a RenderPipeline, Range<u32>)>; 4]> {
         let spheres = cache.get_render_pipeline(self.atoms)?;
@@ -253,7 +253,7 @@ impl OpaquePipelines {
             Some(id) => Some(cache.get_render_pipeline(id)?),
             None => None,
         };
-        let (count, all) = (atoms.count, atoms.primitive_count());
+        let (count, all) = (atoms.sphere_count, atoms.primitive_count());
         let halos = outlined.then_some(all);
         Some([
             Some((spheres, 0..count)),
@@ -265,7 +265,7 @@ impl OpaquePipelines {
 }
 
 /// Creates the shared atom layouts (at start-up).
-pub fn init_impostor_pipeline(mut commands: Commands, asset_server: Res<AssetServer>) {
+pub fn init_primitive_pipeline(mut commands: Commands, asset_server: Res<AssetServer>) {
     let view_layout = BindGroupLayoutDescriptor::new(
         "atom_view_layout",
         &BindGroupLayoutEntries::single(ShaderStages::VERTEX_FRAGMENT, uniform_buffer::<GpuViewParams>(true)),
@@ -281,11 +281,11 @@ pub fn init_impostor_pipeline(mut commands: Commands, asset_server: Res<AssetSer
         "atom_order_layout",
         &BindGroupLayoutEntries::sequential(ShaderStages::VERTEX_FRAGMENT, (storage(), storage())),
     );
-    commands.insert_resource(AtomBindGroupLayout(atoms_layout.clone()));
+    commands.insert_resource(PrimitiveBindGroupLayout(atoms_layout.clone()));
     commands.insert_resource(DrawOrderLayout(order_layout.clone()));
     let shaders = [
         load_embedded_asset!(asset_server.as_ref(), "impostor.wgsl"),
         load_embedded_asset!(asset_server.as_ref(), "coverage.wgsl"),
     ];
-    commands.insert_resource(ImpostorPipeline { view_layout, atoms_layout, order_layout, shaders });
+    commands.insert_resource(PrimitivePipeline { view_layout, atoms_layout, order_layout, shaders });
 }

@@ -2,8 +2,8 @@
 //! ([`AtomView`]) and per reference lens sample, written once a frame; and [`AtomDraw`], what
 //! every pass draws with and where it reports a view drawn.
 
-use super::atoms::GpuAtoms;
-use super::pipeline::ImpostorPipeline;
+use super::pipeline::PrimitivePipeline;
+use super::primitives::GpuPrimitives;
 use crate::optics::{DofMode, Lens};
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::gpu_types::{ALL_DEPTHS, GpuOutline, GpuViewParams, pack_srgb8};
@@ -32,13 +32,13 @@ pub enum AtomViewSystems {
 /// `prepare_atom_views` starts them with each view's own, passes add theirs (the reference's
 /// lens samples), `write_atom_view_uniforms` uploads them.
 #[derive(Resource, Default)]
-pub struct ImpostorViewUniforms {
+pub struct PrimitiveViewUniforms {
     buffer: DynamicUniformBuffer<GpuViewParams>,
     /// Group 0 of every atom pass, once uploaded.
     pub bind_group: Option<BindGroup>,
 }
 
-impl ImpostorViewUniforms {
+impl PrimitiveViewUniforms {
     /// Adds a camera; its dynamic offset.
     pub fn push(&mut self, params: &GpuViewParams) -> u32 {
         self.buffer.push(params)
@@ -52,16 +52,16 @@ pub struct AtomView {
     /// The dynamic offset of the view's camera.
     pub uniform_offset: u32,
     /// The primitives it draws: with outlines each primitive's halo too
-    /// ([`GpuAtoms::drawn_count`]).
+    /// ([`GpuPrimitives::drawn_count`]).
     pub primitives: u32,
 }
 
 /// Which views the atom passes drew into this frame (a capture is only complete once its
 /// view was drawn with compiled pipelines).
 #[derive(Resource, Default)]
-pub struct ImpostorDrawLog(pub Mutex<HashSet<Entity>>);
+pub struct PrimitiveDrawLog(pub Mutex<HashSet<Entity>>);
 
-impl ImpostorDrawLog {
+impl PrimitiveDrawLog {
     /// Notes that `view` was drawn this frame.
     pub fn record(&self, view: Entity) {
         self.0.lock().unwrap_or_else(|e| e.into_inner()).insert(view);
@@ -73,17 +73,17 @@ impl ImpostorDrawLog {
 /// captures wait for, and the frame counts in [`DrawnFrames`] if it held atoms).
 #[derive(bevy::ecs::system::SystemParam)]
 pub struct AtomDraw<'w> {
-    atoms: Option<Res<'w, GpuAtoms>>,
-    uniforms: Res<'w, ImpostorViewUniforms>,
+    atoms: Option<Res<'w, GpuPrimitives>>,
+    uniforms: Res<'w, PrimitiveViewUniforms>,
     /// The render world's pipelines, for passes to look theirs up.
     pub pipeline_cache: Res<'w, PipelineCache>,
-    log: Res<'w, ImpostorDrawLog>,
+    log: Res<'w, PrimitiveDrawLog>,
     frames: Res<'w, DrawnFrames>,
 }
 
 impl AtomDraw<'_> {
     /// The atoms and the views' bind group (group 0), once both are uploaded.
-    pub fn inputs(&self) -> Option<(&GpuAtoms, &BindGroup)> {
+    pub fn inputs(&self) -> Option<(&GpuPrimitives, &BindGroup)> {
         Some((self.atoms.as_deref()?, self.uniforms.bind_group.as_ref()?))
     }
 
@@ -139,7 +139,7 @@ pub fn view_params(
 
 /// How a view's outlines are built (the same for its lens samples): from its own eye and
 /// projection, the halos numbered after the `atoms`' primitives.
-pub fn outline_params(view: &ExtractedView, settings: &MoleculeView, atoms: Option<&GpuAtoms>) -> GpuOutline {
+pub fn outline_params(view: &ExtractedView, settings: &MoleculeView, atoms: Option<&GpuPrimitives>) -> GpuOutline {
     match (settings.outline, atoms) {
         (Some(outline), Some(atoms)) => GpuOutline {
             eye: view.world_from_view.translation().extend(outline.depth_jump),
@@ -156,7 +156,7 @@ pub fn own_view_params(
     view: &ExtractedView,
     settings: &MoleculeView,
     dof: Option<&DepthOfFieldSettings>,
-    atoms: Option<&GpuAtoms>,
+    atoms: Option<&GpuPrimitives>,
 ) -> GpuViewParams {
     let view_from_world = view.world_from_view.to_matrix().inverse();
     let overlay = focal_plane_overlay(settings, dof, view.clip_from_view, view.viewport.w);
@@ -170,8 +170,8 @@ pub fn own_view_params(
 pub fn prepare_atom_views(
     mut commands: Commands,
     views: Query<(Entity, &ExtractedView, &MoleculeView, Option<&DepthOfFieldSettings>)>,
-    atoms: Option<Res<GpuAtoms>>,
-    mut uniforms: ResMut<ImpostorViewUniforms>,
+    atoms: Option<Res<GpuPrimitives>>,
+    mut uniforms: ResMut<PrimitiveViewUniforms>,
 ) {
     uniforms.buffer.clear();
     let atoms = atoms.as_deref();
@@ -184,8 +184,8 @@ pub fn prepare_atom_views(
 
 /// Uploads the cameras every view and pass added this frame.
 pub fn write_atom_view_uniforms(
-    mut uniforms: ResMut<ImpostorViewUniforms>,
-    pipeline: Res<ImpostorPipeline>,
+    mut uniforms: ResMut<PrimitiveViewUniforms>,
+    pipeline: Res<PrimitivePipeline>,
     pipeline_cache: Res<PipelineCache>,
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,

@@ -30,9 +30,9 @@ use crate::optics::{MAX_LENS_MASK_SAMPLES, fibonacci_disc, pixel_jitter};
 use crate::render::capture::CaptureSystems;
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
-use crate::render::draw::atoms::GpuAtoms;
 use crate::render::draw::draw_order::DrawOrders;
-use crate::render::draw::pipeline::init_impostor_pipeline;
+use crate::render::draw::pipeline::init_primitive_pipeline;
+use crate::render::draw::primitives::GpuPrimitives;
 use crate::render::draw::views::{AtomDraw, AtomView};
 use crate::render::shaders::BondKinds;
 use crate::render::view::{plain_texture, remove_with};
@@ -88,7 +88,7 @@ impl Plugin for LensMaskPlugin {
         render_app
             .insert_resource(reports)
             .init_gpu_resource::<SpecializedRenderPipelines<LensMaskPipelines>>()
-            .add_systems(RenderStartup, init_lens_mask_pipelines.after(init_impostor_pipeline))
+            .add_systems(RenderStartup, init_lens_mask_pipelines.after(init_primitive_pipeline))
             .add_systems(
                 Render,
                 (
@@ -147,7 +147,7 @@ pub fn prepare_lens_masks(
     pipeline_cache: Res<PipelineCache>,
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,
-    atoms: Option<Res<GpuAtoms>>,
+    atoms: Option<Res<GpuPrimitives>>,
 ) {
     let bonds = atoms.map_or(BondKinds::None, |a| a.bond_kinds());
     for (entity, camera, target, dof, budget, existing, jitter) in views {
@@ -338,12 +338,12 @@ pub fn lens_mask_pass(
             depth_stencil_attachment: occluder_attachment(LoadOp::Clear(0.0)),
             ..default()
         });
-        if atoms.count > 0 {
+        if atoms.sphere_count > 0 {
             pass.set_pipeline(occluder);
             pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
             pass.set_bind_group(1, &atoms.bind_group, &[]);
             pass.set_bind_group(2, &mask.group, &[0]);
-            pass.draw(0..QUAD_VERTICES, 0..atoms.count);
+            pass.draw(0..QUAD_VERTICES, 0..atoms.sphere_count);
         }
     }
     let UVec2 { x: width, y: height } = mask.size;
@@ -355,7 +355,7 @@ pub fn lens_mask_pass(
         // The pool's node counter; the statistics after it run on.
         encoder.clear_buffer(&mask.counters, 0, Some(4));
         let band = [(top / mask.pool.band_rows) * PARAMS_STRIDE as u32];
-        if atoms.count > 0 {
+        if atoms.sphere_count > 0 {
             let mut pass = ctx.command_encoder().begin_render_pass(&RenderPassDescriptor {
                 label: Some("lens_mask_build"),
                 color_attachments: &[Some(RenderPassColorAttachment {
@@ -391,5 +391,5 @@ pub fn lens_mask_pass(
     if mask.readback.compare_exchange(READBACK_IDLE, READBACK_COPIED, Ordering::AcqRel, Ordering::Acquire).is_ok() {
         ctx.command_encoder().copy_buffer_to_buffer(&mask.counters, 0, &mask.stats_readback, 0, COUNTER_BYTES);
     }
-    draw.drawn(view_entity, atoms.count);
+    draw.drawn(view_entity, atoms.sphere_count);
 }

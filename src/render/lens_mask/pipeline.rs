@@ -5,7 +5,7 @@
 use super::gpu::GpuMaskParams;
 use super::gpu::lens_mask_shader_defs;
 use crate::render::draw::draw_order::DrawOrderLayout;
-use crate::render::draw::pipeline::ImpostorPipeline;
+use crate::render::draw::pipeline::PrimitivePipeline;
 use crate::render::shaders::{BondKinds, shared_shader_defs};
 use bevy::asset::load_embedded_asset;
 use bevy::core_pipeline::FullscreenShader;
@@ -195,7 +195,7 @@ impl SpecializedRenderPipeline for LensMaskPipelines {
 /// Creates the lens-mask layouts (at start-up).
 pub fn init_lens_mask_pipelines(
     mut commands: Commands,
-    impostor: Res<ImpostorPipeline>,
+    impostor: Res<PrimitivePipeline>,
     order_layout: Res<DrawOrderLayout>,
     fullscreen: Res<FullscreenShader>,
     device: Res<RenderDevice>,

@@ -14,5 +14,5 @@ pub struct GpuResolveParams {
 }
 
 /// The reference's sample texture, which the sharp pass draws each lens sample into
-/// (render/reference/ accumulates it and draws the samples with the shared atom pipeline).
+/// (render/reference/ accumulates it and draws the samples with the shared primitive pipeline).
 pub const REFERENCE_SAMPLE_FORMAT: TextureFormat = TextureFormat::Rgba16Float;

@@ -12,10 +12,10 @@ pub mod gpu;
 use crate::optics::{DofMode, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
-use crate::render::draw::atoms::GpuAtoms;
-use crate::render::draw::pipeline::{AtomPassVariant, ImpostorPipeline, ImpostorPipelineKey, OpaquePipelines};
+use crate::render::draw::pipeline::{OpaquePipelines, PrimitivePass, PrimitivePipeline, PrimitivePipelineKey};
+use crate::render::draw::primitives::GpuPrimitives;
 use crate::render::draw::views::{
-    AtomDraw, AtomViewSystems, ImpostorViewUniforms, focal_plane_overlay, outline_params, view_params,
+    AtomDraw, AtomViewSystems, PrimitiveViewUniforms, focal_plane_overlay, outline_params, view_params,
 };
 use crate::render::shaders::BondKinds;
 use crate::render::view::{MoleculeView, plain_texture, remove_with};
@@ -196,11 +196,11 @@ pub fn prepare_reference_samples(
         &ReferenceAccumulation,
         Has<PixelJitter>,
     )>,
-    mut uniforms: ResMut<ImpostorViewUniforms>,
-    pipeline: Res<ImpostorPipeline>,
-    mut pipelines: ResMut<SpecializedRenderPipelines<ImpostorPipeline>>,
+    mut uniforms: ResMut<PrimitiveViewUniforms>,
+    pipeline: Res<PrimitivePipeline>,
+    mut pipelines: ResMut<SpecializedRenderPipelines<PrimitivePipeline>>,
     pipeline_cache: Res<PipelineCache>,
-    atoms: Option<Res<GpuAtoms>>,
+    atoms: Option<Res<GpuPrimitives>>,
     mut pattern: Local<(u32, Vec<Vec2>)>,
 ) {
     let bonds = atoms.as_ref().map_or(BondKinds::None, |a| a.bond_kinds());
@@ -225,7 +225,7 @@ pub fn prepare_reference_samples(
             })
             .collect();
         let key =
-            ImpostorPipelineKey { format: REFERENCE_SAMPLE_FORMAT, samples: 1, variant: AtomPassVariant::Sharp, bonds };
+            PrimitivePipelineKey { format: REFERENCE_SAMPLE_FORMAT, samples: 1, variant: PrimitivePass::Sharp, bonds };
         let sample_pipelines = OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, key);
         let outlined = settings.outline.is_some();
         commands.entity(entity).insert(ReferencePasses { sample_pipelines, sample_offsets, outlined });
@@ -237,7 +237,7 @@ fn accumulation_key(
     view: &ExtractedView,
     settings: &MoleculeView,
     dof: &DepthOfFieldSettings,
-    atoms: Option<&GpuAtoms>,
+    atoms: Option<&GpuPrimitives>,
     size: UVec2,
     background: LinearRgba,
     jitter: bool,
@@ -249,7 +249,7 @@ fn accumulation_key(
     floats.for_each(|f| f.to_bits().hash(&mut hasher));
     (settings.shading, dof.samples, size, jitter).hash(&mut hasher);
     settings.outline.map(|o| (o.width_pixels.to_bits(), o.color, o.depth_jump.to_bits())).hash(&mut hasher);
-    atoms.map(|a| (a.revision, a.count)).hash(&mut hasher);
+    atoms.map(|a| (a.revision, a.sphere_count)).hash(&mut hasher);
     hasher.finish()
 }
 
@@ -266,7 +266,7 @@ pub fn prepare_reference_accumulation(
         Option<&mut ReferenceAccumulation>,
         Has<PixelJitter>,
     )>,
-    atoms: Option<Res<GpuAtoms>>,
+    atoms: Option<Res<GpuPrimitives>>,
     pipelines: Res<ReferencePipelines>,
     mut specialized: ResMut<SpecializedRenderPipelines<ReferencePipelines>>,
     pipeline_cache: Res<PipelineCache>,
@@ -429,7 +429,7 @@ pub fn reference_pass(
                 }),
                 ..default()
             });
-            if atoms.count > 0 {
+            if atoms.sphere_count > 0 {
                 pass.set_bind_group(0, view_bind_group, &[offset]);
                 pass.set_bind_group(1, &atoms.bind_group, &[]);
                 for (pipeline, instances) in sample_draws.iter().flatten() {
@@ -458,6 +458,6 @@ pub fn reference_pass(
     accumulation.drawn.store(true, Ordering::Relaxed);
     progress.0.store(accumulation.done, Ordering::Relaxed);
     if accumulation.complete() {
-        draw.drawn(view_entity, atoms.count);
+        draw.drawn(view_entity, atoms.sphere_count);
     }
 }

@@ -21,9 +21,10 @@ use bevy::render::render_resource::{
 };
 use bevy::render::renderer::{RenderDevice, RenderQueue};
 
-/// The atom buffers and their bind group (group 1 of the atom pipelines).
+/// The primitive buffers (every drawn sphere and bond) and their bind group (group 1 of the
+/// primitive pipelines).
 #[derive(Resource)]
-pub struct GpuAtoms {
+pub struct GpuPrimitives {
     /// `primitives`: [`GpuAtomSphere`] per atom and per cartoon node, then [`GpuBond`] per
     /// drawn bond and per cartoon segment.
     pub primitives: Buffer,
@@ -35,8 +36,9 @@ pub struct GpuAtoms {
     /// Whether any atom is, and whether any node is.
     occluded_parts: [bool; 2],
     /// Spheres in the buffers: the atoms, then the cartoon's nodes.
-    pub count: u32,
-    /// Bonds drawn, the cartoon's segments last: primitives `count..count + bond_count`.
+    pub sphere_count: u32,
+    /// Bonds drawn, the cartoon's segments last: primitives
+    /// `sphere_count..sphere_count + bond_count`.
     pub bond_count: u32,
     /// Whether any of them is a ribbon segment.
     ribbons: bool,
@@ -48,10 +50,10 @@ pub struct GpuAtoms {
     pub revision: AtomRevision,
 }
 
-impl GpuAtoms {
+impl GpuPrimitives {
     /// Atoms and drawn bonds: the primitives in the buffers.
     pub fn primitive_count(&self) -> u32 {
-        self.count + self.bond_count
+        self.sphere_count + self.bond_count
     }
 
     /// The primitives a view draws (its draw order lists): with outlines each one's halo too,
@@ -70,21 +72,21 @@ impl GpuAtoms {
     }
 }
 
-/// Layout of [`GpuAtoms::bind_group`]; created in `RenderStartup`.
+/// Layout of [`GpuPrimitives::bind_group`]; created in `RenderStartup`.
 #[derive(Resource)]
-pub struct AtomBindGroupLayout(pub BindGroupLayoutDescriptor);
+pub struct PrimitiveBindGroupLayout(pub BindGroupLayoutDescriptor);
 
 /// Copies what changed straight from the atom components into the queue's staging memory:
 /// no intermediate vector, so a million atoms cost their 24 bytes of GPU data and nothing
 /// more on the CPU side.
-pub fn extract_atoms(
+pub fn extract_primitives(
     mut commands: Commands,
     revision: Extract<Res<AtomRevision>>,
     atoms: Extract<Query<(&AtomIndex, &AtomPosition, &AtomRadius, &AtomColor, &AtomOcclusion)>>,
     bonds: Extract<Res<DrawnBonds>>,
     cartoon: Extract<Res<CartoonShape>>,
-    gpu: Option<ResMut<GpuAtoms>>,
-    layout: Res<AtomBindGroupLayout>,
+    gpu: Option<ResMut<GpuPrimitives>>,
+    layout: Res<PrimitiveBindGroupLayout>,
     pipeline_cache: Res<PipelineCache>,
     device: Res<RenderDevice>,
     queue: Res<RenderQueue>,
@@ -96,7 +98,7 @@ pub fn extract_atoms(
     let mut fresh = None;
     let gpu = match gpu {
         Some(gpu) if gpu.capacity >= count + bond_count => {
-            if gpu.revision == revision && gpu.count == count && gpu.bond_count == bond_count {
+            if gpu.revision == revision && gpu.sphere_count == count && gpu.bond_count == bond_count {
                 return;
             }
             gpu.into_inner()
@@ -104,7 +106,7 @@ pub fn extract_atoms(
         _ => fresh.insert(allocate(&device, &pipeline_cache, &layout.0, count, bond_count)),
     };
     // New buffers (or new atom, node or bond counts) need everything.
-    let whole = gpu.count != count || gpu.bond_count != bond_count || gpu.revision == AtomRevision::default();
+    let whole = gpu.sphere_count != count || gpu.bond_count != bond_count || gpu.revision == AtomRevision::default();
     // A trajectory frame rebuilds the cartoon: its segments are written again, the atoms'
     // bonds only when they changed.
     let cartoon_changed = whole || gpu.revision.cartoon != revision.cartoon;
@@ -163,7 +165,7 @@ pub fn extract_atoms(
         gpu.occluded_parts[1] = false;
     }
     gpu.occluded = gpu.occluded_parts.contains(&true);
-    gpu.count = count;
+    gpu.sphere_count = count;
     gpu.revision = revision;
     if let Some(fresh) = fresh {
         commands.insert_resource(fresh);
@@ -188,7 +190,7 @@ fn allocate(
     layout: &BindGroupLayoutDescriptor,
     count: u32,
     bond_count: u32,
-) -> GpuAtoms {
+) -> GpuPrimitives {
     // A zero-sized binding is invalid; keep room for one atom. The looks keep room for as many
     // atoms as the primitives, so that one capacity says when both must grow.
     let capacity = (count + bond_count).max(1);
@@ -207,12 +209,12 @@ fn allocate(
         &pipeline_cache.get_bind_group_layout(layout),
         &BindGroupEntries::sequential((primitives.as_entire_binding(), looks.as_entire_binding())),
     );
-    GpuAtoms {
+    GpuPrimitives {
         primitives,
         looks,
         occluded: false,
         occluded_parts: [false; 2],
-        count: 0,
+        sphere_count: 0,
         bond_count: 0,
         ribbons: false,
         capacity,
