@@ -6,8 +6,8 @@
 #import molfocus::shading::{unpack_srgb8, UNLIT_OCCLUSION}
 
 // The outlines' halos (`GpuOutline` in src/render/gpu_types.rs; src/optics/outline.rs): the
-// eye they are pushed back from (w: the depth jump, Å), the width as an angle, the colour, and
-// the first halo (primitive `first + k` is primitive k's halo; none without outlines).
+// eye they are seen from (w: the depth jump, Å), the width as an angle, the colour, and the
+// first halo (primitive `first + k` is primitive k's halo; none without outlines).
 struct OutlineParams {
     eye: vec4<f32>,
     angle: f32,

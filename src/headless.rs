@@ -67,9 +67,9 @@ pub enum RenderError {
         /// Atoms of the molecule.
         atoms: usize,
     },
-    #[error("{0}")]
+    #[error(transparent)]
     /// Outline settings out of range.
-    Outline(String),
+    Outline(#[from] crate::optics::outline::OutlineError),
     #[error("stopped before the image was complete")]
     /// The caller's report asked to stop.
     Stopped,
@@ -362,7 +362,7 @@ impl HeadlessRenderer {
     /// Outlines (`None`: none), drawn as every primitive's halo in every mode.
     pub fn set_outline(&mut self, outline: Option<Outline>) -> Result<(), RenderError> {
         if let Some(outline) = &outline {
-            outline.validate().map_err(RenderError::Outline)?;
+            outline.validate()?;
         }
         self.outline = outline;
         self.apply_outline();

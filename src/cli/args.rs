@@ -4,6 +4,7 @@
 use crate::annotate::{AnnotationSpecs, Annotations, DistanceSpec, LabelSpec};
 use crate::headless::{Background, HeadlessRenderer};
 use crate::occlusion::{OcclusionSettings, OcclusionSettingsError};
+use crate::optics::outline::OutlineError;
 use crate::optics::{DEFAULT_F_NUMBER, DEFAULT_FOV_Y_DEGREES, DofMode, Lens, LookAt, OpticsError, Outline};
 use crate::pbc::PbcMode;
 use crate::render::{DepthOfFieldSettings, Shading};
@@ -235,15 +236,18 @@ impl OcclusionArgs {
             radius_angstrom: self.ao_radius,
             strength: self.ao_strength,
         };
-        settings.validate().map_err(|e| {
-            let flag = match e {
-                OcclusionSettingsError::Radius(_) => "--ao-radius",
-                OcclusionSettingsError::Strength(_) => "--ao-strength",
-            };
-            format!("{flag}: {e}")
-        })?;
+        settings.validate().map_err(flagged(|e| match e {
+            OcclusionSettingsError::Radius(_) => "--ao-radius",
+            OcclusionSettingsError::Strength(_) => "--ao-strength",
+        }))?;
         Ok(settings)
     }
+}
+
+/// A settings error as the command line reports it: the option it names (`flag_of`), then
+/// the error.
+fn flagged<E: std::fmt::Display>(flag_of: impl Fn(&E) -> &'static str) -> impl Fn(E) -> String {
+    move |e| format!("{}: {e}", flag_of(&e))
 }
 
 /// Figure presets (`--look`).
@@ -287,10 +291,10 @@ impl StyleArgs {
             color: self.outline_color,
             depth_jump: self.outline_depth_jump,
         };
-        outline.validate().map_err(|e| {
-            let flag = if e.contains("width") { "--outline-width" } else { "--outline-depth-jump" };
-            format!("{flag}: {e}")
-        })?;
+        outline.validate().map_err(flagged(|e| match e {
+            OutlineError::Width(_) => "--outline-width",
+            OutlineError::DepthJump(_) => "--outline-depth-jump",
+        }))?;
         Ok(Some(outline))
     }
 

@@ -61,15 +61,20 @@ impl Lens {
 
     /// The same in pixels: `c_px(z) = c(z) (H / 2) / (z tan(fov / 2))`.
     pub fn coc_radius_pixels(&self, depth: f32, fov_y_degrees: f32, image_height: f32) -> f32 {
-        self.coc_radius(depth) * 0.5 * image_height / (depth * (0.5 * fov_y_degrees.to_radians()).tan())
+        self.coc_pixels(depth, pixels_per_unit(fov_y_degrees, image_height))
+    }
+
+    /// The same for a camera that shows `pixels_per_unit` pixels per Å at depth 1 Å:
+    /// `c_px(z) = c(z) p / z`.
+    pub fn coc_pixels(&self, depth: f32, pixels_per_unit: f32) -> f32 {
+        self.coc_radius(depth) * pixels_per_unit / depth
     }
 
     /// The depth of field: the view depths (near, far) between which the circle of confusion is
     /// at most `max_pixels` in an image `image_height` pixels high ([`Lens::blurred_beyond`]
     /// with `p = H / (2 tan(fov / 2))`).
     pub fn depth_of_field(&self, fov_y_degrees: f32, image_height: f32, max_pixels: f32) -> (f32, f32) {
-        let tan = (0.5 * fov_y_degrees.to_radians()).tan();
-        self.blurred_beyond(0.5 * image_height / tan, max_pixels)
+        self.blurred_beyond(pixels_per_unit(fov_y_degrees, image_height), max_pixels)
     }
 
     /// The view depths (near, far) outside which every point is blurred by at least
@@ -89,6 +94,12 @@ impl Lens {
     }
 }
 
+/// Pixels per Å at depth 1 Å of a camera of this field of view and image height:
+/// `p = H / (2 tan(fov / 2))`.
+pub fn pixels_per_unit(fov_y_degrees: f32, image_height: f32) -> f32 {
+    0.5 * image_height / (0.5 * fov_y_degrees.to_radians()).tan()
+}
+
 fn focal_length_mm(fov_y_degrees: f32) -> f32 {
     0.5 * SENSOR_HEIGHT_MM / (0.5 * fov_y_degrees.to_radians()).tan()
 }
@@ -100,10 +111,9 @@ mod tests {
     #[test]
     fn past_the_blurred_depths_the_circle_of_confusion_passes_its_bound() {
         let lens = Lens { focus_distance: 120.0, aperture_radius: 30.0 };
-        // 40 degrees at 360 px: p = 180 / tan(20 degrees).
-        let p = 180.0 / 20f32.to_radians().tan();
+        let p = pixels_per_unit(40.0, 360.0);
         let (near, far) = lens.blurred_beyond(p, 4.0);
-        let pixels = |z: f32| lens.coc_radius(z) * p / z;
+        let pixels = |z: f32| lens.coc_pixels(z, p);
         for z in [near, far] {
             assert!((pixels(z) - 4.0).abs() < 1e-3, "{z}: {} px", pixels(z));
         }

@@ -23,6 +23,17 @@ pub struct Outline {
     pub depth_jump: f32,
 }
 
+/// An outline setting out of range.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum OutlineError {
+    /// The width is not in (0, MAX_WIDTH_PIXELS].
+    #[error("outline width {0} pixels: must be above 0 and at most {max}", max = Outline::MAX_WIDTH_PIXELS)]
+    Width(f32),
+    /// The depth jump is not in (0, MAX_DEPTH_JUMP].
+    #[error("outline depth jump {0} Å: must be above 0 and at most {max}", max = Outline::MAX_DEPTH_JUMP)]
+    DepthJump(f32),
+}
+
 impl Outline {
     /// One pixel, as ChimeraX and Mol* draw silhouettes.
     pub const DEFAULT_WIDTH_PIXELS: f32 = 1.0;
@@ -37,21 +48,13 @@ impl Outline {
     pub const DEFAULT: Outline =
         Outline { width_pixels: Self::DEFAULT_WIDTH_PIXELS, color: [0; 3], depth_jump: Self::DEFAULT_DEPTH_JUMP };
 
-    /// Checks the ranges; the error says which is out.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks the ranges; the error names the setting.
+    pub fn validate(&self) -> Result<(), OutlineError> {
         if !(self.width_pixels > 0.0 && self.width_pixels <= Self::MAX_WIDTH_PIXELS) {
-            return Err(format!(
-                "outline width {} pixels: must be above 0 and at most {}",
-                self.width_pixels,
-                Self::MAX_WIDTH_PIXELS
-            ));
+            return Err(OutlineError::Width(self.width_pixels));
         }
         if !(self.depth_jump > 0.0 && self.depth_jump <= Self::MAX_DEPTH_JUMP) {
-            return Err(format!(
-                "outline depth jump {} Å: must be above 0 and at most {}",
-                self.depth_jump,
-                Self::MAX_DEPTH_JUMP
-            ));
+            return Err(OutlineError::DepthJump(self.depth_jump));
         }
         Ok(())
     }
@@ -130,8 +133,9 @@ mod tests {
     #[test]
     fn ranges_are_checked() {
         assert!(Outline::DEFAULT.validate().is_ok());
-        assert!(Outline { width_pixels: 0.0, ..Outline::DEFAULT }.validate().unwrap_err().contains("width"));
-        assert!(Outline { depth_jump: f32::NAN, ..Outline::DEFAULT }.validate().unwrap_err().contains("jump"));
+        assert_eq!(Outline { width_pixels: 0.0, ..Outline::DEFAULT }.validate(), Err(OutlineError::Width(0.0)));
+        let jump = Outline { depth_jump: f32::NAN, ..Outline::DEFAULT }.validate().unwrap_err();
+        assert!(matches!(jump, OutlineError::DepthJump(_)) && jump.to_string().contains("jump"));
         // A pixel of a 720-line image with a 40° field of view.
         let p11 = 1.0 / 20f32.to_radians().tan();
         assert!((Outline::DEFAULT.angle(p11, 720.0) - 2.0 * 20f32.to_radians().tan() / 720.0).abs() < 1e-9);

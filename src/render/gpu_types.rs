@@ -43,8 +43,8 @@ pub struct GpuViewParams {
 /// the view and each of its lens samples, so that every sample sees one geometry.
 #[derive(ShaderType, Clone, Copy, Debug, PartialEq)]
 pub struct GpuOutline {
-    /// The eye the halos are pushed back from (the view's own, at the lens centre), world, Å;
-    /// w: the depth jump, Å.
+    /// The eye the halos are seen from (the view's own, at the lens centre), world, Å; w: the
+    /// depth jump, Å.
     pub eye: Vec4,
     /// The outline's width as an angle from the eye, radians.
     pub angle: f32,

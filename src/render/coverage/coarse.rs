@@ -305,11 +305,11 @@ mod tests {
     #[test]
     fn the_order_splits_where_the_blur_passes_each_level() {
         let lens = Lens { focus_distance: 120.0, aperture_radius: 40.0 };
-        let p = 180.0 / 20f32.to_radians().tan();
+        let p = crate::optics::lens::pixels_per_unit(40.0, 360.0);
         // Depths every 0.01 Å from 145 to 100 (a molecule about the focus), farthest first.
         let depths: Vec<f32> = (0..4500).map(|k| 145.0 - 0.01 * k as f32).collect();
         let layers = ShellLayers::split(&depths, &lens, p);
-        let pixels = |d: f32| lens.coc_radius(d) * p / d;
+        let pixels = |d: f32| lens.coc_pixels(d, p);
         // Runs tile the order, back to front, none empty here.
         assert_eq!(layers.runs[0].start, 0);
         assert_eq!(layers.runs[RUNS - 1].end, depths.len() as u32);
