@@ -18,6 +18,7 @@ pub mod optics;
 pub mod pbc;
 pub mod pixels;
 pub mod playback;
+pub mod primitive;
 pub mod render;
 pub mod representation;
 pub mod scene;

@@ -45,7 +45,7 @@ impl Occlusion {
     }
 
     /// Four signed bytes, `unpack4x8snorm` order (constant in the lowest), as
-    /// `atom_occlusion` in shaders/atoms.wgsl reads them.
+    /// `view_occlusion` in shaders/primitives.wgsl reads them.
     pub fn pack_snorm8(self) -> u32 {
         let byte = |x: f32| ((x.clamp(-1.0, 1.0) * 127.0).round() as i8) as u8;
         u32::from_le_bytes([byte(self.constant), byte(self.linear.x), byte(self.linear.y), byte(self.linear.z)])

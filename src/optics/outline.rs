@@ -6,7 +6,7 @@
 //! QuteMol's halos and ChimeraX's silhouettes do. Being geometry at its primitive's depth, it is
 //! blurred as its primitive is in every depth-of-field mode, and lens-mask and the reference
 //! meet the same halo with every lens ray. The shaders build the halos from their primitives as
-//! these functions do (shaders/atoms.wgsl `halo_sphere`, `halo_bias`), so that the draw order
+//! these functions do (shaders/primitives.wgsl `halo_sphere`, `halo_bias`), so that the draw order
 //! sorts them where they are drawn.
 
 use bevy::math::Vec3;

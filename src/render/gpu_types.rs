@@ -16,7 +16,7 @@ pub enum Shading {
 }
 
 /// One view's camera (or one lens sample of it) for the atom passes. Keep in sync with
-/// `ViewParams` in shaders/atoms.wgsl; encase lays out the padding.
+/// `ViewParams` in shaders/primitives.wgsl; encase lays out the padding.
 #[derive(ShaderType, Clone, Copy, Debug)]
 pub struct GpuViewParams {
     /// Projection, view to clip space.
@@ -39,7 +39,7 @@ pub struct GpuViewParams {
     pub outline: GpuOutline,
 }
 
-/// How a view builds its outlines' halos, `OutlineParams` in shaders/atoms.wgsl: the same for
+/// How a view builds its outlines' halos, `OutlineParams` in shaders/primitives.wgsl: the same for
 /// the view and each of its lens samples, so that every sample sees one geometry.
 #[derive(ShaderType, Clone, Copy, Debug, PartialEq)]
 pub struct GpuOutline {
@@ -63,10 +63,7 @@ impl GpuOutline {
 /// [`GpuViewParams::depth_range`] that holds every depth.
 pub const ALL_DEPTHS: Vec2 = Vec2::new(-f32::MAX, f32::MAX);
 
-/// Per atom, `primitives` in shaders/atoms.wgsl: centre (Å, world) and radius (Å).
-pub type GpuAtomSphere = Vec4;
-
-/// Per atom (and cartoon node), `atom_looks` in shaders/atoms.wgsl: its colour
+/// Per atom (and cartoon node), `looks` in shaders/primitives.wgsl: its colour
 /// ([`pack_srgb8`]; the alpha byte [`SURFACE_ALPHA`] or [`JOINT_ALPHA`]) and its ambient
 /// occlusion ([`crate::occlusion::Occlusion::pack_snorm8`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
@@ -80,49 +77,17 @@ pub struct GpuAtomLook {
 
 const _: () = assert!(size_of::<GpuAtomLook>() == 8);
 
-/// Per drawn bond, after the atoms' spheres in `primitives` (shaders/atoms.wgsl): its two atoms
-/// (indices of the atom buffers), its radius, Å ([`crate::representation::style::DrawnBond`]),
-/// and for a cartoon's flat ribbon its section
-/// ([`crate::representation::cartoon::RibbonSection::pack`], shaders/ribbon.wgsl).
-#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-#[repr(C)]
-pub struct GpuBond {
-    /// The atoms it joins.
-    pub atoms: [u32; 2],
-    /// Its radius, Å: a ribbon's half-width.
-    pub radius: f32,
-    /// 0 for a round bond; a ribbon's packed section.
-    pub ribbon: u32,
-}
-
-impl GpuBond {
-    /// The bond as the shaders read it.
-    pub fn new(bond: &crate::representation::style::DrawnBond) -> GpuBond {
-        GpuBond { atoms: bond.atoms, radius: bond.radius, ribbon: bond.ribbon }
-    }
-}
-
-// Bonds share the spheres' buffer, one vec4 each.
-const _: () = assert!(size_of::<GpuBond>() == size_of::<GpuAtomSphere>());
-
-/// The draw-order entries of bonds carry this bit over their index in `primitives` (atoms'
-/// entries are their index), so that one sorted list holds both (shaders/bonds.wgsl
-/// `BOND_ORDER_BIT`).
-pub const BOND_ORDER_BIT: u32 = 1 << 31;
-
 /// The alpha byte of an atom's colour, and of a cartoon node that is the tube's surface.
 pub const SURFACE_ALPHA: u8 = 255;
 /// The alpha byte of a cartoon node that only fills a joint between two segments
 /// ([`crate::representation::cartoon::CartoonNode::joint`]): coverage draws its core, not its
-/// shell (shaders/atoms.wgsl `is_joint`).
+/// shell (shaders/primitives.wgsl `is_joint`).
 pub const JOINT_ALPHA: u8 = 0;
 
 /// sRGB bytes r, g, b, a as one u32, r lowest (`unpack4x8unorm` order).
 pub fn pack_srgb8(rgba: [u8; 4]) -> u32 {
     u32::from_le_bytes(rgba)
 }
-
-const _: () = assert!(size_of::<GpuAtomSphere>() == 16);
 
 /// Per row of the lens-averaged normal's fit, `mean_normal_rows` in shaders/lens_average.wgsl:
 /// the series' coefficients ([`crate::optics::MeanNormalFit`]), read as three vec4.

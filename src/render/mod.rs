@@ -19,6 +19,7 @@ pub mod gpu_types;
 pub mod lens_mask;
 pub mod reference;
 pub mod shaders;
+pub mod sharp;
 pub mod view;
 
 pub use crate::optics::DofMode;
@@ -52,6 +53,7 @@ impl Plugin for MoleculeRenderPlugin {
         // The shared drawing first, then one plugin per mode, and reading views back.
         app.add_plugins((
             draw::DrawPlugin,
+            sharp::SharpPlugin,
             coverage::CoveragePlugin,
             reference::ReferencePlugin,
             lens_mask::LensMaskPlugin,

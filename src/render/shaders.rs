@@ -1,23 +1,29 @@
 //! The shared WGSL libraries in shaders/, embedded in the binary and registered under fixed
-//! handles so that `#import` finds them; the constants every primitive pipeline hands its shaders;
-//! and the test that composes and validates every shader of every room.
+//! handles so that `#import` finds them, with the kinds' libraries and `molfocus::kinds`
+//! ([`crate::primitive`]); the constants every primitive pipeline hands its shaders; and the
+//! test that composes and validates every shader of every room.
 
+use super::gpu_types::JOINT_ALPHA;
 use super::gpu_types::Shading;
-use super::gpu_types::{BOND_ORDER_BIT, JOINT_ALPHA};
 use crate::occlusion::Occlusion;
 use crate::optics::MEAN_NORMAL_ROWS;
 use crate::optics::SHARP_COC_INVERSE;
-use crate::representation::cartoon::RibbonSection;
-use bevy::asset::{Assets, Handle, uuid_handle};
+use crate::primitive::ribbon::RibbonSection;
+use crate::primitive::{Library, dispatch, kind_ids};
+use bevy::asset::{Assets, uuid_handle};
 use bevy::prelude::*;
 use bevy::shader::{Shader, ShaderDefVal};
 
-/// The shared WGSL libraries in shaders/ (optics, shading, impostor maths), each after the
-/// libraries it imports. A room's own shaders lie in its folder, embedded by its plugin.
-const LIBRARIES: &[(Handle<Shader>, &str, &str)] = &[
-    (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a01"), "sphere.wgsl", include_str!("../../shaders/sphere.wgsl")),
+/// The shared WGSL libraries in shaders/ (optics, shading, what every primitive builds on),
+/// each after the libraries it imports. A room's own shaders lie in its folder, embedded by its
+/// plugin; a kind's in its folder of src/primitive/.
+const LIBRARIES: &[Library] = &[
     (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a02"), "shading.wgsl", include_str!("../../shaders/shading.wgsl")),
-    (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a03"), "atoms.wgsl", include_str!("../../shaders/atoms.wgsl")),
+    (
+        uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a03"),
+        "primitives.wgsl",
+        include_str!("../../shaders/primitives.wgsl"),
+    ),
     (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a04"), "optics.wgsl", include_str!("../../shaders/optics.wgsl")),
     (
         uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a05"),
@@ -29,13 +35,6 @@ const LIBRARIES: &[(Handle<Shader>, &str, &str)] = &[
         "lens_average.wgsl",
         include_str!("../../shaders/lens_average.wgsl"),
     ),
-    (
-        uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a09"),
-        "cylinder.wgsl",
-        include_str!("../../shaders/cylinder.wgsl"),
-    ),
-    (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a0b"), "ribbon.wgsl", include_str!("../../shaders/ribbon.wgsl")),
-    (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a0a"), "bonds.wgsl", include_str!("../../shaders/bonds.wgsl")),
 ];
 
 /// The coverage shell's specialisations (`ShellShading` in render/draw/pipeline.rs picks one):
@@ -46,65 +45,37 @@ pub const SHELL_FLAT_AVERAGED: &[&str] = &["SHELL", "LENS_AVERAGED_SHADING", "FL
 /// See [`SHELL_UNIFORM`].
 pub const SHELL_LIT_AVERAGED: &[&str] = &["SHELL", "LENS_AVERAGED_SHADING"];
 
-/// What bonds a pipeline draws: none, round ones, or round ones and the cartoon's flat ribbons
-/// (the shader defs `BONDS` and `RIBBONS`). lavapipe runs both sides of a branch, so the ribbons'
-/// maths is compiled in only for a scene that has ribbons: every bond would pay for it.
-#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Default)]
-pub enum BondKinds {
-    /// No bonds.
-    #[default]
-    None,
-    /// Round bonds (sticks, the cartoon's tube).
-    Round,
-    /// Round bonds and ribbon segments.
-    Ribbons,
-}
-
-impl BondKinds {
-    /// Every kind, for the shader test.
-    #[cfg(test)]
-    pub const ALL: [BondKinds; 3] = [BondKinds::None, BondKinds::Round, BondKinds::Ribbons];
-
-    /// Whether any bond is drawn.
-    pub fn any(self) -> bool {
-        self != BondKinds::None
-    }
-
-    /// The shader defs it adds.
-    pub fn defs(self) -> &'static [&'static str] {
-        match self {
-            BondKinds::None => &[],
-            BondKinds::Round => &["BONDS"],
-            BondKinds::Ribbons => &["BONDS", "RIBBONS"],
-        }
-    }
-}
-
 /// Sizes the shared shaders share with Rust, handed to every primitive pipeline as shader defs (as
 /// Bevy hands over `MAX_DIRECTIONAL_LIGHTS`), so that each is defined once. A room adds its own.
 pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
-    vec![
+    let mut defs = vec![
         ShaderDefVal::UInt("MEAN_NORMAL_ROWS".into(), MEAN_NORMAL_ROWS as u32),
         ShaderDefVal::UInt("SHARP_COC_INVERSE".into(), SHARP_COC_INVERSE),
         ShaderDefVal::UInt("SHADING_LIT".into(), Shading::Lit as u32),
         ShaderDefVal::UInt("SHADING_FLAT".into(), Shading::Flat as u32),
         ShaderDefVal::UInt("UNOCCLUDED".into(), Occlusion::NONE.pack_snorm8()),
-        ShaderDefVal::UInt("BOND_ORDER_BIT".into(), BOND_ORDER_BIT),
         ShaderDefVal::UInt("JOINT_ALPHA".into(), JOINT_ALPHA as u32),
         ShaderDefVal::UInt("RIBBON_THINNESS_STEPS".into(), RibbonSection::THINNESS_STEPS),
         ShaderDefVal::UInt("RIBBON_JOINS_PREVIOUS".into(), RibbonSection::JOINS_PREVIOUS),
         ShaderDefVal::UInt("RIBBON_JOINS_NEXT".into(), RibbonSection::JOINS_NEXT),
         ShaderDefVal::UInt("RIBBON_FLAT_START".into(), RibbonSection::FLAT_START),
-    ]
+    ];
+    defs.extend(kind_ids());
+    defs
 }
 
-/// Puts every shared library under its handle (at start-up), for `#import` to find.
+/// Puts every shared library, every kind's and `molfocus::kinds` under its handle (at
+/// start-up), for `#import` to find.
 pub fn register_shaders(app: &mut App) {
     let mut shaders = app.world_mut().resource_mut::<Assets<Shader>>();
+    // UUID handles never fail to insert.
     for (handle, path, source) in LIBRARIES {
-        // UUID handles never fail to insert.
         let _ = shaders.insert(handle.id(), Shader::from_wgsl(*source, format!("shaders/{path}")));
     }
+    for (handle, path, source) in dispatch::kind_libraries() {
+        let _ = shaders.insert(handle.id(), Shader::from_wgsl(*source, format!("src/primitive/{path}")));
+    }
+    let _ = shaders.insert(dispatch::HANDLE.id(), Shader::from_wgsl(dispatch::source(), dispatch::FILE));
 }
 
 /// What the shader test validates of a room: every shader stage its pipelines build (the WGSL
@@ -154,8 +125,9 @@ mod tests {
         let mut files = BTreeMap::new();
         wgsl_files(&root.join("shaders"), &mut files);
         wgsl_files(&root.join("src"), &mut files);
-        let sources: BTreeMap<String, String> =
+        let mut sources: BTreeMap<String, String> =
             files.iter().map(|(name, path)| (name.clone(), std::fs::read_to_string(path).unwrap())).collect();
+        sources.insert(crate::primitive::dispatch::FILE.into(), crate::primitive::dispatch::source());
         let capabilities = naga::valid::Capabilities::default() | naga::valid::Capabilities::EARLY_DEPTH_TEST;
         let mut composer = Composer::default().with_capabilities(capabilities);
         // Libraries in an order where each follows what it imports: add what can be added
@@ -164,12 +136,15 @@ mod tests {
             sources.keys().filter(|n| sources[*n].contains("#define_import_path")).collect();
         while !libraries.is_empty() {
             let before = libraries.len();
+            let mut errors = Vec::new();
             libraries.retain(|name| {
                 let descriptor =
                     ComposableModuleDescriptor { source: &sources[*name], file_path: name, ..Default::default() };
-                composer.add_composable_module(descriptor).is_err()
+                let error = composer.add_composable_module(descriptor).err();
+                errors.extend(error.as_ref().map(|e| e.emit_to_string(&composer)));
+                error.is_some()
             });
-            assert!(libraries.len() < before, "libraries that never compose: {libraries:?}");
+            assert!(libraries.len() < before, "libraries that never compose: {libraries:?}: {errors:?}");
         }
         let entries: HashSet<&String> =
             sources.keys().filter(|n| !sources[*n].contains("#define_import_path")).collect();

@@ -4,6 +4,7 @@
 //! curve (`representation::cartoon`) and hides their atoms. One style for the whole structure,
 //! then selections restyled in turn (`cartoon` and `licorice:resname ATP`). Plain Rust.
 
+use crate::primitive::cylinder::DrawnBond;
 use crate::selection::words::{NumberField, Word};
 use crate::selection::{Expr, NumberValue, Selection, SelectionError};
 use crate::structure::Structure;
@@ -271,7 +272,7 @@ impl Representation {
             .iter()
             .filter_map(|&atoms| {
                 let [a, b] = atoms.map(|i| self.sizes.bond_radius(style_of(i as usize)));
-                Some(DrawnBond { atoms, radius: a?.min(b?), ribbon: 0 })
+                Some(DrawnBond { atoms, radius: a?.min(b?) })
             })
             .collect()
     }
@@ -301,18 +302,6 @@ impl AtomStyles {
             }
         }
     }
-}
-
-/// A bond as drawn: its atoms, its radius and its ribbon section (16 bytes).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DrawnBond {
-    /// Its two atoms, by structure index.
-    pub atoms: [u32; 2],
-    /// Its radius, Å: a ribbon's half-width.
-    pub radius: f32,
-    /// 0 for a round bond; for a segment of the cartoon's flat ribbon, its section packed as
-    /// the GPU reads it ([`crate::representation::cartoon::RibbonSection::pack`]).
-    pub ribbon: u32,
 }
 
 #[cfg(test)]
@@ -383,9 +372,9 @@ mod tests {
         assert_eq!(
             drawn,
             [
-                DrawnBond { atoms: [2, 3], radius: 0.15, ribbon: 0 },
-                DrawnBond { atoms: [3, 4], radius: 0.15, ribbon: 0 },
-                DrawnBond { atoms: [4, 5], radius: 0.25, ribbon: 0 },
+                DrawnBond { atoms: [2, 3], radius: 0.15 },
+                DrawnBond { atoms: [3, 4], radius: 0.15 },
+                DrawnBond { atoms: [4, 5], radius: 0.25 },
             ]
         );
     }

@@ -7,8 +7,9 @@
 
 use super::{AtomColor, AtomPosition, AtomRadius, AtomRevision, MoleculeEntities};
 use crate::occlusion::Occlusion;
+use crate::primitive::cylinder::DrawnBond;
+use crate::primitive::ribbon::RibbonSegment;
 use crate::representation::cartoon::{Cartoon, Trace};
-use crate::representation::style::DrawnBond;
 use bevy::prelude::*;
 
 /// The cartoon as drawn.
@@ -24,10 +25,12 @@ pub struct CartoonShape {
     pub colors: Vec<[u8; 4]>,
     /// Per node, its ambient occlusion ([`Occlusion::pack_snorm8`]).
     pub occlusion: Vec<u32>,
-    /// The segments as bonds between primitives: node `k` is primitive `atoms + k`, after the
-    /// structure's atoms, as the GPU buffers number them. Then the tethers of bases drawn
+    /// The tube's segments as cylinders between spheres: node `k` is sphere `atoms + k`, after
+    /// the structure's atoms, as the GPU buffers number them. Then the tethers of bases drawn
     /// beside the tube: a stick from a sugar's C4' to its P's node.
-    pub bonds: Vec<DrawnBond>,
+    pub tube: Vec<DrawnBond>,
+    /// The ribbons' segments, between nodes numbered so.
+    pub ribbons: Vec<RibbonSegment>,
 }
 
 impl CartoonShape {
@@ -71,19 +74,21 @@ pub fn build_cartoon(
     // A new frame keeps the occlusion shown until the new one is worked out, as the atoms do.
     shape.occlusion.resize(nodes.len(), Occlusion::NONE.pack_snorm8());
     let first = entities.atoms.len() as u32;
-    shape.bonds.clear();
-    let segments = shape.cartoon.segments.iter();
-    shape.bonds.extend(segments.map(|s| DrawnBond {
-        atoms: s.nodes.map(|k| first + k),
-        radius: s.radius,
-        ribbon: s.ribbon.map_or(0, |r| r.pack()),
-    }));
+    shape.tube.clear();
+    shape.ribbons.clear();
+    for s in &shape.cartoon.segments {
+        let nodes = s.nodes.map(|k| first + k);
+        match s.ribbon {
+            Some(section) => shape.ribbons.push(RibbonSegment { nodes, radius: s.radius, section }),
+            None => shape.tube.push(DrawnBond { atoms: nodes, radius: s.radius }),
+        }
+    }
     // A drawn sugar (its base shown beside the tube) is tethered at the radius it is drawn at.
     for &[p, sugar] in &shape.trace.tethers {
         let (Some(node), Some((_, _, radius))) = (shape.cartoon.node_at(p), atom(sugar)) else { continue };
         let radius = radius.0.min(shape.cartoon.nodes[node as usize].radius);
         if radius > 0.0 {
-            shape.bonds.push(DrawnBond { atoms: [sugar, first + node], radius, ribbon: 0 });
+            shape.tube.push(DrawnBond { atoms: [sugar, first + node], radius });
         }
     }
     revision.cartoon += 1;

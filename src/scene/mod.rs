@@ -19,8 +19,9 @@ pub use palette::{ColorScheme, Palette, highlighted};
 pub use secondary::{FrameSecondary, SecondaryPerFrame};
 
 use crate::pbc::{PbcMode, Periodic, PeriodicFrames};
+use crate::primitive::cylinder::DrawnBond;
 use crate::representation::cartoon::Trace;
-use crate::representation::style::{AtomStyles, DrawnBond, Representation};
+use crate::representation::style::{AtomStyles, Representation};
 use crate::secondary::{SecondarySource, secondary_structure};
 use crate::structure::{Loaded, SecondaryStructure, Structure};
 use crate::trajectory::{Trajectory, TrajectoryError};

@@ -5,7 +5,8 @@
 //! their anchor is hidden.
 
 use super::{AtomIndex, AtomPosition, AtomRadius, CartoonShape, DrawnBonds, MoleculeEntities};
-use crate::representation::cartoon::RibbonSection;
+use crate::primitive::cylinder::cylinder_hit;
+use crate::primitive::ribbon::ribbon_hit;
 use bevy::prelude::*;
 
 /// The nearest sphere the ray (origin, unit direction) enters in front of its origin, as its
@@ -22,81 +23,6 @@ pub fn nearest_hit<K>(origin: Vec3, dir: Vec3, spheres: impl Iterator<Item = (K,
                 .then_some((key, if t - half > 0.0 { t - half } else { t + half }))
         })
         .min_by(|a, b| a.1.total_cmp(&b.1))
-}
-
-/// Where the ray (origin, unit direction) enters the cylinder of `radius` around the segment
-/// a-b, in front of its origin: the distance along the ray and the axial fraction there (0 at
-/// a, 1 at b). The flat ends are not surfaces (the atoms' spheres cover them). The ray's
-/// closest approach to the axis (the common perpendicular of the two lines) as in
-/// shaders/cylinder.wgsl `ray_axis_approach`.
-pub fn cylinder_hit(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, radius: f32) -> Option<(f32, f32)> {
-    let (length, axis) = ((b - a).length(), (b - a).normalize_or_zero());
-    let a = a - origin;
-    let e = dir.dot(axis);
-    let sin2 = (1.0 - e * e).max(1e-12);
-    let (da, ua) = (dir.dot(a), axis.dot(a));
-    let (t, s) = ((da - e * ua) / sin2, (e * da - ua) / sin2);
-    let distance = (dir * t - (a + axis * s)).length();
-    if length <= 0.0 || distance > radius {
-        return None;
-    }
-    let offset = ((radius * radius - distance * distance) / sin2).sqrt();
-    // The entry, or from inside the cylinder its exit.
-    let t = if t - offset > 0.0 { t - offset } else { t + offset };
-    let along = (dir * t - a).dot(axis);
-    (t > 0.0 && (0.0..=length).contains(&along)).then_some((t, along / length))
-}
-
-/// Where the ray (origin, unit direction) enters the ribbon segment a-b of half-widths `radii`
-/// at its ends with `section`, in front of its origin: the distance along the ray and the axial
-/// fraction there (below 0 or past 1 on its ends). As shaders/ribbon.wgsl `ribbon_entry` finds
-/// it: for the ray stretched by 1/s along the thin axis and the axis (at the same t), the
-/// nearest entry into the rounded cone of the ends' spheres (Quilez), an arrow head's base cut
-/// flat.
-pub fn ribbon_hit(
-    origin: Vec3,
-    dir: Vec3,
-    a: Vec3,
-    b: Vec3,
-    radii: [f32; 2],
-    section: RibbonSection,
-) -> Option<(f32, f32)> {
-    let (length, axis) = ((b - a).length(), (b - a).normalize_or_zero());
-    if length <= 0.0 {
-        return None;
-    }
-    let normal = (section.normal - axis * section.normal.dot(axis)).normalize_or_zero();
-    let k = 1.0 / section.thinness - 1.0;
-    let stretch = |v: Vec3| v + (normal * v.dot(normal) + axis * v.dot(axis)) * k;
-    let t0 = (a - origin).dot(dir);
-    let o = stretch(origin + dir * t0 - a);
-    let stretched = stretch(dir);
-    let (scale, d) = (stretched.length(), stretched.normalize_or_zero());
-    let ba = axis * (length / section.thinness);
-    let ob = o - ba;
-    let [ra, rb] = radii;
-    let rr = ra - rb;
-    let (m0, m1, m2, m3) = (ba.dot(ba), ba.dot(o), ba.dot(d), d.dot(o));
-    let (m5, m6, m7) = (o.dot(o), ob.dot(d), ob.dot(ob));
-    let d2 = m0 - rr * rr;
-    let (k2, k1) = (d2 - m2 * m2, d2 * m3 - m1 * m2 + m2 * rr * ra);
-    let k0 = d2 * m5 - m1 * m1 + m1 * rr * ra * 2.0 - m0 * ra * ra;
-    let h = k1 * k1 - k0 * k2;
-    let body = (h >= 0.0 && k2 > 1e-12 * m0)
-        .then(|| (-h.sqrt() - k1) / k2)
-        .filter(|u| (0.0..d2).contains(&(m1 - ra * rr + u * m2)));
-    let h1 = m3 * m3 - m5 + ra * ra;
-    let cap_a = (h1 >= 0.0).then(|| -m3 - h1.sqrt()).filter(|u| !section.flat_start || (o + d * *u).dot(axis) >= 0.0);
-    let h2 = m6 * m6 - m7 + rb * rb;
-    let cap_b = (h2 >= 0.0).then(|| -m6 - h2.sqrt());
-    let face = section.flat_start.then(|| {
-        let e = d.dot(axis);
-        -o.dot(axis) / if e.abs() > 1e-6 { e } else { 1e-6 }
-    });
-    let face = face.filter(|u| (o + d * *u).length_squared() <= ra * ra);
-    let u = [body, cap_a, cap_b, face].into_iter().flatten().min_by(f32::total_cmp)?;
-    let world = t0 + u / scale;
-    (world > 0.0).then(|| (world, (origin + dir * world - a).dot(axis) / length))
 }
 
 type AtomSpheres<'w, 's> = Query<'w, 's, (&'static AtomIndex, &'static AtomPosition, &'static AtomRadius)>;
@@ -134,20 +60,20 @@ impl PickTargets<'_, '_> {
                 None => Some((i, self.atoms.get(*self.entities.atoms.get(i as usize)?).ok()?.1.0, 0.0)),
             }
         };
-        let bond = self
-            .bonds
-            .0
-            .iter()
-            .chain(&self.cartoon.bonds)
-            .filter_map(|bond| {
-                let [(a, pa, ra), (b, pb, rb)] = [end(bond.atoms[0])?, end(bond.atoms[1])?];
-                let (t, along) = match RibbonSection::unpack(bond.ribbon) {
-                    Some(section) => ribbon_hit(origin, dir, pa, pb, [ra, rb], section)?,
-                    None => cylinder_hit(origin, dir, pa, pb, bond.radius)?,
-                };
-                Some((if along < 0.5 { a } else { b }, t))
-            })
-            .min_by(|x, y| x.1.total_cmp(&y.1));
+        // The half hit answers with its end's atom.
+        let half = |[(a, _, _), (b, _, _)]: [(u32, Vec3, f32); 2], (t, along): (f32, f32)| {
+            (if along < 0.5 { a } else { b }, t)
+        };
+        let cylinders = self.bonds.0.iter().chain(&self.cartoon.tube).filter_map(|bond| {
+            let ends = [end(bond.atoms[0])?, end(bond.atoms[1])?];
+            Some(half(ends, cylinder_hit(origin, dir, ends[0].1, ends[1].1, bond.radius)?))
+        });
+        let ribbons = self.cartoon.ribbons.iter().filter_map(|segment| {
+            let ends = [end(segment.nodes[0])?, end(segment.nodes[1])?];
+            let radii = [ends[0].2, ends[1].2];
+            Some(half(ends, ribbon_hit(origin, dir, ends[0].1, ends[1].1, radii, segment.section)?))
+        });
+        let bond = cylinders.chain(ribbons).min_by(|x, y| x.1.total_cmp(&y.1));
         sphere.into_iter().chain(bond).min_by(|x, y| x.1.total_cmp(&y.1))
     }
 }
@@ -155,6 +81,7 @@ impl PickTargets<'_, '_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::primitive::ribbon::RibbonSection;
 
     #[test]
     fn the_front_atom_wins() {

@@ -8,8 +8,8 @@ use molfocus::headless::HeadlessRenderer;
 use molfocus::occlusion::OcclusionSettings;
 use molfocus::optics::{Lens, LookAt};
 use molfocus::pixels::quality::{psnr, ssim};
+use molfocus::primitive::ribbon::RibbonSection;
 use molfocus::render::{DofMode, FrameCapture, Shading};
-use molfocus::representation::cartoon::RibbonSection;
 use molfocus::representation::style::Representation;
 use molfocus::scene::{AtomColor, AtomIndex, AtomPosition, AtomRadius, CartoonShape, DrawnBonds, Molecule};
 
@@ -39,7 +39,7 @@ fn ray_cylinder(origin: DVec3, dir: DVec3, a: DVec3, b: DVec3, radius: f64) -> O
     (t > 0.0 && (0.0..=length).contains(&along)).then_some((t, along / length))
 }
 
-/// A ribbon segment as its definition has it (shaders/ribbon.wgsl): the points whose image
+/// A ribbon segment as its definition has it (src/primitive/ribbon/ribbon.wgsl): the points whose image
 /// under stretching by 1/s along the thin axis n and along the axis lies in the convex hull of
 /// the spheres of radii `radii` at the stretched segment's ends (cut at a flat start's end).
 struct RibbonShape {
@@ -121,9 +121,12 @@ fn ray_cast(r: &mut HeadlessRenderer, look: &LookAt, width: u32, height: u32) ->
         spheres.push((node.position.as_dvec3(), node.radius as f64, [color[0], color[1], color[2]]));
         half_widths.push(node.section.half_width as f64);
     }
-    let bonds: Vec<_> = world.resource::<DrawnBonds>().0.iter().chain(&shape.bonds).copied().collect();
-    assert!(!shape.bonds.is_empty() && spheres.len() > atoms.len());
-    assert!(shape.bonds.iter().any(|b| b.ribbon != 0), "helices and strands are ribbons");
+    // Each segment's ends and radius, and a ribbon's section as the GPU reads it.
+    let cylinders = world.resource::<DrawnBonds>().0.iter().chain(&shape.tube).map(|b| (b.atoms, b.radius, None));
+    let ribbons = shape.ribbons.iter().map(|r| (r.nodes, r.radius, RibbonSection::unpack(r.section.pack())));
+    let bonds: Vec<_> = cylinders.chain(ribbons).collect();
+    assert!(!shape.tube.is_empty() && spheres.len() > atoms.len());
+    assert!(!shape.ribbons.is_empty(), "helices and strands are ribbons");
     let size = Vec2::new(width as f32, height as f32);
     let mut out = Vec::with_capacity((width * height) as usize);
     for y in 0..height {
@@ -140,14 +143,14 @@ fn ray_cast(r: &mut HeadlessRenderer, look: &LookAt, width: u32, height: u32) ->
                     keep(t, color);
                 }
             }
-            for bond in &bonds {
-                let [a, b] = bond.atoms.map(|i| spheres[i as usize]);
-                let hit = match RibbonSection::unpack(bond.ribbon) {
+            for &(ends, radius, section) in &bonds {
+                let [a, b] = ends.map(|i| spheres[i as usize]);
+                let hit = match section {
                     Some(section) => {
-                        let radii = bond.atoms.map(|i| half_widths[i as usize]);
+                        let radii = ends.map(|i| half_widths[i as usize]);
                         RibbonShape::new(a.0, b.0, radii, section).first_entry(origin, dir)
                     }
-                    None => ray_cylinder(origin, dir, a.0, b.0, bond.radius as f64),
+                    None => ray_cylinder(origin, dir, a.0, b.0, radius as f64),
                 };
                 if let Some((t, along)) = hit {
                     keep(t, if along < 0.5 { a.2 } else { b.2 });
@@ -387,7 +390,7 @@ fn nucleic_acids_open_as_a_tube_through_their_phosphates_with_their_bases() {
     assert!(tube > 250 && with_bases > tube + 300, "tube {tube} pixels, with bases {with_bases}");
     // Each drawn sugar is tethered to its P's node on the tube.
     let shape = r.world_mut().resource::<CartoonShape>();
-    let tethers = shape.bonds.len() - shape.cartoon.segments.len();
+    let tethers = shape.tube.len() + shape.ribbons.len() - shape.cartoon.segments.len();
     assert_eq!(tethers, phosphates);
 }
 

@@ -7,9 +7,10 @@ use super::suite::device_name;
 use crate::cli::stats::{median, ms};
 use crate::headless::HeadlessRenderer;
 use crate::optics::LookAt;
-use crate::render::gpu_types::GpuBond;
+use crate::primitive::cylinder::DrawnBond;
+use crate::primitive::segment::GpuSegment;
 use crate::representation::bonds::perceive;
-use crate::representation::style::{DrawnBond, Representation, Style};
+use crate::representation::style::{Representation, Style};
 use crate::scene::Molecule;
 use crate::structure::{Loaded, Structure};
 use std::error::Error;
@@ -56,7 +57,7 @@ pub fn run((width, height): (u32, u32), frames: usize) -> Result<(), Box<dyn Err
         "bytes a bond: {} perceived + {} drawn on the CPU, {} on the GPU",
         size_of::<[u32; 2]>(),
         size_of::<DrawnBond>(),
-        size_of::<GpuBond>()
+        size_of::<GpuSegment>()
     );
     println!();
     let styles = Style::ALL.map(|base| Representation { base, ..Default::default() });

@@ -8,6 +8,7 @@
 pub mod coarse;
 
 use crate::optics::DofMode;
+use crate::primitive::{Kind, KindSet};
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::draw_order::DrawOrders;
@@ -17,8 +18,8 @@ use crate::render::draw::pipeline::{
 use crate::render::draw::primitives::GpuPrimitives;
 use crate::render::draw::views::{AtomDraw, AtomView, AtomViewSystems, PrimitiveViewUniforms, own_view_params};
 use crate::render::gpu_types::{GpuViewParams, Shading};
-use crate::render::shaders::BondKinds;
 use crate::render::view::{MoleculeView, remove_with};
+use bevy::asset::embedded_asset;
 use bevy::camera::Viewport;
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
@@ -34,8 +35,12 @@ use coarse::{CoarseMaking, CoarseShells, CoarseTarget, MIDDLE, ShellLayers};
 /// The sharp and coverage passes.
 pub struct CoveragePlugin;
 
+/// Where the primitive pipeline finds the coverage passes' shader.
+pub const SHADER: &str = "embedded://molfocus/render/coverage/coverage.wgsl";
+
 impl Plugin for CoveragePlugin {
     fn build(&self, app: &mut App) {
+        embedded_asset!(app, "coverage.wgsl");
         app.add_plugins(coarse::CoarsePlugin);
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
         render_app.world_mut().add_observer(remove_with::<MoleculeView, SharpPasses>);
@@ -81,13 +86,13 @@ pub fn prepare_sharp_passes(
     atoms: Option<Res<GpuPrimitives>>,
 ) {
     let occluded = atoms.as_ref().is_some_and(|a| a.occluded);
-    let bonds = atoms.map_or(BondKinds::None, |a| a.bond_kinds());
+    let kinds = atoms.map_or(KindSet::only(Kind::Sphere), |a| a.kinds());
     for (entity, target, msaa, settings, dof) in &views {
         let key = |variant| PrimitivePipelineKey {
             format: target.main_texture_format(),
             samples: msaa.samples(),
             variant,
-            bonds,
+            kinds,
         };
         let mut opaque =
             |variant| OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, key(variant));
@@ -179,7 +184,7 @@ pub fn atom_pass(
     match passes {
         SharpPasses::Sharp(p) => {
             let Some(opaque_draws) = opaque(p) else { return };
-            if atoms.sphere_count > 0 {
+            if atoms.primitive_count() > 0 {
                 let bound = (view_bind_group, atom_view.uniform_offset, atoms);
                 draw_atoms(&mut view_pass(&mut ctx, target, depth, "atom_pass"), viewport, bound, &opaque_draws);
             }
@@ -192,13 +197,13 @@ pub fn atom_pass(
                 return;
             };
             let Some(c) = coarse else {
-                if atoms.sphere_count > 0 {
+                if atoms.primitive_count() > 0 {
                     let bound = (view_bind_group, atom_view.uniform_offset, atoms);
                     let mut pass = view_pass(&mut ctx, target, depth, "atom_pass");
                     draw_atoms(&mut pass, viewport, bound, &core_draws);
                     draw_atoms(&mut pass, None, bound, &[Some((shell, 0..shells, Some(order)))]);
                 }
-                draw.drawn(view_entity, atoms.sphere_count);
+                draw.drawn(view_entity, atoms.primitive_count());
                 return;
             };
             let (Some(coarse_cores), Some(coarse_shell), Some(behind), Some(over)) =
@@ -206,7 +211,7 @@ pub fn atom_pass(
             else {
                 return;
             };
-            if atoms.sphere_count > 0 {
+            if atoms.primitive_count() > 0 {
                 let bound = |run: usize| (view_bind_group, c.offsets[run], atoms);
                 let runs = &c.layers.runs;
                 // A coarse run: its cores and shells into its layer, cleared.
@@ -236,7 +241,7 @@ pub fn atom_pass(
             }
         }
     }
-    draw.drawn(view_entity, atoms.sphere_count);
+    draw.drawn(view_entity, atoms.primitive_count());
 }
 
 /// One draw of the primitive pipelines: (pipeline, instances, bind group 2).

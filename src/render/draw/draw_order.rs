@@ -1,18 +1,19 @@
-//! Draw order for coverage depth of field: per view, the atoms and bonds (and the cartoon's
-//! nodes and segments, which are spheres and bonds) sorted back to front
-//! by the view depth of their centres (a bond's: its middle's; docs/method.md "Compositing"),
-//! so that the shells composite with "over". A bond's entry is its primitive index (after the
-//! atoms') with [`BOND_ORDER_BIT`]. The lens-mask mode draws in the same order, so that its
+//! Draw order for coverage depth of field: per view, every primitive (of every kind, and with
+//! outlines their halos) sorted back to front by the view depth of its centre (a segment's: its
+//! middle's; docs/method.md "Compositing"), so that the shells composite with "over". An entry
+//! is the primitive's index tagged with its kind ([`Kind::entry`]). The lens-mask mode draws in
+//! the same order, so that its
 //! per-pixel lists come out nearly sorted front to back (render/lens_mask/lens_mask.wgsl). Sorted during
 //! extraction straight from the atom components into the queue's staging memory, and only when
 //! the camera or the atoms moved.
 
 use super::depth_order::DepthSorter;
+use super::primitives::scene_layout;
 use crate::optics::DofMode;
 use crate::optics::MeanNormalFit;
 use crate::optics::outline::{Outline, halo_sphere};
 use crate::render::dof::DepthOfFieldSettings;
-use crate::render::gpu_types::{BOND_ORDER_BIT, GpuMeanNormalRow};
+use crate::render::gpu_types::GpuMeanNormalRow;
 use crate::render::view::MoleculeView;
 use crate::scene::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds};
 use bevy::platform::collections::HashMap;
@@ -90,9 +91,10 @@ pub fn extract_draw_orders(
     mut depths: Local<Vec<f32>>,
 ) {
     let atom_count = atoms.iter().len();
-    // The primitives' order (render/draw/primitives.rs): atoms, cartoon nodes, bonds, segments.
-    let sphere_count = atom_count + cartoon.cartoon.nodes.len();
-    let primitives = (sphere_count + bonds.0.len() + cartoon.bonds.len()) as u32;
+    // The primitives' order (`scene_layout`): atoms, cartoon nodes, bonds, the tube's
+    // cylinders, the ribbons' segments.
+    let scene = scene_layout(atom_count, &bonds, &cartoon);
+    let primitives = scene.total();
     let sorted_views: Vec<_> =
         cameras.iter().filter(|(_, _, dof, ..)| matches!(dof.mode, DofMode::Coverage | DofMode::LensMask)).collect();
     orders.0.retain(|view, _| sorted_views.iter().any(|(v, ..)| v == view));
@@ -118,11 +120,12 @@ pub fn extract_draw_orders(
         }
         let nodes = &cartoon.cartoon.nodes;
         depths.extend(nodes.iter().map(|n| forward.dot(n.position - eye)));
-        // Depth is linear: a bond's middle lies at the mean of its atoms' depths (the spheres'
-        // from `first` on: the primitives', or their halos').
+        // Depth is linear: a segment's middle lies at the mean of its spheres' depths (the
+        // spheres' from `first` on: the primitives', or their halos').
         let push_bonds = |depths: &mut Vec<f32>, first: usize| {
-            for bond in bonds.0.iter().chain(&cartoon.bonds) {
-                let [a, b] = bond.atoms.map(|i| depths.get(first + i as usize).copied().unwrap_or(0.0));
+            let cylinders = bonds.0.iter().chain(&cartoon.tube).map(|b| b.atoms);
+            for ends in cylinders.chain(cartoon.ribbons.iter().map(|r| r.nodes)) {
+                let [a, b] = ends.map(|i| depths.get(first + i as usize).copied().unwrap_or(0.0));
                 depths.push(0.5 * (a + b));
             }
         };
@@ -161,10 +164,10 @@ pub fn extract_draw_orders(
             orders.0.insert(view, GpuDrawOrder { buffer, capacity, count: 0, bind_group, depths: Vec::new(), key });
         }
         let gpu = orders.0.get_mut(&view).expect("inserted above");
-        // The sorter numbers bonds after the spheres, as the primitives are (and the halos
-        // so after theirs); the shaders tell them by their bit.
-        for entry in order.iter_mut().filter(|i| (**i % primitives) as usize >= sphere_count) {
-            *entry |= BOND_ORDER_BIT;
+        // The sorter numbers the primitives as the buffer does (and the halos so after
+        // theirs); the shaders tell their kinds by their entries' bits.
+        for entry in order.iter_mut() {
+            *entry = scene.kind_of(*entry % primitives).entry(*entry);
         }
         if let Some(size) = std::num::NonZeroU64::new(4 * count as u64)
             && let Some(mut staging) = queue.write_buffer_with(&gpu.buffer, 0, size)

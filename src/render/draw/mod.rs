@@ -10,7 +10,6 @@ pub mod primitives;
 pub mod views;
 
 use crate::render::view::{MoleculeView, remove_with};
-use bevy::asset::embedded_asset;
 use bevy::prelude::*;
 use bevy::render::render_resource::SpecializedRenderPipelines;
 use bevy::render::{ExtractSchedule, GpuResourceAppExt, Render, RenderApp, RenderStartup, RenderSystems};
@@ -25,8 +24,6 @@ pub struct DrawPlugin;
 
 impl Plugin for DrawPlugin {
     fn build(&self, app: &mut App) {
-        embedded_asset!(app, "impostor.wgsl");
-        embedded_asset!(app, "coverage.wgsl");
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
         render_app.world_mut().add_observer(remove_with::<MoleculeView, views::AtomView>);
         render_app

@@ -1,14 +1,15 @@
-//! The primitive pipeline every pass draws with: one instanced quad per atom (shaders/atoms.wgsl)
-//! or per bond (shaders/bonds.wgsl) in the sharp (impostor.wgsl), coverage-core and
-//! coverage-shell (coverage.wgsl) variants, whose shaders lie beside this file,
-//! and the bind group layouts of the views' cameras (group 0), the atoms and bonds (group 1)
-//! and the draw order (group 2). Bond instances are numbered by their primitive, after the atoms.
+//! The primitive pipeline the sharp and coverage passes draw with: one instanced quad per
+//! primitive (shaders/primitives.wgsl, each kind's hooks in src/primitive/) in the sharp
+//! (render/sharp/sharp.wgsl), coverage-core and coverage-shell (render/coverage/coverage.wgsl)
+//! variants, for the kinds a [`KindSet`] names, and the bind group layouts of the views' cameras
+//! (group 0), the primitives (group 1) and the draw order (group 2). Instances are numbered by
+//! their primitive; the opaque passes draw each kind with a pipeline of its own.
 
 use super::draw_order::DrawOrderLayout;
 use super::primitives::{GpuPrimitives, PrimitiveBindGroupLayout};
+use crate::primitive::{Kind, KindSet};
 use crate::render::gpu_types::GpuViewParams;
-use crate::render::shaders::{BondKinds, SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED, SHELL_UNIFORM, shared_shader_defs};
-use bevy::asset::load_embedded_asset;
+use crate::render::shaders::{SHELL_FLAT_AVERAGED, SHELL_LIT_AVERAGED, SHELL_UNIFORM, shared_shader_defs};
 use bevy::core_pipeline::core_3d::CORE_3D_DEPTH_FORMAT;
 use bevy::prelude::*;
 use bevy::render::render_resource::binding_types::uniform_buffer;
@@ -22,7 +23,7 @@ pub struct PrimitivePipeline {
     view_layout: BindGroupLayoutDescriptor,
     atoms_layout: BindGroupLayoutDescriptor,
     order_layout: BindGroupLayoutDescriptor,
-    /// impostor.wgsl and coverage.wgsl, as [`AtomShader`] orders them.
+    /// sharp.wgsl and coverage.wgsl, as [`AtomShader`] orders them.
     shaders: [Handle<Shader>; 2],
 }
 
@@ -37,10 +38,10 @@ impl PrimitivePipeline {
     }
 }
 
-/// Which of the atom shaders a pipeline runs.
+/// Which of the primitive shaders a pipeline runs.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub enum PrimitivePass {
-    /// impostor.wgsl: opaque spheres.
+    /// sharp.wgsl: opaque primitives.
     Sharp,
     /// coverage.wgsl `fs_core`: the fully covered cores, opaque.
     CoverageCore,
@@ -81,21 +82,21 @@ impl PrimitivePass {
     ];
 }
 
-/// The primitive pipeline's two entry shaders, beside this file.
+/// The primitive pipeline's two entry shaders, in the sharp and coverage rooms.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum AtomShader {
-    /// impostor.wgsl: sharp spheres and cylinders.
-    Impostor,
+    /// render/sharp/sharp.wgsl: sharp primitives.
+    Sharp,
     /// coverage.wgsl: coverage cores and shells.
     Coverage,
 }
 
 #[cfg(test)]
 impl AtomShader {
-    /// Its WGSL file, beside this file (the shader test finds it by name).
+    /// Its WGSL file (the shader test finds it by name).
     pub const fn file(self) -> &'static str {
         match self {
-            AtomShader::Impostor => "impostor.wgsl",
+            AtomShader::Sharp => "sharp.wgsl",
             AtomShader::Coverage => "coverage.wgsl",
         }
     }
@@ -111,17 +112,14 @@ pub struct AtomShaders {
     pub defs: Vec<ShaderDefVal>,
 }
 
-/// The shaders a variant draws with, with or without bonds: what `specialize` builds from, and
-/// what the shader test validates.
-pub fn atom_shaders(variant: PrimitivePass, bonds: BondKinds) -> AtomShaders {
-    use AtomShader::{Coverage, Impostor};
-    let (vertex, fragment, mut defs) = match (variant, bonds.any()) {
-        (PrimitivePass::Sharp, false) => ((Impostor, "vs_main"), (Impostor, "fs_main"), vec![]),
-        (PrimitivePass::Sharp, true) => ((Impostor, "vs_bond"), (Impostor, "fs_bond"), vec![]),
-        (PrimitivePass::CoverageCore, false) => ((Coverage, "vs_main"), (Coverage, "fs_core"), vec![]),
-        // A bond's core quad is its sharp quad.
-        (PrimitivePass::CoverageCore, true) => ((Impostor, "vs_bond"), (Coverage, "fs_bond_core"), vec![]),
-        (PrimitivePass::CoverageShell { shading, outlined }, _) => {
+/// The shaders a variant draws with, for `kinds`: what `specialize` builds from, and what the
+/// shader test validates.
+pub fn atom_shaders(variant: PrimitivePass, kinds: KindSet) -> AtomShaders {
+    use AtomShader::{Coverage, Sharp};
+    let (vertex, fragment, defs) = match variant {
+        PrimitivePass::Sharp => ((Sharp, "vs_main"), (Sharp, "fs_main"), vec![]),
+        PrimitivePass::CoverageCore => ((Coverage, "vs_core"), (Coverage, "fs_core"), vec![]),
+        PrimitivePass::CoverageShell { shading, outlined } => {
             let defs = match shading {
                 ShellShading::Uniform => SHELL_UNIFORM,
                 ShellShading::FlatAveraged => SHELL_FLAT_AVERAGED,
@@ -134,8 +132,8 @@ pub fn atom_shaders(variant: PrimitivePass, bonds: BondKinds) -> AtomShaders {
             ((Coverage, "vs_shell"), (Coverage, "fs_shell"), defs)
         }
     };
-    defs.extend(bonds.defs());
     let mut defs: Vec<ShaderDefVal> = defs.into_iter().map(Into::into).collect();
+    defs.extend(kinds.defs());
     defs.extend(shared_shader_defs());
     AtomShaders { vertex, fragment, defs }
 }
@@ -145,7 +143,7 @@ pub fn atom_shaders(variant: PrimitivePass, bonds: BondKinds) -> AtomShaders {
 pub fn atom_shader_checks() -> crate::render::shaders::ShaderChecks {
     let variants = PrimitivePass::ALL
         .into_iter()
-        .flat_map(|variant| BondKinds::ALL.map(|bonds| atom_shaders(variant, bonds)))
+        .flat_map(|variant| KindSet::all_sets().map(move |kinds| atom_shaders(variant, kinds)))
         .flat_map(|s| [(s.vertex.0.file(), s.defs.clone()), (s.fragment.0.file(), s.defs)])
         .collect();
     let layouts = vec![("ViewParams", GpuViewParams::min_size().get())];
@@ -161,9 +159,9 @@ pub struct PrimitivePipelineKey {
     pub samples: u32,
     /// Which atom shader and pass.
     pub variant: PrimitivePass,
-    /// Bonds: the sharp and core variants draw the bonds (one instance each, after the atoms'
-    /// draw), the shell draws the shells of atoms and bonds in one sorted draw.
-    pub bonds: BondKinds,
+    /// The kinds it draws: the sharp and core variants one (a draw of each kind's range), the
+    /// shell every kind the scene has, in one sorted draw.
+    pub kinds: KindSet,
 }
 
 impl SpecializedRenderPipeline for PrimitivePipeline {
@@ -175,15 +173,13 @@ impl SpecializedRenderPipeline for PrimitivePipeline {
             vertex: (vertex_shader, vertex_entry),
             fragment: (shader, fragment_entry),
             defs: shader_defs,
-        } = atom_shaders(key.variant, key.bonds);
+        } = atom_shaders(key.variant, key.kinds);
         let mut layout = vec![self.view_layout.clone(), self.atoms_layout.clone()];
         if shell {
             layout.push(self.order_layout.clone());
         }
         RenderPipelineDescriptor {
-            label: Some(
-                format!("atom_pipeline_{:?}{}", key.variant, if key.bonds.any() { "_bonds" } else { "" }).into(),
-            ),
+            label: Some(format!("primitive_pipeline_{:?}_{:?}", key.variant, key.kinds).into()),
             layout,
             vertex: VertexState {
                 shader: self.shader(vertex_shader),
@@ -218,49 +214,48 @@ impl SpecializedRenderPipeline for PrimitivePipeline {
     }
 }
 
-/// An opaque pass's pipelines: the atoms', and the bonds' where bonds are drawn (the same
-/// variant, a draw of its own after the atoms').
+/// An opaque pass's pipelines: one for each kind the scene has, each drawing that kind's range
+/// (and its halos').
 #[derive(Clone, Copy, Debug)]
-pub struct OpaquePipelines {
-    atoms: CachedRenderPipelineId,
-    bonds: Option<CachedRenderPipelineId>,
-}
+pub struct OpaquePipelines([Option<CachedRenderPipelineId>; Kind::COUNT]);
+
+/// An opaque pass's draws: a pipeline with its instances, a kind's primitives and then their
+/// halos.
+pub type OpaqueDraws<'a> = [Option<(&'a RenderPipeline, Range<u32>)>; 2 * Kind::COUNT];
 
 impl OpaquePipelines {
-    /// Specialises `key`'s variant for the atoms and, where `key.bonds`, for the bonds.
+    /// Specialises `key`'s variant for each of `key.kinds`.
     pub fn specialize(
         pipelines: &mut SpecializedRenderPipelines<PrimitivePipeline>,
         cache: &PipelineCache,
         pipeline: &PrimitivePipeline,
         key: PrimitivePipelineKey,
     ) -> Self {
-        let atoms = pipelines.specialize(cache, pipeline, PrimitivePipelineKey { bonds: BondKinds::None, ..key });
-        let bonds = key.bonds.any().then(|| pipelines.specialize(cache, pipeline, key));
-        Self { atoms, bonds }
+        Self(Kind::ALL.map(|kind| {
+            key.kinds.contains(kind).then(|| {
+                pipelines.specialize(cache, pipeline, PrimitivePipelineKey { kinds: KindSet::only(kind), ..key })
+            })
+        }))
     }
 
-    /// The draws, each pipeline with its instances (the atoms, then the bonds' primitives, and
-    /// where the view is `outlined` their halos, numbered after them), once every pipeline is
-    /// compiled.
+    /// The draws, each pipeline with its instances (each kind's primitives, and where the view
+    /// is `outlined` their halos, numbered after all of them), once every pipeline is compiled.
     pub fn draws<'a>(
         &self,
         cache: &'a PipelineCache,
         atoms: &GpuPrimitives,
         outlined: bool,
-    ) -> Option<[Option<(&'a RenderPipeline, Range<u32>)>; 4]> {
-        let spheres = cache.get_render_pipeline(self.atoms)?;
-        let bonds = match self.bonds {
-            Some(id) => Some(cache.get_render_pipeline(id)?),
-            None => None,
-        };
-        let (count, all) = (atoms.sphere_count, atoms.primitive_count());
-        let halos = outlined.then_some(all);
-        Some([
-            Some((spheres, 0..count)),
-            bonds.map(|p| (p, count..all)),
-            halos.map(|first| (spheres, first..first + count)),
-            halos.zip(bonds).map(|(first, p)| (p, first + count..first + all)),
-        ])
+    ) -> Option<OpaqueDraws<'a>> {
+        let mut draws: OpaqueDraws<'a> = std::array::from_fn(|_| None);
+        let halos = outlined.then_some(atoms.primitive_count());
+        for kind in Kind::ALL {
+            let Some(id) = self.0[kind as usize] else { continue };
+            let pipeline = cache.get_render_pipeline(id)?;
+            let range = atoms.layout.range(kind);
+            draws[kind as usize] = Some((pipeline, range.clone()));
+            draws[Kind::COUNT + kind as usize] = halos.map(|first| (pipeline, first + range.start..first + range.end));
+        }
+        Some(draws)
     }
 }
 
@@ -271,7 +266,7 @@ pub fn init_primitive_pipeline(mut commands: Commands, asset_server: Res<AssetSe
         &BindGroupLayoutEntries::single(ShaderStages::VERTEX_FRAGMENT, uniform_buffer::<GpuViewParams>(true)),
     );
     let storage = || binding_types::storage_buffer_read_only_sized(false, None);
-    // The primitives (spheres, then bonds), and colours with occlusion (shaders/atoms.wgsl).
+    // The primitives, and the spheres' colours with occlusion (shaders/primitives.wgsl).
     let atoms_layout = BindGroupLayoutDescriptor::new(
         "atom_layout",
         &BindGroupLayoutEntries::sequential(ShaderStages::VERTEX_FRAGMENT, (storage(), storage())),
@@ -283,9 +278,6 @@ pub fn init_primitive_pipeline(mut commands: Commands, asset_server: Res<AssetSe
     );
     commands.insert_resource(PrimitiveBindGroupLayout(atoms_layout.clone()));
     commands.insert_resource(DrawOrderLayout(order_layout.clone()));
-    let shaders = [
-        load_embedded_asset!(asset_server.as_ref(), "impostor.wgsl"),
-        load_embedded_asset!(asset_server.as_ref(), "coverage.wgsl"),
-    ];
+    let shaders = [crate::render::sharp::SHADER, crate::render::coverage::SHADER].map(|path| asset_server.load(path));
     commands.insert_resource(PrimitivePipeline { view_layout, atoms_layout, order_layout, shaders });
 }

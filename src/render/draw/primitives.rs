@@ -1,16 +1,16 @@
-//! Atom data on the GPU: two storage buffers filled from the atom entities, [`DrawnBonds`] and
-//! the [`CartoonShape`]: the primitives (each atom's sphere, each cartoon node's sphere, then
-//! each drawn bond's atoms and radius, then each cartoon segment's nodes and radius, so that an
-//! instance index or a draw-order entry names any, and every stage that reads atoms and bonds
-//! reads the cartoon: spheres, cylinders and ribbon segments), and the spheres' colours with their
-//! occlusion. Extraction copies only what [`AtomRevision`] says changed, and nothing at
+//! The primitives on the GPU: two storage buffers filled from the atom entities, [`DrawnBonds`]
+//! and the [`CartoonShape`]: the primitives, kind after kind as [`PrimitiveLayout`] lays them
+//! out ([`scene_layout`]: the spheres, each atom's then each cartoon node's; the cylinders, each
+//! drawn bond's then the cartoon tube's; the cartoon's ribbon segments), so that an instance
+//! index or an entry names any, and the spheres' colours with their occlusion. Extraction copies only what [`AtomRevision`] says changed, and nothing at
 //! all while the scene stands still; the render world keeps no CPU copy of the atoms. Bonds
 //! read their atoms' buffers, so a trajectory frame moves them without touching theirs.
 
 use crate::occlusion::Occlusion;
-use crate::render::gpu_types::{GpuAtomLook, GpuAtomSphere, GpuBond, JOINT_ALPHA, SURFACE_ALPHA, pack_srgb8};
-use crate::render::shaders::BondKinds;
-use crate::representation::style::DrawnBond;
+use crate::primitive::segment::GpuSegment;
+use crate::primitive::sphere::GpuSphere;
+use crate::primitive::{Kind, KindSet, PrimitiveLayout};
+use crate::render::gpu_types::{GpuAtomLook, JOINT_ALPHA, SURFACE_ALPHA, pack_srgb8};
 use crate::scene::{
     AtomColor, AtomIndex, AtomOcclusion, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds,
 };
@@ -25,8 +25,8 @@ use bevy::render::renderer::{RenderDevice, RenderQueue};
 /// primitive pipelines).
 #[derive(Resource)]
 pub struct GpuPrimitives {
-    /// `primitives`: [`GpuAtomSphere`] per atom and per cartoon node, then [`GpuBond`] per
-    /// drawn bond and per cartoon segment.
+    /// `primitives`: [`GpuSphere`] per atom and per cartoon node, then [`GpuSegment`] per
+    /// cylinder and per ribbon segment.
     pub primitives: Buffer,
     /// `atom_looks`: [`GpuAtomLook`] per atom and per cartoon node.
     pub looks: Buffer,
@@ -35,13 +35,8 @@ pub struct GpuPrimitives {
     pub occluded: bool,
     /// Whether any atom is, and whether any node is.
     occluded_parts: [bool; 2],
-    /// Spheres in the buffers: the atoms, then the cartoon's nodes.
-    pub sphere_count: u32,
-    /// Bonds drawn, the cartoon's segments last: primitives
-    /// `sphere_count..sphere_count + bond_count`.
-    pub bond_count: u32,
-    /// Whether any of them is a ribbon segment.
-    ribbons: bool,
+    /// Where each kind lies in `primitives`.
+    pub layout: PrimitiveLayout,
     /// Primitives the buffer holds.
     capacity: u32,
     /// Group 1 of every atom pass: both buffers.
@@ -51,9 +46,9 @@ pub struct GpuPrimitives {
 }
 
 impl GpuPrimitives {
-    /// Atoms and drawn bonds: the primitives in the buffers.
+    /// The primitives in the buffers.
     pub fn primitive_count(&self) -> u32 {
-        self.sphere_count + self.bond_count
+        self.layout.total()
     }
 
     /// The primitives a view draws (its draw order lists): with outlines each one's halo too,
@@ -62,14 +57,20 @@ impl GpuPrimitives {
         self.primitive_count() * (1 + outlined as u32)
     }
 
-    /// The bonds the pipelines must draw.
-    pub fn bond_kinds(&self) -> BondKinds {
-        match (self.bond_count > 0, self.ribbons) {
-            (false, _) => BondKinds::None,
-            (true, false) => BondKinds::Round,
-            (true, true) => BondKinds::Ribbons,
-        }
+    /// The kinds the scene has (an empty scene: the spheres', for pipelines to be ready).
+    pub fn kinds(&self) -> KindSet {
+        let kinds = self.layout.kinds();
+        if kinds.is_empty() { KindSet::only(Kind::Sphere) } else { kinds }
     }
+}
+
+/// The scene's primitives, kind by kind.
+pub fn scene_layout(atom_count: usize, bonds: &DrawnBonds, cartoon: &CartoonShape) -> PrimitiveLayout {
+    let mut layout = PrimitiveLayout::default();
+    layout.counts[Kind::Sphere as usize] = (atom_count + cartoon.cartoon.nodes.len()) as u32;
+    layout.counts[Kind::Cylinder as usize] = (bonds.0.len() + cartoon.tube.len()) as u32;
+    layout.counts[Kind::Ribbon as usize] = cartoon.ribbons.len() as u32;
+    layout
 }
 
 /// Layout of [`GpuPrimitives::bind_group`]; created in `RenderStartup`.
@@ -93,31 +94,39 @@ pub fn extract_primitives(
 ) {
     let revision = **revision;
     let atom_count = atoms.iter().len() as u32;
-    let count = atom_count + cartoon.cartoon.nodes.len() as u32;
-    let bond_count = (bonds.0.len() + cartoon.bonds.len()) as u32;
+    let scene = scene_layout(atom_count as usize, &bonds, &cartoon);
     let mut fresh = None;
     let gpu = match gpu {
-        Some(gpu) if gpu.capacity >= count + bond_count => {
-            if gpu.revision == revision && gpu.sphere_count == count && gpu.bond_count == bond_count {
+        Some(gpu) if gpu.capacity >= scene.total() => {
+            if gpu.revision == revision && gpu.layout == scene {
                 return;
             }
             gpu.into_inner()
         }
-        _ => fresh.insert(allocate(&device, &pipeline_cache, &layout.0, count, bond_count)),
+        _ => fresh.insert(allocate(&device, &pipeline_cache, &layout.0, scene.total())),
     };
-    // New buffers (or new atom, node or bond counts) need everything.
-    let whole = gpu.sphere_count != count || gpu.bond_count != bond_count || gpu.revision == AtomRevision::default();
+    // New buffers (or new counts of any kind) need everything.
+    let whole = gpu.layout != scene || gpu.revision == AtomRevision::default();
     // A trajectory frame rebuilds the cartoon: its segments are written again, the atoms'
     // bonds only when they changed.
     let cartoon_changed = whole || gpu.revision.cartoon != revision.cartoon;
+    let cylinders = scene.first(Kind::Cylinder);
     if whole || gpu.revision.bonds != revision.bonds {
-        write_bonds(&queue, &gpu.primitives, count, &bonds.0);
+        write_segments(&queue, &gpu.primitives, cylinders, bonds.0.iter().map(GpuSegment::cylinder), bonds.0.len());
     }
     if cartoon_changed {
-        write_bonds(&queue, &gpu.primitives, count + bonds.0.len() as u32, &cartoon.bonds);
-        gpu.ribbons = cartoon.bonds.iter().any(|b| b.ribbon != 0);
+        let tube = cylinders + bonds.0.len() as u32;
+        write_segments(
+            &queue,
+            &gpu.primitives,
+            tube,
+            cartoon.tube.iter().map(GpuSegment::cylinder),
+            cartoon.tube.len(),
+        );
+        let ribbons = cartoon.ribbons.iter().map(GpuSegment::ribbon);
+        write_segments(&queue, &gpu.primitives, scene.first(Kind::Ribbon), ribbons, cartoon.ribbons.len());
     }
-    gpu.bond_count = bond_count;
+    gpu.layout = scene;
     let write_geometry = whole || gpu.revision.geometry != revision.geometry;
     let write_looks = whole || gpu.revision.colors != revision.colors || gpu.revision.occlusion != revision.occlusion;
     // Staging memory for `length` elements of `stride` bytes from element `first`.
@@ -125,7 +134,7 @@ pub fn extract_primitives(
         let size = std::num::NonZeroU64::new((stride * length) as u64).filter(|_| write)?;
         queue.write_buffer_with(buffer, stride as u64 * first as u64, size)
     };
-    let (sphere_size, look_size) = (size_of::<GpuAtomSphere>(), size_of::<GpuAtomLook>());
+    let (sphere_size, look_size) = (size_of::<GpuSphere>(), size_of::<GpuAtomLook>());
     let mut spheres = staging(&gpu.primitives, sphere_size, 0, atom_count as usize, write_geometry);
     let mut looks = staging(&gpu.looks, look_size, 0, atom_count as usize, write_looks);
     let unoccluded = Occlusion::NONE.pack_snorm8();
@@ -135,7 +144,7 @@ pub fn extract_primitives(
     for (index, position, radius, color, occluded) in &atoms {
         let i = index.0 as usize;
         if let Some(view) = spheres.as_mut() {
-            let sphere: GpuAtomSphere = position.0.extend(radius.0);
+            let sphere: GpuSphere = position.0.extend(radius.0);
             view.slice(16 * i..16 * i + 16).copy_from_slice(bytemuck::bytes_of(&sphere));
         }
         if let Some(view) = looks.as_mut() {
@@ -152,7 +161,7 @@ pub fn extract_primitives(
     if let (Some(spheres), Some(looks)) = (node_spheres.as_mut(), node_looks.as_mut()) {
         gpu.occluded_parts[1] = false;
         for (k, node) in nodes.iter().enumerate() {
-            let sphere: GpuAtomSphere = node.gpu_sphere();
+            let sphere: GpuSphere = node.gpu_sphere();
             spheres.slice(16 * k..16 * k + 16).copy_from_slice(bytemuck::bytes_of(&sphere));
             let [r, g, b, _] = cartoon.colors.get(k).copied().unwrap_or([255; 4]);
             let alpha = if node.joint { JOINT_ALPHA } else { SURFACE_ALPHA };
@@ -165,22 +174,26 @@ pub fn extract_primitives(
         gpu.occluded_parts[1] = false;
     }
     gpu.occluded = gpu.occluded_parts.contains(&true);
-    gpu.sphere_count = count;
     gpu.revision = revision;
     if let Some(fresh) = fresh {
         commands.insert_resource(fresh);
     }
 }
 
-/// Bonds as primitives `first..`, straight into the queue's staging memory.
-fn write_bonds(queue: &RenderQueue, buffer: &Buffer, first: u32, bonds: &[DrawnBond]) {
-    let stride = size_of::<GpuBond>();
-    let Some(size) = std::num::NonZeroU64::new((stride * bonds.len()) as u64) else { return };
-    let offset = (size_of::<GpuAtomSphere>() * first as usize) as u64;
+/// `count` segment records as primitives `first..`, straight into the queue's staging memory.
+fn write_segments(
+    queue: &RenderQueue,
+    buffer: &Buffer,
+    first: u32,
+    records: impl Iterator<Item = GpuSegment>,
+    count: usize,
+) {
+    let stride = size_of::<GpuSegment>();
+    let Some(size) = std::num::NonZeroU64::new((stride * count) as u64) else { return };
+    let offset = (size_of::<GpuSphere>() * first as usize) as u64;
     let Some(mut view) = queue.write_buffer_with(buffer, offset, size) else { return };
-    for (k, bond) in bonds.iter().enumerate() {
-        let gpu = GpuBond::new(bond);
-        view.slice(stride * k..stride * (k + 1)).copy_from_slice(bytemuck::bytes_of(&gpu));
+    for (k, record) in records.enumerate().take(count) {
+        view.slice(stride * k..stride * (k + 1)).copy_from_slice(bytemuck::bytes_of(&record));
     }
 }
 
@@ -189,11 +202,10 @@ fn allocate(
     pipeline_cache: &PipelineCache,
     layout: &BindGroupLayoutDescriptor,
     count: u32,
-    bond_count: u32,
 ) -> GpuPrimitives {
-    // A zero-sized binding is invalid; keep room for one atom. The looks keep room for as many
-    // atoms as the primitives, so that one capacity says when both must grow.
-    let capacity = (count + bond_count).max(1);
+    // A zero-sized binding is invalid; keep room for one primitive. The looks keep room for as
+    // many spheres as there are primitives, so that one capacity says when both must grow.
+    let capacity = count.max(1);
     let buffer = |label, stride: usize| {
         device.create_buffer(&BufferDescriptor {
             label: Some(label),
@@ -202,7 +214,7 @@ fn allocate(
             mapped_at_creation: false,
         })
     };
-    let primitives = buffer("primitives", size_of::<GpuAtomSphere>());
+    let primitives = buffer("primitives", size_of::<GpuSphere>());
     let looks = buffer("atom_looks", size_of::<GpuAtomLook>());
     let bind_group = device.create_bind_group(
         "atom_bind_group",
@@ -214,9 +226,7 @@ fn allocate(
         looks,
         occluded: false,
         occluded_parts: [false; 2],
-        sphere_count: 0,
-        bond_count: 0,
-        ribbons: false,
+        layout: PrimitiveLayout::default(),
         capacity,
         bind_group,
         revision: AtomRevision::default(),

@@ -75,17 +75,3 @@ fn sample_ray(lens_point: vec2<f32>, aperture_radius: f32, q: vec3<f32>) -> Samp
     let origin = vec3<f32>(lens_point * aperture_radius, 0.0);
     return SampleRay(origin, q - origin);
 }
-
-// The view depth where the ray enters the sphere (the ray is at depth s z_f at parameter s),
-// or a huge depth when it misses.
-fn ray_entry_depth(ray: SampleRay, sphere: vec4<f32>, focus_distance: f32) -> f32 {
-    let oc = sphere.xyz - ray.origin;
-    let dd = dot(ray.dir, ray.dir);
-    let b = dot(ray.dir, oc);
-    let across = cross(oc, ray.dir);
-    let h = sphere.w * sphere.w * dd - dot(across, across);
-    if h < 0.0 {
-        return 3.0e38;
-    }
-    return (b - sqrt(h)) / dd * focus_distance;
-}

@@ -12,20 +12,17 @@
 //   walk stops once every sample is settled;
 // - the colour is the mean over the samples, each shaded at its own entry point as the
 //   reference shades it (the flat colour of an unoccluded atom needs no point).
-// Bonds (BONDS) take the same walk: a bond's samples enter its cylinder or ribbon where the
-// build's test found them (bonds.wgsl `segment_entry`), and are shaded at that point as the
-// sharp pass shades it. Exact for lists of any length. Fragments that found the pool spent are composited over the
+// Every kind takes the same walk through its hooks (molfocus::kinds): the sphere it is ordered
+// by, the depth where a sample's ray enters it as the build's test found it, and the colour
+// there, shaded as the sharp pass shades it. Exact for lists of any length. Fragments that found the pool spent are composited over the
 // result with their mean colour and summed lens coverage (scalar coverage): the one
 // degradation, counted in `counters`.
 // The vertex stage is Bevy's fullscreen triangle.
-#import molfocus::atoms::{view, BOND_ORDER_BIT, is_bond, view_sphere, atom_albedo, atom_occluded, view_occlusion, sphere_depth_bias}
-#ifdef BONDS
-#import molfocus::bonds::{Segment, view_bond, view_segment, segment_entry, segment_normal, bond_depth_bias}
-#endif
-#import molfocus::shading::{shade, SHADING_FLAT}
+#import molfocus::primitives::view
+#import molfocus::kinds::{Look, ray_bound, ray_shape, shape_bias, sample_depth, sample_look, sample_colour}
 #import molfocus::focal_plane::with_focal_plane
 #import molfocus::lens_mask_bindings::{params, lens_pattern, heads, links, masks, counters, lost}
-#import molfocus::lens_mask_params::{SampleRay, LOST_FIXED, band_pixel, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, ray_entry_depth, focal_point, jitter_slot}
+#import molfocus::lens_mask_params::{LOST_FIXED, band_pixel, STAT_DEGRADED_PIXELS, STAT_FRAGMENTS, STAT_LONGEST_LIST, sample_ray, focal_point, jitter_slot}
 
 const MAX_KEPT: u32 = 64u;
 const MAX_SAMPLES: u32 = #{LENS_MASK_MAX_SAMPLES}u;
@@ -44,38 +41,6 @@ fn sample_focal_point(position: vec2<f32>, q: vec3<f32>, k: u32) -> vec3<f32> {
 fn front_depth(sphere: vec4<f32>) -> f32 {
     return -sphere.z - sphere.w;
 }
-
-// The nearest depth at which a ray can enter the node's primitive (what the walk orders by),
-// and the sphere it tests (an atom's; a bond's nearest end, unused).
-fn node_front(primitive: u32) -> vec4<f32> {
-#ifdef BONDS
-    if is_bond(primitive) {
-        let v = view_bond(primitive & ~BOND_ORDER_BIT);
-        return vec4<f32>(0.0, 0.0, max(v.a.z, v.b.z), v.radius);
-    }
-#endif
-    return view_sphere(primitive);
-}
-
-#ifdef BONDS
-// The view depth where a lens sample's ray enters the bond, as the build tested it.
-fn bond_entry_depth(ray: SampleRay, bond: Segment) -> f32 {
-    let dir = normalize(ray.dir);
-    let t = segment_entry(ray.origin, dir, bond);
-    return select(FAR, -(ray.origin.z + dir.z * t), t > 0.0);
-}
-
-// A sample's colour where its ray enters the bond at `depth`: the half's atom's colour and
-// occlusion at the surface's normal there, shaded as the sharp pass shades it.
-fn bond_sample_colour(primitive: u32, ray: SampleRay, depth: f32) -> vec3<f32> {
-    let v = view_bond(primitive & ~BOND_ORDER_BIT);
-    let bond = view_segment(v);
-    let hit = ray.origin + ray.dir * (depth / view.focus_distance);
-    let normal = segment_normal(hit, bond);
-    let atom = select(v.atoms.x, v.atoms.y, normal.w > 0.5 * bond.length);
-    return shade(atom_albedo(atom), normal.xyz, normalize(-ray.dir), view.shading, view_occlusion(atom));
-}
-#endif
 
 @fragment
 fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
@@ -113,7 +78,7 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
             let link = links[node];
             next = link.x;
             listed += select(0u, 1u, batch == 0u);
-            let sphere = node_front(link.y);
+            let sphere = ray_bound(link.y);
             let front = front_depth(sphere);
             let after_cut = front > cut_front || (front == cut_front && node > cut_node);
             if !after_cut || front >= farthest {
@@ -143,22 +108,11 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
                 break;
             }
             let node = kept_node[j];
-            let sphere = kept_sphere[j];
-            let primitive = links[node].y;
-            // A halo counts its bias farther in every depth test (docs/method.md "Outlines").
-            var bias = 0.0;
-#ifdef BONDS
-            var bond: Segment;
-            if is_bond(primitive) {
-                let v = view_bond(primitive & ~BOND_ORDER_BIT);
-                bond = view_segment(v);
-                bias = bond_depth_bias(v);
-            } else {
-                bias = sphere_depth_bias(primitive);
-            }
-#else
-            bias = sphere_depth_bias(primitive);
-#endif
+            let entry = links[node].y;
+            // What its samples' rays test, with a halo's bias farther in every depth test
+            // (docs/method.md "Outlines").
+            let shape = ray_shape(entry, kept_sphere[j]);
+            let bias = shape_bias(entry, shape);
             var changed = false;
             for (var w = 0u; w < params.words; w++) {
                 var bits = masks[node * params.words + w];
@@ -169,21 +123,11 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
                         continue;
                     }
                     let ray = sample_ray(lens_pattern[k], view.aperture_radius, sample_focal_point(position.xy, q, k));
-                    var t: f32;
-#ifdef BONDS
-                    if is_bond(primitive) {
-                        t = bond_entry_depth(ray, bond);
-                    } else {
-                        t = ray_entry_depth(ray, sphere, view.focus_distance);
-                    }
-#else
-                    t = ray_entry_depth(ray, sphere, view.focus_distance);
-#endif
-                    t += bias;
+                    let t = sample_depth(entry, shape, ray.origin, ray.dir) + bias;
                     if t < depth[k] {
                         covered += select(0u, 1u, owner[k] == NO_ATOM);
                         depth[k] = t;
-                        owner[k] = primitive;
+                        owner[k] = entry;
                         changed = true;
                     }
                 }
@@ -203,38 +147,20 @@ fn fs_resolve(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> 
     }
 
     var sum = vec3<f32>(0.0);
+    // What the colour needs of the last sample's primitive: runs of samples see the same one.
     var last = NO_ATOM;
-    var albedo = vec3<f32>(0.0);
-    var sphere = vec4<f32>(0.0);
-    var occlusion = vec4<f32>(1.0, 0.0, 0.0, 0.0);
-    // Whether the atom's colour varies over its surface (lit, or occluded).
-    var varies = false;
+    var look: Look;
     for (var k = 0u; k < n; k++) {
-        let atom = owner[k];
-        if atom == NO_ATOM {
+        let entry = owner[k];
+        if entry == NO_ATOM {
             continue;
         }
-#ifdef BONDS
-        if is_bond(atom) {
-            let ray = sample_ray(lens_pattern[k], view.aperture_radius, sample_focal_point(position.xy, q, k));
-            sum += with_focal_plane(bond_sample_colour(atom, ray, depth[k]), depth[k], view.focal_plane);
-            continue;
+        if entry != last {
+            last = entry;
+            look = sample_look(entry);
         }
-#endif
-        if atom != last {
-            last = atom;
-            albedo = atom_albedo(atom);
-            sphere = view_sphere(atom);
-            occlusion = view_occlusion(atom);
-            varies = view.shading != SHADING_FLAT || atom_occluded(atom);
-        }
-        var colour = albedo;
-        if varies {
-            let ray = sample_ray(lens_pattern[k], view.aperture_radius, sample_focal_point(position.xy, q, k));
-            let hit = ray.origin + ray.dir * (depth[k] / view.focus_distance);
-            colour = shade(albedo, (hit - sphere.xyz) / sphere.w, normalize(-ray.dir), view.shading, occlusion);
-        }
-        sum += with_focal_plane(colour, depth[k], view.focal_plane);
+        let ray = sample_ray(lens_pattern[k], view.aperture_radius, sample_focal_point(position.xy, q, k));
+        sum += with_focal_plane(sample_colour(entry, look, ray.origin, ray.dir, depth[k]), depth[k], view.focal_plane);
     }
     var colour = (sum + params.background.rgb * f32(n - covered)) / f32(n);
     if lost_samples > 0u {

@@ -27,6 +27,7 @@ pub use stats::{
 use crate::optics::DofMode;
 use crate::optics::lens_pattern::{convex_hull, lens_grid};
 use crate::optics::{MAX_LENS_MASK_SAMPLES, fibonacci_disc, pixel_jitter};
+use crate::primitive::{Kind, KindSet};
 use crate::render::capture::CaptureSystems;
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
@@ -34,7 +35,6 @@ use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::init_primitive_pipeline;
 use crate::render::draw::primitives::GpuPrimitives;
 use crate::render::draw::views::{AtomDraw, AtomView};
-use crate::render::shaders::BondKinds;
 use crate::render::view::{plain_texture, remove_with};
 use bevy::asset::embedded_asset;
 use bevy::core_pipeline::Core3d;
@@ -122,10 +122,14 @@ pub struct LensMask {
     grown_budget: AtomicU32,
     budget_set: bool,
     group: BindGroup,
-    occluder_pipeline: CachedRenderPipelineId,
+    /// The occluders' pipelines, one for each kind that occludes and the scene has.
+    occluder_pipelines: Occluders,
     build_pipeline: CachedRenderPipelineId,
     resolve_pipeline: CachedRenderPipelineId,
 }
+
+/// The occluders' pipelines, by kind.
+type Occluders = [Option<CachedRenderPipelineId>; Kind::COUNT];
 
 /// What `prepare_lens_masks` reads of a view.
 type LensMaskView<'a> = (
@@ -149,7 +153,7 @@ pub fn prepare_lens_masks(
     queue: Res<RenderQueue>,
     atoms: Option<Res<GpuPrimitives>>,
 ) {
-    let bonds = atoms.map_or(BondKinds::None, |a| a.bond_kinds());
+    let kinds = atoms.map_or(KindSet::only(Kind::Sphere), |a| a.kinds());
     for (entity, camera, target, dof, budget, existing, jitter) in views {
         let Some(dof) = dof.filter(|d| d.mode == DofMode::LensMask) else {
             if existing.is_some() {
@@ -167,10 +171,13 @@ pub fn prepare_lens_masks(
         let budget_set = budget.is_some();
         let pool = pool_for(size, samples, budget.map_or(grown_budget, |b| b.0), max_binding);
         let format = target.main_texture_format();
-        let mut specialize = |stage| specialized.specialize(&pipeline_cache, &pipelines, (stage, bonds));
-        let occluder_pipeline = specialize(LensMaskStage::Occluders);
-        let build_pipeline = specialize(LensMaskStage::Build(format));
-        let resolve_pipeline = specialize(LensMaskStage::Resolve(format));
+        let mut specialize = |stage, kinds| specialized.specialize(&pipeline_cache, &pipelines, (stage, kinds));
+        let occluder_pipeline: Occluders = Kind::ALL.map(|kind| {
+            (kind.info().occludes && kinds.contains(kind))
+                .then(|| specialize(LensMaskStage::Occluders, KindSet::only(kind)))
+        });
+        let build_pipeline = specialize(LensMaskStage::Build(format), kinds);
+        let resolve_pipeline = specialize(LensMaskStage::Resolve(format), kinds);
         let mut params = GpuMaskParams {
             width: size.x,
             height: size.y,
@@ -184,7 +191,7 @@ pub fn prepare_lens_masks(
         };
         match existing {
             Some(mut mask) if mask.size == size && mask.samples == samples && mask.pool == pool => {
-                (mask.occluder_pipeline, mask.build_pipeline, mask.resolve_pipeline) =
+                (mask.occluder_pipelines, mask.build_pipeline, mask.resolve_pipeline) =
                     (occluder_pipeline, build_pipeline, resolve_pipeline);
                 mask.budget_set = budget_set;
                 params.hull = mask.params.hull;
@@ -195,7 +202,7 @@ pub fn prepare_lens_masks(
             }
             _ => {
                 let mut mask = allocate(&device, &queue, &pipeline_cache, &pipelines, params, pool);
-                (mask.occluder_pipeline, mask.build_pipeline, mask.resolve_pipeline) =
+                (mask.occluder_pipelines, mask.build_pipeline, mask.resolve_pipeline) =
                     (occluder_pipeline, build_pipeline, resolve_pipeline);
                 (mask.grown_budget, mask.budget_set) = (AtomicU32::new(grown_budget), budget_set);
                 commands.entity(entity).insert(mask);
@@ -298,7 +305,7 @@ fn allocate(
         grown_budget: AtomicU32::new(LensMaskBudget::DEFAULT.0),
         budget_set: false,
         group,
-        occluder_pipeline: CachedRenderPipelineId::INVALID,
+        occluder_pipelines: [None; Kind::COUNT],
         build_pipeline: CachedRenderPipelineId::INVALID,
         resolve_pipeline: CachedRenderPipelineId::INVALID,
     }
@@ -315,8 +322,13 @@ pub fn lens_mask_pass(
     let (target, atom_view, mask) = view.into_inner();
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
-    let (Some(occluder), Some(build), Some(resolve), Some(order)) = (
-        pipeline_cache.get_render_pipeline(mask.occluder_pipeline),
+    let occluders: Option<Vec<_>> = Kind::ALL
+        .into_iter()
+        .filter_map(|kind| Some((kind, mask.occluder_pipelines[kind as usize]?)))
+        .map(|(kind, id)| Some((pipeline_cache.get_render_pipeline(id)?, atoms.layout.range(kind))))
+        .collect();
+    let (Some(occluders), Some(build), Some(resolve), Some(order)) = (
+        occluders,
         pipeline_cache.get_render_pipeline(mask.build_pipeline),
         pipeline_cache.get_render_pipeline(mask.resolve_pipeline),
         orders.for_view(view_entity, atom_view.primitives),
@@ -338,12 +350,12 @@ pub fn lens_mask_pass(
             depth_stencil_attachment: occluder_attachment(LoadOp::Clear(0.0)),
             ..default()
         });
-        if atoms.sphere_count > 0 {
+        pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
+        pass.set_bind_group(1, &atoms.bind_group, &[]);
+        pass.set_bind_group(2, &mask.group, &[0]);
+        for (occluder, range) in occluders.into_iter().filter(|(_, r)| !r.is_empty()) {
             pass.set_pipeline(occluder);
-            pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
-            pass.set_bind_group(1, &atoms.bind_group, &[]);
-            pass.set_bind_group(2, &mask.group, &[0]);
-            pass.draw(0..QUAD_VERTICES, 0..atoms.sphere_count);
+            pass.draw(0..QUAD_VERTICES, range);
         }
     }
     let UVec2 { x: width, y: height } = mask.size;
@@ -355,7 +367,7 @@ pub fn lens_mask_pass(
         // The pool's node counter; the statistics after it run on.
         encoder.clear_buffer(&mask.counters, 0, Some(4));
         let band = [(top / mask.pool.band_rows) * PARAMS_STRIDE as u32];
-        if atoms.sphere_count > 0 {
+        if atoms.primitive_count() > 0 {
             let mut pass = ctx.command_encoder().begin_render_pass(&RenderPassDescriptor {
                 label: Some("lens_mask_build"),
                 color_attachments: &[Some(RenderPassColorAttachment {
@@ -373,7 +385,7 @@ pub fn lens_mask_pass(
             pass.set_bind_group(1, &atoms.bind_group, &[]);
             pass.set_bind_group(2, &mask.group, &band);
             pass.set_bind_group(3, order, &[]);
-            // The order lists the atoms and the bonds (and their halos).
+            // The order lists every primitive (and the halos).
             pass.draw(0..QUAD_VERTICES, 0..atom_view.primitives);
         }
         let mut pass = ctx.begin_tracked_render_pass(RenderPassDescriptor {
@@ -391,5 +403,5 @@ pub fn lens_mask_pass(
     if mask.readback.compare_exchange(READBACK_IDLE, READBACK_COPIED, Ordering::AcqRel, Ordering::Acquire).is_ok() {
         ctx.command_encoder().copy_buffer_to_buffer(&mask.counters, 0, &mask.stats_readback, 0, COUNTER_BYTES);
     }
-    draw.drawn(view_entity, atoms.sphere_count);
+    draw.drawn(view_entity, atoms.primitive_count());
 }

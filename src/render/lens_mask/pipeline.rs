@@ -4,9 +4,10 @@
 
 use super::gpu::GpuMaskParams;
 use super::gpu::lens_mask_shader_defs;
+use crate::primitive::KindSet;
 use crate::render::draw::draw_order::DrawOrderLayout;
 use crate::render::draw::pipeline::PrimitivePipeline;
-use crate::render::shaders::{BondKinds, shared_shader_defs};
+use crate::render::shaders::shared_shader_defs;
 use bevy::asset::load_embedded_asset;
 use bevy::core_pipeline::FullscreenShader;
 use bevy::prelude::*;
@@ -78,22 +79,22 @@ pub struct StageShaders {
     pub fragment_defs: Vec<ShaderDefVal>,
 }
 
-/// The shaders of `stage`, with or without bonds, with or without forced early depth tests.
-pub fn stage_shaders(stage: LensMaskStage, bonds: BondKinds, early_depth_test: bool) -> StageShaders {
-    let vertex: Vec<&'static str> = bonds.defs().to_vec();
-    let mut fragment = vertex.clone();
+/// The shaders of `stage`, for `kinds`, with or without forced early depth tests.
+pub fn stage_shaders(stage: LensMaskStage, kinds: KindSet, early_depth_test: bool) -> StageShaders {
+    let mut fragment = vec![];
     if matches!(stage, LensMaskStage::Build(_)) && early_depth_test {
         fragment.push("EARLY_DEPTH_TEST");
     }
     let with_shared = |defs: Vec<&'static str>| {
         let mut defs: Vec<ShaderDefVal> = defs.into_iter().map(Into::into).collect();
+        defs.extend(kinds.defs());
         defs.extend(shared_shader_defs());
         defs.extend(lens_mask_shader_defs());
         defs
     };
     let shader =
         if matches!(stage, LensMaskStage::Resolve(_)) { LensMaskShader::Resolve } else { LensMaskShader::Build };
-    StageShaders { fragment: shader, vertex_defs: with_shared(vertex), fragment_defs: with_shared(fragment) }
+    StageShaders { fragment: shader, vertex_defs: with_shared(vec![]), fragment_defs: with_shared(fragment) }
 }
 
 /// Every lens-mask pipeline's shaders with their defs, and the mode's uniform layouts, for
@@ -104,8 +105,8 @@ pub fn lens_mask_shader_checks() -> crate::render::shaders::ShaderChecks {
     let format = TextureFormat::Rgba8UnormSrgb;
     let mut variants = Vec::new();
     for stage in [LensMaskStage::Occluders, LensMaskStage::Build(format), LensMaskStage::Resolve(format)] {
-        for (bonds, early) in BondKinds::ALL.into_iter().flat_map(|b| [(b, false), (b, true)]) {
-            let shaders = stage_shaders(stage, bonds, early);
+        for (kinds, early) in KindSet::all_sets().flat_map(|k| [(k, false), (k, true)]) {
+            let shaders = stage_shaders(stage, kinds, early);
             if !matches!(stage, LensMaskStage::Resolve(_)) {
                 variants.push((LensMaskShader::Build.file(), shaders.vertex_defs));
             }
@@ -130,13 +131,13 @@ fn occluder_depth(write: bool) -> DepthStencilState {
 }
 
 impl SpecializedRenderPipeline for LensMaskPipelines {
-    /// The stage, and the bonds drawn (the shader defs `BONDS`, `RIBBONS`).
-    type Key = (LensMaskStage, BondKinds);
+    /// The stage, and the kinds drawn ([`KindSet::defs`]).
+    type Key = (LensMaskStage, KindSet);
 
-    fn specialize(&self, (key, bonds): Self::Key) -> RenderPipelineDescriptor {
+    fn specialize(&self, (key, kinds): Self::Key) -> RenderPipelineDescriptor {
         let layout = vec![self.view_layout.clone(), self.atoms_layout.clone(), self.mask_layout.clone()];
         let StageShaders { fragment, vertex_defs, fragment_defs: shader_defs } =
-            stage_shaders(key, bonds, self.early_depth_test);
+            stage_shaders(key, kinds, self.early_depth_test);
         let fragment_shader = self.shader(fragment);
         // The two atom draws: the instanced quads of lens_mask.wgsl.
         let atom_vertex = |entry: &str| VertexState {

@@ -10,6 +10,7 @@
 pub mod gpu;
 
 use crate::optics::{DofMode, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
+use crate::primitive::{Kind, KindSet};
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::pipeline::{OpaquePipelines, PrimitivePass, PrimitivePipeline, PrimitivePipelineKey};
@@ -17,7 +18,6 @@ use crate::render::draw::primitives::GpuPrimitives;
 use crate::render::draw::views::{
     AtomDraw, AtomViewSystems, PrimitiveViewUniforms, focal_plane_overlay, outline_params, view_params,
 };
-use crate::render::shaders::BondKinds;
 use crate::render::view::{MoleculeView, plain_texture, remove_with};
 use bevy::asset::{embedded_asset, load_embedded_asset};
 use bevy::core_pipeline::Core3d;
@@ -203,7 +203,7 @@ pub fn prepare_reference_samples(
     atoms: Option<Res<GpuPrimitives>>,
     mut pattern: Local<(u32, Vec<Vec2>)>,
 ) {
-    let bonds = atoms.as_ref().map_or(BondKinds::None, |a| a.bond_kinds());
+    let kinds = atoms.as_ref().map_or(KindSet::only(Kind::Sphere), |a| a.kinds());
     for (entity, view, settings, dof, accumulation, jitter) in &views {
         if pattern.0 != dof.samples {
             *pattern = (dof.samples, fibonacci_disc(dof.samples as usize));
@@ -225,7 +225,7 @@ pub fn prepare_reference_samples(
             })
             .collect();
         let key =
-            PrimitivePipelineKey { format: REFERENCE_SAMPLE_FORMAT, samples: 1, variant: PrimitivePass::Sharp, bonds };
+            PrimitivePipelineKey { format: REFERENCE_SAMPLE_FORMAT, samples: 1, variant: PrimitivePass::Sharp, kinds };
         let sample_pipelines = OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, key);
         let outlined = settings.outline.is_some();
         commands.entity(entity).insert(ReferencePasses { sample_pipelines, sample_offsets, outlined });
@@ -249,7 +249,7 @@ fn accumulation_key(
     floats.for_each(|f| f.to_bits().hash(&mut hasher));
     (settings.shading, dof.samples, size, jitter).hash(&mut hasher);
     settings.outline.map(|o| (o.width_pixels.to_bits(), o.color, o.depth_jump.to_bits())).hash(&mut hasher);
-    atoms.map(|a| (a.revision, a.sphere_count)).hash(&mut hasher);
+    atoms.map(|a| (a.revision, a.layout)).hash(&mut hasher);
     hasher.finish()
 }
 
@@ -429,7 +429,7 @@ pub fn reference_pass(
                 }),
                 ..default()
             });
-            if atoms.sphere_count > 0 {
+            if atoms.primitive_count() > 0 {
                 pass.set_bind_group(0, view_bind_group, &[offset]);
                 pass.set_bind_group(1, &atoms.bind_group, &[]);
                 for (pipeline, instances) in sample_draws.iter().flatten() {
@@ -458,6 +458,6 @@ pub fn reference_pass(
     accumulation.drawn.store(true, Ordering::Relaxed);
     progress.0.store(accumulation.done, Ordering::Relaxed);
     if accumulation.complete() {
-        draw.drawn(view_entity, atoms.sphere_count);
+        draw.drawn(view_entity, atoms.primitive_count());
     }
 }

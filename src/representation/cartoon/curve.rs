@@ -2,6 +2,7 @@
 //! spline cut into nodes and segments, each with its cross-section.
 
 use super::*;
+use crate::primitive::ribbon::RibbonSection;
 use glam::Vec3;
 
 /// A point of the curve, coloured as its residue: on the tube a sphere that caps its segments.
@@ -33,7 +34,7 @@ impl CartoonNode {
 
     /// Its sphere as the GPU holds it: the radius of its sphere, or where it has none (between
     /// ribbon segments) minus its half-width, which no sphere pass draws (they draw radii above
-    /// 0) and which the ribbon segments it joins taper to (shaders/bonds.wgsl `view_bond`).
+    /// 0) and which the ribbon segments it joins taper to (src/primitive/segment.wgsl `segment_view`).
     pub fn gpu_sphere(&self) -> glam::Vec4 {
         self.position.extend(if self.radius > 0.0 { self.radius } else { -self.section.half_width })
     }

@@ -1,7 +1,7 @@
 //! The cartoon: a smooth backbone curve through each polymer chain's trace atoms (CA; P for
 //! nucleic acids). Coil, turns and nucleic acids are a round tube of ray-cast spheres joined by
 //! cylinders; helices and strands are flat ribbons of ray-cast elliptic capsules
-//! ([`RibbonSection`], shaders/ribbon.wgsl), each strand ending in an arrow head. Every
+//! ([`crate::primitive::ribbon::RibbonSection`], the ribbon kind), each strand ending in an arrow head. Every
 //! depth-of-field pass draws both exactly as it draws atoms and bonds. Plain Rust.
 //!
 //! Two stages: [`Trace`] (per structure and style: which atoms the curve runs through, in runs

@@ -1,4 +1,5 @@
 use super::*;
+use crate::primitive::ribbon::RibbonSection;
 use crate::structure::{Element, SecondaryStructure, ShortName, Structure, StructureBuilder};
 use glam::Vec3;
 

@@ -2,11 +2,6 @@
 // ray-sphere intersection. View space throughout: the eye at the origin, looking down -z.
 #define_import_path molfocus::sphere
 
-// Corner (-1 or 1, -1 or 1) of the quad for vertex 0..3 of a triangle strip.
-fn quad_corner(vertex_index: u32) -> vec2<f32> {
-    return vec2<f32>(f32(vertex_index & 1u), f32((vertex_index >> 1u) & 1u)) * 2.0 - 1.0;
-}
-
 // A view-space vertex of the quad that bounds the exact perspective silhouette of a sphere of
 // radius `radius` at `centre`. The quad lies in the plane through the centre perpendicular to
 // the eye-centre axis; the tangent cone from the eye (half-angle asin(radius / L), L the
@@ -22,16 +17,23 @@ fn sphere_quad_vertex(centre: vec3<f32>, radius: f32, corner: vec2<f32>) -> vec3
     return centre + (corner.x * u + corner.y * v) * half_size;
 }
 
-// Closest approach of the ray t * dir (|dir| = 1) to a point: (t there, distance there).
-// Computing the distance from the perpendicular offset rather than from b^2 - c keeps
-// precision for small spheres far from the eye.
-fn ray_closest_approach(dir: vec3<f32>, centre: vec3<f32>) -> vec2<f32> {
-    let t = dot(dir, centre);
-    return vec2<f32>(t, length(dir * t - centre));
-}
-
 // Ray parameter where the ray enters the sphere, given its closest approach `approach`
 // (from ray_closest_approach) with approach.y <= radius.
 fn sphere_entry(approach: vec2<f32>, radius: f32) -> f32 {
     return approach.x - sqrt(max(radius * radius - approach.y * approach.y, 0.0));
+}
+
+// The view depth where the ray origin + s dir enters the sphere, for a ray whose point at
+// s = 1 lies at view depth `focus_distance` (a lens sample's, towards its focal-plane point),
+// or a huge depth when it misses.
+fn ray_entry_depth(origin: vec3<f32>, dir: vec3<f32>, sphere: vec4<f32>, focus_distance: f32) -> f32 {
+    let oc = sphere.xyz - origin;
+    let dd = dot(dir, dir);
+    let b = dot(dir, oc);
+    let across = cross(oc, dir);
+    let h = sphere.w * sphere.w * dd - dot(across, across);
+    if h < 0.0 {
+        return 3.0e38;
+    }
+    return (b - sqrt(h)) / dd * focus_distance;
 }

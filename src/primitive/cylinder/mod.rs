@@ -1,0 +1,35 @@
+//! The cylinder kind: bonds and the cartoon's tube, ray-cast cylinders between two spheres
+//! (`cylinder.wgsl`, its passes' hooks `cylinder_kind.wgsl`, what it shares with the ribbon
+//! `../segment.wgsl`).
+
+mod hit;
+
+pub use hit::cylinder_hit;
+
+use super::KindInfo;
+use bevy::asset::uuid_handle;
+
+/// Its registration.
+pub const KIND: KindInfo = KindInfo {
+    name: "cylinder",
+    libraries: &[
+        (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a09"), "cylinder.wgsl", include_str!("cylinder.wgsl")),
+        (
+            uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a12"),
+            "cylinder_kind.wgsl",
+            include_str!("cylinder_kind.wgsl"),
+        ),
+    ],
+    defs: &["SEGMENTS"],
+    occludes: false,
+};
+
+/// A cylinder as a representation draws it (a bond, a piece of the cartoon's tube): the two
+/// spheres it joins (by index: atoms, or the cartoon's nodes after them) and its radius, Å.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DrawnBond {
+    /// Its two spheres.
+    pub atoms: [u32; 2],
+    /// Its radius, Å.
+    pub radius: f32,
+}

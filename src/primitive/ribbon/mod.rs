@@ -1,0 +1,35 @@
+//! The ribbon kind: the cartoon's helices, strands and arrow heads, ray-cast flattened rounded
+//! cones between two of the cartoon's nodes (`ribbon.wgsl`, its passes' hooks
+//! `ribbon_kind.wgsl`, what it shares with the cylinder `../segment.wgsl`).
+
+mod hit;
+mod section;
+
+pub use hit::ribbon_hit;
+pub use section::RibbonSection;
+
+use super::KindInfo;
+use bevy::asset::uuid_handle;
+
+/// Its registration.
+pub const KIND: KindInfo = KindInfo {
+    name: "ribbon",
+    libraries: &[
+        (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a0b"), "ribbon.wgsl", include_str!("ribbon.wgsl")),
+        (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a13"), "ribbon_kind.wgsl", include_str!("ribbon_kind.wgsl")),
+    ],
+    defs: &["SEGMENTS"],
+    occludes: false,
+};
+
+/// A ribbon segment as the cartoon builds it: its two nodes (primitives of the sphere kind, by
+/// index), its radius (half its width, Å) and its section.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RibbonSegment {
+    /// Its nodes' spheres.
+    pub nodes: [u32; 2],
+    /// Half its width, Å (its nodes' spheres give it at each end).
+    pub radius: f32,
+    /// Its section.
+    pub section: RibbonSection,
+}
