@@ -24,3 +24,27 @@ pub fn cylinder_hit(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, radius: f32) -> O
     let along = (dir * t - a).dot(axis);
     (t > 0.0 && (0.0..=length).contains(&along)).then_some((t, along / length))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ray_meets_a_bond_on_its_side_and_not_past_its_ends() {
+        // A bond along x at depth 10, radius 0.5; rays from the origin.
+        let (a, b) = (Vec3::new(-1.0, 0.0, -10.0), Vec3::new(3.0, 0.0, -10.0));
+        let (t, along) = cylinder_hit(Vec3::ZERO, Vec3::NEG_Z, a, b, 0.5).unwrap();
+        assert!((t - 9.5).abs() < 1e-5 && (along - 0.25).abs() < 1e-6, "{t} {along}");
+        // Tilted rays: the entry lies on the surface, 0.5 from the axis.
+        for dir in [Vec3::new(0.2, 0.03, -1.0), Vec3::new(-0.05, -0.04, -1.0)] {
+            let dir = dir.normalize();
+            let (t, along) = cylinder_hit(Vec3::ZERO, dir, a, b, 0.5).unwrap();
+            let p = dir * t;
+            let on_axis = a + (b - a) * along;
+            assert!(((p - on_axis).length() - 0.5).abs() < 1e-4 && (p - on_axis).dot(b - a).abs() < 1e-4);
+        }
+        assert!(cylinder_hit(Vec3::ZERO, Vec3::new(0.5, 0.0, -1.0).normalize(), a, b, 0.5).is_none(), "past b");
+        assert!(cylinder_hit(Vec3::ZERO, Vec3::new(0.0, 0.07, -1.0).normalize(), a, b, 0.5).is_none(), "above it");
+        assert!(cylinder_hit(Vec3::ZERO, Vec3::Z, a, b, 0.5).is_none(), "behind the eye");
+    }
+}

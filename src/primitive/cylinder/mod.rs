@@ -1,6 +1,7 @@
 //! The cylinder kind: bonds and the cartoon's tube, ray-cast cylinders between two spheres
 //! (`cylinder.wgsl`, its passes' hooks `cylinder_kind.wgsl`, what it shares with the ribbon
-//! `../segment.wgsl`).
+//! `../segment.wgsl`). A cylinder is shaded by the occlusion of its two spheres, half each, and
+//! occludes nothing itself.
 
 mod hit;
 

@@ -1,6 +1,8 @@
 //! The ribbon kind: the cartoon's helices, strands and arrow heads, ray-cast flattened rounded
 //! cones between two of the cartoon's nodes (`ribbon.wgsl`, its passes' hooks
-//! `ribbon_kind.wgsl`, what it shares with the cylinder `../segment.wgsl`).
+//! `ribbon_kind.wgsl`, what it shares with the cylinder `../segment.wgsl`). A ribbon segment is
+//! shaded by its nodes' occlusion, each node standing for the ribbon's bulk there in ambient
+//! occlusion (`CartoonNode::occluding_sphere`).
 
 mod hit;
 mod section;

@@ -1,5 +1,6 @@
 //! The sphere kind: atoms and the cartoon's nodes, ray-cast sphere impostors
-//! (`sphere.wgsl`, its passes' hooks `sphere_kind.wgsl`).
+//! (`sphere.wgsl`, its passes' hooks `sphere_kind.wgsl`). Ambient occlusion takes the spheres
+//! as its occluders and receivers (`occlusion`); lens-mask's occluders draw them.
 
 use super::KindInfo;
 use bevy::asset::uuid_handle;
@@ -19,3 +20,18 @@ pub const KIND: KindInfo = KindInfo {
 pub type GpuSphere = bevy::math::Vec4;
 
 const _: () = assert!(size_of::<GpuSphere>() == 16);
+
+/// Where the ray (origin, unit direction) enters the sphere in front of its origin (from
+/// inside, where it leaves it): the distance along the ray. A hidden sphere (radius 0) is not
+/// there to meet.
+pub fn sphere_hit(origin: glam::Vec3, dir: glam::Vec3, centre: glam::Vec3, radius: f32) -> Option<f32> {
+    let oc = centre - origin;
+    let t = oc.dot(dir);
+    let closest2 = oc.length_squared() - t * t;
+    let half = (radius * radius - closest2).sqrt();
+    (radius > 0.0 && closest2 <= radius * radius && t + half > 0.0).then_some(if t - half > 0.0 {
+        t - half
+    } else {
+        t + half
+    })
+}

@@ -1,17 +1,16 @@
-//! The passes that draw straight into the view: the sharp impostor pass (no depth of field,
-//! and the image Bevy's baseline blurs) and the two passes of coverage depth of field
-//! (docs/method.md "The shell and its opacity"), in Bevy's `Core3d` schedule right after the
-//! opaque mesh pass and sharing its colour and depth attachments. The fragment shaders ray-cast
-//! the spheres and write exact depth, so atoms and Bevy meshes occlude each other correctly.
-//! Shells blurred past a few pixels are drawn at a coarser resolution ([`coarse`]).
+//! The two passes of coverage depth of field (docs/method.md "The shell and its opacity"),
+//! straight into the view in Bevy's `Core3d` schedule right after the opaque mesh pass and
+//! sharing its colour and depth attachments. The fragment shaders ray-cast the primitives and
+//! write exact depth, so primitives and Bevy meshes occlude each other correctly. Shells
+//! blurred past a few pixels are drawn at a coarser resolution ([`coarse`]).
 
 pub mod coarse;
 
 use crate::optics::DofMode;
 use crate::primitive::{Kind, KindSet};
 use crate::render::dof::DepthOfFieldSettings;
-use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::draw_order::DrawOrders;
+use crate::render::draw::passes::{begin_pass, draw_atoms, view_pass};
 use crate::render::draw::pipeline::{
     OpaquePipelines, PrimitivePass, PrimitivePipeline, PrimitivePipelineKey, ShellShading,
 };
@@ -20,7 +19,6 @@ use crate::render::draw::views::{AtomDraw, AtomView, AtomViewSystems, PrimitiveV
 use crate::render::gpu_types::{GpuViewParams, Shading};
 use crate::render::view::{MoleculeView, remove_with};
 use bevy::asset::embedded_asset;
-use bevy::camera::Viewport;
 use bevy::core_pipeline::Core3d;
 use bevy::core_pipeline::core_3d::{main_opaque_pass_3d, main_transparent_pass_3d};
 use bevy::prelude::*;
@@ -32,7 +30,7 @@ use bevy::render::view::{ExtractedView, Msaa, ViewDepthTexture, ViewTarget};
 use bevy::render::{Render, RenderApp, RenderSystems};
 use coarse::{CoarseMaking, CoarseShells, CoarseTarget, MIDDLE, ShellLayers};
 
-/// The sharp and coverage passes.
+/// The coverage passes.
 pub struct CoveragePlugin;
 
 /// Where the primitive pipeline finds the coverage passes' shader.
@@ -43,41 +41,33 @@ impl Plugin for CoveragePlugin {
         embedded_asset!(app, "coverage.wgsl");
         app.add_plugins(coarse::CoarsePlugin);
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else { return };
-        render_app.world_mut().add_observer(remove_with::<MoleculeView, SharpPasses>);
+        render_app.world_mut().add_observer(remove_with::<MoleculeView, CoveragePasses>);
         render_app
             .add_systems(
                 Render,
                 (
-                    prepare_sharp_passes.in_set(RenderSystems::PrepareResources),
+                    prepare_coverage_passes.in_set(RenderSystems::PrepareResources),
                     prepare_coarse_shells.in_set(AtomViewSystems::AddCameras),
                 ),
             )
-            .add_systems(Core3d, atom_pass.after(main_opaque_pass_3d).before(main_transparent_pass_3d));
+            .add_systems(Core3d, coverage_pass.after(main_opaque_pass_3d).before(main_transparent_pass_3d));
     }
 }
 
-/// The sharp pass, or the coverage core and shell passes, of a view this frame (views in the
-/// reference or lens-mask modes have their own passes). Each opaque pass draws the atoms, then
-/// the bonds where there are bonds; the shells of both come in one sorted draw.
+/// The coverage core and shell passes of a view in the coverage mode. The cores draw each
+/// kind's range with its own pipeline; the shells of every kind come in one sorted draw.
 #[derive(Component)]
-pub enum SharpPasses {
-    /// One opaque pass of sharp spheres (and cylinders).
-    Sharp(OpaquePipelines),
-    /// The coverage method: opaque cores, then translucent shells blended back to front.
-    Coverage {
-        /// The cores' pipelines.
-        core: OpaquePipelines,
-        /// The shells' pipeline.
-        shell: CachedRenderPipelineId,
-        /// The cores' and the shells' pipelines into a coarse layer (one sample a pixel).
-        coarse: (OpaquePipelines, CachedRenderPipelineId),
-    },
+pub struct CoveragePasses {
+    /// The cores' pipelines.
+    core: OpaquePipelines,
+    /// The shells' pipeline.
+    shell: CachedRenderPipelineId,
+    /// The cores' and the shells' pipelines into a coarse layer (one sample a pixel).
+    coarse: (OpaquePipelines, CachedRenderPipelineId),
 }
 
-/// Decides the passes of each view that draws straight into its target: sharp (no depth of
-/// field, or Bevy's blur of the sharp image) or coverage (cores and shells); the reference and
-/// lens-mask draw their own.
-pub fn prepare_sharp_passes(
+/// Gives each view in the coverage mode its passes' pipelines, and takes them off the others.
+pub fn prepare_coverage_passes(
     mut commands: Commands,
     views: Query<(Entity, &ViewTarget, &Msaa, &MoleculeView, Option<&DepthOfFieldSettings>)>,
     pipeline: Res<PrimitivePipeline>,
@@ -88,41 +78,32 @@ pub fn prepare_sharp_passes(
     let occluded = atoms.as_ref().is_some_and(|a| a.occluded);
     let kinds = atoms.map_or(KindSet::only(Kind::Sphere), |a| a.kinds());
     for (entity, target, msaa, settings, dof) in &views {
+        if dof.is_none_or(|d| d.mode != DofMode::Coverage) {
+            commands.entity(entity).remove::<CoveragePasses>();
+            continue;
+        }
         let key = |variant| PrimitivePipelineKey {
             format: target.main_texture_format(),
             samples: msaa.samples(),
             variant,
             kinds,
         };
-        let mut opaque =
-            |variant| OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, key(variant));
-        let mut view = commands.entity(entity);
-        match dof.map(|d| d.mode) {
-            Some(DofMode::Reference | DofMode::LensMask) => {
-                view.remove::<SharpPasses>();
-            }
-            Some(DofMode::Coverage) => {
-                let outlined = settings.outline.is_some();
-                let shading = match (settings.shading, occluded) {
-                    (Shading::Lit, _) => ShellShading::LitAveraged,
-                    (Shading::Flat, true) => ShellShading::FlatAveraged,
-                    (Shading::Flat, false) => ShellShading::Uniform,
-                };
-                let (core_key, shell_key) =
-                    (key(PrimitivePass::CoverageCore), key(PrimitivePass::CoverageShell { shading, outlined }));
-                let core = OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, core_key);
-                let shell = pipelines.specialize(&pipeline_cache, &pipeline, shell_key);
-                let coarse_core = PrimitivePipelineKey { samples: 1, ..core_key };
-                let coarse = (
-                    OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, coarse_core),
-                    pipelines.specialize(&pipeline_cache, &pipeline, PrimitivePipelineKey { samples: 1, ..shell_key }),
-                );
-                view.insert(SharpPasses::Coverage { core, shell, coarse });
-            }
-            _ => {
-                view.insert(SharpPasses::Sharp(opaque(PrimitivePass::Sharp)));
-            }
-        }
+        let outlined = settings.outline.is_some();
+        let shading = match (settings.shading, occluded) {
+            (Shading::Lit, _) => ShellShading::LitAveraged,
+            (Shading::Flat, true) => ShellShading::FlatAveraged,
+            (Shading::Flat, false) => ShellShading::Uniform,
+        };
+        let (core_key, shell_key) =
+            (key(PrimitivePass::CoverageCore), key(PrimitivePass::CoverageShell { shading, outlined }));
+        let core = OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, core_key);
+        let shell = pipelines.specialize(&pipeline_cache, &pipeline, shell_key);
+        let coarse_core = PrimitivePipelineKey { samples: 1, ..core_key };
+        let coarse = (
+            OpaquePipelines::specialize(&mut pipelines, &pipeline_cache, &pipeline, coarse_core),
+            pipelines.specialize(&pipeline_cache, &pipeline, PrimitivePipelineKey { samples: 1, ..shell_key }),
+        );
+        commands.entity(entity).insert(CoveragePasses { core, shell, coarse });
     }
 }
 
@@ -161,141 +142,83 @@ pub fn prepare_coarse_shells(
     }
 }
 
-/// The sharp pass, or the coverage core and shell passes, straight into the view; coverage's
-/// coarse shells into their layer, laid on before the fine shells (the far ones) and after
-/// them (the near ones).
-pub fn atom_pass(
-    view: ViewQuery<(&ViewTarget, &ViewDepthTexture, &AtomView, &SharpPasses, &ExtractedCamera, Option<&CoarseShells>)>,
+/// The coverage core and shell passes straight into the view; the coarse shells into their
+/// layer, laid on before the fine shells (the far ones) and after them (the near ones).
+pub fn coverage_pass(
+    view: ViewQuery<(
+        &ViewTarget,
+        &ViewDepthTexture,
+        &AtomView,
+        &CoveragePasses,
+        &ExtractedCamera,
+        Option<&CoarseShells>,
+    )>,
     orders: Res<DrawOrders>,
     draw: AtomDraw,
     mut ctx: RenderContext,
 ) {
     let view_entity = view.entity();
-    let (target, depth, atom_view, passes, camera, coarse) = view.into_inner();
+    let (target, depth, atom_view, CoveragePasses { core, shell, coarse: (coarse_core, coarse_shell) }, camera, coarse) =
+        view.into_inner();
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
-    // The opaque draws: atoms, then bonds, then their halos.
+    // The cores: each kind's range, then their halos'.
     let outlined = atom_view.primitives > atoms.primitive_count();
     let opaque =
         |p: &OpaquePipelines| Some(p.draws(pipeline_cache, atoms, outlined)?.map(|d| d.map(|(p, n)| (p, n, None))));
     let pipeline = |id: CachedRenderPipelineId| pipeline_cache.get_render_pipeline(id);
     let viewport = camera.viewport.as_ref();
     // Every pipeline of a view ready, or nothing is drawn.
-    match passes {
-        SharpPasses::Sharp(p) => {
-            let Some(opaque_draws) = opaque(p) else { return };
-            if atoms.primitive_count() > 0 {
-                let bound = (view_bind_group, atom_view.uniform_offset, atoms);
-                draw_atoms(&mut view_pass(&mut ctx, target, depth, "atom_pass"), viewport, bound, &opaque_draws);
-            }
+    let shells = atom_view.primitives;
+    let (Some(core_draws), Some(shell), Some(order)) =
+        (opaque(core), pipeline(*shell), orders.for_view(view_entity, shells))
+    else {
+        return;
+    };
+    let Some(c) = coarse else {
+        if atoms.primitive_count() > 0 {
+            let bound = (view_bind_group, atom_view.uniform_offset, atoms);
+            let mut pass = view_pass(&mut ctx, target, depth, "coverage_pass");
+            draw_atoms(&mut pass, viewport, bound, &core_draws);
+            draw_atoms(&mut pass, None, bound, &[Some((shell, 0..shells, Some(order)))]);
         }
-        SharpPasses::Coverage { core, shell, coarse: (coarse_core, coarse_shell) } => {
-            let shells = atom_view.primitives;
-            let (Some(core_draws), Some(shell), Some(order)) =
-                (opaque(core), pipeline(*shell), orders.for_view(view_entity, shells))
-            else {
-                return;
-            };
-            let Some(c) = coarse else {
-                if atoms.primitive_count() > 0 {
-                    let bound = (view_bind_group, atom_view.uniform_offset, atoms);
-                    let mut pass = view_pass(&mut ctx, target, depth, "atom_pass");
-                    draw_atoms(&mut pass, viewport, bound, &core_draws);
-                    draw_atoms(&mut pass, None, bound, &[Some((shell, 0..shells, Some(order)))]);
-                }
-                draw.drawn(view_entity, atoms.primitive_count());
-                return;
-            };
-            let (Some(coarse_cores), Some(coarse_shell), Some(behind), Some(over)) =
-                (opaque(coarse_core), pipeline(*coarse_shell), pipeline(c.behind), pipeline(c.over))
-            else {
-                return;
-            };
-            if atoms.primitive_count() > 0 {
-                let bound = |run: usize| (view_bind_group, c.offsets[run], atoms);
-                let runs = &c.layers.runs;
-                // A coarse run: its cores and shells into its layer, cleared.
-                let draw_coarse = |ctx: &mut RenderContext, k: usize, target: &CoarseTarget| {
-                    let mut pass = coarse_pass(ctx, target);
-                    draw_atoms(&mut pass, None, bound(k), &coarse_cores);
-                    draw_atoms(&mut pass, None, bound(k), &[Some((coarse_shell, runs[k].clone(), Some(order)))]);
-                };
-                // Every coarse layer into its target; then in the view's one pass the middle's
-                // cores, the far layers laid behind them (farthest first), the middle's shells
-                // and the near layers laid over all (nearest last).
-                let layers = || c.targets.iter().enumerate().filter_map(|(k, t)| Some((k, t.as_ref()?)));
-                for (k, coarse_target) in layers() {
-                    draw_coarse(&mut ctx, k, coarse_target);
-                }
-                let mut pass = view_pass(&mut ctx, target, depth, "atom_pass");
-                draw_atoms(&mut pass, viewport, bound(MIDDLE), &core_draws);
-                // The composite's layout has the shells' three groups before its own.
-                pass.set_bind_group(2, order, &[]);
-                for (_, coarse_target) in layers().filter(|(k, _)| *k < MIDDLE) {
-                    lay_coarse(&mut pass, behind, coarse_target);
-                }
-                draw_atoms(&mut pass, None, bound(MIDDLE), &[Some((shell, runs[MIDDLE].clone(), Some(order)))]);
-                for (_, coarse_target) in layers().filter(|(k, _)| *k > MIDDLE) {
-                    lay_coarse(&mut pass, over, coarse_target);
-                }
-            }
+        draw.drawn(view_entity, atoms.primitive_count());
+        return;
+    };
+    let (Some(coarse_cores), Some(coarse_shell), Some(behind), Some(over)) =
+        (opaque(coarse_core), pipeline(*coarse_shell), pipeline(c.behind), pipeline(c.over))
+    else {
+        return;
+    };
+    if atoms.primitive_count() > 0 {
+        let bound = |run: usize| (view_bind_group, c.offsets[run], atoms);
+        let runs = &c.layers.runs;
+        // A coarse run: its cores and shells into its layer, cleared.
+        let draw_coarse = |ctx: &mut RenderContext, k: usize, target: &CoarseTarget| {
+            let mut pass = coarse_pass(ctx, target);
+            draw_atoms(&mut pass, None, bound(k), &coarse_cores);
+            draw_atoms(&mut pass, None, bound(k), &[Some((coarse_shell, runs[k].clone(), Some(order)))]);
+        };
+        // Every coarse layer into its target; then in the view's one pass the middle's
+        // cores, the far layers laid behind them (farthest first), the middle's shells
+        // and the near layers laid over all (nearest last).
+        let layers = || c.targets.iter().enumerate().filter_map(|(k, t)| Some((k, t.as_ref()?)));
+        for (k, coarse_target) in layers() {
+            draw_coarse(&mut ctx, k, coarse_target);
+        }
+        let mut pass = view_pass(&mut ctx, target, depth, "coverage_pass");
+        draw_atoms(&mut pass, viewport, bound(MIDDLE), &core_draws);
+        // The composite's layout has the shells' three groups before its own.
+        pass.set_bind_group(2, order, &[]);
+        for (_, coarse_target) in layers().filter(|(k, _)| *k < MIDDLE) {
+            lay_coarse(&mut pass, behind, coarse_target);
+        }
+        draw_atoms(&mut pass, None, bound(MIDDLE), &[Some((shell, runs[MIDDLE].clone(), Some(order)))]);
+        for (_, coarse_target) in layers().filter(|(k, _)| *k > MIDDLE) {
+            lay_coarse(&mut pass, over, coarse_target);
         }
     }
     draw.drawn(view_entity, atoms.primitive_count());
-}
-
-/// One draw of the primitive pipelines: (pipeline, instances, bind group 2).
-type AtomDrawCall<'a> = Option<(&'a RenderPipeline, std::ops::Range<u32>, Option<&'a BindGroup>)>;
-
-/// What every atom draw binds: the views' cameras with this view's offset (group 0) and the
-/// atoms (group 1).
-type Bound<'a> = (&'a BindGroup, u32, &'a GpuPrimitives);
-
-/// A pass into the view's colour and depth.
-fn view_pass<'a>(
-    ctx: &'a mut RenderContext,
-    target: &ViewTarget,
-    depth: &ViewDepthTexture,
-    label: &'static str,
-) -> TrackedRenderPass<'a> {
-    begin_pass(ctx, label, target.get_color_attachment(), depth.get_attachment(StoreOp::Store))
-}
-
-fn begin_pass<'a>(
-    ctx: &'a mut RenderContext,
-    label: &'static str,
-    color: RenderPassColorAttachment,
-    depth: RenderPassDepthStencilAttachment,
-) -> TrackedRenderPass<'a> {
-    ctx.begin_tracked_render_pass(RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[Some(color)],
-        depth_stencil_attachment: Some(depth),
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    })
-}
-
-fn draw_atoms<'a>(
-    pass: &mut TrackedRenderPass<'a>,
-    viewport: Option<&Viewport>,
-    bound: Bound<'a>,
-    draws: &[AtomDrawCall<'a>],
-) {
-    let (view_bind_group, offset, atoms) = bound;
-    if let Some(viewport) = viewport {
-        pass.set_camera_viewport(viewport);
-    }
-    pass.set_bind_group(0, view_bind_group, &[offset]);
-    pass.set_bind_group(1, &atoms.bind_group, &[]);
-    for (pipeline, instances, order) in draws.iter().flatten() {
-        pass.set_render_pipeline(pipeline);
-        if let Some(order) = order {
-            pass.set_bind_group(2, order, &[]);
-        }
-        pass.draw(0..QUAD_VERTICES, instances.clone());
-    }
 }
 
 /// A pass into the coarse layer, cleared (the whole layer is the view's viewport).

@@ -5,6 +5,7 @@
 
 pub mod depth_order;
 pub mod draw_order;
+pub mod passes;
 pub mod pipeline;
 pub mod primitives;
 pub mod views;
