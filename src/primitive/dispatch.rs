@@ -1,13 +1,13 @@
 //! `molfocus::kinds`: the WGSL through which every pass reaches the primitives, written from
-//! the registry ([`super::Kind`]) and the list of hooks below, which every kind's module
-//! (`molfocus::<name>_kind`) defines. Each hook here calls the hook of the entry's kind: a
+//! the registry ([`super::Kind`]) and the list of hooks below, which every kind answers where
+//! its registration says ([`super::KindHooks`]). Each hook here calls the hook of the entry's kind: a
 //! pipeline's shader defs ([`super::KindSet::defs`]) keep the kinds it draws, and the last of
 //! them is called without a test, so that a pipeline of one kind (the per-kind draws of the
 //! opaque passes, whose instance indices carry no kind) pays no dispatch at all. Types a kind
 //! defines for itself (`Shape`, `Look`, `LensTest`) are carried as a struct with one field per
 //! kind.
 
-use super::{Kind, Library};
+use super::{Kind, KindHooks, Library};
 use bevy::asset::uuid_handle;
 use bevy::shader::Shader;
 use std::fmt::Write;
@@ -72,18 +72,20 @@ const KIND_TYPES: [&str; 3] = ["Shape", "Look", "LensTest"];
 pub fn source() -> String {
     let mut s = String::new();
     let kinds = Kind::ALL.map(|k| (k, k.info().name, k.def()));
+    let hooks = |k: Kind| &k.info().hooks;
     // Writing to a String cannot fail.
     let _ = writeln!(s, "// Written by src/primitive/dispatch.rs from the kinds it registers.");
     let _ = writeln!(s, "#define_import_path molfocus::kinds\n");
     let _ =
         writeln!(s, "#import molfocus::primitives::{{ImpostorVertex, ShadedFragment, entry_kind, entry_primitive}}");
-    for (_, name, def) in &kinds {
-        let _ = writeln!(s, "#ifdef {def}\n#import molfocus::{name}_kind\n#endif");
+    for (kind, _, def) in &kinds {
+        let _ = writeln!(s, "#ifdef {def}\n#import {}\n#endif", hooks(*kind).module);
     }
     for ty in KIND_TYPES {
         let _ = writeln!(s, "\nstruct {ty} {{");
-        for (_, name, def) in &kinds {
-            let _ = writeln!(s, "#ifdef {def}\n    {name}: molfocus::{name}_kind::{ty},\n#endif");
+        for (kind, name, def) in &kinds {
+            let KindHooks { module, types, .. } = hooks(*kind);
+            let _ = writeln!(s, "#ifdef {def}\n    {name}: {module}::{types}{ty},\n#endif");
         }
         let _ = writeln!(s, "}}");
     }
@@ -99,13 +101,16 @@ pub fn source() -> String {
                 .iter()
                 .map(|(p, t)| if KIND_TYPES.contains(t) { format!(", {p}.{name}") } else { format!(", {p}") })
                 .collect();
-            let call = format!("molfocus::{name}_kind::{hook}({first_arg}{args})");
+            let KindHooks { module, prefix, constants, .. } = hooks(*kind);
+            let id = *kind as u32;
+            let constants: String =
+                constants.iter().map(|c| format!(", {}", c.replace("ID", &format!("{id}u")))).collect();
+            let call = format!("{module}::{prefix}{hook}({first_arg}{args}{constants})");
             let body = if KIND_TYPES.contains(returns) {
                 format!("var out: {returns};\n        out.{name} = {call};\n        return out;")
             } else {
                 format!("return {call};")
             };
-            let id = *kind as u32;
             let _ = writeln!(
                 s,
                 "#ifdef {def}\n#if LAST_KIND == {id}\n    {}\n#else\n    if entry_kind({key_entry}) == {id}u {{\n        {body}\n    }}\n#endif\n#endif",
@@ -135,8 +140,8 @@ mod tests {
         let source = super::source();
         for super::Hook(hook, ..) in super::HOOKS {
             for kind in super::Kind::ALL {
-                let name = kind.info().name;
-                assert!(source.contains(&format!("{name}_kind::{hook}(")), "{name} {hook}");
+                let super::KindHooks { module, prefix, .. } = &kind.info().hooks;
+                assert!(source.contains(&format!("{module}::{prefix}{hook}(")), "{} {hook}", kind.info().name);
             }
         }
     }

@@ -1,8 +1,8 @@
 //! What is drawn: the kinds of primitive every pass draws, each one folder holding all there is
 //! to it (its GPU record, its WGSL ray cast and the passes' hooks, its ray hit for picking):
 //! [`sphere`] (atoms, the cartoon's nodes), [`cylinder`] (bonds, the cartoon's tube) and
-//! [`ribbon`] (the cartoon's helices, strands and arrow heads), the two segments sharing
-//! `segment.wgsl`. [`Kind`] registers them; the primitive buffer holds them kind after kind
+//! [`ribbon`] (the cartoon's helices, strands and arrow heads), the two segments sharing their
+//! hooks (`segment.wgsl`) and their record ([`segment`]). [`Kind`] registers them; the primitive buffer holds them kind after kind
 //! ([`PrimitiveLayout`]), the passes draw a kind's range with its own pipeline or the sorted
 //! entries of every kind with one, and reach a kind's WGSL only through `molfocus::kinds`,
 //! which [`dispatch`] writes from the registry: no pass names a kind. docs/architecture.md
@@ -26,17 +26,34 @@ pub const SEGMENT_LIBRARY: Library =
 
 /// A kind's registration: what the registry, the dispatch and the pipelines read of it.
 pub struct KindInfo {
-    /// Its word: the WGSL module `molfocus::<name>_kind` holds its hooks, the shader def
-    /// `KIND_<NAME>` says a pipeline draws it, `KIND_<NAME>_ID` is its id.
+    /// Its word: the shader def `KIND_<NAME>` says a pipeline draws it, `KIND_<NAME>_ID` is
+    /// its id.
     pub name: &'static str,
-    /// Its WGSL libraries, each after those it imports (its hooks last).
+    /// Its WGSL libraries, each after those it imports.
     pub libraries: &'static [Library],
+    /// Where its answers to the passes' hooks are ([`dispatch`]).
+    pub hooks: KindHooks,
     /// Shader defs a pipeline that draws it needs besides its own (the vertex fields it shares
     /// with other kinds).
     pub defs: &'static [&'static str],
     /// Whether lens-mask's occluders draw it: its inscribed sphere is entered by every lens
     /// sample's ray where the whole lens sees it.
     pub occludes: bool,
+}
+
+/// Where a kind's hooks are: hook `h` is `<module>::<prefix>h`, taking the hook's arguments and
+/// then `constants` (`ID` stands for the kind's id), and its own type `T` is
+/// `<module>::<types>T`. A kind has a module of its own (the sphere's `molfocus::sphere_kind`);
+/// kinds of one family share one and are told apart by the constants (the segments').
+pub struct KindHooks {
+    /// The WGSL module.
+    pub module: &'static str,
+    /// The prefix of the hooks' names.
+    pub prefix: &'static str,
+    /// The prefix of its types' names.
+    pub types: &'static str,
+    /// The constant arguments after each hook's own.
+    pub constants: &'static [&'static str],
 }
 
 /// The registered kinds, in the primitive buffer's order; the discriminant is the id the

@@ -4,11 +4,11 @@
 // the cartoon's nodes) through a trajectory with nothing re-uploaded but the spheres. A
 // cylinder is drawn in two halves, each in its sphere's colour and occlusion; its flat ends lie
 // inside the spheres (licorice draws the atoms at the bond radius: the spheres are its round
-// caps). A ribbon segment has a section (molfocus::ribbon) and ends of its own. Each pass's hook
-// here takes the kind (`kind`, its id; `ribbon`, whether it is the ribbon): the kinds'
-// modules (molfocus::kinds::cylinder, molfocus::kinds::ribbon) pass constants, so that each
-// compiles to its own shape's code (lavapipe runs every side of a branch), and the ribbon's
-// maths is compiled in only where a pipeline draws ribbons (KIND_RIBBON).
+// caps). A ribbon segment has a section (molfocus::ribbon) and ends of its own. Both kinds' hooks
+// (the `segment_` functions, src/primitive/dispatch.rs) are these, each taking the kind
+// (`kind`, its id; `ribbon`, whether it is the ribbon) as constants from molfocus::kinds, so
+// that each compiles to its own shape's code (lavapipe runs every side of a branch), and the
+// ribbon's maths is compiled in only where a pipeline draws ribbons (KIND_RIBBON).
 #define_import_path molfocus::segment
 
 #import molfocus::primitives::{view, primitives, ImpostorVertex, ShadedFragment, kind_entry, view_sphere, view_occlusion, sphere_albedo, culled_vertex, quad_vertex, quad_corner, clip_depth, is_halo, own_primitive, halo_radius, halo_alpha, sphere_depth_bias, biased_clip_depth, in_depth_range, lens_disc_box}
@@ -122,7 +122,7 @@ fn segment_order_depth(v: SegmentView) -> f32 {
 
 // A segment as the ray tests take it: its first sphere's centre, unit axis, length, radius and
 // section (view space).
-struct SegmentShape {
+struct SegmentGeometry {
     a: vec3<f32>,
     axis: vec3<f32>,
     length: f32,
@@ -132,32 +132,32 @@ struct SegmentShape {
     bends: array<vec3<f32>, 2>,
 }
 
-fn segment_shape(v: SegmentView) -> SegmentShape {
+fn segment_geometry(v: SegmentView) -> SegmentGeometry {
     let axis = segment_axis(v);
-    return SegmentShape(v.a.xyz, axis.xyz, axis.w, v.radius, v.ribbon, v.radii, v.bends);
+    return SegmentGeometry(v.a.xyz, axis.xyz, axis.w, v.radius, v.ribbon, v.radii, v.bends);
 }
 
 // The shape of a segment's vertex: a ribbon's half-widths come as fractions of its radius.
-fn fragment_shape(in: ImpostorVertex, ribbon: bool) -> SegmentShape {
+fn fragment_geometry(in: ImpostorVertex, ribbon: bool) -> SegmentGeometry {
 #ifdef KIND_RIBBON
     if ribbon {
         let radii = unpack2x16unorm(in.ribbon_section.y) * in.sphere.w;
-        return SegmentShape(in.sphere.xyz, in.segment_axis.xyz, in.segment_axis.w, in.sphere.w, in.ribbon_section.x, radii, unpack_bends(in.ribbon_bends));
+        return SegmentGeometry(in.sphere.xyz, in.segment_axis.xyz, in.segment_axis.w, in.sphere.w, in.ribbon_section.x, radii, unpack_bends(in.ribbon_bends));
     }
 #endif
     let none = array<vec3<f32>, 2>(vec3<f32>(0.0), vec3<f32>(0.0));
-    return SegmentShape(in.sphere.xyz, in.segment_axis.xyz, in.segment_axis.w, in.sphere.w, 0u, vec2<f32>(in.sphere.w), none);
+    return SegmentGeometry(in.sphere.xyz, in.segment_axis.xyz, in.segment_axis.w, in.sphere.w, 0u, vec2<f32>(in.sphere.w), none);
 }
 
 #ifdef KIND_RIBBON
-fn shape_ribbon(s: SegmentShape) -> Ribbon {
+fn shape_ribbon(s: SegmentGeometry) -> Ribbon {
     return unpack_ribbon(s.ribbon, s.a, s.axis, s.length, s.radii, s.bends);
 }
 #endif
 
 // Where the ray origin + t dir (|dir| = 1) enters the segment in front of its origin, t or -1:
 // the test the sharp pass makes, for any ray (lens-mask's lens samples).
-fn segment_entry(origin: vec3<f32>, dir: vec3<f32>, s: SegmentShape, ribbon: bool) -> f32 {
+fn segment_entry(origin: vec3<f32>, dir: vec3<f32>, s: SegmentGeometry, ribbon: bool) -> f32 {
 #ifdef KIND_RIBBON
     if ribbon {
         return ribbon_entry(origin, dir, shape_ribbon(s));
@@ -169,7 +169,7 @@ fn segment_entry(origin: vec3<f32>, dir: vec3<f32>, s: SegmentShape, ribbon: boo
 // The outward unit normal at a point of the segment's surface as it is shaded (a ribbon's
 // turned into its neighbours', ribbon_shading_normal), and the point's position along the axis
 // from the first sphere (w).
-fn segment_normal(point: vec3<f32>, s: SegmentShape, ribbon: bool) -> vec4<f32> {
+fn segment_normal(point: vec3<f32>, s: SegmentGeometry, ribbon: bool) -> vec4<f32> {
 #ifdef KIND_RIBBON
     if ribbon {
         let shape = shape_ribbon(s);
@@ -240,7 +240,7 @@ struct SegmentHit {
 fn segment_hit(in: ImpostorVertex, ray: SegmentRay, ribbon: bool) -> SegmentHit {
 #ifdef KIND_RIBBON
     if ribbon {
-        let shape = fragment_shape(in, ribbon);
+        let shape = fragment_geometry(in, ribbon);
         let t = ribbon_entry(vec3<f32>(0.0), ray.dir, shape_ribbon(shape));
         let point = ray.dir * t;
         let normal = segment_normal(point, shape, ribbon);
@@ -260,7 +260,7 @@ fn segment_band_radius(in: ImpostorVertex, ray: SegmentRay, ribbon: bool) -> f32
 #ifdef KIND_RIBBON
     if ribbon {
         let across = cross(in.segment_axis.xyz, ray.dir);
-        let shape = shape_ribbon(fragment_shape(in, ribbon));
+        let shape = shape_ribbon(fragment_geometry(in, ribbon));
         let width = ribbon_half_width(shape, across * inverseSqrt(max(dot(across, across), 1.0e-12)), ray.approach.y);
         return max(width, 1.0e-6);
     }
@@ -289,7 +289,7 @@ fn segment_sharp_vertex(primitive: u32, vertex_index: u32, kind: u32, ribbon: bo
     return segment_vertex(primitive, vertex_index, v, v.radius, kind);
 }
 
-fn segment_sharp_fragment(in: ImpostorVertex, ribbon: bool) -> ShadedFragment {
+fn segment_sharp_fragment(in: ImpostorVertex, kind: u32, ribbon: bool) -> ShadedFragment {
     let ray = segment_ray(in);
     // Most of the quad lies further from the axis than any of the segment (a ribbon's too).
     if ray.approach.z > in.sphere.w {
@@ -331,9 +331,12 @@ fn segment_coc_bound(v: SegmentView) -> f32 {
     return max(coc_radius(-v.a.z, f, a), coc_radius(-v.b.z, f, a));
 }
 
-// A segment's core quad is its sharp quad (`segment_sharp_vertex`): its core is its whole
-// surface, cut per fragment.
-fn segment_core_fragment(in: ImpostorVertex, ribbon: bool) -> ShadedFragment {
+// A segment's core quad is its sharp quad: its core is its whole surface, cut per fragment.
+fn segment_core_vertex(primitive: u32, vertex_index: u32, kind: u32, ribbon: bool) -> ImpostorVertex {
+    return segment_sharp_vertex(primitive, vertex_index, kind, ribbon);
+}
+
+fn segment_core_fragment(in: ImpostorVertex, kind: u32, ribbon: bool) -> ShadedFragment {
     let ray = segment_ray(in);
     // Most of the quad lies further from the axis than any of the segment (a ribbon's too).
     if ray.approach.z > in.sphere.w {
@@ -368,7 +371,7 @@ fn segment_shell_vertex(primitive: u32, vertex_index: u32, kind: u32, ribbon: bo
 // split between the halves by the lens's part on each side of the middle, so that a blurred
 // segment blends its two colours as the reference does. A ribbon's band is as wide as its
 // cross-section seen across the pinhole ray (segment_band_radius).
-fn segment_shell_fragment(in: ImpostorVertex, ribbon: bool) -> ShadedFragment {
+fn segment_shell_fragment(in: ImpostorVertex, kind: u32, ribbon: bool) -> ShadedFragment {
     let ray = segment_ray(in);
     let r = segment_band_radius(in, ray, ribbon);
     let c = segment_coc(in, ray);
@@ -459,7 +462,7 @@ fn cylinder_mean_normal(in: ImpostorVertex, ray: SegmentRay, c: f32) -> vec3<f32
 // ribbon's body (molfocus::ribbon `ribbon_body_normal`), weighted by the footprint's chord
 // sqrt(c² - (x - d)²), summed by three-point Gauss-Legendre over the overlap.
 fn ribbon_mean_normal(in: ImpostorVertex, ray: SegmentRay, r: f32, c: f32) -> vec3<f32> {
-    let ribbon = shape_ribbon(fragment_shape(in, true));
+    let ribbon = shape_ribbon(fragment_geometry(in, true));
     let across = normalize(cross(in.segment_axis.xyz, ray.dir));
     let offset = ray.dir * ray.approach.x - (in.sphere.xyz + in.segment_axis.xyz * ray.approach.y);
     let d = dot(offset, across);
@@ -516,12 +519,17 @@ fn segment_build_vertex(primitive: u32, vertex_index: u32, jitter_per_depth: f32
     return out;
 }
 
+// No lens sample is sure to enter a segment: it occludes nothing.
+fn segment_occluder_vertex(primitive: u32, vertex_index: u32, kind: u32, ribbon: bool) -> ImpostorVertex {
+    return culled_vertex(kind_entry(primitive, kind));
+}
+
 // Along the segment the first-order disc of `lens_disc_box` has centre (C - q z / z_f) / s
 // and radius r / |s| a, s = 1 - z / z_f, with C and z linear along the axis: both are affine
 // in 1 / s, so while s keeps its sign (the segment does not cross the focal plane) each edge
 // of the disc's box moves monotonically, and the union of the two ends' boxes holds every
 // point's. A segment across the focal plane tests every sample.
-fn segment_lens_box(in: ImpostorVertex, q: vec3<f32>, stray: f32) -> vec4<f32> {
+fn segment_lens_box(in: ImpostorVertex, q: vec3<f32>, stray: f32, kind: u32, ribbon: bool) -> vec4<f32> {
     let b = in.sphere.xyz + in.segment_axis.xyz * in.segment_axis.w;
     let f = view.focus_distance;
     if (1.0 + in.sphere.z / f) * (1.0 + b.z / f) <= 0.0 {
@@ -532,55 +540,74 @@ fn segment_lens_box(in: ImpostorVertex, q: vec3<f32>, stray: f32) -> vec4<f32> {
     return vec4<f32>(min(box_a.xy, box_b.xy), max(box_a.zw, box_b.zw));
 }
 
+// Nothing to prepare: each sample's ray is tested on its own.
+struct SegmentLensTest {
+    none: u32,
+}
+
+fn segment_lens_test(in: ImpostorVertex, q: vec3<f32>, kind: u32, ribbon: bool) -> SegmentLensTest {
+    return SegmentLensTest(0u);
+}
+
 // Whether the ray of a lens sample (from `lens_point`, lens units) through q_k meets the
 // segment: the sharp pass's test, on the sample's ray.
-fn segment_lens_sees(in: ImpostorVertex, q_k: vec3<f32>, lens_point: vec2<f32>, ribbon: bool) -> bool {
+fn segment_lens_sees(in: ImpostorVertex, test: SegmentLensTest, q_k: vec3<f32>, lens_point: vec2<f32>, jittered: bool, kind: u32, ribbon: bool) -> bool {
     let origin = vec3<f32>(lens_point * view.aperture_radius, 0.0);
-    return segment_entry(origin, normalize(q_k - origin), fragment_shape(in, ribbon), ribbon) > 0.0;
+    return segment_entry(origin, normalize(q_k - origin), fragment_geometry(in, ribbon), ribbon) > 0.0;
+}
+
+// A fragment that found lens-mask's pool spent: its first half's colour, unshaded (the one
+// degradation, rare).
+fn segment_lost_colour(in: ImpostorVertex, kind: u32, ribbon: bool) -> vec3<f32> {
+    return in.albedo;
 }
 
 // Lens-mask's resolve: the walk orders a segment by its nearest end's front (the `w` of this
 // sphere is its radius, z its nearest centre's).
-fn segment_ray_bound(primitive: u32, ribbon: bool) -> vec4<f32> {
+fn segment_ray_bound(primitive: u32, kind: u32, ribbon: bool) -> vec4<f32> {
     let v = segment_view(primitive, ribbon);
     return vec4<f32>(0.0, 0.0, max(v.a.z, v.b.z), v.radius);
 }
 
 // The segment as its lens samples' rays test it, with its depth bias.
-struct SegmentRayShape {
-    shape: SegmentShape,
+struct SegmentShape {
+    geometry: SegmentGeometry,
     bias: f32,
 }
 
-fn segment_ray_shape(primitive: u32, ribbon: bool) -> SegmentRayShape {
+fn segment_ray_shape(primitive: u32, bound: vec4<f32>, kind: u32, ribbon: bool) -> SegmentShape {
     let v = segment_view(primitive, ribbon);
-    return SegmentRayShape(segment_shape(v), segment_depth_bias(v));
+    return SegmentShape(segment_geometry(v), segment_depth_bias(v));
 }
 
 // The view depth where the ray origin + s dir (at depth z_f at s = 1) enters the segment, as the
 // build tested it.
-fn segment_sample_depth(s: SegmentRayShape, origin: vec3<f32>, dir: vec3<f32>, ribbon: bool) -> f32 {
+fn segment_sample_depth(primitive: u32, s: SegmentShape, origin: vec3<f32>, dir: vec3<f32>, kind: u32, ribbon: bool) -> f32 {
     let unit = normalize(dir);
-    let t = segment_entry(origin, unit, s.shape, ribbon);
+    let t = segment_entry(origin, unit, s.geometry, ribbon);
     return select(3.0e38, -(origin.z + unit.z * t), t > 0.0);
+}
+
+fn segment_shape_bias(primitive: u32, s: SegmentShape, kind: u32, ribbon: bool) -> f32 {
+    return s.bias;
 }
 
 // What a sample's colour needs of the segment.
 struct SegmentLook {
     atoms: vec2<u32>,
-    shape: SegmentShape,
+    geometry: SegmentGeometry,
 }
 
-fn segment_sample_look(primitive: u32, ribbon: bool) -> SegmentLook {
+fn segment_sample_look(primitive: u32, kind: u32, ribbon: bool) -> SegmentLook {
     let v = segment_view(primitive, ribbon);
-    return SegmentLook(v.atoms, segment_shape(v));
+    return SegmentLook(v.atoms, segment_geometry(v));
 }
 
 // A sample's colour where its ray enters the segment at view depth `depth`: the half's sphere's
 // colour and occlusion at the surface's normal there, shaded as the sharp pass shades it.
-fn segment_sample_colour(look: SegmentLook, origin: vec3<f32>, dir: vec3<f32>, depth: f32, ribbon: bool) -> vec3<f32> {
+fn segment_sample_colour(primitive: u32, look: SegmentLook, origin: vec3<f32>, dir: vec3<f32>, depth: f32, kind: u32, ribbon: bool) -> vec3<f32> {
     let hit = origin + dir * (depth / view.focus_distance);
-    let normal = segment_normal(hit, look.shape, ribbon);
-    let atom = select(look.atoms.x, look.atoms.y, normal.w > 0.5 * look.shape.length);
+    let normal = segment_normal(hit, look.geometry, ribbon);
+    let atom = select(look.atoms.x, look.atoms.y, normal.w > 0.5 * look.geometry.length);
     return shade(sphere_albedo(atom), normal.xyz, normalize(-dir), view.shading, view_occlusion(atom));
 }

@@ -1,26 +1,24 @@
 //! The cylinder kind: bonds and the cartoon's tube, ray-cast cylinders between two spheres
-//! (`cylinder.wgsl`, its passes' hooks `cylinder_kind.wgsl`, what it shares with the ribbon
-//! `../segment.wgsl`). A cylinder is shaded by the occlusion of its two spheres, half each, and
-//! occludes nothing itself.
+//! (`cylinder.wgsl`; its passes' hooks are the segments', `../segment.wgsl`). A cylinder is
+//! shaded by the occlusion of its two spheres, half each, and occludes nothing itself.
 
 mod hit;
 
 pub use hit::cylinder_hit;
 
-use super::KindInfo;
+use super::{KindHooks, KindInfo};
 use bevy::asset::uuid_handle;
 
 /// Its registration.
 pub const KIND: KindInfo = KindInfo {
     name: "cylinder",
-    libraries: &[
-        (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a09"), "cylinder.wgsl", include_str!("cylinder.wgsl")),
-        (
-            uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a12"),
-            "cylinder_kind.wgsl",
-            include_str!("cylinder_kind.wgsl"),
-        ),
-    ],
+    libraries: &[(
+        uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a09"),
+        "cylinder.wgsl",
+        include_str!("cylinder.wgsl"),
+    )],
+    // The segments' hooks, told this kind by its id and shape.
+    hooks: KindHooks { module: "molfocus::segment", prefix: "segment_", types: "Segment", constants: &["ID", "false"] },
     defs: &["SEGMENTS"],
     occludes: false,
 };

@@ -1,8 +1,7 @@
 //! The ribbon kind: the cartoon's helices, strands and arrow heads, ray-cast flattened rounded
-//! cones between two of the cartoon's nodes (`ribbon.wgsl`, its passes' hooks
-//! `ribbon_kind.wgsl`, what it shares with the cylinder `../segment.wgsl`). A ribbon segment is
-//! shaded by its nodes' occlusion, each node standing for the ribbon's bulk there in ambient
-//! occlusion (`CartoonNode::occluding_sphere`).
+//! cones between two of the cartoon's nodes (`ribbon.wgsl`; its passes' hooks are the
+//! segments', `../segment.wgsl`). A ribbon segment is shaded by its nodes' occlusion, each node
+//! standing for the ribbon's bulk there in ambient occlusion (`CartoonNode::occluding_sphere`).
 
 mod hit;
 mod section;
@@ -10,16 +9,15 @@ mod section;
 pub use hit::ribbon_hit;
 pub use section::RibbonSection;
 
-use super::KindInfo;
+use super::{KindHooks, KindInfo};
 use bevy::asset::uuid_handle;
 
 /// Its registration.
 pub const KIND: KindInfo = KindInfo {
     name: "ribbon",
-    libraries: &[
-        (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a0b"), "ribbon.wgsl", include_str!("ribbon.wgsl")),
-        (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a13"), "ribbon_kind.wgsl", include_str!("ribbon_kind.wgsl")),
-    ],
+    libraries: &[(uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a0b"), "ribbon.wgsl", include_str!("ribbon.wgsl"))],
+    // The segments' hooks, told this kind by its id and shape.
+    hooks: KindHooks { module: "molfocus::segment", prefix: "segment_", types: "Segment", constants: &["ID", "true"] },
     defs: &["SEGMENTS"],
     occludes: false,
 };

@@ -2,7 +2,7 @@
 //! (`sphere.wgsl`, its passes' hooks `sphere_kind.wgsl`). Ambient occlusion takes the spheres
 //! as its occluders and receivers (`occlusion`); lens-mask's occluders draw them.
 
-use super::KindInfo;
+use super::{KindHooks, KindInfo};
 use bevy::asset::uuid_handle;
 
 /// Its registration.
@@ -12,6 +12,7 @@ pub const KIND: KindInfo = KindInfo {
         (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a01"), "sphere.wgsl", include_str!("sphere.wgsl")),
         (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a11"), "sphere_kind.wgsl", include_str!("sphere_kind.wgsl")),
     ],
+    hooks: KindHooks { module: "molfocus::sphere_kind", prefix: "", types: "", constants: &[] },
     defs: &[],
     occludes: true,
 };
