@@ -126,7 +126,7 @@ impl MeanNormalFit {
     }
 
     /// The mean normal at `(u, v)` for `u >= |1 - v|` (nearer, the series at `s = 0`), in the
-    /// f32 arithmetic of the shaders: along the offset in closed form (render/draw/coverage.wgsl),
+    /// f32 arithmetic of the shaders: along the offset in closed form (src/primitive/sphere/sphere_kind.wgsl),
     /// towards the viewer from the two rows around `v` (shaders/lens_average.wgsl).
     pub fn lookup(&self, u: f32, v: f32) -> [f32; 2] {
         let [area, segment] = disc_overlap_parts(u, 1.0, v);
@@ -321,7 +321,7 @@ mod tests {
             let inner = (1.0 - v).abs();
             for k in 0..=40 {
                 // At the inputs as the GPU has them, where a shell is drawn (opacity at least
-                // 1/1024, as render/draw/coverage.wgsl discards): at the rim the normal tilts like a
+                // 1/1024, as src/primitive/sphere/sphere_kind.wgsl discards): at the rim the normal tilts like a
                 // square root, so a rounding of u there moves it by more than the fit's error.
                 let (u, v) = ((inner + ((1.0 + v) - inner) * k as f64 / 40.0) as f32, v as f32);
                 if disc_overlap_parts(u, 1.0, v)[0] < std::f32::consts::PI * v * v / 1024.0 {

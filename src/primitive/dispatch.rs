@@ -8,12 +8,10 @@
 //! kind.
 
 use super::{Kind, KindHooks, Library};
-use bevy::asset::uuid_handle;
-use bevy::shader::Shader;
 use std::fmt::Write;
 
-/// The handle `molfocus::kinds` is registered under.
-pub const HANDLE: bevy::asset::Handle<Shader> = uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a10");
+/// The asset UUID `molfocus::kinds` is registered under.
+pub const UUID: u128 = 0x5d7a2d7e_7a8f_4a57_9d0a_1b1c8b0c4a10;
 /// Its file name (as the shader test and error messages know it).
 pub const FILE: &str = "kinds.wgsl";
 
@@ -120,11 +118,6 @@ pub fn source() -> String {
         let _ = writeln!(s, "}}");
     }
     s
-}
-
-/// `molfocus::kinds` as a library to register.
-pub fn library() -> (bevy::asset::Handle<Shader>, &'static str, String) {
-    (HANDLE, FILE, source())
 }
 
 /// Every kind's libraries and what the segments share (Bevy composes them by their import

@@ -14,15 +14,22 @@ pub mod ribbon;
 pub mod segment;
 pub mod sphere;
 
-use bevy::asset::{Handle, uuid_handle};
-use bevy::shader::{Shader, ShaderDefVal};
+/// A WGSL library under a fixed asset UUID, so that `#import` finds it: (UUID, file name,
+/// source). The renderer registers them (`render::shaders`); this room is plain Rust.
+pub type Library = (u128, &'static str, &'static str);
 
-/// A WGSL library under a fixed handle, so that `#import` finds it: (handle, file name, source).
-pub type Library = (Handle<Shader>, &'static str, &'static str);
+/// A shader def a pipeline hands its shaders: set, or a number.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ShaderDef {
+    /// `#ifdef NAME`.
+    Flag(String),
+    /// `#{NAME}`, `#if NAME == value`.
+    UInt(String, u32),
+}
 
 /// What the segment kinds share (`molfocus::segment`).
 pub const SEGMENT_LIBRARY: Library =
-    (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a0a"), "segment.wgsl", include_str!("segment.wgsl"));
+    (0x5d7a2d7e_7a8f_4a57_9d0a_1b1c8b0c4a0a, "segment.wgsl", include_str!("segment.wgsl"));
 
 /// A kind's registration: what the registry, the dispatch and the pipelines read of it.
 pub struct KindInfo {
@@ -137,28 +144,28 @@ impl KindSet {
     /// The shader defs of a pipeline that draws these kinds: each one's `KIND_<NAME>` and
     /// its own defs, and `LAST_KIND`, the last one's id, which `molfocus::kinds` calls without
     /// testing the entry (a pipeline of one kind tests nothing). Empty, the spheres'.
-    pub fn defs(self) -> Vec<ShaderDefVal> {
+    pub fn defs(self) -> Vec<ShaderDef> {
         let set = if self.is_empty() { KindSet::only(Kind::Sphere) } else { self };
-        let mut defs: Vec<ShaderDefVal> = Vec::new();
+        let mut defs = Vec::new();
         for kind in set.iter() {
-            defs.push(kind.def().into());
+            defs.push(ShaderDef::Flag(kind.def()));
             for def in kind.info().defs {
-                let def: ShaderDefVal = (*def).into();
+                let def = ShaderDef::Flag((*def).into());
                 if !defs.contains(&def) {
                     defs.push(def);
                 }
             }
         }
-        let last = set.iter().last().expect("not empty");
-        defs.push(ShaderDefVal::UInt("LAST_KIND".into(), last as u32));
+        let last = set.iter().last().unwrap_or(Kind::Sphere);
+        defs.push(ShaderDef::UInt("LAST_KIND".into(), last as u32));
         defs
     }
 }
 
 /// The shader defs every primitive pipeline gets: the entries' kind bits and every kind's id.
-pub fn kind_ids() -> Vec<ShaderDefVal> {
-    let mut defs = vec![ShaderDefVal::UInt("KIND_SHIFT".into(), Kind::SHIFT)];
-    defs.extend(Kind::ALL.map(|k| ShaderDefVal::UInt(format!("{}_ID", k.def()), k as u32)));
+pub fn kind_ids() -> Vec<ShaderDef> {
+    let mut defs = vec![ShaderDef::UInt("KIND_SHIFT".into(), Kind::SHIFT)];
+    defs.extend(Kind::ALL.map(|k| ShaderDef::UInt(format!("{}_ID", k.def()), k as u32)));
     defs
 }
 
@@ -226,9 +233,10 @@ mod tests {
     #[test]
     fn a_pipeline_of_one_kind_calls_it_without_a_test() {
         let defs = KindSet::only(Kind::Ribbon).defs();
-        assert!(defs.contains(&"KIND_RIBBON".into()) && defs.contains(&"SEGMENTS".into()));
-        assert!(!defs.contains(&"KIND_SPHERE".into()));
-        assert!(defs.contains(&ShaderDefVal::UInt("LAST_KIND".into(), Kind::Ribbon as u32)));
+        let flag = |name: &str| ShaderDef::Flag(name.into());
+        assert!(defs.contains(&flag("KIND_RIBBON")) && defs.contains(&flag("SEGMENTS")));
+        assert!(!defs.contains(&flag("KIND_SPHERE")));
+        assert!(defs.contains(&ShaderDef::UInt("LAST_KIND".into(), Kind::Ribbon as u32)));
         let names: Vec<&str> = Kind::ALL.iter().map(|k| k.info().name).collect();
         assert_eq!(names, ["sphere", "cylinder", "ribbon"]);
     }

@@ -9,15 +9,15 @@ use crate::occlusion::Occlusion;
 use crate::optics::MEAN_NORMAL_ROWS;
 use crate::optics::SHARP_COC_INVERSE;
 use crate::primitive::ribbon::RibbonSection;
-use crate::primitive::{Library, dispatch, kind_ids};
-use bevy::asset::{Assets, uuid_handle};
+use crate::primitive::{ShaderDef, dispatch, kind_ids};
+use bevy::asset::{Assets, Handle, uuid_handle};
 use bevy::prelude::*;
 use bevy::shader::{Shader, ShaderDefVal};
 
 /// The shared WGSL libraries in shaders/ (optics, shading, what every primitive builds on),
 /// each after the libraries it imports. A room's own shaders lie in its folder, embedded by its
 /// plugin; a kind's in its folder of src/primitive/.
-const LIBRARIES: &[Library] = &[
+const LIBRARIES: &[(Handle<Shader>, &str, &str)] = &[
     (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a02"), "shading.wgsl", include_str!("../../shaders/shading.wgsl")),
     (
         uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a03"),
@@ -60,8 +60,22 @@ pub fn shared_shader_defs() -> Vec<ShaderDefVal> {
         ShaderDefVal::UInt("RIBBON_JOINS_NEXT".into(), RibbonSection::JOINS_NEXT),
         ShaderDefVal::UInt("RIBBON_FLAT_START".into(), RibbonSection::FLAT_START),
     ];
-    defs.extend(kind_ids());
+    defs.extend(kind_ids().into_iter().map(Into::into));
     defs
+}
+
+impl From<ShaderDef> for ShaderDefVal {
+    fn from(def: ShaderDef) -> ShaderDefVal {
+        match def {
+            ShaderDef::Flag(name) => ShaderDefVal::Bool(name, true),
+            ShaderDef::UInt(name, value) => ShaderDefVal::UInt(name, value),
+        }
+    }
+}
+
+/// The handle of the asset UUID a plain room's library is registered under.
+fn uuid_shader(uuid: u128) -> Handle<Shader> {
+    Handle::Uuid(bevy::asset::uuid::Uuid::from_u128(uuid), std::marker::PhantomData)
 }
 
 /// Puts every shared library, every kind's and `molfocus::kinds` under its handle (at
@@ -72,10 +86,10 @@ pub fn register_shaders(app: &mut App) {
     for (handle, path, source) in LIBRARIES {
         let _ = shaders.insert(handle.id(), Shader::from_wgsl(*source, format!("shaders/{path}")));
     }
-    for (handle, path, source) in dispatch::kind_libraries() {
-        let _ = shaders.insert(handle.id(), Shader::from_wgsl(*source, format!("src/primitive/{path}")));
+    for (uuid, path, source) in dispatch::kind_libraries() {
+        let _ = shaders.insert(uuid_shader(*uuid).id(), Shader::from_wgsl(*source, format!("src/primitive/{path}")));
     }
-    let _ = shaders.insert(dispatch::HANDLE.id(), Shader::from_wgsl(dispatch::source(), dispatch::FILE));
+    let _ = shaders.insert(uuid_shader(dispatch::UUID).id(), Shader::from_wgsl(dispatch::source(), dispatch::FILE));
 }
 
 /// What the shader test validates of a room: every shader stage its pipelines build (the WGSL

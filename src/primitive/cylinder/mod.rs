@@ -7,16 +7,11 @@ mod hit;
 pub use hit::cylinder_hit;
 
 use super::{KindHooks, KindInfo};
-use bevy::asset::uuid_handle;
 
 /// Its registration.
 pub const KIND: KindInfo = KindInfo {
     name: "cylinder",
-    libraries: &[(
-        uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a09"),
-        "cylinder.wgsl",
-        include_str!("cylinder.wgsl"),
-    )],
+    libraries: &[(0x5d7a2d7e_7a8f_4a57_9d0a_1b1c8b0c4a09, "cylinder.wgsl", include_str!("cylinder.wgsl"))],
     // The segments' hooks, told this kind by its id and shape.
     hooks: KindHooks { module: "molfocus::segment", prefix: "segment_", types: "Segment", constants: &["ID", "false"] },
     defs: &["SEGMENTS"],

@@ -3,14 +3,13 @@
 //! as its occluders and receivers (`occlusion`); lens-mask's occluders draw them.
 
 use super::{KindHooks, KindInfo};
-use bevy::asset::uuid_handle;
 
 /// Its registration.
 pub const KIND: KindInfo = KindInfo {
     name: "sphere",
     libraries: &[
-        (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a01"), "sphere.wgsl", include_str!("sphere.wgsl")),
-        (uuid_handle!("5d7a2d7e-7a8f-4a57-9d0a-1b1c8b0c4a11"), "sphere_kind.wgsl", include_str!("sphere_kind.wgsl")),
+        (0x5d7a2d7e_7a8f_4a57_9d0a_1b1c8b0c4a01, "sphere.wgsl", include_str!("sphere.wgsl")),
+        (0x5d7a2d7e_7a8f_4a57_9d0a_1b1c8b0c4a11, "sphere_kind.wgsl", include_str!("sphere_kind.wgsl")),
     ],
     hooks: KindHooks { module: "molfocus::sphere_kind", prefix: "", types: "", constants: &[] },
     defs: &[],
@@ -18,7 +17,7 @@ pub const KIND: KindInfo = KindInfo {
 };
 
 /// A sphere's record, `primitives` in shaders/primitives.wgsl: centre (Å, world) and radius (Å).
-pub type GpuSphere = bevy::math::Vec4;
+pub type GpuSphere = glam::Vec4;
 
 const _: () = assert!(size_of::<GpuSphere>() == 16);
 

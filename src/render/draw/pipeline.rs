@@ -133,7 +133,7 @@ pub fn atom_shaders(variant: PrimitivePass, kinds: KindSet) -> AtomShaders {
         }
     };
     let mut defs: Vec<ShaderDefVal> = defs.into_iter().map(Into::into).collect();
-    defs.extend(kinds.defs());
+    defs.extend(kinds.defs().into_iter().map(Into::into));
     defs.extend(shared_shader_defs());
     AtomShaders { vertex, fragment, defs }
 }

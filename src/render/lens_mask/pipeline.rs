@@ -87,7 +87,7 @@ pub fn stage_shaders(stage: LensMaskStage, kinds: KindSet, early_depth_test: boo
     }
     let with_shared = |defs: Vec<&'static str>| {
         let mut defs: Vec<ShaderDefVal> = defs.into_iter().map(Into::into).collect();
-        defs.extend(kinds.defs());
+        defs.extend(kinds.defs().into_iter().map(Into::into));
         defs.extend(shared_shader_defs());
         defs.extend(lens_mask_shader_defs());
         defs
