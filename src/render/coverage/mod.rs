@@ -7,14 +7,13 @@
 pub mod coarse;
 
 use crate::optics::DofMode;
-use crate::primitive::{Kind, KindSet};
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::passes::{begin_pass, draw_atoms, view_pass};
 use crate::render::draw::pipeline::{
     OpaquePipelines, PrimitivePass, PrimitivePipeline, PrimitivePipelineKey, ShellShading,
 };
-use crate::render::draw::primitives::GpuPrimitives;
+use crate::render::draw::primitives::{GpuPrimitives, scene_kinds};
 use crate::render::draw::views::{AtomDraw, AtomView, AtomViewSystems, PrimitiveViewUniforms, own_view_params};
 use crate::render::gpu_types::{GpuViewParams, Shading};
 use crate::render::view::{MoleculeView, remove_with};
@@ -76,7 +75,7 @@ pub fn prepare_coverage_passes(
     atoms: Option<Res<GpuPrimitives>>,
 ) {
     let occluded = atoms.as_ref().is_some_and(|a| a.occluded);
-    let kinds = atoms.map_or(KindSet::only(Kind::Sphere), |a| a.kinds());
+    let kinds = scene_kinds(atoms.as_deref());
     for (entity, target, msaa, settings, dof) in &views {
         if dof.is_none_or(|d| d.mode != DofMode::Coverage) {
             commands.entity(entity).remove::<CoveragePasses>();

@@ -57,11 +57,17 @@ impl GpuPrimitives {
         self.primitive_count() * (1 + outlined as u32)
     }
 
-    /// The kinds the scene has (an empty scene: the spheres', for pipelines to be ready).
+    /// The kinds the scene has.
     pub fn kinds(&self) -> KindSet {
-        let kinds = self.layout.kinds();
-        if kinds.is_empty() { KindSet::only(Kind::Sphere) } else { kinds }
+        self.layout.kinds()
     }
+}
+
+/// The kinds the passes make pipelines for: the scene's, or before anything is extracted (or
+/// with nothing drawn) the first registered kind's, so that a view's pipelines are ready.
+pub fn scene_kinds(atoms: Option<&GpuPrimitives>) -> KindSet {
+    let kinds = atoms.map_or(KindSet::default(), GpuPrimitives::kinds);
+    if kinds.is_empty() { KindSet::only(Kind::ALL[0]) } else { kinds }
 }
 
 /// The scene's primitives, kind by kind.

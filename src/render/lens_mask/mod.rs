@@ -33,7 +33,7 @@ use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::draw_order::DrawOrders;
 use crate::render::draw::pipeline::init_primitive_pipeline;
-use crate::render::draw::primitives::GpuPrimitives;
+use crate::render::draw::primitives::{GpuPrimitives, scene_kinds};
 use crate::render::draw::views::{AtomDraw, AtomView};
 use crate::render::view::{plain_texture, remove_with};
 use bevy::asset::embedded_asset;
@@ -153,7 +153,7 @@ pub fn prepare_lens_masks(
     queue: Res<RenderQueue>,
     atoms: Option<Res<GpuPrimitives>>,
 ) {
-    let kinds = atoms.map_or(KindSet::only(Kind::Sphere), |a| a.kinds());
+    let kinds = scene_kinds(atoms.as_deref());
     for (entity, camera, target, dof, budget, existing, jitter) in views {
         let Some(dof) = dof.filter(|d| d.mode == DofMode::LensMask) else {
             if existing.is_some() {

@@ -10,11 +10,10 @@
 pub mod gpu;
 
 use crate::optics::{DofMode, fibonacci_disc, jitter_projection, lens_sample_camera, pixel_jitter};
-use crate::primitive::{Kind, KindSet};
 use crate::render::dof::{DepthOfFieldSettings, PixelJitter};
 use crate::render::draw::QUAD_VERTICES;
 use crate::render::draw::pipeline::{OpaquePipelines, PrimitivePass, PrimitivePipeline, PrimitivePipelineKey};
-use crate::render::draw::primitives::GpuPrimitives;
+use crate::render::draw::primitives::{GpuPrimitives, scene_kinds};
 use crate::render::draw::views::{
     AtomDraw, AtomViewSystems, PrimitiveViewUniforms, focal_plane_overlay, outline_params, view_params,
 };
@@ -203,7 +202,7 @@ pub fn prepare_reference_samples(
     atoms: Option<Res<GpuPrimitives>>,
     mut pattern: Local<(u32, Vec<Vec2>)>,
 ) {
-    let kinds = atoms.as_ref().map_or(KindSet::only(Kind::Sphere), |a| a.kinds());
+    let kinds = scene_kinds(atoms.as_deref());
     for (entity, view, settings, dof, accumulation, jitter) in &views {
         if pattern.0 != dof.samples {
             *pattern = (dof.samples, fibonacci_disc(dof.samples as usize));

@@ -5,11 +5,10 @@
 //! baseline blurs; the reference draws its shader (`sharp.wgsl`) once per lens sample.
 
 use crate::optics::DofMode;
-use crate::primitive::{Kind, KindSet};
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::draw::passes::{draw_atoms, view_pass};
 use crate::render::draw::pipeline::{OpaquePipelines, PrimitivePass, PrimitivePipeline, PrimitivePipelineKey};
-use crate::render::draw::primitives::GpuPrimitives;
+use crate::render::draw::primitives::{GpuPrimitives, scene_kinds};
 use crate::render::draw::views::{AtomDraw, AtomView};
 use crate::render::view::{MoleculeView, remove_with};
 use bevy::asset::embedded_asset;
@@ -58,7 +57,7 @@ pub fn prepare_sharp_pass(
     pipeline_cache: Res<PipelineCache>,
     atoms: Option<Res<GpuPrimitives>>,
 ) {
-    let kinds = atoms.map_or(KindSet::only(Kind::Sphere), |a| a.kinds());
+    let kinds = scene_kinds(atoms.as_deref());
     for (entity, target, msaa, dof) in &views {
         if !drawn_sharp(dof.map(|d| d.mode)) {
             commands.entity(entity).remove::<SharpPass>();
