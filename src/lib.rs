@@ -26,6 +26,7 @@ pub mod secondary;
 pub mod selection;
 pub mod spatial;
 pub mod structure;
+pub mod surface;
 pub mod trajectory;
 pub mod ui;
 

@@ -3,7 +3,7 @@
 //! their own modules (`suite`: the headline figures as one table; `readers`: the structure
 //! readers against gemmi; `occlusion`: what ambient occlusion costs; `outlines` (in
 //! `toggle`, which times every mode with and without a feature): what outlines cost; `bonds`:
-//! what sticks cost; `cartoon`: what the cartoon costs; `selections`: what atom selections cost; `secondary`: what DSSP costs; `playback`: trajectory playback; `record`:
+//! what sticks cost; `cartoon`: what the cartoon costs; `selections`: what atom selections cost; `secondary`: what DSSP costs; `surface`: what a molecular surface costs to build; `playback`: trajectory playback; `record`:
 //! what movie recording adds). A benchmark prints numbers; it asserts nothing.
 
 mod bonds;
@@ -15,6 +15,7 @@ mod readers;
 mod secondary;
 mod selections;
 mod suite;
+mod surface;
 mod toggle;
 
 use super::io::load_molecule;
@@ -99,6 +100,8 @@ enum BenchCommand {
     Selections,
     /// What DSSP costs, from 214 to 30,000 residues.
     Secondary,
+    /// What a solvent-excluded surface costs to build, from 3 thousand to 30 thousand atoms.
+    Surface,
     /// Trajectory playback: open, seek, decode and apply frames of TRAJ over FILE.
     Playback {
         /// Structure file (default: the embedded adenylate kinase).
@@ -155,6 +158,7 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
         Some(BenchCommand::Cartoon(f)) => f.validate().and_then(|()| cartoon::run(f.sizes[0], f.frames.min(15))),
         Some(BenchCommand::Selections) => selections::run(),
         Some(BenchCommand::Secondary) => secondary::run(),
+        Some(BenchCommand::Surface) => surface::run(),
         Some(BenchCommand::Playback { file, traj, replicate }) => {
             playback::run(load_molecule(file.as_deref())?, &traj, replicate.max(1))
         }
