@@ -8,8 +8,9 @@ pub mod ses;
 
 use glam::{Vec3, Vec4};
 
-/// The most grid points a surface may take (each holds a distance, a nearest atom and the
-/// transform's two words while it is built: 16 bytes, 512 MiB at the limit).
+/// The most grid points a surface may take: at the peak of its build each holds the accessible
+/// distance, its atom, whether the probe reaches it, the transform's distance and nearest point,
+/// and the surface's distance (21 bytes: 672 MiB at the limit).
 pub const MAX_GRID_POINTS: usize = 1 << 25;
 
 /// A surface's signed distance on a regular grid: point (i, j, k) lies at `origin + spacing (i,
