@@ -32,7 +32,9 @@ pub struct SurfaceField {
 }
 
 impl SurfaceField {
-    /// The field at `p` (trilinear between grid points), if `p` lies in the grid.
+    /// The field at `p` (trilinear between grid points), if `p` lies in the grid: how the tests
+    /// read the surface.
+    #[cfg(test)]
     pub fn at(&self, p: Vec3) -> Option<f32> {
         let g = (p - self.origin) / self.spacing;
         let max = Vec3::new(self.dims[0] as f32, self.dims[1] as f32, self.dims[2] as f32) - 1.0;

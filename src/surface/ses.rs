@@ -62,9 +62,9 @@ pub fn solvent_excluded(atoms: &[Vec4], probe: f32, spacing: f32) -> Result<Surf
             // Where the nearest boundary point is an edge or a corner of U (the probe touching
             // two atoms, or three), the points outside lie in a wedge there and their bounds
             // stay above d: the edges' and corners' own points are exact.
-            let near = nearby_atoms(dims, y, &nearest, atoms, probe);
-            if near.len() > 1 {
-                upper = upper.min(nearest_edge_or_corner(x, &near));
+            let (near, count) = nearby_atoms(dims, y, &nearest, atoms, probe);
+            if count > 1 {
+                upper = upper.min(nearest_edge_or_corner(x, &near[..count]));
             }
         }
         probe - upper.max(lower)
@@ -105,15 +105,18 @@ fn around(dims: [usize; 3], c: [usize; 3]) -> impl Iterator<Item = (usize, [usiz
 
 /// The distinct atoms (as accessible spheres: centre, r + p) nearest the points around point
 /// `c`, at most eight.
-fn nearby_atoms(dims: [usize; 3], c: [usize; 3], nearest: &[u32], atoms: &[Vec4], probe: f32) -> Vec<Vec4> {
-    let mut found: Vec<u32> = Vec::with_capacity(8);
+fn nearby_atoms(dims: [usize; 3], c: [usize; 3], nearest: &[u32], atoms: &[Vec4], probe: f32) -> ([Vec4; 8], usize) {
+    // No allocation: this runs for every grid point near the surface.
+    let (mut found, mut count) = ([u32::MAX; 8], 0);
     for (j, _) in around(dims, c) {
         let a = nearest[j];
-        if a != u32::MAX && found.len() < 8 && !found.contains(&a) {
-            found.push(a);
+        if a != u32::MAX && count < found.len() && !found[..count].contains(&a) {
+            found[count] = a;
+            count += 1;
         }
     }
-    found.into_iter().map(|a| atoms[a as usize] + Vec4::new(0.0, 0.0, 0.0, probe)).collect()
+    let spheres = found.map(|a| atoms.get(a as usize).map_or(Vec4::ZERO, |s| *s + Vec4::new(0.0, 0.0, 0.0, probe)));
+    (spheres, count)
 }
 
 /// The distance from x to the nearest point of the edges (two spheres' circles) and corners

@@ -8,7 +8,7 @@
 //! the camera or the atoms moved.
 
 use super::depth_order::DepthSorter;
-use super::primitives::scene_layout;
+use super::primitives::{scene_layout, segment_ends};
 use crate::optics::DofMode;
 use crate::optics::MeanNormalFit;
 use crate::optics::outline::{Outline, halo_sphere};
@@ -123,8 +123,7 @@ pub fn extract_draw_orders(
         // Depth is linear: a segment's middle lies at the mean of its spheres' depths (the
         // spheres' from `first` on: the primitives', or their halos').
         let push_bonds = |depths: &mut Vec<f32>, first: usize| {
-            let cylinders = bonds.0.iter().chain(&cartoon.tube).map(|b| b.atoms);
-            for ends in cylinders.chain(cartoon.ribbons.iter().map(|r| r.nodes)) {
+            for ends in segment_ends(&bonds, &cartoon) {
                 let [a, b] = ends.map(|i| depths.get(first + i as usize).copied().unwrap_or(0.0));
                 depths.push(0.5 * (a + b));
             }

@@ -70,6 +70,13 @@ pub fn scene_kinds(atoms: Option<&GpuPrimitives>) -> KindSet {
     if kinds.is_empty() { KindSet::only(Kind::ALL[0]) } else { kinds }
 }
 
+/// The two spheres of each of the scene's segments, in the buffer's order (`scene_layout`): the
+/// cylinders (the drawn bonds, then the cartoon's tube), then the ribbon segments.
+pub fn segment_ends<'a>(bonds: &'a DrawnBonds, cartoon: &'a CartoonShape) -> impl Iterator<Item = [u32; 2]> + 'a {
+    let cylinders = bonds.0.iter().chain(&cartoon.tube).map(|b| b.atoms);
+    cylinders.chain(cartoon.ribbons.iter().map(|r| r.nodes))
+}
+
 /// The scene's primitives, kind by kind.
 pub fn scene_layout(atom_count: usize, bonds: &DrawnBonds, cartoon: &CartoonShape) -> PrimitiveLayout {
     let mut layout = PrimitiveLayout::default();

@@ -322,13 +322,14 @@ pub fn lens_mask_pass(
     let (target, atom_view, mask) = view.into_inner();
     let Some((atoms, view_bind_group)) = draw.inputs() else { return };
     let pipeline_cache = &draw.pipeline_cache;
-    let occluders: Option<Vec<_>> = Kind::ALL
-        .into_iter()
-        .filter_map(|kind| Some((kind, mask.occluder_pipelines[kind as usize]?)))
-        .map(|(kind, id)| Some((pipeline_cache.get_render_pipeline(id)?, atoms.layout.range(kind))))
-        .collect();
-    let (Some(occluders), Some(build), Some(resolve), Some(order)) = (
-        occluders,
+    // Each occluding kind's pipeline with its primitives, once every one is compiled.
+    let occluder = |kind: Kind| match mask.occluder_pipelines[kind as usize] {
+        Some(id) => Some(Some((pipeline_cache.get_render_pipeline(id)?, atoms.layout.range(kind)))),
+        None => Some(None),
+    };
+    let occluders = Kind::ALL.map(occluder);
+    let (true, Some(build), Some(resolve), Some(order)) = (
+        occluders.iter().all(Option::is_some),
         pipeline_cache.get_render_pipeline(mask.build_pipeline),
         pipeline_cache.get_render_pipeline(mask.resolve_pipeline),
         orders.for_view(view_entity, atom_view.primitives),
@@ -353,7 +354,7 @@ pub fn lens_mask_pass(
         pass.set_bind_group(0, view_bind_group, &[atom_view.uniform_offset]);
         pass.set_bind_group(1, &atoms.bind_group, &[]);
         pass.set_bind_group(2, &mask.group, &[0]);
-        for (occluder, range) in occluders.into_iter().filter(|(_, r)| !r.is_empty()) {
+        for (occluder, range) in occluders.into_iter().flatten().flatten().filter(|(_, r)| !r.is_empty()) {
             pass.set_pipeline(occluder);
             pass.draw(0..QUAD_VERTICES, range);
         }
