@@ -37,13 +37,19 @@ struct ViewParams {
 @group(0) @binding(0) var<uniform> view: ViewParams;
 // Every primitive's record, one vec4 each, kind after kind in the order of `Kind::ALL`
 // (src/primitive/mod.rs): a sphere's centre (Å, world) and radius; a segment's two spheres,
-// radius and section (molfocus::segment). An instance index or an entry's primitive names any.
+// radius and section (molfocus::segment); a surface's brick (molfocus::surface), with the
+// surfaces' headers after every primitive. An instance index or an entry's primitive names any.
 @group(1) @binding(0) var<storage, read> primitives: array<vec4<f32>>;
 // Per sphere, how its surface looks (`GpuAtomLook` in src/render/gpu_types.rs): x its sRGB colour
 // bytes r, g, b, a; y its ambient occlusion a + b·n (n the world normal) as four signed bytes
 // a, b.x, b.y, b.z (`Occlusion::pack_snorm8` in src/occlusion/mod.rs). One buffer, not two:
 // the lens-mask passes already bind as many storage buffers as lavapipe's fragment stage takes.
 @group(1) @binding(1) var<storage, read> looks: array<vec2<u32>>;
+// The surfaces' grids, side by side (src/primitive/surface/ `Atlas`): each point's signed
+// distance, Å, and its nearest atom's colour, which the sampler interpolates.
+@group(1) @binding(2) var surface_distance: texture_3d<f32>;
+@group(1) @binding(3) var surface_colour: texture_3d<f32>;
+@group(1) @binding(4) var surface_sampler: sampler;
 
 // Entries (draw-order entries, lens-mask nodes, the vertices' `entry`) are a primitive's index
 // in `primitives` with its kind's id in the top bits (`Kind::entry` in src/primitive/mod.rs).

@@ -30,7 +30,7 @@ __all__ = ["Scene", "Image", "render_options", "record_options", "set_log_level"
 #: The depth-of-field modes (``--dof``).
 DofMode = Literal["off", "coverage", "reference", "lens-mask", "bevy-gaussian", "bevy-bokeh"]
 #: The styles (``--style``).
-StyleName = Literal["spheres", "ball-and-stick", "licorice", "cartoon", "hidden"]
+StyleName = Literal["spheres", "ball-and-stick", "licorice", "cartoon", "surface", "hidden"]
 #: How much of the renderer's own log (Bevy, wgpu) reaches stderr.
 LogLevel = Literal["error", "warn", "info", "debug", "trace"]
 

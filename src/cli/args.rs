@@ -167,11 +167,13 @@ impl AnnotationArgs {
 /// How atoms and bonds are drawn: styles and sizes.
 #[derive(Args, Clone, Debug)]
 pub struct RepresentationArgs {
-    /// spheres | ball-and-stick | licorice | cartoon | hidden for every atom, or STYLE:SELECTION
+    /// spheres | ball-and-stick | licorice | cartoon | surface | hidden for every atom, or STYLE:SELECTION
     /// to restyle a selection in VMD's language (repeat it: `--style cartoon --style
     /// licorice:"same residue as within 5 of resname ATP" --style hidden:water`; later ones win;
     /// cartoon draws the backbone of protein and nucleic chains and hides their atoms, which a
-    /// later style shows beside it).
+    /// later style shows beside it; surface wraps the atoms each surface style leaves styled so
+    /// in one solvent-excluded surface: `--style surface:"chain A" --style surface:"chain B"`
+    /// gives two that meet at the interface).
     #[arg(long, value_name = "STYLE[:SELECTION]")]
     pub style: Vec<String>,
     /// Spheres: multiplies the van der Waals radii.
@@ -183,16 +185,30 @@ pub struct RepresentationArgs {
     /// Every bond's radius, Å (default: 0.15 ball-and-stick, 0.25 licorice).
     #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
     pub bond_radius: Option<f32>,
+    /// Surfaces: the solvent probe's radius, Å (0 to 10; 0 gives the van der Waals surface).
+    #[arg(long, value_name = "ANGSTROM", default_value_t = crate::representation::style::PROBE_RADIUS, allow_hyphen_values = true)]
+    pub probe: f32,
+    /// Surfaces: the grid spacing, Å (0.1 to 5; default by each surface's atoms: 0.5 up to
+    /// 20,000, 0.8 to 100,000, 1.3 to 500,000, 2 beyond, as Mol* chooses).
+    #[arg(long, value_name = "ANGSTROM", allow_hyphen_values = true)]
+    pub surface_resolution: Option<f32>,
 }
 
 impl RepresentationArgs {
     /// The styles and sizes these options ask for (selections not yet resolved); the error
     /// names the option.
     pub fn representation(&self) -> Result<Representation, Box<dyn Error>> {
-        let sizes =
-            StyleSizes { radius_scale: self.radius_scale, atom_scale: self.atom_scale, bond_radius: self.bond_radius };
+        let sizes = StyleSizes {
+            radius_scale: self.radius_scale,
+            atom_scale: self.atom_scale,
+            bond_radius: self.bond_radius,
+            probe: self.probe,
+            surface_resolution: self.surface_resolution,
+        };
         sizes.validate().map_err(|e| match e {
-            StyleError::Size { name, .. } => format!("--{}: {e}", name.replace(' ', "-")),
+            StyleError::Size { name, .. } | StyleError::Range { name, .. } => {
+                format!("--{}: {e}", name.replace(' ', "-"))
+            }
             e => e.to_string(),
         })?;
         let mut representation = Representation { sizes, ..Default::default() };

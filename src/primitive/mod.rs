@@ -13,6 +13,7 @@ pub mod dispatch;
 pub mod ribbon;
 pub mod segment;
 pub mod sphere;
+pub mod surface;
 
 /// A WGSL library under a fixed asset UUID, so that `#import` finds it: (UUID, file name,
 /// source). The renderer registers them (`render::shaders`); this room is plain Rust.
@@ -73,11 +74,13 @@ pub enum Kind {
     Cylinder = 1,
     /// [`ribbon`].
     Ribbon = 2,
+    /// [`surface`].
+    Surface = 3,
 }
 
 impl Kind {
     /// Every kind, in the buffer's order.
-    pub const ALL: [Kind; 3] = [Kind::Sphere, Kind::Cylinder, Kind::Ribbon];
+    pub const ALL: [Kind; 4] = [Kind::Sphere, Kind::Cylinder, Kind::Ribbon, Kind::Surface];
     /// How many there are.
     pub const COUNT: usize = Kind::ALL.len();
     /// The entries' top bits hold the kind ([`Kind::entry`]): room for eight kinds and
@@ -90,6 +93,7 @@ impl Kind {
             Kind::Sphere => &sphere::KIND,
             Kind::Cylinder => &cylinder::KIND,
             Kind::Ribbon => &ribbon::KIND,
+            Kind::Surface => &surface::KIND,
         }
     }
 
@@ -162,10 +166,12 @@ impl KindSet {
     }
 }
 
-/// The shader defs every primitive pipeline gets: the entries' kind bits and every kind's id.
+/// The shader defs every primitive pipeline gets: the entries' kind bits, every kind's id and
+/// the kinds' constants.
 pub fn kind_ids() -> Vec<ShaderDef> {
     let mut defs = vec![ShaderDef::UInt("KIND_SHIFT".into(), Kind::SHIFT)];
     defs.extend(Kind::ALL.map(|k| ShaderDef::UInt(format!("{}_ID", k.def()), k as u32)));
+    defs.extend(surface::shader_defs());
     defs
 }
 
@@ -218,7 +224,7 @@ mod tests {
 
     #[test]
     fn the_layout_puts_each_kind_after_the_one_before() {
-        let layout = PrimitiveLayout { counts: [3, 0, 2] };
+        let layout = PrimitiveLayout { counts: [3, 0, 2, 0] };
         assert_eq!(layout.range(Kind::Sphere), 0..3);
         assert_eq!(layout.range(Kind::Cylinder), 3..3);
         assert_eq!(layout.range(Kind::Ribbon), 3..5);
@@ -238,6 +244,6 @@ mod tests {
         assert!(!defs.contains(&flag("KIND_SPHERE")));
         assert!(defs.contains(&ShaderDef::UInt("LAST_KIND".into(), Kind::Ribbon as u32)));
         let names: Vec<&str> = Kind::ALL.iter().map(|k| k.info().name).collect();
-        assert_eq!(names, ["sphere", "cylinder", "ribbon"]);
+        assert_eq!(names, ["sphere", "cylinder", "ribbon", "surface"]);
     }
 }

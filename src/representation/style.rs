@@ -23,6 +23,9 @@ pub enum Style {
     /// and strands, the residues' atoms hidden
     /// unless a later rule styles them; atoms of residues with no backbone are hidden too.
     Cartoon,
+    /// A molecular surface around the atoms ([`crate::surface`]): the atoms a `surface` base or
+    /// one `surface:SEL` rule leaves styled so form one closed surface, their spheres hidden.
+    Surface,
     /// Not drawn at all, nor picked, nor shadowing others (`hidden:water`: MD files are mostly
     /// water, and a figure hides it).
     Hidden,
@@ -30,7 +33,8 @@ pub enum Style {
 
 impl Style {
     /// Every style, in the panel's order.
-    pub const ALL: [Style; 5] = [Style::Spheres, Style::BallAndStick, Style::Licorice, Style::Cartoon, Style::Hidden];
+    pub const ALL: [Style; 6] =
+        [Style::Spheres, Style::BallAndStick, Style::Licorice, Style::Cartoon, Style::Surface, Style::Hidden];
 
     /// The name the command line and the panel use.
     pub fn name(self) -> &'static str {
@@ -39,6 +43,7 @@ impl Style {
             Style::BallAndStick => "ball-and-stick",
             Style::Licorice => "licorice",
             Style::Cartoon => "cartoon",
+            Style::Surface => "surface",
             Style::Hidden => "hidden",
         }
     }
@@ -92,7 +97,9 @@ pub const LICORICE_RADIUS: f32 = 0.25;
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum StyleError {
     /// The name is no style.
-    #[error("{0:?}: the style must be spheres, ball-and-stick, licorice, cartoon or hidden (STYLE or STYLE:SELECTION)")]
+    #[error(
+        "{0:?}: the style must be spheres, ball-and-stick, licorice, cartoon, surface or hidden (STYLE or STYLE:SELECTION)"
+    )]
     UnknownStyle(String),
     /// The selection after the colon does not read.
     #[error("{text:?}: {error}")]
@@ -112,6 +119,18 @@ pub enum StyleError {
         /// The largest accepted.
         high: f32,
     },
+    /// A size out of its closed range.
+    #[error("{name} {value} must be in [{low}, {high}]")]
+    Range {
+        /// Which size (`probe`, `surface resolution`).
+        name: &'static str,
+        /// The value given.
+        value: String,
+        /// The smallest accepted.
+        low: f32,
+        /// The largest accepted.
+        high: f32,
+    },
 }
 
 /// The sizes the styles draw at.
@@ -123,11 +142,25 @@ pub struct StyleSizes {
     pub atom_scale: f32,
     /// Every bond's radius, Å (None: each style's own, 0.15 ball-and-stick, 0.25 licorice).
     pub bond_radius: Option<f32>,
+    /// Surfaces: the solvent probe's radius, Å (0: the van der Waals surface).
+    pub probe: f32,
+    /// Surfaces: the grid spacing, Å (None: by each surface's atom count,
+    /// [`crate::surface::default_resolution`]).
+    pub surface_resolution: Option<f32>,
 }
+
+/// The solvent probe's radius by default, Å (water's, as every viewer takes it).
+pub const PROBE_RADIUS: f32 = 1.4;
 
 impl Default for StyleSizes {
     fn default() -> Self {
-        Self { radius_scale: 1.0, atom_scale: BALL_AND_STICK_ATOM_SCALE, bond_radius: None }
+        Self {
+            radius_scale: 1.0,
+            atom_scale: BALL_AND_STICK_ATOM_SCALE,
+            bond_radius: None,
+            probe: PROBE_RADIUS,
+            surface_resolution: None,
+        }
     }
 }
 
@@ -143,7 +176,17 @@ impl StyleSizes {
         };
         check("radius scale", self.radius_scale, 100.0)?;
         check("atom scale", self.atom_scale, 100.0)?;
-        self.bond_radius.map_or(Ok(()), |r| check("bond radius", r, 10.0))
+        self.bond_radius.map_or(Ok(()), |r| check("bond radius", r, 10.0))?;
+        // The probe may be 0 (the van der Waals surface); the grid is 0.1 to 5 Å.
+        if !(0.0..=10.0).contains(&self.probe) {
+            return Err(StyleError::Range { name: "probe", value: self.probe.to_string(), low: 0.0, high: 10.0 });
+        }
+        match self.surface_resolution {
+            Some(r) if !(0.1..=5.0).contains(&r) => {
+                Err(StyleError::Range { name: "surface resolution", value: r.to_string(), low: 0.1, high: 5.0 })
+            }
+            _ => Ok(()),
+        }
     }
 
     /// The radius an atom of van der Waals radius `vdw` is drawn at in `style`, Å; 0 for a
@@ -153,14 +196,14 @@ impl StyleSizes {
             Style::Spheres => vdw * self.radius_scale,
             Style::BallAndStick => vdw * self.atom_scale,
             Style::Licorice => self.bond_radius(Style::Licorice).unwrap_or(LICORICE_RADIUS),
-            Style::Cartoon | Style::Hidden => 0.0,
+            Style::Cartoon | Style::Surface | Style::Hidden => 0.0,
         }
     }
 
     /// The radius of a bond drawn in `style`, Å; None where the style draws no bonds.
     pub fn bond_radius(&self, style: Style) -> Option<f32> {
         let own = match style {
-            Style::Spheres | Style::Cartoon | Style::Hidden => return None,
+            Style::Spheres | Style::Cartoon | Style::Surface | Style::Hidden => return None,
             Style::BallAndStick => BALL_AND_STICK_BOND_RADIUS,
             Style::Licorice => LICORICE_RADIUS,
         };
@@ -243,13 +286,18 @@ impl Representation {
     /// the command line to report).
     pub fn atom_styles(&self, structure: &Structure) -> (AtomStyles, Vec<SelectionError>) {
         let n = structure.atoms.len();
-        let mut styles = AtomStyles { styles: vec![self.base; n], cartoon: vec![self.base == Style::Cartoon; n] };
+        let mut styles = AtomStyles {
+            styles: vec![self.base; n],
+            cartoon: vec![self.base == Style::Cartoon; n],
+            rule: vec![AtomStyles::BASE; n],
+        };
         let mut problems = Vec::new();
-        for (style, selection) in &self.rules {
+        for (r, (style, selection)) in self.rules.iter().enumerate() {
             match selection.atoms(structure) {
                 Ok(atoms) => {
                     for i in atoms.indices() {
                         styles.styles[i as usize] = *style;
+                        styles.rule[i as usize] = r as u32;
                         // A cartoon rule adds the cartoon, hidden takes it away; the other
                         // styles show atoms beside it.
                         match style {
@@ -286,9 +334,31 @@ pub struct AtomStyles {
     pub styles: Vec<Style>,
     /// Whether a cartoon rule (and no later `hidden`) took the atom.
     pub cartoon: Vec<bool>,
+    /// The rule that styled each atom last ([`Self::BASE`]: none did).
+    pub rule: Vec<u32>,
 }
 
 impl AtomStyles {
+    /// The rule of an atom no rule styled.
+    pub const BASE: u32 = u32::MAX;
+
+    /// The surfaces: per `surface` base or rule, the atoms it leaves styled `surface`, in
+    /// index order; none that is empty.
+    pub fn surfaces(&self) -> Vec<Vec<u32>> {
+        let mut groups: Vec<(u32, Vec<u32>)> = Vec::new();
+        for (i, (&style, &rule)) in self.styles.iter().zip(&self.rule).enumerate() {
+            if style != Style::Surface {
+                continue;
+            }
+            match groups.iter_mut().find(|(r, _)| *r == rule) {
+                Some((_, atoms)) => atoms.push(i as u32),
+                None => groups.push((rule, vec![i as u32])),
+            }
+        }
+        groups.sort_by_key(|(rule, _)| rule.wrapping_add(1));
+        groups.into_iter().map(|(_, atoms)| atoms).collect()
+    }
+
     /// Side chains shown as sticks join the cartoon at its trace atoms (`trace`, the atoms the
     /// curve runs through): a cartoon-styled trace atom bonded to an atom that draws bonds
     /// takes that atom's style, so that the stick ends at the curve, as in Mol* and ChimeraX.
@@ -338,7 +408,7 @@ mod tests {
                 .add("ribbon")
                 .unwrap_err()
                 .to_string()
-                .contains("spheres, ball-and-stick, licorice, cartoon or hidden")
+                .contains("spheres, ball-and-stick, licorice, cartoon, surface or hidden")
         );
         assert!(representation.add("licorice:resname").is_err());
         let mut b = crate::structure::StructureBuilder::with_capacity(6);

@@ -10,6 +10,7 @@ pub mod occlusion;
 pub mod palette;
 pub mod ray_cast;
 pub mod secondary;
+pub mod surface;
 
 pub use annotations::{PendingDistance, SceneAnnotations};
 pub use cartoon::CartoonShape;
@@ -17,11 +18,12 @@ pub use components::*;
 pub use occlusion::{AmbientOcclusion, AtomOcclusion, OcclusionTiming};
 pub use palette::{ColorScheme, Palette, highlighted};
 pub use secondary::{FrameSecondary, SecondaryPerFrame};
+pub use surface::SurfaceShape;
 
 use crate::pbc::{PbcMode, Periodic, PeriodicFrames};
 use crate::primitive::cylinder::DrawnBond;
 use crate::representation::cartoon::Trace;
-use crate::representation::style::{AtomStyles, Representation};
+use crate::representation::style::{AtomStyles, Representation, Style};
 use crate::secondary::{SecondarySource, secondary_structure};
 use crate::structure::{Loaded, SecondaryStructure, Structure};
 use crate::trajectory::{Trajectory, TrajectoryError};
@@ -242,6 +244,10 @@ pub struct AtomRevision {
     pub bonds: u64,
     /// The cartoon ([`CartoonShape`]): its nodes, segments and colours.
     pub cartoon: u64,
+    /// The surfaces' grids ([`SurfaceShape`]).
+    pub surface: u64,
+    /// The surfaces' colours.
+    pub surface_colors: u64,
 }
 
 /// A sphere around every atom as it is now (centre, radius in Å, radii included), for the
@@ -296,6 +302,7 @@ impl Plugin for ScenePlugin {
             .init_resource::<DrawnBonds>()
             .init_resource::<Perceived>()
             .init_resource::<CartoonShape>()
+            .init_resource::<SurfaceShape>()
             .init_resource::<SecondaryPerFrame>()
             .init_resource::<FrameSecondary>()
             .init_resource::<AtomRevision>()
@@ -320,6 +327,7 @@ impl Plugin for ScenePlugin {
                     restyle_atoms.run_if(style_inputs_changed).in_set(SceneSystems::Style),
                     measure_atom_bounds.after(SceneSystems::Style),
                     cartoon::build_cartoon.after(SceneSystems::Style),
+                    surface::build_surfaces.after(SceneSystems::Style),
                     occlusion::update_ambient_occlusion.after(cartoon::build_cartoon),
                 ),
             );
@@ -393,6 +401,7 @@ fn restyle_atoms(
     mut perceived: ResMut<Perceived>,
     mut drawn: ResMut<DrawnBonds>,
     mut cartoon: ResMut<CartoonShape>,
+    mut surfaces: ResMut<SurfaceShape>,
     frame_secondary: Res<FrameSecondary>,
     mut atoms: Query<(&AtomIndex, &AtomElement, &mut AtomColor, &mut AtomRadius)>,
 ) {
@@ -410,8 +419,11 @@ fn restyle_atoms(
     };
     // A rule that selects nothing here restyles nothing (the command line reports it).
     let mut styles = AtomStyles::default();
-    if !style.rules.is_empty() || style.draws_cartoon() {
+    if !style.rules.is_empty() || style.draws_cartoon() || style.base == Style::Surface {
         styles = style.atom_styles(structure).0;
+    }
+    if reshaped {
+        surfaces.set_groups(styles.surfaces());
     }
     if reshaped || frame_secondary.is_changed() {
         let trace = if style.draws_cartoon() {

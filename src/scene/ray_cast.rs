@@ -1,13 +1,15 @@
 //! The scene as rays see it: exact ray-sphere, ray-cylinder and ray-ribbon intersection with
-//! the atoms, bonds and cartoon as drawn, the nearest hit winning, no mesh colliders. A bond
-//! answers with the atom of the half it was hit on, the cartoon with the trace atom (CA, P)
-//! of the residue it was hit on. Picking asks it what is under the pointer; labels, whether
+//! the atoms, bonds and cartoon as drawn, and the surfaces' own ray march, the nearest hit
+//! winning, no mesh colliders. A bond answers with the atom of the half it was hit on, the
+//! cartoon with the trace atom (CA, P) of the residue it was hit on, a surface with the atom
+//! nearest the point hit. Picking asks it what is under the pointer; labels, whether
 //! their anchor is hidden.
 
-use super::{AtomIndex, AtomPosition, AtomRadius, CartoonShape, DrawnBonds, MoleculeEntities};
+use super::{AtomIndex, AtomPosition, AtomRadius, CartoonShape, DrawnBonds, MoleculeEntities, SurfaceShape};
 use crate::primitive::cylinder::cylinder_hit;
 use crate::primitive::ribbon::ribbon_hit;
 use crate::primitive::sphere::sphere_hit;
+use crate::primitive::surface::surface_hit;
 use bevy::prelude::*;
 
 /// The nearest sphere the ray (origin, unit direction) enters in front of its origin, as its
@@ -26,6 +28,7 @@ pub struct PickTargets<'w, 's> {
     atoms: AtomSpheres<'w, 's>,
     bonds: Res<'w, DrawnBonds>,
     cartoon: Res<'w, CartoonShape>,
+    surfaces: Res<'w, SurfaceShape>,
     entities: Res<'w, MoleculeEntities>,
 }
 
@@ -67,7 +70,11 @@ impl PickTargets<'_, '_> {
             Some(half(ends, ribbon_hit(origin, dir, ends[0].1, ends[1].1, radii, segment.section)?))
         });
         let bond = cylinders.chain(ribbons).min_by(|x, y| x.1.total_cmp(&y.1));
-        sphere.into_iter().chain(bond).min_by(|x, y| x.1.total_cmp(&y.1))
+        let surface = self.surfaces.surfaces.iter().filter_map(|s| {
+            let (t, nearest) = surface_hit(&s.field, origin, dir)?;
+            Some((*s.atoms.get(nearest as usize)?, t))
+        });
+        sphere.into_iter().chain(bond).chain(surface).min_by(|x, y| x.1.total_cmp(&y.1))
     }
 }
 

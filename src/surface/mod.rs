@@ -9,8 +9,8 @@ pub mod ses;
 use glam::{Vec3, Vec4};
 
 /// The most grid points a surface may take: at the peak of its build each holds the accessible
-/// distance, its atom, whether the probe reaches it, the transform's distance and nearest point,
-/// and the surface's distance (21 bytes: 672 MiB at the limit).
+/// distance, its atom, whether the probe reaches it, the two transforms' distances and nearest
+/// points, and the surface's distance (29 bytes: 928 MiB at the limit).
 pub const MAX_GRID_POINTS: usize = 1 << 25;
 
 /// A surface's signed distance on a regular grid: point (i, j, k) lies at `origin + spacing (i,
@@ -26,15 +26,15 @@ pub struct SurfaceField {
     /// The signed distance to the surface, Å (negative inside; far outside a bound, not the
     /// distance).
     pub values: Vec<f32>,
-    /// Per point the atom (index of the input) whose solvent-accessible sphere is nearest, for
-    /// the surface's colour (`u32::MAX`: none near).
+    /// Per point the atom (index of the input) of the surface nearest it, for the surface's
+    /// colour: for points near the surface outside it the atom whose accessible sphere is
+    /// nearest, for the rest that of the nearest such point (`u32::MAX`: none).
     pub nearest: Vec<u32>,
 }
 
 impl SurfaceField {
-    /// The field at `p` (trilinear between grid points), if `p` lies in the grid: how the tests
-    /// read the surface.
-    #[cfg(test)]
+    /// The field at `p` (trilinear between grid points), if `p` lies in the grid: the surface
+    /// is its zero level set (`primitive::surface`).
     pub fn at(&self, p: Vec3) -> Option<f32> {
         let g = (p - self.origin) / self.spacing;
         let max = Vec3::new(self.dims[0] as f32, self.dims[1] as f32, self.dims[2] as f32) - 1.0;
@@ -54,6 +54,23 @@ impl SurfaceField {
             lerp(y0, y1, t.y)
         };
         Some(lerp(plane(0), plane(1), t.z))
+    }
+}
+
+impl SurfaceField {
+    /// The atom nearest `p` as its nearest grid point (or one around it) has it.
+    pub fn nearest_at(&self, p: Vec3) -> Option<u32> {
+        let g = ((p - self.origin) / self.spacing).round();
+        let max = Vec3::from(self.dims.map(|n| n as f32)) - 1.0;
+        let c = g.clamp(Vec3::ZERO, max);
+        let [nx, ny, nz] = self.dims;
+        let (x, y, z) = (c.x as usize, c.y as usize, c.z as usize);
+        // The point itself first, then its neighbours.
+        let around = [(0, 0, 0), (1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)];
+        around.iter().find_map(|&(dx, dy, dz): &(isize, isize, isize)| {
+            let (i, j, k) = (x.checked_add_signed(dx)?, y.checked_add_signed(dy)?, z.checked_add_signed(dz)?);
+            (i < nx && j < ny && k < nz).then(|| self.nearest[i + nx * (j + ny * k)]).filter(|&a| a != u32::MAX)
+        })
     }
 }
 

@@ -37,11 +37,17 @@ pub fn solvent_excluded(atoms: &[Vec4], probe: f32, spacing: f32) -> Result<Surf
     let (sas, nearest) = accessible_distance(atoms, probe, spacing, origin, dims, cap);
     let reached = reached_from_border(dims, |i| sas[i] >= 0.0);
     let outside = distance_transform(dims, |i| reached[i]);
+    // The reach's own distance from what it cannot reach, for the points beyond the cap: the
+    // field stays a distance (a lower bound) far from the surface, so that rays crossing the
+    // grid there (coverage's lens rays) take long steps.
+    let within = distance_transform(dims, |i| !reached[i]);
     let coordinates = |i: usize| [i % dims[0], (i / dims[0]) % dims[1], i / (dims[0] * dims[1])];
     let point = |c: [usize; 3]| origin + spacing * Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32);
     let value = |i: usize| {
         if reached[i] {
-            return probe + sas[i];
+            // The unreached point nearest lies within a grid step of the accessible surface.
+            let far = (within.squared[i].sqrt() - 1.0) * spacing;
+            return probe + if sas[i] < cap { sas[i] } else { far.max(cap) };
         }
         let y = outside.nearest[i];
         if y == u32::MAX {
@@ -83,7 +89,21 @@ pub fn solvent_excluded(atoms: &[Vec4], probe: f32, spacing: f32) -> Result<Surf
             });
         }
     });
-    Ok(SurfaceField { origin, spacing, dims, values, nearest })
+    // Each point's colour comes from the atom of the surface nearest it: an inside point's
+    // from the reached point nearest, a far point's from the unreached one nearest.
+    let surface_atom = |i: usize| {
+        let own = nearest[i];
+        let across = if reached[i] { within.nearest[i] } else { outside.nearest[i] };
+        if own != u32::MAX && reached[i] {
+            return own;
+        }
+        match across {
+            u32::MAX => own,
+            j => nearest[j as usize],
+        }
+    };
+    let colours = (0..count).map(surface_atom).collect();
+    Ok(SurfaceField { origin, spacing, dims, values, nearest: colours })
 }
 
 /// How near the surface, in grid steps, the distance is refined over the points around the

@@ -322,6 +322,9 @@ fn style_controls(ui: &mut egui::Ui, style: &mut ResMut<MoleculeStyle>, selected
                 sizes.bond_radius = Some(bond);
             }
         }
+        Style::Surface => {
+            ui.add(egui::Slider::new(&mut sizes.probe, 0.0..=3.0).text("probe radius Å"));
+        }
         Style::Cartoon | Style::Hidden => {}
     }
     if sizes != style.sizes {

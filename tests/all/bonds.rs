@@ -256,7 +256,7 @@ fn the_command_line_names_bad_styles() {
     let out = out.to_str().unwrap();
     fails_with(
         &["render", pdb, "-o", out, "--style", "ribbons"],
-        &["--style", "spheres, ball-and-stick, licorice, cartoon or hidden"],
+        &["--style", "spheres, ball-and-stick, licorice, cartoon, surface or hidden"],
     );
     fails_with(&["render", pdb, "-o", out, "--style", "licorice:resname XYZ"], &["--style", "XYZ"]);
     fails_with(&["render", pdb, "-o", out, "--style", "licorice", "--bond-radius", "0"], &["--bond-radius"]);

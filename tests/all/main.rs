@@ -16,5 +16,6 @@ mod secondary;
 mod selections;
 mod structures;
 mod support;
+mod surfaces;
 mod trajectories;
 mod window;

@@ -8,14 +8,14 @@
 //! the camera or the atoms moved.
 
 use super::depth_order::DepthSorter;
-use super::primitives::{scene_layout, segment_ends};
+use super::primitives::{scene_layout, segment_ends, surface_record_centres};
 use crate::optics::DofMode;
 use crate::optics::MeanNormalFit;
 use crate::optics::outline::{Outline, halo_sphere};
 use crate::render::dof::DepthOfFieldSettings;
 use crate::render::gpu_types::GpuMeanNormalRow;
 use crate::render::view::MoleculeView;
-use crate::scene::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds};
+use crate::scene::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds, SurfaceShape};
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 use bevy::render::Extract;
@@ -51,9 +51,9 @@ struct GpuDrawOrder {
     /// The entries' view depths, in the order's (farthest first), for coverage, which splits it
     /// (empty in lens-mask).
     depths: Vec<f32>,
-    /// What the order was sorted for: camera matrix, atom geometry, bonds, cartoon, entries,
-    /// and the halos' width, depth jump and angle.
-    key: ([f32; 16], u64, u64, u64, u32, Option<[u32; 3]>),
+    /// What the order was sorted for: camera matrix, atom geometry, bonds, cartoon, surfaces,
+    /// entries, and the halos' width, depth jump and angle.
+    key: ([f32; 16], u64, u64, u64, u64, u32, Option<[u32; 3]>),
 }
 
 /// Draw orders by render-world view entity.
@@ -80,6 +80,7 @@ pub fn extract_draw_orders(
     atoms: Extract<Query<(&AtomIndex, &AtomPosition, &AtomRadius)>>,
     bonds: Extract<Res<DrawnBonds>>,
     cartoon: Extract<Res<CartoonShape>>,
+    surfaces: Extract<Res<SurfaceShape>>,
     revision: Extract<Res<AtomRevision>>,
     mut orders: ResMut<DrawOrders>,
     layout: Res<DrawOrderLayout>,
@@ -92,8 +93,8 @@ pub fn extract_draw_orders(
 ) {
     let atom_count = atoms.iter().len();
     // The primitives' order (`scene_layout`): atoms, cartoon nodes, bonds, the tube's
-    // cylinders, the ribbons' segments.
-    let scene = scene_layout(atom_count, &bonds, &cartoon);
+    // cylinders, the ribbons' segments, the surfaces' records.
+    let scene = scene_layout(atom_count, &bonds, &cartoon, &surfaces);
     let primitives = scene.total();
     let sorted_views: Vec<_> =
         cameras.iter().filter(|(_, _, dof, ..)| matches!(dof.mode, DofMode::Coverage | DofMode::LensMask)).collect();
@@ -105,7 +106,7 @@ pub fn extract_draw_orders(
         let count = primitives * (1 + halos.is_some() as u32);
         let halo_key = halos.map(|(o, angle)| [o.width_pixels, o.depth_jump, angle].map(f32::to_bits));
         let matrix = transform.to_matrix().to_cols_array();
-        let key = (matrix, revision.geometry, revision.bonds, revision.cartoon, count, halo_key);
+        let key = (matrix, revision.geometry, revision.bonds, revision.cartoon, revision.surface, count, halo_key);
         if orders.0.get(&view).is_some_and(|o| o.key == key) {
             continue;
         }
@@ -129,6 +130,7 @@ pub fn extract_draw_orders(
             }
         };
         push_bonds(&mut depths, 0);
+        depths.extend(surface_record_centres(&surfaces).map(|c| forward.dot(c - eye)));
         if let Some((outline, angle)) = halos {
             // Each halo behind its primitive by its depth bias.
             let bias = |centre: Vec3, radius: f32| halo_sphere(centre, radius, eye, angle, outline.depth_jump).1;
@@ -145,6 +147,8 @@ pub fn extract_draw_orders(
                 depths.push(depth);
             }
             push_bonds(&mut depths, first);
+            // A surface has no halo (its shaders cull them); they sort with their records.
+            depths.extend(surface_record_centres(&surfaces).map(|c| forward.dot(c - eye)));
         }
         let order = sorter.back_to_front(depths.iter().copied());
         if orders.0.get(&view).is_none_or(|o| o.capacity < count) {

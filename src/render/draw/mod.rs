@@ -1,4 +1,5 @@
-//! What every pass over the primitives shares: the primitives on the GPU (`primitives`), the
+//! What every pass over the primitives shares: the primitives on the GPU (`primitives`, with the
+//! surfaces' atlas `surface_atlas`), the
 //! back-to-front draw order (`draw_order`, `depth_order`), the primitive pipeline and its
 //! layouts (`pipeline`), and the views' cameras (`views`). The modes (coverage, reference, lens-mask) meet here and in the shared
 //! view components, never in each other.
@@ -8,6 +9,7 @@ pub mod draw_order;
 pub mod passes;
 pub mod pipeline;
 pub mod primitives;
+pub mod surface_atlas;
 pub mod views;
 
 use crate::render::view::{MoleculeView, remove_with};

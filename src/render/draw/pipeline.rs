@@ -266,10 +266,15 @@ pub fn init_primitive_pipeline(mut commands: Commands, asset_server: Res<AssetSe
         &BindGroupLayoutEntries::single(ShaderStages::VERTEX_FRAGMENT, uniform_buffer::<GpuViewParams>(true)),
     );
     let storage = || binding_types::storage_buffer_read_only_sized(false, None);
-    // The primitives, and the spheres' colours with occlusion (shaders/primitives.wgsl).
+    // The primitives, the spheres' colours with occlusion, and the surfaces' atlas: distances,
+    // colours and their sampler (shaders/primitives.wgsl).
+    let atlas = || binding_types::texture_3d(TextureSampleType::Float { filterable: true });
     let atoms_layout = BindGroupLayoutDescriptor::new(
         "atom_layout",
-        &BindGroupLayoutEntries::sequential(ShaderStages::VERTEX_FRAGMENT, (storage(), storage())),
+        &BindGroupLayoutEntries::sequential(
+            ShaderStages::VERTEX_FRAGMENT,
+            (storage(), storage(), atlas(), atlas(), binding_types::sampler(SamplerBindingType::Filtering)),
+        ),
     );
     // The draw order and the lens-averaged normal's fit (lit shells), both read per vertex.
     let order_layout = BindGroupLayoutDescriptor::new(

@@ -1,7 +1,8 @@
 //! The primitives on the GPU: two storage buffers filled from the atom entities, [`DrawnBonds`]
 //! and the [`CartoonShape`]: the primitives, kind after kind as [`PrimitiveLayout`] lays them
 //! out ([`scene_layout`]: the spheres, each atom's then each cartoon node's; the cylinders, each
-//! drawn bond's then the cartoon tube's; the cartoon's ribbon segments), so that an instance
+//! drawn bond's then the cartoon tube's; the cartoon's ribbon segments; the surfaces' records,
+//! with their headers after every primitive), so that an instance
 //! index or an entry names any, and the spheres' colours with their occlusion. Extraction copies only what [`AtomRevision`] says changed, and nothing at
 //! all while the scene stands still; the render world keeps no CPU copy of the atoms. Bonds
 //! read their atoms' buffers, so a trajectory frame moves them without touching theirs.
@@ -9,10 +10,12 @@
 use crate::occlusion::Occlusion;
 use crate::primitive::segment::GpuSegment;
 use crate::primitive::sphere::GpuSphere;
+use crate::primitive::surface::{GpuSurfaceHeader, GpuSurfaceRecord, HEADER_RECORDS, WHOLE};
 use crate::primitive::{Kind, KindSet, PrimitiveLayout};
+use crate::render::draw::surface_atlas::SurfaceAtlas;
 use crate::render::gpu_types::{GpuAtomLook, JOINT_ALPHA, SURFACE_ALPHA, pack_srgb8};
 use crate::scene::{
-    AtomColor, AtomIndex, AtomOcclusion, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds,
+    AtomColor, AtomIndex, AtomOcclusion, AtomPosition, AtomRadius, AtomRevision, CartoonShape, DrawnBonds, SurfaceShape,
 };
 use bevy::prelude::*;
 use bevy::render::Extract;
@@ -37,9 +40,11 @@ pub struct GpuPrimitives {
     occluded_parts: [bool; 2],
     /// Where each kind lies in `primitives`.
     pub layout: PrimitiveLayout,
-    /// Primitives the buffer holds.
+    /// Records the buffer holds (the primitives, then the surfaces' headers).
     capacity: u32,
-    /// Group 1 of every atom pass: both buffers.
+    /// The surfaces' grids.
+    atlas: SurfaceAtlas,
+    /// Group 1 of every atom pass: both buffers and the atlas.
     pub bind_group: BindGroup,
     /// The main-world revision these buffers show.
     pub revision: AtomRevision,
@@ -78,12 +83,46 @@ pub fn segment_ends<'a>(bonds: &'a DrawnBonds, cartoon: &'a CartoonShape) -> imp
 }
 
 /// The scene's primitives, kind by kind.
-pub fn scene_layout(atom_count: usize, bonds: &DrawnBonds, cartoon: &CartoonShape) -> PrimitiveLayout {
+pub fn scene_layout(
+    atom_count: usize,
+    bonds: &DrawnBonds,
+    cartoon: &CartoonShape,
+    surfaces: &SurfaceShape,
+) -> PrimitiveLayout {
     let mut layout = PrimitiveLayout::default();
     layout.counts[Kind::Sphere as usize] = (atom_count + cartoon.cartoon.nodes.len()) as u32;
     layout.counts[Kind::Cylinder as usize] = (bonds.0.len() + cartoon.tube.len()) as u32;
     layout.counts[Kind::Ribbon as usize] = cartoon.ribbons.len() as u32;
+    layout.counts[Kind::Surface as usize] = surfaces.record_count() as u32;
     layout
+}
+
+/// The view-space centre of each of the surfaces' records, in the buffer's order (each
+/// surface's whole record, then its bricks), for the draw order: the grid's centre and the
+/// bricks'.
+pub fn surface_record_centres(surfaces: &SurfaceShape) -> impl Iterator<Item = Vec3> + '_ {
+    surfaces.surfaces.iter().flat_map(|s| {
+        let f = &s.field;
+        let cell = |c: Vec3| f.origin + f.spacing * c;
+        let last = Vec3::from(f.dims.map(|n| n as f32)) - 1.0;
+        let half = crate::primitive::surface::BRICK as f32 * 0.5;
+        std::iter::once(cell(last * 0.5))
+            .chain(s.bricks.iter().map(move |b| cell((Vec3::from(b.map(|c| c as f32)) + half).min(last))))
+    })
+}
+
+/// The surfaces' records and headers ([`crate::primitive::surface`]): each surface's whole
+/// record then its bricks, and each header, at `headers` in the buffer.
+fn surface_records(surfaces: &SurfaceShape, headers: u32) -> (Vec<GpuSurfaceRecord>, Vec<GpuSurfaceHeader>) {
+    let mut records = Vec::with_capacity(surfaces.record_count());
+    let mut out = Vec::with_capacity(surfaces.surfaces.len());
+    for (k, (s, offset)) in surfaces.surfaces.iter().zip(&surfaces.atlas.offsets).enumerate() {
+        let header = headers + HEADER_RECORDS * k as u32;
+        records.push(GpuSurfaceRecord { cell: [0; 3], header: header | WHOLE });
+        records.extend(s.bricks.iter().map(|&cell| GpuSurfaceRecord { cell, header }));
+        out.push(GpuSurfaceHeader::new(&s.field, *offset, surfaces.occluded));
+    }
+    (records, out)
 }
 
 /// Layout of [`GpuPrimitives::bind_group`]; created in `RenderStartup`.
@@ -99,6 +138,7 @@ pub fn extract_primitives(
     atoms: Extract<Query<(&AtomIndex, &AtomPosition, &AtomRadius, &AtomColor, &AtomOcclusion)>>,
     bonds: Extract<Res<DrawnBonds>>,
     cartoon: Extract<Res<CartoonShape>>,
+    surfaces: Extract<Res<SurfaceShape>>,
     gpu: Option<ResMut<GpuPrimitives>>,
     layout: Res<PrimitiveBindGroupLayout>,
     pipeline_cache: Res<PipelineCache>,
@@ -107,16 +147,17 @@ pub fn extract_primitives(
 ) {
     let revision = **revision;
     let atom_count = atoms.iter().len() as u32;
-    let scene = scene_layout(atom_count as usize, &bonds, &cartoon);
+    let scene = scene_layout(atom_count as usize, &bonds, &cartoon, &surfaces);
+    let records = scene.total() + HEADER_RECORDS * surfaces.surfaces.len() as u32;
     let mut fresh = None;
     let gpu = match gpu {
-        Some(gpu) if gpu.capacity >= scene.total() => {
+        Some(gpu) if gpu.capacity >= records && gpu.atlas.fits(&surfaces) => {
             if gpu.revision == revision && gpu.layout == scene {
                 return;
             }
             gpu.into_inner()
         }
-        _ => fresh.insert(allocate(&device, &pipeline_cache, &layout.0, scene.total())),
+        _ => fresh.insert(allocate(&device, &pipeline_cache, &layout.0, records, surfaces.atlas.dims)),
     };
     // New buffers (or new counts of any kind) need everything.
     let whole = gpu.layout != scene || gpu.revision == AtomRevision::default();
@@ -138,6 +179,15 @@ pub fn extract_primitives(
         );
         let ribbons = cartoon.ribbons.iter().map(GpuSegment::ribbon);
         write_segments(&queue, &gpu.primitives, scene.first(Kind::Ribbon), ribbons, cartoon.ribbons.len());
+    }
+    if whole || gpu.revision.surface != revision.surface {
+        let (records, headers) = surface_records(&surfaces, scene.total());
+        write_records(&queue, &gpu.primitives, scene.first(Kind::Surface), &records);
+        write_records(&queue, &gpu.primitives, scene.total(), &headers);
+        gpu.atlas.write_distances(&queue, &surfaces);
+    }
+    if whole || gpu.revision.surface_colors != revision.surface_colors {
+        gpu.atlas.write_colors(&queue, &surfaces);
     }
     gpu.layout = scene;
     let write_geometry = whole || gpu.revision.geometry != revision.geometry;
@@ -210,11 +260,19 @@ fn write_segments(
     }
 }
 
+/// Plain records from primitive `first` on.
+fn write_records<T: bytemuck::Pod>(queue: &RenderQueue, buffer: &Buffer, first: u32, records: &[T]) {
+    if !records.is_empty() {
+        queue.write_buffer(buffer, (size_of::<GpuSphere>() * first as usize) as u64, bytemuck::cast_slice(records));
+    }
+}
+
 fn allocate(
     device: &RenderDevice,
     pipeline_cache: &PipelineCache,
     layout: &BindGroupLayoutDescriptor,
     count: u32,
+    atlas: [u32; 3],
 ) -> GpuPrimitives {
     // A zero-sized binding is invalid; keep room for one primitive. The looks keep room for as
     // many spheres as there are primitives, so that one capacity says when both must grow.
@@ -229,10 +287,17 @@ fn allocate(
     };
     let primitives = buffer("primitives", size_of::<GpuSphere>());
     let looks = buffer("atom_looks", size_of::<GpuAtomLook>());
+    let atlas = SurfaceAtlas::new(device, atlas);
     let bind_group = device.create_bind_group(
         "atom_bind_group",
         &pipeline_cache.get_bind_group_layout(layout),
-        &BindGroupEntries::sequential((primitives.as_entire_binding(), looks.as_entire_binding())),
+        &BindGroupEntries::sequential((
+            primitives.as_entire_binding(),
+            looks.as_entire_binding(),
+            &atlas.distance_view,
+            &atlas.color_view,
+            &atlas.sampler,
+        )),
     );
     GpuPrimitives {
         primitives,
@@ -241,6 +306,7 @@ fn allocate(
         occluded_parts: [false; 2],
         layout: PrimitiveLayout::default(),
         capacity,
+        atlas,
         bind_group,
         revision: AtomRevision::default(),
     }

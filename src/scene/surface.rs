@@ -1,0 +1,178 @@
+//! The molecular surfaces in the scene: `restyle_atoms` sets the atoms each surface wraps (one
+//! per `surface` base or rule, [`crate::representation::style::AtomStyles::surfaces`]);
+//! `build_surfaces` builds their distance grids whenever those atoms, their positions (every
+//! trajectory frame) or the probe and resolution change, and recolours them when their
+//! colours change, each grid point taking its nearest atom's colour. The renderer and picking
+//! read [`SurfaceShape`].
+
+use super::{AmbientOcclusion, AtomColor, AtomElement, AtomPosition, AtomRevision, MoleculeEntities, MoleculeStyle};
+use crate::primitive::surface::{Atlas, bricks};
+use crate::surface::{SurfaceError, SurfaceField, default_resolution, ses::solvent_excluded};
+use bevy::prelude::*;
+
+/// One surface as built.
+#[derive(Clone, Debug)]
+pub struct BuiltSurface {
+    /// Its signed distance grid.
+    pub field: SurfaceField,
+    /// Its atoms (structure indices): the field's input `i` is atom `atoms[i]`.
+    pub atoms: Vec<u32>,
+    /// Its bricks' first cells ([`bricks`]).
+    pub bricks: Vec<[u32; 3]>,
+}
+
+/// The surfaces as drawn.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct SurfaceShape {
+    /// Each surface's atoms, structure indices.
+    pub groups: Vec<Vec<u32>>,
+    /// Moves with every new set of groups.
+    pub groups_revision: u64,
+    /// The surfaces built from them (a group that could not be built has none).
+    pub surfaces: Vec<BuiltSurface>,
+    /// Where each surface's grid lies in the GPU's atlas.
+    pub atlas: Atlas,
+    /// The atlas's distances (16-bit floats), per texel.
+    pub distances: Vec<u16>,
+    /// The atlas's colours (sRGB bytes), per texel.
+    pub colors: Vec<[u8; 4]>,
+    /// Whether the surfaces are shaded by their own ambient occlusion.
+    pub occluded: bool,
+}
+
+impl SurfaceShape {
+    /// New groups (or none): the surfaces are rebuilt on the next frame.
+    pub fn set_groups(&mut self, groups: Vec<Vec<u32>>) {
+        if self.groups != groups {
+            self.groups = groups;
+            self.groups_revision += 1;
+        }
+    }
+
+    /// The bricks of every surface, and the records they take ([`crate::primitive::surface`]:
+    /// each surface's whole record, then its bricks).
+    pub fn record_count(&self) -> usize {
+        self.surfaces.iter().map(|s| 1 + s.bricks.len()).sum()
+    }
+
+    /// The grids' sizes, in the atlas's order.
+    fn grids(&self) -> Vec<[usize; 3]> {
+        self.surfaces.iter().map(|s| s.field.dims).collect()
+    }
+}
+
+/// A distance as the atlas holds it: clamped to what matters (well past the steps a march
+/// takes), as a 16-bit float.
+fn atlas_distance(d: f32) -> u16 {
+    half::f16::from_f32(d.clamp(-64.0, 64.0)).to_bits()
+}
+
+/// Builds the surfaces of `groups`: each at the asked resolution or its own by atom count,
+/// coarsened where its grid would be too large (the warning says to what).
+pub fn build(
+    groups: &[Vec<u32>],
+    sphere: impl Fn(u32) -> Option<Vec4>,
+    probe: f32,
+    resolution: Option<f32>,
+) -> (Vec<BuiltSurface>, Vec<String>) {
+    let mut surfaces = Vec::new();
+    let mut warnings = Vec::new();
+    for group in groups {
+        let (atoms, spheres): (Vec<u32>, Vec<Vec4>) = group.iter().filter_map(|&a| Some((a, sphere(a)?))).unzip();
+        let spacing = resolution.unwrap_or_else(|| default_resolution(atoms.len()));
+        let field = match solvent_excluded(&spheres, probe, spacing) {
+            Err(SurfaceError::TooLarge { coarsest, .. }) => {
+                warnings.push(format!(
+                    "a surface of {} atoms at {spacing} Å takes too many grid points: built at {coarsest:.2} Å",
+                    atoms.len()
+                ));
+                solvent_excluded(&spheres, probe, coarsest)
+            }
+            built => built,
+        };
+        match field {
+            Ok(field) => {
+                let bricks = bricks(&field);
+                surfaces.push(BuiltSurface { field, atoms, bricks });
+            }
+            Err(e) => warnings.push(format!("a surface of {} atoms: {e}", atoms.len())),
+        }
+    }
+    (surfaces, warnings)
+}
+
+/// Rebuilds the surfaces when their atoms, the atoms' positions or the surface sizes changed,
+/// and recolours them when the atoms' colours did.
+pub fn build_surfaces(
+    mut shape: ResMut<SurfaceShape>,
+    mut revision: ResMut<AtomRevision>,
+    style: Res<MoleculeStyle>,
+    occlusion: Res<AmbientOcclusion>,
+    entities: Res<MoleculeEntities>,
+    atoms: Query<(&AtomPosition, &AtomColor, &AtomElement)>,
+    mut built: Local<Option<(u64, u64, [u32; 2], bool)>>,
+    mut colored: Local<Option<(u64, u64)>>,
+) {
+    let sizes = style.sizes;
+    let resolution = sizes.surface_resolution.unwrap_or(0.0).to_bits();
+    let key = (shape.groups_revision, revision.geometry, [sizes.probe.to_bits(), resolution], occlusion.enabled);
+    let atom = |a: u32| entities.atoms.get(a as usize).and_then(|&e| atoms.get(e).ok());
+    let shape = &mut *shape;
+    if *built != Some(key) {
+        *built = Some(key);
+        if shape.groups.is_empty() && shape.surfaces.is_empty() {
+            return;
+        }
+        let sphere = |a: u32| atom(a).map(|(p, _, e)| p.0.extend(e.0.vdw_radius_angstrom()));
+        let (surfaces, warnings) = build(&shape.groups, sphere, sizes.probe, sizes.surface_resolution);
+        for warning in warnings {
+            warn!("{warning}");
+        }
+        let grids: Vec<[usize; 3]> = surfaces.iter().map(|s| s.field.dims).collect();
+        let atlas = match Atlas::pack(&grids) {
+            Ok(atlas) => atlas,
+            Err(e) => {
+                warn!("{e}");
+                shape.surfaces.clear();
+                shape.atlas = Atlas::default();
+                revision.surface += 1;
+                return;
+            }
+        };
+        shape.distances = atlas.fill(&grids, atlas_distance(64.0), |s, i| atlas_distance(surfaces[s].field.values[i]));
+        shape.surfaces = surfaces;
+        shape.atlas = atlas;
+        shape.occluded = occlusion.enabled;
+        *colored = None;
+        revision.surface += 1;
+    }
+    let color_key = (revision.surface, revision.colors);
+    if *colored == Some(color_key) {
+        return;
+    }
+    *colored = Some(color_key);
+    let surfaces = &shape.surfaces;
+    let color = |s: usize, i: usize| {
+        let surface = &surfaces[s];
+        let nearest = surface.field.nearest[i];
+        surface.atoms.get(nearest as usize).and_then(|&a| atom(a)).map_or([255; 4], |(_, c, _)| c.0)
+    };
+    shape.colors = shape.atlas.fill(&shape.grids(), [255; 4], color);
+    revision.surface_colors += 1;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_group_is_its_own_surface_and_an_empty_one_is_none() {
+        let spheres = [Vec4::new(0.0, 0.0, 0.0, 1.7), Vec4::new(8.0, 0.0, 0.0, 1.5)];
+        let (surfaces, warnings) =
+            build(&[vec![0], vec![1], vec![]], |a| spheres.get(a as usize).copied(), 1.4, Some(0.5));
+        assert_eq!(surfaces.len(), 2);
+        assert_eq!(surfaces[1].atoms, [1]);
+        assert!(warnings.len() == 1 && warnings[0].contains("no atoms"), "{warnings:?}");
+        assert!(surfaces.iter().all(|s| !s.bricks.is_empty()));
+    }
+}
