@@ -49,10 +49,10 @@ impl SurfaceShape {
         }
     }
 
-    /// The bricks of every surface, and the records they take ([`crate::primitive::surface`]:
-    /// each surface's whole record, then its bricks).
+    /// The records the surfaces take ([`crate::primitive::surface`]: each surface's near and
+    /// far whole records, then its bricks).
     pub fn record_count(&self) -> usize {
-        self.surfaces.iter().map(|s| 1 + s.bricks.len()).sum()
+        self.surfaces.iter().map(|s| 2 + s.bricks.len()).sum()
     }
 
     /// The grids' sizes, in the atlas's order.

@@ -9,9 +9,10 @@
 //! ([`Atlas`]). Its primitives are of two sorts:
 //! - *bricks*, blocks of [`BRICK`]³ cells where the field changes sign: the sharp pass, the
 //!   reference and lens-mask draw them, each fragment marching its brick only;
-//! - one *whole* record per surface, which only coverage draws: its core and shell march the
-//!   whole grid along the pixel's lens cone (docs/method.md "Surfaces"), as the cone's
-//!   coverage cannot be split between bricks.
+//! - two *whole* records per surface, near and far, which only coverage draws: each pixel's
+//!   fragment traces a few of its lens rays through the whole grid, the near record's those
+//!   that meet the surface before the focal plane, the far one's the rest (docs/method.md
+//!   "Surfaces").
 //!
 //! Each record names its surface's [`GpuSurfaceHeader`], stored in the primitive buffer after
 //! every primitive. Ambient occlusion shades a surface from its own field (crevices dark);
@@ -43,6 +44,7 @@ pub fn shader_defs() -> Vec<super::ShaderDef> {
     vec![
         def("SURFACE_BRICK", BRICK),
         def("SURFACE_WHOLE", WHOLE),
+        def("SURFACE_NEAR", NEAR),
         def("SURFACE_STEP_PERMILLE", per_mille(hit::STEP_SCALE)),
         def("SURFACE_MIN_STEP_PERMILLE", per_mille(hit::MIN_STEP)),
         def("SURFACE_REFINE_STEPS", hit::REFINE_STEPS),
@@ -51,24 +53,27 @@ pub fn shader_defs() -> Vec<super::ShaderDef> {
 }
 
 /// The lens rays coverage traces per pixel through a surface (`surface_kind.wgsl`).
-pub const COVERAGE_RAYS: u32 = 24;
+pub const COVERAGE_RAYS: u32 = 32;
 
 /// Cells along each edge of a brick (its samples: one more).
 pub const BRICK: u32 = 64;
-/// A record's header word with this bit set is its surface's whole record.
+/// A record's header word with this bit set is one of its surface's whole records: the far
+/// one, or with [`NEAR`] the near one.
 pub const WHOLE: u32 = 1 << 31;
+/// With [`WHOLE`]: the near whole record.
+pub const NEAR: u32 = 1 << 30;
 /// The largest atlas (and grid) along any axis: the 3D texture size every Vulkan device takes.
 pub const ATLAS_LIMIT: u32 = 2048;
 
 /// A surface primitive's record, `primitives` in shaders/primitives.wgsl: a brick's first cell
 /// (grid coordinates) and its surface's header (the primitive buffer's index; [`WHOLE`] set for
-/// the whole record, whose cell is 0).
+/// the whole records, [`NEAR`] for the near one, whose cell is 0).
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuSurfaceRecord {
     /// The brick's first cell.
     pub cell: [u32; 3],
-    /// The header's index, with [`WHOLE`] for the whole record.
+    /// The header's index, with [`WHOLE`] and [`NEAR`] for the whole records.
     pub header: u32,
 }
 

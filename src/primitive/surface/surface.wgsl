@@ -6,10 +6,11 @@
 
 #import molfocus::primitives::{view, primitives, surface_distance, surface_colour, surface_sampler}
 
-// `BRICK`, `WHOLE` of src/primitive/surface/mod.rs; `STEP_SCALE`, `MIN_STEP`, `REFINE_STEPS` of
+// `BRICK`, `WHOLE`, `NEAR` of src/primitive/surface/mod.rs; `STEP_SCALE`, `MIN_STEP`, `REFINE_STEPS` of
 // its hit.rs.
 const BRICK: f32 = f32(#{SURFACE_BRICK}u);
 const WHOLE: u32 = #{SURFACE_WHOLE}u;
+const NEAR: u32 = #{SURFACE_NEAR}u;
 const STEP_SCALE: f32 = f32(#{SURFACE_STEP_PERMILLE}u) / 1000.0;
 const MIN_STEP: f32 = f32(#{SURFACE_MIN_STEP_PERMILLE}u) / 1000.0;
 const REFINE_STEPS: u32 = #{SURFACE_REFINE_STEPS}u;
@@ -37,23 +38,25 @@ fn surface_grid(header: u32) -> SurfaceGrid {
 }
 
 // A surface primitive (`GpuSurfaceRecord`): its grid and the box of grid coordinates it draws,
-// a brick's cells or, for the whole record, the grid.
+// a tile's cells or, for a whole record (near or far), the grid.
 struct SurfacePiece {
     grid: SurfaceGrid,
     low: vec3<f32>,
     high: vec3<f32>,
     whole: bool,
+    near: bool,
 }
 
 fn surface_piece(primitive: u32) -> SurfacePiece {
     let record = bitcast<vec4<u32>>(primitives[primitive]);
-    let grid = surface_grid(record.w & ~WHOLE);
+    let grid = surface_grid(record.w & ~(WHOLE | NEAR));
     let last = grid.points - 1.0;
+    let near = (record.w & NEAR) != 0u;
     if (record.w & WHOLE) != 0u {
-        return SurfacePiece(grid, vec3<f32>(0.0), last, true);
+        return SurfacePiece(grid, vec3<f32>(0.0), last, true, near);
     }
     let low = vec3<f32>(record.xyz);
-    return SurfacePiece(grid, low, min(low + BRICK, last), false);
+    return SurfacePiece(grid, low, min(low + BRICK, last), false, false);
 }
 
 // The sphere around a piece's box, world.

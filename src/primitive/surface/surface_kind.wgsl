@@ -10,7 +10,7 @@
 #import molfocus::sphere::sphere_quad_vertex
 #import molfocus::surface::{SurfaceGrid, SurfacePiece, MISS, surface_piece, piece_bound, grid_ray, ray_point, box_span, surface_march, colour_at, normal_at, surface_occlusion}
 #import molfocus::shading::shade
-#import molfocus::optics::coc_radius
+#import molfocus::optics::{coc_radius, PI}
 #import molfocus::focal_plane::with_focal_plane
 
 // This kind's id (`Kind::Surface`).
@@ -93,11 +93,16 @@ fn sharp_fragment(in: ImpostorVertex) -> ShadedFragment {
 // Coverage draws a surface as one translucent layer per pixel (docs/method.md "Surfaces"): a
 // surface's own occlusion edges need the lens rays' hits themselves (a bump in front of the
 // surface behind it is blurred both ways), which no core and shell of the whole surface give.
-// So the whole record's fragment traces `COVERAGE_RAYS` rays of the lens through its focal-plane
-// point (a Fibonacci disc, as the reference's samples lie), each marching the grid as the
-// reference's do; its opacity is the fraction that meet the surface, its colour their mean, its
-// depth their mean depth. It has no core. (A disc turned per pixel trades the few rays' ghost
-// copies of far edges for grain: SSIM against the reference 0.944, against 0.952 unturned.)
+// So a surface's two whole records' fragments trace `COVERAGE_RAYS` rays of the lens through
+// the pixel's focal-plane point q (a Fibonacci disc, as the reference's samples lie), each
+// marching the grid as the reference's do. The near record takes the rays that meet the surface
+// before q's depth, the far one those that meet it after: its opacity is its share of the rays
+// the near one left (so that "over" composites the two as the rays' mean), its colour their
+// mean, its depth their mean depth. What lies at the focal plane (a ligand in focus in its
+// pocket) lies between the two: the near layer blurs over it, the far one is behind it. Neither
+// has a core. The disc turns by one of nine angles in a 3×3 pattern of pixels, so that the
+// command line's 3×3 supersampling averages nine times the rays (32 rays so turned: SSIM
+// against the reference 0.965 at one sample a pixel; 24: 0.944).
 const COVERAGE_RAYS: u32 = #{SURFACE_COVERAGE_RAYS}u;
 // `GOLDEN_ANGLE` of src/optics/lens_pattern.rs.
 const GOLDEN_ANGLE: f32 = 2.39996323;
@@ -142,24 +147,33 @@ fn shell_fragment(in: ImpostorVertex) -> ShadedFragment {
     var colour = vec3<f32>(0.0);
     var depth = 0.0;
     var hits = 0u;
+    var near_hits = 0u;
+    let cell = vec2<u32>(in.clip_position.xy) % vec2<u32>(3u);
+    let turn = 2.0 * PI * f32(cell.x + 3u * cell.y) / 9.0;
     for (var k = 0u; k < COVERAGE_RAYS; k++) {
-        let angle = f32(k) * GOLDEN_ANGLE;
+        let angle = f32(k) * GOLDEN_ANGLE + turn;
         let lens = vec2<f32>(cos(angle), sin(angle)) * sqrt((f32(k) + 0.5) / f32(COVERAGE_RAYS));
         let origin = vec3<f32>(lens * view.aperture_radius, 0.0);
         let dir = q - origin;
         let world = world_ray(origin, dir);
         let ray = grid_ray(piece.grid, world[0], world[1]);
-        let s = surface_march(piece.grid, ray, box_span(ray, piece.low, piece.high), length(dir));
-        if s != MISS {
+        var span = box_span(ray, piece.low, piece.high);
+        if piece.near {
+            span.y = min(span.y, 1.0);
+        }
+        let s = surface_march(piece.grid, ray, span, length(dir));
+        if s != MISS && (piece.near || s > 1.0) {
             colour += shade_point(piece.grid, ray_point(ray, s), dir);
             depth += -(origin.z + dir.z * s);
             hits += 1u;
         }
+        near_hits += select(0u, 1u, s != MISS && s <= 1.0);
     }
     if hits == 0u {
         discard;
     }
-    let alpha = f32(hits) / f32(COVERAGE_RAYS);
+    let left = select(COVERAGE_RAYS - near_hits, COVERAGE_RAYS, piece.near);
+    let alpha = f32(hits) / f32(left);
     let mean_depth = depth / f32(hits);
     let overlaid = with_focal_plane(colour / f32(hits), mean_depth, view.focal_plane);
     return ShadedFragment(vec4<f32>(overlaid * alpha, alpha), clip_depth(pinhole * (mean_depth / -pinhole.z)));

@@ -8,7 +8,7 @@
 //! the camera or the atoms moved.
 
 use super::depth_order::DepthSorter;
-use super::primitives::{scene_layout, segment_ends, surface_record_centres};
+use super::primitives::{scene_layout, segment_ends, surface_record_depths};
 use crate::optics::DofMode;
 use crate::optics::MeanNormalFit;
 use crate::optics::outline::{Outline, halo_sphere};
@@ -51,9 +51,10 @@ struct GpuDrawOrder {
     /// The entries' view depths, in the order's (farthest first), for coverage, which splits it
     /// (empty in lens-mask).
     depths: Vec<f32>,
-    /// What the order was sorted for: camera matrix, atom geometry, bonds, cartoon, surfaces,
-    /// entries, and the halos' width, depth jump and angle.
-    key: ([f32; 16], u64, u64, u64, u64, u32, Option<[u32; 3]>),
+    /// What the order was sorted for: camera matrix, the revisions of the atom geometry, bonds,
+    /// cartoon and surfaces, the focus distance, entries, and the halos' width, depth jump and
+    /// angle.
+    key: ([f32; 16], [u64; 4], u32, u32, Option<[u32; 3]>),
 }
 
 /// Draw orders by render-world view entity.
@@ -106,7 +107,9 @@ pub fn extract_draw_orders(
         let count = primitives * (1 + halos.is_some() as u32);
         let halo_key = halos.map(|(o, angle)| [o.width_pixels, o.depth_jump, angle].map(f32::to_bits));
         let matrix = transform.to_matrix().to_cols_array();
-        let key = (matrix, revision.geometry, revision.bonds, revision.cartoon, revision.surface, count, halo_key);
+        // The surfaces' whole records sort by the focal plane.
+        let revisions = [revision.geometry, revision.bonds, revision.cartoon, revision.surface];
+        let key = (matrix, revisions, dof.lens.focus_distance.to_bits(), count, halo_key);
         if orders.0.get(&view).is_some_and(|o| o.key == key) {
             continue;
         }
@@ -130,7 +133,8 @@ pub fn extract_draw_orders(
             }
         };
         push_bonds(&mut depths, 0);
-        depths.extend(surface_record_centres(&surfaces).map(|c| forward.dot(c - eye)));
+        let focus = dof.lens.focus_distance;
+        depths.extend(surface_record_depths(&surfaces, eye, forward, focus));
         if let Some((outline, angle)) = halos {
             // Each halo behind its primitive by its depth bias.
             let bias = |centre: Vec3, radius: f32| halo_sphere(centre, radius, eye, angle, outline.depth_jump).1;
@@ -148,7 +152,7 @@ pub fn extract_draw_orders(
             }
             push_bonds(&mut depths, first);
             // A surface has no halo (its shaders cull them); they sort with their records.
-            depths.extend(surface_record_centres(&surfaces).map(|c| forward.dot(c - eye)));
+            depths.extend(surface_record_depths(&surfaces, eye, forward, focus));
         }
         let order = sorter.back_to_front(depths.iter().copied());
         if orders.0.get(&view).is_none_or(|o| o.capacity < count) {

@@ -10,7 +10,7 @@
 use crate::occlusion::Occlusion;
 use crate::primitive::segment::GpuSegment;
 use crate::primitive::sphere::GpuSphere;
-use crate::primitive::surface::{GpuSurfaceHeader, GpuSurfaceRecord, HEADER_RECORDS, WHOLE};
+use crate::primitive::surface::{GpuSurfaceHeader, GpuSurfaceRecord, HEADER_RECORDS, NEAR, WHOLE};
 use crate::primitive::{Kind, KindSet, PrimitiveLayout};
 use crate::render::draw::surface_atlas::SurfaceAtlas;
 use crate::render::gpu_types::{GpuAtomLook, JOINT_ALPHA, SURFACE_ALPHA, pack_srgb8};
@@ -97,17 +97,25 @@ pub fn scene_layout(
     layout
 }
 
-/// The view-space centre of each of the surfaces' records, in the buffer's order (each
-/// surface's whole record, then its bricks), for the draw order: the grid's centre and the
-/// bricks'.
-pub fn surface_record_centres(surfaces: &SurfaceShape) -> impl Iterator<Item = Vec3> + '_ {
-    surfaces.surfaces.iter().flat_map(|s| {
+/// The view depth the draw order sorts each of the surfaces' records at, in the buffer's order
+/// (each surface's near and far whole records, then its bricks), from the eye, its forward axis
+/// and the focal plane's depth: a tile's centre; the near record in front of the focal plane
+/// and the grid's centre, the far one behind both, so that what lies at the focal plane
+/// composites between them.
+pub fn surface_record_depths(
+    surfaces: &SurfaceShape,
+    eye: Vec3,
+    forward: Vec3,
+    focus: f32,
+) -> impl Iterator<Item = f32> + '_ {
+    surfaces.surfaces.iter().flat_map(move |s| {
         let f = &s.field;
-        let cell = |c: Vec3| f.origin + f.spacing * c;
+        let depth = move |c: Vec3| forward.dot(f.origin + f.spacing * c - eye);
         let last = Vec3::from(f.dims.map(|n| n as f32)) - 1.0;
         let half = crate::primitive::surface::BRICK as f32 * 0.5;
-        std::iter::once(cell(last * 0.5))
-            .chain(s.bricks.iter().map(move |b| cell((Vec3::from(b.map(|c| c as f32)) + half).min(last))))
+        let centre = depth(last * 0.5);
+        let bricks = s.bricks.iter().map(move |b| depth((Vec3::from(b.map(|c| c as f32)) + half).min(last)));
+        [centre.min(focus) - 1.0e-3, centre.max(focus) + 1.0e-3].into_iter().chain(bricks)
     })
 }
 
@@ -118,6 +126,7 @@ fn surface_records(surfaces: &SurfaceShape, headers: u32) -> (Vec<GpuSurfaceReco
     let mut out = Vec::with_capacity(surfaces.surfaces.len());
     for (k, (s, offset)) in surfaces.surfaces.iter().zip(&surfaces.atlas.offsets).enumerate() {
         let header = headers + HEADER_RECORDS * k as u32;
+        records.push(GpuSurfaceRecord { cell: [0; 3], header: header | WHOLE | NEAR });
         records.push(GpuSurfaceRecord { cell: [0; 3], header: header | WHOLE });
         records.extend(s.bricks.iter().map(|&cell| GpuSurfaceRecord { cell, header }));
         out.push(GpuSurfaceHeader::new(&s.field, *offset, surfaces.occluded));
