@@ -8,7 +8,7 @@
 
 #import molfocus::primitives::{view, ImpostorVertex, ShadedFragment, LensQuadric, kind_entry, entry_primitive, is_halo, culled_vertex, quad_vertex, quad_corner, clip_depth, lens_disc_box, lens_quadric, quadric_sees}
 #import molfocus::sphere::sphere_quad_vertex
-#import molfocus::surface::{SurfaceGrid, SurfacePiece, MISS, surface_piece, piece_bound, grid_ray, ray_point, box_span, surface_march, colour_at, normal_at, surface_occlusion}
+#import molfocus::surface::{SurfaceGrid, SurfacePiece, GridRay, MISS, MAX_STEPS, STEP_SCALE, MIN_STEP, surface_piece, piece_bound, grid_ray, ray_point, box_span, surface_march, field_at, colour_at, normal_at, surface_occlusion}
 #import molfocus::shading::shade
 #import molfocus::optics::{coc_radius, PI}
 #import molfocus::focal_plane::with_focal_plane
@@ -102,7 +102,9 @@ fn sharp_fragment(in: ImpostorVertex) -> ShadedFragment {
 // pocket) lies between the two: the near layer blurs over it, the far one is behind it. Neither
 // has a core. The disc turns by one of nine angles in a 3×3 pattern of pixels, so that the
 // command line's 3×3 supersampling averages nine times the rays (32 rays so turned: SSIM
-// against the reference 0.965 at one sample a pixel; 24: 0.944).
+// against the reference 0.965 at one sample a pixel; 24: 0.944). A pixel traces as many rays as
+// the area of the widest blur its pinhole ray passes near the surface with, in pixels (one where
+// the surface is in focus, none where no lens ray can meet it), up to `COVERAGE_RAYS`.
 const COVERAGE_RAYS: u32 = #{SURFACE_COVERAGE_RAYS}u;
 // `GOLDEN_ANGLE` of src/optics/lens_pattern.rs.
 const GOLDEN_ANGLE: f32 = 2.39996323;
@@ -139,9 +141,50 @@ fn shell_vertex(primitive: u32, vertex_index: u32) -> ImpostorVertex {
     return whole_vertex(primitive, vertex_index);
 }
 
+// The pinhole ray's march through a grid (the sharp pass's), noting how wide the blur that
+// meets the surface along it is: the largest circle of confusion, in pixels, at a point where
+// the field is below it (the lens cone there reaches the surface). (t of the hit or MISS, the
+// pixels.) `per_depth`: a pixel's width per unit of view depth.
+fn blur_reach(grid: SurfaceGrid, ray: GridRay, span: vec2<f32>, dir: vec3<f32>, per_depth: f32) -> vec2<f32> {
+    var reach = 0.0;
+    if span.x >= span.y {
+        return vec2<f32>(MISS, reach);
+    }
+    var t = span.x;
+    var f = field_at(grid, ray_point(ray, t));
+    for (var i = 0u; i < MAX_STEPS; i++) {
+        let depth = -dir.z * t;
+        let c = coc_radius(depth, view.focus_distance, view.aperture_radius);
+        if f < c {
+            reach = max(reach, c / (per_depth * depth));
+        }
+        if f < 0.0 {
+            return vec2<f32>(t, reach);
+        }
+        let next = t + max(STEP_SCALE * f, MIN_STEP * grid.spacing);
+        if next >= span.y {
+            break;
+        }
+        t = next;
+        f = field_at(grid, ray_point(ray, t));
+    }
+    return vec2<f32>(MISS, reach);
+}
+
 fn shell_fragment(in: ImpostorVertex) -> ShadedFragment {
+    // A pixel's width per unit depth, from the quad's own point (before anything branches).
+    let per_depth = length(dpdx(in.view_position.xyz)) / -in.view_position.z;
     let piece = surface_piece(entry_primitive(in.entry));
     let pinhole = normalize(in.view_position.xyz);
+    let eye = world_ray(vec3<f32>(0.0), pinhole);
+    let pinhole_ray = grid_ray(piece.grid, eye[0], eye[1]);
+    let scout = blur_reach(piece.grid, pinhole_ray, box_span(pinhole_ray, piece.low, piece.high), pinhole, per_depth);
+    // As many rays as the blur's area in pixels asks for: one where the surface is in focus
+    // here, none where no lens ray can meet it.
+    if scout.x == MISS && scout.y <= 0.0 {
+        discard;
+    }
+    let rays = clamp(u32(ceil(scout.y * scout.y)), 1u, COVERAGE_RAYS);
     // The pixel's focal-plane point; each lens ray runs from its lens point through it (s = 1).
     let q = pinhole * (view.focus_distance / -pinhole.z);
     var colour = vec3<f32>(0.0);
@@ -150,9 +193,9 @@ fn shell_fragment(in: ImpostorVertex) -> ShadedFragment {
     var near_hits = 0u;
     let cell = vec2<u32>(in.clip_position.xy) % vec2<u32>(3u);
     let turn = 2.0 * PI * f32(cell.x + 3u * cell.y) / 9.0;
-    for (var k = 0u; k < COVERAGE_RAYS; k++) {
+    for (var k = 0u; k < rays; k++) {
         let angle = f32(k) * GOLDEN_ANGLE + turn;
-        let lens = vec2<f32>(cos(angle), sin(angle)) * sqrt((f32(k) + 0.5) / f32(COVERAGE_RAYS));
+        let lens = vec2<f32>(cos(angle), sin(angle)) * sqrt((f32(k) + 0.5) / f32(rays)) * f32(rays > 1u);
         let origin = vec3<f32>(lens * view.aperture_radius, 0.0);
         let dir = q - origin;
         let world = world_ray(origin, dir);
@@ -172,7 +215,7 @@ fn shell_fragment(in: ImpostorVertex) -> ShadedFragment {
     if hits == 0u {
         discard;
     }
-    let left = select(COVERAGE_RAYS - near_hits, COVERAGE_RAYS, piece.near);
+    let left = select(rays - near_hits, rays, piece.near);
     let alpha = f32(hits) / f32(left);
     let mean_depth = depth / f32(hits);
     let overlaid = with_focal_plane(colour / f32(hits), mean_depth, view.focal_plane);
