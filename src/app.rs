@@ -14,8 +14,8 @@ use crate::render::camera::molecule_camera;
 use crate::render::{DepthOfFieldSettings, DofMode, DrawnFrames, MoleculeView, Shading};
 use crate::representation::style::Representation;
 use crate::scene::{
-    AmbientOcclusion, ColorScheme, Coloring, LoadProblem, Molecule, MoleculeStyle, OcclusionTiming, OpeningLook,
-    PbcChoice, PendingDistance, SceneAnnotations,
+    AmbientOcclusion, ColorScheme, Coloring, LoadProblem, Molecule, MoleculeStyle, OpeningLook, PbcChoice,
+    PendingDistance, SceneAnnotations, WorkTiming,
 };
 use crate::secondary::SecondarySource;
 use crate::selection::Selection;
@@ -101,7 +101,7 @@ pub fn run_viewer(options: ViewerOptions) -> AppExit {
     .insert_resource(SecondaryChoice(options.secondary))
     .insert_resource(PbcChoice(options.pbc))
     .insert_resource(crate::scene::SecondaryPerFrame(options.secondary_per_frame))
-    .insert_resource(OcclusionTiming::Background)
+    .insert_resource(WorkTiming::Background)
     .insert_resource(InitialView {
         mode: options.dof,
         aperture: options.aperture,

@@ -15,7 +15,7 @@ pub mod surface;
 pub use annotations::{PendingDistance, SceneAnnotations};
 pub use cartoon::CartoonShape;
 pub use components::*;
-pub use occlusion::{AmbientOcclusion, AtomOcclusion, OcclusionTiming};
+pub use occlusion::{AmbientOcclusion, AtomOcclusion};
 pub use palette::{ColorScheme, Palette, highlighted};
 pub use secondary::{FrameSecondary, SecondaryPerFrame};
 pub use surface::SurfaceShape;
@@ -225,6 +225,18 @@ impl PerStructure<Vec<SecondaryStructure>> {
     }
 }
 
+/// Where what the scene derives from the atoms at length (their ambient occlusion, the
+/// surfaces) is worked out: in the frame that needs it (headless, deterministic), or on a
+/// worker thread (the window), shown when done.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WorkTiming {
+    /// In the frame that needs it.
+    #[default]
+    Immediate,
+    /// On a worker thread, shown when done.
+    Background,
+}
+
 /// Atoms (structure indices) drawn with the selection tint.
 #[derive(Resource, Clone, Debug, Default, PartialEq, Eq)]
 pub struct Highlight(pub Vec<u32>);
@@ -303,6 +315,7 @@ impl Plugin for ScenePlugin {
             .init_resource::<Perceived>()
             .init_resource::<CartoonShape>()
             .init_resource::<SurfaceShape>()
+            .init_resource::<surface::SurfaceWork>()
             .init_resource::<SecondaryPerFrame>()
             .init_resource::<FrameSecondary>()
             .init_resource::<AtomRevision>()
@@ -313,7 +326,7 @@ impl Plugin for ScenePlugin {
             .init_resource::<Highlight>()
             .init_resource::<AtomBounds>()
             .init_resource::<AmbientOcclusion>()
-            .init_resource::<OcclusionTiming>()
+            .init_resource::<WorkTiming>()
             .init_resource::<occlusion::OcclusionState>()
             .configure_sets(PostUpdate, (SceneSystems::Spawn, SceneSystems::Style).chain())
             .add_systems(

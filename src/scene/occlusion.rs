@@ -5,7 +5,7 @@
 //! previous occlusion until the new one is ready, so playback never waits for it. The
 //! cartoon's spheres shadow and are shadowed alike, after the atoms.
 
-use super::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape};
+use super::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape, WorkTiming};
 use crate::occlusion::{Occlusion, OcclusionSettings};
 use bevy::prelude::*;
 use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
@@ -22,17 +22,6 @@ impl Default for AtomOcclusion {
     fn default() -> Self {
         Self(Occlusion::NONE.pack_snorm8())
     }
-}
-
-/// Where occlusion is worked out: in the frame that needs it (headless, deterministic), or
-/// on a worker thread (the window).
-#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum OcclusionTiming {
-    /// In the frame that needs it.
-    #[default]
-    Immediate,
-    /// On a worker thread, shown when done.
-    Background,
 }
 
 /// What the occlusion on the atoms was computed for (the atoms' geometry revision, none when
@@ -82,7 +71,7 @@ fn write(atoms: &mut OccludedAtoms, cartoon: &mut CartoonShape, packed: &[u32]) 
 /// Works the atoms' occlusion out when the atoms or the settings changed.
 pub fn update_ambient_occlusion(
     settings: Res<AmbientOcclusion>,
-    timing: Res<OcclusionTiming>,
+    timing: Res<WorkTiming>,
     mut state: ResMut<OcclusionState>,
     mut revision: ResMut<AtomRevision>,
     mut cartoon: ResMut<CartoonShape>,
@@ -104,18 +93,18 @@ pub fn update_ambient_occlusion(
         return;
     }
     match *timing {
-        OcclusionTiming::Immediate => {
+        WorkTiming::Immediate => {
             let packed = settings.packed(&spheres(&atoms, &cartoon));
             write(&mut atoms, &mut cartoon, &packed);
             state.shown = Some(wanted);
             revision.occlusion += 1;
         }
         // One computation at a time: a newer frame waits for the one under way to finish.
-        OcclusionTiming::Background if state.running.is_none() => {
+        WorkTiming::Background if state.running.is_none() => {
             let (settings, spheres) = (settings.0, spheres(&atoms, &cartoon));
             let task = AsyncComputeTaskPool::get().spawn(async move { settings.packed(&spheres) });
             state.running = Some((wanted, task));
         }
-        OcclusionTiming::Background => {}
+        WorkTiming::Background => {}
     }
 }

@@ -154,7 +154,7 @@ fn occlusion_from_the_worker_thread_is_the_immediate_one() {
         r.render().unwrap()
     };
     let mut r = standard_view(160, 90);
-    r.world_mut().insert_resource(molfocus::scene::OcclusionTiming::Background);
+    r.world_mut().insert_resource(molfocus::scene::WorkTiming::Background);
     r.set_ambient_occlusion(ON);
     let arrived = (0..200).any(|_| {
         std::thread::sleep(std::time::Duration::from_millis(10));

@@ -258,3 +258,23 @@ fn the_surface_follows_each_frame() {
     assert!(moved.rgba != first.rgba, "frame 90 differs from the structure");
     assert!(moved.rgba == view(molecule.with_positions(&positions)).render().unwrap().rgba);
 }
+
+/// The window builds surfaces on a worker thread: the frames go on meanwhile (a trajectory
+/// frame's surface follows when built), and the surface, once there, is the one built in the
+/// frame.
+#[test]
+fn surfaces_from_the_worker_thread_are_the_immediate_ones() {
+    let view = || {
+        let mut r = super::support::standard_view(96, 72);
+        r.set_style(surface_style(&[]));
+        r
+    };
+    let immediate = view().render().unwrap();
+    let mut r = view();
+    r.world_mut().insert_resource(molfocus::scene::WorkTiming::Background);
+    let arrived = (0..300).any(|_| {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        r.render().unwrap().rgba == immediate.rgba
+    });
+    assert!(arrived, "the worker's surface reached the screen");
+}
