@@ -92,7 +92,7 @@ pub fn side_panel(
             if scheme != coloring.0 {
                 coloring.0 = scheme;
             }
-            style_controls(ui, &mut style, &selected);
+            style_controls(ui, &mut style, &selected, molecule.as_deref());
             occlusion_controls(ui, &mut occlusion);
             if let Some(playback) = trajectory.as_mut() {
                 ui.separator();
@@ -268,7 +268,12 @@ fn occlusion_controls(ui: &mut egui::Ui, occlusion: &mut ResMut<AmbientOcclusion
 /// The style of the whole molecule, the selection's own style (a rule, as `--style
 /// STYLE:SEL` adds one; a later rule wins) and the size the style draws at. The style is
 /// written only when it changes: a write restyles every atom.
-fn style_controls(ui: &mut egui::Ui, style: &mut ResMut<MoleculeStyle>, selected: &SelectedAtoms) {
+fn style_controls(
+    ui: &mut egui::Ui,
+    style: &mut ResMut<MoleculeStyle>,
+    selected: &SelectedAtoms,
+    molecule: Option<&Molecule>,
+) {
     let mut base = style.base;
     egui::ComboBox::from_label("style").selected_text(base.name()).show_ui(ui, |ui| {
         for value in Style::ALL {
@@ -299,6 +304,20 @@ fn style_controls(ui: &mut egui::Ui, style: &mut ResMut<MoleculeStyle>, selected
         && ui.small_button(format!("clear {} restyled selection(s)", style.rules.len())).clicked()
     {
         style.rules.clear();
+    }
+    // ChimeraX's `surface`: one surface per chain, meeting at the interfaces.
+    if let Some(molecule) = molecule
+        && ui
+            .small_button("a surface per chain")
+            .on_hover_text("each chain's polymer wrapped in its own solvent-excluded surface")
+            .clicked()
+    {
+        for chain in &molecule.structure.chains {
+            if let Ok(selection) = format!("(protein or nucleic) and chain {}", chain.id).parse() {
+                style.rules.retain(|(_, s)| *s != selection);
+                style.rules.push((Style::Surface, selection));
+            }
+        }
     }
     // A polymer opens as cartoon (scene::OpeningLook); one click gives every atom as a sphere.
     if (style.base != Style::Spheres || !style.rules.is_empty())
