@@ -100,8 +100,10 @@ enum BenchCommand {
     Selections,
     /// What DSSP costs, from 214 to 30,000 residues.
     Secondary,
-    /// What a solvent-excluded surface costs to build, from 3 thousand to 30 thousand atoms.
-    Surface,
+    /// What a solvent-excluded surface costs: its build from 3 thousand to 30 thousand atoms
+    /// (beside PyMOL's, where it is installed), its rebuild per trajectory frame, and its frame
+    /// in each mode against the cartoon's (at the first of --sizes).
+    Surface(FrameArgs),
     /// Trajectory playback: open, seek, decode and apply frames of TRAJ over FILE.
     Playback {
         /// Structure file (default: the embedded adenylate kinase).
@@ -158,7 +160,7 @@ pub fn run(args: BenchArgs) -> Result<(), Box<dyn Error>> {
         Some(BenchCommand::Cartoon(f)) => f.validate().and_then(|()| cartoon::run(f.sizes[0], f.frames.min(15))),
         Some(BenchCommand::Selections) => selections::run(),
         Some(BenchCommand::Secondary) => secondary::run(),
-        Some(BenchCommand::Surface) => surface::run(),
+        Some(BenchCommand::Surface(f)) => f.validate().and_then(|()| surface::run(f.sizes[0], f.frames.min(5))),
         Some(BenchCommand::Playback { file, traj, replicate }) => {
             playback::run(load_molecule(file.as_deref())?, &traj, replicate.max(1))
         }
