@@ -36,11 +36,14 @@ pub fn solvent_excluded(atoms: &[Vec4], probe: f32, spacing: f32) -> Result<Surf
     let cap = 2.0 * spacing;
     let (sas, nearest) = accessible_distance(atoms, probe, spacing, origin, dims, cap);
     let reached = reached_from_border(dims, |i| sas[i] >= 0.0);
-    let outside = distance_transform(dims, |i| reached[i]);
-    // The reach's own distance from what it cannot reach, for the points beyond the cap: the
-    // field stays a distance (a lower bound) far from the surface, so that rays crossing the
-    // grid there (coverage's lens rays) take long steps.
-    let within = distance_transform(dims, |i| !reached[i]);
+    // The reach's own distance from what it cannot reach (`within`), for the points beyond the
+    // cap: the field stays a distance (a lower bound) far from the surface, so that rays crossing
+    // the grid there (coverage's lens rays) take long steps. The two transforms, one a core.
+    let (outside, within) = std::thread::scope(|scope| {
+        let within = scope.spawn(|| distance_transform(dims, |i| !reached[i]));
+        let outside = distance_transform(dims, |i| reached[i]);
+        (outside, within.join().expect("the transform does not panic"))
+    });
     let coordinates = |i: usize| [i % dims[0], (i / dims[0]) % dims[1], i / (dims[0] * dims[1])];
     let point = |c: [usize; 3]| origin + spacing * Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32);
     let value = |i: usize| {
