@@ -358,3 +358,12 @@ fn quadric_sees(f: LensQuadric, lens_point: vec2<f32>) -> bool {
     let along = quadric_along(f, lens_point);
     return f.k * along.y < along.x * along.x;
 }
+
+// Whether the ray from `lens_point` through the focal-plane point q_k meets a view sphere: its
+// quadric from the pixel's point (`quadric`), or with jitter from q_k's own.
+fn sphere_sees(quadric: LensQuadric, sphere: vec4<f32>, q_k: vec3<f32>, lens_point: vec2<f32>, jittered: bool) -> bool {
+    if !jittered {
+        return quadric_sees(quadric, lens_point);
+    }
+    return quadric_sees(lens_quadric(q_k, sphere), lens_point);
+}

@@ -9,7 +9,7 @@
 use super::{
     AmbientOcclusion, AtomColor, AtomElement, AtomPosition, AtomRevision, MoleculeEntities, MoleculeStyle, WorkTiming,
 };
-use crate::primitive::surface::{Atlas, bricks};
+use crate::primitive::surface::{Atlas, tiles};
 use crate::surface::{SurfaceError, SurfaceField, default_resolution, ses::solvent_excluded};
 use bevy::prelude::*;
 use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
@@ -21,8 +21,8 @@ pub struct BuiltSurface {
     pub field: SurfaceField,
     /// Its atoms (structure indices): the field's input `i` is atom `atoms[i]`.
     pub atoms: Vec<u32>,
-    /// Its bricks' first cells ([`bricks`]).
-    pub bricks: Vec<[u32; 3]>,
+    /// Its tiles' first cells ([`tiles`]).
+    pub tiles: Vec<[u32; 3]>,
 }
 
 /// The surfaces as drawn.
@@ -54,9 +54,9 @@ impl SurfaceShape {
     }
 
     /// The records the surfaces take ([`crate::primitive::surface`]: each surface's near and
-    /// far whole records, then its bricks).
+    /// far whole records, then its tiles).
     pub fn record_count(&self) -> usize {
-        self.surfaces.iter().map(|s| 2 + s.bricks.len()).sum()
+        self.surfaces.iter().map(|s| 2 + s.tiles.len()).sum()
     }
 
     /// The grids' sizes, in the atlas's order.
@@ -96,8 +96,8 @@ pub fn build(
         };
         match field {
             Ok(field) => {
-                let bricks = bricks(&field);
-                surfaces.push(BuiltSurface { field, atoms, bricks });
+                let tiles = tiles(&field);
+                surfaces.push(BuiltSurface { field, atoms, tiles });
             }
             Err(e) => warnings.push(format!("a surface of {} atoms: {e}", atoms.len())),
         }
@@ -242,6 +242,6 @@ mod tests {
         assert_eq!(surfaces.len(), 2);
         assert_eq!(surfaces[1].atoms, [1]);
         assert!(warnings.len() == 1 && warnings[0].contains("no atoms"), "{warnings:?}");
-        assert!(surfaces.iter().all(|s| !s.bricks.is_empty()));
+        assert!(surfaces.iter().all(|s| !s.tiles.is_empty()));
     }
 }

@@ -3,7 +3,7 @@
 // ray cast is molfocus::sphere.
 #define_import_path molfocus::sphere_kind
 
-#import molfocus::primitives::{view, ImpostorVertex, ShadedFragment, LensQuadric, kind_entry, culled_vertex, quad_vertex, quad_corner, pixel_ray, view_sphere, sphere_depth_bias, sphere_order_depth, biased_clip_depth, clip_depth, is_joint, in_depth_range, halo_alpha, lens_disc_box, lens_quadric, quadric_sees, sphere_albedo, view_occlusion, sphere_occluded}
+#import molfocus::primitives::{view, ImpostorVertex, ShadedFragment, LensQuadric, kind_entry, culled_vertex, quad_vertex, quad_corner, pixel_ray, view_sphere, sphere_depth_bias, sphere_order_depth, biased_clip_depth, clip_depth, is_joint, in_depth_range, halo_alpha, lens_disc_box, lens_quadric, sphere_sees, sphere_albedo, view_occlusion, sphere_occluded}
 #import molfocus::sphere::{sphere_quad_vertex, sphere_entry, ray_entry_depth}
 #import molfocus::shading::{shade, shade_averaged, half_vector_to, sky_visibility, SHADING_FLAT}
 #import molfocus::optics::{coc_radius, disc_overlap_parts, PI, SHARP_COC_RATIO}
@@ -208,10 +208,7 @@ fn lens_test(in: ImpostorVertex, q: vec3<f32>) -> LensTest {
 // Whether the ray from `lens_point` through q_k meets the sphere: the quadric from q, or with
 // jitter from q_k.
 fn lens_sees(in: ImpostorVertex, test: LensTest, q_k: vec3<f32>, lens_point: vec2<f32>, jittered: bool) -> bool {
-    if !jittered {
-        return quadric_sees(test.quadric, lens_point);
-    }
-    return quadric_sees(lens_quadric(q_k, in.sphere), lens_point);
+    return sphere_sees(test.quadric, in.sphere, q_k, lens_point, jittered);
 }
 
 // A fragment that found lens-mask's pool spent: shaded where the pinhole ray meets the sphere

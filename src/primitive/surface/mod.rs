@@ -7,8 +7,8 @@
 //! On the GPU every surface's grid lies in one 3D texture atlas (the distance as 16-bit floats,
 //! filtered by the sampler, and each point's nearest atom's colour) at its own offset
 //! ([`Atlas`]). Its primitives are of two sorts:
-//! - *bricks*, blocks of [`BRICK`]³ cells where the field changes sign: the sharp pass, the
-//!   reference and lens-mask draw them, each fragment marching its brick only;
+//! - *tiles*, blocks of [`TILE`]³ cells where the field changes sign: the sharp pass, the
+//!   reference and lens-mask draw them, each fragment marching its tile only;
 //! - two *whole* records per surface, near and far, which only coverage draws: each pixel's
 //!   fragment traces a few of its lens rays through the whole grid, the near record's those
 //!   that meet the surface before the focal plane, the far one's the rest (docs/method.md
@@ -42,7 +42,7 @@ pub fn shader_defs() -> Vec<super::ShaderDef> {
     let per_mille = |x: f32| (x * 1000.0).round() as u32;
     let def = |name: &str, value| super::ShaderDef::UInt(name.into(), value);
     vec![
-        def("SURFACE_BRICK", BRICK),
+        def("SURFACE_TILE", TILE),
         def("SURFACE_WHOLE", WHOLE),
         def("SURFACE_NEAR", NEAR),
         def("SURFACE_STEP_PERMILLE", per_mille(hit::STEP_SCALE)),
@@ -55,8 +55,8 @@ pub fn shader_defs() -> Vec<super::ShaderDef> {
 /// The lens rays coverage traces per pixel through a surface (`surface_kind.wgsl`).
 pub const COVERAGE_RAYS: u32 = 32;
 
-/// Cells along each edge of a brick (its samples: one more).
-pub const BRICK: u32 = 64;
+/// Cells along each edge of a tile (its samples: one more).
+pub const TILE: u32 = 64;
 /// A record's header word with this bit set is one of its surface's whole records: the far
 /// one, or with [`NEAR`] the near one.
 pub const WHOLE: u32 = 1 << 31;
@@ -65,13 +65,13 @@ pub const NEAR: u32 = 1 << 30;
 /// The largest atlas (and grid) along any axis: the 3D texture size every Vulkan device takes.
 pub const ATLAS_LIMIT: u32 = 2048;
 
-/// A surface primitive's record, `primitives` in shaders/primitives.wgsl: a brick's first cell
+/// A surface primitive's record, `primitives` in shaders/primitives.wgsl: a tile's first cell
 /// (grid coordinates) and its surface's header (the primitive buffer's index; [`WHOLE`] set for
 /// the whole records, [`NEAR`] for the near one, whose cell is 0).
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuSurfaceRecord {
-    /// The brick's first cell.
+    /// The tile's first cell.
     pub cell: [u32; 3],
     /// The header's index, with [`WHOLE`] and [`NEAR`] for the whole records.
     pub header: u32,
@@ -107,22 +107,22 @@ impl GpuSurfaceHeader {
     }
 }
 
-/// The bricks of `field` that the surface passes through, by first cell: those whose samples
+/// The tiles of `field` that the surface passes through, by first cell: those whose samples
 /// hold both signs (a trilinear cell whose corners share a sign keeps it throughout).
-pub fn bricks(field: &SurfaceField) -> Vec<[u32; 3]> {
+pub fn tiles(field: &SurfaceField) -> Vec<[u32; 3]> {
     let [nx, ny, nz] = field.dims;
     let cells = field.dims.map(|n| n.saturating_sub(1));
-    let count = cells.map(|c| c.div_ceil(BRICK as usize));
+    let count = cells.map(|c| c.div_ceil(TILE as usize));
     let mut out = Vec::new();
     for bz in 0..count[2] {
         for by in 0..count[1] {
             for bx in 0..count[0] {
-                let first = [bx, by, bz].map(|b| b * BRICK as usize);
+                let first = [bx, by, bz].map(|b| b * TILE as usize);
                 let (mut inside, mut outside) = (false, false);
-                'points: for z in first[2]..(first[2] + BRICK as usize + 1).min(nz) {
-                    for y in first[1]..(first[1] + BRICK as usize + 1).min(ny) {
+                'points: for z in first[2]..(first[2] + TILE as usize + 1).min(nz) {
+                    for y in first[1]..(first[1] + TILE as usize + 1).min(ny) {
                         let row = nx * (y + ny * z);
-                        for x in first[0]..(first[0] + BRICK as usize + 1).min(nx) {
+                        for x in first[0]..(first[0] + TILE as usize + 1).min(nx) {
                             let v = field.values[row + x];
                             inside |= v < 0.0;
                             outside |= v >= 0.0;
@@ -220,29 +220,28 @@ mod tests {
     use glam::{Vec3, Vec4};
 
     #[test]
-    fn the_bricks_hold_the_surface_and_nothing_else() {
-        let field = crate::surface::ses::solvent_excluded(&[Vec4::new(0.0, 0.0, 0.0, 1.7)], 1.4, 0.5).unwrap();
-        let bricks = bricks(&field);
-        assert!(!bricks.is_empty());
-        // Every grid point within a hair of the sphere lies in a brick, and every brick has a
-        // point near the sphere.
-        let in_brick = |g: [usize; 3]| {
-            bricks.iter().any(|b| (0..3).all(|a| g[a] >= b[a] as usize && g[a] <= (b[a] + BRICK) as usize))
+    fn the_tiles_hold_the_surface_and_nothing_else() {
+        // Two atoms 90 Å apart along x: tiles along the grid, the surface in those of the atoms.
+        let atoms = [Vec4::new(0.0, 0.0, 0.0, 1.7), Vec4::new(90.0, 0.0, 0.0, 1.7)];
+        let field = crate::surface::ses::solvent_excluded(&atoms, 1.4, 0.5).unwrap();
+        let tiles = tiles(&field);
+        let tile_of = |x: f32| ((x - field.origin.x) / field.spacing) as u32 / TILE * TILE;
+        assert!((field.dims[0] - 1).div_ceil(TILE as usize) >= 3, "tiles between the atoms");
+        assert_eq!(tiles, vec![[tile_of(0.0), 0, 0], [tile_of(90.0), 0, 0]]);
+        // Every grid point within a hair of either sphere lies in a tile.
+        let in_tile = |g: [usize; 3]| {
+            tiles.iter().any(|b| (0..3).all(|a| g[a] >= b[a] as usize && g[a] <= (b[a] + TILE) as usize))
         };
         let [nx, ny, nz] = field.dims;
         for z in 0..nz {
             for y in 0..ny {
                 for x in 0..nx {
                     let p = field.origin + field.spacing * Vec3::new(x as f32, y as f32, z as f32);
-                    if (p.length() - 1.7).abs() < 0.05 {
-                        assert!(in_brick([x, y, z]), "{p}");
+                    if atoms.iter().any(|a| (p.distance(a.truncate()) - 1.7).abs() < 0.05) {
+                        assert!(in_tile([x, y, z]), "{p}");
                     }
                 }
             }
-        }
-        for b in &bricks {
-            let centre = field.origin + field.spacing * (Vec3::from(b.map(|c| c as f32)) + BRICK as f32 * 0.5);
-            assert!((centre.length() - 1.7).abs() < BRICK as f32 * field.spacing, "{b:?}");
         }
     }
 

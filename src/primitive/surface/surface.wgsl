@@ -6,15 +6,15 @@
 
 #import molfocus::primitives::{view, primitives, surface_distance, surface_colour, surface_sampler}
 
-// `BRICK`, `WHOLE`, `NEAR` of src/primitive/surface/mod.rs; `STEP_SCALE`, `MIN_STEP`, `REFINE_STEPS` of
+// `TILE`, `WHOLE`, `NEAR` of src/primitive/surface/mod.rs; `STEP_SCALE`, `MIN_STEP`, `REFINE_STEPS` of
 // its hit.rs.
-const BRICK: f32 = f32(#{SURFACE_BRICK}u);
+const TILE: f32 = f32(#{SURFACE_TILE}u);
 const WHOLE: u32 = #{SURFACE_WHOLE}u;
 const NEAR: u32 = #{SURFACE_NEAR}u;
 const STEP_SCALE: f32 = f32(#{SURFACE_STEP_PERMILLE}u) / 1000.0;
 const MIN_STEP: f32 = f32(#{SURFACE_MIN_STEP_PERMILLE}u) / 1000.0;
 const REFINE_STEPS: u32 = #{SURFACE_REFINE_STEPS}u;
-// Steps a march takes at most: a brick's diagonal is 14 cells, and sphere tracing crosses it
+// Steps a march takes at most: a tile's diagonal is 14 cells, and sphere tracing crosses it
 // in a few unless the ray grazes the surface; coverage's rays cross a whole grid, far from the
 // surface in long steps.
 const MAX_STEPS: u32 = 160u;
@@ -56,7 +56,7 @@ fn surface_piece(primitive: u32) -> SurfacePiece {
         return SurfacePiece(grid, vec3<f32>(0.0), last, true, near);
     }
     let low = vec3<f32>(record.xyz);
-    return SurfacePiece(grid, low, min(low + BRICK, last), false, false);
+    return SurfacePiece(grid, low, min(low + TILE, last), false, false);
 }
 
 // The sphere around a piece's box, world.

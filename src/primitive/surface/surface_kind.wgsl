@@ -1,12 +1,12 @@
 // The surface kind (molecular surfaces): what every pass asks of a primitive
 // (src/primitive/dispatch.rs lists the hooks; molfocus::kinds calls them), for surfaces. The
-// sharp pass, the reference's samples and lens-mask draw the bricks, each fragment marching
-// its ray through its brick (molfocus::surface); coverage draws each surface's whole record,
+// sharp pass, the reference's samples and lens-mask draw the tiles, each fragment marching
+// its ray through its tile (molfocus::surface); coverage draws each surface's whole record,
 // whose fragments march the pixel's lens cone through the whole grid (docs/method.md
 // "Surfaces").
 #define_import_path molfocus::surface_kind
 
-#import molfocus::primitives::{view, ImpostorVertex, ShadedFragment, LensQuadric, kind_entry, entry_primitive, is_halo, culled_vertex, quad_vertex, quad_corner, clip_depth, lens_disc_box, lens_quadric, quadric_sees}
+#import molfocus::primitives::{view, ImpostorVertex, ShadedFragment, LensQuadric, kind_entry, entry_primitive, is_halo, culled_vertex, quad_vertex, quad_corner, clip_depth, lens_disc_box, lens_quadric, sphere_sees}
 #import molfocus::sphere::sphere_quad_vertex
 #import molfocus::surface::{SurfaceGrid, SurfacePiece, GridRay, MISS, MAX_STEPS, STEP_SCALE, MIN_STEP, surface_piece, piece_bound, grid_ray, ray_point, box_span, surface_march, field_at, colour_at, normal_at, surface_occlusion}
 #import molfocus::shading::shade
@@ -54,17 +54,22 @@ fn screen_vertex(entry: u32, vertex_index: u32, sphere: vec4<f32>) -> ImpostorVe
     return out;
 }
 
-// The bricks, in the sharp pass and the reference's samples.
-// Halos: a surface has no outline.
-fn sharp_vertex(primitive: u32, vertex_index: u32) -> ImpostorVertex {
+// A tile's view-space bounding sphere; none (radius -1) for a whole record, which only coverage
+// draws, and for a halo (a surface has no outline).
+fn tile_bound(primitive: u32) -> vec4<f32> {
     if is_halo(primitive) {
-        return culled_vertex(kind_entry(primitive, KIND));
+        return vec4<f32>(0.0, 0.0, 0.0, -1.0);
     }
     let piece = surface_piece(primitive);
-    if piece.whole {
+    return select(view_bound(piece_bound(piece)), vec4<f32>(0.0, 0.0, 0.0, -1.0), piece.whole);
+}
+
+// The tiles, in the sharp pass and the reference's samples.
+fn sharp_vertex(primitive: u32, vertex_index: u32) -> ImpostorVertex {
+    let sphere = tile_bound(primitive);
+    if sphere.w < 0.0 {
         return culled_vertex(kind_entry(primitive, KIND));
     }
-    let sphere = view_bound(piece_bound(piece));
     return piece_vertex(primitive, vertex_index, sphere, sphere.w);
 }
 
@@ -222,17 +227,13 @@ fn shell_fragment(in: ImpostorVertex) -> ShadedFragment {
     return ShadedFragment(vec4<f32>(overlaid * alpha, alpha), clip_depth(pinhole * (mean_depth / -pinhole.z)));
 }
 
-// Lens-mask's build: a brick's quad grown by how far its lens rays stray (as a sphere's, for
+// Lens-mask's build: a tile's quad grown by how far its lens rays stray (as a sphere's, for
 // its bounding sphere), depth at its front.
 fn build_vertex(primitive: u32, vertex_index: u32, jitter_per_depth: f32) -> ImpostorVertex {
-    if is_halo(primitive) {
+    let sphere = tile_bound(primitive);
+    if sphere.w < 0.0 {
         return culled_vertex(kind_entry(primitive, KIND));
     }
-    let piece = surface_piece(primitive);
-    if piece.whole {
-        return culled_vertex(kind_entry(primitive, KIND));
-    }
-    let sphere = view_bound(piece_bound(piece));
     var out = piece_vertex(primitive, vertex_index, sphere, sphere.w + stray(sphere) + jitter_per_depth * -sphere.z);
     out.clip_position.z = min(clip_depth(vec3<f32>(0.0, 0.0, sphere.z + sphere.w)), 1.0) * out.clip_position.w;
     return out;
@@ -243,12 +244,12 @@ fn occluder_vertex(primitive: u32, vertex_index: u32) -> ImpostorVertex {
     return culled_vertex(kind_entry(primitive, KIND));
 }
 
-// The lens points that may see the brick: its bounding sphere's.
+// The lens points that may see the tile: its bounding sphere's.
 fn lens_box(in: ImpostorVertex, q: vec3<f32>, stray: f32) -> vec4<f32> {
     return lens_disc_box(q, in.sphere, stray);
 }
 
-// Whether a sample's ray may meet the brick: whether it enters its bounding sphere; the
+// Whether a sample's ray may meet the tile: whether it enters its bounding sphere; the
 // resolve's march says where it meets the surface, if it does.
 struct LensTest {
     quadric: LensQuadric,
@@ -259,13 +260,10 @@ fn lens_test(in: ImpostorVertex, q: vec3<f32>) -> LensTest {
 }
 
 fn lens_sees(in: ImpostorVertex, test: LensTest, q_k: vec3<f32>, lens_point: vec2<f32>, jittered: bool) -> bool {
-    if !jittered {
-        return quadric_sees(test.quadric, lens_point);
-    }
-    return quadric_sees(lens_quadric(q_k, in.sphere), lens_point);
+    return sphere_sees(test.quadric, in.sphere, q_k, lens_point, jittered);
 }
 
-// A fragment that found the pool spent: shaded where the pinhole ray meets the brick's surface,
+// A fragment that found the pool spent: shaded where the pinhole ray meets the tile's surface,
 // or at its centre.
 fn lost_colour(in: ImpostorVertex) -> vec3<f32> {
     let piece = surface_piece(entry_primitive(in.entry));
@@ -277,8 +275,8 @@ fn lost_colour(in: ImpostorVertex) -> vec3<f32> {
     return shade_point(piece.grid, g, dir);
 }
 
-// Lens-mask's resolve: the brick's bounding sphere orders its walk; a sample's ray marches the
-// brick as the sharp pass's does.
+// Lens-mask's resolve: the tile's bounding sphere orders its walk; a sample's ray marches the
+// tile as the sharp pass's does.
 fn ray_bound(primitive: u32) -> vec4<f32> {
     return view_bound(piece_bound(surface_piece(primitive)));
 }
@@ -292,7 +290,7 @@ fn ray_shape(primitive: u32, bound: vec4<f32>) -> Shape {
 }
 
 // The view depth where the ray origin + s dir (at depth z_f at s = 1) enters the surface in
-// the brick, or a huge depth where it does not.
+// the tile, or a huge depth where it does not.
 fn sample_depth(primitive: u32, shape: Shape, origin: vec3<f32>, dir: vec3<f32>) -> f32 {
     let piece = surface_piece(primitive);
     let world = world_ray(origin, dir);

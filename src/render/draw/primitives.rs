@@ -98,7 +98,7 @@ pub fn scene_layout(
 }
 
 /// The view depth the draw order sorts each of the surfaces' records at, in the buffer's order
-/// (each surface's near and far whole records, then its bricks), from the eye, its forward axis
+/// (each surface's near and far whole records, then its tiles), from the eye, its forward axis
 /// and the focal plane's depth: a tile's centre; the near record in front of the focal plane
 /// and the grid's centre, the far one behind both, so that what lies at the focal plane
 /// composites between them.
@@ -112,15 +112,15 @@ pub fn surface_record_depths(
         let f = &s.field;
         let depth = move |c: Vec3| forward.dot(f.origin + f.spacing * c - eye);
         let last = Vec3::from(f.dims.map(|n| n as f32)) - 1.0;
-        let half = crate::primitive::surface::BRICK as f32 * 0.5;
+        let half = crate::primitive::surface::TILE as f32 * 0.5;
         let centre = depth(last * 0.5);
-        let bricks = s.bricks.iter().map(move |b| depth((Vec3::from(b.map(|c| c as f32)) + half).min(last)));
-        [centre.min(focus) - 1.0e-3, centre.max(focus) + 1.0e-3].into_iter().chain(bricks)
+        let tiles = s.tiles.iter().map(move |b| depth((Vec3::from(b.map(|c| c as f32)) + half).min(last)));
+        [centre.min(focus) - 1.0e-3, centre.max(focus) + 1.0e-3].into_iter().chain(tiles)
     })
 }
 
 /// The surfaces' records and headers ([`crate::primitive::surface`]): each surface's whole
-/// record then its bricks, and each header, at `headers` in the buffer.
+/// record then its tiles, and each header, at `headers` in the buffer.
 fn surface_records(surfaces: &SurfaceShape, headers: u32) -> (Vec<GpuSurfaceRecord>, Vec<GpuSurfaceHeader>) {
     let mut records = Vec::with_capacity(surfaces.record_count());
     let mut out = Vec::with_capacity(surfaces.surfaces.len());
@@ -128,7 +128,7 @@ fn surface_records(surfaces: &SurfaceShape, headers: u32) -> (Vec<GpuSurfaceReco
         let header = headers + HEADER_RECORDS * k as u32;
         records.push(GpuSurfaceRecord { cell: [0; 3], header: header | WHOLE | NEAR });
         records.push(GpuSurfaceRecord { cell: [0; 3], header: header | WHOLE });
-        records.extend(s.bricks.iter().map(|&cell| GpuSurfaceRecord { cell, header }));
+        records.extend(s.tiles.iter().map(|&cell| GpuSurfaceRecord { cell, header }));
         out.push(GpuSurfaceHeader::new(&s.field, *offset, surfaces.occluded));
     }
     (records, out)
