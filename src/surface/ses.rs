@@ -245,7 +245,9 @@ fn reached_from_border(dims: [usize; 3], open: impl Fn(usize) -> bool) -> Vec<bo
 }
 
 /// Per grid point s(x) = min_i (|x - c_i| - r_i - p) over the atoms whose accessible sphere
-/// lies within `cap` of it (`cap` where none does, a bound), and that atom.
+/// lies within `cap` of it (`cap` where none does, a bound), and that atom. The grid in slabs
+/// along z, one a thread, each stamping the atoms that reach it in the same order (the same
+/// result as one thread's).
 fn accessible_distance(
     atoms: &[Vec4],
     probe: f32,
@@ -256,32 +258,43 @@ fn accessible_distance(
 ) -> (Vec<f32>, Vec<u32>) {
     let count = dims[0] * dims[1] * dims[2];
     let (mut sas, mut nearest) = (vec![cap; count], vec![u32::MAX; count]);
-    for (a, atom) in atoms.iter().enumerate() {
-        let (centre, radius) = (atom.truncate(), atom.w + probe);
-        let reach = radius + cap;
-        let low = ((centre - reach - origin) / spacing).floor().max(Vec3::ZERO);
-        let high = ((centre + reach - origin) / spacing).ceil();
-        let top = |axis: usize, v: f32| (v as usize).min(dims[axis] - 1);
-        let (x0, y0, z0) = (low.x as usize, low.y as usize, low.z as usize);
-        let (x1, y1, z1) = (top(0, high.x), top(1, high.y), top(2, high.z));
-        for z in z0..=z1 {
-            for y in y0..=y1 {
-                let row = dims[0] * (y + dims[1] * z);
-                let p = origin + spacing * Vec3::new(0.0, y as f32, z as f32);
-                let d2 = (p.y - centre.y).powi(2) + (p.z - centre.z).powi(2);
-                for x in x0..=x1 {
-                    let dx = origin.x + spacing * x as f32 - centre.x;
-                    // Nearer than the best so far: |x - c| < s + R, compared squared.
-                    let within = sas[row + x] + radius;
-                    let r2 = dx * dx + d2;
-                    if r2 < within * within {
-                        sas[row + x] = r2.sqrt() - radius;
-                        nearest[row + x] = a as u32;
+    let plane = dims[0] * dims[1];
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
+    let slab = dims[2].div_ceil(threads).max(1) * plane;
+    std::thread::scope(|scope| {
+        for (k, (sas, nearest)) in sas.chunks_mut(slab).zip(nearest.chunks_mut(slab)).enumerate() {
+            let planes = (k * slab / plane)..(k * slab + sas.len()) / plane;
+            scope.spawn(move || {
+                for (a, atom) in atoms.iter().enumerate() {
+                    let (centre, radius) = (atom.truncate(), atom.w + probe);
+                    let reach = radius + cap;
+                    let low = ((centre - reach - origin) / spacing).floor().max(Vec3::ZERO);
+                    let high = ((centre + reach - origin) / spacing).ceil();
+                    let top = |axis: usize, v: f32| (v as usize).min(dims[axis] - 1);
+                    let (x0, y0) = (low.x as usize, low.y as usize);
+                    let (x1, y1) = (top(0, high.x), top(1, high.y));
+                    let (z0, z1) = ((low.z as usize).max(planes.start), (top(2, high.z) + 1).min(planes.end));
+                    for z in z0..z1 {
+                        for y in y0..=y1 {
+                            let row = dims[0] * (y + dims[1] * (z - planes.start));
+                            let p = origin + spacing * Vec3::new(0.0, y as f32, z as f32);
+                            let d2 = (p.y - centre.y).powi(2) + (p.z - centre.z).powi(2);
+                            for x in x0..=x1 {
+                                let dx = origin.x + spacing * x as f32 - centre.x;
+                                // Nearer than the best so far: |x - c| < s + R, compared squared.
+                                let within = sas[row + x] + radius;
+                                let r2 = dx * dx + d2;
+                                if r2 < within * within {
+                                    sas[row + x] = r2.sqrt() - radius;
+                                    nearest[row + x] = a as u32;
+                                }
+                            }
+                        }
                     }
                 }
-            }
+            });
         }
-    }
+    });
     (sas, nearest)
 }
 
