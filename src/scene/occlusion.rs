@@ -5,7 +5,7 @@
 //! previous occlusion until the new one is ready, so playback never waits for it. The
 //! cartoon's spheres shadow and are shadowed alike, after the atoms.
 
-use super::{AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape, WorkTiming};
+use super::{AtomElement, AtomIndex, AtomPosition, AtomRadius, AtomRevision, CartoonShape, SurfaceShape, WorkTiming};
 use crate::occlusion::{Occlusion, OcclusionSettings};
 use bevy::prelude::*;
 use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
@@ -35,16 +35,29 @@ pub struct OcclusionState {
 
 type OcclusionKey = (Option<u64>, OcclusionSettings);
 
-type OccludedAtoms<'w, 's> =
-    Query<'w, 's, (&'static AtomIndex, &'static AtomPosition, &'static AtomRadius, &'static mut AtomOcclusion)>;
+type OccludedAtoms<'w, 's> = Query<
+    'w,
+    's,
+    (&'static AtomIndex, &'static AtomPosition, &'static AtomRadius, &'static AtomElement, &'static mut AtomOcclusion),
+>;
 
 /// Each atom's sphere in structure order, then the cartoon's, as the occlusion maths takes them.
-fn spheres(atoms: &OccludedAtoms, cartoon: &CartoonShape) -> Vec<Vec4> {
+fn spheres(atoms: &OccludedAtoms, cartoon: &CartoonShape, surfaces: &SurfaceShape) -> Vec<Vec4> {
     let mut spheres = vec![Vec4::ZERO; atoms.iter().len()];
-    for (index, position, radius, _) in atoms {
-        if let Some(s) = spheres.get_mut(index.0 as usize) {
+    // The atoms a surface wraps are not drawn as spheres, but the surface shadows what lies near
+    // it (a ligand in its pocket): they occlude as their van der Waals spheres.
+    let mut wrapped = vec![false; spheres.len()];
+    for &a in surfaces.groups.iter().flatten() {
+        if let Some(w) = wrapped.get_mut(a as usize) {
+            *w = true;
+        }
+    }
+    for (index, position, radius, element, _) in atoms {
+        let i = index.0 as usize;
+        if let Some(s) = spheres.get_mut(i) {
+            let radius = if wrapped[i] { element.0.vdw_radius_angstrom() } else { radius.0 };
             // A hidden atom (radius 0) shadows nothing: the occlusion leaves out what is not finite.
-            *s = if radius.0 > 0.0 { position.0.extend(radius.0) } else { Vec4::splat(f32::NAN) };
+            *s = if radius > 0.0 { position.0.extend(radius) } else { Vec4::splat(f32::NAN) };
         }
     }
     spheres.extend(cartoon.spheres());
@@ -58,7 +71,7 @@ fn write(atoms: &mut OccludedAtoms, cartoon: &mut CartoonShape, packed: &[u32]) 
     if packed.len() != count + cartoon.cartoon.nodes.len() {
         return false;
     }
-    atoms.par_iter_mut().for_each(|(index, _, _, mut occlusion)| {
+    atoms.par_iter_mut().for_each(|(index, _, _, _, mut occlusion)| {
         if let Some(&p) = packed.get(index.0 as usize) {
             occlusion.0 = p;
         }
@@ -75,6 +88,7 @@ pub fn update_ambient_occlusion(
     mut state: ResMut<OcclusionState>,
     mut revision: ResMut<AtomRevision>,
     mut cartoon: ResMut<CartoonShape>,
+    surfaces: Res<SurfaceShape>,
     mut atoms: OccludedAtoms,
 ) {
     // Off, the atoms keep the unoccluded value they were spawned with, whatever moves them.
@@ -94,14 +108,14 @@ pub fn update_ambient_occlusion(
     }
     match *timing {
         WorkTiming::Immediate => {
-            let packed = settings.packed(&spheres(&atoms, &cartoon));
+            let packed = settings.packed(&spheres(&atoms, &cartoon, &surfaces));
             write(&mut atoms, &mut cartoon, &packed);
             state.shown = Some(wanted);
             revision.occlusion += 1;
         }
         // One computation at a time: a newer frame waits for the one under way to finish.
         WorkTiming::Background if state.running.is_none() => {
-            let (settings, spheres) = (settings.0, spheres(&atoms, &cartoon));
+            let (settings, spheres) = (settings.0, spheres(&atoms, &cartoon, &surfaces));
             let task = AsyncComputeTaskPool::get().spawn(async move { settings.packed(&spheres) });
             state.running = Some((wanted, task));
         }

@@ -278,3 +278,42 @@ fn surfaces_from_the_worker_thread_are_the_immediate_ones() {
     });
     assert!(arrived, "the worker's surface reached the screen");
 }
+
+/// A surface shadows what lies near it: the inhibitor in the protease's pocket is darker by
+/// ambient occlusion with the protein as its surface than with the protein hidden, as with the
+/// protein as spheres.
+#[test]
+fn a_surface_shadows_the_ligand_in_its_pocket() {
+    let occlusion = |protein: &str| {
+        let (molecule, _, _) = protease();
+        let ligand: Vec<u32> =
+            "resname XK2".parse::<Selection>().unwrap().atoms(&molecule.structure).unwrap().indices().collect();
+        let mut r = HeadlessRenderer::new(32, 24).unwrap();
+        let mut style = Representation::default();
+        for text in [protein, "ball-and-stick:resname XK2"] {
+            style.add(text).unwrap();
+        }
+        r.set_style(style);
+        r.set_ambient_occlusion(molfocus::occlusion::OcclusionSettings {
+            enabled: true,
+            radius_angstrom: 5.0,
+            strength: 1.0,
+        });
+        r.set_molecule(molecule);
+        r.render().unwrap();
+        let world = r.world_mut();
+        let entities = world.resource::<molfocus::scene::MoleculeEntities>().atoms.clone();
+        // The mean of the constant term, the first signed byte.
+        let total: f64 = ligand
+            .iter()
+            .map(|&a| {
+                let packed = world.get::<molfocus::scene::AtomOcclusion>(entities[a as usize]).unwrap().0;
+                (packed as u8 as i8) as f64 / 127.0
+            })
+            .sum();
+        total / ligand.len() as f64
+    };
+    let (hidden, surface, spheres) = (occlusion("hidden"), occlusion("surface"), occlusion("spheres"));
+    assert!(surface < hidden - 0.1, "with the surface {surface}, without {hidden}");
+    assert!((surface - spheres).abs() < 1e-9, "the surface's atoms shadow as their spheres: {surface} {spheres}");
+}
