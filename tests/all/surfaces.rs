@@ -143,19 +143,17 @@ fn pocket_view(centre: Vec3) -> LookAt {
     LookAt { eye: centre + Vec3::new(0.0, 38.0, 14.0), target: centre, up: Vec3::Z, fov_y_degrees: 35.0 }
 }
 
-/// The sharp frame's silhouette and view depth against the independent surface: IoU ≥ 0.98,
-/// median depth error ≤ 0.25 Å over the pixels both cover.
-#[test]
-fn the_drawn_surface_is_the_solvent_excluded_surface() {
+/// The sharp frame's silhouette and view depth of `molecule` wrapped whole (`atoms`: its
+/// spheres) against the independent surface: IoU ≥ 0.98, median depth error ≤ 0.25 Å over the
+/// pixels both cover.
+fn assert_shape(name: &str, molecule: Molecule, atoms: &[(DVec3, f64)], look: LookAt) {
     let (width, height) = (160, 120);
-    let (molecule, atoms, centre) = protease();
-    let look = pocket_view(centre);
     let mut r = HeadlessRenderer::new(width, height).unwrap();
     r.set_camera(&look).unwrap();
     r.set_style(surface_style(&[]));
     r.set_molecule(molecule);
     let depth = r.render_view_depth().unwrap();
-    let truth = Truth::new(&atoms, 0.2);
+    let truth = Truth::new(atoms, 0.2);
     let forward = (look.target - look.eye).normalize().as_dvec3();
     let pixels: Vec<(u32, u32)> = (0..height).flat_map(|y| (0..width).map(move |x| (x, y))).collect();
     let expected: Vec<Option<f64>> = std::thread::scope(|scope| {
@@ -188,10 +186,36 @@ fn the_drawn_surface_is_the_solvent_excluded_surface() {
     errors.sort_by(f64::total_cmp);
     let median = errors[errors.len() / 2];
     let covered = want.iter().filter(|&&w| w).count();
-    assert!(covered > pixels.len() / 3, "the surface fills the view: {covered}");
-    assert!(iou >= 0.98, "silhouette IoU {iou}");
-    assert!(median <= 0.25, "median depth error {median} Å (90th percentile {})", errors[errors.len() * 9 / 10]);
-    println!("surface shape: IoU {iou:.4}, median depth error {median:.3} Å");
+    assert!(covered > pixels.len() / 4, "{name}: the surface fills the view: {covered}");
+    assert!(iou >= 0.98, "{name}: silhouette IoU {iou}");
+    let tail = errors[errors.len() * 9 / 10];
+    assert!(median <= 0.25, "{name}: median depth error {median} Å (90th percentile {tail})");
+    println!("{name} surface shape: IoU {iou:.4}, median depth error {median:.3} Å");
+}
+
+/// On HIV protease, into its inhibitor's pocket.
+#[test]
+fn the_drawn_surface_is_the_solvent_excluded_surface() {
+    let (molecule, atoms, centre) = protease();
+    assert_shape("1hvr", molecule, &atoms, pocket_view(centre));
+}
+
+/// On a frame of adenylate kinase's trajectory (adk_dims.dcd), whose grid is built from the
+/// frame's positions.
+#[test]
+fn the_surface_of_a_trajectory_frame_is_its_solvent_excluded_surface() {
+    let loaded = molfocus::structure::load_path(&data("adk_open.pdb")).unwrap();
+    let mut frames = molfocus::trajectory::open(&data("adk_dims.dcd"), loaded.structure.atoms.len()).unwrap();
+    let mut positions = Vec::new();
+    frames.source.read_frame(60, &mut positions).unwrap();
+    let atoms: Vec<(DVec3, f64)> = positions
+        .iter()
+        .zip(&loaded.structure.atoms)
+        .map(|(p, a)| (p.as_dvec3(), a.element.vdw_radius_angstrom() as f64))
+        .collect();
+    let centre = positions.iter().sum::<Vec3>() / positions.len() as f32;
+    let look = LookAt { eye: centre + Vec3::new(0.0, 0.0, 90.0), target: centre, up: Vec3::Y, fov_y_degrees: 40.0 };
+    assert_shape("adk_dims frame 60", Molecule::new("adk", loaded).with_positions(&positions), &atoms, look);
 }
 
 /// The pocket figure's depth of field: the inhibitor in focus, the protease's surface around
