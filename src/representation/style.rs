@@ -24,7 +24,8 @@ pub enum Style {
     /// unless a later rule styles them; atoms of residues with no backbone are hidden too.
     Cartoon,
     /// A molecular surface around the atoms ([`crate::surface`]): the atoms a `surface` base or
-    /// one `surface:SEL` rule leaves styled so form one closed surface, their spheres hidden.
+    /// one `surface:SEL` rule leaves styled so form one closed surface, their spheres hidden and
+    /// the cartoon taken away from them.
     Surface,
     /// Not drawn at all, nor picked, nor shadowing others (`hidden:water`: MD files are mostly
     /// water, and a figure hides it).
@@ -298,11 +299,12 @@ impl Representation {
                     for i in atoms.indices() {
                         styles.styles[i as usize] = *style;
                         styles.rule[i as usize] = r as u32;
-                        // A cartoon rule adds the cartoon, hidden takes it away; the other
-                        // styles show atoms beside it.
+                        // A cartoon rule adds the cartoon, hidden takes it away, and so does a
+                        // surface, which wraps the atoms (a cartoon inside it is out of sight);
+                        // the other styles show atoms beside it.
                         match style {
                             Style::Cartoon => styles.cartoon[i as usize] = true,
-                            Style::Hidden => styles.cartoon[i as usize] = false,
+                            Style::Hidden | Style::Surface => styles.cartoon[i as usize] = false,
                             _ => {}
                         }
                     }
@@ -396,6 +398,30 @@ mod tests {
         assert!(
             StyleSizes { atom_scale: f32::NAN, ..sizes }.validate().unwrap_err().to_string().contains("atom scale")
         );
+    }
+
+    #[test]
+    fn each_surface_style_is_its_own_surface_and_takes_the_cartoon_away() {
+        let mut b = crate::structure::StructureBuilder::with_capacity(6);
+        b.begin_chain_in_segment("A", "");
+        for number in 1..=3 {
+            b.begin_residue(crate::structure::ShortName::new("ALA"), number, None);
+            for k in 0..2 {
+                let p = glam::Vec3::new(number as f32 * 3.0 + k as f32 * 1.5, 0.0, 0.0);
+                b.push_atom(crate::structure::ShortName::new("C"), crate::structure::Element::C, p, 0.0, false);
+            }
+        }
+        let structure = b.finish(1);
+        let mut representation = Representation::default();
+        for text in ["cartoon", "surface:resid 1", "surface:resid 2 3", "licorice:resid 3"] {
+            representation.add(text).unwrap();
+        }
+        let (styles, _) = representation.atom_styles(&structure);
+        // Residue 3's atoms are licorice: the second surface keeps residue 2's.
+        assert_eq!(styles.surfaces(), vec![vec![0, 1], vec![2, 3]]);
+        assert_eq!(styles.cartoon, [false, false, false, false, false, false]);
+        let base = Representation { base: Style::Surface, ..Default::default() };
+        assert_eq!(base.atom_styles(&structure).0.surfaces(), vec![vec![0, 1, 2, 3, 4, 5]]);
     }
 
     #[test]
