@@ -58,11 +58,11 @@ impl SurfaceShape {
     pub fn record_count(&self) -> usize {
         self.surfaces.iter().map(|s| 2 + s.tiles.len()).sum()
     }
+}
 
-    /// The grids' sizes, in the atlas's order.
-    fn grids(&self) -> Vec<[usize; 3]> {
-        self.surfaces.iter().map(|s| s.field.dims).collect()
-    }
+/// The surfaces' grid sizes, in the atlas's order.
+fn grids(surfaces: &[BuiltSurface]) -> Vec<[usize; 3]> {
+    surfaces.iter().map(|s| s.field.dims).collect()
 }
 
 /// A distance as the atlas holds it: clamped to what matters (well past the steps a march
@@ -118,7 +118,7 @@ pub struct BuiltSurfaces {
 /// in the atlas (none if they do not fit it, with the warning).
 pub fn build_with_atlas(groups: &[(Vec<u32>, Vec<Vec4>)], probe: f32, resolution: Option<f32>) -> BuiltSurfaces {
     let (mut surfaces, mut warnings) = build(groups, probe, resolution);
-    let grids: Vec<[usize; 3]> = surfaces.iter().map(|s| s.field.dims).collect();
+    let grids = grids(&surfaces);
     let (atlas, distances) = match Atlas::pack(&grids) {
         Ok(atlas) => {
             let distances =
@@ -189,7 +189,9 @@ pub fn build_surfaces(
     }
     let idle = shape.groups.is_empty() && shape.surfaces.is_empty();
     let current = work.shown == Some(wanted) || work.running.as_ref().is_some_and(|(key, _)| *key == wanted);
-    if !current && !idle {
+    // A worker busy with an older frame: the newest is gathered once it is free, not every frame.
+    let busy = *timing == WorkTiming::Background && work.running.is_some();
+    if !current && !idle && !busy {
         // Each group's atoms with their spheres (centre, van der Waals radius), as they are now.
         let groups: Vec<(Vec<u32>, Vec<Vec4>)> = shape
             .groups
@@ -205,12 +207,11 @@ pub fn build_surfaces(
             WorkTiming::Immediate => {
                 install(shape, &mut work, &mut revision, build_with_atlas(&groups, probe, resolution), wanted)
             }
-            WorkTiming::Background if work.running.is_none() => {
+            WorkTiming::Background => {
                 let task =
                     AsyncComputeTaskPool::get().spawn(async move { build_with_atlas(&groups, probe, resolution) });
                 work.running = Some((wanted, task));
             }
-            WorkTiming::Background => {}
         }
     } else if idle {
         work.shown = Some(wanted);
@@ -226,7 +227,7 @@ pub fn build_surfaces(
         let nearest = surface.field.nearest[i];
         surface.atoms.get(nearest as usize).and_then(|&a| atom(a)).map_or([255; 4], |(_, c, _)| c.0)
     };
-    shape.colors = shape.atlas.fill(&shape.grids(), [255; 4], color);
+    shape.colors = shape.atlas.fill(&grids(&shape.surfaces), [255; 4], color);
     revision.surface_colors += 1;
 }
 

@@ -8,7 +8,7 @@
 
 #import molfocus::primitives::{view, ImpostorVertex, ShadedFragment, LensQuadric, kind_entry, entry_primitive, is_halo, culled_vertex, quad_vertex, quad_corner, clip_depth, lens_disc_box, lens_quadric, sphere_sees}
 #import molfocus::sphere::sphere_quad_vertex
-#import molfocus::surface::{SurfaceGrid, SurfacePiece, GridRay, MISS, MAX_STEPS, STEP_SCALE, MIN_STEP, surface_piece, piece_bound, grid_ray, ray_point, box_span, surface_march, field_at, colour_at, normal_at, surface_occlusion}
+#import molfocus::surface::{SurfaceGrid, GridRay, MISS, MAX_STEPS, STEP_SCALE, MIN_STEP, surface_piece, piece_bound, grid_ray, ray_point, box_span, surface_march, field_at, colour_at, normal_at, surface_occlusion}
 #import molfocus::shading::shade
 #import molfocus::optics::{coc_radius, PI}
 #import molfocus::focal_plane::with_focal_plane

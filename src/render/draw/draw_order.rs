@@ -107,9 +107,11 @@ pub fn extract_draw_orders(
         let count = primitives * (1 + halos.is_some() as u32);
         let halo_key = halos.map(|(o, angle)| [o.width_pixels, o.depth_jump, angle].map(f32::to_bits));
         let matrix = transform.to_matrix().to_cols_array();
-        // The surfaces' whole records sort by the focal plane.
+        // The surfaces' whole records sort by the focal plane; without surfaces a focus pull
+        // (autofocus, keyframes) sorts nothing again.
         let revisions = [revision.geometry, revision.bonds, revision.cartoon, revision.surface];
-        let key = (matrix, revisions, dof.lens.focus_distance.to_bits(), count, halo_key);
+        let focus_key = if surfaces.surfaces.is_empty() { 0 } else { dof.lens.focus_distance.to_bits() };
+        let key = (matrix, revisions, focus_key, count, halo_key);
         if orders.0.get(&view).is_some_and(|o| o.key == key) {
             continue;
         }
